@@ -1,0 +1,187 @@
+//! Diagnostics shared by every stage: errors are data (class, stable code, spans, help), rendered
+//! in one place with miette.
+//!
+//! Input: [`Diagnostic`] values collected by the stages. Output: text for a terminal (with or
+//! without colour) whose first line starts with ProbLog's error class name, so scripts can tell
+//! errors apart (`ParseError`, `UnknownClause`, ...).
+
+use crate::source::{SourceMap, Span};
+use std::fmt;
+
+/// ProbLog's error classes, printed as the first word of every message.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ErrorClass {
+    ParseError,
+    UnknownClause,
+    NonGroundProbabilisticClause,
+    NegativeCycle,
+    InconsistentEvidenceError,
+    NonGroundQuery,
+    InvalidValue,
+    CallModeError,
+    ArithmeticError,
+    TypeError,
+    GroundingLimit,
+    CompilationLimit,
+    UnsupportedFeature,
+    UserError,
+    IoError,
+}
+
+impl ErrorClass {
+    pub fn name(self) -> &'static str {
+        match self {
+            ErrorClass::ParseError => "ParseError",
+            ErrorClass::UnknownClause => "UnknownClause",
+            ErrorClass::NonGroundProbabilisticClause => "NonGroundProbabilisticClause",
+            ErrorClass::NegativeCycle => "NegativeCycle",
+            ErrorClass::InconsistentEvidenceError => "InconsistentEvidenceError",
+            ErrorClass::NonGroundQuery => "NonGroundQuery",
+            ErrorClass::InvalidValue => "InvalidValue",
+            ErrorClass::CallModeError => "CallModeError",
+            ErrorClass::ArithmeticError => "ArithmeticError",
+            ErrorClass::TypeError => "TypeError",
+            ErrorClass::GroundingLimit => "GroundingLimit",
+            ErrorClass::CompilationLimit => "CompilationLimit",
+            ErrorClass::UnsupportedFeature => "UnsupportedFeature",
+            ErrorClass::UserError => "UserError",
+            ErrorClass::IoError => "IOError",
+        }
+    }
+}
+
+/// One error with everything needed to render it; no prose is built until rendering.
+#[derive(Clone, Debug)]
+pub struct Diagnostic {
+    pub class: ErrorClass,
+    /// Stable machine-readable code, e.g. `tablog::parse::unexpected_token`.
+    pub code: &'static str,
+    pub message: String,
+    /// The main location and its label.
+    pub span: Option<Span>,
+    pub label: String,
+    /// Further locations (other atoms of a cycle, the other AD head, ...).
+    pub related: Vec<(Span, String)>,
+    pub help: Option<String>,
+}
+
+impl Diagnostic {
+    pub fn new(class: ErrorClass, code: &'static str, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            class,
+            code,
+            message: message.into(),
+            span: None,
+            label: String::new(),
+            related: Vec::new(),
+            help: None,
+        }
+    }
+
+    pub fn at(mut self, span: Span, label: impl Into<String>) -> Diagnostic {
+        self.span = Some(span);
+        self.label = label.into();
+        self
+    }
+
+    pub fn also(mut self, span: Span, label: impl Into<String>) -> Diagnostic {
+        self.related.push((span, label.into()));
+        self
+    }
+
+    pub fn help(mut self, help: impl Into<String>) -> Diagnostic {
+        self.help = Some(help.into());
+        self
+    }
+
+    /// The one-line form: `Class: message`.
+    pub fn headline(&self) -> String {
+        format!("{}: {}", self.class.name(), self.message)
+    }
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.headline())
+    }
+}
+
+/// Adapter that lets miette's graphical handler draw one [`Diagnostic`] over its source file.
+struct MietteView<'a> {
+    diag: &'a Diagnostic,
+    source: Option<miette::NamedSource<String>>,
+}
+
+impl fmt::Debug for MietteView<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.diag.headline())
+    }
+}
+
+impl fmt::Display for MietteView<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.diag.headline())
+    }
+}
+
+impl std::error::Error for MietteView<'_> {}
+
+impl miette::Diagnostic for MietteView<'_> {
+    fn code<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        Some(Box::new(self.diag.code))
+    }
+
+    fn help<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        self.diag.help.as_ref().map(|h| Box::new(h.as_str()) as Box<dyn fmt::Display>)
+    }
+
+    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+        self.source.as_ref().map(|s| s as &dyn miette::SourceCode)
+    }
+
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
+        let main = self.diag.span?;
+        let mut labels = vec![miette::LabeledSpan::new_primary_with_span(
+            Some(self.diag.label.clone()),
+            (main.start as usize, main.len()),
+        )];
+        for (span, text) in &self.diag.related {
+            if span.file == main.file {
+                labels.push(miette::LabeledSpan::new_with_span(
+                    Some(text.clone()),
+                    (span.start as usize, span.len()),
+                ));
+            }
+        }
+        Some(Box::new(labels.into_iter()))
+    }
+}
+
+/// Renders diagnostics; `colour` selects ANSI styling (off for tests and pipes).
+pub fn render(diags: &[Diagnostic], sources: &SourceMap, colour: bool) -> String {
+    let theme = if colour {
+        miette::GraphicalTheme::unicode()
+    } else {
+        miette::GraphicalTheme::unicode_nocolor()
+    };
+    let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(100);
+    let mut out = String::new();
+    for diag in diags {
+        let source = diag.span.map(|s| {
+            let file = sources.get(s.file);
+            miette::NamedSource::new(file.name.clone(), file.text.clone())
+        });
+        let view = MietteView { diag, source };
+        if handler.render_report(&mut out, &view).is_err() {
+            out.push_str(&diag.headline());
+            out.push('\n');
+        }
+        for (span, text) in &diag.related {
+            if Some(span.file) != diag.span.map(|s| s.file) {
+                let file = sources.get(span.file);
+                out.push_str(&format!("  note: {} ({}:{})\n", text, file.name, sources.line_of(*span)));
+            }
+        }
+    }
+    out
+}

@@ -1,0 +1,748 @@
+//! The resolution engine: depth-first SLD resolution in continuation-passing style, with
+//! variant tabling of every user-predicate call.
+//!
+//! Tables and completion follow an SCC discipline (as in SLG resolution with local scheduling):
+//! a new call pushes its table on the completion stack and runs its clauses once. Calls to a
+//! table still on the stack consume the answers found so far and lower the caller's low-link.
+//! A table whose low-link is its own stack position leads an SCC: if anything in it consumed an
+//! incomplete table, all members are re-run until a full pass adds no answer and no derivation,
+//! then they complete together. Each derivation adds a body (the probabilistic literals met on
+//! the way) to the answer atom's node, so the tables double as the ground program.
+
+use super::ground_program::{GroundProgram, Group, GroupKind, Lit, Node, NodeId, NodeKind};
+use super::heap::{Heap, KeyId, KeyStore, TermRef};
+use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::ir::pretty::TermPrinter;
+use crate::ir::program::{ChoiceKind, ClauseId, Program};
+use crate::ir::symbol::{sym, Sym};
+use crate::ir::term::{Cell, PredKey};
+use crate::source::Span;
+use rustc_hash::{FxHashMap, FxHashSet};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// Why a search stops early: an error, or a cut-like commit to a first solution.
+pub enum Halt {
+    Error(Box<Diagnostic>),
+    Commit(u32),
+}
+
+pub type Res = Result<(), Halt>;
+pub type Cont<'c> = &'c mut dyn FnMut(&mut Engine) -> Res;
+
+/// Limits that turn runaway grounding into a clear error.
+#[derive(Clone, Debug)]
+pub struct Budget {
+    pub max_depth: u32,
+    pub max_tables: usize,
+    pub max_nodes: usize,
+    pub max_seconds: f64,
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Budget { max_depth: 100_000, max_tables: 5_000_000, max_nodes: 20_000_000, max_seconds: 300.0 }
+    }
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum TableState {
+    Incomplete { dfn: u32 },
+    Complete,
+}
+
+struct Table {
+    key: KeyId,
+    pred: PredKey,
+    state: TableState,
+    answers: Vec<(KeyId, NodeId)>,
+    answer_set: FxHashSet<KeyId>,
+}
+
+pub struct Engine<'p> {
+    pub prog: &'p Program,
+    pub heap: Heap,
+    pub keys: KeyStore,
+    pub gp: GroundProgram,
+    tables: Vec<Table>,
+    table_of: FxHashMap<KeyId, u32>,
+    scc_stack: Vec<u32>,
+    cur_low: u32,
+    consumptions: u64,
+    changes: u64,
+    atom_node: FxHashMap<KeyId, NodeId>,
+    body_ids: FxHashMap<Box<[Lit]>, u32>,
+    node_body_set: FxHashMap<NodeId, FxHashSet<u32>>,
+    aux_nodes: FxHashMap<Vec<u32>, NodeId>,
+    group_of: FxHashMap<KeyId, u32>,
+    choice_node: FxHashMap<(u32, u32), NodeId>,
+    pub lits: Vec<Lit>,
+    depth: u32,
+    next_tag: u32,
+    steps: u64,
+    started: Instant,
+    pub budget: Budget,
+    pub interrupt: Option<&'p AtomicBool>,
+    /// The clause being executed (innermost), for error locations.
+    pub clause_stack: Vec<ClauseId>,
+    /// Where the current top-level goal comes from.
+    pub goal_span: Span,
+    /// Text written by write/1 and friends (kept off the query output).
+    pub output: String,
+}
+
+impl<'p> Engine<'p> {
+    pub fn new(prog: &'p Program) -> Engine<'p> {
+        Engine {
+            prog,
+            heap: Heap::default(),
+            keys: KeyStore::default(),
+            gp: GroundProgram::default(),
+            tables: Vec::new(),
+            table_of: FxHashMap::default(),
+            scc_stack: Vec::new(),
+            cur_low: u32::MAX,
+            consumptions: 0,
+            changes: 0,
+            atom_node: FxHashMap::default(),
+            body_ids: FxHashMap::default(),
+            node_body_set: FxHashMap::default(),
+            aux_nodes: FxHashMap::default(),
+            group_of: FxHashMap::default(),
+            choice_node: FxHashMap::default(),
+            lits: Vec::new(),
+            depth: 0,
+            next_tag: 0,
+            steps: 0,
+            started: Instant::now(),
+            budget: Budget::default(),
+            interrupt: None,
+            clause_stack: Vec::new(),
+            goal_span: Span::default(),
+            output: String::new(),
+        }
+    }
+
+    pub fn name(&self, s: Sym) -> &str {
+        self.prog.interner.name(s)
+    }
+
+    /// Prints a heap term.
+    pub fn show(&self, t: TermRef) -> String {
+        TermPrinter { cells: &self.heap.cells, interner: &self.prog.interner }.to_string(t)
+    }
+
+    /// The source location to blame for an error raised now.
+    pub fn here(&self) -> Span {
+        match self.clause_stack.last() {
+            Some(&c) => self.prog.clauses[c as usize].span,
+            None => self.goal_span,
+        }
+    }
+
+    pub fn error(&self, class: ErrorClass, code: &'static str, message: String) -> Halt {
+        Halt::Error(Box::new(Diagnostic::new(class, code, message).at(self.here(), "while grounding this clause")))
+    }
+
+    pub fn fresh_tag(&mut self) -> u32 {
+        self.next_tag += 1;
+        self.next_tag
+    }
+
+    fn tick(&mut self) -> Res {
+        self.steps += 1;
+        if self.steps & 0xFFF == 0 {
+            if self.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
+                return Err(self.error(ErrorClass::GroundingLimit, "tablog::ground::interrupted", "interrupted".into()));
+            }
+            let elapsed = self.started.elapsed().as_secs_f64();
+            if elapsed > self.budget.max_seconds {
+                return Err(self.error(
+                    ErrorClass::GroundingLimit,
+                    "tablog::ground::time_budget",
+                    format!("grounding took longer than the {} s budget", self.budget.max_seconds),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs `k` after pushing literal `l` on the body stack.
+    pub fn with_lit(&mut self, l: Lit, k: Cont) -> Res {
+        self.lits.push(l);
+        let r = k(self);
+        self.lits.pop();
+        r
+    }
+
+    /// Solves a goal term; `k` runs once per solution with the bindings in place.
+    pub fn solve(&mut self, goal: TermRef, k: Cont) -> Res {
+        self.tick()?;
+        let g = self.heap.deref(goal);
+        let (f, n, args) = match self.heap.cell(g) {
+            Cell::Atom(a) => (a, 0, g + 1),
+            Cell::Functor(f, n) => (f, n, g + 1),
+            Cell::Ref(_) => {
+                return Err(self.error(
+                    ErrorClass::CallModeError,
+                    "tablog::ground::instantiation",
+                    "instantiation error: a goal is an unbound variable".into(),
+                ))
+            }
+            _ => {
+                let shown = self.show(g);
+                return Err(self.error(ErrorClass::TypeError, "tablog::ground::not_callable", format!("type error: `{shown}` is not callable")));
+            }
+        };
+        match (f, n) {
+            (sym::TRUE, 0) => k(self),
+            (sym::FAIL | sym::FALSE, 0) => Ok(()),
+            (sym::COMMA, 2) => {
+                let b = args + 1;
+                self.solve(args, &mut |e: &mut Engine| e.solve(b, k))
+            }
+            (sym::SEMI, 2) => {
+                let left = self.heap.deref(args);
+                if let Cell::Functor(sym::ARROW, 2) = self.heap.cell(left) {
+                    return self.if_then_else(left + 1, left + 2, Some(args + 1), k);
+                }
+                if let Cell::Functor(sym::SOFT_ARROW, 2) = self.heap.cell(left) {
+                    return self.if_then_else(left + 1, left + 2, Some(args + 1), k);
+                }
+                self.solve(args, k)?;
+                self.solve(args + 1, k)
+            }
+            (sym::ARROW | sym::SOFT_ARROW, 2) => self.if_then_else(args, args + 1, None, k),
+            (sym::NOT_PROVABLE | sym::NOT, 1) => self.negation(args, k),
+            (sym::CALL, n) if n >= 1 => {
+                let target = self.add_args(args, n - 1, args + 1)?;
+                self.solve(target, k)
+            }
+            (sym::CHOICE, 5) => self.choice(args, k),
+            (sym::CUT, 0) => Err(self.error(
+                ErrorClass::UnsupportedFeature,
+                "tablog::ground::cut",
+                "cut (!) is not supported in ProbLog programs".into(),
+            )),
+            _ => {
+                if let Some(b) = crate::builtins::lookup(self.name(f), n) {
+                    return b(self, args, k);
+                }
+                self.call_user(g, PredKey { name: f, arity: n }, k)
+            }
+        }
+    }
+
+    /// `call(G, A1, ..., An)`: G with extra arguments appended.
+    fn add_args(&mut self, goal: TermRef, extra: u32, first_extra: TermRef) -> Result<TermRef, Halt> {
+        if extra == 0 {
+            return Ok(goal);
+        }
+        let g = self.heap.deref(goal);
+        let (f, n) = match self.heap.cell(g) {
+            Cell::Atom(a) => (a, 0),
+            Cell::Functor(f, n) => (f, n),
+            _ => {
+                return Err(self.error(ErrorClass::CallModeError, "tablog::ground::call", "call/N needs a callable first argument".into()))
+            }
+        };
+        let mut args: Vec<TermRef> = (1..=n).map(|k| g + k).collect();
+        args.extend((0..extra).map(|k| first_extra + k));
+        Ok(self.heap.compound(f, &args))
+    }
+
+    fn if_then_else(&mut self, cond: TermRef, then: TermRef, otherwise: Option<TermRef>, k: Cont) -> Res {
+        let tag = self.fresh_tag();
+        let base = self.lits.len();
+        let mut found = false;
+        let r = self.solve(cond, &mut |e: &mut Engine| {
+            found = true;
+            if e.lits.len() > base {
+                return Err(e.error(
+                    ErrorClass::UnsupportedFeature,
+                    "tablog::ground::probabilistic_condition",
+                    "the condition of an if-then-else depends on probabilistic facts".into(),
+                ));
+            }
+            e.solve(then, k)?;
+            Err(Halt::Commit(tag))
+        });
+        match r {
+            Err(Halt::Commit(t)) if t == tag => Ok(()),
+            Err(e) => Err(e),
+            Ok(()) if !found => match otherwise {
+                Some(o) => self.solve(o, k),
+                None => Ok(()),
+            },
+            Ok(()) => Ok(()),
+        }
+    }
+
+    /// Collects every solution of `goal` as the conjunction of literals it needed. Bindings are
+    /// undone; `on_solution` may inspect the heap at each solution.
+    pub fn all_solutions(&mut self, goal: TermRef, on_solution: &mut dyn FnMut(&mut Engine, &[Lit]) -> Res) -> Res {
+        let base = self.lits.len();
+        self.solve(goal, &mut |e: &mut Engine| {
+            let lits: Vec<Lit> = e.lits[base..].to_vec();
+            on_solution(e, &lits)
+        })
+    }
+
+    fn negation(&mut self, goal: TermRef, k: Cont) -> Res {
+        let height = self.scc_stack.len() as u32;
+        let saved_low = std::mem::replace(&mut self.cur_low, u32::MAX);
+        let mut bodies: Vec<Vec<Lit>> = Vec::new();
+        let r = self.all_solutions(goal, &mut |_, lits| {
+            bodies.push(lits.to_vec());
+            Ok(())
+        });
+        let low = std::mem::replace(&mut self.cur_low, saved_low);
+        r?;
+        if low < height {
+            let mut involved: Vec<String> = self.scc_stack[low as usize..]
+                .iter()
+                .map(|&t| {
+                    let key = self.tables[t as usize].key;
+                    self.gp_name(key)
+                })
+                .collect();
+            involved.dedup();
+            let shown = self.show(goal);
+            let mut d = Diagnostic::new(
+                ErrorClass::NegativeCycle,
+                "tablog::ground::negative_cycle",
+                format!("negative cycle: `\\+ {shown}` depends on itself (through {})", involved.join(", ")),
+            )
+            .at(self.here(), "negation inside the cycle")
+            .help("ProbLog requires stratified negation: no atom may depend on its own negation");
+            for &c in self.clause_stack.iter().rev().skip(1).take(4) {
+                d = d.also(self.prog.clauses[c as usize].span, "part of the cycle");
+            }
+            return Err(Halt::Error(Box::new(d)));
+        }
+        if bodies.is_empty() {
+            return k(self);
+        }
+        if bodies.iter().any(|b| b.is_empty()) {
+            return Ok(());
+        }
+        let node = if bodies.len() == 1 && bodies[0].len() == 1 {
+            let l = bodies[0][0];
+            return self.with_lit(l.negate(), k);
+        } else {
+            let mut ids: Vec<u32> = bodies.into_iter().map(|b| self.intern_body(b)).collect();
+            ids.sort_unstable();
+            ids.dedup();
+            match self.aux_nodes.get(&ids) {
+                Some(&n) => n,
+                None => {
+                    let n = self.new_node(NodeKind::Aux)?;
+                    self.gp.nodes[n.0 as usize].bodies = ids.clone();
+                    self.aux_nodes.insert(ids, n);
+                    n
+                }
+            }
+        };
+        self.with_lit(Lit::neg(node), k)
+    }
+
+    fn gp_name(&self, key: KeyId) -> String {
+        let mut heap = Heap::default();
+        let root = self.keys.decode(key, &mut heap);
+        TermPrinter { cells: &heap.cells, interner: &self.prog.interner }.to_string(root)
+    }
+
+    fn new_node(&mut self, kind: NodeKind) -> Result<NodeId, Halt> {
+        if self.gp.nodes.len() >= self.budget.max_nodes {
+            return Err(self.error(
+                ErrorClass::GroundingLimit,
+                "tablog::ground::node_budget",
+                format!("the ground program exceeds {} nodes", self.budget.max_nodes),
+            ));
+        }
+        let id = NodeId(self.gp.nodes.len() as u32);
+        self.gp.nodes.push(Node { kind, bodies: Vec::new(), certain: false });
+        Ok(id)
+    }
+
+    /// Sorted, duplicate-free; `None` if it contains a literal and its negation.
+    fn normalise(mut lits: Vec<Lit>) -> Option<Vec<Lit>> {
+        lits.sort_unstable();
+        lits.dedup();
+        if lits.windows(2).any(|w| w[0].node() == w[1].node()) {
+            return None;
+        }
+        Some(lits)
+    }
+
+    fn intern_body(&mut self, lits: Vec<Lit>) -> u32 {
+        if let Some(&b) = self.body_ids.get(lits.as_slice()) {
+            return b;
+        }
+        let id = self.gp.bodies.len() as u32;
+        let boxed: Box<[Lit]> = lits.into_boxed_slice();
+        self.gp.bodies.push(boxed.clone());
+        self.body_ids.insert(boxed, id);
+        id
+    }
+
+    /// The node of a ground (or variant) atom, created on first use.
+    pub fn atom_node(&mut self, key: KeyId) -> Result<NodeId, Halt> {
+        if let Some(&n) = self.atom_node.get(&key) {
+            return Ok(n);
+        }
+        let n = self.new_node(NodeKind::Atom(key))?;
+        self.atom_node.insert(key, n);
+        Ok(n)
+    }
+
+    fn add_body(&mut self, node: NodeId, lits: Vec<Lit>) {
+        let Some(lits) = Self::normalise(lits) else { return };
+        if self.gp.nodes[node.0 as usize].certain {
+            return;
+        }
+        let b = self.intern_body(lits);
+        let set = self.node_body_set.entry(node).or_default();
+        if set.insert(b) {
+            let n = &mut self.gp.nodes[node.0 as usize];
+            if self.gp.bodies[b as usize].is_empty() {
+                n.certain = true;
+                n.bodies.clear();
+            }
+            n.bodies.push(b);
+            self.changes += 1;
+        }
+    }
+
+    fn table_for(&mut self, goal: TermRef, pred: PredKey) -> Result<u32, Halt> {
+        let key = self.keys.encode(&self.heap, goal);
+        if let Some(&t) = self.table_of.get(&key) {
+            return Ok(t);
+        }
+        if self.tables.len() >= self.budget.max_tables {
+            return Err(self.error(
+                ErrorClass::GroundingLimit,
+                "tablog::ground::table_budget",
+                format!("more than {} distinct calls: the program may generate infinitely many terms", self.budget.max_tables),
+            ));
+        }
+        let t = self.tables.len() as u32;
+        self.tables.push(Table {
+            key,
+            pred,
+            state: TableState::Incomplete { dfn: u32::MAX },
+            answers: Vec::new(),
+            answer_set: FxHashSet::default(),
+        });
+        self.table_of.insert(key, t);
+        Ok(t)
+    }
+
+    fn unknown_predicate(&self, pred: PredKey) -> Halt {
+        let name = self.name(pred.name).to_string();
+        let mut d = Diagnostic::new(
+            ErrorClass::UnknownClause,
+            "tablog::ground::unknown_predicate",
+            format!("no clauses found for '{}/{}'", name, pred.arity),
+        )
+        .at(self.here(), format!("calls {}/{}", name, pred.arity));
+        let similar = self.prog.similar_predicates(pred);
+        d = if similar.is_empty() {
+            d.help("define the predicate, declare it `:- dynamic name/arity.`, or use `:- unknown(fail).`")
+        } else {
+            let names: Vec<String> = similar.iter().map(|k| format!("{}/{}", self.name(k.name), k.arity)).collect();
+            d.help(format!("did you mean {}?", names.join(" or ")))
+        };
+        Halt::Error(Box::new(d))
+    }
+
+    /// Calls a user predicate through its table.
+    fn call_user(&mut self, goal: TermRef, pred: PredKey, k: Cont) -> Res {
+        if !self.prog.is_defined(pred) {
+            if self.prog.unknown_fail {
+                return Ok(());
+            }
+            return Err(self.unknown_predicate(pred));
+        }
+        let t = self.table_for(goal, pred)?;
+        self.ensure_evaluated(t)?;
+        self.consume(goal, t, k)
+    }
+
+    /// Evaluates a table if it is new; records consumption of incomplete tables.
+    pub fn ensure_evaluated(&mut self, t: u32) -> Res {
+        match self.tables[t as usize].state {
+            TableState::Complete => Ok(()),
+            TableState::Incomplete { dfn } if dfn == u32::MAX => self.evaluate(t),
+            TableState::Incomplete { dfn } => {
+                self.cur_low = self.cur_low.min(dfn);
+                self.consumptions += 1;
+                Ok(())
+            }
+        }
+    }
+
+    fn consume(&mut self, goal: TermRef, t: u32, k: Cont) -> Res {
+        let n = self.tables[t as usize].answers.len();
+        let ground_goal = self.heap.is_ground(goal);
+        for i in 0..n {
+            let (ans, node) = self.tables[t as usize].answers[i];
+            let m = self.heap.mark();
+            let ok = ground_goal || {
+                let a = self.keys.decode(ans, &mut self.heap);
+                self.heap.unify(goal, a)
+            };
+            let r = if ok {
+                if self.gp.nodes[node.0 as usize].certain {
+                    k(self)
+                } else {
+                    self.with_lit(Lit::pos(node), k)
+                }
+            } else {
+                Ok(())
+            };
+            self.heap.undo(m);
+            r?;
+        }
+        Ok(())
+    }
+
+    fn evaluate(&mut self, t: u32) -> Res {
+        self.depth += 1;
+        if self.depth > self.budget.max_depth {
+            self.depth -= 1;
+            return Err(self.error(
+                ErrorClass::GroundingLimit,
+                "tablog::ground::depth_budget",
+                format!("call depth exceeds {}: is there an unbounded recursion?", self.budget.max_depth),
+            ));
+        }
+        let dfn = self.scc_stack.len() as u32;
+        self.scc_stack.push(t);
+        self.tables[t as usize].state = TableState::Incomplete { dfn };
+        let saved_low = std::mem::replace(&mut self.cur_low, dfn);
+        let saved_consumptions = self.consumptions;
+        let r = self.evaluate_scc(t, dfn, saved_consumptions);
+        self.depth -= 1;
+        let low = self.cur_low;
+        r?;
+        if low >= dfn {
+            for &m in &self.scc_stack[dfn as usize..] {
+                let table = &mut self.tables[m as usize];
+                table.state = TableState::Complete;
+                table.answer_set = FxHashSet::default();
+            }
+            self.scc_stack.truncate(dfn as usize);
+            self.cur_low = saved_low;
+            self.consumptions = saved_consumptions;
+        } else {
+            self.cur_low = saved_low.min(low);
+        }
+        Ok(())
+    }
+
+    fn evaluate_scc(&mut self, t: u32, dfn: u32, saved_consumptions: u64) -> Res {
+        self.run_clauses(t)?;
+        if self.cur_low < dfn || self.consumptions == saved_consumptions {
+            return Ok(());
+        }
+        // Leader of an SCC that consumed incomplete answers: iterate to the fixpoint.
+        loop {
+            let before = self.changes;
+            let mut i = dfn as usize;
+            while i < self.scc_stack.len() {
+                let m = self.scc_stack[i];
+                self.run_clauses(m)?;
+                i += 1;
+            }
+            if self.changes == before {
+                return Ok(());
+            }
+        }
+    }
+
+    fn run_clauses(&mut self, t: u32) -> Res {
+        let (key, pred) = {
+            let table = &self.tables[t as usize];
+            (table.key, table.pred)
+        };
+        let call_arg = self.keys.first_arg(key);
+        let prog = self.prog;
+        let m0 = self.heap.mark();
+        let goal = self.keys.decode(key, &mut self.heap);
+        for &cid in prog.clauses_of(pred) {
+            let clause = &prog.clauses[cid as usize];
+            if let (Some(a), Some(b)) = (call_arg, clause.first_arg) {
+                if a != b {
+                    continue;
+                }
+            }
+            let m = self.heap.mark();
+            let base = self.heap.instantiate(&clause.template, clause.nvars);
+            let head = base + clause.head;
+            if self.heap.unify(goal, head) {
+                self.clause_stack.push(cid);
+                let lit_base = self.lits.len();
+                let r = match clause.body {
+                    None => self.add_answer(t, goal, lit_base),
+                    Some(b) => self.solve(base + b, &mut |e: &mut Engine| e.add_answer(t, goal, lit_base)),
+                };
+                self.clause_stack.pop();
+                if let Err(e) = r {
+                    self.heap.undo(m0);
+                    return Err(e);
+                }
+            }
+            self.heap.undo(m);
+        }
+        self.heap.undo(m0);
+        Ok(())
+    }
+
+    fn add_answer(&mut self, t: u32, goal: TermRef, lit_base: usize) -> Res {
+        let ans = self.keys.encode(&self.heap, goal);
+        let node = self.atom_node(ans)?;
+        let lits = self.lits[lit_base..].to_vec();
+        self.add_body(node, lits);
+        let table = &mut self.tables[t as usize];
+        if table.answer_set.insert(ans) {
+            table.answers.push((ans, node));
+            self.changes += 1;
+        }
+        Ok(())
+    }
+
+    /// Evaluates an arithmetic probability expression.
+    fn probability(&mut self, t: TermRef) -> Result<f64, Halt> {
+        let v = super::arith::eval(self, t)?;
+        Ok(v.as_f64())
+    }
+
+    /// `'$choice'(Source, Index, Probs, Vars, Head)`: the probabilistic choice of a clause instance.
+    fn choice(&mut self, args: TermRef, k: Cont) -> Res {
+        let source = match self.heap.cell(self.heap.deref(args)) {
+            Cell::Int(i) => i as u32,
+            _ => unreachable!("lowering emits integer choice sources"),
+        };
+        let index = match self.heap.cell(self.heap.deref(args + 1)) {
+            Cell::Int(i) => i as u32,
+            _ => unreachable!("lowering emits integer choice indices"),
+        };
+        let (probs_t, vars_t, head_t) = (args + 2, args + 3, args + 4);
+        let src = &self.prog.choices[source as usize];
+        let src_span = src.span;
+        let kind = match src.kind {
+            ChoiceKind::Probabilistic => GroupKind::Probabilistic,
+            ChoiceKind::Tunable => GroupKind::Tunable,
+            ChoiceKind::Decision => GroupKind::Decision,
+        };
+        if !self.heap.is_ground(vars_t) || !self.heap.is_ground(head_t) {
+            let shown = self.show(head_t);
+            let d = Diagnostic::new(
+                ErrorClass::NonGroundProbabilisticClause,
+                "tablog::ground::non_ground_choice",
+                format!("encountered a non-ground probabilistic clause: `{shown}`"),
+            )
+            .at(src_span, "this probabilistic clause")
+            .help("every variable of a probabilistic clause must be bound when it is used; bind them in the body or query ground atoms");
+            return Err(Halt::Error(Box::new(d)));
+        }
+        let gkey = self.keys.encode_seq(&self.heap, source, &[vars_t]);
+        let group = match self.group_of.get(&gkey) {
+            Some(&g) => g,
+            None => {
+                let items = self.heap.list_items(probs_t).unwrap_or_default();
+                let mut probs = Vec::with_capacity(items.len());
+                for it in items {
+                    let d = self.heap.deref(it);
+                    let p = match (kind, self.heap.cell(d)) {
+                        (GroupKind::Decision, _) => f64::NAN,
+                        (GroupKind::Tunable, Cell::Ref(_)) => f64::NAN,
+                        _ => self.probability(d)?,
+                    };
+                    if !p.is_nan() && !(0.0..=1.0 + 1e-9).contains(&p) {
+                        let d = Diagnostic::new(
+                            ErrorClass::InvalidValue,
+                            "tablog::ground::probability_range",
+                            format!("probability {p} is not in [0, 1]"),
+                        )
+                        .at(src_span, "computed by this clause")
+                        .help("a computed probability must lie between 0 and 1");
+                        return Err(Halt::Error(Box::new(d)));
+                    }
+                    probs.push(p.min(1.0));
+                }
+                let total: f64 = probs.iter().filter(|p| !p.is_nan()).sum();
+                if total > 1.0 + 1e-9 {
+                    let d = Diagnostic::new(
+                        ErrorClass::InvalidValue,
+                        "tablog::ground::ad_mass",
+                        format!("the probabilities of this annotated disjunction sum to {total}, more than 1"),
+                    )
+                    .at(src_span, "annotated disjunction")
+                    .help("the heads are mutually exclusive: their probabilities may sum to at most 1");
+                    return Err(Halt::Error(Box::new(d)));
+                }
+                let g = self.gp.groups.len() as u32;
+                self.gp.groups.push(Group { kind, source, probs, members: Vec::new() });
+                self.group_of.insert(gkey, g);
+                g
+            }
+        };
+        let p = self.gp.groups[group as usize].probs.get(index as usize).copied().unwrap_or(f64::NAN);
+        if kind == GroupKind::Probabilistic {
+            if p >= 1.0 {
+                return k(self);
+            }
+            if p <= 0.0 {
+                return Ok(());
+            }
+        }
+        let node = match self.choice_node.get(&(group, index)) {
+            Some(&n) => n,
+            None => {
+                let head = self.keys.encode(&self.heap, head_t);
+                let n = self.new_node(NodeKind::Choice { group, index, head })?;
+                self.choice_node.insert((group, index), n);
+                self.gp.groups[group as usize].members.push((index, n));
+                n
+            }
+        };
+        self.with_lit(Lit::pos(node), k)
+    }
+
+    /// Grounds a call at top level and returns its answers (ground atom key, node).
+    pub fn answers_of(&mut self, goal: TermRef) -> Result<Vec<(KeyId, NodeId)>, Halt> {
+        let (f, n, _) = match self.heap.functor_of(goal) {
+            Some(x) => x,
+            None => {
+                let shown = self.show(goal);
+                return Err(self.error(ErrorClass::TypeError, "tablog::ground::not_callable", format!("`{shown}` is not callable")));
+            }
+        };
+        let pred = PredKey { name: f, arity: n };
+        if crate::builtins::lookup(self.name(f), n).is_some() || matches!(f, sym::COMMA | sym::SEMI | sym::NOT_PROVABLE) {
+            // Builtin or control construct as a query: solve it and record each instance.
+            let mut out = Vec::new();
+            self.all_solutions(goal, &mut |e, lits| {
+                let key = e.keys.encode(&e.heap, goal);
+                let node = e.atom_node(key)?;
+                e.add_body(node, lits.to_vec());
+                out.push((key, node));
+                Ok(())
+            })?;
+            out.sort();
+            out.dedup();
+            return Ok(out);
+        }
+        if !self.prog.is_defined(pred) {
+            if self.prog.unknown_fail {
+                return Ok(Vec::new());
+            }
+            return Err(self.unknown_predicate(pred));
+        }
+        let t = self.table_for(goal, pred)?;
+        self.ensure_evaluated(t)?;
+        Ok(self.tables[t as usize].answers.clone())
+    }
+}

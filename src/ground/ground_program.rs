@@ -1,0 +1,188 @@
+//! The relevant ground program: an AND/OR graph over ground atoms and probabilistic choices.
+//!
+//! Every node is an OR of bodies; a body is an AND of literals (a node and a sign). Choice
+//! nodes are the leaves: one per ground instance of a probabilistic fact, clause or AD head,
+//! or decision. Cycles between atoms are allowed (positive recursion); negation only points
+//! to nodes that do not depend on the negating atom (stratification is checked by the grounder).
+
+use super::heap::{Heap, KeyId, KeyStore};
+use crate::ir::pretty::TermPrinter;
+use crate::ir::symbol::Interner;
+use crate::source::Span;
+use std::fmt::Write;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NodeId(pub u32);
+
+/// A signed node reference: `node << 1 | negated`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Lit(pub u32);
+
+impl Lit {
+    pub fn pos(n: NodeId) -> Lit {
+        Lit(n.0 << 1)
+    }
+    pub fn neg(n: NodeId) -> Lit {
+        Lit(n.0 << 1 | 1)
+    }
+    pub fn node(self) -> NodeId {
+        NodeId(self.0 >> 1)
+    }
+    pub fn is_neg(self) -> bool {
+        self.0 & 1 == 1
+    }
+    pub fn negate(self) -> Lit {
+        Lit(self.0 ^ 1)
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum NodeKind {
+    /// A derived ground atom (its key in [`GroundProgram::keys`]).
+    Atom(KeyId),
+    /// Head `index` of choice group `group`; `head` is the ground head atom it makes true.
+    Choice { group: u32, index: u32, head: KeyId },
+    /// An auxiliary disjunction (the goal of a negation `\+ G` with several answers).
+    Aux,
+}
+
+#[derive(Clone, Debug)]
+pub struct Node {
+    pub kind: NodeKind,
+    /// OR of these bodies (indices into [`GroundProgram::bodies`]); empty for choices.
+    pub bodies: Vec<u32>,
+    /// True once an empty body (an unconditional derivation) is known.
+    pub certain: bool,
+}
+
+/// What kind of variable a choice group is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GroupKind {
+    Probabilistic,
+    Tunable,
+    Decision,
+}
+
+/// One ground instance of a probabilistic clause or AD: mutually exclusive heads.
+#[derive(Clone, Debug)]
+pub struct Group {
+    pub kind: GroupKind,
+    /// Index into the program's choice sources.
+    pub source: u32,
+    /// Probability of every head of the AD (NaN for decisions and unset tunables).
+    pub probs: Vec<f64>,
+    /// The choice node of each head that occurs in the ground program.
+    pub members: Vec<(u32, NodeId)>,
+}
+
+/// A query or evidence atom after grounding.
+#[derive(Clone, Debug)]
+pub struct Target {
+    pub name: String,
+    /// `None` when the atom has no derivation at all (probability 0).
+    pub lit: Option<Lit>,
+    pub span: Span,
+}
+
+#[derive(Default)]
+pub struct GroundProgram {
+    /// Encoded ground atoms, and the names needed to print them.
+    pub keys: KeyStore,
+    pub interner: Interner,
+    pub nodes: Vec<Node>,
+    pub bodies: Vec<Box<[Lit]>>,
+    pub groups: Vec<Group>,
+    pub queries: Vec<Target>,
+    /// Evidence atoms with their observed value.
+    pub evidence: Vec<(Target, bool)>,
+}
+
+impl GroundProgram {
+    pub fn node(&self, n: NodeId) -> &Node {
+        &self.nodes[n.0 as usize]
+    }
+
+    /// Name of a node for dumps and messages.
+    pub fn node_name(&self, n: NodeId) -> String {
+        match &self.node(n).kind {
+            NodeKind::Atom(key) => self.key_name(*key),
+            NodeKind::Choice { head, .. } => self.key_name(*head),
+            NodeKind::Aux => format!("aux{}", n.0),
+        }
+    }
+
+    /// Prints an encoded term as ProbLog would.
+    pub fn key_name(&self, key: KeyId) -> String {
+        let mut heap = Heap::default();
+        let root = self.keys.decode(key, &mut heap);
+        TermPrinter { cells: &heap.cells, interner: &self.interner }.to_string(root)
+    }
+
+    fn lit_name(&self, l: Lit) -> String {
+        let name = self.node_name(l.node());
+        if l.is_neg() {
+            format!("\\+{name}")
+        } else {
+            name
+        }
+    }
+
+    /// Nodes reachable from the queries and evidence, in ascending id order.
+    pub fn relevant_nodes(&self) -> Vec<NodeId> {
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack: Vec<NodeId> = self
+            .queries
+            .iter()
+            .chain(self.evidence.iter().map(|(t, _)| t))
+            .filter_map(|t| t.lit.map(Lit::node))
+            .collect();
+        while let Some(n) = stack.pop() {
+            if std::mem::replace(&mut seen[n.0 as usize], true) {
+                continue;
+            }
+            for &b in &self.node(n).bodies {
+                for l in self.bodies[b as usize].iter() {
+                    stack.push(l.node());
+                }
+            }
+        }
+        (0..self.nodes.len() as u32).filter(|&i| seen[i as usize]).map(NodeId).collect()
+    }
+
+    /// A readable listing (the `--dump ground` printer).
+    pub fn dump(&self) -> String {
+        let mut out = String::new();
+        for n in self.relevant_nodes() {
+            let node = self.node(n);
+            match &node.kind {
+                NodeKind::Choice { group, index, .. } => {
+                    let g = &self.groups[*group as usize];
+                    let p = g.probs.get(*index as usize).copied().unwrap_or(f64::NAN);
+                    let kind = match g.kind {
+                        GroupKind::Decision => "?".to_string(),
+                        _ => format!("{p}"),
+                    };
+                    let _ = writeln!(out, "{}: {}::{}", n.0, kind, self.node_name(n));
+                }
+                _ => {
+                    for &b in &node.bodies {
+                        let body = &self.bodies[b as usize];
+                        let lits: Vec<String> = body.iter().map(|&l| self.lit_name(l)).collect();
+                        if lits.is_empty() {
+                            let _ = writeln!(out, "{}: {}.", n.0, self.node_name(n));
+                        } else {
+                            let _ = writeln!(out, "{}: {} :- {}.", n.0, self.node_name(n), lits.join(", "));
+                        }
+                    }
+                }
+            }
+        }
+        for q in &self.queries {
+            let _ = writeln!(out, "query({}).", q.name);
+        }
+        for (e, v) in &self.evidence {
+            let _ = writeln!(out, "evidence({}, {}).", e.name, v);
+        }
+        out
+    }
+}

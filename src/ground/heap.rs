@@ -1,0 +1,438 @@
+//! The engine's term heap: a growable array of [`Cell`]s with a binding trail, plus the
+//! canonical encoding that turns a heap term into a hashable key (variables numbered by first
+//! occurrence, so two terms get the same key exactly when they are variants).
+
+use crate::ir::symbol::Sym;
+use crate::ir::term::{Cell, Template};
+use rustc_hash::FxHashMap;
+use std::cmp::Ordering;
+
+pub type TermRef = u32;
+
+#[derive(Default)]
+pub struct Heap {
+    pub cells: Vec<Cell>,
+    trail: Vec<u32>,
+    var_map: Vec<u32>,
+}
+
+/// A backtracking point: heap height and trail height.
+#[derive(Clone, Copy)]
+pub struct Mark {
+    heap: u32,
+    trail: u32,
+}
+
+impl Heap {
+    pub fn mark(&self) -> Mark {
+        Mark { heap: self.cells.len() as u32, trail: self.trail.len() as u32 }
+    }
+
+    /// Undoes every binding made since `m` and drops the cells allocated since.
+    pub fn undo(&mut self, m: Mark) {
+        while self.trail.len() > m.trail as usize {
+            let v = self.trail.pop().expect("non-empty trail");
+            self.cells[v as usize] = Cell::Ref(v);
+        }
+        self.cells.truncate(m.heap as usize);
+    }
+
+    pub fn deref(&self, mut i: TermRef) -> TermRef {
+        loop {
+            match self.cells[i as usize] {
+                Cell::Ref(j) if j != i => i = j,
+                _ => return i,
+            }
+        }
+    }
+
+    pub fn cell(&self, i: TermRef) -> Cell {
+        self.cells[i as usize]
+    }
+
+    pub fn new_var(&mut self) -> TermRef {
+        let i = self.cells.len() as u32;
+        self.cells.push(Cell::Ref(i));
+        i
+    }
+
+    pub fn is_var(&self, i: TermRef) -> bool {
+        let d = self.deref(i);
+        self.cells[d as usize] == Cell::Ref(d)
+    }
+
+    pub fn push(&mut self, c: Cell) -> TermRef {
+        self.cells.push(c);
+        self.cells.len() as u32 - 1
+    }
+
+    /// Allocates `f(args...)` whose arguments are the given heap terms.
+    pub fn compound(&mut self, f: Sym, args: &[TermRef]) -> TermRef {
+        if args.is_empty() {
+            return self.push(Cell::Atom(f));
+        }
+        let h = self.push(Cell::Functor(f, args.len() as u32));
+        for &a in args {
+            let c = self.arg_cell(a);
+            self.cells.push(c);
+        }
+        h
+    }
+
+    /// The cell to store in an argument slot that should hold term `t`.
+    pub fn arg_cell(&self, t: TermRef) -> Cell {
+        let d = self.deref(t);
+        match self.cells[d as usize] {
+            Cell::Functor(..) | Cell::Ref(_) => Cell::Ref(d),
+            c => c,
+        }
+    }
+
+    /// Builds a proper list of the given terms.
+    pub fn list(&mut self, items: &[TermRef], tail: Option<TermRef>) -> TermRef {
+        let mut acc = match tail {
+            Some(t) => t,
+            None => self.push(Cell::Atom(crate::ir::symbol::sym::NIL)),
+        };
+        for &it in items.iter().rev() {
+            acc = self.compound(crate::ir::symbol::sym::DOT, &[it, acc]);
+        }
+        acc
+    }
+
+    /// `Some((functor, arity, first_arg_index))` of a callable term.
+    pub fn functor_of(&self, t: TermRef) -> Option<(Sym, u32, TermRef)> {
+        let d = self.deref(t);
+        match self.cells[d as usize] {
+            Cell::Atom(a) => Some((a, 0, d + 1)),
+            Cell::Functor(f, n) => Some((f, n, d + 1)),
+            _ => None,
+        }
+    }
+
+    fn bind(&mut self, var: TermRef, value: TermRef) {
+        self.cells[var as usize] = self.arg_cell(value);
+        self.trail.push(var);
+    }
+
+    /// Copies a template into the heap with fresh variables; returns the base offset to add to
+    /// template indices.
+    pub fn instantiate(&mut self, t: &Template, nvars: u32) -> u32 {
+        let base = self.cells.len() as u32;
+        self.var_map.clear();
+        self.var_map.resize(nvars as usize, u32::MAX);
+        for (k, &c) in t.cells.iter().enumerate() {
+            let here = base + k as u32;
+            let cell = match c {
+                Cell::Var(v) => {
+                    let slot = &mut self.var_map[v as usize];
+                    if *slot == u32::MAX {
+                        *slot = here;
+                        Cell::Ref(here)
+                    } else {
+                        Cell::Ref(*slot)
+                    }
+                }
+                Cell::Ref(j) => Cell::Ref(base + j),
+                other => other,
+            };
+            self.cells.push(cell);
+        }
+        base
+    }
+
+    /// Unifies two heap terms (no occurs check, as in ProbLog); bindings are trailed.
+    pub fn unify(&mut self, a: TermRef, b: TermRef) -> bool {
+        let a = self.deref(a);
+        let b = self.deref(b);
+        if a == b {
+            return true;
+        }
+        match (self.cells[a as usize], self.cells[b as usize]) {
+            (Cell::Ref(x), _) if x == a => {
+                // Bind the younger variable to the older one to keep chains short.
+                if matches!(self.cells[b as usize], Cell::Ref(y) if y == b) && b > a {
+                    self.bind(b, a);
+                } else {
+                    self.bind(a, b);
+                }
+                true
+            }
+            (_, Cell::Ref(y)) if y == b => {
+                self.bind(b, a);
+                true
+            }
+            (Cell::Functor(f, n), Cell::Functor(g, m)) => {
+                if f != g || n != m {
+                    return false;
+                }
+                (1..=n).all(|k| self.unify(a + k, b + k))
+            }
+            (Cell::Float(x), Cell::Float(y)) => x.to_bits() == y.to_bits() || x == y,
+            (x, y) => x == y,
+        }
+    }
+
+    /// Standard order of terms: Var < Number < Atom < String < Compound.
+    pub fn compare(&self, a: TermRef, b: TermRef, names: &dyn Fn(Sym) -> String) -> Ordering {
+        let a = self.deref(a);
+        let b = self.deref(b);
+        if a == b {
+            return Ordering::Equal;
+        }
+        let ca = self.cells[a as usize];
+        let cb = self.cells[b as usize];
+        let rank = |c: Cell, i: u32| match c {
+            Cell::Ref(x) if x == i => 0,
+            Cell::Int(_) | Cell::Float(_) => 1,
+            Cell::Atom(_) => 3,
+            Cell::Str(_) => 4,
+            _ => 5,
+        };
+        let (ra, rb) = (rank(ca, a), rank(cb, b));
+        if ra != rb {
+            return ra.cmp(&rb);
+        }
+        match (ca, cb) {
+            (Cell::Ref(_), Cell::Ref(_)) => a.cmp(&b),
+            (Cell::Int(x), Cell::Int(y)) => x.cmp(&y),
+            (Cell::Int(x), Cell::Float(y)) => (x as f64).partial_cmp(&y).unwrap_or(Ordering::Equal).then(Ordering::Greater),
+            (Cell::Float(x), Cell::Int(y)) => x.partial_cmp(&(y as f64)).unwrap_or(Ordering::Equal).then(Ordering::Less),
+            (Cell::Float(x), Cell::Float(y)) => x.total_cmp(&y),
+            (Cell::Atom(x), Cell::Atom(y)) | (Cell::Str(x), Cell::Str(y)) => {
+                if x == y {
+                    Ordering::Equal
+                } else {
+                    names(x).cmp(&names(y))
+                }
+            }
+            (Cell::Functor(f, n), Cell::Functor(g, m)) => n
+                .cmp(&m)
+                .then_with(|| if f == g { Ordering::Equal } else { names(f).cmp(&names(g)) })
+                .then_with(|| {
+                    for k in 1..=n {
+                        let o = self.compare(a + k, b + k, names);
+                        if o != Ordering::Equal {
+                            return o;
+                        }
+                    }
+                    Ordering::Equal
+                }),
+            _ => Ordering::Equal,
+        }
+    }
+
+    pub fn is_ground(&self, t: TermRef) -> bool {
+        let d = self.deref(t);
+        match self.cells[d as usize] {
+            Cell::Ref(x) => x != d,
+            Cell::Functor(_, n) => (1..=n).all(|k| self.is_ground(d + k)),
+            _ => true,
+        }
+    }
+
+    /// Elements of a proper list, or `None` for partial / improper lists.
+    pub fn list_items(&self, t: TermRef) -> Option<Vec<TermRef>> {
+        let mut out = Vec::new();
+        let mut cur = self.deref(t);
+        loop {
+            match self.cells[cur as usize] {
+                Cell::Atom(a) if a == crate::ir::symbol::sym::NIL => return Some(out),
+                Cell::Functor(f, 2) if f == crate::ir::symbol::sym::DOT => {
+                    out.push(cur + 1);
+                    cur = self.deref(cur + 2);
+                }
+                _ => return None,
+            }
+        }
+    }
+}
+
+// Key encoding tags.
+const T_VAR: u32 = 0;
+const T_ATOM: u32 = 1;
+const T_INT: u32 = 2;
+const T_FLOAT: u32 = 3;
+const T_STR: u32 = 4;
+const T_FUNCTOR: u32 = 5;
+
+/// Identifier of an interned encoded term.
+pub type KeyId = u32;
+
+/// Interned canonical encodings of terms (variant keys and ground atoms).
+#[derive(Default)]
+pub struct KeyStore {
+    map: FxHashMap<Box<[u32]>, KeyId>,
+    keys: Vec<Box<[u32]>>,
+    scratch: Vec<u32>,
+    var_seen: Vec<(u32, u32)>,
+}
+
+impl KeyStore {
+    pub fn len(&self) -> usize {
+        self.keys.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.keys.is_empty()
+    }
+
+    pub fn words(&self, k: KeyId) -> &[u32] {
+        &self.keys[k as usize]
+    }
+
+    /// Interns the variant encoding of heap term `t`.
+    pub fn encode(&mut self, heap: &Heap, t: TermRef) -> KeyId {
+        self.scratch.clear();
+        self.var_seen.clear();
+        self.encode_into(heap, t);
+        self.intern_scratch()
+    }
+
+    /// Interns the encoding of a sequence of terms (used for choice-group identities).
+    pub fn encode_seq(&mut self, heap: &Heap, prefix: u32, ts: &[TermRef]) -> KeyId {
+        self.scratch.clear();
+        self.var_seen.clear();
+        self.scratch.push(prefix);
+        for &t in ts {
+            self.encode_into(heap, t);
+        }
+        self.intern_scratch()
+    }
+
+    fn intern_scratch(&mut self) -> KeyId {
+        if let Some(&k) = self.map.get(self.scratch.as_slice()) {
+            return k;
+        }
+        let k = self.keys.len() as KeyId;
+        let boxed: Box<[u32]> = self.scratch.as_slice().into();
+        self.keys.push(boxed.clone());
+        self.map.insert(boxed, k);
+        k
+    }
+
+    fn encode_into(&mut self, heap: &Heap, t: TermRef) {
+        let d = heap.deref(t);
+        match heap.cells[d as usize] {
+            Cell::Ref(_) | Cell::Var(_) => {
+                let n = match self.var_seen.iter().find(|(v, _)| *v == d) {
+                    Some(&(_, n)) => n,
+                    None => {
+                        let n = self.var_seen.len() as u32;
+                        self.var_seen.push((d, n));
+                        n
+                    }
+                };
+                self.scratch.extend([T_VAR, n]);
+            }
+            Cell::Atom(a) => self.scratch.extend([T_ATOM, a.0]),
+            Cell::Int(i) => self.scratch.extend([T_INT, i as u64 as u32, ((i as u64) >> 32) as u32]),
+            Cell::Float(x) => {
+                let b = x.to_bits();
+                self.scratch.extend([T_FLOAT, b as u32, (b >> 32) as u32]);
+            }
+            Cell::Str(s) => self.scratch.extend([T_STR, s.0]),
+            Cell::Functor(f, n) => {
+                self.scratch.extend([T_FUNCTOR, f.0, n]);
+                for k in 1..=n {
+                    self.encode_into(heap, d + k);
+                }
+            }
+        }
+    }
+
+    /// True if the key has no variables.
+    pub fn is_ground(&self, k: KeyId) -> bool {
+        let w = &self.keys[k as usize];
+        let mut i = 0;
+        while i < w.len() {
+            match w[i] {
+                T_VAR => return false,
+                T_ATOM | T_STR => i += 2,
+                T_INT | T_FLOAT => i += 3,
+                _ => i += 3,
+            }
+        }
+        true
+    }
+
+    /// Rebuilds key `k` on the heap with fresh variables; returns its root.
+    pub fn decode(&self, k: KeyId, heap: &mut Heap) -> TermRef {
+        let words = &self.keys[k as usize];
+        let mut vars: Vec<TermRef> = Vec::new();
+        let mut pos = 0;
+        let cell = decode_cell(words, &mut pos, heap, &mut vars);
+        match cell {
+            Cell::Ref(r) => r,
+            c => heap.push(c),
+        }
+    }
+
+    /// First-argument index key of an encoded call, if its first argument is bound.
+    pub fn first_arg(&self, k: KeyId) -> Option<crate::ir::program::ArgKey> {
+        use crate::ir::program::ArgKey;
+        let w = &self.keys[k as usize];
+        if w[0] != T_FUNCTOR || w.len() < 4 {
+            return None;
+        }
+        let a = &w[3..];
+        Some(match a[0] {
+            T_ATOM => ArgKey::Atom(Sym(a[1])),
+            T_INT => ArgKey::Int((a[1] as u64 | ((a[2] as u64) << 32)) as i64),
+            T_FLOAT => ArgKey::Float(a[1] as u64 | ((a[2] as u64) << 32)),
+            T_STR => ArgKey::Str(Sym(a[1])),
+            T_FUNCTOR => ArgKey::Functor(Sym(a[1]), a[2]),
+            _ => return None,
+        })
+    }
+}
+
+fn decode_cell(words: &[u32], pos: &mut usize, heap: &mut Heap, vars: &mut Vec<TermRef>) -> Cell {
+    let tag = words[*pos];
+    match tag {
+        T_VAR => {
+            let n = words[*pos + 1] as usize;
+            *pos += 2;
+            if n < vars.len() {
+                Cell::Ref(vars[n])
+            } else {
+                let v = heap.new_var();
+                vars.push(v);
+                Cell::Ref(v)
+            }
+        }
+        T_ATOM => {
+            *pos += 2;
+            Cell::Atom(Sym(words[*pos - 1]))
+        }
+        T_STR => {
+            *pos += 2;
+            Cell::Str(Sym(words[*pos - 1]))
+        }
+        T_INT => {
+            let v = words[*pos + 1] as u64 | ((words[*pos + 2] as u64) << 32);
+            *pos += 3;
+            Cell::Int(v as i64)
+        }
+        T_FLOAT => {
+            let v = words[*pos + 1] as u64 | ((words[*pos + 2] as u64) << 32);
+            *pos += 3;
+            Cell::Float(f64::from_bits(v))
+        }
+        _ => {
+            let f = Sym(words[*pos + 1]);
+            let n = words[*pos + 2];
+            *pos += 3;
+            let h = heap.push(Cell::Functor(f, n));
+            for _ in 0..n {
+                heap.cells.push(Cell::Int(0));
+            }
+            for k in 1..=n {
+                let c = decode_cell(words, pos, heap, vars);
+                // A fresh variable decoded directly into its slot would point elsewhere; keep Ref.
+                heap.cells[(h + k) as usize] = c;
+            }
+            Cell::Ref(h)
+        }
+    }
+}

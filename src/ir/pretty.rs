@@ -1,0 +1,261 @@
+//! Printing terms as ProbLog prints them: `f(a,b)`, lists as `[a, b]`, floats with a decimal
+//! point (`2.0`), atoms quoted only when needed, operators infix with minimal parentheses.
+
+use super::symbol::{sym, Interner};
+use super::term::Cell;
+use std::fmt::Write;
+
+/// Formats a float like ProbLog (Python's `%.15g`, plus `.0` for integral values).
+pub fn format_float(x: f64) -> String {
+    if x.is_nan() {
+        return "nan".into();
+    }
+    if x.is_infinite() {
+        return if x > 0.0 { "inf".into() } else { "-inf".into() };
+    }
+    let s = format_g(x, 15);
+    if s.contains(['.', 'e', 'n', 'i']) {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// C's `%.{prec}g`.
+pub fn format_g(x: f64, prec: usize) -> String {
+    if x == 0.0 {
+        return if x.is_sign_negative() { "-0".into() } else { "0".into() };
+    }
+    let exp = x.abs().log10().floor() as i32;
+    // Rounding may push the exponent up (9.99.. -> 10); recompute from the rounded mantissa.
+    let sci = format!("{:.*e}", prec.saturating_sub(1), x);
+    let (mantissa, e) = sci.split_once('e').expect("exponent form");
+    let e: i32 = e.parse().unwrap_or(exp);
+    if e < -4 || e >= prec as i32 {
+        let m = trim_zeros(mantissa);
+        format!("{m}e{}{:02}", if e < 0 { '-' } else { '+' }, e.abs())
+    } else {
+        let decimals = (prec as i32 - 1 - e).max(0) as usize;
+        trim_zeros(&format!("{:.*}", decimals, x)).to_string()
+    }
+}
+
+fn trim_zeros(s: &str) -> &str {
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        s
+    }
+}
+
+fn is_symbol_char(c: char) -> bool {
+    "+-*/\\^<>=~:.?@#&$".contains(c)
+}
+
+/// Writes an atom name, quoted if it would not read back as the same atom.
+pub fn write_atom(out: &mut String, name: &str) {
+    let plain = name.chars().next().is_some_and(|c| c.is_ascii_lowercase())
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    let symbolic = !name.is_empty() && name.chars().all(is_symbol_char);
+    if plain || symbolic || matches!(name, "[]" | "!" | ";" | "{}") {
+        out.push_str(name);
+        return;
+    }
+    out.push('\'');
+    for c in name.chars() {
+        match c {
+            '\'' => out.push_str("\\'"),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            c => out.push(c),
+        }
+    }
+    out.push('\'');
+}
+
+/// Infix operator priority and associativity for printing, `None` if not infix.
+fn infix(name: &str) -> Option<(u32, u32, u32)> {
+    // (priority, max left priority, max right priority)
+    let (p, kind) = match name {
+        ":-" | "-->" => (1200, "xfx"),
+        ";" | "|" => (1100, "xfy"),
+        "->" | "*->" => (1050, "xfy"),
+        "," => (1000, "xfy"),
+        "::" => (1000, "xfx"),
+        "=" | "\\=" | "==" | "\\==" | "@<" | "@>" | "@=<" | "@>=" | "=.." | "is" | "=:=" | "=\\=" | "<" | ">"
+        | "=<" | ">=" => (700, "xfx"),
+        ":" => (600, "xfy"),
+        "+" | "-" | "/\\" | "\\/" | "xor" => (500, "yfx"),
+        "*" | "/" | "//" | "mod" | "rem" | "div" | "rdiv" | "<<" | ">>" => (400, "yfx"),
+        "**" => (200, "xfx"),
+        "^" => (200, "xfy"),
+        _ => return None,
+    };
+    Some(match kind {
+        "xfx" => (p, p - 1, p - 1),
+        "xfy" => (p, p - 1, p),
+        _ => (p, p, p - 1),
+    })
+}
+
+fn prefix(name: &str) -> Option<(u32, u32)> {
+    match name {
+        "\\+" | "not" => Some((900, 900)),
+        "-" | "+" | "\\" => Some((200, 200)),
+        ":-" | "?-" => Some((1200, 1199)),
+        _ => None,
+    }
+}
+
+/// Prints terms stored as cells (a clause template or the engine heap).
+pub struct TermPrinter<'a> {
+    pub cells: &'a [Cell],
+    pub interner: &'a Interner,
+}
+
+impl TermPrinter<'_> {
+    pub fn to_string(&self, root: u32) -> String {
+        let mut out = String::new();
+        self.write(&mut out, root, 1200);
+        out
+    }
+
+    fn deref(&self, mut i: u32) -> u32 {
+        loop {
+            match self.cells[i as usize] {
+                Cell::Ref(j) if j != i => i = j,
+                _ => return i,
+            }
+        }
+    }
+
+    pub fn write(&self, out: &mut String, idx: u32, max_priority: u32) {
+        let idx = self.deref(idx);
+        match self.cells[idx as usize] {
+            Cell::Ref(v) => {
+                let _ = write!(out, "_{v}");
+            }
+            Cell::Var(v) => {
+                let _ = write!(out, "_V{v}");
+            }
+            Cell::Atom(a) => {
+                let name = self.interner.name(a);
+                if max_priority < 1200 && (infix(name).is_some() || prefix(name).is_some()) && name != "[]" {
+                    out.push('(');
+                    write_atom(out, name);
+                    out.push(')');
+                } else {
+                    write_atom(out, name);
+                }
+            }
+            Cell::Int(i) => {
+                let _ = write!(out, "{i}");
+            }
+            Cell::Float(x) => out.push_str(&format_float(x)),
+            Cell::Str(s) => {
+                out.push('"');
+                for c in self.interner.name(s).chars() {
+                    match c {
+                        '"' => out.push_str("\\\""),
+                        '\\' => out.push_str("\\\\"),
+                        '\n' => out.push_str("\\n"),
+                        c => out.push(c),
+                    }
+                }
+                out.push('"');
+            }
+            Cell::Functor(f, n) => self.write_compound(out, idx, f, n, max_priority),
+        }
+    }
+
+    fn write_compound(&self, out: &mut String, idx: u32, f: super::symbol::Sym, n: u32, max_priority: u32) {
+        let arg = |k: u32| idx + 1 + k;
+        if f == sym::DOT && n == 2 {
+            return self.write_list(out, idx);
+        }
+        let name = self.interner.name(f);
+        if f == sym::CURLY && n == 1 {
+            out.push('{');
+            self.write(out, arg(0), 1200);
+            out.push('}');
+            return;
+        }
+        if n == 2 {
+            if let Some((p, lp, rp)) = infix(name) {
+                let open = p > max_priority;
+                if open {
+                    out.push('(');
+                }
+                self.write(out, arg(0), lp);
+                let alpha = name.chars().all(|c| c.is_ascii_alphabetic());
+                match name {
+                    "," => out.push_str(", "),
+                    _ if alpha || matches!(name, ":-" | "->" | ";" | "-->") => {
+                        let _ = write!(out, " {name} ");
+                    }
+                    _ => out.push_str(name),
+                }
+                self.write(out, arg(1), rp);
+                if open {
+                    out.push(')');
+                }
+                return;
+            }
+        }
+        if n == 1 {
+            if let Some((p, ap)) = prefix(name) {
+                let open = p > max_priority;
+                if open {
+                    out.push('(');
+                }
+                out.push_str(name);
+                let a = self.deref(arg(0));
+                let needs_space = name.chars().all(|c| c.is_ascii_alphabetic())
+                    || matches!(self.cells[a as usize], Cell::Int(_) | Cell::Float(_))
+                    || matches!(self.cells[a as usize], Cell::Atom(s) if self.interner.name(s).chars().all(is_symbol_char))
+                    || matches!(self.cells[a as usize], Cell::Functor(g, 1|2) if prefix(self.interner.name(g)).is_some() || infix(self.interner.name(g)).is_some());
+                if needs_space {
+                    out.push(' ');
+                }
+                self.write(out, arg(0), ap);
+                if open {
+                    out.push(')');
+                }
+                return;
+            }
+        }
+        write_atom(out, name);
+        out.push('(');
+        for k in 0..n {
+            if k > 0 {
+                out.push(',');
+            }
+            self.write(out, arg(k), 999);
+        }
+        out.push(')');
+    }
+
+    fn write_list(&self, out: &mut String, mut idx: u32) {
+        out.push('[');
+        let mut first = true;
+        loop {
+            if !first {
+                out.push_str(", ");
+            }
+            first = false;
+            self.write(out, idx + 1, 999);
+            let tail = self.deref(idx + 2);
+            match self.cells[tail as usize] {
+                Cell::Functor(f, 2) if f == sym::DOT => idx = tail,
+                Cell::Atom(a) if a == sym::NIL => break,
+                _ => {
+                    out.push('|');
+                    self.write(out, tail, 999);
+                    break;
+                }
+            }
+        }
+        out.push(']');
+    }
+}

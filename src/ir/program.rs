@@ -1,0 +1,143 @@
+//! The lowered program: clause templates indexed by predicate, plus the sources of every
+//! probabilistic choice (for diagnostics and for tasks that need to know which clause a
+//! choice came from).
+
+use super::symbol::{Interner, Sym};
+use super::term::{Cell, PredKey, Template};
+use crate::source::Span;
+use rustc_hash::{FxHashMap, FxHashSet};
+
+pub type ClauseId = u32;
+
+/// First-argument index key of a clause head (or of a call).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ArgKey {
+    Atom(Sym),
+    Int(i64),
+    Float(u64),
+    Str(Sym),
+    Functor(Sym, u32),
+}
+
+impl ArgKey {
+    pub fn of(cell: Cell, cells: &[Cell]) -> Option<ArgKey> {
+        match cell {
+            Cell::Atom(s) => Some(ArgKey::Atom(s)),
+            Cell::Int(i) => Some(ArgKey::Int(i)),
+            Cell::Float(f) => Some(ArgKey::Float(f.to_bits())),
+            Cell::Str(s) => Some(ArgKey::Str(s)),
+            Cell::Functor(f, n) => Some(ArgKey::Functor(f, n)),
+            Cell::Ref(i) => match cells.get(i as usize) {
+                Some(Cell::Functor(f, n)) => Some(ArgKey::Functor(*f, *n)),
+                _ => None,
+            },
+            Cell::Var(_) => None,
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Clause {
+    pub template: Template,
+    pub head: u32,
+    pub body: Option<u32>,
+    pub nvars: u32,
+    pub span: Span,
+    /// First-argument key of the head, `None` if the head's first argument is a variable.
+    pub first_arg: Option<ArgKey>,
+}
+
+/// What kind of choice a `'$choice'/4` goal creates.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ChoiceKind {
+    /// A probabilistic fact, clause or annotated disjunction with given probabilities.
+    Probabilistic,
+    /// `t(...)::` learnable parameters (their start values are in the probability list).
+    Tunable,
+    /// `?::` decision facts.
+    Decision,
+}
+
+/// The source clause of a group of choices (one per probabilistic clause or AD).
+#[derive(Clone, Debug)]
+pub struct ChoiceSource {
+    pub kind: ChoiceKind,
+    pub span: Span,
+    /// Span of each annotated head, in order.
+    pub heads: Vec<Span>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Predicate {
+    pub clauses: Vec<ClauseId>,
+    /// Where the predicate is first defined or declared.
+    pub span: Option<Span>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Program {
+    pub interner: Interner,
+    pub clauses: Vec<Clause>,
+    pub preds: FxHashMap<PredKey, Predicate>,
+    /// Predicates declared `dynamic` (no clauses is not an error).
+    pub dynamic: FxHashSet<PredKey>,
+    pub choices: Vec<ChoiceSource>,
+    /// `:- unknown(fail).`: calls to undefined predicates fail instead of raising UnknownClause.
+    pub unknown_fail: bool,
+}
+
+impl Program {
+    pub fn new() -> Program {
+        Program::default()
+    }
+
+    pub fn add_clause(&mut self, key: PredKey, clause: Clause) -> ClauseId {
+        let id = self.clauses.len() as ClauseId;
+        let span = clause.span;
+        self.clauses.push(clause);
+        let pred = self.preds.entry(key).or_default();
+        pred.clauses.push(id);
+        pred.span.get_or_insert(span);
+        id
+    }
+
+    pub fn is_defined(&self, key: PredKey) -> bool {
+        self.preds.contains_key(&key) || self.dynamic.contains(&key)
+    }
+
+    pub fn clauses_of(&self, key: PredKey) -> &[ClauseId] {
+        self.preds.get(&key).map_or(&[], |p| &p.clauses)
+    }
+
+    /// Defined predicates with the same name (for "did you mean" help on unknown calls).
+    pub fn similar_predicates(&self, key: PredKey) -> Vec<PredKey> {
+        let target = self.interner.name(key.name);
+        let mut out: Vec<PredKey> = self
+            .preds
+            .keys()
+            .copied()
+            .filter(|k| {
+                (k.name == key.name && k.arity != key.arity)
+                    || (k.arity == key.arity && edit_distance(self.interner.name(k.name), target) <= 2)
+            })
+            .filter(|k| *k != key)
+            .collect();
+        out.sort_by(|a, b| (self.interner.name(a.name), a.arity).cmp(&(self.interner.name(b.name), b.arity)));
+        out.truncate(3);
+        out
+    }
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let cost = usize::from(ca != *cb);
+            cur.push((prev[j] + cost).min(prev[j + 1] + 1).min(cur[j] + 1));
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}

@@ -1,0 +1,112 @@
+//! Syntax stage: source text → [`ast::Program`] plus every syntax error found.
+//!
+//! The token stream is cut at each clause-ending `.`, and each clause is parsed on its own, so
+//! one bad clause yields one diagnostic and parsing goes on with the next: a file with three
+//! mistakes reports three errors. Parsing never panics on user input.
+
+pub mod ast;
+mod grammar;
+pub mod token;
+
+use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::source::{FileId, Span};
+use lalrpop_util::ParseError;
+use token::Tok;
+
+/// Parses one source file.
+pub fn parse(file: FileId, text: &str) -> (ast::Program, Vec<Diagnostic>) {
+    let (tokens, mut errors) = token::tokenize(file, text);
+    let parser = grammar::ClauseParser::new();
+    let mut program = ast::Program::default();
+    let mut start = 0;
+    while start < tokens.len() {
+        let end = tokens[start..]
+            .iter()
+            .position(|(_, t, _)| *t == Tok::End)
+            .map(|p| start + p + 1);
+        let Some(end) = end else {
+            let (l, _, _) = tokens[start];
+            let (_, _, r) = tokens[tokens.len() - 1];
+            errors.push(
+                Diagnostic::new(ErrorClass::ParseError, "tablog::parse::missing_end", "clause is not terminated")
+                    .at(Span::new(file, l, r), "this clause has no final `.`")
+                    .help("end every clause with `.` followed by a space or newline"),
+            );
+            break;
+        };
+        let clause = &tokens[start..end];
+        match parser.parse(file, clause.iter().cloned()) {
+            Ok(term) => {
+                if let Some(item) = ast::classify(term, &mut errors) {
+                    program.items.push(item);
+                }
+            }
+            Err(e) => errors.push(parse_error(file, e, clause)),
+        }
+        start = end;
+    }
+    (program, errors)
+}
+
+/// Parses a single term (for the REPL and tests); the text need not end with `.`.
+pub fn parse_term(file: FileId, text: &str) -> Result<ast::Term, Vec<Diagnostic>> {
+    let (mut tokens, mut errors) = token::tokenize(file, text);
+    if !matches!(tokens.last(), Some((_, Tok::End, _))) {
+        let at = text.len();
+        tokens.push((at, Tok::End, at));
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    match grammar::ClauseParser::new().parse(file, tokens.iter().cloned()) {
+        Ok(t) => Ok(t),
+        Err(e) => {
+            errors.push(parse_error(file, e, &tokens));
+            Err(errors)
+        }
+    }
+}
+
+fn parse_error(file: FileId, err: ParseError<usize, Tok, ()>, clause: &[token::Spanned]) -> Diagnostic {
+    let code = "tablog::parse::syntax";
+    let expected_list = |expected: &[String]| {
+        let mut shown: Vec<&str> = expected.iter().map(|s| s.as_str()).take(8).collect();
+        shown.sort();
+        if expected.len() > 8 {
+            format!("expected one of {} ...", shown.join(" "))
+        } else {
+            format!("expected one of {}", shown.join(" "))
+        }
+    };
+    match err {
+        ParseError::UnrecognizedToken { token: (l, tok, r), expected } => {
+            let (message, help) = match tok {
+                Tok::End => ("unexpected end of clause".to_string(), "the clause stops in the middle of a term".to_string()),
+                _ => (format!("unexpected {tok}"), expected_list(&expected)),
+            };
+            let help = if matches!(tok, Tok::Op(_)) {
+                format!("{help}; operator priorities may clash: add parentheses")
+            } else {
+                help
+            };
+            Diagnostic::new(ErrorClass::ParseError, code, message).at(Span::new(file, l, r.max(l + 1)), "here").help(help)
+        }
+        ParseError::UnrecognizedEof { location, expected } => {
+            Diagnostic::new(ErrorClass::ParseError, code, "unexpected end of input")
+                .at(Span::new(file, location, location), "input ends here")
+                .help(expected_list(&expected))
+        }
+        ParseError::ExtraToken { token: (l, tok, r) } => {
+            Diagnostic::new(ErrorClass::ParseError, code, format!("unexpected {tok}"))
+                .at(Span::new(file, l, r), "extra token")
+                .help("did you forget an operator or a `,`?")
+        }
+        ParseError::InvalidToken { location } => {
+            Diagnostic::new(ErrorClass::ParseError, code, "invalid token").at(Span::new(file, location, location + 1), "here")
+        }
+        ParseError::User { error: () } => {
+            let at = clause.first().map_or(0, |t| t.0);
+            Diagnostic::new(ErrorClass::ParseError, code, "syntax error").at(Span::new(file, at, at + 1), "here")
+        }
+    }
+}
