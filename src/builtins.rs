@@ -143,7 +143,10 @@ fn compare(e: &mut Engine, args: TermRef, k: Cont) -> Res {
 }
 
 fn is(e: &mut Engine, args: TermRef, k: Cont) -> Res {
-    let v = arith::eval(e, args + 1)?;
+    let v = match arith::eval(e, args + 1)? {
+        Num::Float(x) => Num::Float(crate::ir::pretty::problog_round(x)),
+        n => n,
+    };
     let t = e.heap.push(v.cell());
     unify_then(e, args, t, k)
 }
@@ -548,7 +551,3 @@ fn sort(e: &mut Engine, args: TermRef, k: Cont, dedup: bool) -> Res {
     unify_then(e, args + 1, list, k)
 }
 
-#[allow(dead_code)]
-fn num_value(n: Num) -> f64 {
-    n.as_f64()
-}

@@ -1,1 +1,164 @@
-fn main() {}
+//! The `tablog` command line: `tablog [prob] FILE...` prints query probabilities like
+//! `problog FILE`; `--dump STAGE` prints an intermediate representation; `-v` times stages.
+//! Exit status: 0 success, 1 program error, 2 usage error.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use tablog::diagnostics::{self, Diagnostic};
+use tablog::ir::pretty::TermPrinter;
+use tablog::session::{RunOptions, Session};
+
+#[derive(Parser)]
+#[command(name = "tablog", version, about = "Exact ProbLog inference: parser → grounder → arithmetic circuit")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Marginal probability of every query given the evidence (the default command).
+    Prob(ProbArgs),
+}
+
+#[derive(clap::Args)]
+struct ProbArgs {
+    /// ProbLog model files, loaded in order into one program.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+    /// Print an intermediate representation instead of the results.
+    #[arg(long, value_enum)]
+    dump: Option<Stage>,
+    /// Print the time spent in each stage (to stderr).
+    #[arg(short, long)]
+    verbose: bool,
+    /// Grounding time budget in seconds.
+    #[arg(long, default_value_t = 300.0)]
+    timeout: f64,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Format {
+    Text,
+    Json,
+    Prolog,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Stage {
+    Ast,
+    Ir,
+    Ground,
+    Circuit,
+}
+
+const SUBCOMMANDS: &[&str] = &["prob", "help", "-h", "--help", "-V", "--version"];
+
+fn main() -> ExitCode {
+    let mut args: Vec<String> = std::env::args().collect();
+    if args.len() > 1 && !SUBCOMMANDS.contains(&args[1].as_str()) {
+        args.insert(1, "prob".into());
+    }
+    let cli = Cli::parse_from(args);
+    // Deep recursion in user programs needs a large stack; the budget turns overflow into errors.
+    let worker = std::thread::Builder::new().stack_size(1 << 30).spawn(move || match cli.command {
+        Command::Prob(a) => run_prob(a),
+    });
+    match worker.map(|h| h.join()) {
+        Ok(Ok(code)) => code,
+        _ => {
+            eprintln!("internal error: the worker thread failed");
+            ExitCode::from(70)
+        }
+    }
+}
+
+fn report(session: &Session, diags: &[Diagnostic]) -> ExitCode {
+    let colour = std::io::stderr().is_terminal();
+    eprint!("{}", diagnostics::render(diags, &session.sources, colour));
+    ExitCode::from(1)
+}
+
+fn run_prob(args: ProbArgs) -> ExitCode {
+    let mut session = Session::new();
+    let mut errors = Vec::new();
+    for f in &args.files {
+        if let Err(mut e) = session.load_file(f) {
+            errors.append(&mut e);
+        }
+    }
+    if !errors.is_empty() {
+        return report(&session, &errors);
+    }
+    let mut options = RunOptions::default();
+    options.ground.budget.max_seconds = args.timeout;
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let result = match args.dump {
+        Some(Stage::Ast) => {
+            for (_, ast) in &session.asts {
+                for item in &ast.items {
+                    let _ = writeln!(out, "{item:?}");
+                }
+            }
+            Ok(())
+        }
+        Some(Stage::Ir) => {
+            let _ = write!(out, "{}", dump_ir(&session));
+            Ok(())
+        }
+        Some(Stage::Ground) => session.ground(&options, None).map(|(gp, _)| {
+            let _ = write!(out, "{}", gp.dump());
+        }),
+        Some(Stage::Circuit) => session.ground(&options, None).and_then(|(gp, _)| {
+            let c = session.compile(&gp, &options)?;
+            let _ = write!(out, "{}", c.dump(&gp));
+            Ok(())
+        }),
+        None => session.probabilities(&options, None).map(|answers| {
+            eprint!("{}", answers.output);
+            let text = match args.format {
+                Format::Text => tablog::output::text(&answers),
+                Format::Json => tablog::output::json(&answers),
+                Format::Prolog => tablog::output::prolog(&answers),
+            };
+            let _ = out.write_all(text.as_bytes());
+            if args.verbose {
+                eprintln!("% circuit: {} nodes", answers.circuit_nodes);
+            }
+        }),
+    };
+    if args.verbose {
+        for (stage, t) in &session.timings.stages {
+            eprintln!("% {stage}: {:.6} s", t.as_secs_f64());
+        }
+    }
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(diags) => report(&session, &diags),
+    }
+}
+
+fn dump_ir(session: &Session) -> String {
+    let prog = &session.program;
+    let mut keys: Vec<_> = prog.preds.keys().copied().collect();
+    keys.sort_by(|a, b| (prog.interner.name(a.name), a.arity).cmp(&(prog.interner.name(b.name), b.arity)));
+    let mut out = String::new();
+    for key in keys {
+        out.push_str(&format!("% {}/{}\n", prog.interner.name(key.name), key.arity));
+        for &c in prog.clauses_of(key) {
+            let clause = &prog.clauses[c as usize];
+            let p = TermPrinter { cells: &clause.template.cells, interner: &prog.interner };
+            match clause.body {
+                Some(b) => out.push_str(&format!("{} :- {}.\n", p.to_string(clause.head), p.to_string(b))),
+                None => out.push_str(&format!("{}.\n", p.to_string(clause.head))),
+            }
+        }
+    }
+    out
+}

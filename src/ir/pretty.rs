@@ -5,7 +5,8 @@ use super::symbol::{sym, Interner};
 use super::term::Cell;
 use std::fmt::Write;
 
-/// Formats a float like ProbLog (Python's `%.15g`, plus `.0` for integral values).
+/// Formats a float like ProbLog (Python's `repr`: shortest round-trip digits, exponent form
+/// below 1e-4 and from 1e16, `.0` for integral values).
 pub fn format_float(x: f64) -> String {
     if x.is_nan() {
         return "nan".into();
@@ -13,12 +14,30 @@ pub fn format_float(x: f64) -> String {
     if x.is_infinite() {
         return if x > 0.0 { "inf".into() } else { "-inf".into() };
     }
-    let s = format_g(x, 15);
-    if s.contains(['.', 'e', 'n', 'i']) {
+    if x == 0.0 {
+        return if x.is_sign_negative() { "-0.0".into() } else { "0.0".into() };
+    }
+    let sci = format!("{x:e}");
+    let (mantissa, exp) = sci.split_once('e').expect("exponent form");
+    let exp: i32 = exp.parse().expect("integer exponent");
+    if !(-4..16).contains(&exp) {
+        let m = if mantissa.contains('.') { mantissa.to_string() } else { mantissa.to_string() };
+        return format!("{m}e{}{:02}", if exp < 0 { '-' } else { '+' }, exp.abs());
+    }
+    let s = format!("{x}");
+    if s.contains('.') {
         s
     } else {
         format!("{s}.0")
     }
+}
+
+/// ProbLog rounds every float constant to 15 decimal places (`round(value, 15)` in Python).
+pub fn problog_round(x: f64) -> f64 {
+    if !x.is_finite() || x.abs() >= 1e16 {
+        return x;
+    }
+    format!("{x:.15}").parse().unwrap_or(x)
 }
 
 /// C's `%.{prec}g`.

@@ -1,0 +1,340 @@
+//! Knowledge compilation: [`GroundProgram`] → [`Circuit`], an arithmetic circuit in the form of
+//! one shared, reduced ordered BDD whose roots are the evidence conjunction and each query
+//! conjoined with it.
+//!
+//! Steps:
+//! 1. variable order: a depth-first walk from the queries and evidence gives each choice a
+//!    level when first reached (the heads of one AD instance get consecutive levels), so that
+//!    variables used together stay together;
+//! 2. choices: an AD instance with heads h1..hk becomes Boolean variables b1..bk with
+//!    `hj = ¬b1 ∧ … ∧ ¬b(j-1) ∧ bj` and weight `pj / (1 − p1 − … − p(j-1))`: every variable is
+//!    normalised (w(b) + w(¬b) = 1), so no exactly-one constraint and no smoothing are needed;
+//! 3. atoms, one strongly connected component at a time in dependency order: acyclic atoms are
+//!    the OR of their bodies' ANDs; a cyclic component is iterated from FALSE until no BDD
+//!    changes (the least fixpoint of the immediate-consequence operator, computed for all worlds
+//!    at once; canonicity makes the convergence test an index comparison);
+//! 4. roots: E = AND of the evidence literals, and `q ∧ E` for every query.
+//!
+//! A BDD is a deterministic, decomposable circuit, so evaluation is a single sweep.
+
+pub mod bdd;
+
+use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
+use bdd::{Bdd, BddRef, FALSE, TRUE};
+use std::fmt::Write;
+
+#[derive(Clone, Debug)]
+pub struct CompileOptions {
+    pub max_nodes: usize,
+}
+
+impl Default for CompileOptions {
+    fn default() -> Self {
+        CompileOptions { max_nodes: 60_000_000 }
+    }
+}
+
+/// What a circuit variable stands for.
+#[derive(Clone, Debug)]
+pub struct Variable {
+    /// The ground-program choice node.
+    pub node: NodeId,
+    /// Weight of the variable being true.
+    pub weight: f64,
+    pub group: u32,
+    /// Which head of the group this variable decides.
+    pub index: u32,
+}
+
+pub struct Circuit {
+    pub bdd: Bdd,
+    /// Variables by level.
+    pub vars: Vec<Variable>,
+    /// The evidence conjunction.
+    pub evidence: BddRef,
+    /// One root per query: `query ∧ evidence` (same order as the ground program's queries).
+    pub queries: Vec<BddRef>,
+    /// BDD of every compiled ground node (FALSE for nodes not compiled).
+    pub node_bdd: Vec<BddRef>,
+}
+
+impl Circuit {
+    pub fn roots(&self) -> Vec<BddRef> {
+        std::iter::once(self.evidence).chain(self.queries.iter().copied()).collect()
+    }
+
+    /// The `--dump circuit` printer.
+    pub fn dump(&self, gp: &GroundProgram) -> String {
+        let mut out = String::new();
+        let roots = self.roots();
+        let seen = self.bdd.reachable(&roots);
+        let _ = writeln!(out, "% {} variables, {} nodes", self.vars.len(), self.bdd.size(&roots));
+        for (level, v) in self.vars.iter().enumerate() {
+            let _ = writeln!(out, "var {level}: {} (w = {})", gp.node_name(v.node), v.weight);
+        }
+        for (i, n) in self.bdd.nodes.iter().enumerate().skip(2) {
+            if seen[i] {
+                let _ = writeln!(out, "n{i} = ite(v{}, n{}, n{})", n.level, n.hi, n.lo);
+            }
+        }
+        let _ = writeln!(out, "evidence = n{}", self.evidence);
+        for (q, r) in gp.queries.iter().zip(&self.queries) {
+            let _ = writeln!(out, "query {} = n{}", q.name, r);
+        }
+        out
+    }
+}
+
+fn budget_error() -> Vec<Diagnostic> {
+    vec![Diagnostic::new(ErrorClass::CompilationLimit, "tablog::circuit::node_budget", "the circuit exceeds its node budget")
+        .help("the program's treewidth is too high for exact compilation; try fewer queries or evidence")]
+}
+
+/// Compiles the ground program's queries and evidence into one shared BDD.
+pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit, Vec<Diagnostic>> {
+    let order = variable_order(gp);
+    let mut bdd = Bdd::new(options.max_nodes);
+    let mut node_bdd = vec![FALSE; gp.nodes.len()];
+    let mut vars = Vec::new();
+    build_choices(gp, &order, &mut bdd, &mut node_bdd, &mut vars).map_err(|_| budget_error())?;
+    for scc in components(gp) {
+        compile_component(gp, &scc, &mut bdd, &mut node_bdd)?;
+    }
+    let lit = |bdd: &mut Bdd, node_bdd: &[BddRef], l: Lit| {
+        let f = node_bdd[l.node().0 as usize];
+        if l.is_neg() {
+            bdd.not(f)
+        } else {
+            Ok(f)
+        }
+    };
+    let mut evidence = TRUE;
+    for (target, value) in &gp.evidence {
+        let f = match target.lit {
+            Some(l) => lit(&mut bdd, &node_bdd, l).map_err(|_| budget_error())?,
+            None => FALSE,
+        };
+        let f = if *value { f } else { bdd.not(f).map_err(|_| budget_error())? };
+        evidence = bdd.and(evidence, f).map_err(|_| budget_error())?;
+    }
+    let mut queries = Vec::with_capacity(gp.queries.len());
+    for q in &gp.queries {
+        let f = match q.lit {
+            Some(l) => lit(&mut bdd, &node_bdd, l).map_err(|_| budget_error())?,
+            None => FALSE,
+        };
+        queries.push(bdd.and(f, evidence).map_err(|_| budget_error())?);
+    }
+    Ok(Circuit { bdd, vars, evidence, queries, node_bdd })
+}
+
+/// Choice nodes in first-reached order of a depth-first walk from queries and evidence.
+fn variable_order(gp: &GroundProgram) -> Vec<NodeId> {
+    let mut order = Vec::new();
+    let mut seen = vec![false; gp.nodes.len()];
+    let mut group_done = vec![false; gp.groups.len()];
+    let roots: Vec<NodeId> = gp
+        .queries
+        .iter()
+        .chain(gp.evidence.iter().map(|(t, _)| t))
+        .filter_map(|t| t.lit.map(Lit::node))
+        .collect();
+    // Iterative DFS visiting body literals in order.
+    for root in roots {
+        let mut stack: Vec<(NodeId, usize, usize)> = vec![(root, 0, 0)];
+        if std::mem::replace(&mut seen[root.0 as usize], true) {
+            continue;
+        }
+        while let Some(&mut (n, ref mut bi, ref mut li)) = stack.last_mut() {
+            let node = gp.node(n);
+            if let NodeKind::Choice { group, .. } = node.kind {
+                if !std::mem::replace(&mut group_done[group as usize], true) {
+                    let mut members = gp.groups[group as usize].members.clone();
+                    members.sort();
+                    order.extend(members.iter().map(|&(_, m)| m));
+                }
+                stack.pop();
+                continue;
+            }
+            if *bi >= node.bodies.len() {
+                stack.pop();
+                continue;
+            }
+            let body = &gp.bodies[node.bodies[*bi] as usize];
+            if *li >= body.len() {
+                *bi += 1;
+                *li = 0;
+                continue;
+            }
+            let next = body[*li].node();
+            *li += 1;
+            if !std::mem::replace(&mut seen[next.0 as usize], true) {
+                stack.push((next, 0, 0));
+            }
+        }
+    }
+    order
+}
+
+fn build_choices(
+    gp: &GroundProgram,
+    order: &[NodeId],
+    bdd: &mut Bdd,
+    node_bdd: &mut [BddRef],
+    vars: &mut Vec<Variable>,
+) -> Result<(), bdd::OutOfNodes> {
+    // Levels follow `order`; an AD instance's heads are consecutive there.
+    let mut level_of = vec![u32::MAX; gp.nodes.len()];
+    for (level, &n) in order.iter().enumerate() {
+        level_of[n.0 as usize] = level as u32;
+        let NodeKind::Choice { group, index, .. } = gp.node(n).kind else { unreachable!("only choices are ordered") };
+        vars.push(Variable { node: n, weight: 0.0, group, index });
+    }
+    let mut done = vec![false; gp.groups.len()];
+    for &n in order {
+        let NodeKind::Choice { group, .. } = gp.node(n).kind else { continue };
+        if std::mem::replace(&mut done[group as usize], true) {
+            continue;
+        }
+        let g = &gp.groups[group as usize];
+        let mut members = g.members.clone();
+        members.sort();
+        let mut remaining = 1.0;
+        let mut none_before = TRUE;
+        for &(index, m) in &members {
+            let level = level_of[m.0 as usize];
+            let p = g.probs.get(index as usize).copied().unwrap_or(f64::NAN);
+            let w = if g.kind == GroupKind::Decision || p.is_nan() {
+                p
+            } else if remaining <= 1e-15 {
+                0.0
+            } else {
+                (p / remaining).clamp(0.0, 1.0)
+            };
+            if !p.is_nan() {
+                remaining -= p;
+            }
+            vars[level as usize].weight = w;
+            let v = bdd.var(level)?;
+            node_bdd[m.0 as usize] = bdd.and(none_before, v)?;
+            let nv = bdd.not(v)?;
+            none_before = bdd.and(none_before, nv)?;
+        }
+    }
+    Ok(())
+}
+
+/// Strongly connected components of the relevant derived nodes, dependencies first (Tarjan).
+fn components(gp: &GroundProgram) -> Vec<Vec<NodeId>> {
+    let relevant = gp.relevant_nodes();
+    let n = gp.nodes.len();
+    let mut index = vec![u32::MAX; n];
+    let mut low = vec![0u32; n];
+    let mut on_stack = vec![false; n];
+    let mut stack = Vec::new();
+    let mut out = Vec::new();
+    let mut counter = 0u32;
+    let succ = |v: NodeId| -> Vec<NodeId> {
+        let node = gp.node(v);
+        let mut s: Vec<NodeId> = node.bodies.iter().flat_map(|&b| gp.bodies[b as usize].iter().map(|l| l.node())).collect();
+        s.retain(|m| !matches!(gp.node(*m).kind, NodeKind::Choice { .. }));
+        s
+    };
+    for &root in &relevant {
+        if index[root.0 as usize] != u32::MAX || matches!(gp.node(root).kind, NodeKind::Choice { .. }) {
+            continue;
+        }
+        let mut call: Vec<(NodeId, Vec<NodeId>, usize)> = vec![(root, succ(root), 0)];
+        index[root.0 as usize] = counter;
+        low[root.0 as usize] = counter;
+        counter += 1;
+        stack.push(root);
+        on_stack[root.0 as usize] = true;
+        while let Some((v, succs, i)) = call.last_mut() {
+            let v = *v;
+            if *i < succs.len() {
+                let w = succs[*i];
+                *i += 1;
+                if index[w.0 as usize] == u32::MAX {
+                    index[w.0 as usize] = counter;
+                    low[w.0 as usize] = counter;
+                    counter += 1;
+                    stack.push(w);
+                    on_stack[w.0 as usize] = true;
+                    let s = succ(w);
+                    call.push((w, s, 0));
+                } else if on_stack[w.0 as usize] {
+                    low[v.0 as usize] = low[v.0 as usize].min(index[w.0 as usize]);
+                }
+            } else {
+                call.pop();
+                if let Some((parent, _, _)) = call.last() {
+                    low[parent.0 as usize] = low[parent.0 as usize].min(low[v.0 as usize]);
+                }
+                if low[v.0 as usize] == index[v.0 as usize] {
+                    let mut comp = Vec::new();
+                    loop {
+                        let w = stack.pop().expect("Tarjan stack holds the component");
+                        on_stack[w.0 as usize] = false;
+                        comp.push(w);
+                        if w == v {
+                            break;
+                        }
+                    }
+                    comp.reverse();
+                    out.push(comp);
+                }
+            }
+        }
+    }
+    out
+}
+
+fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), Vec<Diagnostic>> {
+    let cyclic = scc.len() > 1
+        || gp.node(scc[0]).bodies.iter().any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0]));
+    if cyclic {
+        let members: rustc_hash::FxHashSet<NodeId> = scc.iter().copied().collect();
+        for &n in scc {
+            for &b in &gp.node(n).bodies {
+                if let Some(l) = gp.bodies[b as usize].iter().find(|l| l.is_neg() && members.contains(&l.node())) {
+                    return Err(vec![Diagnostic::new(
+                        ErrorClass::NegativeCycle,
+                        "tablog::circuit::negative_cycle",
+                        format!("negative cycle between {} and {}", gp.node_name(n), gp.node_name(l.node())),
+                    )]);
+                }
+            }
+        }
+    }
+    loop {
+        let mut changed = false;
+        for &n in scc {
+            let node = gp.node(n);
+            let mut f = FALSE;
+            for &b in &node.bodies {
+                let mut conj = TRUE;
+                for &l in gp.bodies[b as usize].iter() {
+                    let g = node_bdd[l.node().0 as usize];
+                    let g = if l.is_neg() { bdd.not(g).map_err(|_| budget_error())? } else { g };
+                    conj = bdd.and(conj, g).map_err(|_| budget_error())?;
+                    if conj == FALSE {
+                        break;
+                    }
+                }
+                f = bdd.or(f, conj).map_err(|_| budget_error())?;
+                if f == TRUE {
+                    break;
+                }
+            }
+            if f != node_bdd[n.0 as usize] {
+                node_bdd[n.0 as usize] = f;
+                changed = true;
+            }
+        }
+        if !cyclic || !changed {
+            return Ok(());
+        }
+    }
+}
