@@ -3,7 +3,7 @@
 //! conjoined with it.
 //!
 //! Steps:
-//! 1. variable order: a depth-first walk from the queries and evidence gives each choice a
+//! 1. variable order: a depth-first walk from the evidence, then the queries, gives each choice a
 //!    level when first reached (the heads of one AD instance get consecutive levels), so that
 //!    variables used together stay together;
 //! 2. choices: an AD instance with heads h1..hk becomes Boolean variables b1..bk with
@@ -134,10 +134,13 @@ fn variable_order(gp: &GroundProgram) -> Vec<NodeId> {
     let mut order = Vec::new();
     let mut seen = vec![false; gp.nodes.len()];
     let mut group_done = vec![false; gp.groups.len()];
+    // Evidence first: it is conjoined into every root, so its variables come first and each
+    // query's own variables follow the part of the evidence they interact with.
     let roots: Vec<NodeId> = gp
-        .queries
+        .evidence
         .iter()
-        .chain(gp.evidence.iter().map(|(t, _)| t))
+        .map(|(t, _)| t)
+        .chain(gp.queries.iter())
         .filter_map(|t| t.lit.map(Lit::node))
         .collect();
     // Iterative DFS visiting body literals in order.
@@ -282,7 +285,8 @@ fn components(gp: &GroundProgram) -> Vec<Vec<NodeId>> {
                             break;
                         }
                     }
-                    comp.reverse();
+                    // Popped deepest-first: evaluating in this order lets one Gauss-Seidel pass
+                    // carry new derivations along a whole dependency chain.
                     out.push(comp);
                 }
             }

@@ -10,7 +10,7 @@ use crate::circuit::bdd::TERMINAL;
 use crate::circuit::Circuit;
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, GroupKind};
-use semiring::{Probability, Semiring};
+use semiring::{LogProbability, Probability, Semiring};
 
 /// Evaluates every node reachable from `roots` bottom-up; returns the value of each root.
 pub fn evaluate_roots<S: Semiring>(circuit: &Circuit, s: &S, roots: &[u32]) -> Vec<S::Value> {
@@ -50,9 +50,17 @@ pub fn probabilities(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, 
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
     let roots = circuit.roots();
     let values = evaluate_roots(circuit, &Probability { weights: &weights }, &roots);
-    let z = values[0];
-    if z <= 0.0 {
-        let names: Vec<String> = gp.evidence.iter().map(|(t, v)| if *v { t.name.clone() } else { format!("\\+{}", t.name) }).collect();
+    if values[0] > 1e-250 {
+        return Ok(values[1..].iter().map(|&v| (v / values[0]).clamp(0.0, 1.0)).collect());
+    }
+    // P(e) is tiny (many evidence atoms): redo the sweep in log space, where it cannot underflow.
+    let logs = evaluate_roots(circuit, &LogProbability { weights: &weights }, &roots);
+    let z = logs[0];
+    if z == f64::NEG_INFINITY || circuit.evidence == crate::circuit::bdd::FALSE {
+        let mut names: Vec<String> = gp.evidence.iter().take(5).map(|(t, v)| if *v { t.name.clone() } else { format!("\\+{}", t.name) }).collect();
+        if gp.evidence.len() > 5 {
+            names.push(format!("... ({} atoms in all)", gp.evidence.len()));
+        }
         let mut d = Diagnostic::new(
             ErrorClass::InconsistentEvidenceError,
             "tablog::evaluate::inconsistent_evidence",
@@ -64,7 +72,7 @@ pub fn probabilities(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, 
         }
         return Err(vec![d]);
     }
-    Ok(values[1..].iter().map(|&v| (v / z).clamp(0.0, 1.0)).collect())
+    Ok(logs[1..].iter().map(|&v| (v - z).exp().clamp(0.0, 1.0)).collect())
 }
 
 fn check_weights(gp: &GroundProgram, circuit: &Circuit) -> Result<(), Vec<Diagnostic>> {
