@@ -670,7 +670,7 @@ impl<'p> Engine<'p> {
                         .help("a computed probability must lie between 0 and 1");
                         return Err(Halt::Error(Box::new(d)));
                     }
-                    probs.push(p.min(1.0));
+                    probs.push(if p.is_nan() { p } else { p.min(1.0) });
                 }
                 let total: f64 = probs.iter().filter(|p| !p.is_nan()).sum();
                 if total > 1.0 + 1e-9 {

@@ -1,0 +1,110 @@
+//! Golden tests: every `tests/golden/<stage>/<case>.pl` is run through the whole pipeline and
+//! its output compared with the sibling `<case>.expected`.
+//!
+//! The expected file has one section: `----- QUERIES` with `name: probability` lines (sorted,
+//! compared with an absolute tolerance of 1e-9), or `----- ERROR` with the rendered diagnostic
+//! (compared exactly). Bless with `UPDATE_GOLDEN=1 cargo test --test golden`; a missing
+//! `.expected` is created. Files ending in `.inc.pl` are only loaded by other cases.
+
+use std::path::{Path, PathBuf};
+use tablog::diagnostics;
+use tablog::session::{RunOptions, Session};
+
+const TOLERANCE: f64 = 1e-9;
+
+fn cases(dir: &Path, out: &mut Vec<PathBuf>) {
+    let mut entries: Vec<_> = std::fs::read_dir(dir).expect("golden dir").flatten().map(|e| e.path()).collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            cases(&p, out);
+        } else if p.extension().is_some_and(|e| e == "pl") && !p.to_string_lossy().ends_with(".inc.pl") {
+            out.push(p);
+        }
+    }
+}
+
+/// Runs one case and renders its result in the golden format.
+fn run_case(path: &Path) -> String {
+    let mut session = Session::new();
+    let result = session.load_file(path).and_then(|()| session.probabilities(&RunOptions::default(), None));
+    match result {
+        Ok(answers) => {
+            let mut s = String::from("----- QUERIES\n");
+            for (name, p) in &answers.results {
+                s.push_str(&format!("{name}: {p:.15}\n"));
+            }
+            s
+        }
+        Err(diags) => {
+            let text = diagnostics::render(&diags, &session.sources, false);
+            // Paths differ between machines: keep only the file name.
+            let dir = format!("{}/", path.parent().expect("case in a directory").display());
+            format!("----- ERROR\n{}", text.replace(&dir, ""))
+        }
+    }
+}
+
+fn parse_queries(text: &str) -> Option<Vec<(String, f64)>> {
+    let body = text.strip_prefix("----- QUERIES\n")?;
+    body.lines()
+        .map(|l| {
+            let (name, value) = l.rsplit_once(": ")?;
+            Some((name.to_string(), value.trim().parse().ok()?))
+        })
+        .collect()
+}
+
+fn matches(expected: &str, actual: &str) -> bool {
+    match (parse_queries(expected), parse_queries(actual)) {
+        (Some(e), Some(a)) => {
+            e.len() == a.len() && e.iter().zip(&a).all(|((n1, p1), (n2, p2))| n1 == n2 && (p1 - p2).abs() <= TOLERANCE)
+        }
+        _ => expected == actual,
+    }
+}
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    let mut all = Vec::new();
+    cases(&root, &mut all);
+    let filter: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with('-'));
+    let update = std::env::var_os("UPDATE_GOLDEN").is_some();
+    let (mut passed, mut failed) = (0, 0);
+    for path in all {
+        let name = path.strip_prefix(&root).expect("under root").display().to_string();
+        if filter.as_ref().is_some_and(|f| !name.contains(f.as_str())) {
+            continue;
+        }
+        let expected_path = path.with_extension("expected");
+        // A large stack, as in the CLI, for deeply recursive programs.
+        let p = path.clone();
+        let actual = std::thread::Builder::new()
+            .stack_size(256 << 20)
+            .spawn(move || run_case(&p))
+            .expect("spawn")
+            .join()
+            .unwrap_or_else(|_| "----- PANIC\n".to_string());
+        let expected = std::fs::read_to_string(&expected_path).ok();
+        match expected {
+            Some(e) if matches(&e, &actual) => {
+                println!("test golden::{name} ... ok");
+                passed += 1;
+            }
+            _ if update || !expected_path.exists() => {
+                std::fs::write(&expected_path, &actual).expect("write expected");
+                println!("test golden::{name} ... blessed");
+                passed += 1;
+            }
+            Some(e) => {
+                println!("test golden::{name} ... FAILED\n--- expected\n{e}--- actual\n{actual}");
+                failed += 1;
+            }
+            None => unreachable!("handled above"),
+        }
+    }
+    println!("\ntest result: {}. {passed} passed; {failed} failed; 0 ignored; 0 measured; 0 filtered out\n", if failed == 0 { "ok" } else { "FAILED" });
+    if failed > 0 {
+        std::process::exit(1);
+    }
+}

@@ -1,0 +1,4 @@
+0.5::a.
+b :- a, fail.
+evidence(b).
+query(a).

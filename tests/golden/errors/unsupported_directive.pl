@@ -1,0 +1,2 @@
+:- initialization(main).
+query(a).

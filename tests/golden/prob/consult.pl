@@ -1,0 +1,3 @@
+:- consult('shared_facts.inc.pl').
+c :- a, b.
+query(c).

@@ -1,0 +1,3 @@
+0.5::a.
+b :- a, fail.
+query(b).
