@@ -1,0 +1,68 @@
+//! Robustness: truncated and garbled versions of every example and golden program must yield
+//! results or diagnostics, never a panic or a hang.
+
+use std::path::{Path, PathBuf};
+use tablog::session::{RunOptions, Session};
+
+fn programs() -> Vec<(PathBuf, String)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    let mut dirs = vec![root.join("examples"), root.join("tests/golden")];
+    while let Some(d) = dirs.pop() {
+        for e in std::fs::read_dir(&d).expect("dir").flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                dirs.push(p);
+            } else if p.extension().is_some_and(|x| x == "pl") {
+                let text = std::fs::read_to_string(&p).expect("read");
+                out.push((p, text));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Deterministic variants: prefixes, single-character deletions and substitutions.
+fn variants(text: &str) -> Vec<String> {
+    let bounds: Vec<usize> = text.char_indices().map(|(i, _)| i).chain([text.len()]).collect();
+    let mut out = Vec::new();
+    let step = (bounds.len() / 24).max(1);
+    let junk = ['(', ')', '.', ',', ':', '-', '\'', '"', '[', '|', '\\', '%', '?', '0', 'X', ';', '/', '*'];
+    for (k, &b) in bounds.iter().enumerate().step_by(step) {
+        out.push(text[..b].to_string());
+        if k + 1 < bounds.len() {
+            let next = bounds[k + 1];
+            out.push(format!("{}{}", &text[..b], &text[next..]));
+            let c = junk[k % junk.len()];
+            out.push(format!("{}{}{}", &text[..b], c, &text[next..]));
+        }
+    }
+    out
+}
+
+#[test]
+fn garbled_programs_never_panic() {
+    let mut runs = 0;
+    for (path, text) in programs() {
+        let dir = path.parent().expect("parent").to_path_buf();
+        for variant in variants(&text) {
+            let dir = dir.clone();
+            let v = variant.clone();
+            let outcome = std::thread::Builder::new()
+                .stack_size(256 << 20)
+                .spawn(move || {
+                    let mut session = Session::new();
+                    let mut options = RunOptions::default();
+                    options.ground.budget.max_seconds = 5.0;
+                    options.compile.max_nodes = 1_000_000;
+                    let _ = session.load_source("garbled.pl", &v, &dir).and_then(|()| session.probabilities(&options, None).map(|_| ()));
+                })
+                .expect("spawn")
+                .join();
+            assert!(outcome.is_ok(), "panic on a variant of {}:\n{variant}", path.display());
+            runs += 1;
+        }
+    }
+    assert!(runs > 1000, "only {runs} variants ran");
+}
