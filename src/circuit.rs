@@ -3,9 +3,9 @@
 //! conjoined with it.
 //!
 //! Steps:
-//! 1. variable order: a depth-first walk from the evidence, then the queries, gives each choice a
-//!    level when first reached (the heads of one AD instance get consecutive levels), so that
-//!    variables used together stay together;
+//! 1. variable order: a breadth-first or a depth-first walk over the ground program gives each
+//!    choice a level when first reached (the heads of one AD instance get consecutive levels);
+//!    both are tried under a growing node budget (see [`compile`]);
 //! 2. choices: an AD instance with heads h1..hk becomes Boolean variables b1..bk with
 //!    `hj = ¬b1 ∧ … ∧ ¬b(j-1) ∧ bj` and weight `pj / (1 − p1 − … − p(j-1))`: every variable is
 //!    normalised (w(b) + w(¬b) = 1), so no exactly-one constraint and no smoothing are needed;
@@ -23,6 +23,7 @@ use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
 use bdd::{Bdd, BddRef, FALSE, TRUE};
 use std::fmt::Write;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Clone, Debug)]
 pub struct CompileOptions {
@@ -47,8 +48,8 @@ pub struct Variable {
     pub index: u32,
 }
 
-pub struct Circuit {
-    pub bdd: Bdd,
+pub struct Circuit<'c> {
+    pub bdd: Bdd<'c>,
     /// Variables by level.
     pub vars: Vec<Variable>,
     /// The evidence conjunction.
@@ -59,7 +60,7 @@ pub struct Circuit {
     pub node_bdd: Vec<BddRef>,
 }
 
-impl Circuit {
+impl Circuit<'_> {
     pub fn roots(&self) -> Vec<BddRef> {
         std::iter::once(self.evidence).chain(self.queries.iter().copied()).collect()
     }
@@ -91,13 +92,87 @@ fn budget_error() -> Vec<Diagnostic> {
         .help("the program's treewidth is too high for exact compilation; try fewer queries or evidence")]
 }
 
+/// The variable orders the compiler tries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order {
+    /// Breadth-first over the node–literal graph: keeps neighbourhoods together (rings, grids).
+    Breadth,
+    /// Depth-first from the evidence, then the queries: keeps each proof's variables together
+    /// (independent parts sharing a hub, as in `coins`).
+    Depth,
+}
+
 /// Compiles the ground program's queries and evidence into one shared BDD.
-pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit, Vec<Diagnostic>> {
-    let order = variable_order(gp);
-    let mut bdd = Bdd::new(options.max_nodes);
+///
+/// Neither order wins on every program, so both are compiled at once on two threads (a
+/// portfolio); the first to finish wins and cancels the other. Both give the same function, so
+/// the answers do not depend on which one wins (up to float rounding in the last digits).
+pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'static>, Vec<Diagnostic>> {
+    let cancel = AtomicBool::new(false);
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::scope(|scope| {
+        for order in [Order::Breadth, Order::Depth] {
+            let (worker_tx, inline_tx) = (tx.clone(), tx.clone());
+            let cancel = &cancel;
+            let spawned = std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, move || {
+                let _ = worker_tx.send(compile_with(gp, order, options.max_nodes, Some(cancel)));
+            });
+            if spawned.is_err() {
+                // No thread to be had: compile this order here instead.
+                let _ = inline_tx.send(compile_with(gp, order, options.max_nodes, Some(cancel)));
+            }
+        }
+        drop(tx);
+        let mut last = Err(budget_error());
+        for result in rx.iter() {
+            match result {
+                Ok(c) => {
+                    cancel.store(true, Ordering::Relaxed);
+                    let mut c = c;
+                    c.bdd.cancel = None;
+                    // The cancel flag lives only for this call; the circuit no longer needs it.
+                    return Ok(Circuit { bdd: c.bdd.detach(), vars: c.vars, evidence: c.evidence, queries: c.queries, node_bdd: c.node_bdd });
+                }
+                Err(CompileError::Fatal(d)) => {
+                    cancel.store(true, Ordering::Relaxed);
+                    return Err(d);
+                }
+                Err(CompileError::Budget) => last = Err(budget_error()),
+            }
+        }
+        last
+    })
+}
+
+enum CompileError {
+    Budget,
+    Fatal(Vec<Diagnostic>),
+}
+
+impl From<bdd::OutOfNodes> for CompileError {
+    fn from(_: bdd::OutOfNodes) -> Self {
+        CompileError::Budget
+    }
+}
+
+/// Compiles with one variable order and node budget.
+pub fn compile_with_order(gp: &GroundProgram, order: Order, max_nodes: usize) -> Result<Circuit<'static>, Vec<Diagnostic>> {
+    compile_with(gp, order, max_nodes, None).map_err(|e| match e {
+        CompileError::Budget => budget_error(),
+        CompileError::Fatal(d) => d,
+    })
+}
+
+fn compile_with<'c>(gp: &GroundProgram, order: Order, max_nodes: usize, cancel: Option<&'c AtomicBool>) -> Result<Circuit<'c>, CompileError> {
+    let order = match order {
+        Order::Breadth => bfs_order(gp),
+        Order::Depth => variable_order(gp),
+    };
+    let mut bdd = Bdd::new(max_nodes);
+    bdd.cancel = cancel;
     let mut node_bdd = vec![FALSE; gp.nodes.len()];
     let mut vars = Vec::new();
-    build_choices(gp, &order, &mut bdd, &mut node_bdd, &mut vars).map_err(|_| budget_error())?;
+    build_choices(gp, &order, &mut bdd, &mut node_bdd, &mut vars)?;
     for scc in components(gp) {
         compile_component(gp, &scc, &mut bdd, &mut node_bdd)?;
     }
@@ -112,21 +187,62 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit, 
     let mut evidence = TRUE;
     for (target, value) in &gp.evidence {
         let f = match target.lit {
-            Some(l) => lit(&mut bdd, &node_bdd, l).map_err(|_| budget_error())?,
+            Some(l) => lit(&mut bdd, &node_bdd, l)?,
             None => FALSE,
         };
-        let f = if *value { f } else { bdd.not(f).map_err(|_| budget_error())? };
-        evidence = bdd.and(evidence, f).map_err(|_| budget_error())?;
+        let f = if *value { f } else { bdd.not(f)? };
+        evidence = bdd.and(evidence, f)?;
     }
     let mut queries = Vec::with_capacity(gp.queries.len());
     for q in &gp.queries {
         let f = match q.lit {
-            Some(l) => lit(&mut bdd, &node_bdd, l).map_err(|_| budget_error())?,
+            Some(l) => lit(&mut bdd, &node_bdd, l)?,
             None => FALSE,
         };
-        queries.push(bdd.and(f, evidence).map_err(|_| budget_error())?);
+        queries.push(bdd.and(f, evidence)?);
     }
     Ok(Circuit { bdd, vars, evidence, queries, node_bdd })
+}
+
+/// Choice nodes in first-reached order of a breadth-first walk over the ground program's
+/// undirected node–literal graph, from the evidence and queries.
+fn bfs_order(gp: &GroundProgram) -> Vec<NodeId> {
+    let n = gp.nodes.len();
+    let mut adj: Vec<Vec<NodeId>> = vec![Vec::new(); n];
+    for v in gp.relevant_nodes() {
+        for &b in &gp.node(v).bodies {
+            for l in gp.bodies[b as usize].iter() {
+                adj[v.0 as usize].push(l.node());
+                adj[l.node().0 as usize].push(v);
+            }
+        }
+    }
+    let mut order = Vec::new();
+    let mut seen = vec![false; n];
+    let mut group_done = vec![false; gp.groups.len()];
+    let roots: Vec<NodeId> = gp.evidence.iter().map(|(t, _)| t).chain(gp.queries.iter()).filter_map(|t| t.lit.map(Lit::node)).collect();
+    let mut queue = std::collections::VecDeque::new();
+    for r in roots {
+        if std::mem::replace(&mut seen[r.0 as usize], true) {
+            continue;
+        }
+        queue.push_back(r);
+        while let Some(v) = queue.pop_front() {
+            if let NodeKind::Choice { group, .. } = gp.node(v).kind {
+                if !std::mem::replace(&mut group_done[group as usize], true) {
+                    let mut members = gp.groups[group as usize].members.clone();
+                    members.sort();
+                    order.extend(members.iter().map(|&(_, m)| m));
+                }
+            }
+            for &w in &adj[v.0 as usize] {
+                if !std::mem::replace(&mut seen[w.0 as usize], true) {
+                    queue.push_back(w);
+                }
+            }
+        }
+    }
+    order
 }
 
 /// Choice nodes in first-reached order of a depth-first walk from queries and evidence.
@@ -295,7 +411,7 @@ fn components(gp: &GroundProgram) -> Vec<Vec<NodeId>> {
     out
 }
 
-fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), Vec<Diagnostic>> {
+fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
     let cyclic = scc.len() > 1
         || gp.node(scc[0]).bodies.iter().any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0]));
     if cyclic {
@@ -303,11 +419,11 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd
         for &n in scc {
             for &b in &gp.node(n).bodies {
                 if let Some(l) = gp.bodies[b as usize].iter().find(|l| l.is_neg() && members.contains(&l.node())) {
-                    return Err(vec![Diagnostic::new(
+                    return Err(CompileError::Fatal(vec![Diagnostic::new(
                         ErrorClass::NegativeCycle,
                         "tablog::circuit::negative_cycle",
                         format!("negative cycle between {} and {}", gp.node_name(n), gp.node_name(l.node())),
-                    )]);
+                    )]));
                 }
             }
         }
@@ -321,13 +437,13 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd
                 let mut conj = TRUE;
                 for &l in gp.bodies[b as usize].iter() {
                     let g = node_bdd[l.node().0 as usize];
-                    let g = if l.is_neg() { bdd.not(g).map_err(|_| budget_error())? } else { g };
-                    conj = bdd.and(conj, g).map_err(|_| budget_error())?;
+                    let g = if l.is_neg() { bdd.not(g)? } else { g };
+                    conj = bdd.and(conj, g)?;
                     if conj == FALSE {
                         break;
                     }
                 }
-                f = bdd.or(f, conj).map_err(|_| budget_error())?;
+                f = bdd.or(f, conj)?;
                 if f == TRUE {
                     break;
                 }

@@ -158,7 +158,7 @@ impl Session {
         result
     }
 
-    pub fn compile(&mut self, gp: &GroundProgram, options: &RunOptions) -> Result<Circuit, Vec<Diagnostic>> {
+    pub fn compile(&mut self, gp: &GroundProgram, options: &RunOptions) -> Result<Circuit<'static>, Vec<Diagnostic>> {
         let start = Instant::now();
         let result = circuit::compile(gp, &options.compile);
         self.timings.stages.push(("compile", start.elapsed()));

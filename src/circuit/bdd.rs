@@ -1,5 +1,5 @@
-//! A reduced ordered BDD package: hash-consed nodes in one arena, a unique table, apply caches
-//! and fixed terminals. Node `i`'s children always have smaller indices, so an ascending sweep
+//! A reduced ordered BDD package: hash-consed nodes in one arena, a unique table, a lossy
+//! direct-mapped computed table (the apply cache) and fixed terminals. Node `i`'s children always have smaller indices, so an ascending sweep
 //! is a topological order (the evaluator relies on this).
 
 use rustc_hash::FxHashMap;
@@ -21,26 +21,68 @@ pub struct BddNode {
 #[derive(Debug, Clone, Copy)]
 pub struct OutOfNodes;
 
-pub struct Bdd {
-    pub nodes: Vec<BddNode>,
-    unique: FxHashMap<BddNode, BddRef>,
-    and_cache: FxHashMap<(BddRef, BddRef), BddRef>,
-    or_cache: FxHashMap<(BddRef, BddRef), BddRef>,
-    not_cache: FxHashMap<BddRef, BddRef>,
-    pub max_nodes: usize,
+/// Operation tags in the computed table.
+const OP_AND: u32 = 0;
+const OP_OR: u32 = 1;
+const OP_NOT: u32 = 2;
+
+/// One slot of the direct-mapped computed table (a lossy apply cache, as in CUDD): a collision
+/// overwrites, which costs a recomputation but never a wrong answer.
+#[derive(Clone, Copy)]
+struct CacheEntry {
+    a: BddRef,
+    b: BddRef,
+    op: u32,
+    result: BddRef,
 }
 
-impl Bdd {
-    pub fn new(max_nodes: usize) -> Bdd {
+const EMPTY_ENTRY: CacheEntry = CacheEntry { a: u32::MAX, b: u32::MAX, op: u32::MAX, result: 0 };
+
+pub struct Bdd<'c> {
+    pub nodes: Vec<BddNode>,
+    unique: FxHashMap<BddNode, BddRef>,
+    cache: Vec<CacheEntry>,
+    cache_mask: usize,
+    pub max_nodes: usize,
+    /// Set by another thread to stop this compilation (reported as [`OutOfNodes`]).
+    pub cancel: Option<&'c std::sync::atomic::AtomicBool>,
+}
+
+impl<'c> Bdd<'c> {
+    pub fn new(max_nodes: usize) -> Bdd<'c> {
         let t = BddNode { level: TERMINAL, lo: 0, hi: 0 };
         let u = BddNode { level: TERMINAL, lo: 1, hi: 1 };
         Bdd {
             nodes: vec![t, u],
             unique: FxHashMap::default(),
-            and_cache: FxHashMap::default(),
-            or_cache: FxHashMap::default(),
-            not_cache: FxHashMap::default(),
+            cache: vec![EMPTY_ENTRY; 1 << 16],
+            cache_mask: (1 << 16) - 1,
             max_nodes,
+            cancel: None,
+        }
+    }
+
+    fn slot(&self, op: u32, a: BddRef, b: BddRef) -> usize {
+        let h = (a as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (b as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F) ^ op as u64;
+        ((h >> 20) as usize) & self.cache_mask
+    }
+
+    fn cached(&self, op: u32, a: BddRef, b: BddRef) -> Option<BddRef> {
+        let e = self.cache[self.slot(op, a, b)];
+        (e.a == a && e.b == b && e.op == op).then_some(e.result)
+    }
+
+    fn remember(&mut self, op: u32, a: BddRef, b: BddRef, result: BddRef) {
+        let i = self.slot(op, a, b);
+        self.cache[i] = CacheEntry { a, b, op, result };
+    }
+
+    /// Keeps the computed table about as large as the node arena (up to 2^24 slots).
+    fn grow_cache(&mut self) {
+        if self.nodes.len() > self.cache.len() && self.cache.len() < (1 << 24) {
+            let size = self.cache.len() * 4;
+            self.cache = vec![EMPTY_ENTRY; size];
+            self.cache_mask = size - 1;
         }
     }
 
@@ -62,7 +104,18 @@ impl Bdd {
         let r = self.nodes.len() as BddRef;
         self.nodes.push(node);
         self.unique.insert(node, r);
+        if self.nodes.len() & 0xFFF == 0 {
+            if self.cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed)) {
+                return Err(OutOfNodes);
+            }
+            self.grow_cache();
+        }
         Ok(r)
+    }
+
+    /// The same manager without a cancellation flag.
+    pub fn detach(self) -> Bdd<'static> {
+        Bdd { nodes: self.nodes, unique: self.unique, cache: self.cache, cache_mask: self.cache_mask, max_nodes: self.max_nodes, cancel: None }
     }
 
     /// The function "variable at `level` is true".
@@ -89,8 +142,8 @@ impl Bdd {
         if b == TRUE || a == b {
             return Ok(a);
         }
-        let key = if a < b { (a, b) } else { (b, a) };
-        if let Some(&r) = self.and_cache.get(&key) {
+        let (a, b) = if a < b { (a, b) } else { (b, a) };
+        if let Some(r) = self.cached(OP_AND, a, b) {
             return Ok(r);
         }
         let level = self.level(a).min(self.level(b));
@@ -99,7 +152,7 @@ impl Bdd {
         let lo = self.and(a0, b0)?;
         let hi = self.and(a1, b1)?;
         let r = self.mk(level, lo, hi)?;
-        self.and_cache.insert(key, r);
+        self.remember(OP_AND, a, b, r);
         Ok(r)
     }
 
@@ -113,8 +166,8 @@ impl Bdd {
         if b == FALSE || a == b {
             return Ok(a);
         }
-        let key = if a < b { (a, b) } else { (b, a) };
-        if let Some(&r) = self.or_cache.get(&key) {
+        let (a, b) = if a < b { (a, b) } else { (b, a) };
+        if let Some(r) = self.cached(OP_OR, a, b) {
             return Ok(r);
         }
         let level = self.level(a).min(self.level(b));
@@ -123,7 +176,7 @@ impl Bdd {
         let lo = self.or(a0, b0)?;
         let hi = self.or(a1, b1)?;
         let r = self.mk(level, lo, hi)?;
-        self.or_cache.insert(key, r);
+        self.remember(OP_OR, a, b, r);
         Ok(r)
     }
 
@@ -134,15 +187,15 @@ impl Bdd {
         if a == FALSE {
             return Ok(TRUE);
         }
-        if let Some(&r) = self.not_cache.get(&a) {
+        if let Some(r) = self.cached(OP_NOT, a, 0) {
             return Ok(r);
         }
         let n = self.nodes[a as usize];
         let lo = self.not(n.lo)?;
         let hi = self.not(n.hi)?;
         let r = self.mk(n.level, lo, hi)?;
-        self.not_cache.insert(a, r);
-        self.not_cache.insert(r, a);
+        self.remember(OP_NOT, a, 0, r);
+        self.remember(OP_NOT, r, 0, a);
         Ok(r)
     }
 

@@ -119,7 +119,11 @@ impl GroundProgram {
     }
 
     fn lit_name(&self, l: Lit) -> String {
-        let name = self.node_name(l.node());
+        let name = match self.node(l.node()).kind {
+            // A choice is named after its head; its id tells it apart from the derived atom.
+            NodeKind::Choice { .. } => format!("{}#{}", self.node_name(l.node()), l.node().0),
+            _ => self.node_name(l.node()),
+        };
         if l.is_neg() {
             format!("\\+{name}")
         } else {
@@ -162,7 +166,7 @@ impl GroundProgram {
                         GroupKind::Decision => "?".to_string(),
                         _ => format!("{p}"),
                     };
-                    let _ = writeln!(out, "{}: {}::{}", n.0, kind, self.node_name(n));
+                    let _ = writeln!(out, "{}: {}::{}#{}", n.0, kind, self.node_name(n), n.0);
                 }
                 _ => {
                     for &b in &node.bodies {

@@ -1,0 +1,73 @@
+//! CLI transcripts: the `tablog` binary's output format, formats, dumps and exit codes.
+
+use std::process::Command;
+
+fn tablog(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_tablog"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run tablog");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+#[test]
+fn prints_problog_format_sorted() {
+    let (code, out, _) = tablog(&["examples/alarm.pl"]);
+    assert_eq!(code, 0);
+    assert_eq!(out, "     alarm:\t0.25381473\n  burglary:\t0.15967648\nearthquake:\t0.23351585\n");
+}
+
+#[test]
+fn prob_subcommand_is_the_default() {
+    assert_eq!(tablog(&["prob", "examples/alarm.pl"]).1, tablog(&["examples/alarm.pl"]).1);
+}
+
+#[test]
+fn json_and_prolog_formats() {
+    let (code, out, _) = tablog(&["examples/graph.pl", "--format", "json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    assert_eq!(v["results"][3]["query"], "reachable_from_a(d)");
+    assert!((v["results"][3]["probability"].as_f64().unwrap() - 0.348).abs() < 1e-12);
+    let (_, out, _) = tablog(&["examples/graph.pl", "--format", "prolog"]);
+    assert!(out.lines().any(|l| l.starts_with("problog_result(reachable_from_a(d), 0.34")));
+}
+
+#[test]
+fn every_dump_stage_prints() {
+    for (stage, needle) in [("ast", "Clause"), ("ir", "% alarm/0"), ("ground", "burglary :- burglary#"), ("circuit", "evidence = n")] {
+        let (code, out, _) = tablog(&["examples/alarm.pl", "--dump", stage]);
+        assert_eq!(code, 0, "{stage}");
+        assert!(out.contains(needle), "{stage}: {out}");
+    }
+}
+
+#[test]
+fn verbose_times_each_stage() {
+    let (_, _, err) = tablog(&["examples/alarm.pl", "-v"]);
+    for stage in ["parse", "ground", "compile", "evaluate", "circuit:"] {
+        assert!(err.contains(stage), "{err}");
+    }
+}
+
+#[test]
+fn program_errors_exit_1_with_the_class_name() {
+    let (code, out, err) = tablog(&["tests/golden/errors/unknown_clause.pl"]);
+    assert_eq!(code, 1);
+    assert!(out.is_empty());
+    assert!(err.contains("UnknownClause: no clauses found for 'c/0'"), "{err}");
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    assert_eq!(tablog(&["prob"]).0, 2);
+    assert_eq!(tablog(&["examples/alarm.pl", "--format", "yaml"]).0, 2);
+}
+
+#[test]
+fn missing_file_is_a_program_error() {
+    let (code, _, err) = tablog(&["no/such/file.pl"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("IOError: cannot read no/such/file.pl"), "{err}");
+}
