@@ -143,9 +143,6 @@ fn lower_clause(program: &mut Program, head: Head, body: Option<Term>, span: Spa
                 );
                 return;
             }
-            if kind == ChoiceKind::Decision && (choices.len() > 1) {
-                // Decision ADs: one decision per head, exactly one true, enforced by the solver.
-            }
             check_probabilities(&choices, span, errors);
             let cid = program.choices.len() as u32;
             program.choices.push(ChoiceSource { kind, span, heads: choices.iter().map(|c| c.span).collect() });
@@ -274,11 +271,7 @@ fn check_body(body: &Term, errors: &mut Vec<Diagnostic>) {
 
 fn collect_vars(t: &Term, out: &mut Vec<String>) {
     match &t.kind {
-        TermKind::Var(v) => {
-            if !out.contains(v) {
-                out.push(v.clone());
-            }
-        }
+        TermKind::Var(v) if !out.contains(v) => out.push(v.clone()),
         TermKind::Compound(_, args) => args.iter().for_each(|a| collect_vars(a, out)),
         _ => {}
     }

@@ -73,7 +73,7 @@ pub fn eval(e: &Engine, t: TermRef) -> Result<Num, Halt> {
                 "epsilon" => Num::Float(f64::EPSILON),
                 "max_tagged_integer" => Num::Int((1 << 60) - 1),
                 "random" => Num::Float(0.5),
-                "[]" | _ => return Err(err(e, format!("unknown arithmetic constant `{name}`"))),
+                _ => return Err(err(e, format!("unknown arithmetic constant `{name}`"))),
             })
         }
         Cell::Functor(f, 1) => {

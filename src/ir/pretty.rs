@@ -21,8 +21,7 @@ pub fn format_float(x: f64) -> String {
     let (mantissa, exp) = sci.split_once('e').expect("exponent form");
     let exp: i32 = exp.parse().expect("integer exponent");
     if !(-4..16).contains(&exp) {
-        let m = if mantissa.contains('.') { mantissa.to_string() } else { mantissa.to_string() };
-        return format!("{m}e{}{:02}", if exp < 0 { '-' } else { '+' }, exp.abs());
+        return format!("{mantissa}e{}{:02}", if exp < 0 { '-' } else { '+' }, exp.abs());
     }
     let s = format!("{x}");
     if s.contains('.') {
