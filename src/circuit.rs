@@ -13,7 +13,9 @@
 //!    the OR of their bodies' ANDs; a cyclic component is iterated from FALSE until no BDD
 //!    changes (the least fixpoint of the immediate-consequence operator, computed for all worlds
 //!    at once; canonicity makes the convergence test an index comparison);
-//! 4. roots: E = AND of the evidence literals, and `q ∧ E` for every query.
+//! 4. roots: E = AND of the evidence literals, and `q ∧ E` for every query — except queries
+//!    that compile to a single variable `x` (probabilistic facts), whose `P(x ∧ E)` comes from
+//!    one downward (differential) pass over E for all of them at once.
 //!
 //! A BDD is a deterministic, decomposable circuit, so evaluation is a single sweep.
 
@@ -54,8 +56,12 @@ pub struct Circuit<'c> {
     pub vars: Vec<Variable>,
     /// The evidence conjunction.
     pub evidence: BddRef,
-    /// One root per query: `query ∧ evidence` (same order as the ground program's queries).
+    /// One root per query: `query ∧ evidence` (same order as the ground program's queries),
+    /// except for queries whose function is a single variable (see `query_vars`).
     pub queries: Vec<BddRef>,
+    /// `Some((level, positive))` when a query is just a variable or its negation: its marginal
+    /// then comes from the downward pass over the evidence, with no per-query conjunction.
+    pub query_vars: Vec<Option<(u32, bool)>>,
     /// BDD of every compiled ground node (FALSE for nodes not compiled).
     pub node_bdd: Vec<BddRef>,
 }
@@ -131,7 +137,14 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
                     let mut c = c;
                     c.bdd.cancel = None;
                     // The cancel flag lives only for this call; the circuit no longer needs it.
-                    return Ok(Circuit { bdd: c.bdd.detach(), vars: c.vars, evidence: c.evidence, queries: c.queries, node_bdd: c.node_bdd });
+                    return Ok(Circuit {
+                        bdd: c.bdd.detach(),
+                        vars: c.vars,
+                        evidence: c.evidence,
+                        queries: c.queries,
+                        query_vars: c.query_vars,
+                        node_bdd: c.node_bdd,
+                    });
                 }
                 Err(CompileError::Fatal(d)) => {
                     cancel.store(true, Ordering::Relaxed);
@@ -194,14 +207,23 @@ fn compile_with<'c>(gp: &GroundProgram, order: Order, max_nodes: usize, cancel: 
         evidence = bdd.and(evidence, f)?;
     }
     let mut queries = Vec::with_capacity(gp.queries.len());
+    let mut query_vars = Vec::with_capacity(gp.queries.len());
     for q in &gp.queries {
         let f = match q.lit {
             Some(l) => lit(&mut bdd, &node_bdd, l)?,
             None => FALSE,
         };
-        queries.push(bdd.and(f, evidence)?);
+        let node = bdd.nodes[f as usize];
+        let single = match (node.lo, node.hi) {
+            _ if f < 2 => None,
+            (FALSE, TRUE) => Some((node.level, true)),
+            (TRUE, FALSE) => Some((node.level, false)),
+            _ => None,
+        };
+        query_vars.push(single);
+        queries.push(if single.is_some() { f } else { bdd.and(f, evidence)? });
     }
-    Ok(Circuit { bdd, vars, evidence, queries, node_bdd })
+    Ok(Circuit { bdd, vars, evidence, queries, query_vars, node_bdd })
 }
 
 /// Choice nodes in first-reached order of a breadth-first walk over the ground program's

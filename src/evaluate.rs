@@ -2,7 +2,8 @@
 //!
 //! One ascending sweep over the shared BDD evaluates every node reachable from any root, so all
 //! queries (each `q ∧ E`) and the evidence `E` get their weighted model counts from the same
-//! pass; then P(q | e) = WMC(q ∧ e) / WMC(e).
+//! pass; queries that are single variables get `WMC(x ∧ E)` from one descending (differential)
+//! pass over `E`; then P(q | e) = WMC(q ∧ e) / WMC(e).
 
 pub mod semiring;
 
@@ -14,47 +15,122 @@ use semiring::{LogProbability, Probability, Semiring};
 
 /// Evaluates every node reachable from `roots` bottom-up; returns the value of each root.
 pub fn evaluate_roots<S: Semiring>(circuit: &Circuit, s: &S, roots: &[u32]) -> Vec<S::Value> {
+    let (value, _) = upward(circuit, s, roots);
+    let gap0 = |r: u32| gap(circuit, s, 0, circuit.bdd.level(r));
+    roots.iter().map(|&r| s.times(gap0(r), value[r as usize])).collect()
+}
+
+/// Product of `w(x) ⊕ w(¬x)` over the levels in `from..to` (one for normalised semirings).
+fn gap<S: Semiring>(circuit: &Circuit, s: &S, from: u32, to: u32) -> S::Value {
+    let mut acc = s.one();
+    if !s.normalised() {
+        let to = if to == TERMINAL { circuit.vars.len() as u32 } else { to };
+        for l in from..to {
+            let (t, f) = s.weights(l);
+            acc = s.times(acc, s.plus(t, f));
+        }
+    }
+    acc
+}
+
+/// The downward (differential) pass: for each requested level `l` (sorted), the weighted count
+/// of `x_l ∧ root` — for all requested variables in one sweep from the root down. Needs a
+/// normalised semiring (skipped variables then contribute a factor of one).
+pub fn variable_marginals<S: Semiring>(circuit: &Circuit, s: &S, root: u32, levels: &[u32]) -> Vec<S::Value> {
+    assert!(s.normalised(), "the downward pass assumes normalised weights");
     let bdd = &circuit.bdd;
-    let nvars = circuit.vars.len() as u32;
+    let (value, seen) = upward(circuit, s, &[root]);
+    let mut down = vec![s.zero(); bdd.nodes.len()];
+    let mut out = vec![s.zero(); levels.len()];
+    // Requested levels strictly between `from` and `to` see this flow with x true.
+    let skipped = |out: &mut Vec<S::Value>, from: i64, to: u32, flow: S::Value| {
+        let to = if to == TERMINAL { u32::MAX } else { to };
+        let start = levels.partition_point(|&l| (l as i64) <= from);
+        for (k, &l) in levels.iter().enumerate().skip(start) {
+            if l >= to {
+                break;
+            }
+            out[k] = s.plus(out[k], s.times(s.weights(l).0, flow));
+        }
+    };
+    skipped(&mut out, -1, bdd.level(root), value[root as usize]);
+    down[root as usize] = s.one();
+    for i in (2..bdd.nodes.len()).rev() {
+        if !seen[i] {
+            continue;
+        }
+        let n = bdd.nodes[i];
+        let (wt, wf) = s.weights(n.level);
+        let d = down[i];
+        let hi_flow = s.times(s.times(d, wt), value[n.hi as usize]);
+        let lo_flow = s.times(s.times(d, wf), value[n.lo as usize]);
+        if let Ok(k) = levels.binary_search(&n.level) {
+            out[k] = s.plus(out[k], hi_flow);
+        }
+        skipped(&mut out, n.level as i64, bdd.level(n.hi), hi_flow);
+        skipped(&mut out, n.level as i64, bdd.level(n.lo), lo_flow);
+        down[n.hi as usize] = s.plus(down[n.hi as usize], s.times(d, wt));
+        down[n.lo as usize] = s.plus(down[n.lo as usize], s.times(d, wf));
+    }
+    out
+}
+
+/// Values of every node reachable from `roots`, and which those are.
+fn upward<S: Semiring>(circuit: &Circuit, s: &S, roots: &[u32]) -> (Vec<S::Value>, Vec<bool>) {
+    let bdd = &circuit.bdd;
     let seen = bdd.reachable(roots);
     let mut value = vec![s.zero(); bdd.nodes.len()];
     value[1] = s.one();
-    // Factor for the variables strictly between two levels (1 for normalised semirings).
-    let gap = |from: u32, to: u32| {
-        let mut acc = s.one();
-        if !s.normalised() {
-            let to = if to == TERMINAL { nvars } else { to };
-            for l in from..to {
-                let (t, f) = s.weights(l);
-                acc = s.times(acc, s.plus(t, f));
-            }
-        }
-        acc
-    };
     for i in 2..bdd.nodes.len() {
         if !seen[i] {
             continue;
         }
         let n = bdd.nodes[i];
         let (wt, wf) = s.weights(n.level);
-        let hi = s.times(gap(n.level + 1, bdd.level(n.hi)), value[n.hi as usize]);
-        let lo = s.times(gap(n.level + 1, bdd.level(n.lo)), value[n.lo as usize]);
+        let hi = s.times(gap(circuit, s, n.level + 1, bdd.level(n.hi)), value[n.hi as usize]);
+        let lo = s.times(gap(circuit, s, n.level + 1, bdd.level(n.lo)), value[n.lo as usize]);
         value[i] = s.plus(s.times(wt, hi), s.times(wf, lo));
     }
-    roots.iter().map(|&r| s.times(gap(0, bdd.level(r)), value[r as usize])).collect()
+    (value, seen)
+}
+
+/// `P(q ∧ e)` for every query, as semiring values: upward roots for compiled conjunctions, the
+/// downward pass for single-variable queries.
+fn joint_values<S: Semiring>(circuit: &Circuit, s: &S, negate: impl Fn(S::Value, S::Value) -> S::Value) -> Vec<S::Value> {
+    let mut roots = vec![circuit.evidence];
+    roots.extend(circuit.queries.iter().zip(&circuit.query_vars).filter(|(_, v)| v.is_none()).map(|(&r, _)| r));
+    let up = evaluate_roots(circuit, s, &roots);
+    let mut levels: Vec<u32> = circuit.query_vars.iter().flatten().map(|&(l, _)| l).collect();
+    levels.sort_unstable();
+    levels.dedup();
+    let marginals = if levels.is_empty() { Vec::new() } else { variable_marginals(circuit, s, circuit.evidence, &levels) };
+    let mut next_root = 1;
+    let mut out = vec![up[0]];
+    for v in &circuit.query_vars {
+        match *v {
+            None => {
+                out.push(up[next_root]);
+                next_root += 1;
+            }
+            Some((l, positive)) => {
+                let m = marginals[levels.binary_search(&l).expect("requested level")];
+                out.push(if positive { m } else { negate(up[0], m) });
+            }
+        }
+    }
+    out
 }
 
 /// Conditional probability of every query given the evidence.
 pub fn probabilities(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, Vec<Diagnostic>> {
     check_weights(gp, circuit)?;
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
-    let roots = circuit.roots();
-    let values = evaluate_roots(circuit, &Probability { weights: &weights }, &roots);
+    let values = joint_values(circuit, &Probability { weights: &weights }, |z, m| z - m);
     if values[0] > 1e-250 {
         return Ok(values[1..].iter().map(|&v| (v / values[0]).clamp(0.0, 1.0)).collect());
     }
     // P(e) is tiny (many evidence atoms): redo the sweep in log space, where it cannot underflow.
-    let logs = evaluate_roots(circuit, &LogProbability { weights: &weights }, &roots);
+    let logs = joint_values(circuit, &LogProbability { weights: &weights }, |z, m| z + (-(m - z).exp()).ln_1p());
     let z = logs[0];
     if z == f64::NEG_INFINITY || circuit.evidence == crate::circuit::bdd::FALSE {
         let mut names: Vec<String> = gp.evidence.iter().take(5).map(|(t, v)| if *v { t.name.clone() } else { format!("\\+{}", t.name) }).collect();
