@@ -133,50 +133,36 @@ impl<'c> Bdd<'c> {
     }
 
     pub fn and(&mut self, a: BddRef, b: BddRef) -> Result<BddRef, OutOfNodes> {
-        if a == FALSE || b == FALSE {
-            return Ok(FALSE);
-        }
-        if a == TRUE {
-            return Ok(b);
-        }
-        if b == TRUE || a == b {
-            return Ok(a);
-        }
-        let (a, b) = if a < b { (a, b) } else { (b, a) };
-        if let Some(r) = self.cached(OP_AND, a, b) {
-            return Ok(r);
-        }
-        let level = self.level(a).min(self.level(b));
-        let (a0, a1) = self.cofactors(a, level);
-        let (b0, b1) = self.cofactors(b, level);
-        let lo = self.and(a0, b0)?;
-        let hi = self.and(a1, b1)?;
-        let r = self.mk(level, lo, hi)?;
-        self.remember(OP_AND, a, b, r);
-        Ok(r)
+        self.apply(OP_AND, a, b)
     }
 
     pub fn or(&mut self, a: BddRef, b: BddRef) -> Result<BddRef, OutOfNodes> {
-        if a == TRUE || b == TRUE {
-            return Ok(TRUE);
+        self.apply(OP_OR, a, b)
+    }
+
+    /// Shannon-expansion apply of a commutative operator (`OP_AND` or `OP_OR`).
+    fn apply(&mut self, op: u32, a: BddRef, b: BddRef) -> Result<BddRef, OutOfNodes> {
+        let (absorbing, identity) = if op == OP_AND { (FALSE, TRUE) } else { (TRUE, FALSE) };
+        if a == absorbing || b == absorbing {
+            return Ok(absorbing);
         }
-        if a == FALSE {
+        if a == identity {
             return Ok(b);
         }
-        if b == FALSE || a == b {
+        if b == identity || a == b {
             return Ok(a);
         }
         let (a, b) = if a < b { (a, b) } else { (b, a) };
-        if let Some(r) = self.cached(OP_OR, a, b) {
+        if let Some(r) = self.cached(op, a, b) {
             return Ok(r);
         }
         let level = self.level(a).min(self.level(b));
         let (a0, a1) = self.cofactors(a, level);
         let (b0, b1) = self.cofactors(b, level);
-        let lo = self.or(a0, b0)?;
-        let hi = self.or(a1, b1)?;
+        let lo = self.apply(op, a0, b0)?;
+        let hi = self.apply(op, a1, b1)?;
         let r = self.mk(level, lo, hi)?;
-        self.remember(OP_OR, a, b, r);
+        self.remember(op, a, b, r);
         Ok(r)
     }
 
