@@ -39,8 +39,8 @@ fn run_case(path: &Path) -> String {
         Err(diags) => {
             let text = diagnostics::render(&diags, &session.sources, false);
             // Paths differ between machines: keep only the file name.
-            let dir = format!("{}/", path.parent().expect("case in a directory").display());
-            format!("----- ERROR\n{}", text.replace(&dir, ""))
+            let dir = path.parent().expect("case in a directory").display().to_string();
+            format!("----- ERROR\n{}", text.replace(&format!("{dir}/"), "").replace(&dir, "."))
         }
     }
 }
