@@ -139,27 +139,19 @@ fn ground_request(engine: &mut Engine, req: &Request, is_evidence: bool) -> Resu
     let mut targets = Vec::new();
     for (key, node) in answers {
         if !engine.keys.is_ground(key) {
-            let mut heap = heap::Heap::default();
-            let root = engine.keys.decode(key, &mut heap);
-            let shown = crate::ir::pretty::TermPrinter { cells: &heap.cells, interner: &engine.prog.interner }.to_string(root);
+            let shown = engine.keys.show(key, &engine.prog.interner);
             return Err(Halt::Error(Box::new(
                 Diagnostic::new(ErrorClass::NonGroundQuery, "tablog::ground::non_ground_query", format!("the query or evidence `{shown}` has a non-ground answer"))
                     .at(req.span, "here")
                     .help("query ground atoms, or make sure every answer binds all variables"),
             )));
         }
-        let name = name_of(engine, key);
+        let name = engine.keys.show(key, &engine.prog.interner);
         targets.push(Target { name, lit: Some(Lit::pos(node)), span: req.span });
     }
     if targets.is_empty() && (ground_request || is_evidence) {
-        let name = name_of(engine, request_key);
+        let name = engine.keys.show(request_key, &engine.prog.interner);
         targets.push(Target { name, lit: None, span: req.span });
     }
     Ok((targets, value))
-}
-
-fn name_of(engine: &Engine, key: KeyId) -> String {
-    let mut heap = heap::Heap::default();
-    let root = engine.keys.decode(key, &mut heap);
-    crate::ir::pretty::TermPrinter { cells: &heap.cells, interner: &engine.prog.interner }.to_string(root)
 }

@@ -101,14 +101,15 @@ fn lower_directive(program: &mut Program, goal: &Term, span: Span, errors: &mut 
     }
 }
 
+/// The items of `a, b, c` or of a list `[a, b, c]`.
 fn conjuncts(t: &Term) -> Vec<&Term> {
     match t.callable() {
-        Some(("," | ".", [a, b])) if !matches!(b.kind, TermKind::Atom(ref n) if n == "[]") || t.is_functor(",", 2) => {
+        Some(("," | ".", [a, b])) => {
             let mut v = conjuncts(a);
             v.extend(conjuncts(b));
             v
         }
-        Some((".", [a, _])) => conjuncts(a),
+        Some(("[]", [])) => Vec::new(),
         _ => vec![t],
     }
 }

@@ -303,7 +303,7 @@ impl<'p> Engine<'p> {
                 .iter()
                 .map(|&t| {
                     let key = self.tables[t as usize].key;
-                    self.gp_name(key)
+                    self.keys.show(key, &self.prog.interner)
                 })
                 .collect();
             involved.dedup();
@@ -344,12 +344,6 @@ impl<'p> Engine<'p> {
             }
         };
         self.with_lit(Lit::neg(node), k)
-    }
-
-    fn gp_name(&self, key: KeyId) -> String {
-        let mut heap = Heap::default();
-        let root = self.keys.decode(key, &mut heap);
-        TermPrinter { cells: &heap.cells, interner: &self.prog.interner }.to_string(root)
     }
 
     fn new_node(&mut self, kind: NodeKind) -> Result<NodeId, Halt> {

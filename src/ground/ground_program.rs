@@ -5,8 +5,7 @@
 //! or decision. Cycles between atoms are allowed (positive recursion); negation only points
 //! to nodes that do not depend on the negating atom (stratification is checked by the grounder).
 
-use super::heap::{Heap, KeyId, KeyStore};
-use crate::ir::pretty::TermPrinter;
+use super::heap::{KeyId, KeyStore};
 use crate::ir::symbol::Interner;
 use crate::source::Span;
 use std::fmt::Write;
@@ -113,9 +112,7 @@ impl GroundProgram {
 
     /// Prints an encoded term as ProbLog would.
     pub fn key_name(&self, key: KeyId) -> String {
-        let mut heap = Heap::default();
-        let root = self.keys.decode(key, &mut heap);
-        TermPrinter { cells: &heap.cells, interner: &self.interner }.to_string(root)
+        self.keys.show(key, &self.interner)
     }
 
     fn lit_name(&self, l: Lit) -> String {

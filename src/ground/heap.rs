@@ -368,6 +368,13 @@ impl KeyStore {
         }
     }
 
+    /// Prints an encoded term as ProbLog would.
+    pub fn show(&self, k: KeyId, interner: &crate::ir::symbol::Interner) -> String {
+        let mut heap = Heap::default();
+        let root = self.decode(k, &mut heap);
+        crate::ir::pretty::TermPrinter { cells: &heap.cells, interner }.to_string(root)
+    }
+
     /// First-argument index key of an encoded call, if its first argument is bound.
     pub fn first_arg(&self, k: KeyId) -> Option<crate::ir::program::ArgKey> {
         use crate::ir::program::ArgKey;
