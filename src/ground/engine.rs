@@ -72,7 +72,10 @@ pub struct Engine<'p> {
     changes: u64,
     atom_node: FxHashMap<KeyId, NodeId>,
     body_ids: FxHashMap<Box<[Lit]>, u32>,
-    node_body_set: FxHashMap<NodeId, FxHashSet<u32>>,
+    /// (node, body) pairs already recorded, so rediscovered derivations are dropped cheaply.
+    node_bodies: FxHashSet<(NodeId, u32)>,
+    /// Scratch buffer for normalising a body without allocating.
+    body_scratch: Vec<Lit>,
     aux_nodes: FxHashMap<Vec<u32>, NodeId>,
     group_of: FxHashMap<KeyId, u32>,
     choice_node: FxHashMap<(u32, u32), NodeId>,
@@ -106,7 +109,8 @@ impl<'p> Engine<'p> {
             changes: 0,
             atom_node: FxHashMap::default(),
             body_ids: FxHashMap::default(),
-            node_body_set: FxHashMap::default(),
+            node_bodies: FxHashSet::default(),
+            body_scratch: Vec::new(),
             aux_nodes: FxHashMap::default(),
             group_of: FxHashMap::default(),
             choice_node: FxHashMap::default(),
@@ -330,7 +334,10 @@ impl<'p> Engine<'p> {
             let l = bodies[0][0];
             return self.with_lit(l.negate(), k);
         } else {
-            let mut ids: Vec<u32> = bodies.into_iter().map(|b| self.intern_body(b)).collect();
+            let mut ids: Vec<u32> = bodies
+                .into_iter()
+                .filter_map(|mut b| Self::normalise(&mut b).then(|| self.intern_body(&b)))
+                .collect();
             ids.sort_unstable();
             ids.dedup();
             match self.aux_nodes.get(&ids) {
@@ -359,22 +366,20 @@ impl<'p> Engine<'p> {
         Ok(id)
     }
 
-    /// Sorted, duplicate-free; `None` if it contains a literal and its negation.
-    fn normalise(mut lits: Vec<Lit>) -> Option<Vec<Lit>> {
+    /// Sorts and deduplicates `lits` in place; false if it holds a literal and its negation.
+    fn normalise(lits: &mut Vec<Lit>) -> bool {
         lits.sort_unstable();
         lits.dedup();
-        if lits.windows(2).any(|w| w[0].node() == w[1].node()) {
-            return None;
-        }
-        Some(lits)
+        !lits.windows(2).any(|w| w[0].node() == w[1].node())
     }
 
-    fn intern_body(&mut self, lits: Vec<Lit>) -> u32 {
-        if let Some(&b) = self.body_ids.get(lits.as_slice()) {
+    /// The id of a normalised body; allocates only for a body not seen before.
+    fn intern_body(&mut self, lits: &[Lit]) -> u32 {
+        if let Some(&b) = self.body_ids.get(lits) {
             return b;
         }
         let id = self.gp.bodies.len() as u32;
-        let boxed: Box<[Lit]> = lits.into_boxed_slice();
+        let boxed: Box<[Lit]> = lits.into();
         self.gp.bodies.push(boxed.clone());
         self.body_ids.insert(boxed, id);
         id
@@ -390,14 +395,18 @@ impl<'p> Engine<'p> {
         Ok(n)
     }
 
-    fn add_body(&mut self, node: NodeId, lits: Vec<Lit>) {
-        let Some(lits) = Self::normalise(lits) else { return };
+    fn add_body(&mut self, node: NodeId, lits: &[Lit]) {
         if self.gp.nodes[node.0 as usize].certain {
             return;
         }
-        let b = self.intern_body(lits);
-        let set = self.node_body_set.entry(node).or_default();
-        if set.insert(b) {
+        let mut scratch = std::mem::take(&mut self.body_scratch);
+        scratch.clear();
+        scratch.extend_from_slice(lits);
+        let consistent = Self::normalise(&mut scratch);
+        let b = consistent.then(|| self.intern_body(&scratch));
+        self.body_scratch = scratch;
+        let Some(b) = b else { return };
+        if self.node_bodies.insert((node, b)) {
             let n = &mut self.gp.nodes[node.0 as usize];
             if self.gp.bodies[b as usize].is_empty() {
                 n.certain = true;
@@ -541,13 +550,15 @@ impl<'p> Engine<'p> {
             return Ok(());
         }
         // Leader of an SCC that consumed incomplete answers: iterate to the fixpoint.
+        // Members run deepest first: a table pushed later was called (directly or not) by the
+        // ones below it, so its new answers reach its callers within the same pass. Tables
+        // created during a pass run once when created and join the next pass.
         loop {
             let before = self.changes;
-            let mut i = dfn as usize;
-            while i < self.scc_stack.len() {
+            let top = self.scc_stack.len();
+            for i in (dfn as usize..top).rev() {
                 let m = self.scc_stack[i];
                 self.run_clauses(m)?;
-                i += 1;
             }
             if self.changes == before {
                 return Ok(());
@@ -596,8 +607,9 @@ impl<'p> Engine<'p> {
     fn add_answer(&mut self, t: u32, goal: TermRef, lit_base: usize) -> Res {
         let ans = self.keys.encode(&self.heap, goal);
         let node = self.atom_node(ans)?;
-        let lits = self.lits[lit_base..].to_vec();
-        self.add_body(node, lits);
+        let lits = std::mem::take(&mut self.lits);
+        self.add_body(node, &lits[lit_base..]);
+        self.lits = lits;
         let table = &mut self.tables[t as usize];
         if table.answer_set.insert(ans) {
             table.answers.push((ans, node));
@@ -721,7 +733,7 @@ impl<'p> Engine<'p> {
             self.all_solutions(goal, &mut |e, lits| {
                 let key = e.keys.encode(&e.heap, goal);
                 let node = e.atom_node(key)?;
-                e.add_body(node, lits.to_vec());
+                e.add_body(node, lits);
                 out.push((key, node));
                 Ok(())
             })?;
