@@ -277,3 +277,40 @@ impl TermPrinter<'_> {
         out.push(']');
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{format_float, format_g, problog_round, write_atom};
+
+    #[test]
+    fn floats_print_like_python_repr() {
+        assert_eq!(format_float(2.0), "2.0");
+        assert_eq!(format_float(1e10), "10000000000.0");
+        assert_eq!(format_float(1e20), "1e+20");
+        assert_eq!(format_float(1e-5), "1e-05");
+        assert_eq!(format_float(std::f64::consts::PI), "3.141592653589793");
+        assert_eq!(format_float(problog_round(2.0 / 3.0)), "0.666666666666667");
+    }
+
+    #[test]
+    fn probabilities_print_like_percent_8g() {
+        assert_eq!(format_g(0.7000000000000001, 8), "0.7");
+        assert_eq!(format_g(1.0, 8), "1");
+        assert_eq!(format_g(0.09090909090909091, 8), "0.090909091");
+        assert_eq!(format_g(1.5e-9, 8), "1.5e-09");
+    }
+
+    #[test]
+    fn atoms_are_quoted_only_when_needed() {
+        let show = |a: &str| {
+            let mut s = String::new();
+            write_atom(&mut s, a);
+            s
+        };
+        assert_eq!(show("foo_Bar1"), "foo_Bar1");
+        assert_eq!(show("=.."), "=..");
+        assert_eq!(show("[]"), "[]");
+        assert_eq!(show("A b"), "'A b'");
+        assert_eq!(show("it's"), "'it\\'s'");
+    }
+}

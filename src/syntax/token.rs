@@ -33,9 +33,10 @@ enum Raw {
     #[regex(r"[0-9]+[eE][+-]?[0-9]+")]
     #[regex(r"\.[0-9]+([eE][+-]?[0-9]+)?")]
     Float,
-    #[regex(r"'([^'\\]|\\.|'')*'")]
+    // A raw newline may not occur inside quotes (write `\n`, or `\` before the line break).
+    #[regex(r"'([^'\\\n]|\\(.|\n)|'')*'")]
     Quoted,
-    #[regex(r#""([^"\\]|\\.|"")*""#)]
+    #[regex(r#""([^"\\\n]|\\(.|\n)|"")*""#)]
     DoubleQuoted,
     #[regex(r"[+\-*/\\^<>=~:.?@#&$]+")]
     Symbol,
@@ -360,4 +361,35 @@ fn bad_escape(file: FileId, at: usize, errors: &mut Vec<Diagnostic>) {
             .at(Span::new(file, at, at + 2), "not a valid escape")
             .help("valid escapes: \\n \\t \\\\ \\' \\\" \\xHEX\\"),
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{tokenize, Tok};
+    use crate::source::FileId;
+
+    fn toks(text: &str) -> Vec<Tok> {
+        let (t, errors) = tokenize(FileId(0), text);
+        assert!(errors.is_empty(), "{errors:?}");
+        t.into_iter().map(|(_, t, _)| t).collect()
+    }
+
+    #[test]
+    fn context_rules() {
+        assert_eq!(toks("f(a)."), vec![Tok::Functor("f".into()), Tok::Name("a".into()), Tok::RParen, Tok::End]);
+        assert_eq!(toks("X is -1"), vec![Tok::Var("X".into()), Tok::Op("is"), Tok::Int(-1)]);
+        assert_eq!(toks("a -1"), vec![Tok::Name("a".into()), Tok::Op("-"), Tok::Int(1)]);
+        assert_eq!(toks("X=(a)")[1], Tok::Op("="));
+        assert_eq!(toks("?::d")[..2], [Tok::Name("?".into()), Tok::Op("::")]);
+        assert_eq!(toks("a ← b ≠ c")[1], Tok::Op(":-"));
+        assert_eq!(toks("0x1F 0'a .5 1.5e3"), vec![Tok::Int(31), Tok::Int(97), Tok::Float(0.5), Tok::Float(1500.0)]);
+        assert_eq!(toks("'a\\nb' \"s\""), vec![Tok::Name("a\nb".into()), Tok::Str("s".into())]);
+    }
+
+    #[test]
+    fn lexical_errors_are_reported_not_fatal() {
+        let (tokens, errors) = tokenize(FileId(0), "a('unterminated).\nb.");
+        assert!(!errors.is_empty());
+        assert!(tokens.iter().any(|(_, t, _)| *t == Tok::Name("b".into())));
+    }
 }
