@@ -129,13 +129,10 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
             }
         }
         drop(tx);
-        let mut last = Err(budget_error());
         for result in rx.iter() {
             match result {
                 Ok(c) => {
                     cancel.store(true, Ordering::Relaxed);
-                    let mut c = c;
-                    c.bdd.cancel = None;
                     // The cancel flag lives only for this call; the circuit no longer needs it.
                     return Ok(Circuit {
                         bdd: c.bdd.detach(),
@@ -150,10 +147,10 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
                     cancel.store(true, Ordering::Relaxed);
                     return Err(d);
                 }
-                Err(CompileError::Budget) => last = Err(budget_error()),
+                Err(CompileError::Budget) => {}
             }
         }
-        last
+        Err(budget_error())
     })
 }
 
@@ -166,14 +163,6 @@ impl From<bdd::OutOfNodes> for CompileError {
     fn from(_: bdd::OutOfNodes) -> Self {
         CompileError::Budget
     }
-}
-
-/// Compiles with one variable order and node budget.
-pub fn compile_with_order(gp: &GroundProgram, order: Order, max_nodes: usize) -> Result<Circuit<'static>, Vec<Diagnostic>> {
-    compile_with(gp, order, max_nodes, None).map_err(|e| match e {
-        CompileError::Budget => budget_error(),
-        CompileError::Fatal(d) => d,
-    })
 }
 
 fn compile_with<'c>(gp: &GroundProgram, order: Order, max_nodes: usize, cancel: Option<&'c AtomicBool>) -> Result<Circuit<'c>, CompileError> {
@@ -226,6 +215,13 @@ fn compile_with<'c>(gp: &GroundProgram, order: Order, max_nodes: usize, cancel: 
     Ok(Circuit { bdd, vars, evidence, queries, query_vars, node_bdd })
 }
 
+/// The materialised heads of a choice group, in head order (their levels are consecutive).
+fn sorted_members(gp: &GroundProgram, group: u32) -> Vec<(u32, NodeId)> {
+    let mut members = gp.groups[group as usize].members.clone();
+    members.sort();
+    members
+}
+
 /// Choice nodes in first-reached order of a breadth-first walk over the ground program's
 /// undirected node–literal graph, from the evidence and queries.
 fn bfs_order(gp: &GroundProgram) -> Vec<NodeId> {
@@ -252,9 +248,7 @@ fn bfs_order(gp: &GroundProgram) -> Vec<NodeId> {
         while let Some(v) = queue.pop_front() {
             if let NodeKind::Choice { group, .. } = gp.node(v).kind {
                 if !std::mem::replace(&mut group_done[group as usize], true) {
-                    let mut members = gp.groups[group as usize].members.clone();
-                    members.sort();
-                    order.extend(members.iter().map(|&(_, m)| m));
+                    order.extend(sorted_members(gp, group).into_iter().map(|(_, m)| m));
                 }
             }
             for &w in &adj[v.0 as usize] {
@@ -291,9 +285,7 @@ fn variable_order(gp: &GroundProgram) -> Vec<NodeId> {
             let node = gp.node(n);
             if let NodeKind::Choice { group, .. } = node.kind {
                 if !std::mem::replace(&mut group_done[group as usize], true) {
-                    let mut members = gp.groups[group as usize].members.clone();
-                    members.sort();
-                    order.extend(members.iter().map(|&(_, m)| m));
+                    order.extend(sorted_members(gp, group).into_iter().map(|(_, m)| m));
                 }
                 stack.pop();
                 continue;
@@ -339,8 +331,7 @@ fn build_choices(
             continue;
         }
         let g = &gp.groups[group as usize];
-        let mut members = g.members.clone();
-        members.sort();
+        let members = sorted_members(gp, group);
         let mut remaining = 1.0;
         let mut none_before = TRUE;
         for &(index, m) in &members {
