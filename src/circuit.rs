@@ -30,11 +30,15 @@ use std::sync::atomic::{AtomicBool, Ordering};
 #[derive(Clone, Debug)]
 pub struct CompileOptions {
     pub max_nodes: usize,
+    /// Choice groups whose variables take the first levels, in this order (DTProbLog puts the
+    /// decisions first so that maximising over them can happen above all summing; MAP puts
+    /// the MAP variables first). Empty: the order is chosen for size alone.
+    pub front_groups: Vec<u32>,
 }
 
 impl Default for CompileOptions {
     fn default() -> Self {
-        CompileOptions { max_nodes: 60_000_000 }
+        CompileOptions { max_nodes: 60_000_000, front_groups: Vec::new() }
     }
 }
 
@@ -62,13 +66,20 @@ pub struct Circuit<'c> {
     /// `Some((level, positive))` when a query is just a variable or its negation: its marginal
     /// then comes from the downward pass over the evidence, with no per-query conjunction.
     pub query_vars: Vec<Option<(u32, bool)>>,
+    /// One root per utility: `literal ∧ evidence` (same order as the ground program's).
+    pub utilities: Vec<BddRef>,
+    /// One root per strategy constraint: the worlds that violate it, `¬constraint ∧ evidence`
+    /// for `ensure_true`, `constraint ∧ evidence` for `ensure_false`.
+    pub violations: Vec<BddRef>,
     /// BDD of every compiled ground node (FALSE for nodes not compiled).
     pub node_bdd: Vec<BddRef>,
+    /// Number of leading levels taken by `CompileOptions::front_groups`.
+    pub front_levels: u32,
 }
 
 impl Circuit<'_> {
     pub fn roots(&self) -> Vec<BddRef> {
-        std::iter::once(self.evidence).chain(self.queries.iter().copied()).collect()
+        std::iter::once(self.evidence).chain(self.queries.iter().copied()).chain(self.utilities.iter().copied()).chain(self.violations.iter().copied()).collect()
     }
 
     /// The `--dump circuit` printer.
@@ -121,11 +132,11 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
             let (worker_tx, inline_tx) = (tx.clone(), tx.clone());
             let cancel = &cancel;
             let spawned = std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, move || {
-                let _ = worker_tx.send(compile_with(gp, order, options.max_nodes, Some(cancel)));
+                let _ = worker_tx.send(compile_with(gp, order, options, Some(cancel)));
             });
             if spawned.is_err() {
                 // No thread to be had: compile this order here instead.
-                let _ = inline_tx.send(compile_with(gp, order, options.max_nodes, Some(cancel)));
+                let _ = inline_tx.send(compile_with(gp, order, options, Some(cancel)));
             }
         }
         drop(tx);
@@ -140,7 +151,10 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
                         evidence: c.evidence,
                         queries: c.queries,
                         query_vars: c.query_vars,
+                        utilities: c.utilities,
+                        violations: c.violations,
                         node_bdd: c.node_bdd,
+                        front_levels: c.front_levels,
                     });
                 }
                 Err(CompileError::Fatal(d)) => {
@@ -165,12 +179,13 @@ impl From<bdd::OutOfNodes> for CompileError {
     }
 }
 
-fn compile_with<'c>(gp: &GroundProgram, order: Order, max_nodes: usize, cancel: Option<&'c AtomicBool>) -> Result<Circuit<'c>, CompileError> {
+fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, cancel: Option<&'c AtomicBool>) -> Result<Circuit<'c>, CompileError> {
     let order = match order {
         Order::Breadth => bfs_order(gp),
         Order::Depth => variable_order(gp),
     };
-    let mut bdd = Bdd::new(max_nodes);
+    let (order, front_levels) = front_first(gp, order, &options.front_groups);
+    let mut bdd = Bdd::new(options.max_nodes);
     bdd.cancel = cancel;
     let mut node_bdd = vec![FALSE; gp.nodes.len()];
     let mut vars = Vec::new();
@@ -212,7 +227,46 @@ fn compile_with<'c>(gp: &GroundProgram, order: Order, max_nodes: usize, cancel: 
         query_vars.push(single);
         queries.push(if single.is_some() { f } else { bdd.and(f, evidence)? });
     }
-    Ok(Circuit { bdd, vars, evidence, queries, query_vars, node_bdd })
+    let mut utilities = Vec::with_capacity(gp.utilities.len());
+    for u in &gp.utilities {
+        let f = match u.target.lit {
+            Some(l) => lit(&mut bdd, &node_bdd, l)?,
+            None => FALSE,
+        };
+        let f = if u.positive { f } else { bdd.not(f)? };
+        utilities.push(bdd.and(f, evidence)?);
+    }
+    let mut violations = Vec::with_capacity(gp.constraints.len());
+    for (c, required) in &gp.constraints {
+        let f = match c.lit {
+            Some(l) => lit(&mut bdd, &node_bdd, l)?,
+            None => FALSE,
+        };
+        let bad = if *required { bdd.not(f)? } else { f };
+        violations.push(bdd.and(bad, evidence)?);
+    }
+    Ok(Circuit { bdd, vars, evidence, queries, query_vars, utilities, violations, node_bdd, front_levels })
+}
+
+/// Moves the members of `front` (in that order) before every other choice node.
+fn front_first(gp: &GroundProgram, order: Vec<NodeId>, front: &[u32]) -> (Vec<NodeId>, u32) {
+    if front.is_empty() {
+        return (order, 0);
+    }
+    let mut in_front = vec![false; gp.groups.len()];
+    let mut out = Vec::with_capacity(order.len());
+    let relevant: rustc_hash::FxHashSet<NodeId> = order.iter().copied().collect();
+    for &g in front {
+        if !std::mem::replace(&mut in_front[g as usize], true) {
+            out.extend(sorted_members(gp, g).into_iter().map(|(_, m)| m).filter(|m| relevant.contains(m)));
+        }
+    }
+    let levels = out.len() as u32;
+    out.extend(order.into_iter().filter(|&n| match gp.node(n).kind {
+        NodeKind::Choice { group, .. } => !in_front[group as usize],
+        _ => true,
+    }));
+    (out, levels)
 }
 
 /// The materialised heads of a choice group, in head order (their levels are consecutive).
@@ -238,7 +292,7 @@ fn bfs_order(gp: &GroundProgram) -> Vec<NodeId> {
     let mut order = Vec::new();
     let mut seen = vec![false; n];
     let mut group_done = vec![false; gp.groups.len()];
-    let roots: Vec<NodeId> = gp.evidence.iter().map(|(t, _)| t).chain(gp.queries.iter()).filter_map(|t| t.lit.map(Lit::node)).collect();
+    let roots: Vec<NodeId> = gp.targets().filter_map(|t| t.lit.map(Lit::node)).collect();
     let mut queue = std::collections::VecDeque::new();
     for r in roots {
         if std::mem::replace(&mut seen[r.0 as usize], true) {
@@ -268,13 +322,7 @@ fn variable_order(gp: &GroundProgram) -> Vec<NodeId> {
     let mut group_done = vec![false; gp.groups.len()];
     // Evidence first: it is conjoined into every root, so its variables come first and each
     // query's own variables follow the part of the evidence they interact with.
-    let roots: Vec<NodeId> = gp
-        .evidence
-        .iter()
-        .map(|(t, _)| t)
-        .chain(gp.queries.iter())
-        .filter_map(|t| t.lit.map(Lit::node))
-        .collect();
+    let roots: Vec<NodeId> = gp.targets().filter_map(|t| t.lit.map(Lit::node)).collect();
     // Iterative DFS visiting body literals in order.
     for root in roots {
         let mut stack: Vec<(NodeId, usize, usize)> = vec![(root, 0, 0)];
@@ -332,6 +380,16 @@ fn build_choices(
         }
         let g = &gp.groups[group as usize];
         let members = sorted_members(gp, group);
+        if g.kind == GroupKind::Decision {
+            // Each head of a decision is its own variable; DTProbLog constrains a decision AD
+            // to exactly one head on the strategy side, not in the circuit.
+            for &(_, m) in &members {
+                let level = level_of[m.0 as usize];
+                vars[level as usize].weight = f64::NAN;
+                node_bdd[m.0 as usize] = bdd.var(level)?;
+            }
+            continue;
+        }
         let mut remaining = 1.0;
         let mut none_before = TRUE;
         for &(index, m) in &members {

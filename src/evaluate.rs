@@ -75,8 +75,9 @@ pub fn variable_marginals<S: Semiring>(circuit: &Circuit, s: &S, root: u32, leve
     out
 }
 
-/// Values of every node reachable from `roots`, and which those are.
-fn upward<S: Semiring>(circuit: &Circuit, s: &S, roots: &[u32]) -> (Vec<S::Value>, Vec<bool>) {
+/// Values of every node reachable from `roots` (the weighted count of the function each
+/// node represents, over the levels below it), and which nodes those are.
+pub fn upward<S: Semiring>(circuit: &Circuit, s: &S, roots: &[u32]) -> (Vec<S::Value>, Vec<bool>) {
     let bdd = &circuit.bdd;
     let seen = bdd.reachable(roots);
     let mut value = vec![s.zero(); bdd.nodes.len()];
@@ -123,7 +124,7 @@ fn joint_values<S: Semiring>(circuit: &Circuit, s: &S, negate: impl Fn(S::Value,
 
 /// Conditional probability of every query given the evidence.
 pub fn probabilities(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, Vec<Diagnostic>> {
-    check_weights(gp, circuit)?;
+    check_weights(gp, circuit, false)?;
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
     let values = joint_values(circuit, &Probability { weights: &weights }, |z, m| z - m);
     if values[0] > 1e-250 {
@@ -151,7 +152,9 @@ pub fn probabilities(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, 
     Ok(logs[1..].iter().map(|&v| (v - z).exp().clamp(0.0, 1.0)).collect())
 }
 
-fn check_weights(gp: &GroundProgram, circuit: &Circuit) -> Result<(), Vec<Diagnostic>> {
+/// Errors for a variable without a weight that the roots use: a learnable parameter without a
+/// start value, or (unless `decisions_allowed`, as in DTProbLog) a decision.
+pub fn check_weights(gp: &GroundProgram, circuit: &Circuit, decisions_allowed: bool) -> Result<(), Vec<Diagnostic>> {
     let roots = circuit.roots();
     let seen = circuit.bdd.reachable(&roots);
     let mut used = vec![false; circuit.vars.len()];
@@ -161,8 +164,11 @@ fn check_weights(gp: &GroundProgram, circuit: &Circuit) -> Result<(), Vec<Diagno
         }
     }
     for (level, v) in circuit.vars.iter().enumerate() {
+        let g = &gp.groups[v.group as usize];
+        if decisions_allowed && g.kind == GroupKind::Decision {
+            continue;
+        }
         if used[level] && v.weight.is_nan() {
-            let g = &gp.groups[v.group as usize];
             let (message, help) = match g.kind {
                 GroupKind::Decision => (
                     format!("`{}` is a decision: probabilistic inference needs a strategy", gp.node_name(v.node)),

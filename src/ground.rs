@@ -1,7 +1,8 @@
 //! Grounding: [`Program`] → the relevant [`GroundProgram`] for its queries and evidence.
 //!
 //! Queries and evidence are themselves found by solving `query(Q)`, `evidence(E)` and
-//! `evidence(E, V)` (so rules like `query(smokes(X)) :- person(X).` work); each one is then
+//! `evidence(E, V)` (so rules like `query(smokes(X)) :- person(X).` work) — for DTProbLog,
+//! `utility(L, R)` and the `ensure_true` / `ensure_false` constraints; each one is then
 //! called through the tabled engine, whose tables record the ground program as they fill.
 
 pub mod arith;
@@ -14,13 +15,25 @@ use crate::ir::program::Program;
 use crate::ir::symbol::sym;
 use crate::ir::term::{Cell, PredKey};
 use engine::{Budget, Engine, Halt};
-use ground_program::{GroundProgram, Lit, Target};
+use ground_program::{GroundProgram, Lit, Target, Utility};
+use heap::TermRef;
 use heap::KeyId;
 use std::sync::atomic::AtomicBool;
 
 #[derive(Clone, Debug, Default)]
 pub struct GroundOptions {
     pub budget: Budget,
+    pub task: GroundTask,
+}
+
+/// Which targets the ground program is built for (evidence is always included).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum GroundTask {
+    /// `query/1` atoms: marginal inference, MAP.
+    #[default]
+    Marginals,
+    /// `utility/2` literals and the `ensure_true` / `ensure_false` constraints: DTProbLog.
+    Decisions,
 }
 
 /// Grounds the program for its queries and evidence.
@@ -28,7 +41,7 @@ pub fn ground(program: &Program, options: &GroundOptions, interrupt: Option<&Ato
     let mut engine = Engine::new(program);
     engine.budget = options.budget.clone();
     engine.interrupt = interrupt;
-    match ground_all(&mut engine) {
+    match ground_all(&mut engine, options.task) {
         Ok(()) => {
             let mut gp = std::mem::take(&mut engine.gp);
             gp.keys = std::mem::take(&mut engine.keys);
@@ -40,15 +53,22 @@ pub fn ground(program: &Program, options: &GroundOptions, interrupt: Option<&Ato
     }
 }
 
-/// A query or evidence request found in the program: the requested term and where it was asked.
-struct Request {
+/// A query, evidence or utility request found in the program: the requested term, its value
+/// (the observed truth value, or the reward) and where it was asked.
+struct Request<V> {
     term: KeyId,
-    value: Option<bool>,
+    value: V,
     span: crate::source::Span,
 }
 
-fn collect(engine: &mut Engine, name: crate::ir::symbol::Sym, arity: u32) -> Result<Vec<Request>, Halt> {
-    let pred = PredKey { name, arity };
+/// Solves every clause of `pred` and turns each solution's head into a request with `value`.
+/// With `deterministic`, a solution that depends on probabilistic facts is an error.
+fn collect<V>(
+    engine: &mut Engine,
+    pred: PredKey,
+    deterministic: bool,
+    value: &mut dyn FnMut(&mut Engine, TermRef, crate::source::Span) -> Result<V, Halt>,
+) -> Result<Vec<Request<V>>, Halt> {
     let mut out = Vec::new();
     let prog = engine.prog;
     for &cid in prog.clauses_of(pred) {
@@ -59,34 +79,19 @@ fn collect(engine: &mut Engine, name: crate::ir::symbol::Sym, arity: u32) -> Res
         let head = base + clause.head;
         let body = clause.body.map(|b| base + b);
         let true_goal = engine.heap.push(Cell::Atom(sym::TRUE));
-        let mut found: Vec<(KeyId, Option<bool>)> = Vec::new();
+        let mut found: Vec<(KeyId, V)> = Vec::new();
         let span = clause.span;
         engine.all_solutions(body.unwrap_or(true_goal), &mut |e, lits| {
-            if !lits.is_empty() {
+            if deterministic && !lits.is_empty() {
                 return Err(Halt::Error(Box::new(
                     Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::ground::probabilistic_query", "the body of a query/evidence rule depends on probabilistic facts")
                         .at(span, "here")
                         .help("query and evidence rules must be deterministic"),
                 )));
             }
-            let term = e.keys.encode(&e.heap, head + 1);
-            let value = if arity == 2 {
-                let v = e.heap.deref(head + 2);
-                match e.heap.cell(v) {
-                    Cell::Atom(sym::TRUE) => Some(true),
-                    Cell::Atom(sym::FALSE) | Cell::Atom(sym::FAIL) => Some(false),
-                    _ => {
-                        let shown = e.show(v);
-                        return Err(Halt::Error(Box::new(
-                            Diagnostic::new(ErrorClass::InvalidValue, "tablog::ground::evidence_value", format!("evidence value `{shown}` is not `true` or `false`"))
-                                .at(span, "here"),
-                        )));
-                    }
-                }
-            } else {
-                None
-            };
-            found.push((term, value));
+            let term = if pred.arity == 0 { e.keys.encode(&e.heap, head) } else { e.keys.encode(&e.heap, head + 1) };
+            let v = value(e, head, span)?;
+            found.push((term, v));
             Ok(())
         })?;
         engine.heap.undo(m);
@@ -95,29 +100,96 @@ fn collect(engine: &mut Engine, name: crate::ir::symbol::Sym, arity: u32) -> Res
     Ok(out)
 }
 
-fn ground_all(engine: &mut Engine) -> Result<(), Halt> {
-    let mut evidence = collect(engine, sym::EVIDENCE, 1)?;
-    evidence.extend(collect(engine, sym::EVIDENCE, 2)?);
-    let queries = collect(engine, sym::QUERY, 1)?;
+/// The truth value of `evidence(A, V)` (true for `evidence(A)`).
+fn evidence_value(e: &mut Engine, head: TermRef, span: crate::source::Span, arity: u32) -> Result<bool, Halt> {
+    if arity == 1 {
+        return Ok(true);
+    }
+    let v = e.heap.deref(head + 2);
+    match e.heap.cell(v) {
+        Cell::Atom(sym::TRUE) => Ok(true),
+        Cell::Atom(sym::FALSE) | Cell::Atom(sym::FAIL) => Ok(false),
+        _ => {
+            let shown = e.show(v);
+            Err(Halt::Error(Box::new(
+                Diagnostic::new(ErrorClass::InvalidValue, "tablog::ground::evidence_value", format!("evidence value `{shown}` is not `true` or `false`"))
+                    .at(span, "here"),
+            )))
+        }
+    }
+}
+
+/// The reward of `utility(L, R)`: a number or an arithmetic expression.
+fn reward(e: &mut Engine, head: TermRef, span: crate::source::Span) -> Result<f64, Halt> {
+    let r = head + 2;
+    match arith::eval(e, r) {
+        Ok(v) => Ok(v.as_f64()),
+        Err(_) => {
+            let shown = e.show(r);
+            Err(Halt::Error(Box::new(
+                Diagnostic::new(ErrorClass::InvalidValue, "tablog::ground::utility_value", format!("the utility `{shown}` is not a number"))
+                    .at(span, "in this utility")
+                    .help("write `utility(Literal, Number)`, or compute the number in the body with is/2"),
+            )))
+        }
+    }
+}
+
+fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
+    let pred = |name, arity| PredKey { name, arity };
+    let mut evidence = collect(engine, pred(sym::EVIDENCE, 1), true, &mut |e, h, s| evidence_value(e, h, s, 1))?;
+    evidence.extend(collect(engine, pred(sym::EVIDENCE, 2), true, &mut |e, h, s| evidence_value(e, h, s, 2))?);
     for req in evidence {
-        let (targets, value) = ground_request(engine, &req, true)?;
+        let (targets, value) = ground_request(engine, req.term, req.span, req.value, true)?;
         for t in targets {
             engine.gp.evidence.push((t, value));
         }
     }
-    for req in queries {
-        let (targets, _) = ground_request(engine, &req, false)?;
-        engine.gp.queries.extend(targets);
+    match task {
+        GroundTask::Marginals => {
+            for req in collect(engine, pred(sym::QUERY, 1), true, &mut |_, _, _| Ok(()))? {
+                let (targets, _) = ground_request(engine, req.term, req.span, true, false)?;
+                engine.gp.queries.extend(targets);
+            }
+        }
+        GroundTask::Decisions => {
+            let utility = engine.prog.interner.lookup("utility");
+            let utilities = match utility {
+                Some(u) => collect(engine, pred(u, 2), false, &mut reward)?,
+                None => Vec::new(),
+            };
+            for req in utilities {
+                let (targets, positive) = ground_request(engine, req.term, req.span, true, false)?;
+                for target in targets {
+                    engine.gp.utilities.push(Utility { target, positive, reward: req.value });
+                }
+            }
+            for (name, required) in [("ensure_true", true), ("ensure_false", false)] {
+                let Some(s) = engine.prog.interner.lookup(name) else { continue };
+                if !engine.prog.is_defined(pred(s, 0)) {
+                    continue;
+                }
+                let m = engine.heap.mark();
+                let atom = engine.heap.push(Cell::Atom(s));
+                let term = engine.keys.encode(&engine.heap, atom);
+                engine.heap.undo(m);
+                let span = engine.prog.clauses[engine.prog.clauses_of(pred(s, 0))[0] as usize].span;
+                let (targets, _) = ground_request(engine, term, span, true, true)?;
+                engine.gp.constraints.extend(targets.into_iter().map(|t| (t, required)));
+            }
+        }
     }
     Ok(())
 }
 
-fn ground_request(engine: &mut Engine, req: &Request, is_evidence: bool) -> Result<(Vec<Target>, bool), Halt> {
-    engine.goal_span = req.span;
+/// Grounds one requested term; `\\+ A` requests `A` with the opposite value. Returns one target
+/// per answer (one without a literal when a ground request or evidence has no derivation).
+fn ground_request(engine: &mut Engine, term: KeyId, span: crate::source::Span, value: bool, always_report: bool) -> Result<(Vec<Target>, bool), Halt> {
+    engine.goal_span = span;
     engine.clause_stack.clear();
     let m = engine.heap.mark();
-    let mut goal = engine.keys.decode(req.term, &mut engine.heap);
-    let mut value = req.value.unwrap_or(true);
+    let mut goal = engine.keys.decode(term, &mut engine.heap);
+    let mut value = value;
     // evidence(\+ A) means A is false.
     if let Cell::Functor(f, 1) = engine.heap.cell(engine.heap.deref(goal)) {
         if f == sym::NOT_PROVABLE || f == sym::NOT {
@@ -129,7 +201,7 @@ fn ground_request(engine: &mut Engine, req: &Request, is_evidence: bool) -> Resu
         engine.heap.undo(m);
         return Err(Halt::Error(Box::new(
             Diagnostic::new(ErrorClass::NonGroundQuery, "tablog::ground::var_query", "a query or evidence term is an unbound variable")
-                .at(req.span, "here"),
+                .at(span, "here"),
         )));
     }
     let ground_request = engine.heap.is_ground(goal);
@@ -142,16 +214,16 @@ fn ground_request(engine: &mut Engine, req: &Request, is_evidence: bool) -> Resu
             let shown = engine.keys.show(key, &engine.prog.interner);
             return Err(Halt::Error(Box::new(
                 Diagnostic::new(ErrorClass::NonGroundQuery, "tablog::ground::non_ground_query", format!("the query or evidence `{shown}` has a non-ground answer"))
-                    .at(req.span, "here")
+                    .at(span, "here")
                     .help("query ground atoms, or make sure every answer binds all variables"),
             )));
         }
         let name = engine.keys.show(key, &engine.prog.interner);
-        targets.push(Target { name, lit: Some(Lit::pos(node)), span: req.span });
+        targets.push(Target { name, lit: Some(Lit::pos(node)), span: span });
     }
-    if targets.is_empty() && (ground_request || is_evidence) {
+    if targets.is_empty() && (ground_request || always_report) {
         let name = engine.keys.show(request_key, &engine.prog.interner);
-        targets.push(Target { name, lit: None, span: req.span });
+        targets.push(Target { name, lit: None, span: span });
     }
     Ok((targets, value))
 }

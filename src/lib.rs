@@ -2,14 +2,17 @@
 //!
 //! Pipeline (see ARCHITECTURE.md): [`syntax`] (logos + lalrpop) → [`lower`] → [`ir`] →
 //! [`ground`] (tabled resolution) → [`circuit`] (shared BDD) → [`evaluate`] (semirings).
+//! [`dt`] (DTProbLog strategies) and [`map`] (MAP) optimise over the circuit.
 //! [`session::Session`] drives it; `src/main.rs` is the CLI.
 pub mod builtins;
 pub mod circuit;
 pub mod diagnostics;
+pub mod dt;
 pub mod evaluate;
 pub mod ground;
 pub mod ir;
 pub mod lower;
+pub mod map;
 pub mod output;
 pub mod session;
 pub mod source;

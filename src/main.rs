@@ -1,5 +1,7 @@
 //! The `tablog` command line: `tablog [prob] FILE...` prints query probabilities like
 //! `problog FILE`; `--dump STAGE` prints an intermediate representation; `-v` times stages.
+//! `tablog dt FILE...` finds the DTProbLog strategy of maximum expected utility, `tablog map
+//! FILE...` the most probable assignment of the queries, printed like `problog dt` / `map`.
 //! Exit status: 0 success, 1 program error, 2 usage error.
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -8,7 +10,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use tablog::diagnostics::{self, Diagnostic};
 use tablog::ir::pretty::TermPrinter;
-use tablog::session::{RunOptions, Session};
+use tablog::dt::Strategy;
+use tablog::session::{DtSearch, MapMode, RunOptions, Session};
 
 #[derive(Parser)]
 #[command(name = "tablog", version, about = "Exact ProbLog inference: parser → grounder → arithmetic circuit")]
@@ -21,6 +24,58 @@ struct Cli {
 enum Command {
     /// Marginal probability of every query given the evidence (the default command).
     Prob(ProbArgs),
+    /// DTProbLog: the strategy (values of the `?::` decisions) of maximum expected utility.
+    Dt(DtArgs),
+    /// MAP: the most probable assignment of the query facts given the evidence.
+    Map(MapArgs),
+}
+
+#[derive(clap::Args)]
+struct CommonArgs {
+    /// ProbLog model files, loaded in order into one program.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = StrategyFormat::Text)]
+    format: StrategyFormat,
+    /// Print the time spent in each stage (to stderr).
+    #[arg(short, long)]
+    verbose: bool,
+    /// Grounding time budget in seconds.
+    #[arg(long, default_value_t = 300.0)]
+    timeout: f64,
+}
+
+#[derive(clap::Args)]
+struct DtArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Search method: `exhaustive` is exact (max-sum over the circuit, not enumeration),
+    /// `local` a greedy single-flip local search (approximate).
+    #[arg(short, long, value_enum, default_value_t = SearchArg::Exhaustive)]
+    search: SearchArg,
+}
+
+#[derive(clap::Args)]
+struct MapArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// ProbLog 2.3's `problog map`: set each query to its more probable value separately and
+    /// score the sum of those probabilities (instead of the joint MAP assignment).
+    #[arg(long)]
+    marginal: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SearchArg {
+    Exhaustive,
+    Local,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum StrategyFormat {
+    Text,
+    Json,
 }
 
 #[derive(clap::Args)]
@@ -57,7 +112,7 @@ enum Stage {
     Circuit,
 }
 
-const SUBCOMMANDS: &[&str] = &["prob", "help", "-h", "--help", "-V", "--version"];
+const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "help", "-h", "--help", "-V", "--version"];
 
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
@@ -68,6 +123,17 @@ fn main() -> ExitCode {
     // Deep recursion in user programs needs a large stack; the budget turns overflow into errors.
     let worker = std::thread::Builder::new().stack_size(1 << 30).spawn(move || match cli.command {
         Command::Prob(a) => run_prob(a),
+        Command::Dt(a) => {
+            let search = match a.search {
+                SearchArg::Exhaustive => DtSearch::Exact,
+                SearchArg::Local => DtSearch::Local,
+            };
+            run_strategy(&a.common, |s, o| s.decide(o, search, None))
+        }
+        Command::Map(a) => {
+            let mode = if a.marginal { MapMode::Marginal } else { MapMode::Joint };
+            run_strategy(&a.common, |s, o| s.map(o, mode, None))
+        }
     });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => code,
@@ -84,17 +150,65 @@ fn report(session: &Session, diags: &[Diagnostic]) -> ExitCode {
     ExitCode::from(1)
 }
 
-fn run_prob(args: ProbArgs) -> ExitCode {
+/// A session with all `files` loaded, or the exit code after reporting their errors.
+fn load(files: &[PathBuf]) -> Result<Session, ExitCode> {
     let mut session = Session::new();
     let mut errors = Vec::new();
-    for f in &args.files {
+    for f in files {
         if let Err(mut e) = session.load_file(f) {
             errors.append(&mut e);
         }
     }
-    if !errors.is_empty() {
-        return report(&session, &errors);
+    if errors.is_empty() {
+        Ok(session)
+    } else {
+        Err(report(&session, &errors))
     }
+}
+
+/// `tablog dt` and `tablog map`: load, optimise, print the strategy.
+fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Result<(Strategy, String), Vec<Diagnostic>>) -> ExitCode {
+    let mut session = match load(&args.files) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let mut options = RunOptions::default();
+    options.ground.budget.max_seconds = args.timeout;
+    let result = run(&mut session, &options);
+    if args.verbose {
+        for (stage, t) in &session.timings.stages {
+            eprintln!("% {stage}: {:.6} s", t.as_secs_f64());
+        }
+    }
+    match result {
+        Ok((strategy, output)) => {
+            eprint!("{output}");
+            if strategy.choices.is_empty() {
+                eprintln!("% warning: no decisions found");
+            }
+            if args.verbose {
+                if strategy.exact {
+                    eprintln!("% exact: score ADD of {} nodes over {} decisions (2^{} strategies)", strategy.add_nodes, strategy.choices.len(), strategy.choices.len());
+                } else {
+                    eprintln!("% approximate: {} strategies evaluated", strategy.evaluated);
+                }
+            }
+            let text = match args.format {
+                StrategyFormat::Text => tablog::output::strategy_text(&strategy),
+                StrategyFormat::Json => tablog::output::strategy_json(&strategy),
+            };
+            let _ = std::io::stdout().lock().write_all(text.as_bytes());
+            ExitCode::SUCCESS
+        }
+        Err(diags) => report(&session, &diags),
+    }
+}
+
+fn run_prob(args: ProbArgs) -> ExitCode {
+    let mut session = match load(&args.files) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
     let mut options = RunOptions::default();
     options.ground.budget.max_seconds = args.timeout;
     let stdout = std::io::stdout();

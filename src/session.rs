@@ -6,9 +6,11 @@
 
 use crate::circuit::{self, Circuit, CompileOptions};
 use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::dt::{self, Strategy};
 use crate::evaluate;
 use crate::ground::ground_program::GroundProgram;
-use crate::ground::{self, GroundOptions};
+use crate::ground::{self, GroundOptions, GroundTask};
+use crate::map;
 use crate::ir::program::Program;
 use crate::lower;
 use crate::source::{FileId, SourceMap, Span};
@@ -177,6 +179,86 @@ impl Session {
         results.dedup_by(|a, b| a.0 == b.0);
         let circuit_nodes = circuit.bdd.size(&circuit.roots());
         Ok(Answers { results, output, circuit_nodes })
+    }
+}
+
+/// How `tablog dt` searches the strategies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum DtSearch {
+    /// The exact MEU by max-sum over a decisions-first circuit (see [`crate::dt`]).
+    #[default]
+    Exact,
+    /// Greedy single-flip local search (approximate).
+    Local,
+}
+
+/// How `tablog map` assigns the query atoms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum MapMode {
+    /// The most probable joint assignment given the evidence.
+    #[default]
+    Joint,
+    /// ProbLog 2.3's `problog map`: each atom to its more probable value separately.
+    Marginal,
+}
+
+impl Session {
+    /// DTProbLog: the strategy of maximum expected utility.
+    pub fn decide(&mut self, options: &RunOptions, search: DtSearch, interrupt: Option<&AtomicBool>) -> Result<(Strategy, String), Vec<Diagnostic>> {
+        let mut options = options.clone();
+        options.ground.task = GroundTask::Decisions;
+        let (gp, output) = self.ground(&options, interrupt)?;
+        if search == DtSearch::Exact {
+            options.compile.front_groups = dt::decision_groups(&gp);
+        }
+        let circuit = self.compile(&gp, &options)?;
+        let start = Instant::now();
+        let result = match search {
+            DtSearch::Exact => dt::solve_exact(&gp, &circuit),
+            DtSearch::Local => dt::solve_local(&gp, &circuit),
+        };
+        self.timings.stages.push(("optimise", start.elapsed()));
+        Ok((result?, output))
+    }
+
+    /// The expected utility of a strategy given as `(decision atom, value)` pairs; decisions
+    /// not listed are 0. `None` when the strategy is not admissible.
+    pub fn expected_utility(&mut self, options: &RunOptions, choices: &[(String, bool)]) -> Result<Option<f64>, Vec<Diagnostic>> {
+        let mut options = options.clone();
+        options.ground.task = GroundTask::Decisions;
+        let (gp, _) = self.ground(&options, None)?;
+        let circuit = self.compile(&gp, &options)?;
+        evaluate::check_weights(&gp, &circuit, true)?;
+        let decisions = dt::decisions(&gp, &circuit);
+        for (name, _) in choices {
+            if !decisions.iter().any(|d| &d.name == name) {
+                return Err(vec![Diagnostic::new(ErrorClass::UnknownClause, "tablog::dt::unknown_decision", format!("`{name}` is not a ground decision of the program"))]);
+            }
+        }
+        let mut assignment = vec![false; circuit.vars.len()];
+        for d in &decisions {
+            assignment[d.level as usize] = choices.iter().any(|(n, v)| *v && *n == d.name);
+        }
+        Ok(dt::expected_utility(&gp, &circuit, &assignment))
+    }
+
+    /// MAP: an assignment of the query atoms given the evidence.
+    pub fn map(&mut self, options: &RunOptions, mode: MapMode, interrupt: Option<&AtomicBool>) -> Result<(Strategy, String), Vec<Diagnostic>> {
+        let mut options = options.clone();
+        options.ground.task = GroundTask::Marginals;
+        let (gp, output) = self.ground(&options, interrupt)?;
+        options.compile.front_groups = match mode {
+            MapMode::Joint => map::map_groups(&gp)?,
+            MapMode::Marginal => Vec::new(),
+        };
+        let circuit = self.compile(&gp, &options)?;
+        let start = Instant::now();
+        let result = match mode {
+            MapMode::Joint => map::solve(&gp, &circuit),
+            MapMode::Marginal => evaluate::probabilities(&gp, &circuit).and_then(|m| map::marginal_map(&gp, &m)),
+        };
+        self.timings.stages.push(("optimise", start.elapsed()));
+        Ok((result?, output))
     }
 }
 

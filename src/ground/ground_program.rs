@@ -94,6 +94,19 @@ pub struct GroundProgram {
     pub queries: Vec<Target>,
     /// Evidence atoms with their observed value.
     pub evidence: Vec<(Target, bool)>,
+    /// DTProbLog utilities: the rewarded literal (its atom and sign) and the reward.
+    pub utilities: Vec<Utility>,
+    /// Strategy constraints: `ensure_true` (must hold, `true`) and `ensure_false` (`false`).
+    pub constraints: Vec<(Target, bool)>,
+}
+
+/// `utility(Literal, Reward)`: `Reward` is earned in the worlds where the literal holds.
+#[derive(Clone, Debug)]
+pub struct Utility {
+    pub target: Target,
+    /// False for a negated literal (`utility(\+a, R)`).
+    pub positive: bool,
+    pub reward: f64,
 }
 
 impl GroundProgram {
@@ -128,15 +141,20 @@ impl GroundProgram {
         }
     }
 
-    /// Nodes reachable from the queries and evidence, in ascending id order.
+    /// Every requested target: evidence first, then queries, utilities and constraints.
+    pub fn targets(&self) -> impl Iterator<Item = &Target> {
+        self.evidence
+            .iter()
+            .map(|(t, _)| t)
+            .chain(self.queries.iter())
+            .chain(self.utilities.iter().map(|u| &u.target))
+            .chain(self.constraints.iter().map(|(t, _)| t))
+    }
+
+    /// Nodes reachable from the requested targets, in ascending id order.
     pub fn relevant_nodes(&self) -> Vec<NodeId> {
         let mut seen = vec![false; self.nodes.len()];
-        let mut stack: Vec<NodeId> = self
-            .queries
-            .iter()
-            .chain(self.evidence.iter().map(|(t, _)| t))
-            .filter_map(|t| t.lit.map(Lit::node))
-            .collect();
+        let mut stack: Vec<NodeId> = self.targets().filter_map(|t| t.lit.map(Lit::node)).collect();
         while let Some(n) = stack.pop() {
             if std::mem::replace(&mut seen[n.0 as usize], true) {
                 continue;
@@ -183,6 +201,13 @@ impl GroundProgram {
         }
         for (e, v) in &self.evidence {
             let _ = writeln!(out, "evidence({}, {}).", e.name, v);
+        }
+        for u in &self.utilities {
+            let sign = if u.positive { "" } else { "\\+" };
+            let _ = writeln!(out, "utility({sign}{}, {}).", u.target.name, u.reward);
+        }
+        for (c, v) in &self.constraints {
+            let _ = writeln!(out, "{}({}).", if *v { "ensure_true" } else { "ensure_false" }, c.name);
         }
         out
     }

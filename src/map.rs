@@ -1,0 +1,168 @@
+//! MAP inference: ground program + a circuit with the query facts' variables on its first levels
+//! → the most probable joint assignment of the query atoms given the evidence.
+//!
+//! `argmax_q P(Q = q | e)`: one pass over the evidence's circuit that maximises at the MAP
+//! levels and sums below them (a max-product semiring on the top part, weighted counting in the
+//! chance sub-circuits), then one descent that reads off the maximising assignment. Query atoms
+//! must be probabilistic facts (an atom defined by one probabilistic fact or clause instance),
+//! or atoms whose value is certain.
+//!
+//! ProbLog 2.3's `problog map` instead sets each query atom separately to its more probable
+//! value (`P(q | e) > 0.5`) and scores `Σ_q max(P(q | e), 1 − P(q | e))`; [`marginal_map`]
+//! reproduces that on request.
+
+use crate::circuit::bdd::{BddRef, FALSE, TERMINAL, TRUE};
+use crate::circuit::Circuit;
+use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::dt::Strategy;
+use crate::evaluate;
+use crate::evaluate::semiring::Probability;
+use crate::ground::ground_program::{GroundProgram, GroupKind, NodeKind};
+
+/// How a query atom is assigned.
+#[derive(Clone, Copy, Debug)]
+enum Role {
+    /// The variable of this choice group.
+    Group(u32),
+    /// The atom's value does not vary.
+    Fixed(bool),
+}
+
+/// For each query: the choice group whose variable it is, or its fixed value.
+fn roles(gp: &GroundProgram) -> Result<Vec<Role>, Vec<Diagnostic>> {
+    let mut out = Vec::with_capacity(gp.queries.len());
+    for q in &gp.queries {
+        let Some(lit) = q.lit else {
+            out.push(Role::Fixed(false));
+            continue;
+        };
+        let node = gp.node(lit.node());
+        if node.certain && !lit.is_neg() {
+            out.push(Role::Fixed(true));
+            continue;
+        }
+        let fact_group = match node.bodies.as_slice() {
+            [b] => match &gp.bodies[*b as usize][..] {
+                [l] if !l.is_neg() && !lit.is_neg() => match gp.node(l.node()).kind {
+                    NodeKind::Choice { group, .. } if gp.groups[group as usize].members.len() == 1 && gp.groups[group as usize].kind != GroupKind::Decision => {
+                        Some(group)
+                    }
+                    _ => None,
+                },
+                _ => None,
+            },
+            _ => None,
+        };
+        match fact_group {
+            Some(g) => out.push(Role::Group(g)),
+            None => {
+                return Err(vec![Diagnostic::new(
+                    ErrorClass::UnsupportedFeature,
+                    "tablog::map::not_a_fact",
+                    format!("MAP query `{}` is not a probabilistic fact", q.name),
+                )
+                .at(q.span, "queried here")
+                .help("MAP assigns probabilistic facts (`p::a.`); query the facts a derived atom depends on")]);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The choice groups of the MAP variables, in query order: the circuit's front groups.
+pub fn map_groups(gp: &GroundProgram) -> Result<Vec<u32>, Vec<Diagnostic>> {
+    let mut groups: Vec<u32> = roles(gp)?.into_iter().filter_map(|r| if let Role::Group(g) = r { Some(g) } else { None }).collect();
+    let mut seen = rustc_hash::FxHashSet::default();
+    groups.retain(|g| seen.insert(*g));
+    Ok(groups)
+}
+
+/// The most probable assignment of the queries given the evidence; the score is its
+/// conditional probability. The circuit must have the groups of [`map_groups`] in front.
+pub fn solve(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diagnostic>> {
+    evaluate::check_weights(gp, circuit, false)?;
+    let roles = roles(gp)?;
+    let w: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
+    let k = circuit.front_levels;
+    let root = circuit.evidence;
+    let (value, seen) = evaluate::upward(circuit, &Probability { weights: &w }, &[root]);
+    let z = evaluate::evaluate_roots(circuit, &Probability { weights: &w }, &[root])[0];
+    if root == FALSE || z <= 0.0 {
+        return Err(vec![inconsistent(gp)]);
+    }
+    let bdd = &circuit.bdd;
+    let best_of = |l: u32| w[l as usize].max(1.0 - w[l as usize]);
+    // Product of the best weights of the MAP levels in from..to (the levels a path skips).
+    let skipped = |from: u32, to: u32| -> f64 {
+        let to = if to == TERMINAL { k } else { to.min(k) };
+        (from..to).map(best_of).product()
+    };
+    let mut max = vec![0.0f64; bdd.nodes.len()];
+    max[TRUE as usize] = 1.0;
+    for i in 2..bdd.nodes.len() {
+        if !seen[i] {
+            continue;
+        }
+        let n = bdd.nodes[i];
+        max[i] = if n.level >= k {
+            value[i]
+        } else {
+            let hi = w[n.level as usize] * skipped(n.level + 1, bdd.level(n.hi)) * max[n.hi as usize];
+            let lo = (1.0 - w[n.level as usize]) * skipped(n.level + 1, bdd.level(n.lo)) * max[n.lo as usize];
+            hi.max(lo)
+        };
+    }
+    let best = skipped(0, bdd.level(root)) * max[root as usize];
+    // Descend along a maximising path; skipped levels take their more probable value.
+    let mut assignment: Vec<bool> = (0..k).map(|l| w[l as usize] > 0.5).collect();
+    let mut f: BddRef = root;
+    while bdd.level(f) < k {
+        let n = bdd.nodes[f as usize];
+        let hi = w[n.level as usize] * skipped(n.level + 1, bdd.level(n.hi)) * max[n.hi as usize];
+        let lo = (1.0 - w[n.level as usize]) * skipped(n.level + 1, bdd.level(n.lo)) * max[n.lo as usize];
+        let take_hi = hi > lo * (1.0 + 1e-12);
+        assignment[n.level as usize] = take_hi;
+        f = if take_hi { n.hi } else { n.lo };
+    }
+    let level_of_group = |g: u32| (0..k).find(|&l| circuit.vars[l as usize].group == g);
+    let mut choices: Vec<(String, bool)> = gp
+        .queries
+        .iter()
+        .zip(&roles)
+        .map(|(q, r)| {
+            let v = match *r {
+                Role::Fixed(v) => v,
+                Role::Group(g) => level_of_group(g).map(|l| assignment[l as usize]).unwrap_or(false),
+            };
+            (q.name.clone(), v)
+        })
+        .collect();
+    choices.sort();
+    choices.dedup_by(|a, b| a.0 == b.0);
+    Ok(Strategy { choices, score: best / z, exact: true, evaluated: 0, add_nodes: 0 })
+}
+
+fn inconsistent(gp: &GroundProgram) -> Diagnostic {
+    let mut d = Diagnostic::new(ErrorClass::InconsistentEvidenceError, "tablog::map::inconsistent_evidence", "inconsistent evidence: the evidence has probability 0")
+        .help("evidence must be possible in at least one world");
+    if let Some((t, _)) = gp.evidence.first() {
+        d = d.at(t.span, "evidence");
+    }
+    d
+}
+
+/// ProbLog 2.3's `problog map`: each query set to 1 iff `P(q | e) > 0.5`, scored by the sum of
+/// the chosen values' probabilities. `marginals` are the queries' conditional probabilities.
+pub fn marginal_map(gp: &GroundProgram, marginals: &[f64]) -> Result<Strategy, Vec<Diagnostic>> {
+    roles(gp)?;
+    let mut choices = Vec::new();
+    let mut score = 0.0;
+    for (q, &p) in gp.queries.iter().zip(marginals) {
+        let v = p > 0.5;
+        score += if v { p } else { 1.0 - p };
+        choices.push((q.name.clone(), v));
+    }
+    choices.sort();
+    choices.dedup_by(|a, b| a.0 == b.0);
+    Ok(Strategy { choices, score, exact: false, evaluated: 0, add_nodes: 0 })
+}
