@@ -499,7 +499,9 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd
             }
         }
     }
+    let mut iters = 0;
     loop {
+        iters += 1;
         let mut changed = false;
         for &n in scc {
             let node = gp.node(n);
@@ -525,6 +527,7 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd
             }
         }
         if !cyclic || !changed {
+            if std::env::var_os("TABLOG_DEBUG").is_some() { eprintln!("scc {} members, {} iterations, arena {}", scc.len(), iters, bdd.nodes.len()); }
             return Ok(());
         }
     }

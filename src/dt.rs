@@ -3,35 +3,34 @@
 //!
 //! A strategy σ sets every ground decision to 0 or 1; its expected utility is
 //! `EU(σ) = Σ_u r_u · P(u ∧ e | σ) / P(e | σ)`. It is admissible when every decision AD has
-//! exactly one head chosen, no `ensure_false` (and no failing `ensure_true`) is possible under
-//! σ and the evidence, and `P(e | σ) > 0` (ProbLog 2.3 stops with an error there instead).
+//! exactly one head chosen, no `ensure_false` (and no failing `ensure_true`) has a positive
+//! probability under σ and the evidence, and `P(e | σ) > 0` (ProbLog 2.3 stops with an error there instead).
 //!
-//! The exact solver ([`solve_exact`]) never enumerates strategies. The circuit is compiled with
-//! the decision variables on the first levels, so every root splits into a decision part on
-//! top and chance sub-circuits below it. Each root becomes an ADD over the decisions whose
-//! leaves are the weighted counts of those sub-circuits; the utilities' ADDs are summed, divided
-//! by the evidence's, masked by the constraints, and the best leaf is found in one pass. The
-//! cost is the size of these ADDs: strategies that lead to the same sub-circuits share one
-//! leaf, and decisions a utility does not depend on do not appear in its ADD at all. Local
-//! search ([`solve_local`]) evaluates single flips on a circuit compiled in any order.
+//! The exact solver ([`solve_exact`], method in [`search`]) never enumerates strategies
+//! blindly: it splits the decisions into independent components, then runs a branch and bound
+//! per component that re-evaluates only the circuit band above each decision it fixes and skips
+//! every subtree whose bounds (max/min evaluation of the circuit over the free decisions) cannot
+//! beat the incumbent. Local search ([`solve_local`]) improves single flips from ProbLog's
+//! start strategy and also seeds the exact search.
 
-pub mod add;
+pub mod search;
 
-use crate::circuit::bdd::{BddRef, FALSE, TERMINAL};
+use crate::circuit::bdd::BddRef;
 use crate::circuit::Circuit;
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::evaluate;
 use crate::evaluate::semiring::Probability;
 use crate::ground::ground_program::{GroundProgram, GroupKind, NodeKind};
-use add::{Add, AddRef};
 use rustc_hash::FxHashMap;
+use search::Component;
 
-/// One ground decision: the atom it makes true and its circuit level.
+/// One ground decision: the atom it makes true, its circuit level, its choice group and head.
 #[derive(Clone, Debug)]
 pub struct Decision {
     pub name: String,
     pub level: u32,
     pub group: u32,
+    pub index: u32,
 }
 
 /// The answer of a DTProbLog run.
@@ -42,20 +41,18 @@ pub struct Strategy {
     pub score: f64,
     /// False for local search (a local optimum).
     pub exact: bool,
-    /// Strategies evaluated one by one (local search), or 0.
+    /// Complete strategies evaluated (local search steps, or search leaves).
     pub evaluated: usize,
-    /// Nodes of the score ADD (exact solver), or 0.
-    pub add_nodes: usize,
+    /// Independent components the decisions split into (exact solver).
+    pub components: usize,
+    /// Nodes of the compiled circuit (set by the session).
+    pub circuit_nodes: usize,
 }
 
-/// The decision groups in creation order: the solver's decisions-first variable order.
-pub fn decision_groups(gp: &GroundProgram) -> Vec<u32> {
-    (0..gp.groups.len() as u32).filter(|&g| gp.groups[g as usize].kind == GroupKind::Decision).collect()
-}
-
-/// The circuit's decision variables, by level.
+/// The circuit's decision variables in program order (the decision clauses' order, then their
+/// ground instances in the order grounding met them, then the heads of a decision AD).
 pub fn decisions(gp: &GroundProgram, circuit: &Circuit) -> Vec<Decision> {
-    circuit
+    let mut out: Vec<Decision> = circuit
         .vars
         .iter()
         .enumerate()
@@ -65,20 +62,45 @@ pub fn decisions(gp: &GroundProgram, circuit: &Circuit) -> Vec<Decision> {
                 NodeKind::Choice { head, .. } => gp.key_name(head),
                 _ => gp.node_name(v.node),
             };
-            Decision { name, level: level as u32, group: v.group }
+            Decision { name, level: level as u32, group: v.group, index: v.index }
         })
-        .collect()
+        .collect();
+    // Program order: by the decision clause, then ground instance, then head.
+    out.sort_by_key(|d| (gp.groups[d.group as usize].source, d.group, d.index));
+    out
 }
 
-/// Decision ADs with two or more heads in the circuit: exactly one of their levels is chosen.
-fn exclusive_groups(decisions: &[Decision]) -> Vec<Vec<u32>> {
+/// A decision AD with two or more heads in the circuit: at most one of `levels` is chosen,
+/// and exactly one when every head of the AD is in the circuit (a head that is not is
+/// irrelevant, and choosing it means choosing none of these).
+#[derive(Clone, Debug)]
+pub struct Exclusive {
+    pub levels: Vec<u32>,
+    pub exactly: bool,
+}
+
+impl Exclusive {
+    /// Whether `count` chosen heads satisfy the group.
+    fn admits(&self, count: usize) -> bool {
+        count <= 1 && (count == 1 || !self.exactly)
+    }
+}
+
+fn exclusive_groups(gp: &GroundProgram, decisions: &[Decision]) -> Vec<Exclusive> {
     let mut by_group: FxHashMap<u32, Vec<u32>> = FxHashMap::default();
     for d in decisions {
         by_group.entry(d.group).or_default().push(d.level);
     }
-    let mut groups: Vec<Vec<u32>> = by_group.into_values().filter(|l| l.len() > 1).collect();
-    groups.iter_mut().for_each(|l| l.sort_unstable());
-    groups.sort();
+    let mut groups: Vec<Exclusive> = by_group
+        .into_iter()
+        .filter(|(_, l)| l.len() > 1)
+        .map(|(g, mut levels)| {
+            levels.sort_unstable();
+            let exactly = levels.len() == gp.groups[g as usize].probs.len();
+            Exclusive { levels, exactly }
+        })
+        .collect();
+    groups.sort_by(|a, b| a.levels.cmp(&b.levels));
     groups
 }
 
@@ -86,87 +108,161 @@ fn weights(circuit: &Circuit) -> Vec<f64> {
     circuit.vars.iter().map(|v| v.weight).collect()
 }
 
-/// Converts the decision part of a decisions-first circuit into ADDs.
-struct Frontier<'a> {
-    circuit: &'a Circuit<'a>,
-    /// Weighted count of every chance-level node reachable from the roots.
-    value: Vec<f64>,
-    add: Add,
-}
-
-impl Frontier<'_> {
-    /// The ADD of `map(value of the chance sub-circuit)` over the decisions above it.
-    fn convert(&mut self, root: BddRef, map: &dyn Fn(BddRef, f64) -> f64) -> AddRef {
-        let mut memo: FxHashMap<BddRef, AddRef> = FxHashMap::default();
-        self.convert_rec(root, map, &mut memo)
-    }
-
-    fn convert_rec(&mut self, f: BddRef, map: &dyn Fn(BddRef, f64) -> f64, memo: &mut FxHashMap<BddRef, AddRef>) -> AddRef {
-        let n = self.circuit.bdd.nodes[f as usize];
-        if n.level == TERMINAL || n.level >= self.circuit.front_levels {
-            let v = map(f, self.value[f as usize]);
-            return self.add.leaf(v);
-        }
-        if let Some(&r) = memo.get(&f) {
-            return r;
-        }
-        let lo = self.convert_rec(n.lo, map, memo);
-        let hi = self.convert_rec(n.hi, map, memo);
-        let r = self.add.node(n.level, lo, hi);
-        memo.insert(f, r);
-        r
-    }
-
-    /// 1 where exactly one of `levels` (sorted) is true, else 0.
-    fn exactly_one(&mut self, levels: &[u32]) -> AddRef {
-        let (zero, one) = (self.add.leaf(0.0), self.add.leaf(1.0));
-        let (mut none, mut exactly) = (one, zero);
-        for &l in levels.iter().rev() {
-            let new_none = self.add.node(l, none, zero);
-            let new_exactly = self.add.node(l, exactly, none);
-            none = new_none;
-            exactly = new_exactly;
-        }
-        exactly
-    }
-}
-
-/// The exact MEU strategy. The circuit must have been compiled with the decision groups of
-/// [`decision_groups`] as its front groups.
+/// The exact MEU strategy (see [`search`]).
 pub fn solve_exact(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diagnostic>> {
     evaluate::check_weights(gp, circuit, true)?;
     let decisions = decisions(gp, circuit);
-    debug_assert!(decisions.iter().all(|d| d.level < circuit.front_levels), "decisions come first");
+    let (start, _, mut evaluated) = local_search(gp, circuit, &decisions);
+    let exclusive = exclusive_groups(gp, &decisions);
+    let supports = Supports::new(circuit, &decisions);
+    let evidence_support = supports.of(circuit.evidence);
+    // Union-find over decisions: a utility, a constraint or a decision AD links its decisions;
+    // evidence that depends on decisions couples every utility through the normalisation.
+    let mut parent: Vec<usize> = (0..decisions.len()).collect();
+    fn find(parent: &mut [usize], mut x: usize) -> usize {
+        while parent[x] != x {
+            parent[x] = parent[parent[x]];
+            x = parent[x];
+        }
+        x
+    }
+    let link = |ds: &[usize], parent: &mut Vec<usize>| {
+        for w in ds.windows(2) {
+            let (a, b) = (find(parent, w[0]), find(parent, w[1]));
+            parent[a.max(b)] = a.min(b);
+        }
+    };
+    let utility_supports: Vec<Vec<usize>> = circuit.utilities.iter().map(|&r| supports.of(r)).collect();
+    let violation_supports: Vec<Vec<usize>> = circuit.violations.iter().map(|&r| supports.of(r)).collect();
+    for s in utility_supports.iter().chain(&violation_supports) {
+        link(s, &mut parent);
+    }
+    for group in &exclusive {
+        let ds: Vec<usize> = group.levels.iter().filter_map(|l| decisions.iter().position(|d| d.level == *l)).collect();
+        link(&ds, &mut parent);
+    }
+    if !evidence_support.is_empty() {
+        let all: Vec<usize> = utility_supports.iter().chain(&violation_supports).chain(std::iter::once(&evidence_support)).flatten().copied().collect();
+        link(&all, &mut parent);
+    }
+    // Components of the relevant decisions (those some root or decision AD depends on), each
+    // with its roots. Utilities and constraints without decisions are constants, unless the
+    // evidence depends on decisions: then every root belongs to the single component.
+    let mut relevant = vec![false; decisions.len()];
+    for &d in utility_supports.iter().chain(&violation_supports).chain(std::iter::once(&evidence_support)).flatten() {
+        relevant[d] = true;
+    }
+    for group in &exclusive {
+        for l in &group.levels {
+            if let Some(d) = decisions.iter().position(|d| d.level == *l) {
+                relevant[d] = true;
+            }
+        }
+    }
+    let mut components: Vec<Component> = Vec::new();
+    let mut component_of: FxHashMap<usize, usize> = FxHashMap::default();
+    for d in (0..decisions.len()).filter(|&d| relevant[d]) {
+        let r = find(&mut parent, d);
+        let c = *component_of.entry(r).or_insert_with(|| {
+            components.push(Component { decisions: Vec::new(), utilities: Vec::new(), violations: Vec::new() });
+            components.len() - 1
+        });
+        components[c].decisions.push(d);
+    }
+    let coupled = !evidence_support.is_empty();
+    let home = |support: &[usize], parent: &mut Vec<usize>| -> Option<usize> {
+        match support.first() {
+            Some(&d) => Some(component_of[&find(parent, d)]),
+            None if coupled => Some(component_of[&find(parent, evidence_support[0])]),
+            None => None,
+        }
+    };
+    let mut constant = Vec::new();
+    for ((u, &root), support) in gp.utilities.iter().zip(&circuit.utilities).zip(&utility_supports) {
+        match home(support, &mut parent) {
+            Some(c) => components[c].utilities.push((root, u.reward)),
+            None => constant.push((root, u.reward)),
+        }
+    }
+    let mut fixed_violations = Vec::new();
+    for (&root, support) in circuit.violations.iter().zip(&violation_supports) {
+        match home(support, &mut parent) {
+            Some(c) => components[c].violations.push(root),
+            None => fixed_violations.push(root),
+        }
+    }
     let w = weights(circuit);
-    let (value, _) = evaluate::upward(circuit, &Probability { weights: &w }, &circuit.roots());
-    let mut fr = Frontier { circuit, value, add: Add::new() };
-    let mut numerator = fr.add.leaf(0.0);
-    for (u, &root) in gp.utilities.iter().zip(&circuit.utilities) {
-        let r = u.reward;
-        let a = fr.convert(root, &|_, p| r * p);
-        numerator = fr.add.apply(numerator, a, &|x, y| x + y);
-    }
-    let evidence = fr.convert(circuit.evidence, &|_, p| p);
-    let mut score = fr.add.apply(numerator, evidence, &|n, z| if z > 0.0 { n / z } else { f64::NEG_INFINITY });
-    let mut masks: Vec<AddRef> = Vec::new();
-    for levels in exclusive_groups(&decisions) {
-        masks.push(fr.exactly_one(&levels));
-    }
-    for &v in &circuit.violations {
-        masks.push(fr.convert(v, &|f, _| if f == FALSE { 1.0 } else { 0.0 }));
-    }
-    for m in masks {
-        score = fr.add.apply(score, m, &|s, ok| if ok > 0.0 { s } else { f64::NEG_INFINITY });
-    }
-    let (best, path) = fr.add.argmax(score, 1e-12);
-    if best == f64::NEG_INFINITY {
+    let mut roots = vec![circuit.evidence];
+    roots.extend(constant.iter().map(|&(r, _)| r));
+    roots.extend(&fixed_violations);
+    // With coupled evidence there are no constant roots, and the components check P(e | σ).
+    let values = if coupled { vec![1.0] } else { evaluate::evaluate_roots(circuit, &Probability { weights: &w }, &roots) };
+    if values[0] <= 0.0 || values[1 + constant.len()..].iter().any(|&v| v > 0.0) {
         return Err(vec![no_strategy(gp)]);
     }
+    let mut score: f64 = constant.iter().zip(&values[1..]).map(|(&(_, r), &p)| r * p / values[0]).sum();
     let mut assignment = vec![false; circuit.vars.len()];
-    for (level, v) in path {
-        assignment[level as usize] = v;
+    let count = components.len();
+    for mut c in components {
+        c.decisions.sort_by_key(|&d| std::cmp::Reverse(decisions[d].level));
+        let seed: Vec<bool> = c.decisions.iter().map(|&d| start[decisions[d].level as usize]).collect();
+        let best = search::optimise(circuit, &decisions, &exclusive, &c, Some(seed));
+        if best.score == f64::NEG_INFINITY {
+            return Err(vec![no_strategy(gp)]);
+        }
+        score += best.score;
+        evaluated += best.leaves;
+        for (&d, &v) in c.decisions.iter().zip(&best.values) {
+            assignment[decisions[d].level as usize] = v;
+        }
     }
-    Ok(Strategy { choices: named(&decisions, &assignment), score: best, exact: true, evaluated: 0, add_nodes: fr.add.size(score) })
+    Ok(Strategy { choices: named(&decisions, &assignment), score, exact: true, evaluated, components: count, circuit_nodes: 0 })
+}
+
+/// For every node reachable from the circuit's roots, the decisions (indices into the
+/// decision list) its function depends on.
+struct Supports {
+    /// Bitset words per node, `words` each, for the nodes in `slot`.
+    bits: Vec<u64>,
+    words: usize,
+    slot: FxHashMap<BddRef, usize>,
+}
+
+impl Supports {
+    fn new(circuit: &Circuit, decisions: &[Decision]) -> Supports {
+        let bdd = &circuit.bdd;
+        let words = decisions.len().div_ceil(64).max(1);
+        let decision_at: FxHashMap<u32, usize> = decisions.iter().enumerate().map(|(k, d)| (d.level, k)).collect();
+        let seen = bdd.reachable(&circuit.roots());
+        let mut slot = FxHashMap::default();
+        let mut bits: Vec<u64> = vec![0; 2 * words];
+        slot.insert(0, 0);
+        slot.insert(1, 1);
+        // Children have smaller indices: one ascending sweep.
+        for i in 2..bdd.nodes.len() {
+            if !seen[i] {
+                continue;
+            }
+            let n = bdd.nodes[i];
+            let (lo, hi) = (slot[&n.lo], slot[&n.hi]);
+            let me = bits.len() / words;
+            for k in 0..words {
+                let v = bits[lo * words + k] | bits[hi * words + k];
+                bits.push(v);
+            }
+            if let Some(&d) = decision_at.get(&n.level) {
+                bits[me * words + d / 64] |= 1 << (d % 64);
+            }
+            slot.insert(i as BddRef, me);
+        }
+        Supports { bits, words, slot }
+    }
+
+    fn of(&self, root: BddRef) -> Vec<usize> {
+        let s = self.slot[&root];
+        let row = &self.bits[s * self.words..(s + 1) * self.words];
+        (0..self.words * 64).filter(|&d| row[d / 64] >> (d % 64) & 1 == 1).collect()
+    }
 }
 
 fn no_strategy(gp: &GroundProgram) -> Diagnostic {
@@ -195,14 +291,10 @@ fn named(decisions: &[Decision], assignment: &[bool]) -> Vec<(String, bool)> {
 /// entries are ignored), or `None` when it is not admissible. Works on a circuit in any order.
 pub fn expected_utility(gp: &GroundProgram, circuit: &Circuit, assignment: &[bool]) -> Option<f64> {
     let decisions = decisions(gp, circuit);
-    for levels in exclusive_groups(&decisions) {
-        if levels.iter().filter(|&&l| assignment[l as usize]).count() != 1 {
+    for group in exclusive_groups(gp, &decisions) {
+        if !group.admits(group.levels.iter().filter(|&&l| assignment[l as usize]).count()) {
             return None;
         }
-    }
-    let is_decision: Vec<bool> = circuit.vars.iter().map(|v| gp.groups[v.group as usize].kind == GroupKind::Decision).collect();
-    if circuit.violations.iter().any(|&v| possible(circuit, v, &is_decision, assignment)) {
-        return None;
     }
     let mut w = weights(circuit);
     for d in &decisions {
@@ -210,29 +302,14 @@ pub fn expected_utility(gp: &GroundProgram, circuit: &Circuit, assignment: &[boo
     }
     let mut roots = vec![circuit.evidence];
     roots.extend(&circuit.utilities);
+    roots.extend(&circuit.violations);
     let values = evaluate::evaluate_roots(circuit, &Probability { weights: &w }, &roots);
     let z = values[0];
-    if z <= 0.0 {
+    let (utilities, violations) = values[1..].split_at(circuit.utilities.len());
+    if z <= 0.0 || violations.iter().any(|&v| v > 0.0) {
         return None;
     }
-    Some(gp.utilities.iter().zip(&values[1..]).map(|(u, p)| u.reward * p / z).sum())
-}
-
-/// Whether `root` has a satisfying world under the decisions fixed by `assignment`.
-fn possible(circuit: &Circuit, root: BddRef, is_decision: &[bool], assignment: &[bool]) -> bool {
-    let bdd = &circuit.bdd;
-    let seen = bdd.reachable(&[root]);
-    let mut sat = vec![false; bdd.nodes.len()];
-    sat[1] = true;
-    for i in 2..=root as usize {
-        if !seen[i] {
-            continue;
-        }
-        let n = bdd.nodes[i];
-        let l = n.level as usize;
-        sat[i] = if is_decision[l] { if assignment[l] { sat[n.hi as usize] } else { sat[n.lo as usize] } } else { sat[n.lo as usize] || sat[n.hi as usize] };
-    }
-    sat[root as usize]
+    Some(gp.utilities.iter().zip(utilities).map(|(u, p)| u.reward * p / z).sum())
 }
 
 /// Greedy single-flip local search, started (as ProbLog does) from "every decision with a
@@ -241,15 +318,27 @@ fn possible(circuit: &Circuit, root: BddRef, is_decision: &[bool], assignment: &
 pub fn solve_local(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diagnostic>> {
     evaluate::check_weights(gp, circuit, true)?;
     let decisions = decisions(gp, circuit);
+    let (assignment, best, evaluated) = local_search(gp, circuit, &decisions);
+    if best == f64::NEG_INFINITY {
+        let mut d = no_strategy(gp);
+        d.message = "local search found no admissible strategy: from its start, no single change satisfies the evidence and the constraints".into();
+        d.help = Some("the exact search (`-s exhaustive`) considers every strategy".into());
+        return Err(vec![d]);
+    }
+    Ok(Strategy { choices: named(&decisions, &assignment), score: best, exact: false, evaluated, components: 0, circuit_nodes: 0 })
+}
+
+/// The local optimum (assignment by level), its score and the number of evaluations.
+fn local_search(gp: &GroundProgram, circuit: &Circuit, decisions: &[Decision]) -> (Vec<bool>, f64, usize) {
     let mut assignment = vec![false; circuit.vars.len()];
-    for d in &decisions {
+    for d in decisions {
         assignment[d.level as usize] = gp.utilities.iter().any(|u| u.positive && u.reward > 0.0 && u.target.name == d.name);
     }
-    let exclusive = exclusive_groups(&decisions);
-    for levels in &exclusive {
-        if levels.iter().filter(|&&l| assignment[l as usize]).count() != 1 {
-            levels.iter().for_each(|&l| assignment[l as usize] = false);
-            assignment[levels[0] as usize] = true;
+    let exclusive = exclusive_groups(gp, decisions);
+    for group in &exclusive {
+        if !group.admits(group.levels.iter().filter(|&&l| assignment[l as usize]).count()) {
+            group.levels.iter().for_each(|&l| assignment[l as usize] = false);
+            assignment[group.levels[0] as usize] = group.exactly;
         }
     }
     let score_of = |a: &[bool]| expected_utility(gp, circuit, a).unwrap_or(f64::NEG_INFINITY);
@@ -266,8 +355,8 @@ pub fn solve_local(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Ve
             let l = d.level as usize;
             candidate[l] = !candidate[l];
             if candidate[l] {
-                if let Some(group) = exclusive.iter().find(|g| g.contains(&d.level)) {
-                    group.iter().filter(|&&o| o != d.level).for_each(|&o| candidate[o as usize] = false);
+                if let Some(group) = exclusive.iter().find(|g| g.levels.contains(&d.level)) {
+                    group.levels.iter().filter(|&&o| o != d.level).for_each(|&o| candidate[o as usize] = false);
                 }
             }
             let s = score_of(&candidate);
@@ -283,8 +372,5 @@ pub fn solve_local(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Ve
             break;
         }
     }
-    if best == f64::NEG_INFINITY {
-        return Err(vec![no_strategy(gp)]);
-    }
-    Ok(Strategy { choices: named(&decisions, &assignment), score: best, exact: false, evaluated, add_nodes: 0 })
+    (assignment, best, evaluated)
 }

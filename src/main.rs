@@ -50,7 +50,7 @@ struct CommonArgs {
 struct DtArgs {
     #[command(flatten)]
     common: CommonArgs,
-    /// Search method: `exhaustive` is exact (max-sum over the circuit, not enumeration),
+    /// Search method: `exhaustive` is exact (branch and bound over the circuit, not enumeration),
     /// `local` a greedy single-flip local search (approximate).
     #[arg(short, long, value_enum, default_value_t = SearchArg::Exhaustive)]
     search: SearchArg,
@@ -187,8 +187,14 @@ fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Re
                 eprintln!("% warning: no decisions found");
             }
             if args.verbose {
+                eprintln!("% circuit: {} nodes", strategy.circuit_nodes);
                 if strategy.exact {
-                    eprintln!("% exact: score ADD of {} nodes over {} decisions (2^{} strategies)", strategy.add_nodes, strategy.choices.len(), strategy.choices.len());
+                    eprintln!(
+                        "% exact: {} decisions in {} components, {} complete strategies evaluated",
+                        strategy.choices.len(),
+                        strategy.components,
+                        strategy.evaluated
+                    );
                 } else {
                     eprintln!("% approximate: {} strategies evaluated", strategy.evaluated);
                 }

@@ -139,7 +139,7 @@ pub fn solve(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diag
         .collect();
     choices.sort();
     choices.dedup_by(|a, b| a.0 == b.0);
-    Ok(Strategy { choices, score: best / z, exact: true, evaluated: 0, add_nodes: 0 })
+    Ok(Strategy { choices, score: best / z, exact: true, evaluated: 0, components: 0, circuit_nodes: 0 })
 }
 
 fn inconsistent(gp: &GroundProgram) -> Diagnostic {
@@ -164,5 +164,5 @@ pub fn marginal_map(gp: &GroundProgram, marginals: &[f64]) -> Result<Strategy, V
     }
     choices.sort();
     choices.dedup_by(|a, b| a.0 == b.0);
-    Ok(Strategy { choices, score, exact: false, evaluated: 0, add_nodes: 0 })
+    Ok(Strategy { choices, score, exact: false, evaluated: 0, components: 0, circuit_nodes: 0 })
 }

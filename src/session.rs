@@ -185,7 +185,7 @@ impl Session {
 /// How `tablog dt` searches the strategies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum DtSearch {
-    /// The exact MEU by max-sum over a decisions-first circuit (see [`crate::dt`]).
+    /// The exact MEU by branch and bound over the circuit (see [`crate::dt::search`]).
     #[default]
     Exact,
     /// Greedy single-flip local search (approximate).
@@ -208,9 +208,6 @@ impl Session {
         let mut options = options.clone();
         options.ground.task = GroundTask::Decisions;
         let (gp, output) = self.ground(&options, interrupt)?;
-        if search == DtSearch::Exact {
-            options.compile.front_groups = dt::decision_groups(&gp);
-        }
         let circuit = self.compile(&gp, &options)?;
         let start = Instant::now();
         let result = match search {
@@ -218,7 +215,9 @@ impl Session {
             DtSearch::Local => dt::solve_local(&gp, &circuit),
         };
         self.timings.stages.push(("optimise", start.elapsed()));
-        Ok((result?, output))
+        let mut strategy = result?;
+        strategy.circuit_nodes = circuit.bdd.size(&circuit.roots());
+        Ok((strategy, output))
     }
 
     /// The expected utility of a strategy given as `(decision atom, value)` pairs; decisions
@@ -258,7 +257,9 @@ impl Session {
             MapMode::Marginal => evaluate::probabilities(&gp, &circuit).and_then(|m| map::marginal_map(&gp, &m)),
         };
         self.timings.stages.push(("optimise", start.elapsed()));
-        Ok((result?, output))
+        let mut strategy = result?;
+        strategy.circuit_nodes = circuit.bdd.size(&circuit.roots());
+        Ok((strategy, output))
     }
 }
 

@@ -2,13 +2,17 @@
 //! its output compared with the sibling `<case>.expected`.
 //!
 //! The expected file has one section: `----- QUERIES` with `name: probability` lines (sorted,
-//! compared with an absolute tolerance of 1e-9), or `----- ERROR` with the rendered diagnostic
-//! (compared exactly). Bless with `UPDATE_GOLDEN=1 cargo test --test golden`; a missing
+//! compared with an absolute tolerance of 1e-9), `----- DECISIONS` with `name: 0|1` lines and
+//! `SCORE: value` (a DTProbLog or MAP strategy; decisions exact, score to 1e-9), or
+//! `----- ERROR` with the rendered diagnostic (compared exactly). The task is `tablog prob`,
+//! except for a file with a line `% task: dt`, `% task: dt local`, `% task: map` or
+//! `% task: map marginal`. Bless with `UPDATE_GOLDEN=1 cargo test --test golden`; a missing
 //! `.expected` is created. Files ending in `.inc.pl` are only loaded by other cases.
 
 use std::path::{Path, PathBuf};
 use tablog::diagnostics;
-use tablog::session::{RunOptions, Session};
+use tablog::dt::Strategy;
+use tablog::session::{DtSearch, MapMode, RunOptions, Session};
 
 const TOLERANCE: f64 = 1e-9;
 
@@ -24,18 +28,42 @@ fn cases(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
+/// The `% task: ...` line of a case, if any.
+fn task_of(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    text.lines().find_map(|l| l.strip_prefix("% task:")).map(|t| t.trim().to_string()).unwrap_or_default()
+}
+
+fn render_strategy(s: &Strategy) -> String {
+    let mut out = String::from("----- DECISIONS\n");
+    for (name, v) in &s.choices {
+        out.push_str(&format!("{name}: {}\n", u8::from(*v)));
+    }
+    out.push_str(&format!("SCORE: {:.15}\n", s.score));
+    out
+}
+
 /// Runs one case and renders its result in the golden format.
 fn run_case(path: &Path) -> String {
     let mut session = Session::new();
-    let result = session.load_file(path).and_then(|()| session.probabilities(&RunOptions::default(), None));
-    match result {
-        Ok(answers) => {
+    let options = RunOptions::default();
+    let task = task_of(path);
+    let loaded = session.load_file(path);
+    let result = loaded.and_then(|()| match task.as_str() {
+        "dt" => session.decide(&options, DtSearch::Exact, None).map(|(s, _)| render_strategy(&s)),
+        "dt local" => session.decide(&options, DtSearch::Local, None).map(|(s, _)| render_strategy(&s)),
+        "map" => session.map(&options, MapMode::Joint, None).map(|(s, _)| render_strategy(&s)),
+        "map marginal" => session.map(&options, MapMode::Marginal, None).map(|(s, _)| render_strategy(&s)),
+        _ => session.probabilities(&options, None).map(|answers| {
             let mut s = String::from("----- QUERIES\n");
             for (name, p) in &answers.results {
                 s.push_str(&format!("{name}: {p:.15}\n"));
             }
             s
-        }
+        }),
+    });
+    match result {
+        Ok(text) => text,
         Err(diags) => {
             let text = diagnostics::render(&diags, &session.sources, false);
             // Paths differ between machines: keep only the file name.
@@ -46,7 +74,7 @@ fn run_case(path: &Path) -> String {
 }
 
 fn parse_queries(text: &str) -> Option<Vec<(String, f64)>> {
-    let body = text.strip_prefix("----- QUERIES\n")?;
+    let body = text.strip_prefix("----- QUERIES\n").or_else(|| text.strip_prefix("----- DECISIONS\n"))?;
     body.lines()
         .map(|l| {
             let (name, value) = l.rsplit_once(": ")?;
@@ -56,6 +84,9 @@ fn parse_queries(text: &str) -> Option<Vec<(String, f64)>> {
 }
 
 fn matches(expected: &str, actual: &str) -> bool {
+    if expected.lines().next() != actual.lines().next() {
+        return false;
+    }
     match (parse_queries(expected), parse_queries(actual)) {
         (Some(e), Some(a)) => {
             e.len() == a.len() && e.iter().zip(&a).all(|((n1, p1), (n2, p2))| n1 == n2 && (p1 - p2).abs() <= TOLERANCE)

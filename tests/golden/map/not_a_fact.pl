@@ -1,0 +1,4 @@
+% task: map
+0.5::a.
+b :- a.
+query(b).
