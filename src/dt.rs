@@ -164,12 +164,22 @@ pub fn solve_exact(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Ve
     for d in (0..decisions.len()).filter(|&d| relevant[d]) {
         let r = find(&mut parent, d);
         let c = *component_of.entry(r).or_insert_with(|| {
-            components.push(Component { decisions: Vec::new(), utilities: Vec::new(), violations: Vec::new() });
+            components.push(Component { decisions: Vec::new(), utilities: Vec::new(), violations: Vec::new(), evidence: circuit.evidence });
             components.len() - 1
         });
         components[c].decisions.push(d);
     }
     let coupled = !evidence_support.is_empty();
+    if coupled {
+        // Only the evidence's component divides by P(e | σ); the others (decision ADs no root
+        // depends on) must not see decisions outside them.
+        let home = component_of[&find(&mut parent, evidence_support[0])];
+        for (c, comp) in components.iter_mut().enumerate() {
+            if c != home {
+                comp.evidence = crate::circuit::bdd::TRUE;
+            }
+        }
+    }
     let home = |support: &[usize], parent: &mut Vec<usize>| -> Option<usize> {
         match support.first() {
             Some(&d) => Some(component_of[&find(parent, d)]),

@@ -86,6 +86,8 @@ pub struct Component {
     /// `(root, reward)` of its utilities.
     pub utilities: Vec<(BddRef, f64)>,
     pub violations: Vec<BddRef>,
+    /// The evidence root it divides by (TRUE when the evidence depends on other decisions).
+    pub evidence: BddRef,
 }
 
 /// The best strategy of one component and how many leaves the search evaluated.
@@ -237,7 +239,7 @@ impl Search {
 /// an admissible strategy of the component to start from (its values in search order), if any.
 pub fn optimise(circuit: &Circuit, decisions: &[Decision], exclusive: &[Exclusive], component: &Component, start: Option<Vec<bool>>) -> Optimum {
     let levels: Vec<u32> = component.decisions.iter().map(|&d| decisions[d].level).collect();
-    let mut roots = vec![circuit.evidence];
+    let mut roots = vec![component.evidence];
     roots.extend(component.utilities.iter().map(|&(r, _)| r));
     roots.extend(&component.violations);
     let (flat, mapped) = Flat::new(circuit, &roots, &levels);
