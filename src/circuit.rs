@@ -12,7 +12,8 @@
 //! 3. atoms, one strongly connected component at a time in dependency order: acyclic atoms are
 //!    the OR of their bodies' ANDs; a cyclic component is iterated from FALSE until no BDD
 //!    changes (the least fixpoint of the immediate-consequence operator, computed for all worlds
-//!    at once; canonicity makes the convergence test an index comparison);
+//!    at once; canonicity makes the convergence test an index comparison), semi-naively: only
+//!    the bodies that use a member whose BDD changed are recomputed;
 //! 4. roots: E = AND of the evidence literals, and `q ∧ E` for every query — except queries
 //!    that compile to a single variable `x` (probabilistic facts), whose `P(x ∧ E)` comes from
 //!    one downward (differential) pass over E for all of them at once.
@@ -24,6 +25,7 @@ pub mod bdd;
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
 use bdd::{Bdd, BddRef, FALSE, TRUE};
+use rustc_hash::FxHashMap;
 use std::fmt::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -499,24 +501,64 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd
             }
         }
     }
-    let mut iters = 0;
-    loop {
-        iters += 1;
-        let mut changed = false;
-        for &n in scc {
-            let node = gp.node(n);
-            let mut f = FALSE;
-            for &b in &node.bodies {
-                let mut conj = TRUE;
-                for &l in gp.bodies[b as usize].iter() {
-                    let g = node_bdd[l.node().0 as usize];
-                    let g = if l.is_neg() { bdd.not(g)? } else { g };
-                    conj = bdd.and(conj, g)?;
-                    if conj == FALSE {
-                        break;
-                    }
+    let conjunction = |bdd: &mut Bdd, node_bdd: &[BddRef], b: u32| -> Result<BddRef, CompileError> {
+        let mut conj = TRUE;
+        for &l in gp.bodies[b as usize].iter() {
+            let g = node_bdd[l.node().0 as usize];
+            let g = if l.is_neg() { bdd.not(g)? } else { g };
+            conj = bdd.and(conj, g)?;
+            if conj == FALSE {
+                break;
+            }
+        }
+        Ok(conj)
+    };
+    if !cyclic {
+        let n = scc[0];
+        let mut f = FALSE;
+        for &b in &gp.node(n).bodies {
+            let conj = conjunction(bdd, node_bdd, b)?;
+            f = bdd.or(f, conj)?;
+            if f == TRUE {
+                break;
+            }
+        }
+        node_bdd[n.0 as usize] = f;
+        return Ok(());
+    }
+    // Semi-naive Gauss-Seidel: each body's conjunction is kept, and only the bodies that use a
+    // member whose BDD changed are recomputed, until nothing changes (the least fixpoint).
+    let position: FxHashMap<NodeId, usize> = scc.iter().enumerate().map(|(i, &n)| (n, i)).collect();
+    let mut uses: Vec<Vec<(usize, usize)>> = vec![Vec::new(); scc.len()];
+    let mut body_value: Vec<Vec<BddRef>> = Vec::with_capacity(scc.len());
+    let mut dirty: Vec<Vec<bool>> = Vec::with_capacity(scc.len());
+    for (i, &n) in scc.iter().enumerate() {
+        let bodies = &gp.node(n).bodies;
+        for (j, &b) in bodies.iter().enumerate() {
+            for l in gp.bodies[b as usize].iter() {
+                if let Some(&m) = position.get(&l.node()) {
+                    uses[m].push((i, j));
                 }
-                f = bdd.or(f, conj)?;
+            }
+        }
+        body_value.push(vec![FALSE; bodies.len()]);
+        dirty.push(vec![true; bodies.len()]);
+    }
+    loop {
+        let mut changed = false;
+        for (i, &n) in scc.iter().enumerate() {
+            if !dirty[i].iter().any(|&d| d) {
+                continue;
+            }
+            let bodies = &gp.node(n).bodies;
+            for (j, &b) in bodies.iter().enumerate() {
+                if std::mem::replace(&mut dirty[i][j], false) {
+                    body_value[i][j] = conjunction(bdd, node_bdd, b)?;
+                }
+            }
+            let mut f = FALSE;
+            for &v in &body_value[i] {
+                f = bdd.or(f, v)?;
                 if f == TRUE {
                     break;
                 }
@@ -524,10 +566,12 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd
             if f != node_bdd[n.0 as usize] {
                 node_bdd[n.0 as usize] = f;
                 changed = true;
+                for &(k, j) in &uses[i] {
+                    dirty[k][j] = true;
+                }
             }
         }
-        if !cyclic || !changed {
-            if std::env::var_os("TABLOG_DEBUG").is_some() { eprintln!("scc {} members, {} iterations, arena {}", scc.len(), iters, bdd.nodes.len()); }
+        if !changed {
             return Ok(());
         }
     }

@@ -110,9 +110,26 @@ fn weights(circuit: &Circuit) -> Vec<f64> {
 
 /// The exact MEU strategy (see [`search`]).
 pub fn solve_exact(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diagnostic>> {
+    solve(gp, circuit, true)
+}
+
+/// Greedy single-flip local search, started (as ProbLog does) from "every decision with a
+/// positive utility of its own is taken". Choosing a head of a decision AD clears the others,
+/// so the exactly-one constraint can be kept while moving. Stops at a local optimum.
+pub fn solve_local(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diagnostic>> {
+    solve(gp, circuit, false).map_err(|mut d| {
+        d[0].message = "local search found no admissible strategy: from its start, no single change satisfies the evidence and the constraints".into();
+        d[0].help = Some("the exact search (`-s exhaustive`) considers every strategy".into());
+        d
+    })
+}
+
+fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy, Vec<Diagnostic>> {
     evaluate::check_weights(gp, circuit, true)?;
     let decisions = decisions(gp, circuit);
-    let (start, _, mut evaluated) = local_search(gp, circuit, &decisions);
+    // ProbLog's start strategy: the decisions with a positive utility of their own.
+    let start: Vec<bool> = decisions.iter().map(|d| gp.utilities.iter().any(|u| u.positive && u.reward > 0.0 && u.target.name == d.name)).collect();
+    let mut evaluated = 0;
     let exclusive = exclusive_groups(gp, &decisions);
     let supports = Supports::new(circuit, &decisions);
     let evidence_support = supports.of(circuit.evidence);
@@ -215,8 +232,8 @@ pub fn solve_exact(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Ve
     let count = components.len();
     for mut c in components {
         c.decisions.sort_by_key(|&d| std::cmp::Reverse(decisions[d].level));
-        let seed: Vec<bool> = c.decisions.iter().map(|&d| start[decisions[d].level as usize]).collect();
-        let best = search::optimise(circuit, &decisions, &exclusive, &c, Some(seed));
+        let seed: Vec<bool> = c.decisions.iter().map(|&d| start[d]).collect();
+        let best = search::optimise(circuit, &decisions, &exclusive, &c, seed, exact);
         if best.score == f64::NEG_INFINITY {
             return Err(vec![no_strategy(gp)]);
         }
@@ -226,7 +243,7 @@ pub fn solve_exact(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Ve
             assignment[decisions[d].level as usize] = v;
         }
     }
-    Ok(Strategy { choices: named(&decisions, &assignment), score, exact: true, evaluated, components: count, circuit_nodes: 0 })
+    Ok(Strategy { choices: named(&decisions, &assignment), score, exact, evaluated, components: count, circuit_nodes: 0 })
 }
 
 /// For every node reachable from the circuit's roots, the decisions (indices into the
@@ -322,65 +339,3 @@ pub fn expected_utility(gp: &GroundProgram, circuit: &Circuit, assignment: &[boo
     Some(gp.utilities.iter().zip(utilities).map(|(u, p)| u.reward * p / z).sum())
 }
 
-/// Greedy single-flip local search, started (as ProbLog does) from "every decision with a
-/// positive utility of its own is taken". Choosing a head of a decision AD clears the others,
-/// so the exactly-one constraint can be kept while moving. Stops at a local optimum.
-pub fn solve_local(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diagnostic>> {
-    evaluate::check_weights(gp, circuit, true)?;
-    let decisions = decisions(gp, circuit);
-    let (assignment, best, evaluated) = local_search(gp, circuit, &decisions);
-    if best == f64::NEG_INFINITY {
-        let mut d = no_strategy(gp);
-        d.message = "local search found no admissible strategy: from its start, no single change satisfies the evidence and the constraints".into();
-        d.help = Some("the exact search (`-s exhaustive`) considers every strategy".into());
-        return Err(vec![d]);
-    }
-    Ok(Strategy { choices: named(&decisions, &assignment), score: best, exact: false, evaluated, components: 0, circuit_nodes: 0 })
-}
-
-/// The local optimum (assignment by level), its score and the number of evaluations.
-fn local_search(gp: &GroundProgram, circuit: &Circuit, decisions: &[Decision]) -> (Vec<bool>, f64, usize) {
-    let mut assignment = vec![false; circuit.vars.len()];
-    for d in decisions {
-        assignment[d.level as usize] = gp.utilities.iter().any(|u| u.positive && u.reward > 0.0 && u.target.name == d.name);
-    }
-    let exclusive = exclusive_groups(gp, decisions);
-    for group in &exclusive {
-        if !group.admits(group.levels.iter().filter(|&&l| assignment[l as usize]).count()) {
-            group.levels.iter().for_each(|&l| assignment[l as usize] = false);
-            assignment[group.levels[0] as usize] = group.exactly;
-        }
-    }
-    let score_of = |a: &[bool]| expected_utility(gp, circuit, a).unwrap_or(f64::NEG_INFINITY);
-    let mut best = score_of(&assignment);
-    let mut evaluated = 1;
-    let mut last_update: Option<usize> = None;
-    'search: loop {
-        let mut improved = false;
-        for (i, d) in decisions.iter().enumerate() {
-            if last_update == Some(i) {
-                break 'search;
-            }
-            let mut candidate = assignment.clone();
-            let l = d.level as usize;
-            candidate[l] = !candidate[l];
-            if candidate[l] {
-                if let Some(group) = exclusive.iter().find(|g| g.levels.contains(&d.level)) {
-                    group.levels.iter().filter(|&&o| o != d.level).for_each(|&o| candidate[o as usize] = false);
-                }
-            }
-            let s = score_of(&candidate);
-            evaluated += 1;
-            if s > best {
-                best = s;
-                assignment = candidate;
-                last_update = Some(i);
-                improved = true;
-            }
-        }
-        if !improved {
-            break;
-        }
-    }
-    (assignment, best, evaluated)
-}

@@ -25,6 +25,9 @@ use crate::circuit::Circuit;
 /// Relative tolerance under which two scores count as tied.
 const TIE: f64 = 1e-12;
 
+/// Bounds are computed only above subtrees with at least this many free decisions.
+const MIN_FREE_TO_BOUND: usize = 2;
+
 /// A flat copy of the part of the circuit one component needs, children before parents.
 struct Flat {
     lo: Vec<u32>,
@@ -116,6 +119,9 @@ struct Search {
     rank: Vec<usize>,
     best: Option<(f64, Vec<bool>)>,
     leaves: usize,
+    /// Per depth: bounds computed, and how many of them pruned.
+    bound_tries: Vec<usize>,
+    bound_prunes: Vec<usize>,
 }
 
 impl Search {
@@ -208,6 +214,15 @@ impl Search {
         ones <= 1 && (open > 0 || group.admits(ones))
     }
 
+    /// Whether to bound below decision `k`: a bound costs about one evaluation of the open
+    /// bands, so it is skipped near the leaves (where it costs as much as the subtree) and at
+    /// depths where it has rarely pruned so far.
+    fn worth_bounding(&self, k: usize) -> bool {
+        let free = self.sigma.len() - k - 1;
+        let (tries, prunes) = (self.bound_tries[k], self.bound_prunes[k]);
+        free >= MIN_FREE_TO_BOUND && (tries < 32 || prunes * 20 >= tries)
+    }
+
     fn dfs(&mut self, k: usize) {
         let last = k + 1 == self.sigma.len();
         for v in [false, true] {
@@ -222,22 +237,27 @@ impl Search {
                 }
                 continue;
             }
-            self.bound_bands(k + 1);
-            let bound = self.bound();
-            let promising = match &self.best {
-                None => bound > f64::NEG_INFINITY,
-                Some((b, _)) => bound >= b - self.tolerance(*b),
-            };
-            if promising {
-                self.dfs(k + 1);
+            if self.worth_bounding(k) {
+                self.bound_bands(k + 1);
+                let bound = self.bound();
+                let promising = match &self.best {
+                    None => bound > f64::NEG_INFINITY,
+                    Some((b, _)) => bound >= b - self.tolerance(*b),
+                };
+                self.bound_tries[k] += 1;
+                if !promising {
+                    self.bound_prunes[k] += 1;
+                    continue;
+                }
             }
+            self.dfs(k + 1);
         }
     }
 }
 
-/// Branch and bound over one component. `decisions` is the solver's decision list, `start`
-/// an admissible strategy of the component to start from (its values in search order), if any.
-pub fn optimise(circuit: &Circuit, decisions: &[Decision], exclusive: &[Exclusive], component: &Component, start: Option<Vec<bool>>) -> Optimum {
+/// Optimises one component: local search from `start` (values in search order), then — when
+/// `exact` — branch and bound with the local optimum as the first incumbent.
+pub fn optimise(circuit: &Circuit, decisions: &[Decision], exclusive: &[Exclusive], component: &Component, start: Vec<bool>, exact: bool) -> Optimum {
     let levels: Vec<u32> = component.decisions.iter().map(|&d| decisions[d].level).collect();
     let mut roots = vec![component.evidence];
     roots.extend(component.utilities.iter().map(|&(r, _)| r));
@@ -265,7 +285,7 @@ pub fn optimise(circuit: &Circuit, decisions: &[Decision], exclusive: &[Exclusiv
         upper: value.clone(),
         lower: value.clone(),
         value,
-        sigma: vec![false; m],
+        sigma: start,
         evidence: mapped[0],
         utilities: component.utilities.iter().zip(&mapped[1..]).map(|(&(_, w), &r)| (r, w)).collect(),
         violations: mapped[1 + component.utilities.len()..].to_vec(),
@@ -274,27 +294,92 @@ pub fn optimise(circuit: &Circuit, decisions: &[Decision], exclusive: &[Exclusiv
         rank: component.decisions.clone(),
         best: None,
         leaves: 0,
+        bound_tries: vec![0; m],
+        bound_prunes: vec![0; m],
     };
     search.eval_band(0);
-    if let Some(start) = start {
-        // Evaluate the start strategy to seed the incumbent.
-        search.sigma = start;
-        for k in 0..m {
-            search.eval_band(k + 1);
-        }
-        if let Some(s) = search.leaf_score() {
-            search.offer(s);
-        }
+    let local = search.local_search();
+    if local > f64::NEG_INFINITY {
+        search.offer(local);
     }
-    if m == 0 {
-        if let Some(s) = search.leaf_score() {
-            search.offer(s);
-        }
-    } else {
+    if exact && m > 0 {
         search.dfs(0);
     }
     match search.best {
         Some((score, values)) => Optimum { values, score, leaves: search.leaves },
         None => Optimum { values: vec![false; m], score: f64::NEG_INFINITY, leaves: search.leaves },
+    }
+}
+
+impl Search {
+    /// Re-evaluates every band from decision `k` up.
+    fn eval_from(&mut self, k: usize) {
+        for j in k..self.sigma.len() {
+            self.eval_band(j + 1);
+        }
+    }
+
+    /// The score of the complete strategy in `sigma` (bands already evaluated).
+    fn complete_score(&self) -> f64 {
+        let admissible = self.exclusive.iter().all(|(members, g)| g.admits(members.iter().filter(|&&k| self.sigma[k as usize]).count()));
+        if !admissible {
+            return f64::NEG_INFINITY;
+        }
+        self.leaf_score().unwrap_or(f64::NEG_INFINITY)
+    }
+
+    /// Greedy single flips in program order until a full round brings no improvement, as
+    /// ProbLog's local search does; choosing a head of a decision AD clears its other heads.
+    /// Leaves the local optimum in `sigma` and returns its score.
+    fn local_search(&mut self) -> f64 {
+        let m = self.sigma.len();
+        for (members, g) in &self.exclusive {
+            if !g.admits(members.iter().filter(|&&k| self.sigma[k as usize]).count()) {
+                members.iter().for_each(|&k| self.sigma[k as usize] = false);
+                self.sigma[members[0] as usize] = g.exactly;
+            }
+        }
+        self.eval_from(0);
+        let mut best = self.complete_score();
+        self.leaves += 1;
+        let mut by_rank: Vec<usize> = (0..m).collect();
+        by_rank.sort_by_key(|&k| self.rank[k]);
+        let mut last_update = None;
+        'rounds: loop {
+            let mut improved = false;
+            for &k in &by_rank {
+                if last_update == Some(k) {
+                    break 'rounds;
+                }
+                let saved = self.sigma.clone();
+                self.sigma[k] = !self.sigma[k];
+                let mut lowest = k;
+                if self.sigma[k] {
+                    if let Some(g) = self.group_of[k] {
+                        for &o in &self.exclusive[g].0 {
+                            if o as usize != k && self.sigma[o as usize] {
+                                self.sigma[o as usize] = false;
+                                lowest = lowest.min(o as usize);
+                            }
+                        }
+                    }
+                }
+                self.eval_from(lowest);
+                let s = self.complete_score();
+                self.leaves += 1;
+                if s > best {
+                    best = s;
+                    last_update = Some(k);
+                    improved = true;
+                } else {
+                    self.sigma = saved;
+                    self.eval_from(lowest);
+                }
+            }
+            if !improved {
+                break;
+            }
+        }
+        best
     }
 }
