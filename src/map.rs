@@ -4,8 +4,8 @@
 //! `argmax_q P(Q = q | e)`: one pass over the evidence's circuit that maximises at the MAP
 //! levels and sums below them (a max-product semiring on the top part, weighted counting in the
 //! chance sub-circuits), then one descent that reads off the maximising assignment. Query atoms
-//! must be probabilistic facts (an atom defined by one probabilistic fact or clause instance),
-//! or atoms whose value is certain.
+//! must be probabilistic facts (an atom defined by one probabilistic fact or clause instance,
+//! possibly through `b :- a.` copies), or atoms whose value is certain.
 //!
 //! ProbLog 2.3's `problog map` instead sets each query atom separately to its more probable
 //! value (`P(q | e) > 0.5`) and scores `Σ_q max(P(q | e), 1 − P(q | e))`; [`marginal_map`]
@@ -41,18 +41,27 @@ fn roles(gp: &GroundProgram) -> Result<Vec<Role>, Vec<Diagnostic>> {
             out.push(Role::Fixed(true));
             continue;
         }
-        let fact_group = match node.bodies.as_slice() {
-            [b] => match &gp.bodies[*b as usize][..] {
-                [l] if !l.is_neg() && !lit.is_neg() => match gp.node(l.node()).kind {
-                    NodeKind::Choice { group, .. } if gp.groups[group as usize].members.len() == 1 && gp.groups[group as usize].kind != GroupKind::Decision => {
-                        Some(group)
+        // Follow `b :- a.` chains down to the probabilistic fact they copy.
+        let mut fact_group = None;
+        let mut current = lit;
+        for _ in 0..gp.nodes.len() {
+            if current.is_neg() {
+                break;
+            }
+            match gp.node(current.node()).kind {
+                NodeKind::Choice { group, .. } => {
+                    let g = &gp.groups[group as usize];
+                    if g.members.len() == 1 && g.kind != GroupKind::Decision {
+                        fact_group = Some(group);
                     }
-                    _ => None,
+                    break;
+                }
+                _ => match gp.node(current.node()).bodies.as_slice() {
+                    [b] if gp.bodies[*b as usize].len() == 1 => current = gp.bodies[*b as usize][0],
+                    _ => break,
                 },
-                _ => None,
-            },
-            _ => None,
-        };
+            }
+        }
         match fact_group {
             Some(g) => out.push(Role::Group(g)),
             None => {

@@ -43,6 +43,7 @@ pub struct Answers {
     pub circuit_nodes: usize,
 }
 
+#[derive(Clone)]
 pub struct Session {
     pub sources: SourceMap,
     pub program: Program,
@@ -203,6 +204,14 @@ pub enum MapMode {
 }
 
 impl Session {
+    /// A copy of this session with more clauses added (for example the perceived state of the
+    /// world as facts), leaving this one unchanged; `name` labels them in diagnostics.
+    pub fn with_facts(&self, name: &str, text: &str) -> Result<Session, Vec<Diagnostic>> {
+        let mut copy = self.clone();
+        copy.load_source(name, text, Path::new("."))?;
+        Ok(copy)
+    }
+
     /// DTProbLog: the strategy of maximum expected utility.
     pub fn decide(&mut self, options: &RunOptions, search: DtSearch, interrupt: Option<&AtomicBool>) -> Result<(Strategy, String), Vec<Diagnostic>> {
         let mut options = options.clone();

@@ -71,3 +71,31 @@ fn missing_file_is_a_program_error() {
     assert_eq!(code, 1);
     assert!(err.contains("IOError: cannot read no/such/file.pl"), "{err}");
 }
+
+#[test]
+fn dt_prints_decisions_and_score_like_problog() {
+    let (code, out, _) = tablog(&["dt", "tests/golden/dt/umbrella.pl"]);
+    assert_eq!(code, 0);
+    assert_eq!(out, "raincoat:\t0 \numbrella:\t1 \nSCORE: 43.0\n");
+    let (code, out, _) = tablog(&["dt", "-s", "local", "tests/golden/dt/umbrella.pl"]);
+    assert_eq!((code, out.lines().last()), (0, Some("SCORE: 43.0")));
+}
+
+#[test]
+fn dt_json_and_verbose_statistics() {
+    let (code, out, err) = tablog(&["dt", "examples/placement_dt.pl", "--format", "json", "-v"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    assert_eq!(v["exact"], true);
+    assert!((v["score"].as_f64().unwrap() - 3.4).abs() < 1e-9);
+    assert!(v["choices"].as_array().unwrap().iter().any(|c| c["decision"] == "act(1,grasp)" && c["value"] == 1));
+    assert!(err.contains("complete strategies evaluated") && err.contains("optimise"), "{err}");
+}
+
+#[test]
+fn map_prints_the_assignment() {
+    let (code, out, _) = tablog(&["map", "tests/golden/map/joint.pl"]);
+    assert_eq!((code, out.as_str()), (0, "a:\t0 \nb:\t1 \nSCORE: 0.375\n"));
+    let (code, out, _) = tablog(&["map", "--marginal", "tests/golden/map/joint.pl"]);
+    assert_eq!((code, out.as_str()), (0, "a:\t1 \nb:\t1 \nSCORE: 1.25\n"));
+}
