@@ -11,6 +11,7 @@ pub mod dt;
 pub mod evaluate;
 pub mod ground;
 pub mod ir;
+pub mod lfi;
 pub mod lower;
 pub mod map;
 pub mod output;
