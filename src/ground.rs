@@ -32,7 +32,7 @@ pub fn ground(program: &Program, options: &GroundOptions, interrupt: Option<&Ato
         Ok(()) => {
             let mut gp = std::mem::take(&mut engine.gp);
             gp.keys = std::mem::take(&mut engine.keys);
-            gp.interner = program.interner.clone();
+            gp.interner = std::mem::take(&mut engine.interner);
             Ok((gp, std::mem::take(&mut engine.output)))
         }
         Err(Halt::Error(d)) => Err(vec![*d]),
@@ -118,13 +118,14 @@ fn ground_request(engine: &mut Engine, req: &Request, is_evidence: bool) -> Resu
     let m = engine.heap.mark();
     let mut goal = engine.keys.decode(req.term, &mut engine.heap);
     let mut value = req.value.unwrap_or(true);
-    // evidence(\+ A) means A is false.
+    // evidence(\+ A) means A is false; query(\+ A) asks for the probability that A is false.
     if let Cell::Functor(f, 1) = engine.heap.cell(engine.heap.deref(goal)) {
         if f == sym::NOT_PROVABLE || f == sym::NOT {
             goal = engine.heap.deref(goal) + 1;
             value = !value;
         }
     }
+    let negated_query = !is_evidence && !value;
     if engine.heap.is_var(goal) {
         engine.heap.undo(m);
         return Err(Halt::Error(Box::new(
@@ -132,26 +133,71 @@ fn ground_request(engine: &mut Engine, req: &Request, is_evidence: bool) -> Resu
                 .at(req.span, "here"),
         )));
     }
-    let ground_request = engine.heap.is_ground(goal);
     let request_key = engine.keys.encode(&engine.heap, goal);
+    let query_vars = engine.keys.var_count(request_key);
     let answers = engine.answers_of(goal)?;
     engine.heap.undo(m);
+    let prefix = if negated_query { "\\+" } else { "" };
     let mut targets = Vec::new();
     for (key, node) in answers {
-        if !engine.keys.is_ground(key) {
-            let shown = engine.keys.show(key, &engine.prog.interner);
+        let ground = engine.keys.is_ground(key);
+        if !ground && (is_evidence || !engine.gp.nodes[node.0 as usize].certain) {
+            let shown = engine.keys.show(key, &engine.interner);
             return Err(Halt::Error(Box::new(
-                Diagnostic::new(ErrorClass::NonGroundQuery, "tablog::ground::non_ground_query", format!("the query or evidence `{shown}` has a non-ground answer"))
+                Diagnostic::new(ErrorClass::NonGroundQuery, "tablog::ground::non_ground_query", format!("the query or evidence `{shown}` has a non-ground probabilistic answer"))
                     .at(req.span, "here")
                     .help("query ground atoms, or make sure every answer binds all variables"),
             )));
         }
-        let name = engine.keys.show(key, &engine.prog.interner);
-        targets.push(Target { name, lit: Some(Lit::pos(node)), span: req.span });
+        let name = format!("{prefix}{}", answer_name(engine, key, query_vars));
+        let lit = if negated_query { Lit::neg(node) } else { Lit::pos(node) };
+        targets.push(Target { name, lit: Some(lit), span: req.span });
     }
-    if targets.is_empty() && (ground_request || is_evidence) {
-        let name = engine.keys.show(request_key, &engine.prog.interner);
-        targets.push(Target { name, lit: None, span: req.span });
+    if targets.is_empty() {
+        let name = format!("{prefix}{}", answer_name(engine, request_key, query_vars));
+        let lit = if negated_query { Some(Lit::pos(engine.certain_node()?)) } else { None };
+        targets.push(Target { name, lit, span: req.span });
     }
     Ok((targets, value))
+}
+
+/// Prints an answer as ProbLog does: variables left in it are named `X<n>`, numbered in order
+/// of appearance after the query's own variables.
+fn answer_name(engine: &Engine, key: KeyId, query_vars: u32) -> String {
+    let shown = engine.keys.show(key, &engine.interner);
+    if engine.keys.is_ground(key) {
+        return shown;
+    }
+    let mut out = String::with_capacity(shown.len());
+    let mut seen: Vec<String> = Vec::new();
+    let chars: Vec<char> = shown.chars().collect();
+    let mut i = 0;
+    let mut quoted = false;
+    while i < chars.len() {
+        let c = chars[i];
+        if c == '\'' {
+            quoted = !quoted;
+        }
+        let boundary = i == 0 || !(chars[i - 1].is_alphanumeric() || chars[i - 1] == '_');
+        if !quoted && c == '_' && boundary && chars.get(i + 1).is_some_and(|d| d.is_ascii_digit()) {
+            let mut j = i + 1;
+            while j < chars.len() && chars[j].is_ascii_digit() {
+                j += 1;
+            }
+            let var: String = chars[i..j].iter().collect();
+            let n = match seen.iter().position(|v| *v == var) {
+                Some(p) => p,
+                None => {
+                    seen.push(var);
+                    seen.len() - 1
+                }
+            };
+            out.push_str(&format!("X{}", query_vars as usize + n + 1));
+            i = j;
+            continue;
+        }
+        out.push(c);
+        i += 1;
+    }
+    out
 }

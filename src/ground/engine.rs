@@ -14,7 +14,7 @@ use super::heap::{Heap, KeyId, KeyStore, TermRef};
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ir::pretty::TermPrinter;
 use crate::ir::program::{ChoiceKind, ClauseId, Program};
-use crate::ir::symbol::{sym, Sym};
+use crate::ir::symbol::{sym, Interner, Sym};
 use crate::ir::term::{Cell, PredKey};
 use crate::source::Span;
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -92,6 +92,9 @@ pub struct Engine<'p> {
     pub goal_span: Span,
     /// Text written by write/1 and friends (kept off the query output).
     pub output: String,
+    /// The program's names plus the atoms created while grounding (`atom_concat/3`, ...).
+    pub interner: Interner,
+    builtin_cache: FxHashMap<PredKey, Option<crate::builtins::Builtin>>,
 }
 
 impl<'p> Engine<'p> {
@@ -124,16 +127,28 @@ impl<'p> Engine<'p> {
             clause_stack: Vec::new(),
             goal_span: Span::default(),
             output: String::new(),
+            interner: prog.interner.clone(),
+            builtin_cache: FxHashMap::default(),
         }
     }
 
+    /// The builtin registered for a predicate, if any (cached per predicate).
+    pub fn builtin(&mut self, pred: PredKey) -> Option<crate::builtins::Builtin> {
+        if let Some(&b) = self.builtin_cache.get(&pred) {
+            return b;
+        }
+        let b = crate::builtins::lookup(self.interner.name(pred.name), pred.arity);
+        self.builtin_cache.insert(pred, b);
+        b
+    }
+
     pub fn name(&self, s: Sym) -> &str {
-        self.prog.interner.name(s)
+        self.interner.name(s)
     }
 
     /// Prints a heap term.
     pub fn show(&self, t: TermRef) -> String {
-        TermPrinter { cells: &self.heap.cells, interner: &self.prog.interner }.to_string(t)
+        TermPrinter { cells: &self.heap.cells, interner: &self.interner }.to_string(t)
     }
 
     /// The source location to blame for an error raised now.
@@ -229,7 +244,7 @@ impl<'p> Engine<'p> {
                 "cut (!) is not supported in ProbLog programs".into(),
             )),
             _ => {
-                if let Some(b) = crate::builtins::lookup(self.name(f), n) {
+                if let Some(b) = self.builtin(PredKey { name: f, arity: n }) {
                     return b(self, args, k);
                 }
                 self.call_user(g, PredKey { name: f, arity: n }, k)
@@ -292,25 +307,36 @@ impl<'p> Engine<'p> {
         })
     }
 
-    fn negation(&mut self, goal: TermRef, k: Cont) -> Res {
+    /// Solves `goal` completely, as negation and the collecting builtins need. Returns the
+    /// low-link reached if the goal consumed a table that is still incomplete below it (the
+    /// caller is then inside a cycle through `goal`), `None` otherwise.
+    pub fn solutions_outside_cycles(&mut self, goal: TermRef, on_solution: &mut dyn FnMut(&mut Engine, &[Lit]) -> Res) -> Result<Option<u32>, Halt> {
         let height = self.scc_stack.len() as u32;
         let saved_low = std::mem::replace(&mut self.cur_low, u32::MAX);
-        let mut bodies: Vec<Vec<Lit>> = Vec::new();
-        let r = self.all_solutions(goal, &mut |_, lits| {
-            bodies.push(lits.to_vec());
-            Ok(())
-        });
+        let r = self.all_solutions(goal, on_solution);
         let low = std::mem::replace(&mut self.cur_low, saved_low);
         r?;
-        if low < height {
-            let mut involved: Vec<String> = self.scc_stack[low as usize..]
-                .iter()
-                .map(|&t| {
-                    let key = self.tables[t as usize].key;
-                    self.keys.show(key, &self.prog.interner)
-                })
-                .collect();
-            involved.dedup();
+        Ok((low < height).then_some(low))
+    }
+
+    /// Names of the tables from stack position `low` up (for cycle diagnostics).
+    pub fn tables_from(&self, low: u32) -> Vec<String> {
+        let mut involved: Vec<String> = self.scc_stack[low as usize..]
+            .iter()
+            .map(|&t| self.keys.show(self.tables[t as usize].key, &self.interner))
+            .collect();
+        involved.dedup();
+        involved
+    }
+
+    fn negation(&mut self, goal: TermRef, k: Cont) -> Res {
+        let mut bodies: Vec<Vec<Lit>> = Vec::new();
+        let cycle = self.solutions_outside_cycles(goal, &mut |_, lits| {
+            bodies.push(lits.to_vec());
+            Ok(())
+        })?;
+        if let Some(low) = cycle {
+            let involved = self.tables_from(low);
             let shown = self.show(goal);
             let mut d = Diagnostic::new(
                 ErrorClass::NegativeCycle,
@@ -327,30 +353,87 @@ impl<'p> Engine<'p> {
         if bodies.is_empty() {
             return k(self);
         }
-        if bodies.iter().any(|b| b.is_empty()) {
-            return Ok(());
+        match self.or_node(bodies)? {
+            None => Ok(()),
+            Some(l) => self.with_lit(l.negate(), k),
         }
-        let node = if bodies.len() == 1 && bodies[0].len() == 1 {
-            let l = bodies[0][0];
-            return self.with_lit(l.negate(), k);
-        } else {
-            let mut ids: Vec<u32> = bodies
-                .into_iter()
-                .filter_map(|mut b| Self::normalise(&mut b).then(|| self.intern_body(&b)))
-                .collect();
-            ids.sort_unstable();
-            ids.dedup();
-            match self.aux_nodes.get(&ids) {
-                Some(&n) => n,
-                None => {
-                    let n = self.new_node(NodeKind::Aux)?;
-                    self.gp.nodes[n.0 as usize].bodies = ids.clone();
-                    self.aux_nodes.insert(ids, n);
-                    n
-                }
+    }
+
+    /// A literal for the disjunction of `bodies` (conjunctions of literals): `None` when one
+    /// body is empty (the disjunction is certain). Auxiliary nodes are shared between equal
+    /// disjunctions, so equal conditions get equal literals.
+    pub fn or_node(&mut self, bodies: Vec<Vec<Lit>>) -> Result<Option<Lit>, Halt> {
+        if bodies.iter().any(|b| b.is_empty()) {
+            return Ok(None);
+        }
+        if bodies.len() == 1 && bodies[0].len() == 1 {
+            return Ok(Some(bodies[0][0]));
+        }
+        let mut ids: Vec<u32> = bodies
+            .into_iter()
+            .filter_map(|mut b| Self::normalise(&mut b).then(|| self.intern_body(&b)))
+            .collect();
+        ids.sort_unstable();
+        ids.dedup();
+        let node = match self.aux_nodes.get(&ids) {
+            Some(&n) => n,
+            None => {
+                let n = self.new_node(NodeKind::Aux)?;
+                self.gp.nodes[n.0 as usize].bodies = ids.clone();
+                self.aux_nodes.insert(ids, n);
+                n
             }
         };
-        self.with_lit(Lit::neg(node), k)
+        Ok(Some(Lit::pos(node)))
+    }
+
+    /// The proofs of a conjunction expanded down to its leaves (choices and negative
+    /// literals): one conjunction per proof, as ProbLog's findall/3 enumerates them.
+    /// `None` when there would be more than `limit` proofs.
+    pub fn branches(&self, lits: &[Lit], limit: usize) -> Option<Vec<Vec<Lit>>> {
+        let mut path = Vec::new();
+        let mut out = self.conj_branches(lits, limit, &mut path)?;
+        for b in &mut out {
+            b.sort_unstable();
+            b.dedup();
+        }
+        out.retain(|b| !b.windows(2).any(|w| w[0].node() == w[1].node()));
+        Some(out)
+    }
+
+    fn conj_branches(&self, lits: &[Lit], limit: usize, path: &mut Vec<NodeId>) -> Option<Vec<Vec<Lit>>> {
+        let mut acc: Vec<Vec<Lit>> = vec![Vec::new()];
+        for &l in lits {
+            let alts = self.lit_branches(l, limit, path)?;
+            if acc.len() * alts.len() > limit {
+                return None;
+            }
+            acc = acc.iter().flat_map(|a| alts.iter().map(move |b| a.iter().chain(b).copied().collect())).collect();
+        }
+        Some(acc)
+    }
+
+    fn lit_branches(&self, l: Lit, limit: usize, path: &mut Vec<NodeId>) -> Option<Vec<Vec<Lit>>> {
+        let node = &self.gp.nodes[l.node().0 as usize];
+        if l.is_neg() || matches!(node.kind, NodeKind::Choice { .. }) || node.bodies.is_empty() || path.contains(&l.node()) {
+            return Some(vec![vec![l]]);
+        }
+        path.push(l.node());
+        let mut out = Vec::new();
+        for &b in &node.bodies {
+            let body = self.gp.bodies[b as usize].to_vec();
+            let Some(mut bs) = self.conj_branches(&body, limit, path) else {
+                path.pop();
+                return None;
+            };
+            out.append(&mut bs);
+            if out.len() > limit {
+                path.pop();
+                return None;
+            }
+        }
+        path.pop();
+        Some(out)
     }
 
     fn new_node(&mut self, kind: NodeKind) -> Result<NodeId, Halt> {
@@ -383,6 +466,16 @@ impl<'p> Engine<'p> {
         self.gp.bodies.push(boxed.clone());
         self.body_ids.insert(boxed, id);
         id
+    }
+
+    /// A node that is certainly true (for `query(\+ A)` when `A` has no answers).
+    pub fn certain_node(&mut self) -> Result<NodeId, Halt> {
+        let n = self.new_node(NodeKind::Aux)?;
+        let b = self.intern_body(&[]);
+        let node = &mut self.gp.nodes[n.0 as usize];
+        node.bodies.push(b);
+        node.certain = true;
+        Ok(n)
     }
 
     /// The node of a ground (or variant) atom, created on first use.

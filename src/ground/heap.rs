@@ -341,6 +341,23 @@ impl KeyStore {
         }
     }
 
+    /// Number of distinct variables in a key.
+    pub fn var_count(&self, k: KeyId) -> u32 {
+        let w = &self.keys[k as usize];
+        let (mut i, mut n) = (0, 0);
+        while i < w.len() {
+            match w[i] {
+                T_VAR => {
+                    n = n.max(w[i + 1] + 1);
+                    i += 2
+                }
+                T_ATOM | T_STR => i += 2,
+                _ => i += 3,
+            }
+        }
+        n
+    }
+
     /// True if the key has no variables.
     pub fn is_ground(&self, k: KeyId) -> bool {
         let w = &self.keys[k as usize];

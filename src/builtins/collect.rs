@@ -1,0 +1,137 @@
+//! Collecting solutions: `findall/3`, `all/3`, `all_or_none/3`.
+//!
+//! Over a probabilistic goal these are probabilistic, as in ProbLog: every subset of the
+//! solutions that can hold together gives its own result list, conditioned on exactly those
+//! solutions holding. `findall/3` has one element per *proof* (so an answer with two proofs
+//! can appear twice), `all/3` one per distinct answer and never the empty list;
+//! `all_or_none/3` also gives the empty list. A goal inside a cycle through the caller is an
+//! `IndirectCallCycleError`, since its solutions are not known yet.
+
+use super::{unify_then, Builtin};
+use crate::diagnostics::ErrorClass;
+use crate::ground::engine::{Cont, Engine, Halt, Res};
+use crate::ground::ground_program::Lit;
+use crate::ground::heap::{KeyId, TermRef};
+
+pub const TABLE: &[(&str, u32, Builtin)] = &[
+    ("findall", 3, |e, a, k| collect(e, a, k, Mode::Proofs)),
+    ("all", 3, |e, a, k| collect(e, a, k, Mode::Answers { allow_none: false })),
+    ("all_or_none", 3, |e, a, k| collect(e, a, k, Mode::Answers { allow_none: true })),
+];
+
+#[derive(Clone, Copy, PartialEq)]
+enum Mode {
+    /// findall/3: one element per proof.
+    Proofs,
+    /// all/3 and all_or_none/3: one element per distinct answer.
+    Answers { allow_none: bool },
+}
+
+/// Most probabilistic elements a collected list may have (2^n candidate lists).
+const MAX_UNCERTAIN: usize = 20;
+/// Most proofs expanded per solution before it is kept as one element.
+const MAX_BRANCHES: usize = 256;
+
+/// One element of the result list: the template instance and when it is present (`None`:
+/// always).
+struct Element {
+    key: KeyId,
+    lit: Option<Lit>,
+}
+
+fn collect(e: &mut Engine, args: TermRef, k: Cont, mode: Mode) -> Res {
+    let mut found: Vec<(KeyId, KeyId, Vec<Lit>)> = Vec::new();
+    let template = args;
+    let goal = args + 1;
+    let cycle = e.solutions_outside_cycles(goal, &mut |e, lits| {
+        let key = e.keys.encode(&e.heap, template);
+        let answer = e.keys.encode_seq(&e.heap, 0, &[template, goal]);
+        found.push((key, answer, lits.to_vec()));
+        Ok(())
+    })?;
+    if let Some(low) = cycle {
+        let involved = e.tables_from(low);
+        return Err(e.error(
+            ErrorClass::IndirectCallCycleError,
+            "tablog::builtin::collect_cycle",
+            format!("indirect cycle: the collected goal depends on the caller (through {})", involved.join(", ")),
+        ));
+    }
+    let elements = match mode {
+        Mode::Proofs => proof_elements(e, found)?,
+        Mode::Answers { .. } => answer_elements(e, found)?,
+    };
+    let allow_none = match mode {
+        Mode::Proofs => true,
+        Mode::Answers { allow_none } => allow_none,
+    };
+    emit_lists(e, args + 2, &elements, allow_none, k)
+}
+
+fn proof_elements(e: &mut Engine, found: Vec<(KeyId, KeyId, Vec<Lit>)>) -> Result<Vec<Element>, Halt> {
+    let mut out = Vec::new();
+    for (key, _, lits) in found {
+        let proofs = e.branches(&lits, MAX_BRANCHES).unwrap_or_else(|| vec![lits.clone()]);
+        for p in proofs {
+            let lit = e.or_node(vec![p])?;
+            out.push(Element { key, lit });
+        }
+    }
+    Ok(out)
+}
+
+fn answer_elements(e: &mut Engine, found: Vec<(KeyId, KeyId, Vec<Lit>)>) -> Result<Vec<Element>, Halt> {
+    let mut groups: Vec<(KeyId, KeyId, Vec<Vec<Lit>>)> = Vec::new();
+    for (key, answer, lits) in found {
+        match groups.iter_mut().find(|g| g.1 == answer) {
+            Some(g) => g.2.push(lits),
+            None => groups.push((key, answer, vec![lits])),
+        }
+    }
+    groups.into_iter().map(|(key, _, bodies)| Ok(Element { key, lit: e.or_node(bodies)? })).collect()
+}
+
+/// Every consistent choice of present elements gives a list, conditioned on the present
+/// elements holding and the absent ones not.
+fn emit_lists(e: &mut Engine, result: TermRef, elements: &[Element], allow_none: bool, k: Cont) -> Res {
+    let uncertain: Vec<usize> = (0..elements.len()).filter(|&i| elements[i].lit.is_some()).collect();
+    if uncertain.len() > MAX_UNCERTAIN {
+        return Err(e.error(
+            ErrorClass::GroundingLimit,
+            "tablog::builtin::collect_budget",
+            format!("a collected goal has {} uncertain solutions: more than {MAX_UNCERTAIN} would give too many lists", uncertain.len()),
+        ));
+    }
+    for mask in (0..1u32 << uncertain.len()).rev() {
+        let present = |i: usize| match uncertain.iter().position(|&u| u == i) {
+            Some(bit) => mask & (1 << bit) != 0,
+            None => true,
+        };
+        let mut cond: Vec<Lit> = Vec::new();
+        let mut items = Vec::new();
+        for (i, el) in elements.iter().enumerate() {
+            let here = present(i);
+            if here {
+                items.push(el.key);
+            }
+            if let Some(l) = el.lit {
+                cond.push(if here { l } else { l.negate() });
+            }
+        }
+        cond.sort_unstable();
+        cond.dedup();
+        if cond.windows(2).any(|w| w[0].node() == w[1].node()) || (items.is_empty() && !allow_none) {
+            continue;
+        }
+        let m = e.heap.mark();
+        let terms: Vec<TermRef> = items.iter().map(|&key| e.keys.decode(key, &mut e.heap)).collect();
+        let list = e.heap.list(&terms, None);
+        let base = e.lits.len();
+        e.lits.extend_from_slice(&cond);
+        let r = unify_then(e, result, list, k);
+        e.lits.truncate(base);
+        e.heap.undo(m);
+        r?;
+    }
+    Ok(())
+}
