@@ -16,11 +16,12 @@ pub type Builtin = fn(&mut Engine, TermRef, Cont) -> Res;
 pub mod arith;
 pub mod collect;
 pub mod compare;
+pub mod program;
 pub mod control;
 pub mod terms;
 pub mod text;
 
-const FAMILIES: &[&[(&str, u32, Builtin)]] = &[compare::TABLE, arith::TABLE, terms::TABLE, control::TABLE, text::TABLE, collect::TABLE];
+const FAMILIES: &[&[(&str, u32, Builtin)]] = &[compare::TABLE, arith::TABLE, terms::TABLE, control::TABLE, text::TABLE, collect::TABLE, program::TABLE];
 
 /// Looks a builtin up by name and arity.
 pub fn lookup(name: &str, arity: u32) -> Option<Builtin> {

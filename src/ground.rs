@@ -21,12 +21,15 @@ use std::sync::atomic::AtomicBool;
 #[derive(Clone, Debug, Default)]
 pub struct GroundOptions {
     pub budget: Budget,
+    /// Nested inference for `subquery/2,3` (the session passes compile + evaluate).
+    pub evaluator: Option<engine::Evaluator>,
 }
 
 /// Grounds the program for its queries and evidence.
 pub fn ground(program: &Program, options: &GroundOptions, interrupt: Option<&AtomicBool>) -> Result<(GroundProgram, String), Vec<Diagnostic>> {
     let mut engine = Engine::new(program);
     engine.budget = options.budget.clone();
+    engine.evaluator = options.evaluator;
     engine.interrupt = interrupt;
     match ground_all(&mut engine) {
         Ok(()) => {

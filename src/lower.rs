@@ -125,6 +125,13 @@ fn pred_spec(t: &Term) -> Option<(&str, u32)> {
 }
 
 fn lower_clause(program: &mut Program, head: Head, body: Option<Term>, span: Span, errors: &mut Vec<Diagnostic>) {
+    let (head, body) = match head {
+        Head::Plain(h) => {
+            let (h, b) = aggregate_to_call(h, body);
+            (Head::Plain(h), b)
+        }
+        other => (other, body),
+    };
     if let Some(b) = &body {
         check_body(b, errors);
     }
@@ -189,6 +196,27 @@ fn lower_clause(program: &mut Program, head: Head, body: Option<Term>, span: Spa
             }
         }
     }
+}
+
+/// `p(G1, .., agg<X>, .., Gn) :- B.` ⇒ `p(G1, .., R, .., Gn) :- '$aggregate'(agg, X, [G1, .., Gn], B, R).`
+fn aggregate_to_call(head: Term, body: Option<Term>) -> (Term, Option<Term>) {
+    let TermKind::Compound(name, args) = &head.kind else { return (head, body) };
+    let Some(pos) = args.iter().position(|a| a.is_functor("$agg", 2)) else { return (head, body) };
+    let span = head.span;
+    let result = Term { span, kind: TermKind::Var("_Aggregate#".into()) };
+    let TermKind::Compound(_, agg) = &args[pos].kind else { return (head, body) };
+    let group: Vec<Term> = args.iter().enumerate().filter(|(i, _)| *i != pos).map(|(_, a)| a.clone()).collect();
+    let mut new_args = args.clone();
+    new_args[pos] = result.clone();
+    let body = body.unwrap_or_else(|| Term::atom(span, "true"));
+    let call = Term {
+        span: body.span,
+        kind: TermKind::Compound(
+            "$aggregate".into(),
+            vec![agg[0].clone(), agg[1].clone(), crate::syntax::ast::list_term(span, group, None), body, result],
+        ),
+    };
+    (Term { span, kind: TermKind::Compound(name.clone(), new_args) }, Some(call))
 }
 
 fn annotation_terms(a: &Annotation) -> Vec<&Term> {
@@ -279,6 +307,19 @@ fn collect_vars(t: &Term, out: &mut Vec<String>) {
 }
 
 fn store(program: &mut Program, head: &Term, body: Option<&Term>, span: Span, errors: &mut Vec<Diagnostic>) {
+    // A negative head `\+ a` is a clause of `'$neg'(a)`: whenever it holds, `a` is false.
+    let negated;
+    let head = match head.callable() {
+        Some(("\\+", [atom])) if atom.callable().is_some() => {
+            if let Some((n, a)) = atom.callable() {
+                let key = PredKey { name: program.interner.intern(n), arity: a.len() as u32 };
+                program.negated.insert(key);
+            }
+            negated = Term { span: head.span, kind: TermKind::Compound("$neg".into(), vec![atom.clone()]) };
+            &negated
+        }
+        _ => head,
+    };
     let Some((name, args)) = head.callable() else { return };
     if builtins::is_builtin(name, args.len()) || name == "$choice" {
         errors.push(

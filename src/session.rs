@@ -117,13 +117,13 @@ impl Session {
                 if stdlib::is_builtin_library(name) {
                     continue;
                 }
-                let canonical: &'static str = match name {
-                    "lists" | "apply" => "lists",
-                    _ => {
-                        return Err(vec![Diagnostic::new(ErrorClass::IoError, "tablog::load::library", format!("unknown library `{name}`"))
-                            .at(target.span, "not a bundled library")
-                            .help("bundled libraries: lists, apply")])
-                    }
+                if name == "db" {
+                    continue; // csv_load/2 is a load directive
+                }
+                let Some(canonical) = stdlib::canonical(name) else {
+                    return Err(vec![Diagnostic::new(ErrorClass::IoError, "tablog::load::library", format!("unknown library `{name}`"))
+                        .at(target.span, "not a bundled library")
+                        .help(format!("bundled libraries: {}", stdlib::BUNDLED))]);
                 };
                 if self.loaded_libraries.insert(canonical) {
                     let text = stdlib::library(canonical).expect("bundled library exists");
@@ -135,6 +135,11 @@ impl Session {
                 ast::TermKind::Atom(a) | ast::TermKind::Str(a) => a.clone(),
                 _ => return Err(vec![bad_load(target.span)]),
             };
+            if file.ends_with(".py") {
+                return Err(vec![Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::load::python", format!("`{file}` is a Python extern module"))
+                    .at(target.span, "Python module")
+                    .help("tablog runs no Python: define the predicates in Prolog instead")]);
+            }
             let mut path = dir.join(&file);
             if !path.exists() && path.extension().is_none() {
                 path.set_extension("pl");
@@ -153,7 +158,9 @@ impl Session {
     pub fn ground(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<(GroundProgram, String), Vec<Diagnostic>> {
         let start = Instant::now();
         let program = &self.program;
-        let result = ground::ground(program, &options.ground, interrupt);
+        let mut ground_options = options.ground.clone();
+        ground_options.evaluator.get_or_insert(nested_probabilities);
+        let result = ground::ground(program, &ground_options, interrupt);
         self.timings.stages.push(("ground", start.elapsed()));
         result
     }
@@ -178,6 +185,12 @@ impl Session {
         let circuit_nodes = circuit.bdd.size(&circuit.roots());
         Ok(Answers { results, output, circuit_nodes })
     }
+}
+
+/// Compile + evaluate for nested inference (`subquery/2,3`).
+fn nested_probabilities(gp: &GroundProgram) -> Result<Vec<f64>, Vec<Diagnostic>> {
+    let circuit = circuit::compile(gp, &CompileOptions::default())?;
+    evaluate::probabilities(gp, &circuit)
 }
 
 fn is_load_directive(goal: &ast::Term) -> bool {

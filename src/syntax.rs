@@ -34,18 +34,78 @@ pub fn parse(file: FileId, text: &str) -> (ast::Program, Vec<Diagnostic>) {
             );
             break;
         };
-        let clause = &tokens[start..end];
+        let rewritten = rewrite_aggregates(&tokens[start..end]);
+        let clause = rewritten.as_deref().unwrap_or(&tokens[start..end]);
         match parser.parse(file, clause.iter().cloned()) {
             Ok(term) => {
                 if let Some(item) = ast::classify(term, &mut errors) {
                     program.items.push(item);
                 }
             }
-            Err(e) => errors.push(parse_error(file, e, clause)),
+            Err(e) => errors.push(unmatched_bracket(file, clause).unwrap_or_else(|| parse_error(file, e, clause))),
         }
         start = end;
     }
     (program, errors)
+}
+
+/// An opening bracket without its closing one (ProbLog's `UnmatchedCharacter`).
+fn unmatched_bracket(file: FileId, clause: &[token::Spanned]) -> Option<Diagnostic> {
+    let mut open: Vec<(usize, char)> = Vec::new();
+    for (l, t, r) in clause {
+        match t {
+            Tok::LParen => open.push((*l, '(')),
+            Tok::Functor(_) => open.push((r.saturating_sub(1), '(')),
+            Tok::LBracket => open.push((*l, '[')),
+            Tok::LBrace => open.push((*l, '{')),
+            Tok::RParen | Tok::RBracket | Tok::RBrace => {
+                open.pop()?;
+            }
+            _ => {}
+        }
+    }
+    let (at, c) = *open.last()?;
+    Some(
+        Diagnostic::new(ErrorClass::UnmatchedCharacter, "tablog::parse::unmatched", format!("unmatched character '{c}'"))
+            .at(Span::new(file, at, at + 1), "opened here, never closed")
+            .help("close every bracket before the clause's final `.`"),
+    )
+}
+
+/// ProbLog's head aggregates `f(G, sum<X>)`: an argument `name < ... >` (which would not parse
+/// otherwise) becomes `'$agg'(name, ...)`; lowering turns the clause into an aggregation.
+fn rewrite_aggregates(clause: &[token::Spanned]) -> Option<Vec<token::Spanned>> {
+    let arg_start = |t: &Tok| matches!(t, Tok::Functor(_) | Tok::Op(","));
+    let arg_end = |t: &Tok| matches!(t, Tok::RParen | Tok::Op(","));
+    for i in 1..clause.len().saturating_sub(3) {
+        let (Tok::Name(f), Tok::Op("<")) = (&clause[i].1, &clause[i + 1].1) else { continue };
+        if !arg_start(&clause[i - 1].1) {
+            continue;
+        }
+        let mut depth = 0i32;
+        for j in i + 2..clause.len() - 1 {
+            match &clause[j].1 {
+                Tok::Functor(_) | Tok::LParen | Tok::LBracket | Tok::LBrace => depth += 1,
+                Tok::RParen | Tok::RBracket | Tok::RBrace => depth -= 1,
+                Tok::Op(">") if depth == 0 && arg_end(&clause[j + 1].1) => {
+                    let (l, _, r) = clause[i];
+                    let mut out = clause[..i].to_vec();
+                    out.push((l, Tok::Functor("$agg".into()), r));
+                    out.push((l, Tok::Name(f.clone()), r));
+                    out.push((r, Tok::Op(","), r));
+                    out.extend_from_slice(&clause[i + 2..j]);
+                    out.push((clause[j].0, Tok::RParen, clause[j].2));
+                    out.extend_from_slice(&clause[j + 1..]);
+                    return Some(rewrite_aggregates(&out).unwrap_or(out));
+                }
+                _ => {}
+            }
+            if depth < 0 {
+                break;
+            }
+        }
+    }
+    None
 }
 
 /// Parses a single term (for the REPL and tests); the text need not end with `.`.

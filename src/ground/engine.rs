@@ -95,7 +95,12 @@ pub struct Engine<'p> {
     /// The program's names plus the atoms created while grounding (`atom_concat/3`, ...).
     pub interner: Interner,
     builtin_cache: FxHashMap<PredKey, Option<crate::builtins::Builtin>>,
+    /// Evaluates a ground program's queries (given by the session, for `subquery/2,3`).
+    pub evaluator: Option<Evaluator>,
 }
+
+/// Probabilities of a ground program's queries given its evidence.
+pub type Evaluator = fn(&GroundProgram) -> Result<Vec<f64>, Vec<Diagnostic>>;
 
 impl<'p> Engine<'p> {
     pub fn new(prog: &'p Program) -> Engine<'p> {
@@ -129,6 +134,7 @@ impl<'p> Engine<'p> {
             output: String::new(),
             interner: prog.interner.clone(),
             builtin_cache: FxHashMap::default(),
+            evaluator: None,
         }
     }
 
@@ -253,7 +259,7 @@ impl<'p> Engine<'p> {
     }
 
     /// `call(G, A1, ..., An)`: G with extra arguments appended.
-    fn add_args(&mut self, goal: TermRef, extra: u32, first_extra: TermRef) -> Result<TermRef, Halt> {
+    pub fn add_args(&mut self, goal: TermRef, extra: u32, first_extra: TermRef) -> Result<TermRef, Halt> {
         if extra == 0 {
             return Ok(goal);
         }
@@ -562,6 +568,14 @@ impl<'p> Engine<'p> {
         }
         let t = self.table_for(goal, pred)?;
         self.ensure_evaluated(t)?;
+        if self.prog.negated.contains(&pred) {
+            // Each answer holds only where none of the predicate's negative clauses fires.
+            let neg = self.interner.intern("$neg");
+            return self.consume(goal, t, &mut |e: &mut Engine| {
+                let blocked = e.heap.compound(neg, &[goal]);
+                e.negation(blocked, k)
+            });
+        }
         self.consume(goal, t, k)
     }
 
@@ -810,6 +824,34 @@ impl<'p> Engine<'p> {
         self.with_lit(Lit::pos(node), k)
     }
 
+    /// Answers of a predicate with negative-head clauses: each one gets its own node (the
+    /// table's answer node is only the positive part).
+    fn filtered_answers(&mut self, goal: TermRef) -> Result<Vec<(KeyId, NodeId)>, Halt> {
+        let mut found: Vec<(KeyId, Vec<Vec<Lit>>)> = Vec::new();
+        self.all_solutions(goal, &mut |e, lits| {
+            let key = e.keys.encode(&e.heap, goal);
+            match found.iter_mut().find(|(k, _)| *k == key) {
+                Some((_, b)) => b.push(lits.to_vec()),
+                None => found.push((key, vec![lits.to_vec()])),
+            }
+            Ok(())
+        })?;
+        let mut out = Vec::new();
+        for (key, bodies) in found {
+            let n = self.new_node(NodeKind::Aux)?;
+            for mut b in bodies {
+                if Self::normalise(&mut b) {
+                    let id = self.intern_body(&b);
+                    let node = &mut self.gp.nodes[n.0 as usize];
+                    node.certain |= b.is_empty();
+                    node.bodies.push(id);
+                }
+            }
+            out.push((key, n));
+        }
+        Ok(out)
+    }
+
     /// Grounds a call at top level and returns its answers (ground atom key, node).
     pub fn answers_of(&mut self, goal: TermRef) -> Result<Vec<(KeyId, NodeId)>, Halt> {
         let (f, n, _) = match self.heap.functor_of(goal) {
@@ -820,6 +862,9 @@ impl<'p> Engine<'p> {
             }
         };
         let pred = PredKey { name: f, arity: n };
+        if self.prog.negated.contains(&pred) {
+            return self.filtered_answers(goal);
+        }
         if crate::builtins::lookup(self.name(f), n).is_some() || matches!(f, sym::COMMA | sym::SEMI | sym::NOT_PROVABLE) {
             // Builtin or control construct as a query: solve it and record each instance.
             let mut out = Vec::new();

@@ -300,6 +300,13 @@ impl KeyStore {
         self.intern_scratch()
     }
 
+    /// Interns an encoding taken from another store (same interner).
+    pub fn intern_words(&mut self, words: &[u32]) -> KeyId {
+        self.scratch.clear();
+        self.scratch.extend_from_slice(words);
+        self.intern_scratch()
+    }
+
     fn intern_scratch(&mut self) -> KeyId {
         if let Some(&k) = self.map.get(self.scratch.as_slice()) {
             return k;

@@ -82,6 +82,8 @@ pub struct Program {
     /// Predicates declared `dynamic` (no clauses is not an error).
     pub dynamic: FxHashSet<PredKey>,
     pub choices: Vec<ChoiceSource>,
+    /// Predicates with negative-head clauses (`p::\+a :- b.`, stored as clauses of `'$neg'/1`).
+    pub negated: FxHashSet<PredKey>,
     /// `:- unknown(fail).`: calls to undefined predicates fail instead of raising UnknownClause.
     pub unknown_fail: bool,
 }
@@ -102,7 +104,7 @@ impl Program {
     }
 
     pub fn is_defined(&self, key: PredKey) -> bool {
-        self.preds.contains_key(&key) || self.dynamic.contains(&key)
+        self.preds.contains_key(&key) || self.dynamic.contains(&key) || self.negated.contains(&key)
     }
 
     pub fn clauses_of(&self, key: PredKey) -> &[ClauseId] {

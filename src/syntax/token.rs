@@ -143,15 +143,17 @@ pub fn tokenize(file: FileId, text: &str) -> (Vec<Spanned>, Vec<Diagnostic>) {
             Ok(kind) => raw.push((range.start, kind, range.end)),
             Err(()) => {
                 let snippet = &text[range.clone()];
-                let (message, help) = if snippet.starts_with('\'') || snippet.starts_with('"') {
+                let quote = snippet.starts_with('\'') || snippet.starts_with('"');
+                let (message, help) = if quote {
                     ("unterminated quoted atom or string", "close it with the same quote")
                 } else if snippet.starts_with("/*") {
                     ("unterminated block comment", "close the comment with `*/`")
                 } else {
                     ("unexpected character", "remove it or quote it as part of an atom")
                 };
+                let class = if quote { ErrorClass::UnmatchedCharacter } else { ErrorClass::ParseError };
                 errors.push(
-                    Diagnostic::new(ErrorClass::ParseError, "tablog::parse::lexical", message)
+                    Diagnostic::new(class, "tablog::parse::lexical", message)
                         .at(Span::new(file, range.start, range.end), "here")
                         .help(help),
                 );
@@ -197,6 +199,12 @@ fn contextualise(
                         i += 1;
                         continue;
                     }
+                }
+                if *kind == Raw::Symbol && slice == "::\\+" {
+                    push(Tok::Op("::"), start, start + 2);
+                    push(Tok::Op("\\+"), start + 2, end);
+                    i += 1;
+                    continue;
                 }
                 if *kind == Raw::Symbol && slice == "?::" {
                     push(Tok::Name("?".into()), start, start + 1);
