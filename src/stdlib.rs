@@ -10,13 +10,14 @@ pub fn library(name: &str) -> Option<&'static str> {
         "cut" => include_str!("../stdlib/cut.pl"),
         "scope" => include_str!("../stdlib/scope.pl"),
         "string" => include_str!("../stdlib/string.pl"),
+        "collect" => include_str!("../stdlib/collect.pl"),
         _ => return None,
     })
 }
 
 /// The canonical name of a bundled library (`apply_macros` and friends are not bundled).
 pub fn canonical(name: &str) -> Option<&'static str> {
-    ["lists", "apply", "aggregate", "cut", "scope", "string"].into_iter().find(|&l| l == name)
+    ["lists", "apply", "aggregate", "cut", "scope", "string", "collect"].into_iter().find(|&l| l == name)
 }
 
 /// Libraries whose predicates are built in already, so loading them is a no-op.
@@ -25,4 +26,4 @@ pub fn is_builtin_library(name: &str) -> bool {
 }
 
 /// Names of the bundled libraries, for help texts.
-pub const BUNDLED: &str = "lists, apply, aggregate, cut, scope, string, db";
+pub const BUNDLED: &str = "lists, apply, aggregate, collect, cut, scope, string, db";

@@ -11,6 +11,9 @@
     enum_groups(Gs, Vs, Group, Values),
     call(F, Values, Result).
 
+% aggregate(+Func, ?Var, ?Group, +Body, -(Group, Result)), for custom collectors.
+aggregate(F, X, Group, Body, (Group, Result)) :- '$aggregate'(F, X, Group, Body, Result).
+
 '$agg_columns'([], [], []).
 '$agg_columns'([[G, _, V]|T], [G|Gs], [V|Vs]) :- '$agg_columns'(T, Gs, Vs).
 

@@ -229,15 +229,16 @@ impl<'p> Engine<'p> {
             (sym::SEMI, 2) => {
                 let left = self.heap.deref(args);
                 if let Cell::Functor(sym::ARROW, 2) = self.heap.cell(left) {
-                    return self.if_then_else(left + 1, left + 2, Some(args + 1), k);
+                    return self.if_then_else(left + 1, left + 2, Some(args + 1), false, k);
                 }
                 if let Cell::Functor(sym::SOFT_ARROW, 2) = self.heap.cell(left) {
-                    return self.if_then_else(left + 1, left + 2, Some(args + 1), k);
+                    return self.if_then_else(left + 1, left + 2, Some(args + 1), true, k);
                 }
                 self.solve(args, k)?;
                 self.solve(args + 1, k)
             }
-            (sym::ARROW | sym::SOFT_ARROW, 2) => self.if_then_else(args, args + 1, None, k),
+            (sym::ARROW, 2) => self.if_then_else(args, args + 1, None, false, k),
+            (sym::SOFT_ARROW, 2) => self.if_then_else(args, args + 1, None, true, k),
             (sym::NOT_PROVABLE | sym::NOT, 1) => self.negation(args, k),
             (sym::CALL, n) if n >= 1 => {
                 let target = self.add_args(args, n - 1, args + 1)?;
@@ -276,30 +277,53 @@ impl<'p> Engine<'p> {
         Ok(self.heap.compound(f, &args))
     }
 
-    fn if_then_else(&mut self, cond: TermRef, then: TermRef, otherwise: Option<TermRef>, k: Cont) -> Res {
+    /// `(C -> T ; E)` and `(C *-> T ; E)`. World by world, `->` takes the first solution of
+    /// `C` that holds (so solution i is conditioned on solutions 1..i-1 failing), `*->` every
+    /// one; `E` runs where no solution holds. A certain solution ends the enumeration.
+    fn if_then_else(&mut self, cond: TermRef, then: TermRef, otherwise: Option<TermRef>, soft: bool, k: Cont) -> Res {
         let tag = self.fresh_tag();
-        let base = self.lits.len();
-        let mut found = false;
-        let r = self.solve(cond, &mut |e: &mut Engine| {
-            found = true;
-            if e.lits.len() > base {
-                return Err(e.error(
-                    ErrorClass::UnsupportedFeature,
-                    "tablog::ground::probabilistic_condition",
-                    "the condition of an if-then-else depends on probabilistic facts".into(),
-                ));
+        let mut sols: Vec<(KeyId, Vec<Lit>)> = Vec::new();
+        let r = self.all_solutions(cond, &mut |e, lits| {
+            sols.push((e.keys.encode(&e.heap, cond), lits.to_vec()));
+            if lits.is_empty() && !soft {
+                Err(Halt::Commit(tag))
+            } else {
+                Ok(())
             }
-            e.solve(then, k)?;
-            Err(Halt::Commit(tag))
         });
         match r {
-            Err(Halt::Commit(t)) if t == tag => Ok(()),
-            Err(e) => Err(e),
-            Ok(()) if !found => match otherwise {
-                Some(o) => self.solve(o, k),
-                None => Ok(()),
-            },
-            Ok(()) => Ok(()),
+            Err(Halt::Commit(t)) if t == tag => {}
+            other => other?,
+        }
+        let mut failed: Vec<Lit> = Vec::new();
+        for (key, lits) in sols {
+            let m = self.heap.mark();
+            let instance = self.keys.decode(key, &mut self.heap);
+            let base = self.lits.len();
+            if self.heap.unify(cond, instance) {
+                self.lits.extend_from_slice(&lits);
+                if !soft {
+                    self.lits.extend_from_slice(&failed);
+                }
+                let r = self.solve(then, k);
+                self.lits.truncate(base);
+                r?;
+            }
+            self.heap.undo(m);
+            match self.or_node(vec![lits])? {
+                None => return Ok(()),
+                Some(l) => failed.push(l.negate()),
+            }
+        }
+        match otherwise {
+            Some(o) => {
+                let base = self.lits.len();
+                self.lits.extend_from_slice(&failed);
+                let r = self.solve(o, k);
+                self.lits.truncate(base);
+                r
+            }
+            None => Ok(()),
         }
     }
 
