@@ -82,10 +82,19 @@ fn try_call(e: &mut Engine, args: TermRef, extra: u32, k: Cont) -> Res {
     let goal = e.add_args(args, extra, args + 1)?;
     let Some((f, n, _)) = e.heap.functor_of(goal) else { return Ok(()) };
     let pred = PredKey { name: f, arity: n };
-    if e.prog.is_defined(pred) || crate::builtins::is_builtin(e.name(f), n as usize) {
-        e.solve(goal, k)
-    } else {
-        Ok(())
+    if !e.prog.is_defined(pred) && !crate::builtins::is_builtin(e.name(f), n as usize) {
+        return Ok(());
+    }
+    // An unknown predicate anywhere inside the goal makes it fail; one after it is an error.
+    let mut in_continuation = false;
+    let r = e.solve(goal, &mut |e: &mut Engine| {
+        let r = k(e);
+        in_continuation |= r.is_err();
+        r
+    });
+    match r {
+        Err(Halt::Error(d)) if !in_continuation && d.class == ErrorClass::UnknownClause => Ok(()),
+        other => other,
     }
 }
 

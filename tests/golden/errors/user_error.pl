@@ -1,0 +1,2 @@
+p :- error(my_error, 1).
+query(p).
