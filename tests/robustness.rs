@@ -46,23 +46,27 @@ fn garbled_programs_never_panic() {
     let mut runs = 0;
     for (path, text) in programs() {
         let dir = path.parent().expect("parent").to_path_buf();
-        for variant in variants(&text) {
-            let dir = dir.clone();
-            let v = variant.clone();
-            let outcome = std::thread::Builder::new()
-                .stack_size(256 << 20)
-                .spawn(move || {
-                    let mut session = Session::new();
-                    let mut options = RunOptions::default();
-                    options.ground.budget.max_seconds = 5.0;
-                    options.compile.max_nodes = 1_000_000;
-                    let _ = session.load_source("garbled.pl", &v, &dir).and_then(|()| session.probabilities(&options, None).map(|_| ()));
-                })
-                .expect("spawn")
-                .join();
-            assert!(outcome.is_ok(), "panic on a variant of {}:\n{variant}", path.display());
-            runs += 1;
-        }
+        let vs = variants(&text);
+        runs += vs.len();
+        let name = path.display().to_string();
+        // One big-stack thread per program; each variant is caught on its own.
+        let outcome = std::thread::Builder::new()
+            .stack_size(256 << 20)
+            .spawn(move || {
+                for v in &vs {
+                    let result = std::panic::catch_unwind(|| {
+                        let mut session = Session::new();
+                        let mut options = RunOptions::default();
+                        options.ground.budget.max_seconds = 5.0;
+                        options.compile.max_nodes = 1_000_000;
+                        let _ = session.load_source("garbled.pl", v, &dir).and_then(|()| session.probabilities(&options, None).map(|_| ()));
+                    });
+                    assert!(result.is_ok(), "panic on a variant of {name}:\n{v}");
+                }
+            })
+            .expect("spawn")
+            .join();
+        assert!(outcome.is_ok(), "panic on a variant of {}", path.display());
     }
     assert!(runs > 1000, "only {runs} variants ran");
 }

@@ -572,7 +572,7 @@ impl<'p> Engine<'p> {
             format!("no clauses found for '{}/{}'", name, pred.arity),
         )
         .at(self.here(), format!("calls {}/{}", name, pred.arity));
-        let similar = self.prog.similar_predicates(pred);
+        let similar = self.prog.similar_to(&name, pred);
         d = if similar.is_empty() {
             d.help("define the predicate, declare it `:- dynamic name/arity.`, or use `:- unknown(fail).`")
         } else {

@@ -113,7 +113,12 @@ impl Program {
 
     /// Defined predicates with the same name (for "did you mean" help on unknown calls).
     pub fn similar_predicates(&self, key: PredKey) -> Vec<PredKey> {
-        let target = self.interner.name(key.name);
+        self.similar_to(self.interner.name(key.name), key)
+    }
+
+    /// As [`Program::similar_predicates`], for a name that may have been created after
+    /// lowering (its `Sym` is then unknown to this program's interner).
+    pub fn similar_to(&self, target: &str, key: PredKey) -> Vec<PredKey> {
         let mut out: Vec<PredKey> = self
             .preds
             .keys()
