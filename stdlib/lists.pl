@@ -5,7 +5,7 @@
 member(X, [X|_]).
 member(X, [_|T]) :- member(X, T).
 
-memberchk(X, L) :- once(member(X, L)).
+memberchk(X, L) :- '$once'(member(X, L)).
 
 append([], L, L).
 append([H|T], L, [H|R]) :- append(T, L, R).
@@ -19,12 +19,12 @@ prefix(P, L) :- append(P, _, L).
 select(X, [X|T], T).
 select(X, [H|T], [H|R]) :- select(X, T, R).
 
-selectchk(X, L, R) :- once(select(X, L, R)).
+selectchk(X, L, R) :- '$once'(select(X, L, R)).
 
 select(X, [X|T], Y, [Y|T]).
 select(X, [H|T], Y, [H|R]) :- select(X, T, Y, R).
 
-selectchk(X, L, Y, R) :- once(select(X, L, Y, R)).
+selectchk(X, L, Y, R) :- '$once'(select(X, L, Y, R)).
 
 nextto(X, Y, [X, Y|_]).
 nextto(X, Y, [_|T]) :- nextto(X, Y, T).

@@ -2,13 +2,16 @@
 //! `write/1 writeln/1 print/1 nl/0` (to the side channel, never the query output).
 
 use super::Builtin;
+use crate::ir::symbol::sym;
 use crate::ground::engine::{Cont, Engine, Halt, Res};
 use crate::ground::heap::TermRef;
 use crate::ir::term::Cell;
 
 pub const TABLE: &[(&str, u32, Builtin)] = &[
     ("forall", 2, forall),
-    ("once", 1, once),
+    // ProbLog's once/1 is call/1 (every solution); the commit is `'$once'/1`.
+    ("once", 1, |e, a, k| e.solve(a, k)),
+    ("$once", 1, once),
     ("ignore", 1, ignore),
     ("write", 1, |e, a, k| write(e, a, k, false)),
     ("print", 1, |e, a, k| write(e, a, k, false)),
@@ -19,36 +22,12 @@ pub const TABLE: &[(&str, u32, Builtin)] = &[
     }),
 ];
 
+/// `forall(C, A)` is `\+ (C, \+ A)`, as in ProbLog: correct for probabilistic goals too.
 fn forall(e: &mut Engine, args: TermRef, k: Cont) -> Res {
-    let mut counter_example = false;
-    let tag = e.fresh_tag();
-    let r = e.solve(args, &mut |e: &mut Engine| {
-        let mut holds = false;
-        let inner = e.fresh_tag();
-        let r = e.solve(args + 1, &mut |_: &mut Engine| {
-            holds = true;
-            Err(Halt::Commit(inner))
-        });
-        match r {
-            Err(Halt::Commit(t)) if t == inner => {}
-            other => other?,
-        }
-        if holds {
-            Ok(())
-        } else {
-            counter_example = true;
-            Err(Halt::Commit(tag))
-        }
-    });
-    match r {
-        Err(Halt::Commit(t)) if t == tag => {}
-        other => other?,
-    }
-    if counter_example {
-        Ok(())
-    } else {
-        k(e)
-    }
+    let inner = e.heap.compound(sym::NOT_PROVABLE, &[args + 1]);
+    let both = e.heap.compound(sym::COMMA, &[args, inner]);
+    let goal = e.heap.compound(sym::NOT_PROVABLE, &[both]);
+    e.solve(goal, k)
 }
 
 fn once(e: &mut Engine, args: TermRef, k: Cont) -> Res {
