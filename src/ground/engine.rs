@@ -9,11 +9,14 @@
 //! then they complete together. Each derivation adds a body (the probabilistic literals met on
 //! the way) to the answer atom's node, so the tables double as the ground program.
 
-use super::ground_program::{GroundProgram, Group, GroupKind, Lit, Node, NodeId, NodeKind};
+mod choice;
+mod proofs;
+
+use super::ground_program::{GroundProgram, Lit, Node, NodeId, NodeKind};
 use super::heap::{Heap, KeyId, KeyStore, TermRef};
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ir::pretty::TermPrinter;
-use crate::ir::program::{ChoiceKind, ClauseId, Program};
+use crate::ir::program::{ClauseId, Program};
 use crate::ir::symbol::{sym, Interner, Sym};
 use crate::ir::term::{Cell, PredKey};
 use crate::source::Span;
@@ -277,56 +280,6 @@ impl<'p> Engine<'p> {
         Ok(self.heap.compound(f, &args))
     }
 
-    /// `(C -> T ; E)` and `(C *-> T ; E)`. World by world, `->` takes the first solution of
-    /// `C` that holds (so solution i is conditioned on solutions 1..i-1 failing), `*->` every
-    /// one; `E` runs where no solution holds. A certain solution ends the enumeration.
-    fn if_then_else(&mut self, cond: TermRef, then: TermRef, otherwise: Option<TermRef>, soft: bool, k: Cont) -> Res {
-        let tag = self.fresh_tag();
-        let mut sols: Vec<(KeyId, Vec<Lit>)> = Vec::new();
-        let r = self.all_solutions(cond, &mut |e, lits| {
-            sols.push((e.keys.encode(&e.heap, cond), lits.to_vec()));
-            if lits.is_empty() && !soft {
-                Err(Halt::Commit(tag))
-            } else {
-                Ok(())
-            }
-        });
-        match r {
-            Err(Halt::Commit(t)) if t == tag => {}
-            other => other?,
-        }
-        let mut failed: Vec<Lit> = Vec::new();
-        for (key, lits) in sols {
-            let m = self.heap.mark();
-            let instance = self.keys.decode(key, &mut self.heap);
-            let base = self.lits.len();
-            if self.heap.unify(cond, instance) {
-                self.lits.extend_from_slice(&lits);
-                if !soft {
-                    self.lits.extend_from_slice(&failed);
-                }
-                let r = self.solve(then, k);
-                self.lits.truncate(base);
-                r?;
-            }
-            self.heap.undo(m);
-            match self.or_node(vec![lits])? {
-                None => return Ok(()),
-                Some(l) => failed.push(l.negate()),
-            }
-        }
-        match otherwise {
-            Some(o) => {
-                let base = self.lits.len();
-                self.lits.extend_from_slice(&failed);
-                let r = self.solve(o, k);
-                self.lits.truncate(base);
-                r
-            }
-            None => Ok(()),
-        }
-    }
-
     /// Collects every solution of `goal` as the conjunction of literals it needed. Bindings are
     /// undone; `on_solution` may inspect the heap at each solution.
     pub fn all_solutions(&mut self, goal: TermRef, on_solution: &mut dyn FnMut(&mut Engine, &[Lit]) -> Res) -> Res {
@@ -387,83 +340,6 @@ impl<'p> Engine<'p> {
             None => Ok(()),
             Some(l) => self.with_lit(l.negate(), k),
         }
-    }
-
-    /// A literal for the disjunction of `bodies` (conjunctions of literals): `None` when one
-    /// body is empty (the disjunction is certain). Auxiliary nodes are shared between equal
-    /// disjunctions, so equal conditions get equal literals.
-    pub fn or_node(&mut self, bodies: Vec<Vec<Lit>>) -> Result<Option<Lit>, Halt> {
-        if bodies.iter().any(|b| b.is_empty()) {
-            return Ok(None);
-        }
-        if bodies.len() == 1 && bodies[0].len() == 1 {
-            return Ok(Some(bodies[0][0]));
-        }
-        let mut ids: Vec<u32> = bodies
-            .into_iter()
-            .filter_map(|mut b| Self::normalise(&mut b).then(|| self.intern_body(&b)))
-            .collect();
-        ids.sort_unstable();
-        ids.dedup();
-        let node = match self.aux_nodes.get(&ids) {
-            Some(&n) => n,
-            None => {
-                let n = self.new_node(NodeKind::Aux)?;
-                self.gp.nodes[n.0 as usize].bodies = ids.clone();
-                self.aux_nodes.insert(ids, n);
-                n
-            }
-        };
-        Ok(Some(Lit::pos(node)))
-    }
-
-    /// The proofs of a conjunction expanded down to its leaves (choices and negative
-    /// literals): one conjunction per proof, as ProbLog's findall/3 enumerates them.
-    /// `None` when there would be more than `limit` proofs.
-    pub fn branches(&self, lits: &[Lit], limit: usize) -> Option<Vec<Vec<Lit>>> {
-        let mut path = Vec::new();
-        let mut out = self.conj_branches(lits, limit, &mut path)?;
-        for b in &mut out {
-            b.sort_unstable();
-            b.dedup();
-        }
-        out.retain(|b| !b.windows(2).any(|w| w[0].node() == w[1].node()));
-        Some(out)
-    }
-
-    fn conj_branches(&self, lits: &[Lit], limit: usize, path: &mut Vec<NodeId>) -> Option<Vec<Vec<Lit>>> {
-        let mut acc: Vec<Vec<Lit>> = vec![Vec::new()];
-        for &l in lits {
-            let alts = self.lit_branches(l, limit, path)?;
-            if acc.len() * alts.len() > limit {
-                return None;
-            }
-            acc = acc.iter().flat_map(|a| alts.iter().map(move |b| a.iter().chain(b).copied().collect())).collect();
-        }
-        Some(acc)
-    }
-
-    fn lit_branches(&self, l: Lit, limit: usize, path: &mut Vec<NodeId>) -> Option<Vec<Vec<Lit>>> {
-        let node = &self.gp.nodes[l.node().0 as usize];
-        if l.is_neg() || matches!(node.kind, NodeKind::Choice { .. }) || node.bodies.is_empty() || path.contains(&l.node()) {
-            return Some(vec![vec![l]]);
-        }
-        path.push(l.node());
-        let mut out = Vec::new();
-        for &b in &node.bodies {
-            let body = self.gp.bodies[b as usize].to_vec();
-            let Some(mut bs) = self.conj_branches(&body, limit, path) else {
-                path.pop();
-                return None;
-            };
-            out.append(&mut bs);
-            if out.len() > limit {
-                path.pop();
-                return None;
-            }
-        }
-        path.pop();
-        Some(out)
     }
 
     fn new_node(&mut self, kind: NodeKind) -> Result<NodeId, Halt> {
@@ -747,133 +623,6 @@ impl<'p> Engine<'p> {
             self.changes += 1;
         }
         Ok(())
-    }
-
-    /// Evaluates an arithmetic probability expression.
-    fn probability(&mut self, t: TermRef) -> Result<f64, Halt> {
-        let v = super::arith::eval(self, t)?;
-        Ok(v.as_f64())
-    }
-
-    /// `'$choice'(Source, Index, Probs, Vars, Head)`: the probabilistic choice of a clause instance.
-    fn choice(&mut self, args: TermRef, k: Cont) -> Res {
-        let source = match self.heap.cell(self.heap.deref(args)) {
-            Cell::Int(i) => i as u32,
-            _ => unreachable!("lowering emits integer choice sources"),
-        };
-        let index = match self.heap.cell(self.heap.deref(args + 1)) {
-            Cell::Int(i) => i as u32,
-            _ => unreachable!("lowering emits integer choice indices"),
-        };
-        let (probs_t, vars_t, head_t) = (args + 2, args + 3, args + 4);
-        let src = &self.prog.choices[source as usize];
-        let src_span = src.span;
-        let kind = match src.kind {
-            ChoiceKind::Probabilistic => GroupKind::Probabilistic,
-            ChoiceKind::Tunable => GroupKind::Tunable,
-            ChoiceKind::Decision => GroupKind::Decision,
-        };
-        if !self.heap.is_ground(vars_t) || !self.heap.is_ground(head_t) {
-            let shown = self.show(head_t);
-            let d = Diagnostic::new(
-                ErrorClass::NonGroundProbabilisticClause,
-                "tablog::ground::non_ground_choice",
-                format!("encountered a non-ground probabilistic clause: `{shown}`"),
-            )
-            .at(src_span, "this probabilistic clause")
-            .help("every variable of a probabilistic clause must be bound when it is used; bind them in the body or query ground atoms");
-            return Err(Halt::Error(Box::new(d)));
-        }
-        let gkey = self.keys.encode_seq(&self.heap, source, &[vars_t]);
-        let group = match self.group_of.get(&gkey) {
-            Some(&g) => g,
-            None => {
-                let items = self.heap.list_items(probs_t).unwrap_or_default();
-                let mut probs = Vec::with_capacity(items.len());
-                for it in items {
-                    let d = self.heap.deref(it);
-                    let p = match (kind, self.heap.cell(d)) {
-                        (GroupKind::Decision, _) => f64::NAN,
-                        (GroupKind::Tunable, Cell::Ref(_)) => f64::NAN,
-                        _ => self.probability(d)?,
-                    };
-                    if !p.is_nan() && !(0.0..=1.0 + 1e-9).contains(&p) {
-                        let d = Diagnostic::new(
-                            ErrorClass::InvalidValue,
-                            "tablog::ground::probability_range",
-                            format!("probability {p} is not in [0, 1]"),
-                        )
-                        .at(src_span, "computed by this clause")
-                        .help("a computed probability must lie between 0 and 1");
-                        return Err(Halt::Error(Box::new(d)));
-                    }
-                    probs.push(if p.is_nan() { p } else { p.min(1.0) });
-                }
-                let total: f64 = probs.iter().filter(|p| !p.is_nan()).sum();
-                if total > 1.0 + 1e-9 {
-                    let d = Diagnostic::new(
-                        ErrorClass::InvalidValue,
-                        "tablog::ground::ad_mass",
-                        format!("the probabilities of this annotated disjunction sum to {total}, more than 1"),
-                    )
-                    .at(src_span, "annotated disjunction")
-                    .help("the heads are mutually exclusive: their probabilities may sum to at most 1");
-                    return Err(Halt::Error(Box::new(d)));
-                }
-                let g = self.gp.groups.len() as u32;
-                self.gp.groups.push(Group { kind, source, probs, members: Vec::new() });
-                self.group_of.insert(gkey, g);
-                g
-            }
-        };
-        let p = self.gp.groups[group as usize].probs.get(index as usize).copied().unwrap_or(f64::NAN);
-        if kind == GroupKind::Probabilistic {
-            if p >= 1.0 {
-                return k(self);
-            }
-            if p <= 0.0 {
-                return Ok(());
-            }
-        }
-        let node = match self.choice_node.get(&(group, index)) {
-            Some(&n) => n,
-            None => {
-                let head = self.keys.encode(&self.heap, head_t);
-                let n = self.new_node(NodeKind::Choice { group, index, head })?;
-                self.choice_node.insert((group, index), n);
-                self.gp.groups[group as usize].members.push((index, n));
-                n
-            }
-        };
-        self.with_lit(Lit::pos(node), k)
-    }
-
-    /// Answers of a predicate with negative-head clauses: each one gets its own node (the
-    /// table's answer node is only the positive part).
-    fn filtered_answers(&mut self, goal: TermRef) -> Result<Vec<(KeyId, NodeId)>, Halt> {
-        let mut found: Vec<(KeyId, Vec<Vec<Lit>>)> = Vec::new();
-        self.all_solutions(goal, &mut |e, lits| {
-            let key = e.keys.encode(&e.heap, goal);
-            match found.iter_mut().find(|(k, _)| *k == key) {
-                Some((_, b)) => b.push(lits.to_vec()),
-                None => found.push((key, vec![lits.to_vec()])),
-            }
-            Ok(())
-        })?;
-        let mut out = Vec::new();
-        for (key, bodies) in found {
-            let n = self.new_node(NodeKind::Aux)?;
-            for mut b in bodies {
-                if Self::normalise(&mut b) {
-                    let id = self.intern_body(&b);
-                    let node = &mut self.gp.nodes[n.0 as usize];
-                    node.certain |= b.is_empty();
-                    node.bodies.push(id);
-                }
-            }
-            out.push((key, n));
-        }
-        Ok(out)
     }
 
     /// Grounds a call at top level and returns its answers (ground atom key, node).

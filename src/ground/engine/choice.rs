@@ -1,0 +1,111 @@
+//! The probabilistic choice goal `'$choice'/5` that lowering puts into probabilistic
+//! clauses: one choice group per ground clause instance, one leaf node per chosen head.
+
+use super::{Cont, Engine, Halt, Res};
+use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::ground::ground_program::{Group, GroupKind, Lit, NodeKind};
+use crate::ground::heap::TermRef;
+use crate::ir::program::ChoiceKind;
+use crate::ir::term::Cell;
+
+impl Engine<'_> {
+    /// Evaluates an arithmetic probability expression.
+    fn probability(&mut self, t: TermRef) -> Result<f64, Halt> {
+        let v = crate::ground::arith::eval(self, t)?;
+        Ok(v.as_f64())
+    }
+
+    /// `'$choice'(Source, Index, Probs, Vars, Head)`: the probabilistic choice of a clause instance.
+    pub(super) fn choice(&mut self, args: TermRef, k: Cont) -> Res {
+        let source = match self.heap.cell(self.heap.deref(args)) {
+            Cell::Int(i) => i as u32,
+            _ => unreachable!("lowering emits integer choice sources"),
+        };
+        let index = match self.heap.cell(self.heap.deref(args + 1)) {
+            Cell::Int(i) => i as u32,
+            _ => unreachable!("lowering emits integer choice indices"),
+        };
+        let (probs_t, vars_t, head_t) = (args + 2, args + 3, args + 4);
+        let src = &self.prog.choices[source as usize];
+        let src_span = src.span;
+        let kind = match src.kind {
+            ChoiceKind::Probabilistic => GroupKind::Probabilistic,
+            ChoiceKind::Tunable => GroupKind::Tunable,
+            ChoiceKind::Decision => GroupKind::Decision,
+        };
+        if !self.heap.is_ground(vars_t) || !self.heap.is_ground(head_t) {
+            let shown = self.show(head_t);
+            let d = Diagnostic::new(
+                ErrorClass::NonGroundProbabilisticClause,
+                "tablog::ground::non_ground_choice",
+                format!("encountered a non-ground probabilistic clause: `{shown}`"),
+            )
+            .at(src_span, "this probabilistic clause")
+            .help("every variable of a probabilistic clause must be bound when it is used; bind them in the body or query ground atoms");
+            return Err(Halt::Error(Box::new(d)));
+        }
+        let gkey = self.keys.encode_seq(&self.heap, source, &[vars_t]);
+        let group = match self.group_of.get(&gkey) {
+            Some(&g) => g,
+            None => {
+                let items = self.heap.list_items(probs_t).unwrap_or_default();
+                let mut probs = Vec::with_capacity(items.len());
+                for it in items {
+                    let d = self.heap.deref(it);
+                    let p = match (kind, self.heap.cell(d)) {
+                        (GroupKind::Decision, _) => f64::NAN,
+                        (GroupKind::Tunable, Cell::Ref(_)) => f64::NAN,
+                        _ => self.probability(d)?,
+                    };
+                    if !p.is_nan() && !(0.0..=1.0 + 1e-9).contains(&p) {
+                        let d = Diagnostic::new(
+                            ErrorClass::InvalidValue,
+                            "tablog::ground::probability_range",
+                            format!("probability {p} is not in [0, 1]"),
+                        )
+                        .at(src_span, "computed by this clause")
+                        .help("a computed probability must lie between 0 and 1");
+                        return Err(Halt::Error(Box::new(d)));
+                    }
+                    probs.push(if p.is_nan() { p } else { p.min(1.0) });
+                }
+                let total: f64 = probs.iter().filter(|p| !p.is_nan()).sum();
+                if total > 1.0 + 1e-9 {
+                    let d = Diagnostic::new(
+                        ErrorClass::InvalidValue,
+                        "tablog::ground::ad_mass",
+                        format!("the probabilities of this annotated disjunction sum to {total}, more than 1"),
+                    )
+                    .at(src_span, "annotated disjunction")
+                    .help("the heads are mutually exclusive: their probabilities may sum to at most 1");
+                    return Err(Halt::Error(Box::new(d)));
+                }
+                let g = self.gp.groups.len() as u32;
+                self.gp.groups.push(Group { kind, source, probs, members: Vec::new() });
+                self.group_of.insert(gkey, g);
+                g
+            }
+        };
+        let p = self.gp.groups[group as usize].probs.get(index as usize).copied().unwrap_or(f64::NAN);
+        if kind == GroupKind::Probabilistic {
+            if p >= 1.0 {
+                return k(self);
+            }
+            if p <= 0.0 {
+                return Ok(());
+            }
+        }
+        let node = match self.choice_node.get(&(group, index)) {
+            Some(&n) => n,
+            None => {
+                let head = self.keys.encode(&self.heap, head_t);
+                let n = self.new_node(NodeKind::Choice { group, index, head })?;
+                self.choice_node.insert((group, index), n);
+                self.gp.groups[group as usize].members.push((index, n));
+                n
+            }
+        };
+        self.with_lit(Lit::pos(node), k)
+    }
+
+}
