@@ -85,6 +85,11 @@ fn lower_directive(program: &mut Program, goal: &Term, span: Span, errors: &mut 
             }
         }
         Some(("discontiguous" | "set_prolog_flag" | "style_check" | "table" | "ensure_loaded", _)) => {}
+        Some((name @ ("csv_load" | "sqlite_load"), _)) => errors.push(
+            Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::lower::db", format!("{name} (library(db)) is not supported"))
+                .at(span, "loads facts from a database file")
+                .help("convert the table to facts (`person(ann, 31).`) and consult that file"),
+        ),
         Some(("unknown", [mode])) => match mode.callable() {
             Some(("fail", [])) => program.unknown_fail = true,
             Some(("error", [])) => program.unknown_fail = false,
