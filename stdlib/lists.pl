@@ -87,8 +87,8 @@ max_member(M, [X|T]) :- '$max_member'(T, X, M).
 
 min_member(M, [X|T]) :- '$min_member'(T, X, M).
 '$min_member'([], M, M).
-'$min_member'([X|T], A, M) :- A @< X, '$min_member'(T, X, M).
-'$min_member'([X|T], A, M) :- A @>= X, '$min_member'(T, A, M).
+'$min_member'([X|T], A, M) :- A @=< X, '$min_member'(T, A, M).
+'$min_member'([X|T], A, M) :- A @> X, '$min_member'(T, X, M).
 
 numlist(L, L, [L]).
 numlist(L, H, [L|T]) :- L < H, L1 is L + 1, numlist(L1, H, T).

@@ -96,7 +96,6 @@ pub fn write_atom(out: &mut String, name: &str) {
 fn infix(name: &str) -> Option<(u32, u32, u32)> {
     // (priority, max left priority, max right priority)
     let (p, kind) = match name {
-        ":-" | "-->" => (1200, "xfx"),
         ";" | "|" => (1100, "xfy"),
         "->" | "*->" => (1050, "xfy"),
         "," => (1000, "xfy"),
@@ -119,7 +118,6 @@ fn infix(name: &str) -> Option<(u32, u32, u32)> {
 
 fn prefix(name: &str) -> Option<(u32, u32)> {
     match name {
-        "\\+" | "not" => Some((900, 900)),
         "-" | "+" | "\\" => Some((200, 200)),
         ":-" | "?-" => Some((1200, 1199)),
         _ => None,
@@ -159,7 +157,7 @@ impl TermPrinter<'_> {
             }
             Cell::Atom(a) => {
                 let name = self.interner.name(a);
-                if max_priority < 1200 && (infix(name).is_some() || prefix(name).is_some()) && name != "[]" {
+                if max_priority < 999 && (infix(name).is_some() || prefix(name).is_some()) && name != "[]" {
                     out.push('(');
                     write_atom(out, name);
                     out.push(')');
@@ -201,7 +199,9 @@ impl TermPrinter<'_> {
         }
         if n == 2 {
             if let Some((p, lp, rp)) = infix(name) {
-                let open = p > max_priority;
+                // As ProbLog prints them: `a; b` and `a->b` bare in argument positions.
+                let bare = matches!(name, ";" | "->" | "*->") && max_priority >= 999;
+                let open = p > max_priority && !bare;
                 if open {
                     out.push('(');
                 }
@@ -209,7 +209,8 @@ impl TermPrinter<'_> {
                 let alpha = name.chars().all(|c| c.is_ascii_alphabetic());
                 match name {
                     "," => out.push_str(", "),
-                    _ if alpha || matches!(name, ":-" | "->" | ";" | "-->") => {
+                    ";" => out.push_str("; "),
+                    _ if alpha => {
                         let _ = write!(out, " {name} ");
                     }
                     _ => out.push_str(name),
@@ -268,7 +269,7 @@ impl TermPrinter<'_> {
                 Cell::Functor(f, 2) if f == sym::DOT => idx = tail,
                 Cell::Atom(a) if a == sym::NIL => break,
                 _ => {
-                    out.push('|');
+                    out.push_str(" | ");
                     self.write(out, tail, 999);
                     break;
                 }

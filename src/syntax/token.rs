@@ -223,7 +223,7 @@ fn contextualise(
                     if let Some((s, Raw::Int | Raw::Float | Raw::Hex | Raw::Octal | Raw::Binary, e)) =
                         raw.get(i + 1)
                     {
-                        if *s == end {
+                        if *s == end || text[end..*s].chars().all(char::is_whitespace) {
                             let lit = number(&text[*s..*e], &raw[i + 1].1, file, *s, *e, errors);
                             let neg = match lit {
                                 Tok::Int(v) => Tok::Int(v.wrapping_neg()),
