@@ -43,6 +43,18 @@ fn collect(e: &mut Engine, args: TermRef, k: Cont, mode: Mode) -> Res {
     let mut found: Vec<(KeyId, KeyId, Vec<Lit>)> = Vec::new();
     let template = args;
     let goal = args + 1;
+    let mut record = |e: &mut Engine, lits: &[Lit]| {
+        let key = e.keys.encode(&e.heap, template);
+        let answer = e.keys.encode_seq(&e.heap, 0, &[template, goal]);
+        found.push((key, answer, lits.to_vec()));
+        Ok(())
+    };
+    // findall/3 counts proofs: enumerate them without tables while that stays bounded.
+    if mode == Mode::Proofs && e.proofs_untabled(goal, &mut record)? {
+        let elements = proof_elements(e, found)?;
+        return emit_lists(e, args + 2, &elements, true, k);
+    }
+    found.clear();
     let cycle = e.solutions_outside_cycles(goal, &mut |e, lits| {
         let key = e.keys.encode(&e.heap, template);
         let answer = e.keys.encode_seq(&e.heap, 0, &[template, goal]);

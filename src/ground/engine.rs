@@ -100,7 +100,21 @@ pub struct Engine<'p> {
     builtin_cache: FxHashMap<PredKey, Option<crate::builtins::Builtin>>,
     /// Evaluates a ground program's queries (given by the session, for `subquery/2,3`).
     pub evaluator: Option<Evaluator>,
+    /// Set while `findall/3` enumerates proofs without tables (see [`Engine::proofs_untabled`]).
+    untabled: Option<Untabled>,
 }
+
+/// The state of an untabled proof enumeration: its commit tag and how far it may go.
+#[derive(Clone, Copy)]
+struct Untabled {
+    tag: u32,
+    depth: u32,
+    steps: u32,
+}
+
+/// Bounds of an untabled enumeration; beyond them `findall/3` falls back to tabled answers.
+const UNTABLED_DEPTH: u32 = 2_000;
+const UNTABLED_STEPS: u32 = 100_000;
 
 /// Probabilities of a ground program's queries given its evidence.
 pub type Evaluator = fn(&GroundProgram) -> Result<Vec<f64>, Vec<Diagnostic>>;
@@ -138,6 +152,7 @@ impl<'p> Engine<'p> {
             interner: prog.interner.clone(),
             builtin_cache: FxHashMap::default(),
             evaluator: None,
+            untabled: None,
         }
     }
 
@@ -466,6 +481,9 @@ impl<'p> Engine<'p> {
             }
             return Err(self.unknown_predicate(pred));
         }
+        if self.untabled.is_some() && !self.prog.negated.contains(&pred) {
+            return self.call_untabled(goal, pred, k);
+        }
         let t = self.table_for(goal, pred)?;
         self.ensure_evaluated(t)?;
         if self.prog.negated.contains(&pred) {
@@ -477,6 +495,58 @@ impl<'p> Engine<'p> {
             });
         }
         self.consume(goal, t, k)
+    }
+
+    /// Solves `goal` by plain SLD resolution (no tables), so every proof is a solution, as
+    /// ProbLog's `findall/3` counts them. `Ok(false)` if the enumeration went beyond its bounds
+    /// (a recursion tables would have cut); the caller then uses tabled answers instead.
+    pub fn proofs_untabled(&mut self, goal: TermRef, on_solution: &mut dyn FnMut(&mut Engine, &[Lit]) -> Res) -> Result<bool, Halt> {
+        if self.untabled.is_some() {
+            // Nested in an enumeration: share its bounds (and its fallback).
+            return self.all_solutions(goal, on_solution).map(|()| true);
+        }
+        let tag = self.fresh_tag();
+        let saved = self.untabled.replace(Untabled { tag, depth: 0, steps: 0 });
+        let r = self.all_solutions(goal, on_solution);
+        self.untabled = saved;
+        match r {
+            Err(Halt::Commit(t)) if t == tag => Ok(false),
+            Err(e) => Err(e),
+            Ok(()) => Ok(true),
+        }
+    }
+
+    fn call_untabled(&mut self, goal: TermRef, pred: PredKey, k: Cont) -> Res {
+        let Some(mut u) = self.untabled else { return Ok(()) };
+        u.steps += 1;
+        if u.depth >= UNTABLED_DEPTH || u.steps >= UNTABLED_STEPS {
+            return Err(Halt::Commit(u.tag));
+        }
+        u.depth += 1;
+        self.untabled = Some(u);
+        let prog = self.prog;
+        let mut result = Ok(());
+        for &cid in prog.clauses_of(pred) {
+            let clause = &prog.clauses[cid as usize];
+            let m = self.heap.mark();
+            let base = self.heap.instantiate(&clause.template, clause.nvars);
+            if self.heap.unify(goal, base + clause.head) {
+                self.clause_stack.push(cid);
+                result = match clause.body {
+                    None => k(self),
+                    Some(b) => self.solve(base + b, k),
+                };
+                self.clause_stack.pop();
+            }
+            self.heap.undo(m);
+            if result.is_err() {
+                break;
+            }
+        }
+        if let Some(u) = self.untabled.as_mut() {
+            u.depth -= 1;
+        }
+        result
     }
 
     /// Evaluates a table if it is new; records consumption of incomplete tables.
