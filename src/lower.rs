@@ -90,6 +90,11 @@ fn lower_directive(program: &mut Program, goal: &Term, span: Span, errors: &mut 
                 .at(span, "loads facts from a database file")
                 .help("convert the table to facts (`person(ann, 31).`) and consult that file"),
         ),
+        Some(("assertz" | "assert", [clause])) => {
+            if let Some(item) = crate::syntax::ast::classify(clause.clone(), errors) {
+                lower_item(program, item, errors);
+            }
+        }
         Some(("unknown", [mode])) => match mode.callable() {
             Some(("fail", [])) => program.unknown_fail = true,
             Some(("error", [])) => program.unknown_fail = false,

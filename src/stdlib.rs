@@ -22,7 +22,7 @@ pub fn canonical(name: &str) -> Option<&'static str> {
 
 /// Libraries whose predicates are built in already, so loading them is a no-op.
 pub fn is_builtin_library(name: &str) -> bool {
-    matches!(name, "problog" | "assoc" | "between" | "control" | "builtin")
+    matches!(name, "problog" | "assoc" | "between" | "control" | "builtin" | "assert")
 }
 
 /// Names of the bundled libraries, for help texts.

@@ -25,6 +25,8 @@ pub const TABLE: &[(&str, u32, Builtin)] = &[
     ("error", 3, |e, a, _| Err(user_error(e, a, 3))),
     ("error", 4, |e, a, _| Err(user_error(e, a, 4))),
     ("error", 5, |e, a, _| Err(user_error(e, a, 5))),
+    ("assertz", 1, assertz),
+    ("assert", 1, assertz),
     ("subquery", 2, |e, a, k| subquery(e, a, None, k)),
     ("subquery", 3, |e, a, k| subquery(e, a, Some(a + 2), k)),
 ];
@@ -96,6 +98,25 @@ fn try_call(e: &mut Engine, args: TermRef, extra: u32, k: Cont) -> Res {
         Err(Halt::Error(d)) if !in_continuation && d.class == ErrorClass::UnknownClause => Ok(()),
         other => other,
     }
+}
+
+/// `assertz(Clause)`: adds a fact or `(H :- B)` for calls made from now on (as in ProbLog,
+/// where it resets the tables; here tables already complete keep their answers).
+fn assertz(e: &mut Engine, args: TermRef, k: Cont) -> Res {
+    let d = e.heap.deref(args);
+    let head = match e.heap.cell(d) {
+        Cell::Functor(sym::NECK, 2) => d + 1,
+        _ => d,
+    };
+    let Some((f, n, _)) = e.heap.functor_of(head) else {
+        return Err(mode_error(e, "assertz/1 needs a callable clause"));
+    };
+    let key = e.keys.encode(&e.heap, d);
+    let clauses = e.asserted.entry(PredKey { name: f, arity: n }).or_default();
+    if !clauses.contains(&key) {
+        clauses.push(key);
+    }
+    k(e)
 }
 
 /// `error(A, B, ...)`: stops with a `UserError` whose message is the arguments' text.

@@ -100,6 +100,8 @@ pub struct Engine<'p> {
     builtin_cache: FxHashMap<PredKey, Option<crate::builtins::Builtin>>,
     /// Evaluates a ground program's queries (given by the session, for `subquery/2,3`).
     pub evaluator: Option<Evaluator>,
+    /// Clauses added by `assertz/1` while grounding (facts or `(H :- B)`), by predicate.
+    pub asserted: FxHashMap<PredKey, Vec<KeyId>>,
     /// Set while `findall/3` enumerates proofs without tables (see [`Engine::proofs_untabled`]).
     untabled: Option<Untabled>,
 }
@@ -153,6 +155,7 @@ impl<'p> Engine<'p> {
             builtin_cache: FxHashMap::default(),
             evaluator: None,
             untabled: None,
+            asserted: FxHashMap::default(),
         }
     }
 
@@ -475,7 +478,7 @@ impl<'p> Engine<'p> {
 
     /// Calls a user predicate through its table.
     fn call_user(&mut self, goal: TermRef, pred: PredKey, k: Cont) -> Res {
-        if !self.prog.is_defined(pred) {
+        if !self.prog.is_defined(pred) && !self.asserted.contains_key(&pred) {
             if self.prog.unknown_fail {
                 return Ok(());
             }
@@ -542,6 +545,9 @@ impl<'p> Engine<'p> {
             if result.is_err() {
                 break;
             }
+        }
+        if result.is_ok() {
+            result = self.run_asserted(goal, pred, k);
         }
         if let Some(u) = self.untabled.as_mut() {
             u.depth -= 1;
@@ -677,7 +683,33 @@ impl<'p> Engine<'p> {
             }
             self.heap.undo(m);
         }
+        let lit_base = self.lits.len();
+        let r = self.run_asserted(goal, pred, &mut |e: &mut Engine| e.add_answer(t, goal, lit_base));
         self.heap.undo(m0);
+        r
+    }
+
+    /// Runs the clauses `assertz/1` added for `pred` (those present when the call starts).
+    fn run_asserted(&mut self, goal: TermRef, pred: PredKey, k: Cont) -> Res {
+        let Some(keys) = self.asserted.get(&pred).cloned() else { return Ok(()) };
+        for key in keys {
+            let m = self.heap.mark();
+            let c = self.keys.decode(key, &mut self.heap);
+            let (head, body) = match self.heap.cell(self.heap.deref(c)) {
+                Cell::Functor(sym::NECK, 2) => (self.heap.deref(c) + 1, Some(self.heap.deref(c) + 2)),
+                _ => (c, None),
+            };
+            let r = if self.heap.unify(goal, head) {
+                match body {
+                    None => k(self),
+                    Some(b) => self.solve(b, k),
+                }
+            } else {
+                Ok(())
+            };
+            self.heap.undo(m);
+            r?;
+        }
         Ok(())
     }
 
@@ -722,7 +754,7 @@ impl<'p> Engine<'p> {
             out.dedup();
             return Ok(out);
         }
-        if !self.prog.is_defined(pred) {
+        if !self.prog.is_defined(pred) && !self.asserted.contains_key(&pred) {
             if self.prog.unknown_fail {
                 return Ok(Vec::new());
             }
