@@ -132,7 +132,7 @@ fn ground_request(engine: &mut Engine, req: &Request, is_evidence: bool) -> Resu
     if engine.heap.is_var(goal) {
         engine.heap.undo(m);
         return Err(Halt::Error(Box::new(
-            Diagnostic::new(ErrorClass::NonGroundQuery, "tablog::ground::var_query", "a query or evidence term is an unbound variable")
+            Diagnostic::new(ErrorClass::GroundingError, "tablog::ground::var_query", "invalid query: a query or evidence term is an unbound variable")
                 .at(req.span, "here"),
         )));
     }

@@ -237,7 +237,7 @@ impl<'p> Engine<'p> {
             }
             _ => {
                 let shown = self.show(g);
-                return Err(self.error(ErrorClass::TypeError, "tablog::ground::not_callable", format!("type error: `{shown}` is not callable")));
+                return Err(self.error(ErrorClass::CallModeError, "tablog::ground::not_callable", format!("type error: `{shown}` is not callable")));
             }
         };
         match (f, n) {
@@ -733,7 +733,7 @@ impl<'p> Engine<'p> {
             Some(x) => x,
             None => {
                 let shown = self.show(goal);
-                return Err(self.error(ErrorClass::TypeError, "tablog::ground::not_callable", format!("`{shown}` is not callable")));
+                return Err(self.error(ErrorClass::CallModeError, "tablog::ground::not_callable", format!("`{shown}` is not callable")));
             }
         };
         let pred = PredKey { name: f, arity: n };

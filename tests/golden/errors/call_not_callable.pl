@@ -1,0 +1,1 @@
+p :- call(1). query(p).

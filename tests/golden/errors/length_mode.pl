@@ -1,0 +1,1 @@
+p(X) :- length(X, Y). query(p(_)).
