@@ -34,11 +34,13 @@ pub const TABLE: &[(&str, u32, Builtin)] = &[
 /// Each clause whose head unifies with the first argument; the body as written (probabilistic
 /// annotations stripped) and, for `clause/3`, the probability of the clause.
 fn clause(e: &mut Engine, args: TermRef, k: Cont, with_prob: bool) -> Res {
-    let Some((f, n, _)) = e.heap.functor_of(args) else {
-        return Err(mode_error(e, "clause/2 needs a callable head"));
-    };
     let prog = e.prog;
-    for &cid in prog.clauses_of(PredKey { name: f, arity: n }) {
+    let ids: Vec<u32> = match e.heap.functor_of(args) {
+        Some((f, n, _)) => prog.clauses_of(PredKey { name: f, arity: n }).to_vec(),
+        None if e.heap.is_var(args) => (0..prog.clauses.len() as u32).filter(|&c| user_clause(e, c)).collect(),
+        None => return Err(mode_error(e, "clause/2 needs a callable head")),
+    };
+    for cid in ids {
         let c = &prog.clauses[cid as usize];
         let m = e.heap.mark();
         let base = e.heap.instantiate(&c.template, c.nvars);
@@ -50,6 +52,18 @@ fn clause(e: &mut Engine, args: TermRef, k: Cont, with_prob: bool) -> Res {
         r?;
     }
     Ok(())
+}
+
+/// A clause of the program proper (not a library helper, not a query or evidence fact).
+fn user_clause(e: &Engine, cid: u32) -> bool {
+    let c = &e.prog.clauses[cid as usize];
+    match c.template.cells.get(c.head as usize) {
+        Some(Cell::Functor(f, _) | Cell::Atom(f)) => {
+            let name = e.prog.interner.name(*f);
+            !name.starts_with('$') && !matches!(name, "query" | "evidence")
+        }
+        _ => false,
+    }
 }
 
 /// A lowered body → the body as written and the clause's probability.

@@ -200,8 +200,12 @@ impl TermPrinter<'_> {
         if n == 2 {
             if let Some((p, lp, rp)) = infix(name) {
                 // As ProbLog prints them: `a; b` and `a->b` bare in argument positions.
-                let bare = matches!(name, ";" | "->" | "*->") && max_priority >= 999;
-                let open = p > max_priority && !bare;
+                let bare = matches!(name, ";" | "->" | "*->") && max_priority == 999;
+                // The left operand of `,` is printed below argument priority, so that a `;`
+                // there keeps its parentheses: `((a; b), c)`.
+                let lp = if name == "," { lp - 1 } else { lp };
+                // ProbLog parenthesises every conjunction except a `,` chain's tail.
+                let open = (p > max_priority && !bare) || (name == "," && max_priority != 1000);
                 if open {
                     out.push('(');
                 }
