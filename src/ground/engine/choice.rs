@@ -33,7 +33,9 @@ impl Engine<'_> {
             ChoiceKind::Tunable => GroupKind::Tunable,
             ChoiceKind::Decision => GroupKind::Decision,
         };
-        if !self.heap.is_ground(vars_t) || !self.heap.is_ground(head_t) {
+        // Body variables left unbound (inside findall/3, say) are part of the identity as
+        // variables; only a non-ground head is an error, as in ProbLog.
+        if !self.heap.is_ground(head_t) {
             let shown = self.show(head_t);
             let d = Diagnostic::new(
                 ErrorClass::NonGroundProbabilisticClause,
