@@ -9,12 +9,15 @@
 //! then they complete together. Each derivation adds a body (the probabilistic literals met on
 //! the way) to the answer atom's node, so the tables double as the ground program.
 
-use super::ground_program::{GroundProgram, Group, GroupKind, Lit, Node, NodeId, NodeKind};
+mod choice;
+mod proofs;
+
+use super::ground_program::{GroundProgram, Lit, Node, NodeId, NodeKind};
 use super::heap::{Heap, KeyId, KeyStore, TermRef};
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ir::pretty::TermPrinter;
-use crate::ir::program::{ChoiceKind, ClauseId, Program};
-use crate::ir::symbol::{sym, Sym};
+use crate::ir::program::{ClauseId, Program};
+use crate::ir::symbol::{sym, Interner, Sym};
 use crate::ir::term::{Cell, PredKey};
 use crate::source::Span;
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -92,7 +95,31 @@ pub struct Engine<'p> {
     pub goal_span: Span,
     /// Text written by write/1 and friends (kept off the query output).
     pub output: String,
+    /// The program's names plus the atoms created while grounding (`atom_concat/3`, ...).
+    pub interner: Interner,
+    builtin_cache: FxHashMap<PredKey, Option<crate::builtins::Builtin>>,
+    /// Evaluates a ground program's queries (given by the session, for `subquery/2,3`).
+    pub evaluator: Option<Evaluator>,
+    /// Clauses added by `assertz/1` while grounding (facts or `(H :- B)`), by predicate.
+    pub asserted: FxHashMap<PredKey, Vec<KeyId>>,
+    /// Set while `findall/3` enumerates proofs without tables (see [`Engine::proofs_untabled`]).
+    untabled: Option<Untabled>,
 }
+
+/// The state of an untabled proof enumeration: its commit tag and how far it may go.
+#[derive(Clone, Copy)]
+struct Untabled {
+    tag: u32,
+    depth: u32,
+    steps: u32,
+}
+
+/// Bounds of an untabled enumeration; beyond them `findall/3` falls back to tabled answers.
+const UNTABLED_DEPTH: u32 = 2_000;
+const UNTABLED_STEPS: u32 = 100_000;
+
+/// Probabilities of a ground program's queries given its evidence.
+pub type Evaluator = fn(&GroundProgram) -> Result<Vec<f64>, Vec<Diagnostic>>;
 
 impl<'p> Engine<'p> {
     pub fn new(prog: &'p Program) -> Engine<'p> {
@@ -124,16 +151,31 @@ impl<'p> Engine<'p> {
             clause_stack: Vec::new(),
             goal_span: Span::default(),
             output: String::new(),
+            interner: prog.interner.clone(),
+            builtin_cache: FxHashMap::default(),
+            evaluator: None,
+            untabled: None,
+            asserted: FxHashMap::default(),
         }
     }
 
+    /// The builtin registered for a predicate, if any (cached per predicate).
+    pub fn builtin(&mut self, pred: PredKey) -> Option<crate::builtins::Builtin> {
+        if let Some(&b) = self.builtin_cache.get(&pred) {
+            return b;
+        }
+        let b = crate::builtins::lookup(self.interner.name(pred.name), pred.arity);
+        self.builtin_cache.insert(pred, b);
+        b
+    }
+
     pub fn name(&self, s: Sym) -> &str {
-        self.prog.interner.name(s)
+        self.interner.name(s)
     }
 
     /// Prints a heap term.
     pub fn show(&self, t: TermRef) -> String {
-        TermPrinter { cells: &self.heap.cells, interner: &self.prog.interner }.to_string(t)
+        TermPrinter { cells: &self.heap.cells, interner: &self.interner }.to_string(t)
     }
 
     /// The source location to blame for an error raised now.
@@ -195,7 +237,7 @@ impl<'p> Engine<'p> {
             }
             _ => {
                 let shown = self.show(g);
-                return Err(self.error(ErrorClass::TypeError, "tablog::ground::not_callable", format!("type error: `{shown}` is not callable")));
+                return Err(self.error(ErrorClass::CallModeError, "tablog::ground::not_callable", format!("type error: `{shown}` is not callable")));
             }
         };
         match (f, n) {
@@ -208,15 +250,16 @@ impl<'p> Engine<'p> {
             (sym::SEMI, 2) => {
                 let left = self.heap.deref(args);
                 if let Cell::Functor(sym::ARROW, 2) = self.heap.cell(left) {
-                    return self.if_then_else(left + 1, left + 2, Some(args + 1), k);
+                    return self.if_then_else(left + 1, left + 2, Some(args + 1), false, k);
                 }
                 if let Cell::Functor(sym::SOFT_ARROW, 2) = self.heap.cell(left) {
-                    return self.if_then_else(left + 1, left + 2, Some(args + 1), k);
+                    return self.if_then_else(left + 1, left + 2, Some(args + 1), true, k);
                 }
                 self.solve(args, k)?;
                 self.solve(args + 1, k)
             }
-            (sym::ARROW | sym::SOFT_ARROW, 2) => self.if_then_else(args, args + 1, None, k),
+            (sym::ARROW, 2) => self.if_then_else(args, args + 1, None, false, k),
+            (sym::SOFT_ARROW, 2) => self.if_then_else(args, args + 1, None, true, k),
             (sym::NOT_PROVABLE | sym::NOT, 1) => self.negation(args, k),
             (sym::CALL, n) if n >= 1 => {
                 let target = self.add_args(args, n - 1, args + 1)?;
@@ -229,7 +272,7 @@ impl<'p> Engine<'p> {
                 "cut (!) is not supported in ProbLog programs".into(),
             )),
             _ => {
-                if let Some(b) = crate::builtins::lookup(self.name(f), n) {
+                if let Some(b) = self.builtin(PredKey { name: f, arity: n }) {
                     return b(self, args, k);
                 }
                 self.call_user(g, PredKey { name: f, arity: n }, k)
@@ -238,7 +281,7 @@ impl<'p> Engine<'p> {
     }
 
     /// `call(G, A1, ..., An)`: G with extra arguments appended.
-    fn add_args(&mut self, goal: TermRef, extra: u32, first_extra: TermRef) -> Result<TermRef, Halt> {
+    pub fn add_args(&mut self, goal: TermRef, extra: u32, first_extra: TermRef) -> Result<TermRef, Halt> {
         if extra == 0 {
             return Ok(goal);
         }
@@ -255,33 +298,6 @@ impl<'p> Engine<'p> {
         Ok(self.heap.compound(f, &args))
     }
 
-    fn if_then_else(&mut self, cond: TermRef, then: TermRef, otherwise: Option<TermRef>, k: Cont) -> Res {
-        let tag = self.fresh_tag();
-        let base = self.lits.len();
-        let mut found = false;
-        let r = self.solve(cond, &mut |e: &mut Engine| {
-            found = true;
-            if e.lits.len() > base {
-                return Err(e.error(
-                    ErrorClass::UnsupportedFeature,
-                    "tablog::ground::probabilistic_condition",
-                    "the condition of an if-then-else depends on probabilistic facts".into(),
-                ));
-            }
-            e.solve(then, k)?;
-            Err(Halt::Commit(tag))
-        });
-        match r {
-            Err(Halt::Commit(t)) if t == tag => Ok(()),
-            Err(e) => Err(e),
-            Ok(()) if !found => match otherwise {
-                Some(o) => self.solve(o, k),
-                None => Ok(()),
-            },
-            Ok(()) => Ok(()),
-        }
-    }
-
     /// Collects every solution of `goal` as the conjunction of literals it needed. Bindings are
     /// undone; `on_solution` may inspect the heap at each solution.
     pub fn all_solutions(&mut self, goal: TermRef, on_solution: &mut dyn FnMut(&mut Engine, &[Lit]) -> Res) -> Res {
@@ -292,25 +308,36 @@ impl<'p> Engine<'p> {
         })
     }
 
-    fn negation(&mut self, goal: TermRef, k: Cont) -> Res {
+    /// Solves `goal` completely, as negation and the collecting builtins need. Returns the
+    /// low-link reached if the goal consumed a table that is still incomplete below it (the
+    /// caller is then inside a cycle through `goal`), `None` otherwise.
+    pub fn solutions_outside_cycles(&mut self, goal: TermRef, on_solution: &mut dyn FnMut(&mut Engine, &[Lit]) -> Res) -> Result<Option<u32>, Halt> {
         let height = self.scc_stack.len() as u32;
         let saved_low = std::mem::replace(&mut self.cur_low, u32::MAX);
-        let mut bodies: Vec<Vec<Lit>> = Vec::new();
-        let r = self.all_solutions(goal, &mut |_, lits| {
-            bodies.push(lits.to_vec());
-            Ok(())
-        });
+        let r = self.all_solutions(goal, on_solution);
         let low = std::mem::replace(&mut self.cur_low, saved_low);
         r?;
-        if low < height {
-            let mut involved: Vec<String> = self.scc_stack[low as usize..]
-                .iter()
-                .map(|&t| {
-                    let key = self.tables[t as usize].key;
-                    self.keys.show(key, &self.prog.interner)
-                })
-                .collect();
-            involved.dedup();
+        Ok((low < height).then_some(low))
+    }
+
+    /// Names of the tables from stack position `low` up (for cycle diagnostics).
+    pub fn tables_from(&self, low: u32) -> Vec<String> {
+        let mut involved: Vec<String> = self.scc_stack[low as usize..]
+            .iter()
+            .map(|&t| self.keys.show(self.tables[t as usize].key, &self.interner))
+            .collect();
+        involved.dedup();
+        involved
+    }
+
+    fn negation(&mut self, goal: TermRef, k: Cont) -> Res {
+        let mut bodies: Vec<Vec<Lit>> = Vec::new();
+        let cycle = self.solutions_outside_cycles(goal, &mut |_, lits| {
+            bodies.push(lits.to_vec());
+            Ok(())
+        })?;
+        if let Some(low) = cycle {
+            let involved = self.tables_from(low);
             let shown = self.show(goal);
             let mut d = Diagnostic::new(
                 ErrorClass::NegativeCycle,
@@ -327,30 +354,10 @@ impl<'p> Engine<'p> {
         if bodies.is_empty() {
             return k(self);
         }
-        if bodies.iter().any(|b| b.is_empty()) {
-            return Ok(());
+        match self.or_node(bodies)? {
+            None => Ok(()),
+            Some(l) => self.with_lit(l.negate(), k),
         }
-        let node = if bodies.len() == 1 && bodies[0].len() == 1 {
-            let l = bodies[0][0];
-            return self.with_lit(l.negate(), k);
-        } else {
-            let mut ids: Vec<u32> = bodies
-                .into_iter()
-                .filter_map(|mut b| Self::normalise(&mut b).then(|| self.intern_body(&b)))
-                .collect();
-            ids.sort_unstable();
-            ids.dedup();
-            match self.aux_nodes.get(&ids) {
-                Some(&n) => n,
-                None => {
-                    let n = self.new_node(NodeKind::Aux)?;
-                    self.gp.nodes[n.0 as usize].bodies = ids.clone();
-                    self.aux_nodes.insert(ids, n);
-                    n
-                }
-            }
-        };
-        self.with_lit(Lit::neg(node), k)
     }
 
     fn new_node(&mut self, kind: NodeKind) -> Result<NodeId, Halt> {
@@ -383,6 +390,16 @@ impl<'p> Engine<'p> {
         self.gp.bodies.push(boxed.clone());
         self.body_ids.insert(boxed, id);
         id
+    }
+
+    /// A node that is certainly true (for `query(\+ A)` when `A` has no answers).
+    pub fn certain_node(&mut self) -> Result<NodeId, Halt> {
+        let n = self.new_node(NodeKind::Aux)?;
+        let b = self.intern_body(&[]);
+        let node = &mut self.gp.nodes[n.0 as usize];
+        node.bodies.push(b);
+        node.certain = true;
+        Ok(n)
     }
 
     /// The node of a ground (or variant) atom, created on first use.
@@ -449,7 +466,7 @@ impl<'p> Engine<'p> {
             format!("no clauses found for '{}/{}'", name, pred.arity),
         )
         .at(self.here(), format!("calls {}/{}", name, pred.arity));
-        let similar = self.prog.similar_predicates(pred);
+        let similar = self.prog.similar_to(&name, pred);
         d = if similar.is_empty() {
             d.help("define the predicate, declare it `:- dynamic name/arity.`, or use `:- unknown(fail).`")
         } else {
@@ -461,15 +478,81 @@ impl<'p> Engine<'p> {
 
     /// Calls a user predicate through its table.
     fn call_user(&mut self, goal: TermRef, pred: PredKey, k: Cont) -> Res {
-        if !self.prog.is_defined(pred) {
+        if !self.prog.is_defined(pred) && !self.asserted.contains_key(&pred) {
             if self.prog.unknown_fail {
                 return Ok(());
             }
             return Err(self.unknown_predicate(pred));
         }
+        if self.untabled.is_some() && !self.prog.negated.contains(&pred) {
+            return self.call_untabled(goal, pred, k);
+        }
         let t = self.table_for(goal, pred)?;
         self.ensure_evaluated(t)?;
+        if self.prog.negated.contains(&pred) {
+            // Each answer holds only where none of the predicate's negative clauses fires.
+            let neg = self.interner.intern("$neg");
+            return self.consume(goal, t, &mut |e: &mut Engine| {
+                let blocked = e.heap.compound(neg, &[goal]);
+                e.negation(blocked, k)
+            });
+        }
         self.consume(goal, t, k)
+    }
+
+    /// Solves `goal` by plain SLD resolution (no tables), so every proof is a solution, as
+    /// ProbLog's `findall/3` counts them. `Ok(false)` if the enumeration went beyond its bounds
+    /// (a recursion tables would have cut); the caller then uses tabled answers instead.
+    pub fn proofs_untabled(&mut self, goal: TermRef, on_solution: &mut dyn FnMut(&mut Engine, &[Lit]) -> Res) -> Result<bool, Halt> {
+        if self.untabled.is_some() {
+            // Nested in an enumeration: share its bounds (and its fallback).
+            return self.all_solutions(goal, on_solution).map(|()| true);
+        }
+        let tag = self.fresh_tag();
+        let saved = self.untabled.replace(Untabled { tag, depth: 0, steps: 0 });
+        let r = self.all_solutions(goal, on_solution);
+        self.untabled = saved;
+        match r {
+            Err(Halt::Commit(t)) if t == tag => Ok(false),
+            Err(e) => Err(e),
+            Ok(()) => Ok(true),
+        }
+    }
+
+    fn call_untabled(&mut self, goal: TermRef, pred: PredKey, k: Cont) -> Res {
+        let Some(mut u) = self.untabled else { return Ok(()) };
+        u.steps += 1;
+        if u.depth >= UNTABLED_DEPTH || u.steps >= UNTABLED_STEPS {
+            return Err(Halt::Commit(u.tag));
+        }
+        u.depth += 1;
+        self.untabled = Some(u);
+        let prog = self.prog;
+        let mut result = Ok(());
+        for &cid in prog.clauses_of(pred) {
+            let clause = &prog.clauses[cid as usize];
+            let m = self.heap.mark();
+            let base = self.heap.instantiate(&clause.template, clause.nvars);
+            if self.heap.unify(goal, base + clause.head) {
+                self.clause_stack.push(cid);
+                result = match clause.body {
+                    None => k(self),
+                    Some(b) => self.solve(base + b, k),
+                };
+                self.clause_stack.pop();
+            }
+            self.heap.undo(m);
+            if result.is_err() {
+                break;
+            }
+        }
+        if result.is_ok() {
+            result = self.run_asserted(goal, pred, k);
+        }
+        if let Some(u) = self.untabled.as_mut() {
+            u.depth -= 1;
+        }
+        result
     }
 
     /// Evaluates a table if it is new; records consumption of incomplete tables.
@@ -600,7 +683,33 @@ impl<'p> Engine<'p> {
             }
             self.heap.undo(m);
         }
+        let lit_base = self.lits.len();
+        let r = self.run_asserted(goal, pred, &mut |e: &mut Engine| e.add_answer(t, goal, lit_base));
         self.heap.undo(m0);
+        r
+    }
+
+    /// Runs the clauses `assertz/1` added for `pred` (those present when the call starts).
+    fn run_asserted(&mut self, goal: TermRef, pred: PredKey, k: Cont) -> Res {
+        let Some(keys) = self.asserted.get(&pred).cloned() else { return Ok(()) };
+        for key in keys {
+            let m = self.heap.mark();
+            let c = self.keys.decode(key, &mut self.heap);
+            let (head, body) = match self.heap.cell(self.heap.deref(c)) {
+                Cell::Functor(sym::NECK, 2) => (self.heap.deref(c) + 1, Some(self.heap.deref(c) + 2)),
+                _ => (c, None),
+            };
+            let r = if self.heap.unify(goal, head) {
+                match body {
+                    None => k(self),
+                    Some(b) => self.solve(b, k),
+                }
+            } else {
+                Ok(())
+            };
+            self.heap.undo(m);
+            r?;
+        }
         Ok(())
     }
 
@@ -618,115 +727,19 @@ impl<'p> Engine<'p> {
         Ok(())
     }
 
-    /// Evaluates an arithmetic probability expression.
-    fn probability(&mut self, t: TermRef) -> Result<f64, Halt> {
-        let v = super::arith::eval(self, t)?;
-        Ok(v.as_f64())
-    }
-
-    /// `'$choice'(Source, Index, Probs, Vars, Head)`: the probabilistic choice of a clause instance.
-    fn choice(&mut self, args: TermRef, k: Cont) -> Res {
-        let source = match self.heap.cell(self.heap.deref(args)) {
-            Cell::Int(i) => i as u32,
-            _ => unreachable!("lowering emits integer choice sources"),
-        };
-        let index = match self.heap.cell(self.heap.deref(args + 1)) {
-            Cell::Int(i) => i as u32,
-            _ => unreachable!("lowering emits integer choice indices"),
-        };
-        let (probs_t, vars_t, head_t) = (args + 2, args + 3, args + 4);
-        let src = &self.prog.choices[source as usize];
-        let src_span = src.span;
-        let kind = match src.kind {
-            ChoiceKind::Probabilistic => GroupKind::Probabilistic,
-            ChoiceKind::Tunable => GroupKind::Tunable,
-            ChoiceKind::Decision => GroupKind::Decision,
-        };
-        if !self.heap.is_ground(vars_t) || !self.heap.is_ground(head_t) {
-            let shown = self.show(head_t);
-            let d = Diagnostic::new(
-                ErrorClass::NonGroundProbabilisticClause,
-                "tablog::ground::non_ground_choice",
-                format!("encountered a non-ground probabilistic clause: `{shown}`"),
-            )
-            .at(src_span, "this probabilistic clause")
-            .help("every variable of a probabilistic clause must be bound when it is used; bind them in the body or query ground atoms");
-            return Err(Halt::Error(Box::new(d)));
-        }
-        let gkey = self.keys.encode_seq(&self.heap, source, &[vars_t]);
-        let group = match self.group_of.get(&gkey) {
-            Some(&g) => g,
-            None => {
-                let items = self.heap.list_items(probs_t).unwrap_or_default();
-                let mut probs = Vec::with_capacity(items.len());
-                for it in items {
-                    let d = self.heap.deref(it);
-                    let p = match (kind, self.heap.cell(d)) {
-                        (GroupKind::Decision, _) => f64::NAN,
-                        (GroupKind::Tunable, Cell::Ref(_)) => f64::NAN,
-                        _ => self.probability(d)?,
-                    };
-                    if !p.is_nan() && !(0.0..=1.0 + 1e-9).contains(&p) {
-                        let d = Diagnostic::new(
-                            ErrorClass::InvalidValue,
-                            "tablog::ground::probability_range",
-                            format!("probability {p} is not in [0, 1]"),
-                        )
-                        .at(src_span, "computed by this clause")
-                        .help("a computed probability must lie between 0 and 1");
-                        return Err(Halt::Error(Box::new(d)));
-                    }
-                    probs.push(if p.is_nan() { p } else { p.min(1.0) });
-                }
-                let total: f64 = probs.iter().filter(|p| !p.is_nan()).sum();
-                if total > 1.0 + 1e-9 {
-                    let d = Diagnostic::new(
-                        ErrorClass::InvalidValue,
-                        "tablog::ground::ad_mass",
-                        format!("the probabilities of this annotated disjunction sum to {total}, more than 1"),
-                    )
-                    .at(src_span, "annotated disjunction")
-                    .help("the heads are mutually exclusive: their probabilities may sum to at most 1");
-                    return Err(Halt::Error(Box::new(d)));
-                }
-                let g = self.gp.groups.len() as u32;
-                self.gp.groups.push(Group { kind, source, probs, members: Vec::new() });
-                self.group_of.insert(gkey, g);
-                g
-            }
-        };
-        let p = self.gp.groups[group as usize].probs.get(index as usize).copied().unwrap_or(f64::NAN);
-        if kind == GroupKind::Probabilistic {
-            if p >= 1.0 {
-                return k(self);
-            }
-            if p <= 0.0 {
-                return Ok(());
-            }
-        }
-        let node = match self.choice_node.get(&(group, index)) {
-            Some(&n) => n,
-            None => {
-                let head = self.keys.encode(&self.heap, head_t);
-                let n = self.new_node(NodeKind::Choice { group, index, head })?;
-                self.choice_node.insert((group, index), n);
-                self.gp.groups[group as usize].members.push((index, n));
-                n
-            }
-        };
-        self.with_lit(Lit::pos(node), k)
-    }
-
     /// Grounds a call at top level and returns its answers (ground atom key, node).
     pub fn answers_of(&mut self, goal: TermRef) -> Result<Vec<(KeyId, NodeId)>, Halt> {
         let (f, n, _) = match self.heap.functor_of(goal) {
             Some(x) => x,
             None => {
                 let shown = self.show(goal);
-                return Err(self.error(ErrorClass::TypeError, "tablog::ground::not_callable", format!("`{shown}` is not callable")));
+                return Err(self.error(ErrorClass::CallModeError, "tablog::ground::not_callable", format!("`{shown}` is not callable")));
             }
         };
         let pred = PredKey { name: f, arity: n };
+        if self.prog.negated.contains(&pred) {
+            return self.filtered_answers(goal);
+        }
         if crate::builtins::lookup(self.name(f), n).is_some() || matches!(f, sym::COMMA | sym::SEMI | sym::NOT_PROVABLE) {
             // Builtin or control construct as a query: solve it and record each instance.
             let mut out = Vec::new();
@@ -741,7 +754,7 @@ impl<'p> Engine<'p> {
             out.dedup();
             return Ok(out);
         }
-        if !self.prog.is_defined(pred) {
+        if !self.prog.is_defined(pred) && !self.asserted.contains_key(&pred) {
             if self.prog.unknown_fail {
                 return Ok(Vec::new());
             }

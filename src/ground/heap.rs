@@ -300,6 +300,13 @@ impl KeyStore {
         self.intern_scratch()
     }
 
+    /// Interns an encoding taken from another store (same interner).
+    pub fn intern_words(&mut self, words: &[u32]) -> KeyId {
+        self.scratch.clear();
+        self.scratch.extend_from_slice(words);
+        self.intern_scratch()
+    }
+
     fn intern_scratch(&mut self) -> KeyId {
         if let Some(&k) = self.map.get(self.scratch.as_slice()) {
             return k;
@@ -339,6 +346,23 @@ impl KeyStore {
                 }
             }
         }
+    }
+
+    /// Number of distinct variables in a key.
+    pub fn var_count(&self, k: KeyId) -> u32 {
+        let w = &self.keys[k as usize];
+        let (mut i, mut n) = (0, 0);
+        while i < w.len() {
+            match w[i] {
+                T_VAR => {
+                    n = n.max(w[i + 1] + 1);
+                    i += 2
+                }
+                T_ATOM | T_STR => i += 2,
+                _ => i += 3,
+            }
+        }
+        n
     }
 
     /// True if the key has no variables.
