@@ -12,6 +12,7 @@ pub mod ir;
 pub mod lower;
 pub mod output;
 pub mod session;
+pub mod sim;
 pub mod source;
 pub mod stdlib;
 pub mod syntax;
