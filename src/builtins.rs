@@ -74,7 +74,7 @@ const TABLE: &[(&str, u32, Builtin)] = &[
 
 /// Looks a builtin up by name and arity.
 pub fn lookup(name: &str, arity: u32) -> Option<Builtin> {
-    TABLE.iter().find(|(n, a, _)| *n == name && *a == arity).map(|(_, _, f)| *f)
+    TABLE.iter().find(|(n, a, _)| *n == name && *a == arity).map(|(_, _, f)| *f).or_else(|| crate::tabletop::lookup(name, arity))
 }
 
 /// True for builtins and control constructs (which programs may not redefine).

@@ -1,5 +1,6 @@
 //! The `tablog` command line: `tablog [prob] FILE...` prints query probabilities like
 //! `problog FILE`; `--dump STAGE` prints an intermediate representation; `-v` times stages.
+//! `tablog sim` and `tablog explore` drive the simulated tabletop (`tablog::tabletop::cli`).
 //! Exit status: 0 success, 1 program error, 2 usage error.
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -21,6 +22,53 @@ struct Cli {
 enum Command {
     /// Marginal probability of every query given the evidence (the default command).
     Prob(ProbArgs),
+    /// Simulate robot actions on a tabletop scene and draw them.
+    Sim(SimArgs),
+    /// Record random two-object interactions as CSV (data for learning affordances).
+    Explore(ExploreArgs),
+}
+
+#[derive(clap::Args)]
+struct SimArgs {
+    /// Scene file with `scene_object(Name, cube|cylinder, X, Y).` facts (cm).
+    scene: PathBuf,
+    /// An action to execute, in order: tap(O), push(O), grasp(O), insert(O, Shape).
+    #[arg(long = "do", value_name = "ACTION")]
+    actions: Vec<String>,
+    /// Write a top-down SVG picture (one frame per step).
+    #[arg(long, value_name = "OUT.svg")]
+    render: Option<PathBuf>,
+    /// Noise seed (overrides `scene_option(seed, S)`).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Action noise scale, 1 = the default robot noise (overrides the scene's).
+    #[arg(long)]
+    action_noise: Option<f32>,
+    /// Perception noise sigma in cm (overrides the scene's).
+    #[arg(long)]
+    perception_noise: Option<f64>,
+    /// Print the time of each step (to stderr).
+    #[arg(short, long)]
+    verbose: bool,
+}
+
+#[derive(clap::Args)]
+struct ExploreArgs {
+    /// Number of two-object trials.
+    #[arg(long, default_value_t = 100)]
+    pairs: usize,
+    /// Seed of the random scenes, actions and noise.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Output CSV file.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Action noise scale (1 = the default robot noise).
+    #[arg(long, default_value_t = 1.0)]
+    action_noise: f32,
+    /// Perception noise sigma in cm.
+    #[arg(long, default_value_t = 0.0)]
+    perception_noise: f64,
 }
 
 #[derive(clap::Args)]
@@ -57,7 +105,7 @@ enum Stage {
     Circuit,
 }
 
-const SUBCOMMANDS: &[&str] = &["prob", "help", "-h", "--help", "-V", "--version"];
+const SUBCOMMANDS: &[&str] = &["prob", "sim", "explore", "help", "-h", "--help", "-V", "--version"];
 
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
@@ -68,6 +116,8 @@ fn main() -> ExitCode {
     // Deep recursion in user programs needs a large stack; the budget turns overflow into errors.
     let worker = std::thread::Builder::new().stack_size(1 << 30).spawn(move || match cli.command {
         Command::Prob(a) => run_prob(a),
+        Command::Sim(a) => run_sim(a),
+        Command::Explore(a) => run_explore(a),
     });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => code,
@@ -141,6 +191,40 @@ fn run_prob(args: ProbArgs) -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(diags) => report(&session, &diags),
+    }
+}
+
+fn print_report(r: tablog::tabletop::cli::Report, verbose: bool) -> ExitCode {
+    print!("{}", r.text);
+    if verbose {
+        eprint!("{}", r.timing);
+    }
+    ExitCode::SUCCESS
+}
+
+fn run_sim(a: SimArgs) -> ExitCode {
+    use tablog::tabletop::cli::{sim, SimRequest};
+    let mut session = Session::new();
+    let req = SimRequest {
+        scene: a.scene,
+        actions: a.actions,
+        render: a.render,
+        seed: a.seed,
+        action_noise: a.action_noise,
+        perception_noise: a.perception_noise,
+    };
+    match sim(&mut session, &req) {
+        Ok(r) => print_report(r, a.verbose),
+        Err(diags) => report(&session, &diags),
+    }
+}
+
+fn run_explore(a: ExploreArgs) -> ExitCode {
+    use tablog::tabletop::cli::{explore, ExploreRequest};
+    let req = ExploreRequest { pairs: a.pairs, seed: a.seed, output: a.output, action_noise: a.action_noise, perception_noise: a.perception_noise };
+    match explore(&req) {
+        Ok(r) => print_report(r, true),
+        Err(diags) => report(&Session::new(), &diags),
     }
 }
 

@@ -119,10 +119,11 @@ impl Session {
                 }
                 let canonical: &'static str = match name {
                     "lists" | "apply" => "lists",
+                    "tabletop" => "tabletop",
                     _ => {
                         return Err(vec![Diagnostic::new(ErrorClass::IoError, "tablog::load::library", format!("unknown library `{name}`"))
                             .at(target.span, "not a bundled library")
-                            .help("bundled libraries: lists, apply")])
+                            .help("bundled libraries: lists, apply, tabletop")])
                     }
                 };
                 if self.loaded_libraries.insert(canonical) {

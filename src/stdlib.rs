@@ -5,6 +5,7 @@
 pub fn library(name: &str) -> Option<&'static str> {
     match name {
         "lists" | "apply" => Some(include_str!("../stdlib/lists.pl")),
+        "tabletop" => Some(include_str!("../stdlib/tabletop.pl")),
         _ => None,
     }
 }

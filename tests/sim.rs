@@ -13,7 +13,7 @@ fn scene(objects: &[(&str, Shape, f32, f32)]) -> State {
 fn run(state: &State, action: &str) -> (tablog::sim::actions::Outcome, Effects) {
     let action: Action = action.parse().expect("test action parses");
     let outcome = execute(state, &action, &Noise::NONE, &mut Rng::new(0)).expect("action runs");
-    let fx = effects(&outcome, &SensorNoise::NONE);
+    let fx = effects(&outcome, &SensorNoise::NONE, &SensorNoise::NONE);
     (outcome, fx)
 }
 

@@ -92,6 +92,11 @@ pub struct Engine<'p> {
     pub goal_span: Span,
     /// Text written by write/1 and friends (kept off the query output).
     pub output: String,
+    /// The tabled call and the heap base of each clause on `clause_stack`: the call site of a
+    /// side-effecting builtin (see `crate::tabletop`).
+    pub clause_frames: Vec<(KeyId, TermRef)>,
+    /// The simulated tabletop, created by the first `tt_*` builtin call.
+    pub tabletop: Option<Box<crate::tabletop::Timeline>>,
 }
 
 impl<'p> Engine<'p> {
@@ -124,6 +129,8 @@ impl<'p> Engine<'p> {
             clause_stack: Vec::new(),
             goal_span: Span::default(),
             output: String::new(),
+            clause_frames: Vec::new(),
+            tabletop: None,
         }
     }
 
@@ -587,12 +594,14 @@ impl<'p> Engine<'p> {
             let head = base + clause.head;
             if self.heap.unify(goal, head) {
                 self.clause_stack.push(cid);
+                self.clause_frames.push((key, base));
                 let lit_base = self.lits.len();
                 let r = match clause.body {
                     None => self.add_answer(t, goal, lit_base),
                     Some(b) => self.solve(base + b, &mut |e: &mut Engine| e.add_answer(t, goal, lit_base)),
                 };
                 self.clause_stack.pop();
+                self.clause_frames.pop();
                 if let Err(e) = r {
                     self.heap.undo(m0);
                     return Err(e);

@@ -162,11 +162,11 @@ impl Effects {
     }
 }
 
-/// The effects of an outcome, read through perception noise: `before`/`after` readings use
-/// the seeds `noise.seed` and `noise.seed + 1`.
-pub fn effects(outcome: &Outcome, noise: &SensorNoise) -> Effects {
-    let before = positions(&outcome.before, noise);
-    let after = positions(&outcome.after, &SensorNoise { seed: noise.seed.wrapping_add(1), ..*noise });
+/// The effects of an outcome, with the states before and after read through the given noise
+/// (so that they agree with [`percepts`] of the same states and seeds).
+pub fn effects(outcome: &Outcome, before: &SensorNoise, after: &SensorNoise) -> Effects {
+    let before = positions(&outcome.before, before);
+    let after = positions(&outcome.after, after);
     let disp = after
         .iter()
         .enumerate()

@@ -206,6 +206,20 @@ impl World {
         }
         out
     }
+
+    /// Pairs of objects (i < j) that interpenetrate by more than [`CONTACT_EPS`].
+    pub fn overlapping(&self) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        for i in 0..self.bodies.len() {
+            for j in i + 1..self.bodies.len() {
+                let (a, b) = (&self.pw.colliders[self.bodies[i].collider], &self.pw.colliders[self.bodies[j].collider]);
+                if query::contact(a.position(), a.shape(), b.position(), b.shape(), 0.0).is_ok_and(|c| c.is_some_and(|c| c.dist < -CONTACT_EPS)) {
+                    out.push((i, j));
+                }
+            }
+        }
+        out
+    }
 }
 
 /// Object pairs (i < j) of a state that touch (within [`CONTACT_EPS`]).
