@@ -124,3 +124,34 @@ fn grasp_preconditions_and_insert() {
     assert!("tap(a".parse::<Action>().is_err());
     assert!("insert(c, sphere)".parse::<Action>().is_err());
 }
+
+#[test]
+fn the_svg_strip_is_well_formed_xml_with_one_frame_per_step() {
+    use tablog::sim::render::{frames, svg};
+    let start = scene(&[("a", Shape::Cube, 0.0, 0.0), ("b", Shape::Cylinder, 0.0, 7.5), ("c&d", Shape::Cube, -15.0, 0.0)]);
+    let mut outcomes = Vec::new();
+    let mut state = start.clone();
+    for a in ["push(a)", "grasp(b)", "tap(a)"] {
+        let (o, _) = run(&state, a);
+        state = o.after.clone();
+        outcomes.push(o);
+    }
+    let text = svg(&frames(&start, &outcomes));
+    let doc = roxmltree::Document::parse(&text).expect("the SVG is well-formed XML");
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "svg");
+    let texts: Vec<String> = doc.descendants().filter(|n| n.has_tag_name("text")).filter_map(|n| n.text().map(str::to_string)).collect();
+    for title in ["start", "1: push(a)", "2: grasp(b)", "3: tap(a)"] {
+        assert!(texts.iter().any(|t| t == title), "missing title {title}");
+    }
+    assert!(texts.iter().any(|t| t == "c&d"), "labels are escaped and kept");
+    assert!(texts.iter().any(|t| t.starts_with("contact: a-b")), "{texts:?}");
+    // Every frame draws each object (cubes as rects, cylinders as circles); the cylinder
+    // b gets a dashed ghost in each action frame.
+    let circles = doc.descendants().filter(|n| n.has_tag_name("circle") && n.attribute("r") != Some("3")).count();
+    assert_eq!(circles, 4 + 3);
+    let paths = doc.descendants().filter(|n| n.has_tag_name("polyline")).count();
+    assert_eq!(paths, 3, "one hand path per action");
+    let arrows = doc.descendants().filter(|n| n.has_tag_name("line") && n.attribute("stroke") == Some("#111")).count();
+    assert!(arrows >= 4, "displacement arrows: {arrows}");
+}

@@ -163,17 +163,23 @@ impl<'p> Engine<'p> {
     fn tick(&mut self) -> Res {
         self.steps += 1;
         if self.steps & 0xFFF == 0 {
-            if self.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
-                return Err(self.error(ErrorClass::GroundingLimit, "tablog::ground::interrupted", "interrupted".into()));
-            }
-            let elapsed = self.started.elapsed().as_secs_f64();
-            if elapsed > self.budget.max_seconds {
-                return Err(self.error(
-                    ErrorClass::GroundingLimit,
-                    "tablog::ground::time_budget",
-                    format!("grounding took longer than the {} s budget", self.budget.max_seconds),
-                ));
-            }
+            return self.check_clock();
+        }
+        Ok(())
+    }
+
+    /// The interrupt flag and the time budget.
+    fn check_clock(&self) -> Res {
+        if self.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
+            return Err(self.error(ErrorClass::GroundingLimit, "tablog::ground::interrupted", "interrupted".into()));
+        }
+        let elapsed = self.started.elapsed().as_secs_f64();
+        if elapsed > self.budget.max_seconds {
+            return Err(self.error(
+                ErrorClass::GroundingLimit,
+                "tablog::ground::time_budget",
+                format!("grounding took longer than the {} s budget", self.budget.max_seconds),
+            ));
         }
         Ok(())
     }
@@ -561,6 +567,8 @@ impl<'p> Engine<'p> {
         // ones below it, so its new answers reach its callers within the same pass. Tables
         // created during a pass run once when created and join the next pass.
         loop {
+            // One pass can be slow (answers that grow each pass), so check the clock per pass.
+            self.check_clock()?;
             let before = self.changes;
             let top = self.scc_stack.len();
             for i in (dfn as usize..top).rev() {

@@ -65,7 +65,14 @@ fn view(frames: &[Frame]) -> (f64, f64, f64, f64) {
     let x1 = pts.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max) + m;
     let y0 = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min) - m;
     let y1 = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max) + m;
-    (x0.max(lo(tx[0])), x1.min(lo(tx[1])), y0.max(lo(ty[0])), y1.min(lo(ty[1])))
+    // At least 45 cm wide, so that a frame's caption fits under it.
+    let widen = ((45.0 - (x1 - x0)) / 2.0).max(0.0);
+    (
+        (x0 - widen).max(lo(tx[0])),
+        (x1 + widen).min(lo(tx[1])),
+        y0.max(lo(ty[0])),
+        y1.min(lo(ty[1])),
+    )
 }
 
 /// Escapes text for XML.
@@ -129,8 +136,8 @@ fn caption(f: &Frame) -> Vec<String> {
         .iter()
         .zip(&fx.disp)
         .map(|(o, d)| match d.ori {
-            Some(s) => format!("{}: moved {:.1} cm, dispMag {}, dispOri {} ({})", o.name, d.delta.norm(), d.mag, s, SECTOR_NAMES[usize::from(s - 1)]),
-            None => format!("{}: still (dispMag 1)", o.name),
+            Some(s) => format!("{}: {:.1} cm, dispMag {}, dispOri {} {}", o.name, d.delta.norm(), d.mag, s, SECTOR_NAMES[usize::from(s - 1)]),
+            None => format!("{}: still, dispMag 1", o.name),
         })
         .collect();
     let names = |&(i, j): &(usize, usize)| format!("{}-{}", f.state.objects[i].name, f.state.objects[j].name);
@@ -213,8 +220,6 @@ fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
     for (i, o) in f.state.objects.iter().enumerate() {
         let colour = PALETTE[i % PALETTE.len()];
         c.shape(o, &format!(r##"fill="{colour}" fill-opacity="0.85" stroke="#222" stroke-width="1""##));
-        let (x, y) = c.at(o);
-        let _ = writeln!(c.out, r##"<text x="{x:.1}" y="{:.1}" font-size="11" text-anchor="middle" fill="white" font-weight="bold">{}</text>"##, y + 4.0, esc(&o.name));
     }
     if let (Some(before), Some(fx)) = (&f.before, &f.effects) {
         for (i, d) in fx.disp.iter().enumerate() {
@@ -228,6 +233,10 @@ fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
             let ((ax, ay), (bx, by)) = (c.at(&f.state.objects[i]), c.at(&f.state.objects[j]));
             let _ = writeln!(c.out, r##"<line x1="{ax:.1}" y1="{ay:.1}" x2="{bx:.1}" y2="{by:.1}" stroke="#e00" stroke-width="2" stroke-dasharray="2 2"/>"##);
         }
+    }
+    for o in &f.state.objects {
+        let (x, y) = c.at(o);
+        let _ = writeln!(c.out, r##"<text x="{x:.1}" y="{:.1}" font-size="11" text-anchor="middle" fill="white" font-weight="bold">{}</text>"##, y + 4.0, esc(&o.name));
     }
     for (n, line) in caption(f).iter().enumerate() {
         c.text(ox + 2.0, oy + h + 30.0 + n as f64 * CAPTION_LINE, 11.0, "start", line);
