@@ -155,3 +155,19 @@ fn the_svg_strip_is_well_formed_xml_with_one_frame_per_step() {
     let arrows = doc.descendants().filter(|n| n.has_tag_name("line") && n.attribute("stroke") == Some("#111")).count();
     assert!(arrows >= 4, "displacement arrows: {arrows}");
 }
+
+#[test]
+fn perception_noise_is_seeded_gaussian() {
+    use tablog::sim::perception::percepts;
+    let s = scene(&[("a", Shape::Cube, 0.0, 0.0), ("b", Shape::Cylinder, 0.0, 9.0)]);
+    let exact = percepts(&s, Vec::new(), &SensorNoise::NONE);
+    assert_eq!(exact.objects[1].xy.y, f64::from(0.09f32) * 100.0);
+    let read = |seed| percepts(&s, Vec::new(), &SensorNoise { sigma_cm: 1.0, seed });
+    assert_eq!(read(3), read(3), "one seed, one reading");
+    assert_ne!(read(3), read(4));
+    // Over many readings the error has mean ~0 and standard deviation ~1 cm per axis.
+    let errs: Vec<f64> = (0..2000).map(|seed| read(seed).objects[0].xy.x - exact.objects[0].xy.x).collect();
+    let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+    let sd = (errs.iter().map(|e| (e - mean) * (e - mean)).sum::<f64>() / errs.len() as f64).sqrt();
+    assert!(mean.abs() < 0.1 && (sd - 1.0).abs() < 0.1, "mean {mean}, sd {sd}");
+}

@@ -14,3 +14,10 @@ fx(S, step(S, A, M, D, C)) :-
     findall(O-K, tt_disp_ori(O, K), D),
     findall(X-Y, (tt_touched(X, Y), X @< Y), C).
 query(run(_, _)).
+% insert(O, Shape) puts a new object at the default spot (0, -12) cm; a second insert there
+% fails (the spot is taken) and does not act.
+inserted(P, K, N) :-
+    tt_act(insert(o9, cylinder)), tt_shape(o9, cylinder), tt_pos(o9, X, Y), P = X/Y,
+    tt_rel_dist(o9, o1, K),
+    \+ tt_act(insert(o8, cube)), tt_step(N).
+query(inserted(_, _, _)).
