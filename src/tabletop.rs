@@ -34,6 +34,9 @@
 //! copy of the state it reads and returns the effects, with the noise the next real action
 //! would get, so it predicts that action exactly.
 //!
+//! The timeline lives for one grounding (`Engine::tabletop`): every inference starts again
+//! from the scene, so `tablog FILE` is reproducible.
+//!
 //! Noise: action k (the k-th real action) uses the seed `derive(seed, ACTION, k)`; state i is
 //! perceived with `derive(seed, SENSE, i)`; both default to off (see `scene_option/2`).
 

@@ -146,10 +146,15 @@ fn the_svg_strip_is_well_formed_xml_with_one_frame_per_step() {
     }
     assert!(texts.iter().any(|t| t == "c&d"), "labels are escaped and kept");
     assert!(texts.iter().any(|t| t.starts_with("contact: a-b")), "{texts:?}");
-    // Every frame draws each object (cubes as rects, cylinders as circles); the cylinder
-    // b gets a dashed ghost in each action frame.
+    // Every frame draws each object (cubes as rects, cylinders as circles), and a dashed
+    // outline of its old place when it moved at least 1 cm.
+    let b_moved = outcomes.iter().filter(|o| effects(o, &SensorNoise::NONE, &SensorNoise::NONE).disp[1].mag > 1).count();
+    assert!(b_moved >= 2, "b is hit by a and then grasped");
     let circles = doc.descendants().filter(|n| n.has_tag_name("circle") && n.attribute("r") != Some("3")).count();
-    assert_eq!(circles, 4 + 3);
+    assert_eq!(circles, 4 + b_moved);
+    let ghosts = doc.descendants().filter(|n| n.attribute("stroke-dasharray") == Some("4 3")).count();
+    let moved: usize = outcomes.iter().map(|o| effects(o, &SensorNoise::NONE, &SensorNoise::NONE).disp.iter().filter(|d| d.mag > 1).count()).sum();
+    assert_eq!(ghosts, moved);
     let paths = doc.descendants().filter(|n| n.has_tag_name("polyline")).count();
     assert_eq!(paths, 3, "one hand path per action");
     let arrows = doc.descendants().filter(|n| n.has_tag_name("line") && n.attribute("stroke") == Some("#111")).count();

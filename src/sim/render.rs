@@ -1,8 +1,8 @@
 //! Pictures: a start state and the outcomes of a sequence of actions → one SVG document, a
 //! strip of top-down frames like the paper's Fig. 5.
 //!
-//! Frame 0 is the start state; frame k shows the state after action k with the objects' old
-//! places as dashed outlines, a displacement arrow for every object that moved at least 1 cm,
+//! Frame 0 is the start state; frame k shows the state after action k with the old place (a
+//! dashed outline) and a displacement arrow for every object that moved at least 1 cm,
 //! the hand's path (dashed, arrow at its end), a red link between objects that touched during
 //! the action, and a caption with the discretised effects. The robot sits at the bottom edge
 //! (x = right, y = away from the robot, as in the sim). Every frame uses the same view.
@@ -195,9 +195,11 @@ fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
     }
     c.out.push_str("</g>\n");
     c.text(ox + w / 2.0, oy + h + 14.0, 11.0, "middle", "robot");
-    if let Some(before) = &f.before {
-        for o in &before.objects {
-            c.shape(o, r##"fill="none" stroke="#777" stroke-width="1.2" stroke-dasharray="4 3""##);
+    if let (Some(before), Some(fx)) = (&f.before, &f.effects) {
+        for (o, d) in before.objects.iter().zip(&fx.disp) {
+            if d.mag > 1 {
+                c.shape(o, r##"fill="none" stroke="#777" stroke-width="1.2" stroke-dasharray="4 3""##);
+            }
         }
     }
     if f.hand_path.len() >= 2 {
