@@ -166,7 +166,7 @@ fn perception_noise_is_seeded_gaussian() {
     use tablog::sim::perception::percepts;
     let s = scene(&[("a", Shape::Cube, 0.0, 0.0), ("b", Shape::Cylinder, 0.0, 9.0)]);
     let exact = percepts(&s, Vec::new(), &SensorNoise::NONE);
-    assert_eq!(exact.objects[1].xy.y, f64::from(0.09f32) * 100.0);
+    assert_eq!(exact.objects[1].xy.y, 9.0, "f32 metres read back as exact centimetres");
     let read = |seed| percepts(&s, Vec::new(), &SensorNoise { sigma_cm: 1.0, seed });
     assert_eq!(read(3), read(3), "one seed, one reading");
     assert_ne!(read(3), read(4));

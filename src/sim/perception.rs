@@ -9,6 +9,10 @@
 //!   (The paper says only "8 clusters of 45°"; centring keeps pure left/right/away/near off a
 //!   boundary.) A displacement in cluster 1 has no direction.
 //!
+//! Positions are read to 1 µm and distances and angles compared after rounding to 1e-6 of
+//! their unit, so boundaries written in a scene (objects exactly 6 cm apart) are honoured
+//! despite f32 poses and decimal arithmetic.
+//!
 //! Optional Gaussian position noise (σ in cm, the paper's segmentation error ≈ 1 cm) is drawn
 //! per object from a seeded stream, so one state always reads the same way for one seed.
 
@@ -47,9 +51,20 @@ pub fn sector(theta_deg: f64) -> u8 {
     1 + (((theta_deg + 22.5).rem_euclid(360.0)) / 45.0).floor().min(7.0) as u8
 }
 
+/// Rounds a measurement to 1e-6 of its unit, so that a distance of 14 cm computed from two
+/// decimal positions (13.999999999999998) falls on the boundary the user wrote.
+fn snap(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
+}
+
+/// Centre distance (cm) of two perceived positions.
+pub fn distance(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
+    snap((b - a).norm())
+}
+
 /// Orientation sector of a planar vector.
 pub fn sector_of(v: Vector2<f64>) -> u8 {
-    sector(v.y.atan2(v.x).to_degrees())
+    sector(snap(v.y.atan2(v.x).to_degrees()))
 }
 
 /// The sector seen from the other object: S(B, A) from S(A, B).
@@ -79,7 +94,7 @@ pub struct Percepts {
 
 impl Percepts {
     pub fn rel_dist(&self, a: usize, b: usize) -> u8 {
-        rel_dist_cluster((self.objects[b].xy - self.objects[a].xy).norm())
+        rel_dist_cluster(distance(self.objects[a].xy, self.objects[b].xy))
     }
 
     pub fn rel_ori(&self, a: usize, b: usize) -> u8 {
@@ -109,7 +124,10 @@ fn positions(state: &State, noise: &SensorNoise) -> Vec<Vector2<f64>> {
         .iter()
         .enumerate()
         .map(|(i, o)| {
-            let exact = Vector2::new(f64::from(o.pos[0]) * 100.0, f64::from(o.pos[1]) * 100.0);
+            // Rounded to 1 µm: poses are f32 metres, and 0.06f32 m is 5.99999986 cm, which
+            // would put an object placed 6 cm away on the wrong side of a cluster boundary.
+            let cm = |v: f32| (f64::from(v) * 1e6).round() / 1e4;
+            let exact = Vector2::new(cm(o.pos[0]), cm(o.pos[1]));
             if noise.sigma_cm == 0.0 {
                 return exact;
             }
@@ -138,7 +156,7 @@ pub struct Displacement {
 
 impl Displacement {
     pub fn of(delta: Vector2<f64>) -> Displacement {
-        let mag = disp_mag_cluster(delta.norm());
+        let mag = disp_mag_cluster(snap(delta.norm()));
         Displacement { delta, mag, ori: (mag > 1).then(|| sector_of(delta)) }
     }
 }
