@@ -163,23 +163,17 @@ impl<'p> Engine<'p> {
     fn tick(&mut self) -> Res {
         self.steps += 1;
         if self.steps & 0xFFF == 0 {
-            return self.check_clock();
-        }
-        Ok(())
-    }
-
-    /// The interrupt flag and the time budget.
-    fn check_clock(&self) -> Res {
-        if self.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
-            return Err(self.error(ErrorClass::GroundingLimit, "tablog::ground::interrupted", "interrupted".into()));
-        }
-        let elapsed = self.started.elapsed().as_secs_f64();
-        if elapsed > self.budget.max_seconds {
-            return Err(self.error(
-                ErrorClass::GroundingLimit,
-                "tablog::ground::time_budget",
-                format!("grounding took longer than the {} s budget", self.budget.max_seconds),
-            ));
+            if self.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
+                return Err(self.error(ErrorClass::GroundingLimit, "tablog::ground::interrupted", "interrupted".into()));
+            }
+            let elapsed = self.started.elapsed().as_secs_f64();
+            if elapsed > self.budget.max_seconds {
+                return Err(self.error(
+                    ErrorClass::GroundingLimit,
+                    "tablog::ground::time_budget",
+                    format!("grounding took longer than the {} s budget", self.budget.max_seconds),
+                ));
+            }
         }
         Ok(())
     }
@@ -567,8 +561,10 @@ impl<'p> Engine<'p> {
         // ones below it, so its new answers reach its callers within the same pass. Tables
         // created during a pass run once when created and join the next pass.
         loop {
-            // One pass can be slow (answers that grow each pass), so check the clock per pass.
-            self.check_clock()?;
+            // One pass can be slow (answers that grow each pass): make this tick check the
+            // time budget and the interrupt flag.
+            self.steps |= 0xFFF;
+            self.tick()?;
             let before = self.changes;
             let top = self.scc_stack.len();
             for i in (dfn as usize..top).rev() {
