@@ -6,8 +6,9 @@
 //!   from 5 cm right of O's right side to 4 cm past that side, then lifts.
 //! - `push(O)`: the hand, turned 90°, moves away from the robot (+y) at 0.1 m/s from 5 cm in
 //!   front of O's near side to 6 cm past it, backs off 3 cm and lifts.
-//! - `grasp(O)`: the hand comes down on O, grips it (a kinematic carry), lifts it 8 cm, moves
-//!   10 cm right and 10 cm away, lowers it to 4 mm above the table, lets go and lifts.
+//! - `grasp(O)`: the hand comes down on O, grips it (a kinematic carry), lifts it 8 cm at
+//!   0.2 m/s, moves 10 cm right and 10 cm away at 0.2 m/s, lowers it at 0.15 m/s to 4 mm above
+//!   the table, lets go and lifts.
 //!   Preconditions: nothing rests on O, and nothing stands under the hand at the grip.
 //! - `insert(O, Shape)`: a new object is put down at [`INSERT_AT`] (the paper's concepts start
 //!   by inserting an object); the spot must be free.
@@ -248,19 +249,21 @@ fn grasp(world: &mut World, state: &State, target: usize, action: &Action, j: &J
     let centre = Vector::new(o.pos[0], o.pos[1], 0.0);
     let grip_z = top + HAND_HALF[2] + 0.001;
     let above = centre + Vector::new(0.0, 0.0, grip_z + 0.08);
-    world.jump_hand(Pose::from_translation(above));
+    // The descent through empty air is not stepped (the preconditions say nothing is there):
+    // the hand appears 1 cm above its grip and comes down the rest of the way.
     path.push([above.x, above.y, above.z]);
+    world.jump_hand(Pose::from_translation(centre + Vector::new(0.0, 0.0, grip_z + 0.01)));
     move_hand(world, Pose::from_translation(centre + Vector::new(0.0, 0.0, grip_z)), 0.1, path);
     world.attach(target);
     let lifted = centre + Vector::new(0.0, 0.0, grip_z + 0.08);
-    move_hand(world, Pose::from_translation(lifted), 0.1, path);
+    move_hand(world, Pose::from_translation(lifted), 0.2, path);
     let shift = Vector::new(0.10 + j.lateral, 0.10 + j.direction * 0.1, 0.0);
     move_hand(world, Pose::from_translation(lifted + shift), 0.2, path);
     // Lower until the object's bottom is 4 mm above the table.
     let drop = centre + shift + Vector::new(0.0, 0.0, grip_z - (o.pos[2] - o.shape.half_height()) + 0.004);
-    move_hand(world, Pose::from_translation(drop), 0.1, path);
+    move_hand(world, Pose::from_translation(drop), 0.15, path);
     world.release();
-    move_hand(world, Pose::from_translation(drop + Vector::new(0.0, 0.0, 0.08)), 0.2, path);
+    move_hand(world, Pose::from_translation(drop + Vector::new(0.0, 0.0, 0.02)), 0.2, path);
     Ok(())
 }
 
