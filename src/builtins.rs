@@ -25,7 +25,7 @@ const FAMILIES: &[&[(&str, u32, Builtin)]] = &[compare::TABLE, arith::TABLE, ter
 
 /// Looks a builtin up by name and arity.
 pub fn lookup(name: &str, arity: u32) -> Option<Builtin> {
-    FAMILIES.iter().flat_map(|t| t.iter()).find(|(n, a, _)| *n == name && *a == arity).map(|(_, _, f)| *f)
+    FAMILIES.iter().flat_map(|t| t.iter()).find(|(n, a, _)| *n == name && *a == arity).map(|(_, _, f)| *f).or_else(|| crate::tabletop::lookup(name, arity))
 }
 
 /// True for builtins and control constructs (which programs may not redefine).

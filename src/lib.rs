@@ -3,7 +3,8 @@
 //! Pipeline (see ARCHITECTURE.md): [`syntax`] (logos + lalrpop) → [`lower`] → [`ir`] →
 //! [`ground`] (tabled resolution) → [`circuit`] (shared BDD) → [`evaluate`] (semirings).
 //! [`dt`] (DTProbLog strategies) and [`map`] (MAP) optimise over the circuit.
-//! [`session::Session`] drives it; `src/main.rs` is the CLI.
+//! [`session::Session`] drives it; `src/main.rs` is the CLI. [`sim`] is the simulated robot
+//! tabletop (physics only) and [`tabletop`] binds it to the logic as `library(tabletop)`.
 pub mod builtins;
 pub mod circuit;
 pub mod diagnostics;
@@ -16,8 +17,10 @@ pub mod lower;
 pub mod map;
 pub mod output;
 pub mod session;
+pub mod sim;
 pub mod source;
 pub mod stdlib;
 pub mod syntax;
+pub mod tabletop;
 
 pub use session::Session;

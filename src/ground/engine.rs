@@ -104,6 +104,11 @@ pub struct Engine<'p> {
     pub asserted: FxHashMap<PredKey, Vec<KeyId>>,
     /// Set while `findall/3` enumerates proofs without tables (see [`Engine::proofs_untabled`]).
     untabled: Option<Untabled>,
+    /// The tabled call and the heap base of each clause on `clause_stack`: the call site of a
+    /// side-effecting builtin (see `crate::tabletop`).
+    pub clause_frames: Vec<(KeyId, TermRef)>,
+    /// The simulated tabletop, created by the first `tt_*` builtin call.
+    pub tabletop: Option<Box<crate::tabletop::Timeline>>,
 }
 
 /// The state of an untabled proof enumeration: its commit tag and how far it may go.
@@ -156,6 +161,8 @@ impl<'p> Engine<'p> {
             evaluator: None,
             untabled: None,
             asserted: FxHashMap::default(),
+            clause_frames: Vec::new(),
+            tabletop: None,
         }
     }
 
@@ -519,6 +526,16 @@ impl<'p> Engine<'p> {
         }
     }
 
+    /// Inside an untabled proof enumeration, the signal that ends it (the caller then falls
+    /// back to tabled answers): a side-effecting builtin must run under tables, where its
+    /// call site is known and it runs once.
+    pub fn leave_untabled(&self) -> Res {
+        match self.untabled {
+            Some(u) => Err(Halt::Commit(u.tag)),
+            None => Ok(()),
+        }
+    }
+
     fn call_untabled(&mut self, goal: TermRef, pred: PredKey, k: Cont) -> Res {
         let Some(mut u) = self.untabled else { return Ok(()) };
         u.steps += 1;
@@ -637,6 +654,10 @@ impl<'p> Engine<'p> {
         // ones below it, so its new answers reach its callers within the same pass. Tables
         // created during a pass run once when created and join the next pass.
         loop {
+            // One pass can be slow (answers that grow each pass): make this tick check the
+            // time budget and the interrupt flag.
+            self.steps |= 0xFFF;
+            self.tick()?;
             let before = self.changes;
             let top = self.scc_stack.len();
             for i in (dfn as usize..top).rev() {
@@ -670,12 +691,14 @@ impl<'p> Engine<'p> {
             let head = base + clause.head;
             if self.heap.unify(goal, head) {
                 self.clause_stack.push(cid);
+                self.clause_frames.push((key, base));
                 let lit_base = self.lits.len();
                 let r = match clause.body {
                     None => self.add_answer(t, goal, lit_base),
                     Some(b) => self.solve(base + b, &mut |e: &mut Engine| e.add_answer(t, goal, lit_base)),
                 };
                 self.clause_stack.pop();
+                self.clause_frames.pop();
                 if let Err(e) = r {
                     self.heap.undo(m0);
                     return Err(e);
