@@ -7,7 +7,8 @@ Default: every tests/golden/**/*.pl with `problog` from PATH. For each case it r
 `.expected` file (absolute tolerance 1e-9); for `----- ERROR` cases it compares the error class.
 A case with a `% task: dt [local]` or `% task: map [marginal]` line runs `problog dt [-s local]`
 or `problog map` and is compared with the `----- DECISIONS` section (decisions exactly, SCORE
-to 1e-9). A case whose first or second line starts `% differs from ProbLog 2.3:` is skipped.
+to 1e-9); `% task: lfi EXAMPLES ARGS` runs `problog lfi` (a CSV table converted to .ev) and
+compares the parameters in order (to 1e-7, ProbLog prints 8 decimals) and the iterations. A case whose first or second line starts `% differs from ProbLog 2.3:` is skipped.
 """
 import glob, os, re, subprocess, sys
 
@@ -50,6 +51,55 @@ def problog_strategy(problog, path, task):
     err = None if "SCORE" in vals else (r.stdout.strip().splitlines() or ["error"])[-1].split(":")[0]
     return vals, err
 
+def split_top(text):
+    """Splits `a, f(b, c), d` at top-level commas."""
+    out, depth, cur = [], 0, ""
+    for ch in text:
+        if ch in "([":
+            depth += 1
+        elif ch in ")]":
+            depth -= 1
+        if ch == "," and depth == 0:
+            out.append(cur.strip())
+            cur = ""
+        else:
+            cur += ch
+    if cur.strip():
+        out.append(cur.strip())
+    return out
+
+def csv_to_ev(path):
+    """A CSV example table as a temporary .ev file (ProbLog reads only .ev)."""
+    import csv, tempfile
+    rows = list(csv.reader(open(path)))
+    header, chunks = rows[0], []
+    for row in rows[1:]:
+        lines = ["evidence(%s,%s)." % (a, "true" if v.strip() in ("1", "true") else "false")
+                 for a, v in zip(header, row) if v.strip()]
+        if lines:
+            chunks.append("\n".join(lines))
+    f = tempfile.NamedTemporaryFile("w", suffix=".ev", delete=False)
+    f.write("\n---\n".join(chunks) + "\n")
+    f.close()
+    return f.name
+
+def problog_lfi(problog, path, args):
+    ev = os.path.join(os.path.dirname(path), args[0])
+    if ev.endswith(".csv"):
+        ev = csv_to_ev(ev)
+    try:
+        r = subprocess.run([problog, "lfi", path, ev] + args[1:], capture_output=True, text=True, timeout=300)
+    except subprocess.TimeoutExpired:
+        return None, "timeout"
+    m = re.match(r"(\S+) \[(.*?)\] \[(.*)\] (\d+)$", r.stdout.strip())
+    if not m:
+        return None, (r.stdout.strip().splitlines() or ["error"])[-1]
+    weights = [float(w) for w in split_top(m.group(2))]
+    names = split_top(m.group(3))
+    vals = {"%d:%s" % (i, n): w for i, (n, w) in enumerate(zip(names, weights))}
+    vals["ITERATIONS"] = float(m.group(4))
+    return vals, None
+
 def expected_of(path):
     text = open(path[:-3] + ".expected").read()
     if text.startswith("----- ERROR"):
@@ -60,6 +110,12 @@ def expected_of(path):
         for line in text.splitlines()[1:]:
             name, value = line.rsplit(": ", 1)
             vals[name] = float(value)
+        return vals, None
+    if text.startswith("----- PARAMETERS"):
+        vals = {}
+        for i, line in enumerate(text.splitlines()[1:]):
+            name, value = line.rsplit(": ", 1)
+            vals[name if name == "ITERATIONS" else "%d:%s" % (i, name)] = float(value)
         return vals, None
 
 def main():
@@ -79,9 +135,16 @@ def main():
             continue
         ours, our_err = expected_of(f)
         task = task_of(f)
-        theirs, their_err = problog_strategy(problog, f, task) if task else problog_run(problog, f)
+        if task and task[0] == "lfi":
+            theirs, their_err = problog_lfi(problog, f, task[1:])
+        elif task:
+            theirs, their_err = problog_strategy(problog, f, task)
+        else:
+            theirs, their_err = problog_run(problog, f)
+        # ProbLog prints learned weights rounded to 8 decimals.
+        tolerance = 1e-7 if task and task[0] == "lfi" else 1e-9
         if ours is not None:
-            ok = their_err is None and set(theirs) == set(ours) and all(abs(ours[k] - theirs[k]) <= 1e-9 for k in ours)
+            ok = their_err is None and set(theirs) == set(ours) and all(abs(ours[k] - theirs[k]) <= tolerance for k in ours)
             detail = "" if ok else f"  ours={ours} problog={theirs} err={their_err}"
         else:
             ok = their_err is not None

@@ -17,9 +17,12 @@
 //!    (`--normalize`, the default), and iteration stops as ProbLog's does: after `-n` rounds, or
 //!    when the sum of the log-parameters improves by less than `-d`.
 //!
-//! Differences from `problog lfi`: the reported score is the true log-likelihood `Σ log P(e)`
-//! (ProbLog's is altered by its evidence propagation), and without normalisation an AD's body
-//! count is taken once per instance (ProbLog counts it once per head).
+//! The counts follow ProbLog's estimator exactly, including its treatment of AD heads: a head
+//! counts only when its arguments are among those of the heads the example reaches, and the
+//! rule's body counts once per such head (so without normalisation a propositional AD's
+//! weights come out divided by its number of heads, as in ProbLog). The one difference: the
+//! reported score is the true log-likelihood `Σ log P(e)` (ProbLog's is altered by its
+//! evidence propagation).
 
 pub mod examples;
 pub mod model_text;
@@ -249,11 +252,13 @@ struct Instance {
     heads: Vec<Option<usize>>,
     /// Fixed probabilities of the clause's other heads, by head index (NaN for tunables).
     fixed: Vec<f64>,
-    group: u32,
     key: Vec<String>,
     /// The body instance's ground-program literals' OR-of-ANDs, and the choice node per head.
     bodies: Vec<Vec<Lit>>,
     members: Vec<(u32, NodeId)>,
+    /// The arguments of each head's atom in this instance (canonical text; `None` when a
+    /// head has variables the other heads do not bind).
+    args: Vec<Option<String>>,
 }
 
 /// The tunable clause instances of the ground program.
@@ -276,7 +281,7 @@ fn instances(gp: &GroundProgram, tunables: &[Tunable]) -> Result<Vec<Instance>, 
         }
     }
     let mut out = Vec::new();
-    for (g, group) in gp.groups.iter().enumerate() {
+    for group in &gp.groups {
         if group.kind != GroupKind::Tunable {
             continue;
         }
@@ -297,7 +302,9 @@ fn instances(gp: &GroundProgram, tunables: &[Tunable]) -> Result<Vec<Instance>, 
         bodies.sort();
         bodies.dedup();
         let fixed = group.probs.iter().enumerate().map(|(i, p)| if heads[i].is_some() { f64::NAN } else { *p }).collect();
-        out.push(Instance { heads, fixed, group: g as u32, key, bodies, members });
+        let patterns: Vec<Option<&ast::Term>> = heads.iter().map(|h| h.map(|k| &tunables[k].atom)).collect();
+        let args = model_text::head_args(&patterns, members[0].0 as usize, &gp.key_name(head));
+        out.push(Instance { heads, fixed, key, bodies, members, args });
     }
     Ok(out)
 }
@@ -332,6 +339,10 @@ struct InstancePlan {
     heads: Vec<Option<usize>>,
     /// `body ∧ no materialised head ∧ e`, when some heads are not in the circuit.
     none: Option<usize>,
+    /// Which heads count their body (ProbLog's queries, see `plan_example`), and how many
+    /// times the rule's body is counted.
+    counted: Vec<bool>,
+    multiplicity: f64,
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -368,12 +379,21 @@ fn plan_example(
         e = bdd.and(e, f)?;
     }
     // Instances relevant to the example: their choices are reachable from its evidence.
-    let reachable_groups = reachable_groups(gp, &start_nodes);
+    let reachable = reachable_choices(gp, &start_nodes);
     let mut plans = Vec::new();
     for (i, inst) in instances.iter().enumerate() {
-        if !reachable_groups.contains(&inst.group) {
+        // The heads this example's ground program reaches; none: the instance is irrelevant.
+        let reached: Vec<u32> = inst.members.iter().filter(|(_, m)| reachable.contains(m)).map(|&(index, _)| index).collect();
+        if reached.is_empty() {
             continue;
         }
+        // ProbLog queries every head of the AD with the arguments of each reached head; a
+        // query whose arguments are not that head's own names no atom and counts 0. So a head
+        // counts its body only if its arguments are among the reached heads', and the body
+        // of the rule is counted once per head that does.
+        let reached_args: Vec<&Option<String>> = reached.iter().map(|&h| &inst.args[h as usize]).collect();
+        let counted: Vec<bool> = inst.args.iter().map(|a| a.is_some() && reached_args.contains(&a)).collect();
+        let multiplicity = counted.iter().filter(|&&c| c).count().max(1) as f64;
         let mut body = FALSE;
         for b in &inst.bodies {
             let mut conj = TRUE;
@@ -398,13 +418,14 @@ fn plan_example(
         } else {
             None
         };
-        plans.push(InstancePlan { instance: i, body: roots.add(body_e), heads, none });
+        plans.push(InstancePlan { instance: i, body: roots.add(body_e), heads, none, counted, multiplicity });
     }
     Ok(ExamplePlan { evidence: roots.add(e), instances: plans })
 }
 
-/// Choice groups reachable from `start` through bodies.
-fn reachable_groups(gp: &GroundProgram, start: &[NodeId]) -> rustc_hash::FxHashSet<u32> {
+/// Choice nodes reachable from `start` through bodies: the choices of the example's own
+/// ground program.
+fn reachable_choices(gp: &GroundProgram, start: &[NodeId]) -> rustc_hash::FxHashSet<NodeId> {
     let mut seen = vec![false; gp.nodes.len()];
     let mut stack: Vec<NodeId> = start.to_vec();
     let mut groups = rustc_hash::FxHashSet::default();
@@ -412,8 +433,8 @@ fn reachable_groups(gp: &GroundProgram, start: &[NodeId]) -> rustc_hash::FxHashS
         if std::mem::replace(&mut seen[n.0 as usize], true) {
             continue;
         }
-        if let NodeKind::Choice { group, .. } = gp.node(n).kind {
-            groups.insert(group);
+        if let NodeKind::Choice { .. } = gp.node(n).kind {
+            groups.insert(n);
         }
         for &b in &gp.node(n).bodies {
             stack.extend(gp.bodies[b as usize].iter().map(|l| l.node()));
@@ -585,6 +606,16 @@ fn level_weights(vars: &[crate::circuit::Variable], instances: &[Instance], prob
     weights
 }
 
+/// ProbLog 2.3 reads a conditional probability below 1e-6 as 0 when it collects the counts;
+/// the estimator keeps that rule so the learned numbers agree.
+fn floor(p: f64) -> f64 {
+    if p < 1e-6 {
+        0.0
+    } else {
+        p
+    }
+}
+
 /// Expected counts per parameter: `(tunable, key) → (Σ m·P(head ∧ body | e), Σ m·P(body | e))`.
 type Counts = Vec<((usize, String), (f64, f64))>;
 
@@ -605,15 +636,16 @@ fn expected_counts(plans: &[(ExamplePlan, f64)], values: &[f64], instances: &[In
             let inst = &instances[ip.instance];
             let p = &probs[ip.instance];
             let key = inst.key.join(",");
-            let par = (values[ip.body] - z).exp();
+            let par = floor((values[ip.body] - z).exp()) * ip.multiplicity;
             // A head outside the circuit is chosen only when no materialised head is: it takes
             // its share p_j / (1 − Σ p_materialised) of the worlds where none of them is.
             let materialised: f64 = inst.members.iter().map(|&(j, _)| p[j as usize]).sum();
             for (i, h) in inst.heads.iter().enumerate() {
                 let Some(t) = h else { continue };
                 let body = match (ip.heads[i], ip.none) {
-                    (Some(r), _) => (values[r] - z).exp(),
-                    (None, Some(r)) if materialised < 1.0 - 1e-15 => (values[r] - z).exp() * p[i] / (1.0 - materialised),
+                    _ if !ip.counted[i] => 0.0,
+                    (Some(r), _) => floor((values[r] - z).exp()),
+                    (None, Some(r)) if materialised < 1.0 - 1e-15 => floor((values[r] - z).exp() * p[i] / (1.0 - materialised)),
                     _ => 0.0,
                 };
                 let k = (*t, key.clone());

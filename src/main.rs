@@ -29,6 +29,8 @@ enum Command {
     Dt(DtArgs),
     /// MAP: the most probable assignment of the query facts given the evidence.
     Map(MapArgs),
+    /// Learning from interpretations: learn the `t(...)::` parameters from examples.
+    Lfi(LfiArgs),
     /// Simulate robot actions on a tabletop scene and draw them.
     Sim(SimArgs),
     /// Record random two-object interactions as CSV (data for learning affordances).
@@ -69,6 +71,39 @@ struct MapArgs {
     /// score the sum of those probabilities (instead of the joint MAP assignment).
     #[arg(long)]
     marginal: bool,
+}
+
+#[derive(clap::Args)]
+struct LfiArgs {
+    /// The model, with `t(_)::` / `t(P)::` / `t(_, X)::` parameters.
+    model: PathBuf,
+    /// Examples: ProbLog `.ev` files (interpretations separated by `---`) or `.csv` tables.
+    #[arg(required = true)]
+    examples: Vec<PathBuf>,
+    /// Write the learned program (the model with the learned numbers) to this file.
+    #[arg(short = 'O', long = "output-model")]
+    output_model: Option<PathBuf>,
+    /// Maximum number of EM iterations.
+    #[arg(short = 'n', default_value_t = 10_000)]
+    max_iter: usize,
+    /// Stop when the convergence score improves by less than this.
+    #[arg(short = 'd', default_value_t = 1e-10)]
+    min_improv: f64,
+    /// Seed of the random start values of `t(_)` (as `problog lfi -s`).
+    #[arg(short = 's', long, default_value_t = 0)]
+    seed: u64,
+    /// Do not normalise the weights of tunable annotated disjunctions.
+    #[arg(long)]
+    nonormalize: bool,
+    /// Normalise the weights of tunable annotated disjunctions (the default).
+    #[arg(long, conflicts_with = "nonormalize")]
+    normalize: bool,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = StrategyFormat::Text)]
+    format: StrategyFormat,
+    /// Print the time spent in each stage and the example counts (to stderr).
+    #[arg(short, long)]
+    verbose: bool,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -160,7 +195,7 @@ enum Stage {
     Circuit,
 }
 
-const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "sim", "explore", "help", "-h", "--help", "-V", "--version"];
+const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "lfi", "sim", "explore", "help", "-h", "--help", "-V", "--version"];
 
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
@@ -182,6 +217,7 @@ fn main() -> ExitCode {
             let mode = if a.marginal { MapMode::Marginal } else { MapMode::Joint };
             run_strategy(&a.common, |s, o| s.map(o, mode, None))
         }
+        Command::Lfi(a) => run_lfi(a),
         Command::Sim(a) => run_sim(a),
         Command::Explore(a) => run_explore(a),
     });
@@ -258,6 +294,50 @@ fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Re
         }
         Err(diags) => report(&session, &diags),
     }
+}
+
+fn run_lfi(args: LfiArgs) -> ExitCode {
+    let start = std::time::Instant::now();
+    let mut session = Session::new();
+    let model_file = tablog::source::FileId(session.sources.len() as u32);
+    if let Err(e) = session.load_file(&args.model) {
+        return report(&session, &e);
+    }
+    let mut examples = Vec::new();
+    for path in &args.examples {
+        match tablog::lfi::examples::read(path, &mut session.sources) {
+            Ok(mut e) => examples.append(&mut e),
+            Err(e) => return report(&session, &e),
+        }
+    }
+    let options = tablog::lfi::LfiOptions { max_iter: args.max_iter, min_improv: args.min_improv, seed: args.seed, normalize: !args.nonormalize, ..Default::default() };
+    let learned = match tablog::lfi::learn(&session, model_file, &examples, &options) {
+        Ok(l) => l,
+        Err(e) => return report(&session, &e),
+    };
+    if let Some(out) = &args.output_model {
+        let text = tablog::lfi::model_text::learned_program(&session.sources.get(model_file).text, model_file, &learned);
+        if let Err(e) = std::fs::write(out, text) {
+            eprintln!("IOError: cannot write {}: {e}", out.display());
+            return ExitCode::from(1);
+        }
+    }
+    if args.verbose {
+        eprintln!(
+            "% {} examples ({} distinct, {} with impossible evidence skipped), {} iterations, {:.6} s",
+            examples.len(),
+            learned.distinct_examples,
+            learned.ignored_examples,
+            learned.iterations,
+            start.elapsed().as_secs_f64()
+        );
+    }
+    let text = match args.format {
+        StrategyFormat::Text => tablog::output::learned_text(&learned),
+        StrategyFormat::Json => tablog::output::learned_json(&learned),
+    };
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    ExitCode::SUCCESS
 }
 
 fn run_prob(args: ProbArgs) -> ExitCode {

@@ -1,6 +1,7 @@
 //! Result printers: ProbLog's text format, JSON, and ProbLog's `--format prolog`.
 
 use crate::dt::Strategy;
+use crate::lfi::Learned;
 use crate::session::Answers;
 
 /// `%.8g`, as ProbLog prints probabilities.
@@ -60,6 +61,32 @@ pub fn strategy_json(s: &Strategy) -> String {
     let choices: Vec<serde_json::Value> = s.choices.iter().map(|(n, v)| serde_json::json!({ "decision": n, "value": u8::from(*v) })).collect();
     let mut text = serde_json::to_string_pretty(&serde_json::json!({ "choices": choices, "score": s.score, "exact": s.exact }))
         .expect("JSON of plain values");
+    text.push('\n');
+    text
+}
+
+/// Python's `round(x, 8)` as `problog lfi` prints weights.
+fn round8(x: f64) -> String {
+    let r: f64 = format!("{x:.8}").parse().unwrap_or(x);
+    crate::ir::pretty::format_float(r)
+}
+
+/// `problog lfi`'s result line: `log-likelihood [weights] [parameter names] iterations`.
+pub fn learned_text(l: &Learned) -> String {
+    let named = l.named();
+    let weights: Vec<String> = named.iter().map(|(_, w)| round8(*w)).collect();
+    let names: Vec<&str> = named.iter().map(|(n, _)| n.as_str()).collect();
+    format!("{} [{}] [{}] {}\n", crate::ir::pretty::format_float(l.log_likelihood), weights.join(", "), names.join(", "), l.iterations)
+}
+
+pub fn learned_json(l: &Learned) -> String {
+    let params: Vec<serde_json::Value> = l.named().into_iter().map(|(n, w)| serde_json::json!({ "parameter": n, "value": w })).collect();
+    let mut text = serde_json::to_string_pretty(&serde_json::json!({
+        "log_likelihood": l.log_likelihood,
+        "iterations": l.iterations,
+        "parameters": params,
+    }))
+    .expect("JSON of plain values");
     text.push('\n');
     text
 }

@@ -54,6 +54,15 @@ impl SourceMap {
         FileId(self.files.len() as u32 - 1)
     }
 
+    /// Number of sources: the id the next added source gets.
+    pub fn len(&self) -> usize {
+        self.files.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.files.is_empty()
+    }
+
     pub fn get(&self, id: FileId) -> &SourceFile {
         &self.files[id.0 as usize]
     }

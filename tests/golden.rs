@@ -3,10 +3,11 @@
 //!
 //! The expected file has one section: `----- QUERIES` with `name: probability` lines (sorted,
 //! compared with an absolute tolerance of 1e-9), `----- DECISIONS` with `name: 0|1` lines and
-//! `SCORE: value` (a DTProbLog or MAP strategy; decisions exact, score to 1e-9), or
+//! `SCORE: value` (a DTProbLog or MAP strategy; decisions exact, score to 1e-9),
+//! `----- PARAMETERS` with `name: value` lines in order and `ITERATIONS: n` (learning), or
 //! `----- ERROR` with the rendered diagnostic (compared exactly). The task is `tablog prob`,
-//! except for a file with a line `% task: dt`, `% task: dt local`, `% task: map` or
-//! `% task: map marginal`. Bless with `UPDATE_GOLDEN=1 cargo test --test golden`; a missing
+//! except for a file with a line `% task: dt`, `% task: dt local`, `% task: map`,
+//! `% task: map marginal` or `% task: lfi EXAMPLES [-s SEED] [-n N] [--nonormalize]`. Bless with `UPDATE_GOLDEN=1 cargo test --test golden`; a missing
 //! `.expected` is created. Files ending in `.inc.pl` are only loaded by other cases.
 
 use std::path::{Path, PathBuf};
@@ -43,6 +44,35 @@ fn render_strategy(s: &Strategy) -> String {
     out
 }
 
+/// `% task: lfi EXAMPLES [-s SEED] [-n N] [--nonormalize]`: the learned parameters in order,
+/// then the number of iterations.
+fn run_lfi(session: &mut Session, path: &Path, args: &str) -> Result<String, Vec<tablog::diagnostics::Diagnostic>> {
+    let words: Vec<&str> = args.split_whitespace().collect();
+    let mut options = tablog::lfi::LfiOptions::default();
+    let mut i = 1;
+    while i < words.len() {
+        match words[i] {
+            "-s" => options.seed = words[i + 1].parse().expect("seed"),
+            "-n" => options.max_iter = words[i + 1].parse().expect("iterations"),
+            "--nonormalize" => {
+                options.normalize = false;
+                i -= 1;
+            }
+            other => panic!("unknown lfi option {other}"),
+        }
+        i += 2;
+    }
+    let examples_path = path.parent().expect("case in a directory").join(words[0]);
+    let examples = tablog::lfi::examples::read(&examples_path, &mut session.sources)?;
+    let learned = tablog::lfi::learn(session, tablog::source::FileId(0), &examples, &options)?;
+    let mut out = String::from("----- PARAMETERS\n");
+    for (name, value) in learned.named() {
+        out.push_str(&format!("{name}: {value:.15}\n"));
+    }
+    out.push_str(&format!("ITERATIONS: {}\n", learned.iterations));
+    Ok(out)
+}
+
 /// Runs one case and renders its result in the golden format.
 fn run_case(path: &Path) -> String {
     let mut session = Session::new();
@@ -54,6 +84,7 @@ fn run_case(path: &Path) -> String {
         "dt local" => session.decide(&options, DtSearch::Local, None).map(|(s, _)| render_strategy(&s)),
         "map" => session.map(&options, MapMode::Joint, None).map(|(s, _)| render_strategy(&s)),
         "map marginal" => session.map(&options, MapMode::Marginal, None).map(|(s, _)| render_strategy(&s)),
+        t if t.starts_with("lfi ") => run_lfi(&mut session, path, &t[4..]),
         _ => session.probabilities(&options, None).map(|answers| {
             let mut s = String::from("----- QUERIES\n");
             for (name, p) in &answers.results {
@@ -74,7 +105,7 @@ fn run_case(path: &Path) -> String {
 }
 
 fn parse_queries(text: &str) -> Option<Vec<(String, f64)>> {
-    let body = text.strip_prefix("----- QUERIES\n").or_else(|| text.strip_prefix("----- DECISIONS\n"))?;
+    let body = ["----- QUERIES\n", "----- DECISIONS\n", "----- PARAMETERS\n"].iter().find_map(|h| text.strip_prefix(h))?;
     body.lines()
         .map(|l| {
             let (name, value) = l.rsplit_once(": ")?;

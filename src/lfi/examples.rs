@@ -47,16 +47,15 @@ pub fn parse_ev(name: &str, text: &str, sources: &mut SourceMap) -> Result<Vec<E
     }
     chunks.push((chunk_start, text.len()));
     for (start, end) in chunks {
-        // Blank out everything outside the chunk so spans stay file offsets.
-        let masked: String = text.char_indices().map(|(i, c)| if (start..end).contains(&i) || c == '\n' { c } else { ' ' }).collect();
-        let (program, mut errs) = syntax::parse(file, &masked);
-        errors.append(&mut errs);
+        // Each chunk is parsed on its own; spans are moved back to file offsets on errors.
+        let (program, errs) = syntax::parse(file, &text[start..end]);
+        errors.extend(errs.into_iter().map(|d| shifted(d, start)));
         let mut atoms = Vec::new();
         for item in &program.items {
             match evidence_of(item) {
                 Ok(Some(pair)) => atoms.push(pair),
                 Ok(None) => {}
-                Err(d) => errors.push(d),
+                Err(d) => errors.push(shifted(d, start)),
             }
         }
         if !atoms.is_empty() {
@@ -68,6 +67,19 @@ pub fn parse_ev(name: &str, text: &str, sources: &mut SourceMap) -> Result<Vec<E
     } else {
         Err(errors)
     }
+}
+
+/// Moves a diagnostic's spans by `offset` bytes.
+fn shifted(mut d: Diagnostic, offset: usize) -> Diagnostic {
+    let shift = |s: &mut Span| {
+        s.start += offset as u32;
+        s.end += offset as u32;
+    };
+    if let Some(s) = d.span.as_mut() {
+        shift(s);
+    }
+    d.related.iter_mut().for_each(|(s, _)| shift(s));
+    d
 }
 
 /// `evidence(A, V)`, `evidence(A)`, `evidence(\+A)`, `observe(A)`; other clauses are ignored.

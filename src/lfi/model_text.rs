@@ -71,6 +71,59 @@ fn internal(head: &str) -> Vec<Diagnostic> {
     vec![Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::lfi::head", format!("cannot read the parameter key from `{head}`"))]
 }
 
+/// The argument list of every head of an AD instance, given the ground atom of head `known`:
+/// its bindings instantiate the other heads' patterns (`None` where a variable stays unbound).
+pub fn head_args(patterns: &[Option<&ast::Term>], known: usize, ground_head: &str) -> Vec<Option<String>> {
+    let mut bound = FxHashMap::default();
+    let ok = match (patterns.get(known).copied().flatten(), syntax::parse_term(FileId(0), ground_head)) {
+        (Some(p), Ok(g)) => bind(p, &g, &mut bound),
+        _ => false,
+    };
+    patterns
+        .iter()
+        .map(|p| {
+            let p = (*p)?;
+            if !ok {
+                return None;
+            }
+            let args = match p.callable() {
+                Some((_, args)) => args,
+                None => return Some(String::new()),
+            };
+            let mut out = String::from("(");
+            for (i, a) in args.iter().enumerate() {
+                if i > 0 {
+                    out.push(',');
+                }
+                out.push_str(&instantiate(a, &bound)?);
+            }
+            out.push(')');
+            Some(out)
+        })
+        .collect()
+}
+
+/// The canonical text of `t` under `bound`, or `None` if a variable of it is unbound.
+fn instantiate(t: &ast::Term, bound: &FxHashMap<String, String>) -> Option<String> {
+    match &t.kind {
+        ast::TermKind::Var(v) => bound.get(v).cloned(),
+        ast::TermKind::Compound(f, args) => {
+            let mut out = String::new();
+            crate::ir::pretty::write_atom(&mut out, f);
+            out.push('(');
+            for (i, a) in args.iter().enumerate() {
+                if i > 0 {
+                    out.push(',');
+                }
+                out.push_str(&instantiate(a, bound)?);
+            }
+            out.push(')');
+            Some(out)
+        }
+        _ => Some(canonical(t)),
+    }
+}
+
 /// Writes `t` with the key variables replaced by `subst`; anonymous variables print as `_`.
 fn write_substituted(out: &mut String, t: &ast::Term, subst: &FxHashMap<&str, &str>) {
     match &t.kind {
@@ -239,7 +292,14 @@ fn group_instances(ground: &AdEvidence, templates: &[(String, usize)]) -> Vec<Ad
             continue;
         }
         let args = args_text(k);
-        let mut d: AdEvidence = templates.iter().map(|(f, _)| (format!("{f}{args}"), None)).collect();
+        // Heads of one predicate give one key here: ProbLog then sees a single head.
+        let mut d: AdEvidence = Vec::new();
+        for (f, _) in templates {
+            let key = format!("{f}{args}");
+            if !d.iter().any(|(x, _)| *x == key) {
+                d.push((key, None));
+            }
+        }
         match d.iter_mut().find(|(x, _)| x == k) {
             Some(slot) => slot.1 = *v,
             None => d.push((k.clone(), *v)),
