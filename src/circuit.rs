@@ -195,14 +195,7 @@ fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, 
     for scc in components(gp) {
         compile_component(gp, &scc, &mut bdd, &mut node_bdd)?;
     }
-    let lit = |bdd: &mut Bdd, node_bdd: &[BddRef], l: Lit| {
-        let f = node_bdd[l.node().0 as usize];
-        if l.is_neg() {
-            bdd.not(f)
-        } else {
-            Ok(f)
-        }
-    };
+    let lit = literal;
     let mut evidence = TRUE;
     for (target, value) in &gp.evidence {
         let f = match target.lit {
@@ -248,6 +241,16 @@ fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, 
         violations.push(bdd.and(bad, evidence)?);
     }
     Ok(Circuit { bdd, vars, evidence, queries, query_vars, utilities, violations, node_bdd, front_levels })
+}
+
+/// The BDD of a ground-program literal, given the BDD of every node.
+pub fn literal(bdd: &mut Bdd, node_bdd: &[BddRef], l: Lit) -> Result<BddRef, bdd::OutOfNodes> {
+    let f = node_bdd[l.node().0 as usize];
+    if l.is_neg() {
+        bdd.not(f)
+    } else {
+        Ok(f)
+    }
 }
 
 /// Moves the members of `front` (in that order) before every other choice node.

@@ -35,6 +35,7 @@ use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeK
 use crate::ground::{self, GroundOptions};
 use crate::session::Session;
 use crate::syntax::ast;
+use crate::evaluate::semiring::log_add;
 use examples::Example;
 use rustc_hash::FxHashMap;
 
@@ -357,14 +358,7 @@ fn plan_example(
     instances: &[Instance],
     roots: &mut RootSet,
 ) -> Result<ExamplePlan, crate::circuit::bdd::OutOfNodes> {
-    let lit_bdd = |bdd: &mut Bdd, l: Lit| -> Result<BddRef, crate::circuit::bdd::OutOfNodes> {
-        let f = node_bdd[l.node().0 as usize];
-        if l.is_neg() {
-            bdd.not(f)
-        } else {
-            Ok(f)
-        }
-    };
+    let lit_bdd = |bdd: &mut Bdd, l: Lit| circuit::literal(bdd, node_bdd, l);
     let mut e = base_evidence;
     let mut start_nodes = Vec::new();
     for (atom, value) in &example.atoms {
@@ -482,17 +476,6 @@ impl Flat {
         }
         self.roots.iter().map(|&r| v[r as usize]).collect()
     }
-}
-
-fn log_add(a: f64, b: f64) -> f64 {
-    if a == f64::NEG_INFINITY {
-        return b;
-    }
-    if b == f64::NEG_INFINITY {
-        return a;
-    }
-    let (hi, lo) = if a > b { (a, b) } else { (b, a) };
-    hi + (lo - hi).exp().ln_1p()
 }
 
 /// Current parameter values: per tunable, values by key (in order of first appearance).

@@ -99,3 +99,18 @@ fn map_prints_the_assignment() {
     let (code, out, _) = tablog(&["map", "--marginal", "tests/golden/map/joint.pl"]);
     assert_eq!((code, out.as_str()), (0, "a:\t1 \nb:\t1 \nSCORE: 1.25\n"));
 }
+
+#[test]
+fn lfi_prints_problogs_line_and_writes_the_learned_program() {
+    let out_model = std::env::temp_dir().join(format!("tablog-lfi-{}.pl", std::process::id()));
+    let out_arg = out_model.display().to_string();
+    let (code, out, _) = tablog(&["lfi", "tests/golden/lfi/ad.pl", "tests/golden/lfi/ad.ev", "-s", "1", "-O", &out_arg]);
+    assert_eq!(code, 0);
+    assert!(out.ends_with(" [0.75, 0.25] [t(_)::a, t(_)::b] 2\n"), "{out}");
+    let learned = std::fs::read_to_string(&out_model).expect("learned program written");
+    assert!(learned.contains("0.75::a; 0.25::b."), "{learned}");
+    let _ = std::fs::remove_file(out_model);
+    let (code, _, err) = tablog(&["lfi", "tests/golden/lfi/ad.pl", "no/such.ev"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("IOError"), "{err}");
+}

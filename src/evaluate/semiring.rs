@@ -56,14 +56,7 @@ impl Semiring for LogProbability<'_> {
         0.0
     }
     fn plus(&self, a: f64, b: f64) -> f64 {
-        if a == f64::NEG_INFINITY {
-            return b;
-        }
-        if b == f64::NEG_INFINITY {
-            return a;
-        }
-        let (hi, lo) = if a > b { (a, b) } else { (b, a) };
-        hi + (lo - hi).exp().ln_1p()
+        log_add(a, b)
     }
     fn times(&self, a: f64, b: f64) -> f64 {
         a + b
@@ -75,4 +68,16 @@ impl Semiring for LogProbability<'_> {
     fn normalised(&self) -> bool {
         true
     }
+}
+
+/// `ln(e^a + e^b)` without overflow or underflow.
+pub fn log_add(a: f64, b: f64) -> f64 {
+    if a == f64::NEG_INFINITY {
+        return b;
+    }
+    if b == f64::NEG_INFINITY {
+        return a;
+    }
+    let (hi, lo) = if a > b { (a, b) } else { (b, a) };
+    hi + (lo - hi).exp().ln_1p()
 }
