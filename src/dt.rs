@@ -266,11 +266,10 @@ impl Supports {
         slot.insert(0, 0);
         slot.insert(1, 1);
         // Children have smaller indices: one ascending sweep.
-        for i in 2..bdd.nodes.len() {
+        for (i, n) in bdd.nodes.iter().enumerate().skip(2) {
             if !seen[i] {
                 continue;
             }
-            let n = bdd.nodes[i];
             let (lo, hi) = (slot[&n.lo], slot[&n.hi]);
             let me = bits.len() / words;
             for k in 0..words {

@@ -227,12 +227,12 @@ fn ground_request(engine: &mut Engine, term: KeyId, span: crate::source::Span, v
         }
         let name = format!("{prefix}{}", answer_name(engine, key, query_vars));
         let lit = if negated_query { Lit::neg(node) } else { Lit::pos(node) };
-        targets.push(Target { name, lit: Some(lit), span: span });
+        targets.push(Target { name, lit: Some(lit), span });
     }
     if targets.is_empty() {
         let name = format!("{prefix}{}", answer_name(engine, request_key, query_vars));
         let lit = if negated_query { Some(Lit::pos(engine.certain_node()?)) } else { None };
-        targets.push(Target { name, lit, span: span });
+        targets.push(Target { name, lit, span });
     }
     Ok((targets, value))
 }

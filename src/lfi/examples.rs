@@ -55,7 +55,7 @@ pub fn parse_ev(name: &str, text: &str, sources: &mut SourceMap) -> Result<Vec<E
             match evidence_of(item) {
                 Ok(Some(pair)) => atoms.push(pair),
                 Ok(None) => {}
-                Err(d) => errors.push(shifted(d, start)),
+                Err(d) => errors.push(shifted(*d, start)),
             }
         }
         if !atoms.is_empty() {
@@ -83,7 +83,7 @@ fn shifted(mut d: Diagnostic, offset: usize) -> Diagnostic {
 }
 
 /// `evidence(A, V)`, `evidence(A)`, `evidence(\+A)`, `observe(A)`; other clauses are ignored.
-fn evidence_of(item: &ast::Item) -> Result<Option<(String, bool)>, Diagnostic> {
+fn evidence_of(item: &ast::Item) -> Result<Option<(String, bool)>, Box<Diagnostic>> {
     let ast::Item::Clause { head: ast::Head::Plain(head), body: None, span } = item else { return Ok(None) };
     let (atom, value) = match head.callable() {
         Some(("evidence", [a, v])) => {
@@ -91,8 +91,9 @@ fn evidence_of(item: &ast::Item) -> Result<Option<(String, bool)>, Diagnostic> {
                 Some(("true", [])) => true,
                 Some(("false" | "fail", [])) => false,
                 _ => {
-                    return Err(Diagnostic::new(ErrorClass::InvalidValue, "tablog::lfi::evidence_value", "evidence value is not `true` or `false`")
-                        .at(v.span, "here"))
+                    return Err(Box::new(
+                        Diagnostic::new(ErrorClass::InvalidValue, "tablog::lfi::evidence_value", "evidence value is not `true` or `false`").at(v.span, "here"),
+                    ))
                 }
             };
             (a, value)
@@ -104,11 +105,12 @@ fn evidence_of(item: &ast::Item) -> Result<Option<(String, bool)>, Diagnostic> {
         _ => return Ok(None),
     };
     if !matches!(atom.kind, ast::TermKind::Atom(_) | ast::TermKind::Compound(..)) {
-        return Err(Diagnostic::new(ErrorClass::InvalidValue, "tablog::lfi::evidence_atom", "evidence must be on an atom").at(atom.span, "not an atom"));
+        return Err(Box::new(Diagnostic::new(ErrorClass::InvalidValue, "tablog::lfi::evidence_atom", "evidence must be on an atom").at(atom.span, "not an atom")));
     }
     if has_var(atom) {
-        return Err(Diagnostic::new(ErrorClass::NonGroundQuery, "tablog::lfi::non_ground_evidence", "evidence in an example must be ground")
-            .at(*span, "has a variable"));
+        return Err(Box::new(
+            Diagnostic::new(ErrorClass::NonGroundQuery, "tablog::lfi::non_ground_evidence", "evidence in an example must be ground").at(*span, "has a variable"),
+        ));
     }
     Ok(Some((canonical(atom), value)))
 }
