@@ -16,6 +16,7 @@ pub mod lfi;
 pub mod lower;
 pub mod map;
 pub mod output;
+pub mod repl;
 pub mod session;
 pub mod sim;
 pub mod source;

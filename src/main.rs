@@ -33,6 +33,14 @@ enum Command {
     Sim(SimArgs),
     /// Record random two-object interactions as CSV (data for learning affordances).
     Explore(ExploreArgs),
+    /// The interactive toplevel: `?- Goal.` queries, clauses, `:help` for the commands.
+    Repl(ReplArgs),
+}
+
+#[derive(clap::Args)]
+struct ReplArgs {
+    /// Program files to load first.
+    files: Vec<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -160,7 +168,7 @@ enum Stage {
     Circuit,
 }
 
-const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "sim", "explore", "help", "-h", "--help", "-V", "--version"];
+const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "sim", "explore", "repl", "help", "-h", "--help", "-V", "--version"];
 
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
@@ -184,6 +192,7 @@ fn main() -> ExitCode {
         }
         Command::Sim(a) => run_sim(a),
         Command::Explore(a) => run_explore(a),
+        Command::Repl(a) => tablog::repl::run(&a.files),
     });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => code,

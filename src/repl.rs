@@ -1,0 +1,182 @@
+//! The interactive toplevel `tablog repl [FILE...]`: one typed input → its printed reply.
+//!
+//! Input: complete inputs (a `?- Goal.` query, clauses, or a `:command`), one at a time.
+//! Output: the text to print for each (answers, listings, rendered miette diagnostics).
+//!
+//! [`Repl`] owns the committed [`Session`] plus the REPL-only state (evidence typed with
+//! `:evidence`, the tabletop scene and the actions done with `:do`). Every input is
+//! transactional: it runs on a clone of the session and is committed only when it succeeds,
+//! so a failing input leaves everything exactly as before. A query never touches the
+//! committed program: it is answered on a throw-away copy that gets one helper clause
+//! (see [`query`]). The terminal side (rustyline, history, Ctrl-C) is in [`terminal`]; this
+//! module does no terminal IO, so tests drive it directly or through piped stdin.
+
+pub mod commands;
+pub mod helper;
+pub mod query;
+pub mod terminal;
+
+use crate::diagnostics::{self, Diagnostic};
+use crate::session::{RunOptions, Session};
+use crate::syntax::token::{self, Tok};
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+
+pub use terminal::run;
+
+/// Clauses typed at the prompt, kept so `:reload` can add them again.
+#[derive(Clone, Debug)]
+struct Typed {
+    name: String,
+    text: String,
+}
+
+/// The REPL's state between inputs.
+pub struct Repl {
+    /// The committed program.
+    pub session: Session,
+    /// Files given on the command line or with `:load`, in load order.
+    files: Vec<PathBuf>,
+    typed: Vec<Typed>,
+    /// `:evidence` atoms (source text) and their values; added to every query's copy.
+    evidence: Vec<(String, bool)>,
+    /// The `:scene` file and the actions done with `:do`, in order.
+    scene: Option<PathBuf>,
+    actions: Vec<String>,
+    /// `:time on`: print per-stage wall times after each run.
+    time: bool,
+    /// Colour in diagnostics (only on a terminal).
+    pub colour: bool,
+    /// Counter of `<repl:N>` sources.
+    inputs: usize,
+    pub options: RunOptions,
+    /// Set by Ctrl-C while a query runs; grounding checks it.
+    pub interrupt: Option<&'static AtomicBool>,
+    /// Set by `:quit`.
+    pub quit: bool,
+}
+
+impl Default for Repl {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Repl {
+    pub fn new() -> Repl {
+        Repl {
+            session: Session::new(),
+            files: Vec::new(),
+            typed: Vec::new(),
+            evidence: Vec::new(),
+            scene: None,
+            actions: Vec::new(),
+            time: false,
+            colour: false,
+            inputs: 0,
+            options: RunOptions::default(),
+            interrupt: None,
+            quit: false,
+        }
+    }
+
+    /// Loads the command-line files; the reply reports errors (the REPL starts anyway).
+    pub fn load_files(&mut self, files: &[PathBuf]) -> String {
+        let mut out = String::new();
+        for f in files {
+            out.push_str(&commands::load(self, &f.display().to_string()));
+        }
+        out
+    }
+
+    /// Handles one complete input and returns the text to print.
+    pub fn handle(&mut self, input: &str) -> String {
+        let trimmed = input.trim();
+        if trimmed.is_empty() {
+            return String::new();
+        }
+        if trimmed.starts_with(':') && !trimmed.starts_with(":-") {
+            return commands::run(self, trimmed);
+        }
+        if trimmed.starts_with("?-") {
+            return query::run(self, input);
+        }
+        self.add_clauses(input)
+    }
+
+    /// Clauses typed at the prompt: a new source `<repl:N>`, committed only without errors.
+    fn add_clauses(&mut self, text: &str) -> String {
+        let name = self.next_source_name();
+        let mut copy = self.session.clone();
+        match copy.load_source(&name, text, std::path::Path::new(".")) {
+            Ok(()) => {
+                self.session = copy;
+                self.typed.push(Typed { name, text: text.to_string() });
+                String::new()
+            }
+            Err(diags) => self.render(&copy, &diags),
+        }
+    }
+
+    fn next_source_name(&mut self) -> String {
+        self.inputs += 1;
+        format!("<repl:{}>", self.inputs)
+    }
+
+    /// Renders diagnostics against the sources of `session` (which may be a copy holding the
+    /// typed input).
+    fn render(&self, session: &Session, diags: &[Diagnostic]) -> String {
+        diagnostics::render(diags, &session.sources, self.colour)
+    }
+
+    /// A copy of the committed session with the `:evidence` atoms added.
+    fn with_evidence(&mut self) -> Result<Session, (Session, Vec<Diagnostic>)> {
+        let mut copy = self.session.clone();
+        copy.timings.stages.clear();
+        if self.evidence.is_empty() {
+            return Ok(copy);
+        }
+        let text: String = self.evidence.iter().map(|(atom, v)| format!("evidence({atom}, {v}).\n")).collect();
+        let name = self.next_source_name();
+        match copy.load_source(&name, &text, std::path::Path::new(".")) {
+            Ok(()) => Ok(copy),
+            Err(d) => Err((copy, d)),
+        }
+    }
+
+    /// The per-stage timing lines of the last run on `session`, when `:time on`.
+    fn timing(&self, session: &Session) -> String {
+        if !self.time {
+            return String::new();
+        }
+        let mut out = String::new();
+        for (stage, t) in &session.timings.stages {
+            out.push_str(&format!("% {stage}: {:.6} s\n", t.as_secs_f64()));
+        }
+        out
+    }
+
+    /// Names of the user's predicates (for completion), sorted.
+    pub fn predicate_names(&self) -> Vec<String> {
+        let prog = &self.session.program;
+        let mut names: Vec<String> =
+            prog.preds.keys().map(|k| prog.interner.name(k.name).to_string()).filter(|n| !n.starts_with('$')).collect();
+        names.sort();
+        names.dedup();
+        names
+    }
+}
+
+/// Whether `text` is a complete input: a `:command` line, or clauses ending with the end
+/// token `.` (so multi-line input continues until then). Blank input is complete.
+pub fn is_complete(text: &str) -> bool {
+    let trimmed = text.trim();
+    if trimmed.is_empty() || (trimmed.starts_with(':') && !trimmed.starts_with(":-")) {
+        return true;
+    }
+    let (tokens, errors) = token::tokenize(crate::source::FileId(0), text);
+    match tokens.last() {
+        None => errors.is_empty(), // only comments and blanks
+        Some((_, tok, _)) => matches!(tok, Tok::End),
+    }
+}

@@ -1,0 +1,332 @@
+//! The `:command` inputs of the REPL: a command line → its printed reply.
+//!
+//! Each command that changes state works on copies and commits only on success (see
+//! [`super::Repl`]). The tabletop commands (`:scene`, `:do`, `:render`) reuse
+//! [`crate::tabletop::cli::sim`], replaying the scene with every action done so far.
+
+use super::{query, Repl};
+use crate::ir::pretty::TermPrinter;
+use crate::output;
+use crate::session::{DtSearch, MapMode, Session};
+use crate::syntax;
+use crate::tabletop::cli::{sim, SimRequest};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+
+/// Every command with its argument synopsis and a one-line description (for `:help` and
+/// completion).
+pub const COMMANDS: &[(&str, &str, &str)] = &[
+    (":load", "FILE", "load a program file (its clauses are added)"),
+    (":reload", "", "start again from the loaded files and the clauses typed at the prompt"),
+    (":clear", "", "forget every program, clause, evidence and scene"),
+    (":listing", "[NAME | NAME/ARITY]", "print the clauses of the program"),
+    (":evidence", "ATOM [true|false]", "add evidence for the following queries"),
+    (":unevidence", "", "drop the evidence added with :evidence"),
+    (":dt", "", "DTProbLog: the strategy of maximum expected utility"),
+    (":map", "", "MAP: the most probable assignment of the program's queries"),
+    (":dump", "ground|circuit GOAL", "print the ground program or the circuit of a goal"),
+    (":time", "on|off", "print the time of each stage after each run"),
+    (":scene", "FILE", "load a tabletop scene (and library(tabletop))"),
+    (":do", "ACTION", "execute a tabletop action; later queries see its effects"),
+    (":render", "FILE.svg", "draw the scene and the actions done so far"),
+    (":help", "", "this text"),
+    (":quit", "", "leave the REPL (also Ctrl-D)"),
+];
+
+/// Commands the lead is adding elsewhere; listed by `:help` only.
+const COMING: &[&str] = &[":mpe", ":explain GOAL", ":sample GOAL N", ":set OPTION VALUE"];
+
+/// Runs one `:command` line.
+pub fn run(repl: &mut Repl, line: &str) -> String {
+    let (cmd, arg) = match line.find(char::is_whitespace) {
+        Some(i) => (&line[..i], line[i..].trim()),
+        None => (line, ""),
+    };
+    let arg = arg.strip_suffix('.').filter(|_| cmd != ":render" && cmd != ":load" && cmd != ":scene").unwrap_or(arg).trim();
+    match cmd {
+        ":load" | ":l" | ":consult" => load(repl, arg),
+        ":reload" | ":r" => reload(repl),
+        ":clear" => {
+            *repl = Repl { colour: repl.colour, interrupt: repl.interrupt, options: repl.options.clone(), ..Repl::new() };
+            "cleared\n".into()
+        }
+        ":listing" => listing(repl, arg),
+        ":evidence" => evidence(repl, arg),
+        ":unevidence" => {
+            let n = repl.evidence.len();
+            repl.evidence.clear();
+            format!("dropped {n} evidence atom{}\n", if n == 1 { "" } else { "s" })
+        }
+        ":dt" => strategy(repl, true),
+        ":map" => strategy(repl, false),
+        ":dump" => dump(repl, arg),
+        ":time" => match arg {
+            "on" => {
+                repl.time = true;
+                "timing on\n".into()
+            }
+            "off" => {
+                repl.time = false;
+                "timing off\n".into()
+            }
+            _ => "usage: :time on|off\n".into(),
+        },
+        ":scene" => scene(repl, arg),
+        ":do" => act(repl, arg),
+        ":render" => render(repl, arg),
+        ":help" | ":h" | ":?" => help(),
+        ":quit" | ":q" | ":exit" => {
+            repl.quit = true;
+            String::new()
+        }
+        _ => format!("unknown command `{cmd}`; type :help for the list\n"),
+    }
+}
+
+fn help() -> String {
+    let mut out = String::from("?- GOAL.            answer a goal: each answer with its probability given the evidence\nCLAUSE.             add clauses to the program (multi-line until the final `.`)\n");
+    for (cmd, args, what) in COMMANDS {
+        out.push_str(&format!("{:<20}{what}\n", format!("{cmd} {args}")));
+    }
+    out.push_str(&format!("coming: {}\n", COMING.join(", ")));
+    out
+}
+
+/// `:load FILE`: loads into a copy, committed when the whole file loads.
+pub fn load(repl: &mut Repl, arg: &str) -> String {
+    if arg.is_empty() {
+        return "usage: :load FILE\n".into();
+    }
+    let path = PathBuf::from(unquote(arg));
+    let mut copy = repl.session.clone();
+    match copy.load_file(&path) {
+        Ok(()) => {
+            repl.session = copy;
+            repl.files.push(path.clone());
+            format!("loaded {}\n", path.display())
+        }
+        Err(diags) => repl.render(&copy, &diags),
+    }
+}
+
+/// `:reload`: a fresh session with the files (read again) and the typed clauses.
+fn reload(repl: &mut Repl) -> String {
+    let mut fresh = Session::new();
+    let mut errors = Vec::new();
+    for f in &repl.files {
+        if let Err(mut e) = fresh.load_file(f) {
+            errors.append(&mut e);
+        }
+    }
+    if let Some(scene) = &repl.scene {
+        if let Err(mut e) = load_scene(&mut fresh, scene) {
+            errors.append(&mut e);
+        }
+    }
+    for t in &repl.typed {
+        if let Err(mut e) = fresh.load_source(&t.name, &t.text, Path::new(".")) {
+            errors.append(&mut e);
+        }
+    }
+    if !errors.is_empty() {
+        return repl.render(&fresh, &errors);
+    }
+    repl.session = fresh;
+    format!("reloaded {} file{}\n", repl.files.len(), if repl.files.len() == 1 { "" } else { "s" })
+}
+
+/// `:listing [Name | Name/Arity]`: the clauses in predicate order.
+fn listing(repl: &Repl, arg: &str) -> String {
+    let prog = &repl.session.program;
+    let (name, arity) = match arg.rsplit_once('/') {
+        Some((n, a)) if a.parse::<u32>().is_ok() => (n, a.parse::<u32>().ok()),
+        _ => (arg, None),
+    };
+    let mut keys: Vec<_> = prog
+        .preds
+        .keys()
+        .copied()
+        .filter(|k| {
+            let n = prog.interner.name(k.name);
+            !n.starts_with('$') && (name.is_empty() || n == name) && arity.map_or(true, |a| a == k.arity)
+        })
+        .collect();
+    if keys.is_empty() {
+        return if arg.is_empty() { "% no clauses\n".into() } else { format!("% no clauses for {arg}\n") };
+    }
+    keys.sort_by(|a, b| (prog.interner.name(a.name), a.arity).cmp(&(prog.interner.name(b.name), b.arity)));
+    let mut out = String::new();
+    for key in keys {
+        out.push_str(&format!("% {}/{}\n", prog.interner.name(key.name), key.arity));
+        for &c in prog.clauses_of(key) {
+            let clause = &prog.clauses[c as usize];
+            let p = TermPrinter { cells: &clause.template.cells, interner: &prog.interner };
+            match clause.body {
+                Some(b) => out.push_str(&format!("{} :- {}.\n", p.to_string(clause.head), p.to_string(b))),
+                None => out.push_str(&format!("{}.\n", p.to_string(clause.head))),
+            }
+        }
+    }
+    out
+}
+
+/// `:evidence ATOM [true|false]`: checked by parsing, kept as text for later queries.
+fn evidence(repl: &mut Repl, arg: &str) -> String {
+    let (atom, value) = match arg.rsplit_once(char::is_whitespace) {
+        Some((a, "true")) => (a.trim(), true),
+        Some((a, "false")) => (a.trim(), false),
+        _ => (arg, true),
+    };
+    if atom.is_empty() {
+        return "usage: :evidence ATOM [true|false]\n".into();
+    }
+    let mut copy = repl.session.clone();
+    let file = copy.sources.add("<repl:evidence>", atom);
+    match syntax::parse_term(file, atom) {
+        Ok(t) if t.callable().is_some() => {
+            repl.evidence.retain(|(a, _)| a != atom);
+            repl.evidence.push((atom.to_string(), value));
+            format!("evidence {atom} = {value} ({} atom{})\n", repl.evidence.len(), if repl.evidence.len() == 1 { "" } else { "s" })
+        }
+        Ok(_) => format!("evidence must be an atom, not `{atom}`\n"),
+        Err(diags) => repl.render(&copy, &diags),
+    }
+}
+
+/// `:dt` (DTProbLog) or `:map`: the strategy, printed like `tablog dt` / `tablog map`.
+fn strategy(repl: &mut Repl, dt: bool) -> String {
+    let mut session = match repl.with_evidence() {
+        Ok(s) => s,
+        Err((s, diags)) => return repl.render(&s, &diags),
+    };
+    if let Some(flag) = repl.interrupt {
+        flag.store(false, Ordering::SeqCst);
+    }
+    let result = if dt {
+        session.decide(&repl.options, DtSearch::Exact, repl.interrupt)
+    } else {
+        session.map(&repl.options, MapMode::Joint, repl.interrupt)
+    };
+    let mut out = match result {
+        Ok((s, text)) => {
+            let warn = if s.choices.is_empty() && dt { "% warning: no decisions found\n" } else { "" };
+            format!("{text}{warn}{}", output::strategy_text(&s))
+        }
+        Err(diags) => repl.render(&session, &diags),
+    };
+    out.push_str(&repl.timing(&session));
+    out
+}
+
+/// `:dump ground GOAL` / `:dump circuit GOAL`.
+fn dump(repl: &mut Repl, arg: &str) -> String {
+    let (stage, goal) = match arg.split_once(char::is_whitespace) {
+        Some((s, g)) if !g.trim().is_empty() => (s, g.trim()),
+        _ => return "usage: :dump ground|circuit GOAL\n".into(),
+    };
+    if stage != "ground" && stage != "circuit" {
+        return "usage: :dump ground|circuit GOAL\n".into();
+    }
+    let text = format!("?- {goal}.");
+    let mut prepared = match query::prepare(repl, &text) {
+        Ok(p) => p,
+        Err(rendered) => return rendered,
+    };
+    let s = &mut prepared.session;
+    let result = s.ground(&repl.options, repl.interrupt).and_then(|(gp, _)| {
+        if stage == "ground" {
+            Ok(gp.dump())
+        } else {
+            s.compile(&gp, &repl.options).map(|c| c.dump(&gp))
+        }
+    });
+    match result {
+        Ok(text) => text,
+        Err(diags) => repl.render(&prepared.session, &diags),
+    }
+}
+
+/// The scene's facts and `library(tabletop)` into `session`.
+fn load_scene(session: &mut Session, path: &Path) -> Result<(), Vec<crate::diagnostics::Diagnostic>> {
+    session.load_file(path)?;
+    session.load_source("<repl:tabletop>", ":- use_module(library(tabletop)).\n", Path::new("."))
+}
+
+fn sim_request(repl: &Repl, actions: Vec<String>, render: Option<PathBuf>) -> Option<SimRequest> {
+    let scene = repl.scene.clone()?;
+    Some(SimRequest { scene, actions, render, ..SimRequest::default() })
+}
+
+/// `:scene FILE`: loads the scene into the program and describes it; clears the actions.
+fn scene(repl: &mut Repl, arg: &str) -> String {
+    if arg.is_empty() {
+        return "usage: :scene FILE\n".into();
+    }
+    let path = PathBuf::from(unquote(arg));
+    let mut copy = repl.session.clone();
+    if let Err(diags) = load_scene(&mut copy, &path) {
+        return repl.render(&copy, &diags);
+    }
+    let req = SimRequest { scene: path.clone(), ..SimRequest::default() };
+    let mut scratch = Session::new();
+    match sim(&mut scratch, &req) {
+        Ok(report) => {
+            repl.session = copy;
+            repl.scene = Some(path);
+            repl.actions.clear();
+            report.text
+        }
+        Err(diags) => repl.render(&scratch, &diags),
+    }
+}
+
+/// `:do ACTION`: replays the scene with every action so far plus this one and prints this
+/// step's effects; later queries run after the same actions.
+fn act(repl: &mut Repl, arg: &str) -> String {
+    if arg.is_empty() {
+        return "usage: :do ACTION   (tap(O), push(O), grasp(O), insert(O, cube|cylinder))\n".into();
+    }
+    let mut actions = repl.actions.clone();
+    actions.push(arg.to_string());
+    let Some(req) = sim_request(repl, actions.clone(), None) else {
+        return "no scene: load one with :scene FILE first\n".into();
+    };
+    let mut scratch = Session::new();
+    match sim(&mut scratch, &req) {
+        Ok(report) => {
+            repl.actions = actions;
+            let marker = format!("step {}:", repl.actions.len());
+            match report.text.find(&marker) {
+                Some(i) => report.text[i..].to_string(),
+                None => report.text,
+            }
+        }
+        Err(diags) => repl.render(&scratch, &diags),
+    }
+}
+
+/// `:render FILE.svg`: the scene and every action so far, one frame per step.
+fn render(repl: &mut Repl, arg: &str) -> String {
+    if arg.is_empty() {
+        return "usage: :render FILE.svg\n".into();
+    }
+    let Some(req) = sim_request(repl, repl.actions.clone(), Some(PathBuf::from(unquote(arg)))) else {
+        return "no scene: load one with :scene FILE first\n".into();
+    };
+    let mut scratch = Session::new();
+    match sim(&mut scratch, &req) {
+        Ok(report) => report.text.lines().filter(|l| l.starts_with("wrote ")).map(|l| format!("{l}\n")).collect(),
+        Err(diags) => repl.render(&scratch, &diags),
+    }
+}
+
+/// `'file name.pl'` or `"x"` → the path text.
+fn unquote(arg: &str) -> &str {
+    let a = arg.trim();
+    for q in ['\'', '"'] {
+        if let Some(inner) = a.strip_prefix(q).and_then(|r| r.strip_suffix(q)) {
+            return inner;
+        }
+    }
+    a
+}
