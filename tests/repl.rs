@@ -1,0 +1,51 @@
+//! REPL transcript tests: every `tests/repl/<case>.in` is piped into `tablog repl` (run from
+//! the repository root, so paths in it are relative to it) and its stdout compared exactly with
+//! the sibling `<case>.out`. The replies are plain (stdin is not a terminal: no prompt, no
+//! colour). Bless with `UPDATE_REPL=1 cargo test --test repl` (a missing `.out` is created)
+//! and review with `git diff tests/repl`.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+fn run_case(input: &Path) -> String {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_tablog"))
+        .arg("repl")
+        .current_dir(root)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start tablog repl");
+    let text = std::fs::read(input).expect("read .in");
+    child.stdin.take().expect("piped stdin").write_all(&text).expect("write stdin");
+    let out = child.wait_with_output().expect("tablog repl finishes");
+    assert!(out.status.success(), "{}: exit {:?}\n{}", input.display(), out.status, String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn transcripts() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/repl");
+    let mut cases: Vec<PathBuf> =
+        std::fs::read_dir(&dir).expect("tests/repl").flatten().map(|e| e.path()).filter(|p| p.extension().is_some_and(|e| e == "in")).collect();
+    cases.sort();
+    assert!(!cases.is_empty());
+    let bless = std::env::var_os("UPDATE_REPL").is_some();
+    let mut failed = Vec::new();
+    for case in &cases {
+        let got = run_case(case);
+        let expected_path = case.with_extension("out");
+        match std::fs::read_to_string(&expected_path) {
+            Ok(expected) if expected == got => {}
+            Ok(_) | Err(_) if bless || !expected_path.exists() => std::fs::write(&expected_path, &got).expect("write .out"),
+            Ok(expected) => {
+                eprintln!("--- {} expected\n{expected}--- got\n{got}", expected_path.display());
+                failed.push(case.display().to_string());
+            }
+            Err(_) => unreachable!("handled above"),
+        }
+    }
+    assert!(failed.is_empty(), "transcripts differ (bless with UPDATE_REPL=1): {failed:?}");
+}
