@@ -84,9 +84,9 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
 }
 
 fn help() -> String {
-    let mut out = String::from("?- GOAL.            answer a goal: each answer with its probability given the evidence\nCLAUSE.             add clauses to the program (multi-line until the final `.`)\n");
+    let mut out = String::from("?- GOAL.                      answer a goal: each answer with its probability given the evidence\nCLAUSE.                       add clauses to the program (multi-line until the final `.`)\n");
     for (cmd, args, what) in COMMANDS {
-        out.push_str(&format!("{:<20}{what}\n", format!("{cmd} {args}")));
+        out.push_str(&format!("{:<30}{what}\n", format!("{cmd} {args}")));
     }
     out.push_str(&format!("coming: {}\n", COMING.join(", ")));
     out
