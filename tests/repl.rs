@@ -25,6 +25,17 @@ fn run_case(input: &Path) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
+/// Equal, except that `SCORE: x` lines (DTProbLog/MAP) compare within 1e-9: the score's
+/// last digits depend on the summation order.
+fn same(expected: &str, got: &str) -> bool {
+    let (e, g): (Vec<&str>, Vec<&str>) = (expected.lines().collect(), got.lines().collect());
+    e.len() == g.len()
+        && e.iter().zip(&g).all(|(a, b)| match (a.strip_prefix("SCORE: "), b.strip_prefix("SCORE: ")) {
+            (Some(x), Some(y)) => matches!((x.parse::<f64>(), y.parse::<f64>()), (Ok(x), Ok(y)) if (x - y).abs() < 1e-9),
+            _ => a == b,
+        })
+}
+
 #[test]
 fn transcripts() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/repl");
@@ -38,7 +49,7 @@ fn transcripts() {
         let got = run_case(case);
         let expected_path = case.with_extension("out");
         match std::fs::read_to_string(&expected_path) {
-            Ok(expected) if expected == got => {}
+            Ok(expected) if same(&expected, &got) => {}
             Ok(_) | Err(_) if bless || !expected_path.exists() => std::fs::write(&expected_path, &got).expect("write .out"),
             Ok(expected) => {
                 eprintln!("--- {} expected\n{expected}--- got\n{got}", expected_path.display());
