@@ -14,9 +14,9 @@ programs go to target/bench/programs. Exit status 1 if a run failed, 0 otherwise
 
 For every family the sizes run in increasing order, and the family stops at its first timeout
 (or when its runs have used `--family-budget` seconds). Each run is the whole process: wall time
-from spawn to exit (polled every 1 ms), peak RSS of the child from wait4, or from /proc's VmHWM
-for a child smaller than this script (wait4 charges the forked Python image to the child). A run shorter
-than 10 s is repeated `--repeat` times and the median is kept. The circuit size comes from the
+from spawn to exit; peak RSS of the child from wait4,
+or from /proc's VmHWM for a child smaller than this script (wait4 charges the forked Python image
+to the child). A run shorter than 10 s is repeated `--repeat` times and the median is kept. The circuit size comes from the
 `% circuit: N nodes` lines that `-v` prints to stderr (the largest, if several).
 Commands: `tablog -v FILE`, `tablog dt -v FILE` (viral), `tablog lfi -v MODEL EV -n 50` (lfi).
 A family whose subcommand does not exist yet (clap's usage-error exit status 2) is skipped.
@@ -73,19 +73,27 @@ def run_process(cmd, timeout):
                for n, p in (("stdout", proc.stdout), ("stderr", proc.stderr))]
     for r in readers:
         r.start()
+    # A thread blocks in wait4, so the end time is exact; this thread polls memory meanwhile.
+    reaped = {}
+
+    def reap():
+        reaped["result"] = os.wait4(proc.pid, 0)
+        reaped["end"] = time.perf_counter()
+
+    reaper = threading.Thread(target=reap)
+    reaper.start()
     killed, polled = False, 0
-    while True:
-        pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
-        if pid:
-            break
+    while reaper.is_alive():
         polled = max(polled, high_water_kib(proc.pid))
         if time.perf_counter() - start > timeout:
             os.killpg(proc.pid, signal.SIGKILL)
-            pid, status, usage = os.wait4(proc.pid, 0)
             killed = True
             break
-        time.sleep(0.001)
-    wall = time.perf_counter() - start
+        # Poll every ms at first (short runs), then back off to 20 ms to leave the CPU alone.
+        reaper.join(min(0.02, 0.001 + (time.perf_counter() - start) / 50))
+    reaper.join()
+    _, status, usage = reaped["result"]
+    wall = reaped["end"] - start
     for r in readers:
         r.join()
     proc.returncode = os.waitstatus_to_exitcode(status)
@@ -346,7 +354,7 @@ def table(family, rows, args):
     head = ["size", "tablog s", "tablog MiB", "circuit nodes", "result",
             "ProbLog s (baseline)", "ProbLog MiB", "speed-up"]
     if live:
-        head += ["ProbLog live s", "live MiB", "live speed-up", "max |Δ|"]
+        head += ["ProbLog live s", "live MiB", "live speed-up", "max answer diff"]
     lines = ["### %s" % family, "", "| " + " | ".join(head) + " |",
              "|" + "---:|" * 4 + "---|" + "---:|" * (len(head) - 5)]
     for row in rows:
@@ -359,7 +367,7 @@ def table(family, rows, args):
         err = "" if ok or run.status == "timeout" else \
             (run.stderr.strip().splitlines() or ["exit %d" % run.returncode])[-1][:60]
         cells = [str(row["size"]), fmt_time(run, args.timeout),
-                 fmt_mib(run) if ok else "",
+                 fmt_mib(run) if ok else ("≥ %.0f" % (run.rss_kib / 1024) if run.status == "timeout" else ""),
                  "" if nodes is None else str(nodes),
                  result_text(family, run.stdout) if ok else err.replace("|", "\\|")]
         best = row["baseline"]
