@@ -10,7 +10,6 @@ use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use tablog::diagnostics::{self, Diagnostic};
-use tablog::ir::pretty::TermPrinter;
 use tablog::dt::Strategy;
 use tablog::session::{DtSearch, MapMode, RunOptions, Session};
 
@@ -439,19 +438,5 @@ fn run_explore(a: ExploreArgs) -> ExitCode {
 
 fn dump_ir(session: &Session) -> String {
     let prog = &session.program;
-    let mut keys: Vec<_> = prog.preds.keys().copied().collect();
-    keys.sort_by(|a, b| (prog.interner.name(a.name), a.arity).cmp(&(prog.interner.name(b.name), b.arity)));
-    let mut out = String::new();
-    for key in keys {
-        out.push_str(&format!("% {}/{}\n", prog.interner.name(key.name), key.arity));
-        for &c in prog.clauses_of(key) {
-            let clause = &prog.clauses[c as usize];
-            let p = TermPrinter { cells: &clause.template.cells, interner: &prog.interner };
-            match clause.body {
-                Some(b) => out.push_str(&format!("{} :- {}.\n", p.to_string(clause.head), p.to_string(b))),
-                None => out.push_str(&format!("{}.\n", p.to_string(clause.head))),
-            }
-        }
-    }
-    out
+    tablog::ir::pretty::listing(prog, prog.preds.keys().copied().collect())
 }

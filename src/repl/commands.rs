@@ -5,7 +5,6 @@
 //! [`crate::tabletop::cli::sim`], replaying the scene with every action done so far.
 
 use super::{query, Repl};
-use crate::ir::pretty::TermPrinter;
 use crate::output;
 use crate::session::{DtSearch, MapMode, Session};
 use crate::syntax;
@@ -142,7 +141,7 @@ fn listing(repl: &Repl, arg: &str) -> String {
         Some((n, a)) if a.parse::<u32>().is_ok() => (n, a.parse::<u32>().ok()),
         _ => (arg, None),
     };
-    let mut keys: Vec<_> = prog
+    let keys: Vec<_> = prog
         .preds
         .keys()
         .copied()
@@ -154,20 +153,7 @@ fn listing(repl: &Repl, arg: &str) -> String {
     if keys.is_empty() {
         return if arg.is_empty() { "% no clauses\n".into() } else { format!("% no clauses for {arg}\n") };
     }
-    keys.sort_by(|a, b| (prog.interner.name(a.name), a.arity).cmp(&(prog.interner.name(b.name), b.arity)));
-    let mut out = String::new();
-    for key in keys {
-        out.push_str(&format!("% {}/{}\n", prog.interner.name(key.name), key.arity));
-        for &c in prog.clauses_of(key) {
-            let clause = &prog.clauses[c as usize];
-            let p = TermPrinter { cells: &clause.template.cells, interner: &prog.interner };
-            match clause.body {
-                Some(b) => out.push_str(&format!("{} :- {}.\n", p.to_string(clause.head), p.to_string(b))),
-                None => out.push_str(&format!("{}.\n", p.to_string(clause.head))),
-            }
-        }
-    }
-    out
+    crate::ir::pretty::listing(prog, keys)
 }
 
 /// `:evidence ATOM [true|false]`: checked by parsing, kept as text for later queries.
