@@ -10,6 +10,7 @@ pub mod circuit;
 pub mod diagnostics;
 pub mod dt;
 pub mod evaluate;
+pub mod experiment;
 pub mod ground;
 pub mod ir;
 pub mod lfi;

@@ -14,7 +14,11 @@ use tablog::dt::Strategy;
 use tablog::session::{DtSearch, MapMode, RunOptions, Session};
 
 #[derive(Parser)]
-#[command(name = "tablog", version, about = "Exact ProbLog inference: parser → grounder → arithmetic circuit")]
+#[command(
+    name = "tablog",
+    version,
+    about = "Exact ProbLog inference: parser → grounder → arithmetic circuit"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -36,6 +40,41 @@ enum Command {
     Explore(ExploreArgs),
     /// The interactive toplevel: `?- Goal.` queries, clauses, `:help` for the commands.
     Repl(ReplArgs),
+    /// The paper's experiment: `tablog experiment placement --seed 1`.
+    Experiment(ExperimentArgs),
+}
+
+#[derive(clap::Args)]
+struct ExperimentArgs {
+    /// Which experiment (only `placement`: learn affordances, recognise concepts, plan).
+    #[arg(value_enum)]
+    name: ExperimentName,
+    /// Seed of everything random (exploration, demonstrations, goals, noise).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Directory for report.md and the learned programs.
+    #[arg(short, long, default_value = "experiment-out")]
+    out: PathBuf,
+    /// Write one SVG strip per planned run into this directory (the paper's Fig. 5).
+    #[arg(long)]
+    render: Option<PathBuf>,
+    /// Exploration trials for learning (a quarter as many more are held out for testing).
+    #[arg(long, default_value_t = 1500)]
+    trials: usize,
+    /// Demonstrations per concept.
+    #[arg(long, default_value_t = 5)]
+    demos: usize,
+    /// Executions of each valid concept sequence that make goal configurations.
+    #[arg(long, default_value_t = 2)]
+    goals_per_sequence: usize,
+    /// Progress on stderr.
+    #[arg(short, long)]
+    verbose: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ExperimentName {
+    Placement,
 }
 
 #[derive(clap::Args)]
@@ -202,7 +241,21 @@ enum Stage {
     Circuit,
 }
 
-const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "lfi", "sim", "explore", "repl", "help", "-h", "--help", "-V", "--version"];
+const SUBCOMMANDS: &[&str] = &[
+    "prob",
+    "dt",
+    "map",
+    "lfi",
+    "sim",
+    "explore",
+    "repl",
+    "experiment",
+    "help",
+    "-h",
+    "--help",
+    "-V",
+    "--version",
+];
 
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
@@ -211,24 +264,31 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse_from(args);
     // Deep recursion in user programs needs a large stack; the budget turns overflow into errors.
-    let worker = std::thread::Builder::new().stack_size(1 << 30).spawn(move || match cli.command {
-        Command::Prob(a) => run_prob(a),
-        Command::Dt(a) => {
-            let search = match a.search {
-                SearchArg::Exhaustive => DtSearch::Exact,
-                SearchArg::Local => DtSearch::Local,
-            };
-            run_strategy(&a.common, |s, o| s.decide(o, search, None))
-        }
-        Command::Map(a) => {
-            let mode = if a.marginal { MapMode::Marginal } else { MapMode::Joint };
-            run_strategy(&a.common, |s, o| s.map(o, mode, None))
-        }
-        Command::Lfi(a) => run_lfi(a),
-        Command::Sim(a) => run_sim(a),
-        Command::Explore(a) => run_explore(a),
-        Command::Repl(a) => tablog::repl::run(&a.files),
-    });
+    let worker = std::thread::Builder::new()
+        .stack_size(1 << 30)
+        .spawn(move || match cli.command {
+            Command::Prob(a) => run_prob(a),
+            Command::Dt(a) => {
+                let search = match a.search {
+                    SearchArg::Exhaustive => DtSearch::Exact,
+                    SearchArg::Local => DtSearch::Local,
+                };
+                run_strategy(&a.common, |s, o| s.decide(o, search, None))
+            }
+            Command::Map(a) => {
+                let mode = if a.marginal {
+                    MapMode::Marginal
+                } else {
+                    MapMode::Joint
+                };
+                run_strategy(&a.common, |s, o| s.map(o, mode, None))
+            }
+            Command::Lfi(a) => run_lfi(a),
+            Command::Sim(a) => run_sim(a),
+            Command::Explore(a) => run_explore(a),
+            Command::Repl(a) => tablog::repl::run(&a.files),
+            Command::Experiment(a) => run_experiment(a),
+        });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => code,
         _ => {
@@ -261,7 +321,10 @@ fn load(files: &[PathBuf]) -> Result<Session, ExitCode> {
 }
 
 /// `tablog dt` and `tablog map`: load, optimise, print the strategy.
-fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Result<(Strategy, String), Vec<Diagnostic>>) -> ExitCode {
+fn run_strategy(
+    args: &CommonArgs,
+    run: impl Fn(&mut Session, &RunOptions) -> Result<(Strategy, String), Vec<Diagnostic>>,
+) -> ExitCode {
     let mut session = match load(&args.files) {
         Ok(s) => s,
         Err(code) => return code,
@@ -318,13 +381,23 @@ fn run_lfi(args: LfiArgs) -> ExitCode {
             Err(e) => return report(&session, &e),
         }
     }
-    let options = tablog::lfi::LfiOptions { max_iter: args.max_iter, min_improv: args.min_improv, seed: args.seed, normalize: !args.nonormalize, ..Default::default() };
+    let options = tablog::lfi::LfiOptions {
+        max_iter: args.max_iter,
+        min_improv: args.min_improv,
+        seed: args.seed,
+        normalize: !args.nonormalize,
+        ..Default::default()
+    };
     let learned = match tablog::lfi::learn(&session, model_file, &examples, &options) {
         Ok(l) => l,
         Err(e) => return report(&session, &e),
     };
     if let Some(out) = &args.output_model {
-        let text = tablog::lfi::model_text::learned_program(&session.sources.get(model_file).text, model_file, &learned);
+        let text = tablog::lfi::model_text::learned_program(
+            &session.sources.get(model_file).text,
+            model_file,
+            &learned,
+        );
         if let Err(e) = std::fs::write(out, text) {
             eprintln!("IOError: cannot write {}: {e}", out.display());
             return ExitCode::from(1);
@@ -427,9 +500,48 @@ fn run_sim(a: SimArgs) -> ExitCode {
     }
 }
 
+fn run_experiment(a: ExperimentArgs) -> ExitCode {
+    use tablog::experiment::{self, report, Options};
+    let ExperimentName::Placement = a.name;
+    let options = Options {
+        seed: a.seed,
+        train_trials: a.trials,
+        test_trials: a.trials.div_ceil(3),
+        demos: a.demos,
+        goals_per_sequence: a.goals_per_sequence,
+        render: a.render,
+        verbose: a.verbose,
+        ..Options::default()
+    };
+    match experiment::placement(&options) {
+        Ok(results) => {
+            if let Err(e) = report::write(&results, &a.out) {
+                eprintln!(
+                    "IOError: cannot write the report to {}: {e}",
+                    a.out.display()
+                );
+                return ExitCode::FAILURE;
+            }
+            print!("{}", report::summary(&results));
+            println!("report: {}", a.out.join("report.md").display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("{e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
 fn run_explore(a: ExploreArgs) -> ExitCode {
     use tablog::tabletop::cli::{explore, ExploreRequest};
-    let req = ExploreRequest { pairs: a.pairs, seed: a.seed, output: a.output, action_noise: a.action_noise, perception_noise: a.perception_noise };
+    let req = ExploreRequest {
+        pairs: a.pairs,
+        seed: a.seed,
+        output: a.output,
+        action_noise: a.action_noise,
+        perception_noise: a.perception_noise,
+    };
     match explore(&req) {
         Ok(r) => print_report(r, true),
         Err(diags) => report(&Session::new(), &diags),
