@@ -38,8 +38,9 @@ pub struct Options {
     pub test_trials: usize,
     /// Demonstrations per concept (the paper's N).
     pub demos: usize,
-    /// How often each valid concept sequence is executed to make goal configurations.
-    pub goals_per_sequence: usize,
+    /// Goal configurations to make: each valid concept sequence is executed in turn (with
+    /// new random shapes) until there are this many (the paper: 10 sequences twice, 20).
+    pub goals: usize,
     /// Upper bound on the concepts of one planned run.
     pub max_plan: usize,
     /// Lookahead of the planner, in concepts; each is evaluated on every goal (1 is the
@@ -58,7 +59,7 @@ impl Default for Options {
             train_trials: 1500,
             test_trials: 500,
             demos: 5,
-            goals_per_sequence: 2,
+            goals: 20,
             max_plan: 5,
             horizons: vec![1, 2],
             render: None,

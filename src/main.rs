@@ -64,9 +64,10 @@ struct ExperimentArgs {
     /// Demonstrations per concept.
     #[arg(long, default_value_t = 5)]
     demos: usize,
-    /// Executions of each valid concept sequence that make goal configurations.
-    #[arg(long, default_value_t = 2)]
-    goals_per_sequence: usize,
+    /// Goal configurations (the valid concept sequences are executed in turn until there are
+    /// this many).
+    #[arg(long, default_value_t = 20)]
+    goals: usize,
     /// Progress on stderr.
     #[arg(short, long)]
     verbose: bool,
@@ -508,7 +509,7 @@ fn run_experiment(a: ExperimentArgs) -> ExitCode {
         train_trials: a.trials,
         test_trials: a.trials.div_ceil(3),
         demos: a.demos,
-        goals_per_sequence: a.goals_per_sequence,
+        goals: a.goals,
         render: a.render,
         verbose: a.verbose,
         ..Options::default()

@@ -3,8 +3,8 @@
 //! - **Valid sequences**: from the initial two-object scene, every sequence of three concept
 //!   instances whose preconditions hold when it is reached (checked on the simulated state)
 //!   and that brings in two new objects, the last concept inserting the fourth.
-//! - **Goals**: each valid sequence is executed `goals_per_sequence` times with random shapes
-//!   by the demonstrator's own scripts; its final relations (relDist, relOri of every pair)
+//! - **Goals**: the valid sequences are executed in turn, with random shapes, by the
+//!   demonstrator's own scripts until there are `goals` of them; its final relations (relDist, relOri of every pair)
 //!   are the goal, its final positions the targets.
 //! - **Runs**: from the same initial scene, the robot perceives the state, writes one
 //!   DTProbLog program (the concept models, the perceived relations at step 0, one decision
@@ -517,17 +517,27 @@ pub fn evaluate(
         &mut valid_sequences,
     )?;
     let mut goals = Vec::new();
-    for (s, sequence) in valid_sequences.iter().enumerate() {
-        for k in 0..options.goals_per_sequence {
-            let mut rng = Rng::new(derive(options.seed, GOAL, (s * 100 + k) as u64));
-            for _attempt in 0..10 {
-                let shapes = [0; 4].map(|_| Shape::ALL[rng.below(2)]);
-                if let Some(g) = make_goal(models, sequence, shapes, &mut rng)? {
-                    goals.push(g);
-                    break;
-                }
+    // Round robin over the sequences; a sequence whose preconditions fail ten times in a row
+    // (noise) is given up.
+    let mut given_up = vec![false; valid_sequences.len()];
+    let mut k = 0;
+    while goals.len() < options.goals && given_up.iter().any(|g| !g) {
+        let s = k % valid_sequences.len();
+        k += 1;
+        if given_up[s] {
+            continue;
+        }
+        let mut rng = Rng::new(derive(options.seed, GOAL, k as u64));
+        let mut made = false;
+        for _attempt in 0..10 {
+            let shapes = [0; 4].map(|_| Shape::ALL[rng.below(2)]);
+            if let Some(g) = make_goal(models, &valid_sequences[s], shapes, &mut rng)? {
+                goals.push(g);
+                made = true;
+                break;
             }
         }
+        given_up[s] = !made;
     }
     let mut runs = Vec::new();
     for &horizon in horizons {

@@ -94,7 +94,11 @@ pub fn markdown(r: &Results) -> String {
             let rec = s
                 .recognised
                 .map_or("?".to_string(), |a| format!("{a}(O{})", s.actor + 1));
-            let scores: Vec<String> = s.log_scores.iter().map(|v| format!("{v:.1}")).collect();
+            let scores: Vec<String> = s
+                .log_scores
+                .iter()
+                .map(|v| format!("{:.1}", v + 0.0))
+                .collect();
             let _ = writeln!(
                 out,
                 "| {} | {} | {}(O{}) | {rec} | {} |",
@@ -109,7 +113,7 @@ pub fn markdown(r: &Results) -> String {
 
     let e = &r.evaluation;
     let _ = writeln!(out, "\n## 4. Planning\n");
-    let _ = writeln!(out, "Initial scene: {}. Valid sequences of three concepts (two of them bringing in an object, the last one the fourth): **{}** (the paper: 10):\n", planner::INITIAL.iter().map(|(n, [x, y])| format!("{n} at ({x}, {y}) cm")).collect::<Vec<_>>().join(", "), e.valid_sequences.len());
+    let _ = writeln!(out, "Initial scene: {}. Valid sequences of three concepts (two of them bringing in an object, the last one the fourth): **{}** (the paper: 10), executed in turn with random shapes to make {} goal configurations:\n", planner::INITIAL.iter().map(|(n, [x, y])| format!("{n} at ({x}, {y}) cm")).collect::<Vec<_>>().join(", "), e.valid_sequences.len(), e.goals.len());
     for s in &e.valid_sequences {
         let _ = writeln!(
             out,
