@@ -40,10 +40,7 @@ pub struct CompileOptions {
 
 impl Default for CompileOptions {
     fn default() -> Self {
-        CompileOptions {
-            max_nodes: 60_000_000,
-            front_groups: Vec::new(),
-        }
+        CompileOptions { max_nodes: 60_000_000, front_groups: Vec::new() }
     }
 }
 
@@ -84,11 +81,7 @@ pub struct Circuit<'c> {
 
 impl Circuit<'_> {
     pub fn roots(&self) -> Vec<BddRef> {
-        std::iter::once(self.evidence)
-            .chain(self.queries.iter().copied())
-            .chain(self.utilities.iter().copied())
-            .chain(self.violations.iter().copied())
-            .collect()
+        std::iter::once(self.evidence).chain(self.queries.iter().copied()).chain(self.utilities.iter().copied()).chain(self.violations.iter().copied()).collect()
     }
 
     /// The `--dump circuit` printer.
@@ -96,19 +89,9 @@ impl Circuit<'_> {
         let mut out = String::new();
         let roots = self.roots();
         let seen = self.bdd.reachable(&roots);
-        let _ = writeln!(
-            out,
-            "% {} variables, {} nodes",
-            self.vars.len(),
-            self.bdd.size(&roots)
-        );
+        let _ = writeln!(out, "% {} variables, {} nodes", self.vars.len(), self.bdd.size(&roots));
         for (level, v) in self.vars.iter().enumerate() {
-            let _ = writeln!(
-                out,
-                "var {level}: {} (w = {})",
-                gp.node_name(v.node),
-                v.weight
-            );
+            let _ = writeln!(out, "var {level}: {} (w = {})", gp.node_name(v.node), v.weight);
         }
         for (i, n) in self.bdd.nodes.iter().enumerate().skip(2) {
             if seen[i] {
@@ -124,14 +107,8 @@ impl Circuit<'_> {
 }
 
 fn budget_error() -> Vec<Diagnostic> {
-    vec![Diagnostic::new(
-        ErrorClass::CompilationLimit,
-        "tablog::circuit::node_budget",
-        "the circuit exceeds its node budget",
-    )
-    .help(
-        "the program's treewidth is too high for exact compilation; try fewer queries or evidence",
-    )]
+    vec![Diagnostic::new(ErrorClass::CompilationLimit, "tablog::circuit::node_budget", "the circuit exceeds its node budget")
+        .help("the program's treewidth is too high for exact compilation; try fewer queries or evidence")]
 }
 
 /// The variable orders the compiler tries.
@@ -149,21 +126,16 @@ pub enum Order {
 /// Neither order wins on every program, so both are compiled at once on two threads (a
 /// portfolio); the first to finish wins and cancels the other. Both give the same function, so
 /// the answers do not depend on which one wins (up to float rounding in the last digits).
-pub fn compile(
-    gp: &GroundProgram,
-    options: &CompileOptions,
-) -> Result<Circuit<'static>, Vec<Diagnostic>> {
+pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'static>, Vec<Diagnostic>> {
     let cancel = AtomicBool::new(false);
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::scope(|scope| {
         for order in [Order::Breadth, Order::Depth] {
             let (worker_tx, inline_tx) = (tx.clone(), tx.clone());
             let cancel = &cancel;
-            let spawned = std::thread::Builder::new()
-                .stack_size(256 << 20)
-                .spawn_scoped(scope, move || {
-                    let _ = worker_tx.send(compile_with(gp, order, options, Some(cancel)));
-                });
+            let spawned = std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, move || {
+                let _ = worker_tx.send(compile_with(gp, order, options, Some(cancel)));
+            });
             if spawned.is_err() {
                 // No thread to be had: compile this order here instead.
                 let _ = inline_tx.send(compile_with(gp, order, options, Some(cancel)));
@@ -209,12 +181,7 @@ impl From<bdd::OutOfNodes> for CompileError {
     }
 }
 
-fn compile_with<'c>(
-    gp: &GroundProgram,
-    order: Order,
-    options: &CompileOptions,
-    cancel: Option<&'c AtomicBool>,
-) -> Result<Circuit<'c>, CompileError> {
+fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, cancel: Option<&'c AtomicBool>) -> Result<Circuit<'c>, CompileError> {
     let order = match order {
         Order::Breadth => bfs_order(gp),
         Order::Depth => variable_order(gp),
@@ -253,11 +220,7 @@ fn compile_with<'c>(
             _ => None,
         };
         query_vars.push(single);
-        queries.push(if single.is_some() {
-            f
-        } else {
-            bdd.and(f, evidence)?
-        });
+        queries.push(if single.is_some() { f } else { bdd.and(f, evidence)? });
     }
     let mut utilities = Vec::with_capacity(gp.utilities.len());
     for u in &gp.utilities {
@@ -277,17 +240,7 @@ fn compile_with<'c>(
         let bad = if *required { bdd.not(f)? } else { f };
         violations.push(bdd.and(bad, evidence)?);
     }
-    Ok(Circuit {
-        bdd,
-        vars,
-        evidence,
-        queries,
-        query_vars,
-        utilities,
-        violations,
-        node_bdd,
-        front_levels,
-    })
+    Ok(Circuit { bdd, vars, evidence, queries, query_vars, utilities, violations, node_bdd, front_levels })
 }
 
 /// The BDD of a ground-program literal, given the BDD of every node.
@@ -310,12 +263,7 @@ fn front_first(gp: &GroundProgram, order: Vec<NodeId>, front: &[u32]) -> (Vec<No
     let relevant: rustc_hash::FxHashSet<NodeId> = order.iter().copied().collect();
     for &g in front {
         if !std::mem::replace(&mut in_front[g as usize], true) {
-            out.extend(
-                sorted_members(gp, g)
-                    .into_iter()
-                    .map(|(_, m)| m)
-                    .filter(|m| relevant.contains(m)),
-            );
+            out.extend(sorted_members(gp, g).into_iter().map(|(_, m)| m).filter(|m| relevant.contains(m)));
         }
     }
     let levels = out.len() as u32;
@@ -426,21 +374,12 @@ fn build_choices(
     let mut level_of = vec![u32::MAX; gp.nodes.len()];
     for (level, &n) in order.iter().enumerate() {
         level_of[n.0 as usize] = level as u32;
-        let NodeKind::Choice { group, index, .. } = gp.node(n).kind else {
-            unreachable!("only choices are ordered")
-        };
-        vars.push(Variable {
-            node: n,
-            weight: 0.0,
-            group,
-            index,
-        });
+        let NodeKind::Choice { group, index, .. } = gp.node(n).kind else { unreachable!("only choices are ordered") };
+        vars.push(Variable { node: n, weight: 0.0, group, index });
     }
     let mut done = vec![false; gp.groups.len()];
     for &n in order {
-        let NodeKind::Choice { group, .. } = gp.node(n).kind else {
-            continue;
-        };
+        let NodeKind::Choice { group, .. } = gp.node(n).kind else { continue };
         if std::mem::replace(&mut done[group as usize], true) {
             continue;
         }
@@ -493,18 +432,12 @@ fn components(gp: &GroundProgram) -> Vec<Vec<NodeId>> {
     let mut counter = 0u32;
     let succ = |v: NodeId| -> Vec<NodeId> {
         let node = gp.node(v);
-        let mut s: Vec<NodeId> = node
-            .bodies
-            .iter()
-            .flat_map(|&b| gp.bodies[b as usize].iter().map(|l| l.node()))
-            .collect();
+        let mut s: Vec<NodeId> = node.bodies.iter().flat_map(|&b| gp.bodies[b as usize].iter().map(|l| l.node())).collect();
         s.retain(|m| !matches!(gp.node(*m).kind, NodeKind::Choice { .. }));
         s
     };
     for &root in &relevant {
-        if index[root.0 as usize] != u32::MAX
-            || matches!(gp.node(root).kind, NodeKind::Choice { .. })
-        {
+        if index[root.0 as usize] != u32::MAX || matches!(gp.node(root).kind, NodeKind::Choice { .. }) {
             continue;
         }
         let mut call: Vec<(NodeId, Vec<NodeId>, usize)> = vec![(root, succ(root), 0)];
@@ -554,52 +487,35 @@ fn components(gp: &GroundProgram) -> Vec<Vec<NodeId>> {
     out
 }
 
-fn compile_component(
-    gp: &GroundProgram,
-    scc: &[NodeId],
-    bdd: &mut Bdd,
-    node_bdd: &mut [BddRef],
-) -> Result<(), CompileError> {
+fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
     let cyclic = scc.len() > 1
-        || gp
-            .node(scc[0])
-            .bodies
-            .iter()
-            .any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0]));
+        || gp.node(scc[0]).bodies.iter().any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0]));
     if cyclic {
         let members: rustc_hash::FxHashSet<NodeId> = scc.iter().copied().collect();
         for &n in scc {
             for &b in &gp.node(n).bodies {
-                if let Some(l) = gp.bodies[b as usize]
-                    .iter()
-                    .find(|l| l.is_neg() && members.contains(&l.node()))
-                {
+                if let Some(l) = gp.bodies[b as usize].iter().find(|l| l.is_neg() && members.contains(&l.node())) {
                     return Err(CompileError::Fatal(vec![Diagnostic::new(
                         ErrorClass::NegativeCycle,
                         "tablog::circuit::negative_cycle",
-                        format!(
-                            "negative cycle between {} and {}",
-                            gp.node_name(n),
-                            gp.node_name(l.node())
-                        ),
+                        format!("negative cycle between {} and {}", gp.node_name(n), gp.node_name(l.node())),
                     )]));
                 }
             }
         }
     }
-    let conjunction =
-        |bdd: &mut Bdd, node_bdd: &[BddRef], b: u32| -> Result<BddRef, CompileError> {
-            let mut conj = TRUE;
-            for &l in gp.bodies[b as usize].iter() {
-                let g = node_bdd[l.node().0 as usize];
-                let g = if l.is_neg() { bdd.not(g)? } else { g };
-                conj = bdd.and(conj, g)?;
-                if conj == FALSE {
-                    break;
-                }
+    let conjunction = |bdd: &mut Bdd, node_bdd: &[BddRef], b: u32| -> Result<BddRef, CompileError> {
+        let mut conj = TRUE;
+        for &l in gp.bodies[b as usize].iter() {
+            let g = node_bdd[l.node().0 as usize];
+            let g = if l.is_neg() { bdd.not(g)? } else { g };
+            conj = bdd.and(conj, g)?;
+            if conj == FALSE {
+                break;
             }
-            Ok(conj)
-        };
+        }
+        Ok(conj)
+    };
     if !cyclic {
         let n = scc[0];
         let mut f = FALSE;

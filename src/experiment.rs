@@ -111,6 +111,7 @@ pub struct Results {
     pub demonstrations: Vec<concepts::Demonstrations>,
     pub recognition: Vec<concepts::Recognition>,
     pub concept_models: Vec<concept_model::ConceptModel>,
+    pub interactions: concept_model::Interactions,
     pub evaluation: planner::Evaluation,
     pub stage_times: Vec<(&'static str, Duration)>,
 }
@@ -173,7 +174,8 @@ pub fn placement(options: &Options) -> Result<Results, ExperimentError> {
         ),
     );
 
-    let evaluation = planner::evaluate(&concept_models, options, &options.horizons)?;
+    let interactions = affordance::interactions(&model, &train)?;
+    let evaluation = planner::evaluate(&concept_models, &interactions, options, &options.horizons)?;
     lap("goals and planning", &mut stage_times);
     Ok(Results {
         options_seed: options.seed,
@@ -182,6 +184,7 @@ pub fn placement(options: &Options) -> Result<Results, ExperimentError> {
         demonstrations,
         recognition,
         concept_models,
+        interactions,
         evaluation,
         stage_times,
     })

@@ -16,8 +16,8 @@ use crate::ir::symbol::sym;
 use crate::ir::term::{Cell, PredKey};
 use engine::{Budget, Engine, Halt};
 use ground_program::{GroundProgram, Lit, Target, Utility};
-use heap::KeyId;
 use heap::TermRef;
+use heap::KeyId;
 use std::sync::atomic::AtomicBool;
 
 #[derive(Clone, Debug, Default)]
@@ -39,11 +39,7 @@ pub enum GroundTask {
 }
 
 /// Grounds the program for its queries and evidence.
-pub fn ground(
-    program: &Program,
-    options: &GroundOptions,
-    interrupt: Option<&AtomicBool>,
-) -> Result<(GroundProgram, String), Vec<Diagnostic>> {
+pub fn ground(program: &Program, options: &GroundOptions, interrupt: Option<&AtomicBool>) -> Result<(GroundProgram, String), Vec<Diagnostic>> {
     let mut engine = Engine::new(program);
     engine.budget = options.budget.clone();
     engine.evaluator = options.evaluator;
@@ -56,9 +52,7 @@ pub fn ground(
             Ok((gp, std::mem::take(&mut engine.output)))
         }
         Err(Halt::Error(d)) => Err(vec![*d]),
-        Err(Halt::Commit(_)) => {
-            unreachable!("commits are caught by the construct that raised them")
-        }
+        Err(Halt::Commit(_)) => unreachable!("commits are caught by the construct that raised them"),
     }
 }
 
@@ -93,41 +87,24 @@ fn collect<V>(
         engine.all_solutions(body.unwrap_or(true_goal), &mut |e, lits| {
             if deterministic && !lits.is_empty() {
                 return Err(Halt::Error(Box::new(
-                    Diagnostic::new(
-                        ErrorClass::UnsupportedFeature,
-                        "tablog::ground::probabilistic_query",
-                        "the body of a query/evidence rule depends on probabilistic facts",
-                    )
-                    .at(span, "here")
-                    .help("query and evidence rules must be deterministic"),
+                    Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::ground::probabilistic_query", "the body of a query/evidence rule depends on probabilistic facts")
+                        .at(span, "here")
+                        .help("query and evidence rules must be deterministic"),
                 )));
             }
-            let term = if pred.arity == 0 {
-                e.keys.encode(&e.heap, head)
-            } else {
-                e.keys.encode(&e.heap, head + 1)
-            };
+            let term = if pred.arity == 0 { e.keys.encode(&e.heap, head) } else { e.keys.encode(&e.heap, head + 1) };
             let v = value(e, head, span)?;
             found.push((term, v));
             Ok(())
         })?;
         engine.heap.undo(m);
-        out.extend(
-            found
-                .into_iter()
-                .map(|(term, value)| Request { term, value, span }),
-        );
+        out.extend(found.into_iter().map(|(term, value)| Request { term, value, span }));
     }
     Ok(out)
 }
 
 /// The truth value of `evidence(A, V)` (true for `evidence(A)`).
-fn evidence_value(
-    e: &mut Engine,
-    head: TermRef,
-    span: crate::source::Span,
-    arity: u32,
-) -> Result<bool, Halt> {
+fn evidence_value(e: &mut Engine, head: TermRef, span: crate::source::Span, arity: u32) -> Result<bool, Halt> {
     if arity == 1 {
         return Ok(true);
     }
@@ -138,12 +115,8 @@ fn evidence_value(
         _ => {
             let shown = e.show(v);
             Err(Halt::Error(Box::new(
-                Diagnostic::new(
-                    ErrorClass::InvalidValue,
-                    "tablog::ground::evidence_value",
-                    format!("evidence value `{shown}` is not `true` or `false`"),
-                )
-                .at(span, "here"),
+                Diagnostic::new(ErrorClass::InvalidValue, "tablog::ground::evidence_value", format!("evidence value `{shown}` is not `true` or `false`"))
+                    .at(span, "here"),
             )))
         }
     }
@@ -157,15 +130,9 @@ fn reward(e: &mut Engine, head: TermRef, span: crate::source::Span) -> Result<f6
         Err(_) => {
             let shown = e.show(r);
             Err(Halt::Error(Box::new(
-                Diagnostic::new(
-                    ErrorClass::InvalidValue,
-                    "tablog::ground::utility_value",
-                    format!("the utility `{shown}` is not a number"),
-                )
-                .at(span, "in this utility")
-                .help(
-                    "write `utility(Literal, Number)`, or compute the number in the body with is/2",
-                ),
+                Diagnostic::new(ErrorClass::InvalidValue, "tablog::ground::utility_value", format!("the utility `{shown}` is not a number"))
+                    .at(span, "in this utility")
+                    .help("write `utility(Literal, Number)`, or compute the number in the body with is/2"),
             )))
         }
     }
@@ -173,15 +140,8 @@ fn reward(e: &mut Engine, head: TermRef, span: crate::source::Span) -> Result<f6
 
 fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
     let pred = |name, arity| PredKey { name, arity };
-    let mut evidence = collect(engine, pred(sym::EVIDENCE, 1), true, &mut |e, h, s| {
-        evidence_value(e, h, s, 1)
-    })?;
-    evidence.extend(collect(
-        engine,
-        pred(sym::EVIDENCE, 2),
-        true,
-        &mut |e, h, s| evidence_value(e, h, s, 2),
-    )?);
+    let mut evidence = collect(engine, pred(sym::EVIDENCE, 1), true, &mut |e, h, s| evidence_value(e, h, s, 1))?;
+    evidence.extend(collect(engine, pred(sym::EVIDENCE, 2), true, &mut |e, h, s| evidence_value(e, h, s, 2))?);
     for req in evidence {
         let (targets, value) = ground_request(engine, req.term, req.span, req.value, true)?;
         for t in targets {
@@ -204,17 +164,11 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
             for req in utilities {
                 let (targets, positive) = ground_request(engine, req.term, req.span, true, true)?;
                 for target in targets {
-                    engine.gp.utilities.push(Utility {
-                        target,
-                        positive,
-                        reward: req.value,
-                    });
+                    engine.gp.utilities.push(Utility { target, positive, reward: req.value });
                 }
             }
             for (name, required) in [("ensure_true", true), ("ensure_false", false)] {
-                let Some(s) = engine.prog.interner.lookup(name) else {
-                    continue;
-                };
+                let Some(s) = engine.prog.interner.lookup(name) else { continue };
                 if !engine.prog.is_defined(pred(s, 0)) {
                     continue;
                 }
@@ -224,10 +178,7 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
                 engine.heap.undo(m);
                 let span = engine.prog.clauses[engine.prog.clauses_of(pred(s, 0))[0] as usize].span;
                 let (targets, _) = ground_request(engine, term, span, true, true)?;
-                engine
-                    .gp
-                    .constraints
-                    .extend(targets.into_iter().map(|t| (t, required)));
+                engine.gp.constraints.extend(targets.into_iter().map(|t| (t, required)));
             }
         }
     }
@@ -237,13 +188,7 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
 /// Grounds one requested term; `\\+ A` requests `A` with the opposite value (for a query,
 /// the negated literal). Returns one target per answer, or one without a literal when there
 /// is none. `is_evidence` also covers utilities and constraints (ground, never named `\\+`).
-fn ground_request(
-    engine: &mut Engine,
-    term: KeyId,
-    span: crate::source::Span,
-    value: bool,
-    is_evidence: bool,
-) -> Result<(Vec<Target>, bool), Halt> {
+fn ground_request(engine: &mut Engine, term: KeyId, span: crate::source::Span, value: bool, is_evidence: bool) -> Result<(Vec<Target>, bool), Halt> {
     engine.goal_span = span;
     engine.clause_stack.clear();
     let m = engine.heap.mark();
@@ -260,12 +205,8 @@ fn ground_request(
     if engine.heap.is_var(goal) {
         engine.heap.undo(m);
         return Err(Halt::Error(Box::new(
-            Diagnostic::new(
-                ErrorClass::GroundingError,
-                "tablog::ground::var_query",
-                "invalid query: a query or evidence term is an unbound variable",
-            )
-            .at(span, "here"),
+            Diagnostic::new(ErrorClass::GroundingError, "tablog::ground::var_query", "invalid query: a query or evidence term is an unbound variable")
+                .at(span, "here"),
         )));
     }
     let request_key = engine.keys.encode(&engine.heap, goal);
@@ -279,36 +220,18 @@ fn ground_request(
         if !ground && (is_evidence || !engine.gp.nodes[node.0 as usize].certain) {
             let shown = engine.keys.show(key, &engine.interner);
             return Err(Halt::Error(Box::new(
-                Diagnostic::new(
-                    ErrorClass::NonGroundQuery,
-                    "tablog::ground::non_ground_query",
-                    format!(
-                        "the query or evidence `{shown}` has a non-ground probabilistic answer"
-                    ),
-                )
-                .at(span, "here")
-                .help("query ground atoms, or make sure every answer binds all variables"),
+                Diagnostic::new(ErrorClass::NonGroundQuery, "tablog::ground::non_ground_query", format!("the query or evidence `{shown}` has a non-ground probabilistic answer"))
+                    .at(span, "here")
+                    .help("query ground atoms, or make sure every answer binds all variables"),
             )));
         }
         let name = format!("{prefix}{}", answer_name(engine, key, query_vars));
-        let lit = if negated_query {
-            Lit::neg(node)
-        } else {
-            Lit::pos(node)
-        };
-        targets.push(Target {
-            name,
-            lit: Some(lit),
-            span,
-        });
+        let lit = if negated_query { Lit::neg(node) } else { Lit::pos(node) };
+        targets.push(Target { name, lit: Some(lit), span });
     }
     if targets.is_empty() {
         let name = format!("{prefix}{}", answer_name(engine, request_key, query_vars));
-        let lit = if negated_query {
-            Some(Lit::pos(engine.certain_node()?))
-        } else {
-            None
-        };
+        let lit = if negated_query { Some(Lit::pos(engine.certain_node()?)) } else { None };
         targets.push(Target { name, lit, span });
     }
     Ok((targets, value))

@@ -14,11 +14,7 @@ use tablog::dt::Strategy;
 use tablog::session::{DtSearch, MapMode, RunOptions, Session};
 
 #[derive(Parser)]
-#[command(
-    name = "tablog",
-    version,
-    about = "Exact ProbLog inference: parser → grounder → arithmetic circuit"
-)]
+#[command(name = "tablog", version, about = "Exact ProbLog inference: parser → grounder → arithmetic circuit")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -58,7 +54,7 @@ struct ExperimentArgs {
     /// Write one SVG strip per planned run into this directory (the paper's Fig. 5).
     #[arg(long)]
     render: Option<PathBuf>,
-    /// Exploration trials for learning (a quarter as many more are held out for testing).
+    /// Exploration trials for learning (a third as many more are held out for testing).
     #[arg(long, default_value_t = 1500)]
     trials: usize,
     /// Demonstrations per concept.
@@ -242,21 +238,7 @@ enum Stage {
     Circuit,
 }
 
-const SUBCOMMANDS: &[&str] = &[
-    "prob",
-    "dt",
-    "map",
-    "lfi",
-    "sim",
-    "explore",
-    "repl",
-    "experiment",
-    "help",
-    "-h",
-    "--help",
-    "-V",
-    "--version",
-];
+const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "lfi", "sim", "explore", "repl", "experiment", "help", "-h", "--help", "-V", "--version"];
 
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
@@ -265,31 +247,25 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse_from(args);
     // Deep recursion in user programs needs a large stack; the budget turns overflow into errors.
-    let worker = std::thread::Builder::new()
-        .stack_size(1 << 30)
-        .spawn(move || match cli.command {
-            Command::Prob(a) => run_prob(a),
-            Command::Dt(a) => {
-                let search = match a.search {
-                    SearchArg::Exhaustive => DtSearch::Exact,
-                    SearchArg::Local => DtSearch::Local,
-                };
-                run_strategy(&a.common, |s, o| s.decide(o, search, None))
-            }
-            Command::Map(a) => {
-                let mode = if a.marginal {
-                    MapMode::Marginal
-                } else {
-                    MapMode::Joint
-                };
-                run_strategy(&a.common, |s, o| s.map(o, mode, None))
-            }
-            Command::Lfi(a) => run_lfi(a),
-            Command::Sim(a) => run_sim(a),
-            Command::Explore(a) => run_explore(a),
-            Command::Repl(a) => tablog::repl::run(&a.files),
-            Command::Experiment(a) => run_experiment(a),
-        });
+    let worker = std::thread::Builder::new().stack_size(1 << 30).spawn(move || match cli.command {
+        Command::Prob(a) => run_prob(a),
+        Command::Dt(a) => {
+            let search = match a.search {
+                SearchArg::Exhaustive => DtSearch::Exact,
+                SearchArg::Local => DtSearch::Local,
+            };
+            run_strategy(&a.common, |s, o| s.decide(o, search, None))
+        }
+        Command::Map(a) => {
+            let mode = if a.marginal { MapMode::Marginal } else { MapMode::Joint };
+            run_strategy(&a.common, |s, o| s.map(o, mode, None))
+        }
+        Command::Lfi(a) => run_lfi(a),
+        Command::Sim(a) => run_sim(a),
+        Command::Explore(a) => run_explore(a),
+        Command::Repl(a) => tablog::repl::run(&a.files),
+        Command::Experiment(a) => run_experiment(a),
+    });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => code,
         _ => {
@@ -322,10 +298,7 @@ fn load(files: &[PathBuf]) -> Result<Session, ExitCode> {
 }
 
 /// `tablog dt` and `tablog map`: load, optimise, print the strategy.
-fn run_strategy(
-    args: &CommonArgs,
-    run: impl Fn(&mut Session, &RunOptions) -> Result<(Strategy, String), Vec<Diagnostic>>,
-) -> ExitCode {
+fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Result<(Strategy, String), Vec<Diagnostic>>) -> ExitCode {
     let mut session = match load(&args.files) {
         Ok(s) => s,
         Err(code) => return code,
@@ -382,23 +355,13 @@ fn run_lfi(args: LfiArgs) -> ExitCode {
             Err(e) => return report(&session, &e),
         }
     }
-    let options = tablog::lfi::LfiOptions {
-        max_iter: args.max_iter,
-        min_improv: args.min_improv,
-        seed: args.seed,
-        normalize: !args.nonormalize,
-        ..Default::default()
-    };
+    let options = tablog::lfi::LfiOptions { max_iter: args.max_iter, min_improv: args.min_improv, seed: args.seed, normalize: !args.nonormalize, ..Default::default() };
     let learned = match tablog::lfi::learn(&session, model_file, &examples, &options) {
         Ok(l) => l,
         Err(e) => return report(&session, &e),
     };
     if let Some(out) = &args.output_model {
-        let text = tablog::lfi::model_text::learned_program(
-            &session.sources.get(model_file).text,
-            model_file,
-            &learned,
-        );
+        let text = tablog::lfi::model_text::learned_program(&session.sources.get(model_file).text, model_file, &learned);
         if let Err(e) = std::fs::write(out, text) {
             eprintln!("IOError: cannot write {}: {e}", out.display());
             return ExitCode::from(1);
@@ -517,10 +480,7 @@ fn run_experiment(a: ExperimentArgs) -> ExitCode {
     match experiment::placement(&options) {
         Ok(results) => {
             if let Err(e) = report::write(&results, &a.out) {
-                eprintln!(
-                    "IOError: cannot write the report to {}: {e}",
-                    a.out.display()
-                );
+                eprintln!("IOError: cannot write the report to {}: {e}", a.out.display());
                 return ExitCode::FAILURE;
             }
             print!("{}", report::summary(&results));
@@ -536,13 +496,7 @@ fn run_experiment(a: ExperimentArgs) -> ExitCode {
 
 fn run_explore(a: ExploreArgs) -> ExitCode {
     use tablog::tabletop::cli::{explore, ExploreRequest};
-    let req = ExploreRequest {
-        pairs: a.pairs,
-        seed: a.seed,
-        output: a.output,
-        action_noise: a.action_noise,
-        perception_noise: a.perception_noise,
-    };
+    let req = ExploreRequest { pairs: a.pairs, seed: a.seed, output: a.output, action_noise: a.action_noise, perception_noise: a.perception_noise };
     match explore(&req) {
         Ok(r) => print_report(r, true),
         Err(diags) => report(&Session::new(), &diags),

@@ -11,12 +11,7 @@ fn probability_text(p: f64) -> String {
 
 /// ProbLog's default layout: names right-aligned, a colon, a tab, the value.
 pub fn text(answers: &Answers) -> String {
-    let width = answers
-        .results
-        .iter()
-        .map(|(n, _)| n.chars().count())
-        .max()
-        .unwrap_or(0);
+    let width = answers.results.iter().map(|(n, _)| n.chars().count()).max().unwrap_or(0);
     let mut out = String::new();
     for (name, p) in &answers.results {
         let pad = width - name.chars().count();
@@ -35,30 +30,20 @@ pub fn json(answers: &Answers) -> String {
         .iter()
         .map(|(n, p)| serde_json::json!({ "query": n, "probability": p }))
         .collect();
-    let mut s = serde_json::to_string_pretty(&serde_json::json!({ "results": items }))
-        .expect("JSON of plain values");
+    let mut s = serde_json::to_string_pretty(&serde_json::json!({ "results": items })).expect("JSON of plain values");
     s.push('\n');
     s
 }
 
 /// `problog_result(name, value).` lines with full precision.
 pub fn prolog(answers: &Answers) -> String {
-    answers
-        .results
-        .iter()
-        .map(|(n, p)| format!("problog_result({n}, {p:?}).\n"))
-        .collect()
+    answers.results.iter().map(|(n, p)| format!("problog_result({n}, {p:?}).\n")).collect()
 }
 
 /// `problog dt` / `problog map` layout: one `name:<TAB>0|1` line per decision (names
 /// right-aligned, sorted), then `SCORE: value` with the value as Python prints a float.
 pub fn strategy_text(s: &Strategy) -> String {
-    let width = s
-        .choices
-        .iter()
-        .map(|(n, _)| n.chars().count())
-        .max()
-        .unwrap_or(0);
+    let width = s.choices.iter().map(|(n, _)| n.chars().count()).max().unwrap_or(0);
     let mut out = String::new();
     for (name, v) in &s.choices {
         out.push_str(&" ".repeat(width - name.chars().count()));
@@ -68,23 +53,14 @@ pub fn strategy_text(s: &Strategy) -> String {
     if s.choices.is_empty() {
         out.push('\n');
     }
-    out.push_str(&format!(
-        "SCORE: {}\n",
-        crate::ir::pretty::format_float(s.score)
-    ));
+    out.push_str(&format!("SCORE: {}\n", crate::ir::pretty::format_float(s.score)));
     out
 }
 
 pub fn strategy_json(s: &Strategy) -> String {
-    let choices: Vec<serde_json::Value> = s
-        .choices
-        .iter()
-        .map(|(n, v)| serde_json::json!({ "decision": n, "value": u8::from(*v) }))
-        .collect();
-    let mut text = serde_json::to_string_pretty(
-        &serde_json::json!({ "choices": choices, "score": s.score, "exact": s.exact }),
-    )
-    .expect("JSON of plain values");
+    let choices: Vec<serde_json::Value> = s.choices.iter().map(|(n, v)| serde_json::json!({ "decision": n, "value": u8::from(*v) })).collect();
+    let mut text = serde_json::to_string_pretty(&serde_json::json!({ "choices": choices, "score": s.score, "exact": s.exact }))
+        .expect("JSON of plain values");
     text.push('\n');
     text
 }
@@ -100,21 +76,11 @@ pub fn learned_text(l: &Learned) -> String {
     let named = l.named();
     let weights: Vec<String> = named.iter().map(|(_, w)| round8(*w)).collect();
     let names: Vec<&str> = named.iter().map(|(n, _)| n.as_str()).collect();
-    format!(
-        "{} [{}] [{}] {}\n",
-        crate::ir::pretty::format_float(l.log_likelihood),
-        weights.join(", "),
-        names.join(", "),
-        l.iterations
-    )
+    format!("{} [{}] [{}] {}\n", crate::ir::pretty::format_float(l.log_likelihood), weights.join(", "), names.join(", "), l.iterations)
 }
 
 pub fn learned_json(l: &Learned) -> String {
-    let params: Vec<serde_json::Value> = l
-        .named()
-        .into_iter()
-        .map(|(n, w)| serde_json::json!({ "parameter": n, "value": w }))
-        .collect();
+    let params: Vec<serde_json::Value> = l.named().into_iter().map(|(n, w)| serde_json::json!({ "parameter": n, "value": w })).collect();
     let mut text = serde_json::to_string_pretty(&serde_json::json!({
         "log_likelihood": l.log_likelihood,
         "iterations": l.iterations,

@@ -111,10 +111,7 @@ impl Repl {
         match copy.load_source(&name, text, std::path::Path::new(".")) {
             Ok(()) => {
                 self.session = copy;
-                self.typed.push(Typed {
-                    name,
-                    text: text.to_string(),
-                });
+                self.typed.push(Typed { name, text: text.to_string() });
                 String::new()
             }
             Err(diags) => self.render(&copy, &diags),
@@ -139,11 +136,7 @@ impl Repl {
         if self.evidence.is_empty() {
             return Ok(copy);
         }
-        let text: String = self
-            .evidence
-            .iter()
-            .map(|(atom, v)| format!("evidence({atom}, {v}).\n"))
-            .collect();
+        let text: String = self.evidence.iter().map(|(atom, v)| format!("evidence({atom}, {v}).\n")).collect();
         let name = self.next_source_name();
         match copy.load_source(&name, &text, std::path::Path::new(".")) {
             Ok(()) => Ok(copy),
@@ -166,12 +159,8 @@ impl Repl {
     /// Names of the user's predicates (for completion), sorted.
     pub fn predicate_names(&self) -> Vec<String> {
         let prog = &self.session.program;
-        let mut names: Vec<String> = prog
-            .preds
-            .keys()
-            .map(|k| prog.interner.name(k.name).to_string())
-            .filter(|n| !n.starts_with('$'))
-            .collect();
+        let mut names: Vec<String> =
+            prog.preds.keys().map(|k| prog.interner.name(k.name).to_string()).filter(|n| !n.starts_with('$')).collect();
         names.sort();
         names.dedup();
         names

@@ -10,9 +10,9 @@ use crate::dt::{self, Strategy};
 use crate::evaluate;
 use crate::ground::ground_program::GroundProgram;
 use crate::ground::{self, GroundOptions, GroundTask};
+use crate::map;
 use crate::ir::program::Program;
 use crate::lower;
-use crate::map;
 use crate::source::{FileId, SourceMap, Span};
 use crate::stdlib;
 use crate::syntax::{self, ast};
@@ -79,23 +79,14 @@ impl Session {
             return Ok(());
         }
         let text = std::fs::read_to_string(path).map_err(|e| {
-            vec![Diagnostic::new(
-                ErrorClass::IoError,
-                "tablog::load::read",
-                format!("cannot read {}: {e}", path.display()),
-            )]
+            vec![Diagnostic::new(ErrorClass::IoError, "tablog::load::read", format!("cannot read {}: {e}", path.display()))]
         })?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         self.load_source(&path.display().to_string(), &text, &dir)
     }
 
     /// Loads source text; `dir` resolves relative `consult/1` paths.
-    pub fn load_source(
-        &mut self,
-        name: &str,
-        text: &str,
-        dir: &Path,
-    ) -> Result<(), Vec<Diagnostic>> {
+    pub fn load_source(&mut self, name: &str, text: &str, dir: &Path) -> Result<(), Vec<Diagnostic>> {
         let start = Instant::now();
         let file = self.sources.add(name, text);
         let (ast, mut errors) = syntax::parse(file, text);
@@ -118,15 +109,8 @@ impl Session {
         }
     }
 
-    fn load_directive(
-        &mut self,
-        goal: &ast::Term,
-        span: Span,
-        dir: &Path,
-    ) -> Result<(), Vec<Diagnostic>> {
-        let Some((_, [arg, ..])) = goal.callable() else {
-            return Ok(());
-        };
+    fn load_directive(&mut self, goal: &ast::Term, span: Span, dir: &Path) -> Result<(), Vec<Diagnostic>> {
+        let Some((_, [arg, ..])) = goal.callable() else { return Ok(()) };
         let targets: Vec<&ast::Term> = list_elements(arg);
         for target in targets {
             if let Some(("library", [lib])) = target.callable() {
@@ -140,13 +124,9 @@ impl Session {
                     continue; // csv_load/2 is a load directive
                 }
                 let Some(canonical) = stdlib::canonical(name) else {
-                    return Err(vec![Diagnostic::new(
-                        ErrorClass::IoError,
-                        "tablog::load::library",
-                        format!("unknown library `{name}`"),
-                    )
-                    .at(target.span, "not a bundled library")
-                    .help(format!("bundled libraries: {}", stdlib::BUNDLED))]);
+                    return Err(vec![Diagnostic::new(ErrorClass::IoError, "tablog::load::library", format!("unknown library `{name}`"))
+                        .at(target.span, "not a bundled library")
+                        .help(format!("bundled libraries: {}", stdlib::BUNDLED))]);
                 };
                 if self.loaded_libraries.insert(canonical) {
                     let text = stdlib::library(canonical).expect("bundled library exists");
@@ -159,35 +139,18 @@ impl Session {
                 _ => return Err(vec![bad_load(target.span)]),
             };
             if file.ends_with(".py") {
-                return Err(vec![Diagnostic::new(
-                    ErrorClass::UnsupportedFeature,
-                    "tablog::load::python",
-                    format!("`{file}` is a Python extern module"),
-                )
-                .at(target.span, "Python module")
-                .help(
-                    "tablog runs no Python: define the predicates in Prolog instead",
-                )]);
+                return Err(vec![Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::load::python", format!("`{file}` is a Python extern module"))
+                    .at(target.span, "Python module")
+                    .help("tablog runs no Python: define the predicates in Prolog instead")]);
             }
             let mut path = dir.join(&file);
             if !path.exists() && path.extension().is_none() {
                 path.set_extension("pl");
             }
             if !path.exists() {
-                return Err(vec![Diagnostic::new(
-                    ErrorClass::IoError,
-                    "tablog::load::missing",
-                    format!("cannot find file `{file}`"),
-                )
-                .at(span, "loaded here")
-                .help(format!(
-                    "paths are relative to {}",
-                    if dir.as_os_str().is_empty() {
-                        ".".into()
-                    } else {
-                        dir.display().to_string()
-                    }
-                ))]);
+                return Err(vec![Diagnostic::new(ErrorClass::IoError, "tablog::load::missing", format!("cannot find file `{file}`"))
+                    .at(span, "loaded here")
+                    .help(format!("paths are relative to {}", if dir.as_os_str().is_empty() { ".".into() } else { dir.display().to_string() }))]);
             }
             self.load_file(&path)?;
         }
@@ -195,11 +158,7 @@ impl Session {
     }
 
     /// Grounds the loaded program for its queries and evidence.
-    pub fn ground(
-        &mut self,
-        options: &RunOptions,
-        interrupt: Option<&AtomicBool>,
-    ) -> Result<(GroundProgram, String), Vec<Diagnostic>> {
+    pub fn ground(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<(GroundProgram, String), Vec<Diagnostic>> {
         let start = Instant::now();
         let program = &self.program;
         let mut ground_options = options.ground.clone();
@@ -209,11 +168,7 @@ impl Session {
         result
     }
 
-    pub fn compile(
-        &mut self,
-        gp: &GroundProgram,
-        options: &RunOptions,
-    ) -> Result<Circuit<'static>, Vec<Diagnostic>> {
+    pub fn compile(&mut self, gp: &GroundProgram, options: &RunOptions) -> Result<Circuit<'static>, Vec<Diagnostic>> {
         let start = Instant::now();
         let result = circuit::compile(gp, &options.compile);
         self.timings.stages.push(("compile", start.elapsed()));
@@ -221,30 +176,17 @@ impl Session {
     }
 
     /// The whole pipeline: marginal probability of every query given the evidence.
-    pub fn probabilities(
-        &mut self,
-        options: &RunOptions,
-        interrupt: Option<&AtomicBool>,
-    ) -> Result<Answers, Vec<Diagnostic>> {
+    pub fn probabilities(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<Answers, Vec<Diagnostic>> {
         let (gp, output) = self.ground(options, interrupt)?;
         let circuit = self.compile(&gp, options)?;
         let start = Instant::now();
         let values = evaluate::probabilities(&gp, &circuit)?;
         self.timings.stages.push(("evaluate", start.elapsed()));
-        let mut results: Vec<(String, f64)> = gp
-            .queries
-            .iter()
-            .map(|q| q.name.clone())
-            .zip(values)
-            .collect();
+        let mut results: Vec<(String, f64)> = gp.queries.iter().map(|q| q.name.clone()).zip(values).collect();
         results.sort_by(|a, b| a.0.cmp(&b.0));
         results.dedup_by(|a, b| a.0 == b.0);
         let circuit_nodes = circuit.bdd.size(&circuit.roots());
-        Ok(Answers {
-            results,
-            output,
-            circuit_nodes,
-        })
+        Ok(Answers { results, output, circuit_nodes })
     }
 }
 
@@ -278,12 +220,7 @@ impl Session {
     }
 
     /// DTProbLog: the strategy of maximum expected utility.
-    pub fn decide(
-        &mut self,
-        options: &RunOptions,
-        search: DtSearch,
-        interrupt: Option<&AtomicBool>,
-    ) -> Result<(Strategy, String), Vec<Diagnostic>> {
+    pub fn decide(&mut self, options: &RunOptions, search: DtSearch, interrupt: Option<&AtomicBool>) -> Result<(Strategy, String), Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Decisions;
         let (gp, output) = self.ground(&options, interrupt)?;
@@ -301,11 +238,7 @@ impl Session {
 
     /// The expected utility of a strategy given as `(decision atom, value)` pairs; decisions
     /// not listed are 0. `None` when the strategy is not admissible.
-    pub fn expected_utility(
-        &mut self,
-        options: &RunOptions,
-        choices: &[(String, bool)],
-    ) -> Result<Option<f64>, Vec<Diagnostic>> {
+    pub fn expected_utility(&mut self, options: &RunOptions, choices: &[(String, bool)]) -> Result<Option<f64>, Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Decisions;
         let (gp, _) = self.ground(&options, None)?;
@@ -314,11 +247,7 @@ impl Session {
         let decisions = dt::decisions(&gp, &circuit);
         for (name, _) in choices {
             if !decisions.iter().any(|d| &d.name == name) {
-                return Err(vec![Diagnostic::new(
-                    ErrorClass::UnknownClause,
-                    "tablog::dt::unknown_decision",
-                    format!("`{name}` is not a ground decision of the program"),
-                )]);
+                return Err(vec![Diagnostic::new(ErrorClass::UnknownClause, "tablog::dt::unknown_decision", format!("`{name}` is not a ground decision of the program"))]);
             }
         }
         let mut assignment = vec![false; circuit.vars.len()];
@@ -329,12 +258,7 @@ impl Session {
     }
 
     /// MAP: an assignment of the query atoms given the evidence.
-    pub fn map(
-        &mut self,
-        options: &RunOptions,
-        mode: MapMode,
-        interrupt: Option<&AtomicBool>,
-    ) -> Result<(Strategy, String), Vec<Diagnostic>> {
+    pub fn map(&mut self, options: &RunOptions, mode: MapMode, interrupt: Option<&AtomicBool>) -> Result<(Strategy, String), Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Marginals;
         let (gp, output) = self.ground(&options, interrupt)?;
@@ -346,9 +270,7 @@ impl Session {
         let start = Instant::now();
         let result = match mode {
             MapMode::Joint => map::solve(&gp, &circuit),
-            MapMode::Marginal => {
-                evaluate::probabilities(&gp, &circuit).and_then(|m| map::marginal_map(&gp, &m))
-            }
+            MapMode::Marginal => evaluate::probabilities(&gp, &circuit).and_then(|m| map::marginal_map(&gp, &m)),
         };
         self.timings.stages.push(("optimise", start.elapsed()));
         let mut strategy = result?;
@@ -364,13 +286,7 @@ fn nested_probabilities(gp: &GroundProgram) -> Result<Vec<f64>, Vec<Diagnostic>>
 }
 
 fn is_load_directive(goal: &ast::Term) -> bool {
-    matches!(
-        goal.callable(),
-        Some((
-            "consult" | "use_module" | "ensure_loaded" | "include",
-            [_, ..]
-        ))
-    )
+    matches!(goal.callable(), Some(("consult" | "use_module" | "ensure_loaded" | "include", [_, ..])))
 }
 
 fn list_elements(t: &ast::Term) -> Vec<&ast::Term> {
@@ -386,11 +302,7 @@ fn list_elements(t: &ast::Term) -> Vec<&ast::Term> {
 }
 
 fn bad_load(span: Span) -> Diagnostic {
-    Diagnostic::new(
-        ErrorClass::IoError,
-        "tablog::load::target",
-        "expected a file name or library(Name)",
-    )
-    .at(span, "cannot load this")
-    .help("write `:- consult('file.pl').` or `:- use_module(library(lists)).`")
+    Diagnostic::new(ErrorClass::IoError, "tablog::load::target", "expected a file name or library(Name)")
+        .at(span, "cannot load this")
+        .help("write `:- consult('file.pl').` or `:- use_module(library(lists)).`")
 }

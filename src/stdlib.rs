@@ -18,26 +18,12 @@ pub fn library(name: &str) -> Option<&'static str> {
 
 /// The canonical name of a bundled library (`apply_macros` and friends are not bundled).
 pub fn canonical(name: &str) -> Option<&'static str> {
-    [
-        "lists",
-        "apply",
-        "aggregate",
-        "cut",
-        "scope",
-        "string",
-        "collect",
-        "tabletop",
-    ]
-    .into_iter()
-    .find(|&l| l == name)
+    ["lists", "apply", "aggregate", "cut", "scope", "string", "collect", "tabletop"].into_iter().find(|&l| l == name)
 }
 
 /// Libraries whose predicates are built in already, so loading them is a no-op.
 pub fn is_builtin_library(name: &str) -> bool {
-    matches!(
-        name,
-        "problog" | "assoc" | "between" | "control" | "builtin" | "assert"
-    )
+    matches!(name, "problog" | "assoc" | "between" | "control" | "builtin" | "assert")
 }
 
 /// Names of the bundled libraries, for help texts.

@@ -90,14 +90,7 @@ pub struct Timeline {
 impl Timeline {
     pub fn new(scene: Scene) -> Timeline {
         let states = vec![scene.state.clone()];
-        Timeline {
-            scene,
-            states,
-            steps: Vec::new(),
-            percepts: vec![None],
-            memo: FxHashMap::default(),
-            view: None,
-        }
+        Timeline { scene, states, steps: Vec::new(), percepts: vec![None], memo: FxHashMap::default(), view: None }
     }
 
     /// The index of the state that perception reads now.
@@ -106,10 +99,7 @@ impl Timeline {
     }
 
     fn sensor(&self, state: usize) -> SensorNoise {
-        SensorNoise {
-            sigma_cm: self.scene.sensor_sigma_cm,
-            seed: derive(self.scene.seed, SENSE_STREAM, state as u64),
-        }
+        SensorNoise { sigma_cm: self.scene.sensor_sigma_cm, seed: derive(self.scene.seed, SENSE_STREAM, state as u64) }
     }
 
     /// The percepts of state `i` (computed once).

@@ -8,29 +8,19 @@ fn tablog(args: &[&str]) -> (i32, String, String) {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("run tablog");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
 }
 
 #[test]
 fn prints_problog_format_sorted() {
     let (code, out, _) = tablog(&["examples/alarm.pl"]);
     assert_eq!(code, 0);
-    assert_eq!(
-        out,
-        "     alarm:\t0.25381473\n  burglary:\t0.15967648\nearthquake:\t0.23351585\n"
-    );
+    assert_eq!(out, "     alarm:\t0.25381473\n  burglary:\t0.15967648\nearthquake:\t0.23351585\n");
 }
 
 #[test]
 fn prob_subcommand_is_the_default() {
-    assert_eq!(
-        tablog(&["prob", "examples/alarm.pl"]).1,
-        tablog(&["examples/alarm.pl"]).1
-    );
+    assert_eq!(tablog(&["prob", "examples/alarm.pl"]).1, tablog(&["examples/alarm.pl"]).1);
 }
 
 #[test]
@@ -41,19 +31,12 @@ fn json_and_prolog_formats() {
     assert_eq!(v["results"][3]["query"], "reachable_from_a(d)");
     assert!((v["results"][3]["probability"].as_f64().unwrap() - 0.348).abs() < 1e-12);
     let (_, out, _) = tablog(&["examples/graph.pl", "--format", "prolog"]);
-    assert!(out
-        .lines()
-        .any(|l| l.starts_with("problog_result(reachable_from_a(d), 0.34")));
+    assert!(out.lines().any(|l| l.starts_with("problog_result(reachable_from_a(d), 0.34")));
 }
 
 #[test]
 fn every_dump_stage_prints() {
-    for (stage, needle) in [
-        ("ast", "Clause"),
-        ("ir", "% alarm/0"),
-        ("ground", "burglary :- burglary#"),
-        ("circuit", "evidence = n"),
-    ] {
+    for (stage, needle) in [("ast", "Clause"), ("ir", "% alarm/0"), ("ground", "burglary :- burglary#"), ("circuit", "evidence = n")] {
         let (code, out, _) = tablog(&["examples/alarm.pl", "--dump", stage]);
         assert_eq!(code, 0, "{stage}");
         assert!(out.contains(needle), "{stage}: {out}");
@@ -73,10 +56,7 @@ fn program_errors_exit_1_with_the_class_name() {
     let (code, out, err) = tablog(&["tests/golden/errors/unknown_clause.pl"]);
     assert_eq!(code, 1);
     assert!(out.is_empty());
-    assert!(
-        err.contains("UnknownClause: no clauses found for 'c/0'"),
-        "{err}"
-    );
+    assert!(err.contains("UnknownClause: no clauses found for 'c/0'"), "{err}");
 }
 
 #[test]
@@ -89,10 +69,7 @@ fn usage_errors_exit_2() {
 fn missing_file_is_a_program_error() {
     let (code, _, err) = tablog(&["no/such/file.pl"]);
     assert_eq!(code, 1);
-    assert!(
-        err.contains("IOError: cannot read no/such/file.pl"),
-        "{err}"
-    );
+    assert!(err.contains("IOError: cannot read no/such/file.pl"), "{err}");
 }
 
 #[test]
@@ -111,15 +88,8 @@ fn dt_json_and_verbose_statistics() {
     let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
     assert_eq!(v["exact"], true);
     assert!((v["score"].as_f64().unwrap() - 3.4).abs() < 1e-9);
-    assert!(v["choices"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .any(|c| c["decision"] == "act(1,grasp)" && c["value"] == 1));
-    assert!(
-        err.contains("complete strategies evaluated") && err.contains("optimise"),
-        "{err}"
-    );
+    assert!(v["choices"].as_array().unwrap().iter().any(|c| c["decision"] == "act(1,grasp)" && c["value"] == 1));
+    assert!(err.contains("complete strategies evaluated") && err.contains("optimise"), "{err}");
 }
 
 #[test]
@@ -134,20 +104,9 @@ fn map_prints_the_assignment() {
 fn lfi_prints_problogs_line_and_writes_the_learned_program() {
     let out_model = std::env::temp_dir().join(format!("tablog-lfi-{}.pl", std::process::id()));
     let out_arg = out_model.display().to_string();
-    let (code, out, _) = tablog(&[
-        "lfi",
-        "tests/golden/lfi/ad.pl",
-        "tests/golden/lfi/ad.ev",
-        "-s",
-        "1",
-        "-O",
-        &out_arg,
-    ]);
+    let (code, out, _) = tablog(&["lfi", "tests/golden/lfi/ad.pl", "tests/golden/lfi/ad.ev", "-s", "1", "-O", &out_arg]);
     assert_eq!(code, 0);
-    assert!(
-        out.ends_with(" [0.75, 0.25] [t(_)::a, t(_)::b] 2\n"),
-        "{out}"
-    );
+    assert!(out.ends_with(" [0.75, 0.25] [t(_)::a, t(_)::b] 2\n"), "{out}");
     let learned = std::fs::read_to_string(&out_model).expect("learned program written");
     assert!(learned.contains("0.75::a; 0.25::b."), "{learned}");
     let _ = std::fs::remove_file(out_model);

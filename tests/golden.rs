@@ -18,18 +18,12 @@ use tablog::session::{DtSearch, MapMode, RunOptions, Session};
 const TOLERANCE: f64 = 1e-9;
 
 fn cases(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<_> = std::fs::read_dir(dir)
-        .expect("golden dir")
-        .flatten()
-        .map(|e| e.path())
-        .collect();
+    let mut entries: Vec<_> = std::fs::read_dir(dir).expect("golden dir").flatten().map(|e| e.path()).collect();
     entries.sort();
     for p in entries {
         if p.is_dir() {
             cases(&p, out);
-        } else if p.extension().is_some_and(|e| e == "pl")
-            && !p.to_string_lossy().ends_with(".inc.pl")
-        {
+        } else if p.extension().is_some_and(|e| e == "pl") && !p.to_string_lossy().ends_with(".inc.pl") {
             out.push(p);
         }
     }
@@ -38,10 +32,7 @@ fn cases(dir: &Path, out: &mut Vec<PathBuf>) {
 /// The `% task: ...` line of a case, if any.
 fn task_of(path: &Path) -> String {
     let text = std::fs::read_to_string(path).unwrap_or_default();
-    text.lines()
-        .find_map(|l| l.strip_prefix("% task:"))
-        .map(|t| t.trim().to_string())
-        .unwrap_or_default()
+    text.lines().find_map(|l| l.strip_prefix("% task:")).map(|t| t.trim().to_string()).unwrap_or_default()
 }
 
 fn render_strategy(s: &Strategy) -> String {
@@ -55,11 +46,7 @@ fn render_strategy(s: &Strategy) -> String {
 
 /// `% task: lfi EXAMPLES [-s SEED] [-n N] [--nonormalize]`: the learned parameters in order,
 /// then the number of iterations.
-fn run_lfi(
-    session: &mut Session,
-    path: &Path,
-    args: &str,
-) -> Result<String, Vec<tablog::diagnostics::Diagnostic>> {
+fn run_lfi(session: &mut Session, path: &Path, args: &str) -> Result<String, Vec<tablog::diagnostics::Diagnostic>> {
     let words: Vec<&str> = args.split_whitespace().collect();
     let mut options = tablog::lfi::LfiOptions::default();
     let mut i = 1;
@@ -93,18 +80,10 @@ fn run_case(path: &Path) -> String {
     let task = task_of(path);
     let loaded = session.load_file(path);
     let result = loaded.and_then(|()| match task.as_str() {
-        "dt" => session
-            .decide(&options, DtSearch::Exact, None)
-            .map(|(s, _)| render_strategy(&s)),
-        "dt local" => session
-            .decide(&options, DtSearch::Local, None)
-            .map(|(s, _)| render_strategy(&s)),
-        "map" => session
-            .map(&options, MapMode::Joint, None)
-            .map(|(s, _)| render_strategy(&s)),
-        "map marginal" => session
-            .map(&options, MapMode::Marginal, None)
-            .map(|(s, _)| render_strategy(&s)),
+        "dt" => session.decide(&options, DtSearch::Exact, None).map(|(s, _)| render_strategy(&s)),
+        "dt local" => session.decide(&options, DtSearch::Local, None).map(|(s, _)| render_strategy(&s)),
+        "map" => session.map(&options, MapMode::Joint, None).map(|(s, _)| render_strategy(&s)),
+        "map marginal" => session.map(&options, MapMode::Marginal, None).map(|(s, _)| render_strategy(&s)),
         t if t.starts_with("lfi ") => run_lfi(&mut session, path, &t[4..]),
         _ => session.probabilities(&options, None).map(|answers| {
             let mut s = String::from("----- QUERIES\n");
@@ -119,23 +98,14 @@ fn run_case(path: &Path) -> String {
         Err(diags) => {
             let text = diagnostics::render(&diags, &session.sources, false);
             // Paths differ between machines: keep only the file name.
-            let dir = path
-                .parent()
-                .expect("case in a directory")
-                .display()
-                .to_string();
-            format!(
-                "----- ERROR\n{}",
-                text.replace(&format!("{dir}/"), "").replace(&dir, ".")
-            )
+            let dir = path.parent().expect("case in a directory").display().to_string();
+            format!("----- ERROR\n{}", text.replace(&format!("{dir}/"), "").replace(&dir, "."))
         }
     }
 }
 
 fn parse_queries(text: &str) -> Option<Vec<(String, f64)>> {
-    let body = ["----- QUERIES\n", "----- DECISIONS\n", "----- PARAMETERS\n"]
-        .iter()
-        .find_map(|h| text.strip_prefix(h))?;
+    let body = ["----- QUERIES\n", "----- DECISIONS\n", "----- PARAMETERS\n"].iter().find_map(|h| text.strip_prefix(h))?;
     body.lines()
         .map(|l| {
             let (name, value) = l.rsplit_once(": ")?;
@@ -150,10 +120,7 @@ fn matches(expected: &str, actual: &str) -> bool {
     }
     match (parse_queries(expected), parse_queries(actual)) {
         (Some(e), Some(a)) => {
-            e.len() == a.len()
-                && e.iter()
-                    .zip(&a)
-                    .all(|((n1, p1), (n2, p2))| n1 == n2 && (p1 - p2).abs() <= TOLERANCE)
+            e.len() == a.len() && e.iter().zip(&a).all(|((n1, p1), (n2, p2))| n1 == n2 && (p1 - p2).abs() <= TOLERANCE)
         }
         _ => expected == actual,
     }
@@ -167,11 +134,7 @@ fn main() {
     let update = std::env::var_os("UPDATE_GOLDEN").is_some();
     let (mut passed, mut failed) = (0, 0);
     for path in all {
-        let name = path
-            .strip_prefix(&root)
-            .expect("under root")
-            .display()
-            .to_string();
+        let name = path.strip_prefix(&root).expect("under root").display().to_string();
         if filter.as_ref().is_some_and(|f| !name.contains(f.as_str())) {
             continue;
         }

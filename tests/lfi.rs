@@ -47,11 +47,7 @@ fn sample(n: usize, seed: u64) -> String {
         };
         let a = rng.next() < pa;
         let c = rng.next() < if a { TRUE[6] } else { TRUE[7] };
-        let mut lines = vec![
-            format!("evidence(burglary, {b})."),
-            format!("evidence(earthquake, {e})."),
-            format!("evidence(calls, {c})."),
-        ];
+        let mut lines = vec![format!("evidence(burglary, {b})."), format!("evidence(earthquake, {e})."), format!("evidence(calls, {c}).")];
         if rng.next() < 0.5 {
             lines.push(format!("evidence(alarm, {a})."));
         }
@@ -62,16 +58,9 @@ fn sample(n: usize, seed: u64) -> String {
 
 fn learn(n: usize) -> Vec<f64> {
     let mut session = Session::new();
-    session
-        .load_source("alarm.pl", MODEL, Path::new("."))
-        .expect("model loads");
-    let data = examples::parse_ev("data.ev", &sample(n, 42), &mut session.sources)
-        .expect("examples parse");
-    let options = LfiOptions {
-        max_iter: 500,
-        seed: 7,
-        ..Default::default()
-    };
+    session.load_source("alarm.pl", MODEL, Path::new(".")).expect("model loads");
+    let data = examples::parse_ev("data.ev", &sample(n, 42), &mut session.sources).expect("examples parse");
+    let options = LfiOptions { max_iter: 500, seed: 7, ..Default::default() };
     let learned = lfi::learn(&session, tablog::source::FileId(0), &data, &options).expect("learns");
     learned.named().into_iter().map(|(_, v)| v).collect()
 }
@@ -79,18 +68,7 @@ fn learn(n: usize) -> Vec<f64> {
 /// Largest absolute error over the parameters whose bodies are frequent enough to estimate.
 fn error(learned: &[f64]) -> f64 {
     // The alarm rules with a burglary are rare (2 % and 8 % of the data): weight them less.
-    learned
-        .iter()
-        .zip(TRUE)
-        .enumerate()
-        .map(|(i, (l, t))| {
-            if i == 2 {
-                (l - t).abs() / 4.0
-            } else {
-                (l - t).abs()
-            }
-        })
-        .fold(0.0, f64::max)
+    learned.iter().zip(TRUE).enumerate().map(|(i, (l, t))| if i == 2 { (l - t).abs() / 4.0 } else { (l - t).abs() }).fold(0.0, f64::max)
 }
 
 #[test]
@@ -98,12 +76,6 @@ fn learned_parameters_approach_the_true_ones() {
     let small = error(&learn(200));
     let large = learn(6000);
     let big = error(&large);
-    assert!(
-        big < small,
-        "more data must help: error {small} with 200 examples, {big} with 6000"
-    );
-    assert!(
-        big < 0.05,
-        "with 6000 examples every parameter is within 0.05: {large:?}"
-    );
+    assert!(big < small, "more data must help: error {small} with 200 examples, {big} with 6000");
+    assert!(big < 0.05, "with 6000 examples every parameter is within 0.05: {large:?}");
 }

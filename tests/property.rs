@@ -32,20 +32,12 @@ fn literal(head: usize, nfacts: usize) -> impl Strategy<Value = Literal> {
     let positive_atoms: Vec<usize> = (0..6).filter(|&a| stratum(a) <= s).collect();
     let negative_atoms: Vec<usize> = (0..6).filter(|&a| stratum(a) < s).collect();
     let mut options: Vec<BoxedStrategy<Literal>> = vec![
-        (0..nfacts, any::<bool>())
-            .prop_map(|(f, pos)| Literal::Fact(f, pos))
-            .boxed(),
+        (0..nfacts, any::<bool>()).prop_map(|(f, pos)| Literal::Fact(f, pos)).boxed(),
         (0..2usize).prop_map(Literal::Ad).boxed(),
-        proptest::sample::select(positive_atoms)
-            .prop_map(|a| Literal::Atom(a, true))
-            .boxed(),
+        proptest::sample::select(positive_atoms).prop_map(|a| Literal::Atom(a, true)).boxed(),
     ];
     if !negative_atoms.is_empty() {
-        options.push(
-            proptest::sample::select(negative_atoms)
-                .prop_map(|a| Literal::Atom(a, false))
-                .boxed(),
-        );
+        options.push(proptest::sample::select(negative_atoms).prop_map(|a| Literal::Atom(a, false)).boxed());
     }
     proptest::strategy::Union::new(options)
 }
@@ -55,21 +47,11 @@ fn program() -> impl Strategy<Value = Program> {
         let facts = proptest::collection::vec(1u32..=9, nfacts);
         let ad = (1u32..=5, 1u32..=4);
         let rules = proptest::collection::vec(
-            (0usize..6).prop_flat_map(move |h| {
-                (
-                    Just(h),
-                    proptest::collection::vec(literal(h, nfacts), 1..=3),
-                )
-            }),
+            (0usize..6).prop_flat_map(move |h| (Just(h), proptest::collection::vec(literal(h, nfacts), 1..=3))),
             1..=9,
         );
         let evidence = proptest::option::of((0usize..6, any::<bool>()));
-        (facts, ad, rules, evidence).prop_map(|(facts, ad, rules, evidence)| Program {
-            facts,
-            ad,
-            rules,
-            evidence,
-        })
+        (facts, ad, rules, evidence).prop_map(|(facts, ad, rules, evidence)| Program { facts, ad, rules, evidence })
     })
 }
 

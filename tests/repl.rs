@@ -19,20 +19,9 @@ fn run_case(input: &Path) -> String {
         .spawn()
         .expect("start tablog repl");
     let text = std::fs::read(input).expect("read .in");
-    child
-        .stdin
-        .take()
-        .expect("piped stdin")
-        .write_all(&text)
-        .expect("write stdin");
+    child.stdin.take().expect("piped stdin").write_all(&text).expect("write stdin");
     let out = child.wait_with_output().expect("tablog repl finishes");
-    assert!(
-        out.status.success(),
-        "{}: exit {:?}\n{}",
-        input.display(),
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}: exit {:?}\n{}", input.display(), out.status, String::from_utf8_lossy(&out.stderr));
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
@@ -50,12 +39,8 @@ fn same(expected: &str, got: &str) -> bool {
 #[test]
 fn transcripts() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/repl");
-    let mut cases: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .expect("tests/repl")
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|e| e == "in"))
-        .collect();
+    let mut cases: Vec<PathBuf> =
+        std::fs::read_dir(&dir).expect("tests/repl").flatten().map(|e| e.path()).filter(|p| p.extension().is_some_and(|e| e == "in")).collect();
     cases.sort();
     assert!(!cases.is_empty());
     let bless = std::env::var_os("UPDATE_REPL").is_some();
@@ -65,21 +50,13 @@ fn transcripts() {
         let expected_path = case.with_extension("out");
         match std::fs::read_to_string(&expected_path) {
             Ok(expected) if same(&expected, &got) => {}
-            Ok(_) | Err(_) if bless || !expected_path.exists() => {
-                std::fs::write(&expected_path, &got).expect("write .out")
-            }
+            Ok(_) | Err(_) if bless || !expected_path.exists() => std::fs::write(&expected_path, &got).expect("write .out"),
             Ok(expected) => {
-                eprintln!(
-                    "--- {} expected\n{expected}--- got\n{got}",
-                    expected_path.display()
-                );
+                eprintln!("--- {} expected\n{expected}--- got\n{got}", expected_path.display());
                 failed.push(case.display().to_string());
             }
             Err(_) => unreachable!("handled above"),
         }
     }
-    assert!(
-        failed.is_empty(),
-        "transcripts differ (bless with UPDATE_REPL=1): {failed:?}"
-    );
+    assert!(failed.is_empty(), "transcripts differ (bless with UPDATE_REPL=1): {failed:?}");
 }

@@ -25,16 +25,10 @@ fn programs() -> Vec<(PathBuf, String)> {
 
 /// Deterministic variants: prefixes, single-character deletions and substitutions.
 fn variants(text: &str) -> Vec<String> {
-    let bounds: Vec<usize> = text
-        .char_indices()
-        .map(|(i, _)| i)
-        .chain([text.len()])
-        .collect();
+    let bounds: Vec<usize> = text.char_indices().map(|(i, _)| i).chain([text.len()]).collect();
     let mut out = Vec::new();
     let step = (bounds.len() / 24).max(1);
-    let junk = [
-        '(', ')', '.', ',', ':', '-', '\'', '"', '[', '|', '\\', '%', '?', '0', 'X', ';', '/', '*',
-    ];
+    let junk = ['(', ')', '.', ',', ':', '-', '\'', '"', '[', '|', '\\', '%', '?', '0', 'X', ';', '/', '*'];
     for (k, &b) in bounds.iter().enumerate().step_by(step) {
         out.push(text[..b].to_string());
         if k + 1 < bounds.len() {
@@ -65,9 +59,7 @@ fn garbled_programs_never_panic() {
                         let mut options = RunOptions::default();
                         options.ground.budget.max_seconds = 5.0;
                         options.compile.max_nodes = 1_000_000;
-                        let _ = session
-                            .load_source("garbled.pl", v, &dir)
-                            .and_then(|()| session.probabilities(&options, None).map(|_| ()));
+                        let _ = session.load_source("garbled.pl", v, &dir).and_then(|()| session.probabilities(&options, None).map(|_| ()));
                     });
                     assert!(result.is_ok(), "panic on a variant of {name}:\n{v}");
                 }

@@ -36,12 +36,7 @@ struct CacheEntry {
     result: BddRef,
 }
 
-const EMPTY_ENTRY: CacheEntry = CacheEntry {
-    a: u32::MAX,
-    b: u32::MAX,
-    op: u32::MAX,
-    result: 0,
-};
+const EMPTY_ENTRY: CacheEntry = CacheEntry { a: u32::MAX, b: u32::MAX, op: u32::MAX, result: 0 };
 
 pub struct Bdd<'c> {
     pub nodes: Vec<BddNode>,
@@ -55,16 +50,8 @@ pub struct Bdd<'c> {
 
 impl<'c> Bdd<'c> {
     pub fn new(max_nodes: usize) -> Bdd<'c> {
-        let t = BddNode {
-            level: TERMINAL,
-            lo: 0,
-            hi: 0,
-        };
-        let u = BddNode {
-            level: TERMINAL,
-            lo: 1,
-            hi: 1,
-        };
+        let t = BddNode { level: TERMINAL, lo: 0, hi: 0 };
+        let u = BddNode { level: TERMINAL, lo: 1, hi: 1 };
         Bdd {
             nodes: vec![t, u],
             unique: FxHashMap::default(),
@@ -76,9 +63,7 @@ impl<'c> Bdd<'c> {
     }
 
     fn slot(&self, op: u32, a: BddRef, b: BddRef) -> usize {
-        let h = (a as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-            ^ (b as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
-            ^ op as u64;
+        let h = (a as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (b as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F) ^ op as u64;
         ((h >> 20) as usize) & self.cache_mask
     }
 
@@ -120,10 +105,7 @@ impl<'c> Bdd<'c> {
         self.nodes.push(node);
         self.unique.insert(node, r);
         if self.nodes.len() & 0xFFF == 0 {
-            if self
-                .cancel
-                .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
-            {
+            if self.cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed)) {
                 return Err(OutOfNodes);
             }
             self.grow_cache();
@@ -133,14 +115,7 @@ impl<'c> Bdd<'c> {
 
     /// The same manager without a cancellation flag.
     pub fn detach(self) -> Bdd<'static> {
-        Bdd {
-            nodes: self.nodes,
-            unique: self.unique,
-            cache: self.cache,
-            cache_mask: self.cache_mask,
-            max_nodes: self.max_nodes,
-            cancel: None,
-        }
+        Bdd { nodes: self.nodes, unique: self.unique, cache: self.cache, cache_mask: self.cache_mask, max_nodes: self.max_nodes, cancel: None }
     }
 
     /// The function "variable at `level` is true".
@@ -167,11 +142,7 @@ impl<'c> Bdd<'c> {
 
     /// Shannon-expansion apply of a commutative operator (`OP_AND` or `OP_OR`).
     fn apply(&mut self, op: u32, a: BddRef, b: BddRef) -> Result<BddRef, OutOfNodes> {
-        let (absorbing, identity) = if op == OP_AND {
-            (FALSE, TRUE)
-        } else {
-            (TRUE, FALSE)
-        };
+        let (absorbing, identity) = if op == OP_AND { (FALSE, TRUE) } else { (TRUE, FALSE) };
         if a == absorbing || b == absorbing {
             return Ok(absorbing);
         }

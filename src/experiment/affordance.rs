@@ -258,3 +258,50 @@ pub fn accuracy(model: &Model, test: &[Trial]) -> Result<Accuracy, ExperimentErr
     }
     Ok(acc)
 }
+
+/// The affordance model's view of bystanders for the planner: P(a secondary object moves | A,
+/// relDist, relOri) for every combination (from the learned program), and the mean
+/// displacement of secondary objects that moved under each action (from the training trials).
+pub fn interactions(
+    model: &Model,
+    train: &[Trial],
+) -> Result<super::concept_model::Interactions, ExperimentError> {
+    let mut p_move = Vec::new();
+    for a in ACTIONS {
+        for d in 1..=4u8 {
+            for r in 1..=8u8 {
+                let text = format!(
+                    "evidence(handMotion(main,sec,{a}), true). evidence(initRelDist(main,sec,{d}), true). evidence(initRelOri(main,sec,{r}), true).\nquery(dispMag(sec,1)).\n"
+                );
+                let mut session = model
+                    .session
+                    .with_facts("interaction", &text)
+                    .map_err(|e| {
+                        ExperimentError::inference("interactions", &model.session.sources, &e)
+                    })?;
+                let answers = session
+                    .probabilities(&RunOptions::default(), None)
+                    .map_err(|e| {
+                        ExperimentError::inference("interactions", &session.sources, &e)
+                    })?;
+                let still = answers.results.first().map_or(1.0, |(_, p)| *p);
+                p_move.push((a, d, r, ((1.0 - still) * 1e9).round() / 1e9));
+            }
+        }
+    }
+    let mut push_shift = Vec::new();
+    for a in ACTIONS {
+        let moved: Vec<nalgebra::Vector2<f64>> = train
+            .iter()
+            .filter(|t| t.action.verb() == a && t.effects.disp[1].mag > 1)
+            .map(|t| t.effects.disp[1].delta)
+            .collect();
+        let n = moved.len().max(1) as f64;
+        let mean = moved
+            .iter()
+            .fold(nalgebra::Vector2::zeros(), |acc, v| acc + v)
+            / n;
+        push_shift.push((a, [mean.x, mean.y]));
+    }
+    Ok(super::concept_model::Interactions { p_move, push_shift })
+}

@@ -16,7 +16,7 @@
 //!   and −100 when a concept is executed where its preconditions fail (an undefined state).
 //! - **Score**: an object is placed when it ends within 5 cm of its position in the goal.
 
-use super::concept_model::{ConceptModel, GEOMETRY};
+use super::concept_model::{self, ConceptModel, Interactions};
 use super::concepts::{execute_concept, relation, Concept};
 use super::{ExperimentError, Options};
 use crate::session::{DtSearch, RunOptions, Session};
@@ -184,7 +184,7 @@ fn execute_step(
     let script = if demonstrator {
         step.concept.script().to_vec()
     } else {
-        model_of(models, step.concept).script.clone()
+        model_of(models, step.concept).actions()
     };
     execute_concept(
         step.concept,
@@ -304,25 +304,25 @@ fn later_candidates(state: &State) -> Vec<Step> {
 /// ends (after the last step, or after the concept that brings in the last object).
 pub fn planning_program(
     models: &[ConceptModel],
+    interactions: &Interactions,
     state: &State,
     goal: &State,
     shapes: &[Shape; 4],
     horizon: usize,
 ) -> String {
-    let mut p = String::from(GEOMETRY);
+    let mut p = concept_model::program(models, interactions);
     for c in 1..=horizon {
         let _ = writeln!(p, "step({c}).");
     }
-    for m in models {
-        p.push('\n');
-        p.push_str(&m.rules());
-    }
     p.push_str("\n% The perceived state (step 0) and the objects still to bring in.\n");
     for o in &state.objects {
+        let c = cm(o);
         let _ = writeln!(
             p,
-            "object({}, 0). shape({}, {}).",
+            "pos({}, {:.2}, {:.2}, 0). shape({}, {}).",
             o.name,
+            c.x + 0.0,
+            c.y + 0.0,
             o.name,
             o.shape.name()
         );
@@ -339,14 +339,6 @@ pub fn planning_program(
         NEW.len(),
         NEW.iter().filter(|n| state.index_of(n).is_some()).count()
     );
-    for a in &state.objects {
-        let (d, r) = relation(spot(), cm(a));
-        let _ = writeln!(p, "rel(spot, {}, {d}, {r}, 0).", a.name);
-        for b in state.objects.iter().filter(|b| b.name != a.name) {
-            let (d, r) = relation(cm(a), cm(b));
-            let _ = writeln!(p, "rel({}, {}, {d}, {r}, 0).", a.name, b.name);
-        }
-    }
     p.push_str("\n% One concept per step.\n");
     for c in 1..=horizon {
         let steps = if c == 1 {
@@ -372,7 +364,7 @@ pub fn planning_program(
         p,
         "endstep(C) :- step(C), live(C), ended(C).\nendstep({horizon}) :- \\+ ended({horizon})."
     );
-    p.push_str("final(A, B, D, R) :- endstep(C), sees(A, B, D, R, C).\nundefined_live(C) :- undefined(C), live(C).\n");
+    p.push_str("final(A, B, D, R) :- endstep(C), rel(A, B, D, R, C).\nundefined_live(C) :- undefined(C), live(C).\n");
     for c in 1..=horizon {
         let _ = writeln!(p, "utility(undefined_live({c}), {UNDEFINED}).");
     }
@@ -430,11 +422,19 @@ fn parse_decision(name: &str) -> Option<(usize, Step)> {
 /// The first concept of the best plan for the current state, by `tablog dt`'s exact solver.
 pub fn plan_step(
     models: &[ConceptModel],
+    interactions: &Interactions,
     state: &State,
     goal: &Goal,
     horizon: usize,
 ) -> Result<Option<Step>, ExperimentError> {
-    let text = planning_program(models, state, &goal.state, &goal.shapes, horizon);
+    let text = planning_program(
+        models,
+        interactions,
+        state,
+        &goal.state,
+        &goal.shapes,
+        horizon,
+    );
     let mut session = Session::new();
     session
         .load_source("planning.pl", &text, Path::new("."))
@@ -455,6 +455,7 @@ pub fn plan_step(
 
 fn run_goal(
     models: &[ConceptModel],
+    interactions: &Interactions,
     goal: &Goal,
     index: usize,
     horizon: usize,
@@ -465,7 +466,7 @@ fn run_goal(
     let (mut plan, mut step_times, mut outcomes) = (Vec::new(), Vec::new(), Vec::new());
     while plan.len() < options.max_plan {
         let started = Instant::now();
-        let Some(step) = plan_step(models, &state, goal, horizon)? else {
+        let Some(step) = plan_step(models, interactions, &state, goal, horizon)? else {
             break;
         };
         step_times.push(started.elapsed());
@@ -505,6 +506,7 @@ fn run_goal(
 /// Valid sequences, goals and one planned run per goal.
 pub fn evaluate(
     models: &[ConceptModel],
+    interactions: &Interactions,
     options: &Options,
     horizons: &[usize],
 ) -> Result<Evaluation, ExperimentError> {
@@ -542,7 +544,7 @@ pub fn evaluate(
     let mut runs = Vec::new();
     for &horizon in horizons {
         for (i, g) in goals.iter().enumerate() {
-            let run = run_goal(models, g, i, horizon, options)?;
+            let run = run_goal(models, interactions, g, i, horizon, options)?;
             if let Some(dir) = &options.render {
                 let frames = render::frames(&g.initial, &run.outcomes);
                 let path = dir.join(format!("run_{:02}_h{horizon}.svg", i + 1));

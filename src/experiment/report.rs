@@ -2,7 +2,7 @@
 //! affordance model, the concept models, one planning program).
 
 use super::affordance::ACTIONS;
-use super::concept_model::GEOMETRY;
+use super::concept_model;
 use super::planner::{self, PLACED_CM};
 use super::Results;
 use crate::sim::perception::SECTOR_NAMES;
@@ -17,16 +17,12 @@ fn pct(n: usize, of: usize) -> String {
     }
 }
 
-/// The concept models as one program (shared geometry first).
+/// The concept models as one program (shared rules first).
 pub fn concept_program(r: &Results) -> String {
     let mut p = String::from(
         "% Concept models learned from the demonstrations (tablog experiment placement).\n",
     );
-    p.push_str(GEOMETRY);
-    for m in &r.concept_models {
-        p.push('\n');
-        p.push_str(&m.rules());
-    }
+    p.push_str(&concept_model::program(&r.concept_models, &r.interactions));
     p
 }
 
@@ -57,7 +53,7 @@ pub fn markdown(r: &Results) -> String {
     }
 
     let _ = writeln!(out, "\n## 2. Concepts and their models\n");
-    let _ = writeln!(out, "Each concept was demonstrated {} times (shapes varied, positions jittered by up to 1 cm, action noise on). Preconditions are the properties equal in all demonstrations; postconditions the distribution of the final relation of O2 seen from O1 (distance cluster, orientation sector). The rules are in `concepts.pl`.\n", r.concept_models.first().map_or(0, |m| m.demos));
+    let _ = writeln!(out, "Each concept was demonstrated {} times (shapes varied, positions jittered by up to 1 cm, action noise on). Preconditions are the properties equal in all demonstrations; postconditions the demonstrated effects (the table shows the distribution of the final relation of O2 seen from O1: distance cluster, orientation sector). The rules are in `concepts.pl`.\n", r.concept_models.first().map_or(0, |m| m.demos));
     let _ = writeln!(
         out,
         "| concept | what it does | preconditions | postconditions |\n|---|---|---|---|"
@@ -204,7 +200,14 @@ pub fn write(r: &Results, dir: &Path) -> std::io::Result<()> {
     if let Some(g) = r.evaluation.goals.first() {
         std::fs::write(
             dir.join("planning_example.pl"),
-            planner::planning_program(&r.concept_models, &g.initial, &g.state, &g.shapes, 2),
+            planner::planning_program(
+                &r.concept_models,
+                &r.interactions,
+                &g.initial,
+                &g.state,
+                &g.shapes,
+                2,
+            ),
         )?;
     }
     Ok(())

@@ -154,10 +154,7 @@ impl GroundProgram {
     /// Nodes reachable from the requested targets, in ascending id order.
     pub fn relevant_nodes(&self) -> Vec<NodeId> {
         let mut seen = vec![false; self.nodes.len()];
-        let mut stack: Vec<NodeId> = self
-            .targets()
-            .filter_map(|t| t.lit.map(Lit::node))
-            .collect();
+        let mut stack: Vec<NodeId> = self.targets().filter_map(|t| t.lit.map(Lit::node)).collect();
         while let Some(n) = stack.pop() {
             if std::mem::replace(&mut seen[n.0 as usize], true) {
                 continue;
@@ -168,10 +165,7 @@ impl GroundProgram {
                 }
             }
         }
-        (0..self.nodes.len() as u32)
-            .filter(|&i| seen[i as usize])
-            .map(NodeId)
-            .collect()
+        (0..self.nodes.len() as u32).filter(|&i| seen[i as usize]).map(NodeId).collect()
     }
 
     /// A readable listing (the `--dump ground` printer).
@@ -196,13 +190,7 @@ impl GroundProgram {
                         if lits.is_empty() {
                             let _ = writeln!(out, "{}: {}.", n.0, self.node_name(n));
                         } else {
-                            let _ = writeln!(
-                                out,
-                                "{}: {} :- {}.",
-                                n.0,
-                                self.node_name(n),
-                                lits.join(", ")
-                            );
+                            let _ = writeln!(out, "{}: {} :- {}.", n.0, self.node_name(n), lits.join(", "));
                         }
                     }
                 }
@@ -219,12 +207,7 @@ impl GroundProgram {
             let _ = writeln!(out, "utility({sign}{}, {}).", u.target.name, u.reward);
         }
         for (c, v) in &self.constraints {
-            let _ = writeln!(
-                out,
-                "{}({}).",
-                if *v { "ensure_true" } else { "ensure_false" },
-                c.name
-            );
+            let _ = writeln!(out, "{}({}).", if *v { "ensure_true" } else { "ensure_false" }, c.name);
         }
         out
     }

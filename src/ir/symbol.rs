@@ -66,10 +66,7 @@ impl Default for Interner {
 
 impl Interner {
     pub fn new() -> Interner {
-        let mut interner = Interner {
-            map: FxHashMap::default(),
-            names: Vec::new(),
-        };
+        let mut interner = Interner { map: FxHashMap::default(), names: Vec::new() };
         for text in sym::TEXTS {
             interner.intern(text);
         }

@@ -15,78 +15,25 @@ use std::sync::atomic::Ordering;
 /// Every command with its argument synopsis and a one-line description (for `:help` and
 /// completion).
 pub const COMMANDS: &[(&str, &str, &str)] = &[
-    (
-        ":load",
-        "FILE",
-        "load a program file (its clauses are added)",
-    ),
-    (
-        ":reload",
-        "",
-        "start again from the loaded files and the clauses typed at the prompt",
-    ),
-    (
-        ":clear",
-        "",
-        "forget every program, clause, evidence and scene",
-    ),
-    (
-        ":listing",
-        "[NAME | NAME/ARITY]",
-        "print the clauses of the program",
-    ),
-    (
-        ":evidence",
-        "ATOM [true|false]",
-        "add evidence for the following queries",
-    ),
+    (":load", "FILE", "load a program file (its clauses are added)"),
+    (":reload", "", "start again from the loaded files and the clauses typed at the prompt"),
+    (":clear", "", "forget every program, clause, evidence and scene"),
+    (":listing", "[NAME | NAME/ARITY]", "print the clauses of the program"),
+    (":evidence", "ATOM [true|false]", "add evidence for the following queries"),
     (":unevidence", "", "drop the evidence added with :evidence"),
-    (
-        ":dt",
-        "",
-        "DTProbLog: the strategy of maximum expected utility",
-    ),
-    (
-        ":map",
-        "",
-        "MAP: the most probable assignment of the program's queries",
-    ),
-    (
-        ":dump",
-        "ground|circuit GOAL",
-        "print the ground program or the circuit of a goal",
-    ),
-    (
-        ":time",
-        "on|off",
-        "print the time of each stage after each run",
-    ),
-    (
-        ":scene",
-        "FILE",
-        "load a tabletop scene (and library(tabletop))",
-    ),
-    (
-        ":do",
-        "ACTION",
-        "execute a tabletop action; later queries see its effects",
-    ),
-    (
-        ":render",
-        "FILE.svg",
-        "draw the scene and the actions done so far",
-    ),
+    (":dt", "", "DTProbLog: the strategy of maximum expected utility"),
+    (":map", "", "MAP: the most probable assignment of the program's queries"),
+    (":dump", "ground|circuit GOAL", "print the ground program or the circuit of a goal"),
+    (":time", "on|off", "print the time of each stage after each run"),
+    (":scene", "FILE", "load a tabletop scene (and library(tabletop))"),
+    (":do", "ACTION", "execute a tabletop action; later queries see its effects"),
+    (":render", "FILE.svg", "draw the scene and the actions done so far"),
     (":help", "", "this text"),
     (":quit", "", "leave the REPL (also Ctrl-D)"),
 ];
 
 /// Commands the lead is adding elsewhere; listed by `:help` only.
-const COMING: &[&str] = &[
-    ":mpe",
-    ":explain GOAL",
-    ":sample GOAL N",
-    ":set OPTION VALUE",
-];
+const COMING: &[&str] = &[":mpe", ":explain GOAL", ":sample GOAL N", ":set OPTION VALUE"];
 
 /// Runs one `:command` line.
 pub fn run(repl: &mut Repl, line: &str) -> String {
@@ -94,21 +41,12 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
         Some(i) => (&line[..i], line[i..].trim()),
         None => (line, ""),
     };
-    let arg = arg
-        .strip_suffix('.')
-        .filter(|_| cmd != ":render" && cmd != ":load" && cmd != ":scene")
-        .unwrap_or(arg)
-        .trim();
+    let arg = arg.strip_suffix('.').filter(|_| cmd != ":render" && cmd != ":load" && cmd != ":scene").unwrap_or(arg).trim();
     match cmd {
         ":load" | ":l" | ":consult" => load(repl, arg),
         ":reload" | ":r" => reload(repl),
         ":clear" => {
-            *repl = Repl {
-                colour: repl.colour,
-                interrupt: repl.interrupt,
-                options: repl.options.clone(),
-                ..Repl::new()
-            };
+            *repl = Repl { colour: repl.colour, interrupt: repl.interrupt, options: repl.options.clone(), ..Repl::new() };
             "cleared\n".into()
         }
         ":listing" => listing(repl, arg),
@@ -116,10 +54,7 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
         ":unevidence" => {
             let n = repl.evidence.len();
             repl.evidence.clear();
-            format!(
-                "dropped {n} evidence atom{}\n",
-                if n == 1 { "" } else { "s" }
-            )
+            format!("dropped {n} evidence atom{}\n", if n == 1 { "" } else { "s" })
         }
         ":dt" => strategy(repl, true),
         ":map" => strategy(repl, false),
@@ -196,11 +131,7 @@ fn reload(repl: &mut Repl) -> String {
         return repl.render(&fresh, &errors);
     }
     repl.session = fresh;
-    format!(
-        "reloaded {} file{}\n",
-        repl.files.len(),
-        if repl.files.len() == 1 { "" } else { "s" }
-    )
+    format!("reloaded {} file{}\n", repl.files.len(), if repl.files.len() == 1 { "" } else { "s" })
 }
 
 /// `:listing [Name | Name/Arity]`: the clauses in predicate order.
@@ -216,17 +147,11 @@ fn listing(repl: &Repl, arg: &str) -> String {
         .copied()
         .filter(|k| {
             let n = prog.interner.name(k.name);
-            !n.starts_with('$')
-                && (name.is_empty() || n == name)
-                && arity.map_or(true, |a| a == k.arity)
+            !n.starts_with('$') && (name.is_empty() || n == name) && arity.map_or(true, |a| a == k.arity)
         })
         .collect();
     if keys.is_empty() {
-        return if arg.is_empty() {
-            "% no clauses\n".into()
-        } else {
-            format!("% no clauses for {arg}\n")
-        };
+        return if arg.is_empty() { "% no clauses\n".into() } else { format!("% no clauses for {arg}\n") };
     }
     crate::ir::pretty::listing(prog, keys)
 }
@@ -247,11 +172,7 @@ fn evidence(repl: &mut Repl, arg: &str) -> String {
         Ok(t) if t.callable().is_some() => {
             repl.evidence.retain(|(a, _)| a != atom);
             repl.evidence.push((atom.to_string(), value));
-            format!(
-                "evidence {atom} = {value} ({} atom{})\n",
-                repl.evidence.len(),
-                if repl.evidence.len() == 1 { "" } else { "s" }
-            )
+            format!("evidence {atom} = {value} ({} atom{})\n", repl.evidence.len(), if repl.evidence.len() == 1 { "" } else { "s" })
         }
         Ok(_) => format!("evidence must be an atom, not `{atom}`\n"),
         Err(diags) => repl.render(&copy, &diags),
@@ -274,11 +195,7 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
     };
     let mut out = match result {
         Ok((s, text)) => {
-            let warn = if s.choices.is_empty() && dt {
-                "% warning: no decisions found\n"
-            } else {
-                ""
-            };
+            let warn = if s.choices.is_empty() && dt { "% warning: no decisions found\n" } else { "" };
             format!("{text}{warn}{}", output::strategy_text(&s))
         }
         Err(diags) => repl.render(&session, &diags),
@@ -316,26 +233,14 @@ fn dump(repl: &mut Repl, arg: &str) -> String {
 }
 
 /// The scene's facts and `library(tabletop)` into `session`.
-fn load_scene(
-    session: &mut Session,
-    path: &Path,
-) -> Result<(), Vec<crate::diagnostics::Diagnostic>> {
+fn load_scene(session: &mut Session, path: &Path) -> Result<(), Vec<crate::diagnostics::Diagnostic>> {
     session.load_file(path)?;
-    session.load_source(
-        "<repl:tabletop>",
-        ":- use_module(library(tabletop)).\n",
-        Path::new("."),
-    )
+    session.load_source("<repl:tabletop>", ":- use_module(library(tabletop)).\n", Path::new("."))
 }
 
 fn sim_request(repl: &Repl, actions: Vec<String>, render: Option<PathBuf>) -> Option<SimRequest> {
     let scene = repl.scene.clone()?;
-    Some(SimRequest {
-        scene,
-        actions,
-        render,
-        ..SimRequest::default()
-    })
+    Some(SimRequest { scene, actions, render, ..SimRequest::default() })
 }
 
 /// `:scene FILE`: loads the scene into the program and describes it; clears the actions.
@@ -348,10 +253,7 @@ fn scene(repl: &mut Repl, arg: &str) -> String {
     if let Err(diags) = load_scene(&mut copy, &path) {
         return repl.render(&copy, &diags);
     }
-    let req = SimRequest {
-        scene: path.clone(),
-        ..SimRequest::default()
-    };
+    let req = SimRequest { scene: path.clone(), ..SimRequest::default() };
     let mut scratch = Session::new();
     match sim(&mut scratch, &req) {
         Ok(report) => {
@@ -368,8 +270,7 @@ fn scene(repl: &mut Repl, arg: &str) -> String {
 /// step's effects; later queries run after the same actions.
 fn act(repl: &mut Repl, arg: &str) -> String {
     if arg.is_empty() {
-        return "usage: :do ACTION   (tap(O), push(O), grasp(O), insert(O, cube|cylinder))\n"
-            .into();
+        return "usage: :do ACTION   (tap(O), push(O), grasp(O), insert(O, cube|cylinder))\n".into();
     }
     let mut actions = repl.actions.clone();
     actions.push(arg.to_string());
@@ -395,21 +296,12 @@ fn render(repl: &mut Repl, arg: &str) -> String {
     if arg.is_empty() {
         return "usage: :render FILE.svg\n".into();
     }
-    let Some(req) = sim_request(
-        repl,
-        repl.actions.clone(),
-        Some(PathBuf::from(unquote(arg))),
-    ) else {
+    let Some(req) = sim_request(repl, repl.actions.clone(), Some(PathBuf::from(unquote(arg)))) else {
         return "no scene: load one with :scene FILE first\n".into();
     };
     let mut scratch = Session::new();
     match sim(&mut scratch, &req) {
-        Ok(report) => report
-            .text
-            .lines()
-            .filter(|l| l.starts_with("wrote "))
-            .map(|l| format!("{l}\n"))
-            .collect(),
+        Ok(report) => report.text.lines().filter(|l| l.starts_with("wrote ")).map(|l| format!("{l}\n")).collect(),
         Err(diags) => repl.render(&scratch, &diags),
     }
 }

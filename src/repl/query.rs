@@ -76,15 +76,9 @@ pub fn prepare(repl: &mut Repl, input: &str) -> Result<Prepared, String> {
         (true, _) => {
             let span = Span::new(file, 0, input.trim_end().len());
             errors.push(
-                Diagnostic::new(
-                    ErrorClass::ParseError,
-                    "tablog::repl::one_query",
-                    "expected exactly one query `?- Goal.`",
-                )
-                .at(span, "this input")
-                .help(
-                    "type one `?- Goal.` per input; clauses without `?-` are added to the program",
-                ),
+                Diagnostic::new(ErrorClass::ParseError, "tablog::repl::one_query", "expected exactly one query `?- Goal.`")
+                    .at(span, "this input")
+                    .help("type one `?- Goal.` per input; clauses without `?-` are added to the program"),
             );
             return Err(repl.render(&session, &errors));
         }
@@ -98,40 +92,12 @@ pub fn prepare(repl: &mut Repl, input: &str) -> Result<Prepared, String> {
     };
     let span = goal.span;
     let mut args = vec![goal];
-    args.extend(vars.iter().map(|v| ast::Term {
-        span,
-        kind: ast::TermKind::Var(v.clone()),
-    }));
-    let head = ast::Term {
-        span,
-        kind: ast::TermKind::Compound(HELPER.into(), args),
-    };
-    let query = ast::Term {
-        span,
-        kind: ast::TermKind::Compound("query".into(), vec![head.clone()]),
-    };
-    session.program.preds.remove(&PredKey {
-        name: sym::QUERY,
-        arity: 1,
-    });
-    lower::lower_item(
-        &mut session.program,
-        ast::Item::Clause {
-            head: ast::Head::Plain(head),
-            body: Some(body),
-            span,
-        },
-        &mut errors,
-    );
-    lower::lower_item(
-        &mut session.program,
-        ast::Item::Clause {
-            head: ast::Head::Plain(query),
-            body: None,
-            span,
-        },
-        &mut errors,
-    );
+    args.extend(vars.iter().map(|v| ast::Term { span, kind: ast::TermKind::Var(v.clone()) }));
+    let head = ast::Term { span, kind: ast::TermKind::Compound(HELPER.into(), args) };
+    let query = ast::Term { span, kind: ast::TermKind::Compound("query".into(), vec![head.clone()]) };
+    session.program.preds.remove(&PredKey { name: sym::QUERY, arity: 1 });
+    lower::lower_item(&mut session.program, ast::Item::Clause { head: ast::Head::Plain(head), body: Some(body), span }, &mut errors);
+    lower::lower_item(&mut session.program, ast::Item::Clause { head: ast::Head::Plain(query), body: None, span }, &mut errors);
     if !errors.is_empty() {
         return Err(repl.render(&session, &errors));
     }
@@ -139,24 +105,14 @@ pub fn prepare(repl: &mut Repl, input: &str) -> Result<Prepared, String> {
 }
 
 /// `tt_act(A1), ..., tt_act(Ak), Goal` for the actions done so far.
-fn with_actions(
-    session: &mut Session,
-    actions: &[String],
-    goal: ast::Term,
-) -> Result<ast::Term, Vec<Diagnostic>> {
+fn with_actions(session: &mut Session, actions: &[String], goal: ast::Term) -> Result<ast::Term, Vec<Diagnostic>> {
     let mut body = goal;
     for action in actions.iter().rev() {
         let file = session.sources.add("<repl:action>", action.as_str());
         let term = syntax::parse_term(file, action)?;
         let span = body.span;
-        let act = ast::Term {
-            span,
-            kind: ast::TermKind::Compound("tt_act".into(), vec![term]),
-        };
-        body = ast::Term {
-            span,
-            kind: ast::TermKind::Compound(",".into(), vec![act, body]),
-        };
+        let act = ast::Term { span, kind: ast::TermKind::Compound("tt_act".into(), vec![term]) };
+        body = ast::Term { span, kind: ast::TermKind::Compound(",".into(), vec![act, body]) };
     }
     Ok(body)
 }
@@ -175,21 +131,13 @@ fn format_answer(name: &str, p: f64, vars: &[String]) -> String {
     let Ok(term) = syntax::parse_term(FileId(0), name) else {
         return format!("{name}: {}\n", format_g(p, 8));
     };
-    let text = |t: &ast::Term| {
-        name.get(t.span.start as usize..t.span.end as usize)
-            .unwrap_or("?")
-            .to_string()
-    };
+    let text = |t: &ast::Term| name.get(t.span.start as usize..t.span.end as usize).unwrap_or("?").to_string();
     let Some((_, [goal, values @ ..])) = term.callable() else {
         return format!("{name}: {}\n", format_g(p, 8));
     };
     let mut out = format!("{}: {}\n", text(goal), format_g(p, 8));
     if p == 1.0 && !vars.is_empty() {
-        let bindings: Vec<String> = vars
-            .iter()
-            .zip(values)
-            .map(|(v, t)| format!("{v} = {}", text(t)))
-            .collect();
+        let bindings: Vec<String> = vars.iter().zip(values).map(|(v, t)| format!("{v} = {}", text(t))).collect();
         out.push_str(&format!("  {}\n", bindings.join(", ")));
     }
     out

@@ -83,21 +83,12 @@ impl Engine<'_> {
                     return Err(Halt::Error(Box::new(d)));
                 }
                 let g = self.gp.groups.len() as u32;
-                self.gp.groups.push(Group {
-                    kind,
-                    source,
-                    probs,
-                    members: Vec::new(),
-                });
+                self.gp.groups.push(Group { kind, source, probs, members: Vec::new() });
                 self.group_of.insert(gkey, g);
                 g
             }
         };
-        let p = self.gp.groups[group as usize]
-            .probs
-            .get(index as usize)
-            .copied()
-            .unwrap_or(f64::NAN);
+        let p = self.gp.groups[group as usize].probs.get(index as usize).copied().unwrap_or(f64::NAN);
         if kind == GroupKind::Probabilistic {
             if p >= 1.0 {
                 return k(self);
@@ -118,4 +109,5 @@ impl Engine<'_> {
         };
         self.with_lit(Lit::pos(node), k)
     }
+
 }
