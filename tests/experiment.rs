@@ -5,7 +5,7 @@
 use std::process::Command;
 use std::sync::OnceLock;
 use tablog::experiment::affordance::{self, Model};
-use tablog::experiment::concept_model::ConceptModel;
+use tablog::experiment::concept_model::{ConceptModel, Interactions};
 use tablog::experiment::concepts::{self, Concept, Demonstrations, Recognition};
 use tablog::experiment::planner::{self, Goal, Step};
 use tablog::sim::rng::Rng;
@@ -17,6 +17,7 @@ struct Fixture {
     demonstrations: Vec<Demonstrations>,
     recognition: Vec<Recognition>,
     models: Vec<ConceptModel>,
+    interactions: Interactions,
 }
 
 /// Learned once for all tests: 400 training and 100 held-out trials, 5 demonstrations.
@@ -36,12 +37,14 @@ fn fixture() -> &'static Fixture {
             .zip(&recognition)
             .map(|(d, r)| ConceptModel::from_demonstrations(d, r))
             .collect();
+        let interactions = affordance::interactions(&model, &train).expect("interactions");
         Fixture {
             model,
             accuracy,
             demonstrations,
             recognition,
             models,
+            interactions,
         }
     })
 }
@@ -176,7 +179,7 @@ fn planning_moves_the_blocking_object_before_bringing_in_the_last_one() {
         shapes: [Shape::Cube; 4],
         state: goal_state,
     };
-    let step = planner::plan_step(&f.models, &state, &goal, 2)
+    let step = planner::plan_step(&f.models, &f.interactions, &state, &goal, 2)
         .expect("planning runs")
         .expect("a concept is chosen");
     assert_eq!(
@@ -187,7 +190,14 @@ fn planning_moves_the_blocking_object_before_bringing_in_the_last_one() {
         }
     );
     // The program is an ordinary DTProbLog program a user can run with `tablog dt`.
-    let text = planner::planning_program(&f.models, &state, &goal.state, &goal.shapes, 2);
+    let text = planner::planning_program(
+        &f.models,
+        &f.interactions,
+        &state,
+        &goal.state,
+        &goal.shapes,
+        2,
+    );
     assert!(
         text.contains("?::moveAway(o2,o1,1)") && text.contains("utility(undefined_live(1), -100)"),
         "{text}"

@@ -279,12 +279,24 @@ pub fn interactions(
                     .map_err(|e| {
                         ExperimentError::inference("interactions", &model.session.sources, &e)
                     })?;
-                let answers = session
-                    .probabilities(&RunOptions::default(), None)
-                    .map_err(|e| {
-                        ExperimentError::inference("interactions", &session.sources, &e)
-                    })?;
-                let still = answers.results.first().map_or(1.0, |(_, p)| *p);
+                // A situation the exploration never produced (impossible under the model)
+                // gives no reason to expect a bystander to move.
+                let still = match session.probabilities(&RunOptions::default(), None) {
+                    Ok(answers) => answers.results.first().map_or(1.0, |(_, p)| *p),
+                    Err(d)
+                        if d.iter()
+                            .all(|x| x.class == ErrorClass::InconsistentEvidenceError) =>
+                    {
+                        1.0
+                    }
+                    Err(d) => {
+                        return Err(ExperimentError::inference(
+                            "interactions",
+                            &session.sources,
+                            &d,
+                        ))
+                    }
+                };
                 p_move.push((a, d, r, ((1.0 - still) * 1e9).round() / 1e9));
             }
         }

@@ -220,8 +220,7 @@ impl ConceptModel {
 
     /// The concept's rules: preconditions, the demonstrated effects, the penalty for executing
     /// it where its preconditions fail, and its effect on the objects outside it.
-    pub fn rules(&self, interactions: &Interactions) -> String {
-        let _ = interactions;
+    pub fn rules(&self) -> String {
         let c = self.concept.name();
         let mut out = String::new();
         let _ = writeln!(out, "% {c}(O1, O2, C): {}.", self.concept.description());
@@ -348,7 +347,7 @@ pub fn program(models: &[ConceptModel], interactions: &Interactions) -> String {
     p.push_str(&interactions.facts());
     for m in models {
         p.push('\n');
-        p.push_str(&m.rules(interactions));
+        p.push_str(&m.rules());
     }
     p
 }

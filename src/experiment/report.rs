@@ -93,7 +93,7 @@ pub fn markdown(r: &Results) -> String {
             let scores: Vec<String> = s
                 .log_scores
                 .iter()
-                .map(|v| format!("{:.1}", v + 0.0))
+                .map(|v| format!("{v:.1}").replace("-0.0", "0.0"))
                 .collect();
             let _ = writeln!(
                 out,
