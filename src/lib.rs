@@ -2,7 +2,8 @@
 //!
 //! Pipeline (see ARCHITECTURE.md): [`syntax`] (logos + lalrpop) → [`lower`] → [`ir`] →
 //! [`ground`] (tabled resolution) → [`circuit`] (shared BDD) → [`evaluate`] (semirings).
-//! [`dt`] (DTProbLog strategies) and [`map`] (MAP) optimise over the circuit.
+//! [`dt`] (DTProbLog strategies), [`map`] (MAP) and [`mpe`] (the most probable world) optimise
+//! over the circuit.
 //! [`session::Session`] drives it; `src/main.rs` is the CLI. [`sim`] is the simulated robot
 //! tabletop (physics only) and [`tabletop`] binds it to the logic as `library(tabletop)`.
 pub mod builtins;
@@ -12,9 +13,11 @@ pub mod dt;
 pub mod evaluate;
 pub mod ground;
 pub mod ir;
+pub mod label;
 pub mod lfi;
 pub mod lower;
 pub mod map;
+pub mod mpe;
 pub mod output;
 pub mod repl;
 pub mod session;

@@ -28,6 +28,8 @@ enum Command {
     Dt(DtArgs),
     /// MAP: the most probable assignment of the query facts given the evidence.
     Map(MapArgs),
+    /// MPE: the most probable world given the evidence, and its probability.
+    Mpe(MpeArgs),
     /// Learning from interpretations: learn the `t(...)::` parameters from examples.
     Lfi(LfiArgs),
     /// Simulate robot actions on a tabletop scene and draw them.
@@ -78,6 +80,15 @@ struct MapArgs {
     /// score the sum of those probabilities (instead of the joint MAP assignment).
     #[arg(long)]
     marginal: bool,
+}
+
+#[derive(clap::Args)]
+struct MpeArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Also print every probabilistic choice of the world (signed), after the queries.
+    #[arg(long)]
+    full: bool,
 }
 
 #[derive(clap::Args)]
@@ -202,7 +213,7 @@ enum Stage {
     Circuit,
 }
 
-const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "lfi", "sim", "explore", "repl", "help", "-h", "--help", "-V", "--version"];
+const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "mpe", "lfi", "sim", "explore", "repl", "help", "-h", "--help", "-V", "--version"];
 
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
@@ -224,6 +235,7 @@ fn main() -> ExitCode {
             let mode = if a.marginal { MapMode::Marginal } else { MapMode::Joint };
             run_strategy(&a.common, |s, o| s.map(o, mode, None))
         }
+        Command::Mpe(a) => run_mpe(a),
         Command::Lfi(a) => run_lfi(a),
         Command::Sim(a) => run_sim(a),
         Command::Explore(a) => run_explore(a),
@@ -302,6 +314,37 @@ fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Re
         }
         Err(diags) => report(&session, &diags),
     }
+}
+
+/// Loads the files, runs `run` with the common options, prints the stage times with `-v`.
+fn run_common<T>(args: &CommonArgs, run: impl FnOnce(&mut Session, &RunOptions) -> Result<T, Vec<Diagnostic>>) -> Result<T, ExitCode> {
+    let mut session = load(&args.files)?;
+    let mut options = RunOptions::default();
+    options.ground.budget.max_seconds = args.timeout;
+    let result = run(&mut session, &options);
+    if args.verbose {
+        for (stage, t) in &session.timings.stages {
+            eprintln!("% {stage}: {:.6} s", t.as_secs_f64());
+        }
+    }
+    result.map_err(|diags| report(&session, &diags))
+}
+
+fn run_mpe(args: MpeArgs) -> ExitCode {
+    let (mpe, output) = match run_common(&args.common, |s, o| s.mpe(o, None)) {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
+    eprint!("{output}");
+    if args.common.verbose {
+        eprintln!("% circuit: {} nodes", mpe.circuit_nodes);
+    }
+    let text = match args.common.format {
+        StrategyFormat::Text => tablog::output::mpe_text(&mpe, args.full),
+        StrategyFormat::Json => tablog::output::mpe_json(&mpe),
+    };
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    ExitCode::SUCCESS
 }
 
 fn run_lfi(args: LfiArgs) -> ExitCode {

@@ -2,6 +2,7 @@
 
 use crate::dt::Strategy;
 use crate::lfi::Learned;
+use crate::mpe::Mpe;
 use crate::session::Answers;
 
 /// `%.8g`, as ProbLog prints probabilities.
@@ -85,6 +86,32 @@ pub fn learned_json(l: &Learned) -> String {
         "log_likelihood": l.log_likelihood,
         "iterations": l.iterations,
         "parameters": params,
+    }))
+    .expect("JSON of plain values");
+    text.push('\n');
+    text
+}
+
+/// `problog mpe`'s layout: the queries of the most probable world with their sign (every
+/// choice when the program has no queries; `full`: the queries and then every choice), then
+/// `% Probability: p` as `%.10g`.
+pub fn mpe_text(m: &Mpe, full: bool) -> String {
+    let signed = |(name, v): &(String, bool)| if *v { format!("{name}\n") } else { format!("\\+{name}\n") };
+    let mut out: String = m.queries.iter().map(signed).collect();
+    if full || m.queries.is_empty() {
+        out.extend(m.choices.iter().filter(|(n, _)| !m.queries.iter().any(|(q, _)| q == n)).map(signed));
+    }
+    out.push_str(&format!("% Probability: {}\n", crate::ir::pretty::format_g(m.log_probability.exp(), 10)));
+    out
+}
+
+pub fn mpe_json(m: &Mpe) -> String {
+    let atoms = |v: &[(String, bool)]| -> Vec<serde_json::Value> { v.iter().map(|(n, b)| serde_json::json!({ "atom": n, "value": b })).collect() };
+    let mut text = serde_json::to_string_pretty(&serde_json::json!({
+        "queries": atoms(&m.queries),
+        "choices": atoms(&m.choices),
+        "probability": m.log_probability.exp(),
+        "log_probability": m.log_probability,
     }))
     .expect("JSON of plain values");
     text.push('\n');

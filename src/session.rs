@@ -10,7 +10,9 @@ use crate::dt::{self, Strategy};
 use crate::evaluate;
 use crate::ground::ground_program::GroundProgram;
 use crate::ground::{self, GroundOptions, GroundTask};
+use crate::label;
 use crate::map;
+use crate::mpe::{self, Mpe};
 use crate::ir::program::Program;
 use crate::lower;
 use crate::source::{FileId, SourceMap, Span};
@@ -276,6 +278,21 @@ impl Session {
         let mut strategy = result?;
         strategy.circuit_nodes = circuit.bdd.size(&circuit.roots());
         Ok((strategy, output))
+    }
+}
+
+impl Session {
+    /// MPE: the most probable world given the evidence (see [`crate::mpe`]).
+    pub fn mpe(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<(Mpe, String), Vec<Diagnostic>> {
+        let mut options = options.clone();
+        options.ground.task = GroundTask::Marginals;
+        let (gp, output) = self.ground(&options, interrupt)?;
+        let circuit = self.compile(&gp, &options)?;
+        let labels = label::choice_labels(&gp, &self.program, &self.sources);
+        let start = Instant::now();
+        let result = mpe::solve(&gp, &circuit, &labels);
+        self.timings.stages.push(("optimise", start.elapsed()));
+        Ok((result?, output))
     }
 }
 

@@ -4,10 +4,11 @@
 //! The expected file has one section: `----- QUERIES` with `name: probability` lines (sorted,
 //! compared with an absolute tolerance of 1e-9), `----- DECISIONS` with `name: 0|1` lines and
 //! `SCORE: value` (a DTProbLog or MAP strategy; decisions exact, score to 1e-9),
-//! `----- PARAMETERS` with `name: value` lines in order and `ITERATIONS: n` (learning), or
+//! `----- PARAMETERS` with `name: value` lines in order and `ITERATIONS: n` (learning),
+//! `----- MPE` with `atom: 0|1` lines and `PROBABILITY: P(w ∧ e)` (the most probable world), or
 //! `----- ERROR` with the rendered diagnostic (compared exactly). The task is `tablog prob`,
 //! except for a file with a line `% task: dt`, `% task: dt local`, `% task: map`,
-//! `% task: map marginal` or `% task: lfi EXAMPLES [-s SEED] [-n N] [--nonormalize]`. Bless with `UPDATE_GOLDEN=1 cargo test --test golden`; a missing
+//! `% task: map marginal`, `% task: mpe` or `% task: lfi EXAMPLES [-s SEED] [-n N] [--nonormalize]`. Bless with `UPDATE_GOLDEN=1 cargo test --test golden`; a missing
 //! `.expected` is created. Files ending in `.inc.pl` are only loaded by other cases.
 
 use std::path::{Path, PathBuf};
@@ -41,6 +42,16 @@ fn render_strategy(s: &Strategy) -> String {
         out.push_str(&format!("{name}: {}\n", u8::from(*v)));
     }
     out.push_str(&format!("SCORE: {:.15}\n", s.score));
+    out
+}
+
+/// The queries of the most probable world (every choice without queries) and `P(w ∧ e)`.
+fn render_mpe(m: &tablog::mpe::Mpe) -> String {
+    let mut out = String::from("----- MPE\n");
+    for (name, v) in if m.queries.is_empty() { &m.choices } else { &m.queries } {
+        out.push_str(&format!("{name}: {}\n", u8::from(*v)));
+    }
+    out.push_str(&format!("PROBABILITY: {:.15}\n", m.log_probability.exp()));
     out
 }
 
@@ -84,6 +95,7 @@ fn run_case(path: &Path) -> String {
         "dt local" => session.decide(&options, DtSearch::Local, None).map(|(s, _)| render_strategy(&s)),
         "map" => session.map(&options, MapMode::Joint, None).map(|(s, _)| render_strategy(&s)),
         "map marginal" => session.map(&options, MapMode::Marginal, None).map(|(s, _)| render_strategy(&s)),
+        "mpe" => session.mpe(&options, None).map(|(m, _)| render_mpe(&m)),
         t if t.starts_with("lfi ") => run_lfi(&mut session, path, &t[4..]),
         _ => session.probabilities(&options, None).map(|answers| {
             let mut s = String::from("----- QUERIES\n");
@@ -105,7 +117,7 @@ fn run_case(path: &Path) -> String {
 }
 
 fn parse_queries(text: &str) -> Option<Vec<(String, f64)>> {
-    let body = ["----- QUERIES\n", "----- DECISIONS\n", "----- PARAMETERS\n"].iter().find_map(|h| text.strip_prefix(h))?;
+    let body = ["----- QUERIES\n", "----- DECISIONS\n", "----- PARAMETERS\n", "----- MPE\n"].iter().find_map(|h| text.strip_prefix(h))?;
     body.lines()
         .map(|l| {
             let (name, value) = l.rsplit_once(": ")?;
