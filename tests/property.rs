@@ -1,6 +1,7 @@
 //! Property test: on random small programs (≤ 12 probabilistic facts plus an annotated
 //! disjunction, rules with negation and positive cycles, optional evidence), the circuit's
-//! probabilities equal brute-force enumeration of all possible worlds.
+//! probabilities equal brute-force enumeration of all possible worlds, and so does the most
+//! probable world (`tablog mpe`).
 
 use proptest::prelude::*;
 use std::path::Path;
@@ -87,12 +88,12 @@ fn source(p: &Program) -> String {
     s
 }
 
-/// Exact marginals by enumerating every world; `None` if the evidence has probability 0.
-fn brute_force(p: &Program) -> Option<Vec<f64>> {
+/// Every possible world: its probability, the facts (bit i = f_i), the AD outcome (0 = x0,
+/// 1 = x1, 2 = none) and the derived atoms.
+fn worlds(p: &Program) -> Vec<(f64, u32, usize, [bool; 6])> {
     let n = p.facts.len();
     let (pa, pb) = (p.ad.0 as f64 / 10.0, p.ad.1 as f64 / 10.0);
-    let mut totals = [0.0; 6];
-    let mut z = 0.0;
+    let mut out = Vec::new();
     for mask in 0u32..(1 << n) {
         for ad in 0..3 {
             let mut w: f64 = (0..n)
@@ -129,16 +130,28 @@ fn brute_force(p: &Program) -> Option<Vec<f64>> {
                     }
                 }
             }
-            if let Some((a, v)) = p.evidence {
-                if truth[a] != v {
-                    continue;
-                }
-            }
-            z += w;
-            for a in 0..6 {
-                if truth[a] {
-                    totals[a] += w;
-                }
+            out.push((w, mask, ad, truth));
+        }
+    }
+    out
+}
+
+fn satisfies_evidence(p: &Program, truth: &[bool; 6]) -> bool {
+    p.evidence.is_none_or(|(a, v)| truth[a] == v)
+}
+
+/// Exact marginals by enumerating every world; `None` if the evidence has probability 0.
+fn brute_force(p: &Program) -> Option<Vec<f64>> {
+    let mut totals = [0.0; 6];
+    let mut z = 0.0;
+    for (w, _, _, truth) in worlds(p) {
+        if !satisfies_evidence(p, &truth) {
+            continue;
+        }
+        z += w;
+        for a in 0..6 {
+            if truth[a] {
+                totals[a] += w;
             }
         }
     }
@@ -168,6 +181,49 @@ proptest! {
                     prop_assert_eq!(name, &format!("a{i}"));
                     prop_assert!((value - expected[i]).abs() < 1e-9, "a{}: {} vs {}\n{}", i, value, expected[i], text);
                 }
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    /// MPE (with every fact and AD head queried, so that all of them are relevant): the score
+    /// is the largest `P(w ∧ e)` over the worlds, and the printed world has that probability,
+    /// satisfies the evidence and gives every derived query its value.
+    #[test]
+    fn mpe_equals_enumeration(p in program()) {
+        let mut text = source(&p);
+        for i in 0..p.facts.len() {
+            text.push_str(&format!("query(f{i}).\n"));
+        }
+        text.push_str("query(x0).\nquery(x1).\n");
+        let mut session = Session::new();
+        session.load_source("random.pl", &text, Path::new(".")).expect("generated programs parse");
+        let result = session.mpe(&RunOptions::default(), None);
+        let all = worlds(&p);
+        let best = all.iter().filter(|(_, _, _, t)| satisfies_evidence(&p, t)).map(|w| w.0).fold(0.0, f64::max);
+        if best <= 1e-12 {
+            let diags = result.expect_err("zero-probability evidence must be rejected");
+            prop_assert_eq!(diags[0].class.name(), "InconsistentEvidenceError");
+            return Ok(());
+        }
+        let (mpe, _) = result.map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
+        let score = mpe.log_probability.exp();
+        prop_assert!((score - best).abs() <= 1e-9 * best.max(1e-300) + 1e-15, "score {} vs {}\n{}", score, best, text);
+        let value = |name: &str| mpe.queries.iter().find(|(n, _)| n == name).map(|(_, v)| *v);
+        let mask: u32 = (0..p.facts.len()).filter(|&i| value(&format!("f{i}")) == Some(true)).map(|i| 1 << i).sum();
+        let ad = match (value("x0"), value("x1")) {
+            (Some(true), _) => 0,
+            (_, Some(true)) => 1,
+            _ => 2,
+        };
+        let world = all.iter().find(|(_, m, a, _)| *m == mask && *a == ad).expect("the printed world exists");
+        prop_assert!((world.0 - best).abs() <= 1e-9 * best, "printed world {} vs best {}\n{}", world.0, best, text);
+        prop_assert!(satisfies_evidence(&p, &world.3), "the printed world violates the evidence\n{}", text);
+        for a in 0..6 {
+            if let Some(v) = value(&format!("a{a}")) {
+                prop_assert_eq!(v, world.3[a], "a{} in the printed world\n{}", a, text);
             }
         }
     }
