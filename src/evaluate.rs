@@ -131,25 +131,41 @@ pub fn probabilities(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, 
         return Ok(values[1..].iter().map(|&v| (v / values[0]).clamp(0.0, 1.0)).collect());
     }
     // P(e) is tiny (many evidence atoms): redo the sweep in log space, where it cannot underflow.
+    Ok(log_values(gp, circuit)?.iter().map(|&v| v.exp().clamp(0.0, 1.0)).collect())
+}
+
+/// `ln P(q | e)` of every query, computed in log space throughout (`--logspace`): products of
+/// thousands of factors do not underflow.
+pub fn log_probabilities(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, Vec<Diagnostic>> {
+    check_weights(gp, circuit, false)?;
+    log_values(gp, circuit)
+}
+
+fn log_values(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, Vec<Diagnostic>> {
+    let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
     let logs = joint_values(circuit, &LogProbability { weights: &weights }, |z, m| z + (-(m - z).exp()).ln_1p());
     let z = logs[0];
     if z == f64::NEG_INFINITY || circuit.evidence == crate::circuit::bdd::FALSE {
-        let mut names: Vec<String> = gp.evidence.iter().take(5).map(|(t, v)| if *v { t.name.clone() } else { format!("\\+{}", t.name) }).collect();
-        if gp.evidence.len() > 5 {
-            names.push(format!("... ({} atoms in all)", gp.evidence.len()));
-        }
-        let mut d = Diagnostic::new(
-            ErrorClass::InconsistentEvidenceError,
-            "tablog::evaluate::inconsistent_evidence",
-            format!("inconsistent evidence: the evidence {} has probability 0", names.join(", ")),
-        )
-        .help("evidence must be possible in at least one world");
-        if let Some((t, _)) = gp.evidence.first() {
-            d = d.at(t.span, "evidence");
-        }
-        return Err(vec![d]);
+        return Err(vec![inconsistent_evidence(gp)]);
     }
-    Ok(logs[1..].iter().map(|&v| (v - z).exp().clamp(0.0, 1.0)).collect())
+    Ok(logs[1..].iter().map(|&v| (v - z).min(0.0)).collect())
+}
+
+fn inconsistent_evidence(gp: &GroundProgram) -> Diagnostic {
+    let mut names: Vec<String> = gp.evidence.iter().take(5).map(|(t, v)| if *v { t.name.clone() } else { format!("\\+{}", t.name) }).collect();
+    if gp.evidence.len() > 5 {
+        names.push(format!("... ({} atoms in all)", gp.evidence.len()));
+    }
+    let mut d = Diagnostic::new(
+        ErrorClass::InconsistentEvidenceError,
+        "tablog::evaluate::inconsistent_evidence",
+        format!("inconsistent evidence: the evidence {} has probability 0", names.join(", ")),
+    )
+    .help("evidence must be possible in at least one world");
+    if let Some((t, _)) = gp.evidence.first() {
+        d = d.at(t.span, "evidence");
+    }
+    d
 }
 
 /// Errors for a variable without a weight that the roots use: a learnable parameter without a

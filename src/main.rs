@@ -190,6 +190,9 @@ struct ProbArgs {
     /// Print an intermediate representation instead of the results.
     #[arg(long, value_enum)]
     dump: Option<Stage>,
+    /// Evaluate in log space: probabilities below f64's range print exactly (`8.7e-603`).
+    #[arg(long)]
+    logspace: bool,
     /// Print the time spent in each stage (to stderr).
     #[arg(short, long)]
     verbose: bool,
@@ -396,7 +399,7 @@ fn run_prob(args: ProbArgs) -> ExitCode {
         Ok(s) => s,
         Err(code) => return code,
     };
-    let mut options = RunOptions::default();
+    let mut options = RunOptions { logspace: args.logspace, ..RunOptions::default() };
     options.ground.budget.max_seconds = args.timeout;
     let stdout = std::io::stdout();
     let mut out = stdout.lock();

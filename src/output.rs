@@ -5,21 +5,42 @@ use crate::lfi::Learned;
 use crate::mpe::Mpe;
 use crate::session::Answers;
 
-/// `%.8g`, as ProbLog prints probabilities.
-fn probability_text(p: f64) -> String {
-    crate::ir::pretty::format_g(p, 8)
+/// `%.{prec}g` of `e^ln_x`, also where `e^ln_x` underflows f64 (`8.7098098e-603`): the
+/// mantissa and the decimal exponent come from the logarithm.
+pub fn format_g_ln(ln_x: f64, prec: usize) -> String {
+    if ln_x > -700.0 || !ln_x.is_finite() {
+        return crate::ir::pretty::format_g(ln_x.exp(), prec);
+    }
+    let log10 = ln_x / std::f64::consts::LN_10;
+    let mut e = log10.floor();
+    let mut m = 10f64.powf(log10 - e);
+    if format!("{:.*}", prec.saturating_sub(1), m).starts_with("10") {
+        m /= 10.0;
+        e += 1.0;
+    }
+    let mantissa = format!("{:.*}", prec.saturating_sub(1), m);
+    let mantissa = if mantissa.contains('.') { mantissa.trim_end_matches('0').trim_end_matches('.') } else { &mantissa };
+    format!("{mantissa}e-{:02}", -(e as i64))
+}
+
+/// The printed value of result `i`: from its logarithm when evaluated in log space.
+fn result_text(answers: &Answers, i: usize, prec: usize) -> String {
+    match answers.logs.get(i) {
+        Some(&l) => format_g_ln(l, prec),
+        None => crate::ir::pretty::format_g(answers.results[i].1, prec),
+    }
 }
 
 /// ProbLog's default layout: names right-aligned, a colon, a tab, the value.
 pub fn text(answers: &Answers) -> String {
     let width = answers.results.iter().map(|(n, _)| n.chars().count()).max().unwrap_or(0);
     let mut out = String::new();
-    for (name, p) in &answers.results {
+    for (i, (name, _)) in answers.results.iter().enumerate() {
         let pad = width - name.chars().count();
         out.push_str(&" ".repeat(pad));
         out.push_str(name);
         out.push_str(":\t");
-        out.push_str(&format!("{:<10}", probability_text(*p)));
+        out.push_str(&format!("{:<10}", result_text(answers, i, 8)));
         out.push('\n');
     }
     out
@@ -29,7 +50,11 @@ pub fn json(answers: &Answers) -> String {
     let items: Vec<serde_json::Value> = answers
         .results
         .iter()
-        .map(|(n, p)| serde_json::json!({ "query": n, "probability": p }))
+        .enumerate()
+        .map(|(i, (n, p))| match answers.logs.get(i) {
+            Some(l) => serde_json::json!({ "query": n, "probability": p, "log_probability": l }),
+            None => serde_json::json!({ "query": n, "probability": p }),
+        })
         .collect();
     let mut s = serde_json::to_string_pretty(&serde_json::json!({ "results": items })).expect("JSON of plain values");
     s.push('\n');
@@ -38,7 +63,11 @@ pub fn json(answers: &Answers) -> String {
 
 /// `problog_result(name, value).` lines with full precision.
 pub fn prolog(answers: &Answers) -> String {
-    answers.results.iter().map(|(n, p)| format!("problog_result({n}, {p:?}).\n")).collect()
+    let value = |i: usize, p: f64| match answers.logs.get(i) {
+        Some(&l) if p == 0.0 && l > f64::NEG_INFINITY => format_g_ln(l, 17),
+        _ => format!("{p:?}"),
+    };
+    answers.results.iter().enumerate().map(|(i, (n, p))| format!("problog_result({n}, {}).\n", value(i, *p))).collect()
 }
 
 /// `problog dt` / `problog map` layout: one `name:<TAB>0|1` line per decision (names
@@ -101,7 +130,7 @@ pub fn mpe_text(m: &Mpe, full: bool) -> String {
     if full || m.queries.is_empty() {
         out.extend(m.choices.iter().filter(|(n, _)| !m.queries.iter().any(|(q, _)| q == n)).map(signed));
     }
-    out.push_str(&format!("% Probability: {}\n", crate::ir::pretty::format_g(m.log_probability.exp(), 10)));
+    out.push_str(&format!("% Probability: {}\n", format_g_ln(m.log_probability, 10)));
     out
 }
 

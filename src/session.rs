@@ -28,6 +28,9 @@ use std::time::{Duration, Instant};
 pub struct RunOptions {
     pub ground: GroundOptions,
     pub compile: CompileOptions,
+    /// Evaluate in log space (`--logspace`): `Answers::logs` then holds `ln P(q | e)`, exact
+    /// where the probability itself underflows.
+    pub logspace: bool,
 }
 
 /// Wall time of each stage of the last run.
@@ -40,6 +43,8 @@ pub struct Timings {
 #[derive(Clone, Debug, Default)]
 pub struct Answers {
     pub results: Vec<(String, f64)>,
+    /// `ln P(q | e)` of each result, when evaluated in log space (empty otherwise).
+    pub logs: Vec<f64>,
     /// Text printed by write/1 and friends during grounding.
     pub output: String,
     pub circuit_nodes: usize,
@@ -182,13 +187,17 @@ impl Session {
         let (gp, output) = self.ground(options, interrupt)?;
         let circuit = self.compile(&gp, options)?;
         let start = Instant::now();
-        let values = evaluate::probabilities(&gp, &circuit)?;
+        let logs = if options.logspace { evaluate::log_probabilities(&gp, &circuit)? } else { Vec::new() };
+        let values = if options.logspace { logs.iter().map(|l| l.exp()).collect() } else { evaluate::probabilities(&gp, &circuit)? };
         self.timings.stages.push(("evaluate", start.elapsed()));
-        let mut results: Vec<(String, f64)> = gp.queries.iter().map(|q| q.name.clone()).zip(values).collect();
+        let mut results: Vec<(String, f64, f64)> =
+            gp.queries.iter().zip(values).enumerate().map(|(i, (q, v))| (q.name.clone(), v, logs.get(i).copied().unwrap_or(f64::NAN))).collect();
         results.sort_by(|a, b| a.0.cmp(&b.0));
         results.dedup_by(|a, b| a.0 == b.0);
+        let logs = if options.logspace { results.iter().map(|r| r.2).collect() } else { Vec::new() };
+        let results = results.into_iter().map(|(n, v, _)| (n, v)).collect();
         let circuit_nodes = circuit.bdd.size(&circuit.roots());
-        Ok(Answers { results, output, circuit_nodes })
+        Ok(Answers { results, logs, output, circuit_nodes })
     }
 }
 

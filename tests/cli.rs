@@ -114,3 +114,21 @@ fn lfi_prints_problogs_line_and_writes_the_learned_program() {
     assert_eq!(code, 1);
     assert!(err.contains("IOError"), "{err}");
 }
+
+#[test]
+fn logspace_prints_probabilities_below_f64s_range() {
+    let (code, out, _) = tablog(&["tests/golden/logspace/underflow.pl", "--logspace"]);
+    assert_eq!(code, 0);
+    assert_eq!(out, "all_heads:\t8.7098098e-603\n heads(7):\t0.5       \n");
+    // Without it the value underflows to 0, as ProbLog prints it.
+    assert!(tablog(&["tests/golden/logspace/underflow.pl"]).1.starts_with("all_heads:\t0 "));
+}
+
+#[test]
+fn mpe_prints_signed_queries_and_probability_like_problog() {
+    let (code, out, _) = tablog(&["mpe", "tests/golden/mpe/ad_evidence.pl"]);
+    assert_eq!(code, 0);
+    assert_eq!(out, "\\+c(r)\nc(g)\n\\+c(b)\n\\+d(g)\n% Probability: 0.18\n");
+    let (_, full, _) = tablog(&["mpe", "--full", "tests/golden/mpe/ad_evidence.pl"]);
+    assert!(full.starts_with(&out[..out.find('%').expect("score line")]) && full.contains("\ne\n"), "{full}");
+}

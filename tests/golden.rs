@@ -5,6 +5,7 @@
 //! compared with an absolute tolerance of 1e-9), `----- DECISIONS` with `name: 0|1` lines and
 //! `SCORE: value` (a DTProbLog or MAP strategy; decisions exact, score to 1e-9),
 //! `----- PARAMETERS` with `name: value` lines in order and `ITERATIONS: n` (learning),
+//! `----- LOG QUERIES` with `name: ln P(q | e)` lines (`% task: prob logspace`),
 //! `----- MPE` with `atom: 0|1` lines and `PROBABILITY: P(w ∧ e)` (the most probable world), or
 //! `----- ERROR` with the rendered diagnostic (compared exactly). The task is `tablog prob`,
 //! except for a file with a line `% task: dt`, `% task: dt local`, `% task: map`,
@@ -95,6 +96,13 @@ fn run_case(path: &Path) -> String {
         "dt local" => session.decide(&options, DtSearch::Local, None).map(|(s, _)| render_strategy(&s)),
         "map" => session.map(&options, MapMode::Joint, None).map(|(s, _)| render_strategy(&s)),
         "map marginal" => session.map(&options, MapMode::Marginal, None).map(|(s, _)| render_strategy(&s)),
+        "prob logspace" => session.probabilities(&RunOptions { logspace: true, ..RunOptions::default() }, None).map(|answers| {
+            let mut s = String::from("----- LOG QUERIES\n");
+            for ((name, _), l) in answers.results.iter().zip(&answers.logs) {
+                s.push_str(&format!("{name}: {l:.12}\n"));
+            }
+            s
+        }),
         "mpe" => session.mpe(&options, None).map(|(m, _)| render_mpe(&m)),
         t if t.starts_with("lfi ") => run_lfi(&mut session, path, &t[4..]),
         _ => session.probabilities(&options, None).map(|answers| {
@@ -117,7 +125,7 @@ fn run_case(path: &Path) -> String {
 }
 
 fn parse_queries(text: &str) -> Option<Vec<(String, f64)>> {
-    let body = ["----- QUERIES\n", "----- DECISIONS\n", "----- PARAMETERS\n", "----- MPE\n"].iter().find_map(|h| text.strip_prefix(h))?;
+    let body = ["----- QUERIES\n", "----- DECISIONS\n", "----- PARAMETERS\n", "----- MPE\n", "----- LOG QUERIES\n"].iter().find_map(|h| text.strip_prefix(h))?;
     body.lines()
         .map(|l| {
             let (name, value) = l.rsplit_once(": ")?;
