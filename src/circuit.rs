@@ -421,7 +421,8 @@ fn build_choices(
 }
 
 /// Strongly connected components of the relevant derived nodes, dependencies first (Tarjan).
-fn components(gp: &GroundProgram) -> Vec<Vec<NodeId>> {
+/// Also the evaluation order of [`crate::sample`].
+pub fn components(gp: &GroundProgram) -> Vec<Vec<NodeId>> {
     let relevant = gp.relevant_nodes();
     let n = gp.nodes.len();
     let mut index = vec![u32::MAX; n];

@@ -20,6 +20,7 @@ pub mod map;
 pub mod mpe;
 pub mod output;
 pub mod repl;
+pub mod sample;
 pub mod session;
 pub mod sim;
 pub mod source;

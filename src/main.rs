@@ -30,6 +30,8 @@ enum Command {
     Map(MapArgs),
     /// MPE: the most probable world given the evidence, and its probability.
     Mpe(MpeArgs),
+    /// Forward sampling of possible worlds given the evidence (by rejection).
+    Sample(SampleArgs),
     /// Learning from interpretations: learn the `t(...)::` parameters from examples.
     Lfi(LfiArgs),
     /// Simulate robot actions on a tabletop scene and draw them.
@@ -89,6 +91,40 @@ struct MpeArgs {
     /// Also print every probabilistic choice of the world (signed), after the queries.
     #[arg(long)]
     full: bool,
+}
+
+#[derive(clap::Args)]
+struct SampleArgs {
+    /// ProbLog model files, loaded in order into one program.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Number of samples (accepted by the evidence).
+    #[arg(short = 'N', short_alias = 'n', default_value_t = 1)]
+    samples: usize,
+    /// Random seed: the same seed gives the same samples.
+    #[arg(short, long, default_value_t = 0)]
+    seed: u64,
+    /// Print the estimated probability of each query instead of the samples.
+    #[arg(long)]
+    estimate: bool,
+    /// Also print the sampled probabilistic choices.
+    #[arg(long)]
+    with_facts: bool,
+    /// Print each sample's probability.
+    #[arg(long)]
+    with_probability: bool,
+    /// Print each sample on one line.
+    #[arg(long)]
+    oneline: bool,
+    /// Print samples as `evidence/1` facts (false queries too).
+    #[arg(long)]
+    as_evidence: bool,
+    /// Print the time spent in each stage and the rejected samples (to stderr).
+    #[arg(short, long)]
+    verbose: bool,
+    /// Grounding time budget in seconds.
+    #[arg(long, default_value_t = 300.0)]
+    timeout: f64,
 }
 
 #[derive(clap::Args)]
@@ -216,7 +252,7 @@ enum Stage {
     Circuit,
 }
 
-const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "mpe", "lfi", "sim", "explore", "repl", "help", "-h", "--help", "-V", "--version"];
+const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "mpe", "sample", "lfi", "sim", "explore", "repl", "help", "-h", "--help", "-V", "--version"];
 
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
@@ -239,6 +275,7 @@ fn main() -> ExitCode {
             run_strategy(&a.common, |s, o| s.map(o, mode, None))
         }
         Command::Mpe(a) => run_mpe(a),
+        Command::Sample(a) => run_sample(a),
         Command::Lfi(a) => run_lfi(a),
         Command::Sim(a) => run_sim(a),
         Command::Explore(a) => run_explore(a),
@@ -345,6 +382,28 @@ fn run_mpe(args: MpeArgs) -> ExitCode {
     let text = match args.common.format {
         StrategyFormat::Text => tablog::output::mpe_text(&mpe, args.full),
         StrategyFormat::Json => tablog::output::mpe_json(&mpe),
+    };
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    ExitCode::SUCCESS
+}
+
+fn run_sample(args: SampleArgs) -> ExitCode {
+    let common = CommonArgs { files: args.files, format: StrategyFormat::Text, verbose: args.verbose, timeout: args.timeout };
+    let sampling = tablog::sample::SampleOptions { samples: args.samples, seed: args.seed, keep_worlds: !args.estimate, ..Default::default() };
+    let start = std::time::Instant::now();
+    let (samples, names, output) = match run_common(&common, |s, o| s.sample(o, &sampling, None)) {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
+    eprint!("{output}");
+    if args.verbose {
+        eprintln!("% {} samples accepted, {} rejected by the evidence", samples.accepted, samples.rejected);
+    }
+    let text = if args.estimate {
+        tablog::output::estimates_text(&samples, start.elapsed().as_secs_f64())
+    } else {
+        let layout = tablog::output::SampleLayout { with_facts: args.with_facts, with_probability: args.with_probability, oneline: args.oneline, as_evidence: args.as_evidence };
+        tablog::output::samples_text(&samples, &names, layout)
     };
     let _ = std::io::stdout().lock().write_all(text.as_bytes());
     ExitCode::SUCCESS

@@ -3,6 +3,7 @@
 use crate::dt::Strategy;
 use crate::lfi::Learned;
 use crate::mpe::Mpe;
+use crate::sample::Samples;
 use crate::session::Answers;
 
 /// `%.{prec}g` of `e^ln_x`, also where `e^ln_x` underflows f64 (`8.7098098e-603`): the
@@ -145,4 +146,58 @@ pub fn mpe_json(m: &Mpe) -> String {
     .expect("JSON of plain values");
     text.push('\n');
     text
+}
+
+/// How `tablog sample` prints a world (`problog sample`'s options).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SampleLayout {
+    /// Also the sampled probabilistic choices, signed.
+    pub with_facts: bool,
+    /// `% Probability: p` of the drawn choices.
+    pub with_probability: bool,
+    /// One world per line.
+    pub oneline: bool,
+    /// `evidence(q).` / `evidence(\+q).` lines, false queries included.
+    pub as_evidence: bool,
+}
+
+/// `problog sample`'s layout: per world the true queries as `q.` (and the choices with
+/// `with_facts`), worlds separated by a `----------------` line.
+pub fn samples_text(s: &Samples, choice_names: &[String], layout: SampleLayout) -> String {
+    let line = |name: &str, v: bool| match (layout.as_evidence, v) {
+        (false, true) => Some(format!("{name}.")),
+        (false, false) => None,
+        (true, true) => Some(format!("evidence({name}).")),
+        (true, false) => Some(format!("evidence(\\+{name}).")),
+    };
+    let mut out = String::new();
+    for (i, w) in s.worlds.iter().enumerate() {
+        if i > 0 && !layout.oneline {
+            out.push_str("----------------\n");
+        }
+        let mut lines: Vec<String> = s.queries.iter().zip(&w.queries).filter_map(|(q, &v)| line(q, v)).collect();
+        if layout.with_facts {
+            for (name, &v) in choice_names.iter().zip(&w.choices) {
+                lines.push(match (layout.as_evidence, v) {
+                    (false, false) => format!("\\+{name}."),
+                    _ => line(name, v).expect("a true or evidence line"),
+                });
+            }
+        }
+        let mut seen = std::collections::HashSet::new();
+        lines.retain(|l| seen.insert(l.clone()));
+        if layout.with_probability {
+            lines.push(format!("% Probability: {}", crate::ir::pretty::format_g(w.probability, 8)));
+        }
+        out.push_str(&lines.join(if layout.oneline { " " } else { "\n" }));
+        out.push('\n');
+    }
+    out
+}
+
+/// `problog sample --estimate`'s layout: a header with the number of samples, then the
+/// estimates as `problog` prints probabilities.
+pub fn estimates_text(s: &Samples, seconds: f64) -> String {
+    let answers = Answers { results: s.estimates(), ..Answers::default() };
+    format!("% Probability estimate after {} samples ({:.4} samples/second):\n{}", s.accepted, s.accepted as f64 / seconds.max(1e-9), text(&answers))
 }

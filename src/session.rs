@@ -13,6 +13,7 @@ use crate::ground::{self, GroundOptions, GroundTask};
 use crate::label;
 use crate::map;
 use crate::mpe::{self, Mpe};
+use crate::sample::{self, SampleOptions, Samples};
 use crate::ir::program::Program;
 use crate::lower;
 use crate::source::{FileId, SourceMap, Span};
@@ -302,6 +303,21 @@ impl Session {
         let result = mpe::solve(&gp, &circuit, &labels);
         self.timings.stages.push(("optimise", start.elapsed()));
         Ok((result?, output))
+    }
+
+    /// Forward sampling of worlds given the evidence (by rejection; see [`crate::sample`]);
+    /// with the printable name of each sampled choice.
+    pub fn sample(&mut self, options: &RunOptions, sampling: &SampleOptions, interrupt: Option<&AtomicBool>) -> Result<(Samples, Vec<String>, String), Vec<Diagnostic>> {
+        let mut options = options.clone();
+        options.ground.task = GroundTask::Marginals;
+        let (gp, output) = self.ground(&options, interrupt)?;
+        let labels = label::choice_labels(&gp, &self.program, &self.sources);
+        let start = Instant::now();
+        let result = sample::sample(&gp, sampling);
+        self.timings.stages.push(("sample", start.elapsed()));
+        let samples = result?;
+        let names = samples.choices.iter().map(|n| labels[n.0 as usize].clone().unwrap_or_else(|| gp.node_name(*n))).collect();
+        Ok((samples, names, output))
     }
 }
 

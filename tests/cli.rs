@@ -132,3 +132,16 @@ fn mpe_prints_signed_queries_and_probability_like_problog() {
     let (_, full, _) = tablog(&["mpe", "--full", "tests/golden/mpe/ad_evidence.pl"]);
     assert!(full.starts_with(&out[..out.find('%').expect("score line")]) && full.contains("\ne\n"), "{full}");
 }
+
+#[test]
+fn sample_prints_worlds_and_estimates_like_problog() {
+    let (code, out, _) = tablog(&["sample", "tests/golden/sample/alarm_evidence.pl", "-N", "3", "--seed", "2", "--with-facts"]);
+    assert_eq!(code, 0);
+    assert_eq!(out.matches("----------------\n").count(), 2, "{out}");
+    assert!(out.lines().all(|l| l.ends_with('.') || l.starts_with("----")), "{out}");
+    assert_eq!(out, tablog(&["sample", "tests/golden/sample/alarm_evidence.pl", "-N", "3", "--seed", "2", "--with-facts"]).1);
+    let (code, out, _) = tablog(&["sample", "--estimate", "-N", "500", "tests/golden/sample/alarm_evidence.pl"]);
+    assert_eq!(code, 0);
+    assert!(out.starts_with("% Probability estimate after 500 samples ("), "{out}");
+    assert!(out.contains("\n   burglary:\t0."), "{out}");
+}

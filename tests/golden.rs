@@ -6,10 +6,11 @@
 //! `SCORE: value` (a DTProbLog or MAP strategy; decisions exact, score to 1e-9),
 //! `----- PARAMETERS` with `name: value` lines in order and `ITERATIONS: n` (learning),
 //! `----- LOG QUERIES` with `name: ln P(q | e)` lines (`% task: prob logspace`),
+//! `----- ESTIMATES` with `name: estimate` lines (`% task: sample N SEED`),
 //! `----- MPE` with `atom: 0|1` lines and `PROBABILITY: P(w ∧ e)` (the most probable world), or
 //! `----- ERROR` with the rendered diagnostic (compared exactly). The task is `tablog prob`,
 //! except for a file with a line `% task: dt`, `% task: dt local`, `% task: map`,
-//! `% task: map marginal`, `% task: mpe` or `% task: lfi EXAMPLES [-s SEED] [-n N] [--nonormalize]`. Bless with `UPDATE_GOLDEN=1 cargo test --test golden`; a missing
+//! `% task: map marginal`, `% task: mpe`, `% task: sample N SEED` or `% task: lfi EXAMPLES [-s SEED] [-n N] [--nonormalize]`. Bless with `UPDATE_GOLDEN=1 cargo test --test golden`; a missing
 //! `.expected` is created. Files ending in `.inc.pl` are only loaded by other cases.
 
 use std::path::{Path, PathBuf};
@@ -103,6 +104,17 @@ fn run_case(path: &Path) -> String {
             }
             s
         }),
+        t if t.starts_with("sample ") => {
+            let words: Vec<u64> = t[7..].split_whitespace().map(|w| w.parse().expect("sample N SEED")).collect();
+            let sampling = tablog::sample::SampleOptions { samples: words[0] as usize, seed: words[1], ..Default::default() };
+            session.sample(&options, &sampling, None).map(|(samples, _, _)| {
+                let mut s = String::from("----- ESTIMATES\n");
+                for (name, p) in samples.estimates() {
+                    s.push_str(&format!("{name}: {p:.15}\n"));
+                }
+                s
+            })
+        }
         "mpe" => session.mpe(&options, None).map(|(m, _)| render_mpe(&m)),
         t if t.starts_with("lfi ") => run_lfi(&mut session, path, &t[4..]),
         _ => session.probabilities(&options, None).map(|answers| {
@@ -125,7 +137,7 @@ fn run_case(path: &Path) -> String {
 }
 
 fn parse_queries(text: &str) -> Option<Vec<(String, f64)>> {
-    let body = ["----- QUERIES\n", "----- DECISIONS\n", "----- PARAMETERS\n", "----- MPE\n", "----- LOG QUERIES\n"].iter().find_map(|h| text.strip_prefix(h))?;
+    let body = ["----- QUERIES\n", "----- DECISIONS\n", "----- PARAMETERS\n", "----- MPE\n", "----- LOG QUERIES\n", "----- ESTIMATES\n"].iter().find_map(|h| text.strip_prefix(h))?;
     body.lines()
         .map(|l| {
             let (name, value) = l.rsplit_once(": ")?;
