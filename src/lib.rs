@@ -11,6 +11,7 @@ pub mod circuit;
 pub mod diagnostics;
 pub mod dt;
 pub mod evaluate;
+pub mod explain;
 pub mod ground;
 pub mod ir;
 pub mod label;

@@ -32,6 +32,8 @@ enum Command {
     Mpe(MpeArgs),
     /// Forward sampling of possible worlds given the evidence (by rejection).
     Sample(SampleArgs),
+    /// The proofs of every query, with their probabilities.
+    Explain(CommonArgs),
     /// Learning from interpretations: learn the `t(...)::` parameters from examples.
     Lfi(LfiArgs),
     /// Simulate robot actions on a tabletop scene and draw them.
@@ -252,7 +254,7 @@ enum Stage {
     Circuit,
 }
 
-const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "mpe", "sample", "lfi", "sim", "explore", "repl", "help", "-h", "--help", "-V", "--version"];
+const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "mpe", "sample", "explain", "lfi", "sim", "explore", "repl", "help", "-h", "--help", "-V", "--version"];
 
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
@@ -276,6 +278,7 @@ fn main() -> ExitCode {
         }
         Command::Mpe(a) => run_mpe(a),
         Command::Sample(a) => run_sample(a),
+        Command::Explain(a) => run_explain(a),
         Command::Lfi(a) => run_lfi(a),
         Command::Sim(a) => run_sim(a),
         Command::Explore(a) => run_explore(a),
@@ -404,6 +407,20 @@ fn run_sample(args: SampleArgs) -> ExitCode {
     } else {
         let layout = tablog::output::SampleLayout { with_facts: args.with_facts, with_probability: args.with_probability, oneline: args.oneline, as_evidence: args.as_evidence };
         tablog::output::samples_text(&samples, &names, layout)
+    };
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    ExitCode::SUCCESS
+}
+
+fn run_explain(args: CommonArgs) -> ExitCode {
+    let (queries, output) = match run_common(&args, |s, o| s.explain(o, None)) {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
+    eprint!("{output}");
+    let text = match args.format {
+        StrategyFormat::Text => tablog::output::explain_text(&queries),
+        StrategyFormat::Json => tablog::output::explain_json(&queries),
     };
     let _ = std::io::stdout().lock().write_all(text.as_bytes());
     ExitCode::SUCCESS

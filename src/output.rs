@@ -2,6 +2,7 @@
 
 use crate::dt::Strategy;
 use crate::lfi::Learned;
+use crate::explain::QueryProofs;
 use crate::mpe::Mpe;
 use crate::sample::Samples;
 use crate::session::Answers;
@@ -200,4 +201,57 @@ pub fn samples_text(s: &Samples, choice_names: &[String], layout: SampleLayout) 
 pub fn estimates_text(s: &Samples, seconds: f64) -> String {
     let answers = Answers { results: s.estimates(), ..Answers::default() };
     format!("% Probability estimate after {} samples ({:.4} samples/second):\n{}", s.accepted, s.accepted as f64 / seconds.max(1e-9), text(&answers))
+}
+
+/// `problog explain`'s layout without its "Transformed program" section: the proofs of each
+/// query with the probability each adds (`% P=`), the queries' probabilities ignoring the
+/// evidence, and (tablog's addition) the probabilities given the evidence.
+pub fn explain_text(queries: &[QueryProofs]) -> String {
+    let mut lines: Vec<String> = Vec::new();
+    for q in queries {
+        match &q.proofs {
+            None => lines.push(format!("{} :- fail.", q.name)),
+            Some(proofs) if proofs.is_empty() => lines.push(format!("{} :- fail.", q.name)),
+            Some(_) if q.certain => lines.push(format!("{} :- true.", q.name)),
+            Some(proofs) => {
+                for p in proofs {
+                    let lits: Vec<String> = p.literals.iter().map(|(n, v)| if *v { n.clone() } else { format!("\\+{n}") }).collect();
+                    lines.push(format!("{} :- {}.  % P={}", q.name, lits.join(", "), crate::ir::pretty::format_g(p.added, 8)));
+                }
+                lines.push(String::new());
+            }
+        }
+    }
+    let table = |values: Vec<(String, f64)>| {
+        let mut values = values;
+        values.sort_by(|a, b| a.0.cmp(&b.0));
+        text(&Answers { results: values, ..Answers::default() })
+    };
+    let mut out = format!("Proofs\n------\n{}\n\nProbabilities\n-------------\n", lines.join("\n"));
+    out.push_str(&table(queries.iter().map(|q| (q.name.clone(), q.probability)).collect()));
+    if queries.iter().any(|q| q.conditional.is_some()) {
+        out.push_str("\nProbabilities given the evidence\n--------------------------------\n");
+        out.push_str(&table(queries.iter().map(|q| (q.name.clone(), q.conditional.unwrap_or(f64::NAN))).collect()));
+    }
+    out
+}
+
+pub fn explain_json(queries: &[QueryProofs]) -> String {
+    let items: Vec<serde_json::Value> = queries
+        .iter()
+        .map(|q| {
+            let proofs: Option<Vec<serde_json::Value>> = q.proofs.as_ref().map(|ps| {
+                ps.iter()
+                    .map(|p| {
+                        let lits: Vec<serde_json::Value> = p.literals.iter().map(|(n, v)| serde_json::json!({ "choice": n, "value": v })).collect();
+                        serde_json::json!({ "literals": lits, "probability": p.probability, "added": p.added })
+                    })
+                    .collect()
+            });
+            serde_json::json!({ "query": q.name, "proofs": proofs, "certain": q.certain, "probability": q.probability, "conditional": q.conditional })
+        })
+        .collect();
+    let mut text = serde_json::to_string_pretty(&serde_json::json!({ "queries": items })).expect("JSON of plain values");
+    text.push('\n');
+    text
 }

@@ -10,6 +10,7 @@ use crate::dt::{self, Strategy};
 use crate::evaluate;
 use crate::ground::ground_program::GroundProgram;
 use crate::ground::{self, GroundOptions, GroundTask};
+use crate::explain::{self, QueryProofs};
 use crate::label;
 use crate::map;
 use crate::mpe::{self, Mpe};
@@ -302,6 +303,19 @@ impl Session {
         let start = Instant::now();
         let result = mpe::solve(&gp, &circuit, &labels);
         self.timings.stages.push(("optimise", start.elapsed()));
+        Ok((result?, output))
+    }
+
+    /// The proofs of every query with their probabilities (see [`crate::explain`]).
+    pub fn explain(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<(Vec<QueryProofs>, String), Vec<Diagnostic>> {
+        let mut options = options.clone();
+        options.ground.task = GroundTask::Marginals;
+        let (gp, output) = self.ground(&options, interrupt)?;
+        let mut circuit = self.compile(&gp, &options)?;
+        let labels = label::choice_labels(&gp, &self.program, &self.sources);
+        let start = Instant::now();
+        let result = explain::explain(&gp, &mut circuit, &labels);
+        self.timings.stages.push(("explain", start.elapsed()));
         Ok((result?, output))
     }
 

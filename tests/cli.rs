@@ -145,3 +145,13 @@ fn sample_prints_worlds_and_estimates_like_problog() {
     assert!(out.starts_with("% Probability estimate after 500 samples ("), "{out}");
     assert!(out.contains("\n   burglary:\t0."), "{out}");
 }
+
+#[test]
+fn explain_prints_proofs_and_probabilities_like_problog() {
+    let (code, out, _) = tablog(&["explain", "tests/golden/explain/certain_and_failing.pl"]);
+    assert_eq!(code, 0);
+    let expected = "Proofs\n------\nc :- a, b.  % P=0.18\n\na :- a.  % P=0.3\n\nk :- true.\nz :- fail.\n\nProbabilities\n-------------\n";
+    assert!(out.starts_with(expected), "{out}");
+    let (_, out, _) = tablog(&["explain", "tests/golden/explain/bn_evidence.pl"]);
+    assert!(out.contains("\nProbabilities given the evidence\n"), "{out}");
+}

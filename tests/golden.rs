@@ -7,10 +7,11 @@
 //! `----- PARAMETERS` with `name: value` lines in order and `ITERATIONS: n` (learning),
 //! `----- LOG QUERIES` with `name: ln P(q | e)` lines (`% task: prob logspace`),
 //! `----- ESTIMATES` with `name: estimate` lines (`% task: sample N SEED`),
+//! `----- PROOFS` with `q :- proof: added probability` and `P(q): p` lines (`% task: explain`),
 //! `----- MPE` with `atom: 0|1` lines and `PROBABILITY: P(w ∧ e)` (the most probable world), or
 //! `----- ERROR` with the rendered diagnostic (compared exactly). The task is `tablog prob`,
 //! except for a file with a line `% task: dt`, `% task: dt local`, `% task: map`,
-//! `% task: map marginal`, `% task: mpe`, `% task: sample N SEED` or `% task: lfi EXAMPLES [-s SEED] [-n N] [--nonormalize]`. Bless with `UPDATE_GOLDEN=1 cargo test --test golden`; a missing
+//! `% task: map marginal`, `% task: mpe`, `% task: explain`, `% task: sample N SEED` or `% task: lfi EXAMPLES [-s SEED] [-n N] [--nonormalize]`. Bless with `UPDATE_GOLDEN=1 cargo test --test golden`; a missing
 //! `.expected` is created. Files ending in `.inc.pl` are only loaded by other cases.
 
 use std::path::{Path, PathBuf};
@@ -54,6 +55,29 @@ fn render_mpe(m: &tablog::mpe::Mpe) -> String {
         out.push_str(&format!("{name}: {}\n", u8::from(*v)));
     }
     out.push_str(&format!("PROBABILITY: {:.15}\n", m.log_probability.exp()));
+    out
+}
+
+/// Per query its proofs with the probability each adds (`q :- fail: 0`, `q :- true: 1`),
+/// `P(q)` and, with evidence, `P(q | e)`.
+fn render_explain(queries: &[tablog::explain::QueryProofs]) -> String {
+    let mut out = String::from("----- PROOFS\n");
+    for q in queries {
+        match &q.proofs {
+            Some(proofs) if !proofs.is_empty() && !q.certain => {
+                for p in proofs {
+                    let lits: Vec<String> = p.literals.iter().map(|(n, v)| if *v { n.clone() } else { format!("\\+{n}") }).collect();
+                    out.push_str(&format!("{} :- {}: {:.15}\n", q.name, lits.join(", "), p.added));
+                }
+            }
+            _ if q.certain => out.push_str(&format!("{} :- true: 1\n", q.name)),
+            _ => out.push_str(&format!("{} :- fail: 0\n", q.name)),
+        }
+        out.push_str(&format!("P({}): {:.15}\n", q.name, q.probability));
+        if let Some(c) = q.conditional {
+            out.push_str(&format!("P({} | e): {c:.15}\n", q.name));
+        }
+    }
     out
 }
 
@@ -115,6 +139,7 @@ fn run_case(path: &Path) -> String {
                 s
             })
         }
+        "explain" => session.explain(&options, None).map(|(queries, _)| render_explain(&queries)),
         "mpe" => session.mpe(&options, None).map(|(m, _)| render_mpe(&m)),
         t if t.starts_with("lfi ") => run_lfi(&mut session, path, &t[4..]),
         _ => session.probabilities(&options, None).map(|answers| {
@@ -137,7 +162,7 @@ fn run_case(path: &Path) -> String {
 }
 
 fn parse_queries(text: &str) -> Option<Vec<(String, f64)>> {
-    let body = ["----- QUERIES\n", "----- DECISIONS\n", "----- PARAMETERS\n", "----- MPE\n", "----- LOG QUERIES\n", "----- ESTIMATES\n"].iter().find_map(|h| text.strip_prefix(h))?;
+    let body = ["----- QUERIES\n", "----- DECISIONS\n", "----- PARAMETERS\n", "----- MPE\n", "----- LOG QUERIES\n", "----- ESTIMATES\n", "----- PROOFS\n"].iter().find_map(|h| text.strip_prefix(h))?;
     body.lines()
         .map(|l| {
             let (name, value) = l.rsplit_once(": ")?;
