@@ -23,6 +23,9 @@ pub const COMMANDS: &[(&str, &str, &str)] = &[
     (":unevidence", "", "drop the evidence added with :evidence"),
     (":dt", "", "DTProbLog: the strategy of maximum expected utility"),
     (":map", "", "MAP: the most probable assignment of the program's queries"),
+    (":mpe", "", "MPE: the most probable world given the evidence, on the program's queries"),
+    (":explain", "GOAL", "the proofs of each answer of a goal, with their probabilities"),
+    (":sample", "GOAL N [SEED]", "estimate each answer's probability from N sampled worlds"),
     (":dump", "ground|circuit GOAL", "print the ground program or the circuit of a goal"),
     (":time", "on|off", "print the time of each stage after each run"),
     (":scene", "FILE", "load a tabletop scene (and library(tabletop))"),
@@ -33,7 +36,7 @@ pub const COMMANDS: &[(&str, &str, &str)] = &[
 ];
 
 /// Commands the lead is adding elsewhere; listed by `:help` only.
-const COMING: &[&str] = &[":mpe", ":explain GOAL", ":sample GOAL N", ":set OPTION VALUE"];
+const COMING: &[&str] = &[":set OPTION VALUE"];
 
 /// Runs one `:command` line.
 pub fn run(repl: &mut Repl, line: &str) -> String {
@@ -58,6 +61,9 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
         }
         ":dt" => strategy(repl, true),
         ":map" => strategy(repl, false),
+        ":mpe" => mpe(repl),
+        ":explain" => explain(repl, arg),
+        ":sample" => sample(repl, arg),
         ":dump" => dump(repl, arg),
         ":time" => match arg {
             "on" => {
@@ -201,6 +207,94 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
         Err(diags) => repl.render(&session, &diags),
     };
     out.push_str(&repl.timing(&session));
+    out
+}
+
+/// `:mpe`: the most probable world, printed like `tablog mpe`.
+fn mpe(repl: &mut Repl) -> String {
+    let mut session = match repl.with_evidence() {
+        Ok(s) => s,
+        Err((s, diags)) => return repl.render(&s, &diags),
+    };
+    if let Some(flag) = repl.interrupt {
+        flag.store(false, Ordering::SeqCst);
+    }
+    let mut out = match session.mpe(&repl.options, repl.interrupt) {
+        Ok((m, text)) => format!("{text}{}", output::mpe_text(&m, false)),
+        Err(diags) => repl.render(&session, &diags),
+    };
+    out.push_str(&repl.timing(&session));
+    out
+}
+
+/// `:explain GOAL`: the proofs of each answer, printed like `tablog explain`.
+fn explain(repl: &mut Repl, arg: &str) -> String {
+    if arg.is_empty() {
+        return "usage: :explain GOAL\n".into();
+    }
+    let mut prepared = match query::prepare(repl, &format!("?- {arg}.")) {
+        Ok(p) => p,
+        Err(rendered) => return rendered,
+    };
+    if let Some(flag) = repl.interrupt {
+        flag.store(false, Ordering::SeqCst);
+    }
+    let mut out = match prepared.session.explain(&repl.options, repl.interrupt) {
+        Ok((mut queries, text)) => {
+            for q in &mut queries {
+                q.name = query::goal_text(&q.name);
+            }
+            queries.sort_by(|a, b| a.name.cmp(&b.name));
+            let body = if queries.is_empty() { "false.\n".to_string() } else { output::explain_text(&queries) };
+            format!("{text}{body}")
+        }
+        Err(diags) => repl.render(&prepared.session, &diags),
+    };
+    out.push_str(&repl.timing(&prepared.session));
+    out
+}
+
+/// `:sample GOAL N [SEED]`: each answer's probability estimated from `N` worlds drawn given
+/// the evidence (by rejection), with seed `SEED` (default 0).
+fn sample(repl: &mut Repl, arg: &str) -> String {
+    const USAGE: &str = "usage: :sample GOAL N [SEED]   (N samples, SEED a non-negative integer)\n";
+    // The last one or two words are numbers: `GOAL N` or `GOAL N SEED`.
+    let split_number = |text: &str| -> Option<(String, u64)> {
+        let (rest, last) = text.trim_end().rsplit_once(char::is_whitespace)?;
+        Some((rest.trim_end().to_string(), last.parse().ok()?))
+    };
+    let Some((rest, last)) = split_number(arg) else { return USAGE.into() };
+    let (goal, n, seed) = match split_number(&rest) {
+        Some((goal, n)) if !goal.is_empty() => (goal, n as usize, last),
+        _ => (rest, last as usize, 0),
+    };
+    if n == 0 || goal.is_empty() {
+        return USAGE.into();
+    }
+    let mut prepared = match query::prepare(repl, &format!("?- {goal}.")) {
+        Ok(p) => p,
+        Err(rendered) => return rendered,
+    };
+    if let Some(flag) = repl.interrupt {
+        flag.store(false, Ordering::SeqCst);
+    }
+    let options = crate::sample::SampleOptions { samples: n, seed, ..Default::default() };
+    let mut out = match prepared.session.sample(&repl.options, &options, repl.interrupt) {
+        Ok((samples, _, text)) => {
+            let mut estimates: Vec<(String, f64)> = samples.estimates().into_iter().map(|(name, p)| (query::goal_text(&name), p)).collect();
+            estimates.sort_by(|a, b| a.0.cmp(&b.0));
+            let mut body = format!("{text}% {} samples, {} rejected by the evidence\n", samples.accepted, samples.rejected);
+            if estimates.is_empty() {
+                body.push_str("false.\n");
+            }
+            for (name, p) in estimates {
+                body.push_str(&format!("{name}: {}\n", crate::ir::pretty::format_g(p, 8)));
+            }
+            body
+        }
+        Err(diags) => repl.render(&prepared.session, &diags),
+    };
+    out.push_str(&repl.timing(&prepared.session));
     out
 }
 

@@ -126,6 +126,20 @@ fn collect_vars(t: &ast::Term, out: &mut Vec<String>) {
     }
 }
 
+/// The goal instance of a helper answer `'$repl_q'(Goal, V1..Vn)` as typed (`name` itself when
+/// it is not one).
+pub fn goal_text(name: &str) -> String {
+    let Ok(term) = syntax::parse_term(FileId(0), name) else {
+        // An operator goal the printer leaves unparenthesised (`'$repl_q'(a; b)`).
+        let inner = name.strip_prefix("'$repl_q'(").and_then(|r| r.strip_suffix(')'));
+        return inner.unwrap_or(name).to_string();
+    };
+    match term.callable() {
+        Some((_, [goal, ..])) => name.get(goal.span.start as usize..goal.span.end as usize).unwrap_or(name).to_string(),
+        _ => name.to_string(),
+    }
+}
+
 /// `goal: p`, and `  X = a, Y = b` below it when the answer is certain.
 fn format_answer(name: &str, p: f64, vars: &[String]) -> String {
     let Ok(term) = syntax::parse_term(FileId(0), name) else {
