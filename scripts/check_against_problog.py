@@ -8,7 +8,12 @@ Default: every tests/golden/**/*.pl with `problog` from PATH. For each case it r
 A case with a `% task: dt [local]` or `% task: map [marginal]` line runs `problog dt [-s local]`
 or `problog map` and is compared with the `----- DECISIONS` section (decisions exactly, SCORE
 to 1e-9); `% task: lfi EXAMPLES ARGS` runs `problog lfi` (a CSV table converted to .ev) and
-compares the parameters in order (to 1e-7, ProbLog prints 8 decimals) and the iterations. A case whose first or second line starts `% differs from ProbLog 2.3:` is skipped.
+compares the parameters in order (to 1e-7, ProbLog prints 8 decimals) and the iterations;
+`% task: mpe` runs `problog mpe` and compares the signed atoms and the probability (to 1e-9);
+`% task: explain` runs `problog explain` and compares, per query, the `% P=` value of each
+proof in order and the probabilities (to 1e-8: ProbLog prints 8 digits; choice names differ,
+see ARCHITECTURE.md). A case whose first or second line starts `% differs from ProbLog 2.3:`
+is skipped.
 """
 import glob, os, re, subprocess, sys
 
@@ -100,6 +105,41 @@ def problog_lfi(problog, path, args):
     vals["ITERATIONS"] = float(m.group(4))
     return vals, None
 
+def problog_mpe(problog, path):
+    try:
+        r = subprocess.run([problog, "mpe", path], capture_output=True, text=True, timeout=120)
+    except subprocess.TimeoutExpired:
+        return None, "timeout"
+    vals = {}
+    for line in r.stdout.splitlines():
+        if line.startswith("% Probability: "):
+            vals["PROBABILITY"] = float(line[len("% Probability: "):])
+        elif line.startswith("\\+"):
+            vals[line[2:]] = 0.0
+        elif line.strip():
+            vals[line.strip()] = 1.0
+    return (vals, None) if "PROBABILITY" in vals else (None, (r.stdout.strip().splitlines() or ["error"])[-1].split(":")[0])
+
+def problog_explain(problog, path):
+    try:
+        r = subprocess.run([problog, "explain", path], capture_output=True, text=True, timeout=120)
+    except subprocess.TimeoutExpired:
+        return None, "timeout"
+    if "Probabilities\n" not in r.stdout:
+        return None, (r.stdout.strip().splitlines() or ["error"])[-1].split(":")[0]
+    proofs, probabilities = r.stdout.split("Proofs\n------\n", 1)[1].split("Probabilities\n-------------\n")
+    vals, index = {}, {}
+    for line in proofs.splitlines():
+        m = re.match(r"(.*?) :- .*  % P=(\S+)$", line)
+        if m:
+            i = index[m.group(1)] = index.get(m.group(1), -1) + 1
+            vals["%s#%d" % (m.group(1), i)] = float(m.group(2))
+    for line in probabilities.splitlines():
+        if ":\t" in line:
+            name, value = line.rsplit(":\t", 1)
+            vals["P(%s)" % name.strip()] = float(value)
+    return vals, None
+
 def expected_of(path):
     text = open(path[:-3] + ".expected").read()
     if text.startswith("----- ERROR"):
@@ -110,6 +150,23 @@ def expected_of(path):
         for line in text.splitlines()[1:]:
             name, value = line.rsplit(": ", 1)
             vals[name] = float(value)
+        return vals, None
+    if text.startswith("----- MPE"):
+        vals = {}
+        for line in text.splitlines()[1:]:
+            name, value = line.rsplit(": ", 1)
+            vals[name] = float(value)
+        return vals, None
+    if text.startswith("----- PROOFS"):
+        vals, index = {}, {}
+        for line in text.splitlines()[1:]:
+            head, value = line.rsplit(": ", 1)
+            if head.startswith("P(") and " | " not in head:
+                vals[head] = float(value)
+            elif " :- " in head and not head.endswith((" :- true", " :- fail")):
+                q = head.split(" :- ", 1)[0]
+                i = index[q] = index.get(q, -1) + 1
+                vals["%s#%d" % (q, i)] = float(value)
         return vals, None
     if text.startswith("----- PARAMETERS"):
         vals = {}
@@ -137,12 +194,16 @@ def main():
         task = task_of(f)
         if task and task[0] == "lfi":
             theirs, their_err = problog_lfi(problog, f, task[1:])
+        elif task == ["mpe"]:
+            theirs, their_err = problog_mpe(problog, f)
+        elif task == ["explain"]:
+            theirs, their_err = problog_explain(problog, f)
         elif task:
             theirs, their_err = problog_strategy(problog, f, task)
         else:
             theirs, their_err = problog_run(problog, f)
         # ProbLog prints learned weights rounded to 8 decimals.
-        tolerance = 1e-7 if task and task[0] == "lfi" else 1e-9
+        tolerance = 1e-7 if task and task[0] == "lfi" else 1e-8 if task == ["explain"] else 1e-9
         if ours is not None:
             ok = their_err is None and set(theirs) == set(ours) and all(abs(ours[k] - theirs[k]) <= tolerance for k in ours)
             detail = "" if ok else f"  ours={ours} problog={theirs} err={their_err}"

@@ -1,6 +1,7 @@
-% differs from ProbLog 2.3: problog explain names the edge facts the same but lists the disjoint pieces of its search; tablog the minimal proofs (paths), with the mass each adds
 % task: explain
-% Reachability over a cycle: the proofs of path(c) are the simple paths to c.
+% Reachability over a cycle: the proofs of path(a, c) are the simple paths to c. The values
+% agree with problog explain; its second proof reads `\+edge(a,c), edge(a,b), edge(b,c)`
+% (the disjoint piece its search adds), ours the minimal proof `edge(a,b), edge(b,c)`.
 0.6::edge(a, b).
 0.5::edge(b, c).
 0.4::edge(a, c).
