@@ -9,6 +9,8 @@
 //! cycle iterated from the empty DNF to its least fixpoint. Terms are normalised per choice
 //! group (two heads of one annotated disjunction, or `c ∧ ¬c`, are impossible; a true head
 //! implies its siblings are false) and absorbed (a superset of another proof is dropped).
+//! "Minimal" is in this syntactic sense, not prime implicants: `q :- a. q :- \+a.` keeps its
+//! two proofs `a` and `\+a`, as `problog explain` does.
 //!
 //! As `problog explain` does, proofs are listed from the most probable one down, each with
 //! the probability it adds, `P(proof ∧ ¬earlier proofs)` (computed on the circuit), so the

@@ -1,7 +1,8 @@
 //! Property test: on random small programs (≤ 12 probabilistic facts plus an annotated
 //! disjunction, rules with negation and positive cycles, optional evidence), the circuit's
 //! probabilities equal brute-force enumeration of all possible worlds, and so does the most
-//! probable world (`tablog mpe`).
+//! probable world (`tablog mpe`) and the proofs of `tablog explain` (they entail the query and
+//! their added masses sum to its probability).
 
 use proptest::prelude::*;
 use std::path::Path;
@@ -224,6 +225,50 @@ proptest! {
         for a in 0..6 {
             if let Some(v) = value(&format!("a{a}")) {
                 prop_assert_eq!(v, world.3[a], "a{} in the printed world\n{}", a, text);
+            }
+        }
+    }
+}
+
+/// Whether a world (facts `mask`, AD outcome `ad`) satisfies a proof's signed choices.
+fn world_satisfies(mask: u32, ad: usize, literals: &[(String, bool)]) -> bool {
+    literals.iter().all(|(name, v)| {
+        let holds = match name.as_str() {
+            "x0" => ad == 0,
+            "x1" => ad == 1,
+            f => mask >> f[1..].parse::<u32>().expect("fact name f<i>") & 1 == 1,
+        };
+        holds == *v
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    /// Explain: every proof entails its query in every world, no proof contains another, and
+    /// the masses the proofs add sum to `P(q)` (so they cover the query).
+    #[test]
+    fn explain_proofs_entail_and_cover(p in program()) {
+        let mut text = source(&p);
+        text = text.lines().filter(|l| !l.starts_with("evidence(")).map(|l| format!("{l}\n")).collect();
+        let mut session = Session::new();
+        session.load_source("random.pl", &text, Path::new(".")).expect("generated programs parse");
+        let (queries, _) = session.explain(&RunOptions::default(), None).map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
+        let all = worlds(&Program { evidence: None, ..p.clone() });
+        for q in &queries {
+            let a: usize = q.name[1..].parse().expect("query a<i>");
+            let exact: f64 = all.iter().filter(|w| w.3[a]).map(|w| w.0).sum();
+            prop_assert!((q.probability - exact).abs() < 1e-9, "P({}) = {} vs {}\n{}", q.name, q.probability, exact, text);
+            let proofs = q.proofs.clone().unwrap_or_default();
+            let added: f64 = proofs.iter().map(|pr| pr.added).sum();
+            prop_assert!((added - exact).abs() < 1e-9, "{}: proofs add up to {} of {}\n{}", q.name, added, exact, text);
+            let entails = |lits: &[(String, bool)]| all.iter().filter(|w| world_satisfies(w.1, w.2, lits)).all(|w| w.3[a]);
+            for pr in &proofs {
+                prop_assert!(entails(&pr.literals), "{} :- {:?} does not entail it\n{}", q.name, pr.literals, text);
+            }
+            for (i, x) in proofs.iter().enumerate() {
+                for (j, y) in proofs.iter().enumerate() {
+                    prop_assert!(i == j || !x.literals.iter().all(|l| y.literals.contains(l)), "{}: {:?} absorbs {:?}\n{}", q.name, x.literals, y.literals, text);
+                }
             }
         }
     }
