@@ -88,9 +88,14 @@ fn proofs(gp: &GroundProgram, circuit: &mut Circuit, weights: &[f64], labels: &[
     let mut covered = FALSE;
     let mut out = Vec::with_capacity(terms.len());
     for (probability, literals, term) in terms {
-        let mut f = TRUE;
+        // Conjoined deepest first, each literal lands above the conjunction so far: linear.
+        let mut lits = Vec::with_capacity(term.len());
         for &l in &term {
-            let g = circuit::literal(&mut circuit.bdd, &circuit.node_bdd, l)?;
+            lits.push(circuit::literal(&mut circuit.bdd, &circuit.node_bdd, l)?);
+        }
+        lits.sort_by_key(|&g| std::cmp::Reverse(circuit.bdd.level(g)));
+        let mut f = TRUE;
+        for g in lits {
             f = circuit.bdd.and(f, g)?;
         }
         let not_covered = circuit.bdd.not(covered)?;
@@ -208,25 +213,24 @@ fn product(gp: &GroundProgram, a: &Dnf, b: &Dnf) -> Result<Dnf, Vec<Diagnostic>>
 }
 
 /// Drops impossible terms (`c ∧ ¬c`, two heads of one group) and the false heads implied by
-/// a true head of their group.
+/// a true head of their group. `t` is sorted.
 fn normalise(gp: &GroundProgram, t: Vec<Lit>) -> Option<Vec<Lit>> {
-    let groups: Vec<u32> = t.iter().map(|l| choice(gp, l.node()).map(|(g, _)| g).expect("choices only")).collect();
-    let mut keep = vec![true; t.len()];
-    for i in 0..t.len() {
-        if t[i].is_neg() {
-            continue;
+    let mut by_group: Vec<(u32, Lit)> = t.iter().map(|&l| (choice(gp, l.node()).map(|(g, _)| g).expect("choices only"), l)).collect();
+    by_group.sort_unstable();
+    let mut drop = Vec::new();
+    for run in by_group.chunk_by(|a, b| a.0 == b.0) {
+        let mut positives = run.iter().filter(|(_, l)| !l.is_neg());
+        let Some(&(_, head)) = positives.next() else { continue };
+        if positives.next().is_some() || run.iter().any(|&(_, l)| l == head.negate()) {
+            return None; // two heads of one group, or c ∧ ¬c
         }
-        for j in 0..t.len() {
-            if i == j || groups[i] != groups[j] {
-                continue;
-            }
-            if !t[j].is_neg() || t[j].node() == t[i].node() {
-                return None; // two heads of one group, or c ∧ ¬c
-            }
-            keep[j] = false;
-        }
+        drop.extend(run.iter().map(|&(_, l)| l).filter(|l| l.is_neg()));
     }
-    Some(t.into_iter().zip(keep).filter_map(|(l, k)| k.then_some(l)).collect())
+    if drop.is_empty() {
+        return Some(t);
+    }
+    drop.sort_unstable();
+    Some(t.into_iter().filter(|l| drop.binary_search(l).is_err()).collect())
 }
 
 /// Sorts the terms and removes duplicates and supersets of other terms.

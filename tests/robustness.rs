@@ -70,3 +70,37 @@ fn garbled_programs_never_panic() {
     }
     assert!(runs > 1000, "only {runs} variants ran");
 }
+
+/// `mpe`, `explain` and `sample` on every example and golden program (and on their first
+/// garbled variants): results or diagnostics, never a panic.
+#[test]
+fn inference_tasks_never_panic() {
+    for (path, text) in programs() {
+        let dir = path.parent().expect("parent").to_path_buf();
+        let mut inputs = vec![text.clone()];
+        inputs.extend(variants(&text).into_iter().step_by(7).take(6));
+        let name = path.display().to_string();
+        let outcome = std::thread::Builder::new()
+            .stack_size(256 << 20)
+            .spawn(move || {
+                for v in &inputs {
+                    let result = std::panic::catch_unwind(|| {
+                        let mut options = RunOptions::default();
+                        options.ground.budget.max_seconds = 5.0;
+                        options.compile.max_nodes = 1_000_000;
+                        let sampling = tablog::sample::SampleOptions { samples: 20, max_rejections: 2000, ..Default::default() };
+                        let mut session = Session::new();
+                        if session.load_source("input.pl", v, &dir).is_ok() {
+                            let _ = session.clone().mpe(&options, None);
+                            let _ = session.clone().explain(&options, None);
+                            let _ = session.sample(&options, &sampling, None);
+                        }
+                    });
+                    assert!(result.is_ok(), "panic on {name}:\n{v}");
+                }
+            })
+            .expect("spawn")
+            .join();
+        assert!(outcome.is_ok(), "panic on a variant of {}", path.display());
+    }
+}
