@@ -1,7 +1,9 @@
 //! The `tablog` command line: `tablog [prob] FILE...` prints query probabilities like
 //! `problog FILE`; `--dump STAGE` prints an intermediate representation; `-v` times stages.
 //! `tablog dt FILE...` finds the DTProbLog strategy of maximum expected utility, `tablog map
-//! FILE...` the most probable assignment of the queries, printed like `problog dt` / `map`.
+//! FILE...` the most probable assignment of the queries, `tablog mpe` the most probable world,
+//! `tablog sample` sampled worlds or estimates, `tablog explain` the proofs of the queries,
+//! printed like `problog dt` / `map` / `mpe` / `sample` / `explain`.
 //! `tablog sim` and `tablog explore` drive the simulated tabletop (`tablog::tabletop::cli`).
 //! Exit status: 0 success, 1 program error, 2 usage error.
 
@@ -100,9 +102,9 @@ struct SampleArgs {
     /// ProbLog model files, loaded in order into one program.
     #[arg(required = true)]
     files: Vec<PathBuf>,
-    /// Number of samples (accepted by the evidence).
-    #[arg(short = 'N', short_alias = 'n', default_value_t = 1)]
-    samples: usize,
+    /// Number of samples (accepted by the evidence), at least 1.
+    #[arg(short = 'N', short_alias = 'n', default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    samples: u64,
     /// Random seed: the same seed gives the same samples.
     #[arg(short, long, default_value_t = 0)]
     seed: u64,
@@ -392,7 +394,7 @@ fn run_mpe(args: MpeArgs) -> ExitCode {
 
 fn run_sample(args: SampleArgs) -> ExitCode {
     let common = CommonArgs { files: args.files, format: StrategyFormat::Text, verbose: args.verbose, timeout: args.timeout };
-    let sampling = tablog::sample::SampleOptions { samples: args.samples, seed: args.seed, keep_worlds: !args.estimate, ..Default::default() };
+    let sampling = tablog::sample::SampleOptions { samples: args.samples as usize, seed: args.seed, keep_worlds: !args.estimate, ..Default::default() };
     let start = std::time::Instant::now();
     let (samples, names, output) = match run_common(&common, |s, o| s.sample(o, &sampling, None)) {
         Ok(r) => r,
