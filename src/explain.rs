@@ -53,10 +53,21 @@ pub struct QueryProofs {
 /// A DNF: minimal terms, each a sorted list of choice literals.
 type Dnf = Vec<Vec<Lit>>;
 
+/// Signed choices by name.
+type Named = Vec<(String, bool)>;
+
 /// The proofs of every query (in query order, duplicates removed).
-pub fn explain(gp: &GroundProgram, circuit: &mut Circuit, labels: &[Option<String>]) -> Result<Vec<QueryProofs>, Vec<Diagnostic>> {
+pub fn explain(
+    gp: &GroundProgram,
+    circuit: &mut Circuit,
+    labels: &[Option<String>],
+) -> Result<Vec<QueryProofs>, Vec<Diagnostic>> {
     evaluate::check_weights(gp, circuit, false)?;
-    let conditional = if gp.evidence.is_empty() { None } else { Some(evaluate::probabilities(gp, circuit)?) };
+    let conditional = if gp.evidence.is_empty() {
+        None
+    } else {
+        Some(evaluate::probabilities(gp, circuit)?)
+    };
     let dnfs = query_dnfs(gp)?;
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
     let mut out: Vec<QueryProofs> = Vec::new();
@@ -64,10 +75,18 @@ pub fn explain(gp: &GroundProgram, circuit: &mut Circuit, labels: &[Option<Strin
         if out.iter().any(|e| e.name == q.name) {
             continue;
         }
-        let mut entry = QueryProofs { name: q.name.clone(), proofs: None, certain: false, probability: 0.0, conditional: conditional.as_ref().map(|c| c[i]) };
+        let mut entry = QueryProofs {
+            name: q.name.clone(),
+            proofs: None,
+            certain: false,
+            probability: 0.0,
+            conditional: conditional.as_ref().map(|c| c[i]),
+        };
         if let Some(lit) = q.lit {
-            let f = circuit::literal(&mut circuit.bdd, &circuit.node_bdd, lit).map_err(|_| budget())?;
-            entry.probability = evaluate::evaluate_roots(circuit, &Probability { weights: &weights }, &[f])[0];
+            let f =
+                circuit::literal(&mut circuit.bdd, &circuit.node_bdd, lit).map_err(|_| budget())?;
+            entry.probability =
+                evaluate::evaluate_roots(circuit, &Probability { weights: &weights }, &[f])[0];
             entry.certain = gp.node(lit.node()).certain && !lit.is_neg();
             let dnf = literal_dnf(gp, &dnfs, lit)?;
             entry.proofs = Some(proofs(gp, circuit, &weights, labels, dnf).map_err(|_| budget())?);
@@ -78,10 +97,28 @@ pub fn explain(gp: &GroundProgram, circuit: &mut Circuit, labels: &[Option<Strin
 }
 
 /// The proofs of one DNF, most probable first, with the mass each adds.
-fn proofs(gp: &GroundProgram, circuit: &mut Circuit, weights: &[f64], labels: &[Option<String>], dnf: Dnf) -> Result<Vec<Proof>, OutOfNodes> {
-    let name = |n: NodeId| labels[n.0 as usize].clone().unwrap_or_else(|| gp.node_name(n));
-    let mut terms: Vec<(f64, Vec<(String, bool)>, Vec<Lit>)> =
-        dnf.into_iter().map(|t| (term_probability(gp, &t), t.iter().map(|l| (name(l.node()), !l.is_neg())).collect(), t)).collect();
+fn proofs(
+    gp: &GroundProgram,
+    circuit: &mut Circuit,
+    weights: &[f64],
+    labels: &[Option<String>],
+    dnf: Dnf,
+) -> Result<Vec<Proof>, OutOfNodes> {
+    let name = |n: NodeId| {
+        labels[n.0 as usize]
+            .clone()
+            .unwrap_or_else(|| gp.node_name(n))
+    };
+    let mut terms: Vec<(f64, Named, Vec<Lit>)> = dnf
+        .into_iter()
+        .map(|t| {
+            (
+                term_probability(gp, &t),
+                t.iter().map(|l| (name(l.node()), !l.is_neg())).collect(),
+                t,
+            )
+        })
+        .collect();
     // Most probable first; equal up to rounding (products in another order), by the names.
     let key = |p: f64| -(p * 1e12).round() as i64;
     terms.sort_by(|a, b| key(a.0).cmp(&key(b.0)).then_with(|| a.1.cmp(&b.1)));
@@ -102,7 +139,11 @@ fn proofs(gp: &GroundProgram, circuit: &mut Circuit, weights: &[f64], labels: &[
         let new = circuit.bdd.and(f, not_covered)?;
         let added = evaluate::evaluate_roots(circuit, &Probability { weights }, &[new])[0];
         covered = circuit.bdd.or(covered, f)?;
-        out.push(Proof { literals, probability, added });
+        out.push(Proof {
+            literals,
+            probability,
+            added,
+        });
     }
     Ok(out)
 }
@@ -118,13 +159,23 @@ fn term_probability(gp: &GroundProgram, term: &[Lit]) -> f64 {
             None => by_group.push((group, !l.is_neg(), p)),
         }
     }
-    by_group.iter().map(|&(_, positive, p)| if positive { p } else { (1.0 - p).max(0.0) }).product()
+    by_group
+        .iter()
+        .map(|&(_, positive, p)| if positive { p } else { (1.0 - p).max(0.0) })
+        .product()
 }
 
 /// The group and probability of a choice node.
 fn choice(gp: &GroundProgram, n: NodeId) -> Option<(u32, f64)> {
     match gp.node(n).kind {
-        NodeKind::Choice { group, index, .. } => Some((group, gp.groups[group as usize].probs.get(index as usize).copied().unwrap_or(f64::NAN))),
+        NodeKind::Choice { group, index, .. } => Some((
+            group,
+            gp.groups[group as usize]
+                .probs
+                .get(index as usize)
+                .copied()
+                .unwrap_or(f64::NAN),
+        )),
         _ => None,
     }
 }
@@ -132,10 +183,19 @@ fn choice(gp: &GroundProgram, n: NodeId) -> Option<(u32, f64)> {
 /// The DNF of every derived node the queries reach (empty for the others).
 fn query_dnfs(gp: &GroundProgram) -> Result<Vec<Dnf>, Vec<Diagnostic>> {
     let mut needed = vec![false; gp.nodes.len()];
-    let mut stack: Vec<NodeId> = gp.queries.iter().filter_map(|q| q.lit.map(Lit::node)).collect();
+    let mut stack: Vec<NodeId> = gp
+        .queries
+        .iter()
+        .filter_map(|q| q.lit.map(Lit::node))
+        .collect();
     while let Some(n) = stack.pop() {
         if !std::mem::replace(&mut needed[n.0 as usize], true) {
-            stack.extend(gp.node(n).bodies.iter().flat_map(|&b| gp.bodies[b as usize].iter().map(|l| l.node())));
+            stack.extend(
+                gp.node(n)
+                    .bodies
+                    .iter()
+                    .flat_map(|&b| gp.bodies[b as usize].iter().map(|l| l.node())),
+            );
         }
     }
     let mut dnfs: Vec<Dnf> = vec![Vec::new(); gp.nodes.len()];
@@ -164,7 +224,14 @@ fn query_dnfs(gp: &GroundProgram) -> Result<Vec<Dnf>, Vec<Diagnostic>> {
                     changed = true;
                 }
             }
-            if !changed || scc.len() == 1 && !gp.node(scc[0]).bodies.iter().any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0])) {
+            if !changed
+                || scc.len() == 1
+                    && !gp
+                        .node(scc[0])
+                        .bodies
+                        .iter()
+                        .any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0]))
+            {
                 break;
             }
         }
@@ -215,12 +282,22 @@ fn product(gp: &GroundProgram, a: &Dnf, b: &Dnf) -> Result<Dnf, Vec<Diagnostic>>
 /// Drops impossible terms (`c ∧ ¬c`, two heads of one group) and the false heads implied by
 /// a true head of their group. `t` is sorted.
 fn normalise(gp: &GroundProgram, t: Vec<Lit>) -> Option<Vec<Lit>> {
-    let mut by_group: Vec<(u32, Lit)> = t.iter().map(|&l| (choice(gp, l.node()).map(|(g, _)| g).expect("choices only"), l)).collect();
+    let mut by_group: Vec<(u32, Lit)> = t
+        .iter()
+        .map(|&l| {
+            (
+                choice(gp, l.node()).map(|(g, _)| g).expect("choices only"),
+                l,
+            )
+        })
+        .collect();
     by_group.sort_unstable();
     let mut drop = Vec::new();
     for run in by_group.chunk_by(|a, b| a.0 == b.0) {
         let mut positives = run.iter().filter(|(_, l)| !l.is_neg());
-        let Some(&(_, head)) = positives.next() else { continue };
+        let Some(&(_, head)) = positives.next() else {
+            continue;
+        };
         if positives.next().is_some() || run.iter().any(|&(_, l)| l == head.negate()) {
             return None; // two heads of one group, or c ∧ ¬c
         }
@@ -230,7 +307,11 @@ fn normalise(gp: &GroundProgram, t: Vec<Lit>) -> Option<Vec<Lit>> {
         return Some(t);
     }
     drop.sort_unstable();
-    Some(t.into_iter().filter(|l| drop.binary_search(l).is_err()).collect())
+    Some(
+        t.into_iter()
+            .filter(|l| drop.binary_search(l).is_err())
+            .collect(),
+    )
 }
 
 /// Sorts the terms and removes duplicates and supersets of other terms.
@@ -256,10 +337,18 @@ fn is_subset(small: &[Lit], big: &[Lit]) -> bool {
 }
 
 fn too_many() -> Diagnostic {
-    Diagnostic::new(ErrorClass::CompilationLimit, "tablog::explain::too_many_proofs", format!("a query has more than {MAX_PROOFS} proofs"))
-        .help("explain queries with fewer proofs; `tablog prob` computes their probability")
+    Diagnostic::new(
+        ErrorClass::CompilationLimit,
+        "tablog::explain::too_many_proofs",
+        format!("a query has more than {MAX_PROOFS} proofs"),
+    )
+    .help("explain queries with fewer proofs; `tablog prob` computes their probability")
 }
 
 fn budget() -> Vec<Diagnostic> {
-    vec![Diagnostic::new(ErrorClass::CompilationLimit, "tablog::explain::node_budget", "the circuit exceeds its node budget")]
+    vec![Diagnostic::new(
+        ErrorClass::CompilationLimit,
+        "tablog::explain::node_budget",
+        "the circuit exceeds its node budget",
+    )]
 }

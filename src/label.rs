@@ -12,22 +12,34 @@ use crate::ir::program::Program;
 use crate::source::SourceMap;
 
 /// The printable name of every choice node (`None` for the other nodes), indexed by node id.
-pub fn choice_labels(gp: &GroundProgram, program: &Program, sources: &SourceMap) -> Vec<Option<String>> {
+pub fn choice_labels(
+    gp: &GroundProgram,
+    program: &Program,
+    sources: &SourceMap,
+) -> Vec<Option<String>> {
     let mut is_rule: Vec<Option<bool>> = vec![None; program.choices.len()];
     gp.nodes
         .iter()
         .enumerate()
         .map(|(i, node)| {
-            let NodeKind::Choice { group, index, .. } = node.kind else { return None };
+            let NodeKind::Choice { group, index, .. } = node.kind else {
+                return None;
+            };
             let source = gp.groups[group as usize].source as usize;
             let src = program.choices.get(source)?;
             let rule = *is_rule.get_mut(source)?.get_or_insert_with(|| {
                 let text = &sources.get(src.span.file).text;
-                let clause = text.get(src.span.start as usize..src.span.end as usize).unwrap_or("");
+                let clause = text
+                    .get(src.span.start as usize..src.span.end as usize)
+                    .unwrap_or("");
                 clause.contains(":-") || clause.contains('←')
             });
             let head = gp.node_name(NodeId(i as u32));
-            Some(if rule { format!("choice({},{index},{head})", sources.line_of(src.span)) } else { head })
+            Some(if rule {
+                format!("choice({},{index},{head})", sources.line_of(src.span))
+            } else {
+                head
+            })
         })
         .collect()
 }

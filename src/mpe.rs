@@ -66,14 +66,30 @@ impl Levels {
         }
         let mut suffix = vec![0.0; n];
         for l in (0..n).rev() {
-            let next = if l as u32 + 1 == group_end[l] { 0.0 } else { suffix[l + 1] };
+            let next = if l as u32 + 1 == group_end[l] {
+                0.0
+            } else {
+                suffix[l + 1]
+            };
             suffix[l] = lw[l].max(lnw[l] + next);
         }
         let mut cum = vec![0.0; n + 1];
         for l in 0..n {
-            cum[l + 1] = cum[l] + if group_start[l] == l as u32 { suffix[l] } else { 0.0 };
+            cum[l + 1] = cum[l]
+                + if group_start[l] == l as u32 {
+                    suffix[l]
+                } else {
+                    0.0
+                };
         }
-        Levels { lw, lnw, group_start, group_end, suffix, cum }
+        Levels {
+            lw,
+            lnw,
+            group_start,
+            group_end,
+            suffix,
+            cum,
+        }
     }
 
     fn len(&self) -> u32 {
@@ -93,8 +109,13 @@ impl Levels {
             // Entering mid-group: only the path with the skipped heads false reaches `to`.
             return falses(from, to);
         }
-        let start_to = if to == self.len() { to } else { self.group_start[to as usize] };
-        self.suffix[from as usize] + self.cum[start_to as usize] - self.cum[end as usize] + falses(start_to, to)
+        let start_to = if to == self.len() {
+            to
+        } else {
+            self.group_start[to as usize]
+        };
+        self.suffix[from as usize] + self.cum[start_to as usize] - self.cum[end as usize]
+            + falses(start_to, to)
     }
 
     /// Sets the levels `from..to` of `assignment` to the maximiser of [`Levels::skip`].
@@ -106,7 +127,11 @@ impl Levels {
             if to < end {
                 return; // heads before `to` stay false
             }
-            let next = if l + 1 == end { 0.0 } else { self.suffix[l as usize + 1] };
+            let next = if l + 1 == end {
+                0.0
+            } else {
+                self.suffix[l as usize + 1]
+            };
             if self.lw[l as usize] > self.lnw[l as usize] + next {
                 assignment[l as usize] = true;
                 l = end;
@@ -117,7 +142,14 @@ impl Levels {
     }
 
     /// Log-values of the two branches of a node at `level` with children `hi` and `lo`.
-    fn branches(&self, level: u32, hi_level: u32, lo_level: u32, m_hi: f64, m_lo: f64) -> (f64, f64) {
+    fn branches(
+        &self,
+        level: u32,
+        hi_level: u32,
+        lo_level: u32,
+        m_hi: f64,
+        m_lo: f64,
+    ) -> (f64, f64) {
         let l = level as usize;
         let hi = self.lw[l] + self.skip(self.group_end[l], hi_level) + m_hi;
         let lo = self.lnw[l] + self.skip(level + 1, lo_level) + m_lo;
@@ -126,7 +158,11 @@ impl Levels {
 }
 
 /// The most probable world given the evidence, and its probability `P(w ∧ e)`.
-pub fn solve(gp: &GroundProgram, circuit: &Circuit, labels: &[Option<String>]) -> Result<Mpe, Vec<Diagnostic>> {
+pub fn solve(
+    gp: &GroundProgram,
+    circuit: &Circuit,
+    labels: &[Option<String>],
+) -> Result<Mpe, Vec<Diagnostic>> {
     evaluate::check_weights(gp, circuit, false)?;
     let bdd = &circuit.bdd;
     let levels = Levels::new(circuit);
@@ -137,7 +173,13 @@ pub fn solve(gp: &GroundProgram, circuit: &Circuit, labels: &[Option<String>]) -
     for i in 2..bdd.nodes.len() {
         if seen[i] {
             let n = bdd.nodes[i];
-            let (hi, lo) = levels.branches(n.level, bdd.level(n.hi), bdd.level(n.lo), max[n.hi as usize], max[n.lo as usize]);
+            let (hi, lo) = levels.branches(
+                n.level,
+                bdd.level(n.hi),
+                bdd.level(n.lo),
+                max[n.hi as usize],
+                max[n.lo as usize],
+            );
             max[i] = hi.max(lo);
         }
     }
@@ -151,22 +193,49 @@ pub fn solve(gp: &GroundProgram, circuit: &Circuit, labels: &[Option<String>]) -
     while f > TRUE {
         let n = bdd.nodes[f as usize];
         levels.fill_skip(&mut assignment, from, n.level);
-        let (hi, lo) = levels.branches(n.level, bdd.level(n.hi), bdd.level(n.lo), max[n.hi as usize], max[n.lo as usize]);
+        let (hi, lo) = levels.branches(
+            n.level,
+            bdd.level(n.hi),
+            bdd.level(n.lo),
+            max[n.hi as usize],
+            max[n.lo as usize],
+        );
         let take_hi = hi > lo + 1e-12;
         assignment[n.level as usize] = take_hi;
-        from = if take_hi { levels.group_end[n.level as usize] } else { n.level + 1 };
+        from = if take_hi {
+            levels.group_end[n.level as usize]
+        } else {
+            n.level + 1
+        };
         f = if take_hi { n.hi } else { n.lo };
     }
     levels.fill_skip(&mut assignment, from, TERMINAL);
     // A group's levels after its true head are irrelevant: keep only the first true head.
     for l in 1..assignment.len() {
-        if levels.group_start[l] as usize != l && (levels.group_start[l] as usize..l).any(|k| assignment[k]) {
+        if levels.group_start[l] as usize != l
+            && (levels.group_start[l] as usize..l).any(|k| assignment[k])
+        {
             assignment[l] = false;
         }
     }
-    let mut choices: Vec<(NodeId, bool)> = circuit.vars.iter().zip(&assignment).map(|(v, &a)| (v.node, a)).collect();
+    let mut choices: Vec<(NodeId, bool)> = circuit
+        .vars
+        .iter()
+        .zip(&assignment)
+        .map(|(v, &a)| (v.node, a))
+        .collect();
     choices.sort();
-    let choices = choices.into_iter().map(|(n, v)| (labels[n.0 as usize].clone().unwrap_or_else(|| gp.node_name(n)), v)).collect();
+    let choices = choices
+        .into_iter()
+        .map(|(n, v)| {
+            (
+                labels[n.0 as usize]
+                    .clone()
+                    .unwrap_or_else(|| gp.node_name(n)),
+                v,
+            )
+        })
+        .collect();
     let mut queries: Vec<(String, bool)> = Vec::new();
     for q in &gp.queries {
         let Some(lit) = q.lit else { continue };
@@ -175,7 +244,12 @@ pub fn solve(gp: &GroundProgram, circuit: &Circuit, labels: &[Option<String>]) -
         }
         queries.push((q.name.clone(), value_of(circuit, lit, &assignment)));
     }
-    Ok(Mpe { queries, choices, log_probability: best, circuit_nodes: bdd.size(&[root]) })
+    Ok(Mpe {
+        queries,
+        choices,
+        log_probability: best,
+        circuit_nodes: bdd.size(&[root]),
+    })
 }
 
 /// The value of a ground literal in the world given by a full assignment of the levels.
@@ -184,14 +258,22 @@ pub fn value_of(circuit: &Circuit, lit: Lit, assignment: &[bool]) -> bool {
     let mut f = circuit.node_bdd[lit.node().0 as usize];
     while f > TRUE {
         let n = bdd.nodes[f as usize];
-        f = if assignment[n.level as usize] { n.hi } else { n.lo };
+        f = if assignment[n.level as usize] {
+            n.hi
+        } else {
+            n.lo
+        };
     }
     (f == TRUE) != lit.is_neg()
 }
 
 fn inconsistent(gp: &GroundProgram) -> Diagnostic {
-    let mut d = Diagnostic::new(ErrorClass::InconsistentEvidenceError, "tablog::mpe::inconsistent_evidence", "inconsistent evidence: no world satisfies the evidence")
-        .help("evidence must be possible in at least one world");
+    let mut d = Diagnostic::new(
+        ErrorClass::InconsistentEvidenceError,
+        "tablog::mpe::inconsistent_evidence",
+        "inconsistent evidence: no world satisfies the evidence",
+    )
+    .help("evidence must be possible in at least one world");
     if let Some((t, _)) = gp.evidence.first() {
         d = d.at(t.span, "evidence");
     }

@@ -255,3 +255,16 @@ pub fn explain_json(queries: &[QueryProofs]) -> String {
     text.push('\n');
     text
 }
+
+#[cfg(test)]
+mod tests {
+    use super::format_g_ln;
+
+    #[test]
+    fn values_below_f64s_range_print_from_their_logarithm() {
+        assert_eq!(format_g_ln(-2000.0 * std::f64::consts::LN_2, 8), "8.7098098e-603");
+        assert_eq!(format_g_ln(-1000.0 * std::f64::consts::LN_10, 3), "1e-1000");
+        assert_eq!(format_g_ln(0.25f64.ln(), 8), "0.25");
+        assert_eq!(format_g_ln(f64::NEG_INFINITY, 8), "0");
+    }
+}

@@ -31,7 +31,12 @@ pub struct SampleOptions {
 
 impl Default for SampleOptions {
     fn default() -> Self {
-        SampleOptions { samples: 1000, seed: 0, keep_worlds: false, max_rejections: 100_000 }
+        SampleOptions {
+            samples: 1000,
+            seed: 0,
+            keep_worlds: false,
+            max_rejections: 100_000,
+        }
     }
 }
 
@@ -63,8 +68,12 @@ pub struct Samples {
 impl Samples {
     /// The estimated `P(q | e)` of every query, sorted by name.
     pub fn estimates(&self) -> Vec<(String, f64)> {
-        let mut out: Vec<(String, f64)> =
-            self.queries.iter().zip(&self.counts).map(|(q, &c)| (q.clone(), c as f64 / self.accepted.max(1) as f64)).collect();
+        let mut out: Vec<(String, f64)> = self
+            .queries
+            .iter()
+            .zip(&self.counts)
+            .map(|(q, &c)| (q.clone(), c as f64 / self.accepted.max(1) as f64))
+            .collect();
         out.sort_by(|a, b| a.0.cmp(&b.0));
         out
     }
@@ -73,7 +82,11 @@ impl Samples {
 /// Draws `options.samples` worlds consistent with the evidence.
 pub fn sample(gp: &GroundProgram, options: &SampleOptions) -> Result<Samples, Vec<Diagnostic>> {
     let relevant = gp.relevant_nodes();
-    let choices: Vec<NodeId> = relevant.iter().copied().filter(|&n| matches!(gp.node(n).kind, NodeKind::Choice { .. })).collect();
+    let choices: Vec<NodeId> = relevant
+        .iter()
+        .copied()
+        .filter(|&n| matches!(gp.node(n).kind, NodeKind::Choice { .. }))
+        .collect();
     let mut groups: Vec<u32> = choices.iter().map(|&n| group_of(gp, n)).collect();
     groups.sort_unstable();
     groups.dedup();
@@ -95,12 +108,16 @@ pub fn sample(gp: &GroundProgram, options: &SampleOptions) -> Result<Samples, Ve
     let mut rng = PyRandom::new(options.seed);
     let mut value = vec![false; gp.nodes.len()];
     let mut chosen = vec![u32::MAX; gp.groups.len()];
-    let holds = |value: &[bool], l: Option<Lit>| l.is_some_and(|l| value[l.node().0 as usize] != l.is_neg());
+    let holds = |value: &[bool], l: Option<Lit>| {
+        l.is_some_and(|l| value[l.node().0 as usize] != l.is_neg())
+    };
     let mut rejected_in_a_row = 0;
     while out.accepted < options.samples {
         let probability = draw(gp, &groups, &mut rng, &mut chosen);
         for &n in &choices {
-            let NodeKind::Choice { group, index, .. } = gp.node(n).kind else { continue };
+            let NodeKind::Choice { group, index, .. } = gp.node(n).kind else {
+                continue;
+            };
             value[n.0 as usize] = chosen[group as usize] == index;
         }
         for scc in &components {
@@ -122,7 +139,11 @@ pub fn sample(gp: &GroundProgram, options: &SampleOptions) -> Result<Samples, Ve
         }
         if options.keep_worlds {
             let choice_values = choices.iter().map(|n| value[n.0 as usize]).collect();
-            out.worlds.push(World { queries: world, choices: choice_values, probability });
+            out.worlds.push(World {
+                queries: world,
+                choices: choice_values,
+                probability,
+            });
         }
     }
     Ok(out)
@@ -162,7 +183,11 @@ fn draw(gp: &GroundProgram, groups: &[u32], rng: &mut PyRandom, chosen: &mut [u3
 
 /// Evaluates one strongly connected component of derived nodes (its dependencies are done).
 fn evaluate_component(gp: &GroundProgram, scc: &[NodeId], value: &mut [bool]) {
-    let body_holds = |value: &[bool], b: u32| gp.bodies[b as usize].iter().all(|l| value[l.node().0 as usize] != l.is_neg());
+    let body_holds = |value: &[bool], b: u32| {
+        gp.bodies[b as usize]
+            .iter()
+            .all(|l| value[l.node().0 as usize] != l.is_neg())
+    };
     for &n in scc {
         value[n.0 as usize] = false;
     }
@@ -181,37 +206,72 @@ fn evaluate_component(gp: &GroundProgram, scc: &[NodeId], value: &mut [bool]) {
 }
 
 fn is_self_recursive(gp: &GroundProgram, n: NodeId) -> bool {
-    gp.node(n).bodies.iter().any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == n))
+    gp.node(n)
+        .bodies
+        .iter()
+        .any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == n))
 }
 
 /// Decisions and learnable parameters without a start value cannot be sampled.
 fn check_groups(gp: &GroundProgram, groups: &[u32]) -> Result<(), Vec<Diagnostic>> {
     for &g in groups {
         let group = &gp.groups[g as usize];
-        let Some(&(_, node)) = group.members.first() else { continue };
+        let Some(&(_, node)) = group.members.first() else {
+            continue;
+        };
         let (message, help) = match group.kind {
-            GroupKind::Decision => (format!("`{}` is a decision: sampling needs a strategy", gp.node_name(node)), "run `tablog dt FILE` to find the best strategy"),
-            _ if group.members.iter().any(|&(i, _)| group.probs.get(i as usize).is_none_or(|p| p.is_nan())) => (
-                format!("the learnable parameter of `{}` has no start value", gp.node_name(node)),
-                "give a start value `t(0.5)::...`, or learn it with `tablog lfi`",
+            GroupKind::Decision => (
+                format!(
+                    "`{}` is a decision: sampling needs a strategy",
+                    gp.node_name(node)
+                ),
+                "run `tablog dt FILE` to find the best strategy",
             ),
+            _ if group
+                .members
+                .iter()
+                .any(|&(i, _)| group.probs.get(i as usize).is_none_or(|p| p.is_nan())) =>
+            {
+                (
+                    format!(
+                        "the learnable parameter of `{}` has no start value",
+                        gp.node_name(node)
+                    ),
+                    "give a start value `t(0.5)::...`, or learn it with `tablog lfi`",
+                )
+            }
             _ => continue,
         };
-        return Err(vec![Diagnostic::new(ErrorClass::InvalidValue, "tablog::sample::no_weight", message).help(help)]);
+        return Err(vec![Diagnostic::new(
+            ErrorClass::InvalidValue,
+            "tablog::sample::no_weight",
+            message,
+        )
+        .help(help)]);
     }
     Ok(())
 }
 
 /// A negation inside a cycle has no least model (the compiler reports the same).
 fn check_cycles(gp: &GroundProgram, components: &[Vec<NodeId>]) -> Result<(), Vec<Diagnostic>> {
-    for scc in components.iter().filter(|c| c.len() > 1 || is_self_recursive(gp, c[0])) {
+    for scc in components
+        .iter()
+        .filter(|c| c.len() > 1 || is_self_recursive(gp, c[0]))
+    {
         for &n in scc {
             for &b in &gp.node(n).bodies {
-                if let Some(l) = gp.bodies[b as usize].iter().find(|l| l.is_neg() && scc.contains(&l.node())) {
+                if let Some(l) = gp.bodies[b as usize]
+                    .iter()
+                    .find(|l| l.is_neg() && scc.contains(&l.node()))
+                {
                     return Err(vec![Diagnostic::new(
                         ErrorClass::NegativeCycle,
                         "tablog::sample::negative_cycle",
-                        format!("negative cycle between {} and {}", gp.node_name(n), gp.node_name(l.node())),
+                        format!(
+                            "negative cycle between {} and {}",
+                            gp.node_name(n),
+                            gp.node_name(l.node())
+                        ),
                     )]);
                 }
             }
