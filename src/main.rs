@@ -1,7 +1,9 @@
 //! The `tablog` command line: `tablog [prob] FILE...` prints query probabilities like
 //! `problog FILE`; `--dump STAGE` prints an intermediate representation; `-v` times stages.
 //! `tablog dt FILE...` finds the DTProbLog strategy of maximum expected utility, `tablog map
-//! FILE...` the most probable assignment of the queries, printed like `problog dt` / `map`.
+//! FILE...` the most probable assignment of the queries, `tablog mpe` the most probable world,
+//! `tablog sample` sampled worlds or estimates, `tablog explain` the proofs of the queries,
+//! printed like `problog dt` / `map` / `mpe` / `sample` / `explain`.
 //! `tablog sim` and `tablog explore` drive the simulated tabletop (`tablog::tabletop::cli`).
 //! Exit status: 0 success, 1 program error, 2 usage error.
 
@@ -28,6 +30,12 @@ enum Command {
     Dt(DtArgs),
     /// MAP: the most probable assignment of the query facts given the evidence.
     Map(MapArgs),
+    /// MPE: the most probable world given the evidence, and its probability.
+    Mpe(MpeArgs),
+    /// Forward sampling of possible worlds given the evidence (by rejection).
+    Sample(SampleArgs),
+    /// The proofs of every query, with their probabilities.
+    Explain(CommonArgs),
     /// Learning from interpretations: learn the `t(...)::` parameters from examples.
     Lfi(LfiArgs),
     /// Simulate robot actions on a tabletop scene and draw them.
@@ -114,6 +122,49 @@ struct MapArgs {
     /// score the sum of those probabilities (instead of the joint MAP assignment).
     #[arg(long)]
     marginal: bool,
+}
+
+#[derive(clap::Args)]
+struct MpeArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Also print every probabilistic choice of the world (signed), after the queries.
+    #[arg(long)]
+    full: bool,
+}
+
+#[derive(clap::Args)]
+struct SampleArgs {
+    /// ProbLog model files, loaded in order into one program.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Number of samples (accepted by the evidence), at least 1.
+    #[arg(short = 'N', short_alias = 'n', default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    samples: u64,
+    /// Random seed: the same seed gives the same samples.
+    #[arg(short, long, default_value_t = 0)]
+    seed: u64,
+    /// Print the estimated probability of each query instead of the samples.
+    #[arg(long)]
+    estimate: bool,
+    /// Also print the sampled probabilistic choices.
+    #[arg(long)]
+    with_facts: bool,
+    /// Print each sample's probability.
+    #[arg(long)]
+    with_probability: bool,
+    /// Print each sample on one line.
+    #[arg(long)]
+    oneline: bool,
+    /// Print samples as `evidence/1` facts (false queries too).
+    #[arg(long)]
+    as_evidence: bool,
+    /// Print the time spent in each stage and the rejected samples (to stderr).
+    #[arg(short, long)]
+    verbose: bool,
+    /// Grounding time budget in seconds.
+    #[arg(long, default_value_t = 300.0)]
+    timeout: f64,
 }
 
 #[derive(clap::Args)]
@@ -215,6 +266,9 @@ struct ProbArgs {
     /// Print an intermediate representation instead of the results.
     #[arg(long, value_enum)]
     dump: Option<Stage>,
+    /// Evaluate in log space: probabilities below f64's range print exactly (`8.7e-603`).
+    #[arg(long)]
+    logspace: bool,
     /// Print the time spent in each stage (to stderr).
     #[arg(short, long)]
     verbose: bool,
@@ -238,7 +292,7 @@ enum Stage {
     Circuit,
 }
 
-const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "lfi", "sim", "explore", "repl", "experiment", "help", "-h", "--help", "-V", "--version"];
+const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "mpe", "sample", "explain", "lfi", "sim", "explore", "repl", "experiment", "help", "-h", "--help", "-V", "--version"];
 
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
@@ -260,6 +314,9 @@ fn main() -> ExitCode {
             let mode = if a.marginal { MapMode::Marginal } else { MapMode::Joint };
             run_strategy(&a.common, |s, o| s.map(o, mode, None))
         }
+        Command::Mpe(a) => run_mpe(a),
+        Command::Sample(a) => run_sample(a),
+        Command::Explain(a) => run_explain(a),
         Command::Lfi(a) => run_lfi(a),
         Command::Sim(a) => run_sim(a),
         Command::Explore(a) => run_explore(a),
@@ -341,6 +398,73 @@ fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Re
     }
 }
 
+/// Loads the files, runs `run` with the common options, prints the stage times with `-v`.
+fn run_common<T>(args: &CommonArgs, run: impl FnOnce(&mut Session, &RunOptions) -> Result<T, Vec<Diagnostic>>) -> Result<T, ExitCode> {
+    let mut session = load(&args.files)?;
+    let mut options = RunOptions::default();
+    options.ground.budget.max_seconds = args.timeout;
+    let result = run(&mut session, &options);
+    if args.verbose {
+        for (stage, t) in &session.timings.stages {
+            eprintln!("% {stage}: {:.6} s", t.as_secs_f64());
+        }
+    }
+    result.map_err(|diags| report(&session, &diags))
+}
+
+fn run_mpe(args: MpeArgs) -> ExitCode {
+    let (mpe, output) = match run_common(&args.common, |s, o| s.mpe(o, None)) {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
+    eprint!("{output}");
+    if args.common.verbose {
+        eprintln!("% circuit: {} nodes", mpe.circuit_nodes);
+    }
+    let text = match args.common.format {
+        StrategyFormat::Text => tablog::output::mpe_text(&mpe, args.full),
+        StrategyFormat::Json => tablog::output::mpe_json(&mpe),
+    };
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    ExitCode::SUCCESS
+}
+
+fn run_sample(args: SampleArgs) -> ExitCode {
+    let common = CommonArgs { files: args.files, format: StrategyFormat::Text, verbose: args.verbose, timeout: args.timeout };
+    let sampling = tablog::sample::SampleOptions { samples: args.samples as usize, seed: args.seed, keep_worlds: !args.estimate, ..Default::default() };
+    let start = std::time::Instant::now();
+    let (samples, names, output) = match run_common(&common, |s, o| s.sample(o, &sampling, None)) {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
+    eprint!("{output}");
+    if args.verbose {
+        eprintln!("% {} samples accepted, {} rejected by the evidence", samples.accepted, samples.rejected);
+    }
+    let text = if args.estimate {
+        tablog::output::estimates_text(&samples, start.elapsed().as_secs_f64())
+    } else {
+        let layout = tablog::output::SampleLayout { with_facts: args.with_facts, with_probability: args.with_probability, oneline: args.oneline, as_evidence: args.as_evidence };
+        tablog::output::samples_text(&samples, &names, layout)
+    };
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    ExitCode::SUCCESS
+}
+
+fn run_explain(args: CommonArgs) -> ExitCode {
+    let (queries, output) = match run_common(&args, |s, o| s.explain(o, None)) {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
+    eprint!("{output}");
+    let text = match args.format {
+        StrategyFormat::Text => tablog::output::explain_text(&queries),
+        StrategyFormat::Json => tablog::output::explain_json(&queries),
+    };
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    ExitCode::SUCCESS
+}
+
 fn run_lfi(args: LfiArgs) -> ExitCode {
     let start = std::time::Instant::now();
     let mut session = Session::new();
@@ -390,7 +514,7 @@ fn run_prob(args: ProbArgs) -> ExitCode {
         Ok(s) => s,
         Err(code) => return code,
     };
-    let mut options = RunOptions::default();
+    let mut options = RunOptions { logspace: args.logspace, ..RunOptions::default() };
     options.ground.budget.max_seconds = args.timeout;
     let stdout = std::io::stdout();
     let mut out = stdout.lock();

@@ -10,7 +10,11 @@ use crate::dt::{self, Strategy};
 use crate::evaluate;
 use crate::ground::ground_program::GroundProgram;
 use crate::ground::{self, GroundOptions, GroundTask};
+use crate::explain::{self, QueryProofs};
+use crate::label;
 use crate::map;
+use crate::mpe::{self, Mpe};
+use crate::sample::{self, SampleOptions, Samples};
 use crate::ir::program::Program;
 use crate::lower;
 use crate::source::{FileId, SourceMap, Span};
@@ -26,6 +30,9 @@ use std::time::{Duration, Instant};
 pub struct RunOptions {
     pub ground: GroundOptions,
     pub compile: CompileOptions,
+    /// Evaluate in log space (`--logspace`): `Answers::logs` then holds `ln P(q | e)`, exact
+    /// where the probability itself underflows.
+    pub logspace: bool,
 }
 
 /// Wall time of each stage of the last run.
@@ -38,6 +45,8 @@ pub struct Timings {
 #[derive(Clone, Debug, Default)]
 pub struct Answers {
     pub results: Vec<(String, f64)>,
+    /// `ln P(q | e)` of each result, when evaluated in log space (empty otherwise).
+    pub logs: Vec<f64>,
     /// Text printed by write/1 and friends during grounding.
     pub output: String,
     pub circuit_nodes: usize,
@@ -180,13 +189,17 @@ impl Session {
         let (gp, output) = self.ground(options, interrupt)?;
         let circuit = self.compile(&gp, options)?;
         let start = Instant::now();
-        let values = evaluate::probabilities(&gp, &circuit)?;
+        let logs = if options.logspace { evaluate::log_probabilities(&gp, &circuit)? } else { Vec::new() };
+        let values = if options.logspace { logs.iter().map(|l| l.exp()).collect() } else { evaluate::probabilities(&gp, &circuit)? };
         self.timings.stages.push(("evaluate", start.elapsed()));
-        let mut results: Vec<(String, f64)> = gp.queries.iter().map(|q| q.name.clone()).zip(values).collect();
+        let mut results: Vec<(String, f64, f64)> =
+            gp.queries.iter().zip(values).enumerate().map(|(i, (q, v))| (q.name.clone(), v, logs.get(i).copied().unwrap_or(f64::NAN))).collect();
         results.sort_by(|a, b| a.0.cmp(&b.0));
         results.dedup_by(|a, b| a.0 == b.0);
+        let logs = if options.logspace { results.iter().map(|r| r.2).collect() } else { Vec::new() };
+        let results = results.into_iter().map(|(n, v, _)| (n, v)).collect();
         let circuit_nodes = circuit.bdd.size(&circuit.roots());
-        Ok(Answers { results, output, circuit_nodes })
+        Ok(Answers { results, logs, output, circuit_nodes })
     }
 }
 
@@ -276,6 +289,49 @@ impl Session {
         let mut strategy = result?;
         strategy.circuit_nodes = circuit.bdd.size(&circuit.roots());
         Ok((strategy, output))
+    }
+}
+
+impl Session {
+    /// MPE: the most probable world given the evidence (see [`crate::mpe`]).
+    pub fn mpe(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<(Mpe, String), Vec<Diagnostic>> {
+        let mut options = options.clone();
+        options.ground.task = GroundTask::Marginals;
+        let (gp, output) = self.ground(&options, interrupt)?;
+        let circuit = self.compile(&gp, &options)?;
+        let labels = label::choice_labels(&gp, &self.program, &self.sources);
+        let start = Instant::now();
+        let result = mpe::solve(&gp, &circuit, &labels);
+        self.timings.stages.push(("optimise", start.elapsed()));
+        Ok((result?, output))
+    }
+
+    /// The proofs of every query with their probabilities (see [`crate::explain`]).
+    pub fn explain(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<(Vec<QueryProofs>, String), Vec<Diagnostic>> {
+        let mut options = options.clone();
+        options.ground.task = GroundTask::Marginals;
+        let (gp, output) = self.ground(&options, interrupt)?;
+        let mut circuit = self.compile(&gp, &options)?;
+        let labels = label::choice_labels(&gp, &self.program, &self.sources);
+        let start = Instant::now();
+        let result = explain::explain(&gp, &mut circuit, &labels);
+        self.timings.stages.push(("explain", start.elapsed()));
+        Ok((result?, output))
+    }
+
+    /// Forward sampling of worlds given the evidence (by rejection; see [`crate::sample`]);
+    /// with the printable name of each sampled choice.
+    pub fn sample(&mut self, options: &RunOptions, sampling: &SampleOptions, interrupt: Option<&AtomicBool>) -> Result<(Samples, Vec<String>, String), Vec<Diagnostic>> {
+        let mut options = options.clone();
+        options.ground.task = GroundTask::Marginals;
+        let (gp, output) = self.ground(&options, interrupt)?;
+        let labels = label::choice_labels(&gp, &self.program, &self.sources);
+        let start = Instant::now();
+        let result = sample::sample(&gp, sampling);
+        self.timings.stages.push(("sample", start.elapsed()));
+        let samples = result?;
+        let names = samples.choices.iter().map(|n| labels[n.0 as usize].clone().unwrap_or_else(|| gp.node_name(*n))).collect();
+        Ok((samples, names, output))
     }
 }
 

@@ -114,3 +114,44 @@ fn lfi_prints_problogs_line_and_writes_the_learned_program() {
     assert_eq!(code, 1);
     assert!(err.contains("IOError"), "{err}");
 }
+
+#[test]
+fn logspace_prints_probabilities_below_f64s_range() {
+    let (code, out, _) = tablog(&["tests/golden/logspace/underflow.pl", "--logspace"]);
+    assert_eq!(code, 0);
+    assert_eq!(out, "all_heads:\t8.7098098e-603\n heads(7):\t0.5       \n");
+    // Without it the value underflows to 0, as ProbLog prints it.
+    assert!(tablog(&["tests/golden/logspace/underflow.pl"]).1.starts_with("all_heads:\t0 "));
+}
+
+#[test]
+fn mpe_prints_signed_queries_and_probability_like_problog() {
+    let (code, out, _) = tablog(&["mpe", "tests/golden/mpe/ad_evidence.pl"]);
+    assert_eq!(code, 0);
+    assert_eq!(out, "\\+c(r)\nc(g)\n\\+c(b)\n\\+d(g)\n% Probability: 0.18\n");
+    let (_, full, _) = tablog(&["mpe", "--full", "tests/golden/mpe/ad_evidence.pl"]);
+    assert!(full.starts_with(&out[..out.find('%').expect("score line")]) && full.contains("\ne\n"), "{full}");
+}
+
+#[test]
+fn sample_prints_worlds_and_estimates_like_problog() {
+    let (code, out, _) = tablog(&["sample", "tests/golden/sample/alarm_evidence.pl", "-N", "3", "--seed", "2", "--with-facts"]);
+    assert_eq!(code, 0);
+    assert_eq!(out.matches("----------------\n").count(), 2, "{out}");
+    assert!(out.lines().all(|l| l.ends_with('.') || l.starts_with("----")), "{out}");
+    assert_eq!(out, tablog(&["sample", "tests/golden/sample/alarm_evidence.pl", "-N", "3", "--seed", "2", "--with-facts"]).1);
+    let (code, out, _) = tablog(&["sample", "--estimate", "-N", "500", "tests/golden/sample/alarm_evidence.pl"]);
+    assert_eq!(code, 0);
+    assert!(out.starts_with("% Probability estimate after 500 samples ("), "{out}");
+    assert!(out.contains("\n   burglary:\t0."), "{out}");
+}
+
+#[test]
+fn explain_prints_proofs_and_probabilities_like_problog() {
+    let (code, out, _) = tablog(&["explain", "tests/golden/explain/certain_and_failing.pl"]);
+    assert_eq!(code, 0);
+    let expected = "Proofs\n------\nc :- a, b.  % P=0.18\n\na :- a.  % P=0.3\n\nk :- true.\nz :- fail.\n\nProbabilities\n-------------\n";
+    assert!(out.starts_with(expected), "{out}");
+    let (_, out, _) = tablog(&["explain", "tests/golden/explain/bn_evidence.pl"]);
+    assert!(out.contains("\nProbabilities given the evidence\n"), "{out}");
+}

@@ -4,10 +4,14 @@
 //! The expected file has one section: `----- QUERIES` with `name: probability` lines (sorted,
 //! compared with an absolute tolerance of 1e-9), `----- DECISIONS` with `name: 0|1` lines and
 //! `SCORE: value` (a DTProbLog or MAP strategy; decisions exact, score to 1e-9),
-//! `----- PARAMETERS` with `name: value` lines in order and `ITERATIONS: n` (learning), or
+//! `----- PARAMETERS` with `name: value` lines in order and `ITERATIONS: n` (learning),
+//! `----- LOG QUERIES` with `name: ln P(q | e)` lines (`% task: prob logspace`),
+//! `----- ESTIMATES` with `name: estimate` lines (`% task: sample N SEED`),
+//! `----- PROOFS` with `q :- proof: added probability` and `P(q): p` lines (`% task: explain`),
+//! `----- MPE` with `atom: 0|1` lines and `PROBABILITY: P(w ∧ e)` (the most probable world), or
 //! `----- ERROR` with the rendered diagnostic (compared exactly). The task is `tablog prob`,
 //! except for a file with a line `% task: dt`, `% task: dt local`, `% task: map`,
-//! `% task: map marginal` or `% task: lfi EXAMPLES [-s SEED] [-n N] [--nonormalize]`. Bless with `UPDATE_GOLDEN=1 cargo test --test golden`; a missing
+//! `% task: map marginal`, `% task: mpe`, `% task: explain`, `% task: sample N SEED` or `% task: lfi EXAMPLES [-s SEED] [-n N] [--nonormalize]`. Bless with `UPDATE_GOLDEN=1 cargo test --test golden`; a missing
 //! `.expected` is created. Files ending in `.inc.pl` are only loaded by other cases.
 
 use std::path::{Path, PathBuf};
@@ -41,6 +45,39 @@ fn render_strategy(s: &Strategy) -> String {
         out.push_str(&format!("{name}: {}\n", u8::from(*v)));
     }
     out.push_str(&format!("SCORE: {:.15}\n", s.score));
+    out
+}
+
+/// The queries of the most probable world (every choice without queries) and `P(w ∧ e)`.
+fn render_mpe(m: &tablog::mpe::Mpe) -> String {
+    let mut out = String::from("----- MPE\n");
+    for (name, v) in if m.queries.is_empty() { &m.choices } else { &m.queries } {
+        out.push_str(&format!("{name}: {}\n", u8::from(*v)));
+    }
+    out.push_str(&format!("PROBABILITY: {:.15}\n", m.log_probability.exp()));
+    out
+}
+
+/// Per query its proofs with the probability each adds (`q :- fail: 0`, `q :- true: 1`),
+/// `P(q)` and, with evidence, `P(q | e)`.
+fn render_explain(queries: &[tablog::explain::QueryProofs]) -> String {
+    let mut out = String::from("----- PROOFS\n");
+    for q in queries {
+        match &q.proofs {
+            Some(proofs) if !proofs.is_empty() && !q.certain => {
+                for p in proofs {
+                    let lits: Vec<String> = p.literals.iter().map(|(n, v)| if *v { n.clone() } else { format!("\\+{n}") }).collect();
+                    out.push_str(&format!("{} :- {}: {:.15}\n", q.name, lits.join(", "), p.added));
+                }
+            }
+            _ if q.certain => out.push_str(&format!("{} :- true: 1\n", q.name)),
+            _ => out.push_str(&format!("{} :- fail: 0\n", q.name)),
+        }
+        out.push_str(&format!("P({}): {:.15}\n", q.name, q.probability));
+        if let Some(c) = q.conditional {
+            out.push_str(&format!("P({} | e): {c:.15}\n", q.name));
+        }
+    }
     out
 }
 
@@ -84,6 +121,26 @@ fn run_case(path: &Path) -> String {
         "dt local" => session.decide(&options, DtSearch::Local, None).map(|(s, _)| render_strategy(&s)),
         "map" => session.map(&options, MapMode::Joint, None).map(|(s, _)| render_strategy(&s)),
         "map marginal" => session.map(&options, MapMode::Marginal, None).map(|(s, _)| render_strategy(&s)),
+        "prob logspace" => session.probabilities(&RunOptions { logspace: true, ..RunOptions::default() }, None).map(|answers| {
+            let mut s = String::from("----- LOG QUERIES\n");
+            for ((name, _), l) in answers.results.iter().zip(&answers.logs) {
+                s.push_str(&format!("{name}: {l:.12}\n"));
+            }
+            s
+        }),
+        t if t.starts_with("sample ") => {
+            let words: Vec<u64> = t[7..].split_whitespace().map(|w| w.parse().expect("sample N SEED")).collect();
+            let sampling = tablog::sample::SampleOptions { samples: words[0] as usize, seed: words[1], ..Default::default() };
+            session.sample(&options, &sampling, None).map(|(samples, _, _)| {
+                let mut s = String::from("----- ESTIMATES\n");
+                for (name, p) in samples.estimates() {
+                    s.push_str(&format!("{name}: {p:.15}\n"));
+                }
+                s
+            })
+        }
+        "explain" => session.explain(&options, None).map(|(queries, _)| render_explain(&queries)),
+        "mpe" => session.mpe(&options, None).map(|(m, _)| render_mpe(&m)),
         t if t.starts_with("lfi ") => run_lfi(&mut session, path, &t[4..]),
         _ => session.probabilities(&options, None).map(|answers| {
             let mut s = String::from("----- QUERIES\n");
@@ -105,7 +162,7 @@ fn run_case(path: &Path) -> String {
 }
 
 fn parse_queries(text: &str) -> Option<Vec<(String, f64)>> {
-    let body = ["----- QUERIES\n", "----- DECISIONS\n", "----- PARAMETERS\n"].iter().find_map(|h| text.strip_prefix(h))?;
+    let body = ["----- QUERIES\n", "----- DECISIONS\n", "----- PARAMETERS\n", "----- MPE\n", "----- LOG QUERIES\n", "----- ESTIMATES\n", "----- PROOFS\n"].iter().find_map(|h| text.strip_prefix(h))?;
     body.lines()
         .map(|l| {
             let (name, value) = l.rsplit_once(": ")?;
