@@ -368,10 +368,18 @@ pub fn planning_program(
     for c in 1..=horizon {
         let _ = writeln!(p, "utility(undefined_live({c}), {UNDEFINED}).");
     }
+    // Every pair of the goal, and each object seen from the insertion spot (the robot's one
+    // landmark: it tells a row on the left from a column in front).
+    let mut pairs: Vec<(String, Vector2<f64>, String, Vector2<f64>)> = Vec::new();
     for (i, a) in goal.objects.iter().enumerate() {
+        pairs.push(("spot".into(), spot(), a.name.clone(), cm(a)));
         for b in &goal.objects[i + 1..] {
-            let (gd, gr) = relation(cm(a), cm(b));
-            let (x, y) = (&a.name, &b.name);
+            pairs.push((a.name.clone(), cm(a), b.name.clone(), cm(b)));
+        }
+    }
+    for (x, pa, y, pb) in &pairs {
+        {
+            let (gd, gr) = relation(*pa, *pb);
             let adj_d: Vec<u8> = [gd.wrapping_sub(1), gd + 1]
                 .into_iter()
                 .filter(|d| (1..=4).contains(d))
