@@ -27,6 +27,8 @@ pub const TABLE: &[(&str, u32, Builtin)] = &[
     ("error", 5, |e, a, _| Err(user_error(e, a, 5))),
     ("assertz", 1, assertz),
     ("assert", 1, assertz),
+    ("retract", 1, |e, a, k| retract(e, a, k, false)),
+    ("retractall", 1, |e, a, k| retract(e, a, k, true)),
     ("subquery", 2, |e, a, k| subquery(e, a, None, k)),
     ("subquery", 3, |e, a, k| subquery(e, a, Some(a + 2), k)),
 ];
@@ -41,6 +43,9 @@ fn clause(e: &mut Engine, args: TermRef, k: Cont, with_prob: bool) -> Res {
         None => return Err(mode_error(e, "clause/2 needs a callable head")),
     };
     for cid in ids {
+        if e.retracted.contains(&cid) {
+            continue;
+        }
         let c = &prog.clauses[cid as usize];
         let m = e.heap.mark();
         let base = e.heap.instantiate(&c.template, c.nvars);
@@ -125,12 +130,22 @@ fn assertz(e: &mut Engine, args: TermRef, k: Cont) -> Res {
     let Some((f, n, _)) = e.heap.functor_of(head) else {
         return Err(mode_error(e, "assertz/1 needs a callable clause"));
     };
-    let key = e.keys.encode(&e.heap, d);
-    let clauses = e.asserted.entry(PredKey { name: f, arity: n }).or_default();
-    if !clauses.contains(&key) {
-        clauses.push(key);
-    }
+    e.assert_clause(PredKey { name: f, arity: n }, d);
     k(e)
+}
+
+/// `retract(H)` removes the first clause whose head unifies with `H` (failing if there is
+/// none), `retractall(H)` every such clause; as in ProbLog, neither binds `H`'s variables.
+fn retract(e: &mut Engine, args: TermRef, k: Cont, all: bool) -> Res {
+    let Some((f, n, _)) = e.heap.functor_of(args) else {
+        return Err(mode_error(e, "retract/1 needs a callable head"));
+    };
+    let removed = e.retract_clauses(PredKey { name: f, arity: n }, args, all);
+    if removed || all {
+        k(e)
+    } else {
+        Ok(())
+    }
 }
 
 /// `error(A, B, ...)`: stops with a `UserError` whose message is the arguments' text.

@@ -10,6 +10,7 @@
 //! the way) to the answer atom's node, so the tables double as the ground program.
 
 mod choice;
+mod database;
 mod proofs;
 
 use super::ground_program::{GroundProgram, Lit, Node, NodeId, NodeKind};
@@ -102,6 +103,8 @@ pub struct Engine<'p> {
     pub evaluator: Option<Evaluator>,
     /// Clauses added by `assertz/1` while grounding (facts or `(H :- B)`), by predicate.
     pub asserted: FxHashMap<PredKey, Vec<KeyId>>,
+    /// Program clauses removed by `retract/1` and `retractall/1` while grounding.
+    pub retracted: FxHashSet<ClauseId>,
     /// Set while `findall/3` enumerates proofs without tables (see [`Engine::proofs_untabled`]).
     untabled: Option<Untabled>,
     /// The tabled call and the heap base of each clause on `clause_stack`: the call site of a
@@ -161,6 +164,7 @@ impl<'p> Engine<'p> {
             evaluator: None,
             untabled: None,
             asserted: FxHashMap::default(),
+            retracted: FxHashSet::default(),
             clause_frames: Vec::new(),
             tabletop: None,
         }
@@ -547,6 +551,9 @@ impl<'p> Engine<'p> {
         let prog = self.prog;
         let mut result = Ok(());
         for &cid in prog.clauses_of(pred) {
+            if self.retracted.contains(&cid) {
+                continue;
+            }
             let clause = &prog.clauses[cid as usize];
             let m = self.heap.mark();
             let base = self.heap.instantiate(&clause.template, clause.nvars);
@@ -686,6 +693,9 @@ impl<'p> Engine<'p> {
                     continue;
                 }
             }
+            if self.retracted.contains(&cid) {
+                continue;
+            }
             let m = self.heap.mark();
             let base = self.heap.instantiate(&clause.template, clause.nvars);
             let head = base + clause.head;
@@ -710,30 +720,6 @@ impl<'p> Engine<'p> {
         let r = self.run_asserted(goal, pred, &mut |e: &mut Engine| e.add_answer(t, goal, lit_base));
         self.heap.undo(m0);
         r
-    }
-
-    /// Runs the clauses `assertz/1` added for `pred` (those present when the call starts).
-    fn run_asserted(&mut self, goal: TermRef, pred: PredKey, k: Cont) -> Res {
-        let Some(keys) = self.asserted.get(&pred).cloned() else { return Ok(()) };
-        for key in keys {
-            let m = self.heap.mark();
-            let c = self.keys.decode(key, &mut self.heap);
-            let (head, body) = match self.heap.cell(self.heap.deref(c)) {
-                Cell::Functor(sym::NECK, 2) => (self.heap.deref(c) + 1, Some(self.heap.deref(c) + 2)),
-                _ => (c, None),
-            };
-            let r = if self.heap.unify(goal, head) {
-                match body {
-                    None => k(self),
-                    Some(b) => self.solve(b, k),
-                }
-            } else {
-                Ok(())
-            };
-            self.heap.undo(m);
-            r?;
-        }
-        Ok(())
     }
 
     fn add_answer(&mut self, t: u32, goal: TermRef, lit_base: usize) -> Res {
