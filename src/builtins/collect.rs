@@ -80,16 +80,43 @@ fn collect(e: &mut Engine, args: TermRef, k: Cont, mode: Mode) -> Res {
     emit_lists(e, args + 2, &elements, allow_none, k)
 }
 
+/// One element per proof, in ProbLog's order. ProbLog groups the proofs by solution (in the
+/// order the solutions are first found), then sorts them stably by the newest circuit node
+/// each proof uses, numbering nodes as its grounding of the collected goal creates them: a
+/// literal when first met, a conjunction of two or more literals right after its literals, a
+/// fact without probability when it is used (so a certain proof is a fresh node). A proof that
+/// is one negated literal sorts first (ProbLog keys it by the negative node number).
 fn proof_elements(e: &mut Engine, found: Vec<(KeyId, KeyId, Vec<Lit>)>) -> Result<Vec<Element>, Halt> {
-    let mut out = Vec::new();
-    for (key, _, lits) in found {
+    let mut numbered: rustc_hash::FxHashMap<u32, i64> = rustc_hash::FxHashMap::default();
+    let mut next = 0i64;
+    let mut fresh = || {
+        next += 1;
+        next
+    };
+    let mut groups: Vec<(KeyId, Vec<(i64, Element)>)> = Vec::new();
+    for (key, answer, lits) in found {
         let proofs = e.branches(&lits, MAX_BRANCHES).unwrap_or_else(|| vec![lits.clone()]);
         for p in proofs {
-            let lit = e.or_node(vec![p])?;
-            out.push(Element { key, lit });
+            let mut newest = 0;
+            for l in &p {
+                let n = *numbered.entry(l.node().0).or_insert_with(&mut fresh);
+                newest = newest.max(n);
+            }
+            let order = match p.as_slice() {
+                [l] if l.is_neg() => -newest,
+                [_] => newest,
+                _ => fresh(),
+            };
+            let el = Element { key, lit: e.or_node(vec![p])? };
+            match groups.iter_mut().find(|g| g.0 == answer) {
+                Some(g) => g.1.push((order, el)),
+                None => groups.push((answer, vec![(order, el)])),
+            }
         }
     }
-    Ok(out)
+    let mut out: Vec<(i64, Element)> = groups.into_iter().flat_map(|g| g.1).collect();
+    out.sort_by_key(|(order, _)| *order);
+    Ok(out.into_iter().map(|(_, el)| el).collect())
 }
 
 fn answer_elements(e: &mut Engine, found: Vec<(KeyId, KeyId, Vec<Lit>)>) -> Result<Vec<Element>, Halt> {
