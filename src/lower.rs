@@ -85,10 +85,10 @@ fn lower_directive(program: &mut Program, goal: &Term, span: Span, errors: &mut 
             }
         }
         Some(("discontiguous" | "set_prolog_flag" | "style_check" | "table" | "ensure_loaded", _)) => {}
-        Some((name @ ("csv_load" | "sqlite_load"), _)) => errors.push(
-            Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::lower::db", format!("{name} (library(db)) is not supported"))
-                .at(span, "loads facts from a database file")
-                .help("convert the table to facts (`person(ann, 31).`) and consult that file"),
+        Some(("sqlite_load", _)) => errors.push(
+            Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::lower::db", "sqlite_load/1 (library(db)) is not supported")
+                .at(span, "loads facts from an SQLite database")
+                .help("export the tables to CSV and load them with `:- csv_load('table.csv', name).`"),
         ),
         Some(("assertz" | "assert", [clause])) => {
             if let Some(item) = crate::syntax::ast::classify(clause.clone(), errors) {

@@ -4,6 +4,8 @@
 //! Loading resolves `:- consult(F).` / `:- use_module(F).` (paths relative to the including
 //! file, each file once) and `:- use_module(library(L)).` (bundled `stdlib/`).
 
+mod csv_load;
+
 use crate::circuit::{self, Circuit, CompileOptions};
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::dt::{self, Strategy};
@@ -51,6 +53,8 @@ pub struct Session {
     pub asts: Vec<(FileId, ast::Program)>,
     loaded_files: HashSet<PathBuf>,
     loaded_libraries: HashSet<&'static str>,
+    /// The directory of the first file loaded (ProbLog resolves `csv_load/2` paths there).
+    root_dir: Option<PathBuf>,
     pub timings: Timings,
 }
 
@@ -68,6 +72,7 @@ impl Session {
             asts: Vec::new(),
             loaded_files: HashSet::new(),
             loaded_libraries: HashSet::new(),
+            root_dir: None,
             timings: Timings::default(),
         }
     }
@@ -82,6 +87,7 @@ impl Session {
             vec![Diagnostic::new(ErrorClass::IoError, "tablog::load::read", format!("cannot read {}: {e}", path.display()))]
         })?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        self.root_dir.get_or_insert_with(|| dir.clone());
         self.load_source(&path.display().to_string(), &text, &dir)
     }
 
@@ -110,6 +116,9 @@ impl Session {
     }
 
     fn load_directive(&mut self, goal: &ast::Term, span: Span, dir: &Path) -> Result<(), Vec<Diagnostic>> {
+        if let Some(("csv_load", [file, pred])) = goal.callable() {
+            return self.load_csv(file, pred, span, dir);
+        }
         let Some((_, [arg, ..])) = goal.callable() else { return Ok(()) };
         let targets: Vec<&ast::Term> = list_elements(arg);
         for target in targets {
@@ -155,6 +164,50 @@ impl Session {
             self.load_file(&path)?;
         }
         Ok(())
+    }
+
+    /// `:- csv_load(File, Pred).`: the table's rows as clauses of `Pred` (see [`csv_load`]).
+    fn load_csv(&mut self, file: &ast::Term, pred: &ast::Term, span: Span, dir: &Path) -> Result<(), Vec<Diagnostic>> {
+        let (ast::TermKind::Atom(name) | ast::TermKind::Str(name)) = &file.kind else {
+            return Err(vec![bad_load(file.span)]);
+        };
+        let Some((pred, [])) = pred.callable() else {
+            return Err(vec![Diagnostic::new(ErrorClass::CallModeError, "tablog::db::predicate", "csv_load/2 needs a predicate name")
+                .at(pred.span, "not an atom")
+                .help("write `:- csv_load('table.csv', name).`")]);
+        };
+        // Relative to the including file; ProbLog 2.3 looks beside the main file instead, which
+        // is the fallback.
+        let mut path = dir.join(name);
+        if !path.exists() {
+            if let Some(root) = &self.root_dir {
+                path = root.join(name);
+            }
+        }
+        let items = csv_load::clauses(&path, name, pred, span).map_err(|d| vec![d])?;
+        let first = self.program.clauses.len();
+        let mut errors = Vec::new();
+        for item in items {
+            lower::lower_item(&mut self.program, item, &mut errors);
+        }
+        let program = &mut self.program;
+        for clause in &mut program.clauses[first..] {
+            clause.first_arg = None;
+            for cell in &clause.template.cells {
+                if let crate::ir::term::Cell::Atom(a) = *cell {
+                    if let Some(plain) = program.interner.name(a).strip_prefix('\'').and_then(|n| n.strip_suffix('\'')) {
+                        let plain = plain.to_string();
+                        let plain = program.interner.intern(&plain);
+                        program.quoted_aliases.insert(a, plain);
+                    }
+                }
+            }
+        }
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(errors)
+        }
     }
 
     /// Grounds the loaded program for its queries and evidence.
@@ -286,7 +339,7 @@ fn nested_probabilities(gp: &GroundProgram) -> Result<Vec<f64>, Vec<Diagnostic>>
 }
 
 fn is_load_directive(goal: &ast::Term) -> bool {
-    matches!(goal.callable(), Some(("consult" | "use_module" | "ensure_loaded" | "include", [_, ..])))
+    matches!(goal.callable(), Some(("consult" | "use_module" | "ensure_loaded" | "include", [_, ..]) | ("csv_load", [_, _])))
 }
 
 fn list_elements(t: &ast::Term) -> Vec<&ast::Term> {

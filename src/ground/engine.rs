@@ -131,9 +131,11 @@ pub type Evaluator = fn(&GroundProgram) -> Result<Vec<f64>, Vec<Diagnostic>>;
 
 impl<'p> Engine<'p> {
     pub fn new(prog: &'p Program) -> Engine<'p> {
+        let mut heap = Heap::default();
+        heap.aliases = prog.quoted_aliases.clone();
         Engine {
             prog,
-            heap: Heap::default(),
+            heap,
             keys: KeyStore::default(),
             gp: GroundProgram::default(),
             tables: Vec::new(),
@@ -704,7 +706,9 @@ impl<'p> Engine<'p> {
                 self.clause_frames.push((key, base));
                 let lit_base = self.lits.len();
                 let r = match clause.body {
-                    None => self.add_answer(t, goal, lit_base),
+                    // The fact's own instance: equal to the goal, but for a quote-carrying atom
+                    // it names the answer as ProbLog's table lookup does (`'ann'`).
+                    None => self.add_answer(t, head, lit_base),
                     Some(b) => self.solve(base + b, &mut |e: &mut Engine| e.add_answer(t, goal, lit_base)),
                 };
                 self.clause_stack.pop();

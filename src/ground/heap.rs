@@ -14,6 +14,8 @@ pub struct Heap {
     pub cells: Vec<Cell>,
     trail: Vec<u32>,
     var_map: Vec<u32>,
+    /// Quote-carrying atoms and the plain atoms they unify with (`Program::quoted_aliases`).
+    pub aliases: FxHashMap<Sym, Sym>,
 }
 
 /// A backtracking point: heap height and trail height.
@@ -169,6 +171,7 @@ impl Heap {
                 (1..=n).all(|k| self.unify(a + k, b + k))
             }
             (Cell::Float(x), Cell::Float(y)) => x.to_bits() == y.to_bits() || x == y,
+            (Cell::Atom(x), Cell::Atom(y)) => x == y || self.aliases.get(&x) == Some(&y) || self.aliases.get(&y) == Some(&x),
             (x, y) => x == y,
         }
     }

@@ -70,8 +70,18 @@ fn is_symbol_char(c: char) -> bool {
     "+-*/\\^<>=~:.?@#&$".contains(c)
 }
 
-/// Writes an atom name, quoted if it would not read back as the same atom.
+/// Writes an atom name, quoted if it would not read back as the same atom. A name that carries
+/// its own quotes (`'ann'`, the text cells of `csv_load/2`, named as ProbLog names them) is
+/// written as it is, as ProbLog writes it.
 pub fn write_atom(out: &mut String, name: &str) {
+    let carries_quotes = name.len() >= 2
+        && name.starts_with('\'')
+        && name.ends_with('\'')
+        && !name[1..name.len() - 1].contains(['\'', '\\', '\n']);
+    if carries_quotes {
+        out.push_str(name);
+        return;
+    }
     let plain = name.chars().next().is_some_and(|c| c.is_ascii_lowercase())
         && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
     let symbolic = !name.is_empty() && name.chars().all(is_symbol_char);

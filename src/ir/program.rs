@@ -86,6 +86,9 @@ pub struct Program {
     pub negated: FxHashSet<PredKey>,
     /// `:- unknown(fail).`: calls to undefined predicates fail instead of raising UnknownClause.
     pub unknown_fail: bool,
+    /// Atoms whose names carry their quotes (`'ann'`, the text cells of `csv_load/2`) → the
+    /// plain atom they unify with (`ann`), as ProbLog's table lookups match them.
+    pub quoted_aliases: FxHashMap<Sym, Sym>,
 }
 
 impl Program {
