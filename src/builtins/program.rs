@@ -207,7 +207,7 @@ fn subquery(e: &mut Engine, args: TermRef, evidence: Option<TermRef>, k: Cont) -
         let words = gp.keys.words(key).to_vec();
         let local = e.keys.intern_words(&words);
         let answer = e.keys.decode(local, &mut e.heap);
-        let pt = e.heap.push(Cell::Float(p));
+        let pt = e.heap.push(Cell::Float(crate::ir::pretty::problog_round(p)));
         let r = if e.heap.unify(args, answer) { unify_then(e, args + 1, pt, k) } else { Ok(()) };
         e.heap.undo(m);
         r?;
