@@ -163,15 +163,21 @@ fn lower_clause(program: &mut Program, head: Head, body: Option<Term>, span: Spa
             }
             check_probabilities(&choices, span, errors);
             let cid = program.choices.len() as u32;
-            program.choices.push(ChoiceSource { kind, span, heads: choices.iter().map(|c| c.span).collect() });
             let mut var_names = Vec::new();
             for c in &choices {
                 collect_vars(&c.atom, &mut var_names);
+            }
+            // Head variables and those the body binds; an annotation's own (`t(_)`) stay free.
+            let mut bound = var_names.clone();
+            for c in &choices {
                 annotation_terms(&c.annotation).into_iter().for_each(|t| collect_vars(t, &mut var_names));
             }
             if let Some(b) = &body {
+                collect_bindable_vars(b, &mut bound);
                 collect_vars(b, &mut var_names);
             }
+            let must_be_ground = (0..var_names.len() as u32).filter(|&i| bound.contains(&var_names[i as usize])).collect();
+            program.choices.push(ChoiceSource { kind, span, heads: choices.iter().map(|c| c.span).collect(), must_be_ground });
             let at = |s: Span, kind| Term { span: s, kind };
             let vars: Vec<Term> = var_names.iter().map(|v| at(span, TermKind::Var(v.clone()))).collect();
             let probs: Vec<Term> = choices
@@ -305,6 +311,20 @@ fn check_body(body: &Term, errors: &mut Vec<Diagnostic>) {
         }
         TermKind::Compound(f, args) if matches!(f.as_str(), "\\+" | "not") && args.len() == 1 => check_body(&args[0], errors),
         _ => {}
+    }
+}
+
+/// The variables of a body that its execution can bind: all but those only inside `\+ G`,
+/// `not(G)`, or the template and goal of `findall/3`, `all/3`, `all_or_none/3`, `forall/2`.
+fn collect_bindable_vars(t: &Term, out: &mut Vec<String>) {
+    match t.callable() {
+        Some(("\\+" | "not", [_])) | Some(("forall", [_, _])) => {}
+        Some(("findall" | "all" | "all_or_none", [_, _, result])) => collect_vars(result, out),
+        Some(("," | ";" | "->" | "*->", [a, b])) => {
+            collect_bindable_vars(a, out);
+            collect_bindable_vars(b, out);
+        }
+        _ => collect_vars(t, out),
     }
 }
 

@@ -65,6 +65,10 @@ pub struct ChoiceSource {
     pub span: Span,
     /// Span of each annotated head, in order.
     pub heads: Vec<Span>,
+    /// Positions in the choice's variable list of the variables that must be ground when the
+    /// choice is made: all but those that occur only inside `\+`, `not/1` or a collecting
+    /// goal, which ProbLog's grounding never binds (it checks the others).
+    pub must_be_ground: Vec<u32>,
 }
 
 #[derive(Clone, Debug, Default)]

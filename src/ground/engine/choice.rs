@@ -33,9 +33,12 @@ impl Engine<'_> {
             ChoiceKind::Tunable => GroupKind::Tunable,
             ChoiceKind::Decision => GroupKind::Decision,
         };
-        // Body variables left unbound (inside findall/3, say) are part of the identity as
-        // variables; only a non-ground head is an error, as in ProbLog.
-        if !self.heap.is_ground(head_t) {
+        // Variables the body could not bind (only under `\+` or in a collected goal) are part
+        // of the identity as variables; any other non-ground variable is an error, as in
+        // ProbLog.
+        let vars = self.heap.list_items(vars_t).unwrap_or_default();
+        let unbound = src.must_be_ground.iter().any(|&i| vars.get(i as usize).is_some_and(|&v| !self.heap.is_ground(v)));
+        if unbound || !self.heap.is_ground(head_t) {
             let shown = self.show(head_t);
             let d = Diagnostic::new(
                 ErrorClass::NonGroundProbabilisticClause,

@@ -1,3 +1,4 @@
+% differs from ProbLog 2.3: ProbLog has no tabletop simulator (library(tabletop) and the tt_* builtins are tablog's own)
 % Actions and their discretised effects, read by the effect builtins after each action:
 % push moves o1 away into o2 (contact); then tap moves o2 left; grasp relocates o3
 % right-and-away. Effects always describe the last action.

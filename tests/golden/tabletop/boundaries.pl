@@ -1,3 +1,4 @@
+% differs from ProbLog 2.3: ProbLog has no tabletop simulator (library(tabletop) and the tt_* builtins are tablog's own)
 % Cluster boundaries seen from a program: relative distance splits at exactly 6, 10 and 14 cm
 % (6 cm is cluster 2, 5.99 cm cluster 1), whatever the f32 rounding of the poses.
 :- use_module(library(tabletop)).

@@ -1,3 +1,4 @@
+% differs from ProbLog 2.3: ProbLog has no tabletop simulator (library(tabletop) and the tt_* builtins are tablog's own)
 % tt_imagine runs an action on a copy of the world: the effects come back, the world does
 % not change, and the real action then does exactly what was imagined.
 :- use_module(library(tabletop)).

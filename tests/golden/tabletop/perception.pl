@@ -1,3 +1,4 @@
+% differs from ProbLog 2.3: ProbLog has no tabletop simulator (library(tabletop) and the tt_* builtins are tablog's own)
 % Perception builtins read the scene: objects, shapes, positions, relative distance and
 % orientation clusters (1-based, split at 6/10/14 cm; sectors centred on the axes), contact.
 :- use_module(library(tabletop)).

@@ -1,3 +1,4 @@
+% differs from ProbLog 2.3: ProbLog has no tabletop simulator (library(tabletop) and the tt_* builtins are tablog's own)
 % When actions happen during grounding (the rule in src/tabletop.rs): once per call site and
 % action, in program order, never replayed by tabling.
 :- use_module(library(tabletop)).

@@ -1,0 +1,3 @@
+0.5::a.
+check :- a, error(bad_state).
+query(check).

@@ -1,0 +1,6 @@
+0.5::a. 0.5::b.
+c :- a, b.
+query(c).
+query(c).
+query(a).
+query(\+ c).

@@ -1,0 +1,3 @@
+0.5::a.
+p :- writeln(checking), a, write(found), nl.
+query(p).
