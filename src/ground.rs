@@ -7,6 +7,7 @@
 
 pub mod arith;
 pub mod engine;
+pub mod evidence_propagation;
 pub mod ground_program;
 pub mod heap;
 
@@ -143,15 +144,16 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
     let mut evidence = collect(engine, pred(sym::EVIDENCE, 1), true, &mut |e, h, s| evidence_value(e, h, s, 1))?;
     evidence.extend(collect(engine, pred(sym::EVIDENCE, 2), true, &mut |e, h, s| evidence_value(e, h, s, 2))?);
     for req in evidence {
-        let (targets, value) = ground_request(engine, req.term, req.span, req.value, true)?;
+        let (targets, value) = ground_request(engine, req.term, req.span, req.value, true, None)?;
         for t in targets {
             engine.gp.evidence.push((t, value));
         }
     }
+    let mut propagated = (!engine.gp.evidence.is_empty()).then(|| evidence_propagation::propagate(&engine.gp));
     match task {
         GroundTask::Marginals => {
             for req in collect(engine, pred(sym::QUERY, 1), true, &mut |_, _, _| Ok(()))? {
-                let (targets, _) = ground_request(engine, req.term, req.span, true, false)?;
+                let (targets, _) = ground_request(engine, req.term, req.span, true, false, propagated.as_mut())?;
                 engine.gp.queries.extend(targets);
             }
         }
@@ -162,7 +164,7 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
                 None => Vec::new(),
             };
             for req in utilities {
-                let (targets, positive) = ground_request(engine, req.term, req.span, true, true)?;
+                let (targets, positive) = ground_request(engine, req.term, req.span, true, true, None)?;
                 for target in targets {
                     engine.gp.utilities.push(Utility { target, positive, reward: req.value });
                 }
@@ -177,7 +179,7 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
                 let term = engine.keys.encode(&engine.heap, atom);
                 engine.heap.undo(m);
                 let span = engine.prog.clauses[engine.prog.clauses_of(pred(s, 0))[0] as usize].span;
-                let (targets, _) = ground_request(engine, term, span, true, true)?;
+                let (targets, _) = ground_request(engine, term, span, true, true, None)?;
                 engine.gp.constraints.extend(targets.into_iter().map(|t| (t, required)));
             }
         }
@@ -188,7 +190,16 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
 /// Grounds one requested term; `\\+ A` requests `A` with the opposite value (for a query,
 /// the negated literal). Returns one target per answer, or one without a literal when there
 /// is none. `is_evidence` also covers utilities and constraints (ground, never named `\\+`).
-fn ground_request(engine: &mut Engine, term: KeyId, span: crate::source::Span, value: bool, is_evidence: bool) -> Result<(Vec<Target>, bool), Halt> {
+/// With `propagated` (queries, given evidence), the answers of a non-ground query that the
+/// evidence rules out are left out, as ProbLog leaves them out.
+fn ground_request(
+    engine: &mut Engine,
+    term: KeyId,
+    span: crate::source::Span,
+    value: bool,
+    is_evidence: bool,
+    mut propagated: Option<&mut evidence_propagation::Propagated>,
+) -> Result<(Vec<Target>, bool), Halt> {
     engine.goal_span = span;
     engine.clause_stack.clear();
     let m = engine.heap.mark();
@@ -216,6 +227,9 @@ fn ground_request(engine: &mut Engine, term: KeyId, span: crate::source::Span, v
     let prefix = if negated_query { "\\+" } else { "" };
     let mut targets = Vec::new();
     for (key, node) in answers {
+        if query_vars > 0 && propagated.as_mut().is_some_and(|p| p.is_false(&engine.gp, node)) {
+            continue;
+        }
         let ground = engine.keys.is_ground(key);
         if !ground && (is_evidence || !engine.gp.nodes[node.0 as usize].certain) {
             let shown = engine.keys.show(key, &engine.interner);

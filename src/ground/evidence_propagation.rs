@@ -1,0 +1,130 @@
+//! Evidence propagation, as ProbLog's grounder does it before it grounds the queries: which
+//! answers of a non-ground query the evidence rules out.
+//!
+//! ProbLog sets the evidence literals and propagates them down the ground program built for
+//! the evidence (a true node with one body left makes that body's literals true, a false node
+//! makes a body with one literal left false). While it then grounds the queries, a call whose
+//! result is a propagated-false node, or which needs one, has no answer: an answer of
+//! `query(c(_))` ruled out by the evidence is not reported (a ground `query(c(1))` still is,
+//! with probability 0). This module computes the same: [`propagate`] over the nodes the
+//! evidence built, [`Propagated::is_false`] for any node.
+
+use super::ground_program::{GroundProgram, Lit, NodeId, NodeKind};
+use rustc_hash::FxHashMap;
+
+/// The values the evidence fixes, and how many nodes existed when they were computed.
+pub struct Propagated {
+    fixed: FxHashMap<NodeId, bool>,
+    evidence_nodes: usize,
+    memo: FxHashMap<NodeId, Option<bool>>,
+}
+
+/// Propagates the evidence literals over the current ground program.
+pub fn propagate(gp: &GroundProgram) -> Propagated {
+    let mut fixed: FxHashMap<NodeId, bool> = FxHashMap::default();
+    let mut queue: Vec<Lit> = gp.evidence.iter().filter_map(|(t, v)| t.lit.map(|l| if *v { l } else { l.negate() })).collect();
+    // Re-examined whenever a value changes: nodes that could not propagate yet.
+    let mut waiting: Vec<NodeId> = Vec::new();
+    loop {
+        while let Some(l) = queue.pop() {
+            let n = l.node();
+            if fixed.insert(n, !l.is_neg()).is_none() {
+                waiting.push(n);
+            }
+        }
+        let mut progressed = false;
+        for &n in &waiting {
+            let value = fixed[&n];
+            for l in implied(gp, &fixed, n, value) {
+                if !fixed.contains_key(&l.node()) {
+                    queue.push(l);
+                    progressed = true;
+                }
+            }
+        }
+        if !progressed {
+            break;
+        }
+    }
+    Propagated { fixed, evidence_nodes: gp.nodes.len(), memo: FxHashMap::default() }
+}
+
+/// The value of a literal under the fixed values, if known.
+fn lit_value(gp: &GroundProgram, fixed: &FxHashMap<NodeId, bool>, l: Lit) -> Option<bool> {
+    let n = l.node();
+    let v = fixed.get(&n).copied().or_else(|| gp.nodes[n.0 as usize].certain.then_some(true))?;
+    Some(v != l.is_neg())
+}
+
+/// The literals a node with a known value forces (ProbLog's downward propagation).
+fn implied(gp: &GroundProgram, fixed: &FxHashMap<NodeId, bool>, n: NodeId, value: bool) -> Vec<Lit> {
+    let node = &gp.nodes[n.0 as usize];
+    if matches!(node.kind, NodeKind::Choice { .. }) || node.certain {
+        return Vec::new();
+    }
+    let open = |b: &u32| -> Vec<Lit> { gp.bodies[*b as usize].iter().copied().filter(|&l| lit_value(gp, fixed, l).is_none()).collect() };
+    let body_false = |b: &u32| gp.bodies[*b as usize].iter().any(|&l| lit_value(gp, fixed, l) == Some(false));
+    if value {
+        // Exactly one body can still hold: all its literals hold.
+        let live: Vec<&u32> = node.bodies.iter().filter(|b| !body_false(b)).collect();
+        match live.as_slice() {
+            [b] => open(b),
+            _ => Vec::new(),
+        }
+    } else {
+        // Every body fails: a body with one open literal (the others true) makes it false.
+        node.bodies
+            .iter()
+            .filter(|b| !body_false(b))
+            .filter_map(|b| match open(b).as_slice() {
+                [l] => Some(l.negate()),
+                _ => None,
+            })
+            .collect()
+    }
+}
+
+impl Propagated {
+    /// Whether ProbLog would find no derivation of this node while grounding the queries: its
+    /// propagated value is false, or (for a node the queries built) every body needs a false
+    /// literal; a node the queries built is true when one body has only true literals.
+    pub fn is_false(&mut self, gp: &GroundProgram, n: NodeId) -> bool {
+        self.value(gp, n) == Some(false)
+    }
+
+    fn value(&mut self, gp: &GroundProgram, n: NodeId) -> Option<bool> {
+        if let Some(&v) = self.fixed.get(&n) {
+            return Some(v);
+        }
+        let node = &gp.nodes[n.0 as usize];
+        if node.certain {
+            return Some(true);
+        }
+        if (n.0 as usize) < self.evidence_nodes || matches!(node.kind, NodeKind::Choice { .. }) {
+            return None;
+        }
+        if let Some(&v) = self.memo.get(&n) {
+            return v;
+        }
+        // Cycles count as unknown while they are being evaluated.
+        self.memo.insert(n, None);
+        let mut all_false = true;
+        let mut some_true = false;
+        for &b in &node.bodies {
+            let values: Vec<Option<bool>> = gp.bodies[b as usize].iter().map(|&l| self.value(gp, l.node()).map(|v| v != l.is_neg())).collect();
+            if !values.contains(&Some(false)) {
+                all_false = false;
+            }
+            if values.iter().all(|v| *v == Some(true)) {
+                some_true = true;
+            }
+        }
+        let v = if some_true {
+            Some(true)
+        } else {
+            all_false.then_some(false)
+        };
+        self.memo.insert(n, v);
+        v
+    }
+}
