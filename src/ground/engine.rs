@@ -727,6 +727,16 @@ impl<'p> Engine<'p> {
     }
 
     fn add_answer(&mut self, t: u32, goal: TermRef, lit_base: usize) -> Res {
+        // A derivation that needs a literal and its negation is no derivation (ProbLog's
+        // conjunction of `a` and `\+ a` is false), so it adds no answer either.
+        let mut scratch = std::mem::take(&mut self.body_scratch);
+        scratch.clear();
+        scratch.extend_from_slice(&self.lits[lit_base..]);
+        let consistent = Self::normalise(&mut scratch);
+        self.body_scratch = scratch;
+        if !consistent {
+            return Ok(());
+        }
         let ans = self.keys.encode(&self.heap, goal);
         let node = self.atom_node(ans)?;
         let lits = std::mem::take(&mut self.lits);
