@@ -184,7 +184,7 @@ impl Session {
                 path = root.join(name);
             }
         }
-        let items = csv_load::clauses(&path, name, pred, span).map_err(|d| vec![d])?;
+        let items = csv_load::clauses(&path, name, pred, span).map_err(|d| vec![*d])?;
         let first = self.program.clauses.len();
         let mut errors = Vec::new();
         for item in items {

@@ -22,7 +22,11 @@ pub struct Propagated {
 /// Propagates the evidence literals over the current ground program.
 pub fn propagate(gp: &GroundProgram) -> Propagated {
     let mut fixed: FxHashMap<NodeId, bool> = FxHashMap::default();
-    let mut queue: Vec<Lit> = gp.evidence.iter().filter_map(|(t, v)| t.lit.map(|l| if *v { l } else { l.negate() })).collect();
+    let mut queue: Vec<Lit> = gp
+        .evidence
+        .iter()
+        .filter_map(|(t, v)| t.lit.map(|l| if *v { l } else { l.negate() }))
+        .collect();
     // Re-examined whenever a value changes: nodes that could not propagate yet.
     let mut waiting: Vec<NodeId> = Vec::new();
     loop {
@@ -46,24 +50,46 @@ pub fn propagate(gp: &GroundProgram) -> Propagated {
             break;
         }
     }
-    Propagated { fixed, evidence_nodes: gp.nodes.len(), memo: FxHashMap::default() }
+    Propagated {
+        fixed,
+        evidence_nodes: gp.nodes.len(),
+        memo: FxHashMap::default(),
+    }
 }
 
 /// The value of a literal under the fixed values, if known.
 fn lit_value(gp: &GroundProgram, fixed: &FxHashMap<NodeId, bool>, l: Lit) -> Option<bool> {
     let n = l.node();
-    let v = fixed.get(&n).copied().or_else(|| gp.nodes[n.0 as usize].certain.then_some(true))?;
+    let v = fixed
+        .get(&n)
+        .copied()
+        .or_else(|| gp.nodes[n.0 as usize].certain.then_some(true))?;
     Some(v != l.is_neg())
 }
 
 /// The literals a node with a known value forces (ProbLog's downward propagation).
-fn implied(gp: &GroundProgram, fixed: &FxHashMap<NodeId, bool>, n: NodeId, value: bool) -> Vec<Lit> {
+fn implied(
+    gp: &GroundProgram,
+    fixed: &FxHashMap<NodeId, bool>,
+    n: NodeId,
+    value: bool,
+) -> Vec<Lit> {
     let node = &gp.nodes[n.0 as usize];
     if matches!(node.kind, NodeKind::Choice { .. }) || node.certain {
         return Vec::new();
     }
-    let open = |b: &u32| -> Vec<Lit> { gp.bodies[*b as usize].iter().copied().filter(|&l| lit_value(gp, fixed, l).is_none()).collect() };
-    let body_false = |b: &u32| gp.bodies[*b as usize].iter().any(|&l| lit_value(gp, fixed, l) == Some(false));
+    let open = |b: &u32| -> Vec<Lit> {
+        gp.bodies[*b as usize]
+            .iter()
+            .copied()
+            .filter(|&l| lit_value(gp, fixed, l).is_none())
+            .collect()
+    };
+    let body_false = |b: &u32| {
+        gp.bodies[*b as usize]
+            .iter()
+            .any(|&l| lit_value(gp, fixed, l) == Some(false))
+    };
     if value {
         // Exactly one body can still hold: all its literals hold.
         let live: Vec<&u32> = node.bodies.iter().filter(|b| !body_false(b)).collect();
@@ -111,7 +137,10 @@ impl Propagated {
         let mut all_false = true;
         let mut some_true = false;
         for &b in &node.bodies {
-            let values: Vec<Option<bool>> = gp.bodies[b as usize].iter().map(|&l| self.value(gp, l.node()).map(|v| v != l.is_neg())).collect();
+            let values: Vec<Option<bool>> = gp.bodies[b as usize]
+                .iter()
+                .map(|&l| self.value(gp, l.node()).map(|v| v != l.is_neg()))
+                .collect();
             if !values.contains(&Some(false)) {
                 all_false = false;
             }

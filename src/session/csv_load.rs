@@ -22,41 +22,89 @@ enum Column {
 }
 
 /// The clauses of `pred` for the table in `path`; errors point at the directive (`span`).
-pub fn clauses(path: &Path, shown: &str, pred: &str, span: Span) -> Result<Vec<Item>, Diagnostic> {
+pub fn clauses(
+    path: &Path,
+    shown: &str,
+    pred: &str,
+    span: Span,
+) -> Result<Vec<Item>, Box<Diagnostic>> {
     let text = std::fs::read_to_string(path).map_err(|_| {
-        Diagnostic::new(ErrorClass::UserError, "tablog::db::missing", format!("Can't find csv file '{shown}'")).at(span, "loaded here")
+        Box::new(
+            Diagnostic::new(
+                ErrorClass::UserError,
+                "tablog::db::missing",
+                format!("Can't find csv file '{shown}'"),
+            )
+            .at(span, "loaded here"),
+        )
     })?;
     let rows = rows(&text);
     let mut data = rows.iter().skip(1).filter(|(_, r)| !r.is_empty());
     let Some((_, first)) = data.next() else {
-        return Err(Diagnostic::new(ErrorClass::InvalidValue, "tablog::db::empty", format!("csv file '{shown}' has no data row"))
+        return Err(Box::new(
+            Diagnostic::new(
+                ErrorClass::InvalidValue,
+                "tablog::db::empty",
+                format!("csv file '{shown}' has no data row"),
+            )
             .at(span, "loaded here")
-            .help("the first row names the columns, the rows after it are the facts"));
+            .help("the first row names the columns, the rows after it are the facts"),
+        ));
     };
     let width = rows[0].1.len();
-    let columns: Vec<Column> = first.iter().take(width).map(|cell| column_of(cell)).collect();
+    let columns: Vec<Column> = first
+        .iter()
+        .take(width)
+        .map(|cell| column_of(cell))
+        .collect();
     let mut items = Vec::new();
     for (line, row) in rows.iter().skip(1).filter(|(_, r)| !r.is_empty()) {
         if row.len() < width {
-            return Err(Diagnostic::new(
-                ErrorClass::InvalidValue,
-                "tablog::db::width",
-                format!("{shown}:{line}. Expected {width} values, found {}", row.len()),
-            )
-            .at(span, "loaded here"));
+            return Err(Box::new(
+                Diagnostic::new(
+                    ErrorClass::InvalidValue,
+                    "tablog::db::width",
+                    format!(
+                        "{shown}:{line}. Expected {width} values, found {}",
+                        row.len()
+                    ),
+                )
+                .at(span, "loaded here"),
+            ));
         }
         let mut args = Vec::with_capacity(width);
         for (cell, column) in row.iter().zip(&columns) {
             let value = cell_term(cell, *column, span).ok_or_else(|| {
-                let ty = if *column == Column::Int { "int" } else { "float" };
-                Diagnostic::new(ErrorClass::InvalidValue, "tablog::db::value", format!("{shown}:{line}. Expected type {ty}, found value {cell}"))
+                let ty = if *column == Column::Int {
+                    "int"
+                } else {
+                    "float"
+                };
+                Box::new(
+                    Diagnostic::new(
+                        ErrorClass::InvalidValue,
+                        "tablog::db::value",
+                        format!("{shown}:{line}. Expected type {ty}, found value {cell}"),
+                    )
                     .at(span, "loaded here")
-                    .help("a column's type is that of its first data row")
+                    .help("a column's type is that of its first data row"),
+                )
             })?;
             args.push(value);
         }
-        let head = if args.is_empty() { Term::atom(span, pred) } else { Term { span, kind: TermKind::Compound(pred.into(), args) } };
-        items.push(Item::Clause { head: Head::Plain(head), body: None, span });
+        let head = if args.is_empty() {
+            Term::atom(span, pred)
+        } else {
+            Term {
+                span,
+                kind: TermKind::Compound(pred.into(), args),
+            }
+        };
+        items.push(Item::Clause {
+            head: Head::Plain(head),
+            body: None,
+            span,
+        });
     }
     Ok(items)
 }
@@ -81,7 +129,11 @@ fn cell_term(cell: &str, column: Column, span: Span) -> Option<Term> {
         Column::Text => {
             let mut printed = String::new();
             crate::ir::pretty::write_atom(&mut printed, t);
-            TermKind::Atom(if printed == t { format!("'{t}'") } else { t.to_string() })
+            TermKind::Atom(if printed == t {
+                format!("'{t}'")
+            } else {
+                t.to_string()
+            })
         }
     };
     Some(Term { span, kind })

@@ -13,7 +13,9 @@ use crate::ir::term::{Cell, PredKey};
 impl Engine<'_> {
     /// Runs the clauses `assertz/1` added for `pred` (those present when the call starts).
     pub(super) fn run_asserted(&mut self, goal: TermRef, pred: PredKey, k: Cont) -> Res {
-        let Some(keys) = self.asserted.get(&pred).cloned() else { return Ok(()) };
+        let Some(keys) = self.asserted.get(&pred).cloned() else {
+            return Ok(());
+        };
         for key in keys {
             let m = self.heap.mark();
             let (head, body) = self.decode_clause(key);
@@ -102,9 +104,13 @@ impl Engine<'_> {
     /// derivations made before the change, for the goals that already used them).
     fn forget_complete_tables(&mut self) {
         let tables = &self.tables;
-        self.table_of.retain(|_, t| tables[*t as usize].state != super::TableState::Complete);
-        let live: rustc_hash::FxHashSet<KeyId> =
-            tables.iter().filter(|t| t.state != super::TableState::Complete).flat_map(|t| t.answers.iter().map(|a| a.0)).collect();
+        self.table_of
+            .retain(|_, t| tables[*t as usize].state != super::TableState::Complete);
+        let live: rustc_hash::FxHashSet<KeyId> = tables
+            .iter()
+            .filter(|t| t.state != super::TableState::Complete)
+            .flat_map(|t| t.answers.iter().map(|a| a.0))
+            .collect();
         self.atom_node.retain(|k, _| live.contains(k));
     }
 }
