@@ -149,7 +149,7 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
             engine.gp.evidence.push((t, value));
         }
     }
-    let mut propagated = (!engine.gp.evidence.is_empty()).then(|| evidence_propagation::propagate(&engine.gp));
+    let mut propagated = (!engine.gp.evidence.is_empty()).then(|| evidence_propagation::Propagated::new(&engine.gp));
     match task {
         GroundTask::Marginals => {
             for req in collect(engine, pred(sym::QUERY, 1), true, &mut |_, _, _| Ok(()))? {

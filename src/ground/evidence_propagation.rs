@@ -6,21 +6,23 @@
 //! makes a body with one literal left false). While it then grounds the queries, a call whose
 //! result is a propagated-false node, or which needs one, has no answer: an answer of
 //! `query(c(_))` ruled out by the evidence is not reported (a ground `query(c(1))` still is,
-//! with probability 0). This module computes the same: [`propagate`] over the nodes the
-//! evidence built, [`Propagated::is_false`] for any node.
+//! with probability 0). This module computes the same: [`Propagated::new`] right after the
+//! evidence is grounded, [`Propagated::is_false`] for any node later (the propagation itself
+//! runs on the first question, so programs without non-ground queries never pay for it).
 
 use super::ground_program::{GroundProgram, Lit, NodeId, NodeKind};
 use rustc_hash::FxHashMap;
 
 /// The values the evidence fixes, and how many nodes existed when they were computed.
 pub struct Propagated {
-    fixed: FxHashMap<NodeId, bool>,
+    /// Computed on first use.
+    fixed: Option<FxHashMap<NodeId, bool>>,
     evidence_nodes: usize,
     memo: FxHashMap<NodeId, Option<bool>>,
 }
 
-/// Propagates the evidence literals over the current ground program.
-pub fn propagate(gp: &GroundProgram) -> Propagated {
+/// Propagates the evidence literals down the nodes the evidence built.
+fn propagate(gp: &GroundProgram, evidence_nodes: usize) -> FxHashMap<NodeId, bool> {
     let mut fixed: FxHashMap<NodeId, bool> = FxHashMap::default();
     let mut queue: Vec<Lit> = gp
         .evidence
@@ -38,6 +40,9 @@ pub fn propagate(gp: &GroundProgram) -> Propagated {
         }
         let mut progressed = false;
         for &n in &waiting {
+            if n.0 as usize >= evidence_nodes {
+                continue;
+            }
             let value = fixed[&n];
             for l in implied(gp, &fixed, n, value) {
                 if !fixed.contains_key(&l.node()) {
@@ -50,11 +55,7 @@ pub fn propagate(gp: &GroundProgram) -> Propagated {
             break;
         }
     }
-    Propagated {
-        fixed,
-        evidence_nodes: gp.nodes.len(),
-        memo: FxHashMap::default(),
-    }
+    fixed
 }
 
 /// The value of a literal under the fixed values, if known.
@@ -111,6 +112,15 @@ fn implied(
 }
 
 impl Propagated {
+    /// Evidence grounded so far: the current nodes are the ones propagation runs on.
+    pub fn new(gp: &GroundProgram) -> Propagated {
+        Propagated {
+            fixed: None,
+            evidence_nodes: gp.nodes.len(),
+            memo: FxHashMap::default(),
+        }
+    }
+
     /// Whether ProbLog would find no derivation of this node while grounding the queries: its
     /// propagated value is false, or (for a node the queries built) every body needs a false
     /// literal; a node the queries built is true when one body has only true literals.
@@ -119,7 +129,11 @@ impl Propagated {
     }
 
     fn value(&mut self, gp: &GroundProgram, n: NodeId) -> Option<bool> {
-        if let Some(&v) = self.fixed.get(&n) {
+        let evidence_nodes = self.evidence_nodes;
+        let fixed = self
+            .fixed
+            .get_or_insert_with(|| propagate(gp, evidence_nodes));
+        if let Some(&v) = fixed.get(&n) {
             return Some(v);
         }
         let node = &gp.nodes[n.0 as usize];
