@@ -10,6 +10,7 @@
 //! the way) to the answer atom's node, so the tables double as the ground program.
 
 mod choice;
+mod database;
 mod proofs;
 
 use super::ground_program::{GroundProgram, Lit, Node, NodeId, NodeKind};
@@ -102,6 +103,8 @@ pub struct Engine<'p> {
     pub evaluator: Option<Evaluator>,
     /// Clauses added by `assertz/1` while grounding (facts or `(H :- B)`), by predicate.
     pub asserted: FxHashMap<PredKey, Vec<KeyId>>,
+    /// Program clauses removed by `retract/1` and `retractall/1` while grounding.
+    pub retracted: FxHashSet<ClauseId>,
     /// Set while `findall/3` enumerates proofs without tables (see [`Engine::proofs_untabled`]).
     untabled: Option<Untabled>,
     /// The tabled call and the heap base of each clause on `clause_stack`: the call site of a
@@ -128,9 +131,11 @@ pub type Evaluator = fn(&GroundProgram) -> Result<Vec<f64>, Vec<Diagnostic>>;
 
 impl<'p> Engine<'p> {
     pub fn new(prog: &'p Program) -> Engine<'p> {
+        let mut heap = Heap::default();
+        heap.aliases = prog.quoted_aliases.clone();
         Engine {
             prog,
-            heap: Heap::default(),
+            heap,
             keys: KeyStore::default(),
             gp: GroundProgram::default(),
             tables: Vec::new(),
@@ -161,6 +166,7 @@ impl<'p> Engine<'p> {
             evaluator: None,
             untabled: None,
             asserted: FxHashMap::default(),
+            retracted: FxHashSet::default(),
             clause_frames: Vec::new(),
             tabletop: None,
         }
@@ -547,6 +553,9 @@ impl<'p> Engine<'p> {
         let prog = self.prog;
         let mut result = Ok(());
         for &cid in prog.clauses_of(pred) {
+            if self.retracted.contains(&cid) {
+                continue;
+            }
             let clause = &prog.clauses[cid as usize];
             let m = self.heap.mark();
             let base = self.heap.instantiate(&clause.template, clause.nvars);
@@ -686,6 +695,9 @@ impl<'p> Engine<'p> {
                     continue;
                 }
             }
+            if self.retracted.contains(&cid) {
+                continue;
+            }
             let m = self.heap.mark();
             let base = self.heap.instantiate(&clause.template, clause.nvars);
             let head = base + clause.head;
@@ -694,7 +706,9 @@ impl<'p> Engine<'p> {
                 self.clause_frames.push((key, base));
                 let lit_base = self.lits.len();
                 let r = match clause.body {
-                    None => self.add_answer(t, goal, lit_base),
+                    // The fact's own instance: equal to the goal, but for a quote-carrying atom
+                    // it names the answer as ProbLog's table lookup does (`'ann'`).
+                    None => self.add_answer(t, head, lit_base),
                     Some(b) => self.solve(base + b, &mut |e: &mut Engine| e.add_answer(t, goal, lit_base)),
                 };
                 self.clause_stack.pop();
@@ -712,31 +726,17 @@ impl<'p> Engine<'p> {
         r
     }
 
-    /// Runs the clauses `assertz/1` added for `pred` (those present when the call starts).
-    fn run_asserted(&mut self, goal: TermRef, pred: PredKey, k: Cont) -> Res {
-        let Some(keys) = self.asserted.get(&pred).cloned() else { return Ok(()) };
-        for key in keys {
-            let m = self.heap.mark();
-            let c = self.keys.decode(key, &mut self.heap);
-            let (head, body) = match self.heap.cell(self.heap.deref(c)) {
-                Cell::Functor(sym::NECK, 2) => (self.heap.deref(c) + 1, Some(self.heap.deref(c) + 2)),
-                _ => (c, None),
-            };
-            let r = if self.heap.unify(goal, head) {
-                match body {
-                    None => k(self),
-                    Some(b) => self.solve(b, k),
-                }
-            } else {
-                Ok(())
-            };
-            self.heap.undo(m);
-            r?;
-        }
-        Ok(())
-    }
-
     fn add_answer(&mut self, t: u32, goal: TermRef, lit_base: usize) -> Res {
+        // A derivation that needs a literal and its negation is no derivation (ProbLog's
+        // conjunction of `a` and `\+ a` is false), so it adds no answer either.
+        let mut scratch = std::mem::take(&mut self.body_scratch);
+        scratch.clear();
+        scratch.extend_from_slice(&self.lits[lit_base..]);
+        let consistent = Self::normalise(&mut scratch);
+        self.body_scratch = scratch;
+        if !consistent {
+            return Ok(());
+        }
         let ans = self.keys.encode(&self.heap, goal);
         let node = self.atom_node(ans)?;
         let lits = std::mem::take(&mut self.lits);
