@@ -3,17 +3,16 @@
 //! conjoined with it.
 //!
 //! Steps:
-//! 1. variable order: a breadth-first or a depth-first walk over the ground program gives each
-//!    choice a level when first reached (the heads of one AD instance get consecutive levels);
-//!    both are tried under a growing node budget (see [`compile`]);
+//! 1. variable order ([`order`]): a depth-first walk over the ground program gives each choice a
+//!    level when first reached (the heads of one AD instance get consecutive levels), and FORCE
+//!    refines it; both orders are compiled at once (see [`compile`]);
 //! 2. choices: an AD instance with heads h1..hk becomes Boolean variables b1..bk with
 //!    `hj = ¬b1 ∧ … ∧ ¬b(j-1) ∧ bj` and weight `pj / (1 − p1 − … − p(j-1))`: every variable is
 //!    normalised (w(b) + w(¬b) = 1), so no exactly-one constraint and no smoothing are needed;
 //! 3. atoms, one strongly connected component at a time in dependency order: acyclic atoms are
-//!    the OR of their bodies' ANDs; a cyclic component is iterated from FALSE until no BDD
-//!    changes (the least fixpoint of the immediate-consequence operator, computed for all worlds
-//!    at once; canonicity makes the convergence test an index comparison), semi-naively: only
-//!    the bodies that use a member whose BDD changed are recomputed;
+//!    the OR of their bodies' ANDs; a cyclic component gets its least fixpoint (the
+//!    immediate-consequence operator's, for all worlds at once) from [`fixpoint`]: Gaussian
+//!    elimination when no body joins two members, semi-naive iteration otherwise;
 //! 4. roots: E = AND of the evidence literals, and `q ∧ E` for every query — except queries
 //!    that compile to a single variable `x` (probabilistic facts), whose `P(x ∧ E)` comes from
 //!    one downward (differential) pass over E for all of them at once.
@@ -21,11 +20,12 @@
 //! A BDD is a deterministic, decomposable circuit, so evaluation is a single sweep.
 
 pub mod bdd;
+pub mod fixpoint;
+pub mod order;
 
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
 use bdd::{Bdd, BddRef, FALSE, TRUE};
-use rustc_hash::FxHashMap;
 use std::fmt::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -81,7 +81,11 @@ pub struct Circuit<'c> {
 
 impl Circuit<'_> {
     pub fn roots(&self) -> Vec<BddRef> {
-        std::iter::once(self.evidence).chain(self.queries.iter().copied()).chain(self.utilities.iter().copied()).chain(self.violations.iter().copied()).collect()
+        std::iter::once(self.evidence)
+            .chain(self.queries.iter().copied())
+            .chain(self.utilities.iter().copied())
+            .chain(self.violations.iter().copied())
+            .collect()
     }
 
     /// The `--dump circuit` printer.
@@ -114,8 +118,10 @@ fn budget_error() -> Vec<Diagnostic> {
 /// The variable orders the compiler tries.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Order {
-    /// Breadth-first over the node–literal graph: keeps neighbourhoods together (rings, grids).
-    Breadth,
+    /// The depth-first order refined by FORCE ([`order::force`]): every choice moves to the
+    /// centre of gravity of the rules it occurs in, which keeps grids, rings and social
+    /// networks narrow.
+    Force,
     /// Depth-first from the evidence, then the queries: keeps each proof's variables together
     /// (independent parts sharing a hub, as in `coins`).
     Depth,
@@ -130,7 +136,7 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
     let cancel = AtomicBool::new(false);
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::scope(|scope| {
-        for order in [Order::Breadth, Order::Depth] {
+        for order in [Order::Force, Order::Depth] {
             let (worker_tx, inline_tx) = (tx.clone(), tx.clone());
             let cancel = &cancel;
             let spawned = std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, move || {
@@ -170,7 +176,7 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
     })
 }
 
-enum CompileError {
+pub(crate) enum CompileError {
     Budget,
     Fatal(Vec<Diagnostic>),
 }
@@ -183,8 +189,8 @@ impl From<bdd::OutOfNodes> for CompileError {
 
 fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, cancel: Option<&'c AtomicBool>) -> Result<Circuit<'c>, CompileError> {
     let order = match order {
-        Order::Breadth => bfs_order(gp),
-        Order::Depth => variable_order(gp),
+        Order::Force => order::force(gp, &order::depth_first(gp)),
+        Order::Depth => order::depth_first(gp),
     };
     let (order, front_levels) = front_first(gp, order, &options.front_groups);
     let mut bdd = Bdd::new(options.max_nodes);
@@ -263,7 +269,7 @@ fn front_first(gp: &GroundProgram, order: Vec<NodeId>, front: &[u32]) -> (Vec<No
     let relevant: rustc_hash::FxHashSet<NodeId> = order.iter().copied().collect();
     for &g in front {
         if !std::mem::replace(&mut in_front[g as usize], true) {
-            out.extend(sorted_members(gp, g).into_iter().map(|(_, m)| m).filter(|m| relevant.contains(m)));
+            out.extend(order::sorted_members(gp, g).into_iter().map(|(_, m)| m).filter(|m| relevant.contains(m)));
         }
     }
     let levels = out.len() as u32;
@@ -274,102 +280,7 @@ fn front_first(gp: &GroundProgram, order: Vec<NodeId>, front: &[u32]) -> (Vec<No
     (out, levels)
 }
 
-/// The materialised heads of a choice group, in head order (their levels are consecutive).
-fn sorted_members(gp: &GroundProgram, group: u32) -> Vec<(u32, NodeId)> {
-    let mut members = gp.groups[group as usize].members.clone();
-    members.sort();
-    members
-}
-
-/// Choice nodes in first-reached order of a breadth-first walk over the ground program's
-/// undirected node–literal graph, from the evidence and queries.
-fn bfs_order(gp: &GroundProgram) -> Vec<NodeId> {
-    let n = gp.nodes.len();
-    let mut adj: Vec<Vec<NodeId>> = vec![Vec::new(); n];
-    for v in gp.relevant_nodes() {
-        for &b in &gp.node(v).bodies {
-            for l in gp.bodies[b as usize].iter() {
-                adj[v.0 as usize].push(l.node());
-                adj[l.node().0 as usize].push(v);
-            }
-        }
-    }
-    let mut order = Vec::new();
-    let mut seen = vec![false; n];
-    let mut group_done = vec![false; gp.groups.len()];
-    let roots: Vec<NodeId> = gp.targets().filter_map(|t| t.lit.map(Lit::node)).collect();
-    let mut queue = std::collections::VecDeque::new();
-    for r in roots {
-        if std::mem::replace(&mut seen[r.0 as usize], true) {
-            continue;
-        }
-        queue.push_back(r);
-        while let Some(v) = queue.pop_front() {
-            if let NodeKind::Choice { group, .. } = gp.node(v).kind {
-                if !std::mem::replace(&mut group_done[group as usize], true) {
-                    order.extend(sorted_members(gp, group).into_iter().map(|(_, m)| m));
-                }
-            }
-            for &w in &adj[v.0 as usize] {
-                if !std::mem::replace(&mut seen[w.0 as usize], true) {
-                    queue.push_back(w);
-                }
-            }
-        }
-    }
-    order
-}
-
-/// Choice nodes in first-reached order of a depth-first walk from queries and evidence.
-fn variable_order(gp: &GroundProgram) -> Vec<NodeId> {
-    let mut order = Vec::new();
-    let mut seen = vec![false; gp.nodes.len()];
-    let mut group_done = vec![false; gp.groups.len()];
-    // Evidence first: it is conjoined into every root, so its variables come first and each
-    // query's own variables follow the part of the evidence they interact with.
-    let roots: Vec<NodeId> = gp.targets().filter_map(|t| t.lit.map(Lit::node)).collect();
-    // Iterative DFS visiting body literals in order.
-    for root in roots {
-        let mut stack: Vec<(NodeId, usize, usize)> = vec![(root, 0, 0)];
-        if std::mem::replace(&mut seen[root.0 as usize], true) {
-            continue;
-        }
-        while let Some(&mut (n, ref mut bi, ref mut li)) = stack.last_mut() {
-            let node = gp.node(n);
-            if let NodeKind::Choice { group, .. } = node.kind {
-                if !std::mem::replace(&mut group_done[group as usize], true) {
-                    order.extend(sorted_members(gp, group).into_iter().map(|(_, m)| m));
-                }
-                stack.pop();
-                continue;
-            }
-            if *bi >= node.bodies.len() {
-                stack.pop();
-                continue;
-            }
-            let body = &gp.bodies[node.bodies[*bi] as usize];
-            if *li >= body.len() {
-                *bi += 1;
-                *li = 0;
-                continue;
-            }
-            let next = body[*li].node();
-            *li += 1;
-            if !std::mem::replace(&mut seen[next.0 as usize], true) {
-                stack.push((next, 0, 0));
-            }
-        }
-    }
-    order
-}
-
-fn build_choices(
-    gp: &GroundProgram,
-    order: &[NodeId],
-    bdd: &mut Bdd,
-    node_bdd: &mut [BddRef],
-    vars: &mut Vec<Variable>,
-) -> Result<(), bdd::OutOfNodes> {
+fn build_choices(gp: &GroundProgram, order: &[NodeId], bdd: &mut Bdd, node_bdd: &mut [BddRef], vars: &mut Vec<Variable>) -> Result<(), bdd::OutOfNodes> {
     // Levels follow `order`; an AD instance's heads are consecutive there.
     let mut level_of = vec![u32::MAX; gp.nodes.len()];
     for (level, &n) in order.iter().enumerate() {
@@ -379,12 +290,14 @@ fn build_choices(
     }
     let mut done = vec![false; gp.groups.len()];
     for &n in order {
-        let NodeKind::Choice { group, .. } = gp.node(n).kind else { continue };
+        let NodeKind::Choice { group, .. } = gp.node(n).kind else {
+            continue;
+        };
         if std::mem::replace(&mut done[group as usize], true) {
             continue;
         }
         let g = &gp.groups[group as usize];
-        let members = sorted_members(gp, group);
+        let members = order::sorted_members(gp, group);
         if g.kind == GroupKind::Decision {
             // Each head of a decision is its own variable; DTProbLog constrains a decision AD
             // to exactly one head on the strategy side, not in the circuit.
@@ -488,8 +401,7 @@ fn components(gp: &GroundProgram) -> Vec<Vec<NodeId>> {
 }
 
 fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
-    let cyclic = scc.len() > 1
-        || gp.node(scc[0]).bodies.iter().any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0]));
+    let cyclic = scc.len() > 1 || gp.node(scc[0]).bodies.iter().any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0]));
     if cyclic {
         let members: rustc_hash::FxHashSet<NodeId> = scc.iter().copied().collect();
         for &n in scc {
@@ -504,23 +416,11 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd
             }
         }
     }
-    let conjunction = |bdd: &mut Bdd, node_bdd: &[BddRef], b: u32| -> Result<BddRef, CompileError> {
-        let mut conj = TRUE;
-        for &l in gp.bodies[b as usize].iter() {
-            let g = node_bdd[l.node().0 as usize];
-            let g = if l.is_neg() { bdd.not(g)? } else { g };
-            conj = bdd.and(conj, g)?;
-            if conj == FALSE {
-                break;
-            }
-        }
-        Ok(conj)
-    };
     if !cyclic {
         let n = scc[0];
         let mut f = FALSE;
         for &b in &gp.node(n).bodies {
-            let conj = conjunction(bdd, node_bdd, b)?;
+            let conj = conjunction(bdd, node_bdd, &gp.bodies[b as usize])?;
             f = bdd.or(f, conj)?;
             if f == TRUE {
                 break;
@@ -529,53 +429,18 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd
         node_bdd[n.0 as usize] = f;
         return Ok(());
     }
-    // Semi-naive Gauss-Seidel: each body's conjunction is kept, and only the bodies that use a
-    // member whose BDD changed are recomputed, until nothing changes (the least fixpoint).
-    let position: FxHashMap<NodeId, usize> = scc.iter().enumerate().map(|(i, &n)| (n, i)).collect();
-    let mut uses: Vec<Vec<(usize, usize)>> = vec![Vec::new(); scc.len()];
-    let mut body_value: Vec<Vec<BddRef>> = Vec::with_capacity(scc.len());
-    let mut dirty: Vec<Vec<bool>> = Vec::with_capacity(scc.len());
-    for (i, &n) in scc.iter().enumerate() {
-        let bodies = &gp.node(n).bodies;
-        for (j, &b) in bodies.iter().enumerate() {
-            for l in gp.bodies[b as usize].iter() {
-                if let Some(&m) = position.get(&l.node()) {
-                    uses[m].push((i, j));
-                }
-            }
-        }
-        body_value.push(vec![FALSE; bodies.len()]);
-        dirty.push(vec![true; bodies.len()]);
-    }
-    loop {
-        let mut changed = false;
-        for (i, &n) in scc.iter().enumerate() {
-            if !dirty[i].iter().any(|&d| d) {
-                continue;
-            }
-            let bodies = &gp.node(n).bodies;
-            for (j, &b) in bodies.iter().enumerate() {
-                if std::mem::replace(&mut dirty[i][j], false) {
-                    body_value[i][j] = conjunction(bdd, node_bdd, b)?;
-                }
-            }
-            let mut f = FALSE;
-            for &v in &body_value[i] {
-                f = bdd.or(f, v)?;
-                if f == TRUE {
-                    break;
-                }
-            }
-            if f != node_bdd[n.0 as usize] {
-                node_bdd[n.0 as usize] = f;
-                changed = true;
-                for &(k, j) in &uses[i] {
-                    dirty[k][j] = true;
-                }
-            }
-        }
-        if !changed {
-            return Ok(());
+    fixpoint::least_fixpoint(gp, scc, bdd, node_bdd)
+}
+
+/// The AND of a body's literals, given the BDD of every node.
+fn conjunction(bdd: &mut Bdd, node_bdd: &[BddRef], body: &[Lit]) -> Result<BddRef, CompileError> {
+    let mut conj = TRUE;
+    for &l in body {
+        let f = literal(bdd, node_bdd, l)?;
+        conj = bdd.and(conj, f)?;
+        if conj == FALSE {
+            break;
         }
     }
+    Ok(conj)
 }

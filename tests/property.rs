@@ -1,15 +1,22 @@
 //! Property test: on random small programs (≤ 12 probabilistic facts plus an annotated
 //! disjunction, rules with negation and positive cycles, optional evidence), the circuit's
-//! probabilities equal brute-force enumeration of all possible worlds.
+//! probabilities equal brute-force enumeration of all possible worlds. A second generator puts
+//! all six atoms in one stratum (positive recursion only): large cyclic components, both the
+//! linear ones (solved by elimination) and those where a body joins two members (iterated).
 
 use proptest::prelude::*;
 use std::path::Path;
 use tablog::session::{RunOptions, Session};
 
 const STRATA: [&[usize]; 3] = [&[0, 1], &[2, 3], &[4, 5]];
+const ONE_STRATUM: [&[usize]; 1] = [&[0, 1, 2, 3, 4, 5]];
 
-fn stratum(atom: usize) -> usize {
-    atom / 2
+fn stratum(atom: usize, one: bool) -> usize {
+    if one {
+        0
+    } else {
+        atom / 2
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -25,12 +32,14 @@ struct Program {
     ad: (u32, u32),
     rules: Vec<(usize, Vec<Literal>)>,
     evidence: Option<(usize, bool)>,
+    /// All atoms in one stratum (no negated atoms).
+    one_stratum: bool,
 }
 
-fn literal(head: usize, nfacts: usize) -> impl Strategy<Value = Literal> {
-    let s = stratum(head);
-    let positive_atoms: Vec<usize> = (0..6).filter(|&a| stratum(a) <= s).collect();
-    let negative_atoms: Vec<usize> = (0..6).filter(|&a| stratum(a) < s).collect();
+fn literal(head: usize, nfacts: usize, one: bool) -> impl Strategy<Value = Literal> {
+    let s = stratum(head, one);
+    let positive_atoms: Vec<usize> = (0..6).filter(|&a| stratum(a, one) <= s).collect();
+    let negative_atoms: Vec<usize> = (0..6).filter(|&a| stratum(a, one) < s).collect();
     let mut options: Vec<BoxedStrategy<Literal>> = vec![
         (0..nfacts, any::<bool>()).prop_map(|(f, pos)| Literal::Fact(f, pos)).boxed(),
         (0..2usize).prop_map(Literal::Ad).boxed(),
@@ -42,16 +51,16 @@ fn literal(head: usize, nfacts: usize) -> impl Strategy<Value = Literal> {
     proptest::strategy::Union::new(options)
 }
 
-fn program() -> impl Strategy<Value = Program> {
-    (1usize..=10).prop_flat_map(|nfacts| {
+fn program(one: bool) -> impl Strategy<Value = Program> {
+    (1usize..=10).prop_flat_map(move |nfacts| {
         let facts = proptest::collection::vec(1u32..=9, nfacts);
         let ad = (1u32..=5, 1u32..=4);
         let rules = proptest::collection::vec(
-            (0usize..6).prop_flat_map(move |h| (Just(h), proptest::collection::vec(literal(h, nfacts), 1..=3))),
-            1..=9,
+            (0usize..6).prop_flat_map(move |h| (Just(h), proptest::collection::vec(literal(h, nfacts, one), 1..=3))),
+            1..=if one { 14 } else { 9 },
         );
         let evidence = proptest::option::of((0usize..6, any::<bool>()));
-        (facts, ad, rules, evidence).prop_map(|(facts, ad, rules, evidence)| Program { facts, ad, rules, evidence })
+        (facts, ad, rules, evidence).prop_map(move |(facts, ad, rules, evidence)| Program { facts, ad, rules, evidence, one_stratum: one })
     })
 }
 
@@ -107,7 +116,8 @@ fn brute_force(p: &Program) -> Option<Vec<f64>> {
                 .product();
             w *= [pa, pb, 1.0 - pa - pb][ad];
             let mut truth = [false; 6];
-            for atoms in STRATA {
+            let strata: &[&[usize]] = if p.one_stratum { &ONE_STRATUM } else { &STRATA };
+            for atoms in strata {
                 loop {
                     let mut changed = false;
                     for (h, body) in &p.rules {
@@ -151,24 +161,34 @@ fn brute_force(p: &Program) -> Option<Vec<f64>> {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
     #[test]
-    fn circuit_equals_enumeration(p in program()) {
-        let text = source(&p);
-        let mut session = Session::new();
-        session.load_source("random.pl", &text, Path::new(".")).expect("generated programs parse");
-        let result = session.probabilities(&RunOptions::default(), None);
-        match brute_force(&p) {
-            None => {
-                let diags = result.expect_err("zero-probability evidence must be rejected");
-                prop_assert_eq!(diags[0].class.name(), "InconsistentEvidenceError");
-            }
-            Some(expected) => {
-                let answers = result.map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
-                prop_assert_eq!(answers.results.len(), 6);
-                for (i, (name, value)) in answers.results.iter().enumerate() {
-                    prop_assert_eq!(name, &format!("a{i}"));
-                    prop_assert!((value - expected[i]).abs() < 1e-9, "a{}: {} vs {}\n{}", i, value, expected[i], text);
-                }
+    fn circuit_equals_enumeration(p in program(false)) {
+        check(&p)?;
+    }
+
+    #[test]
+    fn cyclic_circuit_equals_enumeration(p in program(true)) {
+        check(&p)?;
+    }
+}
+
+fn check(p: &Program) -> Result<(), TestCaseError> {
+    let text = source(p);
+    let mut session = Session::new();
+    session.load_source("random.pl", &text, Path::new(".")).expect("generated programs parse");
+    let result = session.probabilities(&RunOptions::default(), None);
+    match brute_force(p) {
+        None => {
+            let diags = result.expect_err("zero-probability evidence must be rejected");
+            prop_assert_eq!(diags[0].class.name(), "InconsistentEvidenceError");
+        }
+        Some(expected) => {
+            let answers = result.map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
+            prop_assert_eq!(answers.results.len(), 6);
+            for (i, (name, value)) in answers.results.iter().enumerate() {
+                prop_assert_eq!(name, &format!("a{i}"));
+                prop_assert!((value - expected[i]).abs() < 1e-9, "a{}: {} vs {}\n{}", i, value, expected[i], text);
             }
         }
     }
+    Ok(())
 }

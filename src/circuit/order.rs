@@ -1,0 +1,177 @@
+//! Variable orders: ground program → choice nodes in level order.
+//!
+//! Every order lists each choice group's materialised heads consecutively (in head order), so
+//! the sequential AD encoding stays local. [`depth_first`] is a walk from the targets; [`force`]
+//! refines a walk by placing every choice at the centre of gravity of the rules it occurs in
+//! (the FORCE heuristic of Aloul, Markov and Sakallah, 2003).
+
+use crate::ground::ground_program::{GroundProgram, Lit, NodeId, NodeKind};
+
+/// The materialised heads of a choice group, in head order (their levels are consecutive).
+pub fn sorted_members(gp: &GroundProgram, group: u32) -> Vec<(u32, NodeId)> {
+    let mut members = gp.groups[group as usize].members.clone();
+    members.sort();
+    members
+}
+
+/// Choice nodes in first-reached order of a depth-first walk from queries and evidence.
+pub fn depth_first(gp: &GroundProgram) -> Vec<NodeId> {
+    let mut order = Vec::new();
+    let mut seen = vec![false; gp.nodes.len()];
+    let mut group_done = vec![false; gp.groups.len()];
+    // Evidence first: it is conjoined into every root, so its variables come first and each
+    // query's own variables follow the part of the evidence they interact with.
+    let roots: Vec<NodeId> = gp.targets().filter_map(|t| t.lit.map(Lit::node)).collect();
+    // Iterative DFS visiting body literals in order.
+    for root in roots {
+        let mut stack: Vec<(NodeId, usize, usize)> = vec![(root, 0, 0)];
+        if std::mem::replace(&mut seen[root.0 as usize], true) {
+            continue;
+        }
+        while let Some(&mut (n, ref mut bi, ref mut li)) = stack.last_mut() {
+            let node = gp.node(n);
+            if let NodeKind::Choice { group, .. } = node.kind {
+                if !std::mem::replace(&mut group_done[group as usize], true) {
+                    order.extend(sorted_members(gp, group).into_iter().map(|(_, m)| m));
+                }
+                stack.pop();
+                continue;
+            }
+            if *bi >= node.bodies.len() {
+                stack.pop();
+                continue;
+            }
+            let body = &gp.bodies[node.bodies[*bi] as usize];
+            if *li >= body.len() {
+                *bi += 1;
+                *li = 0;
+                continue;
+            }
+            let next = body[*li].node();
+            *li += 1;
+            if !std::mem::replace(&mut seen[next.0 as usize], true) {
+                stack.push((next, 0, 0));
+            }
+        }
+    }
+    order
+}
+
+/// FORCE: starting from `initial` (choices in level order), every rule `head :- body` is a
+/// hyperedge over its head and body nodes (a choice group counts as one vertex). Each round
+/// moves every vertex to the mean centre of gravity of its hyperedges and re-ranks; the order
+/// of the round with the smallest total hyperedge span is kept. Derived atoms start at the
+/// mean position of the choices below them, so the walk's locality is the starting point.
+pub fn force(gp: &GroundProgram, initial: &[NodeId]) -> Vec<NodeId> {
+    let relevant = gp.relevant_nodes();
+    let n = gp.nodes.len();
+    // Vertex of each node: the group for a choice, the node itself otherwise.
+    let groups = gp.groups.len();
+    let vertex = |m: NodeId| -> usize {
+        match gp.node(m).kind {
+            NodeKind::Choice { group, .. } => group as usize,
+            _ => groups + m.0 as usize,
+        }
+    };
+    let vertices = groups + n;
+    let mut edges: Vec<Vec<usize>> = Vec::new();
+    for &v in &relevant {
+        for &b in &gp.node(v).bodies {
+            let mut e: Vec<usize> = std::iter::once(vertex(v)).chain(gp.bodies[b as usize].iter().map(|l| vertex(l.node()))).collect();
+            e.sort_unstable();
+            e.dedup();
+            if e.len() > 1 {
+                edges.push(e);
+            }
+        }
+    }
+    let mut incident: Vec<Vec<u32>> = vec![Vec::new(); vertices];
+    for (i, e) in edges.iter().enumerate() {
+        for &x in e {
+            incident[x].push(i as u32);
+        }
+    }
+    // Start: choices at their rank in `initial`; derived atoms at the mean of their choices,
+    // bottom-up (repeated so that atoms above atoms get positions too; cycles keep the default).
+    let mut pos = vec![f64::NAN; vertices];
+    for (rank, &c) in initial.iter().enumerate() {
+        let x = vertex(c);
+        if pos[x].is_nan() {
+            pos[x] = rank as f64;
+        }
+    }
+    for _ in 0..4 {
+        for &v in &relevant {
+            let x = vertex(v);
+            if !pos[x].is_nan() {
+                continue;
+            }
+            let (mut sum, mut count) = (0.0, 0usize);
+            for &b in &gp.node(v).bodies {
+                for l in gp.bodies[b as usize].iter() {
+                    let p = pos[vertex(l.node())];
+                    if !p.is_nan() {
+                        sum += p;
+                        count += 1;
+                    }
+                }
+            }
+            if count > 0 {
+                pos[x] = sum / count as f64;
+            }
+        }
+    }
+    let active: Vec<usize> = (0..vertices).filter(|&x| !incident[x].is_empty() || (x < groups && !pos[x].is_nan())).collect();
+    for &x in &active {
+        if pos[x].is_nan() {
+            pos[x] = 0.0;
+        }
+    }
+    let rerank = |pos: &mut Vec<f64>, active: &[usize]| {
+        let mut sorted = active.to_vec();
+        sorted.sort_by(|&a, &b| pos[a].total_cmp(&pos[b]));
+        for (rank, &x) in sorted.iter().enumerate() {
+            pos[x] = rank as f64;
+        }
+    };
+    rerank(&mut pos, &active);
+    let span = |pos: &[f64]| -> f64 {
+        edges
+            .iter()
+            .map(|e| {
+                let (lo, hi) = e.iter().fold((f64::MAX, f64::MIN), |(lo, hi), &x| (lo.min(pos[x]), hi.max(pos[x])));
+                hi - lo
+            })
+            .sum()
+    };
+    let mut best = (span(&pos), pos.clone());
+    let mut cog = vec![0.0; edges.len()];
+    for _ in 0..64 {
+        for (i, e) in edges.iter().enumerate() {
+            cog[i] = e.iter().map(|&x| pos[x]).sum::<f64>() / e.len() as f64;
+        }
+        for &x in &active {
+            if !incident[x].is_empty() {
+                pos[x] = incident[x].iter().map(|&i| cog[i as usize]).sum::<f64>() / incident[x].len() as f64;
+            }
+        }
+        rerank(&mut pos, &active);
+        let s = span(&pos);
+        if s < best.0 * 0.999 {
+            best = (s, pos.clone());
+        } else if s >= best.0 {
+            break;
+        }
+    }
+    let pos = best.1;
+    let mut chosen: Vec<usize> = Vec::new();
+    let mut seen = vec![false; groups];
+    for &c in initial {
+        let g = vertex(c);
+        if !std::mem::replace(&mut seen[g], true) {
+            chosen.push(g);
+        }
+    }
+    chosen.sort_by(|&a, &b| pos[a].total_cmp(&pos[b]));
+    chosen.into_iter().flat_map(|g| sorted_members(gp, g as u32).into_iter().map(|(_, m)| m)).collect()
+}
