@@ -25,13 +25,19 @@ pub mod order;
 
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
-use bdd::{Bdd, BddRef, FALSE, TRUE};
+use bdd::{Bdd, BddRef, Exhausted, Limits, FALSE, TRUE};
 use std::fmt::Write;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::Ordering;
+use std::time::Instant;
 
 #[derive(Clone, Debug)]
 pub struct CompileOptions {
+    /// Nodes per BDD manager (`--max-nodes`).
     pub max_nodes: usize,
+    /// Bytes for all the portfolio's managers together (`--max-memory`).
+    pub max_bytes: usize,
+    /// When compilation must stop (`--timeout`, counted from the start of the run).
+    pub deadline: Option<Instant>,
     /// Choice groups whose variables take the first levels, in this order (DTProbLog puts the
     /// decisions first so that maximising over them can happen above all summing; MAP puts
     /// the MAP variables first). Empty: the order is chosen for size alone.
@@ -40,7 +46,7 @@ pub struct CompileOptions {
 
 impl Default for CompileOptions {
     fn default() -> Self {
-        CompileOptions { max_nodes: 60_000_000, front_groups: Vec::new() }
+        CompileOptions { max_nodes: 60_000_000, max_bytes: usize::MAX, deadline: None, front_groups: Vec::new() }
     }
 }
 
@@ -110,9 +116,28 @@ impl Circuit<'_> {
     }
 }
 
-fn budget_error() -> Vec<Diagnostic> {
-    vec![Diagnostic::new(ErrorClass::CompilationLimit, "tablog::circuit::node_budget", "the circuit exceeds its node budget")
-        .help("the program's treewidth is too high for exact compilation; try fewer queries or evidence")]
+/// The message when every portfolio member ran out: which budget, and how large the ground
+/// program and the circuit had grown.
+fn budget_error(gp: &GroundProgram, options: &CompileOptions, reason: Exhausted, peak_nodes: usize, started: Instant) -> Vec<Diagnostic> {
+    let relevant = gp.relevant_nodes();
+    let choices = relevant.iter().filter(|&&n| matches!(gp.node(n).kind, NodeKind::Choice { .. })).count();
+    let rules: usize = relevant.iter().map(|&n| gp.node(n).bodies.len()).sum();
+    let (code, what, help) = match reason {
+        Exhausted::Time => ("tablog::circuit::time_budget", "ran out of time (`--timeout`)".to_string(), "raise `--timeout`"),
+        Exhausted::Memory => (
+            "tablog::circuit::memory_budget",
+            format!("ran out of memory: the circuits reached the {} MiB budget (`--max-memory`)", options.max_bytes >> 20),
+            "raise `--max-memory`",
+        ),
+        _ => ("tablog::circuit::node_budget", format!("exceeds its budget of {} nodes (`--max-nodes`)", options.max_nodes), "raise `--max-nodes`"),
+    };
+    let message = format!(
+        "compile stage {what} after {:.2} s; ground program: {} atoms and choices ({choices} choices, {rules} rules); circuit: {peak_nodes} BDD nodes when stopped",
+        started.elapsed().as_secs_f64(),
+        relevant.len()
+    );
+    vec![Diagnostic::new(ErrorClass::CompilationLimit, code, message)
+        .help(format!("{help}, or ask fewer queries or less evidence: the program's width may be too high for exact compilation"))]
 }
 
 /// The variable orders the compiler tries.
@@ -133,26 +158,29 @@ pub enum Order {
 /// portfolio); the first to finish wins and cancels the other. Both give the same function, so
 /// the answers do not depend on which one wins (up to float rounding in the last digits).
 pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'static>, Vec<Diagnostic>> {
-    let cancel = AtomicBool::new(false);
+    let started = Instant::now();
+    let limits = Limits::new(options.deadline, options.max_bytes);
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::scope(|scope| {
         for order in [Order::Force, Order::Depth] {
             let (worker_tx, inline_tx) = (tx.clone(), tx.clone());
-            let cancel = &cancel;
+            let limits = &limits;
             let spawned = std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, move || {
-                let _ = worker_tx.send(compile_with(gp, order, options, Some(cancel)));
+                let _ = worker_tx.send(compile_with(gp, order, options, limits));
             });
             if spawned.is_err() {
                 // No thread to be had: compile this order here instead.
-                let _ = inline_tx.send(compile_with(gp, order, options, Some(cancel)));
+                let _ = inline_tx.send(compile_with(gp, order, options, limits));
             }
         }
         drop(tx);
+        // The budget that stopped a member; time outranks memory outranks nodes in the message.
+        let mut reason = Exhausted::Cancelled;
         for result in rx.iter() {
             match result {
                 Ok(c) => {
-                    cancel.store(true, Ordering::Relaxed);
-                    // The cancel flag lives only for this call; the circuit no longer needs it.
+                    limits.cancel.store(true, Ordering::Relaxed);
+                    // The limits live only for this call; the circuit no longer needs them.
                     return Ok(Circuit {
                         bdd: c.bdd.detach(),
                         vars: c.vars,
@@ -166,35 +194,40 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
                     });
                 }
                 Err(CompileError::Fatal(d)) => {
-                    cancel.store(true, Ordering::Relaxed);
+                    limits.cancel.store(true, Ordering::Relaxed);
                     return Err(d);
                 }
-                Err(CompileError::Budget) => {}
+                Err(CompileError::Budget(r)) => {
+                    let rank = |r: Exhausted| [Exhausted::Cancelled, Exhausted::Nodes, Exhausted::Memory, Exhausted::Time].iter().position(|&x| x == r);
+                    if rank(r) > rank(reason) {
+                        reason = r;
+                    }
+                }
             }
         }
-        Err(budget_error())
+        Err(budget_error(gp, options, reason, limits.peak_nodes.load(Ordering::Relaxed), started))
     })
 }
 
 pub(crate) enum CompileError {
-    Budget,
+    Budget(Exhausted),
     Fatal(Vec<Diagnostic>),
 }
 
-impl From<bdd::OutOfNodes> for CompileError {
-    fn from(_: bdd::OutOfNodes) -> Self {
-        CompileError::Budget
+impl From<Exhausted> for CompileError {
+    fn from(e: Exhausted) -> Self {
+        CompileError::Budget(e)
     }
 }
 
-fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, cancel: Option<&'c AtomicBool>) -> Result<Circuit<'c>, CompileError> {
+fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, limits: &'c Limits) -> Result<Circuit<'c>, CompileError> {
     let order = match order {
         Order::Force => order::force(gp, &order::depth_first(gp)),
         Order::Depth => order::depth_first(gp),
     };
     let (order, front_levels) = front_first(gp, order, &options.front_groups);
     let mut bdd = Bdd::new(options.max_nodes);
-    bdd.cancel = cancel;
+    bdd.limits = Some(limits);
     let mut node_bdd = vec![FALSE; gp.nodes.len()];
     let mut vars = Vec::new();
     build_choices(gp, &order, &mut bdd, &mut node_bdd, &mut vars)?;
@@ -250,7 +283,7 @@ fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, 
 }
 
 /// The BDD of a ground-program literal, given the BDD of every node.
-pub fn literal(bdd: &mut Bdd, node_bdd: &[BddRef], l: Lit) -> Result<BddRef, bdd::OutOfNodes> {
+pub fn literal(bdd: &mut Bdd, node_bdd: &[BddRef], l: Lit) -> Result<BddRef, Exhausted> {
     let f = node_bdd[l.node().0 as usize];
     if l.is_neg() {
         bdd.not(f)
@@ -280,7 +313,7 @@ fn front_first(gp: &GroundProgram, order: Vec<NodeId>, front: &[u32]) -> (Vec<No
     (out, levels)
 }
 
-fn build_choices(gp: &GroundProgram, order: &[NodeId], bdd: &mut Bdd, node_bdd: &mut [BddRef], vars: &mut Vec<Variable>) -> Result<(), bdd::OutOfNodes> {
+fn build_choices(gp: &GroundProgram, order: &[NodeId], bdd: &mut Bdd, node_bdd: &mut [BddRef], vars: &mut Vec<Variable>) -> Result<(), Exhausted> {
     // Levels follow `order`; an AD instance's heads are consecutive there.
     let mut level_of = vec![u32::MAX; gp.nodes.len()];
     for (level, &n) in order.iter().enumerate() {

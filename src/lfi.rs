@@ -357,7 +357,7 @@ fn plan_example(
     atom_lits: &[Option<Lit>],
     instances: &[Instance],
     roots: &mut RootSet,
-) -> Result<ExamplePlan, crate::circuit::bdd::OutOfNodes> {
+) -> Result<ExamplePlan, crate::circuit::bdd::Exhausted> {
     let lit_bdd = |bdd: &mut Bdd, l: Lit| circuit::literal(bdd, node_bdd, l);
     let mut e = base_evidence;
     let mut start_nodes = Vec::new();

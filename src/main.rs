@@ -55,9 +55,8 @@ struct CommonArgs {
     /// Print the time spent in each stage (to stderr).
     #[arg(short, long)]
     verbose: bool,
-    /// Grounding time budget in seconds.
-    #[arg(long, default_value_t = 300.0)]
-    timeout: f64,
+    #[command(flatten)]
+    budget: BudgetArgs,
 }
 
 #[derive(clap::Args)]
@@ -111,6 +110,43 @@ struct LfiArgs {
     /// Print the time spent in each stage and the example counts (to stderr).
     #[arg(short, long)]
     verbose: bool,
+}
+
+/// Budgets of one run: on exhaustion the run stops with a diagnostic naming the stage.
+#[derive(clap::Args)]
+struct BudgetArgs {
+    /// Time budget in seconds for grounding and compilation together.
+    #[arg(long, default_value_t = 300.0)]
+    timeout: f64,
+    /// Node budget of the circuit (BDD nodes of one compilation).
+    #[arg(long, default_value_t = 60_000_000)]
+    max_nodes: usize,
+    /// Memory budget of the circuits in MiB [default: 3/4 of the machine's memory].
+    #[arg(long, value_name = "MIB")]
+    max_memory: Option<usize>,
+}
+
+impl BudgetArgs {
+    /// Run options with these budgets; the time budget counts from `start`.
+    fn options(&self, start: std::time::Instant) -> RunOptions {
+        let mut options = RunOptions::default();
+        options.ground.budget.max_seconds = self.timeout;
+        options.compile.deadline = start.checked_add(std::time::Duration::from_secs_f64(self.timeout.clamp(0.0, 1e9)));
+        options.compile.max_nodes = self.max_nodes;
+        options.compile.max_bytes = match self.max_memory {
+            Some(mib) => mib.saturating_mul(1 << 20),
+            None => physical_memory().map_or(8 << 30, |m| m / 4 * 3),
+        };
+        options
+    }
+}
+
+/// Total memory of the machine in bytes, from /proc/meminfo (Linux).
+fn physical_memory() -> Option<usize> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kib: usize = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib.saturating_mul(1024))
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -182,9 +218,8 @@ struct ProbArgs {
     /// Print the time spent in each stage (to stderr).
     #[arg(short, long)]
     verbose: bool,
-    /// Grounding time budget in seconds.
-    #[arg(long, default_value_t = 300.0)]
-    timeout: f64,
+    #[command(flatten)]
+    budget: BudgetArgs,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -262,12 +297,12 @@ fn load(files: &[PathBuf]) -> Result<Session, ExitCode> {
 
 /// `tablog dt` and `tablog map`: load, optimise, print the strategy.
 fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Result<(Strategy, String), Vec<Diagnostic>>) -> ExitCode {
+    let start = std::time::Instant::now();
     let mut session = match load(&args.files) {
         Ok(s) => s,
         Err(code) => return code,
     };
-    let mut options = RunOptions::default();
-    options.ground.budget.max_seconds = args.timeout;
+    let options = args.budget.options(start);
     let result = run(&mut session, &options);
     if args.verbose {
         for (stage, t) in &session.timings.stages {
@@ -349,12 +384,12 @@ fn run_lfi(args: LfiArgs) -> ExitCode {
 }
 
 fn run_prob(args: ProbArgs) -> ExitCode {
+    let start = std::time::Instant::now();
     let mut session = match load(&args.files) {
         Ok(s) => s,
         Err(code) => return code,
     };
-    let mut options = RunOptions::default();
-    options.ground.budget.max_seconds = args.timeout;
+    let options = args.budget.options(start);
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let result = match args.dump {

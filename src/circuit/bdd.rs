@@ -3,6 +3,8 @@
 //! is a topological order (the evaluator relies on this).
 
 use rustc_hash::FxHashMap;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Instant;
 
 pub type BddRef = u32;
 pub const FALSE: BddRef = 0;
@@ -17,9 +19,38 @@ pub struct BddNode {
     pub hi: BddRef,
 }
 
-/// Raised when the node budget is exhausted.
-#[derive(Debug, Clone, Copy)]
-pub struct OutOfNodes;
+/// Why a BDD operation stopped: which budget ran out, or another thread cancelled it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Exhausted {
+    Nodes,
+    Time,
+    Memory,
+    Cancelled,
+}
+
+/// Budgets shared by every manager of one compilation (the portfolio's members): a node count
+/// per manager, a deadline, and a memory budget for all of them together, so that two members
+/// never both grow to the limit — the one that crosses it stops and frees its memory.
+#[derive(Debug, Default)]
+pub struct Limits {
+    pub deadline: Option<Instant>,
+    pub max_bytes: usize,
+    /// Set to stop every manager (reported as [`Exhausted::Cancelled`]).
+    pub cancel: AtomicBool,
+    /// Bytes reported by the managers so far.
+    bytes: AtomicUsize,
+    /// The largest node count any manager reached (for the budget message).
+    pub peak_nodes: AtomicUsize,
+}
+
+impl Limits {
+    pub fn new(deadline: Option<Instant>, max_bytes: usize) -> Limits {
+        Limits { deadline, max_bytes, cancel: AtomicBool::new(false), bytes: AtomicUsize::new(0), peak_nodes: AtomicUsize::new(0) }
+    }
+}
+
+/// How often (in new nodes) a manager checks the clock, the memory and the cancel flag.
+const CHECK_EVERY: usize = 0xFFF;
 
 /// Operation tags in the computed table.
 const OP_AND: u32 = 0;
@@ -44,8 +75,10 @@ pub struct Bdd<'c> {
     cache: Vec<CacheEntry>,
     cache_mask: usize,
     pub max_nodes: usize,
-    /// Set by another thread to stop this compilation (reported as [`OutOfNodes`]).
-    pub cancel: Option<&'c std::sync::atomic::AtomicBool>,
+    /// The shared budgets and cancel flag, if any.
+    pub limits: Option<&'c Limits>,
+    /// The bytes this manager has added to `limits`.
+    reported: usize,
 }
 
 impl<'c> Bdd<'c> {
@@ -58,7 +91,48 @@ impl<'c> Bdd<'c> {
             cache: vec![EMPTY_ENTRY; 1 << 16],
             cache_mask: (1 << 16) - 1,
             max_nodes,
-            cancel: None,
+            limits: None,
+            reported: 0,
+        }
+    }
+
+    /// Approximate heap bytes: the node arena, the unique table (hashbrown: 16-byte entries
+    /// plus a control byte, at most 7/8 full) and the computed table.
+    pub fn bytes(&self) -> usize {
+        self.nodes.capacity() * std::mem::size_of::<BddNode>() + self.unique.capacity() * 8 / 7 * 17 + self.cache.len() * std::mem::size_of::<CacheEntry>()
+    }
+
+    /// Checks the shared budgets (called every [`CHECK_EVERY`] new nodes).
+    fn check(&mut self) -> Result<(), Exhausted> {
+        let Some(limits) = self.limits else { return Ok(()) };
+        limits.peak_nodes.fetch_max(self.nodes.len(), Ordering::Relaxed);
+        if limits.cancel.load(Ordering::Relaxed) {
+            return Err(Exhausted::Cancelled);
+        }
+        if limits.deadline.is_some_and(|d| Instant::now() >= d) {
+            return Err(Exhausted::Time);
+        }
+        let now = self.bytes();
+        let total = if now >= self.reported {
+            limits.bytes.fetch_add(now - self.reported, Ordering::Relaxed) + (now - self.reported)
+        } else {
+            limits.bytes.fetch_sub(self.reported - now, Ordering::Relaxed) - (self.reported - now)
+        };
+        self.reported = now;
+        // Growing a table briefly holds the old and the new one, and the allocator returns
+        // freed blocks to the system late: peak RSS measured at about twice this estimate.
+        if total.saturating_mul(2) > limits.max_bytes {
+            self.release();
+            return Err(Exhausted::Memory);
+        }
+        Ok(())
+    }
+
+    /// Withdraws this manager's bytes from the shared total (it is about to be dropped).
+    pub fn release(&mut self) {
+        if let Some(limits) = self.limits {
+            limits.bytes.fetch_sub(self.reported, Ordering::Relaxed);
+            self.reported = 0;
         }
     }
 
@@ -90,7 +164,7 @@ impl<'c> Bdd<'c> {
         self.nodes[f as usize].level
     }
 
-    fn mk(&mut self, level: u32, lo: BddRef, hi: BddRef) -> Result<BddRef, OutOfNodes> {
+    fn mk(&mut self, level: u32, lo: BddRef, hi: BddRef) -> Result<BddRef, Exhausted> {
         if lo == hi {
             return Ok(lo);
         }
@@ -99,27 +173,30 @@ impl<'c> Bdd<'c> {
             return Ok(r);
         }
         if self.nodes.len() >= self.max_nodes {
-            return Err(OutOfNodes);
+            if let Some(limits) = self.limits {
+                limits.peak_nodes.fetch_max(self.nodes.len(), Ordering::Relaxed);
+            }
+            self.release();
+            return Err(Exhausted::Nodes);
         }
         let r = self.nodes.len() as BddRef;
         self.nodes.push(node);
         self.unique.insert(node, r);
-        if self.nodes.len() & 0xFFF == 0 {
-            if self.cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed)) {
-                return Err(OutOfNodes);
-            }
+        if self.nodes.len() & CHECK_EVERY == 0 {
             self.grow_cache();
+            self.check()?;
         }
         Ok(r)
     }
 
-    /// The same manager without a cancellation flag.
-    pub fn detach(self) -> Bdd<'static> {
-        Bdd { nodes: self.nodes, unique: self.unique, cache: self.cache, cache_mask: self.cache_mask, max_nodes: self.max_nodes, cancel: None }
+    /// The same manager without the shared budgets.
+    pub fn detach(mut self) -> Bdd<'static> {
+        self.release();
+        Bdd { nodes: self.nodes, unique: self.unique, cache: self.cache, cache_mask: self.cache_mask, max_nodes: self.max_nodes, limits: None, reported: 0 }
     }
 
     /// The function "variable at `level` is true".
-    pub fn var(&mut self, level: u32) -> Result<BddRef, OutOfNodes> {
+    pub fn var(&mut self, level: u32) -> Result<BddRef, Exhausted> {
         self.mk(level, FALSE, TRUE)
     }
 
@@ -132,16 +209,16 @@ impl<'c> Bdd<'c> {
         }
     }
 
-    pub fn and(&mut self, a: BddRef, b: BddRef) -> Result<BddRef, OutOfNodes> {
+    pub fn and(&mut self, a: BddRef, b: BddRef) -> Result<BddRef, Exhausted> {
         self.apply(OP_AND, a, b)
     }
 
-    pub fn or(&mut self, a: BddRef, b: BddRef) -> Result<BddRef, OutOfNodes> {
+    pub fn or(&mut self, a: BddRef, b: BddRef) -> Result<BddRef, Exhausted> {
         self.apply(OP_OR, a, b)
     }
 
     /// Shannon-expansion apply of a commutative operator (`OP_AND` or `OP_OR`).
-    fn apply(&mut self, op: u32, a: BddRef, b: BddRef) -> Result<BddRef, OutOfNodes> {
+    fn apply(&mut self, op: u32, a: BddRef, b: BddRef) -> Result<BddRef, Exhausted> {
         let (absorbing, identity) = if op == OP_AND { (FALSE, TRUE) } else { (TRUE, FALSE) };
         if a == absorbing || b == absorbing {
             return Ok(absorbing);
@@ -166,7 +243,7 @@ impl<'c> Bdd<'c> {
         Ok(r)
     }
 
-    pub fn not(&mut self, a: BddRef) -> Result<BddRef, OutOfNodes> {
+    pub fn not(&mut self, a: BddRef) -> Result<BddRef, Exhausted> {
         if a == TRUE {
             return Ok(FALSE);
         }

@@ -213,7 +213,12 @@ impl<'p> Engine<'p> {
                 return Err(self.error(
                     ErrorClass::GroundingLimit,
                     "tablog::ground::time_budget",
-                    format!("grounding took longer than the {} s budget", self.budget.max_seconds),
+                    format!(
+                        "ground stage ran out of time: grounding took longer than the {} s budget (`--timeout`); ground program so far: {} atoms and choices, {} rules",
+                        self.budget.max_seconds,
+                        self.gp.nodes.len(),
+                        self.gp.bodies.len()
+                    ),
                 ));
             }
         }

@@ -1,0 +1,72 @@
+//! Budgets: a program far too large for exact inference, run with a tiny `--max-nodes`,
+//! `--max-memory` or `--timeout`, must stop with a `CompilationLimit` / `GroundingLimit`
+//! diagnostic that names the stage, the budget and the sizes reached — never a hang or an OOM
+//! kill. Time bounds are asserted loosely (a hang guard, not a benchmark).
+
+use std::path::Path;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+/// Runs `tablog ARGS FILE` on a program of `tests/budgets/`: (exit status, stderr, wall time).
+fn run(file: &str, args: &[&str]) -> (i32, String, Duration) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/budgets").join(file);
+    let start = Instant::now();
+    let out = Command::new(env!("CARGO_BIN_EXE_tablog")).args(args).arg(path).output().expect("run tablog");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned(), start.elapsed())
+}
+
+/// The message names the budget's stage and option, and how large things had grown.
+fn assert_message(stderr: &str, class: &str, stage: &str, option: &str) {
+    let flat = stderr.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(flat.contains(class), "{stderr}");
+    assert!(flat.contains(stage), "{stderr}");
+    assert!(flat.contains(option), "{stderr}");
+    assert!(flat.contains("ground program"), "{stderr}");
+}
+
+#[test]
+fn node_budget_stops_compilation() {
+    let (code, stderr, _) = run("grid.pl", &["--max-nodes", "20000"]);
+    assert_eq!(code, 1, "{stderr}");
+    assert_message(&stderr, "CompilationLimit", "compile stage exceeds its budget of 20000 nodes", "--max-nodes");
+    assert!(stderr.contains("tablog::circuit::node_budget"), "{stderr}");
+    assert!(stderr.split_whitespace().collect::<Vec<_>>().join(" ").contains("circuit: 20000 BDD nodes"), "{stderr}");
+}
+
+#[test]
+fn memory_budget_stops_compilation() {
+    let (code, stderr, _) = run("grid.pl", &["--max-memory", "16"]);
+    assert_eq!(code, 1, "{stderr}");
+    assert_message(&stderr, "CompilationLimit", "compile stage ran out of memory", "--max-memory");
+    assert!(stderr.contains("tablog::circuit::memory_budget"), "{stderr}");
+    assert!(stderr.contains("16 MiB"), "{stderr}");
+}
+
+#[test]
+fn time_budget_stops_compilation() {
+    let (code, stderr, elapsed) = run("grid.pl", &["--timeout", "0.5"]);
+    assert_eq!(code, 1, "{stderr}");
+    assert_message(&stderr, "CompilationLimit", "compile stage ran out of time", "--timeout");
+    assert!(stderr.contains("tablog::circuit::time_budget"), "{stderr}");
+    assert!(elapsed < Duration::from_secs(30), "took {elapsed:?}");
+}
+
+#[test]
+fn time_budget_stops_grounding() {
+    let (code, stderr, elapsed) = run("endless.pl", &["--timeout", "0.5"]);
+    assert_eq!(code, 1, "{stderr}");
+    assert_message(&stderr, "GroundingLimit", "ground stage ran out of time", "--timeout");
+    assert!(stderr.contains("tablog::ground::time_budget"), "{stderr}");
+    assert!(elapsed < Duration::from_secs(30), "took {elapsed:?}");
+}
+
+#[test]
+fn the_same_program_within_budget_answers() {
+    // A small corner of the grid compiles well within the default budgets.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/budgets/grid.pl");
+    let small = std::fs::read_to_string(path).expect("read grid.pl").replace("15", "3").replace("(7,7)", "(1,1)");
+    let mut session = tablog::session::Session::new();
+    session.load_source("small.pl", &small, Path::new(".")).expect("parses");
+    let answers = session.probabilities(&tablog::session::RunOptions::default(), None).expect("answers");
+    assert_eq!(answers.results.len(), 2);
+}
