@@ -143,9 +143,8 @@ fn budget_error(gp: &GroundProgram, options: &CompileOptions, reason: Exhausted,
 /// The variable orders the compiler tries.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Order {
-    /// The depth-first order refined by FORCE ([`order::force`]): every choice moves to the
-    /// centre of gravity of the rules it occurs in, which keeps grids, rings and social
-    /// networks narrow.
+    /// A walk refined by FORCE ([`order::refined`]): every choice moves to the centre of gravity
+    /// of the rules it occurs in, which keeps grids, rings and social networks narrow.
     Force,
     /// Depth-first from the evidence, then the queries: keeps each proof's variables together
     /// (independent parts sharing a hub, as in `coins`).
@@ -222,7 +221,7 @@ impl From<Exhausted> for CompileError {
 
 fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, limits: &'c Limits) -> Result<Circuit<'c>, CompileError> {
     let order = match order {
-        Order::Force => order::force(gp, &order::depth_first(gp)),
+        Order::Force => order::refined(gp),
         Order::Depth => order::depth_first(gp),
     };
     let (order, front_levels) = front_first(gp, order, &options.front_groups);

@@ -1,9 +1,24 @@
 //! Variable orders: ground program → choice nodes in level order.
 //!
 //! Every order lists each choice group's materialised heads consecutively (in head order), so
-//! the sequential AD encoding stays local. [`depth_first`] is a walk from the targets; [`force`]
-//! refines a walk by placing every choice at the centre of gravity of the rules it occurs in
-//! (the FORCE heuristic of Aloul, Markov and Sakallah, 2003).
+//! the sequential AD encoding stays local. [`depth_first`] and [`breadth_first`] are walks from
+//! the targets; [`force`] refines a walk by placing every choice at the centre of gravity of the
+//! rules it occurs in (the FORCE heuristic of Aloul, Markov and Sakallah, 2003); [`refined`]
+//! picks the better refined walk.
+
+/// FORCE from both walks; the breadth-first start only when its total span is clearly (10%)
+/// smaller. Measured: breadth-first wins on rings with chords (`reach_160`: span 15k against
+/// 208k, 4k BDD nodes against a blow-up), depth-first on social networks and grids, where the
+/// spans are close (`smokers_20`: 1157 against 1148, yet 23k against 150k BDD nodes).
+pub fn refined(gp: &GroundProgram) -> Vec<NodeId> {
+    let (depth, depth_span) = force(gp, &depth_first(gp));
+    let (breadth, breadth_span) = force(gp, &breadth_first(gp));
+    if breadth_span < 0.9 * depth_span {
+        breadth
+    } else {
+        depth
+    }
+}
 
 use crate::ground::ground_program::{GroundProgram, Lit, NodeId, NodeKind};
 
@@ -12,6 +27,45 @@ pub fn sorted_members(gp: &GroundProgram, group: u32) -> Vec<(u32, NodeId)> {
     let mut members = gp.groups[group as usize].members.clone();
     members.sort();
     members
+}
+
+/// Choice nodes in first-reached order of a breadth-first walk over the ground program's
+/// undirected node–literal graph, from the evidence and queries.
+pub fn breadth_first(gp: &GroundProgram) -> Vec<NodeId> {
+    let n = gp.nodes.len();
+    let mut adj: Vec<Vec<NodeId>> = vec![Vec::new(); n];
+    for v in gp.relevant_nodes() {
+        for &b in &gp.node(v).bodies {
+            for l in gp.bodies[b as usize].iter() {
+                adj[v.0 as usize].push(l.node());
+                adj[l.node().0 as usize].push(v);
+            }
+        }
+    }
+    let mut order = Vec::new();
+    let mut seen = vec![false; n];
+    let mut group_done = vec![false; gp.groups.len()];
+    let roots: Vec<NodeId> = gp.targets().filter_map(|t| t.lit.map(Lit::node)).collect();
+    let mut queue = std::collections::VecDeque::new();
+    for r in roots {
+        if std::mem::replace(&mut seen[r.0 as usize], true) {
+            continue;
+        }
+        queue.push_back(r);
+        while let Some(v) = queue.pop_front() {
+            if let NodeKind::Choice { group, .. } = gp.node(v).kind {
+                if !std::mem::replace(&mut group_done[group as usize], true) {
+                    order.extend(sorted_members(gp, group).into_iter().map(|(_, m)| m));
+                }
+            }
+            for &w in &adj[v.0 as usize] {
+                if !std::mem::replace(&mut seen[w.0 as usize], true) {
+                    queue.push_back(w);
+                }
+            }
+        }
+    }
+    order
 }
 
 /// Choice nodes in first-reached order of a depth-first walk from queries and evidence.
@@ -62,7 +116,7 @@ pub fn depth_first(gp: &GroundProgram) -> Vec<NodeId> {
 /// moves every vertex to the mean centre of gravity of its hyperedges and re-ranks; the order
 /// of the round with the smallest total hyperedge span is kept. Derived atoms start at the
 /// mean position of the choices below them, so the walk's locality is the starting point.
-pub fn force(gp: &GroundProgram, initial: &[NodeId]) -> Vec<NodeId> {
+pub fn force(gp: &GroundProgram, initial: &[NodeId]) -> (Vec<NodeId>, f64) {
     let relevant = gp.relevant_nodes();
     let n = gp.nodes.len();
     // Vertex of each node: the group for a choice, the node itself otherwise.
@@ -163,7 +217,7 @@ pub fn force(gp: &GroundProgram, initial: &[NodeId]) -> Vec<NodeId> {
             break;
         }
     }
-    let pos = best.1;
+    let (best_span, pos) = best;
     let mut chosen: Vec<usize> = Vec::new();
     let mut seen = vec![false; groups];
     for &c in initial {
@@ -173,5 +227,5 @@ pub fn force(gp: &GroundProgram, initial: &[NodeId]) -> Vec<NodeId> {
         }
     }
     chosen.sort_by(|&a, &b| pos[a].total_cmp(&pos[b]));
-    chosen.into_iter().flat_map(|g| sorted_members(gp, g as u32).into_iter().map(|(_, m)| m)).collect()
+    (chosen.into_iter().flat_map(|g| sorted_members(gp, g as u32).into_iter().map(|(_, m)| m)).collect(), best_span)
 }
