@@ -230,11 +230,21 @@ fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, 
     let mut node_bdd = vec![FALSE; gp.nodes.len()];
     let mut vars = Vec::new();
     build_choices(gp, &order, &mut bdd, &mut node_bdd, &mut vars)?;
-    for scc in components(gp) {
+    let pruned = false_under_evidence(gp);
+    for scc in components(gp, &pruned) {
         compile_component(gp, &scc, &mut bdd, &mut node_bdd)?;
     }
     let lit = literal;
+    // The pruned atoms are FALSE above; the evidence says they are false exactly when no rule
+    // for them fires in the pruned program.
     let mut evidence = TRUE;
+    for (i, _) in pruned.iter().enumerate().filter(|(_, &p)| p) {
+        for &b in &gp.nodes[i].bodies {
+            let fires = conjunction(&mut bdd, &node_bdd, &gp.bodies[b as usize])?;
+            let quiet = bdd.not(fires)?;
+            evidence = bdd.and(evidence, quiet)?;
+        }
+    }
     for (target, value) in &gp.evidence {
         let f = match target.lit {
             Some(l) => lit(&mut bdd, &node_bdd, l)?,
@@ -365,8 +375,44 @@ fn build_choices(gp: &GroundProgram, order: &[NodeId], bdd: &mut Bdd, node_bdd: 
     Ok(())
 }
 
-/// Strongly connected components of the relevant derived nodes, dependencies first (Tarjan).
-fn components(gp: &GroundProgram) -> Vec<Vec<NodeId>> {
+/// Derived atoms that the evidence makes false, so that they need no BDD: the atoms of negative
+/// evidence and, recursively, the atoms that are the whole body of a rule for one of them
+/// (`moved(O) :- hits(_, O)` with `evidence(moved(o4), false)` prunes every `hits(_, o4)`).
+///
+/// Why this is exact: let F be these atoms, P' the program without their rules, M and M' the
+/// least models of a world. M' ⊆ M, and M' = M exactly when no rule for an F atom has a true
+/// body in M' (then M' is a model of P). In every world of the evidence, F ∩ M = ∅, so
+/// derivations in M never use F and M = M'. Hence `q ∧ E` = `q' ∧ E'` where primes are computed
+/// in P' and `E'` = the evidence in P' ∧ "no rule for an F atom fires in P'". Cutting F out of
+/// the dependency graph splits cyclic components: in `afford` a table-wide chain-reaction
+/// component falls apart where the evidence says an object did not move.
+fn false_under_evidence(gp: &GroundProgram) -> Vec<bool> {
+    let mut pruned = vec![false; gp.nodes.len()];
+    let derived = |n: NodeId| !matches!(gp.node(n).kind, NodeKind::Choice { .. });
+    let mut stack: Vec<NodeId> = gp
+        .evidence
+        .iter()
+        .filter_map(|(t, value)| t.lit.filter(|l| l.is_neg() == *value).map(Lit::node))
+        .filter(|&n| derived(n) && !gp.node(n).certain)
+        .collect();
+    while let Some(n) = stack.pop() {
+        if std::mem::replace(&mut pruned[n.0 as usize], true) {
+            continue;
+        }
+        for &b in &gp.node(n).bodies {
+            if let [l] = *gp.bodies[b as usize] {
+                if !l.is_neg() && derived(l.node()) && !pruned[l.node().0 as usize] {
+                    stack.push(l.node());
+                }
+            }
+        }
+    }
+    pruned
+}
+
+/// Strongly connected components of the relevant derived nodes outside `pruned`, dependencies
+/// first (Tarjan).
+fn components(gp: &GroundProgram, pruned: &[bool]) -> Vec<Vec<NodeId>> {
     let relevant = gp.relevant_nodes();
     let n = gp.nodes.len();
     let mut index = vec![u32::MAX; n];
@@ -378,11 +424,11 @@ fn components(gp: &GroundProgram) -> Vec<Vec<NodeId>> {
     let succ = |v: NodeId| -> Vec<NodeId> {
         let node = gp.node(v);
         let mut s: Vec<NodeId> = node.bodies.iter().flat_map(|&b| gp.bodies[b as usize].iter().map(|l| l.node())).collect();
-        s.retain(|m| !matches!(gp.node(*m).kind, NodeKind::Choice { .. }));
+        s.retain(|m| !matches!(gp.node(*m).kind, NodeKind::Choice { .. }) && !pruned[m.0 as usize]);
         s
     };
     for &root in &relevant {
-        if index[root.0 as usize] != u32::MAX || matches!(gp.node(root).kind, NodeKind::Choice { .. }) {
+        if index[root.0 as usize] != u32::MAX || matches!(gp.node(root).kind, NodeKind::Choice { .. }) || pruned[root.0 as usize] {
             continue;
         }
         let mut call: Vec<(NodeId, Vec<NodeId>, usize)> = vec![(root, succ(root), 0)];
