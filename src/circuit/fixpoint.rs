@@ -35,6 +35,9 @@ pub(super) fn least_fixpoint(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, 
     }
 }
 
+/// `a[i]` and `row[i]` of [`equations`].
+type Equations = (Vec<BddRef>, Vec<FxHashMap<u32, BddRef>>);
+
 /// A linear component as equations: `a[i]` (bodies without members) and `row[i][j]` (the
 /// bodies of member `i` that use member `j`, without that literal).
 fn equations(
@@ -43,7 +46,7 @@ fn equations(
     position: &FxHashMap<NodeId, usize>,
     bdd: &mut Bdd,
     node_bdd: &[BddRef],
-) -> Result<(Vec<BddRef>, Vec<FxHashMap<u32, BddRef>>), CompileError> {
+) -> Result<Equations, CompileError> {
     let mut a = vec![FALSE; scc.len()];
     let mut row: Vec<FxHashMap<u32, BddRef>> = vec![FxHashMap::default(); scc.len()];
     let mut rest: Vec<Lit> = Vec::new();
