@@ -3,17 +3,16 @@
 //! conjoined with it.
 //!
 //! Steps:
-//! 1. variable order: a breadth-first or a depth-first walk over the ground program gives each
-//!    choice a level when first reached (the heads of one AD instance get consecutive levels);
-//!    both are tried under a growing node budget (see [`compile`]);
+//! 1. variable order ([`order`]): a depth-first walk over the ground program gives each choice a
+//!    level when first reached (the heads of one AD instance get consecutive levels), and FORCE
+//!    refines it; both orders are compiled at once (see [`compile`]);
 //! 2. choices: an AD instance with heads h1..hk becomes Boolean variables b1..bk with
 //!    `hj = ¬b1 ∧ … ∧ ¬b(j-1) ∧ bj` and weight `pj / (1 − p1 − … − p(j-1))`: every variable is
 //!    normalised (w(b) + w(¬b) = 1), so no exactly-one constraint and no smoothing are needed;
 //! 3. atoms, one strongly connected component at a time in dependency order: acyclic atoms are
-//!    the OR of their bodies' ANDs; a cyclic component is iterated from FALSE until no BDD
-//!    changes (the least fixpoint of the immediate-consequence operator, computed for all worlds
-//!    at once; canonicity makes the convergence test an index comparison), semi-naively: only
-//!    the bodies that use a member whose BDD changed are recomputed;
+//!    the OR of their bodies' ANDs; a cyclic component gets its least fixpoint (the
+//!    immediate-consequence operator's, for all worlds at once) from [`fixpoint`]: Gaussian
+//!    elimination when no body joins two members, semi-naive iteration otherwise;
 //! 4. roots: E = AND of the evidence literals, and `q ∧ E` for every query — except queries
 //!    that compile to a single variable `x` (probabilistic facts), whose `P(x ∧ E)` comes from
 //!    one downward (differential) pass over E for all of them at once.
@@ -21,17 +20,24 @@
 //! A BDD is a deterministic, decomposable circuit, so evaluation is a single sweep.
 
 pub mod bdd;
+pub mod fixpoint;
+pub mod order;
 
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
-use bdd::{Bdd, BddRef, FALSE, TRUE};
-use rustc_hash::FxHashMap;
+use bdd::{Bdd, BddRef, Exhausted, Limits, FALSE, TRUE};
 use std::fmt::Write;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::Ordering;
+use std::time::Instant;
 
 #[derive(Clone, Debug)]
 pub struct CompileOptions {
+    /// Nodes per BDD manager (`--max-nodes`).
     pub max_nodes: usize,
+    /// Bytes for all the portfolio's managers together (`--max-memory`).
+    pub max_bytes: usize,
+    /// When compilation must stop (`--timeout`, counted from the start of the run).
+    pub deadline: Option<Instant>,
     /// Choice groups whose variables take the first levels, in this order (DTProbLog puts the
     /// decisions first so that maximising over them can happen above all summing; MAP puts
     /// the MAP variables first). Empty: the order is chosen for size alone.
@@ -40,7 +46,7 @@ pub struct CompileOptions {
 
 impl Default for CompileOptions {
     fn default() -> Self {
-        CompileOptions { max_nodes: 60_000_000, front_groups: Vec::new() }
+        CompileOptions { max_nodes: 60_000_000, max_bytes: usize::MAX, deadline: None, front_groups: Vec::new() }
     }
 }
 
@@ -81,7 +87,11 @@ pub struct Circuit<'c> {
 
 impl Circuit<'_> {
     pub fn roots(&self) -> Vec<BddRef> {
-        std::iter::once(self.evidence).chain(self.queries.iter().copied()).chain(self.utilities.iter().copied()).chain(self.violations.iter().copied()).collect()
+        std::iter::once(self.evidence)
+            .chain(self.queries.iter().copied())
+            .chain(self.utilities.iter().copied())
+            .chain(self.violations.iter().copied())
+            .collect()
     }
 
     /// The `--dump circuit` printer.
@@ -106,16 +116,36 @@ impl Circuit<'_> {
     }
 }
 
-fn budget_error() -> Vec<Diagnostic> {
-    vec![Diagnostic::new(ErrorClass::CompilationLimit, "tablog::circuit::node_budget", "the circuit exceeds its node budget")
-        .help("the program's treewidth is too high for exact compilation; try fewer queries or evidence")]
+/// The message when every portfolio member ran out: which budget, and how large the ground
+/// program and the circuit had grown.
+fn budget_error(gp: &GroundProgram, options: &CompileOptions, reason: Exhausted, peak_nodes: usize, started: Instant) -> Vec<Diagnostic> {
+    let relevant = gp.relevant_nodes();
+    let choices = relevant.iter().filter(|&&n| matches!(gp.node(n).kind, NodeKind::Choice { .. })).count();
+    let rules: usize = relevant.iter().map(|&n| gp.node(n).bodies.len()).sum();
+    let (code, what, help) = match reason {
+        Exhausted::Time => ("tablog::circuit::time_budget", "ran out of time (`--timeout`)".to_string(), "raise `--timeout`"),
+        Exhausted::Memory => (
+            "tablog::circuit::memory_budget",
+            format!("ran out of memory: the circuits reached the {} MiB budget (`--max-memory`)", options.max_bytes >> 20),
+            "raise `--max-memory`",
+        ),
+        _ => ("tablog::circuit::node_budget", format!("exceeds its budget of {} nodes (`--max-nodes`)", options.max_nodes), "raise `--max-nodes`"),
+    };
+    let message = format!(
+        "compile stage {what} after {:.2} s; ground program: {} atoms and choices ({choices} choices, {rules} rules); circuit: {peak_nodes} BDD nodes when stopped",
+        started.elapsed().as_secs_f64(),
+        relevant.len()
+    );
+    vec![Diagnostic::new(ErrorClass::CompilationLimit, code, message)
+        .help(format!("{help}, or ask fewer queries or less evidence: the program's width may be too high for exact compilation"))]
 }
 
 /// The variable orders the compiler tries.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Order {
-    /// Breadth-first over the node–literal graph: keeps neighbourhoods together (rings, grids).
-    Breadth,
+    /// A walk refined by FORCE ([`order::refined`]): every choice moves to the centre of gravity
+    /// of the rules it occurs in, which keeps grids, rings and social networks narrow.
+    Force,
     /// Depth-first from the evidence, then the queries: keeps each proof's variables together
     /// (independent parts sharing a hub, as in `coins`).
     Depth,
@@ -127,26 +157,29 @@ pub enum Order {
 /// portfolio); the first to finish wins and cancels the other. Both give the same function, so
 /// the answers do not depend on which one wins (up to float rounding in the last digits).
 pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'static>, Vec<Diagnostic>> {
-    let cancel = AtomicBool::new(false);
+    let started = Instant::now();
+    let limits = Limits::new(options.deadline, options.max_bytes);
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::scope(|scope| {
-        for order in [Order::Breadth, Order::Depth] {
+        for order in [Order::Force, Order::Depth] {
             let (worker_tx, inline_tx) = (tx.clone(), tx.clone());
-            let cancel = &cancel;
+            let limits = &limits;
             let spawned = std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, move || {
-                let _ = worker_tx.send(compile_with(gp, order, options, Some(cancel)));
+                let _ = worker_tx.send(compile_with(gp, order, options, limits));
             });
             if spawned.is_err() {
                 // No thread to be had: compile this order here instead.
-                let _ = inline_tx.send(compile_with(gp, order, options, Some(cancel)));
+                let _ = inline_tx.send(compile_with(gp, order, options, limits));
             }
         }
         drop(tx);
+        // The budget that stopped a member; time outranks memory outranks nodes in the message.
+        let mut reason = Exhausted::Cancelled;
         for result in rx.iter() {
             match result {
                 Ok(c) => {
-                    cancel.store(true, Ordering::Relaxed);
-                    // The cancel flag lives only for this call; the circuit no longer needs it.
+                    limits.cancel.store(true, Ordering::Relaxed);
+                    // The limits live only for this call; the circuit no longer needs them.
                     return Ok(Circuit {
                         bdd: c.bdd.detach(),
                         vars: c.vars,
@@ -160,43 +193,58 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
                     });
                 }
                 Err(CompileError::Fatal(d)) => {
-                    cancel.store(true, Ordering::Relaxed);
+                    limits.cancel.store(true, Ordering::Relaxed);
                     return Err(d);
                 }
-                Err(CompileError::Budget) => {}
+                Err(CompileError::Budget(r)) => {
+                    let rank = |r: Exhausted| [Exhausted::Cancelled, Exhausted::Nodes, Exhausted::Memory, Exhausted::Time].iter().position(|&x| x == r);
+                    if rank(r) > rank(reason) {
+                        reason = r;
+                    }
+                }
             }
         }
-        Err(budget_error())
+        Err(budget_error(gp, options, reason, limits.peak_nodes.load(Ordering::Relaxed), started))
     })
 }
 
-enum CompileError {
-    Budget,
+pub(crate) enum CompileError {
+    Budget(Exhausted),
     Fatal(Vec<Diagnostic>),
 }
 
-impl From<bdd::OutOfNodes> for CompileError {
-    fn from(_: bdd::OutOfNodes) -> Self {
-        CompileError::Budget
+impl From<Exhausted> for CompileError {
+    fn from(e: Exhausted) -> Self {
+        CompileError::Budget(e)
     }
 }
 
-fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, cancel: Option<&'c AtomicBool>) -> Result<Circuit<'c>, CompileError> {
+fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, limits: &'c Limits) -> Result<Circuit<'c>, CompileError> {
     let order = match order {
-        Order::Breadth => bfs_order(gp),
-        Order::Depth => variable_order(gp),
+        Order::Force => order::refined(gp),
+        Order::Depth => order::depth_first(gp),
     };
     let (order, front_levels) = front_first(gp, order, &options.front_groups);
     let mut bdd = Bdd::new(options.max_nodes);
-    bdd.cancel = cancel;
+    bdd.limits = Some(limits);
     let mut node_bdd = vec![FALSE; gp.nodes.len()];
     let mut vars = Vec::new();
     build_choices(gp, &order, &mut bdd, &mut node_bdd, &mut vars)?;
-    for scc in components(gp) {
+    let pruned = false_under_evidence(gp);
+    for scc in components(gp, &pruned) {
         compile_component(gp, &scc, &mut bdd, &mut node_bdd)?;
     }
     let lit = literal;
+    // The pruned atoms are FALSE above; the evidence says they are false exactly when no rule
+    // for them fires in the pruned program.
     let mut evidence = TRUE;
+    for (i, _) in pruned.iter().enumerate().filter(|(_, &p)| p) {
+        for &b in &gp.nodes[i].bodies {
+            let fires = conjunction(&mut bdd, &node_bdd, &gp.bodies[b as usize])?;
+            let quiet = bdd.not(fires)?;
+            evidence = bdd.and(evidence, quiet)?;
+        }
+    }
     for (target, value) in &gp.evidence {
         let f = match target.lit {
             Some(l) => lit(&mut bdd, &node_bdd, l)?,
@@ -244,7 +292,7 @@ fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, 
 }
 
 /// The BDD of a ground-program literal, given the BDD of every node.
-pub fn literal(bdd: &mut Bdd, node_bdd: &[BddRef], l: Lit) -> Result<BddRef, bdd::OutOfNodes> {
+pub fn literal(bdd: &mut Bdd, node_bdd: &[BddRef], l: Lit) -> Result<BddRef, Exhausted> {
     let f = node_bdd[l.node().0 as usize];
     if l.is_neg() {
         bdd.not(f)
@@ -263,7 +311,7 @@ fn front_first(gp: &GroundProgram, order: Vec<NodeId>, front: &[u32]) -> (Vec<No
     let relevant: rustc_hash::FxHashSet<NodeId> = order.iter().copied().collect();
     for &g in front {
         if !std::mem::replace(&mut in_front[g as usize], true) {
-            out.extend(sorted_members(gp, g).into_iter().map(|(_, m)| m).filter(|m| relevant.contains(m)));
+            out.extend(order::sorted_members(gp, g).into_iter().map(|(_, m)| m).filter(|m| relevant.contains(m)));
         }
     }
     let levels = out.len() as u32;
@@ -274,102 +322,7 @@ fn front_first(gp: &GroundProgram, order: Vec<NodeId>, front: &[u32]) -> (Vec<No
     (out, levels)
 }
 
-/// The materialised heads of a choice group, in head order (their levels are consecutive).
-fn sorted_members(gp: &GroundProgram, group: u32) -> Vec<(u32, NodeId)> {
-    let mut members = gp.groups[group as usize].members.clone();
-    members.sort();
-    members
-}
-
-/// Choice nodes in first-reached order of a breadth-first walk over the ground program's
-/// undirected node–literal graph, from the evidence and queries.
-fn bfs_order(gp: &GroundProgram) -> Vec<NodeId> {
-    let n = gp.nodes.len();
-    let mut adj: Vec<Vec<NodeId>> = vec![Vec::new(); n];
-    for v in gp.relevant_nodes() {
-        for &b in &gp.node(v).bodies {
-            for l in gp.bodies[b as usize].iter() {
-                adj[v.0 as usize].push(l.node());
-                adj[l.node().0 as usize].push(v);
-            }
-        }
-    }
-    let mut order = Vec::new();
-    let mut seen = vec![false; n];
-    let mut group_done = vec![false; gp.groups.len()];
-    let roots: Vec<NodeId> = gp.targets().filter_map(|t| t.lit.map(Lit::node)).collect();
-    let mut queue = std::collections::VecDeque::new();
-    for r in roots {
-        if std::mem::replace(&mut seen[r.0 as usize], true) {
-            continue;
-        }
-        queue.push_back(r);
-        while let Some(v) = queue.pop_front() {
-            if let NodeKind::Choice { group, .. } = gp.node(v).kind {
-                if !std::mem::replace(&mut group_done[group as usize], true) {
-                    order.extend(sorted_members(gp, group).into_iter().map(|(_, m)| m));
-                }
-            }
-            for &w in &adj[v.0 as usize] {
-                if !std::mem::replace(&mut seen[w.0 as usize], true) {
-                    queue.push_back(w);
-                }
-            }
-        }
-    }
-    order
-}
-
-/// Choice nodes in first-reached order of a depth-first walk from queries and evidence.
-fn variable_order(gp: &GroundProgram) -> Vec<NodeId> {
-    let mut order = Vec::new();
-    let mut seen = vec![false; gp.nodes.len()];
-    let mut group_done = vec![false; gp.groups.len()];
-    // Evidence first: it is conjoined into every root, so its variables come first and each
-    // query's own variables follow the part of the evidence they interact with.
-    let roots: Vec<NodeId> = gp.targets().filter_map(|t| t.lit.map(Lit::node)).collect();
-    // Iterative DFS visiting body literals in order.
-    for root in roots {
-        let mut stack: Vec<(NodeId, usize, usize)> = vec![(root, 0, 0)];
-        if std::mem::replace(&mut seen[root.0 as usize], true) {
-            continue;
-        }
-        while let Some(&mut (n, ref mut bi, ref mut li)) = stack.last_mut() {
-            let node = gp.node(n);
-            if let NodeKind::Choice { group, .. } = node.kind {
-                if !std::mem::replace(&mut group_done[group as usize], true) {
-                    order.extend(sorted_members(gp, group).into_iter().map(|(_, m)| m));
-                }
-                stack.pop();
-                continue;
-            }
-            if *bi >= node.bodies.len() {
-                stack.pop();
-                continue;
-            }
-            let body = &gp.bodies[node.bodies[*bi] as usize];
-            if *li >= body.len() {
-                *bi += 1;
-                *li = 0;
-                continue;
-            }
-            let next = body[*li].node();
-            *li += 1;
-            if !std::mem::replace(&mut seen[next.0 as usize], true) {
-                stack.push((next, 0, 0));
-            }
-        }
-    }
-    order
-}
-
-fn build_choices(
-    gp: &GroundProgram,
-    order: &[NodeId],
-    bdd: &mut Bdd,
-    node_bdd: &mut [BddRef],
-    vars: &mut Vec<Variable>,
-) -> Result<(), bdd::OutOfNodes> {
+fn build_choices(gp: &GroundProgram, order: &[NodeId], bdd: &mut Bdd, node_bdd: &mut [BddRef], vars: &mut Vec<Variable>) -> Result<(), Exhausted> {
     // Levels follow `order`; an AD instance's heads are consecutive there.
     let mut level_of = vec![u32::MAX; gp.nodes.len()];
     for (level, &n) in order.iter().enumerate() {
@@ -379,12 +332,14 @@ fn build_choices(
     }
     let mut done = vec![false; gp.groups.len()];
     for &n in order {
-        let NodeKind::Choice { group, .. } = gp.node(n).kind else { continue };
+        let NodeKind::Choice { group, .. } = gp.node(n).kind else {
+            continue;
+        };
         if std::mem::replace(&mut done[group as usize], true) {
             continue;
         }
         let g = &gp.groups[group as usize];
-        let members = sorted_members(gp, group);
+        let members = order::sorted_members(gp, group);
         if g.kind == GroupKind::Decision {
             // Each head of a decision is its own variable; DTProbLog constrains a decision AD
             // to exactly one head on the strategy side, not in the circuit.
@@ -420,9 +375,50 @@ fn build_choices(
     Ok(())
 }
 
-/// Strongly connected components of the relevant derived nodes, dependencies first (Tarjan).
-/// Also the evaluation order of [`crate::sample`].
-pub fn components(gp: &GroundProgram) -> Vec<Vec<NodeId>> {
+/// Derived atoms that the evidence makes false, so that they need no BDD: the atoms of negative
+/// evidence and, recursively, the atoms that are the whole body of a rule for one of them
+/// (`moved(O) :- hits(_, O)` with `evidence(moved(o4), false)` prunes every `hits(_, o4)`).
+///
+/// Why this is exact: let F be these atoms, P' the program without their rules, M and M' the
+/// least models of a world. M' ⊆ M, and M' = M exactly when no rule for an F atom has a true
+/// body in M' (then M' is a model of P). In every world of the evidence, F ∩ M = ∅, so
+/// derivations in M never use F and M = M'. Hence `q ∧ E` = `q' ∧ E'` where primes are computed
+/// in P' and `E'` = the evidence in P' ∧ "no rule for an F atom fires in P'". Cutting F out of
+/// the dependency graph splits cyclic components: in `afford` a table-wide chain-reaction
+/// component falls apart where the evidence says an object did not move.
+fn false_under_evidence(gp: &GroundProgram) -> Vec<bool> {
+    let mut pruned = vec![false; gp.nodes.len()];
+    let derived = |n: NodeId| !matches!(gp.node(n).kind, NodeKind::Choice { .. });
+    let mut stack: Vec<NodeId> = gp
+        .evidence
+        .iter()
+        .filter_map(|(t, value)| t.lit.filter(|l| l.is_neg() == *value).map(Lit::node))
+        .filter(|&n| derived(n) && !gp.node(n).certain)
+        .collect();
+    while let Some(n) = stack.pop() {
+        if std::mem::replace(&mut pruned[n.0 as usize], true) {
+            continue;
+        }
+        for &b in &gp.node(n).bodies {
+            if let [l] = *gp.bodies[b as usize] {
+                if !l.is_neg() && derived(l.node()) && !pruned[l.node().0 as usize] {
+                    stack.push(l.node());
+                }
+            }
+        }
+    }
+    pruned
+}
+
+/// Strongly connected components of all relevant derived nodes, dependencies first: the
+/// evaluation order of [`crate::sample`] and [`crate::explain`].
+pub fn all_components(gp: &GroundProgram) -> Vec<Vec<NodeId>> {
+    components(gp, &vec![false; gp.nodes.len()])
+}
+
+/// Strongly connected components of the relevant derived nodes outside `pruned`, dependencies
+/// first (Tarjan).
+fn components(gp: &GroundProgram, pruned: &[bool]) -> Vec<Vec<NodeId>> {
     let relevant = gp.relevant_nodes();
     let n = gp.nodes.len();
     let mut index = vec![u32::MAX; n];
@@ -434,11 +430,11 @@ pub fn components(gp: &GroundProgram) -> Vec<Vec<NodeId>> {
     let succ = |v: NodeId| -> Vec<NodeId> {
         let node = gp.node(v);
         let mut s: Vec<NodeId> = node.bodies.iter().flat_map(|&b| gp.bodies[b as usize].iter().map(|l| l.node())).collect();
-        s.retain(|m| !matches!(gp.node(*m).kind, NodeKind::Choice { .. }));
+        s.retain(|m| !matches!(gp.node(*m).kind, NodeKind::Choice { .. }) && !pruned[m.0 as usize]);
         s
     };
     for &root in &relevant {
-        if index[root.0 as usize] != u32::MAX || matches!(gp.node(root).kind, NodeKind::Choice { .. }) {
+        if index[root.0 as usize] != u32::MAX || matches!(gp.node(root).kind, NodeKind::Choice { .. }) || pruned[root.0 as usize] {
             continue;
         }
         let mut call: Vec<(NodeId, Vec<NodeId>, usize)> = vec![(root, succ(root), 0)];
@@ -489,8 +485,7 @@ pub fn components(gp: &GroundProgram) -> Vec<Vec<NodeId>> {
 }
 
 fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
-    let cyclic = scc.len() > 1
-        || gp.node(scc[0]).bodies.iter().any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0]));
+    let cyclic = scc.len() > 1 || gp.node(scc[0]).bodies.iter().any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0]));
     if cyclic {
         let members: rustc_hash::FxHashSet<NodeId> = scc.iter().copied().collect();
         for &n in scc {
@@ -505,23 +500,11 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd
             }
         }
     }
-    let conjunction = |bdd: &mut Bdd, node_bdd: &[BddRef], b: u32| -> Result<BddRef, CompileError> {
-        let mut conj = TRUE;
-        for &l in gp.bodies[b as usize].iter() {
-            let g = node_bdd[l.node().0 as usize];
-            let g = if l.is_neg() { bdd.not(g)? } else { g };
-            conj = bdd.and(conj, g)?;
-            if conj == FALSE {
-                break;
-            }
-        }
-        Ok(conj)
-    };
     if !cyclic {
         let n = scc[0];
         let mut f = FALSE;
         for &b in &gp.node(n).bodies {
-            let conj = conjunction(bdd, node_bdd, b)?;
+            let conj = conjunction(bdd, node_bdd, &gp.bodies[b as usize])?;
             f = bdd.or(f, conj)?;
             if f == TRUE {
                 break;
@@ -530,53 +513,18 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd
         node_bdd[n.0 as usize] = f;
         return Ok(());
     }
-    // Semi-naive Gauss-Seidel: each body's conjunction is kept, and only the bodies that use a
-    // member whose BDD changed are recomputed, until nothing changes (the least fixpoint).
-    let position: FxHashMap<NodeId, usize> = scc.iter().enumerate().map(|(i, &n)| (n, i)).collect();
-    let mut uses: Vec<Vec<(usize, usize)>> = vec![Vec::new(); scc.len()];
-    let mut body_value: Vec<Vec<BddRef>> = Vec::with_capacity(scc.len());
-    let mut dirty: Vec<Vec<bool>> = Vec::with_capacity(scc.len());
-    for (i, &n) in scc.iter().enumerate() {
-        let bodies = &gp.node(n).bodies;
-        for (j, &b) in bodies.iter().enumerate() {
-            for l in gp.bodies[b as usize].iter() {
-                if let Some(&m) = position.get(&l.node()) {
-                    uses[m].push((i, j));
-                }
-            }
-        }
-        body_value.push(vec![FALSE; bodies.len()]);
-        dirty.push(vec![true; bodies.len()]);
-    }
-    loop {
-        let mut changed = false;
-        for (i, &n) in scc.iter().enumerate() {
-            if !dirty[i].iter().any(|&d| d) {
-                continue;
-            }
-            let bodies = &gp.node(n).bodies;
-            for (j, &b) in bodies.iter().enumerate() {
-                if std::mem::replace(&mut dirty[i][j], false) {
-                    body_value[i][j] = conjunction(bdd, node_bdd, b)?;
-                }
-            }
-            let mut f = FALSE;
-            for &v in &body_value[i] {
-                f = bdd.or(f, v)?;
-                if f == TRUE {
-                    break;
-                }
-            }
-            if f != node_bdd[n.0 as usize] {
-                node_bdd[n.0 as usize] = f;
-                changed = true;
-                for &(k, j) in &uses[i] {
-                    dirty[k][j] = true;
-                }
-            }
-        }
-        if !changed {
-            return Ok(());
+    fixpoint::least_fixpoint(gp, scc, bdd, node_bdd)
+}
+
+/// The AND of a body's literals, given the BDD of every node.
+fn conjunction(bdd: &mut Bdd, node_bdd: &[BddRef], body: &[Lit]) -> Result<BddRef, CompileError> {
+    let mut conj = TRUE;
+    for &l in body {
+        let f = literal(bdd, node_bdd, l)?;
+        conj = bdd.and(conj, f)?;
+        if conj == FALSE {
+            break;
         }
     }
+    Ok(conj)
 }

@@ -16,7 +16,7 @@
 //! the probability it adds, `P(proof ∧ ¬earlier proofs)` (computed on the circuit), so the
 //! added masses sum to `P(q)`; evidence does not change the proofs.
 
-use crate::circuit::bdd::{OutOfNodes, FALSE, TRUE};
+use crate::circuit::bdd::{Exhausted, FALSE, TRUE};
 use crate::circuit::{self, Circuit};
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::evaluate::{self, semiring::Probability};
@@ -103,7 +103,7 @@ fn proofs(
     weights: &[f64],
     labels: &[Option<String>],
     dnf: Dnf,
-) -> Result<Vec<Proof>, OutOfNodes> {
+) -> Result<Vec<Proof>, Exhausted> {
     let name = |n: NodeId| {
         labels[n.0 as usize]
             .clone()
@@ -199,7 +199,7 @@ fn query_dnfs(gp: &GroundProgram) -> Result<Vec<Dnf>, Vec<Diagnostic>> {
         }
     }
     let mut dnfs: Vec<Dnf> = vec![Vec::new(); gp.nodes.len()];
-    for scc in circuit::components(gp) {
+    for scc in circuit::all_components(gp) {
         if !needed[scc[0].0 as usize] {
             continue;
         }

@@ -99,9 +99,8 @@ struct CommonArgs {
     /// Print the time spent in each stage (to stderr).
     #[arg(short, long)]
     verbose: bool,
-    /// Grounding time budget in seconds.
-    #[arg(long, default_value_t = 300.0)]
-    timeout: f64,
+    #[command(flatten)]
+    budget: BudgetArgs,
 }
 
 #[derive(clap::Args)]
@@ -162,9 +161,8 @@ struct SampleArgs {
     /// Print the time spent in each stage and the rejected samples (to stderr).
     #[arg(short, long)]
     verbose: bool,
-    /// Grounding time budget in seconds.
-    #[arg(long, default_value_t = 300.0)]
-    timeout: f64,
+    #[command(flatten)]
+    budget: BudgetArgs,
 }
 
 #[derive(clap::Args)]
@@ -198,6 +196,43 @@ struct LfiArgs {
     /// Print the time spent in each stage and the example counts (to stderr).
     #[arg(short, long)]
     verbose: bool,
+}
+
+/// Budgets of one run: on exhaustion the run stops with a diagnostic naming the stage.
+#[derive(clap::Args)]
+struct BudgetArgs {
+    /// Time budget in seconds for grounding and compilation together.
+    #[arg(long, default_value_t = 300.0)]
+    timeout: f64,
+    /// Node budget of the circuit (BDD nodes of one compilation).
+    #[arg(long, default_value_t = 60_000_000)]
+    max_nodes: usize,
+    /// Memory budget of the circuits in MiB [default: 3/4 of the machine's memory].
+    #[arg(long, value_name = "MIB")]
+    max_memory: Option<usize>,
+}
+
+impl BudgetArgs {
+    /// Run options with these budgets; the time budget counts from `start`.
+    fn options(&self, start: std::time::Instant) -> RunOptions {
+        let mut options = RunOptions::default();
+        options.ground.budget.max_seconds = self.timeout;
+        options.compile.deadline = start.checked_add(std::time::Duration::from_secs_f64(self.timeout.clamp(0.0, 1e9)));
+        options.compile.max_nodes = self.max_nodes;
+        options.compile.max_bytes = match self.max_memory {
+            Some(mib) => mib.saturating_mul(1 << 20),
+            None => physical_memory().map_or(8 << 30, |m| m / 4 * 3),
+        };
+        options
+    }
+}
+
+/// Total memory of the machine in bytes, from /proc/meminfo (Linux).
+fn physical_memory() -> Option<usize> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kib: usize = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib.saturating_mul(1024))
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -272,9 +307,8 @@ struct ProbArgs {
     /// Print the time spent in each stage (to stderr).
     #[arg(short, long)]
     verbose: bool,
-    /// Grounding time budget in seconds.
-    #[arg(long, default_value_t = 300.0)]
-    timeout: f64,
+    #[command(flatten)]
+    budget: BudgetArgs,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -356,12 +390,12 @@ fn load(files: &[PathBuf]) -> Result<Session, ExitCode> {
 
 /// `tablog dt` and `tablog map`: load, optimise, print the strategy.
 fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Result<(Strategy, String), Vec<Diagnostic>>) -> ExitCode {
+    let start = std::time::Instant::now();
     let mut session = match load(&args.files) {
         Ok(s) => s,
         Err(code) => return code,
     };
-    let mut options = RunOptions::default();
-    options.ground.budget.max_seconds = args.timeout;
+    let options = args.budget.options(start);
     let result = run(&mut session, &options);
     if args.verbose {
         for (stage, t) in &session.timings.stages {
@@ -400,9 +434,9 @@ fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Re
 
 /// Loads the files, runs `run` with the common options, prints the stage times with `-v`.
 fn run_common<T>(args: &CommonArgs, run: impl FnOnce(&mut Session, &RunOptions) -> Result<T, Vec<Diagnostic>>) -> Result<T, ExitCode> {
+    let start = std::time::Instant::now();
     let mut session = load(&args.files)?;
-    let mut options = RunOptions::default();
-    options.ground.budget.max_seconds = args.timeout;
+    let options = args.budget.options(start);
     let result = run(&mut session, &options);
     if args.verbose {
         for (stage, t) in &session.timings.stages {
@@ -430,7 +464,7 @@ fn run_mpe(args: MpeArgs) -> ExitCode {
 }
 
 fn run_sample(args: SampleArgs) -> ExitCode {
-    let common = CommonArgs { files: args.files, format: StrategyFormat::Text, verbose: args.verbose, timeout: args.timeout };
+    let common = CommonArgs { files: args.files, format: StrategyFormat::Text, verbose: args.verbose, budget: args.budget };
     let sampling = tablog::sample::SampleOptions { samples: args.samples as usize, seed: args.seed, keep_worlds: !args.estimate, ..Default::default() };
     let start = std::time::Instant::now();
     let (samples, names, output) = match run_common(&common, |s, o| s.sample(o, &sampling, None)) {
@@ -510,12 +544,12 @@ fn run_lfi(args: LfiArgs) -> ExitCode {
 }
 
 fn run_prob(args: ProbArgs) -> ExitCode {
+    let start = std::time::Instant::now();
     let mut session = match load(&args.files) {
         Ok(s) => s,
         Err(code) => return code,
     };
-    let mut options = RunOptions { logspace: args.logspace, ..RunOptions::default() };
-    options.ground.budget.max_seconds = args.timeout;
+    let options = RunOptions { logspace: args.logspace, ..args.budget.options(start) };
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let result = match args.dump {

@@ -91,7 +91,7 @@ pub fn sample(gp: &GroundProgram, options: &SampleOptions) -> Result<Samples, Ve
     groups.sort_unstable();
     groups.dedup();
     check_groups(gp, &groups)?;
-    let components = circuit::components(gp);
+    let components = circuit::all_components(gp);
     check_cycles(gp, &components)?;
     let mut queries: Vec<(String, Option<Lit>)> = Vec::new();
     for q in &gp.queries {
