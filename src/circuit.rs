@@ -42,11 +42,15 @@ pub struct CompileOptions {
     /// decisions first so that maximising over them can happen above all summing; MAP puts
     /// the MAP variables first). Empty: the order is chosen for size alone.
     pub front_groups: Vec<u32>,
+    /// Compile with one variable order instead of racing two: slower on some programs, but
+    /// the answers are the same to the last bit on every run (the race decides which order's
+    /// float rounding one gets). The placement experiment needs this to be reproducible.
+    pub reproducible: bool,
 }
 
 impl Default for CompileOptions {
     fn default() -> Self {
-        CompileOptions { max_nodes: 60_000_000, max_bytes: usize::MAX, deadline: None, front_groups: Vec::new() }
+        CompileOptions { max_nodes: 60_000_000, max_bytes: usize::MAX, deadline: None, front_groups: Vec::new(), reproducible: false }
     }
 }
 
@@ -161,7 +165,8 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
     let limits = Limits::new(options.deadline, options.max_bytes);
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::scope(|scope| {
-        for order in [Order::Force, Order::Depth] {
+        let orders: &[Order] = if options.reproducible { &[Order::Force] } else { &[Order::Force, Order::Depth] };
+        for &order in orders {
             let (worker_tx, inline_tx) = (tx.clone(), tx.clone());
             let limits = &limits;
             let spawned = std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, move || {

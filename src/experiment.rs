@@ -102,6 +102,14 @@ impl ExperimentError {
     }
 }
 
+/// Run options of every inference the experiment makes: one variable order, so that a seed
+/// gives the same numbers, and the same decisions, on every run.
+pub fn reproducible() -> crate::session::RunOptions {
+    let mut options = crate::session::RunOptions::default();
+    options.compile.reproducible = true;
+    options
+}
+
 /// Everything the experiment measured, for the report.
 #[derive(Clone, Debug)]
 pub struct Results {

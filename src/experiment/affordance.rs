@@ -9,7 +9,7 @@
 use super::ExperimentError;
 use crate::diagnostics::ErrorClass;
 use crate::lfi::{self, examples::Example, LfiOptions};
-use crate::session::{RunOptions, Session};
+use crate::session::Session;
 use crate::sim::explore::{self, Trial};
 use crate::sim::perception::{Effects, Percepts};
 use crate::sim::Shape;
@@ -141,6 +141,7 @@ pub fn learn(train: &[Trial], seed: u64) -> Result<Model, ExperimentError> {
     let options = LfiOptions {
         max_iter: 50,
         seed,
+        compile: super::reproducible().compile,
         ..Default::default()
     };
     let learned = lfi::learn(&template, file, &examples, &options)
@@ -194,7 +195,7 @@ impl Model {
             .session
             .with_facts("observation", &text)
             .map_err(|d| ExperimentError::inference("recognition", &self.session.sources, &d))?;
-        let answers = match session.probabilities(&RunOptions::default(), None) {
+        let answers = match session.probabilities(&super::reproducible(), None) {
             Ok(a) => a,
             Err(d)
                 if d.iter()
@@ -281,7 +282,7 @@ pub fn interactions(
                     })?;
                 // A situation the exploration never produced (impossible under the model)
                 // gives no reason to expect a bystander to move.
-                let still = match session.probabilities(&RunOptions::default(), None) {
+                let still = match session.probabilities(&super::reproducible(), None) {
                     Ok(answers) => answers.results.first().map_or(1.0, |(_, p)| *p),
                     Err(d)
                         if d.iter()

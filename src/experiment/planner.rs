@@ -19,7 +19,7 @@
 use super::concept_model::{self, ConceptModel, Interactions};
 use super::concepts::{execute_concept, relation, Concept};
 use super::{ExperimentError, Options};
-use crate::session::{DtSearch, RunOptions, Session};
+use crate::session::{DtSearch, Session};
 use crate::sim::actions::{Outcome, INSERT_AT};
 use crate::sim::rng::{derive, Rng};
 use crate::sim::{render, Object, Shape, State};
@@ -448,7 +448,7 @@ pub fn plan_step(
         .load_source("planning.pl", &text, Path::new("."))
         .map_err(|d| ExperimentError::inference("planning", &session.sources, &d))?;
     let (strategy, _) = session
-        .decide(&RunOptions::default(), DtSearch::Exact, None)
+        .decide(&super::reproducible(), DtSearch::Exact, None)
         .map_err(|d| ExperimentError::inference("planning", &session.sources, &d))?;
     // The first concept of the plan. A step may be left empty (its decisions irrelevant to
     // every reward: doing nothing is as good); then the next planned concept is the first.
