@@ -14,10 +14,11 @@
 pub mod commands;
 pub mod helper;
 pub mod query;
+pub mod settings;
 pub mod terminal;
 
 use crate::diagnostics::{self, Diagnostic};
-use crate::session::{RunOptions, Session};
+use crate::session::{DtSearch, RunOptions, Session};
 use crate::syntax::token::{self, Tok};
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
@@ -49,7 +50,12 @@ pub struct Repl {
     pub colour: bool,
     /// Counter of `<repl:N>` sources.
     inputs: usize,
+    /// Options of every run (`:set timeout`, `:set logspace`).
     pub options: RunOptions,
+    /// `:set format`: layout of the results.
+    pub format: settings::Format,
+    /// `:set search`: the strategy search of `:dt`.
+    pub search: DtSearch,
     /// Set by Ctrl-C while a query runs; grounding checks it.
     pub interrupt: Option<&'static AtomicBool>,
     /// Set by `:quit`.
@@ -75,6 +81,8 @@ impl Repl {
             colour: false,
             inputs: 0,
             options: RunOptions::default(),
+            format: settings::Format::default(),
+            search: DtSearch::default(),
             interrupt: None,
             quit: false,
         }

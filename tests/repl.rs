@@ -25,15 +25,25 @@ fn run_case(input: &Path) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
-/// Equal, except that `SCORE: x` lines (DTProbLog/MAP) compare within 1e-9: the score's
-/// last digits depend on the summation order.
+/// Equal, except that numbers at the end of `SCORE: x` lines (DTProbLog/MAP) and of JSON
+/// `"key": x` lines (`:set format json`) compare within 1e-9: their last digits depend on the
+/// summation order.
 fn same(expected: &str, got: &str) -> bool {
     let (e, g): (Vec<&str>, Vec<&str>) = (expected.lines().collect(), got.lines().collect());
-    e.len() == g.len()
-        && e.iter().zip(&g).all(|(a, b)| match (a.strip_prefix("SCORE: "), b.strip_prefix("SCORE: ")) {
-            (Some(x), Some(y)) => matches!((x.parse::<f64>(), y.parse::<f64>()), (Ok(x), Ok(y)) if (x - y).abs() < 1e-9),
-            _ => a == b,
-        })
+    e.len() == g.len() && e.iter().zip(&g).all(|(a, b)| a == b || same_number_line(a, b))
+}
+
+/// `a` and `b` are the same text up to a number within 1e-9 after `SCORE: ` or `": `.
+fn same_number_line(a: &str, b: &str) -> bool {
+    let split = |line: &str| -> Option<(String, f64)> {
+        let at = line.rfind("SCORE: ").map(|i| i + 7).or_else(|| line.rfind("\": ").map(|i| i + 3))?;
+        let value = line[at..].trim_end_matches(',').parse::<f64>().ok()?;
+        Some((format!("{}{}", &line[..at], if line.ends_with(',') { "," } else { "" }), value))
+    };
+    match (split(a), split(b)) {
+        (Some((ta, x)), Some((tb, y))) => ta == tb && (x - y).abs() < 1e-9,
+        _ => false,
+    }
 }
 
 #[test]

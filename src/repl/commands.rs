@@ -4,9 +4,10 @@
 //! [`super::Repl`]). The tabletop commands (`:scene`, `:do`, `:render`) reuse
 //! [`crate::tabletop::cli::sim`], replaying the scene with every action done so far.
 
+use super::settings::{self, Format};
 use super::{query, Repl};
 use crate::output;
-use crate::session::{DtSearch, MapMode, Session};
+use crate::session::{MapMode, Session};
 use crate::syntax;
 use crate::tabletop::cli::{sim, SimRequest};
 use std::path::{Path, PathBuf};
@@ -28,15 +29,13 @@ pub const COMMANDS: &[(&str, &str, &str)] = &[
     (":sample", "GOAL N [SEED]", "estimate each answer's probability from N sampled worlds"),
     (":dump", "ground|circuit GOAL", "print the ground program or the circuit of a goal"),
     (":time", "on|off", "print the time of each stage after each run"),
+    (":set", "[OPTION [VALUE]]", "list the options, or set one (below)"),
     (":scene", "FILE", "load a tabletop scene (and library(tabletop))"),
     (":do", "ACTION", "execute a tabletop action; later queries see its effects"),
     (":render", "FILE.svg", "draw the scene and the actions done so far"),
     (":help", "", "this text"),
     (":quit", "", "leave the REPL (also Ctrl-D)"),
 ];
-
-/// Commands the lead is adding elsewhere; listed by `:help` only.
-const COMING: &[&str] = &[":set OPTION VALUE"];
 
 /// Runs one `:command` line.
 pub fn run(repl: &mut Repl, line: &str) -> String {
@@ -49,7 +48,16 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
         ":load" | ":l" | ":consult" => load(repl, arg),
         ":reload" | ":r" => reload(repl),
         ":clear" => {
-            *repl = Repl { colour: repl.colour, interrupt: repl.interrupt, options: repl.options.clone(), ..Repl::new() };
+            // The options stay: :clear forgets the program, not the settings.
+            *repl = Repl {
+                colour: repl.colour,
+                interrupt: repl.interrupt,
+                options: repl.options.clone(),
+                format: repl.format,
+                search: repl.search,
+                time: repl.time,
+                ..Repl::new()
+            };
             "cleared\n".into()
         }
         ":listing" => listing(repl, arg),
@@ -76,6 +84,7 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
             }
             _ => "usage: :time on|off\n".into(),
         },
+        ":set" => settings::set(repl, arg),
         ":scene" => scene(repl, arg),
         ":do" => act(repl, arg),
         ":render" => render(repl, arg),
@@ -93,7 +102,10 @@ fn help() -> String {
     for (cmd, args, what) in COMMANDS {
         out.push_str(&format!("{:<30}{what}\n", format!("{cmd} {args}")));
     }
-    out.push_str(&format!("coming: {}\n", COMING.join(", ")));
+    out.push_str("options of :set (:set alone shows their values):\n");
+    for (name, values, what) in settings::OPTIONS {
+        out.push_str(&format!("  {:<28}{what}\n", format!("{name} {values}")));
+    }
     out
 }
 
@@ -195,14 +207,18 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
         flag.store(false, Ordering::SeqCst);
     }
     let result = if dt {
-        session.decide(&repl.options, DtSearch::Exact, repl.interrupt)
+        session.decide(&repl.options, repl.search, repl.interrupt)
     } else {
         session.map(&repl.options, MapMode::Joint, repl.interrupt)
     };
     let mut out = match result {
         Ok((s, text)) => {
             let warn = if s.choices.is_empty() && dt { "% warning: no decisions found\n" } else { "" };
-            format!("{text}{warn}{}", output::strategy_text(&s))
+            let body = match repl.format {
+                Format::Text => output::strategy_text(&s),
+                Format::Json => output::strategy_json(&s),
+            };
+            format!("{text}{warn}{body}")
         }
         Err(diags) => repl.render(&session, &diags),
     };
@@ -220,7 +236,10 @@ fn mpe(repl: &mut Repl) -> String {
         flag.store(false, Ordering::SeqCst);
     }
     let mut out = match session.mpe(&repl.options, repl.interrupt) {
-        Ok((m, text)) => format!("{text}{}", output::mpe_text(&m, false)),
+        Ok((m, text)) => match repl.format {
+            Format::Text => format!("{text}{}", output::mpe_text(&m, false)),
+            Format::Json => format!("{text}{}", output::mpe_json(&m)),
+        },
         Err(diags) => repl.render(&session, &diags),
     };
     out.push_str(&repl.timing(&session));
@@ -245,7 +264,11 @@ fn explain(repl: &mut Repl, arg: &str) -> String {
                 q.name = query::goal_text(&q.name);
             }
             queries.sort_by(|a, b| a.name.cmp(&b.name));
-            let body = if queries.is_empty() { "false.\n".to_string() } else { output::explain_text(&queries) };
+            let body = match repl.format {
+                Format::Json => output::explain_json(&queries),
+                Format::Text if queries.is_empty() => "false.\n".to_string(),
+                Format::Text => output::explain_text(&queries),
+            };
             format!("{text}{body}")
         }
         Err(diags) => repl.render(&prepared.session, &diags),

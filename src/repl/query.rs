@@ -14,12 +14,14 @@
 //! done with `:do` (each grounding replays the timeline from the scene). The clauses are
 //! lowered from the parsed input itself, so diagnostics point into the typed line.
 
+use super::settings::Format;
 use super::Repl;
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ir::pretty::format_g;
 use crate::ir::symbol::sym;
 use crate::ir::term::PredKey;
 use crate::lower;
+use crate::output;
 use crate::session::Session;
 use crate::source::{FileId, Span};
 use crate::syntax::{self, ast};
@@ -46,13 +48,24 @@ pub fn run(repl: &mut Repl, input: &str) -> String {
     let result = session.probabilities(&repl.options, repl.interrupt);
     let mut out = String::new();
     match result {
-        Ok(answers) => {
+        Ok(mut answers) => {
             out.push_str(&answers.output);
-            if answers.results.is_empty() {
+            if repl.format == Format::Json {
+                for (name, _) in &mut answers.results {
+                    *name = goal_text(name);
+                }
+                out.push_str(&output::json(&answers));
+            } else if answers.results.is_empty() {
                 out.push_str("false.\n");
             }
-            for (name, p) in &answers.results {
-                out.push_str(&format_answer(name, *p, &vars));
+            if repl.format == Format::Text {
+                for (i, (name, p)) in answers.results.iter().enumerate() {
+                    let value = match answers.logs.get(i) {
+                        Some(&ln) => output::format_g_ln(ln, 8),
+                        None => format_g(*p, 8),
+                    };
+                    out.push_str(&format_answer(name, &value, *p, &vars));
+                }
             }
         }
         Err(diags) => out.push_str(&repl.render(&session, &diags)),
@@ -140,16 +153,17 @@ pub fn goal_text(name: &str) -> String {
     }
 }
 
-/// `goal: p`, and `  X = a, Y = b` below it when the answer is certain.
-fn format_answer(name: &str, p: f64, vars: &[String]) -> String {
+/// `goal: value` (`value` is `p` printed), and `  X = a, Y = b` below it when the answer is
+/// certain.
+fn format_answer(name: &str, value: &str, p: f64, vars: &[String]) -> String {
     let Ok(term) = syntax::parse_term(FileId(0), name) else {
-        return format!("{name}: {}\n", format_g(p, 8));
+        return format!("{name}: {value}\n");
     };
     let text = |t: &ast::Term| name.get(t.span.start as usize..t.span.end as usize).unwrap_or("?").to_string();
     let Some((_, [goal, values @ ..])) = term.callable() else {
-        return format!("{name}: {}\n", format_g(p, 8));
+        return format!("{name}: {value}\n");
     };
-    let mut out = format!("{}: {}\n", text(goal), format_g(p, 8));
+    let mut out = format!("{}: {value}\n", text(goal));
     if p == 1.0 && !vars.is_empty() {
         let bindings: Vec<String> = vars.iter().zip(values).map(|(v, t)| format!("{v} = {}", text(t))).collect();
         out.push_str(&format!("  {}\n", bindings.join(", ")));
