@@ -23,6 +23,7 @@ use crate::syntax::{self, ast};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// Options of one inference run.
@@ -57,7 +58,8 @@ pub struct Session {
     pub sources: SourceMap,
     pub program: Program,
     /// Parsed files, kept for `--dump ast`.
-    pub asts: Vec<(FileId, ast::Program)>,
+    /// Shared with every clone (the REPL clones the session for each input).
+    pub asts: Vec<(FileId, Arc<ast::Program>)>,
     loaded_files: HashSet<PathBuf>,
     loaded_libraries: HashSet<&'static str>,
     pub timings: Timings,
@@ -109,7 +111,7 @@ impl Session {
                 _ => lower::lower_item(&mut self.program, item, &mut errors),
             }
         }
-        self.asts.push((file, ast));
+        self.asts.push((file, Arc::new(ast)));
         self.timings.stages.push(("parse", start.elapsed()));
         if errors.is_empty() {
             Ok(())

@@ -6,6 +6,7 @@ use super::symbol::{Interner, Sym};
 use super::term::{Cell, PredKey, Template};
 use crate::source::Span;
 use rustc_hash::{FxHashMap, FxHashSet};
+use std::sync::Arc;
 
 pub type ClauseId = u32;
 
@@ -77,7 +78,9 @@ pub struct Predicate {
 #[derive(Clone, Debug, Default)]
 pub struct Program {
     pub interner: Interner,
-    pub clauses: Vec<Clause>,
+    /// Shared with every clone (the REPL clones the program for each input): a clone copies
+    /// one pointer per clause, never the clause terms.
+    pub clauses: Vec<Arc<Clause>>,
     pub preds: FxHashMap<PredKey, Predicate>,
     /// Predicates declared `dynamic` (no clauses is not an error).
     pub dynamic: FxHashSet<PredKey>,
@@ -96,7 +99,7 @@ impl Program {
     pub fn add_clause(&mut self, key: PredKey, clause: Clause) -> ClauseId {
         let id = self.clauses.len() as ClauseId;
         let span = clause.span;
-        self.clauses.push(clause);
+        self.clauses.push(Arc::new(clause));
         let pred = self.preds.entry(key).or_default();
         pred.clauses.push(id);
         pred.span.get_or_insert(span);
