@@ -70,3 +70,20 @@ fn transcripts() {
     }
     assert!(failed.is_empty(), "transcripts differ (bless with UPDATE_REPL=1): {failed:?}");
 }
+
+/// A clause typed after `:load` is parsed and lowered alone: the loaded clauses stay the same
+/// shared objects (not re-lowered copies), and a query adds nothing to the committed program.
+#[test]
+fn typed_clause_reuses_the_loaded_program() {
+    let mut repl = tablog::repl::Repl::new();
+    let alarm = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/alarm.pl");
+    assert_eq!(repl.load_files(&[alarm.clone()]), format!("loaded {}\n", alarm.display()));
+    let before = repl.session.program.clauses.clone();
+    let sources = repl.session.sources.len();
+    assert_eq!(repl.handle("0.5::extra(1).\n"), "");
+    assert!(repl.handle("?- extra(X).\n").starts_with("extra(1): 0.5"));
+    let after = &repl.session.program.clauses;
+    assert_eq!(after.len(), before.len() + 1, "one clause added, nothing re-lowered");
+    assert!(before.iter().zip(after.iter()).all(|(b, a)| std::sync::Arc::ptr_eq(b, a)));
+    assert_eq!(repl.session.sources.len(), sources + 1, "only the typed source is new");
+}
