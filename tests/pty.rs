@@ -36,6 +36,24 @@ fn expect(p: &mut PtySession, needle: &str) {
     }
 }
 
+/// Reads output for up to `limit` and tells whether `needle` appeared (consumed up to it).
+fn wait_for(p: &mut PtySession, needle: &str, limit: Duration) -> bool {
+    let start = std::time::Instant::now();
+    let mut seen = String::new();
+    while start.elapsed() < limit {
+        match p.try_read() {
+            Some(c) => {
+                seen.push(c);
+                if seen.ends_with(needle) {
+                    return true;
+                }
+            }
+            None => std::thread::sleep(Duration::from_millis(20)),
+        }
+    }
+    false
+}
+
 fn send(p: &mut PtySession, text: &str) {
     p.send(text).expect("write to the pty");
     p.flush().expect("flush the pty");
@@ -71,10 +89,22 @@ fn interactive_repl_prompt_completion_ctrl_c_ctrl_d() {
     send(&mut p, "slow :- between(1, 1000000000, X), X < 0.\r");
     expect(&mut p, PROMPT);
     send(&mut p, "?- slow.\r");
-    // Let the REPL read the line and leave raw mode, so Ctrl-C becomes SIGINT.
-    std::thread::sleep(Duration::from_millis(1500));
-    p.send_control('c').expect("send Ctrl-C");
-    expect(&mut p, "interrupted");
+    // Ctrl-C is SIGINT only once the REPL has read the line and left raw mode; on a loaded
+    // machine that may take a while, so send it again until the query reports the interrupt
+    // (an early one is read as Ctrl-C at the next prompt, which is harmless).
+    let mut interrupted = false;
+    for _ in 0..20 {
+        std::thread::sleep(Duration::from_millis(500));
+        p.send_control('c').expect("send Ctrl-C");
+        if wait_for(&mut p, "interrupted", Duration::from_secs(3)) {
+            interrupted = true;
+            break;
+        }
+    }
+    assert!(
+        interrupted,
+        "the running query never reported the interrupt"
+    );
     expect(&mut p, PROMPT);
 
     // Still alive after both: another query answers.
@@ -86,6 +116,9 @@ fn interactive_repl_prompt_completion_ctrl_c_ctrl_d() {
     p.send_control('d').expect("send Ctrl-D");
     p.exp_eof().expect("the REPL ends after Ctrl-D");
     let status = p.process().wait().expect("wait for tablog");
-    assert!(matches!(status, WaitStatus::Exited(_, 0)), "exit status {status:?}");
+    assert!(
+        matches!(status, WaitStatus::Exited(_, 0)),
+        "exit status {status:?}"
+    );
     let _ = std::fs::remove_dir_all(&data_home);
 }
