@@ -25,15 +25,25 @@ fn run_case(input: &Path) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
-/// Equal, except that `SCORE: x` lines (DTProbLog/MAP) compare within 1e-9: the score's
-/// last digits depend on the summation order.
+/// Equal, except that numbers at the end of `SCORE: x` lines (DTProbLog/MAP) and of JSON
+/// `"key": x` lines (`:set format json`) compare within 1e-9: their last digits depend on the
+/// summation order.
 fn same(expected: &str, got: &str) -> bool {
     let (e, g): (Vec<&str>, Vec<&str>) = (expected.lines().collect(), got.lines().collect());
-    e.len() == g.len()
-        && e.iter().zip(&g).all(|(a, b)| match (a.strip_prefix("SCORE: "), b.strip_prefix("SCORE: ")) {
-            (Some(x), Some(y)) => matches!((x.parse::<f64>(), y.parse::<f64>()), (Ok(x), Ok(y)) if (x - y).abs() < 1e-9),
-            _ => a == b,
-        })
+    e.len() == g.len() && e.iter().zip(&g).all(|(a, b)| a == b || same_number_line(a, b))
+}
+
+/// `a` and `b` are the same text up to a number within 1e-9 after `SCORE: ` or `": `.
+fn same_number_line(a: &str, b: &str) -> bool {
+    let split = |line: &str| -> Option<(String, f64)> {
+        let at = line.rfind("SCORE: ").map(|i| i + 7).or_else(|| line.rfind("\": ").map(|i| i + 3))?;
+        let value = line[at..].trim_end_matches(',').parse::<f64>().ok()?;
+        Some((format!("{}{}", &line[..at], if line.ends_with(',') { "," } else { "" }), value))
+    };
+    match (split(a), split(b)) {
+        (Some((ta, x)), Some((tb, y))) => ta == tb && (x - y).abs() < 1e-9,
+        _ => false,
+    }
 }
 
 #[test]
@@ -59,4 +69,21 @@ fn transcripts() {
         }
     }
     assert!(failed.is_empty(), "transcripts differ (bless with UPDATE_REPL=1): {failed:?}");
+}
+
+/// A clause typed after `:load` is parsed and lowered alone: the loaded clauses stay the same
+/// shared objects (not re-lowered copies), and a query adds nothing to the committed program.
+#[test]
+fn typed_clause_reuses_the_loaded_program() {
+    let mut repl = tablog::repl::Repl::new();
+    let alarm = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/alarm.pl");
+    assert_eq!(repl.load_files(&[alarm.clone()]), format!("loaded {}\n", alarm.display()));
+    let before = repl.session.program.clauses.clone();
+    let sources = repl.session.sources.len();
+    assert_eq!(repl.handle("0.5::extra(1).\n"), "");
+    assert!(repl.handle("?- extra(X).\n").starts_with("extra(1): 0.5"));
+    let after = &repl.session.program.clauses;
+    assert_eq!(after.len(), before.len() + 1, "one clause added, nothing re-lowered");
+    assert!(before.iter().zip(after.iter()).all(|(b, a)| std::sync::Arc::ptr_eq(b, a)));
+    assert_eq!(repl.session.sources.len(), sources + 1, "only the typed source is new");
 }
