@@ -203,6 +203,8 @@ impl Session {
         }
         let program = &mut self.program;
         for clause in &mut program.clauses[first..] {
+            // Just lowered, so not shared: make_mut does not copy.
+            let clause = std::sync::Arc::make_mut(clause);
             clause.first_arg = None;
             for cell in &clause.template.cells {
                 if let crate::ir::term::Cell::Atom(a) = *cell {
