@@ -213,7 +213,7 @@ proptest! {
     /// is the largest `P(w ∧ e)` over the worlds, and the printed world has that probability,
     /// satisfies the evidence and gives every derived query its value.
     #[test]
-    fn mpe_equals_enumeration(p in program()) {
+    fn mpe_equals_enumeration(p in program(false)) {
         let mut text = source(&p);
         for i in 0..p.facts.len() {
             text.push_str(&format!("query(f{i}).\n"));
@@ -267,7 +267,7 @@ proptest! {
     /// Explain: every proof entails its query in every world, no proof contains another, and
     /// the masses the proofs add sum to `P(q)` (so they cover the query).
     #[test]
-    fn explain_proofs_entail_and_cover(p in program()) {
+    fn explain_proofs_entail_and_cover(p in program(false)) {
         let mut text = source(&p);
         text = text.lines().filter(|l| !l.starts_with("evidence(")).map(|l| format!("{l}\n")).collect();
         let mut session = Session::new();
