@@ -19,6 +19,7 @@
 use super::concept_model::{self, ConceptModel, Interactions};
 use super::concepts::{execute_concept, relation, Concept};
 use super::{ExperimentError, Options};
+use crate::diagnostics::ErrorClass;
 use crate::session::{DtSearch, Session};
 use crate::sim::actions::{Outcome, INSERT_AT};
 use crate::sim::rng::{derive, Rng};
@@ -40,6 +41,8 @@ pub const NEW: [&str; 2] = ["o3", "o4"];
 const EXACT: f64 = 10.0;
 const ADJACENT: f64 = 3.0;
 const UNDEFINED: f64 = -100.0;
+/// Circuit size beyond which a planning step retries with a shorter lookahead.
+const PLANNING_NODES: usize = 2_000_000;
 /// Distance (cm) within which an object counts as placed.
 pub const PLACED_CM: f64 = 5.0;
 
@@ -428,6 +431,8 @@ fn parse_decision(name: &str) -> Option<(usize, Step)> {
 }
 
 /// The first concept of the best plan for the current state, by `tablog dt`'s exact solver.
+/// When the lookahead's circuit grows past [`PLANNING_NODES`] nodes, the step is planned
+/// again one concept less far.
 pub fn plan_step(
     models: &[ConceptModel],
     interactions: &Interactions,
@@ -447,9 +452,24 @@ pub fn plan_step(
     session
         .load_source("planning.pl", &text, Path::new("."))
         .map_err(|d| ExperimentError::inference("planning", &session.sources, &d))?;
-    let (strategy, _) = session
-        .decide(&super::reproducible(), DtSearch::Exact, None)
-        .map_err(|d| ExperimentError::inference("planning", &session.sources, &d))?;
+    let mut options = super::reproducible();
+    options.compile.max_nodes = PLANNING_NODES;
+    let strategy = match session.decide(&options, DtSearch::Exact, None) {
+        Ok((strategy, _)) => strategy,
+        // A lookahead too wide to compile: plan one concept less far.
+        Err(d)
+            if horizon > 1
+                && d.iter().any(|x| {
+                    matches!(
+                        x.class,
+                        ErrorClass::CompilationLimit | ErrorClass::GroundingLimit
+                    )
+                }) =>
+        {
+            return plan_step(models, interactions, state, goal, horizon - 1);
+        }
+        Err(d) => return Err(ExperimentError::inference("planning", &session.sources, &d)),
+    };
     // The first concept of the plan. A step may be left empty (its decisions irrelevant to
     // every reward: doing nothing is as good); then the next planned concept is the first.
     Ok(strategy
