@@ -110,7 +110,8 @@ pub struct ConceptModel {
     pub recognised_steps: Vec<StepRecognition>,
 }
 
-fn cm(o: &Object) -> Vector2<f64> {
+/// An object's centre on the table (cm).
+pub fn cm(o: &Object) -> Vector2<f64> {
     Vector2::new(f64::from(o.pos[0]) * 100.0, f64::from(o.pos[1]) * 100.0)
 }
 

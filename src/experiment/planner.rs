@@ -16,12 +16,12 @@
 //!   and −100 when a concept is executed where its preconditions fail (an undefined state).
 //! - **Score**: an object is placed when it ends within 5 cm of its position in the goal.
 
-use super::concept_model::{self, ConceptModel, Interactions};
+use super::concept_model::{self, cm, spot, ConceptModel, Interactions};
 use super::concepts::{execute_concept, relation, Concept};
 use super::{ExperimentError, Options};
 use crate::diagnostics::ErrorClass;
 use crate::session::{DtSearch, Session};
-use crate::sim::actions::{Outcome, INSERT_AT};
+use crate::sim::actions::Outcome;
 use crate::sim::rng::{derive, Rng};
 use crate::sim::{render, Object, Shape, State};
 use nalgebra::Vector2;
@@ -100,17 +100,6 @@ pub struct Evaluation {
     pub valid_sequences: Vec<Vec<Step>>,
     pub goals: Vec<Goal>,
     pub runs: Vec<Run>,
-}
-
-fn cm(o: &Object) -> Vector2<f64> {
-    Vector2::new(f64::from(o.pos[0]) * 100.0, f64::from(o.pos[1]) * 100.0)
-}
-
-fn spot() -> Vector2<f64> {
-    Vector2::new(
-        f64::from(INSERT_AT[0]) * 100.0,
-        f64::from(INSERT_AT[1]) * 100.0,
-    )
 }
 
 fn initial_state(shapes: [Shape; 2]) -> State {
