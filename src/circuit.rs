@@ -346,12 +346,19 @@ fn build_choices(gp: &GroundProgram, order: &[NodeId], bdd: &mut Bdd, node_bdd: 
         let g = &gp.groups[group as usize];
         let members = order::sorted_members(gp, group);
         if g.kind == GroupKind::Decision {
-            // Each head of a decision is its own variable; DTProbLog constrains a decision AD
-            // to exactly one head on the strategy side, not in the circuit.
+            // Each head of a decision is its own variable; DTProbLog admits only strategies
+            // with at most one head of a decision AD chosen (checked on the strategy side).
+            // Under that rule head k is equivalent to "k and none before it", and compiling it
+            // so keeps the circuit from spelling out worlds where several heads act at once
+            // (a two-step plan over 48 decisions: 40 s and 2M+ nodes midway → 0.06 s).
+            let mut none_before = TRUE;
             for &(_, m) in &members {
                 let level = level_of[m.0 as usize];
                 vars[level as usize].weight = f64::NAN;
-                node_bdd[m.0 as usize] = bdd.var(level)?;
+                let v = bdd.var(level)?;
+                node_bdd[m.0 as usize] = bdd.and(none_before, v)?;
+                let nv = bdd.not(v)?;
+                none_before = bdd.and(none_before, nv)?;
             }
             continue;
         }

@@ -48,6 +48,8 @@ pub struct Options {
     pub horizons: Vec<usize>,
     /// Where to write one SVG strip per run (the paper's Fig. 5).
     pub render: Option<PathBuf>,
+    /// Where to write every planning program (`run_01_h2_step1_lookahead2.pl`), for `tablog dt`.
+    pub plans: Option<PathBuf>,
     /// Progress lines on stderr.
     pub verbose: bool,
 }
@@ -63,6 +65,7 @@ impl Default for Options {
             max_plan: 5,
             horizons: vec![1, 2],
             render: None,
+            plans: None,
             verbose: false,
         }
     }

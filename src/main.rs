@@ -72,6 +72,13 @@ struct ExperimentArgs {
     /// this many).
     #[arg(long, default_value_t = 20)]
     goals: usize,
+    /// Lookaheads of the planner, in concepts, each evaluated on every goal (1 is the paper's).
+    #[arg(long, value_delimiter = ',', default_values_t = [1, 2])]
+    lookahead: Vec<usize>,
+    /// Write every planning program into this directory (`run_01_h2_step1_lookahead2.pl`: run,
+    /// planner, step, and the lookahead it was written with).
+    #[arg(long)]
+    plans: Option<PathBuf>,
     /// Progress on stderr.
     #[arg(short, long)]
     verbose: bool,
@@ -632,6 +639,8 @@ fn run_experiment(a: ExperimentArgs) -> ExitCode {
         demos: a.demos,
         goals: a.goals,
         render: a.render,
+        plans: a.plans,
+        horizons: a.lookahead,
         verbose: a.verbose,
         ..Options::default()
     };

@@ -179,7 +179,7 @@ fn planning_moves_the_blocking_object_before_bringing_in_the_last_one() {
         shapes: [Shape::Cube; 4],
         state: goal_state,
     };
-    let step = planner::plan_step(&f.models, &f.interactions, &state, &goal, 2)
+    let step = planner::plan_step(&f.models, &f.interactions, &state, &goal, 2, None)
         .expect("planning runs")
         .expect("a concept is chosen");
     assert_eq!(

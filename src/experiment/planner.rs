@@ -428,6 +428,7 @@ pub fn plan_step(
     state: &State,
     goal: &Goal,
     horizon: usize,
+    dump: Option<&Path>,
 ) -> Result<Option<Step>, ExperimentError> {
     let text = planning_program(
         models,
@@ -437,6 +438,11 @@ pub fn plan_step(
         &goal.shapes,
         horizon,
     );
+    if let Some(prefix) = dump {
+        let mut path = prefix.as_os_str().to_owned();
+        path.push(format!("_lookahead{horizon}.pl"));
+        write_file(Path::new(&path), &text)?;
+    }
     let mut session = Session::new();
     session
         .load_source("planning.pl", &text, Path::new("."))
@@ -455,7 +461,7 @@ pub fn plan_step(
                     )
                 }) =>
         {
-            return plan_step(models, interactions, state, goal, horizon - 1);
+            return plan_step(models, interactions, state, goal, horizon - 1, dump);
         }
         Err(d) => return Err(ExperimentError::inference("planning", &session.sources, &d)),
     };
@@ -483,7 +489,11 @@ fn run_goal(
     let (mut plan, mut step_times, mut outcomes) = (Vec::new(), Vec::new(), Vec::new());
     while plan.len() < options.max_plan {
         let started = Instant::now();
-        let Some(step) = plan_step(models, interactions, &state, goal, horizon)? else {
+        let dump = options.plans.as_ref().map(|dir| {
+            dir.join(format!("run_{:02}_h{horizon}_step{}", index + 1, plan.len() + 1))
+        });
+        let Some(step) = plan_step(models, interactions, &state, goal, horizon, dump.as_deref())?
+        else {
             break;
         };
         step_times.push(started.elapsed());
@@ -518,6 +528,14 @@ fn run_goal(
         step_times,
         outcomes,
     })
+}
+
+/// Writes a file, making its directory first.
+fn write_file(path: &Path, text: &str) -> Result<(), ExperimentError> {
+    path.parent()
+        .map_or(Ok(()), std::fs::create_dir_all)
+        .and_then(|_| std::fs::write(path, text))
+        .map_err(|e| ExperimentError::Io(format!("cannot write {}: {e}", path.display())))
 }
 
 /// Valid sequences, goals and one planned run per goal.
@@ -565,11 +583,7 @@ pub fn evaluate(
             if let Some(dir) = &options.render {
                 let frames = render::frames(&g.initial, &run.outcomes);
                 let path = dir.join(format!("run_{:02}_h{horizon}.svg", i + 1));
-                std::fs::create_dir_all(dir)
-                    .and_then(|_| std::fs::write(&path, render::svg(&frames)))
-                    .map_err(|e| {
-                        ExperimentError::Io(format!("cannot write {}: {e}", path.display()))
-                    })?;
+                write_file(&path, &render::svg(&frames))?;
             }
             if options.verbose {
                 let plan: Vec<String> = run.plan.iter().map(ToString::to_string).collect();
