@@ -73,7 +73,7 @@ struct ExperimentArgs {
     #[arg(long, default_value_t = 20)]
     goals: usize,
     /// Lookaheads of the planner, in concepts, each evaluated on every goal (1 is the paper's).
-    #[arg(long, value_delimiter = ',', default_values_t = [1, 2])]
+    #[arg(long, value_delimiter = ',', default_values_t = [1, 2, 3])]
     lookahead: Vec<usize>,
     /// Write every planning program into this directory (`run_01_h2_step1_lookahead2.pl`: run,
     /// planner, step, and the lookahead it was written with).

@@ -21,6 +21,10 @@
 //! for X's relation to the acting object there (its place from the demonstrations), and a hit
 //! moves it by the mean displacement of moved secondary objects under A_t in the exploration
 //! data ([`Interactions`]).
+//!
+//! Predicted positions are kept on a 1 cm grid (`X is round(BX + DX)`): outcomes that differ by
+//! less than the grid share one state, so the states reachable in a few concepts stay few (a
+//! three-concept lookahead grounds in 2 s; unrounded, it passed five million tabled calls).
 
 use super::concepts::{
     relation, Concept, Demonstrations, Recognition, Role, StepRecognition, DEMO_NAMES,
@@ -298,8 +302,8 @@ impl ConceptModel {
         } else {
             "pos(O1, BX, BY, C1)"
         };
-        let _ = writeln!(out, "pos(O1, X, Y, C2) :- effect({c}, I, O1, O2, C2), C1 is C2 - 1, {o1_base}, displaced({c}, I, DX, DY, _, _),\n    X is BX + DX, Y is BY + DY.");
-        let _ = writeln!(out, "pos(O2, X, Y, C2) :- effect({c}, I, O1, O2, C2), C1 is C2 - 1, pos(O2, BX, BY, C1), displaced({c}, I, _, _, DX, DY),\n    X is BX + DX, Y is BY + DY.");
+        let _ = writeln!(out, "pos(O1, X, Y, C2) :- effect({c}, I, O1, O2, C2), C1 is C2 - 1, {o1_base}, displaced({c}, I, DX, DY, _, _),\n    X is round(BX + DX), Y is round(BY + DY).");
+        let _ = writeln!(out, "pos(O2, X, Y, C2) :- effect({c}, I, O1, O2, C2), C1 is C2 - 1, pos(O2, BX, BY, C1), displaced({c}, I, _, _, DX, DY),\n    X is round(BX + DX), Y is round(BY + DY).");
         let _ = writeln!(
             out,
             "% Objects outside the concept (notinC), hit through the affordance model."
@@ -332,7 +336,7 @@ impl ConceptModel {
         };
         let _ = writeln!(
             out,
-            "pos(X, NX, NY, C2) :- {when}, notinC(X, O1, O2, C1), pos(X, PX, PY, C1){hs_goals},\n    NX is PX{}, NY is PY{}.",
+            "pos(X, NX, NY, C2) :- {when}, notinC(X, O1, O2, C1), pos(X, PX, PY, C1){hs_goals},\n    NX is round(PX{}), NY is round(PY{}).",
             sum_x.concat(),
             sum_y.concat()
         );

@@ -40,6 +40,8 @@ pub const NEW: [&str; 2] = ["o3", "o4"];
 /// Reward weights.
 const EXACT: f64 = 10.0;
 const ADJACENT: f64 = 3.0;
+/// Reward for a pair whose offset is within [`PLACED_CM`] of the goal's.
+const CLOSE: f64 = 10.0;
 const UNDEFINED: f64 = -100.0;
 /// Circuit size beyond which a planning step retries with a shorter lookahead.
 const PLANNING_NODES: usize = 2_000_000;
@@ -73,10 +75,15 @@ pub struct Goal {
     pub state: State,
 }
 
+/// The `horizon` of a run that replays the goal's own concept sequence with the recognised
+/// actions instead of planning: what a planner that always found the generating plan would
+/// reach under the execution noise.
+pub const REPLAY_HORIZON: usize = 0;
+
 #[derive(Clone, Debug)]
 pub struct Run {
     pub goal: usize,
-    /// Concepts of lookahead of the planner (1: the paper's).
+    /// Concepts of lookahead of the planner (1: the paper's; [`REPLAY_HORIZON`]: no planner).
     pub horizon: usize,
     pub plan: Vec<Step>,
     pub final_state: State,
@@ -357,6 +364,15 @@ pub fn planning_program(
         "endstep(C) :- step(C), live(C), ended(C).\nendstep({horizon}) :- \\+ ended({horizon})."
     );
     p.push_str("final(A, B, D, R) :- endstep(C), rel(A, B, D, R, C).\nundefined_live(C) :- undefined(C), live(C).\n");
+    let _ = writeln!(
+        p,
+        "% The finest relation: B's offset from A within {PLACED_CM} cm of the goal's offset (GX, GY).\n\
+         offset(A, B, X, Y, C) :- pos(A, AX, AY, C), pos(B, BX, BY, C), A \\== B, X is BX - AX, Y is BY - AY.\n\
+         offset(spot, B, X, Y, C) :- spot(SX, SY), pos(B, BX, BY, C), X is BX - SX, Y is BY - SY.\n\
+         final_close(A, B, GX, GY) :- endstep(C), offset(A, B, X, Y, C),\n    \
+         (X - GX) * (X - GX) + (Y - GY) * (Y - GY) < {}.",
+        PLACED_CM * PLACED_CM
+    );
     for c in 1..=horizon {
         let _ = writeln!(p, "utility(undefined_live({c}), {UNDEFINED}).");
     }
@@ -392,6 +408,13 @@ pub fn planning_program(
             let _ = writeln!(
                 p,
                 "utility(near_dist({x},{y}), {ADJACENT}). utility(near_ori({x},{y}), {ADJACENT})."
+            );
+            let g = pb - pa;
+            let _ = writeln!(
+                p,
+                "goal_close({x},{y}) :- final_close({x}, {y}, {:.2}, {:.2}).\nutility(goal_close({x},{y}), {CLOSE}).",
+                g.x + 0.0,
+                g.y + 0.0
             );
         }
     }
@@ -492,8 +515,12 @@ fn run_goal(
         let dump = options.plans.as_ref().map(|dir| {
             dir.join(format!("run_{:02}_h{horizon}_step{}", index + 1, plan.len() + 1))
         });
-        let Some(step) = plan_step(models, interactions, &state, goal, horizon, dump.as_deref())?
-        else {
+        let next = if horizon == REPLAY_HORIZON {
+            goal.sequence.get(plan.len()).cloned()
+        } else {
+            plan_step(models, interactions, &state, goal, horizon, dump.as_deref())?
+        };
+        let Some(step) = next else {
             break;
         };
         step_times.push(started.elapsed());
@@ -577,7 +604,7 @@ pub fn evaluate(
         given_up[s] = !made;
     }
     let mut runs = Vec::new();
-    for &horizon in horizons {
+    for &horizon in std::iter::once(&REPLAY_HORIZON).chain(horizons) {
         for (i, g) in goals.iter().enumerate() {
             let run = run_goal(models, interactions, g, i, horizon, options)?;
             if let Some(dir) = &options.render {

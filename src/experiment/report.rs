@@ -128,10 +128,10 @@ pub fn markdown(r: &Results) -> String {
     for h in horizons {
         let runs: Vec<&planner::Run> = e.runs.iter().filter(|x| x.horizon == h).collect();
         let n = runs.len();
-        let who = if h == 1 {
-            "one concept, the paper's planner".to_string()
-        } else {
-            format!("{h} concepts")
+        let who = match h {
+            planner::REPLAY_HORIZON => "none, the generating sequence replayed with the recognised actions (the most a planner could reach under execution noise)".to_string(),
+            1 => "one concept, the paper's planner".to_string(),
+            _ => format!("{h} concepts"),
         };
         let _ = writeln!(out, "\n### Table I, lookahead {who}: objects misplaced (more than {PLACED_CM} cm from the goal) over {n} runs\n");
         let paper = [11, 4, 5, 0, 0];
@@ -160,7 +160,11 @@ pub fn markdown(r: &Results) -> String {
             times.iter().sum::<f64>() / times.len() as f64
         };
         let max = times.iter().copied().fold(0.0, f64::max);
-        let _ = writeln!(out, "\nSuccessful runs that reused the generating plan: {reused} of {} (the paper: 3 of 11). Plan lengths: {} to {} concepts (the generating plans have 3). Time per planning step (write the program, ground, compile, exact MEU): mean {mean:.1} ms, max {max:.1} ms.\n", successes.len(), lengths.first().unwrap_or(&0), lengths.last().unwrap_or(&0));
+        if h == planner::REPLAY_HORIZON {
+            let _ = writeln!(out, "\nNo planning: each goal's own sequence is executed again from the initial scene (new execution noise), so a miss here is one that no choice of concepts avoids.\n");
+        } else {
+            let _ = writeln!(out, "\nSuccessful runs that reused the generating plan: {reused} of {} (the paper: 3 of 11). Plan lengths: {} to {} concepts (the generating plans have 3). Time per planning step (write the program, ground, compile, exact MEU): mean {mean:.1} ms, max {max:.1} ms.\n", successes.len(), lengths.first().unwrap_or(&0), lengths.last().unwrap_or(&0));
+        }
         let _ = writeln!(out, "| run | goal sequence | planned and executed | misplaced | distance to target (cm) |\n|---|---|---|---|---|");
         for run in &runs {
             let g = &e.goals[run.goal];
@@ -235,11 +239,16 @@ pub fn summary(r: &Results) -> String {
         e.valid_sequences.len(),
         e.goals.len()
     );
-    for h in 1..=e.runs.iter().map(|x| x.horizon).max().unwrap_or(0) {
+    for h in 0..=e.runs.iter().map(|x| x.horizon).max().unwrap_or(0) {
         let runs: Vec<&super::planner::Run> = e.runs.iter().filter(|x| x.horizon == h).collect();
         if runs.is_empty() {
             continue;
         }
+        let who = if h == super::planner::REPLAY_HORIZON {
+            "replayed generating sequence".to_string()
+        } else {
+            format!("lookahead {h}")
+        };
         let placed = runs.iter().filter(|x| x.misplaced() == 0).count();
         let misplaced: Vec<String> = (0..=4)
             .map(|k| {
@@ -251,7 +260,7 @@ pub fn summary(r: &Results) -> String {
             .collect();
         let _ = writeln!(
             out,
-            "lookahead {h}: runs with every object placed {placed}/{} ({}); by misplaced 0-4: {}",
+            "{who}: runs with every object placed {placed}/{} ({}); by misplaced 0-4: {}",
             runs.len(),
             pct(placed, runs.len()),
             misplaced.join(" / ")
