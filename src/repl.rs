@@ -137,8 +137,9 @@ impl Repl {
         diagnostics::render(diags, &session.sources, self.colour)
     }
 
-    /// A copy of the committed session with the `:evidence` atoms added.
-    fn with_evidence(&mut self) -> Result<Session, (Session, Vec<Diagnostic>)> {
+    /// A copy of the committed session with the `:evidence` atoms added; on failure the copy
+    /// (holding the evidence source the diagnostics point into) and the diagnostics.
+    fn with_evidence(&mut self) -> Result<Session, Box<(Session, Vec<Diagnostic>)>> {
         let mut copy = self.session.clone();
         copy.timings.stages.clear();
         if self.evidence.is_empty() {
@@ -148,7 +149,7 @@ impl Repl {
         let name = self.next_source_name();
         match copy.load_source(&name, &text, std::path::Path::new(".")) {
             Ok(()) => Ok(copy),
-            Err(d) => Err((copy, d)),
+            Err(d) => Err(Box::new((copy, d))),
         }
     }
 

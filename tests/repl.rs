@@ -77,7 +77,7 @@ fn transcripts() {
 fn typed_clause_reuses_the_loaded_program() {
     let mut repl = tablog::repl::Repl::new();
     let alarm = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/alarm.pl");
-    assert_eq!(repl.load_files(&[alarm.clone()]), format!("loaded {}\n", alarm.display()));
+    assert_eq!(repl.load_files(std::slice::from_ref(&alarm)), format!("loaded {}\n", alarm.display()));
     let before = repl.session.program.clauses.clone();
     let sources = repl.session.sources.len();
     assert_eq!(repl.handle("0.5::extra(1).\n"), "");

@@ -293,6 +293,29 @@ impl TermPrinter<'_> {
     }
 }
 
+/// The clauses of `keys` (sorted by name, then arity) as a listing: a `% name/arity` line,
+/// then each clause as ProbLog prints it. Used by `--dump ir` and the REPL's `:listing`.
+pub fn listing(prog: &super::program::Program, mut keys: Vec<super::term::PredKey>) -> String {
+    keys.sort_by(|a, b| (prog.interner.name(a.name), a.arity).cmp(&(prog.interner.name(b.name), b.arity)));
+    let mut out = String::new();
+    for key in keys {
+        let _ = writeln!(out, "% {}/{}", prog.interner.name(key.name), key.arity);
+        for &c in prog.clauses_of(key) {
+            let clause = &prog.clauses[c as usize];
+            let p = TermPrinter { cells: &clause.template.cells, interner: &prog.interner };
+            match clause.body {
+                Some(b) => {
+                    let _ = writeln!(out, "{} :- {}.", p.to_string(clause.head), p.to_string(b));
+                }
+                None => {
+                    let _ = writeln!(out, "{}.", p.to_string(clause.head));
+                }
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::{format_float, format_g, problog_round, write_atom};
@@ -328,27 +351,4 @@ mod tests {
         assert_eq!(show("A b"), "'A b'");
         assert_eq!(show("it's"), "'it\\'s'");
     }
-}
-
-/// The clauses of `keys` (sorted by name, then arity) as a listing: a `% name/arity` line,
-/// then each clause as ProbLog prints it. Used by `--dump ir` and the REPL's `:listing`.
-pub fn listing(prog: &super::program::Program, mut keys: Vec<super::term::PredKey>) -> String {
-    keys.sort_by(|a, b| (prog.interner.name(a.name), a.arity).cmp(&(prog.interner.name(b.name), b.arity)));
-    let mut out = String::new();
-    for key in keys {
-        let _ = writeln!(out, "% {}/{}", prog.interner.name(key.name), key.arity);
-        for &c in prog.clauses_of(key) {
-            let clause = &prog.clauses[c as usize];
-            let p = TermPrinter { cells: &clause.template.cells, interner: &prog.interner };
-            match clause.body {
-                Some(b) => {
-                    let _ = writeln!(out, "{} :- {}.", p.to_string(clause.head), p.to_string(b));
-                }
-                None => {
-                    let _ = writeln!(out, "{}.", p.to_string(clause.head));
-                }
-            }
-        }
-    }
-    out
 }

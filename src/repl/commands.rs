@@ -165,7 +165,7 @@ fn listing(repl: &Repl, arg: &str) -> String {
         .copied()
         .filter(|k| {
             let n = prog.interner.name(k.name);
-            !n.starts_with('$') && (name.is_empty() || n == name) && arity.map_or(true, |a| a == k.arity)
+            !n.starts_with('$') && (name.is_empty() || n == name) && arity.is_none_or(|a| a == k.arity)
         })
         .collect();
     if keys.is_empty() {
@@ -201,7 +201,7 @@ fn evidence(repl: &mut Repl, arg: &str) -> String {
 fn strategy(repl: &mut Repl, dt: bool) -> String {
     let mut session = match repl.with_evidence() {
         Ok(s) => s,
-        Err((s, diags)) => return repl.render(&s, &diags),
+        Err(failed) => return repl.render(&failed.0, &failed.1),
     };
     if let Some(flag) = repl.interrupt {
         flag.store(false, Ordering::SeqCst);
@@ -230,7 +230,7 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
 fn mpe(repl: &mut Repl) -> String {
     let mut session = match repl.with_evidence() {
         Ok(s) => s,
-        Err((s, diags)) => return repl.render(&s, &diags),
+        Err(failed) => return repl.render(&failed.0, &failed.1),
     };
     if let Some(flag) = repl.interrupt {
         flag.store(false, Ordering::SeqCst);

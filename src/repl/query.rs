@@ -79,7 +79,7 @@ pub fn run(repl: &mut Repl, input: &str) -> String {
 pub fn prepare(repl: &mut Repl, input: &str) -> Result<Prepared, String> {
     let mut session = match repl.with_evidence() {
         Ok(s) => s,
-        Err((s, diags)) => return Err(repl.render(&s, &diags)),
+        Err(failed) => return Err(repl.render(&failed.0, &failed.1)),
     };
     let name = repl.next_source_name();
     let file = session.sources.add(name, input);
