@@ -336,7 +336,10 @@ impl Search {
         for (members, g) in &self.exclusive {
             if !g.admits(members.iter().filter(|&&k| self.sigma[k as usize]).count()) {
                 members.iter().for_each(|&k| self.sigma[k as usize] = false);
-                self.sigma[members[0] as usize] = g.exactly;
+                // The AD's first head in program order (not by level: the variable order
+                // must not change the start, nor the local optimum reached from it).
+                let first = members.iter().copied().min_by_key(|&k| self.rank[k as usize]).expect("invariant: an AD has heads");
+                self.sigma[first as usize] = g.exactly;
             }
         }
         self.eval_from(0);
