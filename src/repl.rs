@@ -11,6 +11,7 @@
 //! (see [`query`]). The terminal side (rustyline, history, Ctrl-C) is in [`terminal`]; this
 //! module does no terminal IO, so tests drive it directly or through piped stdin.
 
+pub mod cache;
 pub mod commands;
 pub mod helper;
 pub mod query;
@@ -60,6 +61,10 @@ pub struct Repl {
     pub interrupt: Option<&'static AtomicBool>,
     /// Set by `:quit`.
     pub quit: bool,
+    /// Ground programs and circuits of answered queries, for repeated queries.
+    pub cache: cache::QueryCache,
+    /// When the input being handled started (for `:time on`'s `% total` line).
+    started: std::time::Instant,
 }
 
 impl Default for Repl {
@@ -85,6 +90,8 @@ impl Repl {
             search: DtSearch::default(),
             interrupt: None,
             quit: false,
+            cache: cache::QueryCache::default(),
+            started: std::time::Instant::now(),
         }
     }
 
@@ -103,6 +110,7 @@ impl Repl {
         if trimmed.is_empty() {
             return String::new();
         }
+        self.started = std::time::Instant::now();
         if trimmed.starts_with(':') && !trimmed.starts_with(":-") {
             return commands::run(self, trimmed);
         }
@@ -118,12 +126,23 @@ impl Repl {
         let mut copy = self.session.clone();
         match copy.load_source(&name, text, std::path::Path::new(".")) {
             Ok(()) => {
-                self.session = copy;
+                self.commit(copy);
                 self.typed.push(Typed { name, text: text.to_string() });
-                String::new()
+                if self.time {
+                    self.total()
+                } else {
+                    String::new()
+                }
             }
             Err(diags) => self.render(&copy, &diags),
         }
+    }
+
+    /// Makes `session` (a copy of the committed one with clauses added) the committed
+    /// session, forgetting the cached queries the new clauses can reach.
+    fn commit(&mut self, session: Session) {
+        self.cache.committing(&self.session.program, &session.program);
+        self.session = session;
     }
 
     fn next_source_name(&mut self) -> String {
@@ -137,11 +156,15 @@ impl Repl {
         diagnostics::render(diags, &session.sources, self.colour)
     }
 
-    /// A copy of the committed session with the `:evidence` atoms added; on failure the copy
-    /// (holding the evidence source the diagnostics point into) and the diagnostics.
+    /// A copy of the committed session with the `:evidence` atoms added, and the `:do`
+    /// actions as the first evidence (see [`actions_first`]); on failure the copy (holding
+    /// the evidence source the diagnostics point into) and the diagnostics.
     fn with_evidence(&mut self) -> Result<Session, Box<(Session, Vec<Diagnostic>)>> {
         let mut copy = self.session.clone();
         copy.timings.stages.clear();
+        if let Err(d) = actions_first(&mut copy, &self.actions) {
+            return Err(Box::new((copy, d)));
+        }
         if self.evidence.is_empty() {
             return Ok(copy);
         }
@@ -162,7 +185,14 @@ impl Repl {
         for (stage, t) in &session.timings.stages {
             out.push_str(&format!("% {stage}: {:.6} s\n", t.as_secs_f64()));
         }
+        out.push_str(&self.total());
         out
+    }
+
+    /// `% total: T s`, the wall time of the whole input so far (copying the session, the
+    /// stages, the cache).
+    fn total(&self) -> String {
+        format!("% total: {:.6} s\n", self.started.elapsed().as_secs_f64())
     }
 
     /// Names of the user's predicates (for completion), sorted.
@@ -174,6 +204,31 @@ impl Repl {
         names.dedup();
         names
     }
+}
+
+/// The `:do` actions as the very first evidence of `session`:
+///
+/// ```text
+/// '$repl_acts' :- tt_act(A1), ..., tt_act(Ak).
+/// evidence('$repl_acts').        % before the program's own evidence
+/// ```
+///
+/// The grounder grounds the evidence first, in order, so the actions are executed before
+/// any other evidence or query is judged: evidence on perceived `tt_*` atoms, like the
+/// queries, refers to the world after the actions. The table of `'$repl_acts'` is complete
+/// after its first call, so the actions happen once.
+fn actions_first(session: &mut Session, actions: &[String]) -> Result<(), Vec<Diagnostic>> {
+    if actions.is_empty() {
+        return Ok(());
+    }
+    let calls: Vec<String> = actions.iter().map(|a| format!("tt_act({a})")).collect();
+    let text = format!("'$repl_acts' :- {}.\nevidence('$repl_acts').\n", calls.join(", "));
+    session.load_source("<repl:actions>", &text, std::path::Path::new("."))?;
+    let key = crate::ir::term::PredKey { name: crate::ir::symbol::sym::EVIDENCE, arity: 1 };
+    if let Some(pred) = session.program.preds.get_mut(&key) {
+        pred.clauses.rotate_right(1);
+    }
+    Ok(())
 }
 
 /// Whether `text` is a complete input: a `:command` line, or clauses ending with the end

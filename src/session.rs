@@ -245,19 +245,31 @@ impl Session {
     pub fn probabilities(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<Answers, Vec<Diagnostic>> {
         let (gp, output) = self.ground(options, interrupt)?;
         let circuit = self.compile(&gp, options)?;
-        let start = Instant::now();
-        let logs = if options.logspace { evaluate::log_probabilities(&gp, &circuit)? } else { Vec::new() };
-        let values = if options.logspace { logs.iter().map(|l| l.exp()).collect() } else { evaluate::probabilities(&gp, &circuit)? };
-        self.timings.stages.push(("evaluate", start.elapsed()));
-        let mut results: Vec<(String, f64, f64)> =
-            gp.queries.iter().zip(values).enumerate().map(|(i, (q, v))| (q.name.clone(), v, logs.get(i).copied().unwrap_or(f64::NAN))).collect();
-        results.sort_by(|a, b| a.0.cmp(&b.0));
-        results.dedup_by(|a, b| a.0 == b.0);
-        let logs = if options.logspace { results.iter().map(|r| r.2).collect() } else { Vec::new() };
-        let results = results.into_iter().map(|(n, v, _)| (n, v)).collect();
-        let circuit_nodes = circuit.bdd.size(&circuit.roots());
-        Ok(Answers { results, logs, output, circuit_nodes })
+        self.answers(&gp, &circuit, output, options)
     }
+
+    /// The last stage of [`Session::probabilities`] alone: the answers of a ground program
+    /// already compiled (the REPL keeps both for repeated queries).
+    pub fn answers(&mut self, gp: &GroundProgram, circuit: &Circuit, output: String, options: &RunOptions) -> Result<Answers, Vec<Diagnostic>> {
+        let start = Instant::now();
+        let result = answers(gp, circuit, output, options);
+        self.timings.stages.push(("evaluate", start.elapsed()));
+        result
+    }
+}
+
+/// The answers of a compiled ground program, sorted by name (see [`Session::answers`]).
+pub fn answers(gp: &GroundProgram, circuit: &Circuit, output: String, options: &RunOptions) -> Result<Answers, Vec<Diagnostic>> {
+    let logs = if options.logspace { evaluate::log_probabilities(gp, circuit)? } else { Vec::new() };
+    let values = if options.logspace { logs.iter().map(|l| l.exp()).collect() } else { evaluate::probabilities(gp, circuit)? };
+    let mut results: Vec<(String, f64, f64)> =
+        gp.queries.iter().zip(values).enumerate().map(|(i, (q, v))| (q.name.clone(), v, logs.get(i).copied().unwrap_or(f64::NAN))).collect();
+    results.sort_by(|a, b| a.0.cmp(&b.0));
+    results.dedup_by(|a, b| a.0 == b.0);
+    let logs = if options.logspace { results.iter().map(|r| r.2).collect() } else { Vec::new() };
+    let results = results.into_iter().map(|(n, v, _)| (n, v)).collect();
+    let circuit_nodes = circuit.bdd.size(&circuit.roots());
+    Ok(Answers { results, logs, output, circuit_nodes })
 }
 
 /// How `tablog dt` searches the strategies.

@@ -87,3 +87,65 @@ fn typed_clause_reuses_the_loaded_program() {
     assert!(before.iter().zip(after.iter()).all(|(b, a)| std::sync::Arc::ptr_eq(b, a)));
     assert_eq!(repl.session.sources.len(), sources + 1, "only the typed source is new");
 }
+
+/// The query cache (`src/repl/cache.rs`) answers exactly as a fresh run: the same inputs,
+/// a sequence of edits among them, give the same replies with the cache on and off, and
+/// the cached run did reuse and did forget entries.
+#[test]
+fn cached_answers_equal_fresh_ones() {
+    let inputs = [
+        "0.3::a. 0.6::b. c :- a. c :- b. d :- c, e. 0.5::e. f(1). f(2). 0.2::g(X) :- f(X).",
+        "?- c.",
+        "?- d.",
+        "?- g(X).",
+        "?- c.",
+        "0.5::h.",
+        "?- c.",
+        "?- d.",
+        "e :- h.",
+        "?- d.",
+        "?- c.",
+        ":evidence e",
+        "?- c.",
+        "?- d.",
+        ":unevidence",
+        "?- c.",
+        "f(3).",
+        "?- g(X).",
+        "?- \\+ c.",
+        "0.1::b.",
+        "?- c.",
+        "?- d.",
+        "?- \\+ c.",
+        "k(p). p2 :- k(X), atom_concat(X, x, Y), call(Y). px :- a.",
+        "?- p2.",
+        "px :- b.",
+        "?- p2.",
+        "0.4::m(1). n :- m(1). :- dynamic zz/1.",
+        "?- n.",
+        "?- zz(X).",
+        "zz(1).",
+        "?- zz(X).",
+        "s2(w1). w1 :- fail. r2 :- s2(X), call(X).",
+        "?- r2.",
+        "0.5::w9.",
+        "?- r2.",
+        "0.5::w1.",
+        "?- r2.",
+        ":set logspace on",
+        "?- c.",
+        "?- c.",
+        ":clear",
+        "?- c.",
+    ];
+    let mut cached = tablog::repl::Repl::new();
+    let mut fresh = tablog::repl::Repl::new();
+    fresh.cache.enabled = false;
+    for input in inputs {
+        let (a, b) = (cached.handle(input), fresh.handle(input));
+        assert_eq!(a, b, "after {input:?}");
+    }
+    assert!(cached.cache.hits >= 5, "hits: {}", cached.cache.hits);
+    assert!(cached.cache.invalidated >= 4, "invalidated: {}", cached.cache.invalidated);
+    assert_eq!(fresh.cache.hits, 0);
+}

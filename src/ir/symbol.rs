@@ -91,6 +91,15 @@ impl Interner {
         &self.names[s.0 as usize]
     }
 
+    /// Number of names interned so far (symbols are `0..len`).
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
+    }
+
     /// All names, for "did you mean" suggestions and completion.
     pub fn names(&self) -> impl Iterator<Item = &str> {
         self.names.iter().map(|n| &**n)

@@ -49,6 +49,8 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
         ":reload" | ":r" => reload(repl),
         ":clear" => {
             // The options stay: :clear forgets the program, not the settings.
+            repl.cache.reset();
+            let cache = std::mem::take(&mut repl.cache);
             *repl = Repl {
                 colour: repl.colour,
                 interrupt: repl.interrupt,
@@ -56,6 +58,7 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
                 format: repl.format,
                 search: repl.search,
                 time: repl.time,
+                cache,
                 ..Repl::new()
             };
             "cleared\n".into()
@@ -118,7 +121,7 @@ pub fn load(repl: &mut Repl, arg: &str) -> String {
     let mut copy = repl.session.clone();
     match copy.load_file(&path) {
         Ok(()) => {
-            repl.session = copy;
+            repl.commit(copy);
             repl.files.push(path.clone());
             format!("loaded {}\n", path.display())
         }
@@ -149,6 +152,7 @@ fn reload(repl: &mut Repl) -> String {
         return repl.render(&fresh, &errors);
     }
     repl.session = fresh;
+    repl.cache.reset();
     format!("reloaded {} file{}\n", repl.files.len(), if repl.files.len() == 1 { "" } else { "s" })
 }
 
@@ -184,13 +188,15 @@ fn evidence(repl: &mut Repl, arg: &str) -> String {
     if atom.is_empty() {
         return "usage: :evidence ATOM [true|false]\n".into();
     }
-    let mut copy = repl.session.clone();
+    // Parsed alone: a scratch session holds the source the diagnostics point into.
+    let mut copy = Session::new();
     let file = copy.sources.add("<repl:evidence>", atom);
     match syntax::parse_term(file, atom) {
         Ok(t) if t.callable().is_some() => {
             repl.evidence.retain(|(a, _)| a != atom);
             repl.evidence.push((atom.to_string(), value));
-            format!("evidence {atom} = {value} ({} atom{})\n", repl.evidence.len(), if repl.evidence.len() == 1 { "" } else { "s" })
+            let total = if repl.time { repl.total() } else { String::new() };
+            format!("evidence {atom} = {value} ({} atom{})\n{total}", repl.evidence.len(), if repl.evidence.len() == 1 { "" } else { "s" })
         }
         Ok(_) => format!("evidence must be an atom, not `{atom}`\n"),
         Err(diags) => repl.render(&copy, &diags),
@@ -374,7 +380,7 @@ fn scene(repl: &mut Repl, arg: &str) -> String {
     let mut scratch = Session::new();
     match sim(&mut scratch, &req) {
         Ok(report) => {
-            repl.session = copy;
+            repl.commit(copy);
             repl.scene = Some(path);
             repl.actions.clear();
             report.text

@@ -6,16 +6,18 @@
 //! clause and its query,
 //!
 //! ```text
-//! '$repl_q'(Goal, V1, ..., Vn) :- tt_act(A1), ..., tt_act(Ak), Goal.
+//! '$repl_q'(Goal, V1, ..., Vn) :- Goal.
 //! query('$repl_q'(Goal, V1, ..., Vn)).
 //! ```
 //!
-//! where `V1..Vn` are the goal's named variables (not `_X`) and `A1..Ak` the tabletop actions
-//! done with `:do` (each grounding replays the timeline from the scene). The clauses are
-//! lowered from the parsed input itself, so diagnostics point into the typed line.
+//! where `V1..Vn` are the goal's named variables (not `_X`). The tabletop actions done with
+//! `:do` are the copy's first evidence (each grounding replays the timeline from the scene;
+//! see [`super::actions_first`]), so the goal and the evidence see the world after them. The
+//! clauses are lowered from the parsed input itself, so diagnostics point into the typed
+//! line. Answered queries are kept in the [`cache`].
 
 use super::settings::Format;
-use super::Repl;
+use super::{cache, Repl};
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ir::pretty::format_g;
 use crate::ir::symbol::sym;
@@ -35,8 +37,14 @@ pub struct Prepared {
     pub vars: Vec<String>,
 }
 
-/// Runs a `?- Goal.` input and formats its answers.
+/// Runs a `?- Goal.` input and formats its answers: from the [`cache`] when the same goal
+/// was answered under the same evidence and actions and no change since can reach it,
+/// otherwise grounded and compiled afresh (and kept).
 pub fn run(repl: &mut Repl, input: &str) -> String {
+    let key = cache::Key { input: input.trim().to_string(), evidence: repl.evidence.clone(), actions: repl.actions.clone() };
+    if let Some(out) = cached(repl, &key) {
+        return out;
+    }
     let prepared = match prepare(repl, input) {
         Ok(p) => p,
         Err(text) => return text,
@@ -45,32 +53,69 @@ pub fn run(repl: &mut Repl, input: &str) -> String {
     if let Some(flag) = repl.interrupt {
         flag.store(false, Ordering::SeqCst);
     }
-    let result = session.probabilities(&repl.options, repl.interrupt);
-    let mut out = String::new();
-    match result {
-        Ok(mut answers) => {
-            out.push_str(&answers.output);
-            if repl.format == Format::Json {
-                for (name, _) in &mut answers.results {
-                    *name = goal_text(name);
-                }
-                out.push_str(&output::json(&answers));
-            } else if answers.results.is_empty() {
-                out.push_str("false.\n");
+    let options = repl.options.clone();
+    let result = session.ground(&options, repl.interrupt).and_then(|(gp, output)| {
+        let circuit = session.compile(&gp, &options)?;
+        let answers = session.answers(&gp, &circuit, output.clone(), &options)?;
+        Ok((gp, circuit, output, answers))
+    });
+    let mut out = match result {
+        Ok((gp, circuit, output, answers)) => {
+            let text = format_answers(repl.format, answers, &vars);
+            if repl.cache.enabled {
+                let deps = repl.cache.deps(&repl.session.program, &session.program, &[HELPER, "query", "evidence"]);
+                repl.cache.insert(key, cache::Entry { gp, circuit, output, vars, deps });
             }
-            if repl.format == Format::Text {
-                for (i, (name, p)) in answers.results.iter().enumerate() {
-                    let value = match answers.logs.get(i) {
-                        Some(&ln) => output::format_g_ln(ln, 8),
-                        None => format_g(*p, 8),
-                    };
-                    out.push_str(&format_answer(name, &value, *p, &vars));
-                }
-            }
+            text
         }
-        Err(diags) => out.push_str(&repl.render(&session, &diags)),
-    }
+        Err(diags) => repl.render(&session, &diags),
+    };
     out.push_str(&repl.timing(&session));
+    out
+}
+
+/// The reply from a kept entry (only the evaluation sweep runs), or `None`.
+fn cached(repl: &mut Repl, key: &cache::Key) -> Option<String> {
+    let entry = repl.cache.get(key)?;
+    let start = std::time::Instant::now();
+    // An evaluation error is rendered by the fresh path, which has the sources.
+    let answers = crate::session::answers(&entry.gp, &entry.circuit, entry.output.clone(), &repl.options).ok()?;
+    let elapsed = start.elapsed();
+    let mut out = format_answers(repl.format, answers, &entry.vars);
+    // Name the sources as a fresh run would (`prepare` names the evidence and the input),
+    // so later diagnostics read the same.
+    if !repl.evidence.is_empty() {
+        repl.next_source_name();
+    }
+    repl.next_source_name();
+    if repl.time {
+        out.push_str(&format!("% reused: the ground program and circuit of this query\n% evaluate: {:.6} s\n", elapsed.as_secs_f64()));
+        out.push_str(&repl.total());
+    }
+    Some(out)
+}
+
+/// The printed answers: one `goal: p` line each (bindings below certain answers), or JSON.
+fn format_answers(format: Format, mut answers: crate::session::Answers, vars: &[String]) -> String {
+    let mut out = String::new();
+    out.push_str(&answers.output);
+    if format == Format::Json {
+        for (name, _) in &mut answers.results {
+            *name = goal_text(name);
+        }
+        out.push_str(&output::json(&answers));
+    } else if answers.results.is_empty() {
+        out.push_str("false.\n");
+    }
+    if format == Format::Text {
+        for (i, (name, p)) in answers.results.iter().enumerate() {
+            let value = match answers.logs.get(i) {
+                Some(&ln) => output::format_g_ln(ln, 8),
+                None => format_g(*p, 8),
+            };
+            out.push_str(&format_answer(name, &value, *p, vars));
+        }
+    }
     out
 }
 
@@ -99,10 +144,7 @@ pub fn prepare(repl: &mut Repl, input: &str) -> Result<Prepared, String> {
     };
     let mut vars = Vec::new();
     collect_vars(&goal, &mut vars);
-    let body = match with_actions(&mut session, &repl.actions, goal.clone()) {
-        Ok(b) => b,
-        Err(diags) => return Err(repl.render(&session, &diags)),
-    };
+    let body = goal.clone();
     let span = goal.span;
     let mut args = vec![goal];
     args.extend(vars.iter().map(|v| ast::Term { span, kind: ast::TermKind::Var(v.clone()) }));
@@ -115,19 +157,6 @@ pub fn prepare(repl: &mut Repl, input: &str) -> Result<Prepared, String> {
         return Err(repl.render(&session, &errors));
     }
     Ok(Prepared { session, vars })
-}
-
-/// `tt_act(A1), ..., tt_act(Ak), Goal` for the actions done so far.
-fn with_actions(session: &mut Session, actions: &[String], goal: ast::Term) -> Result<ast::Term, Vec<Diagnostic>> {
-    let mut body = goal;
-    for action in actions.iter().rev() {
-        let file = session.sources.add("<repl:action>", action.as_str());
-        let term = syntax::parse_term(file, action)?;
-        let span = body.span;
-        let act = ast::Term { span, kind: ast::TermKind::Compound("tt_act".into(), vec![term]) };
-        body = ast::Term { span, kind: ast::TermKind::Compound(",".into(), vec![act, body]) };
-    }
-    Ok(body)
 }
 
 /// Named variables in order of first appearance (`_` and `_X` are not reported).

@@ -59,7 +59,11 @@ pub fn set(repl: &mut Repl, arg: &str) -> String {
             None => unknown(name),
         },
         (Some(name), Some(value)) => match assign(repl, name, value) {
-            Ok(()) => format!("{name} = {}\n", current(repl, name).unwrap_or_default()),
+            // A budget may now stop a run the cache answered: forget it.
+            Ok(()) => {
+                repl.cache.clear();
+                format!("{name} = {}\n", current(repl, name).unwrap_or_default())
+            }
             Err(message) => message,
         },
     }
