@@ -177,7 +177,7 @@ fn lower_clause(program: &mut Program, head: Head, body: Option<Term>, span: Spa
                 collect_vars(b, &mut var_names);
             }
             let must_be_ground = (0..var_names.len() as u32).filter(|&i| bound.contains(&var_names[i as usize])).collect();
-            program.choices.push(ChoiceSource { kind, span, heads: choices.iter().map(|c| c.span).collect(), must_be_ground });
+            program.choices.push(std::sync::Arc::new(ChoiceSource { kind, span, heads: choices.iter().map(|c| c.span).collect(), must_be_ground }));
             let at = |s: Span, kind| Term { span: s, kind };
             let vars: Vec<Term> = var_names.iter().map(|v| at(span, TermKind::Var(v.clone()))).collect();
             let probs: Vec<Term> = choices

@@ -99,7 +99,10 @@ impl Session {
         })?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         self.root_dir.get_or_insert_with(|| dir.clone());
-        self.load_source(&path.display().to_string(), &text, &dir)
+        let result = self.load_source(&path.display().to_string(), &text, &dir);
+        // A file's names go to the interner's shared part, so session copies skip them.
+        self.program.interner.freeze();
+        result
     }
 
     /// Loads source text; `dir` resolves relative `consult/1` paths.

@@ -88,7 +88,8 @@ pub struct Program {
     pub preds: FxHashMap<PredKey, Predicate>,
     /// Predicates declared `dynamic` (no clauses is not an error).
     pub dynamic: FxHashSet<PredKey>,
-    pub choices: Vec<ChoiceSource>,
+    /// Shared with every clone, as the clauses are.
+    pub choices: Vec<Arc<ChoiceSource>>,
     /// Predicates with negative-head clauses (`p::\+a :- b.`, stored as clauses of `'$neg'/1`).
     pub negated: FxHashSet<PredKey>,
     /// `:- unknown(fail).`: calls to undefined predicates fail instead of raising UnknownClause.

@@ -2,6 +2,7 @@
 //! [`Interner`]. Names the engine dispatches on are pre-interned at fixed indices (`sym::COMMA`…).
 
 use rustc_hash::FxHashMap;
+use std::sync::Arc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Sym(pub u32);
@@ -52,11 +53,26 @@ well_known! {
 }
 
 /// Bidirectional map between names and [`Sym`]s; owned by one session (no global table).
+///
+/// Cheap to clone (the REPL clones the session for every input): the names interned before
+/// the last [`Interner::freeze`] are shared behind an `Arc`, and a clone copies only the
+/// names interned since.
 #[derive(Clone, Debug)]
 pub struct Interner {
+    frozen: Arc<Names>,
+    /// Numbered after the frozen names.
+    recent: Names,
+}
+
+#[derive(Clone, Debug, Default)]
+struct Names {
     map: FxHashMap<Box<str>, Sym>,
     names: Vec<Box<str>>,
 }
+
+/// Recent names past which [`Interner::intern`] freezes by itself (besides a quarter of the
+/// frozen ones, so that freezing, a copy when the frozen names are shared, stays amortised).
+const RECENT: usize = 1024;
 
 impl Default for Interner {
     fn default() -> Self {
@@ -66,7 +82,7 @@ impl Default for Interner {
 
 impl Interner {
     pub fn new() -> Interner {
-        let mut interner = Interner { map: FxHashMap::default(), names: Vec::new() };
+        let mut interner = Interner { frozen: Arc::new(Names::default()), recent: Names::default() };
         for text in sym::TEXTS {
             interner.intern(text);
         }
@@ -74,34 +90,78 @@ impl Interner {
     }
 
     pub fn intern(&mut self, name: &str) -> Sym {
-        if let Some(&s) = self.map.get(name) {
+        if let Some(s) = self.lookup(name) {
             return s;
         }
-        let s = Sym(self.names.len() as u32);
-        self.names.push(name.into());
-        self.map.insert(name.into(), s);
+        let s = Sym(self.len() as u32);
+        self.recent.names.push(name.into());
+        self.recent.map.insert(name.into(), s);
+        if self.recent.names.len() > RECENT.max(self.frozen.names.len() / 4) {
+            self.freeze();
+        }
         s
     }
 
+    /// Moves the recent names to the shared part (copying it first when another clone
+    /// shares it), so later clones need not copy them.
+    pub fn freeze(&mut self) {
+        if self.recent.names.is_empty() {
+            return;
+        }
+        let recent = std::mem::take(&mut self.recent);
+        let frozen = Arc::make_mut(&mut self.frozen);
+        frozen.map.extend(recent.map);
+        frozen.names.extend(recent.names);
+    }
+
     pub fn lookup(&self, name: &str) -> Option<Sym> {
-        self.map.get(name).copied()
+        self.frozen.map.get(name).or_else(|| self.recent.map.get(name)).copied()
     }
 
     pub fn name(&self, s: Sym) -> &str {
-        &self.names[s.0 as usize]
+        let frozen = self.frozen.names.len();
+        match (s.0 as usize).checked_sub(frozen) {
+            None => &self.frozen.names[s.0 as usize],
+            Some(i) => &self.recent.names[i],
+        }
     }
 
     /// Number of names interned so far (symbols are `0..len`).
     pub fn len(&self) -> usize {
-        self.names.len()
+        self.frozen.names.len() + self.recent.names.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.names.is_empty()
+        self.len() == 0
     }
 
     /// All names, for "did you mean" suggestions and completion.
     pub fn names(&self) -> impl Iterator<Item = &str> {
-        self.names.iter().map(|n| &**n)
+        self.frozen.names.iter().chain(&self.recent.names).map(|n| &**n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Interner, Sym};
+
+    #[test]
+    fn names_keep_their_symbols_across_freezes_and_clones() {
+        let mut a = Interner::new();
+        let base = a.len();
+        let syms: Vec<Sym> = (0..3000).map(|i| a.intern(&format!("n{i}"))).collect();
+        let mut b = a.clone();
+        a.freeze();
+        let extra = b.intern("only_in_b");
+        assert_eq!(extra, Sym((base + 3000) as u32));
+        assert_eq!(a.lookup("only_in_b"), None);
+        for (i, &s) in syms.iter().enumerate() {
+            let name = format!("n{i}");
+            assert_eq!((a.name(s), b.name(s)), (name.as_str(), name.as_str()));
+            assert_eq!((a.lookup(&name), b.lookup(&name)), (Some(s), Some(s)));
+            assert_eq!(a.intern(&name), s);
+        }
+        assert_eq!(b.names().count(), b.len());
+        assert_eq!(b.names().last(), Some("only_in_b"));
     }
 }
