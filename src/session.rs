@@ -38,6 +38,9 @@ pub struct RunOptions {
     pub logspace: bool,
 }
 
+/// A ground program, its circuit and the text printed while grounding.
+pub type Compiled = (GroundProgram, Circuit<'static>, String);
+
 /// Wall time of each stage of the last run.
 #[derive(Clone, Debug, Default)]
 pub struct Timings {
@@ -306,19 +309,31 @@ impl Session {
 
     /// DTProbLog: the strategy of maximum expected utility.
     pub fn decide(&mut self, options: &RunOptions, search: DtSearch, interrupt: Option<&AtomicBool>) -> Result<(Strategy, String), Vec<Diagnostic>> {
+        let (gp, circuit, output) = self.decision_circuit(options, interrupt)?;
+        Ok((self.solve_decisions(&gp, &circuit, search)?, output))
+    }
+
+    /// The first stages of [`Session::decide`]: the ground program for the utilities,
+    /// the evidence and the constraints, its circuit, and the grounding's output.
+    pub fn decision_circuit(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<Compiled, Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Decisions;
         let (gp, output) = self.ground(&options, interrupt)?;
         let circuit = self.compile(&gp, &options)?;
+        Ok((gp, circuit, output))
+    }
+
+    /// The last stage of [`Session::decide`]: the strategy search on a compiled program.
+    pub fn solve_decisions(&mut self, gp: &GroundProgram, circuit: &Circuit, search: DtSearch) -> Result<Strategy, Vec<Diagnostic>> {
         let start = Instant::now();
         let result = match search {
-            DtSearch::Exact => dt::solve_exact(&gp, &circuit),
-            DtSearch::Local => dt::solve_local(&gp, &circuit),
+            DtSearch::Exact => dt::solve_exact(gp, circuit),
+            DtSearch::Local => dt::solve_local(gp, circuit),
         };
         self.timings.stages.push(("optimise", start.elapsed()));
         let mut strategy = result?;
         strategy.circuit_nodes = circuit.bdd.size(&circuit.roots());
-        Ok((strategy, output))
+        Ok(strategy)
     }
 
     /// The expected utility of a strategy given as `(decision atom, value)` pairs; decisions
@@ -344,6 +359,13 @@ impl Session {
 
     /// MAP: an assignment of the query atoms given the evidence.
     pub fn map(&mut self, options: &RunOptions, mode: MapMode, interrupt: Option<&AtomicBool>) -> Result<(Strategy, String), Vec<Diagnostic>> {
+        let (gp, circuit, output) = self.map_circuit(options, mode, interrupt)?;
+        Ok((self.solve_map(&gp, &circuit, mode)?, output))
+    }
+
+    /// The first stages of [`Session::map`]: the ground program for the queries and the
+    /// evidence, and its circuit with the MAP variables first (for `mode` joint).
+    pub fn map_circuit(&mut self, options: &RunOptions, mode: MapMode, interrupt: Option<&AtomicBool>) -> Result<Compiled, Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Marginals;
         let (gp, output) = self.ground(&options, interrupt)?;
@@ -352,15 +374,21 @@ impl Session {
             MapMode::Marginal => Vec::new(),
         };
         let circuit = self.compile(&gp, &options)?;
+        Ok((gp, circuit, output))
+    }
+
+    /// The last stage of [`Session::map`], on a program compiled by [`Session::map_circuit`]
+    /// with the same `mode`.
+    pub fn solve_map(&mut self, gp: &GroundProgram, circuit: &Circuit, mode: MapMode) -> Result<Strategy, Vec<Diagnostic>> {
         let start = Instant::now();
         let result = match mode {
-            MapMode::Joint => map::solve(&gp, &circuit),
-            MapMode::Marginal => evaluate::probabilities(&gp, &circuit).and_then(|m| map::marginal_map(&gp, &m)),
+            MapMode::Joint => map::solve(gp, circuit),
+            MapMode::Marginal => evaluate::probabilities(gp, circuit).and_then(|m| map::marginal_map(gp, &m)),
         };
         self.timings.stages.push(("optimise", start.elapsed()));
         let mut strategy = result?;
         strategy.circuit_nodes = circuit.bdd.size(&circuit.roots());
-        Ok((strategy, output))
+        Ok(strategy)
     }
 }
 

@@ -1,5 +1,6 @@
-//! The REPL's query cache: (typed goal, evidence, actions) → the ground program and the
-//! compiled circuit that answered it, kept until a change of the program can reach them.
+//! The REPL's query cache: (typed goal or `:dt` / `:map`, evidence, actions) → the ground
+//! program and the compiled circuit that answered it, kept until a change of the program can
+//! reach them.
 //!
 //! Input: the ground program and circuit of every answered `?- Goal.` together with the
 //! predicate names its grounding may have read ([`Deps`], a static over-approximation
@@ -182,6 +183,8 @@ impl Summaries {
 /// actions (everything the throw-away copy adds to the committed program).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Key {
+    /// `query` (`input` is the typed `?- Goal.`), `dt` or `map` (`input` is empty).
+    pub kind: &'static str,
     pub input: String,
     pub evidence: Vec<(String, bool)>,
     pub actions: Vec<String>,

@@ -5,9 +5,13 @@
 //! [`crate::tabletop::cli::sim`], replaying the scene with every action done so far.
 
 use super::settings::{self, Format};
-use super::{query, Repl};
+use super::{cache, query, Repl};
+use crate::circuit::Circuit;
+use crate::diagnostics::Diagnostic;
+use crate::dt::Strategy;
+use crate::ground::ground_program::GroundProgram;
 use crate::output;
-use crate::session::{MapMode, Session};
+use crate::session::{DtSearch, MapMode, Session};
 use crate::syntax;
 use crate::tabletop::cli::{sim, SimRequest};
 use std::path::{Path, PathBuf};
@@ -203,8 +207,28 @@ fn evidence(repl: &mut Repl, arg: &str) -> String {
     }
 }
 
-/// `:dt` (DTProbLog) or `:map`: the strategy, printed like `tablog dt` / `tablog map`.
+/// `:dt` (DTProbLog) or `:map`: the strategy, printed like `tablog dt` / `tablog map`. The
+/// ground program and circuit are kept in the cache as a query's are (only the search runs
+/// again on a hit; `:set search` changes the search, not the circuit).
 fn strategy(repl: &mut Repl, dt: bool) -> String {
+    let key = cache::Key { kind: if dt { "dt" } else { "map" }, input: String::new(), evidence: repl.evidence.clone(), actions: repl.actions.clone() };
+    let mut scratch = Session::new();
+    if let Some(entry) = repl.cache.get(&key) {
+        let result = solve(&mut scratch, &entry.gp, &entry.circuit, dt, repl.search);
+        let output = entry.output.clone();
+        if let Ok(s) = result {
+            // Name the evidence source as a fresh run would.
+            if !repl.evidence.is_empty() {
+                repl.next_source_name();
+            }
+            let mut out = format_strategy(repl, &s, &output, dt);
+            if repl.time {
+                out.push_str("% reused: the ground program and circuit\n");
+                out.push_str(&repl.timing(&scratch));
+            }
+            return out;
+        }
+    }
     let mut session = match repl.with_evidence() {
         Ok(s) => s,
         Err(failed) => return repl.render(&failed.0, &failed.1),
@@ -212,24 +236,42 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
     if let Some(flag) = repl.interrupt {
         flag.store(false, Ordering::SeqCst);
     }
-    let result = if dt {
-        session.decide(&repl.options, repl.search, repl.interrupt)
-    } else {
-        session.map(&repl.options, MapMode::Joint, repl.interrupt)
-    };
+    let compiled = if dt { session.decision_circuit(&repl.options, repl.interrupt) } else { session.map_circuit(&repl.options, MapMode::Joint, repl.interrupt) };
+    let result = compiled.and_then(|(gp, circuit, output)| {
+        let s = solve(&mut session, &gp, &circuit, dt, repl.search)?;
+        Ok((s, gp, circuit, output))
+    });
     let mut out = match result {
-        Ok((s, text)) => {
-            let warn = if s.choices.is_empty() && dt { "% warning: no decisions found\n" } else { "" };
-            let body = match repl.format {
-                Format::Text => output::strategy_text(&s),
-                Format::Json => output::strategy_json(&s),
-            };
-            format!("{text}{warn}{body}")
+        Ok((s, gp, circuit, output)) => {
+            let text = format_strategy(repl, &s, &output, dt);
+            if repl.cache.enabled {
+                let roots: &[&str] = if dt { &["utility", "evidence", "ensure_true", "ensure_false"] } else { &["query", "evidence"] };
+                let deps = repl.cache.deps(&repl.session.program, &session.program, roots);
+                repl.cache.insert(key, cache::Entry { gp, circuit, output, vars: Vec::new(), deps });
+            }
+            text
         }
         Err(diags) => repl.render(&session, &diags),
     };
     out.push_str(&repl.timing(&session));
     out
+}
+
+fn solve(session: &mut Session, gp: &GroundProgram, circuit: &Circuit, dt: bool, search: DtSearch) -> Result<Strategy, Vec<Diagnostic>> {
+    if dt {
+        session.solve_decisions(gp, circuit, search)
+    } else {
+        session.solve_map(gp, circuit, MapMode::Joint)
+    }
+}
+
+fn format_strategy(repl: &Repl, s: &Strategy, text: &str, dt: bool) -> String {
+    let warn = if s.choices.is_empty() && dt { "% warning: no decisions found\n" } else { "" };
+    let body = match repl.format {
+        Format::Text => output::strategy_text(s),
+        Format::Json => output::strategy_json(s),
+    };
+    format!("{text}{warn}{body}")
 }
 
 /// `:mpe`: the most probable world, printed like `tablog mpe`.

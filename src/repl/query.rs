@@ -41,7 +41,7 @@ pub struct Prepared {
 /// was answered under the same evidence and actions and no change since can reach it,
 /// otherwise grounded and compiled afresh (and kept).
 pub fn run(repl: &mut Repl, input: &str) -> String {
-    let key = cache::Key { input: input.trim().to_string(), evidence: repl.evidence.clone(), actions: repl.actions.clone() };
+    let key = cache::Key { kind: "query", input: input.trim().to_string(), evidence: repl.evidence.clone(), actions: repl.actions.clone() };
     if let Some(out) = cached(repl, &key) {
         return out;
     }
