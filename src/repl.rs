@@ -227,6 +227,7 @@ fn actions_first(session: &mut Session, actions: &[String]) -> Result<(), Vec<Di
     let key = crate::ir::term::PredKey { name: crate::ir::symbol::sym::EVIDENCE, arity: 1 };
     if let Some(pred) = session.program.preds.get_mut(&key) {
         pred.clauses.rotate_right(1);
+        pred.index = Default::default();
     }
     Ok(())
 }

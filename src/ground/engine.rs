@@ -11,6 +11,7 @@
 
 mod choice;
 mod database;
+mod index;
 mod proofs;
 
 use super::ground_program::{GroundProgram, Lit, Node, NodeId, NodeKind};
@@ -693,7 +694,8 @@ impl<'p> Engine<'p> {
         let prog = self.prog;
         let m0 = self.heap.mark();
         let goal = self.keys.decode(key, &mut self.heap);
-        for &cid in prog.clauses_of(pred) {
+        let indexed = call_arg.and_then(|a| index::candidates(prog, pred, a));
+        for &cid in indexed.as_deref().unwrap_or(prog.clauses_of(pred)) {
             let clause = &prog.clauses[cid as usize];
             if let (Some(a), Some(b)) = (call_arg, clause.first_arg) {
                 if a != b {

@@ -6,7 +6,7 @@ use super::symbol::{Interner, Sym};
 use super::term::{Cell, PredKey, Template};
 use crate::source::Span;
 use rustc_hash::{FxHashMap, FxHashSet};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 pub type ClauseId = u32;
 
@@ -77,6 +77,19 @@ pub struct Predicate {
     pub clauses: Vec<ClauseId>,
     /// Where the predicate is first defined or declared.
     pub span: Option<Span>,
+    /// The first-argument index of `clauses`, built by the grounder at the first call that
+    /// needs it (`ground/engine/index.rs`). The cell is shared by every clone of the program
+    /// with this clause list (so the REPL's throw-away copies build it for the committed
+    /// program too); adding a clause starts a new, empty cell.
+    pub index: Arc<OnceLock<ArgIndex>>,
+}
+
+/// The clauses of one predicate by the key of their head's first argument.
+#[derive(Debug, Default)]
+pub struct ArgIndex {
+    pub by_key: FxHashMap<ArgKey, Vec<ClauseId>>,
+    /// Clauses whose head matches every key (a variable first argument), in order.
+    pub open: Vec<ClauseId>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -110,6 +123,7 @@ impl Program {
         self.clauses.push(Arc::new(clause));
         let pred = self.preds.entry(key).or_default();
         pred.clauses.push(id);
+        pred.index = Arc::default();
         pred.span.get_or_insert(span);
         id
     }
