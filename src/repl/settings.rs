@@ -59,9 +59,12 @@ pub fn set(repl: &mut Repl, arg: &str) -> String {
             None => unknown(name),
         },
         (Some(name), Some(value)) => match assign(repl, name, value) {
-            // A budget may now stop a run the cache answered: forget it.
+            // A budget may now stop a run the cache answered: forget it. The other options
+            // change the evaluation, the search or the printing, not the circuits.
             Ok(()) => {
-                repl.cache.clear();
+                if name == "timeout" {
+                    repl.cache.clear();
+                }
                 format!("{name} = {}\n", current(repl, name).unwrap_or_default())
             }
             Err(message) => message,
