@@ -308,8 +308,15 @@ fn explain(repl: &mut Repl, arg: &str) -> String {
     }
     let mut out = match prepared.session.explain(&repl.options, repl.interrupt) {
         Ok((mut queries, text)) => {
+            // The `:do` actions are evidence too (certain: see `actions_first`); without other
+            // evidence, the table given the evidence would only repeat the probabilities.
+            let evidence = |arity| repl.session.program.is_defined(crate::ir::term::PredKey { name: crate::ir::symbol::sym::EVIDENCE, arity });
+            let only_actions = repl.evidence.is_empty() && !evidence(1) && !evidence(2);
             for q in &mut queries {
                 q.name = query::goal_text(&q.name);
+                if only_actions {
+                    q.conditional = None;
+                }
             }
             queries.sort_by(|a, b| a.name.cmp(&b.name));
             let body = match repl.format {
