@@ -38,6 +38,9 @@ pub struct RunOptions {
     pub logspace: bool,
 }
 
+/// A ground program, its circuit and the text printed while grounding.
+pub type Compiled = (GroundProgram, Circuit<'static>, String);
+
 /// Wall time of each stage of the last run.
 #[derive(Clone, Debug, Default)]
 pub struct Timings {
@@ -99,7 +102,10 @@ impl Session {
         })?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         self.root_dir.get_or_insert_with(|| dir.clone());
-        self.load_source(&path.display().to_string(), &text, &dir)
+        let result = self.load_source(&path.display().to_string(), &text, &dir);
+        // A file's names go to the interner's shared part, so session copies skip them.
+        self.program.interner.freeze();
+        result
     }
 
     /// Loads source text; `dir` resolves relative `consult/1` paths.
@@ -245,19 +251,31 @@ impl Session {
     pub fn probabilities(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<Answers, Vec<Diagnostic>> {
         let (gp, output) = self.ground(options, interrupt)?;
         let circuit = self.compile(&gp, options)?;
-        let start = Instant::now();
-        let logs = if options.logspace { evaluate::log_probabilities(&gp, &circuit)? } else { Vec::new() };
-        let values = if options.logspace { logs.iter().map(|l| l.exp()).collect() } else { evaluate::probabilities(&gp, &circuit)? };
-        self.timings.stages.push(("evaluate", start.elapsed()));
-        let mut results: Vec<(String, f64, f64)> =
-            gp.queries.iter().zip(values).enumerate().map(|(i, (q, v))| (q.name.clone(), v, logs.get(i).copied().unwrap_or(f64::NAN))).collect();
-        results.sort_by(|a, b| a.0.cmp(&b.0));
-        results.dedup_by(|a, b| a.0 == b.0);
-        let logs = if options.logspace { results.iter().map(|r| r.2).collect() } else { Vec::new() };
-        let results = results.into_iter().map(|(n, v, _)| (n, v)).collect();
-        let circuit_nodes = circuit.bdd.size(&circuit.roots());
-        Ok(Answers { results, logs, output, circuit_nodes })
+        self.answers(&gp, &circuit, output, options)
     }
+
+    /// The last stage of [`Session::probabilities`] alone: the answers of a ground program
+    /// already compiled (the REPL keeps both for repeated queries).
+    pub fn answers(&mut self, gp: &GroundProgram, circuit: &Circuit, output: String, options: &RunOptions) -> Result<Answers, Vec<Diagnostic>> {
+        let start = Instant::now();
+        let result = answers(gp, circuit, output, options);
+        self.timings.stages.push(("evaluate", start.elapsed()));
+        result
+    }
+}
+
+/// The answers of a compiled ground program, sorted by name (see [`Session::answers`]).
+pub fn answers(gp: &GroundProgram, circuit: &Circuit, output: String, options: &RunOptions) -> Result<Answers, Vec<Diagnostic>> {
+    let logs = if options.logspace { evaluate::log_probabilities(gp, circuit)? } else { Vec::new() };
+    let values = if options.logspace { logs.iter().map(|l| l.exp()).collect() } else { evaluate::probabilities(gp, circuit)? };
+    let mut results: Vec<(String, f64, f64)> =
+        gp.queries.iter().zip(values).enumerate().map(|(i, (q, v))| (q.name.clone(), v, logs.get(i).copied().unwrap_or(f64::NAN))).collect();
+    results.sort_by(|a, b| a.0.cmp(&b.0));
+    results.dedup_by(|a, b| a.0 == b.0);
+    let logs = if options.logspace { results.iter().map(|r| r.2).collect() } else { Vec::new() };
+    let results = results.into_iter().map(|(n, v, _)| (n, v)).collect();
+    let circuit_nodes = circuit.bdd.size(&circuit.roots());
+    Ok(Answers { results, logs, output, circuit_nodes })
 }
 
 /// How `tablog dt` searches the strategies.
@@ -291,19 +309,31 @@ impl Session {
 
     /// DTProbLog: the strategy of maximum expected utility.
     pub fn decide(&mut self, options: &RunOptions, search: DtSearch, interrupt: Option<&AtomicBool>) -> Result<(Strategy, String), Vec<Diagnostic>> {
+        let (gp, circuit, output) = self.decision_circuit(options, interrupt)?;
+        Ok((self.solve_decisions(&gp, &circuit, search)?, output))
+    }
+
+    /// The first stages of [`Session::decide`]: the ground program for the utilities,
+    /// the evidence and the constraints, its circuit, and the grounding's output.
+    pub fn decision_circuit(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<Compiled, Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Decisions;
         let (gp, output) = self.ground(&options, interrupt)?;
         let circuit = self.compile(&gp, &options)?;
+        Ok((gp, circuit, output))
+    }
+
+    /// The last stage of [`Session::decide`]: the strategy search on a compiled program.
+    pub fn solve_decisions(&mut self, gp: &GroundProgram, circuit: &Circuit, search: DtSearch) -> Result<Strategy, Vec<Diagnostic>> {
         let start = Instant::now();
         let result = match search {
-            DtSearch::Exact => dt::solve_exact(&gp, &circuit),
-            DtSearch::Local => dt::solve_local(&gp, &circuit),
+            DtSearch::Exact => dt::solve_exact(gp, circuit),
+            DtSearch::Local => dt::solve_local(gp, circuit),
         };
         self.timings.stages.push(("optimise", start.elapsed()));
         let mut strategy = result?;
         strategy.circuit_nodes = circuit.bdd.size(&circuit.roots());
-        Ok((strategy, output))
+        Ok(strategy)
     }
 
     /// The expected utility of a strategy given as `(decision atom, value)` pairs; decisions
@@ -329,6 +359,13 @@ impl Session {
 
     /// MAP: an assignment of the query atoms given the evidence.
     pub fn map(&mut self, options: &RunOptions, mode: MapMode, interrupt: Option<&AtomicBool>) -> Result<(Strategy, String), Vec<Diagnostic>> {
+        let (gp, circuit, output) = self.map_circuit(options, mode, interrupt)?;
+        Ok((self.solve_map(&gp, &circuit, mode)?, output))
+    }
+
+    /// The first stages of [`Session::map`]: the ground program for the queries and the
+    /// evidence, and its circuit with the MAP variables first (for `mode` joint).
+    pub fn map_circuit(&mut self, options: &RunOptions, mode: MapMode, interrupt: Option<&AtomicBool>) -> Result<Compiled, Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Marginals;
         let (gp, output) = self.ground(&options, interrupt)?;
@@ -337,15 +374,21 @@ impl Session {
             MapMode::Marginal => Vec::new(),
         };
         let circuit = self.compile(&gp, &options)?;
+        Ok((gp, circuit, output))
+    }
+
+    /// The last stage of [`Session::map`], on a program compiled by [`Session::map_circuit`]
+    /// with the same `mode`.
+    pub fn solve_map(&mut self, gp: &GroundProgram, circuit: &Circuit, mode: MapMode) -> Result<Strategy, Vec<Diagnostic>> {
         let start = Instant::now();
         let result = match mode {
-            MapMode::Joint => map::solve(&gp, &circuit),
-            MapMode::Marginal => evaluate::probabilities(&gp, &circuit).and_then(|m| map::marginal_map(&gp, &m)),
+            MapMode::Joint => map::solve(gp, circuit),
+            MapMode::Marginal => evaluate::probabilities(gp, circuit).and_then(|m| map::marginal_map(gp, &m)),
         };
         self.timings.stages.push(("optimise", start.elapsed()));
         let mut strategy = result?;
         strategy.circuit_nodes = circuit.bdd.size(&circuit.roots());
-        Ok((strategy, output))
+        Ok(strategy)
     }
 }
 

@@ -77,7 +77,7 @@ fn transcripts() {
 fn typed_clause_reuses_the_loaded_program() {
     let mut repl = tablog::repl::Repl::new();
     let alarm = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/alarm.pl");
-    assert_eq!(repl.load_files(&[alarm.clone()]), format!("loaded {}\n", alarm.display()));
+    assert_eq!(repl.load_files(std::slice::from_ref(&alarm)), format!("loaded {}\n", alarm.display()));
     let before = repl.session.program.clauses.clone();
     let sources = repl.session.sources.len();
     assert_eq!(repl.handle("0.5::extra(1).\n"), "");
@@ -86,4 +86,91 @@ fn typed_clause_reuses_the_loaded_program() {
     assert_eq!(after.len(), before.len() + 1, "one clause added, nothing re-lowered");
     assert!(before.iter().zip(after.iter()).all(|(b, a)| std::sync::Arc::ptr_eq(b, a)));
     assert_eq!(repl.session.sources.len(), sources + 1, "only the typed source is new");
+}
+
+/// The query cache (`src/repl/cache.rs`) answers exactly as a fresh run: the same inputs,
+/// a sequence of edits among them, give the same replies with the cache on and off, and
+/// the cached run did reuse and did forget entries.
+#[test]
+fn cached_answers_equal_fresh_ones() {
+    let inputs = [
+        "0.3::a. 0.6::b. c :- a. c :- b. d :- c, e. 0.5::e. f(1). f(2). 0.2::g(X) :- f(X).",
+        "?- c.",
+        "?- d.",
+        "?- g(X).",
+        "?- c.",
+        "0.5::h.",
+        "?- c.",
+        "?- d.",
+        "e :- h.",
+        "?- d.",
+        "?- c.",
+        ":evidence e",
+        "?- c.",
+        "?- d.",
+        ":unevidence",
+        "?- c.",
+        "f(3).",
+        "?- g(X).",
+        "?- \\+ c.",
+        "0.1::b.",
+        "?- c.",
+        "?- d.",
+        "?- \\+ c.",
+        "k(p). p2 :- k(X), atom_concat(X, x, Y), call(Y). px :- a.",
+        "?- p2.",
+        "px :- b.",
+        "?- p2.",
+        "0.4::m(1). n :- m(1). :- dynamic zz/1.",
+        "?- n.",
+        "?- zz(X).",
+        "zz(1).",
+        "?- zz(X).",
+        "s2(w1). w1 :- fail. r2 :- s2(X), call(X).",
+        "?- r2.",
+        "0.5::w9.",
+        "?- r2.",
+        "0.5::w1.",
+        "?- r2.",
+        "?::dd. 0.4::rr. win :- dd, rr. utility(win, 10). utility(dd, -3).",
+        ":dt",
+        "0.5::other.",
+        ":dt",
+        "rr :- other.",
+        ":dt",
+        ":evidence other false",
+        ":dt",
+        ":unevidence",
+        ":dt",
+        "query(c). query(rr).",
+        ":map",
+        "0.5::unrelated.",
+        ":map",
+        "0.2::a.",
+        ":map",
+        ":set search local",
+        ":dt",
+        ":set search exact",
+        ":set format json",
+        ":dt",
+        "?- c.",
+        ":set format text",
+        ":set timeout 5",
+        "?- c.",
+        ":set logspace on",
+        "?- c.",
+        "?- c.",
+        ":clear",
+        "?- c.",
+    ];
+    let mut cached = tablog::repl::Repl::new();
+    let mut fresh = tablog::repl::Repl::new();
+    fresh.cache.enabled = false;
+    for input in inputs {
+        let (a, b) = (cached.handle(input), fresh.handle(input));
+        assert_eq!(a, b, "after {input:?}");
+    }
+    assert!(cached.cache.hits >= 5, "hits: {}", cached.cache.hits);
+    assert!(cached.cache.invalidated >= 4, "invalidated: {}", cached.cache.invalidated);
+    assert_eq!(fresh.cache.hits, 0);
 }

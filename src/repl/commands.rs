@@ -5,9 +5,13 @@
 //! [`crate::tabletop::cli::sim`], replaying the scene with every action done so far.
 
 use super::settings::{self, Format};
-use super::{query, Repl};
+use super::{cache, query, Repl};
+use crate::circuit::Circuit;
+use crate::diagnostics::Diagnostic;
+use crate::dt::Strategy;
+use crate::ground::ground_program::GroundProgram;
 use crate::output;
-use crate::session::{MapMode, Session};
+use crate::session::{DtSearch, MapMode, Session};
 use crate::syntax;
 use crate::tabletop::cli::{sim, SimRequest};
 use std::path::{Path, PathBuf};
@@ -49,6 +53,8 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
         ":reload" | ":r" => reload(repl),
         ":clear" => {
             // The options stay: :clear forgets the program, not the settings.
+            repl.cache.reset();
+            let cache = std::mem::take(&mut repl.cache);
             *repl = Repl {
                 colour: repl.colour,
                 interrupt: repl.interrupt,
@@ -56,6 +62,7 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
                 format: repl.format,
                 search: repl.search,
                 time: repl.time,
+                cache,
                 ..Repl::new()
             };
             "cleared\n".into()
@@ -118,7 +125,7 @@ pub fn load(repl: &mut Repl, arg: &str) -> String {
     let mut copy = repl.session.clone();
     match copy.load_file(&path) {
         Ok(()) => {
-            repl.session = copy;
+            repl.commit(copy);
             repl.files.push(path.clone());
             format!("loaded {}\n", path.display())
         }
@@ -149,6 +156,7 @@ fn reload(repl: &mut Repl) -> String {
         return repl.render(&fresh, &errors);
     }
     repl.session = fresh;
+    repl.cache.reset();
     format!("reloaded {} file{}\n", repl.files.len(), if repl.files.len() == 1 { "" } else { "s" })
 }
 
@@ -165,7 +173,7 @@ fn listing(repl: &Repl, arg: &str) -> String {
         .copied()
         .filter(|k| {
             let n = prog.interner.name(k.name);
-            !n.starts_with('$') && (name.is_empty() || n == name) && arity.map_or(true, |a| a == k.arity)
+            !n.starts_with('$') && (name.is_empty() || n == name) && arity.is_none_or(|a| a == k.arity)
         })
         .collect();
     if keys.is_empty() {
@@ -184,41 +192,64 @@ fn evidence(repl: &mut Repl, arg: &str) -> String {
     if atom.is_empty() {
         return "usage: :evidence ATOM [true|false]\n".into();
     }
-    let mut copy = repl.session.clone();
+    // Parsed alone: a scratch session holds the source the diagnostics point into.
+    let mut copy = Session::new();
     let file = copy.sources.add("<repl:evidence>", atom);
     match syntax::parse_term(file, atom) {
         Ok(t) if t.callable().is_some() => {
             repl.evidence.retain(|(a, _)| a != atom);
             repl.evidence.push((atom.to_string(), value));
-            format!("evidence {atom} = {value} ({} atom{})\n", repl.evidence.len(), if repl.evidence.len() == 1 { "" } else { "s" })
+            let total = if repl.time { repl.total() } else { String::new() };
+            format!("evidence {atom} = {value} ({} atom{})\n{total}", repl.evidence.len(), if repl.evidence.len() == 1 { "" } else { "s" })
         }
         Ok(_) => format!("evidence must be an atom, not `{atom}`\n"),
         Err(diags) => repl.render(&copy, &diags),
     }
 }
 
-/// `:dt` (DTProbLog) or `:map`: the strategy, printed like `tablog dt` / `tablog map`.
+/// `:dt` (DTProbLog) or `:map`: the strategy, printed like `tablog dt` / `tablog map`. The
+/// ground program and circuit are kept in the cache as a query's are (only the search runs
+/// again on a hit; `:set search` changes the search, not the circuit).
 fn strategy(repl: &mut Repl, dt: bool) -> String {
+    let key = cache::Key { kind: if dt { "dt" } else { "map" }, input: String::new(), evidence: repl.evidence.clone(), actions: repl.actions.clone() };
+    let mut scratch = Session::new();
+    if let Some(entry) = repl.cache.get(&key) {
+        let result = solve(&mut scratch, &entry.gp, &entry.circuit, dt, repl.search);
+        let output = entry.output.clone();
+        if let Ok(s) = result {
+            // Name the evidence source as a fresh run would.
+            if !repl.evidence.is_empty() {
+                repl.next_source_name();
+            }
+            let mut out = format_strategy(repl, &s, &output, dt);
+            if repl.time {
+                out.push_str("% reused: the ground program and circuit\n");
+                out.push_str(&repl.timing(&scratch));
+            }
+            return out;
+        }
+    }
     let mut session = match repl.with_evidence() {
         Ok(s) => s,
-        Err((s, diags)) => return repl.render(&s, &diags),
+        Err(failed) => return repl.render(&failed.0, &failed.1),
     };
     if let Some(flag) = repl.interrupt {
         flag.store(false, Ordering::SeqCst);
     }
-    let result = if dt {
-        session.decide(&repl.options, repl.search, repl.interrupt)
-    } else {
-        session.map(&repl.options, MapMode::Joint, repl.interrupt)
-    };
+    let compiled = if dt { session.decision_circuit(&repl.options, repl.interrupt) } else { session.map_circuit(&repl.options, MapMode::Joint, repl.interrupt) };
+    let result = compiled.and_then(|(gp, circuit, output)| {
+        let s = solve(&mut session, &gp, &circuit, dt, repl.search)?;
+        Ok((s, gp, circuit, output))
+    });
     let mut out = match result {
-        Ok((s, text)) => {
-            let warn = if s.choices.is_empty() && dt { "% warning: no decisions found\n" } else { "" };
-            let body = match repl.format {
-                Format::Text => output::strategy_text(&s),
-                Format::Json => output::strategy_json(&s),
-            };
-            format!("{text}{warn}{body}")
+        Ok((s, gp, circuit, output)) => {
+            let text = format_strategy(repl, &s, &output, dt);
+            if repl.cache.enabled {
+                let roots: &[&str] = if dt { &["utility", "evidence", "ensure_true", "ensure_false"] } else { &["query", "evidence"] };
+                let deps = repl.cache.deps(&repl.session.program, &session.program, roots);
+                repl.cache.insert(key, cache::Entry { gp, circuit, output, vars: Vec::new(), deps });
+            }
+            text
         }
         Err(diags) => repl.render(&session, &diags),
     };
@@ -226,11 +257,28 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
     out
 }
 
+fn solve(session: &mut Session, gp: &GroundProgram, circuit: &Circuit, dt: bool, search: DtSearch) -> Result<Strategy, Vec<Diagnostic>> {
+    if dt {
+        session.solve_decisions(gp, circuit, search)
+    } else {
+        session.solve_map(gp, circuit, MapMode::Joint)
+    }
+}
+
+fn format_strategy(repl: &Repl, s: &Strategy, text: &str, dt: bool) -> String {
+    let warn = if s.choices.is_empty() && dt { "% warning: no decisions found\n" } else { "" };
+    let body = match repl.format {
+        Format::Text => output::strategy_text(s),
+        Format::Json => output::strategy_json(s),
+    };
+    format!("{text}{warn}{body}")
+}
+
 /// `:mpe`: the most probable world, printed like `tablog mpe`.
 fn mpe(repl: &mut Repl) -> String {
     let mut session = match repl.with_evidence() {
         Ok(s) => s,
-        Err((s, diags)) => return repl.render(&s, &diags),
+        Err(failed) => return repl.render(&failed.0, &failed.1),
     };
     if let Some(flag) = repl.interrupt {
         flag.store(false, Ordering::SeqCst);
@@ -260,8 +308,15 @@ fn explain(repl: &mut Repl, arg: &str) -> String {
     }
     let mut out = match prepared.session.explain(&repl.options, repl.interrupt) {
         Ok((mut queries, text)) => {
+            // The `:do` actions are evidence too (certain: see `actions_first`); without other
+            // evidence, the table given the evidence would only repeat the probabilities.
+            let evidence = |arity| repl.session.program.is_defined(crate::ir::term::PredKey { name: crate::ir::symbol::sym::EVIDENCE, arity });
+            let only_actions = repl.evidence.is_empty() && !evidence(1) && !evidence(2);
             for q in &mut queries {
                 q.name = query::goal_text(&q.name);
+                if only_actions {
+                    q.conditional = None;
+                }
             }
             queries.sort_by(|a, b| a.name.cmp(&b.name));
             let body = match repl.format {
@@ -374,7 +429,7 @@ fn scene(repl: &mut Repl, arg: &str) -> String {
     let mut scratch = Session::new();
     match sim(&mut scratch, &req) {
         Ok(report) => {
-            repl.session = copy;
+            repl.commit(copy);
             repl.scene = Some(path);
             repl.actions.clear();
             report.text
