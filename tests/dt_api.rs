@@ -52,3 +52,32 @@ fn unknown_decisions_are_reported() {
     let err = s.expected_utility(&RunOptions::default(), &[("take(hat)".into(), true)]).expect_err("no such decision");
     assert!(err[0].message.contains("take(hat)"), "{}", err[0].message);
 }
+
+/// Three steps, one decision AD of ten moves each, a slip per step: the strategy needs a move
+/// of 7 (no change either way) twice and then 2 or 4 (the goal in one slip outcome of two).
+/// Each head of a decision AD is compiled as "this head and no earlier one", so the circuit
+/// only spells out one move per step; with the heads as independent variables it must also
+/// represent every step doing several moves at once.
+#[test]
+fn decision_ads_compile_to_one_move_per_step() {
+    let mut program = String::new();
+    for step in 1..=3 {
+        let heads: Vec<String> = (1..=10).map(|i| format!("?::mv({step},{i})")).collect();
+        program.push_str(&format!("{}.\n", heads.join("; ")));
+    }
+    program.push_str(
+        "0.5::slip(C) :- between(1, 3, C).\n\
+         pos(0, 0).\n\
+         pos(C, V) :- between(1, 3, C), P is C - 1, pos(P, U), mv(C, I), \\+ slip(C), V is (U + I) mod 7.\n\
+         pos(C, V) :- between(1, 3, C), P is C - 1, pos(P, U), mv(C, I), slip(C), V is (U + 2 * I) mod 7.\n\
+         goal :- pos(3, 4).\n\
+         utility(goal, 10).\n",
+    );
+    let mut s = Session::new();
+    s.load_source("chain.pl", &program, Path::new(".")).expect("loads");
+    let (best, _) = s.decide(&RunOptions::default(), DtSearch::Exact, None).expect("solves");
+    assert!((best.score - 5.0).abs() < 1e-12, "{}", best.score);
+    let chosen: Vec<&str> = best.choices.iter().filter(|(_, v)| *v).map(|(n, _)| n.as_str()).collect();
+    assert_eq!(chosen.len(), 3, "{chosen:?}");
+    assert!(best.circuit_nodes < 400, "{} nodes", best.circuit_nodes);
+}

@@ -119,17 +119,20 @@ fn recognition_of_the_fixed_demonstrations() {
 #[test]
 fn concept_models_take_their_preconditions_from_the_demonstrations() {
     let f = fixture();
-    let pre = |c: Concept| {
+    let model = |c: Concept| {
         f.models
             .iter()
             .find(|m| m.concept == c)
             .expect("model")
-            .pre_relation
+    };
+    let pre = |c: Concept| {
+        let m = model(c);
+        (m.pre_dist, m.pre_ori)
     };
     // The paper's inaRow preconditions: relDist 2, relOri 3.
-    assert_eq!(pre(Concept::InaRow), Some((2, 3)));
-    assert_eq!(pre(Concept::NextTo), Some((3, 3)));
-    assert_eq!(pre(Concept::MakeSpace), Some((3, 1)));
+    assert_eq!(pre(Concept::InaRow), (Some(2), Some(3)));
+    assert_eq!(pre(Concept::NextTo), (Some(3), Some(3)));
+    assert_eq!(pre(Concept::MakeSpace), (Some(3), Some(1)));
     for m in &f.models {
         // Shapes were varied, so no shape precondition; postconditions are a distribution.
         assert_eq!(m.pre_shape, [None, None], "{:?}", m.concept);

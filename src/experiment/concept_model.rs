@@ -101,8 +101,10 @@ pub struct ScriptStep {
 pub struct ConceptModel {
     pub concept: Concept,
     pub demos: usize,
-    /// The start relation (relDist, relOri) of O2 seen from O1, when equal in every demo.
-    pub pre_relation: Option<(u8, u8)>,
+    /// The start relation of O2 seen from O1, each property (relDist, relOri) kept when
+    /// equal in every demonstration.
+    pub pre_dist: Option<u8>,
+    pub pre_ori: Option<u8>,
     /// Each object's shape, when equal in every demonstration.
     pub pre_shape: [Option<Shape>; 2],
     /// Final relation of O2 seen from O1 → relative frequency, most frequent first (reported).
@@ -150,11 +152,9 @@ fn fmt2(v: f64) -> String {
 impl ConceptModel {
     pub fn from_demonstrations(d: &Demonstrations, r: &Recognition) -> ConceptModel {
         let [na, nb] = DEMO_NAMES;
-        let pre_relation = agreed(
-            d.demos
-                .iter()
-                .map(|x| relation(at(&x.start, na), at(&x.start, nb))),
-        );
+        let start = |x: &super::concepts::Demo| relation(at(&x.start, na), at(&x.start, nb));
+        let pre_dist = agreed(d.demos.iter().map(|x| start(x).0));
+        let pre_ori = agreed(d.demos.iter().map(|x| start(x).1));
         let shape = |s: &State, n: &str| {
             s.objects[s.index_of(n).expect("both objects are on the table")].shape
         };
@@ -202,7 +202,8 @@ impl ConceptModel {
         ConceptModel {
             concept: d.concept,
             demos: d.demos.len(),
-            pre_relation,
+            pre_dist,
+            pre_ori,
             pre_shape,
             post,
             effects,
@@ -219,7 +220,9 @@ impl ConceptModel {
     /// Whether the preconditions hold for objects at `p1` (the spot, for an inserting concept)
     /// and `p2` (cm) with the given shapes.
     pub fn holds(&self, p1: Vector2<f64>, p2: Vector2<f64>, shapes: [Shape; 2]) -> bool {
-        self.pre_relation.is_none_or(|r| relation(p1, p2) == r)
+        let (d, r) = relation(p1, p2);
+        self.pre_dist.is_none_or(|x| x == d)
+            && self.pre_ori.is_none_or(|x| x == r)
             && (0..2).all(|i| self.pre_shape[i].is_none_or(|s| s == shapes[i]))
     }
 
@@ -258,8 +261,13 @@ impl ConceptModel {
             },
             "object(O2, C)".to_string(),
         ];
-        if let Some((d, r)) = self.pre_relation {
-            pre.push(format!("rel({from}, O2, {d}, {r}, C)"));
+        if self.pre_dist.is_some() || self.pre_ori.is_some() {
+            let show = |v: Option<u8>| v.map_or("_".to_string(), |v| v.to_string());
+            pre.push(format!(
+                "rel({from}, O2, {}, {}, C)",
+                show(self.pre_dist),
+                show(self.pre_ori)
+            ));
         }
         for (i, s) in self.pre_shape.iter().enumerate() {
             if let Some(s) = s {

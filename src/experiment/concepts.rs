@@ -193,6 +193,12 @@ pub fn execute_concept(
     Ok(Some((now, outcomes)))
 }
 
+/// How far (cm, in x and in y) a demonstration's objects stray from the concept's layout,
+/// within the layout's relation. (Letting the distance cluster vary over the demonstrations
+/// drops relDist from nextTo's preconditions; the planner then inserts in front of objects
+/// whose push it cannot predict, and seed 1 placed every object in 10 of 20 runs, not 13.)
+pub const JITTER_CM: f64 = 1.0;
+
 fn demo_shapes(i: usize) -> [Shape; 2] {
     [Shape::ALL[i % 2], Shape::ALL[(i / 2) % 2]]
 }
@@ -213,7 +219,7 @@ fn demonstrate(concept: Concept, seed: u64, i: usize) -> Result<Demo, Experiment
     let nominal = relation(home, home + Vector2::new(dx, dy));
     let [na, nb] = DEMO_NAMES;
     for _attempt in 0..100 {
-        let jitter = |r: &mut Rng| Vector2::new(r.uniform(-1.0, 1.0), r.uniform(-1.0, 1.0));
+        let jitter = |r: &mut Rng| Vector2::new(r.uniform(-JITTER_CM, JITTER_CM), r.uniform(-JITTER_CM, JITTER_CM));
         let a = if concept.inserts() {
             home
         } else {

@@ -53,18 +53,23 @@ pub fn markdown(r: &Results) -> String {
     }
 
     let _ = writeln!(out, "\n## 2. Concepts and their models\n");
-    let _ = writeln!(out, "Each concept was demonstrated {} times (shapes varied, positions jittered by up to 1 cm, action noise on). Preconditions are the properties equal in all demonstrations; postconditions the demonstrated effects (the table shows the distribution of the final relation of O2 seen from O1: distance cluster, orientation sector). The rules are in `concepts.pl`.\n", r.concept_models.first().map_or(0, |m| m.demos));
+    let _ = writeln!(out, "Each concept was demonstrated {} times (shapes varied, positions jittered by up to {} cm, action noise on). Preconditions are the properties equal in all demonstrations; postconditions the demonstrated effects (the table shows the distribution of the final relation of O2 seen from O1: distance cluster, orientation sector). The rules are in `concepts.pl`.\n", r.concept_models.first().map_or(0, |m| m.demos), super::concepts::JITTER_CM);
     let _ = writeln!(
         out,
         "| concept | what it does | preconditions | postconditions |\n|---|---|---|---|"
     );
     for m in &r.concept_models {
-        let pre = match m.pre_relation {
-            Some((d, o)) => format!(
-                "relDist {d}, relOri {o} ({})",
-                SECTOR_NAMES[usize::from(o - 1)]
-            ),
-            None => "none agreed".into(),
+        let mut parts = Vec::new();
+        if let Some(d) = m.pre_dist {
+            parts.push(format!("relDist {d}"));
+        }
+        if let Some(o) = m.pre_ori {
+            parts.push(format!("relOri {o} ({})", SECTOR_NAMES[usize::from(o - 1)]));
+        }
+        let pre = if parts.is_empty() {
+            "none agreed".to_string()
+        } else {
+            parts.join(", ")
         };
         let post: Vec<String> = m
             .post
