@@ -25,7 +25,7 @@ pub mod order;
 
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
-use bdd::{Bdd, BddRef, Exhausted, Limits, FALSE, TRUE};
+use bdd::{Bdd, BddRef, Exhausted, Limits, ProgressHook, Status, FALSE, TRUE};
 use std::fmt::Write;
 use std::sync::atomic::Ordering;
 use std::time::Instant;
@@ -46,11 +46,14 @@ pub struct CompileOptions {
     /// the answers are the same to the last bit on every run (the race decides which order's
     /// float rounding one gets). The placement experiment needs this to be reproducible.
     pub reproducible: bool,
+    /// Called about once a second per portfolio member while it compiles, and when it
+    /// finishes (`-v` prints these on stderr).
+    pub progress: Option<ProgressHook>,
 }
 
 impl Default for CompileOptions {
     fn default() -> Self {
-        CompileOptions { max_nodes: 60_000_000, max_bytes: usize::MAX, deadline: None, front_groups: Vec::new(), reproducible: false }
+        CompileOptions { max_nodes: 60_000_000, max_bytes: usize::MAX, deadline: None, front_groups: Vec::new(), reproducible: false, progress: None }
     }
 }
 
@@ -155,20 +158,38 @@ pub enum Order {
     Depth,
 }
 
+impl Order {
+    /// The member's name in progress reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Order::Force => "force",
+            Order::Depth => "depth",
+        }
+    }
+}
+
+/// How long the first portfolio member runs alone before the second one starts.
+const HEAD_START: std::time::Duration = std::time::Duration::from_millis(30);
+
 /// Compiles the ground program's queries and evidence into one shared BDD.
 ///
 /// Neither order wins on every program, so both are compiled at once on two threads (a
 /// portfolio); the first to finish wins and cancels the other. Both give the same function, so
 /// the answers do not depend on which one wins (up to float rounding in the last digits).
+/// The FORCE member gets a head start of [`HEAD_START`]: most small programs are done by then,
+/// and a second thread would only compete for the cores (bn_6: 20 ms alone, up to 60 ms
+/// against the depth-first member on two busy cores). A member that runs out of nodes or
+/// memory starts the next one at once.
 pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'static>, Vec<Diagnostic>> {
     let started = Instant::now();
-    let limits = Limits::new(options.deadline, options.max_bytes);
+    let mut limits = Limits::new(options.deadline, options.max_bytes);
+    limits.progress = options.progress.clone();
+    let limits = &limits;
+    let orders: &[Order] = if options.reproducible { &[Order::Force] } else { &[Order::Force, Order::Depth] };
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::scope(|scope| {
-        let orders: &[Order] = if options.reproducible { &[Order::Force] } else { &[Order::Force, Order::Depth] };
-        for &order in orders {
+        let spawn = |order: Order| {
             let (worker_tx, inline_tx) = (tx.clone(), tx.clone());
-            let limits = &limits;
             let spawned = std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, move || {
                 let _ = worker_tx.send(compile_with(gp, order, options, limits));
             });
@@ -176,11 +197,34 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
                 // No thread to be had: compile this order here instead.
                 let _ = inline_tx.send(compile_with(gp, order, options, limits));
             }
-        }
-        drop(tx);
+        };
+        let mut pending = orders.iter().copied();
+        let mut running = 0;
         // The budget that stopped a member; time outranks memory outranks nodes in the message.
         let mut reason = Exhausted::Cancelled;
-        for result in rx.iter() {
+        loop {
+            if running == 0 {
+                match pending.next() {
+                    Some(order) => {
+                        spawn(order);
+                        running += 1;
+                    }
+                    None => break,
+                }
+            }
+            let result = if pending.len() > 0 {
+                match rx.recv_timeout(HEAD_START) {
+                    Ok(r) => r,
+                    Err(_) => {
+                        spawn(pending.next().expect("a member is pending"));
+                        running += 1;
+                        continue;
+                    }
+                }
+            } else {
+                rx.recv().expect("a running member holds a sender")
+            };
+            running -= 1;
             match result {
                 Ok(c) => {
                     limits.cancel.store(true, Ordering::Relaxed);
@@ -206,6 +250,10 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
                     if rank(r) > rank(reason) {
                         reason = r;
                     }
+                    if r == Exhausted::Time {
+                        // Out of time: the other members are too.
+                        pending.by_ref().for_each(drop);
+                    }
                 }
             }
         }
@@ -224,20 +272,26 @@ impl From<Exhausted> for CompileError {
     }
 }
 
-fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, limits: &'c Limits) -> Result<Circuit<'c>, CompileError> {
-    let order = match order {
+fn compile_with<'c>(gp: &GroundProgram, member: Order, options: &CompileOptions, limits: &'c Limits) -> Result<Circuit<'c>, CompileError> {
+    let status = Status::new(member.name());
+    let order = match member {
         Order::Force => order::refined(gp),
         Order::Depth => order::depth_first(gp),
     };
     let (order, front_levels) = front_first(gp, order, &options.front_groups);
     let mut bdd = Bdd::new(options.max_nodes);
     bdd.limits = Some(limits);
+    bdd.status = status;
     let mut node_bdd = vec![FALSE; gp.nodes.len()];
     let mut vars = Vec::new();
     build_choices(gp, &order, &mut bdd, &mut node_bdd, &mut vars)?;
     let pruned = false_under_evidence(gp);
-    for scc in components(gp, &pruned) {
+    let sccs = components(gp, &pruned);
+    bdd.status.components = sccs.len();
+    for scc in sccs {
         compile_component(gp, &scc, &mut bdd, &mut node_bdd)?;
+        bdd.status.components_done += 1;
+        bdd.report(false);
     }
     let lit = literal;
     // The pruned atoms are FALSE above; the evidence says they are false exactly when no rule
@@ -293,6 +347,7 @@ fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, 
         let bad = if *required { bdd.not(f)? } else { f };
         violations.push(bdd.and(bad, evidence)?);
     }
+    bdd.report(true);
     Ok(Circuit { bdd, vars, evidence, queries, query_vars, utilities, violations, node_bdd, front_levels })
 }
 

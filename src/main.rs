@@ -213,9 +213,13 @@ struct BudgetArgs {
 }
 
 impl BudgetArgs {
-    /// Run options with these budgets; the time budget counts from `start`.
-    fn options(&self, start: std::time::Instant) -> RunOptions {
+    /// Run options with these budgets; the time budget counts from `start`. With `verbose`,
+    /// the compiler's progress goes to stderr about once a second.
+    fn options(&self, start: std::time::Instant, verbose: bool) -> RunOptions {
         let mut options = RunOptions::default();
+        if verbose {
+            options.compile.progress = Some(tablog::circuit::bdd::ProgressHook(std::sync::Arc::new(print_progress)));
+        }
         options.ground.budget.max_seconds = self.timeout;
         options.compile.deadline = start.checked_add(std::time::Duration::from_secs_f64(self.timeout.clamp(0.0, 1e9)));
         options.compile.max_nodes = self.max_nodes;
@@ -225,6 +229,19 @@ impl BudgetArgs {
         };
         options
     }
+}
+
+/// One `-v` progress line of a compilation.
+fn print_progress(p: &tablog::circuit::bdd::Progress) {
+    let state = if p.finished { "finished" } else { "running" };
+    eprintln!(
+        "% compile [{}] {state} {:.2} s: {}/{} components, {} nodes",
+        p.member,
+        p.elapsed.as_secs_f64(),
+        p.components_done,
+        p.components,
+        p.nodes
+    );
 }
 
 /// Total memory of the machine in bytes, from /proc/meminfo (Linux).
@@ -395,7 +412,7 @@ fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Re
         Ok(s) => s,
         Err(code) => return code,
     };
-    let options = args.budget.options(start);
+    let options = args.budget.options(start, args.verbose);
     let result = run(&mut session, &options);
     if args.verbose {
         for (stage, t) in &session.timings.stages {
@@ -436,7 +453,7 @@ fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Re
 fn run_common<T>(args: &CommonArgs, run: impl FnOnce(&mut Session, &RunOptions) -> Result<T, Vec<Diagnostic>>) -> Result<T, ExitCode> {
     let start = std::time::Instant::now();
     let mut session = load(&args.files)?;
-    let options = args.budget.options(start);
+    let options = args.budget.options(start, args.verbose);
     let result = run(&mut session, &options);
     if args.verbose {
         for (stage, t) in &session.timings.stages {
@@ -549,7 +566,7 @@ fn run_prob(args: ProbArgs) -> ExitCode {
         Ok(s) => s,
         Err(code) => return code,
     };
-    let options = RunOptions { logspace: args.logspace, ..args.budget.options(start) };
+    let options = RunOptions { logspace: args.logspace, ..args.budget.options(start, args.verbose) };
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let result = match args.dump {

@@ -4,7 +4,8 @@
 
 use rustc_hash::FxHashMap;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::time::Instant;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 pub type BddRef = u32;
 pub const FALSE: BddRef = 0;
@@ -41,13 +42,61 @@ pub struct Limits {
     bytes: AtomicUsize,
     /// The largest node count any manager reached (for the budget message).
     pub peak_nodes: AtomicUsize,
+    /// Told about each manager's progress about once a second (`-v`).
+    pub progress: Option<ProgressHook>,
 }
 
 impl Limits {
     pub fn new(deadline: Option<Instant>, max_bytes: usize) -> Limits {
-        Limits { deadline, max_bytes, cancel: AtomicBool::new(false), bytes: AtomicUsize::new(0), peak_nodes: AtomicUsize::new(0) }
+        Limits { deadline, max_bytes, cancel: AtomicBool::new(false), bytes: AtomicUsize::new(0), peak_nodes: AtomicUsize::new(0), progress: None }
     }
 }
+
+/// Where one manager of a compilation stands (reported to a [`ProgressHook`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Which portfolio member (the variable order's name).
+    pub member: &'static str,
+    /// Since the member started.
+    pub elapsed: Duration,
+    /// Strongly connected components of the ground program compiled so far, and in all.
+    pub components_done: usize,
+    pub components: usize,
+    /// Nodes in the arena (live and dead).
+    pub nodes: usize,
+    /// The member has finished (its last report).
+    pub finished: bool,
+}
+
+/// A callback for [`Progress`] reports; it must be cheap and may be called from any thread.
+#[derive(Clone)]
+pub struct ProgressHook(pub Arc<dyn Fn(&Progress) + Send + Sync>);
+
+impl std::fmt::Debug for ProgressHook {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ProgressHook")
+    }
+}
+
+/// A manager's own progress counters (see [`Bdd::report`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Status {
+    pub member: &'static str,
+    pub started: Instant,
+    pub components_done: usize,
+    pub components: usize,
+    last_report: Instant,
+}
+
+impl Status {
+    pub fn new(member: &'static str) -> Status {
+        let now = Instant::now();
+        Status { member, started: now, components_done: 0, components: 0, last_report: now }
+    }
+}
+
+/// How often progress is reported.
+const REPORT_EVERY: Duration = Duration::from_secs(1);
 
 /// How often (in new nodes) a manager checks the clock, the memory and the cancel flag.
 const CHECK_EVERY: usize = 0xFFF;
@@ -79,6 +128,8 @@ pub struct Bdd<'c> {
     pub limits: Option<&'c Limits>,
     /// The bytes this manager has added to `limits`.
     reported: usize,
+    /// Progress counters for `limits.progress`.
+    pub status: Status,
 }
 
 impl<'c> Bdd<'c> {
@@ -93,7 +144,28 @@ impl<'c> Bdd<'c> {
             max_nodes,
             limits: None,
             reported: 0,
+            status: Status::new("bdd"),
         }
+    }
+
+    /// Tells the progress hook where this manager stands: always when `finished`, otherwise
+    /// at most once per second.
+    pub fn report(&mut self, finished: bool) {
+        let Some(hook) = self.limits.and_then(|l| l.progress.as_ref()) else { return };
+        let now = Instant::now();
+        if !finished && now.duration_since(self.status.last_report) < REPORT_EVERY {
+            return;
+        }
+        self.status.last_report = now;
+        let s = self.status;
+        (hook.0)(&Progress {
+            member: s.member,
+            elapsed: now.duration_since(s.started),
+            components_done: s.components_done,
+            components: s.components,
+            nodes: self.nodes.len(),
+            finished,
+        });
     }
 
     /// Approximate heap bytes: the node arena, the unique table (hashbrown: 16-byte entries
@@ -106,6 +178,7 @@ impl<'c> Bdd<'c> {
     fn check(&mut self) -> Result<(), Exhausted> {
         let Some(limits) = self.limits else { return Ok(()) };
         limits.peak_nodes.fetch_max(self.nodes.len(), Ordering::Relaxed);
+        self.report(false);
         if limits.cancel.load(Ordering::Relaxed) {
             return Err(Exhausted::Cancelled);
         }
@@ -192,7 +265,7 @@ impl<'c> Bdd<'c> {
     /// The same manager without the shared budgets.
     pub fn detach(mut self) -> Bdd<'static> {
         self.release();
-        Bdd { nodes: self.nodes, unique: self.unique, cache: self.cache, cache_mask: self.cache_mask, max_nodes: self.max_nodes, limits: None, reported: 0 }
+        Bdd { nodes: self.nodes, unique: self.unique, cache: self.cache, cache_mask: self.cache_mask, max_nodes: self.max_nodes, limits: None, reported: 0, status: self.status }
     }
 
     /// The function "variable at `level` is true".
