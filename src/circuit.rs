@@ -13,9 +13,9 @@
 //!    the OR of their bodies' ANDs; a cyclic component gets its least fixpoint (the
 //!    immediate-consequence operator's, for all worlds at once) from [`fixpoint`]: Gaussian
 //!    elimination when no body joins two members, semi-naive iteration otherwise;
-//! 4. roots: E = AND of the evidence literals, and `q ∧ E` for every query — except queries
-//!    that compile to a single variable `x` (probabilistic facts), whose `P(x ∧ E)` comes from
-//!    one downward (differential) pass over E for all of them at once.
+//! 4. roots: E = AND of the evidence literals, and every query's own function `q` (the
+//!    evaluator counts `q ∧ E` without building it; a single variable `x` gets `P(x ∧ E)` from
+//!    one downward (differential) pass over E for all of them at once).
 //!
 //! A BDD is a deterministic, decomposable circuit, so evaluation is a single sweep.
 
@@ -75,8 +75,9 @@ pub struct Circuit<'c> {
     pub vars: Vec<Variable>,
     /// The evidence conjunction.
     pub evidence: BddRef,
-    /// One root per query: `query ∧ evidence` (same order as the ground program's queries),
-    /// except for queries whose function is a single variable (see `query_vars`).
+    /// One root per query: the query's own function, not conjoined with the evidence (same
+    /// order as the ground program's queries); `evaluate` counts `query ∧ evidence` by a paired
+    /// descent, or by the downward pass for a single variable (see `query_vars`).
     pub queries: Vec<BddRef>,
     /// `Some((level, positive))` when a query is just a variable or its negation: its marginal
     /// then comes from the downward pass over the evidence, with no per-query conjunction.
@@ -296,12 +297,11 @@ fn compile_with<'c>(gp: &GroundProgram, member: Order, options: &CompileOptions,
     let lit = literal;
     // The pruned atoms are FALSE above; the evidence says they are false exactly when no rule
     // for them fires in the pruned program.
-    let mut evidence = TRUE;
+    let mut conjuncts = Vec::new();
     for (i, _) in pruned.iter().enumerate().filter(|(_, &p)| p) {
         for &b in &gp.nodes[i].bodies {
             let fires = conjunction(&mut bdd, &node_bdd, &gp.bodies[b as usize])?;
-            let quiet = bdd.not(fires)?;
-            evidence = bdd.and(evidence, quiet)?;
+            conjuncts.push(bdd.not(fires)?);
         }
     }
     for (target, value) in &gp.evidence {
@@ -309,9 +309,9 @@ fn compile_with<'c>(gp: &GroundProgram, member: Order, options: &CompileOptions,
             Some(l) => lit(&mut bdd, &node_bdd, l)?,
             None => FALSE,
         };
-        let f = if *value { f } else { bdd.not(f)? };
-        evidence = bdd.and(evidence, f)?;
+        conjuncts.push(if *value { f } else { bdd.not(f)? });
     }
+    let evidence = conjoin_deepest_first(&mut bdd, conjuncts)?;
     let mut queries = Vec::with_capacity(gp.queries.len());
     let mut query_vars = Vec::with_capacity(gp.queries.len());
     for q in &gp.queries {
@@ -327,7 +327,9 @@ fn compile_with<'c>(gp: &GroundProgram, member: Order, options: &CompileOptions,
             _ => None,
         };
         query_vars.push(single);
-        queries.push(if single.is_some() { f } else { bdd.and(f, evidence)? });
+        // Not conjoined with E: the evaluator counts `q ∧ E` without building it, which keeps
+        // the circuit linear where many queries each touch the whole evidence (`coins`).
+        queries.push(f);
     }
     let mut utilities = Vec::with_capacity(gp.utilities.len());
     for u in &gp.utilities {
@@ -349,6 +351,28 @@ fn compile_with<'c>(gp: &GroundProgram, member: Order, options: &CompileOptions,
     }
     bdd.report(true);
     Ok(Circuit { bdd, vars, evidence, queries, query_vars, utilities, violations, node_bdd, front_levels })
+}
+
+/// The AND of `fs`, those with the deepest variables first. Conjoining `f` into `g` rebuilds
+/// the nodes of `g` above `f`'s deepest level; when `g` lies below `f` instead, the descent
+/// reaches `g` through `f`'s TRUE leaf and reuses it whole. In program order, `coins_300`'s 900
+/// evidence atoms (one per coin and toss, the coins in level order) cost 2.3M dead nodes; in
+/// this order, a few per atom.
+fn conjoin_deepest_first(bdd: &mut Bdd, mut fs: Vec<BddRef>) -> Result<BddRef, Exhausted> {
+    // Deepest level below each node (children have smaller indices: one ascending sweep).
+    let mut deepest = vec![0u32; bdd.nodes.len()];
+    for (i, n) in bdd.nodes.iter().enumerate().skip(2) {
+        deepest[i] = n.level.max(deepest[n.lo as usize]).max(deepest[n.hi as usize]);
+    }
+    fs.sort_by_key(|&f| std::cmp::Reverse((deepest[f as usize], bdd.level(f) & (u32::MAX >> 1))));
+    let mut acc = TRUE;
+    for f in fs {
+        acc = bdd.and(acc, f)?;
+        if acc == FALSE {
+            break;
+        }
+    }
+    Ok(acc)
 }
 
 /// The BDD of a ground-program literal, given the BDD of every node.

@@ -1,10 +1,11 @@
 //! Evaluation: [`Circuit`] + weights → values of its roots, through a [`Semiring`].
 //!
-//! One ascending sweep over the shared BDD evaluates every node reachable from any root, so all
-//! queries (each `q ∧ E`) and the evidence `E` get their weighted model counts from the same
-//! pass; queries that are single variables get `WMC(x ∧ E)` from one descending (differential)
-//! pass over `E`; then P(q | e) = WMC(q ∧ e) / WMC(e).
+//! One ascending sweep over the shared BDD evaluates every node reachable from any root (the
+//! evidence `E` and every query `q`); `WMC(q ∧ E)` then comes from a paired count over `q` and
+//! `E` ([`joint`]), or, for queries that are single variables, from one descending
+//! (differential) pass over `E`; then P(q | e) = WMC(q ∧ e) / WMC(e).
 
+pub mod joint;
 pub mod semiring;
 
 use crate::circuit::bdd::TERMINAL;
@@ -95,12 +96,25 @@ pub fn upward<S: Semiring>(circuit: &Circuit, s: &S, roots: &[u32]) -> (Vec<S::V
     (value, seen)
 }
 
-/// `P(q ∧ e)` for every query, as semiring values: upward roots for compiled conjunctions, the
-/// downward pass for single-variable queries.
-fn joint_values<S: Semiring>(circuit: &Circuit, s: &S, negate: impl Fn(S::Value, S::Value) -> S::Value) -> Vec<S::Value> {
+/// `P(q ∧ e)` for every query, as semiring values: a paired count over `q` and `e` for
+/// compiled queries ([`joint::PairCounter`]: the conjunction is never built), the downward
+/// pass for single-variable queries. Needs a normalised semiring. `None` when `accept` rejects
+/// `P(e)` (checked before any query is counted).
+fn joint_values<S: Semiring>(
+    circuit: &Circuit,
+    s: &S,
+    accept: impl Fn(S::Value) -> bool,
+    negate: impl Fn(S::Value, S::Value) -> S::Value,
+) -> Option<Vec<S::Value>> {
     let mut roots = vec![circuit.evidence];
     roots.extend(circuit.queries.iter().zip(&circuit.query_vars).filter(|(_, v)| v.is_none()).map(|(&r, _)| r));
-    let up = evaluate_roots(circuit, s, &roots);
+    let (value, _) = upward(circuit, s, &roots);
+    let e = circuit.evidence;
+    if !accept(value[e as usize]) {
+        return None;
+    }
+    let mut counter = joint::PairCounter::new(&circuit.bdd, s, &value, circuit.vars.len());
+    let up: Vec<S::Value> = std::iter::once(value[e as usize]).chain(roots[1..].iter().map(|&q| counter.count(s, q, e))).collect();
     let mut levels: Vec<u32> = circuit.query_vars.iter().flatten().map(|&(l, _)| l).collect();
     levels.sort_unstable();
     levels.dedup();
@@ -119,15 +133,14 @@ fn joint_values<S: Semiring>(circuit: &Circuit, s: &S, negate: impl Fn(S::Value,
             }
         }
     }
-    out
+    Some(out)
 }
 
 /// Conditional probability of every query given the evidence.
 pub fn probabilities(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, Vec<Diagnostic>> {
     check_weights(gp, circuit, false)?;
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
-    let values = joint_values(circuit, &Probability { weights: &weights }, |z, m| z - m);
-    if values[0] > 1e-250 {
+    if let Some(values) = joint_values(circuit, &Probability { weights: &weights }, |z| z > 1e-250, |z, m| z - m) {
         return Ok(values[1..].iter().map(|&v| (v / values[0]).clamp(0.0, 1.0)).collect());
     }
     // P(e) is tiny (many evidence atoms): redo the sweep in log space, where it cannot underflow.
@@ -143,7 +156,7 @@ pub fn log_probabilities(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f6
 
 fn log_values(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, Vec<Diagnostic>> {
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
-    let logs = joint_values(circuit, &LogProbability { weights: &weights }, |z, m| z + (-(m - z).exp()).ln_1p());
+    let logs = joint_values(circuit, &LogProbability { weights: &weights }, |_| true, |z, m| z + (-(m - z).exp()).ln_1p()).expect("every P(e) accepted");
     let z = logs[0];
     if z == f64::NEG_INFINITY || circuit.evidence == crate::circuit::bdd::FALSE {
         return Err(vec![inconsistent_evidence(gp)]);
