@@ -190,6 +190,31 @@ def circuit_nodes(stderr):
     return max(sizes) if sizes else None
 
 
+def evaluation_speed(stderr):
+    """(edges, edges per second) from the `% evaluated: N edges, R edges/s` line of `-v`."""
+    m = re.search(r"^% evaluated: (\d+) edges, ([0-9.eE+-]+) edges/s", stderr, re.M)
+    return (int(m.group(1)), float(m.group(2))) if m else None
+
+
+def speed_line(sections_rows):
+    """The evaluation speed on the largest circuit of the run (prob runs only: `dt` and `lfi`
+    evaluate differently)."""
+    best = None
+    for family, rows in sections_rows:
+        for row in rows:
+            run = row.get("tablog")
+            if run is None or run.status != "ok":
+                continue
+            nodes, speed = circuit_nodes(run.stderr), evaluation_speed(run.stderr)
+            if nodes is not None and speed is not None and (best is None or nodes > best[2]):
+                best = (family, row["size"], nodes, speed)
+    if best is None:
+        return ""
+    family, size, nodes, (edges, rate) = best
+    return ("Evaluation speed on the largest circuit of this run: %s_%d, %d nodes, %d edges "
+            "evaluated, %.3g edges/s (from `-v`; the last of the repeated runs)." % (family, size, nodes, edges, rate))
+
+
 def answers(stdout):
     """`name:<TAB>value` lines (queries; decisions and SCORE for dt) as a dict of floats."""
     vals = {}
@@ -444,11 +469,12 @@ def main():
 
     log = lambda text: print(text, file=sys.stderr, flush=True)
     started = time.time()
-    sections, failed = [], []
+    sections, failed, all_rows = [], [], []
     try:
         for family in args.family:
             rows = run_family(args, family, sizes[family], baseline, log)
             sections.append(table(family, rows, args))
+            all_rows.append((family, rows))
             failed += ["%s_%d" % (family, r["size"]) for r in rows
                        if "tablog" in r and r["tablog"].status == "error"]
             if args.smoke:
@@ -461,7 +487,8 @@ def main():
               % (time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime(started)),
                  "command: scripts/bench.py " + " ".join(sys.argv[1:]),
                  args.timeout, args.repeat, REPEAT_BELOW_S, time.time() - started))
-    report = header + "\n\n" + "\n\n".join(sections) + "\n"
+    speed = speed_line(all_rows)
+    report = header + "\n\n" + "\n\n".join(sections) + "\n" + ("\n" + speed + "\n" if speed else "")
     print(report)
     if args.out:
         os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)

@@ -169,6 +169,10 @@ impl Order {
     }
 }
 
+/// Arena size (nodes) from which dead nodes are collected between components; after each
+/// collection the next one waits until the arena has doubled again.
+const COLLECT_FROM: usize = 1 << 20;
+
 /// How long the first portfolio member runs alone before the second one starts.
 const HEAD_START: std::time::Duration = std::time::Duration::from_millis(30);
 
@@ -289,10 +293,16 @@ fn compile_with<'c>(gp: &GroundProgram, member: Order, options: &CompileOptions,
     let pruned = false_under_evidence(gp);
     let sccs = components(gp, &pruned);
     bdd.status.components = sccs.len();
+    let mut collect_at = COLLECT_FROM;
     for scc in sccs {
         compile_component(gp, &scc, &mut bdd, &mut node_bdd)?;
         bdd.status.components_done += 1;
         bdd.report(false);
+        if bdd.nodes.len() > collect_at {
+            // Between components only the nodes' BDDs are live.
+            bdd.compact(&mut node_bdd);
+            collect_at = (2 * bdd.nodes.len()).max(COLLECT_FROM);
+        }
     }
     let lit = literal;
     // The pruned atoms are FALSE above; the evidence says they are false exactly when no rule
@@ -350,6 +360,16 @@ fn compile_with<'c>(gp: &GroundProgram, member: Order, options: &CompileOptions,
         violations.push(bdd.and(bad, evidence)?);
     }
     bdd.report(true);
+    // Drop the dead intermediates, so that evaluation sweeps only the circuit.
+    let mut live: Vec<BddRef> = Vec::with_capacity(node_bdd.len() + 1 + queries.len() + utilities.len() + violations.len());
+    live.extend(node_bdd.iter().chain([&evidence]).chain(&queries).chain(&utilities).chain(&violations));
+    bdd.compact(&mut live);
+    let mut live = live.into_iter();
+    let mut next = |v: &mut BddRef| *v = live.next().expect("one new index per root");
+    node_bdd.iter_mut().for_each(&mut next);
+    let mut evidence = evidence;
+    next(&mut evidence);
+    queries.iter_mut().chain(utilities.iter_mut()).chain(violations.iter_mut()).for_each(&mut next);
     Ok(Circuit { bdd, vars, evidence, queries, query_vars, utilities, violations, node_bdd, front_levels })
 }
 

@@ -99,16 +99,18 @@ pub fn upward<S: Semiring>(circuit: &Circuit, s: &S, roots: &[u32]) -> (Vec<S::V
 /// `P(q ∧ e)` for every query, as semiring values: a paired count over `q` and `e` for
 /// compiled queries ([`joint::PairCounter`]: the conjunction is never built), the downward
 /// pass for single-variable queries. Needs a normalised semiring. `None` when `accept` rejects
-/// `P(e)` (checked before any query is counted).
+/// `P(e)` (checked before any query is counted). Also returns the number of edges evaluated
+/// (two per node of each sweep and per pair counted).
 fn joint_values<S: Semiring>(
     circuit: &Circuit,
     s: &S,
     accept: impl Fn(S::Value) -> bool,
     negate: impl Fn(S::Value, S::Value) -> S::Value,
-) -> Option<Vec<S::Value>> {
+) -> Option<(Vec<S::Value>, u64)> {
     let mut roots = vec![circuit.evidence];
     roots.extend(circuit.queries.iter().zip(&circuit.query_vars).filter(|(_, v)| v.is_none()).map(|(&r, _)| r));
-    let (value, _) = upward(circuit, s, &roots);
+    let (value, seen) = upward(circuit, s, &roots);
+    let mut edges = 2 * seen.iter().skip(2).filter(|&&v| v).count() as u64;
     let e = circuit.evidence;
     if !accept(value[e as usize]) {
         return None;
@@ -118,7 +120,14 @@ fn joint_values<S: Semiring>(
     let mut levels: Vec<u32> = circuit.query_vars.iter().flatten().map(|&(l, _)| l).collect();
     levels.sort_unstable();
     levels.dedup();
-    let marginals = if levels.is_empty() { Vec::new() } else { variable_marginals(circuit, s, circuit.evidence, &levels) };
+    edges += 2 * counter.pairs;
+    let marginals = if levels.is_empty() {
+        Vec::new()
+    } else {
+        // An upward and a downward sweep over E.
+        edges += 4 * circuit.bdd.size(&[circuit.evidence]) as u64;
+        variable_marginals(circuit, s, circuit.evidence, &levels)
+    };
     let mut next_root = 1;
     let mut out = vec![up[0]];
     for v in &circuit.query_vars {
@@ -133,35 +142,42 @@ fn joint_values<S: Semiring>(
             }
         }
     }
-    Some(out)
+    Some((out, edges))
 }
 
 /// Conditional probability of every query given the evidence.
 pub fn probabilities(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, Vec<Diagnostic>> {
+    probabilities_counted(gp, circuit).map(|(p, _)| p)
+}
+
+/// [`probabilities`] and the number of circuit edges evaluated (for `-v`: edges per second).
+pub fn probabilities_counted(gp: &GroundProgram, circuit: &Circuit) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
     check_weights(gp, circuit, false)?;
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
-    if let Some(values) = joint_values(circuit, &Probability { weights: &weights }, |z| z > 1e-250, |z, m| z - m) {
-        return Ok(values[1..].iter().map(|&v| (v / values[0]).clamp(0.0, 1.0)).collect());
+    if let Some((values, edges)) = joint_values(circuit, &Probability { weights: &weights }, |z| z > 1e-250, |z, m| z - m) {
+        return Ok((values[1..].iter().map(|&v| (v / values[0]).clamp(0.0, 1.0)).collect(), edges));
     }
     // P(e) is tiny (many evidence atoms): redo the sweep in log space, where it cannot underflow.
-    Ok(log_values(gp, circuit)?.iter().map(|&v| v.exp().clamp(0.0, 1.0)).collect())
+    let (logs, edges) = log_values(gp, circuit)?;
+    Ok((logs.iter().map(|&v| v.exp().clamp(0.0, 1.0)).collect(), edges))
 }
 
 /// `ln P(q | e)` of every query, computed in log space throughout (`--logspace`): products of
-/// thousands of factors do not underflow.
-pub fn log_probabilities(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, Vec<Diagnostic>> {
+/// thousands of factors do not underflow. Also the number of circuit edges evaluated.
+pub fn log_probabilities_counted(gp: &GroundProgram, circuit: &Circuit) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
     check_weights(gp, circuit, false)?;
     log_values(gp, circuit)
 }
 
-fn log_values(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, Vec<Diagnostic>> {
+fn log_values(gp: &GroundProgram, circuit: &Circuit) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
-    let logs = joint_values(circuit, &LogProbability { weights: &weights }, |_| true, |z, m| z + (-(m - z).exp()).ln_1p()).expect("every P(e) accepted");
+    let (logs, edges) =
+        joint_values(circuit, &LogProbability { weights: &weights }, |_| true, |z, m| z + (-(m - z).exp()).ln_1p()).expect("every P(e) accepted");
     let z = logs[0];
     if z == f64::NEG_INFINITY || circuit.evidence == crate::circuit::bdd::FALSE {
         return Err(vec![inconsistent_evidence(gp)]);
     }
-    Ok(logs[1..].iter().map(|&v| (v - z).min(0.0)).collect())
+    Ok((logs[1..].iter().map(|&v| (v - z).min(0.0)).collect(), edges))
 }
 
 fn inconsistent_evidence(gp: &GroundProgram) -> Diagnostic {

@@ -600,6 +600,10 @@ fn run_prob(args: ProbArgs) -> ExitCode {
             let _ = out.write_all(text.as_bytes());
             if args.verbose {
                 eprintln!("% circuit: {} nodes", answers.circuit_nodes);
+                if let Some(&(_, t)) = session.timings.stages.iter().find(|(stage, _)| *stage == "evaluate") {
+                    let rate = answers.edges_evaluated as f64 / t.as_secs_f64().max(1e-9);
+                    eprintln!("% evaluated: {} edges, {:.3e} edges/s", answers.edges_evaluated, rate);
+                }
             }
         }),
     };

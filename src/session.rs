@@ -53,6 +53,9 @@ pub struct Answers {
     /// Text printed by write/1 and friends during grounding.
     pub output: String,
     pub circuit_nodes: usize,
+    /// Circuit edges the evaluation visited (two per node swept, two per pair of a query and
+    /// the evidence counted); with the `evaluate` stage time, the evaluation speed.
+    pub edges_evaluated: u64,
 }
 
 #[derive(Clone)]
@@ -246,8 +249,14 @@ impl Session {
         let (gp, output) = self.ground(options, interrupt)?;
         let circuit = self.compile(&gp, options)?;
         let start = Instant::now();
-        let logs = if options.logspace { evaluate::log_probabilities(&gp, &circuit)? } else { Vec::new() };
-        let values = if options.logspace { logs.iter().map(|l| l.exp()).collect() } else { evaluate::probabilities(&gp, &circuit)? };
+        let (logs, values, edges_evaluated) = if options.logspace {
+            let (logs, edges) = evaluate::log_probabilities_counted(&gp, &circuit)?;
+            let values = logs.iter().map(|l| l.exp()).collect();
+            (logs, values, edges)
+        } else {
+            let (values, edges) = evaluate::probabilities_counted(&gp, &circuit)?;
+            (Vec::new(), values, edges)
+        };
         self.timings.stages.push(("evaluate", start.elapsed()));
         let mut results: Vec<(String, f64, f64)> =
             gp.queries.iter().zip(values).enumerate().map(|(i, (q, v))| (q.name.clone(), v, logs.get(i).copied().unwrap_or(f64::NAN))).collect();
@@ -256,7 +265,7 @@ impl Session {
         let logs = if options.logspace { results.iter().map(|r| r.2).collect() } else { Vec::new() };
         let results = results.into_iter().map(|(n, v, _)| (n, v)).collect();
         let circuit_nodes = circuit.bdd.size(&circuit.roots());
-        Ok(Answers { results, logs, output, circuit_nodes })
+        Ok(Answers { results, logs, output, circuit_nodes, edges_evaluated })
     }
 }
 

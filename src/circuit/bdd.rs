@@ -335,6 +335,50 @@ impl<'c> Bdd<'c> {
         Ok(r)
     }
 
+    /// Garbage collection: keeps only the nodes reachable from `roots` and rewrites `roots`
+    /// to their new indices. The survivors keep their relative order (children stay below
+    /// their parents), the unique table is rebuilt for them and the computed table keeps the
+    /// entries whose operands and result survive, so every other `BddRef` into this manager
+    /// becomes invalid.
+    pub fn compact(&mut self, roots: &mut [BddRef]) {
+        const DEAD: BddRef = BddRef::MAX;
+        let seen = self.reachable(roots);
+        let mut new_index = vec![DEAD; self.nodes.len()];
+        new_index[FALSE as usize] = FALSE;
+        new_index[TRUE as usize] = TRUE;
+        let mut next = 2;
+        for i in 2..self.nodes.len() {
+            if seen[i] {
+                let n = self.nodes[i];
+                self.nodes[next] = BddNode { level: n.level, lo: new_index[n.lo as usize], hi: new_index[n.hi as usize] };
+                new_index[i] = next as BddRef;
+                next += 1;
+            }
+        }
+        self.nodes.truncate(next);
+        let mut unique = FxHashMap::default();
+        unique.reserve(next);
+        for (i, &n) in self.nodes.iter().enumerate().skip(2) {
+            unique.insert(n, i as BddRef);
+        }
+        self.unique = unique;
+        let slots = self.cache.len();
+        let old_cache = std::mem::replace(&mut self.cache, vec![EMPTY_ENTRY; slots]);
+        for e in old_cache {
+            if e.op == EMPTY_ENTRY.op {
+                continue;
+            }
+            let (a, b, result) = (new_index[e.a as usize], new_index[e.b as usize], new_index[e.result as usize]);
+            if a != DEAD && b != DEAD && result != DEAD {
+                // Slots depend on the operands: re-insert under the new indices.
+                self.remember(e.op, a, b, result);
+            }
+        }
+        for r in roots.iter_mut() {
+            *r = new_index[*r as usize];
+        }
+    }
+
     /// Marks the nodes reachable from `roots` (children have smaller indices: one reverse sweep).
     pub fn reachable(&self, roots: &[BddRef]) -> Vec<bool> {
         let mut seen = vec![false; self.nodes.len()];

@@ -23,6 +23,8 @@ pub struct PairCounter<'a, S: Semiring> {
     zero: S::Value,
     memo: FxHashMap<u64, S::Value>,
     stack: Vec<(BddRef, BddRef)>,
+    /// Pairs evaluated so far (each combines two children: two edges).
+    pub pairs: u64,
 }
 
 impl<'a, S: Semiring> PairCounter<'a, S> {
@@ -41,6 +43,7 @@ impl<'a, S: Semiring> PairCounter<'a, S> {
             zero: s.zero(),
             memo: FxHashMap::default(),
             stack: Vec::new(),
+            pairs: 0,
         }
     }
 
@@ -100,6 +103,7 @@ impl<'a, S: Semiring> PairCounter<'a, S> {
                 }
             }
         }
+        self.pairs += self.memo.len() as u64;
         self.memo[&key(a, b)]
     }
 }
