@@ -49,11 +49,15 @@ pub struct CompileOptions {
     /// Called about once a second per portfolio member while it compiles, and when it
     /// finishes (`-v` prints these on stderr).
     pub progress: Option<ProgressHook>,
+    /// Compile every atom's BDD into `Circuit::node_bdd`. Off, a cyclic component may leave
+    /// members that nothing outside it uses FALSE (they are eliminated without being solved);
+    /// `lfi` reads arbitrary body literals and sets it.
+    pub every_atom: bool,
 }
 
 impl Default for CompileOptions {
     fn default() -> Self {
-        CompileOptions { max_nodes: 60_000_000, max_bytes: usize::MAX, deadline: None, front_groups: Vec::new(), reproducible: false, progress: None }
+        CompileOptions { max_nodes: 60_000_000, max_bytes: usize::MAX, deadline: None, front_groups: Vec::new(), reproducible: false, progress: None, every_atom: false }
     }
 }
 
@@ -293,9 +297,10 @@ fn compile_with<'c>(gp: &GroundProgram, member: Order, options: &CompileOptions,
     let pruned = false_under_evidence(gp);
     let sccs = components(gp, &pruned);
     bdd.status.components = sccs.len();
+    let needed = needed_atoms(gp, options, &sccs);
     let mut collect_at = COLLECT_FROM;
     for scc in sccs {
-        compile_component(gp, &scc, &mut bdd, &mut node_bdd)?;
+        compile_component(gp, &scc, needed.as_deref(), &mut bdd, &mut node_bdd)?;
         bdd.status.components_done += 1;
         bdd.report(false);
         if bdd.nodes.len() > collect_at {
@@ -588,7 +593,7 @@ fn components(gp: &GroundProgram, pruned: &[bool]) -> Vec<Vec<NodeId>> {
     out
 }
 
-fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
+fn compile_component(gp: &GroundProgram, scc: &[NodeId], needed: Option<&[bool]>, bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
     let cyclic = scc.len() > 1 || gp.node(scc[0]).bodies.iter().any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0]));
     if cyclic {
         let members: rustc_hash::FxHashSet<NodeId> = scc.iter().copied().collect();
@@ -617,7 +622,39 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd
         node_bdd[n.0 as usize] = f;
         return Ok(());
     }
-    fixpoint::least_fixpoint(gp, scc, bdd, node_bdd)
+    fixpoint::least_fixpoint(gp, scc, needed, bdd, node_bdd)
+}
+
+/// The derived atoms whose BDD something outside their own SCC uses: a target, a body of
+/// another SCC or of a pruned atom (the evidence's "no rule fires"). `None` when every atom
+/// must be compiled (`CompileOptions::every_atom`).
+fn needed_atoms(gp: &GroundProgram, options: &CompileOptions, sccs: &[Vec<NodeId>]) -> Option<Vec<bool>> {
+    if options.every_atom {
+        return None;
+    }
+    let mut scc_of = vec![u32::MAX; gp.nodes.len()];
+    for (i, scc) in sccs.iter().enumerate() {
+        for n in scc {
+            scc_of[n.0 as usize] = i as u32;
+        }
+    }
+    let mut needed = vec![false; gp.nodes.len()];
+    for t in gp.targets() {
+        if let Some(l) = t.lit {
+            needed[l.node().0 as usize] = true;
+        }
+    }
+    for v in gp.relevant_nodes() {
+        let own = scc_of[v.0 as usize];
+        for &b in &gp.node(v).bodies {
+            for l in gp.bodies[b as usize].iter() {
+                if own == u32::MAX || scc_of[l.node().0 as usize] != own {
+                    needed[l.node().0 as usize] = true;
+                }
+            }
+        }
+    }
+    Some(needed)
 }
 
 /// The AND of a body's literals, given the BDD of every node.

@@ -135,7 +135,9 @@ pub fn learn(session: &Session, model_file: crate::source::FileId, examples: &[E
     grounded.timings = Default::default();
     let model_queries = gp.queries.len() - atoms.len();
     let atom_lits: Vec<Option<Lit>> = gp.queries[model_queries..].iter().map(|t| t.lit).collect();
-    let mut circuit = circuit::compile(&gp, &options.compile)?;
+    // The tunable instances' bodies may use any atom: compile them all.
+    let compile_options = circuit::CompileOptions { every_atom: true, ..options.compile.clone() };
+    let mut circuit = circuit::compile(&gp, &compile_options)?;
     let instances = instances(&gp, &tunables)?;
     let mut roots = RootSet::default();
     let base_evidence = circuit.evidence;

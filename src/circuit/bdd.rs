@@ -130,7 +130,13 @@ pub struct Bdd<'c> {
     reported: usize,
     /// Progress counters for `limits.progress`.
     pub status: Status,
+    /// Apply calls since the last clock check (see [`STEPS_PER_CHECK`]).
+    steps: u32,
 }
+
+/// Apply steps between two checks of the clock and the cancel flag, for operations that run
+/// long on cached results without making nodes (the node-count check would not come).
+const STEPS_PER_CHECK: u32 = 1 << 16;
 
 impl<'c> Bdd<'c> {
     pub fn new(max_nodes: usize) -> Bdd<'c> {
@@ -145,6 +151,7 @@ impl<'c> Bdd<'c> {
             limits: None,
             reported: 0,
             status: Status::new("bdd"),
+            steps: 0,
         }
     }
 
@@ -198,6 +205,21 @@ impl<'c> Bdd<'c> {
             self.release();
             return Err(Exhausted::Memory);
         }
+        Ok(())
+    }
+
+    /// The cancel flag and the deadline only (cheap enough for every [`STEPS_PER_CHECK`]
+    /// apply steps).
+    fn check_clock(&mut self) -> Result<(), Exhausted> {
+        let Some(limits) = self.limits else { return Ok(()) };
+        if limits.cancel.load(Ordering::Relaxed) {
+            return Err(Exhausted::Cancelled);
+        }
+        if limits.deadline.is_some_and(|d| Instant::now() >= d) {
+            self.release();
+            return Err(Exhausted::Time);
+        }
+        self.report(false);
         Ok(())
     }
 
@@ -265,7 +287,7 @@ impl<'c> Bdd<'c> {
     /// The same manager without the shared budgets.
     pub fn detach(mut self) -> Bdd<'static> {
         self.release();
-        Bdd { nodes: self.nodes, unique: self.unique, cache: self.cache, cache_mask: self.cache_mask, max_nodes: self.max_nodes, limits: None, reported: 0, status: self.status }
+        Bdd { nodes: self.nodes, unique: self.unique, cache: self.cache, cache_mask: self.cache_mask, max_nodes: self.max_nodes, limits: None, reported: 0, status: self.status, steps: 0 }
     }
 
     /// The function "variable at `level` is true".
@@ -305,6 +327,11 @@ impl<'c> Bdd<'c> {
         let (a, b) = if a < b { (a, b) } else { (b, a) };
         if let Some(r) = self.cached(op, a, b) {
             return Ok(r);
+        }
+        self.steps += 1;
+        if self.steps == STEPS_PER_CHECK {
+            self.steps = 0;
+            self.check_clock()?;
         }
         let level = self.level(a).min(self.level(b));
         let (a0, a1) = self.cofactors(a, level);

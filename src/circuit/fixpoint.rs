@@ -24,12 +24,14 @@ use super::{conjunction, CompileError};
 use crate::ground::ground_program::{GroundProgram, Lit, NodeId};
 use rustc_hash::FxHashMap;
 
-/// Sets `node_bdd` of every member of the cyclic component `scc` to its least fixpoint.
-pub(super) fn least_fixpoint(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
+/// Sets `node_bdd` of every member of the cyclic component `scc` to its least fixpoint, or,
+/// when `needed` is given, of at least the members it marks (the others may stay FALSE).
+pub(super) fn least_fixpoint(gp: &GroundProgram, scc: &[NodeId], needed: Option<&[bool]>, bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
     let position: FxHashMap<NodeId, usize> = scc.iter().enumerate().map(|(i, &n)| (n, i)).collect();
     let linear = scc.iter().all(|&n| gp.node(n).bodies.iter().all(|&b| gp.bodies[b as usize].iter().filter(|l| position.contains_key(&l.node())).count() <= 1));
     if linear {
-        eliminate(gp, scc, &position, bdd, node_bdd)
+        let needed: Vec<bool> = scc.iter().map(|n| needed.is_none_or(|nd| nd[n.0 as usize])).collect();
+        eliminate(gp, scc, &position, &needed, bdd, node_bdd)
     } else {
         gauss_seidel(gp, scc, &position, bdd, node_bdd)
     }
@@ -74,7 +76,17 @@ fn equations(
     Ok((a, row))
 }
 
-fn eliminate(gp: &GroundProgram, scc: &[NodeId], position: &FxHashMap<NodeId, usize>, bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
+/// Members not `needed` are eliminated first, so that the rows of the needed ones mention only
+/// needed members when they are eliminated: back-substitution then runs over the needed
+/// members alone, and the others never get a value (they stay FALSE).
+fn eliminate(
+    gp: &GroundProgram,
+    scc: &[NodeId],
+    position: &FxHashMap<NodeId, usize>,
+    needed: &[bool],
+    bdd: &mut Bdd,
+    node_bdd: &mut [BddRef],
+) -> Result<(), CompileError> {
     let m = scc.len();
     let (mut a, mut row) = equations(gp, scc, position, bdd, node_bdd)?;
     // col[j]: the rows that use member j.
@@ -87,7 +99,7 @@ fn eliminate(gp: &GroundProgram, scc: &[NodeId], position: &FxHashMap<NodeId, us
     let mut done = vec![false; m];
     let mut eliminated: Vec<usize> = Vec::with_capacity(m);
     for _ in 0..m {
-        let k = (0..m).filter(|&k| !done[k]).min_by_key(|&k| (row[k].len() * col[k].len(), k)).expect("a member is left");
+        let k = (0..m).filter(|&k| !done[k]).min_by_key(|&k| (needed[k], row[k].len() * col[k].len(), k)).expect("a member is left");
         done[k] = true;
         eliminated.push(k);
         let out: Vec<(u32, BddRef)> = row[k].iter().map(|(&j, &c)| (j, c)).collect();
@@ -117,6 +129,10 @@ fn eliminate(gp: &GroundProgram, scc: &[NodeId], position: &FxHashMap<NodeId, us
     // Back-substitution: every member a row still mentions was eliminated later.
     let mut value = vec![FALSE; m];
     for &k in eliminated.iter().rev() {
+        if !needed[k] {
+            // Every needed member was eliminated after the unneeded ones: done.
+            break;
+        }
         let mut f = a[k];
         for (&j, &c) in &row[k] {
             let t = bdd.and(c, value[j as usize])?;
