@@ -177,6 +177,9 @@ impl Order {
 /// collection the next one waits until the arena has doubled again.
 const COLLECT_FROM: usize = 1 << 20;
 
+/// Arena size (nodes) from which the dead nodes are collected once more after compilation.
+const FINAL_COLLECT_FROM: usize = 1 << 17;
+
 /// How long the first portfolio member runs alone before the second one starts.
 const HEAD_START: std::time::Duration = std::time::Duration::from_millis(30);
 
@@ -365,7 +368,11 @@ fn compile_with<'c>(gp: &GroundProgram, member: Order, options: &CompileOptions,
         violations.push(bdd.and(bad, evidence)?);
     }
     bdd.report(true);
-    // Drop the dead intermediates, so that evaluation sweeps only the circuit.
+    // Drop the dead intermediates, so that evaluation sweeps only the circuit (not worth its
+    // cost on small arenas).
+    if bdd.nodes.len() < FINAL_COLLECT_FROM {
+        return Ok(Circuit { bdd, vars, evidence, queries, query_vars, utilities, violations, node_bdd, front_levels });
+    }
     let mut live: Vec<BddRef> = Vec::with_capacity(node_bdd.len() + 1 + queries.len() + utilities.len() + violations.len());
     live.extend(node_bdd.iter().chain([&evidence]).chain(&queries).chain(&utilities).chain(&violations));
     bdd.compact(&mut live);

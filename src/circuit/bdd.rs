@@ -98,6 +98,9 @@ impl Status {
 /// How often progress is reported.
 const REPORT_EVERY: Duration = Duration::from_secs(1);
 
+/// Nodes a manager has room for before its arena and unique table first grow.
+const INITIAL_NODES: usize = 1 << 14;
+
 /// How often (in new nodes) a manager checks the clock, the memory and the cancel flag.
 const CHECK_EVERY: usize = 0xFFF;
 
@@ -143,8 +146,13 @@ impl<'c> Bdd<'c> {
         let t = BddNode { level: TERMINAL, lo: 0, hi: 0 };
         let u = BddNode { level: TERMINAL, lo: 1, hi: 1 };
         Bdd {
-            nodes: vec![t, u],
-            unique: FxHashMap::default(),
+            nodes: {
+                let mut nodes = Vec::with_capacity(INITIAL_NODES);
+                nodes.extend([t, u]);
+                nodes
+            },
+            // Presized: growing from empty rehashes a dozen times (7% of `bn_6`).
+            unique: FxHashMap::with_capacity_and_hasher(INITIAL_NODES, Default::default()),
             cache: vec![EMPTY_ENTRY; 1 << 16],
             cache_mask: (1 << 16) - 1,
             max_nodes,
