@@ -198,6 +198,17 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
     limits.progress = options.progress.clone();
     let limits = &limits;
     let orders: &[Order] = if options.reproducible { &[Order::Force] } else { &[Order::Force, Order::Depth] };
+    match probe(gp, orders, options, limits) {
+        Some(Ok(c)) => {
+            // Later users (lfi, explain) build on it under the real budget, not the probe's.
+            let mut c = detached(c);
+            c.bdd.max_nodes = options.max_nodes;
+            return Ok(c);
+        }
+        Some(Err(CompileError::Fatal(d))) => return Err(d),
+        Some(Err(CompileError::Budget(r))) => return Err(budget_error(gp, options, r, limits.peak_nodes.load(Ordering::Relaxed), started)),
+        None => {}
+    }
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::scope(|scope| {
         let spawn = |order: Order| {
@@ -240,18 +251,7 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
             match result {
                 Ok(c) => {
                     limits.cancel.store(true, Ordering::Relaxed);
-                    // The limits live only for this call; the circuit no longer needs them.
-                    return Ok(Circuit {
-                        bdd: c.bdd.detach(),
-                        vars: c.vars,
-                        evidence: c.evidence,
-                        queries: c.queries,
-                        query_vars: c.query_vars,
-                        utilities: c.utilities,
-                        violations: c.violations,
-                        node_bdd: c.node_bdd,
-                        front_levels: c.front_levels,
-                    });
+                    return Ok(detached(c));
                 }
                 Err(CompileError::Fatal(d)) => {
                     limits.cancel.store(true, Ordering::Relaxed);
@@ -271,6 +271,49 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
         }
         Err(budget_error(gp, options, reason, limits.peak_nodes.load(Ordering::Relaxed), started))
     })
+}
+
+/// Node budgets of the probing rounds (see [`probe`]).
+const PROBE_NODES: [usize; 2] = [1 << 14, 1 << 16];
+
+/// Small programs need no race: each order in turn gets a small node budget
+/// ([`PROBE_NODES`]: 16k, then 64k nodes) on one thread, and the first to finish wins. This
+/// wastes at most a few milliseconds on the orders that run out, where a race would put two
+/// threads on cores that others may be using (`coins_40`: depth-first done in 4.5k nodes, while
+/// FORCE runs for 30 ms; `bn_6`: FORCE done in 60k). `None`: every probe ran out of nodes,
+/// and the portfolio takes over.
+fn probe<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &'c Limits) -> Option<Result<Circuit<'c>, CompileError>> {
+    let run = || {
+        for budget in PROBE_NODES {
+            for &order in orders {
+                let small = CompileOptions { max_nodes: budget.min(options.max_nodes), ..options.clone() };
+                match compile_with(gp, order, &small, limits) {
+                    Err(CompileError::Budget(Exhausted::Nodes)) => continue,
+                    other => return Some(other),
+                }
+            }
+        }
+        None
+    };
+    std::thread::scope(|scope| match std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, &run) {
+        Ok(handle) => handle.join().unwrap_or(None),
+        Err(_) => run(),
+    })
+}
+
+/// The winning circuit without the shared budgets, which live only for one `compile` call.
+fn detached(c: Circuit<'_>) -> Circuit<'static> {
+    Circuit {
+        bdd: c.bdd.detach(),
+        vars: c.vars,
+        evidence: c.evidence,
+        queries: c.queries,
+        query_vars: c.query_vars,
+        utilities: c.utilities,
+        violations: c.violations,
+        node_bdd: c.node_bdd,
+        front_levels: c.front_levels,
+    }
 }
 
 pub(crate) enum CompileError {
