@@ -274,13 +274,13 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
 }
 
 /// Node budgets of the probing rounds (see [`probe`]).
-const PROBE_NODES: [usize; 2] = [1 << 14, 1 << 16];
+const PROBE_NODES: [usize; 1] = [1 << 16];
 
 /// Small programs need no race: each order in turn gets a small node budget
-/// ([`PROBE_NODES`]: 16k, then 64k nodes) on one thread, and the first to finish wins. This
+/// ([`PROBE_NODES`]: 64k nodes) on one thread, and the first to finish wins. This
 /// wastes at most a few milliseconds on the orders that run out, where a race would put two
 /// threads on cores that others may be using (`coins_40`: depth-first done in 4.5k nodes, while
-/// FORCE runs for 30 ms; `bn_6`: FORCE done in 60k). `None`: every probe ran out of nodes,
+/// FORCE runs for 30 ms; `bn_6`: FORCE done in 36k). `None`: every probe ran out of nodes,
 /// and the portfolio takes over.
 fn probe<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &'c Limits) -> Option<Result<Circuit<'c>, CompileError>> {
     let run = || {
@@ -661,15 +661,8 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], needed: Option<&[bool]>
     }
     if !cyclic {
         let n = scc[0];
-        let mut f = FALSE;
-        for &b in &gp.node(n).bodies {
-            let conj = conjunction(bdd, node_bdd, &gp.bodies[b as usize])?;
-            f = bdd.or(f, conj)?;
-            if f == TRUE {
-                break;
-            }
-        }
-        node_bdd[n.0 as usize] = f;
+        let bodies: Vec<&[Lit]> = gp.node(n).bodies.iter().map(|&b| &gp.bodies[b as usize][..]).collect();
+        node_bdd[n.0 as usize] = disjunction(bdd, node_bdd, &bodies)?;
         return Ok(());
     }
     fixpoint::least_fixpoint(gp, scc, needed, bdd, node_bdd)
@@ -705,6 +698,58 @@ fn needed_atoms(gp: &GroundProgram, options: &CompileOptions, sccs: &[Vec<NodeId
         }
     }
     Some(needed)
+}
+
+/// The OR of `bodies` (each an AND of literals), with the atom that occurs in the most bodies
+/// factored out: `(x ∧ ⋁ rest⁺) ∨ (¬x ∧ ⋁ rest⁻) ∨ ⋁ others`, recursively. A CPT row set
+/// `a∧b∧c1 ∨ a∧¬b∧c2 ∨ ¬a∧b∧c3 ∨ ¬a∧¬b∧c4` then costs two products with `a` of small
+/// functions instead of four products `a ∧ b` (`bn_6`: 60k → 36k arena nodes).
+fn disjunction(bdd: &mut Bdd, node_bdd: &[BddRef], bodies: &[&[Lit]]) -> Result<BddRef, CompileError> {
+    let plain = |bdd: &mut Bdd| -> Result<BddRef, CompileError> {
+        let mut f = FALSE;
+        for body in bodies {
+            let conj = conjunction(bdd, node_bdd, body)?;
+            f = bdd.or(f, conj)?;
+            if f == TRUE {
+                break;
+            }
+        }
+        Ok(f)
+    };
+    if bodies.len() < 3 {
+        return plain(bdd);
+    }
+    let mut count: rustc_hash::FxHashMap<NodeId, usize> = rustc_hash::FxHashMap::default();
+    for body in bodies {
+        for l in body.iter() {
+            *count.entry(l.node()).or_default() += 1;
+        }
+    }
+    let Some((x, _)) = count.into_iter().filter(|&(_, c)| c >= 2).max_by_key(|&(n, c)| (c, std::cmp::Reverse(n.0))) else {
+        return plain(bdd);
+    };
+    let (mut pos, mut neg, mut other): (Vec<Vec<Lit>>, Vec<Vec<Lit>>, Vec<&[Lit]>) = (Vec::new(), Vec::new(), Vec::new());
+    for &body in bodies {
+        if let Some(i) = body.iter().position(|l| l.node() == x && !l.is_neg()) {
+            pos.push(body.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &l)| l).collect());
+        } else if let Some(i) = body.iter().position(|l| l.node() == x) {
+            neg.push(body.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &l)| l).collect());
+        } else {
+            other.push(body);
+        }
+    }
+    let xf = node_bdd[x.0 as usize];
+    let pos: Vec<&[Lit]> = pos.iter().map(|b| &b[..]).collect();
+    let neg: Vec<&[Lit]> = neg.iter().map(|b| &b[..]).collect();
+    let fp = disjunction(bdd, node_bdd, &pos)?;
+    let fp = bdd.and(xf, fp)?;
+    let fn_ = disjunction(bdd, node_bdd, &neg)?;
+    let nx = bdd.not(xf)?;
+    let fn_ = bdd.and(nx, fn_)?;
+    let mut f = bdd.or(fp, fn_)?;
+    let fo = disjunction(bdd, node_bdd, &other)?;
+    f = bdd.or(f, fo)?;
+    Ok(f)
 }
 
 /// The AND of a body's literals, given the BDD of every node.
