@@ -295,7 +295,7 @@ fn probe<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, lim
         }
         None
     };
-    std::thread::scope(|scope| match std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, &run) {
+    std::thread::scope(|scope| match std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, run) {
         Ok(handle) => handle.join().unwrap_or(None),
         Err(_) => run(),
     })
@@ -728,7 +728,9 @@ fn disjunction(bdd: &mut Bdd, node_bdd: &[BddRef], bodies: &[&[Lit]]) -> Result<
     let Some((x, _)) = count.into_iter().filter(|&(_, c)| c >= 2).max_by_key(|&(n, c)| (c, std::cmp::Reverse(n.0))) else {
         return plain(bdd);
     };
-    let (mut pos, mut neg, mut other): (Vec<Vec<Lit>>, Vec<Vec<Lit>>, Vec<&[Lit]>) = (Vec::new(), Vec::new(), Vec::new());
+    let mut pos: Vec<Vec<Lit>> = Vec::new();
+    let mut neg: Vec<Vec<Lit>> = Vec::new();
+    let mut other: Vec<&[Lit]> = Vec::new();
     for &body in bodies {
         if let Some(i) = body.iter().position(|l| l.node() == x && !l.is_neg()) {
             pos.push(body.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &l)| l).collect());
