@@ -13,9 +13,9 @@
 //!    the OR of their bodies' ANDs; a cyclic component gets its least fixpoint (the
 //!    immediate-consequence operator's, for all worlds at once) from [`fixpoint`]: Gaussian
 //!    elimination when no body joins two members, semi-naive iteration otherwise;
-//! 4. roots: E = AND of the evidence literals, and `q ∧ E` for every query — except queries
-//!    that compile to a single variable `x` (probabilistic facts), whose `P(x ∧ E)` comes from
-//!    one downward (differential) pass over E for all of them at once.
+//! 4. roots: E = AND of the evidence literals, and every query's own function `q` (the
+//!    evaluator counts `q ∧ E` without building it; a single variable `x` gets `P(x ∧ E)` from
+//!    one downward (differential) pass over E for all of them at once).
 //!
 //! A BDD is a deterministic, decomposable circuit, so evaluation is a single sweep.
 
@@ -25,7 +25,7 @@ pub mod order;
 
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
-use bdd::{Bdd, BddRef, Exhausted, Limits, FALSE, TRUE};
+use bdd::{Bdd, BddRef, Exhausted, Limits, ProgressHook, Status, FALSE, TRUE};
 use std::fmt::Write;
 use std::sync::atomic::Ordering;
 use std::time::Instant;
@@ -46,11 +46,18 @@ pub struct CompileOptions {
     /// the answers are the same to the last bit on every run (the race decides which order's
     /// float rounding one gets). The placement experiment needs this to be reproducible.
     pub reproducible: bool,
+    /// Called about once a second per portfolio member while it compiles, and when it
+    /// finishes (`-v` prints these on stderr).
+    pub progress: Option<ProgressHook>,
+    /// Compile every atom's BDD into `Circuit::node_bdd`. Off, a cyclic component may leave
+    /// members that nothing outside it uses FALSE (they are eliminated without being solved);
+    /// `lfi` reads arbitrary body literals and sets it.
+    pub every_atom: bool,
 }
 
 impl Default for CompileOptions {
     fn default() -> Self {
-        CompileOptions { max_nodes: 60_000_000, max_bytes: usize::MAX, deadline: None, front_groups: Vec::new(), reproducible: false }
+        CompileOptions { max_nodes: 60_000_000, max_bytes: usize::MAX, deadline: None, front_groups: Vec::new(), reproducible: false, progress: None, every_atom: false }
     }
 }
 
@@ -72,8 +79,9 @@ pub struct Circuit<'c> {
     pub vars: Vec<Variable>,
     /// The evidence conjunction.
     pub evidence: BddRef,
-    /// One root per query: `query ∧ evidence` (same order as the ground program's queries),
-    /// except for queries whose function is a single variable (see `query_vars`).
+    /// One root per query: the query's own function, not conjoined with the evidence (same
+    /// order as the ground program's queries); `evaluate` counts `query ∧ evidence` by a paired
+    /// descent, or by the downward pass for a single variable (see `query_vars`).
     pub queries: Vec<BddRef>,
     /// `Some((level, positive))` when a query is just a variable or its negation: its marginal
     /// then comes from the downward pass over the evidence, with no per-query conjunction.
@@ -155,20 +163,56 @@ pub enum Order {
     Depth,
 }
 
+impl Order {
+    /// The member's name in progress reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Order::Force => "force",
+            Order::Depth => "depth",
+        }
+    }
+}
+
+/// Arena size (nodes) from which dead nodes are collected between components; after each
+/// collection the next one waits until the arena has doubled again.
+const COLLECT_FROM: usize = 1 << 20;
+
+/// Arena size (nodes) from which the dead nodes are collected once more after compilation.
+const FINAL_COLLECT_FROM: usize = 1 << 17;
+
+/// How long the first portfolio member runs alone before the second one starts.
+const HEAD_START: std::time::Duration = std::time::Duration::from_millis(30);
+
 /// Compiles the ground program's queries and evidence into one shared BDD.
 ///
 /// Neither order wins on every program, so both are compiled at once on two threads (a
 /// portfolio); the first to finish wins and cancels the other. Both give the same function, so
 /// the answers do not depend on which one wins (up to float rounding in the last digits).
+/// The FORCE member gets a head start of [`HEAD_START`]: most small programs are done by then,
+/// and a second thread would only compete for the cores (bn_6: 20 ms alone, up to 60 ms
+/// against the depth-first member on two busy cores). A member that runs out of nodes or
+/// memory starts the next one at once.
 pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'static>, Vec<Diagnostic>> {
     let started = Instant::now();
-    let limits = Limits::new(options.deadline, options.max_bytes);
+    let mut limits = Limits::new(options.deadline, options.max_bytes);
+    limits.progress = options.progress.clone();
+    let limits = &limits;
+    let orders: &[Order] = if options.reproducible { &[Order::Force] } else { &[Order::Force, Order::Depth] };
+    match probe(gp, orders, options, limits) {
+        Some(Ok(c)) => {
+            // Later users (lfi, explain) build on it under the real budget, not the probe's.
+            let mut c = detached(c);
+            c.bdd.max_nodes = options.max_nodes;
+            return Ok(c);
+        }
+        Some(Err(CompileError::Fatal(d))) => return Err(d),
+        Some(Err(CompileError::Budget(r))) => return Err(budget_error(gp, options, r, limits.peak_nodes.load(Ordering::Relaxed), started)),
+        None => {}
+    }
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::scope(|scope| {
-        let orders: &[Order] = if options.reproducible { &[Order::Force] } else { &[Order::Force, Order::Depth] };
-        for &order in orders {
+        let spawn = |order: Order| {
             let (worker_tx, inline_tx) = (tx.clone(), tx.clone());
-            let limits = &limits;
             let spawned = std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, move || {
                 let _ = worker_tx.send(compile_with(gp, order, options, limits));
             });
@@ -176,26 +220,38 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
                 // No thread to be had: compile this order here instead.
                 let _ = inline_tx.send(compile_with(gp, order, options, limits));
             }
-        }
-        drop(tx);
+        };
+        let mut pending = orders.iter().copied();
+        let mut running = 0;
         // The budget that stopped a member; time outranks memory outranks nodes in the message.
         let mut reason = Exhausted::Cancelled;
-        for result in rx.iter() {
+        loop {
+            if running == 0 {
+                match pending.next() {
+                    Some(order) => {
+                        spawn(order);
+                        running += 1;
+                    }
+                    None => break,
+                }
+            }
+            let result = if pending.len() > 0 {
+                match rx.recv_timeout(HEAD_START) {
+                    Ok(r) => r,
+                    Err(_) => {
+                        spawn(pending.next().expect("a member is pending"));
+                        running += 1;
+                        continue;
+                    }
+                }
+            } else {
+                rx.recv().expect("a running member holds a sender")
+            };
+            running -= 1;
             match result {
                 Ok(c) => {
                     limits.cancel.store(true, Ordering::Relaxed);
-                    // The limits live only for this call; the circuit no longer needs them.
-                    return Ok(Circuit {
-                        bdd: c.bdd.detach(),
-                        vars: c.vars,
-                        evidence: c.evidence,
-                        queries: c.queries,
-                        query_vars: c.query_vars,
-                        utilities: c.utilities,
-                        violations: c.violations,
-                        node_bdd: c.node_bdd,
-                        front_levels: c.front_levels,
-                    });
+                    return Ok(detached(c));
                 }
                 Err(CompileError::Fatal(d)) => {
                     limits.cancel.store(true, Ordering::Relaxed);
@@ -206,11 +262,58 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
                     if rank(r) > rank(reason) {
                         reason = r;
                     }
+                    if r == Exhausted::Time {
+                        // Out of time: the other members are too.
+                        pending.by_ref().for_each(drop);
+                    }
                 }
             }
         }
         Err(budget_error(gp, options, reason, limits.peak_nodes.load(Ordering::Relaxed), started))
     })
+}
+
+/// Node budgets of the probing rounds (see [`probe`]).
+const PROBE_NODES: [usize; 1] = [1 << 16];
+
+/// Small programs need no race: each order in turn gets a small node budget
+/// ([`PROBE_NODES`]: 64k nodes) on one thread, and the first to finish wins. This
+/// wastes at most a few milliseconds on the orders that run out, where a race would put two
+/// threads on cores that others may be using (`coins_40`: depth-first done in 4.5k nodes, while
+/// FORCE runs for 30 ms; `bn_6`: FORCE done in 36k). `None`: every probe ran out of nodes,
+/// and the portfolio takes over.
+fn probe<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &'c Limits) -> Option<Result<Circuit<'c>, CompileError>> {
+    let run = || {
+        for budget in PROBE_NODES {
+            for &order in orders {
+                let small = CompileOptions { max_nodes: budget.min(options.max_nodes), ..options.clone() };
+                match compile_with(gp, order, &small, limits) {
+                    Err(CompileError::Budget(Exhausted::Nodes)) => continue,
+                    other => return Some(other),
+                }
+            }
+        }
+        None
+    };
+    std::thread::scope(|scope| match std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, run) {
+        Ok(handle) => handle.join().unwrap_or(None),
+        Err(_) => run(),
+    })
+}
+
+/// The winning circuit without the shared budgets, which live only for one `compile` call.
+fn detached(c: Circuit<'_>) -> Circuit<'static> {
+    Circuit {
+        bdd: c.bdd.detach(),
+        vars: c.vars,
+        evidence: c.evidence,
+        queries: c.queries,
+        query_vars: c.query_vars,
+        utilities: c.utilities,
+        violations: c.violations,
+        node_bdd: c.node_bdd,
+        front_levels: c.front_levels,
+    }
 }
 
 pub(crate) enum CompileError {
@@ -224,30 +327,42 @@ impl From<Exhausted> for CompileError {
     }
 }
 
-fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, limits: &'c Limits) -> Result<Circuit<'c>, CompileError> {
-    let order = match order {
+fn compile_with<'c>(gp: &GroundProgram, member: Order, options: &CompileOptions, limits: &'c Limits) -> Result<Circuit<'c>, CompileError> {
+    let status = Status::new(member.name());
+    let order = match member {
         Order::Force => order::refined(gp),
         Order::Depth => order::depth_first(gp),
     };
     let (order, front_levels) = front_first(gp, order, &options.front_groups);
     let mut bdd = Bdd::new(options.max_nodes);
     bdd.limits = Some(limits);
+    bdd.status = status;
     let mut node_bdd = vec![FALSE; gp.nodes.len()];
     let mut vars = Vec::new();
     build_choices(gp, &order, &mut bdd, &mut node_bdd, &mut vars)?;
     let pruned = false_under_evidence(gp);
-    for scc in components(gp, &pruned) {
-        compile_component(gp, &scc, &mut bdd, &mut node_bdd)?;
+    let sccs = components(gp, &pruned);
+    bdd.status.components = sccs.len();
+    let needed = needed_atoms(gp, options, &sccs);
+    let mut collect_at = COLLECT_FROM;
+    for scc in sccs {
+        compile_component(gp, &scc, needed.as_deref(), &mut bdd, &mut node_bdd)?;
+        bdd.status.components_done += 1;
+        bdd.report(false);
+        if bdd.nodes.len() > collect_at {
+            // Between components only the nodes' BDDs are live.
+            bdd.compact(&mut node_bdd);
+            collect_at = (2 * bdd.nodes.len()).max(COLLECT_FROM);
+        }
     }
     let lit = literal;
     // The pruned atoms are FALSE above; the evidence says they are false exactly when no rule
     // for them fires in the pruned program.
-    let mut evidence = TRUE;
+    let mut conjuncts = Vec::new();
     for (i, _) in pruned.iter().enumerate().filter(|(_, &p)| p) {
         for &b in &gp.nodes[i].bodies {
             let fires = conjunction(&mut bdd, &node_bdd, &gp.bodies[b as usize])?;
-            let quiet = bdd.not(fires)?;
-            evidence = bdd.and(evidence, quiet)?;
+            conjuncts.push(bdd.not(fires)?);
         }
     }
     for (target, value) in &gp.evidence {
@@ -255,9 +370,9 @@ fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, 
             Some(l) => lit(&mut bdd, &node_bdd, l)?,
             None => FALSE,
         };
-        let f = if *value { f } else { bdd.not(f)? };
-        evidence = bdd.and(evidence, f)?;
+        conjuncts.push(if *value { f } else { bdd.not(f)? });
     }
+    let evidence = conjoin_deepest_first(&mut bdd, conjuncts)?;
     let mut queries = Vec::with_capacity(gp.queries.len());
     let mut query_vars = Vec::with_capacity(gp.queries.len());
     for q in &gp.queries {
@@ -273,7 +388,9 @@ fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, 
             _ => None,
         };
         query_vars.push(single);
-        queries.push(if single.is_some() { f } else { bdd.and(f, evidence)? });
+        // Not conjoined with E: the evaluator counts `q ∧ E` without building it, which keeps
+        // the circuit linear where many queries each touch the whole evidence (`coins`).
+        queries.push(f);
     }
     let mut utilities = Vec::with_capacity(gp.utilities.len());
     for u in &gp.utilities {
@@ -293,7 +410,44 @@ fn compile_with<'c>(gp: &GroundProgram, order: Order, options: &CompileOptions, 
         let bad = if *required { bdd.not(f)? } else { f };
         violations.push(bdd.and(bad, evidence)?);
     }
+    bdd.report(true);
+    // Drop the dead intermediates, so that evaluation sweeps only the circuit (not worth its
+    // cost on small arenas).
+    if bdd.nodes.len() < FINAL_COLLECT_FROM {
+        return Ok(Circuit { bdd, vars, evidence, queries, query_vars, utilities, violations, node_bdd, front_levels });
+    }
+    let mut live: Vec<BddRef> = Vec::with_capacity(node_bdd.len() + 1 + queries.len() + utilities.len() + violations.len());
+    live.extend(node_bdd.iter().chain([&evidence]).chain(&queries).chain(&utilities).chain(&violations));
+    bdd.compact(&mut live);
+    let mut live = live.into_iter();
+    let mut next = |v: &mut BddRef| *v = live.next().expect("one new index per root");
+    node_bdd.iter_mut().for_each(&mut next);
+    let mut evidence = evidence;
+    next(&mut evidence);
+    queries.iter_mut().chain(utilities.iter_mut()).chain(violations.iter_mut()).for_each(&mut next);
     Ok(Circuit { bdd, vars, evidence, queries, query_vars, utilities, violations, node_bdd, front_levels })
+}
+
+/// The AND of `fs`, those with the deepest variables first. Conjoining `f` into `g` rebuilds
+/// the nodes of `g` above `f`'s deepest level; when `g` lies below `f` instead, the descent
+/// reaches `g` through `f`'s TRUE leaf and reuses it whole. In program order, `coins_300`'s 900
+/// evidence atoms (one per coin and toss, the coins in level order) cost 2.3M dead nodes; in
+/// this order, a few per atom.
+fn conjoin_deepest_first(bdd: &mut Bdd, mut fs: Vec<BddRef>) -> Result<BddRef, Exhausted> {
+    // Deepest level below each node (children have smaller indices: one ascending sweep).
+    let mut deepest = vec![0u32; bdd.nodes.len()];
+    for (i, n) in bdd.nodes.iter().enumerate().skip(2) {
+        deepest[i] = n.level.max(deepest[n.lo as usize]).max(deepest[n.hi as usize]);
+    }
+    fs.sort_by_key(|&f| std::cmp::Reverse((deepest[f as usize], bdd.level(f) & (u32::MAX >> 1))));
+    let mut acc = TRUE;
+    for f in fs {
+        acc = bdd.and(acc, f)?;
+        if acc == FALSE {
+            break;
+        }
+    }
+    Ok(acc)
 }
 
 /// The BDD of a ground-program literal, given the BDD of every node.
@@ -496,7 +650,7 @@ fn components(gp: &GroundProgram, pruned: &[bool]) -> Vec<Vec<NodeId>> {
     out
 }
 
-fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
+fn compile_component(gp: &GroundProgram, scc: &[NodeId], needed: Option<&[bool]>, bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
     let cyclic = scc.len() > 1 || gp.node(scc[0]).bodies.iter().any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0]));
     if cyclic {
         let members: rustc_hash::FxHashSet<NodeId> = scc.iter().copied().collect();
@@ -514,18 +668,97 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], bdd: &mut Bdd, node_bdd
     }
     if !cyclic {
         let n = scc[0];
+        let bodies: Vec<&[Lit]> = gp.node(n).bodies.iter().map(|&b| &gp.bodies[b as usize][..]).collect();
+        node_bdd[n.0 as usize] = disjunction(bdd, node_bdd, &bodies)?;
+        return Ok(());
+    }
+    fixpoint::least_fixpoint(gp, scc, needed, bdd, node_bdd)
+}
+
+/// The derived atoms whose BDD something outside their own SCC uses: a target, a body of
+/// another SCC or of a pruned atom (the evidence's "no rule fires"). `None` when every atom
+/// must be compiled (`CompileOptions::every_atom`).
+fn needed_atoms(gp: &GroundProgram, options: &CompileOptions, sccs: &[Vec<NodeId>]) -> Option<Vec<bool>> {
+    if options.every_atom {
+        return None;
+    }
+    let mut scc_of = vec![u32::MAX; gp.nodes.len()];
+    for (i, scc) in sccs.iter().enumerate() {
+        for n in scc {
+            scc_of[n.0 as usize] = i as u32;
+        }
+    }
+    let mut needed = vec![false; gp.nodes.len()];
+    for t in gp.targets() {
+        if let Some(l) = t.lit {
+            needed[l.node().0 as usize] = true;
+        }
+    }
+    for v in gp.relevant_nodes() {
+        let own = scc_of[v.0 as usize];
+        for &b in &gp.node(v).bodies {
+            for l in gp.bodies[b as usize].iter() {
+                if own == u32::MAX || scc_of[l.node().0 as usize] != own {
+                    needed[l.node().0 as usize] = true;
+                }
+            }
+        }
+    }
+    Some(needed)
+}
+
+/// The OR of `bodies` (each an AND of literals), with the atom that occurs in the most bodies
+/// factored out: `(x ∧ ⋁ rest⁺) ∨ (¬x ∧ ⋁ rest⁻) ∨ ⋁ others`, recursively. A CPT row set
+/// `a∧b∧c1 ∨ a∧¬b∧c2 ∨ ¬a∧b∧c3 ∨ ¬a∧¬b∧c4` then costs two products with `a` of small
+/// functions instead of four products `a ∧ b` (`bn_6`: 60k → 36k arena nodes).
+fn disjunction(bdd: &mut Bdd, node_bdd: &[BddRef], bodies: &[&[Lit]]) -> Result<BddRef, CompileError> {
+    let plain = |bdd: &mut Bdd| -> Result<BddRef, CompileError> {
         let mut f = FALSE;
-        for &b in &gp.node(n).bodies {
-            let conj = conjunction(bdd, node_bdd, &gp.bodies[b as usize])?;
+        for body in bodies {
+            let conj = conjunction(bdd, node_bdd, body)?;
             f = bdd.or(f, conj)?;
             if f == TRUE {
                 break;
             }
         }
-        node_bdd[n.0 as usize] = f;
-        return Ok(());
+        Ok(f)
+    };
+    if bodies.len() < 3 {
+        return plain(bdd);
     }
-    fixpoint::least_fixpoint(gp, scc, bdd, node_bdd)
+    let mut count: rustc_hash::FxHashMap<NodeId, usize> = rustc_hash::FxHashMap::default();
+    for body in bodies {
+        for l in body.iter() {
+            *count.entry(l.node()).or_default() += 1;
+        }
+    }
+    let Some((x, _)) = count.into_iter().filter(|&(_, c)| c >= 2).max_by_key(|&(n, c)| (c, std::cmp::Reverse(n.0))) else {
+        return plain(bdd);
+    };
+    let mut pos: Vec<Vec<Lit>> = Vec::new();
+    let mut neg: Vec<Vec<Lit>> = Vec::new();
+    let mut other: Vec<&[Lit]> = Vec::new();
+    for &body in bodies {
+        if let Some(i) = body.iter().position(|l| l.node() == x && !l.is_neg()) {
+            pos.push(body.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &l)| l).collect());
+        } else if let Some(i) = body.iter().position(|l| l.node() == x) {
+            neg.push(body.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &l)| l).collect());
+        } else {
+            other.push(body);
+        }
+    }
+    let xf = node_bdd[x.0 as usize];
+    let pos: Vec<&[Lit]> = pos.iter().map(|b| &b[..]).collect();
+    let neg: Vec<&[Lit]> = neg.iter().map(|b| &b[..]).collect();
+    let fp = disjunction(bdd, node_bdd, &pos)?;
+    let fp = bdd.and(xf, fp)?;
+    let fn_ = disjunction(bdd, node_bdd, &neg)?;
+    let nx = bdd.not(xf)?;
+    let fn_ = bdd.and(nx, fn_)?;
+    let mut f = bdd.or(fp, fn_)?;
+    let fo = disjunction(bdd, node_bdd, &other)?;
+    f = bdd.or(f, fo)?;
+    Ok(f)
 }
 
 /// The AND of a body's literals, given the BDD of every node.

@@ -1,10 +1,11 @@
 //! Evaluation: [`Circuit`] + weights → values of its roots, through a [`Semiring`].
 //!
-//! One ascending sweep over the shared BDD evaluates every node reachable from any root, so all
-//! queries (each `q ∧ E`) and the evidence `E` get their weighted model counts from the same
-//! pass; queries that are single variables get `WMC(x ∧ E)` from one descending (differential)
-//! pass over `E`; then P(q | e) = WMC(q ∧ e) / WMC(e).
+//! One ascending sweep over the shared BDD evaluates every node reachable from any root (the
+//! evidence `E` and every query `q`); `WMC(q ∧ E)` then comes from a paired count over `q` and
+//! `E` ([`joint`]), or, for queries that are single variables, from one descending
+//! (differential) pass over `E`; then P(q | e) = WMC(q ∧ e) / WMC(e).
 
+pub mod joint;
 pub mod semiring;
 
 use crate::circuit::bdd::TERMINAL;
@@ -95,16 +96,38 @@ pub fn upward<S: Semiring>(circuit: &Circuit, s: &S, roots: &[u32]) -> (Vec<S::V
     (value, seen)
 }
 
-/// `P(q ∧ e)` for every query, as semiring values: upward roots for compiled conjunctions, the
-/// downward pass for single-variable queries.
-fn joint_values<S: Semiring>(circuit: &Circuit, s: &S, negate: impl Fn(S::Value, S::Value) -> S::Value) -> Vec<S::Value> {
+/// `P(q ∧ e)` for every query, as semiring values: a paired count over `q` and `e` for
+/// compiled queries ([`joint::PairCounter`]: the conjunction is never built), the downward
+/// pass for single-variable queries. Needs a normalised semiring. `None` when `accept` rejects
+/// `P(e)` (checked before any query is counted). Also returns the number of edges evaluated
+/// (two per node of each sweep and per pair counted).
+fn joint_values<S: Semiring>(
+    circuit: &Circuit,
+    s: &S,
+    accept: impl Fn(S::Value) -> bool,
+    negate: impl Fn(S::Value, S::Value) -> S::Value,
+) -> Option<(Vec<S::Value>, u64)> {
     let mut roots = vec![circuit.evidence];
     roots.extend(circuit.queries.iter().zip(&circuit.query_vars).filter(|(_, v)| v.is_none()).map(|(&r, _)| r));
-    let up = evaluate_roots(circuit, s, &roots);
+    let (value, seen) = upward(circuit, s, &roots);
+    let mut edges = 2 * seen.iter().skip(2).filter(|&&v| v).count() as u64;
+    let e = circuit.evidence;
+    if !accept(value[e as usize]) {
+        return None;
+    }
+    let mut counter = joint::PairCounter::new(&circuit.bdd, s, &value, circuit.vars.len());
+    let up: Vec<S::Value> = std::iter::once(value[e as usize]).chain(roots[1..].iter().map(|&q| counter.count(s, q, e))).collect();
     let mut levels: Vec<u32> = circuit.query_vars.iter().flatten().map(|&(l, _)| l).collect();
     levels.sort_unstable();
     levels.dedup();
-    let marginals = if levels.is_empty() { Vec::new() } else { variable_marginals(circuit, s, circuit.evidence, &levels) };
+    edges += 2 * counter.pairs;
+    let marginals = if levels.is_empty() {
+        Vec::new()
+    } else {
+        // An upward and a downward sweep over E.
+        edges += 4 * circuit.bdd.size(&[circuit.evidence]) as u64;
+        variable_marginals(circuit, s, circuit.evidence, &levels)
+    };
     let mut next_root = 1;
     let mut out = vec![up[0]];
     for v in &circuit.query_vars {
@@ -119,36 +142,42 @@ fn joint_values<S: Semiring>(circuit: &Circuit, s: &S, negate: impl Fn(S::Value,
             }
         }
     }
-    out
+    Some((out, edges))
 }
 
 /// Conditional probability of every query given the evidence.
 pub fn probabilities(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, Vec<Diagnostic>> {
+    probabilities_counted(gp, circuit).map(|(p, _)| p)
+}
+
+/// [`probabilities`] and the number of circuit edges evaluated (for `-v`: edges per second).
+pub fn probabilities_counted(gp: &GroundProgram, circuit: &Circuit) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
     check_weights(gp, circuit, false)?;
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
-    let values = joint_values(circuit, &Probability { weights: &weights }, |z, m| z - m);
-    if values[0] > 1e-250 {
-        return Ok(values[1..].iter().map(|&v| (v / values[0]).clamp(0.0, 1.0)).collect());
+    if let Some((values, edges)) = joint_values(circuit, &Probability { weights: &weights }, |z| z > 1e-250, |z, m| z - m) {
+        return Ok((values[1..].iter().map(|&v| (v / values[0]).clamp(0.0, 1.0)).collect(), edges));
     }
     // P(e) is tiny (many evidence atoms): redo the sweep in log space, where it cannot underflow.
-    Ok(log_values(gp, circuit)?.iter().map(|&v| v.exp().clamp(0.0, 1.0)).collect())
+    let (logs, edges) = log_values(gp, circuit)?;
+    Ok((logs.iter().map(|&v| v.exp().clamp(0.0, 1.0)).collect(), edges))
 }
 
 /// `ln P(q | e)` of every query, computed in log space throughout (`--logspace`): products of
-/// thousands of factors do not underflow.
-pub fn log_probabilities(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, Vec<Diagnostic>> {
+/// thousands of factors do not underflow. Also the number of circuit edges evaluated.
+pub fn log_probabilities_counted(gp: &GroundProgram, circuit: &Circuit) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
     check_weights(gp, circuit, false)?;
     log_values(gp, circuit)
 }
 
-fn log_values(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, Vec<Diagnostic>> {
+fn log_values(gp: &GroundProgram, circuit: &Circuit) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
-    let logs = joint_values(circuit, &LogProbability { weights: &weights }, |z, m| z + (-(m - z).exp()).ln_1p());
+    let (logs, edges) =
+        joint_values(circuit, &LogProbability { weights: &weights }, |_| true, |z, m| z + (-(m - z).exp()).ln_1p()).expect("every P(e) accepted");
     let z = logs[0];
     if z == f64::NEG_INFINITY || circuit.evidence == crate::circuit::bdd::FALSE {
         return Err(vec![inconsistent_evidence(gp)]);
     }
-    Ok(logs[1..].iter().map(|&v| (v - z).min(0.0)).collect())
+    Ok((logs[1..].iter().map(|&v| (v - z).min(0.0)).collect(), edges))
 }
 
 fn inconsistent_evidence(gp: &GroundProgram) -> Diagnostic {

@@ -220,9 +220,13 @@ struct BudgetArgs {
 }
 
 impl BudgetArgs {
-    /// Run options with these budgets; the time budget counts from `start`.
-    fn options(&self, start: std::time::Instant) -> RunOptions {
+    /// Run options with these budgets; the time budget counts from `start`. With `verbose`,
+    /// the compiler's progress goes to stderr about once a second.
+    fn options(&self, start: std::time::Instant, verbose: bool) -> RunOptions {
         let mut options = RunOptions::default();
+        if verbose {
+            options.compile.progress = Some(tablog::circuit::bdd::ProgressHook(std::sync::Arc::new(print_progress)));
+        }
         options.ground.budget.max_seconds = self.timeout;
         options.compile.deadline = start.checked_add(std::time::Duration::from_secs_f64(self.timeout.clamp(0.0, 1e9)));
         options.compile.max_nodes = self.max_nodes;
@@ -232,6 +236,19 @@ impl BudgetArgs {
         };
         options
     }
+}
+
+/// One `-v` progress line of a compilation.
+fn print_progress(p: &tablog::circuit::bdd::Progress) {
+    let state = if p.finished { "finished" } else { "running" };
+    eprintln!(
+        "% compile [{}] {state} {:.2} s: {}/{} components, {} nodes",
+        p.member,
+        p.elapsed.as_secs_f64(),
+        p.components_done,
+        p.components,
+        p.nodes
+    );
 }
 
 /// Total memory of the machine in bytes, from /proc/meminfo (Linux).
@@ -402,7 +419,7 @@ fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Re
         Ok(s) => s,
         Err(code) => return code,
     };
-    let options = args.budget.options(start);
+    let options = args.budget.options(start, args.verbose);
     let result = run(&mut session, &options);
     if args.verbose {
         for (stage, t) in &session.timings.stages {
@@ -443,7 +460,7 @@ fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Re
 fn run_common<T>(args: &CommonArgs, run: impl FnOnce(&mut Session, &RunOptions) -> Result<T, Vec<Diagnostic>>) -> Result<T, ExitCode> {
     let start = std::time::Instant::now();
     let mut session = load(&args.files)?;
-    let options = args.budget.options(start);
+    let options = args.budget.options(start, args.verbose);
     let result = run(&mut session, &options);
     if args.verbose {
         for (stage, t) in &session.timings.stages {
@@ -556,7 +573,7 @@ fn run_prob(args: ProbArgs) -> ExitCode {
         Ok(s) => s,
         Err(code) => return code,
     };
-    let options = RunOptions { logspace: args.logspace, ..args.budget.options(start) };
+    let options = RunOptions { logspace: args.logspace, ..args.budget.options(start, args.verbose) };
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let result = match args.dump {
@@ -590,6 +607,10 @@ fn run_prob(args: ProbArgs) -> ExitCode {
             let _ = out.write_all(text.as_bytes());
             if args.verbose {
                 eprintln!("% circuit: {} nodes", answers.circuit_nodes);
+                if let Some(&(_, t)) = session.timings.stages.iter().find(|(stage, _)| *stage == "evaluate") {
+                    let rate = answers.edges_evaluated as f64 / t.as_secs_f64().max(1e-9);
+                    eprintln!("% evaluated: {} edges, {:.3e} edges/s", answers.edges_evaluated, rate);
+                }
             }
         }),
     };

@@ -4,7 +4,8 @@
 
 use rustc_hash::FxHashMap;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::time::Instant;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 pub type BddRef = u32;
 pub const FALSE: BddRef = 0;
@@ -41,13 +42,64 @@ pub struct Limits {
     bytes: AtomicUsize,
     /// The largest node count any manager reached (for the budget message).
     pub peak_nodes: AtomicUsize,
+    /// Told about each manager's progress about once a second (`-v`).
+    pub progress: Option<ProgressHook>,
 }
 
 impl Limits {
     pub fn new(deadline: Option<Instant>, max_bytes: usize) -> Limits {
-        Limits { deadline, max_bytes, cancel: AtomicBool::new(false), bytes: AtomicUsize::new(0), peak_nodes: AtomicUsize::new(0) }
+        Limits { deadline, max_bytes, cancel: AtomicBool::new(false), bytes: AtomicUsize::new(0), peak_nodes: AtomicUsize::new(0), progress: None }
     }
 }
+
+/// Where one manager of a compilation stands (reported to a [`ProgressHook`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Which portfolio member (the variable order's name).
+    pub member: &'static str,
+    /// Since the member started.
+    pub elapsed: Duration,
+    /// Strongly connected components of the ground program compiled so far, and in all.
+    pub components_done: usize,
+    pub components: usize,
+    /// Nodes in the arena (live and dead).
+    pub nodes: usize,
+    /// The member has finished (its last report).
+    pub finished: bool,
+}
+
+/// A callback for [`Progress`] reports; it must be cheap and may be called from any thread.
+#[derive(Clone)]
+pub struct ProgressHook(pub Arc<dyn Fn(&Progress) + Send + Sync>);
+
+impl std::fmt::Debug for ProgressHook {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ProgressHook")
+    }
+}
+
+/// A manager's own progress counters (see [`Bdd::report`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Status {
+    pub member: &'static str,
+    pub started: Instant,
+    pub components_done: usize,
+    pub components: usize,
+    last_report: Instant,
+}
+
+impl Status {
+    pub fn new(member: &'static str) -> Status {
+        let now = Instant::now();
+        Status { member, started: now, components_done: 0, components: 0, last_report: now }
+    }
+}
+
+/// How often progress is reported.
+const REPORT_EVERY: Duration = Duration::from_secs(1);
+
+/// Nodes a manager has room for before its arena and unique table first grow.
+const INITIAL_NODES: usize = 1 << 14;
 
 /// How often (in new nodes) a manager checks the clock, the memory and the cancel flag.
 const CHECK_EVERY: usize = 0xFFF;
@@ -79,21 +131,56 @@ pub struct Bdd<'c> {
     pub limits: Option<&'c Limits>,
     /// The bytes this manager has added to `limits`.
     reported: usize,
+    /// Progress counters for `limits.progress`.
+    pub status: Status,
+    /// Apply calls since the last clock check (see [`STEPS_PER_CHECK`]).
+    steps: u32,
 }
+
+/// Apply steps between two checks of the clock and the cancel flag, for operations that run
+/// long on cached results without making nodes (the node-count check would not come).
+const STEPS_PER_CHECK: u32 = 1 << 16;
 
 impl<'c> Bdd<'c> {
     pub fn new(max_nodes: usize) -> Bdd<'c> {
         let t = BddNode { level: TERMINAL, lo: 0, hi: 0 };
         let u = BddNode { level: TERMINAL, lo: 1, hi: 1 };
         Bdd {
-            nodes: vec![t, u],
-            unique: FxHashMap::default(),
+            nodes: {
+                let mut nodes = Vec::with_capacity(INITIAL_NODES);
+                nodes.extend([t, u]);
+                nodes
+            },
+            // Presized: growing from empty rehashes a dozen times (7% of `bn_6`).
+            unique: FxHashMap::with_capacity_and_hasher(INITIAL_NODES, Default::default()),
             cache: vec![EMPTY_ENTRY; 1 << 16],
             cache_mask: (1 << 16) - 1,
             max_nodes,
             limits: None,
             reported: 0,
+            status: Status::new("bdd"),
+            steps: 0,
         }
+    }
+
+    /// Tells the progress hook where this manager stands: always when `finished`, otherwise
+    /// at most once per second.
+    pub fn report(&mut self, finished: bool) {
+        let Some(hook) = self.limits.and_then(|l| l.progress.as_ref()) else { return };
+        let now = Instant::now();
+        if !finished && now.duration_since(self.status.last_report) < REPORT_EVERY {
+            return;
+        }
+        self.status.last_report = now;
+        let s = self.status;
+        (hook.0)(&Progress {
+            member: s.member,
+            elapsed: now.duration_since(s.started),
+            components_done: s.components_done,
+            components: s.components,
+            nodes: self.nodes.len(),
+            finished,
+        });
     }
 
     /// Approximate heap bytes: the node arena, the unique table (hashbrown: 16-byte entries
@@ -106,6 +193,7 @@ impl<'c> Bdd<'c> {
     fn check(&mut self) -> Result<(), Exhausted> {
         let Some(limits) = self.limits else { return Ok(()) };
         limits.peak_nodes.fetch_max(self.nodes.len(), Ordering::Relaxed);
+        self.report(false);
         if limits.cancel.load(Ordering::Relaxed) {
             return Err(Exhausted::Cancelled);
         }
@@ -125,6 +213,21 @@ impl<'c> Bdd<'c> {
             self.release();
             return Err(Exhausted::Memory);
         }
+        Ok(())
+    }
+
+    /// The cancel flag and the deadline only (cheap enough for every [`STEPS_PER_CHECK`]
+    /// apply steps).
+    fn check_clock(&mut self) -> Result<(), Exhausted> {
+        let Some(limits) = self.limits else { return Ok(()) };
+        if limits.cancel.load(Ordering::Relaxed) {
+            return Err(Exhausted::Cancelled);
+        }
+        if limits.deadline.is_some_and(|d| Instant::now() >= d) {
+            self.release();
+            return Err(Exhausted::Time);
+        }
+        self.report(false);
         Ok(())
     }
 
@@ -192,7 +295,7 @@ impl<'c> Bdd<'c> {
     /// The same manager without the shared budgets.
     pub fn detach(mut self) -> Bdd<'static> {
         self.release();
-        Bdd { nodes: self.nodes, unique: self.unique, cache: self.cache, cache_mask: self.cache_mask, max_nodes: self.max_nodes, limits: None, reported: 0 }
+        Bdd { nodes: self.nodes, unique: self.unique, cache: self.cache, cache_mask: self.cache_mask, max_nodes: self.max_nodes, limits: None, reported: 0, status: self.status, steps: 0 }
     }
 
     /// The function "variable at `level` is true".
@@ -233,6 +336,11 @@ impl<'c> Bdd<'c> {
         if let Some(r) = self.cached(op, a, b) {
             return Ok(r);
         }
+        self.steps += 1;
+        if self.steps == STEPS_PER_CHECK {
+            self.steps = 0;
+            self.check_clock()?;
+        }
         let level = self.level(a).min(self.level(b));
         let (a0, a1) = self.cofactors(a, level);
         let (b0, b1) = self.cofactors(b, level);
@@ -260,6 +368,50 @@ impl<'c> Bdd<'c> {
         self.remember(OP_NOT, a, 0, r);
         self.remember(OP_NOT, r, 0, a);
         Ok(r)
+    }
+
+    /// Garbage collection: keeps only the nodes reachable from `roots` and rewrites `roots`
+    /// to their new indices. The survivors keep their relative order (children stay below
+    /// their parents), the unique table is rebuilt for them and the computed table keeps the
+    /// entries whose operands and result survive, so every other `BddRef` into this manager
+    /// becomes invalid.
+    pub fn compact(&mut self, roots: &mut [BddRef]) {
+        const DEAD: BddRef = BddRef::MAX;
+        let seen = self.reachable(roots);
+        let mut new_index = vec![DEAD; self.nodes.len()];
+        new_index[FALSE as usize] = FALSE;
+        new_index[TRUE as usize] = TRUE;
+        let mut next = 2;
+        for i in 2..self.nodes.len() {
+            if seen[i] {
+                let n = self.nodes[i];
+                self.nodes[next] = BddNode { level: n.level, lo: new_index[n.lo as usize], hi: new_index[n.hi as usize] };
+                new_index[i] = next as BddRef;
+                next += 1;
+            }
+        }
+        self.nodes.truncate(next);
+        let mut unique = FxHashMap::default();
+        unique.reserve(next);
+        for (i, &n) in self.nodes.iter().enumerate().skip(2) {
+            unique.insert(n, i as BddRef);
+        }
+        self.unique = unique;
+        let slots = self.cache.len();
+        let old_cache = std::mem::replace(&mut self.cache, vec![EMPTY_ENTRY; slots]);
+        for e in old_cache {
+            if e.op == EMPTY_ENTRY.op {
+                continue;
+            }
+            let (a, b, result) = (new_index[e.a as usize], new_index[e.b as usize], new_index[e.result as usize]);
+            if a != DEAD && b != DEAD && result != DEAD {
+                // Slots depend on the operands: re-insert under the new indices.
+                self.remember(e.op, a, b, result);
+            }
+        }
+        for r in roots.iter_mut() {
+            *r = new_index[*r as usize];
+        }
     }
 
     /// Marks the nodes reachable from `roots` (children have smaller indices: one reverse sweep).
