@@ -155,7 +155,7 @@ fn cube(name: &str, x: f32, y: f32) -> Object {
 #[test]
 fn planning_moves_the_blocking_object_before_bringing_in_the_last_one() {
     let f = fixture();
-    // o3 has been brought in; the goal was made by moveAway(o2,o1) then nextTo(o4,o1).
+    // o3 has been brought in; the goal was made by moveAway(o2,o1) then inaRow(o4,o1).
     let state = State {
         objects: vec![
             cube("o1", 0.0, -4.0),
@@ -167,7 +167,7 @@ fn planning_moves_the_blocking_object_before_bringing_in_the_last_one() {
     let mut goal_state = state.clone();
     for (c, objects) in [
         (Concept::MoveAway, ["o2", "o1"]),
-        (Concept::NextTo, ["o4", "o1"]),
+        (Concept::InaRow, ["o4", "o1"]),
     ] {
         let (next, _) =
             concepts::execute_concept(c, objects, Shape::Cube, c.script(), &goal_state, &mut rng)
@@ -182,16 +182,21 @@ fn planning_moves_the_blocking_object_before_bringing_in_the_last_one() {
         shapes: [Shape::Cube; 4],
         state: goal_state,
     };
-    let step = planner::plan_step(&f.models, &f.interactions, &state, &goal, 2, None)
-        .expect("planning runs")
-        .expect("a concept is chosen");
-    assert_eq!(
-        step,
-        Step {
-            concept: Concept::MoveAway,
-            objects: ["o2".into(), "o1".into()]
-        }
-    );
+    // With one concept of lookahead too: o2 misplaced on the table costs more than o4 not
+    // yet brought in, so inserting o4 (which ends the run) does not pay first.
+    for lookahead in [1, 2] {
+        let step = planner::plan_step(&f.models, &f.interactions, &state, &goal, lookahead, None)
+            .expect("planning runs")
+            .expect("a concept is chosen");
+        assert_eq!(
+            step,
+            Step {
+                concept: Concept::MoveAway,
+                objects: ["o2".into(), "o1".into()]
+            },
+            "lookahead {lookahead}"
+        );
+    }
     // The program is an ordinary DTProbLog program a user can run with `tablog dt`.
     let text = planner::planning_program(
         &f.models,

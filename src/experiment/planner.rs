@@ -11,9 +11,11 @@
 //!   per applicable concept instance `?::nextTo(o3,o1,1); ...`, and the rewards), asks the
 //!   exact solver for the best concept, executes its recognised basic actions, and re-plans,
 //!   until the concept that brought in the fourth object (at most `max_plan` concepts).
-//! - **Rewards** (horizon one concept): per goal pair, 10 for its distance cluster and 10 for
-//!   its orientation sector, 3 for an adjacent cluster or sector (orientation wraps around),
-//!   and −100 when a concept is executed where its preconditions fail (an undefined state).
+//! - **Rewards**, on the state where the lookahead (or the run) ends: per goal pair (and each
+//!   object seen from the insertion spot), 10 for its distance cluster and 10 for its
+//!   orientation sector, 3 for an adjacent cluster or sector (orientation wraps around), 10
+//!   when B's offset from A is within 5 cm of the goal's, −30 when both are on the table and
+//!   it is not; −100 when a concept is executed where its preconditions fail (undefined).
 //! - **Score**: an object is placed when it ends within 5 cm of its position in the goal.
 
 use super::concept_model::{self, cm, spot, ConceptModel, Interactions};
@@ -43,6 +45,12 @@ const ADJACENT: f64 = 3.0;
 /// Reward for a pair whose offset is within [`PLACED_CM`] of the goal's.
 const CLOSE: f64 = 10.0;
 const UNDEFINED: f64 = -100.0;
+/// Penalty for a goal pair of objects on the table that is not within [`PLACED_CM`] of its goal
+/// offset where the lookahead ends: as much as the pair could earn ([`EXACT`] twice and
+/// [`CLOSE`]). Pairs of objects not yet brought in count neither way, so a one-concept
+/// lookahead moves a misplaced object before it inserts the last one (which ends the run):
+/// without it, inserting paid at once and the object left to move stayed where it was.
+const LOST: f64 = -(2.0 * EXACT + CLOSE);
 /// Circuit size beyond which a planning step retries with a shorter lookahead.
 const PLANNING_NODES: usize = 2_000_000;
 /// Distance (cm) within which an object counts as placed.
@@ -363,7 +371,11 @@ pub fn planning_program(
         p,
         "endstep(C) :- step(C), live(C), ended(C).\nendstep({horizon}) :- \\+ ended({horizon})."
     );
-    p.push_str("final(A, B, D, R) :- endstep(C), rel(A, B, D, R, C).\nundefined_live(C) :- undefined(C), live(C).\n");
+    p.push_str(
+        "final(A, B, D, R) :- endstep(C), rel(A, B, D, R, C).\nundefined_live(C) :- undefined(C), live(C).\n\
+         on_table(spot, C) :- endstep(C).\non_table(O, C) :- endstep(C), pos(O, _, _, 0).\n\
+         on_table(O, C) :- endstep(C), new_object(O, K), brought(C, B), K =< B.\n",
+    );
     let _ = writeln!(
         p,
         "% The finest relation: B's offset from A within {PLACED_CM} cm of the goal's offset (GX, GY).\n\
@@ -412,7 +424,8 @@ pub fn planning_program(
             let g = pb - pa;
             let _ = writeln!(
                 p,
-                "goal_close({x},{y}) :- final_close({x}, {y}, {:.2}, {:.2}).\nutility(goal_close({x},{y}), {CLOSE}).",
+                "goal_close({x},{y}) :- final_close({x}, {y}, {:.2}, {:.2}).\nutility(goal_close({x},{y}), {CLOSE}).\n\
+                 lost({x},{y}) :- endstep(C), on_table({x}, C), on_table({y}, C), \\+ goal_close({x},{y}).\nutility(lost({x},{y}), {LOST}).",
                 g.x + 0.0,
                 g.y + 0.0
             );
