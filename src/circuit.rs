@@ -42,9 +42,9 @@ pub struct CompileOptions {
     /// decisions first so that maximising over them can happen above all summing; MAP puts
     /// the MAP variables first). Empty: the order is chosen for size alone.
     pub front_groups: Vec<u32>,
-    /// Compile with one variable order instead of racing two: slower on some programs, but
-    /// the answers are the same to the last bit on every run (the race decides which order's
-    /// float rounding one gets). The placement experiment needs this to be reproducible.
+    /// Try the variable orders in turn under growing node budgets instead of racing them: a
+    /// little slower, but the answers are the same to the last bit on every run (the race
+    /// decides which order's float rounding one gets; see [`in_turn`]). The placement experiment needs this to be reproducible.
     pub reproducible: bool,
     /// Called about once a second per portfolio member while it compiles, and when it
     /// finishes (`-v` prints these on stderr).
@@ -197,8 +197,9 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
     let mut limits = Limits::new(options.deadline, options.max_bytes);
     limits.progress = options.progress.clone();
     let limits = &limits;
-    let orders: &[Order] = if options.reproducible { &[Order::Force] } else { &[Order::Force, Order::Depth] };
-    match probe(gp, orders, options, limits) {
+    let orders: &[Order] = &[Order::Force, Order::Depth];
+    let first = if options.reproducible { in_turn(gp, orders, options, limits) } else { probe(gp, orders, options, limits) };
+    match first {
         Some(Ok(c)) => {
             // Later users (lfi, explain) build on it under the real budget, not the probe's.
             let mut c = detached(c);
@@ -294,6 +295,36 @@ fn probe<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, lim
             }
         }
         None
+    };
+    std::thread::scope(|scope| match std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, run) {
+        Ok(handle) => handle.join().unwrap_or(None),
+        Err(_) => run(),
+    })
+}
+
+/// The reproducible portfolio: no race, but each order in turn on one thread with a node
+/// budget growing fourfold from 64k to `max_nodes`; the first to finish wins. Which order wins
+/// depends only on node counts, so the circuit (and every float computed on it) is the same on
+/// every run and machine, and a program that one order compiles in a few hundred thousand nodes
+/// no longer waits for the other to exhaust the whole budget. The work lost on orders that run
+/// out is a geometric series: at most about 3 times the winner's. `None` never happens here
+/// (the last round's budget error is the answer).
+fn in_turn<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &'c Limits) -> Option<Result<Circuit<'c>, CompileError>> {
+    let run = || {
+        let mut budget = PROBE_NODES[0].min(options.max_nodes);
+        loop {
+            for &order in orders {
+                let round = CompileOptions { max_nodes: budget, ..options.clone() };
+                match compile_with(gp, order, &round, limits) {
+                    Err(CompileError::Budget(Exhausted::Nodes)) => continue,
+                    other => return Some(other),
+                }
+            }
+            if budget >= options.max_nodes {
+                return Some(Err(CompileError::Budget(Exhausted::Nodes)));
+            }
+            budget = budget.saturating_mul(4).min(options.max_nodes);
+        }
     };
     std::thread::scope(|scope| match std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, run) {
         Ok(handle) => handle.join().unwrap_or(None),

@@ -70,3 +70,36 @@ fn the_same_program_within_budget_answers() {
     let answers = session.probabilities(&tablog::session::RunOptions::default(), None).expect("answers");
     assert_eq!(answers.results.len(), 2);
 }
+
+/// Answers of `tests/budgets/FILE` under `options`.
+fn answers_of(file: &str, options: &tablog::session::RunOptions) -> Result<Vec<(String, f64)>, String> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/budgets").join(file);
+    let text = std::fs::read_to_string(path).expect("read the program");
+    let mut session = tablog::session::Session::new();
+    session.load_source(file, &text, Path::new(".")).expect("parses");
+    match session.probabilities(options, None) {
+        Ok(a) => Ok(a.results),
+        Err(d) => Err(format!("{:?}", d.iter().map(|x| x.class).collect::<Vec<_>>())),
+    }
+}
+
+#[test]
+fn reproducible_compilation_grows_its_budget_and_keeps_the_limit() {
+    // bn7 needs about 110k BDD nodes: past the first 64k round of the reproducible portfolio,
+    // so the orders take turns again at 256k; the answers are those of the racing compiler.
+    let raced = answers_of("bn7.pl", &tablog::session::RunOptions::default()).expect("raced");
+    let mut options = tablog::session::RunOptions::default();
+    options.compile.reproducible = true;
+    let in_turn = answers_of("bn7.pl", &options).expect("in turn");
+    assert_eq!(raced.len(), in_turn.len());
+    for ((n1, p1), (n2, p2)) in raced.iter().zip(&in_turn) {
+        assert_eq!(n1, n2);
+        assert!((p1 - p2).abs() < 1e-12, "{n1}: {p1} vs {p2}");
+    }
+    // Same again: to the last bit.
+    assert_eq!(in_turn, answers_of("bn7.pl", &options).expect("in turn again"));
+    // The growing rounds stop at max_nodes with the usual budget error.
+    options.compile.max_nodes = 80_000;
+    let err = answers_of("bn7.pl", &options).expect_err("over budget");
+    assert!(err.contains("CompilationLimit"), "{err}");
+}

@@ -131,7 +131,9 @@ fn concept_models_take_their_preconditions_from_the_demonstrations() {
     };
     // The paper's inaRow preconditions: relDist 2, relOri 3.
     assert_eq!(pre(Concept::InaRow), (Some(2), Some(3)));
-    assert_eq!(pre(Concept::NextTo), (Some(3), Some(3)));
+    // nextTo is demonstrated with O2 at 9 and 11 cm (distance clusters 2 and 3): only the
+    // direction is common to all demonstrations, so relDist is no precondition.
+    assert_eq!(pre(Concept::NextTo), (None, Some(3)));
     assert_eq!(pre(Concept::MakeSpace), (Some(3), Some(1)));
     for m in &f.models {
         // Shapes were varied, so no shape precondition; postconditions are a distribution.

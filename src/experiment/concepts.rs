@@ -74,10 +74,15 @@ impl Concept {
         }
     }
 
-    /// Where O2 stands relative to O1 when the demonstration starts (cm; O1 is at the
-    /// insertion spot for the inserting concepts).
-    fn layout(self) -> [f64; 2] {
+    /// Where O2 stands relative to O1 when demonstration `demo` starts (cm; O1 is at the
+    /// insertion spot for the inserting concepts). nextTo is shown against an object 11 cm
+    /// and 9 cm ahead in turn (distance clusters 3 and 2), so its preconditions keep only the
+    /// direction: with one distance, it could not be used where an earlier concept had pushed
+    /// the reference object a little less far than in the goal's making (seed 1: 13 → 18 of
+    /// 20 runs placed everything).
+    fn layout(self, demo: usize) -> [f64; 2] {
         match self {
+            Concept::NextTo if demo % 2 == 1 => [0.0, 9.0],
             Concept::NextTo => [0.0, 11.0],
             Concept::MoveAround | Concept::InaRow => [0.0, 8.0],
             Concept::MakeSpace => [12.0, 0.0],
@@ -194,9 +199,10 @@ pub fn execute_concept(
 }
 
 /// How far (cm, in x and in y) a demonstration's objects stray from the concept's layout,
-/// within the layout's relation. (Letting the distance cluster vary over the demonstrations
-/// drops relDist from nextTo's preconditions; the planner then inserts in front of objects
-/// whose push it cannot predict, and seed 1 placed every object in 10 of 20 runs, not 13.)
+/// within the layout's relation. (A 2 cm jitter everywhere made several concepts' distance
+/// preconditions vanish at once; the planner then inserted in front of objects whose push it
+/// could not predict, and seed 1 fell to 10 of 20 runs. nextTo's two distances, above, are
+/// the targeted form of it.)
 pub const JITTER_CM: f64 = 1.0;
 
 fn demo_shapes(i: usize) -> [Shape; 2] {
@@ -207,7 +213,7 @@ fn demo_shapes(i: usize) -> [Shape; 2] {
 fn demonstrate(concept: Concept, seed: u64, i: usize) -> Result<Demo, ExperimentError> {
     let mut rng = Rng::new(derive(seed, DEMO, (concept as u64) * 1000 + i as u64));
     let shapes = demo_shapes(i);
-    let [dx, dy] = concept.layout();
+    let [dx, dy] = concept.layout(i);
     let home = if concept.inserts() {
         Vector2::new(
             f64::from(INSERT_AT[0]) * 100.0,

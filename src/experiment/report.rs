@@ -53,7 +53,7 @@ pub fn markdown(r: &Results) -> String {
     }
 
     let _ = writeln!(out, "\n## 2. Concepts and their models\n");
-    let _ = writeln!(out, "Each concept was demonstrated {} times (shapes varied, positions jittered by up to {} cm, action noise on). Preconditions are the properties equal in all demonstrations; postconditions the demonstrated effects (the table shows the distribution of the final relation of O2 seen from O1: distance cluster, orientation sector). The rules are in `concepts.pl`.\n", r.concept_models.first().map_or(0, |m| m.demos), super::concepts::JITTER_CM);
+    let _ = writeln!(out, "Each concept was demonstrated {} times (shapes varied, positions jittered by up to {} cm, nextTo against an object 11 and 9 cm ahead in turn, action noise on). Preconditions are the properties equal in all demonstrations; postconditions the demonstrated effects (the table shows the distribution of the final relation of O2 seen from O1: distance cluster, orientation sector). The rules are in `concepts.pl`.\n", r.concept_models.first().map_or(0, |m| m.demos), super::concepts::JITTER_CM);
     let _ = writeln!(
         out,
         "| concept | what it does | preconditions | postconditions |\n|---|---|---|---|"
