@@ -63,7 +63,7 @@ impl Default for Options {
             demos: 5,
             goals: 20,
             max_plan: 5,
-            horizons: vec![1, 2, 3],
+            horizons: vec![1, 2],
             render: None,
             plans: None,
             verbose: false,

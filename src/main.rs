@@ -72,8 +72,9 @@ struct ExperimentArgs {
     /// this many).
     #[arg(long, default_value_t = 20)]
     goals: usize,
-    /// Lookaheads of the planner, in concepts, each evaluated on every goal (1 is the paper's).
-    #[arg(long, value_delimiter = ',', default_values_t = [1, 2, 3])]
+    /// Lookaheads of the planner, in concepts, each evaluated on every goal (1 is the paper's;
+    /// 3 is allowed, and placed as many as 2 on seeds 1-3 at some 50 times the planning time).
+    #[arg(long, value_delimiter = ',', default_values_t = [1, 2])]
     lookahead: Vec<usize>,
     /// Write every planning program into this directory (`run_01_h2_step1_lookahead2.pl`: run,
     /// planner, step, and the lookahead it was written with).
