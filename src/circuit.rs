@@ -22,6 +22,7 @@
 pub mod bdd;
 pub mod fixpoint;
 pub mod order;
+mod portfolio;
 
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
@@ -44,7 +45,7 @@ pub struct CompileOptions {
     pub front_groups: Vec<u32>,
     /// Try the variable orders in turn under growing node budgets instead of racing them: a
     /// little slower, but the answers are the same to the last bit on every run (the race
-    /// decides which order's float rounding one gets; see [`in_turn`]). The placement experiment needs this to be reproducible.
+    /// decides which order's float rounding one gets; see [`portfolio::in_turn`]). The placement experiment needs this to be reproducible.
     pub reproducible: bool,
     /// Called about once a second per portfolio member while it compiles, and when it
     /// finishes (`-v` prints these on stderr).
@@ -130,7 +131,7 @@ impl Circuit<'_> {
 
 /// The message when every portfolio member ran out: which budget, and how large the ground
 /// program and the circuit had grown.
-fn budget_error(gp: &GroundProgram, options: &CompileOptions, reason: Exhausted, peak_nodes: usize, started: Instant) -> Vec<Diagnostic> {
+pub(crate) fn budget_error(gp: &GroundProgram, options: &CompileOptions, reason: Exhausted, peak_nodes: usize, started: Instant) -> Vec<Diagnostic> {
     let relevant = gp.relevant_nodes();
     let choices = relevant.iter().filter(|&&n| matches!(gp.node(n).kind, NodeKind::Choice { .. })).count();
     let rules: usize = relevant.iter().map(|&n| gp.node(n).bodies.len()).sum();
@@ -180,15 +181,12 @@ const COLLECT_FROM: usize = 1 << 20;
 /// Arena size (nodes) from which the dead nodes are collected once more after compilation.
 const FINAL_COLLECT_FROM: usize = 1 << 17;
 
-/// How long the first portfolio member runs alone before the second one starts.
-const HEAD_START: std::time::Duration = std::time::Duration::from_millis(30);
-
 /// Compiles the ground program's queries and evidence into one shared BDD.
 ///
 /// Neither order wins on every program, so both are compiled at once on two threads (a
 /// portfolio); the first to finish wins and cancels the other. Both give the same function, so
 /// the answers do not depend on which one wins (up to float rounding in the last digits).
-/// The FORCE member gets a head start of [`HEAD_START`]: most small programs are done by then,
+/// The FORCE member gets a head start of [`portfolio::HEAD_START`] (small programs are probed first, see [`portfolio::probe`]): most small programs are done by then,
 /// and a second thread would only compete for the cores (bn_6: 20 ms alone, up to 60 ms
 /// against the depth-first member on two busy cores). A member that runs out of nodes or
 /// memory starts the next one at once.
@@ -198,7 +196,7 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
     limits.progress = options.progress.clone();
     let limits = &limits;
     let orders: &[Order] = &[Order::Force, Order::Depth];
-    let first = if options.reproducible { in_turn(gp, orders, options, limits) } else { probe(gp, orders, options, limits) };
+    let first = if options.reproducible { portfolio::in_turn(gp, orders, options, limits) } else { portfolio::probe(gp, orders, options, limits) };
     match first {
         Some(Ok(c)) => {
             // Later users (lfi, explain) build on it under the real budget, not the probe's.
@@ -210,126 +208,7 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
         Some(Err(CompileError::Budget(r))) => return Err(budget_error(gp, options, r, limits.peak_nodes.load(Ordering::Relaxed), started)),
         None => {}
     }
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::scope(|scope| {
-        let spawn = |order: Order| {
-            let (worker_tx, inline_tx) = (tx.clone(), tx.clone());
-            let spawned = std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, move || {
-                let _ = worker_tx.send(compile_with(gp, order, options, limits));
-            });
-            if spawned.is_err() {
-                // No thread to be had: compile this order here instead.
-                let _ = inline_tx.send(compile_with(gp, order, options, limits));
-            }
-        };
-        let mut pending = orders.iter().copied();
-        let mut running = 0;
-        // The budget that stopped a member; time outranks memory outranks nodes in the message.
-        let mut reason = Exhausted::Cancelled;
-        loop {
-            if running == 0 {
-                match pending.next() {
-                    Some(order) => {
-                        spawn(order);
-                        running += 1;
-                    }
-                    None => break,
-                }
-            }
-            let result = if pending.len() > 0 {
-                match rx.recv_timeout(HEAD_START) {
-                    Ok(r) => r,
-                    Err(_) => {
-                        spawn(pending.next().expect("a member is pending"));
-                        running += 1;
-                        continue;
-                    }
-                }
-            } else {
-                rx.recv().expect("a running member holds a sender")
-            };
-            running -= 1;
-            match result {
-                Ok(c) => {
-                    limits.cancel.store(true, Ordering::Relaxed);
-                    return Ok(detached(c));
-                }
-                Err(CompileError::Fatal(d)) => {
-                    limits.cancel.store(true, Ordering::Relaxed);
-                    return Err(d);
-                }
-                Err(CompileError::Budget(r)) => {
-                    let rank = |r: Exhausted| [Exhausted::Cancelled, Exhausted::Nodes, Exhausted::Memory, Exhausted::Time].iter().position(|&x| x == r);
-                    if rank(r) > rank(reason) {
-                        reason = r;
-                    }
-                    if r == Exhausted::Time {
-                        // Out of time: the other members are too.
-                        pending.by_ref().for_each(drop);
-                    }
-                }
-            }
-        }
-        Err(budget_error(gp, options, reason, limits.peak_nodes.load(Ordering::Relaxed), started))
-    })
-}
-
-/// Node budgets of the probing rounds (see [`probe`]).
-const PROBE_NODES: [usize; 1] = [1 << 16];
-
-/// Small programs need no race: each order in turn gets a small node budget
-/// ([`PROBE_NODES`]: 64k nodes) on one thread, and the first to finish wins. This
-/// wastes at most a few milliseconds on the orders that run out, where a race would put two
-/// threads on cores that others may be using (`coins_40`: depth-first done in 4.5k nodes, while
-/// FORCE runs for 30 ms; `bn_6`: FORCE done in 36k). `None`: every probe ran out of nodes,
-/// and the portfolio takes over.
-fn probe<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &'c Limits) -> Option<Result<Circuit<'c>, CompileError>> {
-    let run = || {
-        for budget in PROBE_NODES {
-            for &order in orders {
-                let small = CompileOptions { max_nodes: budget.min(options.max_nodes), ..options.clone() };
-                match compile_with(gp, order, &small, limits) {
-                    Err(CompileError::Budget(Exhausted::Nodes)) => continue,
-                    other => return Some(other),
-                }
-            }
-        }
-        None
-    };
-    std::thread::scope(|scope| match std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, run) {
-        Ok(handle) => handle.join().unwrap_or(None),
-        Err(_) => run(),
-    })
-}
-
-/// The reproducible portfolio: no race, but each order in turn on one thread with a node
-/// budget growing fourfold from 64k to `max_nodes`; the first to finish wins. Which order wins
-/// depends only on node counts, so the circuit (and every float computed on it) is the same on
-/// every run and machine, and a program that one order compiles in a few hundred thousand nodes
-/// no longer waits for the other to exhaust the whole budget. The work lost on orders that run
-/// out is a geometric series: at most about 3 times the winner's. `None` never happens here
-/// (the last round's budget error is the answer).
-fn in_turn<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &'c Limits) -> Option<Result<Circuit<'c>, CompileError>> {
-    let run = || {
-        let mut budget = PROBE_NODES[0].min(options.max_nodes);
-        loop {
-            for &order in orders {
-                let round = CompileOptions { max_nodes: budget, ..options.clone() };
-                match compile_with(gp, order, &round, limits) {
-                    Err(CompileError::Budget(Exhausted::Nodes)) => continue,
-                    other => return Some(other),
-                }
-            }
-            if budget >= options.max_nodes {
-                return Some(Err(CompileError::Budget(Exhausted::Nodes)));
-            }
-            budget = budget.saturating_mul(4).min(options.max_nodes);
-        }
-    };
-    std::thread::scope(|scope| match std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, run) {
-        Ok(handle) => handle.join().unwrap_or(None),
-        Err(_) => run(),
-    })
+    portfolio::race(gp, orders, options, limits, started)
 }
 
 /// The winning circuit without the shared budgets, which live only for one `compile` call.

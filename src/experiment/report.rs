@@ -144,9 +144,9 @@ pub fn markdown(r: &Results) -> String {
             out,
             "| misplaced | runs | % | paper (of 20) |\n|---|---|---|---|"
         );
-        for k in 0..=4 {
+        for (k, in_paper) in paper.iter().enumerate() {
             let c = runs.iter().filter(|x| x.misplaced() == k).count();
-            let _ = writeln!(out, "| {k} | {c} | {} | {} |", pct(c, n), paper[k]);
+            let _ = writeln!(out, "| {k} | {c} | {} | {in_paper} |", pct(c, n));
         }
         let successes: Vec<&&planner::Run> = runs.iter().filter(|x| x.misplaced() == 0).collect();
         let reused = successes
