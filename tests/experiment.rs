@@ -225,9 +225,14 @@ fn report_tables(text: &str) -> String {
 #[test]
 fn a_short_placement_run_end_to_end_is_deterministic() {
     let dir = std::env::temp_dir().join(format!("tablog-experiment-{}", std::process::id()));
-    let run = |out: &str| {
+    // `threads`: rayon's pool size (None: all cores); the runs go over the pool.
+    let run = |out: &str, threads: Option<&str>| {
         let out_dir = dir.join(out);
-        let status = Command::new(env!("CARGO_BIN_EXE_tablog"))
+        let mut command = Command::new(env!("CARGO_BIN_EXE_tablog"));
+        if let Some(n) = threads {
+            command.env("RAYON_NUM_THREADS", n);
+        }
+        let status = command
             .args([
                 "experiment",
                 "placement",
@@ -265,7 +270,7 @@ fn a_short_placement_run_end_to_end_is_deterministic() {
         }
         std::fs::read_to_string(out_dir.join("report.md")).expect("report")
     };
-    let first = run("a");
+    let first = run("a", None);
     assert!(
         first.contains("### Table I, lookahead one concept, the paper's planner"),
         "{first}"
@@ -273,8 +278,8 @@ fn a_short_placement_run_end_to_end_is_deterministic() {
     assert!(first.contains("| misplaced | runs | % | paper (of 20) |"));
     assert_eq!(
         report_tables(&first),
-        report_tables(&run("b")),
-        "same seed, same report"
+        report_tables(&run("b", Some("1"))),
+        "same seed, same report, on all cores and on one"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -27,8 +27,9 @@ pub fn action_index(verb: &str) -> Option<usize> {
     ACTIONS.iter().position(|a| *a == verb)
 }
 
-/// Runs `train + test` exploration trials (on two threads; trial `i` depends only on the
-/// seed and `i`), split into the training and the held-out set.
+/// Runs `train + test` exploration trials (over all cores; trial `i` depends only on the
+/// seed and `i`, so the trials are those of a serial run), split into the training and the
+/// held-out set.
 pub fn explore(
     seed: u64,
     train: usize,
@@ -40,27 +41,7 @@ pub fn explore(
         action_noise: 1.0,
         sensor_sigma_cm: 0.0,
     };
-    let total = options.trials;
-    let half = total / 2;
-    let run = |range: std::ops::Range<usize>| {
-        range
-            .map(|i| explore::trial(&options, i))
-            .collect::<Result<Vec<_>, _>>()
-    };
-    let (first, second) = std::thread::scope(|s| {
-        let handle = s.spawn(|| run(half..total));
-        let first = run(0..half);
-        (
-            first,
-            handle.join().unwrap_or_else(|_| {
-                Err(crate::sim::SimError::BadAction(
-                    "exploration thread failed".into(),
-                ))
-            }),
-        )
-    });
-    let mut trials = first.map_err(ExperimentError::sim("exploration"))?;
-    trials.extend(second.map_err(ExperimentError::sim("exploration"))?);
+    let mut trials = explore::run(&options).map_err(ExperimentError::sim("exploration"))?;
     let test_set = trials.split_off(train);
     Ok((trials, test_set))
 }

@@ -616,26 +616,37 @@ pub fn evaluate(
         }
         given_up[s] = !made;
     }
+    // Every (planner, goal) run is independent (its own random stream, its own sessions):
+    // they go over all cores, and are collected in order, so the runs are the serial ones.
+    let jobs: Vec<(usize, usize)> = std::iter::once(&REPLAY_HORIZON)
+        .chain(horizons)
+        .flat_map(|&horizon| (0..goals.len()).map(move |i| (horizon, i)))
+        .collect();
+    let done: Vec<Result<Run, ExperimentError>> = {
+        use rayon::prelude::*;
+        jobs.par_iter()
+            .map(|&(horizon, i)| run_goal(models, interactions, &goals[i], i, horizon, options))
+            .collect()
+    };
     let mut runs = Vec::new();
-    for &horizon in std::iter::once(&REPLAY_HORIZON).chain(horizons) {
-        for (i, g) in goals.iter().enumerate() {
-            let run = run_goal(models, interactions, g, i, horizon, options)?;
-            if let Some(dir) = &options.render {
-                let frames = render::frames(&g.initial, &run.outcomes);
-                let path = dir.join(format!("run_{:02}_h{horizon}.svg", i + 1));
-                write_file(&path, &render::svg(&frames))?;
-            }
-            if options.verbose {
-                let plan: Vec<String> = run.plan.iter().map(ToString::to_string).collect();
-                eprintln!(
-                    "[experiment] horizon {horizon}, run {}: {} misplaced, plan {}",
-                    i + 1,
-                    run.misplaced(),
-                    plan.join(" ")
-                );
-            }
-            runs.push(run);
+    for (&(horizon, i), run) in jobs.iter().zip(done) {
+        let run = run?;
+        let g = &goals[i];
+        if let Some(dir) = &options.render {
+            let frames = render::frames(&g.initial, &run.outcomes);
+            let path = dir.join(format!("run_{:02}_h{horizon}.svg", i + 1));
+            write_file(&path, &render::svg(&frames))?;
         }
+        if options.verbose {
+            let plan: Vec<String> = run.plan.iter().map(ToString::to_string).collect();
+            eprintln!(
+                "[experiment] horizon {horizon}, run {}: {} misplaced, plan {}",
+                i + 1,
+                run.misplaced(),
+                plan.join(" ")
+            );
+        }
+        runs.push(run);
     }
     Ok(Evaluation {
         valid_sequences,

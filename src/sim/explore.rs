@@ -96,9 +96,11 @@ pub fn trial(options: &Options, index: usize) -> Result<Trial, SimError> {
     Err(SimError::ActionFailed { action: format!("trial {index}"), reason: "no executable action in 100 draws".into() })
 }
 
-/// Runs `options.trials` trials.
+/// Runs `options.trials` trials over all cores (rayon). Trial `i` draws only from its own
+/// stream, and the trials are collected in order, so the result is the serial run's.
 pub fn run(options: &Options) -> Result<Vec<Trial>, SimError> {
-    (0..options.trials).map(|i| trial(options, i)).collect()
+    use rayon::prelude::*;
+    (0..options.trials).into_par_iter().map(|i| trial(options, i)).collect()
 }
 
 fn header() -> Vec<String> {
