@@ -1,15 +1,8 @@
 //! CLI transcripts: the `tablog` binary's output format, formats, dumps and exit codes.
 
-use std::process::Command;
+mod common;
 
-fn tablog(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_tablog"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run tablog");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
-}
+use common::tablog;
 
 #[test]
 fn prints_problog_format_sorted() {

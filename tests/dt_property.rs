@@ -8,6 +8,8 @@
 //! - MAP: the joint assignment of the queried facts equals the most probable one given the
 //!   evidence, with its conditional probability.
 
+mod common;
+
 use proptest::prelude::*;
 use std::path::Path;
 use tablog::dt::Strategy as DtStrategy;
@@ -42,19 +44,12 @@ struct Program {
 }
 
 fn literal(head: usize, nfacts: usize, ndec: usize) -> impl Strategy<Value = Literal> {
-    let s = stratum(head);
-    let positive_atoms: Vec<usize> = (0..ATOMS).filter(|&a| stratum(a) <= s).collect();
-    let negative_atoms: Vec<usize> = (0..ATOMS).filter(|&a| stratum(a) < s).collect();
-    let mut options: Vec<BoxedStrategy<Literal>> = vec![
+    let options: Vec<BoxedStrategy<Literal>> = vec![
         (0..nfacts, any::<bool>()).prop_map(|(f, pos)| Literal::Fact(f, pos)).boxed(),
         (0..ndec, any::<bool>()).prop_map(|(d, pos)| Literal::Decision(d, pos)).boxed(),
         (0..3usize).prop_map(Literal::Choice).boxed(),
-        proptest::sample::select(positive_atoms).prop_map(|a| Literal::Atom(a, true)).boxed(),
     ];
-    if !negative_atoms.is_empty() {
-        options.push(proptest::sample::select(negative_atoms).prop_map(|a| Literal::Atom(a, false)).boxed());
-    }
-    proptest::strategy::Union::new(options)
+    common::stratified_literal(head, ATOMS, stratum, options, Literal::Atom)
 }
 
 fn utility_literal(ndec: usize) -> impl Strategy<Value = Literal> {
@@ -134,31 +129,12 @@ fn source(p: &Program) -> String {
 
 /// One world's truth values of the atoms, given facts, decisions and the AD/e-atoms.
 fn derive(p: &Program, facts: u32, decisions: u32, e: [bool; 3]) -> [bool; ATOMS] {
-    let mut truth = [false; ATOMS];
-    for s in 0..3 {
-        loop {
-            let mut changed = false;
-            for (h, body) in &p.rules {
-                if stratum(*h) != s || truth[*h] {
-                    continue;
-                }
-                let holds = body.iter().all(|l| match *l {
-                    Literal::Fact(f, pos) => (facts >> f & 1 == 1) == pos,
-                    Literal::Decision(d, pos) => (decisions >> d & 1 == 1) == pos,
-                    Literal::Choice(x) => e[x],
-                    Literal::Atom(a, pos) => truth[a] == pos,
-                });
-                if holds {
-                    truth[*h] = true;
-                    changed = true;
-                }
-            }
-            if !changed {
-                break;
-            }
-        }
-    }
-    truth
+    common::derive(&p.rules, 3, stratum, |l, truth: &[bool; ATOMS]| match *l {
+        Literal::Fact(f, pos) => (facts >> f & 1 == 1) == pos,
+        Literal::Decision(d, pos) => (decisions >> d & 1 == 1) == pos,
+        Literal::Choice(x) => e[x],
+        Literal::Atom(a, pos) => truth[a] == pos,
+    })
 }
 
 /// The expected utility of a strategy (decision bits, and the chosen AD head if any) by

@@ -6,12 +6,11 @@
 //! stratum (positive recursion only): large cyclic components, both the linear ones (solved by
 //! elimination) and those where a body joins two members (iterated).
 
+mod common;
+
 use proptest::prelude::*;
 use std::path::Path;
 use tablog::session::{RunOptions, Session};
-
-const STRATA: [&[usize]; 3] = [&[0, 1], &[2, 3], &[4, 5]];
-const ONE_STRATUM: [&[usize]; 1] = [&[0, 1, 2, 3, 4, 5]];
 
 fn stratum(atom: usize, one: bool) -> usize {
     if one {
@@ -39,18 +38,11 @@ struct Program {
 }
 
 fn literal(head: usize, nfacts: usize, one: bool) -> impl Strategy<Value = Literal> {
-    let s = stratum(head, one);
-    let positive_atoms: Vec<usize> = (0..6).filter(|&a| stratum(a, one) <= s).collect();
-    let negative_atoms: Vec<usize> = (0..6).filter(|&a| stratum(a, one) < s).collect();
-    let mut options: Vec<BoxedStrategy<Literal>> = vec![
+    let options: Vec<BoxedStrategy<Literal>> = vec![
         (0..nfacts, any::<bool>()).prop_map(|(f, pos)| Literal::Fact(f, pos)).boxed(),
         (0..2usize).prop_map(Literal::Ad).boxed(),
-        proptest::sample::select(positive_atoms).prop_map(|a| Literal::Atom(a, true)).boxed(),
     ];
-    if !negative_atoms.is_empty() {
-        options.push(proptest::sample::select(negative_atoms).prop_map(|a| Literal::Atom(a, false)).boxed());
-    }
-    proptest::strategy::Union::new(options)
+    common::stratified_literal(head, 6, |a| stratum(a, one), options, Literal::Atom)
 }
 
 fn program(one: bool) -> impl Strategy<Value = Program> {
@@ -117,30 +109,12 @@ fn worlds(p: &Program) -> Vec<(f64, u32, usize, [bool; 6])> {
                 })
                 .product();
             w *= [pa, pb, 1.0 - pa - pb][ad];
-            let mut truth = [false; 6];
-            let strata: &[&[usize]] = if p.one_stratum { &ONE_STRATUM } else { &STRATA };
-            for atoms in strata {
-                loop {
-                    let mut changed = false;
-                    for (h, body) in &p.rules {
-                        if !atoms.contains(h) || truth[*h] {
-                            continue;
-                        }
-                        let holds = body.iter().all(|l| match *l {
-                            Literal::Fact(f, pos) => (mask >> f & 1 == 1) == pos,
-                            Literal::Ad(x) => ad == x,
-                            Literal::Atom(a, pos) => truth[a] == pos,
-                        });
-                        if holds {
-                            truth[*h] = true;
-                            changed = true;
-                        }
-                    }
-                    if !changed {
-                        break;
-                    }
-                }
-            }
+            let strata = if p.one_stratum { 1 } else { 3 };
+            let truth = common::derive(&p.rules, strata, |a| stratum(a, p.one_stratum), |l, truth: &[bool; 6]| match *l {
+                Literal::Fact(f, pos) => (mask >> f & 1 == 1) == pos,
+                Literal::Ad(x) => ad == x,
+                Literal::Atom(a, pos) => truth[a] == pos,
+            });
             out.push((w, mask, ad, truth));
         }
     }

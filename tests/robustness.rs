@@ -1,26 +1,13 @@
 //! Robustness: truncated and garbled versions of every example and golden program must yield
 //! results or diagnostics, never a panic or a hang.
 
-use std::path::{Path, PathBuf};
+mod common;
+
 use tablog::session::{RunOptions, Session};
 
-fn programs() -> Vec<(PathBuf, String)> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut out = Vec::new();
-    let mut dirs = vec![root.join("examples"), root.join("tests/golden")];
-    while let Some(d) = dirs.pop() {
-        for e in std::fs::read_dir(&d).expect("dir").flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                dirs.push(p);
-            } else if p.extension().is_some_and(|x| x == "pl") {
-                let text = std::fs::read_to_string(&p).expect("read");
-                out.push((p, text));
-            }
-        }
-    }
-    out.sort();
-    out
+/// The cases: every example and golden program.
+fn programs() -> Vec<(std::path::PathBuf, String)> {
+    common::programs(&["examples", "tests/golden"])
 }
 
 /// Deterministic variants: prefixes, single-character deletions and substitutions.
@@ -48,25 +35,14 @@ fn garbled_programs_never_panic() {
         let dir = path.parent().expect("parent").to_path_buf();
         let vs = variants(&text);
         runs += vs.len();
-        let name = path.display().to_string();
         // One big-stack thread per program; each variant is caught on its own.
-        let outcome = std::thread::Builder::new()
-            .stack_size(256 << 20)
-            .spawn(move || {
-                for v in &vs {
-                    let result = std::panic::catch_unwind(|| {
-                        let mut session = Session::new();
-                        let mut options = RunOptions::default();
-                        options.ground.budget.max_seconds = 5.0;
-                        options.compile.max_nodes = 1_000_000;
-                        let _ = session.load_source("garbled.pl", v, &dir).and_then(|()| session.probabilities(&options, None).map(|_| ()));
-                    });
-                    assert!(result.is_ok(), "panic on a variant of {name}:\n{v}");
-                }
-            })
-            .expect("spawn")
-            .join();
-        assert!(outcome.is_ok(), "panic on a variant of {}", path.display());
+        common::run_each(vs, format!("a variant of {}", path.display()), move |v| {
+            let mut session = Session::new();
+            let mut options = RunOptions::default();
+            options.ground.budget.max_seconds = 5.0;
+            options.compile.max_nodes = 1_000_000;
+            let _ = session.load_source("garbled.pl", v, &dir).and_then(|()| session.probabilities(&options, None).map(|_| ()));
+        });
     }
     assert!(runs > 1000, "only {runs} variants ran");
 }
@@ -79,28 +55,17 @@ fn inference_tasks_never_panic() {
         let dir = path.parent().expect("parent").to_path_buf();
         let mut inputs = vec![text.clone()];
         inputs.extend(variants(&text).into_iter().step_by(7).take(6));
-        let name = path.display().to_string();
-        let outcome = std::thread::Builder::new()
-            .stack_size(256 << 20)
-            .spawn(move || {
-                for v in &inputs {
-                    let result = std::panic::catch_unwind(|| {
-                        let mut options = RunOptions::default();
-                        options.ground.budget.max_seconds = 5.0;
-                        options.compile.max_nodes = 1_000_000;
-                        let sampling = tablog::sample::SampleOptions { samples: 20, max_rejections: 2000, ..Default::default() };
-                        let mut session = Session::new();
-                        if session.load_source("input.pl", v, &dir).is_ok() {
-                            let _ = session.clone().mpe(&options, None);
-                            let _ = session.clone().explain(&options, None);
-                            let _ = session.sample(&options, &sampling, None);
-                        }
-                    });
-                    assert!(result.is_ok(), "panic on {name}:\n{v}");
-                }
-            })
-            .expect("spawn")
-            .join();
-        assert!(outcome.is_ok(), "panic on a variant of {}", path.display());
+        common::run_each(inputs, path.display().to_string(), move |v| {
+            let mut options = RunOptions::default();
+            options.ground.budget.max_seconds = 5.0;
+            options.compile.max_nodes = 1_000_000;
+            let sampling = tablog::sample::SampleOptions { samples: 20, max_rejections: 2000, ..Default::default() };
+            let mut session = Session::new();
+            if session.load_source("input.pl", v, &dir).is_ok() {
+                let _ = session.clone().mpe(&options, None);
+                let _ = session.clone().explain(&options, None);
+                let _ = session.sample(&options, &sampling, None);
+            }
+        });
     }
 }

@@ -1,16 +1,9 @@
 //! The tabletop commands end to end: `tablog sim` (report + SVG) and `tablog explore` (CSV).
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn tablog(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_tablog"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run tablog");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
-}
+use common::tablog;
+use std::path::PathBuf;
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("tablog-tabletop-{}", std::process::id()));

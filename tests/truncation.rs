@@ -2,26 +2,10 @@
 //! boundary, and a bounded stream of random token soups, must yield results or diagnostics —
 //! never a panic or a hang. Set `TABLOG_FUZZ_CASES` to run more random cases.
 
-use std::path::{Path, PathBuf};
-use tablog::session::{RunOptions, Session};
+mod common;
 
-fn golden_programs() -> Vec<(PathBuf, String)> {
-    let mut out = Vec::new();
-    let mut dirs = vec![Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")];
-    while let Some(d) = dirs.pop() {
-        for e in std::fs::read_dir(&d).expect("dir").flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                dirs.push(p);
-            } else if p.extension().is_some_and(|x| x == "pl") {
-                let text = std::fs::read_to_string(&p).expect("read");
-                out.push((p, text));
-            }
-        }
-    }
-    out.sort();
-    out
-}
+use std::path::PathBuf;
+use tablog::session::{RunOptions, Session};
 
 /// Tight budgets: a cut program may recurse without end; that must end in a diagnostic.
 fn options() -> RunOptions {
@@ -35,20 +19,10 @@ fn options() -> RunOptions {
 
 /// Runs each text through the whole pipeline on a big-stack thread; panics name the input.
 fn run_all(texts: Vec<String>, dir: PathBuf, what: String) {
-    let outcome = std::thread::Builder::new()
-        .stack_size(256 << 20)
-        .spawn(move || {
-            for t in &texts {
-                let result = std::panic::catch_unwind(|| {
-                    let mut session = Session::new();
-                    let _ = session.load_source("input.pl", t, &dir).and_then(|()| session.probabilities(&options(), None).map(|_| ()));
-                });
-                assert!(result.is_ok(), "panic on {what}:\n{t}");
-            }
-        })
-        .expect("spawn")
-        .join();
-    assert!(outcome.is_ok(), "panic on {}", "a variant");
+    common::run_each(texts, what, move |t| {
+        let mut session = Session::new();
+        let _ = session.load_source("input.pl", t, &dir).and_then(|()| session.probabilities(&options(), None).map(|_| ()));
+    });
 }
 
 /// Every prefix is parsed; the prefixes that end right after a clause (the only ones that
@@ -56,7 +30,7 @@ fn run_all(texts: Vec<String>, dir: PathBuf, what: String) {
 #[test]
 fn golden_programs_cut_at_every_character() {
     let mut runs = 0;
-    for (path, text) in golden_programs() {
+    for (path, text) in common::programs(&["tests/golden"]) {
         let text_for_parse = text.clone();
         let what = format!("a prefix of {}", path.display());
         let parsed = std::panic::catch_unwind(move || {
