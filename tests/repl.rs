@@ -108,6 +108,23 @@ fn cached_answers_equal_fresh_ones() {
         ":evidence e",
         "?- c.",
         "?- d.",
+        // More evidence on atoms the kept circuits compiled: conjoined, not grounded again.
+        ":evidence a false",
+        "?- d.",
+        "?- c.",
+        ":evidence c",
+        "?- d.",
+        // Evidence on a cyclic atom, on an atom outside the goal, and evidence that becomes
+        // inconsistent: the fresh path, with the same replies.
+        "cy1 :- cy2. cy2 :- cy1. cy1 :- b. 0.5::cz. cy2 :- cz. q9 :- cy1. 0.5::p1. p2 :- p1. p3 :- \\+ p1. pq :- p2. pq :- p3.",
+        "?- q9.",
+        ":evidence cy2",
+        "?- q9.",
+        "?- pq.",
+        ":evidence p2",
+        "?- pq.",
+        ":evidence p3",
+        "?- pq.",
         ":unevidence",
         "?- c.",
         "f(3).",
@@ -160,6 +177,16 @@ fn cached_answers_equal_fresh_ones() {
         ":set logspace on",
         "?- c.",
         "?- c.",
+        // Evidence typed with blanks between the arguments.
+        "0.5::t1(1, 2). 0.5::t0. t2(X) :- t1(X, 2). t2(X) :- t0, X = 1.",
+        "?- t2(1).",
+        ":evidence t1( 1 , 2 ) false",
+        "?- t2(1).",
+        // A non-ground goal: evidence may rule answers out, so it is grounded again.
+        "u1(a). u1(b). 0.5::u2(X) :- u1(X). u3(X) :- u2(X).",
+        "?- u3(X).",
+        ":evidence u2(a) false",
+        "?- u3(X).",
         ":clear",
         "?- c.",
     ];
@@ -171,6 +198,7 @@ fn cached_answers_equal_fresh_ones() {
         assert_eq!(a, b, "after {input:?}");
     }
     assert!(cached.cache.hits >= 5, "hits: {}", cached.cache.hits);
+    assert!(cached.cache.extended >= 4, "extended: {}", cached.cache.extended);
     assert!(cached.cache.invalidated >= 4, "invalidated: {}", cached.cache.invalidated);
     assert_eq!(fresh.cache.hits, 0);
 }

@@ -6,7 +6,9 @@
 //! predicate names its grounding may have read ([`Deps`], a static over-approximation
 //! computed from the program); then the program changes the REPL commits.
 //! Output: on a repeated query, the kept ground program and circuit (only the evaluation
-//! sweep runs again), unless a committed change added a clause to a predicate in its deps.
+//! sweep runs again), unless a committed change added a clause to a predicate in its deps;
+//! on a query repeated after new `:evidence`, the entry kept under the older evidence
+//! ([`QueryCache::take_prefix`]), into whose circuit the REPL conjoins the new evidence.
 //!
 //! **Why this is exact.** Grounding is goal-directed: the engine reads the clauses of a
 //! predicate only when a goal with its name is called, and a goal is built only from symbols
@@ -198,6 +200,8 @@ pub struct Entry {
     pub output: String,
     /// The goal's named variables.
     pub vars: Vec<String>,
+    /// The goal has no variables (only then may newer evidence be conjoined into it).
+    pub ground: bool,
     pub deps: Deps,
 }
 
@@ -208,6 +212,9 @@ pub struct QueryCache {
     entries: Vec<(Key, Entry)>,
     /// Queries answered from an entry.
     pub hits: usize,
+    /// Queries answered from an entry kept under fewer `:evidence` atoms, the new ones
+    /// conjoined into its circuit (see `query::with_more_evidence`).
+    pub extended: usize,
     /// Entries forgotten because a change could reach them.
     pub invalidated: usize,
     summaries: Summaries,
@@ -219,6 +226,7 @@ impl Default for QueryCache {
             enabled: true,
             entries: Vec::new(),
             hits: 0,
+            extended: 0,
             invalidated: 0,
             summaries: Summaries::default(),
         }
@@ -245,6 +253,28 @@ impl QueryCache {
             .map(|(_, e)| e)?;
         self.hits += 1;
         Some(entry)
+    }
+
+    /// Takes out the entry of the same input and actions whose evidence is the longest
+    /// proper prefix of `key`'s: the query answered before the newest `:evidence` atoms.
+    pub fn take_prefix(&mut self, key: &Key) -> Option<(Key, Entry)> {
+        if !self.enabled {
+            return None;
+        }
+        let i = self
+            .entries
+            .iter()
+            .enumerate()
+            .filter(|(_, (k, _))| {
+                k.kind == key.kind
+                    && k.input == key.input
+                    && k.actions == key.actions
+                    && k.evidence.len() < key.evidence.len()
+                    && key.evidence.starts_with(&k.evidence)
+            })
+            .max_by_key(|(_, (k, _))| k.evidence.len())
+            .map(|(i, _)| i)?;
+        Some(self.entries.remove(i))
     }
 
     pub fn insert(&mut self, key: Key, entry: Entry) {

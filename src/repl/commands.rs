@@ -247,7 +247,7 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
             if repl.cache.enabled {
                 let roots: &[&str] = if dt { &["utility", "evidence", "ensure_true", "ensure_false"] } else { &["query", "evidence"] };
                 let deps = repl.cache.deps(&repl.session.program, &session.program, roots);
-                repl.cache.insert(key, cache::Entry { gp, circuit, output, vars: Vec::new(), deps });
+                repl.cache.insert(key, cache::Entry { gp, circuit, output, vars: Vec::new(), ground: false, deps });
             }
             text
         }

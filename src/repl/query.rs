@@ -35,6 +35,9 @@ const HELPER: &str = "$repl_q";
 pub struct Prepared {
     pub session: Session,
     pub vars: Vec<String>,
+    /// The goal has no variable at all (not even `_`): its one answer is reported whatever
+    /// the evidence (a non-ground goal loses the answers the evidence rules out).
+    pub ground: bool,
 }
 
 /// Runs a `?- Goal.` input and formats its answers: from the [`cache`] when the same goal
@@ -45,11 +48,14 @@ pub fn run(repl: &mut Repl, input: &str) -> String {
     if let Some(out) = cached(repl, &key) {
         return out;
     }
+    if let Some(out) = with_more_evidence(repl, &key) {
+        return out;
+    }
     let prepared = match prepare(repl, input) {
         Ok(p) => p,
         Err(text) => return text,
     };
-    let Prepared { mut session, vars } = prepared;
+    let Prepared { mut session, vars, ground } = prepared;
     if let Some(flag) = repl.interrupt {
         flag.store(false, Ordering::SeqCst);
     }
@@ -64,7 +70,7 @@ pub fn run(repl: &mut Repl, input: &str) -> String {
             let text = format_answers(repl.format, answers, &vars);
             if repl.cache.enabled {
                 let deps = repl.cache.deps(&repl.session.program, &session.program, &[HELPER, "query", "evidence"]);
-                repl.cache.insert(key, cache::Entry { gp, circuit, output, vars, deps });
+                repl.cache.insert(key, cache::Entry { gp, circuit, output, vars, ground, deps });
             }
             text
         }
@@ -91,6 +97,106 @@ fn cached(repl: &mut Repl, key: &cache::Key) -> Option<String> {
     if repl.time {
         out.push_str(&format!("% reused: the ground program and circuit of this query\n% evaluate: {:.6} s\n", elapsed.as_secs_f64()));
         out.push_str(&repl.total());
+    }
+    Some(out)
+}
+
+/// The reply from the entry of the same goal under fewer `:evidence` atoms, when the newer
+/// atoms can be conjoined into its circuit (see [`conjoin_evidence`]): the evidence root
+/// grows by one BDD conjunction per atom and only the evaluation sweep runs. `None` (the
+/// entry is put back) sends the query down the fresh path, as does an evaluation error
+/// (inconsistent evidence: the fresh path renders it with its sources).
+fn with_more_evidence(repl: &mut Repl, key: &cache::Key) -> Option<String> {
+    let (old_key, mut entry) = repl.cache.take_prefix(key)?;
+    let start = std::time::Instant::now();
+    if !conjoin_evidence(&mut entry, &key.evidence[old_key.evidence.len()..]) {
+        repl.cache.insert(old_key, entry);
+        return None;
+    }
+    let answers = crate::session::answers(&entry.gp, &entry.circuit, entry.output.clone(), &repl.options).ok()?;
+    let elapsed = start.elapsed();
+    let mut out = format_answers(repl.format, answers, &entry.vars);
+    repl.cache.insert(key.clone(), entry);
+    repl.cache.extended += 1;
+    // Name the sources as a fresh run would (the evidence, then the input).
+    repl.next_source_name();
+    repl.next_source_name();
+    if repl.time {
+        out.push_str(&format!("% reused: the circuit of this query, the new evidence conjoined\n% evaluate: {:.6} s\n", elapsed.as_secs_f64()));
+        out.push_str(&repl.total());
+    }
+    Some(out)
+}
+
+/// Conjoins `added` evidence into a kept entry's circuit, when that is exactly what a fresh
+/// run would compute: each atom must be one derived atom of the kept ground program (its
+/// printed name equal to the typed text), reachable from the kept targets (so its table was
+/// grounded in full and it is compiled), and outside every cycle (a cyclic component's
+/// members that nothing else used may have been eliminated unsolved). The goal is ground
+/// (evidence can rule out answers of a non-ground one, see `ground::evidence_propagation`),
+/// and grounding printed nothing (a fresh run could print in another order). `false`
+/// leaves the entry unchanged.
+fn conjoin_evidence(entry: &mut cache::Entry, added: &[(String, bool)]) -> bool {
+    use crate::ground::ground_program::{Lit, NodeId, NodeKind, Target};
+    let gp = &entry.gp;
+    if !entry.output.is_empty() || !entry.ground {
+        return false;
+    }
+    let relevant = gp.relevant_nodes();
+    let mut cyclic = vec![false; gp.nodes.len()];
+    for scc in crate::circuit::all_components(gp) {
+        let looped = scc.len() > 1
+            || gp.node(scc[0]).bodies.iter().any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0]));
+        if looped {
+            scc.iter().for_each(|n| cyclic[n.0 as usize] = true);
+        }
+    }
+    let mut found = Vec::with_capacity(added.len());
+    for (atom, value) in added {
+        let Some(atom) = printed_form(atom) else { return false };
+        let mut named = (0..gp.nodes.len() as u32)
+            .map(NodeId)
+            .filter(|&n| matches!(gp.node(n).kind, NodeKind::Atom(_)) && gp.node_name(n) == atom);
+        let (Some(n), None) = (named.next(), named.next()) else { return false };
+        if relevant.binary_search(&n).is_err() || cyclic[n.0 as usize] {
+            return false;
+        }
+        found.push((n, *value, atom));
+    }
+    let circuit = &mut entry.circuit;
+    let mut evidence = circuit.evidence;
+    let mut targets = Vec::with_capacity(found.len());
+    for (n, value, name) in found {
+        let f = circuit.node_bdd[n.0 as usize];
+        let Ok(f) = (if value { Ok(f) } else { circuit.bdd.not(f) }) else { return false };
+        let Ok(e) = circuit.bdd.and(evidence, f) else { return false };
+        evidence = e;
+        let span = gp.evidence.first().map(|(t, _)| t.span).unwrap_or_default();
+        targets.push((Target { name, lit: Some(Lit::pos(n)), span }, value));
+    }
+    circuit.evidence = evidence;
+    entry.gp.evidence.extend(targets);
+    true
+}
+
+/// The typed atom as a ground atom's name prints, for the simple texts where that is a
+/// matter of spaces: blanks after `(` and `,` and before `)` and `,` are dropped (they never
+/// change the term). `None` for a text with quotes, whose blanks may be part of a name.
+fn printed_form(atom: &str) -> Option<String> {
+    if atom.contains(['\'', '"', '`', '%']) {
+        return None;
+    }
+    let mut out = String::with_capacity(atom.len());
+    let mut chars = atom.trim().chars().peekable();
+    while let Some(c) = chars.next() {
+        if c.is_whitespace() {
+            let next = chars.peek().copied();
+            let after_open = matches!(out.chars().last(), Some('(' | ','));
+            if after_open || matches!(next, Some(')' | ',')) || next.is_some_and(char::is_whitespace) {
+                continue;
+            }
+        }
+        out.push(c);
     }
     Some(out)
 }
@@ -144,6 +250,7 @@ pub fn prepare(repl: &mut Repl, input: &str) -> Result<Prepared, String> {
     };
     let mut vars = Vec::new();
     collect_vars(&goal, &mut vars);
+    let ground = !has_var(&goal);
     let body = goal.clone();
     let span = goal.span;
     let mut args = vec![goal];
@@ -156,7 +263,16 @@ pub fn prepare(repl: &mut Repl, input: &str) -> Result<Prepared, String> {
     if !errors.is_empty() {
         return Err(repl.render(&session, &errors));
     }
-    Ok(Prepared { session, vars })
+    Ok(Prepared { session, vars, ground })
+}
+
+/// Whether a variable (named or not) occurs in `t`.
+fn has_var(t: &ast::Term) -> bool {
+    match &t.kind {
+        ast::TermKind::Var(_) => true,
+        ast::TermKind::Compound(_, args) => args.iter().any(has_var),
+        _ => false,
+    }
 }
 
 /// Named variables in order of first appearance (`_` and `_X` are not reported).
