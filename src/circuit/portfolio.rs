@@ -14,8 +14,8 @@ use std::time::Instant;
 /// How long the first portfolio member runs alone before the second one starts.
 pub(super) const HEAD_START: std::time::Duration = std::time::Duration::from_millis(30);
 
-/// Node budgets of the probing rounds (see [`probe`]).
-const PROBE_NODES: [usize; 1] = [1 << 16];
+/// Node budget of the probing round (see [`probe`]), and the first of the reproducible turns.
+const PROBE_NODES: usize = 1 << 16;
 
 /// Small programs need no race: each order in turn gets a small node budget
 /// ([`PROBE_NODES`]: 64k nodes) on one thread, and the first to finish wins. This
@@ -24,22 +24,7 @@ const PROBE_NODES: [usize; 1] = [1 << 16];
 /// FORCE runs for 30 ms; `bn_6`: FORCE done in 36k). `None`: every probe ran out of nodes,
 /// and the portfolio takes over.
 pub(super) fn probe<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &'c Limits) -> Option<Result<Circuit<'c>, CompileError>> {
-    let run = || {
-        for budget in PROBE_NODES {
-            for &order in orders {
-                let small = CompileOptions { max_nodes: budget.min(options.max_nodes), ..options.clone() };
-                match compile_with(gp, order, &small, limits) {
-                    Err(CompileError::Budget(Exhausted::Nodes)) => continue,
-                    other => return Some(other),
-                }
-            }
-        }
-        None
-    };
-    std::thread::scope(|scope| match std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, run) {
-        Ok(handle) => handle.join().unwrap_or(None),
-        Err(_) => run(),
-    })
+    rounds(gp, orders, options, limits, &[PROBE_NODES.min(options.max_nodes)])
 }
 
 /// The reproducible portfolio: no race, but each order in turn on one thread with a node
@@ -47,12 +32,21 @@ pub(super) fn probe<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileO
 /// depends only on node counts, so the circuit (and every float computed on it) is the same on
 /// every run and machine, and a program that one order compiles in a few hundred thousand nodes
 /// no longer waits for the other to exhaust the whole budget. The work lost on orders that run
-/// out is a geometric series: at most about 3 times the winner's. `None` never happens here
-/// (the last round's budget error is the answer).
+/// out is a geometric series: at most about 3 times the winner's. Never `None` (the last
+/// round's budget error is the answer).
 pub(super) fn in_turn<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &'c Limits) -> Option<Result<Circuit<'c>, CompileError>> {
+    let mut budgets = vec![PROBE_NODES.min(options.max_nodes)];
+    while let Some(&last) = budgets.last().filter(|&&b| b < options.max_nodes) {
+        budgets.push(last.saturating_mul(4).min(options.max_nodes));
+    }
+    Some(rounds(gp, orders, options, limits, &budgets).unwrap_or(Err(CompileError::Budget(Exhausted::Nodes))))
+}
+
+/// One thread (with the compiler's deep stack) tries every order under each node budget in
+/// turn; the first compilation that does not run out of nodes is the answer (`None`: all did).
+fn rounds<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &'c Limits, budgets: &[usize]) -> Option<Result<Circuit<'c>, CompileError>> {
     let run = || {
-        let mut budget = PROBE_NODES[0].min(options.max_nodes);
-        loop {
+        for &budget in budgets {
             for &order in orders {
                 let round = CompileOptions { max_nodes: budget, ..options.clone() };
                 match compile_with(gp, order, &round, limits) {
@@ -60,11 +54,8 @@ pub(super) fn in_turn<'c>(gp: &GroundProgram, orders: &[Order], options: &Compil
                     other => return Some(other),
                 }
             }
-            if budget >= options.max_nodes {
-                return Some(Err(CompileError::Budget(Exhausted::Nodes)));
-            }
-            budget = budget.saturating_mul(4).min(options.max_nodes);
         }
+        None
     };
     std::thread::scope(|scope| match std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, run) {
         Ok(handle) => handle.join().unwrap_or(None),

@@ -86,19 +86,24 @@ fn cached(repl: &mut Repl, key: &cache::Key) -> Option<String> {
     let start = std::time::Instant::now();
     // An evaluation error is rendered by the fresh path, which has the sources.
     let answers = crate::session::answers(&entry.gp, &entry.circuit, entry.output.clone(), &repl.options).ok()?;
+    let out = format_answers(repl.format, answers, &entry.vars);
+    Some(kept_reply(repl, out, start, "the ground program and circuit of this query"))
+}
+
+/// `answered` (from a kept entry, evaluated since `start`) as the reply: the sources are
+/// named as a fresh run would name them (`prepare` names the evidence and the input), so
+/// later diagnostics read the same, and `:time on` says what was `reused`.
+fn kept_reply(repl: &mut Repl, mut answered: String, start: std::time::Instant, reused: &str) -> String {
     let elapsed = start.elapsed();
-    let mut out = format_answers(repl.format, answers, &entry.vars);
-    // Name the sources as a fresh run would (`prepare` names the evidence and the input),
-    // so later diagnostics read the same.
     if !repl.evidence.is_empty() {
         repl.next_source_name();
     }
     repl.next_source_name();
     if repl.time {
-        out.push_str(&format!("% reused: the ground program and circuit of this query\n% evaluate: {:.6} s\n", elapsed.as_secs_f64()));
-        out.push_str(&repl.total());
+        answered.push_str(&format!("% reused: {reused}\n% evaluate: {:.6} s\n", elapsed.as_secs_f64()));
+        answered.push_str(&repl.total());
     }
-    Some(out)
+    answered
 }
 
 /// The reply from the entry of the same goal under fewer `:evidence` atoms, when the newer
@@ -114,18 +119,10 @@ fn with_more_evidence(repl: &mut Repl, key: &cache::Key) -> Option<String> {
         return None;
     }
     let answers = crate::session::answers(&entry.gp, &entry.circuit, entry.output.clone(), &repl.options).ok()?;
-    let elapsed = start.elapsed();
-    let mut out = format_answers(repl.format, answers, &entry.vars);
+    let out = format_answers(repl.format, answers, &entry.vars);
     repl.cache.insert(key.clone(), entry);
     repl.cache.extended += 1;
-    // Name the sources as a fresh run would (the evidence, then the input).
-    repl.next_source_name();
-    repl.next_source_name();
-    if repl.time {
-        out.push_str(&format!("% reused: the circuit of this query, the new evidence conjoined\n% evaluate: {:.6} s\n", elapsed.as_secs_f64()));
-        out.push_str(&repl.total());
-    }
-    Some(out)
+    Some(kept_reply(repl, out, start, "the circuit of this query, the new evidence conjoined"))
 }
 
 /// Conjoins `added` evidence into a kept entry's circuit, when that is exactly what a fresh
