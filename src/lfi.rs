@@ -153,12 +153,15 @@ pub fn learn(session: &Session, model_file: crate::source::FileId, examples: &[E
     let mut iterations = 0;
     let mut ignored = 0;
     let (mut delta, mut previous) = (1000.0f64, -1e10f64);
+    // Fixed over the iterations: each instance's parameter key, each choice node's level.
+    let keys: Vec<String> = instances.iter().map(|inst| model_text::key_string(&inst.key)).collect();
+    let level_of: FxHashMap<NodeId, usize> = circuit.vars.iter().enumerate().map(|(l, v)| (v.node, l)).collect();
     while iterations < options.max_iter && (delta < 0.0 || delta > options.min_improv) {
         iterations += 1;
-        let probs = head_probabilities(&instances, &params);
-        let weights = level_weights(&circuit.vars, &instances, &probs);
+        let probs = head_probabilities(&instances, &keys, &params);
+        let weights = level_weights(&circuit.vars, &level_of, &instances, &probs);
         let values = flat.log_values(&weights);
-        let (counts, ll, skipped) = expected_counts(&plans, &values, &instances, &probs);
+        let (counts, ll, skipped) = expected_counts(&plans, &values, &instances, &keys, &probs);
         log_likelihood = ll;
         ignored = skipped;
         let score = params.update(&counts);
@@ -554,16 +557,16 @@ impl Params {
 }
 
 /// Per instance, the current probability of each head (fixed heads keep theirs).
-fn head_probabilities(instances: &[Instance], params: &Params) -> Vec<Vec<f64>> {
+fn head_probabilities(instances: &[Instance], keys: &[String], params: &Params) -> Vec<Vec<f64>> {
     instances
         .iter()
-        .map(|inst| {
-            let key = model_text::key_string(&inst.key);
+        .zip(keys)
+        .map(|(inst, key)| {
             inst.heads
                 .iter()
                 .enumerate()
                 .map(|(i, h)| match h {
-                    Some(t) => params.get(*t, &key),
+                    Some(t) => params.get(*t, key),
                     None if inst.fixed[i].is_nan() => 0.0,
                     None => inst.fixed[i],
                 })
@@ -574,9 +577,8 @@ fn head_probabilities(instances: &[Instance], params: &Params) -> Vec<Vec<f64>> 
 
 /// Circuit weights for the current parameters: each instance's materialised heads become
 /// sequentially normalised variables, as the compiler encodes them.
-fn level_weights(vars: &[crate::circuit::Variable], instances: &[Instance], probs: &[Vec<f64>]) -> Vec<f64> {
+fn level_weights(vars: &[crate::circuit::Variable], level_of: &FxHashMap<NodeId, usize>, instances: &[Instance], probs: &[Vec<f64>]) -> Vec<f64> {
     let mut weights: Vec<f64> = vars.iter().map(|v| v.weight).collect();
-    let level_of: FxHashMap<NodeId, usize> = vars.iter().enumerate().map(|(l, v)| (v.node, l)).collect();
     for (inst, p) in instances.iter().zip(probs) {
         let mut remaining = 1.0;
         for &(index, m) in &inst.members {
@@ -606,7 +608,7 @@ type Counts = Vec<((usize, String), (f64, f64))>;
 
 /// The E step over all examples, in order of first appearance of each parameter; also the
 /// log-likelihood and the number of examples whose evidence is impossible (skipped).
-fn expected_counts(plans: &[(ExamplePlan, f64)], values: &[f64], instances: &[Instance], probs: &[Vec<f64>]) -> (Counts, f64, usize) {
+fn expected_counts(plans: &[(ExamplePlan, f64)], values: &[f64], instances: &[Instance], keys: &[String], probs: &[Vec<f64>]) -> (Counts, f64, usize) {
     let mut counts: Counts = Vec::new();
     let mut slot: FxHashMap<(usize, String), usize> = FxHashMap::default();
     let (mut log_likelihood, mut ignored) = (0.0, 0);
@@ -620,7 +622,7 @@ fn expected_counts(plans: &[(ExamplePlan, f64)], values: &[f64], instances: &[In
         for ip in &plan.instances {
             let inst = &instances[ip.instance];
             let p = &probs[ip.instance];
-            let key = model_text::key_string(&inst.key);
+            let key = &keys[ip.instance];
             let par = floor((values[ip.body] - z).exp()) * ip.multiplicity;
             // A head outside the circuit is chosen only when no materialised head is: it takes
             // its share p_j / (1 − Σ p_materialised) of the worlds where none of them is.
