@@ -45,7 +45,8 @@ pub struct CompileOptions {
     pub front_groups: Vec<u32>,
     /// Try the variable orders in turn under growing node budgets instead of racing them: a
     /// little slower, but the answers are the same to the last bit on every run (the race
-    /// decides which order's float rounding one gets; see [`portfolio::in_turn`]). The placement experiment needs this to be reproducible.
+    /// decides which order's float rounding one gets; see [`portfolio::in_turn`]). The
+    /// placement experiment needs this to be reproducible.
     pub reproducible: bool,
     /// Called about once a second per portfolio member while it compiles, and when it
     /// finishes (`-v` prints these on stderr).
@@ -186,7 +187,8 @@ const FINAL_COLLECT_FROM: usize = 1 << 17;
 /// Neither order wins on every program, so both are compiled at once on two threads (a
 /// portfolio); the first to finish wins and cancels the other. Both give the same function, so
 /// the answers do not depend on which one wins (up to float rounding in the last digits).
-/// The FORCE member gets a head start of [`portfolio::HEAD_START`] (small programs are probed first, see [`portfolio::probe`]): most small programs are done by then,
+/// Small programs are probed first on one thread ([`portfolio::probe`]); in the race the
+/// FORCE member gets a head start of [`portfolio::HEAD_START`]: most programs are done by then,
 /// and a second thread would only compete for the cores (bn_6: 20 ms alone, up to 60 ms
 /// against the depth-first member on two busy cores). A member that runs out of nodes or
 /// memory starts the next one at once.
@@ -196,7 +198,7 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
     limits.progress = options.progress.clone();
     let limits = &limits;
     let orders: &[Order] = &[Order::Force, Order::Depth];
-    let first = if options.reproducible { portfolio::in_turn(gp, orders, options, limits) } else { portfolio::probe(gp, orders, options, limits) };
+    let first = if options.reproducible { Some(portfolio::in_turn(gp, orders, options, limits)) } else { portfolio::probe(gp, orders, options, limits) };
     match first {
         Some(Ok(c)) => {
             // Later users (lfi, explain) build on it under the real budget, not the probe's.
@@ -561,7 +563,7 @@ fn components(gp: &GroundProgram, pruned: &[bool]) -> Vec<Vec<NodeId>> {
 }
 
 fn compile_component(gp: &GroundProgram, scc: &[NodeId], needed: Option<&[bool]>, bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
-    let cyclic = scc.len() > 1 || gp.node(scc[0]).bodies.iter().any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0]));
+    let cyclic = gp.is_cyclic(scc);
     if cyclic {
         let members: rustc_hash::FxHashSet<NodeId> = scc.iter().copied().collect();
         for &n in scc {

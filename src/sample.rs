@@ -199,17 +199,10 @@ fn evaluate_component(gp: &GroundProgram, scc: &[NodeId], value: &mut [bool]) {
                 changed = true;
             }
         }
-        if !changed || scc.len() == 1 && !is_self_recursive(gp, scc[0]) {
+        if !changed || !gp.is_cyclic(scc) {
             return;
         }
     }
-}
-
-fn is_self_recursive(gp: &GroundProgram, n: NodeId) -> bool {
-    gp.node(n)
-        .bodies
-        .iter()
-        .any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == n))
 }
 
 /// Decisions and learnable parameters without a start value cannot be sampled.
@@ -256,7 +249,7 @@ fn check_groups(gp: &GroundProgram, groups: &[u32]) -> Result<(), Vec<Diagnostic
 fn check_cycles(gp: &GroundProgram, components: &[Vec<NodeId>]) -> Result<(), Vec<Diagnostic>> {
     for scc in components
         .iter()
-        .filter(|c| c.len() > 1 || is_self_recursive(gp, c[0]))
+        .filter(|c| gp.is_cyclic(c))
     {
         for &n in scc {
             for &b in &gp.node(n).bodies {

@@ -14,6 +14,9 @@ use std::time::Instant;
 /// How long the first portfolio member runs alone before the second one starts.
 pub(super) const HEAD_START: std::time::Duration = std::time::Duration::from_millis(30);
 
+/// Stack of a compiling thread: the compiler recurses as deep as the BDD.
+const STACK_BYTES: usize = 256 << 20;
+
 /// Node budget of the probing round (see [`probe`]), and the first of the reproducible turns.
 const PROBE_NODES: usize = 1 << 16;
 
@@ -32,14 +35,14 @@ pub(super) fn probe<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileO
 /// depends only on node counts, so the circuit (and every float computed on it) is the same on
 /// every run and machine, and a program that one order compiles in a few hundred thousand nodes
 /// no longer waits for the other to exhaust the whole budget. The work lost on orders that run
-/// out is a geometric series: at most about 3 times the winner's. Never `None` (the last
-/// round's budget error is the answer).
-pub(super) fn in_turn<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &'c Limits) -> Option<Result<Circuit<'c>, CompileError>> {
+/// out is a geometric series: at most about 3 times the winner's. When the last round runs
+/// out too, that budget error is the answer.
+pub(super) fn in_turn<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &'c Limits) -> Result<Circuit<'c>, CompileError> {
     let mut budgets = vec![PROBE_NODES.min(options.max_nodes)];
     while let Some(&last) = budgets.last().filter(|&&b| b < options.max_nodes) {
         budgets.push(last.saturating_mul(4).min(options.max_nodes));
     }
-    Some(rounds(gp, orders, options, limits, &budgets).unwrap_or(Err(CompileError::Budget(Exhausted::Nodes))))
+    rounds(gp, orders, options, limits, &budgets).unwrap_or(Err(CompileError::Budget(Exhausted::Nodes)))
 }
 
 /// One thread (with the compiler's deep stack) tries every order under each node budget in
@@ -57,7 +60,7 @@ fn rounds<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, li
         }
         None
     };
-    std::thread::scope(|scope| match std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, run) {
+    std::thread::scope(|scope| match std::thread::Builder::new().stack_size(STACK_BYTES).spawn_scoped(scope, run) {
         Ok(handle) => handle.join().unwrap_or(None),
         Err(_) => run(),
     })
@@ -70,7 +73,7 @@ pub(super) fn race(gp: &GroundProgram, orders: &[Order], options: &CompileOption
     std::thread::scope(|scope| {
         let spawn = |order: Order| {
             let (worker_tx, inline_tx) = (tx.clone(), tx.clone());
-            let spawned = std::thread::Builder::new().stack_size(256 << 20).spawn_scoped(scope, move || {
+            let spawned = std::thread::Builder::new().stack_size(STACK_BYTES).spawn_scoped(scope, move || {
                 let _ = worker_tx.send(compile_with(gp, order, options, limits));
             });
             if spawned.is_err() {
@@ -127,4 +130,5 @@ pub(super) fn race(gp: &GroundProgram, orders: &[Order], options: &CompileOption
             }
         }
         Err(budget_error(gp, options, reason, limits.peak_nodes.load(Ordering::Relaxed), started))
-    })}
+    })
+}

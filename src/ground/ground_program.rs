@@ -151,6 +151,15 @@ impl GroundProgram {
             .chain(self.constraints.iter().map(|(t, _)| t))
     }
 
+    /// Whether a strongly connected component of the dependency graph is a cycle: more than
+    /// one node, or one node with itself in a body.
+    pub fn is_cyclic(&self, scc: &[NodeId]) -> bool {
+        match scc {
+            [n] => self.node(*n).bodies.iter().any(|&b| self.bodies[b as usize].iter().any(|l| l.node() == *n)),
+            _ => scc.len() > 1,
+        }
+    }
+
     /// Nodes reachable from the requested targets, in ascending id order.
     pub fn relevant_nodes(&self) -> Vec<NodeId> {
         let mut seen = vec![false; self.nodes.len()];

@@ -127,9 +127,9 @@ fn with_more_evidence(repl: &mut Repl, key: &cache::Key) -> Option<String> {
 
 /// Conjoins `added` evidence into a kept entry's circuit, when that is exactly what a fresh
 /// run would compute: each atom must be one derived atom of the kept ground program (its
-/// printed name equal to the typed text), reachable from the kept targets (so its table was
-/// grounded in full and it is compiled), and outside every cycle (a cyclic component's
-/// members that nothing else used may have been eliminated unsolved). The goal is ground
+/// printed name equal to the typed text), in a component of the kept targets' dependency
+/// graph (so its table was grounded in full and it is compiled) that is not a cycle (a
+/// cyclic component's members that nothing else used may have been eliminated unsolved). The goal is ground
 /// (evidence can rule out answers of a non-ground one, see `ground::evidence_propagation`),
 /// and grounding printed nothing (a fresh run could print in another order). `false`
 /// leaves the entry unchanged.
@@ -139,13 +139,11 @@ fn conjoin_evidence(entry: &mut cache::Entry, added: &[(String, bool)]) -> bool 
     if !entry.output.is_empty() || !entry.ground {
         return false;
     }
-    let relevant = gp.relevant_nodes();
-    let mut cyclic = vec![false; gp.nodes.len()];
+    // The components cover exactly the derived atoms the targets reach.
+    let mut compiled_acyclic = vec![false; gp.nodes.len()];
     for scc in crate::circuit::all_components(gp) {
-        let looped = scc.len() > 1
-            || gp.node(scc[0]).bodies.iter().any(|&b| gp.bodies[b as usize].iter().any(|l| l.node() == scc[0]));
-        if looped {
-            scc.iter().for_each(|n| cyclic[n.0 as usize] = true);
+        if !gp.is_cyclic(&scc) {
+            compiled_acyclic[scc[0].0 as usize] = true;
         }
     }
     let mut found = Vec::with_capacity(added.len());
@@ -155,7 +153,7 @@ fn conjoin_evidence(entry: &mut cache::Entry, added: &[(String, bool)]) -> bool 
             .map(NodeId)
             .filter(|&n| matches!(gp.node(n).kind, NodeKind::Atom(_)) && gp.node_name(n) == atom);
         let (Some(n), None) = (named.next(), named.next()) else { return false };
-        if relevant.binary_search(&n).is_err() || cyclic[n.0 as usize] {
+        if !compiled_acyclic[n.0 as usize] {
             return false;
         }
         found.push((n, *value, atom));
@@ -163,12 +161,12 @@ fn conjoin_evidence(entry: &mut cache::Entry, added: &[(String, bool)]) -> bool 
     let circuit = &mut entry.circuit;
     let mut evidence = circuit.evidence;
     let mut targets = Vec::with_capacity(found.len());
+    let span = gp.evidence.first().map(|(t, _)| t.span).unwrap_or_default();
     for (n, value, name) in found {
         let f = circuit.node_bdd[n.0 as usize];
         let Ok(f) = (if value { Ok(f) } else { circuit.bdd.not(f) }) else { return false };
         let Ok(e) = circuit.bdd.and(evidence, f) else { return false };
         evidence = e;
-        let span = gp.evidence.first().map(|(t, _)| t.span).unwrap_or_default();
         targets.push((Target { name, lit: Some(Lit::pos(n)), span }, value));
     }
     circuit.evidence = evidence;
