@@ -1,0 +1,300 @@
+//! Grounding: [`Program`] → the relevant [`GroundProgram`] for its queries and evidence.
+//!
+//! Queries and evidence are themselves found by solving `query(Q)`, `evidence(E)` and
+//! `evidence(E, V)` (so rules like `query(smokes(X)) :- person(X).` work) — for DTProbLog,
+//! `utility(L, R)` and the `ensure_true` / `ensure_false` constraints; each one is then
+//! called through the tabled engine, whose tables record the ground program as they fill.
+
+pub mod arith;
+pub mod builtins;
+pub mod engine;
+pub mod evidence_propagation;
+pub mod ground_program;
+pub mod heap;
+
+use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::ir::program::Program;
+use crate::ir::symbol::sym;
+use crate::ir::term::{Cell, PredKey};
+use builtins::Builtins;
+use engine::{Budget, Engine, Halt};
+use ground_program::{GroundProgram, Lit, Target, Utility};
+use heap::TermRef;
+use heap::KeyId;
+use std::sync::atomic::AtomicBool;
+
+#[derive(Clone, Debug, Default)]
+pub struct GroundOptions {
+    pub budget: Budget,
+    pub task: GroundTask,
+    /// Nested inference for `subquery/2,3` (the session passes compile + evaluate).
+    pub evaluator: Option<engine::Evaluator>,
+}
+
+/// Which targets the ground program is built for (evidence is always included).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum GroundTask {
+    /// `query/1` atoms: marginal inference, MAP.
+    #[default]
+    Marginals,
+    /// `utility/2` literals and the `ensure_true` / `ensure_false` constraints: DTProbLog.
+    Decisions,
+}
+
+/// Grounds the program for its queries and evidence.
+pub fn ground(
+    program: &Program,
+    builtins: &Builtins,
+    options: &GroundOptions,
+    interrupt: Option<&AtomicBool>,
+) -> Result<(GroundProgram, String), Vec<Diagnostic>> {
+    let mut engine = Engine::new(program, builtins.clone());
+    engine.budget = options.budget.clone();
+    engine.evaluator = options.evaluator;
+    engine.interrupt = interrupt;
+    match ground_all(&mut engine, options.task) {
+        Ok(()) => {
+            let mut gp = std::mem::take(&mut engine.gp);
+            gp.keys = std::mem::take(&mut engine.keys);
+            gp.interner = std::mem::take(&mut engine.interner);
+            Ok((gp, std::mem::take(&mut engine.output)))
+        }
+        Err(Halt::Error(d)) => Err(vec![*d]),
+        Err(Halt::Commit(_)) => unreachable!("commits are caught by the construct that raised them"),
+    }
+}
+
+/// A query, evidence or utility request found in the program: the requested term, its value
+/// (the observed truth value, or the reward) and where it was asked.
+struct Request<V> {
+    term: KeyId,
+    value: V,
+    span: crate::source::Span,
+}
+
+/// Solves every clause of `pred` and turns each solution's head into a request with `value`.
+/// With `deterministic`, a solution that depends on probabilistic facts is an error.
+fn collect<V>(
+    engine: &mut Engine,
+    pred: PredKey,
+    deterministic: bool,
+    value: &mut dyn FnMut(&mut Engine, TermRef, crate::source::Span) -> Result<V, Halt>,
+) -> Result<Vec<Request<V>>, Halt> {
+    let mut out = Vec::new();
+    let prog = engine.prog;
+    for &cid in prog.clauses_of(pred) {
+        let clause = &prog.clauses[cid as usize];
+        engine.goal_span = clause.span;
+        let m = engine.heap.mark();
+        let base = engine.heap.instantiate(&clause.template, clause.nvars);
+        let head = base + clause.head;
+        let body = clause.body.map(|b| base + b);
+        let true_goal = engine.heap.push(Cell::Atom(sym::TRUE));
+        let mut found: Vec<(KeyId, V)> = Vec::new();
+        let span = clause.span;
+        engine.all_solutions(body.unwrap_or(true_goal), &mut |e, lits| {
+            if deterministic && !lits.is_empty() {
+                return Err(Halt::Error(Box::new(
+                    Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::ground::probabilistic_query", "the body of a query/evidence rule depends on probabilistic facts")
+                        .at(span, "here")
+                        .help("query and evidence rules must be deterministic"),
+                )));
+            }
+            let term = if pred.arity == 0 { e.keys.encode(&e.heap, head) } else { e.keys.encode(&e.heap, head + 1) };
+            let v = value(e, head, span)?;
+            found.push((term, v));
+            Ok(())
+        })?;
+        engine.heap.undo(m);
+        out.extend(found.into_iter().map(|(term, value)| Request { term, value, span }));
+    }
+    Ok(out)
+}
+
+/// The truth value of `evidence(A, V)` (true for `evidence(A)`).
+fn evidence_value(e: &mut Engine, head: TermRef, span: crate::source::Span, arity: u32) -> Result<bool, Halt> {
+    if arity == 1 {
+        return Ok(true);
+    }
+    let v = e.heap.deref(head + 2);
+    match e.heap.cell(v) {
+        Cell::Atom(sym::TRUE) => Ok(true),
+        Cell::Atom(sym::FALSE) | Cell::Atom(sym::FAIL) => Ok(false),
+        _ => {
+            let shown = e.show(v);
+            Err(Halt::Error(Box::new(
+                Diagnostic::new(ErrorClass::InvalidValue, "tablog::ground::evidence_value", format!("evidence value `{shown}` is not `true` or `false`"))
+                    .at(span, "here"),
+            )))
+        }
+    }
+}
+
+/// The reward of `utility(L, R)`: a number or an arithmetic expression.
+fn reward(e: &mut Engine, head: TermRef, span: crate::source::Span) -> Result<f64, Halt> {
+    let r = head + 2;
+    match arith::eval(e, r) {
+        Ok(v) => Ok(v.as_f64()),
+        Err(_) => {
+            let shown = e.show(r);
+            Err(Halt::Error(Box::new(
+                Diagnostic::new(ErrorClass::InvalidValue, "tablog::ground::utility_value", format!("the utility `{shown}` is not a number"))
+                    .at(span, "in this utility")
+                    .help("write `utility(Literal, Number)`, or compute the number in the body with is/2"),
+            )))
+        }
+    }
+}
+
+fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
+    let pred = |name, arity| PredKey { name, arity };
+    let mut evidence = collect(engine, pred(sym::EVIDENCE, 1), true, &mut |e, h, s| evidence_value(e, h, s, 1))?;
+    evidence.extend(collect(engine, pred(sym::EVIDENCE, 2), true, &mut |e, h, s| evidence_value(e, h, s, 2))?);
+    for req in evidence {
+        let (targets, value) = ground_request(engine, req.term, req.span, req.value, true, None)?;
+        for t in targets {
+            engine.gp.evidence.push((t, value));
+        }
+    }
+    let mut propagated = (!engine.gp.evidence.is_empty()).then(|| evidence_propagation::Propagated::new(&engine.gp));
+    match task {
+        GroundTask::Marginals => {
+            for req in collect(engine, pred(sym::QUERY, 1), true, &mut |_, _, _| Ok(()))? {
+                let (targets, _) = ground_request(engine, req.term, req.span, true, false, propagated.as_mut())?;
+                engine.gp.queries.extend(targets);
+            }
+        }
+        GroundTask::Decisions => {
+            let utility = engine.prog.interner.lookup("utility");
+            let utilities = match utility {
+                Some(u) => collect(engine, pred(u, 2), false, &mut reward)?,
+                None => Vec::new(),
+            };
+            for req in utilities {
+                let (targets, positive) = ground_request(engine, req.term, req.span, true, true, None)?;
+                for target in targets {
+                    engine.gp.utilities.push(Utility { target, positive, reward: req.value });
+                }
+            }
+            for (name, required) in [("ensure_true", true), ("ensure_false", false)] {
+                let Some(s) = engine.prog.interner.lookup(name) else { continue };
+                if !engine.prog.is_defined(pred(s, 0)) {
+                    continue;
+                }
+                let m = engine.heap.mark();
+                let atom = engine.heap.push(Cell::Atom(s));
+                let term = engine.keys.encode(&engine.heap, atom);
+                engine.heap.undo(m);
+                let span = engine.prog.clauses[engine.prog.clauses_of(pred(s, 0))[0] as usize].span;
+                let (targets, _) = ground_request(engine, term, span, true, true, None)?;
+                engine.gp.constraints.extend(targets.into_iter().map(|t| (t, required)));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Grounds one requested term; `\\+ A` requests `A` with the opposite value (for a query,
+/// the negated literal). Returns one target per answer, or one without a literal when there
+/// is none. `is_evidence` also covers utilities and constraints (ground, never named `\\+`).
+/// With `propagated` (queries, given evidence), the answers of a non-ground query that the
+/// evidence rules out are left out, as ProbLog leaves them out.
+fn ground_request(
+    engine: &mut Engine,
+    term: KeyId,
+    span: crate::source::Span,
+    value: bool,
+    is_evidence: bool,
+    mut propagated: Option<&mut evidence_propagation::Propagated>,
+) -> Result<(Vec<Target>, bool), Halt> {
+    engine.goal_span = span;
+    engine.clause_stack.clear();
+    let m = engine.heap.mark();
+    let mut goal = engine.keys.decode(term, &mut engine.heap);
+    let mut value = value;
+    // evidence(\+ A) means A is false; query(\+ A) asks for the probability that A is false.
+    if let Cell::Functor(f, 1) = engine.heap.cell(engine.heap.deref(goal)) {
+        if f == sym::NOT_PROVABLE || f == sym::NOT {
+            goal = engine.heap.deref(goal) + 1;
+            value = !value;
+        }
+    }
+    let negated_query = !is_evidence && !value;
+    if engine.heap.is_var(goal) {
+        engine.heap.undo(m);
+        return Err(Halt::Error(Box::new(
+            Diagnostic::new(ErrorClass::GroundingError, "tablog::ground::var_query", "invalid query: a query or evidence term is an unbound variable")
+                .at(span, "here"),
+        )));
+    }
+    let request_key = engine.keys.encode(&engine.heap, goal);
+    let query_vars = engine.keys.var_count(request_key);
+    let answers = engine.answers_of(goal)?;
+    engine.heap.undo(m);
+    let prefix = if negated_query { "\\+" } else { "" };
+    let mut targets = Vec::new();
+    for (key, node) in answers {
+        if query_vars > 0 && propagated.as_mut().is_some_and(|p| p.is_false(&engine.gp, node)) {
+            continue;
+        }
+        let ground = engine.keys.is_ground(key);
+        if !ground && (is_evidence || !engine.gp.nodes[node.0 as usize].certain) {
+            let shown = engine.keys.show(key, &engine.interner);
+            return Err(Halt::Error(Box::new(
+                Diagnostic::new(ErrorClass::NonGroundQuery, "tablog::ground::non_ground_query", format!("the query or evidence `{shown}` has a non-ground probabilistic answer"))
+                    .at(span, "here")
+                    .help("query ground atoms, or make sure every answer binds all variables"),
+            )));
+        }
+        let name = format!("{prefix}{}", answer_name(engine, key, query_vars));
+        let lit = if negated_query { Lit::neg(node) } else { Lit::pos(node) };
+        targets.push(Target { name, lit: Some(lit), span });
+    }
+    if targets.is_empty() {
+        let name = format!("{prefix}{}", answer_name(engine, request_key, query_vars));
+        let lit = if negated_query { Some(Lit::pos(engine.certain_node()?)) } else { None };
+        targets.push(Target { name, lit, span });
+    }
+    Ok((targets, value))
+}
+
+/// Prints an answer as ProbLog does: variables left in it are named `X<n>`, numbered in order
+/// of appearance after the query's own variables.
+fn answer_name(engine: &Engine, key: KeyId, query_vars: u32) -> String {
+    let shown = engine.keys.show(key, &engine.interner);
+    if engine.keys.is_ground(key) {
+        return shown;
+    }
+    let mut out = String::with_capacity(shown.len());
+    let mut seen: Vec<String> = Vec::new();
+    let chars: Vec<char> = shown.chars().collect();
+    let mut i = 0;
+    let mut quoted = false;
+    while i < chars.len() {
+        let c = chars[i];
+        if c == '\'' {
+            quoted = !quoted;
+        }
+        let boundary = i == 0 || !(chars[i - 1].is_alphanumeric() || chars[i - 1] == '_');
+        if !quoted && c == '_' && boundary && chars.get(i + 1).is_some_and(|d| d.is_ascii_digit()) {
+            let mut j = i + 1;
+            while j < chars.len() && chars[j].is_ascii_digit() {
+                j += 1;
+            }
+            let var: String = chars[i..j].iter().collect();
+            let n = match seen.iter().position(|v| *v == var) {
+                Some(p) => p,
+                None => {
+                    seen.push(var);
+                    seen.len() - 1
+                }
+            };
+            out.push_str(&format!("X{}", query_vars as usize + n + 1));
+            i = j;
+            continue;
+        }
+        out.push(c);
+        i += 1;
+    }
+    out
+}

@@ -1,0 +1,298 @@
+//! The relevant ground program: an AND/OR graph over ground atoms and probabilistic choices.
+//!
+//! Every node is an OR of bodies; a body is an AND of literals (a node and a sign). Choice
+//! nodes are the leaves: one per ground instance of a probabilistic fact, clause or AD head,
+//! or decision. Cycles between atoms are allowed (positive recursion); negation only points
+//! to nodes that do not depend on the negating atom (stratification is checked by the grounder).
+
+use super::heap::{KeyId, KeyStore};
+use crate::ir::symbol::Interner;
+use crate::source::Span;
+use std::fmt::Write;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NodeId(pub u32);
+
+/// A signed node reference: `node << 1 | negated`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Lit(pub u32);
+
+impl Lit {
+    pub fn pos(n: NodeId) -> Lit {
+        Lit(n.0 << 1)
+    }
+    pub fn neg(n: NodeId) -> Lit {
+        Lit(n.0 << 1 | 1)
+    }
+    pub fn node(self) -> NodeId {
+        NodeId(self.0 >> 1)
+    }
+    pub fn is_neg(self) -> bool {
+        self.0 & 1 == 1
+    }
+    pub fn negate(self) -> Lit {
+        Lit(self.0 ^ 1)
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum NodeKind {
+    /// A derived ground atom (its key in [`GroundProgram::keys`]).
+    Atom(KeyId),
+    /// Head `index` of choice group `group`; `head` is the ground head atom it makes true.
+    Choice { group: u32, index: u32, head: KeyId },
+    /// An auxiliary disjunction (the goal of a negation `\+ G` with several answers).
+    Aux,
+}
+
+#[derive(Clone, Debug)]
+pub struct Node {
+    pub kind: NodeKind,
+    /// OR of these bodies (indices into [`GroundProgram::bodies`]); empty for choices.
+    pub bodies: Vec<u32>,
+    /// True once an empty body (an unconditional derivation) is known.
+    pub certain: bool,
+}
+
+/// What kind of variable a choice group is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GroupKind {
+    Probabilistic,
+    Tunable,
+    Decision,
+}
+
+/// One ground instance of a probabilistic clause or AD: mutually exclusive heads.
+#[derive(Clone, Debug)]
+pub struct Group {
+    pub kind: GroupKind,
+    /// Index into the program's choice sources.
+    pub source: u32,
+    /// Probability of every head of the AD (NaN for decisions and unset tunables).
+    pub probs: Vec<f64>,
+    /// The choice node of each head that occurs in the ground program.
+    pub members: Vec<(u32, NodeId)>,
+}
+
+/// A query or evidence atom after grounding.
+#[derive(Clone, Debug)]
+pub struct Target {
+    pub name: String,
+    /// `None` when the atom has no derivation at all (probability 0).
+    pub lit: Option<Lit>,
+    pub span: Span,
+}
+
+#[derive(Default)]
+pub struct GroundProgram {
+    /// Encoded ground atoms, and the names needed to print them.
+    pub keys: KeyStore,
+    pub interner: Interner,
+    pub nodes: Vec<Node>,
+    pub bodies: Vec<Box<[Lit]>>,
+    pub groups: Vec<Group>,
+    pub queries: Vec<Target>,
+    /// Evidence atoms with their observed value.
+    pub evidence: Vec<(Target, bool)>,
+    /// DTProbLog utilities: the rewarded literal (its atom and sign) and the reward.
+    pub utilities: Vec<Utility>,
+    /// Strategy constraints: `ensure_true` (must hold, `true`) and `ensure_false` (`false`).
+    pub constraints: Vec<(Target, bool)>,
+}
+
+/// `utility(Literal, Reward)`: `Reward` is earned in the worlds where the literal holds.
+#[derive(Clone, Debug)]
+pub struct Utility {
+    pub target: Target,
+    /// False for a negated literal (`utility(\+a, R)`).
+    pub positive: bool,
+    pub reward: f64,
+}
+
+impl GroundProgram {
+    pub fn node(&self, n: NodeId) -> &Node {
+        &self.nodes[n.0 as usize]
+    }
+
+    /// Name of a node for dumps and messages.
+    pub fn node_name(&self, n: NodeId) -> String {
+        match &self.node(n).kind {
+            NodeKind::Atom(key) => self.key_name(*key),
+            NodeKind::Choice { head, .. } => self.key_name(*head),
+            NodeKind::Aux => format!("aux{}", n.0),
+        }
+    }
+
+    /// Prints an encoded term as ProbLog would.
+    pub fn key_name(&self, key: KeyId) -> String {
+        self.keys.show(key, &self.interner)
+    }
+
+    fn lit_name(&self, l: Lit) -> String {
+        let name = match self.node(l.node()).kind {
+            // A choice is named after its head; its id tells it apart from the derived atom.
+            NodeKind::Choice { .. } => format!("{}#{}", self.node_name(l.node()), l.node().0),
+            _ => self.node_name(l.node()),
+        };
+        if l.is_neg() {
+            format!("\\+{name}")
+        } else {
+            name
+        }
+    }
+
+    /// Every requested target: evidence first, then queries, utilities and constraints.
+    pub fn targets(&self) -> impl Iterator<Item = &Target> {
+        self.evidence
+            .iter()
+            .map(|(t, _)| t)
+            .chain(self.queries.iter())
+            .chain(self.utilities.iter().map(|u| &u.target))
+            .chain(self.constraints.iter().map(|(t, _)| t))
+    }
+
+    /// Strongly connected components of all relevant derived nodes, dependencies first: the
+    /// evaluation order of the compiler, [`crate::sample`] and [`crate::explain`].
+    pub fn all_components(&self) -> Vec<Vec<NodeId>> {
+        self.components(&vec![false; self.nodes.len()])
+    }
+
+    /// Strongly connected components of the relevant derived nodes outside `pruned`,
+    /// dependencies first (Tarjan).
+    pub fn components(&self, pruned: &[bool]) -> Vec<Vec<NodeId>> {
+        let gp = self;
+        let relevant = gp.relevant_nodes();
+        let n = gp.nodes.len();
+        let mut index = vec![u32::MAX; n];
+        let mut low = vec![0u32; n];
+        let mut on_stack = vec![false; n];
+        let mut stack = Vec::new();
+        let mut out = Vec::new();
+        let mut counter = 0u32;
+        let succ = |v: NodeId| -> Vec<NodeId> {
+            let node = gp.node(v);
+            let mut s: Vec<NodeId> = node.bodies.iter().flat_map(|&b| gp.bodies[b as usize].iter().map(|l| l.node())).collect();
+            s.retain(|m| !matches!(gp.node(*m).kind, NodeKind::Choice { .. }) && !pruned[m.0 as usize]);
+            s
+        };
+        for &root in &relevant {
+            if index[root.0 as usize] != u32::MAX || matches!(gp.node(root).kind, NodeKind::Choice { .. }) || pruned[root.0 as usize] {
+                continue;
+            }
+            let mut call: Vec<(NodeId, Vec<NodeId>, usize)> = vec![(root, succ(root), 0)];
+            index[root.0 as usize] = counter;
+            low[root.0 as usize] = counter;
+            counter += 1;
+            stack.push(root);
+            on_stack[root.0 as usize] = true;
+            while let Some((v, succs, i)) = call.last_mut() {
+                let v = *v;
+                if *i < succs.len() {
+                    let w = succs[*i];
+                    *i += 1;
+                    if index[w.0 as usize] == u32::MAX {
+                        index[w.0 as usize] = counter;
+                        low[w.0 as usize] = counter;
+                        counter += 1;
+                        stack.push(w);
+                        on_stack[w.0 as usize] = true;
+                        let s = succ(w);
+                        call.push((w, s, 0));
+                    } else if on_stack[w.0 as usize] {
+                        low[v.0 as usize] = low[v.0 as usize].min(index[w.0 as usize]);
+                    }
+                } else {
+                    call.pop();
+                    if let Some((parent, _, _)) = call.last() {
+                        low[parent.0 as usize] = low[parent.0 as usize].min(low[v.0 as usize]);
+                    }
+                    if low[v.0 as usize] == index[v.0 as usize] {
+                        let mut comp = Vec::new();
+                        loop {
+                            let w = stack.pop().expect("Tarjan stack holds the component");
+                            on_stack[w.0 as usize] = false;
+                            comp.push(w);
+                            if w == v {
+                                break;
+                            }
+                        }
+                        // Popped deepest-first: evaluating in this order lets one Gauss-Seidel pass
+                        // carry new derivations along a whole dependency chain.
+                        out.push(comp);
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Whether a strongly connected component of the dependency graph is a cycle: more than
+    /// one node, or one node with itself in a body.
+    pub fn is_cyclic(&self, scc: &[NodeId]) -> bool {
+        match scc {
+            [n] => self.node(*n).bodies.iter().any(|&b| self.bodies[b as usize].iter().any(|l| l.node() == *n)),
+            _ => scc.len() > 1,
+        }
+    }
+
+    /// Nodes reachable from the requested targets, in ascending id order.
+    pub fn relevant_nodes(&self) -> Vec<NodeId> {
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack: Vec<NodeId> = self.targets().filter_map(|t| t.lit.map(Lit::node)).collect();
+        while let Some(n) = stack.pop() {
+            if std::mem::replace(&mut seen[n.0 as usize], true) {
+                continue;
+            }
+            for &b in &self.node(n).bodies {
+                for l in self.bodies[b as usize].iter() {
+                    stack.push(l.node());
+                }
+            }
+        }
+        (0..self.nodes.len() as u32).filter(|&i| seen[i as usize]).map(NodeId).collect()
+    }
+
+    /// A readable listing (the `--dump ground` printer).
+    pub fn dump(&self) -> String {
+        let mut out = String::new();
+        for n in self.relevant_nodes() {
+            let node = self.node(n);
+            match &node.kind {
+                NodeKind::Choice { group, index, .. } => {
+                    let g = &self.groups[*group as usize];
+                    let p = g.probs.get(*index as usize).copied().unwrap_or(f64::NAN);
+                    let kind = match g.kind {
+                        GroupKind::Decision => "?".to_string(),
+                        _ => format!("{p}"),
+                    };
+                    let _ = writeln!(out, "{}: {}::{}#{}", n.0, kind, self.node_name(n), n.0);
+                }
+                _ => {
+                    for &b in &node.bodies {
+                        let body = &self.bodies[b as usize];
+                        let lits: Vec<String> = body.iter().map(|&l| self.lit_name(l)).collect();
+                        if lits.is_empty() {
+                            let _ = writeln!(out, "{}: {}.", n.0, self.node_name(n));
+                        } else {
+                            let _ = writeln!(out, "{}: {} :- {}.", n.0, self.node_name(n), lits.join(", "));
+                        }
+                    }
+                }
+            }
+        }
+        for q in &self.queries {
+            let _ = writeln!(out, "query({}).", q.name);
+        }
+        for (e, v) in &self.evidence {
+            let _ = writeln!(out, "evidence({}, {}).", e.name, v);
+        }
+        for u in &self.utilities {
+            let sign = if u.positive { "" } else { "\\+" };
+            let _ = writeln!(out, "utility({sign}{}, {}).", u.target.name, u.reward);
+        }
+        for (c, v) in &self.constraints {
+            let _ = writeln!(out, "{}({}).", if *v { "ensure_true" } else { "ensure_false" }, c.name);
+        }
+        out
+    }
+}

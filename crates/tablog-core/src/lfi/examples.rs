@@ -1,0 +1,274 @@
+//! Training examples: ProbLog `.ev` files or CSV tables → interpretations (lists of observed
+//! ground atoms with their truth values).
+//!
+//! - `.ev`: `evidence(Atom, true|false).`, `evidence(Atom).`, `evidence(\+Atom).` and
+//!   `observe(Atom).` facts; a line starting with `---` ends one interpretation.
+//! - CSV: a header of ground atoms (quote those that contain commas), then one row per
+//!   interpretation with `1`/`true`, `0`/`false`, or an empty cell (not observed).
+//!
+//! Atoms are kept as text in one canonical spelling (no layout), so equal atoms compare equal.
+
+use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::session::Session;
+use crate::source::{SourceMap, Span};
+use crate::syntax::{self, ast};
+
+/// One interpretation: observed atoms (canonical text) and their values, in file order.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Example {
+    pub atoms: Vec<(String, bool)>,
+}
+
+/// Reads examples from a file through the session's loader; `.csv` files are tables,
+/// anything else `.ev`. The file becomes one of the session's sources.
+pub fn read(session: &mut Session, path: &std::path::Path) -> Result<Vec<Example>, Vec<Diagnostic>> {
+    let text = session.read_file(path, "tablog::lfi::read")?;
+    let name = path.display().to_string();
+    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")) {
+        parse_csv(&name, &text, &mut session.sources)
+    } else {
+        parse_ev(&name, &text, &mut session.sources)
+    }
+}
+
+/// Parses `.ev` text: interpretations separated by `---` lines.
+pub fn parse_ev(name: &str, text: &str, sources: &mut SourceMap) -> Result<Vec<Example>, Vec<Diagnostic>> {
+    let file = sources.add(name, text);
+    let mut examples = Vec::new();
+    let mut errors = Vec::new();
+    let mut chunk_start = 0;
+    let mut offset = 0;
+    let mut chunks = Vec::new();
+    for line in text.split_inclusive('\n') {
+        if line.trim_start().starts_with("---") {
+            chunks.push((chunk_start, offset));
+            chunk_start = offset + line.len();
+        }
+        offset += line.len();
+    }
+    chunks.push((chunk_start, text.len()));
+    for (start, end) in chunks {
+        // Each chunk is parsed on its own; spans are moved back to file offsets on errors.
+        let (program, errs) = syntax::parse(file, &text[start..end]);
+        errors.extend(errs.into_iter().map(|d| shifted(d, start)));
+        let mut atoms = Vec::new();
+        for item in &program.items {
+            match evidence_of(item) {
+                Ok(Some(pair)) => atoms.push(pair),
+                Ok(None) => {}
+                Err(d) => errors.push(shifted(*d, start)),
+            }
+        }
+        if !atoms.is_empty() {
+            examples.push(Example { atoms });
+        }
+    }
+    if errors.is_empty() {
+        Ok(examples)
+    } else {
+        Err(errors)
+    }
+}
+
+/// Moves a diagnostic's spans by `offset` bytes.
+fn shifted(mut d: Diagnostic, offset: usize) -> Diagnostic {
+    let shift = |s: &mut Span| {
+        s.start += offset as u32;
+        s.end += offset as u32;
+    };
+    if let Some(s) = d.span.as_mut() {
+        shift(s);
+    }
+    d.related.iter_mut().for_each(|(s, _)| shift(s));
+    d
+}
+
+/// `evidence(A, V)`, `evidence(A)`, `evidence(\+A)`, `observe(A)`; other clauses are ignored.
+fn evidence_of(item: &ast::Item) -> Result<Option<(String, bool)>, Box<Diagnostic>> {
+    let ast::Item::Clause { head: ast::Head::Plain(head), body: None, span } = item else { return Ok(None) };
+    let (atom, value) = match head.callable() {
+        Some(("evidence", [a, v])) => {
+            let value = match v.callable() {
+                Some(("true", [])) => true,
+                Some(("false" | "fail", [])) => false,
+                _ => {
+                    return Err(Box::new(
+                        Diagnostic::new(ErrorClass::InvalidValue, "tablog::lfi::evidence_value", "evidence value is not `true` or `false`").at(v.span, "here"),
+                    ))
+                }
+            };
+            (a, value)
+        }
+        Some(("evidence" | "observe", [a])) => match a.callable() {
+            Some(("\\+", [inner])) => (inner, false),
+            _ => (a, true),
+        },
+        _ => return Ok(None),
+    };
+    if !matches!(atom.kind, ast::TermKind::Atom(_) | ast::TermKind::Compound(..)) {
+        return Err(Box::new(Diagnostic::new(ErrorClass::InvalidValue, "tablog::lfi::evidence_atom", "evidence must be on an atom").at(atom.span, "not an atom")));
+    }
+    if has_var(atom) {
+        return Err(Box::new(
+            Diagnostic::new(ErrorClass::NonGroundQuery, "tablog::lfi::non_ground_evidence", "evidence in an example must be ground").at(*span, "has a variable"),
+        ));
+    }
+    Ok(Some((canonical(atom), value)))
+}
+
+fn has_var(t: &ast::Term) -> bool {
+    match &t.kind {
+        ast::TermKind::Var(_) => true,
+        ast::TermKind::Compound(_, args) => args.iter().any(has_var),
+        _ => false,
+    }
+}
+
+/// The canonical text of a term: its tokens without layout, as ProbLog prints ground atoms.
+pub fn canonical(t: &ast::Term) -> String {
+    let mut out = String::new();
+    write_term(&mut out, t);
+    out
+}
+
+fn write_term(out: &mut String, t: &ast::Term) {
+    match &t.kind {
+        ast::TermKind::Atom(a) => crate::ir::pretty::write_atom(out, a),
+        ast::TermKind::Var(v) => out.push_str(v),
+        ast::TermKind::Int(i) => out.push_str(&i.to_string()),
+        ast::TermKind::Float(x) => out.push_str(&crate::ir::pretty::format_float(*x)),
+        ast::TermKind::Str(s) => {
+            out.push('"');
+            out.push_str(s);
+            out.push('"');
+        }
+        ast::TermKind::Compound(f, args) => {
+            crate::ir::pretty::write_atom(out, f);
+            out.push('(');
+            for (i, a) in args.iter().enumerate() {
+                if i > 0 {
+                    out.push(',');
+                }
+                write_term(out, a);
+            }
+            out.push(')');
+        }
+    }
+}
+
+/// Parses a CSV table: a header of atoms, one row per interpretation.
+pub fn parse_csv(name: &str, text: &str, sources: &mut SourceMap) -> Result<Vec<Example>, Vec<Diagnostic>> {
+    let file = sources.add(name, text);
+    let mut rows = csv_rows(text);
+    let Some((header_start, header)) = rows.next() else { return Ok(Vec::new()) };
+    let mut atoms = Vec::with_capacity(header.len());
+    let mut errors = Vec::new();
+    for (offset, cell) in &header {
+        let at = Span { file, start: (header_start + offset) as u32, end: (header_start + offset + cell.len()) as u32 };
+        match syntax::parse_term(file, cell.trim()) {
+            Ok(t) if matches!(t.kind, ast::TermKind::Atom(_) | ast::TermKind::Compound(..)) && !has_var(&t) => atoms.push(canonical(&t)),
+            _ => errors.push(
+                Diagnostic::new(ErrorClass::ParseError, "tablog::lfi::csv_header", format!("the column `{}` is not a ground atom", cell.trim()))
+                    .at(at, "in the header")
+                    .help("each header cell names a ground atom, e.g. `disp_mag(o1,2)` (quote cells that contain commas)"),
+            ),
+        }
+    }
+    let mut examples = Vec::new();
+    for (line_start, row) in rows {
+        if row.iter().all(|(_, c)| c.trim().is_empty()) {
+            continue;
+        }
+        let mut observed = Vec::new();
+        for (k, (offset, cell)) in row.iter().enumerate() {
+            let value = match cell.trim() {
+                "" => continue,
+                "1" | "true" | "t" | "yes" => true,
+                "0" | "false" | "f" | "no" => false,
+                other => {
+                    let at = Span { file, start: (line_start + offset) as u32, end: (line_start + offset + cell.len()) as u32 };
+                    errors.push(
+                        Diagnostic::new(ErrorClass::InvalidValue, "tablog::lfi::csv_value", format!("`{other}` is not a truth value"))
+                            .at(at, "here")
+                            .help("write 1 or 0 (true or false), or leave the cell empty when the atom was not observed"),
+                    );
+                    continue;
+                }
+            };
+            match atoms.get(k) {
+                Some(a) => observed.push((a.clone(), value)),
+                None => {
+                    let at = Span { file, start: (line_start + offset) as u32, end: (line_start + offset + cell.len()) as u32 };
+                    errors.push(Diagnostic::new(ErrorClass::ParseError, "tablog::lfi::csv_width", "this row has more cells than the header").at(at, "extra cell"));
+                }
+            }
+        }
+        if !observed.is_empty() {
+            examples.push(Example { atoms: observed });
+        }
+    }
+    if errors.is_empty() {
+        Ok(examples)
+    } else {
+        Err(errors)
+    }
+}
+
+/// Rows of a CSV text: each row's start offset and its cells with their offsets in the row.
+fn csv_rows(text: &str) -> impl Iterator<Item = (usize, Vec<(usize, String)>)> + '_ {
+    let mut offset = 0;
+    text.split_inclusive('\n').map(move |line| {
+        let start = offset;
+        offset += line.len();
+        let line = line.trim_end_matches(['\n', '\r']);
+        let mut cells = Vec::new();
+        let mut cell = String::new();
+        let mut cell_start = 0;
+        let mut quoted = false;
+        let mut chars = line.char_indices().peekable();
+        while let Some((i, c)) = chars.next() {
+            match c {
+                '"' if quoted && chars.peek().is_some_and(|&(_, n)| n == '"') => {
+                    cell.push('"');
+                    chars.next();
+                }
+                '"' => quoted = !quoted,
+                ',' if !quoted => {
+                    cells.push((cell_start, std::mem::take(&mut cell)));
+                    cell_start = i + 1;
+                }
+                c => cell.push(c),
+            }
+        }
+        cells.push((cell_start, cell));
+        (start, cells)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{parse_csv, parse_ev, Example};
+    use crate::source::SourceMap;
+
+    #[test]
+    fn ev_interpretations() {
+        let text = "evidence(a, true).\nevidence( b(1, x) ,false).\n---\nevidence(\\+c).\nobserve(d).\n---\n% empty\n";
+        let ex = parse_ev("t.ev", text, &mut SourceMap::default()).expect("parses");
+        assert_eq!(
+            ex,
+            vec![
+                Example { atoms: vec![("a".into(), true), ("b(1,x)".into(), false)] },
+                Example { atoms: vec![("c".into(), false), ("d".into(), true)] },
+            ]
+        );
+    }
+
+    #[test]
+    fn csv_table() {
+        let text = "a,\"b(1,x)\",c\n1,0,\n,,true\n";
+        let ex = parse_csv("t.csv", text, &mut SourceMap::default()).expect("parses");
+        assert_eq!(ex, vec![Example { atoms: vec![("a".into(), true), ("b(1,x)".into(), false)] }, Example { atoms: vec![("c".into(), true)] }]);
+        let bad = parse_csv("t.csv", "a,b\n1,2\n", &mut SourceMap::default()).expect_err("2 is not a truth value");
+        assert!(bad[0].message.contains("`2`"));
+    }
+}

@@ -1,0 +1,269 @@
+//! Property test: on random small programs (≤ 12 probabilistic facts plus an annotated
+//! disjunction, rules with negation and positive cycles, optional evidence), the circuit's
+//! probabilities equal brute-force enumeration of all possible worlds, and so does the most
+//! probable world (`tablog mpe`) and the proofs of `tablog explain` (they entail the query and
+//! their added masses sum to its probability). A second generator puts all six atoms in one
+//! stratum (positive recursion only): large cyclic components, both the linear ones (solved by
+//! elimination) and those where a body joins two members (iterated).
+
+mod common;
+
+use proptest::prelude::*;
+use std::path::Path;
+use tablog_core::session::{RunOptions, Session};
+
+fn stratum(atom: usize, one: bool) -> usize {
+    if one {
+        0
+    } else {
+        atom / 2
+    }
+}
+
+#[derive(Clone, Debug)]
+enum Literal {
+    Fact(usize, bool),
+    Ad(usize),
+    Atom(usize, bool),
+}
+
+#[derive(Clone, Debug)]
+struct Program {
+    facts: Vec<u32>,
+    ad: (u32, u32),
+    rules: Vec<(usize, Vec<Literal>)>,
+    evidence: Option<(usize, bool)>,
+    /// All atoms in one stratum (no negated atoms).
+    one_stratum: bool,
+}
+
+fn literal(head: usize, nfacts: usize, one: bool) -> impl Strategy<Value = Literal> {
+    let options: Vec<BoxedStrategy<Literal>> = vec![
+        (0..nfacts, any::<bool>()).prop_map(|(f, pos)| Literal::Fact(f, pos)).boxed(),
+        (0..2usize).prop_map(Literal::Ad).boxed(),
+    ];
+    common::stratified_literal(head, 6, |a| stratum(a, one), options, Literal::Atom)
+}
+
+fn program(one: bool) -> impl Strategy<Value = Program> {
+    (1usize..=10).prop_flat_map(move |nfacts| {
+        let facts = proptest::collection::vec(1u32..=9, nfacts);
+        let ad = (1u32..=5, 1u32..=4);
+        let rules = proptest::collection::vec(
+            (0usize..6).prop_flat_map(move |h| (Just(h), proptest::collection::vec(literal(h, nfacts, one), 1..=3))),
+            1..=if one { 14 } else { 9 },
+        );
+        let evidence = proptest::option::of((0usize..6, any::<bool>()));
+        (facts, ad, rules, evidence).prop_map(move |(facts, ad, rules, evidence)| Program { facts, ad, rules, evidence, one_stratum: one })
+    })
+}
+
+fn source(p: &Program) -> String {
+    let mut s = String::new();
+    for (i, w) in p.facts.iter().enumerate() {
+        s.push_str(&format!("0.{w}::f{i}.\n"));
+    }
+    s.push_str(&format!("0.{}::x0; 0.{}::x1.\n", p.ad.0, p.ad.1));
+    for (h, body) in &p.rules {
+        let lits: Vec<String> = body
+            .iter()
+            .map(|l| match l {
+                Literal::Fact(f, true) => format!("f{f}"),
+                Literal::Fact(f, false) => format!("\\+f{f}"),
+                Literal::Ad(x) => format!("x{x}"),
+                Literal::Atom(a, true) => format!("a{a}"),
+                Literal::Atom(a, false) => format!("\\+a{a}"),
+            })
+            .collect();
+        s.push_str(&format!("a{h} :- {}.\n", lits.join(", ")));
+    }
+    // Every atom has at least a failing definition, so that none is unknown.
+    for a in 0..6 {
+        s.push_str(&format!("a{a} :- fail.\n"));
+    }
+    if let Some((a, v)) = p.evidence {
+        s.push_str(&format!("evidence(a{a}, {v}).\n"));
+    }
+    for a in 0..6 {
+        s.push_str(&format!("query(a{a}).\n"));
+    }
+    s
+}
+
+/// Every possible world: its probability, the facts (bit i = f_i), the AD outcome (0 = x0,
+/// 1 = x1, 2 = none) and the derived atoms.
+fn worlds(p: &Program) -> Vec<(f64, u32, usize, [bool; 6])> {
+    let n = p.facts.len();
+    let (pa, pb) = (p.ad.0 as f64 / 10.0, p.ad.1 as f64 / 10.0);
+    let mut out = Vec::new();
+    for mask in 0u32..(1 << n) {
+        for ad in 0..3 {
+            let mut w: f64 = (0..n)
+                .map(|i| {
+                    let q = p.facts[i] as f64 / 10.0;
+                    if mask >> i & 1 == 1 {
+                        q
+                    } else {
+                        1.0 - q
+                    }
+                })
+                .product();
+            w *= [pa, pb, 1.0 - pa - pb][ad];
+            let strata = if p.one_stratum { 1 } else { 3 };
+            let truth = common::derive(&p.rules, strata, |a| stratum(a, p.one_stratum), |l, truth: &[bool; 6]| match *l {
+                Literal::Fact(f, pos) => (mask >> f & 1 == 1) == pos,
+                Literal::Ad(x) => ad == x,
+                Literal::Atom(a, pos) => truth[a] == pos,
+            });
+            out.push((w, mask, ad, truth));
+        }
+    }
+    out
+}
+
+fn satisfies_evidence(p: &Program, truth: &[bool; 6]) -> bool {
+    p.evidence.is_none_or(|(a, v)| truth[a] == v)
+}
+
+/// Exact marginals by enumerating every world; `None` if the evidence has probability 0.
+fn brute_force(p: &Program) -> Option<Vec<f64>> {
+    let mut totals = [0.0; 6];
+    let mut z = 0.0;
+    for (w, _, _, truth) in worlds(p) {
+        if !satisfies_evidence(p, &truth) {
+            continue;
+        }
+        z += w;
+        for a in 0..6 {
+            if truth[a] {
+                totals[a] += w;
+            }
+        }
+    }
+    if z <= 1e-12 {
+        return None;
+    }
+    Some(totals.iter().map(|t| t / z).collect())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    #[test]
+    fn circuit_equals_enumeration(p in program(false)) {
+        check(&p)?;
+    }
+
+    #[test]
+    fn cyclic_circuit_equals_enumeration(p in program(true)) {
+        check(&p)?;
+    }
+}
+
+fn check(p: &Program) -> Result<(), TestCaseError> {
+    let text = source(p);
+    let mut session = Session::new();
+    session.load_source("random.pl", &text, Path::new(".")).expect("generated programs parse");
+    let result = session.probabilities(&RunOptions::default(), None);
+    match brute_force(p) {
+        None => {
+            let diags = result.expect_err("zero-probability evidence must be rejected");
+            prop_assert_eq!(diags[0].class.name(), "InconsistentEvidenceError");
+        }
+        Some(expected) => {
+            let answers = result.map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
+            prop_assert_eq!(answers.results.len(), 6);
+            for (i, (name, value)) in answers.results.iter().enumerate() {
+                prop_assert_eq!(name, &format!("a{i}"));
+                prop_assert!((value - expected[i]).abs() < 1e-9, "a{}: {} vs {}\n{}", i, value, expected[i], text);
+            }
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    /// MPE (with every fact and AD head queried, so that all of them are relevant): the score
+    /// is the largest `P(w ∧ e)` over the worlds, and the printed world has that probability,
+    /// satisfies the evidence and gives every derived query its value.
+    #[test]
+    fn mpe_equals_enumeration(p in program(false)) {
+        let mut text = source(&p);
+        for i in 0..p.facts.len() {
+            text.push_str(&format!("query(f{i}).\n"));
+        }
+        text.push_str("query(x0).\nquery(x1).\n");
+        let mut session = Session::new();
+        session.load_source("random.pl", &text, Path::new(".")).expect("generated programs parse");
+        let result = session.mpe(&RunOptions::default(), None);
+        let all = worlds(&p);
+        let best = all.iter().filter(|(_, _, _, t)| satisfies_evidence(&p, t)).map(|w| w.0).fold(0.0, f64::max);
+        if best <= 1e-12 {
+            let diags = result.expect_err("zero-probability evidence must be rejected");
+            prop_assert_eq!(diags[0].class.name(), "InconsistentEvidenceError");
+            return Ok(());
+        }
+        let (mpe, _) = result.map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
+        let score = mpe.log_probability.exp();
+        prop_assert!((score - best).abs() <= 1e-9 * best.max(1e-300) + 1e-15, "score {} vs {}\n{}", score, best, text);
+        let value = |name: &str| mpe.queries.iter().find(|(n, _)| n == name).map(|(_, v)| *v);
+        let mask: u32 = (0..p.facts.len()).filter(|&i| value(&format!("f{i}")) == Some(true)).map(|i| 1 << i).sum();
+        let ad = match (value("x0"), value("x1")) {
+            (Some(true), _) => 0,
+            (_, Some(true)) => 1,
+            _ => 2,
+        };
+        let world = all.iter().find(|(_, m, a, _)| *m == mask && *a == ad).expect("the printed world exists");
+        prop_assert!((world.0 - best).abs() <= 1e-9 * best, "printed world {} vs best {}\n{}", world.0, best, text);
+        prop_assert!(satisfies_evidence(&p, &world.3), "the printed world violates the evidence\n{}", text);
+        for a in 0..6 {
+            if let Some(v) = value(&format!("a{a}")) {
+                prop_assert_eq!(v, world.3[a], "a{} in the printed world\n{}", a, text);
+            }
+        }
+    }
+}
+
+/// Whether a world (facts `mask`, AD outcome `ad`) satisfies a proof's signed choices.
+fn world_satisfies(mask: u32, ad: usize, literals: &[(String, bool)]) -> bool {
+    literals.iter().all(|(name, v)| {
+        let holds = match name.as_str() {
+            "x0" => ad == 0,
+            "x1" => ad == 1,
+            f => mask >> f[1..].parse::<u32>().expect("fact name f<i>") & 1 == 1,
+        };
+        holds == *v
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    /// Explain: every proof entails its query in every world, no proof contains another, and
+    /// the masses the proofs add sum to `P(q)` (so they cover the query).
+    #[test]
+    fn explain_proofs_entail_and_cover(p in program(false)) {
+        let mut text = source(&p);
+        text = text.lines().filter(|l| !l.starts_with("evidence(")).map(|l| format!("{l}\n")).collect();
+        let mut session = Session::new();
+        session.load_source("random.pl", &text, Path::new(".")).expect("generated programs parse");
+        let (queries, _) = session.explain(&RunOptions::default(), None).map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
+        let all = worlds(&Program { evidence: None, ..p.clone() });
+        for q in &queries {
+            let a: usize = q.name[1..].parse().expect("query a<i>");
+            let exact: f64 = all.iter().filter(|w| w.3[a]).map(|w| w.0).sum();
+            prop_assert!((q.probability - exact).abs() < 1e-9, "P({}) = {} vs {}\n{}", q.name, q.probability, exact, text);
+            let proofs = q.proofs.clone().unwrap_or_default();
+            let added: f64 = proofs.iter().map(|pr| pr.added).sum();
+            prop_assert!((added - exact).abs() < 1e-9, "{}: proofs add up to {} of {}\n{}", q.name, added, exact, text);
+            let entails = |lits: &[(String, bool)]| all.iter().filter(|w| world_satisfies(w.1, w.2, lits)).all(|w| w.3[a]);
+            for pr in &proofs {
+                prop_assert!(entails(&pr.literals), "{} :- {:?} does not entail it\n{}", q.name, pr.literals, text);
+            }
+            for (i, x) in proofs.iter().enumerate() {
+                for (j, y) in proofs.iter().enumerate() {
+                    prop_assert!(i == j || !x.literals.iter().all(|l| y.literals.contains(l)), "{}: {:?} absorbs {:?}\n{}", q.name, x.literals, y.literals, text);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,366 @@
+//! Stage 3: demonstrations + recognised scripts → concept models, and their ProbLog text.
+//!
+//! A [`ConceptModel`] holds what the demonstrations agree on. Preconditions: the properties of
+//! the concept's start state that are equal in all N demonstrations (the relation of O2 seen
+//! from O1, where O1 stands at the insertion `spot` for an inserting concept, and each
+//! object's shape). Postconditions: the N demonstrated effects, equally likely, each as the
+//! displacement of O1 (from the spot, for an inserting concept) and of O2. [`ConceptModel::rules`]
+//! writes them with a concept sequence number C over the state `pos(O, X, Y, C)` (cm) from
+//! which the relations `rel(A, B, D, R, C)` (B seen from A: distance cluster D, sector R) are
+//! read exactly as perception reads them:
+//!
+//! ```text
+//! pre(nextTo, O1, O2, C) :- new(O1, C), object(O2, C), rel(spot, O2, 3, 3, C).
+//! 0.2::effect(nextTo, 1, O1, O2, C2); ... :- nextTo(O1, O2, C2), C1 is C2 - 1, pre(nextTo, O1, O2, C1).
+//! undefined(C2) :- nextTo(O1, O2, C2), C1 is C2 - 1, \+ pre(nextTo, O1, O2, C1).
+//! ```
+//!
+//! Objects outside the concept (`notinC`) interact through the learned affordance model: at
+//! each basic action t of the concept, a bystander X is hit with the model's probability that
+//! a secondary object moves, P(dispMag(sec) > 1 | handMotion(A_t), initRelDist, initRelOri),
+//! for X's relation to the acting object there (its place from the demonstrations), and a hit
+//! moves it by the mean displacement of moved secondary objects under A_t in the exploration
+//! data ([`Interactions`]).
+//!
+//! Predicted positions are kept on a 1 cm grid (`X is round(BX + DX)`): outcomes that differ by
+//! less than the grid share one state, so the states reachable in a few concepts stay few (a
+//! three-concept lookahead grounds in 2 s; unrounded, it passed five million tabled calls).
+
+use super::concepts::{
+    relation, Concept, Demonstrations, Recognition, Role, StepRecognition, DEMO_NAMES,
+};
+use tablog_sim::actions::INSERT_AT;
+use tablog_sim::{Object, Shape, State};
+use nalgebra::Vector2;
+use std::fmt::Write;
+
+/// Shared rules: relations read off positions, the frame, and the run's bookkeeping.
+pub const GEOMETRY: &str = "\
+% Relations read off positions (cm), as perception reads them: distance clusters split at 6,
+% 10, 14 cm; 8 sectors of 45 degrees centred on the axes (1 right, 3 away, 5 left, 7 near).
+dist_cluster(L, 1) :- L < 6.
+dist_cluster(L, 2) :- L >= 6, L < 10.
+dist_cluster(L, 3) :- L >= 10, L < 14.
+dist_cluster(L, 4) :- L >= 14.
+vec_rel(X, Y, D, R) :- L is sqrt(X * X + Y * Y), dist_cluster(L, D),
+    T is atan2(Y, X) * 180 / pi + 382.5, R is 1 + floor(T - 360 * floor(T / 360)) // 45.
+rel(A, B, D, R, C) :- pos(A, AX, AY, C), pos(B, BX, BY, C), A \\== B,
+    X is BX - AX, Y is BY - AY, vec_rel(X, Y, D, R).
+rel(spot, B, D, R, C) :- spot(SX, SY), pos(B, BX, BY, C), X is BX - SX, Y is BY - SY, vec_rel(X, Y, D, R).
+object(X, C) :- pos(X, _, _, C).
+notinC(X, O1, O2, C) :- object(X, C), X \\== O1, X \\== O2.
+% Frame: a step at which no concept is chosen changes nothing.
+pos(X, PX, PY, C2) :- step(C2), \\+ acted(C2), C1 is C2 - 1, pos(X, PX, PY, C1).
+% Objects brought in: new(O, C) when O is the next one after C concepts; the run ends with
+% the concept that brings in the last one.
+brought(C2, K) :- step(C2), C1 is C2 - 1, brought(C1, K0), inserting(C2), K is K0 + 1.
+brought(C2, K) :- step(C2), C1 is C2 - 1, brought(C1, K), \\+ inserting(C2).
+new(O, C) :- new_object(O, K), brought(C, B), K =:= B + 1.
+ended(C) :- brought(C, K), new_objects(N), K >= N.
+live(C2) :- step(C2), C1 is C2 - 1, \\+ ended(C1).
+% A bystander hit at a basic action moves by the typical push of that action (hs = 0 if not).
+hs(X, Concept, T, C2, DX, DY) :- hit(X, Concept, T, C2), step_action(Concept, T, A), push_shift(A, DX, DY).
+hs(X, Concept, T, C2, 0.0, 0.0) :- \\+ hit(X, Concept, T, C2).
+";
+
+/// What the affordance model and the exploration data say about objects that get hit.
+#[derive(Clone, Debug, Default)]
+pub struct Interactions {
+    /// `(action, relDist, relOri, P(the secondary object moves))` from the learned model.
+    pub p_move: Vec<(&'static str, u8, u8, f64)>,
+    /// Mean displacement (cm) of a secondary object that moved, per action.
+    pub push_shift: Vec<(&'static str, [f64; 2])>,
+}
+
+impl Interactions {
+    fn facts(&self) -> String {
+        let mut out = String::from("% From the learned affordance model: P(a secondary object moves | A, relDist, relOri).\n");
+        for (a, d, r, p) in &self.p_move {
+            let _ = writeln!(out, "p_move({a}, {d}, {r}, {p:.6}).");
+        }
+        out.push_str("% From the exploration data: how far a secondary object that moved went.\n");
+        for (a, [x, y]) in &self.push_shift {
+            let _ = writeln!(out, "push_shift({a}, {x:.2}, {y:.2}).");
+        }
+        out
+    }
+}
+
+/// One basic action of a concept as the robot will execute it.
+#[derive(Clone, Debug)]
+pub struct ScriptStep {
+    pub verb: &'static str,
+    pub actor: Role,
+    /// Mean place (cm) of the acting object when the action starts, relative to its place at
+    /// the concept's start (the spot, for an inserted O1).
+    pub start_offset: [f64; 2],
+}
+
+/// What the demonstrations of one concept agree on, and the script the robot will execute.
+#[derive(Clone, Debug)]
+pub struct ConceptModel {
+    pub concept: Concept,
+    pub demos: usize,
+    /// The start relation of O2 seen from O1, each property (relDist, relOri) kept when
+    /// equal in every demonstration.
+    pub pre_dist: Option<u8>,
+    pub pre_ori: Option<u8>,
+    /// Each object's shape, when equal in every demonstration.
+    pub pre_shape: [Option<Shape>; 2],
+    /// Final relation of O2 seen from O1 → relative frequency, most frequent first (reported).
+    pub post: Vec<((u8, u8), f64)>,
+    /// Per demonstration: the displacement (cm) of O1 (from the spot when inserted) and O2.
+    pub effects: Vec<[[f64; 2]; 2]>,
+    /// The recognised basic actions with their acting object and start place.
+    pub script: Vec<ScriptStep>,
+    pub recognised_steps: Vec<StepRecognition>,
+}
+
+/// An object's centre on the table (cm).
+pub fn cm(o: &Object) -> Vector2<f64> {
+    Vector2::new(f64::from(o.pos[0]) * 100.0, f64::from(o.pos[1]) * 100.0)
+}
+
+/// The insertion spot (cm).
+pub fn spot() -> Vector2<f64> {
+    Vector2::new(
+        f64::from(INSERT_AT[0]) * 100.0,
+        f64::from(INSERT_AT[1]) * 100.0,
+    )
+}
+
+fn agreed<T: PartialEq + Copy>(values: impl Iterator<Item = T>) -> Option<T> {
+    let mut first = None;
+    for v in values {
+        match first {
+            None => first = Some(v),
+            Some(f) if f != v => return None,
+            _ => {}
+        }
+    }
+    first
+}
+
+fn at(s: &State, name: &str) -> Vector2<f64> {
+    cm(&s.objects[s.index_of(name).expect("both objects are on the table")])
+}
+
+fn fmt2(v: f64) -> String {
+    format!("{:.2}", v + 0.0).replace("-0.00", "0.00")
+}
+
+impl ConceptModel {
+    pub fn from_demonstrations(d: &Demonstrations, r: &Recognition) -> ConceptModel {
+        let [na, nb] = DEMO_NAMES;
+        let start = |x: &super::concepts::Demo| relation(at(&x.start, na), at(&x.start, nb));
+        let pre_dist = agreed(d.demos.iter().map(|x| start(x).0));
+        let pre_ori = agreed(d.demos.iter().map(|x| start(x).1));
+        let shape = |s: &State, n: &str| {
+            s.objects[s.index_of(n).expect("both objects are on the table")].shape
+        };
+        let pre_shape = [
+            agreed(d.demos.iter().map(|x| shape(&x.start, na))),
+            agreed(d.demos.iter().map(|x| shape(&x.start, nb))),
+        ];
+        let mut counts: Vec<((u8, u8), usize)> = Vec::new();
+        let mut effects = Vec::new();
+        for x in &d.demos {
+            let rel = relation(at(&x.end, na), at(&x.end, nb));
+            match counts.iter_mut().find(|(k, _)| *k == rel) {
+                Some((_, c)) => *c += 1,
+                None => counts.push((rel, 1)),
+            }
+            let delta = |n: &str| {
+                let v = at(&x.end, n) - at(&x.start, n);
+                [v.x, v.y]
+            };
+            effects.push([delta(na), delta(nb)]);
+        }
+        counts.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+        let n = d.demos.len().max(1) as f64;
+        let post = counts.into_iter().map(|(k, c)| (k, c as f64 / n)).collect();
+        // The acting object's mean place before each recognised step (relative to its start).
+        let mut script = Vec::new();
+        for (t, s) in r.steps.iter().enumerate() {
+            let Some(verb) = s.recognised else { continue };
+            let name = DEMO_NAMES[s.actor];
+            let mut offset = [0.0; 2];
+            for x in &d.demos {
+                if let Some(rec) = x.steps.get(t) {
+                    let i = rec.index[s.actor];
+                    let here = rec.before.objects[i].xy - at(&x.start, name);
+                    offset[0] += here.x / n;
+                    offset[1] += here.y / n;
+                }
+            }
+            script.push(ScriptStep {
+                verb,
+                actor: s.actor,
+                start_offset: offset,
+            });
+        }
+        ConceptModel {
+            concept: d.concept,
+            demos: d.demos.len(),
+            pre_dist,
+            pre_ori,
+            pre_shape,
+            post,
+            effects,
+            script,
+            recognised_steps: r.steps.clone(),
+        }
+    }
+
+    /// The (verb, acting object) pairs the robot executes.
+    pub fn actions(&self) -> Vec<(&'static str, Role)> {
+        self.script.iter().map(|s| (s.verb, s.actor)).collect()
+    }
+
+    /// Whether the preconditions hold for objects at `p1` (the spot, for an inserting concept)
+    /// and `p2` (cm) with the given shapes.
+    pub fn holds(&self, p1: Vector2<f64>, p2: Vector2<f64>, shapes: [Shape; 2]) -> bool {
+        let (d, r) = relation(p1, p2);
+        self.pre_dist.is_none_or(|x| x == d)
+            && self.pre_ori.is_none_or(|x| x == r)
+            && (0..2).all(|i| self.pre_shape[i].is_none_or(|s| s == shapes[i]))
+    }
+
+    /// The concept's rules: preconditions, the demonstrated effects, the penalty for executing
+    /// it where its preconditions fail, and its effect on the objects outside it.
+    pub fn rules(&self) -> String {
+        let c = self.concept.name();
+        let mut out = String::new();
+        let _ = writeln!(out, "% {c}(O1, O2, C): {}.", self.concept.description());
+        let script: Vec<String> = self
+            .script
+            .iter()
+            .map(|s| format!("{}(O{})", s.verb, s.actor + 1))
+            .collect();
+        let _ = writeln!(
+            out,
+            "% Recognised basic actions: {}{}.",
+            if self.concept.inserts() {
+                "insert(O1), "
+            } else {
+                ""
+            },
+            script.join(", ")
+        );
+        let _ = writeln!(
+            out,
+            "% Preconditions: the properties equal in all {} demonstrations.",
+            self.demos
+        );
+        let from = if self.concept.inserts() { "spot" } else { "O1" };
+        let mut pre = vec![
+            if self.concept.inserts() {
+                "new(O1, C)".to_string()
+            } else {
+                "object(O1, C)".to_string()
+            },
+            "object(O2, C)".to_string(),
+        ];
+        if self.pre_dist.is_some() || self.pre_ori.is_some() {
+            let show = |v: Option<u8>| v.map_or("_".to_string(), |v| v.to_string());
+            pre.push(format!(
+                "rel({from}, O2, {}, {}, C)",
+                show(self.pre_dist),
+                show(self.pre_ori)
+            ));
+        }
+        for (i, s) in self.pre_shape.iter().enumerate() {
+            if let Some(s) = s {
+                pre.push(format!("shape(O{}, {})", i + 1, s.name()));
+            }
+        }
+        let _ = writeln!(out, "pre({c}, O1, O2, C) :- {}.", pre.join(", "));
+        let when = format!("{c}(O1, O2, C2), C1 is C2 - 1, pre({c}, O1, O2, C1)");
+        let _ = writeln!(out, "acted(C2) :- {c}(_, _, C2).");
+        let _ = writeln!(
+            out,
+            "undefined(C2) :- {c}(O1, O2, C2), C1 is C2 - 1, \\+ pre({c}, O1, O2, C1)."
+        );
+        if self.concept.inserts() {
+            let _ = writeln!(out, "inserting(C2) :- {c}(_, _, C2).");
+        }
+        let _ = writeln!(
+            out,
+            "% Postconditions: the {} demonstrated effects, equally likely (displacements in cm).",
+            self.effects.len()
+        );
+        let p = tablog_core::ir::pretty::format_float(1.0 / self.effects.len().max(1) as f64);
+        let heads: Vec<String> = (1..=self.effects.len())
+            .map(|i| format!("{p}::effect({c}, {i}, O1, O2, C2)"))
+            .collect();
+        let _ = writeln!(out, "{} :-\n    {when}.", heads.join("; "));
+        for (i, [d1, d2]) in self.effects.iter().enumerate() {
+            let _ = writeln!(
+                out,
+                "displaced({c}, {}, {}, {}, {}, {}).",
+                i + 1,
+                fmt2(d1[0]),
+                fmt2(d1[1]),
+                fmt2(d2[0]),
+                fmt2(d2[1])
+            );
+        }
+        let o1_base = if self.concept.inserts() {
+            "spot(BX, BY)"
+        } else {
+            "pos(O1, BX, BY, C1)"
+        };
+        let _ = writeln!(out, "pos(O1, X, Y, C2) :- effect({c}, I, O1, O2, C2), C1 is C2 - 1, {o1_base}, displaced({c}, I, DX, DY, _, _),\n    X is round(BX + DX), Y is round(BY + DY).");
+        let _ = writeln!(out, "pos(O2, X, Y, C2) :- effect({c}, I, O1, O2, C2), C1 is C2 - 1, pos(O2, BX, BY, C1), displaced({c}, I, _, _, DX, DY),\n    X is round(BX + DX), Y is round(BY + DY).");
+        let _ = writeln!(
+            out,
+            "% Objects outside the concept (notinC), hit through the affordance model."
+        );
+        let mut hs = Vec::new();
+        for (t, s) in self.script.iter().enumerate() {
+            let t = t + 1;
+            let _ = writeln!(out, "step_action({c}, {t}, {}).", s.verb);
+            let base = match (s.actor, self.concept.inserts()) {
+                (0, true) => "spot(BX, BY)",
+                (0, false) => "pos(O1, BX, BY, C1)",
+                _ => "pos(O2, BX, BY, C1)",
+            };
+            let _ = writeln!(
+                out,
+                "P::hit(X, {c}, {t}, C2) :- {when}, notinC(X, O1, O2, C1), {base},\n    pos(X, PX, PY, C1), RX is PX - BX - {}, RY is PY - BY - {}, vec_rel(RX, RY, D, R), p_move({}, D, R, P).",
+                fmt2(s.start_offset[0]),
+                fmt2(s.start_offset[1]),
+                s.verb
+            );
+            hs.push(format!("hs(X, {c}, {t}, C2, DX{t}, DY{t})"));
+        }
+        let (sum_x, sum_y): (Vec<String>, Vec<String>) = (1..=self.script.len())
+            .map(|t| (format!(" + DX{t}"), format!(" + DY{t}")))
+            .unzip();
+        let hs_goals = if hs.is_empty() {
+            String::new()
+        } else {
+            format!(", {}", hs.join(", "))
+        };
+        let _ = writeln!(
+            out,
+            "pos(X, NX, NY, C2) :- {when}, notinC(X, O1, O2, C1), pos(X, PX, PY, C1){hs_goals},\n    NX is round(PX{}), NY is round(PY{}).",
+            sum_x.concat(),
+            sum_y.concat()
+        );
+        out
+    }
+}
+
+/// The shared rules, the interaction facts and every concept's rules: one program.
+pub fn program(models: &[ConceptModel], interactions: &Interactions) -> String {
+    let mut p = String::from(GEOMETRY);
+    let s = spot();
+    let _ = writeln!(p, "spot({}, {}).", fmt2(s.x), fmt2(s.y));
+    p.push_str(&interactions.facts());
+    for m in models {
+        p.push('\n');
+        p.push_str(&m.rules());
+    }
+    p
+}

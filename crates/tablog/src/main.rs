@@ -1,0 +1,698 @@
+//! The `tablog` command line: `tablog [prob] FILE...` prints query probabilities like
+//! `problog FILE`; `--dump STAGE` prints an intermediate representation; `-v` times stages.
+//! `tablog dt FILE...` finds the DTProbLog strategy of maximum expected utility, `tablog map
+//! FILE...` the most probable assignment of the queries, `tablog mpe` the most probable world,
+//! `tablog sample` sampled worlds or estimates, `tablog explain` the proofs of the queries,
+//! printed like `problog dt` / `map` / `mpe` / `sample` / `explain`.
+//! `tablog sim` and `tablog explore` drive the simulated tabletop (`tablog::tabletop_cli`).
+//! Exit status: 0 success, 1 program error, 2 usage error.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use tablog_core::diagnostics::{self, Diagnostic};
+use tablog_core::dt::Strategy;
+use tablog_core::session::{DtSearch, MapMode, RunOptions, Session};
+
+#[derive(Parser)]
+#[command(name = "tablog", version, about = "Exact ProbLog inference: parser → grounder → arithmetic circuit")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Marginal probability of every query given the evidence (the default command).
+    Prob(ProbArgs),
+    /// DTProbLog: the strategy (values of the `?::` decisions) of maximum expected utility.
+    Dt(DtArgs),
+    /// MAP: the most probable assignment of the query facts given the evidence.
+    Map(MapArgs),
+    /// MPE: the most probable world given the evidence, and its probability.
+    Mpe(MpeArgs),
+    /// Forward sampling of possible worlds given the evidence (by rejection).
+    Sample(SampleArgs),
+    /// The proofs of every query, with their probabilities.
+    Explain(CommonArgs),
+    /// Learning from interpretations: learn the `t(...)::` parameters from examples.
+    Lfi(LfiArgs),
+    /// Simulate robot actions on a tabletop scene and draw them.
+    Sim(SimArgs),
+    /// Record random two-object interactions as CSV (data for learning affordances).
+    Explore(ExploreArgs),
+    /// The interactive toplevel: `?- Goal.` queries, clauses, `:help` for the commands.
+    Repl(ReplArgs),
+    /// The paper's experiment: `tablog experiment placement --seed 1`.
+    Experiment(ExperimentArgs),
+}
+
+#[derive(clap::Args)]
+struct ExperimentArgs {
+    /// Which experiment (only `placement`: learn affordances, recognise concepts, plan).
+    #[arg(value_enum)]
+    name: ExperimentName,
+    /// Seed of everything random (exploration, demonstrations, goals, noise).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Directory for report.md and the learned programs.
+    #[arg(short, long, default_value = "experiment-out")]
+    out: PathBuf,
+    /// Write one SVG strip per planned run into this directory (the paper's Fig. 5).
+    #[arg(long)]
+    render: Option<PathBuf>,
+    /// Exploration trials for learning (a third as many more are held out for testing).
+    #[arg(long, default_value_t = 1500)]
+    trials: usize,
+    /// Demonstrations per concept.
+    #[arg(long, default_value_t = 5)]
+    demos: usize,
+    /// Goal configurations (the valid concept sequences are executed in turn until there are
+    /// this many).
+    #[arg(long, default_value_t = 20)]
+    goals: usize,
+    /// Lookaheads of the planner, in concepts, each evaluated on every goal (1 is the paper's;
+    /// 3 is allowed, and placed as many as 2 on seeds 1-3 at some 50 times the planning time).
+    #[arg(long, value_delimiter = ',', default_values_t = [1, 2])]
+    lookahead: Vec<usize>,
+    /// Write every planning program into this directory (`run_01_h2_step1_lookahead2.pl`: run,
+    /// planner, step, and the lookahead it was written with).
+    #[arg(long)]
+    plans: Option<PathBuf>,
+    /// Progress on stderr.
+    #[arg(short, long)]
+    verbose: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ExperimentName {
+    Placement,
+}
+
+#[derive(clap::Args)]
+struct ReplArgs {
+    /// Program files to load first.
+    files: Vec<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct CommonArgs {
+    /// ProbLog model files, loaded in order into one program.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = StrategyFormat::Text)]
+    format: StrategyFormat,
+    /// Print the time spent in each stage (to stderr).
+    #[arg(short, long)]
+    verbose: bool,
+    #[command(flatten)]
+    budget: BudgetArgs,
+}
+
+#[derive(clap::Args)]
+struct DtArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Search method: `exhaustive` is exact (branch and bound over the circuit, not enumeration),
+    /// `local` a greedy single-flip local search (approximate).
+    #[arg(short, long, value_enum, default_value_t = SearchArg::Exhaustive)]
+    search: SearchArg,
+}
+
+#[derive(clap::Args)]
+struct MapArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// ProbLog 2.3's `problog map`: set each query to its more probable value separately and
+    /// score the sum of those probabilities (instead of the joint MAP assignment).
+    #[arg(long)]
+    marginal: bool,
+}
+
+#[derive(clap::Args)]
+struct MpeArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Also print every probabilistic choice of the world (signed), after the queries.
+    #[arg(long)]
+    full: bool,
+}
+
+#[derive(clap::Args)]
+struct SampleArgs {
+    /// ProbLog model files, loaded in order into one program.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Number of samples (accepted by the evidence), at least 1.
+    #[arg(short = 'N', short_alias = 'n', default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    samples: u64,
+    /// Random seed: the same seed gives the same samples.
+    #[arg(short, long, default_value_t = 0)]
+    seed: u64,
+    /// Print the estimated probability of each query instead of the samples.
+    #[arg(long)]
+    estimate: bool,
+    /// Also print the sampled probabilistic choices.
+    #[arg(long)]
+    with_facts: bool,
+    /// Print each sample's probability.
+    #[arg(long)]
+    with_probability: bool,
+    /// Print each sample on one line.
+    #[arg(long)]
+    oneline: bool,
+    /// Print samples as `evidence/1` facts (false queries too).
+    #[arg(long)]
+    as_evidence: bool,
+    /// Print the time spent in each stage and the rejected samples (to stderr).
+    #[arg(short, long)]
+    verbose: bool,
+    #[command(flatten)]
+    budget: BudgetArgs,
+}
+
+#[derive(clap::Args)]
+struct LfiArgs {
+    /// The model, with `t(_)::` / `t(P)::` / `t(_, X)::` parameters.
+    model: PathBuf,
+    /// Examples: ProbLog `.ev` files (interpretations separated by `---`) or `.csv` tables.
+    #[arg(required = true)]
+    examples: Vec<PathBuf>,
+    /// Write the learned program (the model with the learned numbers) to this file.
+    #[arg(short = 'O', long = "output-model")]
+    output_model: Option<PathBuf>,
+    /// Maximum number of EM iterations.
+    #[arg(short = 'n', default_value_t = 10_000)]
+    max_iter: usize,
+    /// Stop when the convergence score improves by less than this.
+    #[arg(short = 'd', default_value_t = 1e-10)]
+    min_improv: f64,
+    /// Seed of the random start values of `t(_)` (as `problog lfi -s`).
+    #[arg(short = 's', long, default_value_t = 0)]
+    seed: u64,
+    /// Do not normalise the weights of tunable annotated disjunctions.
+    #[arg(long)]
+    nonormalize: bool,
+    /// Normalise the weights of tunable annotated disjunctions (the default).
+    #[arg(long, conflicts_with = "nonormalize")]
+    normalize: bool,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = StrategyFormat::Text)]
+    format: StrategyFormat,
+    /// Print the time spent in each stage and the example counts (to stderr).
+    #[arg(short, long)]
+    verbose: bool,
+}
+
+/// Budgets of one run: on exhaustion the run stops with a diagnostic naming the stage.
+#[derive(clap::Args)]
+struct BudgetArgs {
+    /// Time budget in seconds for grounding and compilation together.
+    #[arg(long, default_value_t = 300.0)]
+    timeout: f64,
+    /// Node budget of the circuit (BDD nodes of one compilation).
+    #[arg(long, default_value_t = 60_000_000)]
+    max_nodes: usize,
+    /// Memory budget of the circuits in MiB [default: 3/4 of the machine's memory].
+    #[arg(long, value_name = "MIB")]
+    max_memory: Option<usize>,
+}
+
+impl BudgetArgs {
+    /// Run options with these budgets; the time budget counts from `start`. With `verbose`,
+    /// the compiler's progress goes to stderr about once a second.
+    fn options(&self, start: std::time::Instant, verbose: bool) -> RunOptions {
+        let mut options = RunOptions::default();
+        if verbose {
+            options.compile.progress = Some(tablog_core::circuit::bdd::ProgressHook(std::sync::Arc::new(print_progress)));
+        }
+        options.ground.budget.max_seconds = self.timeout;
+        options.compile.deadline = start.checked_add(std::time::Duration::from_secs_f64(self.timeout.clamp(0.0, 1e9)));
+        options.compile.max_nodes = self.max_nodes;
+        options.compile.max_bytes = match self.max_memory {
+            Some(mib) => mib.saturating_mul(1 << 20),
+            None => physical_memory().map_or(8 << 30, |m| m / 4 * 3),
+        };
+        options
+    }
+}
+
+/// One `-v` progress line of a compilation.
+fn print_progress(p: &tablog_core::circuit::bdd::Progress) {
+    let state = if p.finished { "finished" } else { "running" };
+    eprintln!(
+        "% compile [{}] {state} {:.2} s: {}/{} components, {} nodes",
+        p.member,
+        p.elapsed.as_secs_f64(),
+        p.components_done,
+        p.components,
+        p.nodes
+    );
+}
+
+/// Total memory of the machine in bytes, from /proc/meminfo (Linux).
+fn physical_memory() -> Option<usize> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kib: usize = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib.saturating_mul(1024))
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SearchArg {
+    Exhaustive,
+    Local,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum StrategyFormat {
+    Text,
+    Json,
+}
+
+#[derive(clap::Args)]
+struct SimArgs {
+    /// Scene file with `scene_object(Name, cube|cylinder, X, Y).` facts (cm).
+    scene: PathBuf,
+    /// An action to execute, in order: tap(O), push(O), grasp(O), insert(O, Shape).
+    #[arg(long = "do", value_name = "ACTION")]
+    actions: Vec<String>,
+    /// Write a top-down SVG picture (one frame per step).
+    #[arg(long, value_name = "OUT.svg")]
+    render: Option<PathBuf>,
+    /// Noise seed (overrides `scene_option(seed, S)`).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Action noise scale, 1 = the default robot noise (overrides the scene's).
+    #[arg(long)]
+    action_noise: Option<f32>,
+    /// Perception noise sigma in cm (overrides the scene's).
+    #[arg(long)]
+    perception_noise: Option<f64>,
+    /// Print the time of each step (to stderr).
+    #[arg(short, long)]
+    verbose: bool,
+}
+
+#[derive(clap::Args)]
+struct ExploreArgs {
+    /// Number of two-object trials.
+    #[arg(long, default_value_t = 100)]
+    pairs: usize,
+    /// Seed of the random scenes, actions and noise.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Output CSV file.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Action noise scale (1 = the default robot noise).
+    #[arg(long, default_value_t = 1.0)]
+    action_noise: f32,
+    /// Perception noise sigma in cm.
+    #[arg(long, default_value_t = 0.0)]
+    perception_noise: f64,
+}
+
+#[derive(clap::Args)]
+struct ProbArgs {
+    /// ProbLog model files, loaded in order into one program.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+    /// Print an intermediate representation instead of the results.
+    #[arg(long, value_enum)]
+    dump: Option<Stage>,
+    /// Evaluate in log space: probabilities below f64's range print exactly (`8.7e-603`).
+    #[arg(long)]
+    logspace: bool,
+    /// Print the time spent in each stage (to stderr).
+    #[arg(short, long)]
+    verbose: bool,
+    #[command(flatten)]
+    budget: BudgetArgs,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Format {
+    Text,
+    Json,
+    Prolog,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Stage {
+    Ast,
+    Ir,
+    Ground,
+    Circuit,
+}
+
+const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "mpe", "sample", "explain", "lfi", "sim", "explore", "repl", "experiment", "help", "-h", "--help", "-V", "--version"];
+
+fn main() -> ExitCode {
+    let mut args: Vec<String> = std::env::args().collect();
+    if args.len() > 1 && !SUBCOMMANDS.contains(&args[1].as_str()) {
+        args.insert(1, "prob".into());
+    }
+    let cli = Cli::parse_from(args);
+    // Deep recursion in user programs needs a large stack; the budget turns overflow into errors.
+    let worker = std::thread::Builder::new().stack_size(1 << 30).spawn(move || match cli.command {
+        Command::Prob(a) => run_prob(a),
+        Command::Dt(a) => {
+            let search = match a.search {
+                SearchArg::Exhaustive => DtSearch::Exact,
+                SearchArg::Local => DtSearch::Local,
+            };
+            run_strategy(&a.common, |s, o| s.decide(o, search, None))
+        }
+        Command::Map(a) => {
+            let mode = if a.marginal { MapMode::Marginal } else { MapMode::Joint };
+            run_strategy(&a.common, |s, o| s.map(o, mode, None))
+        }
+        Command::Mpe(a) => run_mpe(a),
+        Command::Sample(a) => run_sample(a),
+        Command::Explain(a) => run_explain(a),
+        Command::Lfi(a) => run_lfi(a),
+        Command::Sim(a) => run_sim(a),
+        Command::Explore(a) => run_explore(a),
+        Command::Repl(a) => tablog::repl::run(&a.files),
+        Command::Experiment(a) => run_experiment(a),
+    });
+    match worker.map(|h| h.join()) {
+        Ok(Ok(code)) => code,
+        _ => {
+            eprintln!("internal error: the worker thread failed");
+            ExitCode::from(70)
+        }
+    }
+}
+
+fn report(session: &Session, diags: &[Diagnostic]) -> ExitCode {
+    let colour = std::io::stderr().is_terminal();
+    eprint!("{}", diagnostics::render(diags, &session.sources, colour));
+    ExitCode::from(1)
+}
+
+/// A session with all `files` loaded, or the exit code after reporting their errors.
+fn load(files: &[PathBuf]) -> Result<Session, ExitCode> {
+    let mut session = tablog::session();
+    let mut errors = Vec::new();
+    for f in files {
+        if let Err(mut e) = session.load_file(f) {
+            errors.append(&mut e);
+        }
+    }
+    if errors.is_empty() {
+        Ok(session)
+    } else {
+        Err(report(&session, &errors))
+    }
+}
+
+/// `tablog dt` and `tablog map`: load, optimise, print the strategy.
+fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Result<(Strategy, String), Vec<Diagnostic>>) -> ExitCode {
+    let start = std::time::Instant::now();
+    let mut session = match load(&args.files) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let options = args.budget.options(start, args.verbose);
+    let result = run(&mut session, &options);
+    if args.verbose {
+        for (stage, t) in &session.timings.stages {
+            eprintln!("% {stage}: {:.6} s", t.as_secs_f64());
+        }
+    }
+    match result {
+        Ok((strategy, output)) => {
+            eprint!("{output}");
+            if strategy.choices.is_empty() {
+                eprintln!("% warning: no decisions found");
+            }
+            if args.verbose {
+                eprintln!("% circuit: {} nodes", strategy.circuit_nodes);
+                if strategy.exact {
+                    eprintln!(
+                        "% exact: {} decisions in {} components, {} complete strategies evaluated",
+                        strategy.choices.len(),
+                        strategy.components,
+                        strategy.evaluated
+                    );
+                } else {
+                    eprintln!("% approximate: {} strategies evaluated", strategy.evaluated);
+                }
+            }
+            let text = match args.format {
+                StrategyFormat::Text => tablog::output::strategy_text(&strategy),
+                StrategyFormat::Json => tablog::output::strategy_json(&strategy),
+            };
+            let _ = std::io::stdout().lock().write_all(text.as_bytes());
+            ExitCode::SUCCESS
+        }
+        Err(diags) => report(&session, &diags),
+    }
+}
+
+/// Loads the files, runs `run` with the common options, prints the stage times with `-v`.
+fn run_common<T>(args: &CommonArgs, run: impl FnOnce(&mut Session, &RunOptions) -> Result<T, Vec<Diagnostic>>) -> Result<T, ExitCode> {
+    let start = std::time::Instant::now();
+    let mut session = load(&args.files)?;
+    let options = args.budget.options(start, args.verbose);
+    let result = run(&mut session, &options);
+    if args.verbose {
+        for (stage, t) in &session.timings.stages {
+            eprintln!("% {stage}: {:.6} s", t.as_secs_f64());
+        }
+    }
+    result.map_err(|diags| report(&session, &diags))
+}
+
+fn run_mpe(args: MpeArgs) -> ExitCode {
+    let (mpe, output) = match run_common(&args.common, |s, o| s.mpe(o, None)) {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
+    eprint!("{output}");
+    if args.common.verbose {
+        eprintln!("% circuit: {} nodes", mpe.circuit_nodes);
+    }
+    let text = match args.common.format {
+        StrategyFormat::Text => tablog::output::mpe_text(&mpe, args.full),
+        StrategyFormat::Json => tablog::output::mpe_json(&mpe),
+    };
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    ExitCode::SUCCESS
+}
+
+fn run_sample(args: SampleArgs) -> ExitCode {
+    let common = CommonArgs { files: args.files, format: StrategyFormat::Text, verbose: args.verbose, budget: args.budget };
+    let sampling = tablog_core::sample::SampleOptions { samples: args.samples as usize, seed: args.seed, keep_worlds: !args.estimate, ..Default::default() };
+    let start = std::time::Instant::now();
+    let (samples, names, output) = match run_common(&common, |s, o| s.sample(o, &sampling, None)) {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
+    eprint!("{output}");
+    if args.verbose {
+        eprintln!("% {} samples accepted, {} rejected by the evidence", samples.accepted, samples.rejected);
+    }
+    let text = if args.estimate {
+        tablog::output::estimates_text(&samples, start.elapsed().as_secs_f64())
+    } else {
+        let layout = tablog::output::SampleLayout { with_facts: args.with_facts, with_probability: args.with_probability, oneline: args.oneline, as_evidence: args.as_evidence };
+        tablog::output::samples_text(&samples, &names, layout)
+    };
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    ExitCode::SUCCESS
+}
+
+fn run_explain(args: CommonArgs) -> ExitCode {
+    let (queries, output) = match run_common(&args, |s, o| s.explain(o, None)) {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
+    eprint!("{output}");
+    let text = match args.format {
+        StrategyFormat::Text => tablog::output::explain_text(&queries),
+        StrategyFormat::Json => tablog::output::explain_json(&queries),
+    };
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    ExitCode::SUCCESS
+}
+
+fn run_lfi(args: LfiArgs) -> ExitCode {
+    let start = std::time::Instant::now();
+    let mut session = tablog::session();
+    let model_file = tablog_core::source::FileId(session.sources.len() as u32);
+    if let Err(e) = session.load_file(&args.model) {
+        return report(&session, &e);
+    }
+    let mut examples = Vec::new();
+    for path in &args.examples {
+        match tablog_core::lfi::examples::read(&mut session, path) {
+            Ok(mut e) => examples.append(&mut e),
+            Err(e) => return report(&session, &e),
+        }
+    }
+    let options = tablog_core::lfi::LfiOptions { max_iter: args.max_iter, min_improv: args.min_improv, seed: args.seed, normalize: !args.nonormalize, ..Default::default() };
+    let learned = match tablog_core::lfi::learn(&session, model_file, &examples, &options) {
+        Ok(l) => l,
+        Err(e) => return report(&session, &e),
+    };
+    if let Some(out) = &args.output_model {
+        let text = tablog_core::lfi::model_text::learned_program(&session.sources.get(model_file).text, model_file, &learned);
+        if let Err(e) = std::fs::write(out, text) {
+            eprintln!("IOError: cannot write {}: {e}", out.display());
+            return ExitCode::from(1);
+        }
+    }
+    if args.verbose {
+        eprintln!(
+            "% {} examples ({} distinct, {} with impossible evidence skipped), {} iterations, {:.6} s",
+            examples.len(),
+            learned.distinct_examples,
+            learned.ignored_examples,
+            learned.iterations,
+            start.elapsed().as_secs_f64()
+        );
+    }
+    let text = match args.format {
+        StrategyFormat::Text => tablog::output::learned_text(&learned),
+        StrategyFormat::Json => tablog::output::learned_json(&learned),
+    };
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    ExitCode::SUCCESS
+}
+
+fn run_prob(args: ProbArgs) -> ExitCode {
+    let start = std::time::Instant::now();
+    let mut session = match load(&args.files) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    let options = RunOptions { logspace: args.logspace, ..args.budget.options(start, args.verbose) };
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let result = match args.dump {
+        Some(Stage::Ast) => {
+            for (_, ast) in &session.asts {
+                for item in &ast.items {
+                    let _ = writeln!(out, "{item:?}");
+                }
+            }
+            Ok(())
+        }
+        Some(Stage::Ir) => {
+            let _ = write!(out, "{}", dump_ir(&session));
+            Ok(())
+        }
+        Some(Stage::Ground) => session.ground(&options, None).map(|(gp, _)| {
+            let _ = write!(out, "{}", gp.dump());
+        }),
+        Some(Stage::Circuit) => session.ground(&options, None).and_then(|(gp, _)| {
+            let c = session.compile(&gp, &options)?;
+            let _ = write!(out, "{}", c.dump(&gp));
+            Ok(())
+        }),
+        None => session.probabilities(&options, None).map(|answers| {
+            eprint!("{}", answers.output);
+            let text = match args.format {
+                Format::Text => tablog::output::text(&answers),
+                Format::Json => tablog::output::json(&answers),
+                Format::Prolog => tablog::output::prolog(&answers),
+            };
+            let _ = out.write_all(text.as_bytes());
+            if args.verbose {
+                eprintln!("% circuit: {} nodes", answers.circuit_nodes);
+                if let Some(&(_, t)) = session.timings.stages.iter().find(|(stage, _)| *stage == "evaluate") {
+                    let rate = answers.edges_evaluated as f64 / t.as_secs_f64().max(1e-9);
+                    eprintln!("% evaluated: {} edges, {:.3e} edges/s", answers.edges_evaluated, rate);
+                }
+            }
+        }),
+    };
+    if args.verbose {
+        for (stage, t) in &session.timings.stages {
+            eprintln!("% {stage}: {:.6} s", t.as_secs_f64());
+        }
+    }
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(diags) => report(&session, &diags),
+    }
+}
+
+fn print_report(r: tablog::tabletop_cli::Report, verbose: bool) -> ExitCode {
+    print!("{}", r.text);
+    if verbose {
+        eprint!("{}", r.timing);
+    }
+    ExitCode::SUCCESS
+}
+
+fn run_sim(a: SimArgs) -> ExitCode {
+    use tablog::tabletop_cli::{sim, SimRequest};
+    let mut session = tablog::session();
+    let req = SimRequest {
+        scene: a.scene,
+        actions: a.actions,
+        render: a.render,
+        seed: a.seed,
+        action_noise: a.action_noise,
+        perception_noise: a.perception_noise,
+    };
+    match sim(&mut session, &req) {
+        Ok(r) => print_report(r, a.verbose),
+        Err(diags) => report(&session, &diags),
+    }
+}
+
+fn run_experiment(a: ExperimentArgs) -> ExitCode {
+    use tablog::experiment::{self, report, Options};
+    let ExperimentName::Placement = a.name;
+    let options = Options {
+        seed: a.seed,
+        train_trials: a.trials,
+        test_trials: a.trials.div_ceil(3),
+        demos: a.demos,
+        goals: a.goals,
+        render: a.render,
+        plans: a.plans,
+        horizons: a.lookahead,
+        verbose: a.verbose,
+        ..Options::default()
+    };
+    match experiment::placement(&options) {
+        Ok(results) => {
+            if let Err(e) = report::write(&results, &a.out) {
+                eprintln!("IOError: cannot write the report to {}: {e}", a.out.display());
+                return ExitCode::FAILURE;
+            }
+            print!("{}", report::summary(&results));
+            println!("report: {}", a.out.join("report.md").display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("{e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run_explore(a: ExploreArgs) -> ExitCode {
+    use tablog::tabletop_cli::{explore, ExploreRequest};
+    let req = ExploreRequest { pairs: a.pairs, seed: a.seed, output: a.output, action_noise: a.action_noise, perception_noise: a.perception_noise };
+    match explore(&req) {
+        Ok(r) => print_report(r, true),
+        Err(diags) => report(&tablog::session(), &diags),
+    }
+}
+
+fn dump_ir(session: &Session) -> String {
+    let prog = &session.program;
+    tablog_core::ir::pretty::listing(prog, prog.preds.keys().copied().collect())
+}

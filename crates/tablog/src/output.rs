@@ -1,0 +1,270 @@
+//! Result printers: ProbLog's text format, JSON, and ProbLog's `--format prolog`.
+
+use tablog_core::dt::Strategy;
+use tablog_core::lfi::Learned;
+use tablog_core::explain::QueryProofs;
+use tablog_core::mpe::Mpe;
+use tablog_core::sample::Samples;
+use tablog_core::session::Answers;
+
+/// `%.{prec}g` of `e^ln_x`, also where `e^ln_x` underflows f64 (`8.7098098e-603`): the
+/// mantissa and the decimal exponent come from the logarithm.
+pub fn format_g_ln(ln_x: f64, prec: usize) -> String {
+    if ln_x > -700.0 || !ln_x.is_finite() {
+        return tablog_core::ir::pretty::format_g(ln_x.exp(), prec);
+    }
+    let log10 = ln_x / std::f64::consts::LN_10;
+    let mut e = log10.floor();
+    let mut m = 10f64.powf(log10 - e);
+    if format!("{:.*}", prec.saturating_sub(1), m).starts_with("10") {
+        m /= 10.0;
+        e += 1.0;
+    }
+    let mantissa = format!("{:.*}", prec.saturating_sub(1), m);
+    let mantissa = if mantissa.contains('.') { mantissa.trim_end_matches('0').trim_end_matches('.') } else { &mantissa };
+    format!("{mantissa}e-{:02}", -(e as i64))
+}
+
+/// The printed value of result `i`: from its logarithm when evaluated in log space.
+fn result_text(answers: &Answers, i: usize, prec: usize) -> String {
+    match answers.logs.get(i) {
+        Some(&l) => format_g_ln(l, prec),
+        None => tablog_core::ir::pretty::format_g(answers.results[i].1, prec),
+    }
+}
+
+/// ProbLog's default layout: names right-aligned, a colon, a tab, the value.
+pub fn text(answers: &Answers) -> String {
+    let width = answers.results.iter().map(|(n, _)| n.chars().count()).max().unwrap_or(0);
+    let mut out = String::new();
+    for (i, (name, _)) in answers.results.iter().enumerate() {
+        let pad = width - name.chars().count();
+        out.push_str(&" ".repeat(pad));
+        out.push_str(name);
+        out.push_str(":\t");
+        out.push_str(&format!("{:<10}", result_text(answers, i, 8)));
+        out.push('\n');
+    }
+    out
+}
+
+pub fn json(answers: &Answers) -> String {
+    let items: Vec<serde_json::Value> = answers
+        .results
+        .iter()
+        .enumerate()
+        .map(|(i, (n, p))| match answers.logs.get(i) {
+            Some(l) => serde_json::json!({ "query": n, "probability": p, "log_probability": l }),
+            None => serde_json::json!({ "query": n, "probability": p }),
+        })
+        .collect();
+    let mut s = serde_json::to_string_pretty(&serde_json::json!({ "results": items })).expect("JSON of plain values");
+    s.push('\n');
+    s
+}
+
+/// `problog_result(name, value).` lines with full precision.
+pub fn prolog(answers: &Answers) -> String {
+    let value = |i: usize, p: f64| match answers.logs.get(i) {
+        Some(&l) if p == 0.0 && l > f64::NEG_INFINITY => format_g_ln(l, 17),
+        _ => format!("{p:?}"),
+    };
+    answers.results.iter().enumerate().map(|(i, (n, p))| format!("problog_result({n}, {}).\n", value(i, *p))).collect()
+}
+
+/// `problog dt` / `problog map` layout: one `name:<TAB>0|1` line per decision (names
+/// right-aligned, sorted), then `SCORE: value` with the value as Python prints a float.
+pub fn strategy_text(s: &Strategy) -> String {
+    let width = s.choices.iter().map(|(n, _)| n.chars().count()).max().unwrap_or(0);
+    let mut out = String::new();
+    for (name, v) in &s.choices {
+        out.push_str(&" ".repeat(width - name.chars().count()));
+        out.push_str(name);
+        out.push_str(if *v { ":\t1 \n" } else { ":\t0 \n" });
+    }
+    if s.choices.is_empty() {
+        out.push('\n');
+    }
+    out.push_str(&format!("SCORE: {}\n", tablog_core::ir::pretty::format_float(s.score)));
+    out
+}
+
+pub fn strategy_json(s: &Strategy) -> String {
+    let choices: Vec<serde_json::Value> = s.choices.iter().map(|(n, v)| serde_json::json!({ "decision": n, "value": u8::from(*v) })).collect();
+    let mut text = serde_json::to_string_pretty(&serde_json::json!({ "choices": choices, "score": s.score, "exact": s.exact }))
+        .expect("JSON of plain values");
+    text.push('\n');
+    text
+}
+
+/// Python's `round(x, 8)` as `problog lfi` prints weights.
+fn round8(x: f64) -> String {
+    let r: f64 = format!("{x:.8}").parse().unwrap_or(x);
+    tablog_core::ir::pretty::format_float(r)
+}
+
+/// `problog lfi`'s result line: `log-likelihood [weights] [parameter names] iterations`.
+pub fn learned_text(l: &Learned) -> String {
+    let named = l.named();
+    let weights: Vec<String> = named.iter().map(|(_, w)| round8(*w)).collect();
+    let names: Vec<&str> = named.iter().map(|(n, _)| n.as_str()).collect();
+    format!("{} [{}] [{}] {}\n", tablog_core::ir::pretty::format_float(l.log_likelihood), weights.join(", "), names.join(", "), l.iterations)
+}
+
+pub fn learned_json(l: &Learned) -> String {
+    let params: Vec<serde_json::Value> = l.named().into_iter().map(|(n, w)| serde_json::json!({ "parameter": n, "value": w })).collect();
+    let mut text = serde_json::to_string_pretty(&serde_json::json!({
+        "log_likelihood": l.log_likelihood,
+        "iterations": l.iterations,
+        "parameters": params,
+    }))
+    .expect("JSON of plain values");
+    text.push('\n');
+    text
+}
+
+/// `problog mpe`'s layout: the queries of the most probable world with their sign (every
+/// choice when the program has no queries; `full`: the queries and then every choice), then
+/// `% Probability: p` as `%.10g`.
+pub fn mpe_text(m: &Mpe, full: bool) -> String {
+    let signed = |(name, v): &(String, bool)| if *v { format!("{name}\n") } else { format!("\\+{name}\n") };
+    let mut out: String = m.queries.iter().map(signed).collect();
+    if full || m.queries.is_empty() {
+        out.extend(m.choices.iter().filter(|(n, _)| !m.queries.iter().any(|(q, _)| q == n)).map(signed));
+    }
+    out.push_str(&format!("% Probability: {}\n", format_g_ln(m.log_probability, 10)));
+    out
+}
+
+pub fn mpe_json(m: &Mpe) -> String {
+    let atoms = |v: &[(String, bool)]| -> Vec<serde_json::Value> { v.iter().map(|(n, b)| serde_json::json!({ "atom": n, "value": b })).collect() };
+    let mut text = serde_json::to_string_pretty(&serde_json::json!({
+        "queries": atoms(&m.queries),
+        "choices": atoms(&m.choices),
+        "probability": m.log_probability.exp(),
+        "log_probability": m.log_probability,
+    }))
+    .expect("JSON of plain values");
+    text.push('\n');
+    text
+}
+
+/// How `tablog sample` prints a world (`problog sample`'s options).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SampleLayout {
+    /// Also the sampled probabilistic choices, signed.
+    pub with_facts: bool,
+    /// `% Probability: p` of the drawn choices.
+    pub with_probability: bool,
+    /// One world per line.
+    pub oneline: bool,
+    /// `evidence(q).` / `evidence(\+q).` lines, false queries included.
+    pub as_evidence: bool,
+}
+
+/// `problog sample`'s layout: per world the true queries as `q.` (and the choices with
+/// `with_facts`), worlds separated by a `----------------` line.
+pub fn samples_text(s: &Samples, choice_names: &[String], layout: SampleLayout) -> String {
+    let line = |name: &str, v: bool| match (layout.as_evidence, v) {
+        (false, true) => Some(format!("{name}.")),
+        (false, false) => None,
+        (true, true) => Some(format!("evidence({name}).")),
+        (true, false) => Some(format!("evidence(\\+{name}).")),
+    };
+    let mut out = String::new();
+    for (i, w) in s.worlds.iter().enumerate() {
+        if i > 0 && !layout.oneline {
+            out.push_str("----------------\n");
+        }
+        let mut lines: Vec<String> = s.queries.iter().zip(&w.queries).filter_map(|(q, &v)| line(q, v)).collect();
+        if layout.with_facts {
+            for (name, &v) in choice_names.iter().zip(&w.choices) {
+                lines.push(match (layout.as_evidence, v) {
+                    (false, false) => format!("\\+{name}."),
+                    _ => line(name, v).expect("a true or evidence line"),
+                });
+            }
+        }
+        let mut seen = std::collections::HashSet::new();
+        lines.retain(|l| seen.insert(l.clone()));
+        if layout.with_probability {
+            lines.push(format!("% Probability: {}", tablog_core::ir::pretty::format_g(w.probability, 8)));
+        }
+        out.push_str(&lines.join(if layout.oneline { " " } else { "\n" }));
+        out.push('\n');
+    }
+    out
+}
+
+/// `problog sample --estimate`'s layout: a header with the number of samples, then the
+/// estimates as `problog` prints probabilities.
+pub fn estimates_text(s: &Samples, seconds: f64) -> String {
+    let answers = Answers { results: s.estimates(), ..Answers::default() };
+    format!("% Probability estimate after {} samples ({:.4} samples/second):\n{}", s.accepted, s.accepted as f64 / seconds.max(1e-9), text(&answers))
+}
+
+/// `problog explain`'s layout without its "Transformed program" section: the proofs of each
+/// query with the probability each adds (`% P=`), the queries' probabilities ignoring the
+/// evidence, and (tablog's addition) the probabilities given the evidence.
+pub fn explain_text(queries: &[QueryProofs]) -> String {
+    let mut lines: Vec<String> = Vec::new();
+    for q in queries {
+        match &q.proofs {
+            None => lines.push(format!("{} :- fail.", q.name)),
+            Some(proofs) if proofs.is_empty() => lines.push(format!("{} :- fail.", q.name)),
+            Some(_) if q.certain => lines.push(format!("{} :- true.", q.name)),
+            Some(proofs) => {
+                for p in proofs {
+                    let lits: Vec<String> = p.literals.iter().map(|(n, v)| if *v { n.clone() } else { format!("\\+{n}") }).collect();
+                    lines.push(format!("{} :- {}.  % P={}", q.name, lits.join(", "), tablog_core::ir::pretty::format_g(p.added, 8)));
+                }
+                lines.push(String::new());
+            }
+        }
+    }
+    let table = |values: Vec<(String, f64)>| {
+        let mut values = values;
+        values.sort_by(|a, b| a.0.cmp(&b.0));
+        text(&Answers { results: values, ..Answers::default() })
+    };
+    let mut out = format!("Proofs\n------\n{}\n\nProbabilities\n-------------\n", lines.join("\n"));
+    out.push_str(&table(queries.iter().map(|q| (q.name.clone(), q.probability)).collect()));
+    if queries.iter().any(|q| q.conditional.is_some()) {
+        out.push_str("\nProbabilities given the evidence\n--------------------------------\n");
+        out.push_str(&table(queries.iter().map(|q| (q.name.clone(), q.conditional.unwrap_or(f64::NAN))).collect()));
+    }
+    out
+}
+
+pub fn explain_json(queries: &[QueryProofs]) -> String {
+    let items: Vec<serde_json::Value> = queries
+        .iter()
+        .map(|q| {
+            let proofs: Option<Vec<serde_json::Value>> = q.proofs.as_ref().map(|ps| {
+                ps.iter()
+                    .map(|p| {
+                        let lits: Vec<serde_json::Value> = p.literals.iter().map(|(n, v)| serde_json::json!({ "choice": n, "value": v })).collect();
+                        serde_json::json!({ "literals": lits, "probability": p.probability, "added": p.added })
+                    })
+                    .collect()
+            });
+            serde_json::json!({ "query": q.name, "proofs": proofs, "certain": q.certain, "probability": q.probability, "conditional": q.conditional })
+        })
+        .collect();
+    let mut text = serde_json::to_string_pretty(&serde_json::json!({ "queries": items })).expect("JSON of plain values");
+    text.push('\n');
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::format_g_ln;
+
+    #[test]
+    fn values_below_f64s_range_print_from_their_logarithm() {
+        assert_eq!(format_g_ln(-2000.0 * std::f64::consts::LN_2, 8), "8.7098098e-603");
+        assert_eq!(format_g_ln(-1000.0 * std::f64::consts::LN_10, 3), "1e-1000");
+        assert_eq!(format_g_ln(0.25f64.ln(), 8), "0.25");
+        assert_eq!(format_g_ln(f64::NEG_INFINITY, 8), "0");
+    }
+}

@@ -1,0 +1,311 @@
+//! `?- Goal.` → one line per answer: `goal instance: probability`, plus the variable
+//! bindings of deterministic answers.
+//!
+//! A query is answered on a copy of the committed session: the program's own `query/1`
+//! facts are dropped, the `:evidence` atoms are added, and the typed goal becomes one helper
+//! clause and its query,
+//!
+//! ```text
+//! '$repl_q'(Goal, V1, ..., Vn) :- Goal.
+//! query('$repl_q'(Goal, V1, ..., Vn)).
+//! ```
+//!
+//! where `V1..Vn` are the goal's named variables (not `_X`). The tabletop actions done with
+//! `:do` are the copy's first evidence (each grounding replays the timeline from the scene;
+//! see [`super::actions_first`]), so the goal and the evidence see the world after them. The
+//! clauses are lowered from the parsed input itself, so diagnostics point into the typed
+//! line. Answered queries are kept in the [`cache`].
+
+use super::settings::Format;
+use super::{cache, Repl};
+use tablog_core::diagnostics::{Diagnostic, ErrorClass};
+use tablog_core::ir::pretty::format_g;
+use tablog_core::ir::symbol::sym;
+use tablog_core::ir::term::PredKey;
+use crate::output;
+use tablog_core::session::Session;
+use tablog_core::source::{FileId, Span};
+use tablog_core::syntax::{self, ast};
+use std::sync::atomic::Ordering;
+
+const HELPER: &str = "$repl_q";
+
+/// A session ready to answer one goal, with the goal's variable names.
+pub struct Prepared {
+    pub session: Session,
+    pub vars: Vec<String>,
+    /// The goal has no variable at all (not even `_`): its one answer is reported whatever
+    /// the evidence (a non-ground goal loses the answers the evidence rules out).
+    pub ground: bool,
+}
+
+/// Runs a `?- Goal.` input and formats its answers: from the [`cache`] when the same goal
+/// was answered under the same evidence and actions and no change since can reach it,
+/// otherwise grounded and compiled afresh (and kept).
+pub fn run(repl: &mut Repl, input: &str) -> String {
+    let key = cache::Key { kind: "query", input: input.trim().to_string(), evidence: repl.evidence.clone(), actions: repl.actions.clone() };
+    if let Some(out) = cached(repl, &key) {
+        return out;
+    }
+    if let Some(out) = with_more_evidence(repl, &key) {
+        return out;
+    }
+    let prepared = match prepare(repl, input) {
+        Ok(p) => p,
+        Err(text) => return text,
+    };
+    let Prepared { mut session, vars, ground } = prepared;
+    if let Some(flag) = repl.interrupt {
+        flag.store(false, Ordering::SeqCst);
+    }
+    let options = repl.options.clone();
+    let result = session.ground(&options, repl.interrupt).and_then(|(gp, output)| {
+        let circuit = session.compile(&gp, &options)?;
+        let answers = session.answers(&gp, &circuit, output.clone(), &options)?;
+        Ok((gp, circuit, output, answers))
+    });
+    let mut out = match result {
+        Ok((gp, circuit, output, answers)) => {
+            let text = format_answers(repl.format, answers, &vars);
+            if repl.cache.enabled {
+                let deps = repl.cache.deps(&repl.session.program, &session.program, &[HELPER, "query", "evidence"]);
+                repl.cache.insert(key, cache::Entry { gp, circuit, output, vars, ground, deps });
+            }
+            text
+        }
+        Err(diags) => repl.render(&session, &diags),
+    };
+    out.push_str(&repl.timing(&session));
+    out
+}
+
+/// The reply from a kept entry (only the evaluation sweep runs), or `None`.
+fn cached(repl: &mut Repl, key: &cache::Key) -> Option<String> {
+    let entry = repl.cache.get(key)?;
+    let start = std::time::Instant::now();
+    // An evaluation error is rendered by the fresh path, which has the sources.
+    let answers = tablog_core::session::answers(&entry.gp, &entry.circuit, entry.output.clone(), &repl.options).ok()?;
+    let out = format_answers(repl.format, answers, &entry.vars);
+    Some(kept_reply(repl, out, start, "the ground program and circuit of this query"))
+}
+
+/// `answered` (from a kept entry, evaluated since `start`) as the reply: the sources are
+/// named as a fresh run would name them (`prepare` names the evidence and the input), so
+/// later diagnostics read the same, and `:time on` says what was `reused`.
+fn kept_reply(repl: &mut Repl, mut answered: String, start: std::time::Instant, reused: &str) -> String {
+    let elapsed = start.elapsed();
+    if !repl.evidence.is_empty() {
+        repl.next_source_name();
+    }
+    repl.next_source_name();
+    if repl.time {
+        answered.push_str(&format!("% reused: {reused}\n% evaluate: {:.6} s\n", elapsed.as_secs_f64()));
+        answered.push_str(&repl.total());
+    }
+    answered
+}
+
+/// The reply from the entry of the same goal under fewer `:evidence` atoms, when the newer
+/// atoms can be conjoined into its circuit (see [`conjoin_evidence`]): the evidence root
+/// grows by one BDD conjunction per atom and only the evaluation sweep runs. `None` (the
+/// entry is put back) sends the query down the fresh path, as does an evaluation error
+/// (inconsistent evidence: the fresh path renders it with its sources).
+fn with_more_evidence(repl: &mut Repl, key: &cache::Key) -> Option<String> {
+    let (old_key, mut entry) = repl.cache.take_prefix(key)?;
+    let start = std::time::Instant::now();
+    if !conjoin_evidence(&mut entry, &key.evidence[old_key.evidence.len()..]) {
+        repl.cache.insert(old_key, entry);
+        return None;
+    }
+    let answers = tablog_core::session::answers(&entry.gp, &entry.circuit, entry.output.clone(), &repl.options).ok()?;
+    let out = format_answers(repl.format, answers, &entry.vars);
+    repl.cache.insert(key.clone(), entry);
+    repl.cache.extended += 1;
+    Some(kept_reply(repl, out, start, "the circuit of this query, the new evidence conjoined"))
+}
+
+/// Conjoins `added` evidence into a kept entry's circuit, when that is exactly what a fresh
+/// run would compute: each atom must be one derived atom of the kept ground program (its
+/// printed name equal to the typed text), in a component of the kept targets' dependency
+/// graph (so its table was grounded in full and it is compiled) that is not a cycle (a
+/// cyclic component's members that nothing else used may have been eliminated unsolved). The goal is ground
+/// (evidence can rule out answers of a non-ground one, see `ground::evidence_propagation`),
+/// and grounding printed nothing (a fresh run could print in another order). `false`
+/// leaves the entry unchanged.
+fn conjoin_evidence(entry: &mut cache::Entry, added: &[(String, bool)]) -> bool {
+    use tablog_core::ground::ground_program::{Lit, NodeId, NodeKind, Target};
+    let gp = &entry.gp;
+    if !entry.output.is_empty() || !entry.ground {
+        return false;
+    }
+    // The components cover exactly the derived atoms the targets reach.
+    let mut compiled_acyclic = vec![false; gp.nodes.len()];
+    for scc in gp.all_components() {
+        if !gp.is_cyclic(&scc) {
+            compiled_acyclic[scc[0].0 as usize] = true;
+        }
+    }
+    let mut found = Vec::with_capacity(added.len());
+    for (atom, value) in added {
+        let Some(atom) = printed_form(atom) else { return false };
+        let mut named = (0..gp.nodes.len() as u32)
+            .map(NodeId)
+            .filter(|&n| matches!(gp.node(n).kind, NodeKind::Atom(_)) && gp.node_name(n) == atom);
+        let (Some(n), None) = (named.next(), named.next()) else { return false };
+        if !compiled_acyclic[n.0 as usize] {
+            return false;
+        }
+        found.push((n, *value, atom));
+    }
+    let circuit = &mut entry.circuit;
+    let mut evidence = circuit.evidence;
+    let mut targets = Vec::with_capacity(found.len());
+    let span = gp.evidence.first().map(|(t, _)| t.span).unwrap_or_default();
+    for (n, value, name) in found {
+        let f = circuit.node_bdd[n.0 as usize];
+        let Ok(f) = (if value { Ok(f) } else { circuit.bdd.not(f) }) else { return false };
+        let Ok(e) = circuit.bdd.and(evidence, f) else { return false };
+        evidence = e;
+        targets.push((Target { name, lit: Some(Lit::pos(n)), span }, value));
+    }
+    circuit.evidence = evidence;
+    entry.gp.evidence.extend(targets);
+    true
+}
+
+/// The typed atom as a ground atom's name prints, for the simple texts where that is a
+/// matter of spaces: blanks after `(` and `,` and before `)` and `,` are dropped (they never
+/// change the term). `None` for a text with quotes, whose blanks may be part of a name.
+fn printed_form(atom: &str) -> Option<String> {
+    if atom.contains(['\'', '"', '`', '%']) {
+        return None;
+    }
+    let mut out = String::with_capacity(atom.len());
+    let mut chars = atom.trim().chars().peekable();
+    while let Some(c) = chars.next() {
+        if c.is_whitespace() {
+            let next = chars.peek().copied();
+            let after_open = matches!(out.chars().last(), Some('(' | ','));
+            if after_open || matches!(next, Some(')' | ',')) || next.is_some_and(char::is_whitespace) {
+                continue;
+            }
+        }
+        out.push(c);
+    }
+    Some(out)
+}
+
+/// The printed answers: one `goal: p` line each (bindings below certain answers), or JSON.
+fn format_answers(format: Format, mut answers: tablog_core::session::Answers, vars: &[String]) -> String {
+    let mut out = String::new();
+    out.push_str(&answers.output);
+    if format == Format::Json {
+        for (name, _) in &mut answers.results {
+            *name = goal_text(name);
+        }
+        out.push_str(&output::json(&answers));
+    } else if answers.results.is_empty() {
+        out.push_str("false.\n");
+    }
+    if format == Format::Text {
+        for (i, (name, p)) in answers.results.iter().enumerate() {
+            let value = match answers.logs.get(i) {
+                Some(&ln) => output::format_g_ln(ln, 8),
+                None => format_g(*p, 8),
+            };
+            out.push_str(&format_answer(name, &value, *p, vars));
+        }
+    }
+    out
+}
+
+/// Builds the copy of the session that answers the `?- Goal.` in `input`; `Err` holds the
+/// rendered diagnostics.
+pub fn prepare(repl: &mut Repl, input: &str) -> Result<Prepared, String> {
+    let mut session = match repl.with_evidence() {
+        Ok(s) => s,
+        Err(failed) => return Err(repl.render(&failed.0, &failed.1)),
+    };
+    let name = repl.next_source_name();
+    let file = session.sources.add(name, input);
+    let (parsed, mut errors) = syntax::parse(file, input);
+    let goal = match (errors.is_empty(), parsed.items.as_slice()) {
+        (true, [ast::Item::Directive { goal, .. }]) => goal.clone(),
+        (true, _) => {
+            let span = Span::new(file, 0, input.trim_end().len());
+            errors.push(
+                Diagnostic::new(ErrorClass::ParseError, "tablog::repl::one_query", "expected exactly one query `?- Goal.`")
+                    .at(span, "this input")
+                    .help("type one `?- Goal.` per input; clauses without `?-` are added to the program"),
+            );
+            return Err(repl.render(&session, &errors));
+        }
+        (false, _) => return Err(repl.render(&session, &errors)),
+    };
+    let mut vars = Vec::new();
+    collect_vars(&goal, &mut vars);
+    let ground = !has_var(&goal);
+    let body = goal.clone();
+    let span = goal.span;
+    let mut args = vec![goal];
+    args.extend(vars.iter().map(|v| ast::Term { span, kind: ast::TermKind::Var(v.clone()) }));
+    let head = ast::Term { span, kind: ast::TermKind::Compound(HELPER.into(), args) };
+    let query = ast::Term { span, kind: ast::TermKind::Compound("query".into(), vec![head.clone()]) };
+    session.program.preds.remove(&PredKey { name: sym::QUERY, arity: 1 });
+    session.lower_item(ast::Item::Clause { head: ast::Head::Plain(head), body: Some(body), span }, &mut errors);
+    session.lower_item(ast::Item::Clause { head: ast::Head::Plain(query), body: None, span }, &mut errors);
+    if !errors.is_empty() {
+        return Err(repl.render(&session, &errors));
+    }
+    Ok(Prepared { session, vars, ground })
+}
+
+/// Whether a variable (named or not) occurs in `t`.
+fn has_var(t: &ast::Term) -> bool {
+    match &t.kind {
+        ast::TermKind::Var(_) => true,
+        ast::TermKind::Compound(_, args) => args.iter().any(has_var),
+        _ => false,
+    }
+}
+
+/// Named variables in order of first appearance (`_` and `_X` are not reported).
+fn collect_vars(t: &ast::Term, out: &mut Vec<String>) {
+    match &t.kind {
+        ast::TermKind::Var(v) if !v.starts_with('_') && !out.contains(v) => out.push(v.clone()),
+        ast::TermKind::Compound(_, args) => args.iter().for_each(|a| collect_vars(a, out)),
+        _ => {}
+    }
+}
+
+/// The goal instance of a helper answer `'$repl_q'(Goal, V1..Vn)` as typed (`name` itself when
+/// it is not one).
+pub fn goal_text(name: &str) -> String {
+    let Ok(term) = syntax::parse_term(FileId(0), name) else {
+        // An operator goal the printer leaves unparenthesised (`'$repl_q'(a; b)`).
+        let inner = name.strip_prefix("'$repl_q'(").and_then(|r| r.strip_suffix(')'));
+        return inner.unwrap_or(name).to_string();
+    };
+    match term.callable() {
+        Some((_, [goal, ..])) => name.get(goal.span.start as usize..goal.span.end as usize).unwrap_or(name).to_string(),
+        _ => name.to_string(),
+    }
+}
+
+/// `goal: value` (`value` is `p` printed), and `  X = a, Y = b` below it when the answer is
+/// certain.
+fn format_answer(name: &str, value: &str, p: f64, vars: &[String]) -> String {
+    let Ok(term) = syntax::parse_term(FileId(0), name) else {
+        return format!("{name}: {value}\n");
+    };
+    let text = |t: &ast::Term| name.get(t.span.start as usize..t.span.end as usize).unwrap_or("?").to_string();
+    let Some((_, [goal, values @ ..])) = term.callable() else {
+        return format!("{name}: {value}\n");
+    };
+    let mut out = format!("{}: {value}\n", text(goal));
+    if p == 1.0 && !vars.is_empty() {
+        let bindings: Vec<String> = vars.iter().zip(values).map(|(v, t)| format!("{v} = {}", text(t))).collect();
+        out.push_str(&format!("  {}\n", bindings.join(", ")));
+    }
+    out
+}

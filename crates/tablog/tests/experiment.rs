@@ -1,0 +1,285 @@
+//! The placement experiment, stage by stage: the learned affordance model, recognition on a
+//! fixed demonstration set, concept models, one planning decision whose answer is known, and
+//! a short end-to-end run of `tablog experiment placement`.
+
+use std::process::Command;
+use std::sync::OnceLock;
+use tablog::experiment::affordance::{self, Model};
+use tablog::experiment::concept_model::{ConceptModel, Interactions};
+use tablog::experiment::concepts::{self, Concept, Demonstrations, Recognition};
+use tablog::experiment::planner::{self, Goal, Step};
+use tablog_sim::rng::Rng;
+use tablog_sim::{Object, Shape, State};
+
+struct Fixture {
+    model: Model,
+    accuracy: affordance::Accuracy,
+    demonstrations: Vec<Demonstrations>,
+    recognition: Vec<Recognition>,
+    models: Vec<ConceptModel>,
+    interactions: Interactions,
+}
+
+/// Learned once for all tests: 400 training and 100 held-out trials, 5 demonstrations.
+fn fixture() -> &'static Fixture {
+    static F: OnceLock<Fixture> = OnceLock::new();
+    F.get_or_init(|| {
+        let (train, test) = affordance::explore(1, 400, 100).expect("exploration runs");
+        let model = affordance::learn(&train, 1).expect("the model is learned");
+        let accuracy = affordance::accuracy(&model, &test).expect("the model answers");
+        let demonstrations = concepts::demonstrate_all(1, 5).expect("demonstrations run");
+        let recognition: Vec<Recognition> = demonstrations
+            .iter()
+            .map(|d| concepts::recognise(&model, d).expect("recognition runs"))
+            .collect();
+        let models = demonstrations
+            .iter()
+            .zip(&recognition)
+            .map(|(d, r)| ConceptModel::from_demonstrations(d, r))
+            .collect();
+        let interactions = affordance::interactions(&model, &train).expect("interactions");
+        Fixture {
+            model,
+            accuracy,
+            demonstrations,
+            recognition,
+            models,
+            interactions,
+        }
+    })
+}
+
+#[test]
+fn the_learned_model_is_a_program_with_one_distribution_per_parent_configuration() {
+    let f = fixture();
+    // Keyed parameters are written out per key, with every key variable substituted.
+    assert!(
+        f.model.text.contains("::dispMagGiven(M,4,push,cube,"),
+        "{}",
+        &f.model.text[..2000.min(f.model.text.len())]
+    );
+    assert!(
+        f.model
+            .text
+            .lines()
+            .filter(|l| !l.trim_start().starts_with('%'))
+            .all(|l| !l.contains("t(_")),
+        "every t(_) is replaced by a number"
+    );
+    // The paper's model predicts 58% of single actions; ours must do at least that.
+    assert!(
+        f.accuracy.total == 100 && f.accuracy.correct >= 58,
+        "{:?}",
+        f.accuracy
+    );
+}
+
+#[test]
+fn posterior_of_a_clear_push_prefers_push() {
+    let f = fixture();
+    let push = &f
+        .demonstrations
+        .iter()
+        .find(|d| d.concept == Concept::NextTo)
+        .expect("nextTo")
+        .demos[0]
+        .steps[0];
+    let p = f
+        .model
+        .posterior(&affordance::observation(
+            &push.before,
+            &push.effects,
+            push.index[0],
+            push.index[1],
+        ))
+        .expect("inference");
+    assert!(p[1] > p[0] && p[1] > p[2], "{p:?}");
+    assert!((p.iter().sum::<f64>() - 1.0).abs() < 1e-9, "{p:?}");
+}
+
+#[test]
+fn recognition_of_the_fixed_demonstrations() {
+    let f = fixture();
+    let steps: usize = f.recognition.iter().map(|r| r.steps.len()).sum();
+    let right: usize = f.recognition.iter().map(Recognition::correct).sum();
+    assert_eq!(steps, 10, "the five concepts hold 10 basic actions");
+    assert!(right >= 9, "recognised {right}/10: {:#?}", f.recognition);
+    // makeSpace's second step acts on O2, found from the displacements alone.
+    let make_space = f
+        .recognition
+        .iter()
+        .find(|r| r.concept == Concept::MakeSpace)
+        .expect("makeSpace");
+    assert_eq!(
+        (make_space.steps[1].recognised, make_space.steps[1].actor),
+        (Some("grasp"), 1)
+    );
+}
+
+#[test]
+fn concept_models_take_their_preconditions_from_the_demonstrations() {
+    let f = fixture();
+    let model = |c: Concept| {
+        f.models
+            .iter()
+            .find(|m| m.concept == c)
+            .expect("model")
+    };
+    let pre = |c: Concept| {
+        let m = model(c);
+        (m.pre_dist, m.pre_ori)
+    };
+    // The paper's inaRow preconditions: relDist 2, relOri 3.
+    assert_eq!(pre(Concept::InaRow), (Some(2), Some(3)));
+    // nextTo is demonstrated with O2 at 9 and 11 cm (distance clusters 2 and 3): only the
+    // direction is common to all demonstrations, so relDist is no precondition.
+    assert_eq!(pre(Concept::NextTo), (None, Some(3)));
+    assert_eq!(pre(Concept::MakeSpace), (Some(3), Some(1)));
+    for m in &f.models {
+        // Shapes were varied, so no shape precondition; postconditions are a distribution.
+        assert_eq!(m.pre_shape, [None, None], "{:?}", m.concept);
+        assert!((m.post.iter().map(|(_, p)| p).sum::<f64>() - 1.0).abs() < 1e-9);
+        let rules = m.rules();
+        assert!(
+            rules.contains(&format!(
+                "undefined(C2) :- {}(O1, O2, C2)",
+                m.concept.name()
+            )),
+            "{rules}"
+        );
+    }
+}
+
+fn cube(name: &str, x: f32, y: f32) -> Object {
+    Object::resting(name, Shape::Cube, x / 100.0, y / 100.0, 0.0)
+}
+
+#[test]
+fn planning_moves_the_blocking_object_before_bringing_in_the_last_one() {
+    let f = fixture();
+    // o3 has been brought in; the goal was made by moveAway(o2,o1) then inaRow(o4,o1).
+    let state = State {
+        objects: vec![
+            cube("o1", 0.0, -4.0),
+            cube("o2", 8.0, -1.0),
+            cube("o3", -6.0, 0.0),
+        ],
+    };
+    let mut rng = Rng::new(7);
+    let mut goal_state = state.clone();
+    for (c, objects) in [
+        (Concept::MoveAway, ["o2", "o1"]),
+        (Concept::InaRow, ["o4", "o1"]),
+    ] {
+        let (next, _) =
+            concepts::execute_concept(c, objects, Shape::Cube, c.script(), &goal_state, &mut rng)
+                .expect("sim")
+                .expect("executable");
+        goal_state = next;
+    }
+    assert_eq!(goal_state.objects.len(), 4);
+    let goal = Goal {
+        sequence: Vec::new(),
+        initial: state.clone(),
+        shapes: [Shape::Cube; 4],
+        state: goal_state,
+    };
+    // With one concept of lookahead too: o2 misplaced on the table costs more than o4 not
+    // yet brought in, so inserting o4 (which ends the run) does not pay first.
+    for lookahead in [1, 2] {
+        let step = planner::plan_step(&f.models, &f.interactions, &state, &goal, lookahead, None)
+            .expect("planning runs")
+            .expect("a concept is chosen");
+        assert_eq!(
+            step,
+            Step {
+                concept: Concept::MoveAway,
+                objects: ["o2".into(), "o1".into()]
+            },
+            "lookahead {lookahead}"
+        );
+    }
+    // The program is an ordinary DTProbLog program a user can run with `tablog dt`.
+    let text = planner::planning_program(
+        &f.models,
+        &f.interactions,
+        &state,
+        &goal.state,
+        &goal.shapes,
+        2,
+    );
+    assert!(
+        text.contains("?::moveAway(o2,o1,1)") && text.contains("utility(undefined_live(1), -100)"),
+        "{text}"
+    );
+}
+
+fn report_tables(text: &str) -> String {
+    text.lines()
+        .filter(|l| !l.starts_with("- ") || l.contains('→'))
+        .filter(|l| !l.contains(" ms,") && !l.contains("Total time"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn a_short_placement_run_end_to_end_is_deterministic() {
+    let dir = std::env::temp_dir().join(format!("tablog-experiment-{}", std::process::id()));
+    // `threads`: rayon's pool size (None: all cores); the runs go over the pool.
+    let run = |out: &str, threads: Option<&str>| {
+        let out_dir = dir.join(out);
+        let mut command = Command::new(env!("CARGO_BIN_EXE_tablog"));
+        if let Some(n) = threads {
+            command.env("RAYON_NUM_THREADS", n);
+        }
+        let status = command
+            .args([
+                "experiment",
+                "placement",
+                "--seed",
+                "1",
+                "--trials",
+                "150",
+                "--demos",
+                "3",
+                "--goals",
+                "6",
+                "-o",
+            ])
+            .arg(&out_dir)
+            .output()
+            .expect("tablog runs");
+        assert!(
+            status.status.success(),
+            "{}",
+            String::from_utf8_lossy(&status.stderr)
+        );
+        let stdout = String::from_utf8_lossy(&status.stdout).to_string();
+        assert!(
+            stdout.contains("recognised basic actions:")
+                && stdout.contains("lookahead 2: runs with every object placed"),
+            "{stdout}"
+        );
+        for f in [
+            "report.md",
+            "affordance_learned.pl",
+            "concepts.pl",
+            "planning_example.pl",
+        ] {
+            assert!(out_dir.join(f).exists(), "{f} written");
+        }
+        std::fs::read_to_string(out_dir.join("report.md")).expect("report")
+    };
+    let first = run("a", None);
+    assert!(
+        first.contains("### Table I, lookahead one concept, the paper's planner"),
+        "{first}"
+    );
+    assert!(first.contains("| misplaced | runs | % | paper (of 20) |"));
+    assert_eq!(
+        report_tables(&first),
+        report_tables(&run("b", Some("1"))),
+        "same seed, same report, on all cores and on one"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,0 +1,125 @@
+//! `tablog sample`: estimates approach the exact probabilities, a seed fixes the samples, and
+//! every accepted world satisfies the evidence.
+
+use std::path::Path;
+use tablog_core::sample::SampleOptions;
+use tablog_core::session::{RunOptions, Session};
+
+/// Four to five standard errors of an estimate from 20,000 samples (at most 0.0035 each).
+const TOLERANCE: f64 = 0.015;
+
+fn session(file: &str) -> Session {
+    let mut s = tablog::session();
+    s.load_file(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/golden/sample")
+            .join(file),
+    )
+    .expect("case loads");
+    s
+}
+
+#[test]
+fn estimates_are_close_to_the_exact_probabilities() {
+    for (file, seed) in [
+        ("alarm_evidence.pl", 1),
+        ("ad_cycle.pl", 7),
+        ("ad_cycle.pl", 8),
+    ] {
+        let mut s = session(file);
+        let exact = s
+            .probabilities(&RunOptions::default(), None)
+            .expect("exact inference")
+            .results;
+        let options = SampleOptions {
+            samples: 20_000,
+            seed,
+            ..Default::default()
+        };
+        let (samples, _, _) = s
+            .sample(&RunOptions::default(), &options, None)
+            .expect("sampling");
+        let estimates = samples.estimates();
+        assert_eq!(estimates.len(), exact.len());
+        for ((name, p), (name2, e)) in exact.iter().zip(&estimates) {
+            assert_eq!(name, name2);
+            assert!(
+                (p - e).abs() < TOLERANCE,
+                "{file} seed {seed}: {name} exact {p}, estimated {e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_seed_fixes_the_samples() {
+    let run = |seed| {
+        let options = SampleOptions {
+            samples: 50,
+            seed,
+            keep_worlds: true,
+            ..Default::default()
+        };
+        let (samples, _, _) = session("alarm_evidence.pl")
+            .sample(&RunOptions::default(), &options, None)
+            .expect("sampling");
+        samples
+            .worlds
+            .iter()
+            .map(|w| (w.queries.clone(), w.choices.clone()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run(3), run(3));
+    assert_ne!(run(3), run(4));
+}
+
+#[test]
+fn rejection_keeps_only_worlds_with_the_evidence() {
+    let text = "0.3::a. 0.6::b. c :- a. c :- b. evidence(c). query(a). query(b). query(c).";
+    let mut s = tablog::session();
+    s.load_source("t.pl", text, Path::new(".")).expect("parses");
+    let options = SampleOptions {
+        samples: 2000,
+        seed: 5,
+        keep_worlds: true,
+        ..Default::default()
+    };
+    let (samples, names, _) = s
+        .sample(&RunOptions::default(), &options, None)
+        .expect("sampling");
+    assert_eq!(names, ["a", "b"]);
+    assert_eq!(samples.worlds.len(), 2000);
+    assert!(samples.rejected > 0);
+    // P(c) = 0.72: about 0.28 / 0.72 rejections per accepted world.
+    let ratio = samples.rejected as f64 / samples.accepted as f64;
+    assert!((ratio - 0.28 / 0.72).abs() < 0.05, "{ratio}");
+    for w in &samples.worlds {
+        assert!(w.queries[2] && (w.choices[0] || w.choices[1]));
+        let p = [0.3, 0.6]
+            .iter()
+            .zip(&w.choices)
+            .map(|(p, &v)| if v { *p } else { 1.0 - p })
+            .product::<f64>();
+        assert!((w.probability - p).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn impossible_evidence_is_an_error_not_a_hang() {
+    let mut s = tablog::session();
+    s.load_source(
+        "t.pl",
+        "0.3::a. evidence(a). evidence(a, false). query(a).",
+        Path::new("."),
+    )
+    .expect("parses");
+    let options = SampleOptions {
+        samples: 3,
+        max_rejections: 1000,
+        ..Default::default()
+    };
+    let diags = s
+        .sample(&RunOptions::default(), &options, None)
+        .expect_err("no world has the evidence");
+    assert_eq!(diags[0].class.name(), "InconsistentEvidenceError");
+}

@@ -1,0 +1,52 @@
+//! The tabletop commands end to end: `tablog sim` (report + SVG) and `tablog explore` (CSV).
+
+mod common;
+
+use common::tablog;
+use std::path::PathBuf;
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tablog-tabletop-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir.join(name)
+}
+
+#[test]
+fn sim_pushes_and_renders_the_example_scene() {
+    let svg = temp("out.svg");
+    let (code, out, err) = tablog(&["sim", "../../examples/scene.pl", "--do", "push(o1)", "--render", svg.to_str().expect("utf-8 path")]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("step 1: push(o1)\n  o1: disp_mag 4, disp_ori 3 (away)"), "{out}");
+    assert!(out.contains("contact(o1,o2)"), "{out}");
+    let text = std::fs::read_to_string(&svg).expect("the SVG was written");
+    roxmltree::Document::parse(&text).expect("well-formed SVG");
+}
+
+#[test]
+fn sim_reports_bad_actions_and_scenes() {
+    let (code, _, err) = tablog(&["sim", "../../examples/scene.pl", "--do", "kick(o1)"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("cannot parse action `kick(o1)`"), "{err}");
+    let (code, _, err) = tablog(&["sim", "../../examples/scene.pl", "--do", "tap(o9)"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("no object `o9`"), "{err}");
+    let (code, _, err) = tablog(&["sim", "../../examples/alarm.pl"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("no scene_object/4 facts"), "{err}");
+}
+
+#[test]
+fn explore_writes_one_row_per_trial() {
+    let csv = temp("data.csv");
+    let path = csv.to_str().expect("utf-8 path");
+    let (code, out, err) = tablog(&["explore", "--pairs", "12", "--seed", "3", "-o", path]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("wrote 12 trials"), "{out}");
+    let text = std::fs::read_to_string(&csv).expect("the CSV was written");
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 13);
+    assert!(lines[0].starts_with("trial,\"shape(main,cube)\""));
+    assert!(lines[1..].iter().all(|l| l.split(',').count() == 46));
+    let (_, _, _) = tablog(&["explore", "--pairs", "12", "--seed", "3", "-o", path]);
+    assert_eq!(std::fs::read_to_string(&csv).expect("rewritten"), text, "same seed, same CSV");
+}
