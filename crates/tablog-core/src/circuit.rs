@@ -59,7 +59,15 @@ pub struct CompileOptions {
 
 impl Default for CompileOptions {
     fn default() -> Self {
-        CompileOptions { max_nodes: 60_000_000, max_bytes: usize::MAX, deadline: None, front_groups: Vec::new(), reproducible: false, progress: None, every_atom: false }
+        CompileOptions {
+            max_nodes: 60_000_000,
+            max_bytes: usize::MAX,
+            deadline: None,
+            front_groups: Vec::new(),
+            reproducible: false,
+            progress: None,
+            every_atom: false,
+        }
     }
 }
 
@@ -113,9 +121,19 @@ impl Circuit<'_> {
         let mut out = String::new();
         let roots = self.roots();
         let seen = self.bdd.reachable(&roots);
-        let _ = writeln!(out, "% {} variables, {} nodes", self.vars.len(), self.bdd.size(&roots));
+        let _ = writeln!(
+            out,
+            "% {} variables, {} nodes",
+            self.vars.len(),
+            self.bdd.size(&roots)
+        );
         for (level, v) in self.vars.iter().enumerate() {
-            let _ = writeln!(out, "var {level}: {} (w = {})", gp.node_name(v.node), v.weight);
+            let _ = writeln!(
+                out,
+                "var {level}: {} (w = {})",
+                gp.node_name(v.node),
+                v.weight
+            );
         }
         for (i, n) in self.bdd.nodes.iter().enumerate().skip(2) {
             if seen[i] {
@@ -132,18 +150,41 @@ impl Circuit<'_> {
 
 /// The message when every portfolio member ran out: which budget, and how large the ground
 /// program and the circuit had grown.
-pub(crate) fn budget_error(gp: &GroundProgram, options: &CompileOptions, reason: Exhausted, peak_nodes: usize, started: Instant) -> Vec<Diagnostic> {
+pub(crate) fn budget_error(
+    gp: &GroundProgram,
+    options: &CompileOptions,
+    reason: Exhausted,
+    peak_nodes: usize,
+    started: Instant,
+) -> Vec<Diagnostic> {
     let relevant = gp.relevant_nodes();
-    let choices = relevant.iter().filter(|&&n| matches!(gp.node(n).kind, NodeKind::Choice { .. })).count();
+    let choices = relevant
+        .iter()
+        .filter(|&&n| matches!(gp.node(n).kind, NodeKind::Choice { .. }))
+        .count();
     let rules: usize = relevant.iter().map(|&n| gp.node(n).bodies.len()).sum();
     let (code, what, help) = match reason {
-        Exhausted::Time => ("tablog::circuit::time_budget", "ran out of time (`--timeout`)".to_string(), "raise `--timeout`"),
+        Exhausted::Time => (
+            "tablog::circuit::time_budget",
+            "ran out of time (`--timeout`)".to_string(),
+            "raise `--timeout`",
+        ),
         Exhausted::Memory => (
             "tablog::circuit::memory_budget",
-            format!("ran out of memory: the circuits reached the {} MiB budget (`--max-memory`)", options.max_bytes >> 20),
+            format!(
+                "ran out of memory: the circuits reached the {} MiB budget (`--max-memory`)",
+                options.max_bytes >> 20
+            ),
             "raise `--max-memory`",
         ),
-        _ => ("tablog::circuit::node_budget", format!("exceeds its budget of {} nodes (`--max-nodes`)", options.max_nodes), "raise `--max-nodes`"),
+        _ => (
+            "tablog::circuit::node_budget",
+            format!(
+                "exceeds its budget of {} nodes (`--max-nodes`)",
+                options.max_nodes
+            ),
+            "raise `--max-nodes`",
+        ),
     };
     let message = format!(
         "compile stage {what} after {:.2} s; ground program: {} atoms and choices ({choices} choices, {rules} rules); circuit: {peak_nodes} BDD nodes when stopped",
@@ -192,13 +233,20 @@ const FINAL_COLLECT_FROM: usize = 1 << 17;
 /// and a second thread would only compete for the cores (bn_6: 20 ms alone, up to 60 ms
 /// against the depth-first member on two busy cores). A member that runs out of nodes or
 /// memory starts the next one at once.
-pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'static>, Vec<Diagnostic>> {
+pub fn compile(
+    gp: &GroundProgram,
+    options: &CompileOptions,
+) -> Result<Circuit<'static>, Vec<Diagnostic>> {
     let started = Instant::now();
     let mut limits = Limits::new(options.deadline, options.max_bytes);
     limits.progress = options.progress.clone();
     let limits = &limits;
     let orders: &[Order] = &[Order::Force, Order::Depth];
-    let first = if options.reproducible { Some(portfolio::in_turn(gp, orders, options, limits)) } else { portfolio::probe(gp, orders, options, limits) };
+    let first = if options.reproducible {
+        Some(portfolio::in_turn(gp, orders, options, limits))
+    } else {
+        portfolio::probe(gp, orders, options, limits)
+    };
     match first {
         Some(Ok(c)) => {
             // Later users (lfi, explain) build on it under the real budget, not the probe's.
@@ -207,7 +255,15 @@ pub fn compile(gp: &GroundProgram, options: &CompileOptions) -> Result<Circuit<'
             return Ok(c);
         }
         Some(Err(CompileError::Fatal(d))) => return Err(d),
-        Some(Err(CompileError::Budget(r))) => return Err(budget_error(gp, options, r, limits.peak_nodes.load(Ordering::Relaxed), started)),
+        Some(Err(CompileError::Budget(r))) => {
+            return Err(budget_error(
+                gp,
+                options,
+                r,
+                limits.peak_nodes.load(Ordering::Relaxed),
+                started,
+            ))
+        }
         None => {}
     }
     portfolio::race(gp, orders, options, limits, started)
@@ -239,7 +295,12 @@ impl From<Exhausted> for CompileError {
     }
 }
 
-fn compile_with<'c>(gp: &GroundProgram, member: Order, options: &CompileOptions, limits: &'c Limits) -> Result<Circuit<'c>, CompileError> {
+fn compile_with<'c>(
+    gp: &GroundProgram,
+    member: Order,
+    options: &CompileOptions,
+    limits: &'c Limits,
+) -> Result<Circuit<'c>, CompileError> {
     let status = Status::new(member.name());
     let order = match member {
         Order::Force => order::refined(gp),
@@ -326,18 +387,50 @@ fn compile_with<'c>(gp: &GroundProgram, member: Order, options: &CompileOptions,
     // Drop the dead intermediates, so that evaluation sweeps only the circuit (not worth its
     // cost on small arenas).
     if bdd.nodes.len() < FINAL_COLLECT_FROM {
-        return Ok(Circuit { bdd, vars, evidence, queries, query_vars, utilities, violations, node_bdd, front_levels });
+        return Ok(Circuit {
+            bdd,
+            vars,
+            evidence,
+            queries,
+            query_vars,
+            utilities,
+            violations,
+            node_bdd,
+            front_levels,
+        });
     }
-    let mut live: Vec<BddRef> = Vec::with_capacity(node_bdd.len() + 1 + queries.len() + utilities.len() + violations.len());
-    live.extend(node_bdd.iter().chain([&evidence]).chain(&queries).chain(&utilities).chain(&violations));
+    let mut live: Vec<BddRef> =
+        Vec::with_capacity(node_bdd.len() + 1 + queries.len() + utilities.len() + violations.len());
+    live.extend(
+        node_bdd
+            .iter()
+            .chain([&evidence])
+            .chain(&queries)
+            .chain(&utilities)
+            .chain(&violations),
+    );
     bdd.compact(&mut live);
     let mut live = live.into_iter();
     let mut next = |v: &mut BddRef| *v = live.next().expect("one new index per root");
     node_bdd.iter_mut().for_each(&mut next);
     let mut evidence = evidence;
     next(&mut evidence);
-    queries.iter_mut().chain(utilities.iter_mut()).chain(violations.iter_mut()).for_each(&mut next);
-    Ok(Circuit { bdd, vars, evidence, queries, query_vars, utilities, violations, node_bdd, front_levels })
+    queries
+        .iter_mut()
+        .chain(utilities.iter_mut())
+        .chain(violations.iter_mut())
+        .for_each(&mut next);
+    Ok(Circuit {
+        bdd,
+        vars,
+        evidence,
+        queries,
+        query_vars,
+        utilities,
+        violations,
+        node_bdd,
+        front_levels,
+    })
 }
 
 /// The AND of `fs`, those with the deepest variables first. Conjoining `f` into `g` rebuilds
@@ -349,7 +442,10 @@ fn conjoin_deepest_first(bdd: &mut Bdd, mut fs: Vec<BddRef>) -> Result<BddRef, E
     // Deepest level below each node (children have smaller indices: one ascending sweep).
     let mut deepest = vec![0u32; bdd.nodes.len()];
     for (i, n) in bdd.nodes.iter().enumerate().skip(2) {
-        deepest[i] = n.level.max(deepest[n.lo as usize]).max(deepest[n.hi as usize]);
+        deepest[i] = n
+            .level
+            .max(deepest[n.lo as usize])
+            .max(deepest[n.hi as usize]);
     }
     fs.sort_by_key(|&f| std::cmp::Reverse((deepest[f as usize], bdd.level(f) & (u32::MAX >> 1))));
     let mut acc = TRUE;
@@ -382,7 +478,12 @@ fn front_first(gp: &GroundProgram, order: Vec<NodeId>, front: &[u32]) -> (Vec<No
     let relevant: rustc_hash::FxHashSet<NodeId> = order.iter().copied().collect();
     for &g in front {
         if !std::mem::replace(&mut in_front[g as usize], true) {
-            out.extend(order::sorted_members(gp, g).into_iter().map(|(_, m)| m).filter(|m| relevant.contains(m)));
+            out.extend(
+                order::sorted_members(gp, g)
+                    .into_iter()
+                    .map(|(_, m)| m)
+                    .filter(|m| relevant.contains(m)),
+            );
         }
     }
     let levels = out.len() as u32;
@@ -393,13 +494,26 @@ fn front_first(gp: &GroundProgram, order: Vec<NodeId>, front: &[u32]) -> (Vec<No
     (out, levels)
 }
 
-fn build_choices(gp: &GroundProgram, order: &[NodeId], bdd: &mut Bdd, node_bdd: &mut [BddRef], vars: &mut Vec<Variable>) -> Result<(), Exhausted> {
+fn build_choices(
+    gp: &GroundProgram,
+    order: &[NodeId],
+    bdd: &mut Bdd,
+    node_bdd: &mut [BddRef],
+    vars: &mut Vec<Variable>,
+) -> Result<(), Exhausted> {
     // Levels follow `order`; an AD instance's heads are consecutive there.
     let mut level_of = vec![u32::MAX; gp.nodes.len()];
     for (level, &n) in order.iter().enumerate() {
         level_of[n.0 as usize] = level as u32;
-        let NodeKind::Choice { group, index, .. } = gp.node(n).kind else { unreachable!("only choices are ordered") };
-        vars.push(Variable { node: n, weight: 0.0, group, index });
+        let NodeKind::Choice { group, index, .. } = gp.node(n).kind else {
+            unreachable!("only choices are ordered")
+        };
+        vars.push(Variable {
+            node: n,
+            weight: 0.0,
+            group,
+            index,
+        });
     }
     let mut done = vec![false; gp.groups.len()];
     for &n in order {
@@ -488,17 +602,30 @@ fn false_under_evidence(gp: &GroundProgram) -> Vec<bool> {
     pruned
 }
 
-fn compile_component(gp: &GroundProgram, scc: &[NodeId], needed: Option<&[bool]>, bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
+fn compile_component(
+    gp: &GroundProgram,
+    scc: &[NodeId],
+    needed: Option<&[bool]>,
+    bdd: &mut Bdd,
+    node_bdd: &mut [BddRef],
+) -> Result<(), CompileError> {
     let cyclic = gp.is_cyclic(scc);
     if cyclic {
         let members: rustc_hash::FxHashSet<NodeId> = scc.iter().copied().collect();
         for &n in scc {
             for &b in &gp.node(n).bodies {
-                if let Some(l) = gp.bodies[b as usize].iter().find(|l| l.is_neg() && members.contains(&l.node())) {
+                if let Some(l) = gp.bodies[b as usize]
+                    .iter()
+                    .find(|l| l.is_neg() && members.contains(&l.node()))
+                {
                     return Err(CompileError::Fatal(vec![Diagnostic::new(
                         ErrorClass::NegativeCycle,
                         "tablog::circuit::negative_cycle",
-                        format!("negative cycle between {} and {}", gp.node_name(n), gp.node_name(l.node())),
+                        format!(
+                            "negative cycle between {} and {}",
+                            gp.node_name(n),
+                            gp.node_name(l.node())
+                        ),
                     )]));
                 }
             }
@@ -506,7 +633,12 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], needed: Option<&[bool]>
     }
     if !cyclic {
         let n = scc[0];
-        let bodies: Vec<&[Lit]> = gp.node(n).bodies.iter().map(|&b| &gp.bodies[b as usize][..]).collect();
+        let bodies: Vec<&[Lit]> = gp
+            .node(n)
+            .bodies
+            .iter()
+            .map(|&b| &gp.bodies[b as usize][..])
+            .collect();
         node_bdd[n.0 as usize] = disjunction(bdd, node_bdd, &bodies)?;
         return Ok(());
     }
@@ -516,7 +648,11 @@ fn compile_component(gp: &GroundProgram, scc: &[NodeId], needed: Option<&[bool]>
 /// The derived atoms whose BDD something outside their own SCC uses: a target, a body of
 /// another SCC or of a pruned atom (the evidence's "no rule fires"). `None` when every atom
 /// must be compiled (`CompileOptions::every_atom`).
-fn needed_atoms(gp: &GroundProgram, options: &CompileOptions, sccs: &[Vec<NodeId>]) -> Option<Vec<bool>> {
+fn needed_atoms(
+    gp: &GroundProgram,
+    options: &CompileOptions,
+    sccs: &[Vec<NodeId>],
+) -> Option<Vec<bool>> {
     if options.every_atom {
         return None;
     }
@@ -549,7 +685,11 @@ fn needed_atoms(gp: &GroundProgram, options: &CompileOptions, sccs: &[Vec<NodeId
 /// factored out: `(x ∧ ⋁ rest⁺) ∨ (¬x ∧ ⋁ rest⁻) ∨ ⋁ others`, recursively. A CPT row set
 /// `a∧b∧c1 ∨ a∧¬b∧c2 ∨ ¬a∧b∧c3 ∨ ¬a∧¬b∧c4` then costs two products with `a` of small
 /// functions instead of four products `a ∧ b` (`bn_6`: 60k → 36k arena nodes).
-fn disjunction(bdd: &mut Bdd, node_bdd: &[BddRef], bodies: &[&[Lit]]) -> Result<BddRef, CompileError> {
+fn disjunction(
+    bdd: &mut Bdd,
+    node_bdd: &[BddRef],
+    bodies: &[&[Lit]],
+) -> Result<BddRef, CompileError> {
     let plain = |bdd: &mut Bdd| -> Result<BddRef, CompileError> {
         let mut f = FALSE;
         for body in bodies {
@@ -570,7 +710,11 @@ fn disjunction(bdd: &mut Bdd, node_bdd: &[BddRef], bodies: &[&[Lit]]) -> Result<
             *count.entry(l.node()).or_default() += 1;
         }
     }
-    let Some((x, _)) = count.into_iter().filter(|&(_, c)| c >= 2).max_by_key(|&(n, c)| (c, std::cmp::Reverse(n.0))) else {
+    let Some((x, _)) = count
+        .into_iter()
+        .filter(|&(_, c)| c >= 2)
+        .max_by_key(|&(n, c)| (c, std::cmp::Reverse(n.0)))
+    else {
         return plain(bdd);
     };
     let mut pos: Vec<Vec<Lit>> = Vec::new();
@@ -578,9 +722,21 @@ fn disjunction(bdd: &mut Bdd, node_bdd: &[BddRef], bodies: &[&[Lit]]) -> Result<
     let mut other: Vec<&[Lit]> = Vec::new();
     for &body in bodies {
         if let Some(i) = body.iter().position(|l| l.node() == x && !l.is_neg()) {
-            pos.push(body.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &l)| l).collect());
+            pos.push(
+                body.iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .map(|(_, &l)| l)
+                    .collect(),
+            );
         } else if let Some(i) = body.iter().position(|l| l.node() == x) {
-            neg.push(body.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &l)| l).collect());
+            neg.push(
+                body.iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .map(|(_, &l)| l)
+                    .collect(),
+            );
         } else {
             other.push(body);
         }

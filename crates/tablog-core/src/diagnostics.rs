@@ -138,7 +138,10 @@ impl miette::Diagnostic for MietteView<'_> {
     }
 
     fn help<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
-        self.diag.help.as_ref().map(|h| Box::new(h.as_str()) as Box<dyn fmt::Display>)
+        self.diag
+            .help
+            .as_ref()
+            .map(|h| Box::new(h.as_str()) as Box<dyn fmt::Display>)
     }
 
     fn source_code(&self) -> Option<&dyn miette::SourceCode> {
@@ -185,7 +188,12 @@ pub fn render(diags: &[Diagnostic], sources: &SourceMap, colour: bool) -> String
         for (span, text) in &diag.related {
             if Some(span.file) != diag.span.map(|s| s.file) {
                 let file = sources.get(span.file);
-                out.push_str(&format!("  note: {} ({}:{})\n", text, file.name, sources.line_of(*span)));
+                out.push_str(&format!(
+                    "  note: {} ({}:{})\n",
+                    text,
+                    file.name,
+                    sources.line_of(*span)
+                ));
             }
         }
     }

@@ -62,7 +62,12 @@ pub fn decisions(gp: &GroundProgram, circuit: &Circuit) -> Vec<Decision> {
                 NodeKind::Choice { head, .. } => gp.key_name(head),
                 _ => gp.node_name(v.node),
             };
-            Decision { name, level: level as u32, group: v.group, index: v.index }
+            Decision {
+                name,
+                level: level as u32,
+                group: v.group,
+                index: v.index,
+            }
         })
         .collect();
     // Program order: by the decision clause, then ground instance, then head.
@@ -128,7 +133,14 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
     evaluate::check_weights(gp, circuit, true)?;
     let decisions = decisions(gp, circuit);
     // ProbLog's start strategy: the decisions with a positive utility of their own.
-    let start: Vec<bool> = decisions.iter().map(|d| gp.utilities.iter().any(|u| u.positive && u.reward > 0.0 && u.target.name == d.name)).collect();
+    let start: Vec<bool> = decisions
+        .iter()
+        .map(|d| {
+            gp.utilities
+                .iter()
+                .any(|u| u.positive && u.reward > 0.0 && u.target.name == d.name)
+        })
+        .collect();
     let mut evaluated = 0;
     let exclusive = exclusive_groups(gp, &decisions);
     let supports = Supports::new(circuit, &decisions);
@@ -149,24 +161,41 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
             parent[a.max(b)] = a.min(b);
         }
     };
-    let utility_supports: Vec<Vec<usize>> = circuit.utilities.iter().map(|&r| supports.of(r)).collect();
-    let violation_supports: Vec<Vec<usize>> = circuit.violations.iter().map(|&r| supports.of(r)).collect();
+    let utility_supports: Vec<Vec<usize>> =
+        circuit.utilities.iter().map(|&r| supports.of(r)).collect();
+    let violation_supports: Vec<Vec<usize>> =
+        circuit.violations.iter().map(|&r| supports.of(r)).collect();
     for s in utility_supports.iter().chain(&violation_supports) {
         link(s, &mut parent);
     }
     for group in &exclusive {
-        let ds: Vec<usize> = group.levels.iter().filter_map(|l| decisions.iter().position(|d| d.level == *l)).collect();
+        let ds: Vec<usize> = group
+            .levels
+            .iter()
+            .filter_map(|l| decisions.iter().position(|d| d.level == *l))
+            .collect();
         link(&ds, &mut parent);
     }
     if !evidence_support.is_empty() {
-        let all: Vec<usize> = utility_supports.iter().chain(&violation_supports).chain(std::iter::once(&evidence_support)).flatten().copied().collect();
+        let all: Vec<usize> = utility_supports
+            .iter()
+            .chain(&violation_supports)
+            .chain(std::iter::once(&evidence_support))
+            .flatten()
+            .copied()
+            .collect();
         link(&all, &mut parent);
     }
     // Components of the relevant decisions (those some root or decision AD depends on), each
     // with its roots. Utilities and constraints without decisions are constants, unless the
     // evidence depends on decisions: then every root belongs to the single component.
     let mut relevant = vec![false; decisions.len()];
-    for &d in utility_supports.iter().chain(&violation_supports).chain(std::iter::once(&evidence_support)).flatten() {
+    for &d in utility_supports
+        .iter()
+        .chain(&violation_supports)
+        .chain(std::iter::once(&evidence_support))
+        .flatten()
+    {
         relevant[d] = true;
     }
     for group in &exclusive {
@@ -181,7 +210,12 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
     for d in (0..decisions.len()).filter(|&d| relevant[d]) {
         let r = find(&mut parent, d);
         let c = *component_of.entry(r).or_insert_with(|| {
-            components.push(Component { decisions: Vec::new(), utilities: Vec::new(), violations: Vec::new(), evidence: circuit.evidence });
+            components.push(Component {
+                decisions: Vec::new(),
+                utilities: Vec::new(),
+                violations: Vec::new(),
+                evidence: circuit.evidence,
+            });
             components.len() - 1
         });
         components[c].decisions.push(d);
@@ -205,7 +239,12 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
         }
     };
     let mut constant = Vec::new();
-    for ((u, &root), support) in gp.utilities.iter().zip(&circuit.utilities).zip(&utility_supports) {
+    for ((u, &root), support) in gp
+        .utilities
+        .iter()
+        .zip(&circuit.utilities)
+        .zip(&utility_supports)
+    {
         match home(support, &mut parent) {
             Some(c) => components[c].utilities.push((root, u.reward)),
             None => constant.push((root, u.reward)),
@@ -223,15 +262,24 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
     roots.extend(constant.iter().map(|&(r, _)| r));
     roots.extend(&fixed_violations);
     // With coupled evidence there are no constant roots, and the components check P(e | σ).
-    let values = if coupled { vec![1.0] } else { evaluate::evaluate_roots(circuit, &Probability { weights: &w }, &roots) };
+    let values = if coupled {
+        vec![1.0]
+    } else {
+        evaluate::evaluate_roots(circuit, &Probability { weights: &w }, &roots)
+    };
     if values[0] <= 0.0 || values[1 + constant.len()..].iter().any(|&v| v > 0.0) {
         return Err(vec![no_strategy(gp)]);
     }
-    let mut score: f64 = constant.iter().zip(&values[1..]).map(|(&(_, r), &p)| r * p / values[0]).sum();
+    let mut score: f64 = constant
+        .iter()
+        .zip(&values[1..])
+        .map(|(&(_, r), &p)| r * p / values[0])
+        .sum();
     let mut assignment = vec![false; circuit.vars.len()];
     let count = components.len();
     for mut c in components {
-        c.decisions.sort_by_key(|&d| std::cmp::Reverse(decisions[d].level));
+        c.decisions
+            .sort_by_key(|&d| std::cmp::Reverse(decisions[d].level));
         let seed: Vec<bool> = c.decisions.iter().map(|&d| start[d]).collect();
         let best = search::optimise(circuit, &decisions, &exclusive, &c, seed, exact);
         if best.score == f64::NEG_INFINITY {
@@ -243,7 +291,14 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
             assignment[decisions[d].level as usize] = v;
         }
     }
-    Ok(Strategy { choices: named(&decisions, &assignment), score, exact, evaluated, components: count, circuit_nodes: 0 })
+    Ok(Strategy {
+        choices: named(&decisions, &assignment),
+        score,
+        exact,
+        evaluated,
+        components: count,
+        circuit_nodes: 0,
+    })
 }
 
 /// For every node reachable from the circuit's roots, the decisions (indices into the
@@ -259,7 +314,11 @@ impl Supports {
     fn new(circuit: &Circuit, decisions: &[Decision]) -> Supports {
         let bdd = &circuit.bdd;
         let words = decisions.len().div_ceil(64).max(1);
-        let decision_at: FxHashMap<u32, usize> = decisions.iter().enumerate().map(|(k, d)| (d.level, k)).collect();
+        let decision_at: FxHashMap<u32, usize> = decisions
+            .iter()
+            .enumerate()
+            .map(|(k, d)| (d.level, k))
+            .collect();
         let seen = bdd.reachable(&circuit.roots());
         let mut slot = FxHashMap::default();
         let mut bits: Vec<u64> = vec![0; 2 * words];
@@ -287,7 +346,9 @@ impl Supports {
     fn of(&self, root: BddRef) -> Vec<usize> {
         let s = self.slot[&root];
         let row = &self.bits[s * self.words..(s + 1) * self.words];
-        (0..self.words * 64).filter(|&d| row[d / 64] >> (d % 64) & 1 == 1).collect()
+        (0..self.words * 64)
+            .filter(|&d| row[d / 64] >> (d % 64) & 1 == 1)
+            .collect()
     }
 }
 
@@ -307,7 +368,10 @@ fn no_strategy(gp: &GroundProgram) -> Diagnostic {
 }
 
 fn named(decisions: &[Decision], assignment: &[bool]) -> Vec<(String, bool)> {
-    let mut out: Vec<(String, bool)> = decisions.iter().map(|d| (d.name.clone(), assignment[d.level as usize])).collect();
+    let mut out: Vec<(String, bool)> = decisions
+        .iter()
+        .map(|d| (d.name.clone(), assignment[d.level as usize]))
+        .collect();
     out.sort();
     out.dedup_by(|a, b| a.0 == b.0);
     out
@@ -318,13 +382,23 @@ fn named(decisions: &[Decision], assignment: &[bool]) -> Vec<(String, bool)> {
 pub fn expected_utility(gp: &GroundProgram, circuit: &Circuit, assignment: &[bool]) -> Option<f64> {
     let decisions = decisions(gp, circuit);
     for group in exclusive_groups(gp, &decisions) {
-        if !group.admits(group.levels.iter().filter(|&&l| assignment[l as usize]).count()) {
+        if !group.admits(
+            group
+                .levels
+                .iter()
+                .filter(|&&l| assignment[l as usize])
+                .count(),
+        ) {
             return None;
         }
     }
     let mut w = weights(circuit);
     for d in &decisions {
-        w[d.level as usize] = if assignment[d.level as usize] { 1.0 } else { 0.0 };
+        w[d.level as usize] = if assignment[d.level as usize] {
+            1.0
+        } else {
+            0.0
+        };
     }
     let mut roots = vec![circuit.evidence];
     roots.extend(&circuit.utilities);
@@ -335,6 +409,11 @@ pub fn expected_utility(gp: &GroundProgram, circuit: &Circuit, assignment: &[boo
     if z <= 0.0 || violations.iter().any(|&v| v > 0.0) {
         return None;
     }
-    Some(gp.utilities.iter().zip(utilities).map(|(u, p)| u.reward * p / z).sum())
+    Some(
+        gp.utilities
+            .iter()
+            .zip(utilities)
+            .map(|(u, p)| u.reward * p / z)
+            .sum(),
+    )
 }
-

@@ -18,14 +18,21 @@ use semiring::{LogProbability, Probability, Semiring};
 pub fn evaluate_roots<S: Semiring>(circuit: &Circuit, s: &S, roots: &[u32]) -> Vec<S::Value> {
     let (value, _) = upward(circuit, s, roots);
     let gap0 = |r: u32| gap(circuit, s, 0, circuit.bdd.level(r));
-    roots.iter().map(|&r| s.times(gap0(r), value[r as usize])).collect()
+    roots
+        .iter()
+        .map(|&r| s.times(gap0(r), value[r as usize]))
+        .collect()
 }
 
 /// Product of `w(x) ⊕ w(¬x)` over the levels in `from..to` (one for normalised semirings).
 fn gap<S: Semiring>(circuit: &Circuit, s: &S, from: u32, to: u32) -> S::Value {
     let mut acc = s.one();
     if !s.normalised() {
-        let to = if to == TERMINAL { circuit.vars.len() as u32 } else { to };
+        let to = if to == TERMINAL {
+            circuit.vars.len() as u32
+        } else {
+            to
+        };
         for l in from..to {
             let (t, f) = s.weights(l);
             acc = s.times(acc, s.plus(t, f));
@@ -37,8 +44,16 @@ fn gap<S: Semiring>(circuit: &Circuit, s: &S, from: u32, to: u32) -> S::Value {
 /// The downward (differential) pass: for each requested level `l` (sorted), the weighted count
 /// of `x_l ∧ root` — for all requested variables in one sweep from the root down. Needs a
 /// normalised semiring (skipped variables then contribute a factor of one).
-pub fn variable_marginals<S: Semiring>(circuit: &Circuit, s: &S, root: u32, levels: &[u32]) -> Vec<S::Value> {
-    assert!(s.normalised(), "the downward pass assumes normalised weights");
+pub fn variable_marginals<S: Semiring>(
+    circuit: &Circuit,
+    s: &S,
+    root: u32,
+    levels: &[u32],
+) -> Vec<S::Value> {
+    assert!(
+        s.normalised(),
+        "the downward pass assumes normalised weights"
+    );
     let bdd = &circuit.bdd;
     let (value, seen) = upward(circuit, s, &[root]);
     let mut down = vec![s.zero(); bdd.nodes.len()];
@@ -89,8 +104,14 @@ pub fn upward<S: Semiring>(circuit: &Circuit, s: &S, roots: &[u32]) -> (Vec<S::V
         }
         let n = bdd.nodes[i];
         let (wt, wf) = s.weights(n.level);
-        let hi = s.times(gap(circuit, s, n.level + 1, bdd.level(n.hi)), value[n.hi as usize]);
-        let lo = s.times(gap(circuit, s, n.level + 1, bdd.level(n.lo)), value[n.lo as usize]);
+        let hi = s.times(
+            gap(circuit, s, n.level + 1, bdd.level(n.hi)),
+            value[n.hi as usize],
+        );
+        let lo = s.times(
+            gap(circuit, s, n.level + 1, bdd.level(n.lo)),
+            value[n.lo as usize],
+        );
         value[i] = s.plus(s.times(wt, hi), s.times(wf, lo));
     }
     (value, seen)
@@ -108,7 +129,14 @@ fn joint_values<S: Semiring>(
     negate: impl Fn(S::Value, S::Value) -> S::Value,
 ) -> Option<(Vec<S::Value>, u64)> {
     let mut roots = vec![circuit.evidence];
-    roots.extend(circuit.queries.iter().zip(&circuit.query_vars).filter(|(_, v)| v.is_none()).map(|(&r, _)| r));
+    roots.extend(
+        circuit
+            .queries
+            .iter()
+            .zip(&circuit.query_vars)
+            .filter(|(_, v)| v.is_none())
+            .map(|(&r, _)| r),
+    );
     let (value, seen) = upward(circuit, s, &roots);
     let mut edges = 2 * seen.iter().skip(2).filter(|&&v| v).count() as u64;
     let e = circuit.evidence;
@@ -116,8 +144,15 @@ fn joint_values<S: Semiring>(
         return None;
     }
     let mut counter = joint::PairCounter::new(&circuit.bdd, s, &value, circuit.vars.len());
-    let up: Vec<S::Value> = std::iter::once(value[e as usize]).chain(roots[1..].iter().map(|&q| counter.count(s, q, e))).collect();
-    let mut levels: Vec<u32> = circuit.query_vars.iter().flatten().map(|&(l, _)| l).collect();
+    let up: Vec<S::Value> = std::iter::once(value[e as usize])
+        .chain(roots[1..].iter().map(|&q| counter.count(s, q, e)))
+        .collect();
+    let mut levels: Vec<u32> = circuit
+        .query_vars
+        .iter()
+        .flatten()
+        .map(|&(l, _)| l)
+        .collect();
     levels.sort_unstable();
     levels.dedup();
     edges += 2 * counter.pairs;
@@ -151,28 +186,53 @@ pub fn probabilities(gp: &GroundProgram, circuit: &Circuit) -> Result<Vec<f64>, 
 }
 
 /// [`probabilities`] and the number of circuit edges evaluated (for `-v`: edges per second).
-pub fn probabilities_counted(gp: &GroundProgram, circuit: &Circuit) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
+pub fn probabilities_counted(
+    gp: &GroundProgram,
+    circuit: &Circuit,
+) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
     check_weights(gp, circuit, false)?;
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
-    if let Some((values, edges)) = joint_values(circuit, &Probability { weights: &weights }, |z| z > 1e-250, |z, m| z - m) {
-        return Ok((values[1..].iter().map(|&v| (v / values[0]).clamp(0.0, 1.0)).collect(), edges));
+    if let Some((values, edges)) = joint_values(
+        circuit,
+        &Probability { weights: &weights },
+        |z| z > 1e-250,
+        |z, m| z - m,
+    ) {
+        return Ok((
+            values[1..]
+                .iter()
+                .map(|&v| (v / values[0]).clamp(0.0, 1.0))
+                .collect(),
+            edges,
+        ));
     }
     // P(e) is tiny (many evidence atoms): redo the sweep in log space, where it cannot underflow.
     let (logs, edges) = log_values(gp, circuit)?;
-    Ok((logs.iter().map(|&v| v.exp().clamp(0.0, 1.0)).collect(), edges))
+    Ok((
+        logs.iter().map(|&v| v.exp().clamp(0.0, 1.0)).collect(),
+        edges,
+    ))
 }
 
 /// `ln P(q | e)` of every query, computed in log space throughout (`--logspace`): products of
 /// thousands of factors do not underflow. Also the number of circuit edges evaluated.
-pub fn log_probabilities_counted(gp: &GroundProgram, circuit: &Circuit) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
+pub fn log_probabilities_counted(
+    gp: &GroundProgram,
+    circuit: &Circuit,
+) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
     check_weights(gp, circuit, false)?;
     log_values(gp, circuit)
 }
 
 fn log_values(gp: &GroundProgram, circuit: &Circuit) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
-    let (logs, edges) =
-        joint_values(circuit, &LogProbability { weights: &weights }, |_| true, |z, m| z + (-(m - z).exp()).ln_1p()).expect("every P(e) accepted");
+    let (logs, edges) = joint_values(
+        circuit,
+        &LogProbability { weights: &weights },
+        |_| true,
+        |z, m| z + (-(m - z).exp()).ln_1p(),
+    )
+    .expect("every P(e) accepted");
     let z = logs[0];
     if z == f64::NEG_INFINITY || circuit.evidence == crate::circuit::bdd::FALSE {
         return Err(vec![inconsistent_evidence(gp)]);
@@ -181,14 +241,28 @@ fn log_values(gp: &GroundProgram, circuit: &Circuit) -> Result<(Vec<f64>, u64), 
 }
 
 fn inconsistent_evidence(gp: &GroundProgram) -> Diagnostic {
-    let mut names: Vec<String> = gp.evidence.iter().take(5).map(|(t, v)| if *v { t.name.clone() } else { format!("\\+{}", t.name) }).collect();
+    let mut names: Vec<String> = gp
+        .evidence
+        .iter()
+        .take(5)
+        .map(|(t, v)| {
+            if *v {
+                t.name.clone()
+            } else {
+                format!("\\+{}", t.name)
+            }
+        })
+        .collect();
     if gp.evidence.len() > 5 {
         names.push(format!("... ({} atoms in all)", gp.evidence.len()));
     }
     let mut d = Diagnostic::new(
         ErrorClass::InconsistentEvidenceError,
         "tablog::evaluate::inconsistent_evidence",
-        format!("inconsistent evidence: the evidence {} has probability 0", names.join(", ")),
+        format!(
+            "inconsistent evidence: the evidence {} has probability 0",
+            names.join(", ")
+        ),
     )
     .help("evidence must be possible in at least one world");
     if let Some((t, _)) = gp.evidence.first() {
@@ -199,7 +273,11 @@ fn inconsistent_evidence(gp: &GroundProgram) -> Diagnostic {
 
 /// Errors for a variable without a weight that the roots use: a learnable parameter without a
 /// start value, or (unless `decisions_allowed`, as in DTProbLog) a decision.
-pub fn check_weights(gp: &GroundProgram, circuit: &Circuit, decisions_allowed: bool) -> Result<(), Vec<Diagnostic>> {
+pub fn check_weights(
+    gp: &GroundProgram,
+    circuit: &Circuit,
+    decisions_allowed: bool,
+) -> Result<(), Vec<Diagnostic>> {
     let roots = circuit.roots();
     let seen = circuit.bdd.reachable(&roots);
     let mut used = vec![false; circuit.vars.len()];
@@ -216,15 +294,26 @@ pub fn check_weights(gp: &GroundProgram, circuit: &Circuit, decisions_allowed: b
         if used[level] && v.weight.is_nan() {
             let (message, help) = match g.kind {
                 GroupKind::Decision => (
-                    format!("`{}` is a decision: probabilistic inference needs a strategy", gp.node_name(v.node)),
+                    format!(
+                        "`{}` is a decision: probabilistic inference needs a strategy",
+                        gp.node_name(v.node)
+                    ),
                     "run `tablog dt FILE` to find the best strategy",
                 ),
                 _ => (
-                    format!("the learnable parameter of `{}` has no start value", gp.node_name(v.node)),
+                    format!(
+                        "the learnable parameter of `{}` has no start value",
+                        gp.node_name(v.node)
+                    ),
                     "give a start value `t(0.5)::...`, or learn it with `tablog lfi`",
                 ),
             };
-            return Err(vec![Diagnostic::new(ErrorClass::InvalidValue, "tablog::evaluate::no_weight", message).help(help)]);
+            return Err(vec![Diagnostic::new(
+                ErrorClass::InvalidValue,
+                "tablog::evaluate::no_weight",
+                message,
+            )
+            .help(help)]);
         }
     }
     Ok(())

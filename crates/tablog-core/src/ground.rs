@@ -19,8 +19,8 @@ use crate::ir::term::{Cell, PredKey};
 use builtins::Builtins;
 use engine::{Budget, Engine, Halt};
 use ground_program::{GroundProgram, Lit, Target, Utility};
-use heap::TermRef;
 use heap::KeyId;
+use heap::TermRef;
 use std::sync::atomic::AtomicBool;
 
 #[derive(Clone, Debug, Default)]
@@ -60,7 +60,9 @@ pub fn ground(
             Ok((gp, std::mem::take(&mut engine.output)))
         }
         Err(Halt::Error(d)) => Err(vec![*d]),
-        Err(Halt::Commit(_)) => unreachable!("commits are caught by the construct that raised them"),
+        Err(Halt::Commit(_)) => {
+            unreachable!("commits are caught by the construct that raised them")
+        }
     }
 }
 
@@ -95,24 +97,41 @@ fn collect<V>(
         engine.all_solutions(body.unwrap_or(true_goal), &mut |e, lits| {
             if deterministic && !lits.is_empty() {
                 return Err(Halt::Error(Box::new(
-                    Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::ground::probabilistic_query", "the body of a query/evidence rule depends on probabilistic facts")
-                        .at(span, "here")
-                        .help("query and evidence rules must be deterministic"),
+                    Diagnostic::new(
+                        ErrorClass::UnsupportedFeature,
+                        "tablog::ground::probabilistic_query",
+                        "the body of a query/evidence rule depends on probabilistic facts",
+                    )
+                    .at(span, "here")
+                    .help("query and evidence rules must be deterministic"),
                 )));
             }
-            let term = if pred.arity == 0 { e.keys.encode(&e.heap, head) } else { e.keys.encode(&e.heap, head + 1) };
+            let term = if pred.arity == 0 {
+                e.keys.encode(&e.heap, head)
+            } else {
+                e.keys.encode(&e.heap, head + 1)
+            };
             let v = value(e, head, span)?;
             found.push((term, v));
             Ok(())
         })?;
         engine.heap.undo(m);
-        out.extend(found.into_iter().map(|(term, value)| Request { term, value, span }));
+        out.extend(
+            found
+                .into_iter()
+                .map(|(term, value)| Request { term, value, span }),
+        );
     }
     Ok(out)
 }
 
 /// The truth value of `evidence(A, V)` (true for `evidence(A)`).
-fn evidence_value(e: &mut Engine, head: TermRef, span: crate::source::Span, arity: u32) -> Result<bool, Halt> {
+fn evidence_value(
+    e: &mut Engine,
+    head: TermRef,
+    span: crate::source::Span,
+    arity: u32,
+) -> Result<bool, Halt> {
     if arity == 1 {
         return Ok(true);
     }
@@ -123,8 +142,12 @@ fn evidence_value(e: &mut Engine, head: TermRef, span: crate::source::Span, arit
         _ => {
             let shown = e.show(v);
             Err(Halt::Error(Box::new(
-                Diagnostic::new(ErrorClass::InvalidValue, "tablog::ground::evidence_value", format!("evidence value `{shown}` is not `true` or `false`"))
-                    .at(span, "here"),
+                Diagnostic::new(
+                    ErrorClass::InvalidValue,
+                    "tablog::ground::evidence_value",
+                    format!("evidence value `{shown}` is not `true` or `false`"),
+                )
+                .at(span, "here"),
             )))
         }
     }
@@ -138,9 +161,15 @@ fn reward(e: &mut Engine, head: TermRef, span: crate::source::Span) -> Result<f6
         Err(_) => {
             let shown = e.show(r);
             Err(Halt::Error(Box::new(
-                Diagnostic::new(ErrorClass::InvalidValue, "tablog::ground::utility_value", format!("the utility `{shown}` is not a number"))
-                    .at(span, "in this utility")
-                    .help("write `utility(Literal, Number)`, or compute the number in the body with is/2"),
+                Diagnostic::new(
+                    ErrorClass::InvalidValue,
+                    "tablog::ground::utility_value",
+                    format!("the utility `{shown}` is not a number"),
+                )
+                .at(span, "in this utility")
+                .help(
+                    "write `utility(Literal, Number)`, or compute the number in the body with is/2",
+                ),
             )))
         }
     }
@@ -148,19 +177,28 @@ fn reward(e: &mut Engine, head: TermRef, span: crate::source::Span) -> Result<f6
 
 fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
     let pred = |name, arity| PredKey { name, arity };
-    let mut evidence = collect(engine, pred(sym::EVIDENCE, 1), true, &mut |e, h, s| evidence_value(e, h, s, 1))?;
-    evidence.extend(collect(engine, pred(sym::EVIDENCE, 2), true, &mut |e, h, s| evidence_value(e, h, s, 2))?);
+    let mut evidence = collect(engine, pred(sym::EVIDENCE, 1), true, &mut |e, h, s| {
+        evidence_value(e, h, s, 1)
+    })?;
+    evidence.extend(collect(
+        engine,
+        pred(sym::EVIDENCE, 2),
+        true,
+        &mut |e, h, s| evidence_value(e, h, s, 2),
+    )?);
     for req in evidence {
         let (targets, value) = ground_request(engine, req.term, req.span, req.value, true, None)?;
         for t in targets {
             engine.gp.evidence.push((t, value));
         }
     }
-    let mut propagated = (!engine.gp.evidence.is_empty()).then(|| evidence_propagation::Propagated::new(&engine.gp));
+    let mut propagated =
+        (!engine.gp.evidence.is_empty()).then(|| evidence_propagation::Propagated::new(&engine.gp));
     match task {
         GroundTask::Marginals => {
             for req in collect(engine, pred(sym::QUERY, 1), true, &mut |_, _, _| Ok(()))? {
-                let (targets, _) = ground_request(engine, req.term, req.span, true, false, propagated.as_mut())?;
+                let (targets, _) =
+                    ground_request(engine, req.term, req.span, true, false, propagated.as_mut())?;
                 engine.gp.queries.extend(targets);
             }
         }
@@ -171,13 +209,20 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
                 None => Vec::new(),
             };
             for req in utilities {
-                let (targets, positive) = ground_request(engine, req.term, req.span, true, true, None)?;
+                let (targets, positive) =
+                    ground_request(engine, req.term, req.span, true, true, None)?;
                 for target in targets {
-                    engine.gp.utilities.push(Utility { target, positive, reward: req.value });
+                    engine.gp.utilities.push(Utility {
+                        target,
+                        positive,
+                        reward: req.value,
+                    });
                 }
             }
             for (name, required) in [("ensure_true", true), ("ensure_false", false)] {
-                let Some(s) = engine.prog.interner.lookup(name) else { continue };
+                let Some(s) = engine.prog.interner.lookup(name) else {
+                    continue;
+                };
                 if !engine.prog.is_defined(pred(s, 0)) {
                     continue;
                 }
@@ -187,7 +232,10 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
                 engine.heap.undo(m);
                 let span = engine.prog.clauses[engine.prog.clauses_of(pred(s, 0))[0] as usize].span;
                 let (targets, _) = ground_request(engine, term, span, true, true, None)?;
-                engine.gp.constraints.extend(targets.into_iter().map(|t| (t, required)));
+                engine
+                    .gp
+                    .constraints
+                    .extend(targets.into_iter().map(|t| (t, required)));
             }
         }
     }
@@ -223,8 +271,12 @@ fn ground_request(
     if engine.heap.is_var(goal) {
         engine.heap.undo(m);
         return Err(Halt::Error(Box::new(
-            Diagnostic::new(ErrorClass::GroundingError, "tablog::ground::var_query", "invalid query: a query or evidence term is an unbound variable")
-                .at(span, "here"),
+            Diagnostic::new(
+                ErrorClass::GroundingError,
+                "tablog::ground::var_query",
+                "invalid query: a query or evidence term is an unbound variable",
+            )
+            .at(span, "here"),
         )));
     }
     let request_key = engine.keys.encode(&engine.heap, goal);
@@ -234,25 +286,47 @@ fn ground_request(
     let prefix = if negated_query { "\\+" } else { "" };
     let mut targets = Vec::new();
     for (key, node) in answers {
-        if query_vars > 0 && propagated.as_mut().is_some_and(|p| p.is_false(&engine.gp, node)) {
+        if query_vars > 0
+            && propagated
+                .as_mut()
+                .is_some_and(|p| p.is_false(&engine.gp, node))
+        {
             continue;
         }
         let ground = engine.keys.is_ground(key);
         if !ground && (is_evidence || !engine.gp.nodes[node.0 as usize].certain) {
             let shown = engine.keys.show(key, &engine.interner);
             return Err(Halt::Error(Box::new(
-                Diagnostic::new(ErrorClass::NonGroundQuery, "tablog::ground::non_ground_query", format!("the query or evidence `{shown}` has a non-ground probabilistic answer"))
-                    .at(span, "here")
-                    .help("query ground atoms, or make sure every answer binds all variables"),
+                Diagnostic::new(
+                    ErrorClass::NonGroundQuery,
+                    "tablog::ground::non_ground_query",
+                    format!(
+                        "the query or evidence `{shown}` has a non-ground probabilistic answer"
+                    ),
+                )
+                .at(span, "here")
+                .help("query ground atoms, or make sure every answer binds all variables"),
             )));
         }
         let name = format!("{prefix}{}", answer_name(engine, key, query_vars));
-        let lit = if negated_query { Lit::neg(node) } else { Lit::pos(node) };
-        targets.push(Target { name, lit: Some(lit), span });
+        let lit = if negated_query {
+            Lit::neg(node)
+        } else {
+            Lit::pos(node)
+        };
+        targets.push(Target {
+            name,
+            lit: Some(lit),
+            span,
+        });
     }
     if targets.is_empty() {
         let name = format!("{prefix}{}", answer_name(engine, request_key, query_vars));
-        let lit = if negated_query { Some(Lit::pos(engine.certain_node()?)) } else { None };
+        let lit = if negated_query {
+            Some(Lit::pos(engine.certain_node()?))
+        } else {
+            None
+        };
         targets.push(Target { name, lit, span });
     }
     Ok((targets, value))

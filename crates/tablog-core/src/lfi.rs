@@ -30,11 +30,11 @@ pub mod model_text;
 use crate::circuit::bdd::{Bdd, BddRef, FALSE, TRUE};
 use crate::circuit::{self, CompileOptions};
 use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::evaluate::semiring::log_add;
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
 use crate::ground::{self, GroundOptions};
 use crate::session::Session;
 use crate::syntax::ast;
-use crate::evaluate::semiring::log_add;
 use examples::Example;
 use rustc_hash::FxHashMap;
 
@@ -54,7 +54,14 @@ pub struct LfiOptions {
 
 impl Default for LfiOptions {
     fn default() -> Self {
-        LfiOptions { max_iter: 10_000, min_improv: 1e-10, seed: 0, normalize: true, ground: GroundOptions::default(), compile: CompileOptions::default() }
+        LfiOptions {
+            max_iter: 10_000,
+            min_improv: 1e-10,
+            seed: 0,
+            normalize: true,
+            ground: GroundOptions::default(),
+            compile: CompileOptions::default(),
+        }
     }
 }
 
@@ -102,7 +109,12 @@ impl Learned {
 }
 
 /// Learns the parameters of the session's program from the examples.
-pub fn learn(session: &Session, model_file: crate::source::FileId, examples: &[Example], options: &LfiOptions) -> Result<Learned, Vec<Diagnostic>> {
+pub fn learn(
+    session: &Session,
+    model_file: crate::source::FileId,
+    examples: &[Example],
+    options: &LfiOptions,
+) -> Result<Learned, Vec<Diagnostic>> {
     let tunables = tunables(session, model_file, options.seed)?;
     let examples = infer_ad_values(&tunables, examples);
     // Distinct examples with their multiplicity.
@@ -130,20 +142,38 @@ pub fn learn(session: &Session, model_file: crate::source::FileId, examples: &[E
     }
     let queries: String = atoms.iter().map(|a| format!("query({a}).\n")).collect();
     let mut grounded = session.with_facts("<examples>", &queries)?;
-    let (gp, _) = ground::ground(&grounded.program, grounded.builtins(), &options.ground, None)?;
+    let (gp, _) = ground::ground(
+        &grounded.program,
+        grounded.builtins(),
+        &options.ground,
+        None,
+    )?;
     grounded.timings = Default::default();
     let model_queries = gp.queries.len() - atoms.len();
     let atom_lits: Vec<Option<Lit>> = gp.queries[model_queries..].iter().map(|t| t.lit).collect();
     // The tunable instances' bodies may use any atom: compile them all.
-    let compile_options = circuit::CompileOptions { every_atom: true, ..options.compile.clone() };
+    let compile_options = circuit::CompileOptions {
+        every_atom: true,
+        ..options.compile.clone()
+    };
     let mut circuit = circuit::compile(&gp, &compile_options)?;
     let instances = instances(&gp, &tunables)?;
     let mut roots = RootSet::default();
     let base_evidence = circuit.evidence;
     let mut plans = Vec::with_capacity(distinct.len());
     for (example, count) in &distinct {
-        let plan = plan_example(&gp, &mut circuit.bdd, &circuit.node_bdd, base_evidence, example, &atom_index, &atom_lits, &instances, &mut roots)
-            .map_err(|_| budget_error())?;
+        let plan = plan_example(
+            &gp,
+            &mut circuit.bdd,
+            &circuit.node_bdd,
+            base_evidence,
+            example,
+            &atom_index,
+            &atom_lits,
+            &instances,
+            &mut roots,
+        )
+        .map_err(|_| budget_error())?;
         plans.push((plan, *count));
     }
     let flat = Flat::new(&circuit.bdd, &roots.list);
@@ -153,8 +183,16 @@ pub fn learn(session: &Session, model_file: crate::source::FileId, examples: &[E
     let mut ignored = 0;
     let (mut delta, mut previous) = (1000.0f64, -1e10f64);
     // Fixed over the iterations: each instance's parameter key, each choice node's level.
-    let keys: Vec<String> = instances.iter().map(|inst| model_text::key_string(&inst.key)).collect();
-    let level_of: FxHashMap<NodeId, usize> = circuit.vars.iter().enumerate().map(|(l, v)| (v.node, l)).collect();
+    let keys: Vec<String> = instances
+        .iter()
+        .map(|inst| model_text::key_string(&inst.key))
+        .collect();
+    let level_of: FxHashMap<NodeId, usize> = circuit
+        .vars
+        .iter()
+        .enumerate()
+        .map(|(l, v)| (v.node, l))
+        .collect();
     while iterations < options.max_iter && (delta < 0.0 || delta > options.min_improv) {
         iterations += 1;
         let probs = head_probabilities(&instances, &keys, &params);
@@ -170,22 +208,45 @@ pub fn learn(session: &Session, model_file: crate::source::FileId, examples: &[E
         delta = score - previous;
         previous = score;
     }
-    Ok(Learned { tunables, values: params.values, log_likelihood, iterations, distinct_examples: distinct.len(), ignored_examples: ignored })
+    Ok(Learned {
+        tunables,
+        values: params.values,
+        log_likelihood,
+        iterations,
+        distinct_examples: distinct.len(),
+        ignored_examples: ignored,
+    })
 }
 
 fn budget_error() -> Vec<Diagnostic> {
-    vec![Diagnostic::new(ErrorClass::CompilationLimit, "tablog::lfi::node_budget", "the examples' circuits exceed the node budget")]
+    vec![Diagnostic::new(
+        ErrorClass::CompilationLimit,
+        "tablog::lfi::node_budget",
+        "the examples' circuits exceed the node budget",
+    )]
 }
 
 /// The tunable heads of the model file, in clause order, with ProbLog's start values.
-fn tunables(session: &Session, model_file: crate::source::FileId, seed: u64) -> Result<Vec<Tunable>, Vec<Diagnostic>> {
+fn tunables(
+    session: &Session,
+    model_file: crate::source::FileId,
+    seed: u64,
+) -> Result<Vec<Tunable>, Vec<Diagnostic>> {
     let mut rng = crate::pyrandom::PyRandom::new(seed);
     let mut out = Vec::new();
-    let Some((_, ast)) = session.asts.iter().find(|(f, _)| *f == model_file) else { return Ok(out) };
+    let Some((_, ast)) = session.asts.iter().find(|(f, _)| *f == model_file) else {
+        return Ok(out);
+    };
     for item in &ast.items {
         let choices = match item {
-            ast::Item::Clause { head: ast::Head::Plain(h), .. } if h.is_functor("query", 1) => continue,
-            ast::Item::Clause { head: ast::Head::Choices(c), .. } => c.as_slice(),
+            ast::Item::Clause {
+                head: ast::Head::Plain(h),
+                ..
+            } if h.is_functor("query", 1) => continue,
+            ast::Item::Clause {
+                head: ast::Head::Choices(c),
+                ..
+            } => c.as_slice(),
             _ => &[],
         };
         let span = match item {
@@ -205,9 +266,13 @@ fn tunables(session: &Session, model_file: crate::source::FileId, seed: u64) -> 
         let draws: Vec<f64> = (0..=random_heads).map(|_| rng.random()).collect();
         let norm = (1.0 - prior) / draws.iter().sum::<f64>();
         let mut pool: Vec<f64> = draws.iter().map(|r| r * norm).collect();
-        let Some(source) = session.program.choices.iter().position(|s| s.span == span) else { continue };
+        let Some(source) = session.program.choices.iter().position(|s| s.span == span) else {
+            continue;
+        };
         for (index, c) in choices.iter().enumerate() {
-            let ast::Annotation::Tunable { init, args } = &c.annotation else { continue };
+            let ast::Annotation::Tunable { init, args } = &c.annotation else {
+                continue;
+            };
             let start = match number(init) {
                 Some(p) => p,
                 None => pool.pop().expect("one draw per random start"),
@@ -219,8 +284,24 @@ fn tunables(session: &Session, model_file: crate::source::FileId, seed: u64) -> 
                     _ => None,
                 })
                 .collect();
-            let annotation = ast::Term { span: c.span, kind: ast::TermKind::Compound("t".into(), std::iter::once(init.clone()).chain(args.iter().cloned()).collect()) };
-            out.push(Tunable { source: source as u32, index: index as u32, annotation, atom: c.atom.clone(), key_vars, start, clause_span: span });
+            let annotation = ast::Term {
+                span: c.span,
+                kind: ast::TermKind::Compound(
+                    "t".into(),
+                    std::iter::once(init.clone())
+                        .chain(args.iter().cloned())
+                        .collect(),
+                ),
+            };
+            out.push(Tunable {
+                source: source as u32,
+                index: index as u32,
+                annotation,
+                atom: c.atom.clone(),
+                key_vars,
+                start,
+                clause_span: span,
+            });
         }
     }
     Ok(out)
@@ -243,12 +324,19 @@ fn infer_ad_values(tunables: &[Tunable], examples: &[Example]) -> Vec<Example> {
     for t in tunables {
         ads.entry(t.source).or_default().push(t);
     }
-    let mut groups: Vec<Vec<&ast::Term>> = ads.into_values().filter(|h| h.len() > 1).map(|h| h.iter().map(|t| &t.atom).collect()).collect();
+    let mut groups: Vec<Vec<&ast::Term>> = ads
+        .into_values()
+        .filter(|h| h.len() > 1)
+        .map(|h| h.iter().map(|t| &t.atom).collect())
+        .collect();
     groups.sort_by_key(|g| g[0].span.start);
     if groups.is_empty() {
         return examples.to_vec();
     }
-    examples.iter().map(|e| model_text::complete_ad_evidence(&groups, tunables, e)).collect()
+    examples
+        .iter()
+        .map(|e| model_text::complete_ad_evidence(&groups, tunables, e))
+        .collect()
 }
 
 /// One ground instance of a tunable clause: its parameters and the circuit functions.
@@ -290,7 +378,9 @@ fn instances(gp: &GroundProgram, tunables: &[Tunable]) -> Result<Vec<Instance>, 
         if group.kind != GroupKind::Tunable {
             continue;
         }
-        let Some(heads_of) = by_source.get(&group.source) else { continue };
+        let Some(heads_of) = by_source.get(&group.source) else {
+            continue;
+        };
         let mut heads = vec![None; group.probs.len()];
         for &(index, k) in heads_of {
             if let Some(slot) = heads.get_mut(index as usize) {
@@ -300,16 +390,34 @@ fn instances(gp: &GroundProgram, tunables: &[Tunable]) -> Result<Vec<Instance>, 
         let mut members = group.members.clone();
         members.sort();
         let (_, first) = members[0];
-        let NodeKind::Choice { head, .. } = gp.node(first).kind else { continue };
+        let NodeKind::Choice { head, .. } = gp.node(first).kind else {
+            continue;
+        };
         let t = &tunables[heads[members[0].0 as usize].unwrap_or(heads_of[0].1)];
         let key = model_text::key_of(t, &gp.key_name(head))?;
-        let mut bodies: Vec<Vec<Lit>> = members.iter().flat_map(|(_, m)| bodies_of.get(m).cloned().unwrap_or_default()).collect();
+        let mut bodies: Vec<Vec<Lit>> = members
+            .iter()
+            .flat_map(|(_, m)| bodies_of.get(m).cloned().unwrap_or_default())
+            .collect();
         bodies.sort();
         bodies.dedup();
-        let fixed = group.probs.iter().enumerate().map(|(i, p)| if heads[i].is_some() { f64::NAN } else { *p }).collect();
-        let patterns: Vec<Option<&ast::Term>> = heads.iter().map(|h| h.map(|k| &tunables[k].atom)).collect();
+        let fixed = group
+            .probs
+            .iter()
+            .enumerate()
+            .map(|(i, p)| if heads[i].is_some() { f64::NAN } else { *p })
+            .collect();
+        let patterns: Vec<Option<&ast::Term>> =
+            heads.iter().map(|h| h.map(|k| &tunables[k].atom)).collect();
         let args = model_text::head_args(&patterns, members[0].0 as usize, &gp.key_name(head));
-        out.push(Instance { heads, fixed, key, bodies, members, args });
+        out.push(Instance {
+            heads,
+            fixed,
+            key,
+            bodies,
+            members,
+            args,
+        });
     }
     Ok(out)
 }
@@ -381,7 +489,12 @@ fn plan_example(
     let mut plans = Vec::new();
     for (i, inst) in instances.iter().enumerate() {
         // The heads this example's ground program reaches; none: the instance is irrelevant.
-        let reached: Vec<u32> = inst.members.iter().filter(|(_, m)| reachable.contains(m)).map(|&(index, _)| index).collect();
+        let reached: Vec<u32> = inst
+            .members
+            .iter()
+            .filter(|(_, m)| reachable.contains(m))
+            .map(|&(index, _)| index)
+            .collect();
         if reached.is_empty() {
             continue;
         }
@@ -389,8 +502,13 @@ fn plan_example(
         // query whose arguments are not that head's own names no atom and counts 0. So a head
         // counts its body only if its arguments are among the reached heads', and the body
         // of the rule is counted once per head that does.
-        let reached_args: Vec<&Option<String>> = reached.iter().map(|&h| &inst.args[h as usize]).collect();
-        let counted: Vec<bool> = inst.args.iter().map(|a| a.is_some() && reached_args.contains(&a)).collect();
+        let reached_args: Vec<&Option<String>> =
+            reached.iter().map(|&h| &inst.args[h as usize]).collect();
+        let counted: Vec<bool> = inst
+            .args
+            .iter()
+            .map(|a| a.is_some() && reached_args.contains(&a))
+            .collect();
         let multiplicity = counted.iter().filter(|&&c| c).count().max(1) as f64;
         let mut body = FALSE;
         for b in &inst.bodies {
@@ -416,9 +534,19 @@ fn plan_example(
         } else {
             None
         };
-        plans.push(InstancePlan { instance: i, body: roots.add(body_e), heads, none, counted, multiplicity });
+        plans.push(InstancePlan {
+            instance: i,
+            body: roots.add(body_e),
+            heads,
+            none,
+            counted,
+            multiplicity,
+        });
     }
-    Ok(ExamplePlan { evidence: roots.add(e), instances: plans })
+    Ok(ExamplePlan {
+        evidence: roots.add(e),
+        instances: plans,
+    })
 }
 
 /// Choice nodes reachable from `start` through bodies: the choices of the example's own
@@ -455,7 +583,12 @@ impl Flat {
         let mut index = vec![u32::MAX; bdd.nodes.len()];
         index[0] = 0;
         index[1] = 1;
-        let mut flat = Flat { level: vec![u32::MAX; 2], lo: vec![0, 1], hi: vec![0, 1], roots: Vec::new() };
+        let mut flat = Flat {
+            level: vec![u32::MAX; 2],
+            lo: vec![0, 1],
+            hi: vec![0, 1],
+            roots: Vec::new(),
+        };
         for i in 2..bdd.nodes.len() {
             if seen[i] {
                 let n = bdd.nodes[i];
@@ -490,11 +623,27 @@ struct Params {
 
 impl Params {
     fn new(tunables: &[Tunable]) -> Params {
-        Params { values: tunables.iter().map(|t| if t.key_vars.is_empty() { vec![(String::new(), t.start)] } else { Vec::new() }).collect(), starts: tunables.iter().map(|t| t.start).collect() }
+        Params {
+            values: tunables
+                .iter()
+                .map(|t| {
+                    if t.key_vars.is_empty() {
+                        vec![(String::new(), t.start)]
+                    } else {
+                        Vec::new()
+                    }
+                })
+                .collect(),
+            starts: tunables.iter().map(|t| t.start).collect(),
+        }
     }
 
     fn get(&self, t: usize, key: &str) -> f64 {
-        self.values[t].iter().find(|(k, _)| k == key).map(|(_, v)| *v).unwrap_or(self.starts[t])
+        self.values[t]
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| *v)
+            .unwrap_or(self.starts[t])
     }
 
     fn set(&mut self, t: usize, key: &str, v: f64) {
@@ -544,10 +693,23 @@ impl Params {
                 }
             }
             for key in keys {
-                let w: f64 = members.iter().map(|&m| self.values[m].iter().find(|(k, _)| *k == key).map(|(_, v)| *v).unwrap_or(0.0)).sum();
+                let w: f64 = members
+                    .iter()
+                    .map(|&m| {
+                        self.values[m]
+                            .iter()
+                            .find(|(k, _)| *k == key)
+                            .map(|(_, v)| *v)
+                            .unwrap_or(0.0)
+                    })
+                    .sum();
                 let n = if w != 0.0 { 1.0 / w } else { 1.0 };
                 for &m in &members {
-                    let v = self.values[m].iter().find(|(k, _)| *k == key).map(|(_, v)| *v).unwrap_or(0.0);
+                    let v = self.values[m]
+                        .iter()
+                        .find(|(k, _)| *k == key)
+                        .map(|(_, v)| *v)
+                        .unwrap_or(0.0);
                     self.set(m, &key, v * n);
                 }
             }
@@ -576,13 +738,22 @@ fn head_probabilities(instances: &[Instance], keys: &[String], params: &Params) 
 
 /// Circuit weights for the current parameters: each instance's materialised heads become
 /// sequentially normalised variables, as the compiler encodes them.
-fn level_weights(vars: &[crate::circuit::Variable], level_of: &FxHashMap<NodeId, usize>, instances: &[Instance], probs: &[Vec<f64>]) -> Vec<f64> {
+fn level_weights(
+    vars: &[crate::circuit::Variable],
+    level_of: &FxHashMap<NodeId, usize>,
+    instances: &[Instance],
+    probs: &[Vec<f64>],
+) -> Vec<f64> {
     let mut weights: Vec<f64> = vars.iter().map(|v| v.weight).collect();
     for (inst, p) in instances.iter().zip(probs) {
         let mut remaining = 1.0;
         for &(index, m) in &inst.members {
             let q = p[index as usize];
-            let w = if remaining <= 1e-15 { 0.0 } else { (q / remaining).clamp(0.0, 1.0) };
+            let w = if remaining <= 1e-15 {
+                0.0
+            } else {
+                (q / remaining).clamp(0.0, 1.0)
+            };
             remaining -= q;
             if let Some(&l) = level_of.get(&m) {
                 weights[l] = w;
@@ -607,7 +778,13 @@ type Counts = Vec<((usize, String), (f64, f64))>;
 
 /// The E step over all examples, in order of first appearance of each parameter; also the
 /// log-likelihood and the number of examples whose evidence is impossible (skipped).
-fn expected_counts(plans: &[(ExamplePlan, f64)], values: &[f64], instances: &[Instance], keys: &[String], probs: &[Vec<f64>]) -> (Counts, f64, usize) {
+fn expected_counts(
+    plans: &[(ExamplePlan, f64)],
+    values: &[f64],
+    instances: &[Instance],
+    keys: &[String],
+    probs: &[Vec<f64>],
+) -> (Counts, f64, usize) {
     let mut counts: Counts = Vec::new();
     let mut slot: FxHashMap<(usize, String), usize> = FxHashMap::default();
     let (mut log_likelihood, mut ignored) = (0.0, 0);
@@ -631,7 +808,9 @@ fn expected_counts(plans: &[(ExamplePlan, f64)], values: &[f64], instances: &[In
                 let body = match (ip.heads[i], ip.none) {
                     _ if !ip.counted[i] => 0.0,
                     (Some(r), _) => floor((values[r] - z).exp()),
-                    (None, Some(r)) if materialised < 1.0 - 1e-15 => floor((values[r] - z).exp() * p[i] / (1.0 - materialised)),
+                    (None, Some(r)) if materialised < 1.0 - 1e-15 => {
+                        floor((values[r] - z).exp() * p[i] / (1.0 - materialised))
+                    }
                     _ => 0.0,
                 };
                 let k = (*t, key.clone());

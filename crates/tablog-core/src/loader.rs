@@ -77,7 +77,10 @@ fn normal(path: &Path) -> PathBuf {
 
 impl Loader for MemoryFiles {
     fn read(&self, path: &Path) -> io::Result<String> {
-        self.files.get(&normal(path)).cloned().ok_or_else(|| io::Error::new(io::ErrorKind::NotFound, "no such file in memory"))
+        self.files
+            .get(&normal(path))
+            .cloned()
+            .ok_or_else(|| io::Error::new(io::ErrorKind::NotFound, "no such file in memory"))
     }
 
     fn exists(&self, path: &Path) -> bool {
@@ -98,7 +101,10 @@ mod tests {
     fn memory_files_resolve_relative_paths() {
         let files = MemoryFiles::new().with("models/a.pl", "a.");
         assert!(files.exists(Path::new("models/./a.pl")));
-        assert_eq!(files.read(Path::new("models/b/../a.pl")).expect("found"), "a.");
+        assert_eq!(
+            files.read(Path::new("models/b/../a.pl")).expect("found"),
+            "a."
+        );
         assert!(!files.exists(Path::new("a.pl")));
         assert!(files.read(Path::new("b.pl")).is_err());
     }

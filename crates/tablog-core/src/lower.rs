@@ -26,7 +26,12 @@ const PROB_EPS: f64 = 1e-9;
 /// session answers from its builtin registry).
 pub type IsBuiltin<'a> = &'a dyn Fn(&str, usize) -> bool;
 
-pub fn lower_item(program: &mut Program, item: Item, is_builtin: IsBuiltin, errors: &mut Vec<Diagnostic>) {
+pub fn lower_item(
+    program: &mut Program,
+    item: Item,
+    is_builtin: IsBuiltin,
+    errors: &mut Vec<Diagnostic>,
+) {
     match item {
         Item::Directive { goal, span } => lower_directive(program, &goal, span, is_builtin, errors),
         Item::Clause { head, body, span } => {
@@ -38,10 +43,15 @@ pub fn lower_item(program: &mut Program, item: Item, is_builtin: IsBuiltin, erro
                         .map(|mut c| {
                             c.atom = name_anonymous(c.atom, &mut counter);
                             c.annotation = match c.annotation {
-                                Annotation::Value(t) => Annotation::Value(name_anonymous(t, &mut counter)),
+                                Annotation::Value(t) => {
+                                    Annotation::Value(name_anonymous(t, &mut counter))
+                                }
                                 Annotation::Tunable { init, args } => Annotation::Tunable {
                                     init: name_anonymous(init, &mut counter),
-                                    args: args.into_iter().map(|a| name_anonymous(a, &mut counter)).collect(),
+                                    args: args
+                                        .into_iter()
+                                        .map(|a| name_anonymous(a, &mut counter))
+                                        .collect(),
                                 },
                                 Annotation::Decision => Annotation::Decision,
                             };
@@ -60,38 +70,69 @@ fn name_anonymous(term: Term, counter: &mut u32) -> Term {
     match term.kind {
         TermKind::Var(v) if v == "_" => {
             *counter += 1;
-            Term { span: term.span, kind: TermKind::Var(format!("_#{counter}")) }
+            Term {
+                span: term.span,
+                kind: TermKind::Var(format!("_#{counter}")),
+            }
         }
         TermKind::Compound(f, args) => Term {
             span: term.span,
-            kind: TermKind::Compound(f, args.into_iter().map(|a| name_anonymous(a, counter)).collect()),
+            kind: TermKind::Compound(
+                f,
+                args.into_iter()
+                    .map(|a| name_anonymous(a, counter))
+                    .collect(),
+            ),
         },
-        kind => Term { span: term.span, kind },
+        kind => Term {
+            span: term.span,
+            kind,
+        },
     }
 }
 
-fn lower_directive(program: &mut Program, goal: &Term, span: Span, is_builtin: IsBuiltin, errors: &mut Vec<Diagnostic>) {
+fn lower_directive(
+    program: &mut Program,
+    goal: &Term,
+    span: Span,
+    is_builtin: IsBuiltin,
+    errors: &mut Vec<Diagnostic>,
+) {
     match goal.callable() {
         Some(("dynamic", [specs])) => {
             for spec in conjuncts(specs) {
                 match pred_spec(spec) {
                     Some((name, arity)) => {
-                        let key = PredKey { name: program.interner.intern(name), arity };
+                        let key = PredKey {
+                            name: program.interner.intern(name),
+                            arity,
+                        };
                         program.dynamic.insert(key);
                     }
                     None => errors.push(
-                        Diagnostic::new(ErrorClass::ParseError, "tablog::lower::dynamic", "expected a predicate indicator")
-                            .at(spec.span, "not `name/arity`")
-                            .help("write `:- dynamic name/arity.`"),
+                        Diagnostic::new(
+                            ErrorClass::ParseError,
+                            "tablog::lower::dynamic",
+                            "expected a predicate indicator",
+                        )
+                        .at(spec.span, "not `name/arity`")
+                        .help("write `:- dynamic name/arity.`"),
                     ),
                 }
             }
         }
-        Some(("discontiguous" | "set_prolog_flag" | "style_check" | "table" | "ensure_loaded", _)) => {}
+        Some((
+            "discontiguous" | "set_prolog_flag" | "style_check" | "table" | "ensure_loaded",
+            _,
+        )) => {}
         Some(("sqlite_load", _)) => errors.push(
-            Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::lower::db", "sqlite_load/1 (library(db)) is not supported")
-                .at(span, "loads facts from an SQLite database")
-                .help("export the tables to CSV and load them with `:- csv_load('table.csv', name).`"),
+            Diagnostic::new(
+                ErrorClass::UnsupportedFeature,
+                "tablog::lower::db",
+                "sqlite_load/1 (library(db)) is not supported",
+            )
+            .at(span, "loads facts from an SQLite database")
+            .help("export the tables to CSV and load them with `:- csv_load('table.csv', name).`"),
         ),
         Some(("assertz" | "assert", [clause])) => {
             if let Some(item) = crate::syntax::ast::classify(clause.clone(), errors) {
@@ -102,14 +143,22 @@ fn lower_directive(program: &mut Program, goal: &Term, span: Span, is_builtin: I
             Some(("fail", [])) => program.unknown_fail = true,
             Some(("error", [])) => program.unknown_fail = false,
             _ => errors.push(
-                Diagnostic::new(ErrorClass::InvalidValue, "tablog::lower::unknown", "unknown/1 takes `fail` or `error`")
-                    .at(mode.span, "unsupported mode"),
+                Diagnostic::new(
+                    ErrorClass::InvalidValue,
+                    "tablog::lower::unknown",
+                    "unknown/1 takes `fail` or `error`",
+                )
+                .at(mode.span, "unsupported mode"),
             ),
         },
         _ => errors.push(
-            Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::lower::directive", "unsupported directive")
-                .at(span, "this directive is not understood")
-                .help("supported: use_module/1, consult/1, dynamic/1, unknown/1, discontiguous/1"),
+            Diagnostic::new(
+                ErrorClass::UnsupportedFeature,
+                "tablog::lower::directive",
+                "unsupported directive",
+            )
+            .at(span, "this directive is not understood")
+            .help("supported: use_module/1, consult/1, dynamic/1, unknown/1, discontiguous/1"),
         ),
     }
 }
@@ -130,14 +179,23 @@ fn conjuncts(t: &Term) -> Vec<&Term> {
 fn pred_spec(t: &Term) -> Option<(&str, u32)> {
     match t.callable() {
         Some(("/", [n, a])) => match (&n.kind, &a.kind) {
-            (TermKind::Atom(name), TermKind::Int(arity)) if *arity >= 0 => Some((name, *arity as u32)),
+            (TermKind::Atom(name), TermKind::Int(arity)) if *arity >= 0 => {
+                Some((name, *arity as u32))
+            }
             _ => None,
         },
         _ => None,
     }
 }
 
-fn lower_clause(program: &mut Program, head: Head, body: Option<Term>, span: Span, is_builtin: IsBuiltin, errors: &mut Vec<Diagnostic>) {
+fn lower_clause(
+    program: &mut Program,
+    head: Head,
+    body: Option<Term>,
+    span: Span,
+    is_builtin: IsBuiltin,
+    errors: &mut Vec<Diagnostic>,
+) {
     let (head, body) = match head {
         Head::Plain(h) => {
             let (h, b) = aggregate_to_call(h, body);
@@ -156,11 +214,18 @@ fn lower_clause(program: &mut Program, head: Head, body: Option<Term>, span: Spa
                 Annotation::Tunable { .. } => ChoiceKind::Tunable,
                 Annotation::Value(_) => ChoiceKind::Probabilistic,
             };
-            if choices.iter().any(|c| std::mem::discriminant(&c.annotation) != std::mem::discriminant(&choices[0].annotation)) {
+            if choices.iter().any(|c| {
+                std::mem::discriminant(&c.annotation)
+                    != std::mem::discriminant(&choices[0].annotation)
+            }) {
                 errors.push(
-                    Diagnostic::new(ErrorClass::ParseError, "tablog::lower::mixed_annotations", "an annotated disjunction mixes kinds of annotation")
-                        .at(span, "probabilities, `t(_)` and `?` in one disjunction")
-                        .help("use one kind of annotation for all heads"),
+                    Diagnostic::new(
+                        ErrorClass::ParseError,
+                        "tablog::lower::mixed_annotations",
+                        "an annotated disjunction mixes kinds of annotation",
+                    )
+                    .at(span, "probabilities, `t(_)` and `?` in one disjunction")
+                    .help("use one kind of annotation for all heads"),
                 );
                 return;
             }
@@ -173,16 +238,28 @@ fn lower_clause(program: &mut Program, head: Head, body: Option<Term>, span: Spa
             // Head variables and those the body binds; an annotation's own (`t(_)`) stay free.
             let mut bound = var_names.clone();
             for c in &choices {
-                annotation_terms(&c.annotation).into_iter().for_each(|t| collect_vars(t, &mut var_names));
+                annotation_terms(&c.annotation)
+                    .into_iter()
+                    .for_each(|t| collect_vars(t, &mut var_names));
             }
             if let Some(b) = &body {
                 collect_bindable_vars(b, &mut bound);
                 collect_vars(b, &mut var_names);
             }
-            let must_be_ground = (0..var_names.len() as u32).filter(|&i| bound.contains(&var_names[i as usize])).collect();
-            program.choices.push(std::sync::Arc::new(ChoiceSource { kind, span, heads: choices.iter().map(|c| c.span).collect(), must_be_ground }));
+            let must_be_ground = (0..var_names.len() as u32)
+                .filter(|&i| bound.contains(&var_names[i as usize]))
+                .collect();
+            program.choices.push(std::sync::Arc::new(ChoiceSource {
+                kind,
+                span,
+                heads: choices.iter().map(|c| c.span).collect(),
+                must_be_ground,
+            }));
             let at = |s: Span, kind| Term { span: s, kind };
-            let vars: Vec<Term> = var_names.iter().map(|v| at(span, TermKind::Var(v.clone()))).collect();
+            let vars: Vec<Term> = var_names
+                .iter()
+                .map(|v| at(span, TermKind::Var(v.clone())))
+                .collect();
             let probs: Vec<Term> = choices
                 .iter()
                 .map(|c| match &c.annotation {
@@ -208,7 +285,10 @@ fn lower_clause(program: &mut Program, head: Head, body: Option<Term>, span: Spa
                     ),
                 );
                 let full_body = match &body {
-                    Some(b) => at(b.span, TermKind::Compound(",".into(), vec![b.clone(), goal])),
+                    Some(b) => at(
+                        b.span,
+                        TermKind::Compound(",".into(), vec![b.clone(), goal]),
+                    ),
                     None => goal,
                 };
                 store(program, &c.atom, Some(&full_body), span, is_builtin, errors);
@@ -219,12 +299,26 @@ fn lower_clause(program: &mut Program, head: Head, body: Option<Term>, span: Spa
 
 /// `p(G1, .., agg<X>, .., Gn) :- B.` ⇒ `p(G1, .., R, .., Gn) :- '$aggregate'(agg, X, [G1, .., Gn], B, R).`
 fn aggregate_to_call(head: Term, body: Option<Term>) -> (Term, Option<Term>) {
-    let TermKind::Compound(name, args) = &head.kind else { return (head, body) };
-    let Some(pos) = args.iter().position(|a| a.is_functor("$agg", 2)) else { return (head, body) };
+    let TermKind::Compound(name, args) = &head.kind else {
+        return (head, body);
+    };
+    let Some(pos) = args.iter().position(|a| a.is_functor("$agg", 2)) else {
+        return (head, body);
+    };
     let span = head.span;
-    let result = Term { span, kind: TermKind::Var("_Aggregate#".into()) };
-    let TermKind::Compound(_, agg) = &args[pos].kind else { return (head, body) };
-    let group: Vec<Term> = args.iter().enumerate().filter(|(i, _)| *i != pos).map(|(_, a)| a.clone()).collect();
+    let result = Term {
+        span,
+        kind: TermKind::Var("_Aggregate#".into()),
+    };
+    let TermKind::Compound(_, agg) = &args[pos].kind else {
+        return (head, body);
+    };
+    let group: Vec<Term> = args
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != pos)
+        .map(|(_, a)| a.clone())
+        .collect();
     let mut new_args = args.clone();
     new_args[pos] = result.clone();
     let body = body.unwrap_or_else(|| Term::atom(span, "true"));
@@ -232,10 +326,22 @@ fn aggregate_to_call(head: Term, body: Option<Term>) -> (Term, Option<Term>) {
         span: body.span,
         kind: TermKind::Compound(
             "$aggregate".into(),
-            vec![agg[0].clone(), agg[1].clone(), crate::syntax::ast::list_term(span, group, None), body, result],
+            vec![
+                agg[0].clone(),
+                agg[1].clone(),
+                crate::syntax::ast::list_term(span, group, None),
+                body,
+                result,
+            ],
         ),
     };
-    (Term { span, kind: TermKind::Compound(name.clone(), new_args) }, Some(call))
+    (
+        Term {
+            span,
+            kind: TermKind::Compound(name.clone(), new_args),
+        },
+        Some(call),
+    )
 }
 
 fn annotation_terms(a: &Annotation) -> Vec<&Term> {
@@ -246,7 +352,11 @@ fn annotation_terms(a: &Annotation) -> Vec<&Term> {
     }
 }
 
-fn check_probabilities(choices: &[crate::syntax::ast::Choice], span: Span, errors: &mut Vec<Diagnostic>) {
+fn check_probabilities(
+    choices: &[crate::syntax::ast::Choice],
+    span: Span,
+    errors: &mut Vec<Diagnostic>,
+) {
     let mut total = 0.0;
     let mut all_known = true;
     for c in choices {
@@ -258,9 +368,13 @@ fn check_probabilities(choices: &[crate::syntax::ast::Choice], span: Span, error
         match constant_value(term) {
             Some(p) if !(-PROB_EPS..=1.0 + PROB_EPS).contains(&p) || p.is_nan() => {
                 errors.push(
-                    Diagnostic::new(ErrorClass::InvalidValue, "tablog::lower::probability_range", format!("probability {p} is not in [0, 1]"))
-                        .at(term.span, "out of range")
-                        .help("a probability must lie between 0 and 1"),
+                    Diagnostic::new(
+                        ErrorClass::InvalidValue,
+                        "tablog::lower::probability_range",
+                        format!("probability {p} is not in [0, 1]"),
+                    )
+                    .at(term.span, "out of range")
+                    .help("a probability must lie between 0 and 1"),
                 );
                 return;
             }
@@ -273,7 +387,9 @@ fn check_probabilities(choices: &[crate::syntax::ast::Choice], span: Span, error
             Diagnostic::new(
                 ErrorClass::InvalidValue,
                 "tablog::lower::ad_mass",
-                format!("the probabilities of this annotated disjunction sum to {total}, more than 1"),
+                format!(
+                    "the probabilities of this annotated disjunction sum to {total}, more than 1"
+                ),
             )
             .at(span, "annotated disjunction")
             .help("the heads are mutually exclusive: their probabilities may sum to at most 1"),
@@ -304,15 +420,23 @@ fn constant_value(t: &Term) -> Option<f64> {
 fn check_body(body: &Term, errors: &mut Vec<Diagnostic>) {
     match &body.kind {
         TermKind::Int(_) | TermKind::Float(_) | TermKind::Str(_) => errors.push(
-            Diagnostic::new(ErrorClass::TypeError, "tablog::lower::body", "a clause body goal must be callable")
-                .at(body.span, "not a goal")
-                .help("body goals are atoms, compound terms or variables"),
+            Diagnostic::new(
+                ErrorClass::TypeError,
+                "tablog::lower::body",
+                "a clause body goal must be callable",
+            )
+            .at(body.span, "not a goal")
+            .help("body goals are atoms, compound terms or variables"),
         ),
-        TermKind::Compound(f, args) if matches!(f.as_str(), "," | ";" | "->" | "*->") && args.len() == 2 => {
+        TermKind::Compound(f, args)
+            if matches!(f.as_str(), "," | ";" | "->" | "*->") && args.len() == 2 =>
+        {
             check_body(&args[0], errors);
             check_body(&args[1], errors);
         }
-        TermKind::Compound(f, args) if matches!(f.as_str(), "\\+" | "not") && args.len() == 1 => check_body(&args[0], errors),
+        TermKind::Compound(f, args) if matches!(f.as_str(), "\\+" | "not") && args.len() == 1 => {
+            check_body(&args[0], errors)
+        }
         _ => {}
     }
 }
@@ -339,26 +463,45 @@ fn collect_vars(t: &Term, out: &mut Vec<String>) {
     }
 }
 
-fn store(program: &mut Program, head: &Term, body: Option<&Term>, span: Span, is_builtin: IsBuiltin, errors: &mut Vec<Diagnostic>) {
+fn store(
+    program: &mut Program,
+    head: &Term,
+    body: Option<&Term>,
+    span: Span,
+    is_builtin: IsBuiltin,
+    errors: &mut Vec<Diagnostic>,
+) {
     // A negative head `\+ a` is a clause of `'$neg'(a)`: whenever it holds, `a` is false.
     let negated;
     let head = match head.callable() {
         Some(("\\+", [atom])) if atom.callable().is_some() => {
             if let Some((n, a)) = atom.callable() {
-                let key = PredKey { name: program.interner.intern(n), arity: a.len() as u32 };
+                let key = PredKey {
+                    name: program.interner.intern(n),
+                    arity: a.len() as u32,
+                };
                 program.negated.insert(key);
             }
-            negated = Term { span: head.span, kind: TermKind::Compound("$neg".into(), vec![atom.clone()]) };
+            negated = Term {
+                span: head.span,
+                kind: TermKind::Compound("$neg".into(), vec![atom.clone()]),
+            };
             &negated
         }
         _ => head,
     };
-    let Some((name, args)) = head.callable() else { return };
+    let Some((name, args)) = head.callable() else {
+        return;
+    };
     if is_builtin(name, args.len()) || name == "$choice" {
         errors.push(
-            Diagnostic::new(ErrorClass::UserError, "tablog::lower::redefine_builtin", format!("cannot redefine built-in {name}/{}", args.len()))
-                .at(head.span, "built-in predicate")
-                .help("choose another name for this predicate"),
+            Diagnostic::new(
+                ErrorClass::UserError,
+                "tablog::lower::redefine_builtin",
+                format!("cannot redefine built-in {name}/{}", args.len()),
+            )
+            .at(head.span, "built-in predicate")
+            .help("choose another name for this predicate"),
         );
         return;
     }
@@ -371,12 +514,27 @@ fn store(program: &mut Program, head: &Term, body: Option<&Term>, span: Span, is
     });
     let nvars = builder.vars.len() as u32;
     let template = builder.finish();
-    let key = PredKey { name: program.interner.intern(name), arity: args.len() as u32 };
+    let key = PredKey {
+        name: program.interner.intern(name),
+        arity: args.len() as u32,
+    };
     let first_arg = match template.cells[head_root as usize] {
-        Cell::Functor(_, n) if n > 0 => ArgKey::of(template.cells[head_root as usize + 1], &template.cells),
+        Cell::Functor(_, n) if n > 0 => {
+            ArgKey::of(template.cells[head_root as usize + 1], &template.cells)
+        }
         _ => None,
     };
-    program.add_clause(key, Clause { template, head: head_root, body: body_root, nvars, span, first_arg });
+    program.add_clause(
+        key,
+        Clause {
+            template,
+            head: head_root,
+            body: body_root,
+            nvars,
+            span,
+            first_arg,
+        },
+    );
 }
 
 /// Builds a [`Template`] from surface terms, numbering variables by first occurrence.
@@ -388,7 +546,11 @@ pub struct TemplateBuilder<'a> {
 
 impl<'a> TemplateBuilder<'a> {
     pub fn new(interner: &'a mut Interner) -> TemplateBuilder<'a> {
-        TemplateBuilder { interner, template: Template::default(), vars: Vec::new() }
+        TemplateBuilder {
+            interner,
+            template: Template::default(),
+            vars: Vec::new(),
+        }
     }
 
     pub fn finish(mut self) -> Template {
@@ -421,8 +583,12 @@ impl<'a> TemplateBuilder<'a> {
             TermKind::Compound(f, args) => {
                 let header = self.template.cells.len();
                 let f = self.interner.intern(f);
-                self.template.cells.push(Cell::Functor(f, args.len() as u32));
-                self.template.cells.extend(std::iter::repeat_n(Cell::Int(0), args.len()));
+                self.template
+                    .cells
+                    .push(Cell::Functor(f, args.len() as u32));
+                self.template
+                    .cells
+                    .extend(std::iter::repeat_n(Cell::Int(0), args.len()));
                 for (k, a) in args.iter().enumerate() {
                     let c = self.cell(a);
                     self.template.cells[header + 1 + k] = c;

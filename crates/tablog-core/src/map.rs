@@ -80,7 +80,16 @@ fn roles(gp: &GroundProgram) -> Result<Vec<Role>, Vec<Diagnostic>> {
 
 /// The choice groups of the MAP variables, in query order: the circuit's front groups.
 pub fn map_groups(gp: &GroundProgram) -> Result<Vec<u32>, Vec<Diagnostic>> {
-    let mut groups: Vec<u32> = roles(gp)?.into_iter().filter_map(|r| if let Role::Group(g) = r { Some(g) } else { None }).collect();
+    let mut groups: Vec<u32> = roles(gp)?
+        .into_iter()
+        .filter_map(|r| {
+            if let Role::Group(g) = r {
+                Some(g)
+            } else {
+                None
+            }
+        })
+        .collect();
     let mut seen = rustc_hash::FxHashSet::default();
     groups.retain(|g| seen.insert(*g));
     Ok(groups)
@@ -116,8 +125,11 @@ pub fn solve(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diag
         max[i] = if n.level >= k {
             value[i]
         } else {
-            let hi = w[n.level as usize] * skipped(n.level + 1, bdd.level(n.hi)) * max[n.hi as usize];
-            let lo = (1.0 - w[n.level as usize]) * skipped(n.level + 1, bdd.level(n.lo)) * max[n.lo as usize];
+            let hi =
+                w[n.level as usize] * skipped(n.level + 1, bdd.level(n.hi)) * max[n.hi as usize];
+            let lo = (1.0 - w[n.level as usize])
+                * skipped(n.level + 1, bdd.level(n.lo))
+                * max[n.lo as usize];
             hi.max(lo)
         };
     }
@@ -128,7 +140,9 @@ pub fn solve(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diag
     while bdd.level(f) < k {
         let n = bdd.nodes[f as usize];
         let hi = w[n.level as usize] * skipped(n.level + 1, bdd.level(n.hi)) * max[n.hi as usize];
-        let lo = (1.0 - w[n.level as usize]) * skipped(n.level + 1, bdd.level(n.lo)) * max[n.lo as usize];
+        let lo = (1.0 - w[n.level as usize])
+            * skipped(n.level + 1, bdd.level(n.lo))
+            * max[n.lo as usize];
         let take_hi = hi > lo * (1.0 + 1e-12);
         assignment[n.level as usize] = take_hi;
         f = if take_hi { n.hi } else { n.lo };
@@ -141,19 +155,32 @@ pub fn solve(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diag
         .map(|(q, r)| {
             let v = match *r {
                 Role::Fixed(v) => v,
-                Role::Group(g) => level_of_group(g).map(|l| assignment[l as usize]).unwrap_or(false),
+                Role::Group(g) => level_of_group(g)
+                    .map(|l| assignment[l as usize])
+                    .unwrap_or(false),
             };
             (q.name.clone(), v)
         })
         .collect();
     choices.sort();
     choices.dedup_by(|a, b| a.0 == b.0);
-    Ok(Strategy { choices, score: best / z, exact: true, evaluated: 0, components: 0, circuit_nodes: 0 })
+    Ok(Strategy {
+        choices,
+        score: best / z,
+        exact: true,
+        evaluated: 0,
+        components: 0,
+        circuit_nodes: 0,
+    })
 }
 
 fn inconsistent(gp: &GroundProgram) -> Diagnostic {
-    let mut d = Diagnostic::new(ErrorClass::InconsistentEvidenceError, "tablog::map::inconsistent_evidence", "inconsistent evidence: the evidence has probability 0")
-        .help("evidence must be possible in at least one world");
+    let mut d = Diagnostic::new(
+        ErrorClass::InconsistentEvidenceError,
+        "tablog::map::inconsistent_evidence",
+        "inconsistent evidence: the evidence has probability 0",
+    )
+    .help("evidence must be possible in at least one world");
     if let Some((t, _)) = gp.evidence.first() {
         d = d.at(t.span, "evidence");
     }
@@ -173,5 +200,12 @@ pub fn marginal_map(gp: &GroundProgram, marginals: &[f64]) -> Result<Strategy, V
     }
     choices.sort();
     choices.dedup_by(|a, b| a.0 == b.0);
-    Ok(Strategy { choices, score, exact: false, evaluated: 0, components: 0, circuit_nodes: 0 })
+    Ok(Strategy {
+        choices,
+        score,
+        exact: false,
+        evaluated: 0,
+        components: 0,
+        circuit_nodes: 0,
+    })
 }

@@ -246,10 +246,7 @@ fn check_groups(gp: &GroundProgram, groups: &[u32]) -> Result<(), Vec<Diagnostic
 
 /// A negation inside a cycle has no least model (the compiler reports the same).
 fn check_cycles(gp: &GroundProgram, components: &[Vec<NodeId>]) -> Result<(), Vec<Diagnostic>> {
-    for scc in components
-        .iter()
-        .filter(|c| gp.is_cyclic(c))
-    {
+    for scc in components.iter().filter(|c| gp.is_cyclic(c)) {
         for &n in scc {
             for &b in &gp.node(n).bodies {
                 if let Some(l) = gp.bodies[b as usize]

@@ -11,18 +11,18 @@ use crate::circuit::{self, Circuit, CompileOptions};
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::dt::{self, Strategy};
 use crate::evaluate;
+use crate::explain::{self, QueryProofs};
+use crate::ground::builtins::Builtins;
 use crate::ground::ground_program::GroundProgram;
 use crate::ground::{self, GroundOptions, GroundTask};
-use crate::explain::{self, QueryProofs};
+use crate::ir::program::Program;
 use crate::label;
+use crate::loader::{Loader, MemoryFiles};
+use crate::lower;
 use crate::map;
 use crate::mpe::{self, Mpe};
 use crate::sample::{self, SampleOptions, Samples};
-use crate::ir::program::Program;
-use crate::lower;
 use crate::source::{FileId, SourceMap, Span};
-use crate::ground::builtins::Builtins;
-use crate::loader::{Loader, MemoryFiles};
 use crate::stdlib;
 use crate::syntax::{self, ast};
 use std::collections::HashSet;
@@ -123,13 +123,24 @@ impl Session {
     /// Lowers one parsed item into the program (checked against this session's builtins).
     pub fn lower_item(&mut self, item: ast::Item, errors: &mut Vec<Diagnostic>) {
         let builtins = &self.builtins;
-        lower::lower_item(&mut self.program, item, &|name, arity| builtins.is_builtin(name, arity), errors);
+        lower::lower_item(
+            &mut self.program,
+            item,
+            &|name, arity| builtins.is_builtin(name, arity),
+            errors,
+        );
     }
 
     /// The text of a file, read through the session's loader (`code` names the caller's
     /// error, e.g. `tablog::lfi::read`).
     pub fn read_file(&self, path: &Path, code: &'static str) -> Result<String, Vec<Diagnostic>> {
-        self.loader.read(path).map_err(|e| vec![Diagnostic::new(ErrorClass::IoError, code, format!("cannot read {}: {e}", path.display()))])
+        self.loader.read(path).map_err(|e| {
+            vec![Diagnostic::new(
+                ErrorClass::IoError,
+                code,
+                format!("cannot read {}: {e}", path.display()),
+            )]
+        })
     }
 
     /// Reads and loads a file; all syntax and lowering errors are returned together.
@@ -139,7 +150,11 @@ impl Session {
             return Ok(());
         }
         let text = self.loader.read(path).map_err(|e| {
-            vec![Diagnostic::new(ErrorClass::IoError, "tablog::load::read", format!("cannot read {}: {e}", path.display()))]
+            vec![Diagnostic::new(
+                ErrorClass::IoError,
+                "tablog::load::read",
+                format!("cannot read {}: {e}", path.display()),
+            )]
         })?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         self.root_dir.get_or_insert_with(|| dir.clone());
@@ -150,7 +165,12 @@ impl Session {
     }
 
     /// Loads source text; `dir` resolves relative `consult/1` paths.
-    pub fn load_source(&mut self, name: &str, text: &str, dir: &Path) -> Result<(), Vec<Diagnostic>> {
+    pub fn load_source(
+        &mut self,
+        name: &str,
+        text: &str,
+        dir: &Path,
+    ) -> Result<(), Vec<Diagnostic>> {
         let start = Instant::now();
         let file = self.sources.add(name, text);
         let (ast, mut errors) = syntax::parse(file, text);
@@ -173,11 +193,18 @@ impl Session {
         }
     }
 
-    fn load_directive(&mut self, goal: &ast::Term, span: Span, dir: &Path) -> Result<(), Vec<Diagnostic>> {
+    fn load_directive(
+        &mut self,
+        goal: &ast::Term,
+        span: Span,
+        dir: &Path,
+    ) -> Result<(), Vec<Diagnostic>> {
         if let Some(("csv_load", [file, pred])) = goal.callable() {
             return self.load_csv(file, pred, span, dir);
         }
-        let Some((_, [arg, ..])) = goal.callable() else { return Ok(()) };
+        let Some((_, [arg, ..])) = goal.callable() else {
+            return Ok(());
+        };
         let targets: Vec<&ast::Term> = list_elements(arg);
         for target in targets {
             if let Some(("library", [lib])) = target.callable() {
@@ -191,9 +218,16 @@ impl Session {
                     continue; // csv_load/2 is a load directive
                 }
                 let Some(text) = self.builtins.library(name) else {
-                    return Err(vec![Diagnostic::new(ErrorClass::IoError, "tablog::load::library", format!("unknown library `{name}`"))
-                        .at(target.span, "not a bundled library")
-                        .help(format!("bundled libraries: {}", self.builtins.library_names()))]);
+                    return Err(vec![Diagnostic::new(
+                        ErrorClass::IoError,
+                        "tablog::load::library",
+                        format!("unknown library `{name}`"),
+                    )
+                    .at(target.span, "not a bundled library")
+                    .help(format!(
+                        "bundled libraries: {}",
+                        self.builtins.library_names()
+                    ))]);
                 };
                 if self.loaded_libraries.insert(name.to_string()) {
                     self.load_source(&format!("library({name})"), text, dir)?;
@@ -205,18 +239,35 @@ impl Session {
                 _ => return Err(vec![bad_load(target.span)]),
             };
             if file.ends_with(".py") {
-                return Err(vec![Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::load::python", format!("`{file}` is a Python extern module"))
-                    .at(target.span, "Python module")
-                    .help("tablog runs no Python: define the predicates in Prolog instead")]);
+                return Err(vec![Diagnostic::new(
+                    ErrorClass::UnsupportedFeature,
+                    "tablog::load::python",
+                    format!("`{file}` is a Python extern module"),
+                )
+                .at(target.span, "Python module")
+                .help(
+                    "tablog runs no Python: define the predicates in Prolog instead",
+                )]);
             }
             let mut path = dir.join(&file);
             if !self.loader.exists(&path) && path.extension().is_none() {
                 path.set_extension("pl");
             }
             if !self.loader.exists(&path) {
-                return Err(vec![Diagnostic::new(ErrorClass::IoError, "tablog::load::missing", format!("cannot find file `{file}`"))
-                    .at(span, "loaded here")
-                    .help(format!("paths are relative to {}", if dir.as_os_str().is_empty() { ".".into() } else { dir.display().to_string() }))]);
+                return Err(vec![Diagnostic::new(
+                    ErrorClass::IoError,
+                    "tablog::load::missing",
+                    format!("cannot find file `{file}`"),
+                )
+                .at(span, "loaded here")
+                .help(format!(
+                    "paths are relative to {}",
+                    if dir.as_os_str().is_empty() {
+                        ".".into()
+                    } else {
+                        dir.display().to_string()
+                    }
+                ))]);
             }
             self.load_file(&path)?;
         }
@@ -224,14 +275,24 @@ impl Session {
     }
 
     /// `:- csv_load(File, Pred).`: the table's rows as clauses of `Pred` (see [`csv_load`]).
-    fn load_csv(&mut self, file: &ast::Term, pred: &ast::Term, span: Span, dir: &Path) -> Result<(), Vec<Diagnostic>> {
+    fn load_csv(
+        &mut self,
+        file: &ast::Term,
+        pred: &ast::Term,
+        span: Span,
+        dir: &Path,
+    ) -> Result<(), Vec<Diagnostic>> {
         let (ast::TermKind::Atom(name) | ast::TermKind::Str(name)) = &file.kind else {
             return Err(vec![bad_load(file.span)]);
         };
         let Some((pred, [])) = pred.callable() else {
-            return Err(vec![Diagnostic::new(ErrorClass::CallModeError, "tablog::db::predicate", "csv_load/2 needs a predicate name")
-                .at(pred.span, "not an atom")
-                .help("write `:- csv_load('table.csv', name).`")]);
+            return Err(vec![Diagnostic::new(
+                ErrorClass::CallModeError,
+                "tablog::db::predicate",
+                "csv_load/2 needs a predicate name",
+            )
+            .at(pred.span, "not an atom")
+            .help("write `:- csv_load('table.csv', name).`")]);
         };
         // Relative to the including file; ProbLog 2.3 looks beside the main file instead, which
         // is the fallback.
@@ -255,7 +316,12 @@ impl Session {
             clause.first_arg = None;
             for cell in &clause.template.cells {
                 if let crate::ir::term::Cell::Atom(a) = *cell {
-                    if let Some(plain) = program.interner.name(a).strip_prefix('\'').and_then(|n| n.strip_suffix('\'')) {
+                    if let Some(plain) = program
+                        .interner
+                        .name(a)
+                        .strip_prefix('\'')
+                        .and_then(|n| n.strip_suffix('\''))
+                    {
                         let plain = plain.to_string();
                         let plain = program.interner.intern(&plain);
                         program.quoted_aliases.insert(a, plain);
@@ -271,7 +337,11 @@ impl Session {
     }
 
     /// Grounds the loaded program for its queries and evidence.
-    pub fn ground(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<(GroundProgram, String), Vec<Diagnostic>> {
+    pub fn ground(
+        &mut self,
+        options: &RunOptions,
+        interrupt: Option<&AtomicBool>,
+    ) -> Result<(GroundProgram, String), Vec<Diagnostic>> {
         let start = Instant::now();
         let program = &self.program;
         let mut ground_options = options.ground.clone();
@@ -281,7 +351,11 @@ impl Session {
         result
     }
 
-    pub fn compile(&mut self, gp: &GroundProgram, options: &RunOptions) -> Result<Circuit<'static>, Vec<Diagnostic>> {
+    pub fn compile(
+        &mut self,
+        gp: &GroundProgram,
+        options: &RunOptions,
+    ) -> Result<Circuit<'static>, Vec<Diagnostic>> {
         let start = Instant::now();
         let result = circuit::compile(gp, &options.compile);
         self.timings.stages.push(("compile", start.elapsed()));
@@ -289,7 +363,11 @@ impl Session {
     }
 
     /// The whole pipeline: marginal probability of every query given the evidence.
-    pub fn probabilities(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<Answers, Vec<Diagnostic>> {
+    pub fn probabilities(
+        &mut self,
+        options: &RunOptions,
+        interrupt: Option<&AtomicBool>,
+    ) -> Result<Answers, Vec<Diagnostic>> {
         let (gp, output) = self.ground(options, interrupt)?;
         let circuit = self.compile(&gp, options)?;
         self.answers(&gp, &circuit, output, options)
@@ -297,7 +375,13 @@ impl Session {
 
     /// The last stage of [`Session::probabilities`] alone: the answers of a ground program
     /// already compiled (the REPL keeps both for repeated queries).
-    pub fn answers(&mut self, gp: &GroundProgram, circuit: &Circuit, output: String, options: &RunOptions) -> Result<Answers, Vec<Diagnostic>> {
+    pub fn answers(
+        &mut self,
+        gp: &GroundProgram,
+        circuit: &Circuit,
+        output: String,
+        options: &RunOptions,
+    ) -> Result<Answers, Vec<Diagnostic>> {
         let start = Instant::now();
         let result = answers(gp, circuit, output, options);
         self.timings.stages.push(("evaluate", start.elapsed()));
@@ -306,7 +390,12 @@ impl Session {
 }
 
 /// The answers of a compiled ground program, sorted by name (see [`Session::answers`]).
-pub fn answers(gp: &GroundProgram, circuit: &Circuit, output: String, options: &RunOptions) -> Result<Answers, Vec<Diagnostic>> {
+pub fn answers(
+    gp: &GroundProgram,
+    circuit: &Circuit,
+    output: String,
+    options: &RunOptions,
+) -> Result<Answers, Vec<Diagnostic>> {
     let (logs, values, edges_evaluated) = if options.logspace {
         let (logs, edges) = evaluate::log_probabilities_counted(gp, circuit)?;
         let values = logs.iter().map(|l| l.exp()).collect();
@@ -315,14 +404,29 @@ pub fn answers(gp: &GroundProgram, circuit: &Circuit, output: String, options: &
         let (values, edges) = evaluate::probabilities_counted(gp, circuit)?;
         (Vec::new(), values, edges)
     };
-    let mut results: Vec<(String, f64, f64)> =
-        gp.queries.iter().zip(values).enumerate().map(|(i, (q, v))| (q.name.clone(), v, logs.get(i).copied().unwrap_or(f64::NAN))).collect();
+    let mut results: Vec<(String, f64, f64)> = gp
+        .queries
+        .iter()
+        .zip(values)
+        .enumerate()
+        .map(|(i, (q, v))| (q.name.clone(), v, logs.get(i).copied().unwrap_or(f64::NAN)))
+        .collect();
     results.sort_by(|a, b| a.0.cmp(&b.0));
     results.dedup_by(|a, b| a.0 == b.0);
-    let logs = if options.logspace { results.iter().map(|r| r.2).collect() } else { Vec::new() };
+    let logs = if options.logspace {
+        results.iter().map(|r| r.2).collect()
+    } else {
+        Vec::new()
+    };
     let results = results.into_iter().map(|(n, v, _)| (n, v)).collect();
     let circuit_nodes = circuit.bdd.size(&circuit.roots());
-    Ok(Answers { results, logs, output, circuit_nodes, edges_evaluated })
+    Ok(Answers {
+        results,
+        logs,
+        output,
+        circuit_nodes,
+        edges_evaluated,
+    })
 }
 
 /// How `tablog dt` searches the strategies.
@@ -355,14 +459,23 @@ impl Session {
     }
 
     /// DTProbLog: the strategy of maximum expected utility.
-    pub fn decide(&mut self, options: &RunOptions, search: DtSearch, interrupt: Option<&AtomicBool>) -> Result<(Strategy, String), Vec<Diagnostic>> {
+    pub fn decide(
+        &mut self,
+        options: &RunOptions,
+        search: DtSearch,
+        interrupt: Option<&AtomicBool>,
+    ) -> Result<(Strategy, String), Vec<Diagnostic>> {
         let (gp, circuit, output) = self.decision_circuit(options, interrupt)?;
         Ok((self.solve_decisions(&gp, &circuit, search)?, output))
     }
 
     /// The first stages of [`Session::decide`]: the ground program for the utilities,
     /// the evidence and the constraints, its circuit, and the grounding's output.
-    pub fn decision_circuit(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<Compiled, Vec<Diagnostic>> {
+    pub fn decision_circuit(
+        &mut self,
+        options: &RunOptions,
+        interrupt: Option<&AtomicBool>,
+    ) -> Result<Compiled, Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Decisions;
         let (gp, output) = self.ground(&options, interrupt)?;
@@ -371,7 +484,12 @@ impl Session {
     }
 
     /// The last stage of [`Session::decide`]: the strategy search on a compiled program.
-    pub fn solve_decisions(&mut self, gp: &GroundProgram, circuit: &Circuit, search: DtSearch) -> Result<Strategy, Vec<Diagnostic>> {
+    pub fn solve_decisions(
+        &mut self,
+        gp: &GroundProgram,
+        circuit: &Circuit,
+        search: DtSearch,
+    ) -> Result<Strategy, Vec<Diagnostic>> {
         let start = Instant::now();
         let result = match search {
             DtSearch::Exact => dt::solve_exact(gp, circuit),
@@ -385,7 +503,11 @@ impl Session {
 
     /// The expected utility of a strategy given as `(decision atom, value)` pairs; decisions
     /// not listed are 0. `None` when the strategy is not admissible.
-    pub fn expected_utility(&mut self, options: &RunOptions, choices: &[(String, bool)]) -> Result<Option<f64>, Vec<Diagnostic>> {
+    pub fn expected_utility(
+        &mut self,
+        options: &RunOptions,
+        choices: &[(String, bool)],
+    ) -> Result<Option<f64>, Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Decisions;
         let (gp, _) = self.ground(&options, None)?;
@@ -394,7 +516,11 @@ impl Session {
         let decisions = dt::decisions(&gp, &circuit);
         for (name, _) in choices {
             if !decisions.iter().any(|d| &d.name == name) {
-                return Err(vec![Diagnostic::new(ErrorClass::UnknownClause, "tablog::dt::unknown_decision", format!("`{name}` is not a ground decision of the program"))]);
+                return Err(vec![Diagnostic::new(
+                    ErrorClass::UnknownClause,
+                    "tablog::dt::unknown_decision",
+                    format!("`{name}` is not a ground decision of the program"),
+                )]);
             }
         }
         let mut assignment = vec![false; circuit.vars.len()];
@@ -405,14 +531,24 @@ impl Session {
     }
 
     /// MAP: an assignment of the query atoms given the evidence.
-    pub fn map(&mut self, options: &RunOptions, mode: MapMode, interrupt: Option<&AtomicBool>) -> Result<(Strategy, String), Vec<Diagnostic>> {
+    pub fn map(
+        &mut self,
+        options: &RunOptions,
+        mode: MapMode,
+        interrupt: Option<&AtomicBool>,
+    ) -> Result<(Strategy, String), Vec<Diagnostic>> {
         let (gp, circuit, output) = self.map_circuit(options, mode, interrupt)?;
         Ok((self.solve_map(&gp, &circuit, mode)?, output))
     }
 
     /// The first stages of [`Session::map`]: the ground program for the queries and the
     /// evidence, and its circuit with the MAP variables first (for `mode` joint).
-    pub fn map_circuit(&mut self, options: &RunOptions, mode: MapMode, interrupt: Option<&AtomicBool>) -> Result<Compiled, Vec<Diagnostic>> {
+    pub fn map_circuit(
+        &mut self,
+        options: &RunOptions,
+        mode: MapMode,
+        interrupt: Option<&AtomicBool>,
+    ) -> Result<Compiled, Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Marginals;
         let (gp, output) = self.ground(&options, interrupt)?;
@@ -426,11 +562,18 @@ impl Session {
 
     /// The last stage of [`Session::map`], on a program compiled by [`Session::map_circuit`]
     /// with the same `mode`.
-    pub fn solve_map(&mut self, gp: &GroundProgram, circuit: &Circuit, mode: MapMode) -> Result<Strategy, Vec<Diagnostic>> {
+    pub fn solve_map(
+        &mut self,
+        gp: &GroundProgram,
+        circuit: &Circuit,
+        mode: MapMode,
+    ) -> Result<Strategy, Vec<Diagnostic>> {
         let start = Instant::now();
         let result = match mode {
             MapMode::Joint => map::solve(gp, circuit),
-            MapMode::Marginal => evaluate::probabilities(gp, circuit).and_then(|m| map::marginal_map(gp, &m)),
+            MapMode::Marginal => {
+                evaluate::probabilities(gp, circuit).and_then(|m| map::marginal_map(gp, &m))
+            }
         };
         self.timings.stages.push(("optimise", start.elapsed()));
         let mut strategy = result?;
@@ -441,7 +584,11 @@ impl Session {
 
 impl Session {
     /// MPE: the most probable world given the evidence (see [`crate::mpe`]).
-    pub fn mpe(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<(Mpe, String), Vec<Diagnostic>> {
+    pub fn mpe(
+        &mut self,
+        options: &RunOptions,
+        interrupt: Option<&AtomicBool>,
+    ) -> Result<(Mpe, String), Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Marginals;
         let (gp, output) = self.ground(&options, interrupt)?;
@@ -454,7 +601,11 @@ impl Session {
     }
 
     /// The proofs of every query with their probabilities (see [`crate::explain`]).
-    pub fn explain(&mut self, options: &RunOptions, interrupt: Option<&AtomicBool>) -> Result<(Vec<QueryProofs>, String), Vec<Diagnostic>> {
+    pub fn explain(
+        &mut self,
+        options: &RunOptions,
+        interrupt: Option<&AtomicBool>,
+    ) -> Result<(Vec<QueryProofs>, String), Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Marginals;
         let (gp, output) = self.ground(&options, interrupt)?;
@@ -468,7 +619,12 @@ impl Session {
 
     /// Forward sampling of worlds given the evidence (by rejection; see [`crate::sample`]);
     /// with the printable name of each sampled choice.
-    pub fn sample(&mut self, options: &RunOptions, sampling: &SampleOptions, interrupt: Option<&AtomicBool>) -> Result<(Samples, Vec<String>, String), Vec<Diagnostic>> {
+    pub fn sample(
+        &mut self,
+        options: &RunOptions,
+        sampling: &SampleOptions,
+        interrupt: Option<&AtomicBool>,
+    ) -> Result<(Samples, Vec<String>, String), Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Marginals;
         let (gp, output) = self.ground(&options, interrupt)?;
@@ -477,7 +633,15 @@ impl Session {
         let result = sample::sample(&gp, sampling);
         self.timings.stages.push(("sample", start.elapsed()));
         let samples = result?;
-        let names = samples.choices.iter().map(|n| labels[n.0 as usize].clone().unwrap_or_else(|| gp.node_name(*n))).collect();
+        let names = samples
+            .choices
+            .iter()
+            .map(|n| {
+                labels[n.0 as usize]
+                    .clone()
+                    .unwrap_or_else(|| gp.node_name(*n))
+            })
+            .collect();
         Ok((samples, names, output))
     }
 }
@@ -489,7 +653,15 @@ fn nested_probabilities(gp: &GroundProgram) -> Result<Vec<f64>, Vec<Diagnostic>>
 }
 
 fn is_load_directive(goal: &ast::Term) -> bool {
-    matches!(goal.callable(), Some(("consult" | "use_module" | "ensure_loaded" | "include", [_, ..]) | ("csv_load", [_, _])))
+    matches!(
+        goal.callable(),
+        Some(
+            (
+                "consult" | "use_module" | "ensure_loaded" | "include",
+                [_, ..]
+            ) | ("csv_load", [_, _])
+        )
+    )
 }
 
 fn list_elements(t: &ast::Term) -> Vec<&ast::Term> {
@@ -505,7 +677,11 @@ fn list_elements(t: &ast::Term) -> Vec<&ast::Term> {
 }
 
 fn bad_load(span: Span) -> Diagnostic {
-    Diagnostic::new(ErrorClass::IoError, "tablog::load::target", "expected a file name or library(Name)")
-        .at(span, "cannot load this")
-        .help("write `:- consult('file.pl').` or `:- use_module(library(lists)).`")
+    Diagnostic::new(
+        ErrorClass::IoError,
+        "tablog::load::target",
+        "expected a file name or library(Name)",
+    )
+    .at(span, "cannot load this")
+    .help("write `:- consult('file.pl').` or `:- use_module(library(lists)).`")
 }

@@ -15,5 +15,8 @@ pub const LIBRARIES: &[(&str, &str)] = &[
 
 /// Libraries whose predicates are built in already, so loading them is a no-op.
 pub fn is_builtin_library(name: &str) -> bool {
-    matches!(name, "problog" | "assoc" | "between" | "control" | "builtin" | "assert")
+    matches!(
+        name,
+        "problog" | "assoc" | "between" | "control" | "builtin" | "assert"
+    )
 }

@@ -28,9 +28,13 @@ pub fn parse(file: FileId, text: &str) -> (ast::Program, Vec<Diagnostic>) {
             let (l, _, _) = tokens[start];
             let (_, _, r) = tokens[tokens.len() - 1];
             errors.push(
-                Diagnostic::new(ErrorClass::ParseError, "tablog::parse::missing_end", "clause is not terminated")
-                    .at(Span::new(file, l, r), "this clause has no final `.`")
-                    .help("end every clause with `.` followed by a space or newline"),
+                Diagnostic::new(
+                    ErrorClass::ParseError,
+                    "tablog::parse::missing_end",
+                    "clause is not terminated",
+                )
+                .at(Span::new(file, l, r), "this clause has no final `.`")
+                .help("end every clause with `.` followed by a space or newline"),
             );
             break;
         };
@@ -42,7 +46,9 @@ pub fn parse(file: FileId, text: &str) -> (ast::Program, Vec<Diagnostic>) {
                     program.items.push(item);
                 }
             }
-            Err(e) => errors.push(unmatched_bracket(file, clause).unwrap_or_else(|| parse_error(file, e, clause))),
+            Err(e) => errors.push(
+                unmatched_bracket(file, clause).unwrap_or_else(|| parse_error(file, e, clause)),
+            ),
         }
         start = end;
     }
@@ -66,9 +72,13 @@ fn unmatched_bracket(file: FileId, clause: &[token::Spanned]) -> Option<Diagnost
     }
     let (at, c) = *open.last()?;
     Some(
-        Diagnostic::new(ErrorClass::UnmatchedCharacter, "tablog::parse::unmatched", format!("unmatched character '{c}'"))
-            .at(Span::new(file, at, at + 1), "opened here, never closed")
-            .help("close every bracket before the clause's final `.`"),
+        Diagnostic::new(
+            ErrorClass::UnmatchedCharacter,
+            "tablog::parse::unmatched",
+            format!("unmatched character '{c}'"),
+        )
+        .at(Span::new(file, at, at + 1), "opened here, never closed")
+        .help("close every bracket before the clause's final `.`"),
     )
 }
 
@@ -78,7 +88,9 @@ fn rewrite_aggregates(clause: &[token::Spanned]) -> Option<Vec<token::Spanned>> 
     let arg_start = |t: &Tok| matches!(t, Tok::Functor(_) | Tok::Op(","));
     let arg_end = |t: &Tok| matches!(t, Tok::RParen | Tok::Op(","));
     for i in 1..clause.len().saturating_sub(3) {
-        let (Tok::Name(f), Tok::Op("<")) = (&clause[i].1, &clause[i + 1].1) else { continue };
+        let (Tok::Name(f), Tok::Op("<")) = (&clause[i].1, &clause[i + 1].1) else {
+            continue;
+        };
         if !arg_start(&clause[i - 1].1) {
             continue;
         }
@@ -127,7 +139,11 @@ pub fn parse_term(file: FileId, text: &str) -> Result<ast::Term, Vec<Diagnostic>
     }
 }
 
-fn parse_error(file: FileId, err: ParseError<usize, Tok, ()>, clause: &[token::Spanned]) -> Diagnostic {
+fn parse_error(
+    file: FileId,
+    err: ParseError<usize, Tok, ()>,
+    clause: &[token::Spanned],
+) -> Diagnostic {
     let code = "tablog::parse::syntax";
     let expected_list = |expected: &[String]| {
         let mut shown: Vec<&str> = expected.iter().map(|s| s.as_str()).take(8).collect();
@@ -139,9 +155,15 @@ fn parse_error(file: FileId, err: ParseError<usize, Tok, ()>, clause: &[token::S
         }
     };
     match err {
-        ParseError::UnrecognizedToken { token: (l, tok, r), expected } => {
+        ParseError::UnrecognizedToken {
+            token: (l, tok, r),
+            expected,
+        } => {
             let (message, help) = match tok {
-                Tok::End => ("unexpected end of clause".to_string(), "the clause stops in the middle of a term".to_string()),
+                Tok::End => (
+                    "unexpected end of clause".to_string(),
+                    "the clause stops in the middle of a term".to_string(),
+                ),
                 _ => (format!("unexpected {tok}"), expected_list(&expected)),
             };
             let help = if matches!(tok, Tok::Op(_)) {
@@ -149,7 +171,9 @@ fn parse_error(file: FileId, err: ParseError<usize, Tok, ()>, clause: &[token::S
             } else {
                 help
             };
-            Diagnostic::new(ErrorClass::ParseError, code, message).at(Span::new(file, l, r.max(l + 1)), "here").help(help)
+            Diagnostic::new(ErrorClass::ParseError, code, message)
+                .at(Span::new(file, l, r.max(l + 1)), "here")
+                .help(help)
         }
         ParseError::UnrecognizedEof { location, expected } => {
             Diagnostic::new(ErrorClass::ParseError, code, "unexpected end of input")
@@ -162,11 +186,13 @@ fn parse_error(file: FileId, err: ParseError<usize, Tok, ()>, clause: &[token::S
                 .help("did you forget an operator or a `,`?")
         }
         ParseError::InvalidToken { location } => {
-            Diagnostic::new(ErrorClass::ParseError, code, "invalid token").at(Span::new(file, location, location + 1), "here")
+            Diagnostic::new(ErrorClass::ParseError, code, "invalid token")
+                .at(Span::new(file, location, location + 1), "here")
         }
         ParseError::User { error: () } => {
             let at = clause.first().map_or(0, |t| t.0);
-            Diagnostic::new(ErrorClass::ParseError, code, "syntax error").at(Span::new(file, at, at + 1), "here")
+            Diagnostic::new(ErrorClass::ParseError, code, "syntax error")
+                .at(Span::new(file, at, at + 1), "here")
         }
     }
 }

@@ -20,7 +20,8 @@ utility(take(coat), -20).
 
 fn model() -> Session {
     let mut s = Session::new();
-    s.load_source("model.pl", MODEL, Path::new(".")).expect("model loads");
+    s.load_source("model.pl", MODEL, Path::new("."))
+        .expect("model loads");
     s
 }
 
@@ -29,17 +30,39 @@ fn state_facts_change_the_plan_without_changing_the_model() {
     let base = model();
     let options = RunOptions::default();
     // A calm rainy day: the umbrella is enough.
-    let mut calm = base.with_facts("<state 1>", "rain.\n").expect("state loads");
-    let (best, _) = calm.decide(&options, DtSearch::Exact, None).expect("solves");
-    assert_eq!(best.choices, vec![("take(coat)".to_string(), false), ("take(umbrella)".to_string(), true)]);
+    let mut calm = base
+        .with_facts("<state 1>", "rain.\n")
+        .expect("state loads");
+    let (best, _) = calm
+        .decide(&options, DtSearch::Exact, None)
+        .expect("solves");
+    assert_eq!(
+        best.choices,
+        vec![
+            ("take(coat)".to_string(), false),
+            ("take(umbrella)".to_string(), true)
+        ]
+    );
     assert!((best.score - 58.0).abs() < 1e-12);
     // Rain and wind: only the coat keeps one dry.
-    let mut windy = base.with_facts("<state 2>", "rain.\nwind.\n").expect("state loads");
-    let (best, _) = windy.decide(&options, DtSearch::Exact, None).expect("solves");
-    assert_eq!(best.choices, vec![("take(coat)".to_string(), true), ("take(umbrella)".to_string(), false)]);
+    let mut windy = base
+        .with_facts("<state 2>", "rain.\nwind.\n")
+        .expect("state loads");
+    let (best, _) = windy
+        .decide(&options, DtSearch::Exact, None)
+        .expect("solves");
+    assert_eq!(
+        best.choices,
+        vec![
+            ("take(coat)".to_string(), true),
+            ("take(umbrella)".to_string(), false)
+        ]
+    );
     assert!((best.score - 40.0).abs() < 1e-12);
     // The expected utility of a given strategy; the base model is untouched (no rain: dry).
-    let eu = windy.expected_utility(&options, &[("take(umbrella)".into(), true)]).expect("evaluates");
+    let eu = windy
+        .expected_utility(&options, &[("take(umbrella)".into(), true)])
+        .expect("evaluates");
     assert_eq!(eu, Some(-2.0));
     let mut base = base;
     let eu = base.expected_utility(&options, &[]).expect("evaluates");
@@ -49,7 +72,9 @@ fn state_facts_change_the_plan_without_changing_the_model() {
 #[test]
 fn unknown_decisions_are_reported() {
     let mut s = model();
-    let err = s.expected_utility(&RunOptions::default(), &[("take(hat)".into(), true)]).expect_err("no such decision");
+    let err = s
+        .expected_utility(&RunOptions::default(), &[("take(hat)".into(), true)])
+        .expect_err("no such decision");
     assert!(err[0].message.contains("take(hat)"), "{}", err[0].message);
 }
 
@@ -74,10 +99,18 @@ fn decision_ads_compile_to_one_move_per_step() {
          utility(goal, 10).\n",
     );
     let mut s = Session::new();
-    s.load_source("chain.pl", &program, Path::new(".")).expect("loads");
-    let (best, _) = s.decide(&RunOptions::default(), DtSearch::Exact, None).expect("solves");
+    s.load_source("chain.pl", &program, Path::new("."))
+        .expect("loads");
+    let (best, _) = s
+        .decide(&RunOptions::default(), DtSearch::Exact, None)
+        .expect("solves");
     assert!((best.score - 5.0).abs() < 1e-12, "{}", best.score);
-    let chosen: Vec<&str> = best.choices.iter().filter(|(_, v)| *v).map(|(n, _)| n.as_str()).collect();
+    let chosen: Vec<&str> = best
+        .choices
+        .iter()
+        .filter(|(_, v)| *v)
+        .map(|(n, _)| n.as_str())
+        .collect();
     assert_eq!(chosen.len(), 3, "{chosen:?}");
     assert!(best.circuit_nodes < 400, "{} nodes", best.circuit_nodes);
 }

@@ -45,8 +45,12 @@ struct Program {
 
 fn literal(head: usize, nfacts: usize, ndec: usize) -> impl Strategy<Value = Literal> {
     let options: Vec<BoxedStrategy<Literal>> = vec![
-        (0..nfacts, any::<bool>()).prop_map(|(f, pos)| Literal::Fact(f, pos)).boxed(),
-        (0..ndec, any::<bool>()).prop_map(|(d, pos)| Literal::Decision(d, pos)).boxed(),
+        (0..nfacts, any::<bool>())
+            .prop_map(|(f, pos)| Literal::Fact(f, pos))
+            .boxed(),
+        (0..ndec, any::<bool>())
+            .prop_map(|(d, pos)| Literal::Decision(d, pos))
+            .boxed(),
         (0..3usize).prop_map(Literal::Choice).boxed(),
     ];
     common::stratified_literal(head, ATOMS, stratum, options, Literal::Atom)
@@ -64,21 +68,28 @@ fn program() -> impl Strategy<Value = Program> {
     (1usize..=5, 1usize..=5, any::<bool>()).prop_flat_map(|(nfacts, ndec, with_ad)| {
         let facts = proptest::collection::vec(1u32..=9, nfacts);
         let rules = proptest::collection::vec(
-            (0usize..ATOMS).prop_flat_map(move |h| (Just(h), proptest::collection::vec(literal(h, nfacts, ndec), 1..=3))),
+            (0usize..ATOMS).prop_flat_map(move |h| {
+                (
+                    Just(h),
+                    proptest::collection::vec(literal(h, nfacts, ndec), 1..=3),
+                )
+            }),
             1..=8,
         );
         let utilities = proptest::collection::vec((utility_literal(ndec), -6i32..=10), 1..=5);
         let evidence = proptest::option::weighted(0.3, (0usize..ATOMS, any::<bool>()));
         let forbid = proptest::option::weighted(0.3, (0..ndec, 0..ndec));
-        (facts, rules, utilities, evidence, forbid).prop_map(move |(facts, rules, utilities, evidence, forbid)| Program {
-            facts,
-            decisions: ndec,
-            with_ad,
-            rules,
-            utilities,
-            evidence,
-            forbid: forbid.filter(|(i, j)| i != j),
-        })
+        (facts, rules, utilities, evidence, forbid).prop_map(
+            move |(facts, rules, utilities, evidence, forbid)| Program {
+                facts,
+                decisions: ndec,
+                with_ad,
+                rules,
+                utilities,
+                evidence,
+                forbid: forbid.filter(|(i, j)| i != j),
+            },
+        )
     })
 }
 
@@ -152,13 +163,25 @@ fn expected_utility(p: &Program, decisions: u32, head: Option<usize>) -> Option<
         None => (0..8u32)
             .map(|m| {
                 let bits = [m & 1 == 1, m & 2 == 2, m & 4 == 4];
-                let w = [0.3, 0.5, 0.6].iter().zip(bits).map(|(&q, b)| if b { q } else { 1.0 - q }).product();
+                let w = [0.3, 0.5, 0.6]
+                    .iter()
+                    .zip(bits)
+                    .map(|(&q, b)| if b { q } else { 1.0 - q })
+                    .product();
                 (bits, w)
             })
             .collect(),
     };
     for facts in 0u32..(1 << n) {
-        let wf: f64 = (0..n).map(|i| if facts >> i & 1 == 1 { p.facts[i] as f64 / 10.0 } else { 1.0 - p.facts[i] as f64 / 10.0 }).product();
+        let wf: f64 = (0..n)
+            .map(|i| {
+                if facts >> i & 1 == 1 {
+                    p.facts[i] as f64 / 10.0
+                } else {
+                    1.0 - p.facts[i] as f64 / 10.0
+                }
+            })
+            .product();
         for &(e, we) in &e_worlds {
             let w = wf * we;
             let truth = derive(p, facts, decisions, e);
@@ -186,8 +209,16 @@ fn expected_utility(p: &Program, decisions: u32, head: Option<usize>) -> Option<
 
 /// Every admissible strategy's expected utility.
 fn all_strategies(p: &Program) -> Vec<(u32, Option<usize>, f64)> {
-    let heads: Vec<Option<usize>> = if p.with_ad { vec![Some(0), Some(1), Some(2)] } else { vec![None] };
-    let heads = if p.with_ad && !mentions(p).iter().any(|&m| m) { vec![Some(0)] } else { heads };
+    let heads: Vec<Option<usize>> = if p.with_ad {
+        vec![Some(0), Some(1), Some(2)]
+    } else {
+        vec![None]
+    };
+    let heads = if p.with_ad && !mentions(p).iter().any(|&m| m) {
+        vec![Some(0)]
+    } else {
+        heads
+    };
     let mut out = Vec::new();
     for d in 0u32..(1 << p.decisions) {
         for &h in &heads {
@@ -202,7 +233,12 @@ fn all_strategies(p: &Program) -> Vec<(u32, Option<usize>, f64)> {
 /// Which of the e atoms the rules or utilities use (only those are ground decisions).
 fn mentions(p: &Program) -> [bool; 3] {
     let mut used = [false; 3];
-    for l in p.rules.iter().flat_map(|(_, b)| b.iter()).chain(p.utilities.iter().map(|(l, _)| l)) {
+    for l in p
+        .rules
+        .iter()
+        .flat_map(|(_, b)| b.iter())
+        .chain(p.utilities.iter().map(|(l, _)| l))
+    {
         if let Literal::Choice(x) = l {
             used[*x] = true;
         }
@@ -212,16 +248,32 @@ fn mentions(p: &Program) -> [bool; 3] {
 
 /// The decision bits and AD head of a returned strategy.
 fn read_strategy(p: &Program, s: &DtStrategy) -> (u32, Option<usize>) {
-    let value = |name: &str| s.choices.iter().find(|(n, _)| n == name).is_some_and(|(_, v)| *v);
-    let bits = (0..p.decisions).filter(|d| value(&format!("d{d}"))).fold(0, |acc, d| acc | 1 << d);
-    let head = p.with_ad.then(|| (0..3).find(|&h| value(&format!("e{h}"))).unwrap_or(usize::MAX));
+    let value = |name: &str| {
+        s.choices
+            .iter()
+            .find(|(n, _)| n == name)
+            .is_some_and(|(_, v)| *v)
+    };
+    let bits = (0..p.decisions)
+        .filter(|d| value(&format!("d{d}")))
+        .fold(0, |acc, d| acc | 1 << d);
+    let head = p.with_ad.then(|| {
+        (0..3)
+            .find(|&h| value(&format!("e{h}")))
+            .unwrap_or(usize::MAX)
+    });
     (bits, head)
 }
 
 fn solve(text: &str, search: DtSearch) -> Result<DtStrategy, String> {
     let mut session = Session::new();
-    session.load_source("random.pl", text, Path::new(".")).expect("generated programs parse");
-    session.decide(&RunOptions::default(), search, None).map(|(s, _)| s).map_err(|d| format!("{:?}", d[0]))
+    session
+        .load_source("random.pl", text, Path::new("."))
+        .expect("generated programs parse");
+    session
+        .decide(&RunOptions::default(), search, None)
+        .map(|(s, _)| s)
+        .map_err(|d| format!("{:?}", d[0]))
 }
 
 proptest! {
@@ -275,11 +327,22 @@ fn map_problem() -> impl Strategy<Value = MapProblem> {
     (2usize..=6).prop_flat_map(|n| {
         (
             proptest::collection::vec(1u32..=9, n),
-            proptest::collection::vec((0usize..2, proptest::collection::vec((0..n, any::<bool>()), 1..=3)), 1..=5),
+            proptest::collection::vec(
+                (
+                    0usize..2,
+                    proptest::collection::vec((0..n, any::<bool>()), 1..=3),
+                ),
+                1..=5,
+            ),
             (0usize..2, any::<bool>()),
             proptest::collection::vec(any::<bool>(), n),
         )
-            .prop_map(|(facts, rules, evidence, queried)| MapProblem { facts, rules, evidence, queried })
+            .prop_map(|(facts, rules, evidence, queried)| MapProblem {
+                facts,
+                rules,
+                evidence,
+                queried,
+            })
     })
 }
 

@@ -47,7 +47,11 @@ fn sample(n: usize, seed: u64) -> String {
         };
         let a = rng.next() < pa;
         let c = rng.next() < if a { TRUE[6] } else { TRUE[7] };
-        let mut lines = vec![format!("evidence(burglary, {b})."), format!("evidence(earthquake, {e})."), format!("evidence(calls, {c}).")];
+        let mut lines = vec![
+            format!("evidence(burglary, {b})."),
+            format!("evidence(earthquake, {e})."),
+            format!("evidence(calls, {c})."),
+        ];
         if rng.next() < 0.5 {
             lines.push(format!("evidence(alarm, {a})."));
         }
@@ -58,17 +62,36 @@ fn sample(n: usize, seed: u64) -> String {
 
 fn learn(n: usize) -> Vec<f64> {
     let mut session = Session::new();
-    session.load_source("alarm.pl", MODEL, Path::new(".")).expect("model loads");
-    let data = examples::parse_ev("data.ev", &sample(n, 42), &mut session.sources).expect("examples parse");
-    let options = LfiOptions { max_iter: 500, seed: 7, ..Default::default() };
-    let learned = lfi::learn(&session, tablog_core::source::FileId(0), &data, &options).expect("learns");
+    session
+        .load_source("alarm.pl", MODEL, Path::new("."))
+        .expect("model loads");
+    let data = examples::parse_ev("data.ev", &sample(n, 42), &mut session.sources)
+        .expect("examples parse");
+    let options = LfiOptions {
+        max_iter: 500,
+        seed: 7,
+        ..Default::default()
+    };
+    let learned =
+        lfi::learn(&session, tablog_core::source::FileId(0), &data, &options).expect("learns");
     learned.named().into_iter().map(|(_, v)| v).collect()
 }
 
 /// Largest absolute error over the parameters whose bodies are frequent enough to estimate.
 fn error(learned: &[f64]) -> f64 {
     // The alarm rules with a burglary are rare (2 % and 8 % of the data): weight them less.
-    learned.iter().zip(TRUE).enumerate().map(|(i, (l, t))| if i == 2 { (l - t).abs() / 4.0 } else { (l - t).abs() }).fold(0.0, f64::max)
+    learned
+        .iter()
+        .zip(TRUE)
+        .enumerate()
+        .map(|(i, (l, t))| {
+            if i == 2 {
+                (l - t).abs() / 4.0
+            } else {
+                (l - t).abs()
+            }
+        })
+        .fold(0.0, f64::max)
 }
 
 #[test]
@@ -76,6 +99,12 @@ fn learned_parameters_approach_the_true_ones() {
     let small = error(&learn(200));
     let large = learn(6000);
     let big = error(&large);
-    assert!(big < small, "more data must help: error {small} with 200 examples, {big} with 6000");
-    assert!(big < 0.05, "with 6000 examples every parameter is within 0.05: {large:?}");
+    assert!(
+        big < small,
+        "more data must help: error {small} with 200 examples, {big} with 6000"
+    );
+    assert!(
+        big < 0.05,
+        "with 6000 examples every parameter is within 0.05: {large:?}"
+    );
 }

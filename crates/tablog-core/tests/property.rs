@@ -39,7 +39,9 @@ struct Program {
 
 fn literal(head: usize, nfacts: usize, one: bool) -> impl Strategy<Value = Literal> {
     let options: Vec<BoxedStrategy<Literal>> = vec![
-        (0..nfacts, any::<bool>()).prop_map(|(f, pos)| Literal::Fact(f, pos)).boxed(),
+        (0..nfacts, any::<bool>())
+            .prop_map(|(f, pos)| Literal::Fact(f, pos))
+            .boxed(),
         (0..2usize).prop_map(Literal::Ad).boxed(),
     ];
     common::stratified_literal(head, 6, |a| stratum(a, one), options, Literal::Atom)
@@ -50,11 +52,22 @@ fn program(one: bool) -> impl Strategy<Value = Program> {
         let facts = proptest::collection::vec(1u32..=9, nfacts);
         let ad = (1u32..=5, 1u32..=4);
         let rules = proptest::collection::vec(
-            (0usize..6).prop_flat_map(move |h| (Just(h), proptest::collection::vec(literal(h, nfacts, one), 1..=3))),
+            (0usize..6).prop_flat_map(move |h| {
+                (
+                    Just(h),
+                    proptest::collection::vec(literal(h, nfacts, one), 1..=3),
+                )
+            }),
             1..=if one { 14 } else { 9 },
         );
         let evidence = proptest::option::of((0usize..6, any::<bool>()));
-        (facts, ad, rules, evidence).prop_map(move |(facts, ad, rules, evidence)| Program { facts, ad, rules, evidence, one_stratum: one })
+        (facts, ad, rules, evidence).prop_map(move |(facts, ad, rules, evidence)| Program {
+            facts,
+            ad,
+            rules,
+            evidence,
+            one_stratum: one,
+        })
     })
 }
 
@@ -110,11 +123,16 @@ fn worlds(p: &Program) -> Vec<(f64, u32, usize, [bool; 6])> {
                 .product();
             w *= [pa, pb, 1.0 - pa - pb][ad];
             let strata = if p.one_stratum { 1 } else { 3 };
-            let truth = common::derive(&p.rules, strata, |a| stratum(a, p.one_stratum), |l, truth: &[bool; 6]| match *l {
-                Literal::Fact(f, pos) => (mask >> f & 1 == 1) == pos,
-                Literal::Ad(x) => ad == x,
-                Literal::Atom(a, pos) => truth[a] == pos,
-            });
+            let truth = common::derive(
+                &p.rules,
+                strata,
+                |a| stratum(a, p.one_stratum),
+                |l, truth: &[bool; 6]| match *l {
+                    Literal::Fact(f, pos) => (mask >> f & 1 == 1) == pos,
+                    Literal::Ad(x) => ad == x,
+                    Literal::Atom(a, pos) => truth[a] == pos,
+                },
+            );
             out.push((w, mask, ad, truth));
         }
     }
@@ -162,7 +180,9 @@ proptest! {
 fn check(p: &Program) -> Result<(), TestCaseError> {
     let text = source(p);
     let mut session = Session::new();
-    session.load_source("random.pl", &text, Path::new(".")).expect("generated programs parse");
+    session
+        .load_source("random.pl", &text, Path::new("."))
+        .expect("generated programs parse");
     let result = session.probabilities(&RunOptions::default(), None);
     match brute_force(p) {
         None => {
@@ -174,7 +194,14 @@ fn check(p: &Program) -> Result<(), TestCaseError> {
             prop_assert_eq!(answers.results.len(), 6);
             for (i, (name, value)) in answers.results.iter().enumerate() {
                 prop_assert_eq!(name, &format!("a{i}"));
-                prop_assert!((value - expected[i]).abs() < 1e-9, "a{}: {} vs {}\n{}", i, value, expected[i], text);
+                prop_assert!(
+                    (value - expected[i]).abs() < 1e-9,
+                    "a{}: {} vs {}\n{}",
+                    i,
+                    value,
+                    expected[i],
+                    text
+                );
             }
         }
     }

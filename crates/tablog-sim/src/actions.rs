@@ -68,7 +68,11 @@ impl FromStr for Action {
         let bad = || SimError::BadAction(text.to_string());
         let s = text.trim();
         let open = s.find('(').ok_or_else(bad)?;
-        let inner = s.strip_suffix(')').ok_or_else(bad)?.get(open + 1..).ok_or_else(bad)?;
+        let inner = s
+            .strip_suffix(')')
+            .ok_or_else(bad)?
+            .get(open + 1..)
+            .ok_or_else(bad)?;
         let args: Vec<&str> = inner.split(',').map(str::trim).collect();
         let name_ok = |a: &str| !a.is_empty() && a.chars().all(|c| c.is_alphanumeric() || c == '_');
         if !args.iter().all(|a| name_ok(a)) {
@@ -78,7 +82,10 @@ impl FromStr for Action {
             ("tap", [o]) => Ok(Action::Tap(o.to_string())),
             ("push", [o]) => Ok(Action::Push(o.to_string())),
             ("grasp", [o]) => Ok(Action::Grasp(o.to_string())),
-            ("insert", [o, shape]) => Ok(Action::Insert(o.to_string(), Shape::parse(shape).ok_or_else(bad)?)),
+            ("insert", [o, shape]) => Ok(Action::Insert(
+                o.to_string(),
+                Shape::parse(shape).ok_or_else(bad)?,
+            )),
             _ => Err(bad()),
         }
     }
@@ -98,11 +105,21 @@ pub struct Noise {
 }
 
 impl Noise {
-    pub const NONE: Noise = Noise { lateral: 0.0, height: 0.0, speed: 0.0, direction: 0.0 };
+    pub const NONE: Noise = Noise {
+        lateral: 0.0,
+        height: 0.0,
+        speed: 0.0,
+        direction: 0.0,
+    };
 
     /// The default robot noise scaled by `k` (1.0: ±1 cm, ±3 mm, ±10 %, ±5°).
     pub fn scaled(k: f32) -> Noise {
-        Noise { lateral: 0.01 * k, height: 0.003 * k, speed: 0.1 * k, direction: 5f32.to_radians() * k }
+        Noise {
+            lateral: 0.01 * k,
+            height: 0.003 * k,
+            speed: 0.1 * k,
+            direction: 5f32.to_radians() * k,
+        }
     }
 }
 
@@ -117,8 +134,19 @@ struct Jitter {
 
 impl Jitter {
     fn draw(noise: &Noise, rng: &mut Rng) -> Jitter {
-        let mut sym = |a: f32| if a == 0.0 { 0.0 } else { rng.uniform(-f64::from(a), f64::from(a)) as f32 };
-        Jitter { lateral: sym(noise.lateral), height: sym(noise.height), speed: sym(noise.speed), direction: sym(noise.direction) }
+        let mut sym = |a: f32| {
+            if a == 0.0 {
+                0.0
+            } else {
+                rng.uniform(-f64::from(a), f64::from(a)) as f32
+            }
+        };
+        Jitter {
+            lateral: sym(noise.lateral),
+            height: sym(noise.height),
+            speed: sym(noise.speed),
+            direction: sym(noise.direction),
+        }
     }
 }
 
@@ -138,25 +166,58 @@ pub struct Outcome {
 }
 
 /// Executes `action` on `state`. `rng` supplies the noise when `noise` is not [`Noise::NONE`].
-pub fn execute(state: &State, action: &Action, noise: &Noise, rng: &mut Rng) -> Result<Outcome, SimError> {
+pub fn execute(
+    state: &State,
+    action: &Action,
+    noise: &Noise,
+    rng: &mut Rng,
+) -> Result<Outcome, SimError> {
     let jitter = Jitter::draw(noise, rng);
     if let Action::Insert(name, shape) = action {
         return insert(state, action, name, *shape);
     }
-    let target = state.index_of(action.object()).ok_or_else(|| SimError::UnknownObject(action.object().to_string()))?;
+    let target = state
+        .index_of(action.object())
+        .ok_or_else(|| SimError::UnknownObject(action.object().to_string()))?;
     let mut world = World::from_state(state);
     let touching_before = world.touching();
     let mut path = Vec::new();
     match action {
-        Action::Tap(_) => strike(&mut world, &state.objects[target], Vector::new(-1.0, 0.0, 0.0), 0.4, 0.04, 0.0, &jitter, &mut path),
-        Action::Push(_) => strike(&mut world, &state.objects[target], Vector::new(0.0, 1.0, 0.0), 0.1, 0.06, 0.03, &jitter, &mut path),
+        Action::Tap(_) => strike(
+            &mut world,
+            &state.objects[target],
+            Vector::new(-1.0, 0.0, 0.0),
+            0.4,
+            0.04,
+            0.0,
+            &jitter,
+            &mut path,
+        ),
+        Action::Push(_) => strike(
+            &mut world,
+            &state.objects[target],
+            Vector::new(0.0, 1.0, 0.0),
+            0.1,
+            0.06,
+            0.03,
+            &jitter,
+            &mut path,
+        ),
         Action::Grasp(_) => grasp(&mut world, state, target, action, &jitter, &mut path)?,
         Action::Insert(..) => unreachable!("handled above"),
     }
     world.jump_hand(Pose::from_translation(vec3(PARK)));
     world.settle();
     let contacts = world.take_contacts().into_iter().collect();
-    Ok(Outcome { action: action.clone(), before: state.clone(), after: world.state(), hand_path: path, contacts, touching_before, steps: world.steps })
+    Ok(Outcome {
+        action: action.clone(),
+        before: state.clone(),
+        after: world.state(),
+        hand_path: path,
+        contacts,
+        touching_before,
+        steps: world.steps,
+    })
 }
 
 fn vec3(a: [f32; 3]) -> Vector {
@@ -182,7 +243,10 @@ fn move_hand(world: &mut World, to: Pose, speed: f32, path: &mut Vec<[f32; 3]>) 
     let n = ((dist / (speed * DT)).ceil() as usize).max(1);
     for i in 1..=n {
         let t = i as f32 / n as f32;
-        world.step_hand(Pose::from_parts(from.translation.lerp(to.translation, t), from.rotation.slerp(to.rotation, t)));
+        world.step_hand(Pose::from_parts(
+            from.translation.lerp(to.translation, t),
+            from.rotation.slerp(to.rotation, t),
+        ));
     }
     let p = to.translation;
     path.push([p.x, p.y, p.z]);
@@ -191,7 +255,16 @@ fn move_hand(world: &mut World, to: Pose, speed: f32, path: &mut Vec<[f32; 3]>) 
 /// Tap and push: the striking face sweeps along `dir` through the object, from 5 cm before
 /// its near side to `past` beyond it, then optionally backs off and lifts.
 #[allow(clippy::too_many_arguments)]
-fn strike(world: &mut World, o: &Object, dir: Vector, speed: f32, past: f32, back_off: f32, j: &Jitter, path: &mut Vec<[f32; 3]>) {
+fn strike(
+    world: &mut World,
+    o: &Object,
+    dir: Vector,
+    speed: f32,
+    past: f32,
+    back_off: f32,
+    j: &Jitter,
+    path: &mut Vec<[f32; 3]>,
+) {
     let u = Rotation::from_rotation_z(j.direction) * dir;
     let side = Vector::new(-u.y, u.x, 0.0);
     let centre = Vector::new(o.pos[0], o.pos[1], 0.0);
@@ -211,11 +284,19 @@ fn strike(world: &mut World, o: &Object, dir: Vector, speed: f32, past: f32, bac
         at -= u * back_off;
         move_hand(world, Pose::from_parts(at, rot), v, path);
     }
-    move_hand(world, Pose::from_parts(at + Vector::new(0.0, 0.0, 0.1), rot), 0.2, path);
+    move_hand(
+        world,
+        Pose::from_parts(at + Vector::new(0.0, 0.0, 0.1), rot),
+        0.2,
+        path,
+    );
 }
 
 fn fail(action: &Action, reason: String) -> SimError {
-    SimError::ActionFailed { action: action.to_string(), reason }
+    SimError::ActionFailed {
+        action: action.to_string(),
+        reason,
+    }
 }
 
 /// Planar overlap test of two footprints with centres `a`, `b` (m): circles of the objects'
@@ -229,21 +310,36 @@ fn footprints_overlap(a: &Object, b: &Object, margin: f32) -> bool {
     d < r(a) + r(b) - margin
 }
 
-fn grasp(world: &mut World, state: &State, target: usize, action: &Action, j: &Jitter, path: &mut Vec<[f32; 3]>) -> Result<(), SimError> {
+fn grasp(
+    world: &mut World,
+    state: &State,
+    target: usize,
+    action: &Action,
+    j: &Jitter,
+    path: &mut Vec<[f32; 3]>,
+) -> Result<(), SimError> {
     let o = &state.objects[target];
     let top = o.pos[2] + o.shape.half_height();
     for (i, other) in state.objects.iter().enumerate() {
         if i == target {
             continue;
         }
-        if footprints_overlap(o, other, 0.005) && other.pos[2] - other.shape.half_height() > top - 0.005 {
-            return Err(fail(action, format!("`{}` rests on `{}`", other.name, o.name)));
+        if footprints_overlap(o, other, 0.005)
+            && other.pos[2] - other.shape.half_height() > top - 0.005
+        {
+            return Err(fail(
+                action,
+                format!("`{}` rests on `{}`", other.name, o.name),
+            ));
         }
         // The gripping hand covers ±1 cm × ±3.5 cm around the object's centre.
         let near_x = (other.pos[0] - o.pos[0]).abs() < HAND_HALF[0] + other.shape.half_width();
         let near_y = (other.pos[1] - o.pos[1]).abs() < HAND_HALF[1] + other.shape.half_width();
         if near_x && near_y && other.pos[2] + other.shape.half_height() > top {
-            return Err(fail(action, format!("`{}` is in the way of the hand", other.name)));
+            return Err(fail(
+                action,
+                format!("`{}` is in the way of the hand", other.name),
+            ));
         }
     }
     let centre = Vector::new(o.pos[0], o.pos[1], 0.0);
@@ -252,18 +348,36 @@ fn grasp(world: &mut World, state: &State, target: usize, action: &Action, j: &J
     // The descent through empty air is not stepped (the preconditions say nothing is there):
     // the hand appears 1 cm above its grip and comes down the rest of the way.
     path.push([above.x, above.y, above.z]);
-    world.jump_hand(Pose::from_translation(centre + Vector::new(0.0, 0.0, grip_z + 0.01)));
-    move_hand(world, Pose::from_translation(centre + Vector::new(0.0, 0.0, grip_z)), 0.1, path);
+    world.jump_hand(Pose::from_translation(
+        centre + Vector::new(0.0, 0.0, grip_z + 0.01),
+    ));
+    move_hand(
+        world,
+        Pose::from_translation(centre + Vector::new(0.0, 0.0, grip_z)),
+        0.1,
+        path,
+    );
     world.attach(target);
     let lifted = centre + Vector::new(0.0, 0.0, grip_z + 0.08);
     move_hand(world, Pose::from_translation(lifted), 0.2, path);
     let shift = Vector::new(0.10 + j.lateral, 0.10 + j.direction * 0.1, 0.0);
     move_hand(world, Pose::from_translation(lifted + shift), 0.2, path);
     // Lower until the object's bottom is 4 mm above the table.
-    let drop = centre + shift + Vector::new(0.0, 0.0, grip_z - (o.pos[2] - o.shape.half_height()) + 0.004);
+    let drop = centre
+        + shift
+        + Vector::new(
+            0.0,
+            0.0,
+            grip_z - (o.pos[2] - o.shape.half_height()) + 0.004,
+        );
     move_hand(world, Pose::from_translation(drop), 0.15, path);
     world.release();
-    move_hand(world, Pose::from_translation(drop + Vector::new(0.0, 0.0, 0.02)), 0.2, path);
+    move_hand(
+        world,
+        Pose::from_translation(drop + Vector::new(0.0, 0.0, 0.02)),
+        0.2,
+        path,
+    );
     Ok(())
 }
 
@@ -272,15 +386,34 @@ fn insert(state: &State, action: &Action, name: &str, shape: Shape) -> Result<Ou
         return Err(SimError::DuplicateObject(name.to_string()));
     }
     let new = Object::resting(name, shape, INSERT_AT[0], INSERT_AT[1], 0.0);
-    if let Some(o) = state.objects.iter().find(|o| footprints_overlap(o, &new, -0.003)) {
-        return Err(fail(action, format!("the insertion spot is taken by `{}`", o.name)));
+    if let Some(o) = state
+        .objects
+        .iter()
+        .find(|o| footprints_overlap(o, &new, -0.003))
+    {
+        return Err(fail(
+            action,
+            format!("the insertion spot is taken by `{}`", o.name),
+        ));
     }
     let mut next = state.clone();
     next.objects.push(new);
     let mut world = World::from_state(&next);
     let old = state.objects.len();
-    let touching_before = world.touching().into_iter().filter(|&(_, j)| j < old).collect();
+    let touching_before = world
+        .touching()
+        .into_iter()
+        .filter(|&(_, j)| j < old)
+        .collect();
     world.settle();
     let contacts = world.take_contacts().into_iter().collect();
-    Ok(Outcome { action: action.clone(), before: state.clone(), after: world.state(), hand_path: Vec::new(), contacts, touching_before, steps: world.steps })
+    Ok(Outcome {
+        action: action.clone(),
+        before: state.clone(),
+        after: world.state(),
+        hand_path: Vec::new(),
+        contacts,
+        touching_before,
+        steps: world.steps,
+    })
 }

@@ -56,9 +56,17 @@ fn draw_scene(rng: &mut Rng) -> State {
         let d = rng.uniform(0.055, 0.17);
         let theta = rng.uniform(0.0, std::f64::consts::TAU);
         let main = Object::resting("main", sm, mx as f32, my as f32, ym);
-        let sec = Object::resting("sec", ss, (mx + d * theta.cos()) as f32, (my + d * theta.sin()) as f32, ys);
+        let sec = Object::resting(
+            "sec",
+            ss,
+            (mx + d * theta.cos()) as f32,
+            (my + d * theta.sin()) as f32,
+            ys,
+        );
         if !overlap(&main, &sec) {
-            return State { objects: vec![main, sec] };
+            return State {
+                objects: vec![main, sec],
+            };
         }
     }
 }
@@ -81,26 +89,43 @@ pub fn trial(options: &Options, index: usize) -> Result<Trial, SimError> {
         let state = draw_scene(&mut rng);
         let verb = VERBS[rng.below(VERBS.len())];
         let action: Action = format!("{verb}(main)").parse()?;
-        let sensor = SensorNoise { sigma_cm: options.sensor_sigma_cm, seed: rng.next_u64() };
-        let sensor_after = SensorNoise { seed: rng.next_u64(), ..sensor };
+        let sensor = SensorNoise {
+            sigma_cm: options.sensor_sigma_cm,
+            seed: rng.next_u64(),
+        };
+        let sensor_after = SensorNoise {
+            seed: rng.next_u64(),
+            ..sensor
+        };
         match execute(&state, &action, &noise, &mut rng) {
             Ok(outcome) => {
                 let before = percepts(&state, outcome.touching_before.clone(), &sensor);
                 let effects = effects(&outcome, &sensor, &sensor_after);
-                return Ok(Trial { index, action, before, effects });
+                return Ok(Trial {
+                    index,
+                    action,
+                    before,
+                    effects,
+                });
             }
             Err(SimError::ActionFailed { .. }) => continue,
             Err(e) => return Err(e),
         }
     }
-    Err(SimError::ActionFailed { action: format!("trial {index}"), reason: "no executable action in 100 draws".into() })
+    Err(SimError::ActionFailed {
+        action: format!("trial {index}"),
+        reason: "no executable action in 100 draws".into(),
+    })
 }
 
 /// Runs `options.trials` trials over all cores (rayon). Trial `i` draws only from its own
 /// stream, and the trials are collected in order, so the result is the serial run's.
 pub fn run(options: &Options) -> Result<Vec<Trial>, SimError> {
     use rayon::prelude::*;
-    (0..options.trials).into_par_iter().map(|i| trial(options, i)).collect()
+    (0..options.trials)
+        .into_par_iter()
+        .map(|i| trial(options, i))
+        .collect()
 }
 
 fn header() -> Vec<String> {
@@ -126,7 +151,11 @@ fn row(t: &Trial) -> Vec<String> {
     let b = |x: bool| if x { "1".to_string() } else { "0".to_string() };
     let mut r = vec![t.index.to_string()];
     for i in 0..2 {
-        r.extend(Shape::ALL.iter().map(|&s| b(t.before.objects[i].shape == s)));
+        r.extend(
+            Shape::ALL
+                .iter()
+                .map(|&s| b(t.before.objects[i].shape == s)),
+        );
     }
     let (dist, ori) = (t.before.rel_dist(0, 1), t.before.rel_ori(0, 1));
     r.extend((1..=4).map(|k| b(dist == k)));
@@ -155,7 +184,8 @@ fn field(s: &str) -> String {
 /// The CSV text of the trials (format in the module docs).
 pub fn csv(trials: &[Trial]) -> String {
     let mut out = String::new();
-    let line = |cells: Vec<String>| cells.iter().map(|c| field(c)).collect::<Vec<_>>().join(",") + "\n";
+    let line =
+        |cells: Vec<String>| cells.iter().map(|c| field(c)).collect::<Vec<_>>().join(",") + "\n";
     out.push_str(&line(header()));
     for t in trials {
         out.push_str(&line(row(t)));
@@ -169,16 +199,33 @@ mod tests {
 
     #[test]
     fn rows_are_one_hot_and_reproducible() {
-        let o = Options { seed: 5, trials: 6, action_noise: 1.0, sensor_sigma_cm: 0.0 };
+        let o = Options {
+            seed: 5,
+            trials: 6,
+            action_noise: 1.0,
+            sensor_sigma_cm: 0.0,
+        };
         let trials = run(&o).expect("trials run");
         let text = csv(&trials);
-        assert_eq!(text, csv(&run(&o).expect("trials run")), "same seed, same data");
+        assert_eq!(
+            text,
+            csv(&run(&o).expect("trials run")),
+            "same seed, same data"
+        );
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), 7);
-        assert!(lines[0].starts_with("trial,\"shape(main,cube)\",\"shape(main,cylinder)\""), "{}", lines[0]);
+        assert!(
+            lines[0].starts_with("trial,\"shape(main,cube)\",\"shape(main,cylinder)\""),
+            "{}",
+            lines[0]
+        );
         let width = header().len();
         assert_eq!(width, 46);
-        assert!(lines[0].contains(",action(tap),action(push),action(grasp),"), "{}", lines[0]);
+        assert!(
+            lines[0].contains(",action(tap),action(push),action(grasp),"),
+            "{}",
+            lines[0]
+        );
         for l in &lines[1..] {
             let cells: Vec<&str> = l.split(',').collect();
             assert_eq!(cells.len(), width, "{l}");
@@ -188,6 +235,9 @@ mod tests {
             assert_eq!(cells[5..9].iter().filter(|c| **c == "1").count(), 1);
             assert_eq!(cells[18..21].iter().filter(|c| **c == "1").count(), 1);
         }
-        assert_ne!(text, csv(&run(&Options { seed: 6, ..o }).expect("trials run")));
+        assert_ne!(
+            text,
+            csv(&run(&Options { seed: 6, ..o }).expect("trials run"))
+        );
     }
 }

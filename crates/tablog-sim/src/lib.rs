@@ -90,7 +90,12 @@ impl Object {
     /// An object resting upright on the table at (x, y) metres, turned `yaw` radians about z.
     pub fn resting(name: &str, shape: Shape, x: f32, y: f32, yaw: f32) -> Object {
         let (s, c) = (yaw * 0.5).sin_cos();
-        Object { name: name.to_string(), shape, pos: [x, y, shape.half_height()], rot: [0.0, 0.0, s, c] }
+        Object {
+            name: name.to_string(),
+            shape,
+            pos: [x, y, shape.half_height()],
+            rot: [0.0, 0.0, s, c],
+        }
     }
 
     /// Angle (radians) between the object's up axis and the world's z axis.
@@ -129,7 +134,10 @@ impl State {
         for o in &self.objects {
             o.name.bytes().for_each(|b| mix(u32::from(b)));
             mix(o.shape as u32);
-            o.pos.iter().chain(o.rot.iter()).for_each(|v| mix(v.to_bits()));
+            o.pos
+                .iter()
+                .chain(o.rot.iter())
+                .for_each(|v| mix(v.to_bits()));
         }
         h
     }
@@ -144,7 +152,9 @@ pub enum SimError {
     DuplicateObject(String),
     #[error("cannot {action}: {reason}")]
     ActionFailed { action: String, reason: String },
-    #[error("cannot parse action `{0}`: expected tap(O), push(O), grasp(O) or insert(O, cube|cylinder)")]
+    #[error(
+        "cannot parse action `{0}`: expected tap(O), push(O), grasp(O) or insert(O, cube|cylinder)"
+    )]
     BadAction(String),
     #[error("objects `{0}` and `{1}` overlap in the scene")]
     Overlap(String, String),

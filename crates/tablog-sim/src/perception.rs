@@ -48,7 +48,9 @@ pub fn disp_mag_cluster(m_cm: f64) -> u8 {
 
 /// Orientation sector (1..8) of an angle in degrees.
 pub fn sector(theta_deg: f64) -> u8 {
-    1 + (((theta_deg + 22.5).rem_euclid(360.0)) / 45.0).floor().min(7.0) as u8
+    1 + (((theta_deg + 22.5).rem_euclid(360.0)) / 45.0)
+        .floor()
+        .min(7.0) as u8
 }
 
 /// Rounds a measurement to 1e-6 of its unit, so that a distance of 14 cm computed from two
@@ -72,7 +74,16 @@ pub fn opposite_sector(s: u8) -> u8 {
     (s - 1 + 4) % 8 + 1
 }
 
-pub const SECTOR_NAMES: [&str; 8] = ["right", "right_away", "away", "left_away", "left", "left_near", "near", "right_near"];
+pub const SECTOR_NAMES: [&str; 8] = [
+    "right",
+    "right_away",
+    "away",
+    "left_away",
+    "left",
+    "left_near",
+    "near",
+    "right_near",
+];
 
 /// Reading of one object.
 #[derive(Clone, Debug, PartialEq)]
@@ -114,7 +125,10 @@ pub struct SensorNoise {
 }
 
 impl SensorNoise {
-    pub const NONE: SensorNoise = SensorNoise { sigma_cm: 0.0, seed: 0 };
+    pub const NONE: SensorNoise = SensorNoise {
+        sigma_cm: 0.0,
+        seed: 0,
+    };
 }
 
 /// Perceived centres (cm) of a state's objects.
@@ -140,7 +154,16 @@ fn positions(state: &State, noise: &SensorNoise) -> Vec<Vector2<f64>> {
 /// Perceives a state; `touching` are the pairs in contact (see [`super::world::touching`]).
 pub fn percepts(state: &State, touching: Vec<(usize, usize)>, noise: &SensorNoise) -> Percepts {
     let xy = positions(state, noise);
-    let objects = state.objects.iter().zip(xy).map(|(o, xy)| Seen { name: o.name.clone(), shape: o.shape, xy }).collect();
+    let objects = state
+        .objects
+        .iter()
+        .zip(xy)
+        .map(|(o, xy)| Seen {
+            name: o.name.clone(),
+            shape: o.shape,
+            xy,
+        })
+        .collect();
     Percepts { objects, touching }
 }
 
@@ -157,7 +180,11 @@ pub struct Displacement {
 impl Displacement {
     pub fn of(delta: Vector2<f64>) -> Displacement {
         let mag = disp_mag_cluster(snap(delta.norm()));
-        Displacement { delta, mag, ori: (mag > 1).then(|| sector_of(delta)) }
+        Displacement {
+            delta,
+            mag,
+            ori: (mag > 1).then(|| sector_of(delta)),
+        }
     }
 }
 
@@ -193,8 +220,20 @@ pub fn effects(outcome: &Outcome, before: &SensorNoise, after: &SensorNoise) -> 
             None => Displacement::of(Vector2::zeros()),
         })
         .collect();
-    let toppled = outcome.after.objects.iter().enumerate().filter(|(_, o)| o.tilt() > std::f32::consts::FRAC_PI_4).map(|(i, _)| i).collect();
-    Effects { disp, contacts: outcome.contacts.clone(), touching_before: outcome.touching_before.clone(), toppled }
+    let toppled = outcome
+        .after
+        .objects
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| o.tilt() > std::f32::consts::FRAC_PI_4)
+        .map(|(i, _)| i)
+        .collect();
+    Effects {
+        disp,
+        contacts: outcome.contacts.clone(),
+        touching_before: outcome.touching_before.clone(),
+        toppled,
+    }
 }
 
 #[cfg(test)]
@@ -204,7 +243,16 @@ mod tests {
 
     #[test]
     fn relative_distance_splits_at_6_10_14_cm() {
-        let cases = [(0.0, 1), (5.999, 1), (6.0, 2), (9.999, 2), (10.0, 3), (13.999, 3), (14.0, 4), (80.0, 4)];
+        let cases = [
+            (0.0, 1),
+            (5.999, 1),
+            (6.0, 2),
+            (9.999, 2),
+            (10.0, 3),
+            (13.999, 3),
+            (14.0, 4),
+            (80.0, 4),
+        ];
         for (d, k) in cases {
             assert_eq!(rel_dist_cluster(d), k, "d = {d}");
         }
@@ -212,7 +260,16 @@ mod tests {
 
     #[test]
     fn displacement_splits_at_1_3_5_cm() {
-        let cases = [(0.0, 1), (0.999, 1), (1.0, 2), (2.999, 2), (3.0, 3), (4.999, 3), (5.0, 4), (30.0, 4)];
+        let cases = [
+            (0.0, 1),
+            (0.999, 1),
+            (1.0, 2),
+            (2.999, 2),
+            (3.0, 3),
+            (4.999, 3),
+            (5.0, 4),
+            (30.0, 4),
+        ];
         for (m, k) in cases {
             assert_eq!(disp_mag_cluster(m), k, "m = {m}");
         }

@@ -26,7 +26,13 @@ pub struct Frame {
 
 /// The frames of a run: the start state, then one per outcome.
 pub fn frames(start: &State, outcomes: &[Outcome]) -> Vec<Frame> {
-    let mut out = vec![Frame { title: "start".into(), state: start.clone(), before: None, hand_path: Vec::new(), effects: None }];
+    let mut out = vec![Frame {
+        title: "start".into(),
+        state: start.clone(),
+        before: None,
+        hand_path: Vec::new(),
+        effects: None,
+    }];
     for (k, o) in outcomes.iter().enumerate() {
         out.push(Frame {
             title: format!("{}: {}", k + 1, o.action),
@@ -43,7 +49,9 @@ const SCALE: f64 = 6.0; // pixels per cm
 const GAP: f64 = 16.0;
 const TITLE_H: f64 = 28.0;
 const CAPTION_LINE: f64 = 15.0;
-const PALETTE: [&str; 8] = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2"];
+const PALETTE: [&str; 8] = [
+    "#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2",
+];
 
 /// The view in cm: (x0, x1, y0, y1), covering every object and hand waypoint plus a margin,
 /// within the table.
@@ -51,9 +59,17 @@ fn view(frames: &[Frame]) -> (f64, f64, f64, f64) {
     let mut pts: Vec<(f64, f64)> = Vec::new();
     for f in frames {
         for s in std::iter::once(&f.state).chain(f.before.iter()) {
-            pts.extend(s.objects.iter().map(|o| (f64::from(o.pos[0]) * 100.0, f64::from(o.pos[1]) * 100.0)));
+            pts.extend(
+                s.objects
+                    .iter()
+                    .map(|o| (f64::from(o.pos[0]) * 100.0, f64::from(o.pos[1]) * 100.0)),
+            );
         }
-        pts.extend(f.hand_path.iter().map(|p| (f64::from(p[0]) * 100.0, f64::from(p[1]) * 100.0)));
+        pts.extend(
+            f.hand_path
+                .iter()
+                .map(|p| (f64::from(p[0]) * 100.0, f64::from(p[1]) * 100.0)),
+        );
     }
     if pts.is_empty() {
         pts.push((0.0, 0.0));
@@ -77,7 +93,10 @@ fn view(frames: &[Frame]) -> (f64, f64, f64, f64) {
 
 /// Escapes text for XML.
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 struct Canvas {
@@ -91,7 +110,10 @@ struct Canvas {
 impl Canvas {
     /// Table cm → pixels.
     fn px(&self, x_cm: f64, y_cm: f64) -> (f64, f64) {
-        (self.ox + (x_cm - self.x0) * SCALE, self.oy + (self.y1 - y_cm) * SCALE)
+        (
+            self.ox + (x_cm - self.x0) * SCALE,
+            self.oy + (self.y1 - y_cm) * SCALE,
+        )
     }
 
     fn at(&self, o: &Object) -> (f64, f64) {
@@ -103,7 +125,10 @@ impl Canvas {
         let r = f64::from(o.shape.half_width()) * 100.0 * SCALE;
         match o.shape {
             Shape::Cylinder => {
-                let _ = writeln!(self.out, r#"<circle cx="{cx:.1}" cy="{cy:.1}" r="{r:.1}" {style}/>"#);
+                let _ = writeln!(
+                    self.out,
+                    r#"<circle cx="{cx:.1}" cy="{cy:.1}" r="{r:.1}" {style}/>"#
+                );
             }
             Shape::Cube => {
                 // Screen y points down, so a counter-clockwise yaw turns the square clockwise.
@@ -121,14 +146,31 @@ impl Canvas {
     }
 
     fn text(&mut self, x: f64, y: f64, size: f64, anchor: &str, text: &str) {
-        let _ = writeln!(self.out, r#"<text x="{x:.1}" y="{y:.1}" font-size="{size}" text-anchor="{anchor}">{}</text>"#, esc(text));
+        let _ = writeln!(
+            self.out,
+            r#"<text x="{x:.1}" y="{y:.1}" font-size="{size}" text-anchor="{anchor}">{}</text>"#,
+            esc(text)
+        );
     }
 }
 
 /// Caption lines for an action's effects.
 fn caption(f: &Frame) -> Vec<String> {
     let Some(fx) = &f.effects else {
-        return f.state.objects.iter().map(|o| format!("{} {} at ({:.1}, {:.1}) cm", o.name, o.shape, o.pos[0] * 100.0, o.pos[1] * 100.0)).collect();
+        return f
+            .state
+            .objects
+            .iter()
+            .map(|o| {
+                format!(
+                    "{} {} at ({:.1}, {:.1}) cm",
+                    o.name,
+                    o.shape,
+                    o.pos[0] * 100.0,
+                    o.pos[1] * 100.0
+                )
+            })
+            .collect();
     };
     let mut lines: Vec<String> = f
         .state
@@ -136,13 +178,26 @@ fn caption(f: &Frame) -> Vec<String> {
         .iter()
         .zip(&fx.disp)
         .map(|(o, d)| match d.ori {
-            Some(s) => format!("{}: {:.1} cm, dispMag {}, dispOri {} {}", o.name, d.delta.norm(), d.mag, s, SECTOR_NAMES[usize::from(s - 1)]),
+            Some(s) => format!(
+                "{}: {:.1} cm, dispMag {}, dispOri {} {}",
+                o.name,
+                d.delta.norm(),
+                d.mag,
+                s,
+                SECTOR_NAMES[usize::from(s - 1)]
+            ),
             None => format!("{}: still, dispMag 1", o.name),
         })
         .collect();
-    let names = |&(i, j): &(usize, usize)| format!("{}-{}", f.state.objects[i].name, f.state.objects[j].name);
+    let names = |&(i, j): &(usize, usize)| {
+        format!("{}-{}", f.state.objects[i].name, f.state.objects[j].name)
+    };
     let contacts: Vec<String> = fx.contacts.iter().map(names).collect();
-    lines.push(if contacts.is_empty() { "contact: none".into() } else { format!("contact: {}", contacts.join(", ")) });
+    lines.push(if contacts.is_empty() {
+        "contact: none".into()
+    } else {
+        format!("contact: {}", contacts.join(", "))
+    });
     lines
 }
 
@@ -154,7 +209,13 @@ pub fn svg(frames: &[Frame]) -> String {
     let lines = frames.iter().map(|f| caption(f).len()).max().unwrap_or(0) as f64;
     let total_w = GAP + frames.len() as f64 * (w + GAP);
     let total_h = TITLE_H + h + 22.0 + lines * CAPTION_LINE + GAP;
-    let mut c = Canvas { out: String::new(), ox: 0.0, oy: TITLE_H, x0, y1 };
+    let mut c = Canvas {
+        out: String::new(),
+        ox: 0.0,
+        oy: TITLE_H,
+        x0,
+        y1,
+    };
     let _ = writeln!(
         c.out,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{total_w:.0}" height="{total_h:.0}" viewBox="0 0 {total_w:.0} {total_h:.0}" font-family="sans-serif">"#
@@ -177,20 +238,31 @@ pub fn svg(frames: &[Frame]) -> String {
 fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
     let (ox, oy) = (c.ox, c.oy);
     c.text(ox + w / 2.0, oy - 9.0, 15.0, "middle", &f.title);
-    let _ = writeln!(c.out, r##"<rect x="{ox:.1}" y="{oy:.1}" width="{w:.1}" height="{h:.1}" fill="#f1e2c4" stroke="#8b6b3d" stroke-width="2"/>"##);
+    let _ = writeln!(
+        c.out,
+        r##"<rect x="{ox:.1}" y="{oy:.1}" width="{w:.1}" height="{h:.1}" fill="#f1e2c4" stroke="#8b6b3d" stroke-width="2"/>"##
+    );
     // 10 cm grid, and the robot's side.
     let _ = writeln!(c.out, r##"<g stroke="#e0cca5" stroke-width="1">"##);
     let (x0, y1) = (c.x0, c.y1);
     let mut gx = (x0 / 10.0).ceil() * 10.0;
     while (gx - x0) * SCALE < w {
         let (px, _) = c.px(gx, 0.0);
-        let _ = writeln!(c.out, r#"<line x1="{px:.1}" y1="{oy:.1}" x2="{px:.1}" y2="{:.1}"/>"#, oy + h);
+        let _ = writeln!(
+            c.out,
+            r#"<line x1="{px:.1}" y1="{oy:.1}" x2="{px:.1}" y2="{:.1}"/>"#,
+            oy + h
+        );
         gx += 10.0;
     }
     let mut gy = (y1 / 10.0).floor() * 10.0;
     while (y1 - gy) * SCALE < h {
         let (_, py) = c.px(0.0, gy);
-        let _ = writeln!(c.out, r#"<line x1="{ox:.1}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}"/>"#, ox + w);
+        let _ = writeln!(
+            c.out,
+            r#"<line x1="{ox:.1}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}"/>"#,
+            ox + w
+        );
         gy -= 10.0;
     }
     c.out.push_str("</g>\n");
@@ -198,7 +270,10 @@ fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
     if let (Some(before), Some(fx)) = (&f.before, &f.effects) {
         for (o, d) in before.objects.iter().zip(&fx.disp) {
             if d.mag > 1 {
-                c.shape(o, r##"fill="none" stroke="#777" stroke-width="1.2" stroke-dasharray="4 3""##);
+                c.shape(
+                    o,
+                    r##"fill="none" stroke="#777" stroke-width="1.2" stroke-dasharray="4 3""##,
+                );
             }
         }
     }
@@ -216,31 +291,59 @@ fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
             r##"<polyline points="{}" fill="none" stroke="#e67e00" stroke-width="2" stroke-dasharray="6 3" marker-end="url(#arrow)"/>"##,
             pts.join(" ")
         );
-        let (sx, sy) = c.px(f64::from(f.hand_path[0][0]) * 100.0, f64::from(f.hand_path[0][1]) * 100.0);
-        let _ = writeln!(c.out, r##"<circle cx="{sx:.1}" cy="{sy:.1}" r="3" fill="#e67e00"/>"##);
+        let (sx, sy) = c.px(
+            f64::from(f.hand_path[0][0]) * 100.0,
+            f64::from(f.hand_path[0][1]) * 100.0,
+        );
+        let _ = writeln!(
+            c.out,
+            r##"<circle cx="{sx:.1}" cy="{sy:.1}" r="3" fill="#e67e00"/>"##
+        );
     }
     for (i, o) in f.state.objects.iter().enumerate() {
         let colour = PALETTE[i % PALETTE.len()];
-        c.shape(o, &format!(r##"fill="{colour}" fill-opacity="0.85" stroke="#222" stroke-width="1""##));
+        c.shape(
+            o,
+            &format!(r##"fill="{colour}" fill-opacity="0.85" stroke="#222" stroke-width="1""##),
+        );
     }
     if let (Some(before), Some(fx)) = (&f.before, &f.effects) {
         for (i, d) in fx.disp.iter().enumerate() {
-            let (Some(b), Some(a)) = (before.objects.get(i), f.state.objects.get(i)) else { continue };
+            let (Some(b), Some(a)) = (before.objects.get(i), f.state.objects.get(i)) else {
+                continue;
+            };
             if d.mag > 1 {
                 let ((bx, by), (ax, ay)) = (c.at(b), c.at(a));
-                let _ = writeln!(c.out, r##"<line x1="{bx:.1}" y1="{by:.1}" x2="{ax:.1}" y2="{ay:.1}" stroke="#111" stroke-width="2" marker-end="url(#arrow)"/>"##);
+                let _ = writeln!(
+                    c.out,
+                    r##"<line x1="{bx:.1}" y1="{by:.1}" x2="{ax:.1}" y2="{ay:.1}" stroke="#111" stroke-width="2" marker-end="url(#arrow)"/>"##
+                );
             }
         }
         for &(i, j) in &fx.contacts {
             let ((ax, ay), (bx, by)) = (c.at(&f.state.objects[i]), c.at(&f.state.objects[j]));
-            let _ = writeln!(c.out, r##"<line x1="{ax:.1}" y1="{ay:.1}" x2="{bx:.1}" y2="{by:.1}" stroke="#e00" stroke-width="2" stroke-dasharray="2 2"/>"##);
+            let _ = writeln!(
+                c.out,
+                r##"<line x1="{ax:.1}" y1="{ay:.1}" x2="{bx:.1}" y2="{by:.1}" stroke="#e00" stroke-width="2" stroke-dasharray="2 2"/>"##
+            );
         }
     }
     for o in &f.state.objects {
         let (x, y) = c.at(o);
-        let _ = writeln!(c.out, r##"<text x="{x:.1}" y="{:.1}" font-size="11" text-anchor="middle" fill="white" font-weight="bold">{}</text>"##, y + 4.0, esc(&o.name));
+        let _ = writeln!(
+            c.out,
+            r##"<text x="{x:.1}" y="{:.1}" font-size="11" text-anchor="middle" fill="white" font-weight="bold">{}</text>"##,
+            y + 4.0,
+            esc(&o.name)
+        );
     }
     for (n, line) in caption(f).iter().enumerate() {
-        c.text(ox + 2.0, oy + h + 30.0 + n as f64 * CAPTION_LINE, 11.0, "start", line);
+        c.text(
+            ox + 2.0,
+            oy + h + 30.0 + n as f64 * CAPTION_LINE,
+            11.0,
+            "start",
+            line,
+        );
     }
 }

@@ -18,7 +18,10 @@ fn mix(mut z: u64) -> u64 {
 /// The seed of sub-stream `index` of stream `tag` under `seed`: a pure function, so the n-th
 /// action or trial gets the same noise however many draws came before it.
 pub fn derive(seed: u64, tag: u64, index: u64) -> u64 {
-    mix(mix(seed ^ 0x9e37_79b9_7f4a_7c15).wrapping_add(mix(tag.wrapping_add(1))) ^ index.wrapping_mul(0xd1b5_4a32_d192_ed03))
+    mix(
+        mix(seed ^ 0x9e37_79b9_7f4a_7c15).wrapping_add(mix(tag.wrapping_add(1)))
+            ^ index.wrapping_mul(0xd1b5_4a32_d192_ed03),
+    )
 }
 
 impl Rng {
@@ -60,8 +63,14 @@ mod tests {
 
     #[test]
     fn streams_are_reproducible_and_distinct() {
-        let a: Vec<u64> = (0..4).map(|_| 0).scan(Rng::new(7), |r, _: u64| Some(r.next_u64())).collect();
-        let b: Vec<u64> = (0..4).map(|_| 0).scan(Rng::new(7), |r, _: u64| Some(r.next_u64())).collect();
+        let a: Vec<u64> = (0..4)
+            .map(|_| 0)
+            .scan(Rng::new(7), |r, _: u64| Some(r.next_u64()))
+            .collect();
+        let b: Vec<u64> = (0..4)
+            .map(|_| 0)
+            .scan(Rng::new(7), |r, _: u64| Some(r.next_u64()))
+            .collect();
         assert_eq!(a, b);
         assert_ne!(derive(1, 0, 0), derive(1, 0, 1));
         assert_ne!(derive(1, 0, 0), derive(1, 1, 0));

@@ -36,8 +36,14 @@ const MAX_SETTLE: usize = 480;
 /// The table's extent on the plane (m): x range and y range.
 pub fn table_rect() -> ([f32; 2], [f32; 2]) {
     (
-        [TABLE_CENTRE[0] - TABLE_HALF[0], TABLE_CENTRE[0] + TABLE_HALF[0]],
-        [TABLE_CENTRE[1] - TABLE_HALF[1], TABLE_CENTRE[1] + TABLE_HALF[1]],
+        [
+            TABLE_CENTRE[0] - TABLE_HALF[0],
+            TABLE_CENTRE[0] + TABLE_HALF[0],
+        ],
+        [
+            TABLE_CENTRE[1] - TABLE_HALF[1],
+            TABLE_CENTRE[1] + TABLE_HALF[1],
+        ],
     )
 }
 
@@ -91,12 +97,30 @@ impl World {
         );
         let mut bodies = Vec::new();
         for o in &state.objects {
-            let pose = Pose::from_parts(vec3(o.pos), Rotation::from_xyzw(o.rot[0], o.rot[1], o.rot[2], o.rot[3]));
-            let (body, collider) = pw.insert(RigidBodyBuilder::dynamic().pose(pose).can_sleep(false), object_collider(o.shape));
+            let pose = Pose::from_parts(
+                vec3(o.pos),
+                Rotation::from_xyzw(o.rot[0], o.rot[1], o.rot[2], o.rot[3]),
+            );
+            let (body, collider) = pw.insert(
+                RigidBodyBuilder::dynamic().pose(pose).can_sleep(false),
+                object_collider(o.shape),
+            );
             bodies.push(Body { body, collider });
         }
-        let meta = state.objects.iter().map(|o| (o.name.clone(), o.shape)).collect();
-        World { pw, hand, bodies, meta, contacts: BTreeSet::new(), carried: None, steps: 0 }
+        let meta = state
+            .objects
+            .iter()
+            .map(|o| (o.name.clone(), o.shape))
+            .collect();
+        World {
+            pw,
+            hand,
+            bodies,
+            meta,
+            contacts: BTreeSet::new(),
+            carried: None,
+            steps: 0,
+        }
     }
 
     /// The current poses as a state.
@@ -109,7 +133,12 @@ impl World {
                 let p = self.pw.bodies[b.body].position();
                 let t = p.translation;
                 let r = p.rotation;
-                Object { name: name.clone(), shape: *shape, pos: [t.x, t.y, t.z], rot: [r.x, r.y, r.z, r.w] }
+                Object {
+                    name: name.clone(),
+                    shape: *shape,
+                    pos: [t.x, t.y, t.z],
+                    rot: [r.x, r.y, r.z, r.w],
+                }
             })
             .collect();
         State { objects }
@@ -143,9 +172,15 @@ impl World {
     fn record_contacts(&mut self) {
         for i in 0..self.bodies.len() {
             for j in i + 1..self.bodies.len() {
-                let touching = self.pw.narrow_phase.contact_pair(self.bodies[i].collider, self.bodies[j].collider).is_some_and(|p| {
-                    p.manifolds().iter().any(|m| m.points.iter().any(|c| c.dist < CONTACT_EPS))
-                });
+                let touching = self
+                    .pw
+                    .narrow_phase
+                    .contact_pair(self.bodies[i].collider, self.bodies[j].collider)
+                    .is_some_and(|p| {
+                        p.manifolds()
+                            .iter()
+                            .any(|m| m.points.iter().any(|c| c.dist < CONTACT_EPS))
+                    });
                 if touching {
                     self.contacts.insert((i, j));
                 }
@@ -198,8 +233,13 @@ impl World {
         let mut out = Vec::new();
         for i in 0..self.bodies.len() {
             for j in i + 1..self.bodies.len() {
-                let (a, b) = (&self.pw.colliders[self.bodies[i].collider], &self.pw.colliders[self.bodies[j].collider]);
-                if query::distance(a.position(), a.shape(), b.position(), b.shape()).is_ok_and(|d| d.distance < CONTACT_EPS) {
+                let (a, b) = (
+                    &self.pw.colliders[self.bodies[i].collider],
+                    &self.pw.colliders[self.bodies[j].collider],
+                );
+                if query::distance(a.position(), a.shape(), b.position(), b.shape())
+                    .is_ok_and(|d| d.distance < CONTACT_EPS)
+                {
                     out.push((i, j));
                 }
             }
@@ -212,8 +252,13 @@ impl World {
         let mut out = Vec::new();
         for i in 0..self.bodies.len() {
             for j in i + 1..self.bodies.len() {
-                let (a, b) = (&self.pw.colliders[self.bodies[i].collider], &self.pw.colliders[self.bodies[j].collider]);
-                if query::contact(a.position(), a.shape(), b.position(), b.shape(), 0.0).is_ok_and(|c| c.is_some_and(|c| c.dist < -CONTACT_EPS)) {
+                let (a, b) = (
+                    &self.pw.colliders[self.bodies[i].collider],
+                    &self.pw.colliders[self.bodies[j].collider],
+                );
+                if query::contact(a.position(), a.shape(), b.position(), b.shape(), 0.0)
+                    .is_ok_and(|c| c.is_some_and(|c| c.dist < -CONTACT_EPS))
+                {
                     out.push((i, j));
                 }
             }

@@ -7,7 +7,12 @@ use tablog_sim::rng::Rng;
 use tablog_sim::{Object, Shape, State};
 
 fn scene(objects: &[(&str, Shape, f32, f32)]) -> State {
-    State { objects: objects.iter().map(|&(n, s, x, y)| Object::resting(n, s, x / 100.0, y / 100.0, 0.0)).collect() }
+    State {
+        objects: objects
+            .iter()
+            .map(|&(n, s, x, y)| Object::resting(n, s, x / 100.0, y / 100.0, 0.0))
+            .collect(),
+    }
 }
 
 fn run(state: &State, action: &str) -> (tablog_sim::actions::Outcome, Effects) {
@@ -18,7 +23,10 @@ fn run(state: &State, action: &str) -> (tablog_sim::actions::Outcome, Effects) {
 }
 
 fn moved_cm(o: &tablog_sim::actions::Outcome, i: usize) -> (f32, f32) {
-    ((o.after.objects[i].pos[0] - o.before.objects[i].pos[0]) * 100.0, (o.after.objects[i].pos[1] - o.before.objects[i].pos[1]) * 100.0)
+    (
+        (o.after.objects[i].pos[0] - o.before.objects[i].pos[0]) * 100.0,
+        (o.after.objects[i].pos[1] - o.before.objects[i].pos[1]) * 100.0,
+    )
 }
 
 #[test]
@@ -53,18 +61,28 @@ fn grasp_relocates_right_and_away_and_the_object_rests_upright() {
         let s = scene(&[("a", shape, 0.0, 0.0)]);
         let (o, fx) = run(&s, "grasp(a)");
         let (dx, dy) = moved_cm(&o, 0);
-        eprintln!("grasp {shape}: dx {dx:.2} dy {dy:.2} tilt {:.4} steps {}", o.after.objects[0].tilt(), o.steps);
+        eprintln!(
+            "grasp {shape}: dx {dx:.2} dy {dy:.2} tilt {:.4} steps {}",
+            o.after.objects[0].tilt(),
+            o.steps
+        );
         assert!(dx > 8.0 && dy > 8.0, "{shape}: moved ({dx}, {dy}) cm");
         assert_eq!(fx.disp[0].mag, 4);
         assert_eq!(fx.disp[0].ori, Some(2), "right-away");
         assert!(o.after.objects[0].tilt() < 5f32.to_radians(), "upright");
-        assert!((o.after.objects[0].pos[2] - shape.half_height()).abs() < 2e-3, "on the table");
+        assert!(
+            (o.after.objects[0].pos[2] - shape.half_height()).abs() < 2e-3,
+            "on the table"
+        );
     }
 }
 
 #[test]
 fn a_pushed_object_hits_a_second_one_and_moves_it() {
-    let s = scene(&[("a", Shape::Cube, 0.0, 0.0), ("b", Shape::Cylinder, 0.0, 7.5)]);
+    let s = scene(&[
+        ("a", Shape::Cube, 0.0, 0.0),
+        ("b", Shape::Cylinder, 0.0, 7.5),
+    ]);
     let (o, fx) = run(&s, "push(a)");
     let (_, dyb) = moved_cm(&o, 1);
     eprintln!("push a into b: b dy {dyb:.2}, contacts {:?}", fx.contacts);
@@ -72,7 +90,10 @@ fn a_pushed_object_hits_a_second_one_and_moves_it() {
     assert!(fx.contact(0, 1), "contact perceived");
     assert!(fx.touching_before.is_empty());
     // Far apart: no contact.
-    let far = scene(&[("a", Shape::Cube, 0.0, 0.0), ("b", Shape::Cylinder, 20.0, 0.0)]);
+    let far = scene(&[
+        ("a", Shape::Cube, 0.0, 0.0),
+        ("b", Shape::Cylinder, 20.0, 0.0),
+    ]);
     let (_, fx) = run(&far, "push(a)");
     assert!(!fx.contact(0, 1));
     assert_eq!(fx.disp[1].mag, 1);
@@ -81,7 +102,10 @@ fn a_pushed_object_hits_a_second_one_and_moves_it() {
 
 #[test]
 fn tapped_object_hits_its_left_neighbour() {
-    let s = scene(&[("a", Shape::Cube, 0.0, 0.0), ("b", Shape::Cylinder, -7.0, 0.0)]);
+    let s = scene(&[
+        ("a", Shape::Cube, 0.0, 0.0),
+        ("b", Shape::Cylinder, -7.0, 0.0),
+    ]);
     let (o, fx) = run(&s, "tap(a)");
     let (dxb, _) = moved_cm(&o, 1);
     assert!(dxb < -1.0, "b moved {dxb} cm");
@@ -91,28 +115,48 @@ fn tapped_object_hits_its_left_neighbour() {
 
 #[test]
 fn outcomes_are_bit_identical() {
-    let s = scene(&[("a", Shape::Cube, 0.0, 0.0), ("b", Shape::Cylinder, -7.0, 0.0), ("c", Shape::Cube, 0.0, 11.0)]);
+    let s = scene(&[
+        ("a", Shape::Cube, 0.0, 0.0),
+        ("b", Shape::Cylinder, -7.0, 0.0),
+        ("c", Shape::Cube, 0.0, 11.0),
+    ]);
     for (action, noise) in [("tap(a)", 0.0), ("push(a)", 1.0), ("grasp(b)", 1.0)] {
         let prints: Vec<u64> = (0..3)
             .map(|_| {
                 let a: Action = action.parse().expect("parses");
-                execute(&s, &a, &Noise::scaled(noise), &mut Rng::new(42)).expect("runs").after.fingerprint()
+                execute(&s, &a, &Noise::scaled(noise), &mut Rng::new(42))
+                    .expect("runs")
+                    .after
+                    .fingerprint()
             })
             .collect();
-        assert!(prints.windows(2).all(|w| w[0] == w[1]), "{action}: {prints:?}");
+        assert!(
+            prints.windows(2).all(|w| w[0] == w[1]),
+            "{action}: {prints:?}"
+        );
     }
     // Noise changes the outcome, and a different seed gives a different one.
     let a: Action = "push(a)".parse().expect("parses");
-    let one = execute(&s, &a, &Noise::scaled(1.0), &mut Rng::new(1)).expect("runs").after.fingerprint();
-    let two = execute(&s, &a, &Noise::scaled(1.0), &mut Rng::new(2)).expect("runs").after.fingerprint();
+    let one = execute(&s, &a, &Noise::scaled(1.0), &mut Rng::new(1))
+        .expect("runs")
+        .after
+        .fingerprint();
+    let two = execute(&s, &a, &Noise::scaled(1.0), &mut Rng::new(2))
+        .expect("runs")
+        .after
+        .fingerprint();
     assert_ne!(one, two);
 }
 
 #[test]
 fn grasp_preconditions_and_insert() {
-    let s = scene(&[("a", Shape::Cube, 0.0, 0.0), ("b", Shape::Cylinder, 0.0, 5.2)]);
+    let s = scene(&[
+        ("a", Shape::Cube, 0.0, 0.0),
+        ("b", Shape::Cylinder, 0.0, 5.2),
+    ]);
     let a: Action = "grasp(a)".parse().expect("parses");
-    let err = execute(&s, &a, &Noise::NONE, &mut Rng::new(0)).expect_err("the cylinder is in the way");
+    let err =
+        execute(&s, &a, &Noise::NONE, &mut Rng::new(0)).expect_err("the cylinder is in the way");
     assert!(err.to_string().contains("in the way"), "{err}");
     let (o, fx) = run(&s, "insert(c, cylinder)");
     assert_eq!(o.after.objects.len(), 3);
@@ -128,7 +172,11 @@ fn grasp_preconditions_and_insert() {
 #[test]
 fn the_svg_strip_is_well_formed_xml_with_one_frame_per_step() {
     use tablog_sim::render::{frames, svg};
-    let start = scene(&[("a", Shape::Cube, 0.0, 0.0), ("b", Shape::Cylinder, 0.0, 7.5), ("c&d", Shape::Cube, -15.0, 0.0)]);
+    let start = scene(&[
+        ("a", Shape::Cube, 0.0, 0.0),
+        ("b", Shape::Cylinder, 0.0, 7.5),
+        ("c&d", Shape::Cube, -15.0, 0.0),
+    ]);
     let mut outcomes = Vec::new();
     let mut state = start.clone();
     for a in ["push(a)", "grasp(b)", "tap(a)"] {
@@ -140,39 +188,93 @@ fn the_svg_strip_is_well_formed_xml_with_one_frame_per_step() {
     let doc = roxmltree::Document::parse(&text).expect("the SVG is well-formed XML");
     let root = doc.root_element();
     assert_eq!(root.tag_name().name(), "svg");
-    let texts: Vec<String> = doc.descendants().filter(|n| n.has_tag_name("text")).filter_map(|n| n.text().map(str::to_string)).collect();
+    let texts: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text().map(str::to_string))
+        .collect();
     for title in ["start", "1: push(a)", "2: grasp(b)", "3: tap(a)"] {
         assert!(texts.iter().any(|t| t == title), "missing title {title}");
     }
-    assert!(texts.iter().any(|t| t == "c&d"), "labels are escaped and kept");
-    assert!(texts.iter().any(|t| t.starts_with("contact: a-b")), "{texts:?}");
+    assert!(
+        texts.iter().any(|t| t == "c&d"),
+        "labels are escaped and kept"
+    );
+    assert!(
+        texts.iter().any(|t| t.starts_with("contact: a-b")),
+        "{texts:?}"
+    );
     // Every frame draws each object (cubes as rects, cylinders as circles), and a dashed
     // outline of its old place when it moved at least 1 cm.
-    let b_moved = outcomes.iter().filter(|o| effects(o, &SensorNoise::NONE, &SensorNoise::NONE).disp[1].mag > 1).count();
+    let b_moved = outcomes
+        .iter()
+        .filter(|o| effects(o, &SensorNoise::NONE, &SensorNoise::NONE).disp[1].mag > 1)
+        .count();
     assert!(b_moved >= 2, "b is hit by a and then grasped");
-    let circles = doc.descendants().filter(|n| n.has_tag_name("circle") && n.attribute("r") != Some("3")).count();
+    let circles = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("circle") && n.attribute("r") != Some("3"))
+        .count();
     assert_eq!(circles, 4 + b_moved);
-    let ghosts = doc.descendants().filter(|n| n.attribute("stroke-dasharray") == Some("4 3")).count();
-    let moved: usize = outcomes.iter().map(|o| effects(o, &SensorNoise::NONE, &SensorNoise::NONE).disp.iter().filter(|d| d.mag > 1).count()).sum();
+    let ghosts = doc
+        .descendants()
+        .filter(|n| n.attribute("stroke-dasharray") == Some("4 3"))
+        .count();
+    let moved: usize = outcomes
+        .iter()
+        .map(|o| {
+            effects(o, &SensorNoise::NONE, &SensorNoise::NONE)
+                .disp
+                .iter()
+                .filter(|d| d.mag > 1)
+                .count()
+        })
+        .sum();
     assert_eq!(ghosts, moved);
-    let paths = doc.descendants().filter(|n| n.has_tag_name("polyline")).count();
+    let paths = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline"))
+        .count();
     assert_eq!(paths, 3, "one hand path per action");
-    let arrows = doc.descendants().filter(|n| n.has_tag_name("line") && n.attribute("stroke") == Some("#111")).count();
+    let arrows = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("line") && n.attribute("stroke") == Some("#111"))
+        .count();
     assert!(arrows >= 4, "displacement arrows: {arrows}");
 }
 
 #[test]
 fn perception_noise_is_seeded_gaussian() {
     use tablog_sim::perception::percepts;
-    let s = scene(&[("a", Shape::Cube, 0.0, 0.0), ("b", Shape::Cylinder, 0.0, 9.0)]);
+    let s = scene(&[
+        ("a", Shape::Cube, 0.0, 0.0),
+        ("b", Shape::Cylinder, 0.0, 9.0),
+    ]);
     let exact = percepts(&s, Vec::new(), &SensorNoise::NONE);
-    assert_eq!(exact.objects[1].xy.y, 9.0, "f32 metres read back as exact centimetres");
-    let read = |seed| percepts(&s, Vec::new(), &SensorNoise { sigma_cm: 1.0, seed });
+    assert_eq!(
+        exact.objects[1].xy.y, 9.0,
+        "f32 metres read back as exact centimetres"
+    );
+    let read = |seed| {
+        percepts(
+            &s,
+            Vec::new(),
+            &SensorNoise {
+                sigma_cm: 1.0,
+                seed,
+            },
+        )
+    };
     assert_eq!(read(3), read(3), "one seed, one reading");
     assert_ne!(read(3), read(4));
     // Over many readings the error has mean ~0 and standard deviation ~1 cm per axis.
-    let errs: Vec<f64> = (0..2000).map(|seed| read(seed).objects[0].xy.x - exact.objects[0].xy.x).collect();
+    let errs: Vec<f64> = (0..2000)
+        .map(|seed| read(seed).objects[0].xy.x - exact.objects[0].xy.x)
+        .collect();
     let mean = errs.iter().sum::<f64>() / errs.len() as f64;
     let sd = (errs.iter().map(|e| (e - mean) * (e - mean)).sum::<f64>() / errs.len() as f64).sqrt();
-    assert!(mean.abs() < 0.1 && (sd - 1.0).abs() < 0.1, "mean {mean}, sd {sd}");
+    assert!(
+        mean.abs() < 0.1 && (sd - 1.0).abs() < 0.1,
+        "mean {mean}, sd {sd}"
+    );
 }

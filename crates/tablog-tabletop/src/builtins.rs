@@ -14,8 +14,8 @@
 //! `insert(O, cube|cylinder)`.
 
 use crate::{scene, CallSite, Timeline};
-use tablog_core::ground::builtins::Table;
 use tablog_core::diagnostics::ErrorClass;
+use tablog_core::ground::builtins::Table;
 use tablog_core::ground::engine::{Cont, Engine, Halt, Res};
 use tablog_core::ground::heap::TermRef;
 use tablog_core::ir::symbol::Sym;
@@ -30,7 +30,9 @@ pub const TABLE: Table = &[
     ("tt_pos", 3, pos),
     ("tt_rel_dist", 3, |e, a, k| pairs(e, a, k, Relation::Dist)),
     ("tt_rel_ori", 3, |e, a, k| pairs(e, a, k, Relation::Ori)),
-    ("tt_contact", 2, |e, a, k| pairs(e, a, k, Relation::Touching)),
+    ("tt_contact", 2, |e, a, k| {
+        pairs(e, a, k, Relation::Touching)
+    }),
     ("tt_touched", 2, |e, a, k| pairs(e, a, k, Relation::Touched)),
     ("tt_disp_mag", 2, |e, a, k| displacement(e, a, k, false)),
     ("tt_disp_ori", 2, |e, a, k| displacement(e, a, k, true)),
@@ -51,7 +53,9 @@ fn timeline<'a>(e: &'a mut Engine) -> Result<&'a mut Timeline, Halt> {
 
 /// The timeline of this grounding, if a `tt_*` call made one.
 fn live<'a>(e: &'a mut Engine) -> Option<&'a mut Timeline> {
-    e.extension.as_mut().and_then(|x| x.downcast_mut::<Timeline>())
+    e.extension
+        .as_mut()
+        .and_then(|x| x.downcast_mut::<Timeline>())
 }
 
 /// An atom the answers need; the library's source interns every one of them.
@@ -88,7 +92,11 @@ fn emit(e: &mut Engine, args: TermRef, rows: Vec<Vec<Cell>>, k: Cont) -> Res {
 fn names(e: &mut Engine) -> Result<Vec<Sym>, Halt> {
     let tl = timeline(e)?;
     let now = tl.now();
-    let texts: Vec<String> = tl.states[now].objects.iter().map(|o| o.name.clone()).collect();
+    let texts: Vec<String> = tl.states[now]
+        .objects
+        .iter()
+        .map(|o| o.name.clone())
+        .collect();
     texts.iter().map(|t| atom(e, t)).collect()
 }
 
@@ -101,7 +109,11 @@ fn shape(e: &mut Engine, args: TermRef, k: Cont) -> Res {
     let syms = names(e)?;
     let tl = timeline(e)?;
     let now = tl.now();
-    let shapes: Vec<&'static str> = tl.states[now].objects.iter().map(|o| o.shape.name()).collect();
+    let shapes: Vec<&'static str> = tl.states[now]
+        .objects
+        .iter()
+        .map(|o| o.shape.name())
+        .collect();
     let mut rows = Vec::new();
     for (s, shape) in syms.into_iter().zip(shapes) {
         rows.push(vec![Cell::Atom(s), Cell::Atom(atom(e, shape)?)]);
@@ -117,8 +129,17 @@ fn pos(e: &mut Engine, args: TermRef, k: Cont) -> Res {
     let syms = names(e)?;
     let tl = timeline(e)?;
     let now = tl.now();
-    let xy: Vec<(f64, f64)> = tl.percepts(now).objects.iter().map(|o| (round2(o.xy.x), round2(o.xy.y))).collect();
-    let rows = syms.into_iter().zip(xy).map(|(s, (x, y))| vec![Cell::Atom(s), Cell::Float(x), Cell::Float(y)]).collect();
+    let xy: Vec<(f64, f64)> = tl
+        .percepts(now)
+        .objects
+        .iter()
+        .map(|o| (round2(o.xy.x), round2(o.xy.y)))
+        .collect();
+    let rows = syms
+        .into_iter()
+        .zip(xy)
+        .map(|(s, (x, y))| vec![Cell::Atom(s), Cell::Float(x), Cell::Float(y)])
+        .collect();
     emit(e, args, rows, k)
 }
 
@@ -144,10 +165,20 @@ fn pairs(e: &mut Engine, args: TermRef, k: Cont, rel: Relation) -> Res {
             }
             let (a, b) = (Cell::Atom(syms[i]), Cell::Atom(syms[j]));
             match rel {
-                Relation::Dist => rows.push(vec![a, b, Cell::Int(i64::from(tl.percepts(now).rel_dist(i, j)))]),
-                Relation::Ori => rows.push(vec![a, b, Cell::Int(i64::from(tl.percepts(now).rel_ori(i, j)))]),
+                Relation::Dist => rows.push(vec![
+                    a,
+                    b,
+                    Cell::Int(i64::from(tl.percepts(now).rel_dist(i, j))),
+                ]),
+                Relation::Ori => rows.push(vec![
+                    a,
+                    b,
+                    Cell::Int(i64::from(tl.percepts(now).rel_ori(i, j))),
+                ]),
                 Relation::Touching if tl.percepts(now).touches(i, j) => rows.push(vec![a, b]),
-                Relation::Touched if tl.effects(now).is_some_and(|fx| fx.contact(i, j)) => rows.push(vec![a, b]),
+                Relation::Touched if tl.effects(now).is_some_and(|fx| fx.contact(i, j)) => {
+                    rows.push(vec![a, b])
+                }
                 _ => {}
             }
         }
@@ -159,7 +190,9 @@ fn displacement(e: &mut Engine, args: TermRef, k: Cont, orientation: bool) -> Re
     let syms = names(e)?;
     let tl = timeline(e)?;
     let now = tl.now();
-    let Some(fx) = tl.effects(now) else { return Ok(()) };
+    let Some(fx) = tl.effects(now) else {
+        return Ok(());
+    };
     let rows = syms
         .into_iter()
         .zip(&fx.disp)
@@ -195,7 +228,12 @@ fn action_term(e: &mut Engine, action: &Action) -> Result<TermRef, Halt> {
 fn last_action(e: &mut Engine, args: TermRef, k: Cont) -> Res {
     let tl = timeline(e)?;
     let now = tl.now();
-    let Some(action) = now.checked_sub(1).map(|i| tl.steps[i].outcome.action.clone()) else { return Ok(()) };
+    let Some(action) = now
+        .checked_sub(1)
+        .map(|i| tl.steps[i].outcome.action.clone())
+    else {
+        return Ok(());
+    };
     let m = e.heap.mark();
     let t = action_term(e, &action)?;
     let r = if e.heap.unify(args, t) { k(e) } else { Ok(()) };
@@ -209,7 +247,13 @@ fn parse_action(e: &Engine, t: TermRef) -> Result<Action, Halt> {
     let shown = e.show(d);
     let (f, n) = match e.heap.cell(d) {
         Cell::Functor(f, n) => (f, n),
-        Cell::Ref(_) => return Err(e.error(ErrorClass::CallModeError, "tablog::tabletop::instantiation", "instantiation error: the action is unbound".into())),
+        Cell::Ref(_) => {
+            return Err(e.error(
+                ErrorClass::CallModeError,
+                "tablog::tabletop::instantiation",
+                "instantiation error: the action is unbound".into(),
+            ))
+        }
         _ => return Err(bad_action(e, &shown)),
     };
     let mut parts = Vec::new();
@@ -217,12 +261,18 @@ fn parse_action(e: &Engine, t: TermRef) -> Result<Action, Halt> {
         match e.heap.cell(e.heap.deref(d + i)) {
             Cell::Atom(a) => parts.push(e.name(a).to_string()),
             Cell::Ref(_) => {
-                return Err(e.error(ErrorClass::CallModeError, "tablog::tabletop::instantiation", format!("instantiation error: the action `{shown}` is not ground")))
+                return Err(e.error(
+                    ErrorClass::CallModeError,
+                    "tablog::tabletop::instantiation",
+                    format!("instantiation error: the action `{shown}` is not ground"),
+                ))
             }
             _ => return Err(bad_action(e, &shown)),
         }
     }
-    format!("{}({})", e.name(f), parts.join(", ")).parse().map_err(|_| bad_action(e, &shown))
+    format!("{}({})", e.name(f), parts.join(", "))
+        .parse()
+        .map_err(|_| bad_action(e, &shown))
 }
 
 fn bad_action(e: &Engine, shown: &str) -> Halt {
@@ -234,7 +284,11 @@ fn bad_action(e: &Engine, shown: &str) -> Halt {
 }
 
 fn sim_error(e: &Engine, err: &SimError) -> Halt {
-    e.error(ErrorClass::InvalidValue, "tablog::tabletop::sim", err.to_string())
+    e.error(
+        ErrorClass::InvalidValue,
+        "tablog::tabletop::sim",
+        err.to_string(),
+    )
 }
 
 /// The identity of the action call whose argument is at `args` (see the module docs of
@@ -244,7 +298,11 @@ fn call_site(e: &mut Engine, args: TermRef) -> CallSite {
     match (e.clause_frames.last(), e.clause_stack.last()) {
         (Some(&(table, base)), Some(&cid)) => {
             let len = e.prog.clauses[cid as usize].template.cells.len() as u32;
-            let offset = if (base..base + len).contains(&args) { args - base } else { u32::MAX };
+            let offset = if (base..base + len).contains(&args) {
+                args - base
+            } else {
+                u32::MAX
+            };
             (table, cid, offset, action)
         }
         // A top-level query or evidence goal: it runs once, so its source position and heap
@@ -282,9 +340,16 @@ fn imagine(e: &mut Engine, args: TermRef, k: Cont) -> Res {
         Err(SimError::ActionFailed { .. }) => return Ok(()),
         Err(err) => return Err(sim_error(e, &err)),
     };
-    let (mag, ori, contact) = (atom(e, "disp_mag")?, atom(e, "disp_ori")?, atom(e, "contact")?);
+    let (mag, ori, contact) = (
+        atom(e, "disp_mag")?,
+        atom(e, "disp_ori")?,
+        atom(e, "contact")?,
+    );
     let objects = &step.outcome.after.objects;
-    let syms: Vec<Sym> = objects.iter().map(|o| atom(e, &o.name)).collect::<Result<_, _>>()?;
+    let syms: Vec<Sym> = objects
+        .iter()
+        .map(|o| atom(e, &o.name))
+        .collect::<Result<_, _>>()?;
     let m = e.heap.mark();
     let mut items = Vec::new();
     for (i, d) in step.effects.disp.iter().enumerate() {
@@ -297,11 +362,18 @@ fn imagine(e: &mut Engine, args: TermRef, k: Cont) -> Res {
         }
     }
     for &(i, j) in &step.effects.contacts {
-        let (a, b) = (e.heap.push(Cell::Atom(syms[i])), e.heap.push(Cell::Atom(syms[j])));
+        let (a, b) = (
+            e.heap.push(Cell::Atom(syms[i])),
+            e.heap.push(Cell::Atom(syms[j])),
+        );
         items.push(e.heap.compound(contact, &[a, b]));
     }
     let list = e.heap.list(&items, None);
-    let r = if e.heap.unify(args + 1, list) { k(e) } else { Ok(()) };
+    let r = if e.heap.unify(args + 1, list) {
+        k(e)
+    } else {
+        Ok(())
+    };
     e.heap.undo(m);
     r
 }

@@ -46,21 +46,24 @@
 pub mod builtins;
 pub mod scene;
 
+use rustc_hash::FxHashMap;
+pub use scene::Scene;
 use tablog_core::ground::builtins::Extension;
 use tablog_core::ground::heap::KeyId;
 use tablog_sim::actions::{execute, Action, Noise, Outcome};
 use tablog_sim::perception::{effects, percepts, Effects, Percepts, SensorNoise};
 use tablog_sim::rng::{derive, Rng};
 use tablog_sim::{world, SimError, State};
-use rustc_hash::FxHashMap;
-pub use scene::Scene;
 
 const ACTION_STREAM: u64 = 0xac7;
 const SENSE_STREAM: u64 = 0x5e5e;
 
 /// The `tt_*` builtins and `library(tabletop)`, to add to a session's builtins.
 pub fn extension() -> Extension {
-    Extension { builtins: builtins::TABLE, libraries: &[("tabletop", include_str!("../tabletop.pl"))] }
+    Extension {
+        builtins: builtins::TABLE,
+        libraries: &[("tabletop", include_str!("../tabletop.pl"))],
+    }
 }
 
 /// The identity of one action call (see the module docs): the tabled call's variant key (or
@@ -92,7 +95,14 @@ pub struct Timeline {
 impl Timeline {
     pub fn new(scene: Scene) -> Timeline {
         let states = vec![scene.state.clone()];
-        Timeline { scene, states, steps: Vec::new(), percepts: vec![None], memo: FxHashMap::default(), view: None }
+        Timeline {
+            scene,
+            states,
+            steps: Vec::new(),
+            percepts: vec![None],
+            memo: FxHashMap::default(),
+            view: None,
+        }
     }
 
     /// The index of the state that perception reads now.
@@ -101,7 +111,10 @@ impl Timeline {
     }
 
     fn sensor(&self, state: usize) -> SensorNoise {
-        SensorNoise { sigma_cm: self.scene.sensor_sigma_cm, seed: derive(self.scene.seed, SENSE_STREAM, state as u64) }
+        SensorNoise {
+            sigma_cm: self.scene.sensor_sigma_cm,
+            seed: derive(self.scene.seed, SENSE_STREAM, state as u64),
+        }
     }
 
     /// The percepts of state `i` (computed once).

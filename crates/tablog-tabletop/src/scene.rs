@@ -30,7 +30,9 @@ pub struct Scene {
 
 /// The solutions of `name(V1, ..., Vn)` as rows of dereferenced cells; None if undefined.
 fn facts(e: &mut Engine, name: &str, arity: u32) -> Result<Option<Vec<Vec<Cell>>>, Halt> {
-    let Some(f) = e.prog.interner.lookup(name) else { return Ok(None) };
+    let Some(f) = e.prog.interner.lookup(name) else {
+        return Ok(None);
+    };
     if !e.prog.is_defined(PredKey { name: f, arity }) {
         return Ok(None);
     }
@@ -77,27 +79,56 @@ pub fn load(e: &mut Engine) -> Result<Scene, Halt> {
     let mut state = State::default();
     for row in rows {
         let (Cell::Atom(n), Cell::Atom(s)) = (row[0], row[1]) else {
-            return Err(scene_error(e, "scene_object(Name, Shape, X, Y): Name and Shape must be atoms".into()));
+            return Err(scene_error(
+                e,
+                "scene_object(Name, Shape, X, Y): Name and Shape must be atoms".into(),
+            ));
         };
         let name = e.name(n).to_string();
         let Some(shape) = Shape::parse(e.name(s)) else {
-            return Err(scene_error(e, format!("unknown shape `{}` (expected cube or cylinder)", e.name(s))));
+            return Err(scene_error(
+                e,
+                format!("unknown shape `{}` (expected cube or cylinder)", e.name(s)),
+            ));
         };
         let (Some(x), Some(y)) = (number(row[2]), number(row[3])) else {
-            return Err(scene_error(e, format!("scene_object({name}, ...): X and Y must be numbers (cm)")));
+            return Err(scene_error(
+                e,
+                format!("scene_object({name}, ...): X and Y must be numbers (cm)"),
+            ));
         };
         if !(x.is_finite() && y.is_finite() && x.abs() <= 45.0 && (-25.0..=45.0).contains(&y)) {
             return Err(scene_error(e, format!("scene_object({name}, ...): ({x}, {y}) cm is off the table (x in -45..45, y in -25..45)")));
         }
         if state.index_of(&name).is_some() {
-            return Err(scene_error(e, format!("two scene objects are named `{name}`")));
+            return Err(scene_error(
+                e,
+                format!("two scene objects are named `{name}`"),
+            ));
         }
-        state.objects.push(Object::resting(&name, shape, (x / 100.0) as f32, (y / 100.0) as f32, 0.0));
+        state.objects.push(Object::resting(
+            &name,
+            shape,
+            (x / 100.0) as f32,
+            (y / 100.0) as f32,
+            0.0,
+        ));
     }
     if let Some(&(i, j)) = World::from_state(&state).overlapping().first() {
-        return Err(scene_error(e, format!("scene objects `{}` and `{}` overlap", state.objects[i].name, state.objects[j].name)));
+        return Err(scene_error(
+            e,
+            format!(
+                "scene objects `{}` and `{}` overlap",
+                state.objects[i].name, state.objects[j].name
+            ),
+        ));
     }
-    let mut scene = Scene { state, seed: 0, action_noise: 0.0, sensor_sigma_cm: 0.0 };
+    let mut scene = Scene {
+        state,
+        seed: 0,
+        action_noise: 0.0,
+        sensor_sigma_cm: 0.0,
+    };
     for row in facts(e, "scene_option", 2)?.unwrap_or_default() {
         let key = match row[0] {
             Cell::Atom(k) => e.name(k).to_string(),
@@ -123,6 +154,10 @@ pub fn from_program(program: &Program) -> Result<Scene, Vec<Diagnostic>> {
     let mut engine = Engine::new(program, Builtins::standard().with(crate::extension()));
     load(&mut engine).map_err(|h| match h {
         Halt::Error(d) => vec![*d],
-        Halt::Commit(_) => vec![Diagnostic::new(ErrorClass::UserError, "tablog::tabletop::scene", "unexpected commit while loading the scene")],
+        Halt::Commit(_) => vec![Diagnostic::new(
+            ErrorClass::UserError,
+            "tablog::tabletop::scene",
+            "unexpected commit while loading the scene",
+        )],
     })
 }

@@ -23,11 +23,11 @@ pub mod concepts;
 pub mod planner;
 pub mod report;
 
-use tablog_core::diagnostics::{self, Diagnostic};
-use tablog_sim::SimError;
-use tablog_core::source::SourceMap;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
+use tablog_core::diagnostics::{self, Diagnostic};
+use tablog_core::source::SourceMap;
+use tablog_sim::SimError;
 
 /// Options of one experiment run.
 #[derive(Clone, Debug)]

@@ -19,5 +19,7 @@ use tablog_core::Session;
 /// A session with every builtin (the standard ones and `library(tabletop)`) that reads files
 /// from disk.
 pub fn session() -> Session {
-    Session::new().with_builtins(Builtins::standard().with(tablog_tabletop::extension())).with_loader(Arc::new(FileSystem))
+    Session::new()
+        .with_builtins(Builtins::standard().with(tablog_tabletop::extension()))
+        .with_loader(Arc::new(FileSystem))
 }

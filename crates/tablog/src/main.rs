@@ -16,7 +16,11 @@ use tablog_core::dt::Strategy;
 use tablog_core::session::{DtSearch, MapMode, RunOptions, Session};
 
 #[derive(Parser)]
-#[command(name = "tablog", version, about = "Exact ProbLog inference: parser → grounder → arithmetic circuit")]
+#[command(
+    name = "tablog",
+    version,
+    about = "Exact ProbLog inference: parser → grounder → arithmetic circuit"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -226,10 +230,14 @@ impl BudgetArgs {
     fn options(&self, start: std::time::Instant, verbose: bool) -> RunOptions {
         let mut options = RunOptions::default();
         if verbose {
-            options.compile.progress = Some(tablog_core::circuit::bdd::ProgressHook(std::sync::Arc::new(print_progress)));
+            options.compile.progress = Some(tablog_core::circuit::bdd::ProgressHook(
+                std::sync::Arc::new(print_progress),
+            ));
         }
         options.ground.budget.max_seconds = self.timeout;
-        options.compile.deadline = start.checked_add(std::time::Duration::from_secs_f64(self.timeout.clamp(0.0, 1e9)));
+        options.compile.deadline = start.checked_add(std::time::Duration::from_secs_f64(
+            self.timeout.clamp(0.0, 1e9),
+        ));
         options.compile.max_nodes = self.max_nodes;
         options.compile.max_bytes = match self.max_memory {
             Some(mib) => mib.saturating_mul(1 << 20),
@@ -351,7 +359,24 @@ enum Stage {
     Circuit,
 }
 
-const SUBCOMMANDS: &[&str] = &["prob", "dt", "map", "mpe", "sample", "explain", "lfi", "sim", "explore", "repl", "experiment", "help", "-h", "--help", "-V", "--version"];
+const SUBCOMMANDS: &[&str] = &[
+    "prob",
+    "dt",
+    "map",
+    "mpe",
+    "sample",
+    "explain",
+    "lfi",
+    "sim",
+    "explore",
+    "repl",
+    "experiment",
+    "help",
+    "-h",
+    "--help",
+    "-V",
+    "--version",
+];
 
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
@@ -360,28 +385,34 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse_from(args);
     // Deep recursion in user programs needs a large stack; the budget turns overflow into errors.
-    let worker = std::thread::Builder::new().stack_size(1 << 30).spawn(move || match cli.command {
-        Command::Prob(a) => run_prob(a),
-        Command::Dt(a) => {
-            let search = match a.search {
-                SearchArg::Exhaustive => DtSearch::Exact,
-                SearchArg::Local => DtSearch::Local,
-            };
-            run_strategy(&a.common, |s, o| s.decide(o, search, None))
-        }
-        Command::Map(a) => {
-            let mode = if a.marginal { MapMode::Marginal } else { MapMode::Joint };
-            run_strategy(&a.common, |s, o| s.map(o, mode, None))
-        }
-        Command::Mpe(a) => run_mpe(a),
-        Command::Sample(a) => run_sample(a),
-        Command::Explain(a) => run_explain(a),
-        Command::Lfi(a) => run_lfi(a),
-        Command::Sim(a) => run_sim(a),
-        Command::Explore(a) => run_explore(a),
-        Command::Repl(a) => tablog::repl::run(&a.files),
-        Command::Experiment(a) => run_experiment(a),
-    });
+    let worker = std::thread::Builder::new()
+        .stack_size(1 << 30)
+        .spawn(move || match cli.command {
+            Command::Prob(a) => run_prob(a),
+            Command::Dt(a) => {
+                let search = match a.search {
+                    SearchArg::Exhaustive => DtSearch::Exact,
+                    SearchArg::Local => DtSearch::Local,
+                };
+                run_strategy(&a.common, |s, o| s.decide(o, search, None))
+            }
+            Command::Map(a) => {
+                let mode = if a.marginal {
+                    MapMode::Marginal
+                } else {
+                    MapMode::Joint
+                };
+                run_strategy(&a.common, |s, o| s.map(o, mode, None))
+            }
+            Command::Mpe(a) => run_mpe(a),
+            Command::Sample(a) => run_sample(a),
+            Command::Explain(a) => run_explain(a),
+            Command::Lfi(a) => run_lfi(a),
+            Command::Sim(a) => run_sim(a),
+            Command::Explore(a) => run_explore(a),
+            Command::Repl(a) => tablog::repl::run(&a.files),
+            Command::Experiment(a) => run_experiment(a),
+        });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => code,
         _ => {
@@ -414,7 +445,10 @@ fn load(files: &[PathBuf]) -> Result<Session, ExitCode> {
 }
 
 /// `tablog dt` and `tablog map`: load, optimise, print the strategy.
-fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Result<(Strategy, String), Vec<Diagnostic>>) -> ExitCode {
+fn run_strategy(
+    args: &CommonArgs,
+    run: impl Fn(&mut Session, &RunOptions) -> Result<(Strategy, String), Vec<Diagnostic>>,
+) -> ExitCode {
     let start = std::time::Instant::now();
     let mut session = match load(&args.files) {
         Ok(s) => s,
@@ -458,7 +492,10 @@ fn run_strategy(args: &CommonArgs, run: impl Fn(&mut Session, &RunOptions) -> Re
 }
 
 /// Loads the files, runs `run` with the common options, prints the stage times with `-v`.
-fn run_common<T>(args: &CommonArgs, run: impl FnOnce(&mut Session, &RunOptions) -> Result<T, Vec<Diagnostic>>) -> Result<T, ExitCode> {
+fn run_common<T>(
+    args: &CommonArgs,
+    run: impl FnOnce(&mut Session, &RunOptions) -> Result<T, Vec<Diagnostic>>,
+) -> Result<T, ExitCode> {
     let start = std::time::Instant::now();
     let mut session = load(&args.files)?;
     let options = args.budget.options(start, args.verbose);
@@ -489,8 +526,18 @@ fn run_mpe(args: MpeArgs) -> ExitCode {
 }
 
 fn run_sample(args: SampleArgs) -> ExitCode {
-    let common = CommonArgs { files: args.files, format: StrategyFormat::Text, verbose: args.verbose, budget: args.budget };
-    let sampling = tablog_core::sample::SampleOptions { samples: args.samples as usize, seed: args.seed, keep_worlds: !args.estimate, ..Default::default() };
+    let common = CommonArgs {
+        files: args.files,
+        format: StrategyFormat::Text,
+        verbose: args.verbose,
+        budget: args.budget,
+    };
+    let sampling = tablog_core::sample::SampleOptions {
+        samples: args.samples as usize,
+        seed: args.seed,
+        keep_worlds: !args.estimate,
+        ..Default::default()
+    };
     let start = std::time::Instant::now();
     let (samples, names, output) = match run_common(&common, |s, o| s.sample(o, &sampling, None)) {
         Ok(r) => r,
@@ -498,12 +545,20 @@ fn run_sample(args: SampleArgs) -> ExitCode {
     };
     eprint!("{output}");
     if args.verbose {
-        eprintln!("% {} samples accepted, {} rejected by the evidence", samples.accepted, samples.rejected);
+        eprintln!(
+            "% {} samples accepted, {} rejected by the evidence",
+            samples.accepted, samples.rejected
+        );
     }
     let text = if args.estimate {
         tablog::output::estimates_text(&samples, start.elapsed().as_secs_f64())
     } else {
-        let layout = tablog::output::SampleLayout { with_facts: args.with_facts, with_probability: args.with_probability, oneline: args.oneline, as_evidence: args.as_evidence };
+        let layout = tablog::output::SampleLayout {
+            with_facts: args.with_facts,
+            with_probability: args.with_probability,
+            oneline: args.oneline,
+            as_evidence: args.as_evidence,
+        };
         tablog::output::samples_text(&samples, &names, layout)
     };
     let _ = std::io::stdout().lock().write_all(text.as_bytes());
@@ -538,13 +593,23 @@ fn run_lfi(args: LfiArgs) -> ExitCode {
             Err(e) => return report(&session, &e),
         }
     }
-    let options = tablog_core::lfi::LfiOptions { max_iter: args.max_iter, min_improv: args.min_improv, seed: args.seed, normalize: !args.nonormalize, ..Default::default() };
+    let options = tablog_core::lfi::LfiOptions {
+        max_iter: args.max_iter,
+        min_improv: args.min_improv,
+        seed: args.seed,
+        normalize: !args.nonormalize,
+        ..Default::default()
+    };
     let learned = match tablog_core::lfi::learn(&session, model_file, &examples, &options) {
         Ok(l) => l,
         Err(e) => return report(&session, &e),
     };
     if let Some(out) = &args.output_model {
-        let text = tablog_core::lfi::model_text::learned_program(&session.sources.get(model_file).text, model_file, &learned);
+        let text = tablog_core::lfi::model_text::learned_program(
+            &session.sources.get(model_file).text,
+            model_file,
+            &learned,
+        );
         if let Err(e) = std::fs::write(out, text) {
             eprintln!("IOError: cannot write {}: {e}", out.display());
             return ExitCode::from(1);
@@ -574,7 +639,10 @@ fn run_prob(args: ProbArgs) -> ExitCode {
         Ok(s) => s,
         Err(code) => return code,
     };
-    let options = RunOptions { logspace: args.logspace, ..args.budget.options(start, args.verbose) };
+    let options = RunOptions {
+        logspace: args.logspace,
+        ..args.budget.options(start, args.verbose)
+    };
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let result = match args.dump {
@@ -608,9 +676,17 @@ fn run_prob(args: ProbArgs) -> ExitCode {
             let _ = out.write_all(text.as_bytes());
             if args.verbose {
                 eprintln!("% circuit: {} nodes", answers.circuit_nodes);
-                if let Some(&(_, t)) = session.timings.stages.iter().find(|(stage, _)| *stage == "evaluate") {
+                if let Some(&(_, t)) = session
+                    .timings
+                    .stages
+                    .iter()
+                    .find(|(stage, _)| *stage == "evaluate")
+                {
                     let rate = answers.edges_evaluated as f64 / t.as_secs_f64().max(1e-9);
-                    eprintln!("% evaluated: {} edges, {:.3e} edges/s", answers.edges_evaluated, rate);
+                    eprintln!(
+                        "% evaluated: {} edges, {:.3e} edges/s",
+                        answers.edges_evaluated, rate
+                    );
                 }
             }
         }),
@@ -669,7 +745,10 @@ fn run_experiment(a: ExperimentArgs) -> ExitCode {
     match experiment::placement(&options) {
         Ok(results) => {
             if let Err(e) = report::write(&results, &a.out) {
-                eprintln!("IOError: cannot write the report to {}: {e}", a.out.display());
+                eprintln!(
+                    "IOError: cannot write the report to {}: {e}",
+                    a.out.display()
+                );
                 return ExitCode::FAILURE;
             }
             print!("{}", report::summary(&results));
@@ -685,7 +764,13 @@ fn run_experiment(a: ExperimentArgs) -> ExitCode {
 
 fn run_explore(a: ExploreArgs) -> ExitCode {
     use tablog::tabletop_cli::{explore, ExploreRequest};
-    let req = ExploreRequest { pairs: a.pairs, seed: a.seed, output: a.output, action_noise: a.action_noise, perception_noise: a.perception_noise };
+    let req = ExploreRequest {
+        pairs: a.pairs,
+        seed: a.seed,
+        output: a.output,
+        action_noise: a.action_noise,
+        perception_noise: a.perception_noise,
+    };
     match explore(&req) {
         Ok(r) => print_report(r, true),
         Err(diags) => report(&tablog::session(), &diags),

@@ -1,8 +1,8 @@
 //! Result printers: ProbLog's text format, JSON, and ProbLog's `--format prolog`.
 
 use tablog_core::dt::Strategy;
-use tablog_core::lfi::Learned;
 use tablog_core::explain::QueryProofs;
+use tablog_core::lfi::Learned;
 use tablog_core::mpe::Mpe;
 use tablog_core::sample::Samples;
 use tablog_core::session::Answers;
@@ -21,7 +21,11 @@ pub fn format_g_ln(ln_x: f64, prec: usize) -> String {
         e += 1.0;
     }
     let mantissa = format!("{:.*}", prec.saturating_sub(1), m);
-    let mantissa = if mantissa.contains('.') { mantissa.trim_end_matches('0').trim_end_matches('.') } else { &mantissa };
+    let mantissa = if mantissa.contains('.') {
+        mantissa.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &mantissa
+    };
     format!("{mantissa}e-{:02}", -(e as i64))
 }
 
@@ -35,7 +39,12 @@ fn result_text(answers: &Answers, i: usize, prec: usize) -> String {
 
 /// ProbLog's default layout: names right-aligned, a colon, a tab, the value.
 pub fn text(answers: &Answers) -> String {
-    let width = answers.results.iter().map(|(n, _)| n.chars().count()).max().unwrap_or(0);
+    let width = answers
+        .results
+        .iter()
+        .map(|(n, _)| n.chars().count())
+        .max()
+        .unwrap_or(0);
     let mut out = String::new();
     for (i, (name, _)) in answers.results.iter().enumerate() {
         let pad = width - name.chars().count();
@@ -58,7 +67,8 @@ pub fn json(answers: &Answers) -> String {
             None => serde_json::json!({ "query": n, "probability": p }),
         })
         .collect();
-    let mut s = serde_json::to_string_pretty(&serde_json::json!({ "results": items })).expect("JSON of plain values");
+    let mut s = serde_json::to_string_pretty(&serde_json::json!({ "results": items }))
+        .expect("JSON of plain values");
     s.push('\n');
     s
 }
@@ -69,13 +79,23 @@ pub fn prolog(answers: &Answers) -> String {
         Some(&l) if p == 0.0 && l > f64::NEG_INFINITY => format_g_ln(l, 17),
         _ => format!("{p:?}"),
     };
-    answers.results.iter().enumerate().map(|(i, (n, p))| format!("problog_result({n}, {}).\n", value(i, *p))).collect()
+    answers
+        .results
+        .iter()
+        .enumerate()
+        .map(|(i, (n, p))| format!("problog_result({n}, {}).\n", value(i, *p)))
+        .collect()
 }
 
 /// `problog dt` / `problog map` layout: one `name:<TAB>0|1` line per decision (names
 /// right-aligned, sorted), then `SCORE: value` with the value as Python prints a float.
 pub fn strategy_text(s: &Strategy) -> String {
-    let width = s.choices.iter().map(|(n, _)| n.chars().count()).max().unwrap_or(0);
+    let width = s
+        .choices
+        .iter()
+        .map(|(n, _)| n.chars().count())
+        .max()
+        .unwrap_or(0);
     let mut out = String::new();
     for (name, v) in &s.choices {
         out.push_str(&" ".repeat(width - name.chars().count()));
@@ -85,14 +105,23 @@ pub fn strategy_text(s: &Strategy) -> String {
     if s.choices.is_empty() {
         out.push('\n');
     }
-    out.push_str(&format!("SCORE: {}\n", tablog_core::ir::pretty::format_float(s.score)));
+    out.push_str(&format!(
+        "SCORE: {}\n",
+        tablog_core::ir::pretty::format_float(s.score)
+    ));
     out
 }
 
 pub fn strategy_json(s: &Strategy) -> String {
-    let choices: Vec<serde_json::Value> = s.choices.iter().map(|(n, v)| serde_json::json!({ "decision": n, "value": u8::from(*v) })).collect();
-    let mut text = serde_json::to_string_pretty(&serde_json::json!({ "choices": choices, "score": s.score, "exact": s.exact }))
-        .expect("JSON of plain values");
+    let choices: Vec<serde_json::Value> = s
+        .choices
+        .iter()
+        .map(|(n, v)| serde_json::json!({ "decision": n, "value": u8::from(*v) }))
+        .collect();
+    let mut text = serde_json::to_string_pretty(
+        &serde_json::json!({ "choices": choices, "score": s.score, "exact": s.exact }),
+    )
+    .expect("JSON of plain values");
     text.push('\n');
     text
 }
@@ -108,11 +137,21 @@ pub fn learned_text(l: &Learned) -> String {
     let named = l.named();
     let weights: Vec<String> = named.iter().map(|(_, w)| round8(*w)).collect();
     let names: Vec<&str> = named.iter().map(|(n, _)| n.as_str()).collect();
-    format!("{} [{}] [{}] {}\n", tablog_core::ir::pretty::format_float(l.log_likelihood), weights.join(", "), names.join(", "), l.iterations)
+    format!(
+        "{} [{}] [{}] {}\n",
+        tablog_core::ir::pretty::format_float(l.log_likelihood),
+        weights.join(", "),
+        names.join(", "),
+        l.iterations
+    )
 }
 
 pub fn learned_json(l: &Learned) -> String {
-    let params: Vec<serde_json::Value> = l.named().into_iter().map(|(n, w)| serde_json::json!({ "parameter": n, "value": w })).collect();
+    let params: Vec<serde_json::Value> = l
+        .named()
+        .into_iter()
+        .map(|(n, w)| serde_json::json!({ "parameter": n, "value": w }))
+        .collect();
     let mut text = serde_json::to_string_pretty(&serde_json::json!({
         "log_likelihood": l.log_likelihood,
         "iterations": l.iterations,
@@ -127,17 +166,35 @@ pub fn learned_json(l: &Learned) -> String {
 /// choice when the program has no queries; `full`: the queries and then every choice), then
 /// `% Probability: p` as `%.10g`.
 pub fn mpe_text(m: &Mpe, full: bool) -> String {
-    let signed = |(name, v): &(String, bool)| if *v { format!("{name}\n") } else { format!("\\+{name}\n") };
+    let signed = |(name, v): &(String, bool)| {
+        if *v {
+            format!("{name}\n")
+        } else {
+            format!("\\+{name}\n")
+        }
+    };
     let mut out: String = m.queries.iter().map(signed).collect();
     if full || m.queries.is_empty() {
-        out.extend(m.choices.iter().filter(|(n, _)| !m.queries.iter().any(|(q, _)| q == n)).map(signed));
+        out.extend(
+            m.choices
+                .iter()
+                .filter(|(n, _)| !m.queries.iter().any(|(q, _)| q == n))
+                .map(signed),
+        );
     }
-    out.push_str(&format!("% Probability: {}\n", format_g_ln(m.log_probability, 10)));
+    out.push_str(&format!(
+        "% Probability: {}\n",
+        format_g_ln(m.log_probability, 10)
+    ));
     out
 }
 
 pub fn mpe_json(m: &Mpe) -> String {
-    let atoms = |v: &[(String, bool)]| -> Vec<serde_json::Value> { v.iter().map(|(n, b)| serde_json::json!({ "atom": n, "value": b })).collect() };
+    let atoms = |v: &[(String, bool)]| -> Vec<serde_json::Value> {
+        v.iter()
+            .map(|(n, b)| serde_json::json!({ "atom": n, "value": b }))
+            .collect()
+    };
     let mut text = serde_json::to_string_pretty(&serde_json::json!({
         "queries": atoms(&m.queries),
         "choices": atoms(&m.choices),
@@ -176,7 +233,12 @@ pub fn samples_text(s: &Samples, choice_names: &[String], layout: SampleLayout) 
         if i > 0 && !layout.oneline {
             out.push_str("----------------\n");
         }
-        let mut lines: Vec<String> = s.queries.iter().zip(&w.queries).filter_map(|(q, &v)| line(q, v)).collect();
+        let mut lines: Vec<String> = s
+            .queries
+            .iter()
+            .zip(&w.queries)
+            .filter_map(|(q, &v)| line(q, v))
+            .collect();
         if layout.with_facts {
             for (name, &v) in choice_names.iter().zip(&w.choices) {
                 lines.push(match (layout.as_evidence, v) {
@@ -188,7 +250,10 @@ pub fn samples_text(s: &Samples, choice_names: &[String], layout: SampleLayout) 
         let mut seen = std::collections::HashSet::new();
         lines.retain(|l| seen.insert(l.clone()));
         if layout.with_probability {
-            lines.push(format!("% Probability: {}", tablog_core::ir::pretty::format_g(w.probability, 8)));
+            lines.push(format!(
+                "% Probability: {}",
+                tablog_core::ir::pretty::format_g(w.probability, 8)
+            ));
         }
         out.push_str(&lines.join(if layout.oneline { " " } else { "\n" }));
         out.push('\n');
@@ -199,8 +264,16 @@ pub fn samples_text(s: &Samples, choice_names: &[String], layout: SampleLayout) 
 /// `problog sample --estimate`'s layout: a header with the number of samples, then the
 /// estimates as `problog` prints probabilities.
 pub fn estimates_text(s: &Samples, seconds: f64) -> String {
-    let answers = Answers { results: s.estimates(), ..Answers::default() };
-    format!("% Probability estimate after {} samples ({:.4} samples/second):\n{}", s.accepted, s.accepted as f64 / seconds.max(1e-9), text(&answers))
+    let answers = Answers {
+        results: s.estimates(),
+        ..Answers::default()
+    };
+    format!(
+        "% Probability estimate after {} samples ({:.4} samples/second):\n{}",
+        s.accepted,
+        s.accepted as f64 / seconds.max(1e-9),
+        text(&answers)
+    )
 }
 
 /// `problog explain`'s layout without its "Transformed program" section: the proofs of each
@@ -215,8 +288,17 @@ pub fn explain_text(queries: &[QueryProofs]) -> String {
             Some(_) if q.certain => lines.push(format!("{} :- true.", q.name)),
             Some(proofs) => {
                 for p in proofs {
-                    let lits: Vec<String> = p.literals.iter().map(|(n, v)| if *v { n.clone() } else { format!("\\+{n}") }).collect();
-                    lines.push(format!("{} :- {}.  % P={}", q.name, lits.join(", "), tablog_core::ir::pretty::format_g(p.added, 8)));
+                    let lits: Vec<String> = p
+                        .literals
+                        .iter()
+                        .map(|(n, v)| if *v { n.clone() } else { format!("\\+{n}") })
+                        .collect();
+                    lines.push(format!(
+                        "{} :- {}.  % P={}",
+                        q.name,
+                        lits.join(", "),
+                        tablog_core::ir::pretty::format_g(p.added, 8)
+                    ));
                 }
                 lines.push(String::new());
             }
@@ -225,13 +307,29 @@ pub fn explain_text(queries: &[QueryProofs]) -> String {
     let table = |values: Vec<(String, f64)>| {
         let mut values = values;
         values.sort_by(|a, b| a.0.cmp(&b.0));
-        text(&Answers { results: values, ..Answers::default() })
+        text(&Answers {
+            results: values,
+            ..Answers::default()
+        })
     };
-    let mut out = format!("Proofs\n------\n{}\n\nProbabilities\n-------------\n", lines.join("\n"));
-    out.push_str(&table(queries.iter().map(|q| (q.name.clone(), q.probability)).collect()));
+    let mut out = format!(
+        "Proofs\n------\n{}\n\nProbabilities\n-------------\n",
+        lines.join("\n")
+    );
+    out.push_str(&table(
+        queries
+            .iter()
+            .map(|q| (q.name.clone(), q.probability))
+            .collect(),
+    ));
     if queries.iter().any(|q| q.conditional.is_some()) {
         out.push_str("\nProbabilities given the evidence\n--------------------------------\n");
-        out.push_str(&table(queries.iter().map(|q| (q.name.clone(), q.conditional.unwrap_or(f64::NAN))).collect()));
+        out.push_str(&table(
+            queries
+                .iter()
+                .map(|q| (q.name.clone(), q.conditional.unwrap_or(f64::NAN)))
+                .collect(),
+        ));
     }
     out
 }
@@ -251,7 +349,8 @@ pub fn explain_json(queries: &[QueryProofs]) -> String {
             serde_json::json!({ "query": q.name, "proofs": proofs, "certain": q.certain, "probability": q.probability, "conditional": q.conditional })
         })
         .collect();
-    let mut text = serde_json::to_string_pretty(&serde_json::json!({ "queries": items })).expect("JSON of plain values");
+    let mut text = serde_json::to_string_pretty(&serde_json::json!({ "queries": items }))
+        .expect("JSON of plain values");
     text.push('\n');
     text
 }
@@ -262,7 +361,10 @@ mod tests {
 
     #[test]
     fn values_below_f64s_range_print_from_their_logarithm() {
-        assert_eq!(format_g_ln(-2000.0 * std::f64::consts::LN_2, 8), "8.7098098e-603");
+        assert_eq!(
+            format_g_ln(-2000.0 * std::f64::consts::LN_2, 8),
+            "8.7098098e-603"
+        );
         assert_eq!(format_g_ln(-1000.0 * std::f64::consts::LN_10, 3), "1e-1000");
         assert_eq!(format_g_ln(0.25f64.ln(), 8), "0.25");
         assert_eq!(format_g_ln(f64::NEG_INFINITY, 8), "0");

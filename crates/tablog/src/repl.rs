@@ -18,11 +18,11 @@ pub mod query;
 pub mod settings;
 pub mod terminal;
 
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
 use tablog_core::diagnostics::{self, Diagnostic};
 use tablog_core::session::{DtSearch, RunOptions, Session};
 use tablog_core::syntax::token::{self, Tok};
-use std::path::PathBuf;
-use std::sync::atomic::AtomicBool;
 
 pub use terminal::run;
 
@@ -127,7 +127,10 @@ impl Repl {
         match copy.load_source(&name, text, std::path::Path::new(".")) {
             Ok(()) => {
                 self.commit(copy);
-                self.typed.push(Typed { name, text: text.to_string() });
+                self.typed.push(Typed {
+                    name,
+                    text: text.to_string(),
+                });
                 if self.time {
                     self.total()
                 } else {
@@ -141,7 +144,8 @@ impl Repl {
     /// Makes `session` (a copy of the committed one with clauses added) the committed
     /// session, forgetting the cached queries the new clauses can reach.
     fn commit(&mut self, session: Session) {
-        self.cache.committing(&self.session.program, &session.program);
+        self.cache
+            .committing(&self.session.program, &session.program);
         self.session = session;
     }
 
@@ -168,7 +172,11 @@ impl Repl {
         if self.evidence.is_empty() {
             return Ok(copy);
         }
-        let text: String = self.evidence.iter().map(|(atom, v)| format!("evidence({atom}, {v}).\n")).collect();
+        let text: String = self
+            .evidence
+            .iter()
+            .map(|(atom, v)| format!("evidence({atom}, {v}).\n"))
+            .collect();
         let name = self.next_source_name();
         match copy.load_source(&name, &text, std::path::Path::new(".")) {
             Ok(()) => Ok(copy),
@@ -198,8 +206,12 @@ impl Repl {
     /// Names of the user's predicates (for completion), sorted.
     pub fn predicate_names(&self) -> Vec<String> {
         let prog = &self.session.program;
-        let mut names: Vec<String> =
-            prog.preds.keys().map(|k| prog.interner.name(k.name).to_string()).filter(|n| !n.starts_with('$')).collect();
+        let mut names: Vec<String> = prog
+            .preds
+            .keys()
+            .map(|k| prog.interner.name(k.name).to_string())
+            .filter(|n| !n.starts_with('$'))
+            .collect();
         names.sort();
         names.dedup();
         names
@@ -222,9 +234,15 @@ fn actions_first(session: &mut Session, actions: &[String]) -> Result<(), Vec<Di
         return Ok(());
     }
     let calls: Vec<String> = actions.iter().map(|a| format!("tt_act({a})")).collect();
-    let text = format!("'$repl_acts' :- {}.\nevidence('$repl_acts').\n", calls.join(", "));
+    let text = format!(
+        "'$repl_acts' :- {}.\nevidence('$repl_acts').\n",
+        calls.join(", ")
+    );
     session.load_source("<repl:actions>", &text, std::path::Path::new("."))?;
-    let key = tablog_core::ir::term::PredKey { name: tablog_core::ir::symbol::sym::EVIDENCE, arity: 1 };
+    let key = tablog_core::ir::term::PredKey {
+        name: tablog_core::ir::symbol::sym::EVIDENCE,
+        arity: 1,
+    };
     if let Some(pred) = session.program.preds.get_mut(&key) {
         pred.clauses.rotate_right(1);
         pred.index = Default::default();

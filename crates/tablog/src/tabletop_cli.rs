@@ -1,15 +1,15 @@
 //! The `tablog sim` and `tablog explore` commands: requests → a text report (and an SVG or a
 //! CSV file). `src/main.rs` only parses the flags and prints.
 
-use tablog_tabletop::{scene, Timeline};
+use std::fmt::Write;
+use std::path::PathBuf;
+use std::time::Instant;
 use tablog_core::diagnostics::{Diagnostic, ErrorClass};
 use tablog_core::session::Session;
 use tablog_sim::actions::Action;
 use tablog_sim::perception::SECTOR_NAMES;
 use tablog_sim::{explore, render};
-use std::fmt::Write;
-use std::path::PathBuf;
-use std::time::Instant;
+use tablog_tabletop::{scene, Timeline};
 
 /// `tablog sim SCENE [--do ACTION]... [--render OUT.svg]`.
 #[derive(Clone, Debug, Default)]
@@ -37,7 +37,11 @@ fn io_error(code: &'static str, message: String) -> Vec<Diagnostic> {
 fn describe_state(tl: &mut Timeline, i: usize, out: &mut String) {
     let p = tl.percepts(i).clone();
     for o in &p.objects {
-        let _ = writeln!(out, "  {} {} at ({:.2}, {:.2}) cm", o.name, o.shape, o.xy.x, o.xy.y);
+        let _ = writeln!(
+            out,
+            "  {} {} at ({:.2}, {:.2}) cm",
+            o.name, o.shape, o.xy.x, o.xy.y
+        );
     }
     let n = p.objects.len();
     for a in 0..n {
@@ -78,22 +82,56 @@ pub fn sim(session: &mut Session, req: &SimRequest) -> Result<Report, Vec<Diagno
     describe_state(&mut tl, 0, out);
     for (k, text) in req.actions.iter().enumerate() {
         let action: Action = text.parse().map_err(|e: tablog_sim::SimError| {
-            vec![Diagnostic::new(ErrorClass::UserError, "tablog::sim::action", e.to_string()).help("actions: tap(O), push(O), grasp(O), insert(O, cube|cylinder)")]
+            vec![
+                Diagnostic::new(ErrorClass::UserError, "tablog::sim::action", e.to_string())
+                    .help("actions: tap(O), push(O), grasp(O), insert(O, cube|cylinder)"),
+            ]
         })?;
         let start = Instant::now();
-        let i = tl
-            .execute(&action)
-            .map_err(|e| vec![Diagnostic::new(ErrorClass::UserError, "tablog::sim::action_failed", format!("step {}: {e}", k + 1))])?;
+        let i = tl.execute(&action).map_err(|e| {
+            vec![Diagnostic::new(
+                ErrorClass::UserError,
+                "tablog::sim::action_failed",
+                format!("step {}: {e}", k + 1),
+            )]
+        })?;
         let step = &tl.steps[i - 1];
-        let _ = writeln!(report.timing, "% step {} {}: {} physics steps, {:.2} ms", k + 1, action, step.outcome.steps, start.elapsed().as_secs_f64() * 1e3);
+        let _ = writeln!(
+            report.timing,
+            "% step {} {}: {} physics steps, {:.2} ms",
+            k + 1,
+            action,
+            step.outcome.steps,
+            start.elapsed().as_secs_f64() * 1e3
+        );
         let _ = writeln!(out, "step {}: {}", k + 1, action);
         for (o, d) in step.outcome.after.objects.iter().zip(&step.effects.disp) {
-            let dir = d.ori.map(|s| format!(", disp_ori {s} ({})", SECTOR_NAMES[usize::from(s - 1)])).unwrap_or_default();
-            let _ = writeln!(out, "  {}: disp_mag {}{dir}, moved ({:.2}, {:.2}) cm", o.name, d.mag, d.delta.x, d.delta.y);
+            let dir = d
+                .ori
+                .map(|s| format!(", disp_ori {s} ({})", SECTOR_NAMES[usize::from(s - 1)]))
+                .unwrap_or_default();
+            let _ = writeln!(
+                out,
+                "  {}: disp_mag {}{dir}, moved ({:.2}, {:.2}) cm",
+                o.name, d.mag, d.delta.x, d.delta.y
+            );
         }
         let objs = &step.outcome.after.objects;
-        let contacts: Vec<String> = step.effects.contacts.iter().map(|&(a, b)| format!("contact({},{})", objs[a].name, objs[b].name)).collect();
-        let _ = writeln!(out, "  {}", if contacts.is_empty() { "no contact".to_string() } else { contacts.join(" ") });
+        let contacts: Vec<String> = step
+            .effects
+            .contacts
+            .iter()
+            .map(|&(a, b)| format!("contact({},{})", objs[a].name, objs[b].name))
+            .collect();
+        let _ = writeln!(
+            out,
+            "  {}",
+            if contacts.is_empty() {
+                "no contact".to_string()
+            } else {
+                contacts.join(" ")
+            }
+        );
         for &t in &step.effects.toppled {
             let _ = writeln!(out, "  {} toppled", objs[t].name);
         }
@@ -104,7 +142,12 @@ pub fn sim(session: &mut Session, req: &SimRequest) -> Result<Report, Vec<Diagno
         let start = tl.states[0].clone();
         let outcomes: Vec<_> = tl.steps.iter().map(|s| s.outcome.clone()).collect();
         let frames = render::frames(&start, &outcomes);
-        std::fs::write(path, render::svg(&frames)).map_err(|e| io_error("tablog::sim::write", format!("cannot write {}: {e}", path.display())))?;
+        std::fs::write(path, render::svg(&frames)).map_err(|e| {
+            io_error(
+                "tablog::sim::write",
+                format!("cannot write {}: {e}", path.display()),
+            )
+        })?;
         let _ = writeln!(out, "wrote {} ({} frames)", path.display(), frames.len());
     }
     Ok(report)
@@ -123,16 +166,47 @@ pub struct ExploreRequest {
 /// Runs the trials and writes the CSV (format: `tablog_sim::explore`).
 pub fn explore(req: &ExploreRequest) -> Result<Report, Vec<Diagnostic>> {
     let start = Instant::now();
-    let options = explore::Options { seed: req.seed, trials: req.pairs, action_noise: req.action_noise, sensor_sigma_cm: req.perception_noise };
-    let trials = explore::run(&options).map_err(|e| vec![Diagnostic::new(ErrorClass::UserError, "tablog::explore::trial", e.to_string())])?;
+    let options = explore::Options {
+        seed: req.seed,
+        trials: req.pairs,
+        action_noise: req.action_noise,
+        sensor_sigma_cm: req.perception_noise,
+    };
+    let trials = explore::run(&options).map_err(|e| {
+        vec![Diagnostic::new(
+            ErrorClass::UserError,
+            "tablog::explore::trial",
+            e.to_string(),
+        )]
+    })?;
     let elapsed = start.elapsed().as_secs_f64();
-    std::fs::write(&req.output, explore::csv(&trials)).map_err(|e| io_error("tablog::explore::write", format!("cannot write {}: {e}", req.output.display())))?;
+    std::fs::write(&req.output, explore::csv(&trials)).map_err(|e| {
+        io_error(
+            "tablog::explore::write",
+            format!("cannot write {}: {e}", req.output.display()),
+        )
+    })?;
     let mut counts = [0usize; 3];
     for t in &trials {
-        counts[["tap", "push", "grasp"].iter().position(|v| *v == t.action.verb()).unwrap_or(0)] += 1;
+        counts[["tap", "push", "grasp"]
+            .iter()
+            .position(|v| *v == t.action.verb())
+            .unwrap_or(0)] += 1;
     }
     Ok(Report {
-        text: format!("wrote {} trials to {} (tap {}, push {}, grasp {})\n", trials.len(), req.output.display(), counts[0], counts[1], counts[2]),
-        timing: format!("% {} trials simulated in {:.3} s ({:.2} ms per trial)\n", trials.len(), elapsed, elapsed * 1e3 / trials.len().max(1) as f64),
+        text: format!(
+            "wrote {} trials to {} (tap {}, push {}, grasp {})\n",
+            trials.len(),
+            req.output.display(),
+            counts[0],
+            counts[1],
+            counts[2]
+        ),
+        timing: format!(
+            "% {} trials simulated in {:.3} s ({:.2} ms per trial)\n",
+            trials.len(),
+            elapsed,
+            elapsed * 1e3 / trials.len().max(1) as f64
+        ),
     })
 }

@@ -9,10 +9,20 @@ use std::time::{Duration, Instant};
 
 /// Runs `tablog ARGS FILE` on a program of `tests/budgets/`: (exit status, stderr, wall time).
 fn run(file: &str, args: &[&str]) -> (i32, String, Duration) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/budgets").join(file);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/budgets")
+        .join(file);
     let start = Instant::now();
-    let out = Command::new(env!("CARGO_BIN_EXE_tablog")).args(args).arg(path).output().expect("run tablog");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned(), start.elapsed())
+    let out = Command::new(env!("CARGO_BIN_EXE_tablog"))
+        .args(args)
+        .arg(path)
+        .output()
+        .expect("run tablog");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+        start.elapsed(),
+    )
 }
 
 /// The message names the budget's stage and option, and how large things had grown.
@@ -28,17 +38,37 @@ fn assert_message(stderr: &str, class: &str, stage: &str, option: &str) {
 fn node_budget_stops_compilation() {
     let (code, stderr, _) = run("grid.pl", &["--max-nodes", "20000"]);
     assert_eq!(code, 1, "{stderr}");
-    assert_message(&stderr, "CompilationLimit", "compile stage exceeds its budget of 20000 nodes", "--max-nodes");
+    assert_message(
+        &stderr,
+        "CompilationLimit",
+        "compile stage exceeds its budget of 20000 nodes",
+        "--max-nodes",
+    );
     assert!(stderr.contains("tablog::circuit::node_budget"), "{stderr}");
-    assert!(stderr.split_whitespace().collect::<Vec<_>>().join(" ").contains("circuit: 20000 BDD nodes"), "{stderr}");
+    assert!(
+        stderr
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+            .contains("circuit: 20000 BDD nodes"),
+        "{stderr}"
+    );
 }
 
 #[test]
 fn memory_budget_stops_compilation() {
     let (code, stderr, _) = run("grid.pl", &["--max-memory", "16"]);
     assert_eq!(code, 1, "{stderr}");
-    assert_message(&stderr, "CompilationLimit", "compile stage ran out of memory", "--max-memory");
-    assert!(stderr.contains("tablog::circuit::memory_budget"), "{stderr}");
+    assert_message(
+        &stderr,
+        "CompilationLimit",
+        "compile stage ran out of memory",
+        "--max-memory",
+    );
+    assert!(
+        stderr.contains("tablog::circuit::memory_budget"),
+        "{stderr}"
+    );
     assert!(stderr.contains("16 MiB"), "{stderr}");
 }
 
@@ -46,7 +76,12 @@ fn memory_budget_stops_compilation() {
 fn time_budget_stops_compilation() {
     let (code, stderr, elapsed) = run("grid.pl", &["--timeout", "0.5"]);
     assert_eq!(code, 1, "{stderr}");
-    assert_message(&stderr, "CompilationLimit", "compile stage ran out of time", "--timeout");
+    assert_message(
+        &stderr,
+        "CompilationLimit",
+        "compile stage ran out of time",
+        "--timeout",
+    );
     assert!(stderr.contains("tablog::circuit::time_budget"), "{stderr}");
     assert!(elapsed < Duration::from_secs(30), "took {elapsed:?}");
 }
@@ -55,7 +90,12 @@ fn time_budget_stops_compilation() {
 fn time_budget_stops_grounding() {
     let (code, stderr, elapsed) = run("endless.pl", &["--timeout", "0.5"]);
     assert_eq!(code, 1, "{stderr}");
-    assert_message(&stderr, "GroundingLimit", "ground stage ran out of time", "--timeout");
+    assert_message(
+        &stderr,
+        "GroundingLimit",
+        "ground stage ran out of time",
+        "--timeout",
+    );
     assert!(stderr.contains("tablog::ground::time_budget"), "{stderr}");
     assert!(elapsed < Duration::from_secs(30), "took {elapsed:?}");
 }
@@ -64,22 +104,39 @@ fn time_budget_stops_grounding() {
 fn the_same_program_within_budget_answers() {
     // A small corner of the grid compiles well within the default budgets.
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/budgets/grid.pl");
-    let small = std::fs::read_to_string(path).expect("read grid.pl").replace("15", "3").replace("(7,7)", "(1,1)");
+    let small = std::fs::read_to_string(path)
+        .expect("read grid.pl")
+        .replace("15", "3")
+        .replace("(7,7)", "(1,1)");
     let mut session = tablog::session();
-    session.load_source("small.pl", &small, Path::new(".")).expect("parses");
-    let answers = session.probabilities(&tablog_core::session::RunOptions::default(), None).expect("answers");
+    session
+        .load_source("small.pl", &small, Path::new("."))
+        .expect("parses");
+    let answers = session
+        .probabilities(&tablog_core::session::RunOptions::default(), None)
+        .expect("answers");
     assert_eq!(answers.results.len(), 2);
 }
 
 /// Answers of `tests/budgets/FILE` under `options`.
-fn answers_of(file: &str, options: &tablog_core::session::RunOptions) -> Result<Vec<(String, f64)>, String> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/budgets").join(file);
+fn answers_of(
+    file: &str,
+    options: &tablog_core::session::RunOptions,
+) -> Result<Vec<(String, f64)>, String> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/budgets")
+        .join(file);
     let text = std::fs::read_to_string(path).expect("read the program");
     let mut session = tablog::session();
-    session.load_source(file, &text, Path::new(".")).expect("parses");
+    session
+        .load_source(file, &text, Path::new("."))
+        .expect("parses");
     match session.probabilities(options, None) {
         Ok(a) => Ok(a.results),
-        Err(d) => Err(format!("{:?}", d.iter().map(|x| x.class).collect::<Vec<_>>())),
+        Err(d) => Err(format!(
+            "{:?}",
+            d.iter().map(|x| x.class).collect::<Vec<_>>()
+        )),
     }
 }
 
@@ -97,7 +154,10 @@ fn reproducible_compilation_grows_its_budget_and_keeps_the_limit() {
         assert!((p1 - p2).abs() < 1e-12, "{n1}: {p1} vs {p2}");
     }
     // Same again: to the last bit.
-    assert_eq!(in_turn, answers_of("bn7.pl", &options).expect("in turn again"));
+    assert_eq!(
+        in_turn,
+        answers_of("bn7.pl", &options).expect("in turn again")
+    );
     // The growing rounds stop at max_nodes with the usual budget error.
     options.compile.max_nodes = 80_000;
     let err = answers_of("bn7.pl", &options).expect_err("over budget");

@@ -8,12 +8,18 @@ use common::tablog;
 fn prints_problog_format_sorted() {
     let (code, out, _) = tablog(&["../../examples/alarm.pl"]);
     assert_eq!(code, 0);
-    assert_eq!(out, "     alarm:\t0.25381473\n  burglary:\t0.15967648\nearthquake:\t0.23351585\n");
+    assert_eq!(
+        out,
+        "     alarm:\t0.25381473\n  burglary:\t0.15967648\nearthquake:\t0.23351585\n"
+    );
 }
 
 #[test]
 fn prob_subcommand_is_the_default() {
-    assert_eq!(tablog(&["prob", "../../examples/alarm.pl"]).1, tablog(&["../../examples/alarm.pl"]).1);
+    assert_eq!(
+        tablog(&["prob", "../../examples/alarm.pl"]).1,
+        tablog(&["../../examples/alarm.pl"]).1
+    );
 }
 
 #[test]
@@ -24,12 +30,19 @@ fn json_and_prolog_formats() {
     assert_eq!(v["results"][3]["query"], "reachable_from_a(d)");
     assert!((v["results"][3]["probability"].as_f64().unwrap() - 0.348).abs() < 1e-12);
     let (_, out, _) = tablog(&["../../examples/graph.pl", "--format", "prolog"]);
-    assert!(out.lines().any(|l| l.starts_with("problog_result(reachable_from_a(d), 0.34")));
+    assert!(out
+        .lines()
+        .any(|l| l.starts_with("problog_result(reachable_from_a(d), 0.34")));
 }
 
 #[test]
 fn every_dump_stage_prints() {
-    for (stage, needle) in [("ast", "Clause"), ("ir", "% alarm/0"), ("ground", "burglary :- burglary#"), ("circuit", "evidence = n")] {
+    for (stage, needle) in [
+        ("ast", "Clause"),
+        ("ir", "% alarm/0"),
+        ("ground", "burglary :- burglary#"),
+        ("circuit", "evidence = n"),
+    ] {
         let (code, out, _) = tablog(&["../../examples/alarm.pl", "--dump", stage]);
         assert_eq!(code, 0, "{stage}");
         assert!(out.contains(needle), "{stage}: {out}");
@@ -49,20 +62,29 @@ fn program_errors_exit_1_with_the_class_name() {
     let (code, out, err) = tablog(&["tests/golden/errors/unknown_clause.pl"]);
     assert_eq!(code, 1);
     assert!(out.is_empty());
-    assert!(err.contains("UnknownClause: no clauses found for 'c/0'"), "{err}");
+    assert!(
+        err.contains("UnknownClause: no clauses found for 'c/0'"),
+        "{err}"
+    );
 }
 
 #[test]
 fn usage_errors_exit_2() {
     assert_eq!(tablog(&["prob"]).0, 2);
-    assert_eq!(tablog(&["../../examples/alarm.pl", "--format", "yaml"]).0, 2);
+    assert_eq!(
+        tablog(&["../../examples/alarm.pl", "--format", "yaml"]).0,
+        2
+    );
 }
 
 #[test]
 fn missing_file_is_a_program_error() {
     let (code, _, err) = tablog(&["no/such/file.pl"]);
     assert_eq!(code, 1);
-    assert!(err.contains("IOError: cannot read no/such/file.pl"), "{err}");
+    assert!(
+        err.contains("IOError: cannot read no/such/file.pl"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -76,13 +98,26 @@ fn dt_prints_decisions_and_score_like_problog() {
 
 #[test]
 fn dt_json_and_verbose_statistics() {
-    let (code, out, err) = tablog(&["dt", "../../examples/placement_dt.pl", "--format", "json", "-v"]);
+    let (code, out, err) = tablog(&[
+        "dt",
+        "../../examples/placement_dt.pl",
+        "--format",
+        "json",
+        "-v",
+    ]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
     assert_eq!(v["exact"], true);
     assert!((v["score"].as_f64().unwrap() - 3.4).abs() < 1e-9);
-    assert!(v["choices"].as_array().unwrap().iter().any(|c| c["decision"] == "act(1,grasp)" && c["value"] == 1));
-    assert!(err.contains("complete strategies evaluated") && err.contains("optimise"), "{err}");
+    assert!(v["choices"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|c| c["decision"] == "act(1,grasp)" && c["value"] == 1));
+    assert!(
+        err.contains("complete strategies evaluated") && err.contains("optimise"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -97,9 +132,20 @@ fn map_prints_the_assignment() {
 fn lfi_prints_problogs_line_and_writes_the_learned_program() {
     let out_model = std::env::temp_dir().join(format!("tablog-lfi-{}.pl", std::process::id()));
     let out_arg = out_model.display().to_string();
-    let (code, out, _) = tablog(&["lfi", "tests/golden/lfi/ad.pl", "tests/golden/lfi/ad.ev", "-s", "1", "-O", &out_arg]);
+    let (code, out, _) = tablog(&[
+        "lfi",
+        "tests/golden/lfi/ad.pl",
+        "tests/golden/lfi/ad.ev",
+        "-s",
+        "1",
+        "-O",
+        &out_arg,
+    ]);
     assert_eq!(code, 0);
-    assert!(out.ends_with(" [0.75, 0.25] [t(_)::a, t(_)::b] 2\n"), "{out}");
+    assert!(
+        out.ends_with(" [0.75, 0.25] [t(_)::a, t(_)::b] 2\n"),
+        "{out}"
+    );
     let learned = std::fs::read_to_string(&out_model).expect("learned program written");
     assert!(learned.contains("0.75::a; 0.25::b."), "{learned}");
     let _ = std::fs::remove_file(out_model);
@@ -114,28 +160,69 @@ fn logspace_prints_probabilities_below_f64s_range() {
     assert_eq!(code, 0);
     assert_eq!(out, "all_heads:\t8.7098098e-603\n heads(7):\t0.5       \n");
     // Without it the value underflows to 0, as ProbLog prints it.
-    assert!(tablog(&["tests/golden/logspace/underflow.pl"]).1.starts_with("all_heads:\t0 "));
+    assert!(tablog(&["tests/golden/logspace/underflow.pl"])
+        .1
+        .starts_with("all_heads:\t0 "));
 }
 
 #[test]
 fn mpe_prints_signed_queries_and_probability_like_problog() {
     let (code, out, _) = tablog(&["mpe", "tests/golden/mpe/ad_evidence.pl"]);
     assert_eq!(code, 0);
-    assert_eq!(out, "\\+c(r)\nc(g)\n\\+c(b)\n\\+d(g)\n% Probability: 0.18\n");
+    assert_eq!(
+        out,
+        "\\+c(r)\nc(g)\n\\+c(b)\n\\+d(g)\n% Probability: 0.18\n"
+    );
     let (_, full, _) = tablog(&["mpe", "--full", "tests/golden/mpe/ad_evidence.pl"]);
-    assert!(full.starts_with(&out[..out.find('%').expect("score line")]) && full.contains("\ne\n"), "{full}");
+    assert!(
+        full.starts_with(&out[..out.find('%').expect("score line")]) && full.contains("\ne\n"),
+        "{full}"
+    );
 }
 
 #[test]
 fn sample_prints_worlds_and_estimates_like_problog() {
-    let (code, out, _) = tablog(&["sample", "tests/golden/sample/alarm_evidence.pl", "-N", "3", "--seed", "2", "--with-facts"]);
+    let (code, out, _) = tablog(&[
+        "sample",
+        "tests/golden/sample/alarm_evidence.pl",
+        "-N",
+        "3",
+        "--seed",
+        "2",
+        "--with-facts",
+    ]);
     assert_eq!(code, 0);
     assert_eq!(out.matches("----------------\n").count(), 2, "{out}");
-    assert!(out.lines().all(|l| l.ends_with('.') || l.starts_with("----")), "{out}");
-    assert_eq!(out, tablog(&["sample", "tests/golden/sample/alarm_evidence.pl", "-N", "3", "--seed", "2", "--with-facts"]).1);
-    let (code, out, _) = tablog(&["sample", "--estimate", "-N", "500", "tests/golden/sample/alarm_evidence.pl"]);
+    assert!(
+        out.lines()
+            .all(|l| l.ends_with('.') || l.starts_with("----")),
+        "{out}"
+    );
+    assert_eq!(
+        out,
+        tablog(&[
+            "sample",
+            "tests/golden/sample/alarm_evidence.pl",
+            "-N",
+            "3",
+            "--seed",
+            "2",
+            "--with-facts"
+        ])
+        .1
+    );
+    let (code, out, _) = tablog(&[
+        "sample",
+        "--estimate",
+        "-N",
+        "500",
+        "tests/golden/sample/alarm_evidence.pl",
+    ]);
     assert_eq!(code, 0);
-    assert!(out.starts_with("% Probability estimate after 500 samples ("), "{out}");
+    assert!(
+        out.starts_with("% Probability estimate after 500 samples ("),
+        "{out}"
+    );
     assert!(out.contains("\n   burglary:\t0."), "{out}");
 }
 
@@ -146,5 +233,8 @@ fn explain_prints_proofs_and_probabilities_like_problog() {
     let expected = "Proofs\n------\nc :- a, b.  % P=0.18\n\na :- a.  % P=0.3\n\nk :- true.\nz :- fail.\n\nProbabilities\n-------------\n";
     assert!(out.starts_with(expected), "{out}");
     let (_, out, _) = tablog(&["explain", "tests/golden/explain/bn_evidence.pl"]);
-    assert!(out.contains("\nProbabilities given the evidence\n"), "{out}");
+    assert!(
+        out.contains("\nProbabilities given the evidence\n"),
+        "{out}"
+    );
 }

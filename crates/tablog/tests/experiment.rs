@@ -119,12 +119,7 @@ fn recognition_of_the_fixed_demonstrations() {
 #[test]
 fn concept_models_take_their_preconditions_from_the_demonstrations() {
     let f = fixture();
-    let model = |c: Concept| {
-        f.models
-            .iter()
-            .find(|m| m.concept == c)
-            .expect("model")
-    };
+    let model = |c: Concept| f.models.iter().find(|m| m.concept == c).expect("model");
     let pre = |c: Concept| {
         let m = model(c);
         (m.pre_dist, m.pre_ori)

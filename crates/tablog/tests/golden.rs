@@ -22,12 +22,18 @@ use tablog_core::session::{DtSearch, MapMode, RunOptions, Session};
 const TOLERANCE: f64 = 1e-9;
 
 fn cases(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<_> = std::fs::read_dir(dir).expect("golden dir").flatten().map(|e| e.path()).collect();
+    let mut entries: Vec<_> = std::fs::read_dir(dir)
+        .expect("golden dir")
+        .flatten()
+        .map(|e| e.path())
+        .collect();
     entries.sort();
     for p in entries {
         if p.is_dir() {
             cases(&p, out);
-        } else if p.extension().is_some_and(|e| e == "pl") && !p.to_string_lossy().ends_with(".inc.pl") {
+        } else if p.extension().is_some_and(|e| e == "pl")
+            && !p.to_string_lossy().ends_with(".inc.pl")
+        {
             out.push(p);
         }
     }
@@ -36,7 +42,10 @@ fn cases(dir: &Path, out: &mut Vec<PathBuf>) {
 /// The `% task: ...` line of a case, if any.
 fn task_of(path: &Path) -> String {
     let text = std::fs::read_to_string(path).unwrap_or_default();
-    text.lines().find_map(|l| l.strip_prefix("% task:")).map(|t| t.trim().to_string()).unwrap_or_default()
+    text.lines()
+        .find_map(|l| l.strip_prefix("% task:"))
+        .map(|t| t.trim().to_string())
+        .unwrap_or_default()
 }
 
 fn render_strategy(s: &Strategy) -> String {
@@ -51,7 +60,11 @@ fn render_strategy(s: &Strategy) -> String {
 /// The queries of the most probable world (every choice without queries) and `P(w ∧ e)`.
 fn render_mpe(m: &tablog_core::mpe::Mpe) -> String {
     let mut out = String::from("----- MPE\n");
-    for (name, v) in if m.queries.is_empty() { &m.choices } else { &m.queries } {
+    for (name, v) in if m.queries.is_empty() {
+        &m.choices
+    } else {
+        &m.queries
+    } {
         out.push_str(&format!("{name}: {}\n", u8::from(*v)));
     }
     out.push_str(&format!("PROBABILITY: {:.15}\n", m.log_probability.exp()));
@@ -66,8 +79,17 @@ fn render_explain(queries: &[tablog_core::explain::QueryProofs]) -> String {
         match &q.proofs {
             Some(proofs) if !proofs.is_empty() && !q.certain => {
                 for p in proofs {
-                    let lits: Vec<String> = p.literals.iter().map(|(n, v)| if *v { n.clone() } else { format!("\\+{n}") }).collect();
-                    out.push_str(&format!("{} :- {}: {:.15}\n", q.name, lits.join(", "), p.added));
+                    let lits: Vec<String> = p
+                        .literals
+                        .iter()
+                        .map(|(n, v)| if *v { n.clone() } else { format!("\\+{n}") })
+                        .collect();
+                    out.push_str(&format!(
+                        "{} :- {}: {:.15}\n",
+                        q.name,
+                        lits.join(", "),
+                        p.added
+                    ));
                 }
             }
             _ if q.certain => out.push_str(&format!("{} :- true: 1\n", q.name)),
@@ -83,7 +105,11 @@ fn render_explain(queries: &[tablog_core::explain::QueryProofs]) -> String {
 
 /// `% task: lfi EXAMPLES [-s SEED] [-n N] [--nonormalize]`: the learned parameters in order,
 /// then the number of iterations.
-fn run_lfi(session: &mut Session, path: &Path, args: &str) -> Result<String, Vec<tablog_core::diagnostics::Diagnostic>> {
+fn run_lfi(
+    session: &mut Session,
+    path: &Path,
+    args: &str,
+) -> Result<String, Vec<tablog_core::diagnostics::Diagnostic>> {
     let words: Vec<&str> = args.split_whitespace().collect();
     let mut options = tablog_core::lfi::LfiOptions::default();
     let mut i = 1;
@@ -101,7 +127,8 @@ fn run_lfi(session: &mut Session, path: &Path, args: &str) -> Result<String, Vec
     }
     let examples_path = path.parent().expect("case in a directory").join(words[0]);
     let examples = tablog_core::lfi::examples::read(session, &examples_path)?;
-    let learned = tablog_core::lfi::learn(session, tablog_core::source::FileId(0), &examples, &options)?;
+    let learned =
+        tablog_core::lfi::learn(session, tablog_core::source::FileId(0), &examples, &options)?;
     let mut out = String::from("----- PARAMETERS\n");
     for (name, value) in learned.named() {
         out.push_str(&format!("{name}: {value:.15}\n"));
@@ -117,29 +144,56 @@ fn run_case(path: &Path) -> String {
     let task = task_of(path);
     let loaded = session.load_file(path);
     let result = loaded.and_then(|()| match task.as_str() {
-        "dt" => session.decide(&options, DtSearch::Exact, None).map(|(s, _)| render_strategy(&s)),
-        "dt local" => session.decide(&options, DtSearch::Local, None).map(|(s, _)| render_strategy(&s)),
-        "map" => session.map(&options, MapMode::Joint, None).map(|(s, _)| render_strategy(&s)),
-        "map marginal" => session.map(&options, MapMode::Marginal, None).map(|(s, _)| render_strategy(&s)),
-        "prob logspace" => session.probabilities(&RunOptions { logspace: true, ..RunOptions::default() }, None).map(|answers| {
-            let mut s = String::from("----- LOG QUERIES\n");
-            for ((name, _), l) in answers.results.iter().zip(&answers.logs) {
-                s.push_str(&format!("{name}: {l:.12}\n"));
-            }
-            s
-        }),
-        t if t.starts_with("sample ") => {
-            let words: Vec<u64> = t[7..].split_whitespace().map(|w| w.parse().expect("sample N SEED")).collect();
-            let sampling = tablog_core::sample::SampleOptions { samples: words[0] as usize, seed: words[1], ..Default::default() };
-            session.sample(&options, &sampling, None).map(|(samples, _, _)| {
-                let mut s = String::from("----- ESTIMATES\n");
-                for (name, p) in samples.estimates() {
-                    s.push_str(&format!("{name}: {p:.15}\n"));
+        "dt" => session
+            .decide(&options, DtSearch::Exact, None)
+            .map(|(s, _)| render_strategy(&s)),
+        "dt local" => session
+            .decide(&options, DtSearch::Local, None)
+            .map(|(s, _)| render_strategy(&s)),
+        "map" => session
+            .map(&options, MapMode::Joint, None)
+            .map(|(s, _)| render_strategy(&s)),
+        "map marginal" => session
+            .map(&options, MapMode::Marginal, None)
+            .map(|(s, _)| render_strategy(&s)),
+        "prob logspace" => session
+            .probabilities(
+                &RunOptions {
+                    logspace: true,
+                    ..RunOptions::default()
+                },
+                None,
+            )
+            .map(|answers| {
+                let mut s = String::from("----- LOG QUERIES\n");
+                for ((name, _), l) in answers.results.iter().zip(&answers.logs) {
+                    s.push_str(&format!("{name}: {l:.12}\n"));
                 }
                 s
-            })
+            }),
+        t if t.starts_with("sample ") => {
+            let words: Vec<u64> = t[7..]
+                .split_whitespace()
+                .map(|w| w.parse().expect("sample N SEED"))
+                .collect();
+            let sampling = tablog_core::sample::SampleOptions {
+                samples: words[0] as usize,
+                seed: words[1],
+                ..Default::default()
+            };
+            session
+                .sample(&options, &sampling, None)
+                .map(|(samples, _, _)| {
+                    let mut s = String::from("----- ESTIMATES\n");
+                    for (name, p) in samples.estimates() {
+                        s.push_str(&format!("{name}: {p:.15}\n"));
+                    }
+                    s
+                })
         }
-        "explain" => session.explain(&options, None).map(|(queries, _)| render_explain(&queries)),
+        "explain" => session
+            .explain(&options, None)
+            .map(|(queries, _)| render_explain(&queries)),
         "mpe" => session.mpe(&options, None).map(|(m, _)| render_mpe(&m)),
         t if t.starts_with("lfi ") => run_lfi(&mut session, path, &t[4..]),
         _ => session.probabilities(&options, None).map(|answers| {
@@ -155,14 +209,31 @@ fn run_case(path: &Path) -> String {
         Err(diags) => {
             let text = diagnostics::render(&diags, &session.sources, false);
             // Paths differ between machines: keep only the file name.
-            let dir = path.parent().expect("case in a directory").display().to_string();
-            format!("----- ERROR\n{}", text.replace(&format!("{dir}/"), "").replace(&dir, "."))
+            let dir = path
+                .parent()
+                .expect("case in a directory")
+                .display()
+                .to_string();
+            format!(
+                "----- ERROR\n{}",
+                text.replace(&format!("{dir}/"), "").replace(&dir, ".")
+            )
         }
     }
 }
 
 fn parse_queries(text: &str) -> Option<Vec<(String, f64)>> {
-    let body = ["----- QUERIES\n", "----- DECISIONS\n", "----- PARAMETERS\n", "----- MPE\n", "----- LOG QUERIES\n", "----- ESTIMATES\n", "----- PROOFS\n"].iter().find_map(|h| text.strip_prefix(h))?;
+    let body = [
+        "----- QUERIES\n",
+        "----- DECISIONS\n",
+        "----- PARAMETERS\n",
+        "----- MPE\n",
+        "----- LOG QUERIES\n",
+        "----- ESTIMATES\n",
+        "----- PROOFS\n",
+    ]
+    .iter()
+    .find_map(|h| text.strip_prefix(h))?;
     body.lines()
         .map(|l| {
             let (name, value) = l.rsplit_once(": ")?;
@@ -177,7 +248,10 @@ fn matches(expected: &str, actual: &str) -> bool {
     }
     match (parse_queries(expected), parse_queries(actual)) {
         (Some(e), Some(a)) => {
-            e.len() == a.len() && e.iter().zip(&a).all(|((n1, p1), (n2, p2))| n1 == n2 && (p1 - p2).abs() <= TOLERANCE)
+            e.len() == a.len()
+                && e.iter()
+                    .zip(&a)
+                    .all(|((n1, p1), (n2, p2))| n1 == n2 && (p1 - p2).abs() <= TOLERANCE)
         }
         _ => expected == actual,
     }
@@ -191,7 +265,11 @@ fn main() {
     let update = std::env::var_os("UPDATE_GOLDEN").is_some();
     let (mut passed, mut failed) = (0, 0);
     for path in all {
-        let name = path.strip_prefix(&root).expect("under root").display().to_string();
+        let name = path
+            .strip_prefix(&root)
+            .expect("under root")
+            .display()
+            .to_string();
         if filter.as_ref().is_some_and(|f| !name.contains(f.as_str())) {
             continue;
         }

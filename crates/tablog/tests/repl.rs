@@ -20,9 +20,20 @@ fn run_case(input: &Path) -> String {
         .spawn()
         .expect("start tablog repl");
     let text = std::fs::read(input).expect("read .in");
-    child.stdin.take().expect("piped stdin").write_all(&text).expect("write stdin");
+    child
+        .stdin
+        .take()
+        .expect("piped stdin")
+        .write_all(&text)
+        .expect("write stdin");
     let out = child.wait_with_output().expect("tablog repl finishes");
-    assert!(out.status.success(), "{}: exit {:?}\n{}", input.display(), out.status, String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}: exit {:?}\n{}",
+        input.display(),
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
@@ -31,15 +42,28 @@ fn run_case(input: &Path) -> String {
 /// summation order.
 fn same(expected: &str, got: &str) -> bool {
     let (e, g): (Vec<&str>, Vec<&str>) = (expected.lines().collect(), got.lines().collect());
-    e.len() == g.len() && e.iter().zip(&g).all(|(a, b)| a == b || same_number_line(a, b))
+    e.len() == g.len()
+        && e.iter()
+            .zip(&g)
+            .all(|(a, b)| a == b || same_number_line(a, b))
 }
 
 /// `a` and `b` are the same text up to a number within 1e-9 after `SCORE: ` or `": `.
 fn same_number_line(a: &str, b: &str) -> bool {
     let split = |line: &str| -> Option<(String, f64)> {
-        let at = line.rfind("SCORE: ").map(|i| i + 7).or_else(|| line.rfind("\": ").map(|i| i + 3))?;
+        let at = line
+            .rfind("SCORE: ")
+            .map(|i| i + 7)
+            .or_else(|| line.rfind("\": ").map(|i| i + 3))?;
         let value = line[at..].trim_end_matches(',').parse::<f64>().ok()?;
-        Some((format!("{}{}", &line[..at], if line.ends_with(',') { "," } else { "" }), value))
+        Some((
+            format!(
+                "{}{}",
+                &line[..at],
+                if line.ends_with(',') { "," } else { "" }
+            ),
+            value,
+        ))
     };
     match (split(a), split(b)) {
         (Some((ta, x)), Some((tb, y))) => ta == tb && (x - y).abs() < 1e-9,
@@ -50,8 +74,12 @@ fn same_number_line(a: &str, b: &str) -> bool {
 #[test]
 fn transcripts() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/repl");
-    let mut cases: Vec<PathBuf> =
-        std::fs::read_dir(&dir).expect("tests/repl").flatten().map(|e| e.path()).filter(|p| p.extension().is_some_and(|e| e == "in")).collect();
+    let mut cases: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("tests/repl")
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|e| e == "in"))
+        .collect();
     cases.sort();
     assert!(!cases.is_empty());
     let bless = std::env::var_os("UPDATE_REPL").is_some();
@@ -61,15 +89,23 @@ fn transcripts() {
         let expected_path = case.with_extension("out");
         match std::fs::read_to_string(&expected_path) {
             Ok(expected) if same(&expected, &got) => {}
-            Ok(_) | Err(_) if bless || !expected_path.exists() => std::fs::write(&expected_path, &got).expect("write .out"),
+            Ok(_) | Err(_) if bless || !expected_path.exists() => {
+                std::fs::write(&expected_path, &got).expect("write .out")
+            }
             Ok(expected) => {
-                eprintln!("--- {} expected\n{expected}--- got\n{got}", expected_path.display());
+                eprintln!(
+                    "--- {} expected\n{expected}--- got\n{got}",
+                    expected_path.display()
+                );
                 failed.push(case.display().to_string());
             }
             Err(_) => unreachable!("handled above"),
         }
     }
-    assert!(failed.is_empty(), "transcripts differ (bless with UPDATE_REPL=1): {failed:?}");
+    assert!(
+        failed.is_empty(),
+        "transcripts differ (bless with UPDATE_REPL=1): {failed:?}"
+    );
 }
 
 /// A clause typed after `:load` is parsed and lowered alone: the loaded clauses stay the same
@@ -78,15 +114,29 @@ fn transcripts() {
 fn typed_clause_reuses_the_loaded_program() {
     let mut repl = tablog::repl::Repl::new();
     let alarm = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/alarm.pl");
-    assert_eq!(repl.load_files(std::slice::from_ref(&alarm)), format!("loaded {}\n", alarm.display()));
+    assert_eq!(
+        repl.load_files(std::slice::from_ref(&alarm)),
+        format!("loaded {}\n", alarm.display())
+    );
     let before = repl.session.program.clauses.clone();
     let sources = repl.session.sources.len();
     assert_eq!(repl.handle("0.5::extra(1).\n"), "");
     assert!(repl.handle("?- extra(X).\n").starts_with("extra(1): 0.5"));
     let after = &repl.session.program.clauses;
-    assert_eq!(after.len(), before.len() + 1, "one clause added, nothing re-lowered");
-    assert!(before.iter().zip(after.iter()).all(|(b, a)| std::sync::Arc::ptr_eq(b, a)));
-    assert_eq!(repl.session.sources.len(), sources + 1, "only the typed source is new");
+    assert_eq!(
+        after.len(),
+        before.len() + 1,
+        "one clause added, nothing re-lowered"
+    );
+    assert!(before
+        .iter()
+        .zip(after.iter())
+        .all(|(b, a)| std::sync::Arc::ptr_eq(b, a)));
+    assert_eq!(
+        repl.session.sources.len(),
+        sources + 1,
+        "only the typed source is new"
+    );
 }
 
 /// The query cache (`src/repl/cache.rs`) answers exactly as a fresh run: the same inputs,
@@ -199,7 +249,15 @@ fn cached_answers_equal_fresh_ones() {
         assert_eq!(a, b, "after {input:?}");
     }
     assert!(cached.cache.hits >= 5, "hits: {}", cached.cache.hits);
-    assert!(cached.cache.extended >= 4, "extended: {}", cached.cache.extended);
-    assert!(cached.cache.invalidated >= 4, "invalidated: {}", cached.cache.invalidated);
+    assert!(
+        cached.cache.extended >= 4,
+        "extended: {}",
+        cached.cache.extended
+    );
+    assert!(
+        cached.cache.invalidated >= 4,
+        "invalidated: {}",
+        cached.cache.invalidated
+    );
     assert_eq!(fresh.cache.hits, 0);
 }

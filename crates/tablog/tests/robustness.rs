@@ -3,7 +3,7 @@
 
 mod common;
 
-use tablog_core::session::{RunOptions};
+use tablog_core::session::RunOptions;
 
 /// The cases: every example and golden program.
 fn programs() -> Vec<(std::path::PathBuf, String)> {
@@ -12,10 +12,16 @@ fn programs() -> Vec<(std::path::PathBuf, String)> {
 
 /// Deterministic variants: prefixes, single-character deletions and substitutions.
 fn variants(text: &str) -> Vec<String> {
-    let bounds: Vec<usize> = text.char_indices().map(|(i, _)| i).chain([text.len()]).collect();
+    let bounds: Vec<usize> = text
+        .char_indices()
+        .map(|(i, _)| i)
+        .chain([text.len()])
+        .collect();
     let mut out = Vec::new();
     let step = (bounds.len() / 24).max(1);
-    let junk = ['(', ')', '.', ',', ':', '-', '\'', '"', '[', '|', '\\', '%', '?', '0', 'X', ';', '/', '*'];
+    let junk = [
+        '(', ')', '.', ',', ':', '-', '\'', '"', '[', '|', '\\', '%', '?', '0', 'X', ';', '/', '*',
+    ];
     for (k, &b) in bounds.iter().enumerate().step_by(step) {
         out.push(text[..b].to_string());
         if k + 1 < bounds.len() {
@@ -41,7 +47,9 @@ fn garbled_programs_never_panic() {
             let mut options = RunOptions::default();
             options.ground.budget.max_seconds = 5.0;
             options.compile.max_nodes = 1_000_000;
-            let _ = session.load_source("garbled.pl", v, &dir).and_then(|()| session.probabilities(&options, None).map(|_| ()));
+            let _ = session
+                .load_source("garbled.pl", v, &dir)
+                .and_then(|()| session.probabilities(&options, None).map(|_| ()));
         });
     }
     assert!(runs > 1000, "only {runs} variants ran");
@@ -59,7 +67,11 @@ fn inference_tasks_never_panic() {
             let mut options = RunOptions::default();
             options.ground.budget.max_seconds = 5.0;
             options.compile.max_nodes = 1_000_000;
-            let sampling = tablog_core::sample::SampleOptions { samples: 20, max_rejections: 2000, ..Default::default() };
+            let sampling = tablog_core::sample::SampleOptions {
+                samples: 20,
+                max_rejections: 2000,
+                ..Default::default()
+            };
             let mut session = tablog::session();
             if session.load_source("input.pl", v, &dir).is_ok() {
                 let _ = session.clone().mpe(&options, None);

@@ -14,9 +14,19 @@ fn temp(name: &str) -> PathBuf {
 #[test]
 fn sim_pushes_and_renders_the_example_scene() {
     let svg = temp("out.svg");
-    let (code, out, err) = tablog(&["sim", "../../examples/scene.pl", "--do", "push(o1)", "--render", svg.to_str().expect("utf-8 path")]);
+    let (code, out, err) = tablog(&[
+        "sim",
+        "../../examples/scene.pl",
+        "--do",
+        "push(o1)",
+        "--render",
+        svg.to_str().expect("utf-8 path"),
+    ]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("step 1: push(o1)\n  o1: disp_mag 4, disp_ori 3 (away)"), "{out}");
+    assert!(
+        out.contains("step 1: push(o1)\n  o1: disp_mag 4, disp_ori 3 (away)"),
+        "{out}"
+    );
     assert!(out.contains("contact(o1,o2)"), "{out}");
     let text = std::fs::read_to_string(&svg).expect("the SVG was written");
     roxmltree::Document::parse(&text).expect("well-formed SVG");
@@ -48,5 +58,9 @@ fn explore_writes_one_row_per_trial() {
     assert!(lines[0].starts_with("trial,\"shape(main,cube)\""));
     assert!(lines[1..].iter().all(|l| l.split(',').count() == 46));
     let (_, _, _) = tablog(&["explore", "--pairs", "12", "--seed", "3", "-o", path]);
-    assert_eq!(std::fs::read_to_string(&csv).expect("rewritten"), text, "same seed, same CSV");
+    assert_eq!(
+        std::fs::read_to_string(&csv).expect("rewritten"),
+        text,
+        "same seed, same CSV"
+    );
 }

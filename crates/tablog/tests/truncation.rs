@@ -21,7 +21,9 @@ fn options() -> RunOptions {
 fn run_all(texts: Vec<String>, dir: PathBuf, what: String) {
     common::run_each(texts, what, move |t| {
         let mut session = tablog::session();
-        let _ = session.load_source("input.pl", t, &dir).and_then(|()| session.probabilities(&options(), None).map(|_| ()));
+        let _ = session
+            .load_source("input.pl", t, &dir)
+            .and_then(|()| session.probabilities(&options(), None).map(|_| ()));
     });
 }
 
@@ -35,12 +37,18 @@ fn golden_programs_cut_at_every_character() {
         let what = format!("a prefix of {}", path.display());
         let parsed = std::panic::catch_unwind(move || {
             for (i, _) in text_for_parse.char_indices() {
-                let _ = tablog_core::syntax::parse(tablog_core::source::FileId(0), &text_for_parse[..i]);
+                let _ = tablog_core::syntax::parse(
+                    tablog_core::source::FileId(0),
+                    &text_for_parse[..i],
+                );
             }
         });
         assert!(parsed.is_ok(), "parser panic on {what}");
         runs += text.len();
-        let ends: Vec<String> = text.match_indices(".\n").map(|(i, _)| text[..i + 1].to_string()).collect();
+        let ends: Vec<String> = text
+            .match_indices(".\n")
+            .map(|(i, _)| text[..i + 1].to_string())
+            .collect();
         let dir = path.parent().expect("parent").to_path_buf();
         run_all(ends, dir, what);
     }
@@ -63,16 +71,73 @@ impl Rng {
 }
 
 const TOKENS: &[&str] = &[
-    "a", "b", "p", "q", "X", "Y", "_", "0.3", "1", "2", "::", ":-", ",", ";", ".\n", "(", ")", "[", "]", "|", "\\+",
-    "->", "*->", "=", "is", "+", "-", "*", "/", "<", ">", "query", "evidence", "findall", "all", "member", "call",
-    "length", "between", "sum<", "'q t'", "\"s\"", "true", "fail", ":", "=..", "subquery", "clause", "t(_)", "?",
-    "use_module(library(lists))", "use_module(library(aggregate))", "0.5::a(X) :- b(X).\n", "query(p(_)).\n",
-    "p(X) :- q(X).\n", "q(1).\n", "q(2).\n", "0.4::b(1).\n", "%c\n",
+    "a",
+    "b",
+    "p",
+    "q",
+    "X",
+    "Y",
+    "_",
+    "0.3",
+    "1",
+    "2",
+    "::",
+    ":-",
+    ",",
+    ";",
+    ".\n",
+    "(",
+    ")",
+    "[",
+    "]",
+    "|",
+    "\\+",
+    "->",
+    "*->",
+    "=",
+    "is",
+    "+",
+    "-",
+    "*",
+    "/",
+    "<",
+    ">",
+    "query",
+    "evidence",
+    "findall",
+    "all",
+    "member",
+    "call",
+    "length",
+    "between",
+    "sum<",
+    "'q t'",
+    "\"s\"",
+    "true",
+    "fail",
+    ":",
+    "=..",
+    "subquery",
+    "clause",
+    "t(_)",
+    "?",
+    "use_module(library(lists))",
+    "use_module(library(aggregate))",
+    "0.5::a(X) :- b(X).\n",
+    "query(p(_)).\n",
+    "p(X) :- q(X).\n",
+    "q(1).\n",
+    "q(2).\n",
+    "0.4::b(1).\n",
+    "%c\n",
 ];
 
 #[test]
 fn random_token_soups_never_panic() {
-    let cases: usize = std::env::var("TABLOG_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(400);
+    let cases: usize = std::env::var("TABLOG_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(400);
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let mut texts = Vec::with_capacity(cases);
     for _ in 0..cases {

@@ -48,7 +48,14 @@ pub struct Limits {
 
 impl Limits {
     pub fn new(deadline: Option<Instant>, max_bytes: usize) -> Limits {
-        Limits { deadline, max_bytes, cancel: AtomicBool::new(false), bytes: AtomicUsize::new(0), peak_nodes: AtomicUsize::new(0), progress: None }
+        Limits {
+            deadline,
+            max_bytes,
+            cancel: AtomicBool::new(false),
+            bytes: AtomicUsize::new(0),
+            peak_nodes: AtomicUsize::new(0),
+            progress: None,
+        }
     }
 }
 
@@ -91,7 +98,13 @@ pub struct Status {
 impl Status {
     pub fn new(member: &'static str) -> Status {
         let now = Instant::now();
-        Status { member, started: now, components_done: 0, components: 0, last_report: now }
+        Status {
+            member,
+            started: now,
+            components_done: 0,
+            components: 0,
+            last_report: now,
+        }
     }
 }
 
@@ -119,7 +132,12 @@ struct CacheEntry {
     result: BddRef,
 }
 
-const EMPTY_ENTRY: CacheEntry = CacheEntry { a: u32::MAX, b: u32::MAX, op: u32::MAX, result: 0 };
+const EMPTY_ENTRY: CacheEntry = CacheEntry {
+    a: u32::MAX,
+    b: u32::MAX,
+    op: u32::MAX,
+    result: 0,
+};
 
 pub struct Bdd<'c> {
     pub nodes: Vec<BddNode>,
@@ -143,8 +161,16 @@ const STEPS_PER_CHECK: u32 = 1 << 16;
 
 impl<'c> Bdd<'c> {
     pub fn new(max_nodes: usize) -> Bdd<'c> {
-        let t = BddNode { level: TERMINAL, lo: 0, hi: 0 };
-        let u = BddNode { level: TERMINAL, lo: 1, hi: 1 };
+        let t = BddNode {
+            level: TERMINAL,
+            lo: 0,
+            hi: 0,
+        };
+        let u = BddNode {
+            level: TERMINAL,
+            lo: 1,
+            hi: 1,
+        };
         Bdd {
             nodes: {
                 let mut nodes = Vec::with_capacity(INITIAL_NODES);
@@ -166,7 +192,9 @@ impl<'c> Bdd<'c> {
     /// Tells the progress hook where this manager stands: always when `finished`, otherwise
     /// at most once per second.
     pub fn report(&mut self, finished: bool) {
-        let Some(hook) = self.limits.and_then(|l| l.progress.as_ref()) else { return };
+        let Some(hook) = self.limits.and_then(|l| l.progress.as_ref()) else {
+            return;
+        };
         let now = Instant::now();
         if !finished && now.duration_since(self.status.last_report) < REPORT_EVERY {
             return;
@@ -186,13 +214,19 @@ impl<'c> Bdd<'c> {
     /// Approximate heap bytes: the node arena, the unique table (hashbrown: 16-byte entries
     /// plus a control byte, at most 7/8 full) and the computed table.
     pub fn bytes(&self) -> usize {
-        self.nodes.capacity() * std::mem::size_of::<BddNode>() + self.unique.capacity() * 8 / 7 * 17 + self.cache.len() * std::mem::size_of::<CacheEntry>()
+        self.nodes.capacity() * std::mem::size_of::<BddNode>()
+            + self.unique.capacity() * 8 / 7 * 17
+            + self.cache.len() * std::mem::size_of::<CacheEntry>()
     }
 
     /// Checks the shared budgets (called every [`CHECK_EVERY`] new nodes).
     fn check(&mut self) -> Result<(), Exhausted> {
-        let Some(limits) = self.limits else { return Ok(()) };
-        limits.peak_nodes.fetch_max(self.nodes.len(), Ordering::Relaxed);
+        let Some(limits) = self.limits else {
+            return Ok(());
+        };
+        limits
+            .peak_nodes
+            .fetch_max(self.nodes.len(), Ordering::Relaxed);
         self.report(false);
         if limits.cancel.load(Ordering::Relaxed) {
             return Err(Exhausted::Cancelled);
@@ -202,9 +236,15 @@ impl<'c> Bdd<'c> {
         }
         let now = self.bytes();
         let total = if now >= self.reported {
-            limits.bytes.fetch_add(now - self.reported, Ordering::Relaxed) + (now - self.reported)
+            limits
+                .bytes
+                .fetch_add(now - self.reported, Ordering::Relaxed)
+                + (now - self.reported)
         } else {
-            limits.bytes.fetch_sub(self.reported - now, Ordering::Relaxed) - (self.reported - now)
+            limits
+                .bytes
+                .fetch_sub(self.reported - now, Ordering::Relaxed)
+                - (self.reported - now)
         };
         self.reported = now;
         // Growing a table briefly holds the old and the new one, and the allocator returns
@@ -219,7 +259,9 @@ impl<'c> Bdd<'c> {
     /// The cancel flag and the deadline only (cheap enough for every [`STEPS_PER_CHECK`]
     /// apply steps).
     fn check_clock(&mut self) -> Result<(), Exhausted> {
-        let Some(limits) = self.limits else { return Ok(()) };
+        let Some(limits) = self.limits else {
+            return Ok(());
+        };
         if limits.cancel.load(Ordering::Relaxed) {
             return Err(Exhausted::Cancelled);
         }
@@ -240,7 +282,9 @@ impl<'c> Bdd<'c> {
     }
 
     fn slot(&self, op: u32, a: BddRef, b: BddRef) -> usize {
-        let h = (a as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (b as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F) ^ op as u64;
+        let h = (a as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            ^ (b as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
+            ^ op as u64;
         ((h >> 20) as usize) & self.cache_mask
     }
 
@@ -277,7 +321,9 @@ impl<'c> Bdd<'c> {
         }
         if self.nodes.len() >= self.max_nodes {
             if let Some(limits) = self.limits {
-                limits.peak_nodes.fetch_max(self.nodes.len(), Ordering::Relaxed);
+                limits
+                    .peak_nodes
+                    .fetch_max(self.nodes.len(), Ordering::Relaxed);
             }
             self.release();
             return Err(Exhausted::Nodes);
@@ -295,7 +341,17 @@ impl<'c> Bdd<'c> {
     /// The same manager without the shared budgets.
     pub fn detach(mut self) -> Bdd<'static> {
         self.release();
-        Bdd { nodes: self.nodes, unique: self.unique, cache: self.cache, cache_mask: self.cache_mask, max_nodes: self.max_nodes, limits: None, reported: 0, status: self.status, steps: 0 }
+        Bdd {
+            nodes: self.nodes,
+            unique: self.unique,
+            cache: self.cache,
+            cache_mask: self.cache_mask,
+            max_nodes: self.max_nodes,
+            limits: None,
+            reported: 0,
+            status: self.status,
+            steps: 0,
+        }
     }
 
     /// The function "variable at `level` is true".
@@ -322,7 +378,11 @@ impl<'c> Bdd<'c> {
 
     /// Shannon-expansion apply of a commutative operator (`OP_AND` or `OP_OR`).
     fn apply(&mut self, op: u32, a: BddRef, b: BddRef) -> Result<BddRef, Exhausted> {
-        let (absorbing, identity) = if op == OP_AND { (FALSE, TRUE) } else { (TRUE, FALSE) };
+        let (absorbing, identity) = if op == OP_AND {
+            (FALSE, TRUE)
+        } else {
+            (TRUE, FALSE)
+        };
         if a == absorbing || b == absorbing {
             return Ok(absorbing);
         }
@@ -385,7 +445,11 @@ impl<'c> Bdd<'c> {
         for i in 2..self.nodes.len() {
             if seen[i] {
                 let n = self.nodes[i];
-                self.nodes[next] = BddNode { level: n.level, lo: new_index[n.lo as usize], hi: new_index[n.hi as usize] };
+                self.nodes[next] = BddNode {
+                    level: n.level,
+                    lo: new_index[n.lo as usize],
+                    hi: new_index[n.hi as usize],
+                };
                 new_index[i] = next as BddRef;
                 next += 1;
             }
@@ -403,7 +467,11 @@ impl<'c> Bdd<'c> {
             if e.op == EMPTY_ENTRY.op {
                 continue;
             }
-            let (a, b, result) = (new_index[e.a as usize], new_index[e.b as usize], new_index[e.result as usize]);
+            let (a, b, result) = (
+                new_index[e.a as usize],
+                new_index[e.b as usize],
+                new_index[e.result as usize],
+            );
             if a != DEAD && b != DEAD && result != DEAD {
                 // Slots depend on the operands: re-insert under the new indices.
                 self.remember(e.op, a, b, result);

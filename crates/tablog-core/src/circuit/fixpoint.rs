@@ -26,11 +26,28 @@ use rustc_hash::FxHashMap;
 
 /// Sets `node_bdd` of every member of the cyclic component `scc` to its least fixpoint, or,
 /// when `needed` is given, of at least the members it marks (the others may stay FALSE).
-pub(super) fn least_fixpoint(gp: &GroundProgram, scc: &[NodeId], needed: Option<&[bool]>, bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
+pub(super) fn least_fixpoint(
+    gp: &GroundProgram,
+    scc: &[NodeId],
+    needed: Option<&[bool]>,
+    bdd: &mut Bdd,
+    node_bdd: &mut [BddRef],
+) -> Result<(), CompileError> {
     let position: FxHashMap<NodeId, usize> = scc.iter().enumerate().map(|(i, &n)| (n, i)).collect();
-    let linear = scc.iter().all(|&n| gp.node(n).bodies.iter().all(|&b| gp.bodies[b as usize].iter().filter(|l| position.contains_key(&l.node())).count() <= 1));
+    let linear = scc.iter().all(|&n| {
+        gp.node(n).bodies.iter().all(|&b| {
+            gp.bodies[b as usize]
+                .iter()
+                .filter(|l| position.contains_key(&l.node()))
+                .count()
+                <= 1
+        })
+    });
     if linear {
-        let needed: Vec<bool> = scc.iter().map(|n| needed.is_none_or(|nd| nd[n.0 as usize])).collect();
+        let needed: Vec<bool> = scc
+            .iter()
+            .map(|n| needed.is_none_or(|nd| nd[n.0 as usize]))
+            .collect();
         eliminate(gp, scc, &position, &needed, bdd, node_bdd)
     } else {
         gauss_seidel(gp, scc, &position, bdd, node_bdd)
@@ -57,7 +74,11 @@ fn equations(
             let body = &gp.bodies[b as usize];
             let member = body.iter().find_map(|l| position.get(&l.node()).copied());
             rest.clear();
-            rest.extend(body.iter().copied().filter(|l| !position.contains_key(&l.node())));
+            rest.extend(
+                body.iter()
+                    .copied()
+                    .filter(|l| !position.contains_key(&l.node())),
+            );
             let c = conjunction(bdd, node_bdd, &rest)?;
             match member {
                 None => a[i] = bdd.or(a[i], c)?,
@@ -99,7 +120,10 @@ fn eliminate(
     let mut done = vec![false; m];
     let mut eliminated: Vec<usize> = Vec::with_capacity(m);
     for _ in 0..m {
-        let k = (0..m).filter(|&k| !done[k]).min_by_key(|&k| (needed[k], row[k].len() * col[k].len(), k)).expect("a member is left");
+        let k = (0..m)
+            .filter(|&k| !done[k])
+            .min_by_key(|&k| (needed[k], row[k].len() * col[k].len(), k))
+            .expect("a member is left");
         done[k] = true;
         eliminated.push(k);
         let out: Vec<(u32, BddRef)> = row[k].iter().map(|(&j, &c)| (j, c)).collect();
@@ -146,7 +170,13 @@ fn eliminate(
     Ok(())
 }
 
-fn gauss_seidel(gp: &GroundProgram, scc: &[NodeId], position: &FxHashMap<NodeId, usize>, bdd: &mut Bdd, node_bdd: &mut [BddRef]) -> Result<(), CompileError> {
+fn gauss_seidel(
+    gp: &GroundProgram,
+    scc: &[NodeId],
+    position: &FxHashMap<NodeId, usize>,
+    bdd: &mut Bdd,
+    node_bdd: &mut [BddRef],
+) -> Result<(), CompileError> {
     let mut uses: Vec<Vec<(usize, usize)>> = vec![Vec::new(); scc.len()];
     let mut body_value: Vec<Vec<BddRef>> = Vec::with_capacity(scc.len());
     let mut dirty: Vec<Vec<bool>> = Vec::with_capacity(scc.len());

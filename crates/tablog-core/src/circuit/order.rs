@@ -131,7 +131,9 @@ pub fn force(gp: &GroundProgram, initial: &[NodeId]) -> (Vec<NodeId>, f64) {
     let mut edges: Vec<Vec<usize>> = Vec::new();
     for &v in &relevant {
         for &b in &gp.node(v).bodies {
-            let mut e: Vec<usize> = std::iter::once(vertex(v)).chain(gp.bodies[b as usize].iter().map(|l| vertex(l.node()))).collect();
+            let mut e: Vec<usize> = std::iter::once(vertex(v))
+                .chain(gp.bodies[b as usize].iter().map(|l| vertex(l.node())))
+                .collect();
             e.sort_unstable();
             e.dedup();
             if e.len() > 1 {
@@ -175,7 +177,9 @@ pub fn force(gp: &GroundProgram, initial: &[NodeId]) -> (Vec<NodeId>, f64) {
             }
         }
     }
-    let active: Vec<usize> = (0..vertices).filter(|&x| !incident[x].is_empty() || (x < groups && !pos[x].is_nan())).collect();
+    let active: Vec<usize> = (0..vertices)
+        .filter(|&x| !incident[x].is_empty() || (x < groups && !pos[x].is_nan()))
+        .collect();
     for &x in &active {
         if pos[x].is_nan() {
             pos[x] = 0.0;
@@ -193,7 +197,9 @@ pub fn force(gp: &GroundProgram, initial: &[NodeId]) -> (Vec<NodeId>, f64) {
         edges
             .iter()
             .map(|e| {
-                let (lo, hi) = e.iter().fold((f64::MAX, f64::MIN), |(lo, hi), &x| (lo.min(pos[x]), hi.max(pos[x])));
+                let (lo, hi) = e.iter().fold((f64::MAX, f64::MIN), |(lo, hi), &x| {
+                    (lo.min(pos[x]), hi.max(pos[x]))
+                });
                 hi - lo
             })
             .sum()
@@ -206,7 +212,8 @@ pub fn force(gp: &GroundProgram, initial: &[NodeId]) -> (Vec<NodeId>, f64) {
         }
         for &x in &active {
             if !incident[x].is_empty() {
-                pos[x] = incident[x].iter().map(|&i| cog[i as usize]).sum::<f64>() / incident[x].len() as f64;
+                pos[x] = incident[x].iter().map(|&i| cog[i as usize]).sum::<f64>()
+                    / incident[x].len() as f64;
             }
         }
         rerank(&mut pos, &active);
@@ -227,5 +234,11 @@ pub fn force(gp: &GroundProgram, initial: &[NodeId]) -> (Vec<NodeId>, f64) {
         }
     }
     chosen.sort_by(|&a, &b| pos[a].total_cmp(&pos[b]));
-    (chosen.into_iter().flat_map(|g| sorted_members(gp, g as u32).into_iter().map(|(_, m)| m)).collect(), best_span)
+    (
+        chosen
+            .into_iter()
+            .flat_map(|g| sorted_members(gp, g as u32).into_iter().map(|(_, m)| m))
+            .collect(),
+        best_span,
+    )
 }

@@ -26,8 +26,19 @@ const PROBE_NODES: usize = 1 << 16;
 /// threads on cores that others may be using (`coins_40`: depth-first done in 4.5k nodes, while
 /// FORCE runs for 30 ms; `bn_6`: FORCE done in 36k). `None`: every probe ran out of nodes,
 /// and the portfolio takes over.
-pub(super) fn probe<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &'c Limits) -> Option<Result<Circuit<'c>, CompileError>> {
-    rounds(gp, orders, options, limits, &[PROBE_NODES.min(options.max_nodes)])
+pub(super) fn probe<'c>(
+    gp: &GroundProgram,
+    orders: &[Order],
+    options: &CompileOptions,
+    limits: &'c Limits,
+) -> Option<Result<Circuit<'c>, CompileError>> {
+    rounds(
+        gp,
+        orders,
+        options,
+        limits,
+        &[PROBE_NODES.min(options.max_nodes)],
+    )
 }
 
 /// The reproducible portfolio: no race, but each order in turn on one thread with a node
@@ -37,21 +48,36 @@ pub(super) fn probe<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileO
 /// no longer waits for the other to exhaust the whole budget. The work lost on orders that run
 /// out is a geometric series: at most about 3 times the winner's. When the last round runs
 /// out too, that budget error is the answer.
-pub(super) fn in_turn<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &'c Limits) -> Result<Circuit<'c>, CompileError> {
+pub(super) fn in_turn<'c>(
+    gp: &GroundProgram,
+    orders: &[Order],
+    options: &CompileOptions,
+    limits: &'c Limits,
+) -> Result<Circuit<'c>, CompileError> {
     let mut budgets = vec![PROBE_NODES.min(options.max_nodes)];
     while let Some(&last) = budgets.last().filter(|&&b| b < options.max_nodes) {
         budgets.push(last.saturating_mul(4).min(options.max_nodes));
     }
-    rounds(gp, orders, options, limits, &budgets).unwrap_or(Err(CompileError::Budget(Exhausted::Nodes)))
+    rounds(gp, orders, options, limits, &budgets)
+        .unwrap_or(Err(CompileError::Budget(Exhausted::Nodes)))
 }
 
 /// One thread (with the compiler's deep stack) tries every order under each node budget in
 /// turn; the first compilation that does not run out of nodes is the answer (`None`: all did).
-fn rounds<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &'c Limits, budgets: &[usize]) -> Option<Result<Circuit<'c>, CompileError>> {
+fn rounds<'c>(
+    gp: &GroundProgram,
+    orders: &[Order],
+    options: &CompileOptions,
+    limits: &'c Limits,
+    budgets: &[usize],
+) -> Option<Result<Circuit<'c>, CompileError>> {
     let run = || {
         for &budget in budgets {
             for &order in orders {
-                let round = CompileOptions { max_nodes: budget, ..options.clone() };
+                let round = CompileOptions {
+                    max_nodes: budget,
+                    ..options.clone()
+                };
                 match compile_with(gp, order, &round, limits) {
                     Err(CompileError::Budget(Exhausted::Nodes)) => continue,
                     other => return Some(other),
@@ -60,22 +86,35 @@ fn rounds<'c>(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, li
         }
         None
     };
-    std::thread::scope(|scope| match std::thread::Builder::new().stack_size(STACK_BYTES).spawn_scoped(scope, run) {
-        Ok(handle) => handle.join().unwrap_or(None),
-        Err(_) => run(),
+    std::thread::scope(|scope| {
+        match std::thread::Builder::new()
+            .stack_size(STACK_BYTES)
+            .spawn_scoped(scope, run)
+        {
+            Ok(handle) => handle.join().unwrap_or(None),
+            Err(_) => run(),
+        }
     })
 }
 
 /// The two-thread race of [`super::compile`] once every probe has run out: the first member
 /// alone for [`HEAD_START`], then the second; the first to finish cancels the other.
-pub(super) fn race(gp: &GroundProgram, orders: &[Order], options: &CompileOptions, limits: &Limits, started: Instant) -> Result<Circuit<'static>, Vec<Diagnostic>> {
+pub(super) fn race(
+    gp: &GroundProgram,
+    orders: &[Order],
+    options: &CompileOptions,
+    limits: &Limits,
+    started: Instant,
+) -> Result<Circuit<'static>, Vec<Diagnostic>> {
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::scope(|scope| {
         let spawn = |order: Order| {
             let (worker_tx, inline_tx) = (tx.clone(), tx.clone());
-            let spawned = std::thread::Builder::new().stack_size(STACK_BYTES).spawn_scoped(scope, move || {
-                let _ = worker_tx.send(compile_with(gp, order, options, limits));
-            });
+            let spawned = std::thread::Builder::new()
+                .stack_size(STACK_BYTES)
+                .spawn_scoped(scope, move || {
+                    let _ = worker_tx.send(compile_with(gp, order, options, limits));
+                });
             if spawned.is_err() {
                 // No thread to be had: compile this order here instead.
                 let _ = inline_tx.send(compile_with(gp, order, options, limits));
@@ -118,7 +157,16 @@ pub(super) fn race(gp: &GroundProgram, orders: &[Order], options: &CompileOption
                     return Err(d);
                 }
                 Err(CompileError::Budget(r)) => {
-                    let rank = |r: Exhausted| [Exhausted::Cancelled, Exhausted::Nodes, Exhausted::Memory, Exhausted::Time].iter().position(|&x| x == r);
+                    let rank = |r: Exhausted| {
+                        [
+                            Exhausted::Cancelled,
+                            Exhausted::Nodes,
+                            Exhausted::Memory,
+                            Exhausted::Time,
+                        ]
+                        .iter()
+                        .position(|&x| x == r)
+                    };
                     if rank(r) > rank(reason) {
                         reason = r;
                     }
@@ -129,6 +177,12 @@ pub(super) fn race(gp: &GroundProgram, orders: &[Order], options: &CompileOption
                 }
             }
         }
-        Err(budget_error(gp, options, reason, limits.peak_nodes.load(Ordering::Relaxed), started))
+        Err(budget_error(
+            gp,
+            options,
+            reason,
+            limits.peak_nodes.load(Ordering::Relaxed),
+            started,
+        ))
     })
 }

@@ -49,13 +49,21 @@ impl Flat {
     fn new(circuit: &Circuit, roots: &[BddRef], search_levels: &[u32]) -> (Flat, Vec<u32>) {
         let bdd = &circuit.bdd;
         let seen = bdd.reachable(roots);
-        let mut order: Vec<u32> = (2..bdd.nodes.len() as u32).filter(|&i| seen[i as usize]).collect();
+        let mut order: Vec<u32> = (2..bdd.nodes.len() as u32)
+            .filter(|&i| seen[i as usize])
+            .collect();
         // Deepest level first: children always lie deeper than their parents.
         order.sort_by_key(|&i| std::cmp::Reverse(bdd.nodes[i as usize].level));
         let mut index = vec![u32::MAX; bdd.nodes.len()];
         index[FALSE as usize] = 0;
         index[TRUE as usize] = 1;
-        let mut flat = Flat { lo: vec![0, 1], hi: vec![0, 1], weight: vec![0.0, 0.0], decision: vec![CHANCE, CHANCE], band: Vec::new() };
+        let mut flat = Flat {
+            lo: vec![0, 1],
+            hi: vec![0, 1],
+            weight: vec![0.0, 0.0],
+            decision: vec![CHANCE, CHANCE],
+            band: Vec::new(),
+        };
         let mut search_index = rustc_hash::FxHashMap::default();
         for (k, &l) in search_levels.iter().enumerate() {
             search_index.insert(l, k as u32);
@@ -66,7 +74,8 @@ impl Flat {
             flat.lo.push(index[n.lo as usize]);
             flat.hi.push(index[n.hi as usize]);
             flat.weight.push(circuit.vars[n.level as usize].weight);
-            flat.decision.push(search_index.get(&n.level).copied().unwrap_or(CHANCE));
+            flat.decision
+                .push(search_index.get(&n.level).copied().unwrap_or(CHANCE));
         }
         // Band boundaries: the first flat node at or above each decision level.
         let levels: Vec<u32> = order.iter().map(|&i| bdd.nodes[i as usize].level).collect();
@@ -158,11 +167,29 @@ impl Search {
     }
 
     fn bound(&self) -> f64 {
-        if self.upper[self.evidence as usize] <= 0.0 || self.violations.iter().any(|&v| self.lower[v as usize] > 0.0) {
+        if self.upper[self.evidence as usize] <= 0.0
+            || self
+                .violations
+                .iter()
+                .any(|&v| self.lower[v as usize] > 0.0)
+        {
             return f64::NEG_INFINITY;
         }
-        let numerator: f64 = self.utilities.iter().map(|&(r, w)| if w > 0.0 { w * self.upper[r as usize] } else { w * self.lower[r as usize] }).sum();
-        let (zl, zu) = (self.lower[self.evidence as usize], self.upper[self.evidence as usize]);
+        let numerator: f64 = self
+            .utilities
+            .iter()
+            .map(|&(r, w)| {
+                if w > 0.0 {
+                    w * self.upper[r as usize]
+                } else {
+                    w * self.lower[r as usize]
+                }
+            })
+            .sum();
+        let (zl, zu) = (
+            self.lower[self.evidence as usize],
+            self.upper[self.evidence as usize],
+        );
         if numerator >= 0.0 {
             if zl > 0.0 {
                 numerator / zl
@@ -176,10 +203,21 @@ impl Search {
 
     fn leaf_score(&self) -> Option<f64> {
         let z = self.value[self.evidence as usize];
-        if z <= 0.0 || self.violations.iter().any(|&v| self.value[v as usize] > 0.0) {
+        if z <= 0.0
+            || self
+                .violations
+                .iter()
+                .any(|&v| self.value[v as usize] > 0.0)
+        {
             return None;
         }
-        Some(self.utilities.iter().map(|&(r, w)| w * self.value[r as usize]).sum::<f64>() / z)
+        Some(
+            self.utilities
+                .iter()
+                .map(|&(r, w)| w * self.value[r as usize])
+                .sum::<f64>()
+                / z,
+        )
     }
 
     fn tolerance(&self, s: f64) -> f64 {
@@ -190,14 +228,20 @@ impl Search {
     fn precedes(&self, a: &[bool], b: &[bool]) -> bool {
         let mut by_rank: Vec<usize> = (0..a.len()).collect();
         by_rank.sort_by_key(|&k| self.rank[k]);
-        by_rank.iter().find(|&&k| a[k] != b[k]).is_some_and(|&k| !a[k])
+        by_rank
+            .iter()
+            .find(|&&k| a[k] != b[k])
+            .is_some_and(|&k| !a[k])
     }
 
     fn offer(&mut self, s: f64) {
         self.leaves += 1;
         let better = match &self.best {
             None => true,
-            Some((b, v)) => s > b + self.tolerance(*b) || (s >= b - self.tolerance(*b) && self.precedes(&self.sigma, v)),
+            Some((b, v)) => {
+                s > b + self.tolerance(*b)
+                    || (s >= b - self.tolerance(*b) && self.precedes(&self.sigma, v))
+            }
         };
         if better {
             self.best = Some((s, self.sigma.clone()));
@@ -206,9 +250,14 @@ impl Search {
 
     /// Whether fixing decision `k` keeps every exactly-one group satisfiable.
     fn exclusive_ok(&self, k: usize) -> bool {
-        let Some(g) = self.group_of[k] else { return true };
+        let Some(g) = self.group_of[k] else {
+            return true;
+        };
         let (members, group) = &self.exclusive[g];
-        let ones = members.iter().filter(|&&m| (m as usize) <= k && self.sigma[m as usize]).count();
+        let ones = members
+            .iter()
+            .filter(|&&m| (m as usize) <= k && self.sigma[m as usize])
+            .count();
         let open = members.iter().filter(|&&m| (m as usize) > k).count();
         // Still admissible if the open members can complete it.
         ones <= 1 && (open > 0 || group.admits(ones))
@@ -257,20 +306,40 @@ impl Search {
 
 /// Optimises one component: local search from `start` (values in search order), then — when
 /// `exact` — branch and bound with the local optimum as the first incumbent.
-pub fn optimise(circuit: &Circuit, decisions: &[Decision], exclusive: &[Exclusive], component: &Component, start: Vec<bool>, exact: bool) -> Optimum {
-    let levels: Vec<u32> = component.decisions.iter().map(|&d| decisions[d].level).collect();
+pub fn optimise(
+    circuit: &Circuit,
+    decisions: &[Decision],
+    exclusive: &[Exclusive],
+    component: &Component,
+    start: Vec<bool>,
+    exact: bool,
+) -> Optimum {
+    let levels: Vec<u32> = component
+        .decisions
+        .iter()
+        .map(|&d| decisions[d].level)
+        .collect();
     let mut roots = vec![component.evidence];
     roots.extend(component.utilities.iter().map(|&(r, _)| r));
     roots.extend(&component.violations);
     let (flat, mapped) = Flat::new(circuit, &roots, &levels);
     let n = flat.lo.len();
     let m = component.decisions.len();
-    let level_to_search: rustc_hash::FxHashMap<u32, u32> = levels.iter().enumerate().map(|(k, &l)| (l, k as u32)).collect();
+    let level_to_search: rustc_hash::FxHashMap<u32, u32> = levels
+        .iter()
+        .enumerate()
+        .map(|(k, &l)| (l, k as u32))
+        .collect();
     // The component's decision ADs (an AD lies wholly inside one component).
     let exclusive: Vec<(Vec<u32>, Exclusive)> = exclusive
         .iter()
         .filter(|g| level_to_search.contains_key(&g.levels[0]))
-        .map(|g| (g.levels.iter().map(|l| level_to_search[l]).collect(), g.clone()))
+        .map(|g| {
+            (
+                g.levels.iter().map(|l| level_to_search[l]).collect(),
+                g.clone(),
+            )
+        })
         .collect();
     let mut group_of = vec![None; m];
     for (g, (members, _)) in exclusive.iter().enumerate() {
@@ -287,7 +356,12 @@ pub fn optimise(circuit: &Circuit, decisions: &[Decision], exclusive: &[Exclusiv
         value,
         sigma: start,
         evidence: mapped[0],
-        utilities: component.utilities.iter().zip(&mapped[1..]).map(|(&(_, w), &r)| (r, w)).collect(),
+        utilities: component
+            .utilities
+            .iter()
+            .zip(&mapped[1..])
+            .map(|(&(_, w), &r)| (r, w))
+            .collect(),
         violations: mapped[1 + component.utilities.len()..].to_vec(),
         exclusive,
         group_of,
@@ -306,8 +380,16 @@ pub fn optimise(circuit: &Circuit, decisions: &[Decision], exclusive: &[Exclusiv
         search.dfs(0);
     }
     match search.best {
-        Some((score, values)) => Optimum { values, score, leaves: search.leaves },
-        None => Optimum { values: vec![false; m], score: f64::NEG_INFINITY, leaves: search.leaves },
+        Some((score, values)) => Optimum {
+            values,
+            score,
+            leaves: search.leaves,
+        },
+        None => Optimum {
+            values: vec![false; m],
+            score: f64::NEG_INFINITY,
+            leaves: search.leaves,
+        },
     }
 }
 
@@ -321,7 +403,9 @@ impl Search {
 
     /// The score of the complete strategy in `sigma` (bands already evaluated).
     fn complete_score(&self) -> f64 {
-        let admissible = self.exclusive.iter().all(|(members, g)| g.admits(members.iter().filter(|&&k| self.sigma[k as usize]).count()));
+        let admissible = self.exclusive.iter().all(|(members, g)| {
+            g.admits(members.iter().filter(|&&k| self.sigma[k as usize]).count())
+        });
         if !admissible {
             return f64::NEG_INFINITY;
         }
@@ -338,7 +422,11 @@ impl Search {
                 members.iter().for_each(|&k| self.sigma[k as usize] = false);
                 // The AD's first head in program order (not by level: the variable order
                 // must not change the start, nor the local optimum reached from it).
-                let first = members.iter().copied().min_by_key(|&k| self.rank[k as usize]).expect("invariant: an AD has heads");
+                let first = members
+                    .iter()
+                    .copied()
+                    .min_by_key(|&k| self.rank[k as usize])
+                    .expect("invariant: an AD has heads");
                 self.sigma[first as usize] = g.exactly;
             }
         }

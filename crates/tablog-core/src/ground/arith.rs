@@ -30,7 +30,11 @@ impl Num {
 }
 
 fn err(e: &Engine, message: String) -> Halt {
-    e.error(ErrorClass::ArithmeticError, "tablog::ground::arithmetic", message)
+    e.error(
+        ErrorClass::ArithmeticError,
+        "tablog::ground::arithmetic",
+        message,
+    )
 }
 
 fn int_of(e: &Engine, x: Num, op: &str) -> Result<i64, Halt> {
@@ -91,8 +95,14 @@ pub fn eval(e: &Engine, t: TermRef) -> Result<Num, Halt> {
             let y = eval(e, d + 2)?;
             binary(e, &name, x, y)
         }
-        Cell::Functor(f, n) => Err(err(e, format!("unknown arithmetic function `{}/{}`", e.name(f), n))),
-        Cell::Str(s) => Err(err(e, format!("a string \"{}\" is not a number", e.name(s)))),
+        Cell::Functor(f, n) => Err(err(
+            e,
+            format!("unknown arithmetic function `{}/{}`", e.name(f), n),
+        )),
+        Cell::Str(s) => Err(err(
+            e,
+            format!("a string \"{}\" is not a number", e.name(s)),
+        )),
         Cell::Var(_) => unreachable!("templates are instantiated before evaluation"),
     }
 }
@@ -107,7 +117,13 @@ fn unary(e: &Engine, name: &str, x: Num) -> Result<Num, Halt> {
         ("abs", Int(i)) => Int(i.checked_abs().ok_or_else(|| overflow(e, "abs"))?),
         ("abs", Float(v)) => Float(v.abs()),
         ("sign", Int(i)) => Int(i.signum()),
-        ("sign", Float(v)) => Int(if v > 0.0 { 1 } else if v < 0.0 { -1 } else { 0 }),
+        ("sign", Float(v)) => Int(if v > 0.0 {
+            1
+        } else if v < 0.0 {
+            -1
+        } else {
+            0
+        }),
         ("\\", v) => Int(!int_of(e, v, "\\")?),
         ("integer", Int(i)) => Int(i),
         ("integer", Float(v)) => float_to_int(e, v.trunc())?,
@@ -190,14 +206,19 @@ fn binary(e: &Engine, name: &str, x: Num, y: Num) -> Result<Num, Halt> {
             }
             Int(a - b * floor_div(a, b))
         }
-        ("//" | "div" | "mod" | "rem", _, _) => return Err(err(e, format!("`{name}` needs integer arguments"))),
+        ("//" | "div" | "mod" | "rem", _, _) => {
+            return Err(err(e, format!("`{name}` needs integer arguments")))
+        }
         ("**", Int(a), Int(b)) if b >= 0 => Int(int_pow(e, a, b)?),
         ("^", Int(a), Int(b)) => {
             if b < 0 {
                 if a == 1 || a == -1 {
                     Int(if b % 2 == 0 { 1 } else { a })
                 } else {
-                    return Err(err(e, "`^` with a negative exponent needs a float base".into()));
+                    return Err(err(
+                        e,
+                        "`^` with a negative exponent needs a float base".into(),
+                    ));
                 }
             } else {
                 Int(int_pow(e, a, b)?)
@@ -223,7 +244,9 @@ fn binary(e: &Engine, name: &str, x: Num, y: Num) -> Result<Num, Halt> {
         ("/\\", a, b) => Int(int_of(e, a, name)? & int_of(e, b, name)?),
         ("\\/", a, b) => Int(int_of(e, a, name)? | int_of(e, b, name)?),
         ("xor", a, b) => Int(int_of(e, a, name)? ^ int_of(e, b, name)?),
-        ("<<", a, b) => Int(int_of(e, a, name)?.checked_shl(int_of(e, b, name)? as u32).ok_or_else(|| overflow(e, "<<"))?),
+        ("<<", a, b) => Int(int_of(e, a, name)?
+            .checked_shl(int_of(e, b, name)? as u32)
+            .ok_or_else(|| overflow(e, "<<"))?),
         (">>", a, b) => Int(int_of(e, a, name)? >> int_of(e, b, name)?.clamp(0, 63)),
         ("gcd", a, b) => {
             let (mut a, mut b) = (int_of(e, a, name)?.abs(), int_of(e, b, name)?.abs());
@@ -255,6 +278,9 @@ fn int_pow(e: &Engine, a: i64, b: i64) -> Result<i64, Halt> {
 pub fn compare(x: Num, y: Num) -> std::cmp::Ordering {
     match (x, y) {
         (Num::Int(a), Num::Int(b)) => a.cmp(&b),
-        _ => x.as_f64().partial_cmp(&y.as_f64()).unwrap_or(std::cmp::Ordering::Less),
+        _ => x
+            .as_f64()
+            .partial_cmp(&y.as_f64())
+            .unwrap_or(std::cmp::Ordering::Less),
     }
 }

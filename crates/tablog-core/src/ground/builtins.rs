@@ -16,12 +16,20 @@ pub type Builtin = fn(&mut Engine, TermRef, Cont) -> Res;
 pub mod arith;
 pub mod collect;
 pub mod compare;
-pub mod program;
 pub mod control;
+pub mod program;
 pub mod terms;
 pub mod text;
 
-const FAMILIES: &[Table] = &[compare::TABLE, arith::TABLE, terms::TABLE, control::TABLE, text::TABLE, collect::TABLE, program::TABLE];
+const FAMILIES: &[Table] = &[
+    compare::TABLE,
+    arith::TABLE,
+    terms::TABLE,
+    control::TABLE,
+    text::TABLE,
+    collect::TABLE,
+    program::TABLE,
+];
 
 /// One family of builtins: (name, arity, primitive) rows.
 pub type Table = &'static [(&'static str, u32, Builtin)];
@@ -54,7 +62,10 @@ impl Default for Builtins {
 impl Builtins {
     /// The builtins every program has, and the libraries of `stdlib/`.
     pub fn standard() -> Builtins {
-        Builtins { tables: FAMILIES.to_vec(), libraries: crate::stdlib::LIBRARIES.to_vec() }
+        Builtins {
+            tables: FAMILIES.to_vec(),
+            libraries: crate::stdlib::LIBRARIES.to_vec(),
+        }
     }
 
     /// These builtins plus an extension's (an extension never shadows a standard name).
@@ -66,20 +77,38 @@ impl Builtins {
 
     /// Looks a builtin up by name and arity.
     pub fn lookup(&self, name: &str, arity: u32) -> Option<Builtin> {
-        self.tables.iter().flat_map(|t| t.iter()).find(|(n, a, _)| *n == name && *a == arity).map(|(_, _, f)| *f)
+        self.tables
+            .iter()
+            .flat_map(|t| t.iter())
+            .find(|(n, a, _)| *n == name && *a == arity)
+            .map(|(_, _, f)| *f)
     }
 
     /// True for builtins and control constructs (which programs may not redefine).
     pub fn is_builtin(&self, name: &str, arity: usize) -> bool {
         let arity = arity as u32;
         self.lookup(name, arity).is_some()
-            || matches!((name, arity), (",", 2) | (";", 2) | ("->", 2) | ("*->", 2) | ("\\+", 1) | ("not", 1) | ("true", 0) | ("fail", 0) | ("false", 0))
+            || matches!(
+                (name, arity),
+                (",", 2)
+                    | (";", 2)
+                    | ("->", 2)
+                    | ("*->", 2)
+                    | ("\\+", 1)
+                    | ("not", 1)
+                    | ("true", 0)
+                    | ("fail", 0)
+                    | ("false", 0)
+            )
             || (name == "call" && arity >= 1)
     }
 
     /// The source of a bundled library, by name.
     pub fn library(&self, name: &str) -> Option<&'static str> {
-        self.libraries.iter().find(|(n, _)| *n == name).map(|(_, text)| *text)
+        self.libraries
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, text)| *text)
     }
 
     /// The names of the bundled libraries, for help texts (`db` is a load directive).
@@ -92,7 +121,11 @@ impl Builtins {
 
 /// A `CallModeError` for arguments of the wrong mode or type.
 pub(crate) fn mode_error(e: &Engine, what: &str) -> Halt {
-    e.error(ErrorClass::CallModeError, "tablog::builtin::mode", format!("invalid arguments: {what}"))
+    e.error(
+        ErrorClass::CallModeError,
+        "tablog::builtin::mode",
+        format!("invalid arguments: {what}"),
+    )
 }
 
 /// Unifies `a` and `b`, runs `k` on success, and undoes the bindings.

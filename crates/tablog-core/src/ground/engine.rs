@@ -48,7 +48,12 @@ pub struct Budget {
 
 impl Default for Budget {
     fn default() -> Self {
-        Budget { max_depth: 100_000, max_tables: 5_000_000, max_nodes: 20_000_000, max_seconds: 300.0 }
+        Budget {
+            max_depth: 100_000,
+            max_tables: 5_000_000,
+            max_nodes: 20_000_000,
+            max_seconds: 300.0,
+        }
     }
 }
 
@@ -184,7 +189,9 @@ impl<'p> Engine<'p> {
         if let Some(&b) = self.builtin_cache.get(&pred) {
             return b;
         }
-        let b = self.builtins.lookup(self.interner.name(pred.name), pred.arity);
+        let b = self
+            .builtins
+            .lookup(self.interner.name(pred.name), pred.arity);
         self.builtin_cache.insert(pred, b);
         b
     }
@@ -195,7 +202,11 @@ impl<'p> Engine<'p> {
 
     /// Prints a heap term.
     pub fn show(&self, t: TermRef) -> String {
-        TermPrinter { cells: &self.heap.cells, interner: &self.interner }.to_string(t)
+        TermPrinter {
+            cells: &self.heap.cells,
+            interner: &self.interner,
+        }
+        .to_string(t)
     }
 
     /// The source location to blame for an error raised now.
@@ -207,7 +218,9 @@ impl<'p> Engine<'p> {
     }
 
     pub fn error(&self, class: ErrorClass, code: &'static str, message: String) -> Halt {
-        Halt::Error(Box::new(Diagnostic::new(class, code, message).at(self.here(), "while grounding this clause")))
+        Halt::Error(Box::new(
+            Diagnostic::new(class, code, message).at(self.here(), "while grounding this clause"),
+        ))
     }
 
     pub fn fresh_tag(&mut self) -> u32 {
@@ -219,7 +232,11 @@ impl<'p> Engine<'p> {
         self.steps += 1;
         if self.steps & 0xFFF == 0 {
             if self.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
-                return Err(self.error(ErrorClass::GroundingLimit, "tablog::ground::interrupted", "interrupted".into()));
+                return Err(self.error(
+                    ErrorClass::GroundingLimit,
+                    "tablog::ground::interrupted",
+                    "interrupted".into(),
+                ));
             }
             let elapsed = self.started.elapsed().as_secs_f64();
             if elapsed > self.budget.max_seconds {
@@ -262,7 +279,11 @@ impl<'p> Engine<'p> {
             }
             _ => {
                 let shown = self.show(g);
-                return Err(self.error(ErrorClass::CallModeError, "tablog::ground::not_callable", format!("type error: `{shown}` is not callable")));
+                return Err(self.error(
+                    ErrorClass::CallModeError,
+                    "tablog::ground::not_callable",
+                    format!("type error: `{shown}` is not callable"),
+                ));
             }
         };
         match (f, n) {
@@ -306,7 +327,12 @@ impl<'p> Engine<'p> {
     }
 
     /// `call(G, A1, ..., An)`: G with extra arguments appended.
-    pub fn add_args(&mut self, goal: TermRef, extra: u32, first_extra: TermRef) -> Result<TermRef, Halt> {
+    pub fn add_args(
+        &mut self,
+        goal: TermRef,
+        extra: u32,
+        first_extra: TermRef,
+    ) -> Result<TermRef, Halt> {
         if extra == 0 {
             return Ok(goal);
         }
@@ -315,7 +341,11 @@ impl<'p> Engine<'p> {
             Cell::Atom(a) => (a, 0),
             Cell::Functor(f, n) => (f, n),
             _ => {
-                return Err(self.error(ErrorClass::CallModeError, "tablog::ground::call", "call/N needs a callable first argument".into()))
+                return Err(self.error(
+                    ErrorClass::CallModeError,
+                    "tablog::ground::call",
+                    "call/N needs a callable first argument".into(),
+                ))
             }
         };
         let mut args: Vec<TermRef> = (1..=n).map(|k| g + k).collect();
@@ -325,7 +355,11 @@ impl<'p> Engine<'p> {
 
     /// Collects every solution of `goal` as the conjunction of literals it needed. Bindings are
     /// undone; `on_solution` may inspect the heap at each solution.
-    pub fn all_solutions(&mut self, goal: TermRef, on_solution: &mut dyn FnMut(&mut Engine, &[Lit]) -> Res) -> Res {
+    pub fn all_solutions(
+        &mut self,
+        goal: TermRef,
+        on_solution: &mut dyn FnMut(&mut Engine, &[Lit]) -> Res,
+    ) -> Res {
         let base = self.lits.len();
         self.solve(goal, &mut |e: &mut Engine| {
             let lits: Vec<Lit> = e.lits[base..].to_vec();
@@ -336,7 +370,11 @@ impl<'p> Engine<'p> {
     /// Solves `goal` completely, as negation and the collecting builtins need. Returns the
     /// low-link reached if the goal consumed a table that is still incomplete below it (the
     /// caller is then inside a cycle through `goal`), `None` otherwise.
-    pub fn solutions_outside_cycles(&mut self, goal: TermRef, on_solution: &mut dyn FnMut(&mut Engine, &[Lit]) -> Res) -> Result<Option<u32>, Halt> {
+    pub fn solutions_outside_cycles(
+        &mut self,
+        goal: TermRef,
+        on_solution: &mut dyn FnMut(&mut Engine, &[Lit]) -> Res,
+    ) -> Result<Option<u32>, Halt> {
         let height = self.scc_stack.len() as u32;
         let saved_low = std::mem::replace(&mut self.cur_low, u32::MAX);
         let r = self.all_solutions(goal, on_solution);
@@ -367,7 +405,10 @@ impl<'p> Engine<'p> {
             let mut d = Diagnostic::new(
                 ErrorClass::NegativeCycle,
                 "tablog::ground::negative_cycle",
-                format!("negative cycle: `\\+ {shown}` depends on itself (through {})", involved.join(", ")),
+                format!(
+                    "negative cycle: `\\+ {shown}` depends on itself (through {})",
+                    involved.join(", ")
+                ),
             )
             .at(self.here(), "negation inside the cycle")
             .help("ProbLog requires stratified negation: no atom may depend on its own negation");
@@ -394,7 +435,11 @@ impl<'p> Engine<'p> {
             ));
         }
         let id = NodeId(self.gp.nodes.len() as u32);
-        self.gp.nodes.push(Node { kind, bodies: Vec::new(), certain: false });
+        self.gp.nodes.push(Node {
+            kind,
+            bodies: Vec::new(),
+            certain: false,
+        });
         Ok(id)
     }
 
@@ -468,7 +513,10 @@ impl<'p> Engine<'p> {
             return Err(self.error(
                 ErrorClass::GroundingLimit,
                 "tablog::ground::table_budget",
-                format!("more than {} distinct calls: the program may generate infinitely many terms", self.budget.max_tables),
+                format!(
+                    "more than {} distinct calls: the program may generate infinitely many terms",
+                    self.budget.max_tables
+                ),
             ));
         }
         let t = self.tables.len() as u32;
@@ -495,7 +543,10 @@ impl<'p> Engine<'p> {
         d = if similar.is_empty() {
             d.help("define the predicate, declare it `:- dynamic name/arity.`, or use `:- unknown(fail).`")
         } else {
-            let names: Vec<String> = similar.iter().map(|k| format!("{}/{}", self.name(k.name), k.arity)).collect();
+            let names: Vec<String> = similar
+                .iter()
+                .map(|k| format!("{}/{}", self.name(k.name), k.arity))
+                .collect();
             d.help(format!("did you mean {}?", names.join(" or ")))
         };
         Halt::Error(Box::new(d))
@@ -528,13 +579,21 @@ impl<'p> Engine<'p> {
     /// Solves `goal` by plain SLD resolution (no tables), so every proof is a solution, as
     /// ProbLog's `findall/3` counts them. `Ok(false)` if the enumeration went beyond its bounds
     /// (a recursion tables would have cut); the caller then uses tabled answers instead.
-    pub fn proofs_untabled(&mut self, goal: TermRef, on_solution: &mut dyn FnMut(&mut Engine, &[Lit]) -> Res) -> Result<bool, Halt> {
+    pub fn proofs_untabled(
+        &mut self,
+        goal: TermRef,
+        on_solution: &mut dyn FnMut(&mut Engine, &[Lit]) -> Res,
+    ) -> Result<bool, Halt> {
         if self.untabled.is_some() {
             // Nested in an enumeration: share its bounds (and its fallback).
             return self.all_solutions(goal, on_solution).map(|()| true);
         }
         let tag = self.fresh_tag();
-        let saved = self.untabled.replace(Untabled { tag, depth: 0, steps: 0 });
+        let saved = self.untabled.replace(Untabled {
+            tag,
+            depth: 0,
+            steps: 0,
+        });
         let r = self.all_solutions(goal, on_solution);
         self.untabled = saved;
         match r {
@@ -555,7 +614,9 @@ impl<'p> Engine<'p> {
     }
 
     fn call_untabled(&mut self, goal: TermRef, pred: PredKey, k: Cont) -> Res {
-        let Some(mut u) = self.untabled else { return Ok(()) };
+        let Some(mut u) = self.untabled else {
+            return Ok(());
+        };
         u.steps += 1;
         if u.depth >= UNTABLED_DEPTH || u.steps >= UNTABLED_STEPS {
             return Err(Halt::Commit(u.tag));
@@ -638,7 +699,10 @@ impl<'p> Engine<'p> {
             return Err(self.error(
                 ErrorClass::GroundingLimit,
                 "tablog::ground::depth_budget",
-                format!("call depth exceeds {}: is there an unbounded recursion?", self.budget.max_depth),
+                format!(
+                    "call depth exceeds {}: is there an unbounded recursion?",
+                    self.budget.max_depth
+                ),
             ));
         }
         let dfn = self.scc_stack.len() as u32;
@@ -722,7 +786,9 @@ impl<'p> Engine<'p> {
                     // The fact's own instance: equal to the goal, but for a quote-carrying atom
                     // it names the answer as ProbLog's table lookup does (`'ann'`).
                     None => self.add_answer(t, head, lit_base),
-                    Some(b) => self.solve(base + b, &mut |e: &mut Engine| e.add_answer(t, goal, lit_base)),
+                    Some(b) => self.solve(base + b, &mut |e: &mut Engine| {
+                        e.add_answer(t, goal, lit_base)
+                    }),
                 };
                 self.clause_stack.pop();
                 self.clause_frames.pop();
@@ -734,7 +800,9 @@ impl<'p> Engine<'p> {
             self.heap.undo(m);
         }
         let lit_base = self.lits.len();
-        let r = self.run_asserted(goal, pred, &mut |e: &mut Engine| e.add_answer(t, goal, lit_base));
+        let r = self.run_asserted(goal, pred, &mut |e: &mut Engine| {
+            e.add_answer(t, goal, lit_base)
+        });
         self.heap.undo(m0);
         r
     }
@@ -769,7 +837,11 @@ impl<'p> Engine<'p> {
             Some(x) => x,
             None => {
                 let shown = self.show(goal);
-                return Err(self.error(ErrorClass::CallModeError, "tablog::ground::not_callable", format!("`{shown}` is not callable")));
+                return Err(self.error(
+                    ErrorClass::CallModeError,
+                    "tablog::ground::not_callable",
+                    format!("`{shown}` is not callable"),
+                ));
             }
         };
         let pred = PredKey { name: f, arity: n };

@@ -171,12 +171,21 @@ impl GroundProgram {
         let mut counter = 0u32;
         let succ = |v: NodeId| -> Vec<NodeId> {
             let node = gp.node(v);
-            let mut s: Vec<NodeId> = node.bodies.iter().flat_map(|&b| gp.bodies[b as usize].iter().map(|l| l.node())).collect();
-            s.retain(|m| !matches!(gp.node(*m).kind, NodeKind::Choice { .. }) && !pruned[m.0 as usize]);
+            let mut s: Vec<NodeId> = node
+                .bodies
+                .iter()
+                .flat_map(|&b| gp.bodies[b as usize].iter().map(|l| l.node()))
+                .collect();
+            s.retain(|m| {
+                !matches!(gp.node(*m).kind, NodeKind::Choice { .. }) && !pruned[m.0 as usize]
+            });
             s
         };
         for &root in &relevant {
-            if index[root.0 as usize] != u32::MAX || matches!(gp.node(root).kind, NodeKind::Choice { .. }) || pruned[root.0 as usize] {
+            if index[root.0 as usize] != u32::MAX
+                || matches!(gp.node(root).kind, NodeKind::Choice { .. })
+                || pruned[root.0 as usize]
+            {
                 continue;
             }
             let mut call: Vec<(NodeId, Vec<NodeId>, usize)> = vec![(root, succ(root), 0)];
@@ -230,7 +239,11 @@ impl GroundProgram {
     /// one node, or one node with itself in a body.
     pub fn is_cyclic(&self, scc: &[NodeId]) -> bool {
         match scc {
-            [n] => self.node(*n).bodies.iter().any(|&b| self.bodies[b as usize].iter().any(|l| l.node() == *n)),
+            [n] => self
+                .node(*n)
+                .bodies
+                .iter()
+                .any(|&b| self.bodies[b as usize].iter().any(|l| l.node() == *n)),
             _ => scc.len() > 1,
         }
     }
@@ -238,7 +251,10 @@ impl GroundProgram {
     /// Nodes reachable from the requested targets, in ascending id order.
     pub fn relevant_nodes(&self) -> Vec<NodeId> {
         let mut seen = vec![false; self.nodes.len()];
-        let mut stack: Vec<NodeId> = self.targets().filter_map(|t| t.lit.map(Lit::node)).collect();
+        let mut stack: Vec<NodeId> = self
+            .targets()
+            .filter_map(|t| t.lit.map(Lit::node))
+            .collect();
         while let Some(n) = stack.pop() {
             if std::mem::replace(&mut seen[n.0 as usize], true) {
                 continue;
@@ -249,7 +265,10 @@ impl GroundProgram {
                 }
             }
         }
-        (0..self.nodes.len() as u32).filter(|&i| seen[i as usize]).map(NodeId).collect()
+        (0..self.nodes.len() as u32)
+            .filter(|&i| seen[i as usize])
+            .map(NodeId)
+            .collect()
     }
 
     /// A readable listing (the `--dump ground` printer).
@@ -274,7 +293,13 @@ impl GroundProgram {
                         if lits.is_empty() {
                             let _ = writeln!(out, "{}: {}.", n.0, self.node_name(n));
                         } else {
-                            let _ = writeln!(out, "{}: {} :- {}.", n.0, self.node_name(n), lits.join(", "));
+                            let _ = writeln!(
+                                out,
+                                "{}: {} :- {}.",
+                                n.0,
+                                self.node_name(n),
+                                lits.join(", ")
+                            );
                         }
                     }
                 }
@@ -291,7 +316,12 @@ impl GroundProgram {
             let _ = writeln!(out, "utility({sign}{}, {}).", u.target.name, u.reward);
         }
         for (c, v) in &self.constraints {
-            let _ = writeln!(out, "{}({}).", if *v { "ensure_true" } else { "ensure_false" }, c.name);
+            let _ = writeln!(
+                out,
+                "{}({}).",
+                if *v { "ensure_true" } else { "ensure_false" },
+                c.name
+            );
         }
         out
     }

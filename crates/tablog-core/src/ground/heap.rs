@@ -27,7 +27,10 @@ pub struct Mark {
 
 impl Heap {
     pub fn mark(&self) -> Mark {
-        Mark { heap: self.cells.len() as u32, trail: self.trail.len() as u32 }
+        Mark {
+            heap: self.cells.len() as u32,
+            trail: self.trail.len() as u32,
+        }
     }
 
     /// Undoes every binding made since `m` and drops the cells allocated since.
@@ -171,7 +174,9 @@ impl Heap {
                 (1..=n).all(|k| self.unify(a + k, b + k))
             }
             (Cell::Float(x), Cell::Float(y)) => x.to_bits() == y.to_bits() || x == y,
-            (Cell::Atom(x), Cell::Atom(y)) => x == y || self.aliases.get(&x) == Some(&y) || self.aliases.get(&y) == Some(&x),
+            (Cell::Atom(x), Cell::Atom(y)) => {
+                x == y || self.aliases.get(&x) == Some(&y) || self.aliases.get(&y) == Some(&x)
+            }
             (x, y) => x == y,
         }
     }
@@ -199,8 +204,14 @@ impl Heap {
         match (ca, cb) {
             (Cell::Ref(_), Cell::Ref(_)) => a.cmp(&b),
             (Cell::Int(x), Cell::Int(y)) => x.cmp(&y),
-            (Cell::Int(x), Cell::Float(y)) => (x as f64).partial_cmp(&y).unwrap_or(Ordering::Equal).then(Ordering::Greater),
-            (Cell::Float(x), Cell::Int(y)) => x.partial_cmp(&(y as f64)).unwrap_or(Ordering::Equal).then(Ordering::Less),
+            (Cell::Int(x), Cell::Float(y)) => (x as f64)
+                .partial_cmp(&y)
+                .unwrap_or(Ordering::Equal)
+                .then(Ordering::Greater),
+            (Cell::Float(x), Cell::Int(y)) => x
+                .partial_cmp(&(y as f64))
+                .unwrap_or(Ordering::Equal)
+                .then(Ordering::Less),
             (Cell::Float(x), Cell::Float(y)) => x.total_cmp(&y),
             (Cell::Atom(x), Cell::Atom(y)) | (Cell::Str(x), Cell::Str(y)) => {
                 if x == y {
@@ -211,7 +222,13 @@ impl Heap {
             }
             (Cell::Functor(f, n), Cell::Functor(g, m)) => n
                 .cmp(&m)
-                .then_with(|| if f == g { Ordering::Equal } else { names(f).cmp(&names(g)) })
+                .then_with(|| {
+                    if f == g {
+                        Ordering::Equal
+                    } else {
+                        names(f).cmp(&names(g))
+                    }
+                })
                 .then_with(|| {
                     for k in 1..=n {
                         let o = self.compare(a + k, b + k, names);
@@ -336,7 +353,10 @@ impl KeyStore {
                 self.scratch.extend([T_VAR, n]);
             }
             Cell::Atom(a) => self.scratch.extend([T_ATOM, a.0]),
-            Cell::Int(i) => self.scratch.extend([T_INT, i as u64 as u32, ((i as u64) >> 32) as u32]),
+            Cell::Int(i) => {
+                self.scratch
+                    .extend([T_INT, i as u64 as u32, ((i as u64) >> 32) as u32])
+            }
             Cell::Float(x) => {
                 let b = x.to_bits();
                 self.scratch.extend([T_FLOAT, b as u32, (b >> 32) as u32]);
@@ -399,7 +419,11 @@ impl KeyStore {
     pub fn show(&self, k: KeyId, interner: &crate::ir::symbol::Interner) -> String {
         let mut heap = Heap::default();
         let root = self.decode(k, &mut heap);
-        crate::ir::pretty::TermPrinter { cells: &heap.cells, interner }.to_string(root)
+        crate::ir::pretty::TermPrinter {
+            cells: &heap.cells,
+            interner,
+        }
+        .to_string(root)
     }
 
     /// First-argument index key of an encoded call, if its first argument is bound.

@@ -15,13 +15,21 @@ pub fn format_float(x: f64) -> String {
         return if x > 0.0 { "inf".into() } else { "-inf".into() };
     }
     if x == 0.0 {
-        return if x.is_sign_negative() { "-0.0".into() } else { "0.0".into() };
+        return if x.is_sign_negative() {
+            "-0.0".into()
+        } else {
+            "0.0".into()
+        };
     }
     let sci = format!("{x:e}");
     let (mantissa, exp) = sci.split_once('e').expect("exponent form");
     let exp: i32 = exp.parse().expect("integer exponent");
     if !(-4..16).contains(&exp) {
-        return format!("{mantissa}e{}{:02}", if exp < 0 { '-' } else { '+' }, exp.abs());
+        return format!(
+            "{mantissa}e{}{:02}",
+            if exp < 0 { '-' } else { '+' },
+            exp.abs()
+        );
     }
     let s = format!("{x}");
     if s.contains('.') {
@@ -42,7 +50,11 @@ pub fn problog_round(x: f64) -> f64 {
 /// C's `%.{prec}g`.
 pub fn format_g(x: f64, prec: usize) -> String {
     if x == 0.0 {
-        return if x.is_sign_negative() { "-0".into() } else { "0".into() };
+        return if x.is_sign_negative() {
+            "-0".into()
+        } else {
+            "0".into()
+        };
     }
     let exp = x.abs().log10().floor() as i32;
     // Rounding may push the exponent up (9.99.. -> 10); recompute from the rounded mantissa.
@@ -110,8 +122,8 @@ fn infix(name: &str) -> Option<(u32, u32, u32)> {
         "->" | "*->" => (1050, "xfy"),
         "," => (1000, "xfy"),
         "::" => (1000, "xfx"),
-        "=" | "\\=" | "==" | "\\==" | "@<" | "@>" | "@=<" | "@>=" | "=.." | "is" | "=:=" | "=\\=" | "<" | ">"
-        | "=<" | ">=" => (700, "xfx"),
+        "=" | "\\=" | "==" | "\\==" | "@<" | "@>" | "@=<" | "@>=" | "=.." | "is" | "=:="
+        | "=\\=" | "<" | ">" | "=<" | ">=" => (700, "xfx"),
         ":" => (600, "xfy"),
         "+" | "-" | "/\\" | "\\/" | "xor" => (500, "yfx"),
         "*" | "/" | "//" | "mod" | "rem" | "div" | "rdiv" | "<<" | ">>" => (400, "yfx"),
@@ -167,7 +179,10 @@ impl TermPrinter<'_> {
             }
             Cell::Atom(a) => {
                 let name = self.interner.name(a);
-                if max_priority < 999 && (infix(name).is_some() || prefix(name).is_some()) && name != "[]" {
+                if max_priority < 999
+                    && (infix(name).is_some() || prefix(name).is_some())
+                    && name != "[]"
+                {
                     out.push('(');
                     write_atom(out, name);
                     out.push(')');
@@ -195,7 +210,14 @@ impl TermPrinter<'_> {
         }
     }
 
-    fn write_compound(&self, out: &mut String, idx: u32, f: super::symbol::Sym, n: u32, max_priority: u32) {
+    fn write_compound(
+        &self,
+        out: &mut String,
+        idx: u32,
+        f: super::symbol::Sym,
+        n: u32,
+        max_priority: u32,
+    ) {
         let arg = |k: u32| idx + 1 + k;
         if f == sym::DOT && n == 2 {
             return self.write_list(out, idx);
@@ -296,13 +318,18 @@ impl TermPrinter<'_> {
 /// The clauses of `keys` (sorted by name, then arity) as a listing: a `% name/arity` line,
 /// then each clause as ProbLog prints it. Used by `--dump ir` and the REPL's `:listing`.
 pub fn listing(prog: &super::program::Program, mut keys: Vec<super::term::PredKey>) -> String {
-    keys.sort_by(|a, b| (prog.interner.name(a.name), a.arity).cmp(&(prog.interner.name(b.name), b.arity)));
+    keys.sort_by(|a, b| {
+        (prog.interner.name(a.name), a.arity).cmp(&(prog.interner.name(b.name), b.arity))
+    });
     let mut out = String::new();
     for key in keys {
         let _ = writeln!(out, "% {}/{}", prog.interner.name(key.name), key.arity);
         for &c in prog.clauses_of(key) {
             let clause = &prog.clauses[c as usize];
-            let p = TermPrinter { cells: &clause.template.cells, interner: &prog.interner };
+            let p = TermPrinter {
+                cells: &clause.template.cells,
+                interner: &prog.interner,
+            };
             match clause.body {
                 Some(b) => {
                     let _ = writeln!(out, "{} :- {}.", p.to_string(clause.head), p.to_string(b));

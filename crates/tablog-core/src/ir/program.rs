@@ -150,11 +150,14 @@ impl Program {
             .copied()
             .filter(|k| {
                 (k.name == key.name && k.arity != key.arity)
-                    || (k.arity == key.arity && edit_distance(self.interner.name(k.name), target) <= 2)
+                    || (k.arity == key.arity
+                        && edit_distance(self.interner.name(k.name), target) <= 2)
             })
             .filter(|k| *k != key)
             .collect();
-        out.sort_by(|a, b| (self.interner.name(a.name), a.arity).cmp(&(self.interner.name(b.name), b.arity)));
+        out.sort_by(|a, b| {
+            (self.interner.name(a.name), a.arity).cmp(&(self.interner.name(b.name), b.arity))
+        });
         out.truncate(3);
         out
     }

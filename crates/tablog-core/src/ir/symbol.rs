@@ -82,7 +82,10 @@ impl Default for Interner {
 
 impl Interner {
     pub fn new() -> Interner {
-        let mut interner = Interner { frozen: Arc::new(Names::default()), recent: Names::default() };
+        let mut interner = Interner {
+            frozen: Arc::new(Names::default()),
+            recent: Names::default(),
+        };
         for text in sym::TEXTS {
             interner.intern(text);
         }
@@ -115,7 +118,11 @@ impl Interner {
     }
 
     pub fn lookup(&self, name: &str) -> Option<Sym> {
-        self.frozen.map.get(name).or_else(|| self.recent.map.get(name)).copied()
+        self.frozen
+            .map
+            .get(name)
+            .or_else(|| self.recent.map.get(name))
+            .copied()
     }
 
     pub fn name(&self, s: Sym) -> &str {
@@ -137,7 +144,11 @@ impl Interner {
 
     /// All names, for "did you mean" suggestions and completion.
     pub fn names(&self) -> impl Iterator<Item = &str> {
-        self.frozen.names.iter().chain(&self.recent.names).map(|n| &**n)
+        self.frozen
+            .names
+            .iter()
+            .chain(&self.recent.names)
+            .map(|n| &**n)
     }
 }
 

@@ -21,10 +21,16 @@ pub struct Example {
 
 /// Reads examples from a file through the session's loader; `.csv` files are tables,
 /// anything else `.ev`. The file becomes one of the session's sources.
-pub fn read(session: &mut Session, path: &std::path::Path) -> Result<Vec<Example>, Vec<Diagnostic>> {
+pub fn read(
+    session: &mut Session,
+    path: &std::path::Path,
+) -> Result<Vec<Example>, Vec<Diagnostic>> {
     let text = session.read_file(path, "tablog::lfi::read")?;
     let name = path.display().to_string();
-    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")) {
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+    {
         parse_csv(&name, &text, &mut session.sources)
     } else {
         parse_ev(&name, &text, &mut session.sources)
@@ -32,7 +38,11 @@ pub fn read(session: &mut Session, path: &std::path::Path) -> Result<Vec<Example
 }
 
 /// Parses `.ev` text: interpretations separated by `---` lines.
-pub fn parse_ev(name: &str, text: &str, sources: &mut SourceMap) -> Result<Vec<Example>, Vec<Diagnostic>> {
+pub fn parse_ev(
+    name: &str,
+    text: &str,
+    sources: &mut SourceMap,
+) -> Result<Vec<Example>, Vec<Diagnostic>> {
     let file = sources.add(name, text);
     let mut examples = Vec::new();
     let mut errors = Vec::new();
@@ -85,7 +95,14 @@ fn shifted(mut d: Diagnostic, offset: usize) -> Diagnostic {
 
 /// `evidence(A, V)`, `evidence(A)`, `evidence(\+A)`, `observe(A)`; other clauses are ignored.
 fn evidence_of(item: &ast::Item) -> Result<Option<(String, bool)>, Box<Diagnostic>> {
-    let ast::Item::Clause { head: ast::Head::Plain(head), body: None, span } = item else { return Ok(None) };
+    let ast::Item::Clause {
+        head: ast::Head::Plain(head),
+        body: None,
+        span,
+    } = item
+    else {
+        return Ok(None);
+    };
     let (atom, value) = match head.callable() {
         Some(("evidence", [a, v])) => {
             let value = match v.callable() {
@@ -93,7 +110,12 @@ fn evidence_of(item: &ast::Item) -> Result<Option<(String, bool)>, Box<Diagnosti
                 Some(("false" | "fail", [])) => false,
                 _ => {
                     return Err(Box::new(
-                        Diagnostic::new(ErrorClass::InvalidValue, "tablog::lfi::evidence_value", "evidence value is not `true` or `false`").at(v.span, "here"),
+                        Diagnostic::new(
+                            ErrorClass::InvalidValue,
+                            "tablog::lfi::evidence_value",
+                            "evidence value is not `true` or `false`",
+                        )
+                        .at(v.span, "here"),
                     ))
                 }
             };
@@ -105,12 +127,27 @@ fn evidence_of(item: &ast::Item) -> Result<Option<(String, bool)>, Box<Diagnosti
         },
         _ => return Ok(None),
     };
-    if !matches!(atom.kind, ast::TermKind::Atom(_) | ast::TermKind::Compound(..)) {
-        return Err(Box::new(Diagnostic::new(ErrorClass::InvalidValue, "tablog::lfi::evidence_atom", "evidence must be on an atom").at(atom.span, "not an atom")));
+    if !matches!(
+        atom.kind,
+        ast::TermKind::Atom(_) | ast::TermKind::Compound(..)
+    ) {
+        return Err(Box::new(
+            Diagnostic::new(
+                ErrorClass::InvalidValue,
+                "tablog::lfi::evidence_atom",
+                "evidence must be on an atom",
+            )
+            .at(atom.span, "not an atom"),
+        ));
     }
     if has_var(atom) {
         return Err(Box::new(
-            Diagnostic::new(ErrorClass::NonGroundQuery, "tablog::lfi::non_ground_evidence", "evidence in an example must be ground").at(*span, "has a variable"),
+            Diagnostic::new(
+                ErrorClass::NonGroundQuery,
+                "tablog::lfi::non_ground_evidence",
+                "evidence in an example must be ground",
+            )
+            .at(*span, "has a variable"),
         ));
     }
     Ok(Some((canonical(atom), value)))
@@ -157,14 +194,24 @@ fn write_term(out: &mut String, t: &ast::Term) {
 }
 
 /// Parses a CSV table: a header of atoms, one row per interpretation.
-pub fn parse_csv(name: &str, text: &str, sources: &mut SourceMap) -> Result<Vec<Example>, Vec<Diagnostic>> {
+pub fn parse_csv(
+    name: &str,
+    text: &str,
+    sources: &mut SourceMap,
+) -> Result<Vec<Example>, Vec<Diagnostic>> {
     let file = sources.add(name, text);
     let mut rows = csv_rows(text);
-    let Some((header_start, header)) = rows.next() else { return Ok(Vec::new()) };
+    let Some((header_start, header)) = rows.next() else {
+        return Ok(Vec::new());
+    };
     let mut atoms = Vec::with_capacity(header.len());
     let mut errors = Vec::new();
     for (offset, cell) in &header {
-        let at = Span { file, start: (header_start + offset) as u32, end: (header_start + offset + cell.len()) as u32 };
+        let at = Span {
+            file,
+            start: (header_start + offset) as u32,
+            end: (header_start + offset + cell.len()) as u32,
+        };
         match syntax::parse_term(file, cell.trim()) {
             Ok(t) if matches!(t.kind, ast::TermKind::Atom(_) | ast::TermKind::Compound(..)) && !has_var(&t) => atoms.push(canonical(&t)),
             _ => errors.push(
@@ -186,7 +233,11 @@ pub fn parse_csv(name: &str, text: &str, sources: &mut SourceMap) -> Result<Vec<
                 "1" | "true" | "t" | "yes" => true,
                 "0" | "false" | "f" | "no" => false,
                 other => {
-                    let at = Span { file, start: (line_start + offset) as u32, end: (line_start + offset + cell.len()) as u32 };
+                    let at = Span {
+                        file,
+                        start: (line_start + offset) as u32,
+                        end: (line_start + offset + cell.len()) as u32,
+                    };
                     errors.push(
                         Diagnostic::new(ErrorClass::InvalidValue, "tablog::lfi::csv_value", format!("`{other}` is not a truth value"))
                             .at(at, "here")
@@ -198,8 +249,19 @@ pub fn parse_csv(name: &str, text: &str, sources: &mut SourceMap) -> Result<Vec<
             match atoms.get(k) {
                 Some(a) => observed.push((a.clone(), value)),
                 None => {
-                    let at = Span { file, start: (line_start + offset) as u32, end: (line_start + offset + cell.len()) as u32 };
-                    errors.push(Diagnostic::new(ErrorClass::ParseError, "tablog::lfi::csv_width", "this row has more cells than the header").at(at, "extra cell"));
+                    let at = Span {
+                        file,
+                        start: (line_start + offset) as u32,
+                        end: (line_start + offset + cell.len()) as u32,
+                    };
+                    errors.push(
+                        Diagnostic::new(
+                            ErrorClass::ParseError,
+                            "tablog::lfi::csv_width",
+                            "this row has more cells than the header",
+                        )
+                        .at(at, "extra cell"),
+                    );
                 }
             }
         }
@@ -257,8 +319,12 @@ mod tests {
         assert_eq!(
             ex,
             vec![
-                Example { atoms: vec![("a".into(), true), ("b(1,x)".into(), false)] },
-                Example { atoms: vec![("c".into(), false), ("d".into(), true)] },
+                Example {
+                    atoms: vec![("a".into(), true), ("b(1,x)".into(), false)]
+                },
+                Example {
+                    atoms: vec![("c".into(), false), ("d".into(), true)]
+                },
             ]
         );
     }
@@ -267,8 +333,19 @@ mod tests {
     fn csv_table() {
         let text = "a,\"b(1,x)\",c\n1,0,\n,,true\n";
         let ex = parse_csv("t.csv", text, &mut SourceMap::default()).expect("parses");
-        assert_eq!(ex, vec![Example { atoms: vec![("a".into(), true), ("b(1,x)".into(), false)] }, Example { atoms: vec![("c".into(), true)] }]);
-        let bad = parse_csv("t.csv", "a,b\n1,2\n", &mut SourceMap::default()).expect_err("2 is not a truth value");
+        assert_eq!(
+            ex,
+            vec![
+                Example {
+                    atoms: vec![("a".into(), true), ("b(1,x)".into(), false)]
+                },
+                Example {
+                    atoms: vec![("c".into(), true)]
+                }
+            ]
+        );
+        let bad = parse_csv("t.csv", "a,b\n1,2\n", &mut SourceMap::default())
+            .expect_err("2 is not a truth value");
         assert!(bad[0].message.contains("`2`"));
     }
 }

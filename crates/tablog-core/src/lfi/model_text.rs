@@ -40,7 +40,9 @@ fn bind(pattern: &ast::Term, ground: &ast::Term, out: &mut FxHashMap<String, Str
                 }
             }
         }
-        (ast::TermKind::Compound(f, a), ast::TermKind::Compound(g, b)) => f == g && a.len() == b.len() && a.iter().zip(b).all(|(x, y)| bind(x, y, out)),
+        (ast::TermKind::Compound(f, a), ast::TermKind::Compound(g, b)) => {
+            f == g && a.len() == b.len() && a.iter().zip(b).all(|(x, y)| bind(x, y, out))
+        }
         (x, y) => x == y,
     }
 }
@@ -59,23 +61,38 @@ pub fn key_of(t: &Tunable, ground_head: &str) -> Result<Vec<String>, Vec<Diagnos
         .iter()
         .map(|v| {
             bound.get(v).cloned().ok_or_else(|| {
-                vec![Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::lfi::key_variable", format!("the parameter key `{v}` does not occur in the head"))
-                    .at(t.annotation.span, "in this annotation")
-                    .help("a key variable of t(_, X) must occur in the annotated head")]
+                vec![Diagnostic::new(
+                    ErrorClass::UnsupportedFeature,
+                    "tablog::lfi::key_variable",
+                    format!("the parameter key `{v}` does not occur in the head"),
+                )
+                .at(t.annotation.span, "in this annotation")
+                .help("a key variable of t(_, X) must occur in the annotated head")]
             })
         })
         .collect()
 }
 
 fn internal(head: &str) -> Vec<Diagnostic> {
-    vec![Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::lfi::head", format!("cannot read the parameter key from `{head}`"))]
+    vec![Diagnostic::new(
+        ErrorClass::UnsupportedFeature,
+        "tablog::lfi::head",
+        format!("cannot read the parameter key from `{head}`"),
+    )]
 }
 
 /// The argument list of every head of an AD instance, given the ground atom of head `known`:
 /// its bindings instantiate the other heads' patterns (`None` where a variable stays unbound).
-pub fn head_args(patterns: &[Option<&ast::Term>], known: usize, ground_head: &str) -> Vec<Option<String>> {
+pub fn head_args(
+    patterns: &[Option<&ast::Term>],
+    known: usize,
+    ground_head: &str,
+) -> Vec<Option<String>> {
     let mut bound = FxHashMap::default();
-    let ok = match (patterns.get(known).copied().flatten(), syntax::parse_term(FileId(0), ground_head)) {
+    let ok = match (
+        patterns.get(known).copied().flatten(),
+        syntax::parse_term(FileId(0), ground_head),
+    ) {
         (Some(p), Ok(g)) => bind(p, &g, &mut bound),
         _ => false,
     };
@@ -145,7 +162,11 @@ fn write_substituted(out: &mut String, t: &ast::Term, subst: &FxHashMap<&str, &s
 }
 
 fn substitution<'a>(t: &'a Tunable, key: &'a str) -> FxHashMap<&'a str, &'a str> {
-    t.key_vars.iter().map(String::as_str).zip(key_values(key)).collect()
+    t.key_vars
+        .iter()
+        .map(String::as_str)
+        .zip(key_values(key))
+        .collect()
 }
 
 /// ProbLog's name of a parameter: `t(_)::heads`, `t(0.5)::h`, `t(_,blue)::likes(X,blue)`.
@@ -176,8 +197,15 @@ type AdEvidence = Vec<(String, Option<bool>)>;
 /// observed false and the last is unobserved, it is added as true; an AD observed all false
 /// leaves the example as it is. Heads with variables are instantiated with the arguments of
 /// observed atoms of another head's predicate (ProbLog's rule).
-pub fn complete_ad_evidence(groups: &[Vec<&ast::Term>], tunables: &[Tunable], example: &Example) -> Example {
-    let tunable_signatures: Vec<(String, usize)> = tunables.iter().map(|t| signature(&canonical(&t.atom))).collect();
+pub fn complete_ad_evidence(
+    groups: &[Vec<&ast::Term>],
+    tunables: &[Tunable],
+    example: &Example,
+) -> Example {
+    let tunable_signatures: Vec<(String, usize)> = tunables
+        .iter()
+        .map(|t| signature(&canonical(&t.atom)))
+        .collect();
     // Per AD: its ground heads (unobserved so far) or, for heads with variables, templates.
     let mut ads: Vec<(AdEvidence, Vec<(String, usize)>)> = groups
         .iter()
@@ -203,9 +231,14 @@ pub fn complete_ad_evidence(groups: &[Vec<&ast::Term>], tunables: &[Tunable], ex
             continue;
         }
         let args = args_text(atom);
-        let ad = ads.iter_mut().rev().find(|(g, t)| t.contains(&sig) || g.iter().any(|(k, _)| signature(k) == sig));
+        let ad = ads
+            .iter_mut()
+            .rev()
+            .find(|(g, t)| t.contains(&sig) || g.iter().any(|(k, _)| signature(k) == sig));
         match ad {
-            Some((ground, templates)) if !templates.is_empty() || ground.iter().any(|(k, _)| k == atom) => {
+            Some((ground, templates))
+                if !templates.is_empty() || ground.iter().any(|(k, _)| k == atom) =>
+            {
                 match ground.iter_mut().find(|(k, _)| k == atom) {
                     Some((_, v)) if v.is_none() => *v = Some(*value),
                     Some(_) => set(&mut other, atom, *value),
@@ -226,7 +259,11 @@ pub fn complete_ad_evidence(groups: &[Vec<&ast::Term>], tunables: &[Tunable], ex
     let mut evidence: Vec<(String, bool)> = Vec::new();
     let mut any_ad = false;
     for (ground, templates) in &mut ads {
-        let instances = if templates.is_empty() { vec![std::mem::take(ground)] } else { group_instances(ground, templates) };
+        let instances = if templates.is_empty() {
+            vec![std::mem::take(ground)]
+        } else {
+            group_instances(ground, templates)
+        };
         for mut d in instances {
             if d.is_empty() {
                 continue;
@@ -330,7 +367,9 @@ pub fn learned_program(source: &str, file: FileId, learned: &Learned) -> String 
     for (span, members) in by_clause {
         let (start, end) = (span.start as usize, span.end as usize);
         out.push_str(&source[at..start]);
-        let keyed = members.iter().any(|&k| !learned.tunables[k].key_vars.is_empty());
+        let keyed = members
+            .iter()
+            .any(|&k| !learned.tunables[k].key_vars.is_empty());
         let keys: Vec<String> = if keyed {
             let mut keys: Vec<String> = Vec::new();
             for &k in &members {
@@ -344,7 +383,10 @@ pub fn learned_program(source: &str, file: FileId, learned: &Learned) -> String 
         } else {
             vec![String::new()]
         };
-        let copies: Vec<String> = keys.iter().map(|key| rewrite_clause(source, file, start, end, &members, learned, key)).collect();
+        let copies: Vec<String> = keys
+            .iter()
+            .map(|key| rewrite_clause(source, file, start, end, &members, learned, key))
+            .collect();
         out.push_str(&copies.join(if keyed { ".\n" } else { "" }));
         at = end;
     }
@@ -353,18 +395,33 @@ pub fn learned_program(source: &str, file: FileId, learned: &Learned) -> String 
 }
 
 /// One copy of the clause `source[start..end]` for `key`.
-fn rewrite_clause(source: &str, file: FileId, start: usize, end: usize, members: &[usize], learned: &Learned, key: &str) -> String {
+fn rewrite_clause(
+    source: &str,
+    file: FileId,
+    start: usize,
+    end: usize,
+    members: &[usize],
+    learned: &Learned,
+    key: &str,
+) -> String {
     let text = &source[start..end];
     // Replacements: each annotation `t(...)::` by `value::`, and key variables by their values.
     let mut edits: Vec<(usize, usize, String)> = Vec::new();
     for &k in members {
         let t = &learned.tunables[k];
-        let value = learned.values[k].iter().find(|(kk, _)| kk == key).map(|(_, v)| *v).unwrap_or(t.start);
+        let value = learned.values[k]
+            .iter()
+            .find(|(kk, _)| kk == key)
+            .map(|(_, v)| *v)
+            .unwrap_or(t.start);
         let from = t.annotation.span.start as usize - start;
         let to = t.atom.span.start as usize - start;
         edits.push((from, to, format!("{}::", weight_text(value))));
     }
-    let subst: FxHashMap<&str, &str> = members.first().map(|&k| substitution(&learned.tunables[k], key)).unwrap_or_default();
+    let subst: FxHashMap<&str, &str> = members
+        .first()
+        .map(|&k| substitution(&learned.tunables[k], key))
+        .unwrap_or_default();
     if !subst.is_empty() {
         let (tokens, _) = token::tokenize(file, text);
         for (s, tok, e) in tokens {

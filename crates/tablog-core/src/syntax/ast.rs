@@ -24,7 +24,10 @@ pub enum TermKind {
 
 impl Term {
     pub fn atom(span: Span, name: &str) -> Term {
-        Term { span, kind: TermKind::Atom(name.to_string()) }
+        Term {
+            span,
+            kind: TermKind::Atom(name.to_string()),
+        }
     }
 
     /// `Some((name, args))` for atoms (no args) and compounds.
@@ -37,21 +40,39 @@ impl Term {
     }
 
     pub fn is_functor(&self, name: &str, arity: usize) -> bool {
-        self.callable().is_some_and(|(f, args)| f == name && args.len() == arity)
+        self.callable()
+            .is_some_and(|(f, args)| f == name && args.len() == arity)
     }
 }
 
 /// Builds an operator application; grammar action helper.
 pub fn op_term(span: Span, op: &str, args: Vec<Term>) -> Term {
-    Term { span, kind: TermKind::Compound(op.to_string(), args) }
+    Term {
+        span,
+        kind: TermKind::Compound(op.to_string(), args),
+    }
 }
 
 /// Builds `[a, b | T]` as nested `'.'/2` cells; grammar action helper.
 pub fn list_term(span: Span, items: Vec<Term>, tail: Option<Term>) -> Term {
-    let mut list = tail.unwrap_or_else(|| Term::atom(Span { start: span.end - 1, ..span }, "[]"));
+    let mut list = tail.unwrap_or_else(|| {
+        Term::atom(
+            Span {
+                start: span.end - 1,
+                ..span
+            },
+            "[]",
+        )
+    });
     for item in items.into_iter().rev() {
         let s = item.span.to(span);
-        list = Term { span: Span { start: item.span.start, ..s }, kind: TermKind::Compound(".".into(), vec![item, list]) };
+        list = Term {
+            span: Span {
+                start: item.span.start,
+                ..s
+            },
+            kind: TermKind::Compound(".".into(), vec![item, list]),
+        };
     }
     list
 }
@@ -84,7 +105,11 @@ pub enum Head {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Item {
-    Clause { head: Head, body: Option<Term>, span: Span },
+    Clause {
+        head: Head,
+        body: Option<Term>,
+        span: Span,
+    },
     /// `:- Goal.` (or `?- Goal.`).
     Directive { goal: Term, span: Span },
 }
@@ -99,26 +124,45 @@ pub fn classify(term: Term, errors: &mut Vec<Diagnostic>) -> Option<Item> {
     let span = term.span;
     if let TermKind::Compound(f, args) = &term.kind {
         if (f == ":-" || f == "?-") && args.len() == 1 {
-            let TermKind::Compound(_, mut args) = term.kind else { unreachable!() };
-            return Some(Item::Directive { goal: args.pop().expect("one argument"), span });
+            let TermKind::Compound(_, mut args) = term.kind else {
+                unreachable!()
+            };
+            return Some(Item::Directive {
+                goal: args.pop().expect("one argument"),
+                span,
+            });
         }
         if f == ":-" && args.len() == 2 {
-            let TermKind::Compound(_, mut args) = term.kind else { unreachable!() };
+            let TermKind::Compound(_, mut args) = term.kind else {
+                unreachable!()
+            };
             let body = args.pop().expect("two arguments");
             let head = classify_head(args.pop().expect("two arguments"), errors)?;
-            return Some(Item::Clause { head, body: Some(body), span });
+            return Some(Item::Clause {
+                head,
+                body: Some(body),
+                span,
+            });
         }
         if f == "-->" && args.len() == 2 {
             errors.push(
-                Diagnostic::new(ErrorClass::UnsupportedFeature, "tablog::parse::dcg", "DCG rules are not supported")
-                    .at(span, "DCG rule")
-                    .help("write the rule with explicit difference lists"),
+                Diagnostic::new(
+                    ErrorClass::UnsupportedFeature,
+                    "tablog::parse::dcg",
+                    "DCG rules are not supported",
+                )
+                .at(span, "DCG rule")
+                .help("write the rule with explicit difference lists"),
             );
             return None;
         }
     }
     let head = classify_head(term, errors)?;
-    Some(Item::Clause { head, body: None, span })
+    Some(Item::Clause {
+        head,
+        body: None,
+        span,
+    })
 }
 
 fn classify_head(term: Term, errors: &mut Vec<Diagnostic>) -> Option<Head> {
@@ -127,7 +171,9 @@ fn classify_head(term: Term, errors: &mut Vec<Diagnostic>) -> Option<Head> {
         let mut rest = term;
         loop {
             if rest.is_functor(";", 2) {
-                let TermKind::Compound(_, mut args) = rest.kind else { unreachable!() };
+                let TermKind::Compound(_, mut args) = rest.kind else {
+                    unreachable!()
+                };
                 let right = args.pop().expect("two arguments");
                 let left = args.pop().expect("two arguments");
                 choices.push(classify_choice(left, errors)?);
@@ -168,20 +214,28 @@ fn classify_choice(term: Term, errors: &mut Vec<Diagnostic>) -> Option<Choice> {
         );
         return None;
     }
-    let TermKind::Compound(_, mut args) = term.kind else { unreachable!() };
+    let TermKind::Compound(_, mut args) = term.kind else {
+        unreachable!()
+    };
     let atom = args.pop().expect("two arguments");
     let annot = args.pop().expect("two arguments");
     check_callable(&atom, errors)?;
     let annotation = match annot.callable() {
         Some(("?", [])) => Annotation::Decision,
         Some(("t", [_, ..])) => {
-            let TermKind::Compound(_, mut targs) = annot.kind else { unreachable!() };
+            let TermKind::Compound(_, mut targs) = annot.kind else {
+                unreachable!()
+            };
             let init = targs.remove(0);
             Annotation::Tunable { init, args: targs }
         }
         _ => Annotation::Value(annot),
     };
-    Some(Choice { annotation, atom, span })
+    Some(Choice {
+        annotation,
+        atom,
+        span,
+    })
 }
 
 fn check_callable(term: &Term, errors: &mut Vec<Diagnostic>) -> Option<()> {
@@ -189,9 +243,13 @@ fn check_callable(term: &Term, errors: &mut Vec<Diagnostic>) -> Option<()> {
         TermKind::Atom(_) | TermKind::Compound(..) => Some(()),
         _ => {
             errors.push(
-                Diagnostic::new(ErrorClass::ParseError, "tablog::parse::head", "a clause head must be an atom or a compound term")
-                    .at(term.span, "not callable")
-                    .help("heads look like `name` or `name(Args...)`"),
+                Diagnostic::new(
+                    ErrorClass::ParseError,
+                    "tablog::parse::head",
+                    "a clause head must be an atom or a compound term",
+                )
+                .at(term.span, "not callable")
+                .help("heads look like `name` or `name(Args...)`"),
             );
             None
         }

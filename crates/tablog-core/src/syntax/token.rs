@@ -114,9 +114,51 @@ impl fmt::Display for Tok {
 
 /// The fixed operator table's spellings (priorities live in the grammar).
 const OPERATORS: &[&str] = &[
-    ":-", "-->", "<-", "?-", "->", "*->", "::", "\\+", "not", "=", "\\=", "==", "\\==", "@<", "@>",
-    "@=<", "@>=", "=..", "=>", "is", "=:=", "=\\=", "<", ">", "=<", ">=", ":", "+", "-", "/\\", "\\/",
-    "xor", "*", "/", "//", "mod", "rem", "div", "rdiv", "<<", ">>", "**", "^", "\\", "dynamic",
+    ":-",
+    "-->",
+    "<-",
+    "?-",
+    "->",
+    "*->",
+    "::",
+    "\\+",
+    "not",
+    "=",
+    "\\=",
+    "==",
+    "\\==",
+    "@<",
+    "@>",
+    "@=<",
+    "@>=",
+    "=..",
+    "=>",
+    "is",
+    "=:=",
+    "=\\=",
+    "<",
+    ">",
+    "=<",
+    ">=",
+    ":",
+    "+",
+    "-",
+    "/\\",
+    "\\/",
+    "xor",
+    "*",
+    "/",
+    "//",
+    "mod",
+    "rem",
+    "div",
+    "rdiv",
+    "<<",
+    ">>",
+    "**",
+    "^",
+    "\\",
+    "dynamic",
     "discontiguous",
 ];
 
@@ -127,7 +169,10 @@ fn operator(text: &str) -> Option<&'static str> {
 /// Operators that can stand between two terms; after a complete term, such an operator glued to
 /// `(` is still infix (`X=(a)`), never a functor.
 fn is_infix(op: &str) -> bool {
-    !matches!(op, "\\+" | "not" | "?-" | "dynamic" | "discontiguous" | "\\")
+    !matches!(
+        op,
+        "\\+" | "not" | "?-" | "dynamic" | "discontiguous" | "\\"
+    )
 }
 
 pub type Spanned = (usize, Tok, usize);
@@ -145,13 +190,23 @@ pub fn tokenize(file: FileId, text: &str) -> (Vec<Spanned>, Vec<Diagnostic>) {
                 let snippet = &text[range.clone()];
                 let quote = snippet.starts_with('\'') || snippet.starts_with('"');
                 let (message, help) = if quote {
-                    ("unterminated quoted atom or string", "close it with the same quote")
+                    (
+                        "unterminated quoted atom or string",
+                        "close it with the same quote",
+                    )
                 } else if snippet.starts_with("/*") {
                     ("unterminated block comment", "close the comment with `*/`")
                 } else {
-                    ("unexpected character", "remove it or quote it as part of an atom")
+                    (
+                        "unexpected character",
+                        "remove it or quote it as part of an atom",
+                    )
                 };
-                let class = if quote { ErrorClass::UnmatchedCharacter } else { ErrorClass::ParseError };
+                let class = if quote {
+                    ErrorClass::UnmatchedCharacter
+                } else {
+                    ErrorClass::ParseError
+                };
                 errors.push(
                     Diagnostic::new(class, "tablog::parse::lexical", message)
                         .at(Span::new(file, range.start, range.end), "here")
@@ -167,8 +222,15 @@ pub fn tokenize(file: FileId, text: &str) -> (Vec<Spanned>, Vec<Diagnostic>) {
 fn ends_term(tok: &Tok) -> bool {
     matches!(
         tok,
-        Tok::Name(_) | Tok::Var(_) | Tok::Int(_) | Tok::Float(_) | Tok::Str(_) | Tok::RParen
-            | Tok::RBracket | Tok::RBrace | Tok::Cut
+        Tok::Name(_)
+            | Tok::Var(_)
+            | Tok::Int(_)
+            | Tok::Float(_)
+            | Tok::Str(_)
+            | Tok::RParen
+            | Tok::RBracket
+            | Tok::RBrace
+            | Tok::Cut
     )
 }
 
@@ -212,7 +274,11 @@ fn contextualise(
                     i += 1;
                     continue;
                 }
-                let op = if *kind == Raw::Quoted { None } else { operator(slice) };
+                let op = if *kind == Raw::Quoted {
+                    None
+                } else {
+                    operator(slice)
+                };
                 if glued_paren && !(after_term && op.is_some_and(is_infix)) {
                     push(Tok::Functor(name), start, end + 1);
                     i += 2;
@@ -220,8 +286,11 @@ fn contextualise(
                 }
                 // `-` glued to a number in prefix position is a negative number literal.
                 if slice == "-" && !after_term {
-                    if let Some((s, Raw::Int | Raw::Float | Raw::Hex | Raw::Octal | Raw::Binary, e)) =
-                        raw.get(i + 1)
+                    if let Some((
+                        s,
+                        Raw::Int | Raw::Float | Raw::Hex | Raw::Octal | Raw::Binary,
+                        e,
+                    )) = raw.get(i + 1)
                     {
                         if *s == end || text[end..*s].chars().all(char::is_whitespace) {
                             let lit = number(&text[*s..*e], &raw[i + 1].1, file, *s, *e, errors);
@@ -292,15 +361,26 @@ fn number(
             code.map(|c| Tok::Int(c as i64))
         }
         _ => {
-            let text = if digits.starts_with('.') { format!("0{digits}") } else { digits };
+            let text = if digits.starts_with('.') {
+                format!("0{digits}")
+            } else {
+                digits
+            };
             text.parse::<f64>().ok().map(Tok::Float)
         }
     };
     parsed.unwrap_or_else(|| {
         errors.push(
-            Diagnostic::new(ErrorClass::ParseError, "tablog::parse::number", "number out of range")
-                .at(Span::new(file, start, end), "does not fit in a 64-bit integer")
-                .help("write it as a float, e.g. `1.0e30`"),
+            Diagnostic::new(
+                ErrorClass::ParseError,
+                "tablog::parse::number",
+                "number out of range",
+            )
+            .at(
+                Span::new(file, start, end),
+                "does not fit in a 64-bit integer",
+            )
+            .help("write it as a float, e.g. `1.0e30`"),
         );
         Tok::Int(0)
     })
@@ -324,7 +404,13 @@ fn escape(c: char) -> Option<char> {
 }
 
 /// Strips the quotes of a quoted atom or string and resolves its escapes.
-fn unquote(slice: &str, quote: char, file: FileId, start: usize, errors: &mut Vec<Diagnostic>) -> String {
+fn unquote(
+    slice: &str,
+    quote: char,
+    file: FileId,
+    start: usize,
+    errors: &mut Vec<Diagnostic>,
+) -> String {
     let inner = &slice[1..slice.len() - 1];
     let mut out = String::with_capacity(inner.len());
     let mut chars = inner.char_indices().peekable();
@@ -365,9 +451,13 @@ fn unquote(slice: &str, quote: char, file: FileId, start: usize, errors: &mut Ve
 
 fn bad_escape(file: FileId, at: usize, errors: &mut Vec<Diagnostic>) {
     errors.push(
-        Diagnostic::new(ErrorClass::ParseError, "tablog::parse::escape", "unknown escape sequence")
-            .at(Span::new(file, at, at + 2), "not a valid escape")
-            .help("valid escapes: \\n \\t \\\\ \\' \\\" \\xHEX\\"),
+        Diagnostic::new(
+            ErrorClass::ParseError,
+            "tablog::parse::escape",
+            "unknown escape sequence",
+        )
+        .at(Span::new(file, at, at + 2), "not a valid escape")
+        .help("valid escapes: \\n \\t \\\\ \\' \\\" \\xHEX\\"),
     );
 }
 
@@ -384,14 +474,39 @@ mod tests {
 
     #[test]
     fn context_rules() {
-        assert_eq!(toks("f(a)."), vec![Tok::Functor("f".into()), Tok::Name("a".into()), Tok::RParen, Tok::End]);
-        assert_eq!(toks("X is -1"), vec![Tok::Var("X".into()), Tok::Op("is"), Tok::Int(-1)]);
-        assert_eq!(toks("a -1"), vec![Tok::Name("a".into()), Tok::Op("-"), Tok::Int(1)]);
+        assert_eq!(
+            toks("f(a)."),
+            vec![
+                Tok::Functor("f".into()),
+                Tok::Name("a".into()),
+                Tok::RParen,
+                Tok::End
+            ]
+        );
+        assert_eq!(
+            toks("X is -1"),
+            vec![Tok::Var("X".into()), Tok::Op("is"), Tok::Int(-1)]
+        );
+        assert_eq!(
+            toks("a -1"),
+            vec![Tok::Name("a".into()), Tok::Op("-"), Tok::Int(1)]
+        );
         assert_eq!(toks("X=(a)")[1], Tok::Op("="));
         assert_eq!(toks("?::d")[..2], [Tok::Name("?".into()), Tok::Op("::")]);
         assert_eq!(toks("a ← b ≠ c")[1], Tok::Op(":-"));
-        assert_eq!(toks("0x1F 0'a .5 1.5e3"), vec![Tok::Int(31), Tok::Int(97), Tok::Float(0.5), Tok::Float(1500.0)]);
-        assert_eq!(toks("'a\\nb' \"s\""), vec![Tok::Name("a\nb".into()), Tok::Str("s".into())]);
+        assert_eq!(
+            toks("0x1F 0'a .5 1.5e3"),
+            vec![
+                Tok::Int(31),
+                Tok::Int(97),
+                Tok::Float(0.5),
+                Tok::Float(1500.0)
+            ]
+        );
+        assert_eq!(
+            toks("'a\\nb' \"s\""),
+            vec![Tok::Name("a\nb".into()), Tok::Str("s".into())]
+        );
     }
 
     #[test]

@@ -18,9 +18,17 @@ pub fn stratified_literal<L: std::fmt::Debug + 'static>(
     let s = stratum(head);
     let positive_atoms: Vec<usize> = (0..atoms).filter(|&a| stratum(a) <= s).collect();
     let negative_atoms: Vec<usize> = (0..atoms).filter(|&a| stratum(a) < s).collect();
-    options.push(proptest::sample::select(positive_atoms).prop_map(move |a| atom(a, true)).boxed());
+    options.push(
+        proptest::sample::select(positive_atoms)
+            .prop_map(move |a| atom(a, true))
+            .boxed(),
+    );
     if !negative_atoms.is_empty() {
-        options.push(proptest::sample::select(negative_atoms).prop_map(move |a| atom(a, false)).boxed());
+        options.push(
+            proptest::sample::select(negative_atoms)
+                .prop_map(move |a| atom(a, false))
+                .boxed(),
+        );
     }
     proptest::strategy::Union::new(options)
 }

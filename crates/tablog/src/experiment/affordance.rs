@@ -7,14 +7,14 @@
 //! pipeline on the learned program with O and E as evidence.
 
 use super::ExperimentError;
+use std::fmt::Write;
+use std::path::Path;
 use tablog_core::diagnostics::ErrorClass;
 use tablog_core::lfi::{self, examples::Example, LfiOptions};
 use tablog_core::session::Session;
 use tablog_sim::explore::{self, Trial};
 use tablog_sim::perception::{Effects, Percepts};
 use tablog_sim::Shape;
-use std::fmt::Write;
-use std::path::Path;
 
 /// The model before learning.
 pub const TEMPLATE: &str = include_str!("affordance_template.pl");

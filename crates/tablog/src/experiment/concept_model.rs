@@ -29,10 +29,10 @@
 use super::concepts::{
     relation, Concept, Demonstrations, Recognition, Role, StepRecognition, DEMO_NAMES,
 };
-use tablog_sim::actions::INSERT_AT;
-use tablog_sim::{Object, Shape, State};
 use nalgebra::Vector2;
 use std::fmt::Write;
+use tablog_sim::actions::INSERT_AT;
+use tablog_sim::{Object, Shape, State};
 
 /// Shared rules: relations read off positions, the frame, and the run's bookkeeping.
 pub const GEOMETRY: &str = "\

@@ -12,13 +12,13 @@
 
 use super::affordance::{self, Model, ACTIONS};
 use super::ExperimentError;
+use nalgebra::Vector2;
 use tablog_sim::actions::{execute, Action, Noise, Outcome, INSERT_AT};
 use tablog_sim::perception::{
     effects, percepts, rel_dist_cluster, sector_of, Effects, Percepts, SensorNoise,
 };
 use tablog_sim::rng::{derive, Rng};
 use tablog_sim::{world, Object, Shape, SimError, State};
-use nalgebra::Vector2;
 
 /// Stream tag of the demonstrations' randomness.
 const DEMO: u64 = 0xde;
@@ -225,7 +225,12 @@ fn demonstrate(concept: Concept, seed: u64, i: usize) -> Result<Demo, Experiment
     let nominal = relation(home, home + Vector2::new(dx, dy));
     let [na, nb] = DEMO_NAMES;
     for _attempt in 0..100 {
-        let jitter = |r: &mut Rng| Vector2::new(r.uniform(-JITTER_CM, JITTER_CM), r.uniform(-JITTER_CM, JITTER_CM));
+        let jitter = |r: &mut Rng| {
+            Vector2::new(
+                r.uniform(-JITTER_CM, JITTER_CM),
+                r.uniform(-JITTER_CM, JITTER_CM),
+            )
+        };
         let a = if concept.inserts() {
             home
         } else {

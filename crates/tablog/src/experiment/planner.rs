@@ -21,15 +21,15 @@
 use super::concept_model::{self, cm, spot, ConceptModel, Interactions};
 use super::concepts::{execute_concept, relation, Concept};
 use super::{ExperimentError, Options};
+use nalgebra::Vector2;
+use std::fmt::{self, Write};
+use std::path::Path;
+use std::time::{Duration, Instant};
 use tablog_core::diagnostics::ErrorClass;
 use tablog_core::session::DtSearch;
 use tablog_sim::actions::Outcome;
 use tablog_sim::rng::{derive, Rng};
 use tablog_sim::{render, Object, Shape, State};
-use nalgebra::Vector2;
-use std::fmt::{self, Write};
-use std::path::Path;
-use std::time::{Duration, Instant};
 
 const ENUMERATE: u64 = 0xe1;
 const GOAL: u64 = 0x90;
@@ -526,7 +526,11 @@ fn run_goal(
     while plan.len() < options.max_plan {
         let started = Instant::now();
         let dump = options.plans.as_ref().map(|dir| {
-            dir.join(format!("run_{:02}_h{horizon}_step{}", index + 1, plan.len() + 1))
+            dir.join(format!(
+                "run_{:02}_h{horizon}_step{}",
+                index + 1,
+                plan.len() + 1
+            ))
         });
         let next = if horizon == REPLAY_HORIZON {
             goal.sequence.get(plan.len()).cloned()

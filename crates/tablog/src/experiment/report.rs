@@ -5,9 +5,9 @@ use super::affordance::ACTIONS;
 use super::concept_model;
 use super::planner::{self, PLACED_CM};
 use super::Results;
-use tablog_sim::perception::SECTOR_NAMES;
 use std::fmt::Write;
 use std::path::Path;
+use tablog_sim::perception::SECTOR_NAMES;
 
 fn pct(n: usize, of: usize) -> String {
     if of == 0 {

@@ -23,12 +23,12 @@
 //! `tt_*` builtins read `scene_object/4` and `scene_option/2`. A change that is not a new
 //! clause (a `dynamic` declaration, `:- unknown(fail)`, a reload) forgets every entry.
 
+use rustc_hash::{FxHashMap, FxHashSet};
 use tablog_core::circuit::Circuit;
 use tablog_core::ground::ground_program::GroundProgram;
 use tablog_core::ir::program::Program;
 use tablog_core::ir::symbol::Sym;
 use tablog_core::ir::term::Cell;
-use rustc_hash::{FxHashMap, FxHashSet};
 
 /// Entries kept at most (the oldest is dropped first).
 const CAPACITY: usize = 32;

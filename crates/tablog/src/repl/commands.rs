@@ -6,37 +6,101 @@
 
 use super::settings::{self, Format};
 use super::{cache, query, Repl};
+use crate::output;
+use crate::tabletop_cli::{sim, SimRequest};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
 use tablog_core::circuit::Circuit;
 use tablog_core::diagnostics::Diagnostic;
 use tablog_core::dt::Strategy;
 use tablog_core::ground::ground_program::GroundProgram;
-use crate::output;
 use tablog_core::session::{DtSearch, MapMode, Session};
 use tablog_core::syntax;
-use crate::tabletop_cli::{sim, SimRequest};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::Ordering;
 
 /// Every command with its argument synopsis and a one-line description (for `:help` and
 /// completion).
 pub const COMMANDS: &[(&str, &str, &str)] = &[
-    (":load", "FILE", "load a program file (its clauses are added)"),
-    (":reload", "", "start again from the loaded files and the clauses typed at the prompt"),
-    (":clear", "", "forget every program, clause, evidence and scene"),
-    (":listing", "[NAME | NAME/ARITY]", "print the clauses of the program"),
-    (":evidence", "ATOM [true|false]", "add evidence for the following queries"),
+    (
+        ":load",
+        "FILE",
+        "load a program file (its clauses are added)",
+    ),
+    (
+        ":reload",
+        "",
+        "start again from the loaded files and the clauses typed at the prompt",
+    ),
+    (
+        ":clear",
+        "",
+        "forget every program, clause, evidence and scene",
+    ),
+    (
+        ":listing",
+        "[NAME | NAME/ARITY]",
+        "print the clauses of the program",
+    ),
+    (
+        ":evidence",
+        "ATOM [true|false]",
+        "add evidence for the following queries",
+    ),
     (":unevidence", "", "drop the evidence added with :evidence"),
-    (":dt", "", "DTProbLog: the strategy of maximum expected utility"),
-    (":map", "", "MAP: the most probable assignment of the program's queries"),
-    (":mpe", "", "MPE: the most probable world given the evidence, on the program's queries"),
-    (":explain", "GOAL", "the proofs of each answer of a goal, with their probabilities"),
-    (":sample", "GOAL N [SEED]", "estimate each answer's probability from N sampled worlds"),
-    (":dump", "ground|circuit GOAL", "print the ground program or the circuit of a goal"),
-    (":time", "on|off", "print the time of each stage after each run"),
-    (":set", "[OPTION [VALUE]]", "list the options, or set one (below)"),
-    (":scene", "FILE", "load a tabletop scene (and library(tabletop))"),
-    (":do", "ACTION", "execute a tabletop action; later queries see its effects"),
-    (":render", "FILE.svg", "draw the scene and the actions done so far"),
+    (
+        ":dt",
+        "",
+        "DTProbLog: the strategy of maximum expected utility",
+    ),
+    (
+        ":map",
+        "",
+        "MAP: the most probable assignment of the program's queries",
+    ),
+    (
+        ":mpe",
+        "",
+        "MPE: the most probable world given the evidence, on the program's queries",
+    ),
+    (
+        ":explain",
+        "GOAL",
+        "the proofs of each answer of a goal, with their probabilities",
+    ),
+    (
+        ":sample",
+        "GOAL N [SEED]",
+        "estimate each answer's probability from N sampled worlds",
+    ),
+    (
+        ":dump",
+        "ground|circuit GOAL",
+        "print the ground program or the circuit of a goal",
+    ),
+    (
+        ":time",
+        "on|off",
+        "print the time of each stage after each run",
+    ),
+    (
+        ":set",
+        "[OPTION [VALUE]]",
+        "list the options, or set one (below)",
+    ),
+    (
+        ":scene",
+        "FILE",
+        "load a tabletop scene (and library(tabletop))",
+    ),
+    (
+        ":do",
+        "ACTION",
+        "execute a tabletop action; later queries see its effects",
+    ),
+    (
+        ":render",
+        "FILE.svg",
+        "draw the scene and the actions done so far",
+    ),
     (":help", "", "this text"),
     (":quit", "", "leave the REPL (also Ctrl-D)"),
 ];
@@ -47,7 +111,11 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
         Some(i) => (&line[..i], line[i..].trim()),
         None => (line, ""),
     };
-    let arg = arg.strip_suffix('.').filter(|_| cmd != ":render" && cmd != ":load" && cmd != ":scene").unwrap_or(arg).trim();
+    let arg = arg
+        .strip_suffix('.')
+        .filter(|_| cmd != ":render" && cmd != ":load" && cmd != ":scene")
+        .unwrap_or(arg)
+        .trim();
     match cmd {
         ":load" | ":l" | ":consult" => load(repl, arg),
         ":reload" | ":r" => reload(repl),
@@ -72,7 +140,10 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
         ":unevidence" => {
             let n = repl.evidence.len();
             repl.evidence.clear();
-            format!("dropped {n} evidence atom{}\n", if n == 1 { "" } else { "s" })
+            format!(
+                "dropped {n} evidence atom{}\n",
+                if n == 1 { "" } else { "s" }
+            )
         }
         ":dt" => strategy(repl, true),
         ":map" => strategy(repl, false),
@@ -157,7 +228,11 @@ fn reload(repl: &mut Repl) -> String {
     }
     repl.session = fresh;
     repl.cache.reset();
-    format!("reloaded {} file{}\n", repl.files.len(), if repl.files.len() == 1 { "" } else { "s" })
+    format!(
+        "reloaded {} file{}\n",
+        repl.files.len(),
+        if repl.files.len() == 1 { "" } else { "s" }
+    )
 }
 
 /// `:listing [Name | Name/Arity]`: the clauses in predicate order.
@@ -173,11 +248,17 @@ fn listing(repl: &Repl, arg: &str) -> String {
         .copied()
         .filter(|k| {
             let n = prog.interner.name(k.name);
-            !n.starts_with('$') && (name.is_empty() || n == name) && arity.is_none_or(|a| a == k.arity)
+            !n.starts_with('$')
+                && (name.is_empty() || n == name)
+                && arity.is_none_or(|a| a == k.arity)
         })
         .collect();
     if keys.is_empty() {
-        return if arg.is_empty() { "% no clauses\n".into() } else { format!("% no clauses for {arg}\n") };
+        return if arg.is_empty() {
+            "% no clauses\n".into()
+        } else {
+            format!("% no clauses for {arg}\n")
+        };
     }
     tablog_core::ir::pretty::listing(prog, keys)
 }
@@ -199,8 +280,16 @@ fn evidence(repl: &mut Repl, arg: &str) -> String {
         Ok(t) if t.callable().is_some() => {
             repl.evidence.retain(|(a, _)| a != atom);
             repl.evidence.push((atom.to_string(), value));
-            let total = if repl.time { repl.total() } else { String::new() };
-            format!("evidence {atom} = {value} ({} atom{})\n{total}", repl.evidence.len(), if repl.evidence.len() == 1 { "" } else { "s" })
+            let total = if repl.time {
+                repl.total()
+            } else {
+                String::new()
+            };
+            format!(
+                "evidence {atom} = {value} ({} atom{})\n{total}",
+                repl.evidence.len(),
+                if repl.evidence.len() == 1 { "" } else { "s" }
+            )
         }
         Ok(_) => format!("evidence must be an atom, not `{atom}`\n"),
         Err(diags) => repl.render(&copy, &diags),
@@ -211,7 +300,12 @@ fn evidence(repl: &mut Repl, arg: &str) -> String {
 /// ground program and circuit are kept in the cache as a query's are (only the search runs
 /// again on a hit; `:set search` changes the search, not the circuit).
 fn strategy(repl: &mut Repl, dt: bool) -> String {
-    let key = cache::Key { kind: if dt { "dt" } else { "map" }, input: String::new(), evidence: repl.evidence.clone(), actions: repl.actions.clone() };
+    let key = cache::Key {
+        kind: if dt { "dt" } else { "map" },
+        input: String::new(),
+        evidence: repl.evidence.clone(),
+        actions: repl.actions.clone(),
+    };
     let mut scratch = crate::session();
     if let Some(entry) = repl.cache.get(&key) {
         let result = solve(&mut scratch, &entry.gp, &entry.circuit, dt, repl.search);
@@ -236,7 +330,11 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
     if let Some(flag) = repl.interrupt {
         flag.store(false, Ordering::SeqCst);
     }
-    let compiled = if dt { session.decision_circuit(&repl.options, repl.interrupt) } else { session.map_circuit(&repl.options, MapMode::Joint, repl.interrupt) };
+    let compiled = if dt {
+        session.decision_circuit(&repl.options, repl.interrupt)
+    } else {
+        session.map_circuit(&repl.options, MapMode::Joint, repl.interrupt)
+    };
     let result = compiled.and_then(|(gp, circuit, output)| {
         let s = solve(&mut session, &gp, &circuit, dt, repl.search)?;
         Ok((s, gp, circuit, output))
@@ -245,9 +343,25 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
         Ok((s, gp, circuit, output)) => {
             let text = format_strategy(repl, &s, &output, dt);
             if repl.cache.enabled {
-                let roots: &[&str] = if dt { &["utility", "evidence", "ensure_true", "ensure_false"] } else { &["query", "evidence"] };
-                let deps = repl.cache.deps(&repl.session.program, &session.program, roots);
-                repl.cache.insert(key, cache::Entry { gp, circuit, output, vars: Vec::new(), ground: false, deps });
+                let roots: &[&str] = if dt {
+                    &["utility", "evidence", "ensure_true", "ensure_false"]
+                } else {
+                    &["query", "evidence"]
+                };
+                let deps = repl
+                    .cache
+                    .deps(&repl.session.program, &session.program, roots);
+                repl.cache.insert(
+                    key,
+                    cache::Entry {
+                        gp,
+                        circuit,
+                        output,
+                        vars: Vec::new(),
+                        ground: false,
+                        deps,
+                    },
+                );
             }
             text
         }
@@ -257,7 +371,13 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
     out
 }
 
-fn solve(session: &mut Session, gp: &GroundProgram, circuit: &Circuit, dt: bool, search: DtSearch) -> Result<Strategy, Vec<Diagnostic>> {
+fn solve(
+    session: &mut Session,
+    gp: &GroundProgram,
+    circuit: &Circuit,
+    dt: bool,
+    search: DtSearch,
+) -> Result<Strategy, Vec<Diagnostic>> {
     if dt {
         session.solve_decisions(gp, circuit, search)
     } else {
@@ -266,7 +386,11 @@ fn solve(session: &mut Session, gp: &GroundProgram, circuit: &Circuit, dt: bool,
 }
 
 fn format_strategy(repl: &Repl, s: &Strategy, text: &str, dt: bool) -> String {
-    let warn = if s.choices.is_empty() && dt { "% warning: no decisions found\n" } else { "" };
+    let warn = if s.choices.is_empty() && dt {
+        "% warning: no decisions found\n"
+    } else {
+        ""
+    };
     let body = match repl.format {
         Format::Text => output::strategy_text(s),
         Format::Json => output::strategy_json(s),
@@ -310,7 +434,14 @@ fn explain(repl: &mut Repl, arg: &str) -> String {
         Ok((mut queries, text)) => {
             // The `:do` actions are evidence too (certain: see `actions_first`); without other
             // evidence, the table given the evidence would only repeat the probabilities.
-            let evidence = |arity| repl.session.program.is_defined(tablog_core::ir::term::PredKey { name: tablog_core::ir::symbol::sym::EVIDENCE, arity });
+            let evidence = |arity| {
+                repl.session
+                    .program
+                    .is_defined(tablog_core::ir::term::PredKey {
+                        name: tablog_core::ir::symbol::sym::EVIDENCE,
+                        arity,
+                    })
+            };
             let only_actions = repl.evidence.is_empty() && !evidence(1) && !evidence(2);
             for q in &mut queries {
                 q.name = query::goal_text(&q.name);
@@ -341,7 +472,9 @@ fn sample(repl: &mut Repl, arg: &str) -> String {
         let (rest, last) = text.trim_end().rsplit_once(char::is_whitespace)?;
         Some((rest.trim_end().to_string(), last.parse().ok()?))
     };
-    let Some((rest, last)) = split_number(arg) else { return USAGE.into() };
+    let Some((rest, last)) = split_number(arg) else {
+        return USAGE.into();
+    };
     let (goal, n, seed) = match split_number(&rest) {
         Some((goal, n)) if !goal.is_empty() => (goal, n as usize, last),
         _ => (rest, last as usize, 0),
@@ -356,17 +489,34 @@ fn sample(repl: &mut Repl, arg: &str) -> String {
     if let Some(flag) = repl.interrupt {
         flag.store(false, Ordering::SeqCst);
     }
-    let options = tablog_core::sample::SampleOptions { samples: n, seed, ..Default::default() };
-    let mut out = match prepared.session.sample(&repl.options, &options, repl.interrupt) {
+    let options = tablog_core::sample::SampleOptions {
+        samples: n,
+        seed,
+        ..Default::default()
+    };
+    let mut out = match prepared
+        .session
+        .sample(&repl.options, &options, repl.interrupt)
+    {
         Ok((samples, _, text)) => {
-            let mut estimates: Vec<(String, f64)> = samples.estimates().into_iter().map(|(name, p)| (query::goal_text(&name), p)).collect();
+            let mut estimates: Vec<(String, f64)> = samples
+                .estimates()
+                .into_iter()
+                .map(|(name, p)| (query::goal_text(&name), p))
+                .collect();
             estimates.sort_by(|a, b| a.0.cmp(&b.0));
-            let mut body = format!("{text}% {} samples, {} rejected by the evidence\n", samples.accepted, samples.rejected);
+            let mut body = format!(
+                "{text}% {} samples, {} rejected by the evidence\n",
+                samples.accepted, samples.rejected
+            );
             if estimates.is_empty() {
                 body.push_str("false.\n");
             }
             for (name, p) in estimates {
-                body.push_str(&format!("{name}: {}\n", tablog_core::ir::pretty::format_g(p, 8)));
+                body.push_str(&format!(
+                    "{name}: {}\n",
+                    tablog_core::ir::pretty::format_g(p, 8)
+                ));
             }
             body
         }
@@ -405,14 +555,26 @@ fn dump(repl: &mut Repl, arg: &str) -> String {
 }
 
 /// The scene's facts and `library(tabletop)` into `session`.
-fn load_scene(session: &mut Session, path: &Path) -> Result<(), Vec<tablog_core::diagnostics::Diagnostic>> {
+fn load_scene(
+    session: &mut Session,
+    path: &Path,
+) -> Result<(), Vec<tablog_core::diagnostics::Diagnostic>> {
     session.load_file(path)?;
-    session.load_source("<repl:tabletop>", ":- use_module(library(tabletop)).\n", Path::new("."))
+    session.load_source(
+        "<repl:tabletop>",
+        ":- use_module(library(tabletop)).\n",
+        Path::new("."),
+    )
 }
 
 fn sim_request(repl: &Repl, actions: Vec<String>, render: Option<PathBuf>) -> Option<SimRequest> {
     let scene = repl.scene.clone()?;
-    Some(SimRequest { scene, actions, render, ..SimRequest::default() })
+    Some(SimRequest {
+        scene,
+        actions,
+        render,
+        ..SimRequest::default()
+    })
 }
 
 /// `:scene FILE`: loads the scene into the program and describes it; clears the actions.
@@ -425,7 +587,10 @@ fn scene(repl: &mut Repl, arg: &str) -> String {
     if let Err(diags) = load_scene(&mut copy, &path) {
         return repl.render(&copy, &diags);
     }
-    let req = SimRequest { scene: path.clone(), ..SimRequest::default() };
+    let req = SimRequest {
+        scene: path.clone(),
+        ..SimRequest::default()
+    };
     let mut scratch = crate::session();
     match sim(&mut scratch, &req) {
         Ok(report) => {
@@ -442,7 +607,8 @@ fn scene(repl: &mut Repl, arg: &str) -> String {
 /// step's effects; later queries run after the same actions.
 fn act(repl: &mut Repl, arg: &str) -> String {
     if arg.is_empty() {
-        return "usage: :do ACTION   (tap(O), push(O), grasp(O), insert(O, cube|cylinder))\n".into();
+        return "usage: :do ACTION   (tap(O), push(O), grasp(O), insert(O, cube|cylinder))\n"
+            .into();
     }
     let mut actions = repl.actions.clone();
     actions.push(arg.to_string());
@@ -468,12 +634,21 @@ fn render(repl: &mut Repl, arg: &str) -> String {
     if arg.is_empty() {
         return "usage: :render FILE.svg\n".into();
     }
-    let Some(req) = sim_request(repl, repl.actions.clone(), Some(PathBuf::from(unquote(arg)))) else {
+    let Some(req) = sim_request(
+        repl,
+        repl.actions.clone(),
+        Some(PathBuf::from(unquote(arg))),
+    ) else {
         return "no scene: load one with :scene FILE first\n".into();
     };
     let mut scratch = crate::session();
     match sim(&mut scratch, &req) {
-        Ok(report) => report.text.lines().filter(|l| l.starts_with("wrote ")).map(|l| format!("{l}\n")).collect(),
+        Ok(report) => report
+            .text
+            .lines()
+            .filter(|l| l.starts_with("wrote "))
+            .map(|l| format!("{l}\n"))
+            .collect(),
         Err(diags) => repl.render(&scratch, &diags),
     }
 }

@@ -24,7 +24,11 @@ pub struct ReplHelper {
 
 impl ReplHelper {
     pub fn new() -> ReplHelper {
-        ReplHelper { predicates: Vec::new(), files: FilenameCompleter::new(), brackets: MatchingBracketHighlighter::new() }
+        ReplHelper {
+            predicates: Vec::new(),
+            files: FilenameCompleter::new(),
+            brackets: MatchingBracketHighlighter::new(),
+        }
     }
 }
 
@@ -36,7 +40,12 @@ impl Default for ReplHelper {
 
 /// The start of the identifier that ends at `pos`.
 fn word_start(line: &str, pos: usize) -> usize {
-    line[..pos].char_indices().rev().take_while(|(_, c)| c.is_alphanumeric() || *c == '_').last().map_or(pos, |(i, _)| i)
+    line[..pos]
+        .char_indices()
+        .rev()
+        .take_while(|(_, c)| c.is_alphanumeric() || *c == '_')
+        .last()
+        .map_or(pos, |(i, _)| i)
 }
 
 /// Completions of `line` at `pos`: (start of the replaced text, candidates).
@@ -47,28 +56,55 @@ pub fn complete_words(line: &str, pos: usize, predicates: &[String]) -> (usize, 
     }
     let head = &line[..pos];
     if head.starts_with(':') && !head.contains(char::is_whitespace) {
-        let found = COMMANDS.iter().map(|c| c.0).filter(|c| c.starts_with(head)).map(|c| format!("{c} ")).collect();
+        let found = COMMANDS
+            .iter()
+            .map(|c| c.0)
+            .filter(|c| c.starts_with(head))
+            .map(|c| format!("{c} "))
+            .collect();
         return (0, found);
     }
     let start = word_start(line, pos);
     let prefix = &line[start..pos];
-    if prefix.is_empty() || prefix.starts_with(|c: char| c.is_uppercase() || c == '_' || c.is_ascii_digit()) {
+    if prefix.is_empty()
+        || prefix.starts_with(|c: char| c.is_uppercase() || c == '_' || c.is_ascii_digit())
+    {
         return (pos, Vec::new());
     }
-    let found = predicates.iter().filter(|p| p.starts_with(prefix)).cloned().collect();
+    let found = predicates
+        .iter()
+        .filter(|p| p.starts_with(prefix))
+        .cloned()
+        .collect();
     (start, found)
 }
 
 impl Completer for ReplHelper {
     type Candidate = Pair;
 
-    fn complete(&self, line: &str, pos: usize, ctx: &Context<'_>) -> rustyline::Result<(usize, Vec<Pair>)> {
-        let takes_path = [":load ", ":scene ", ":render ", ":l "].iter().any(|c| line.starts_with(c));
+    fn complete(
+        &self,
+        line: &str,
+        pos: usize,
+        ctx: &Context<'_>,
+    ) -> rustyline::Result<(usize, Vec<Pair>)> {
+        let takes_path = [":load ", ":scene ", ":render ", ":l "]
+            .iter()
+            .any(|c| line.starts_with(c));
         if takes_path {
             return self.files.complete(line, pos, ctx);
         }
         let (start, words) = complete_words(line, pos, &self.predicates);
-        Ok((start, words.into_iter().map(|w| Pair { display: w.clone(), replacement: w }).collect()))
+        Ok((
+            start,
+            words
+                .into_iter()
+                .map(|w| Pair {
+                    display: w.clone(),
+                    replacement: w,
+                })
+                .collect(),
+        ))
     }
 }
 
@@ -97,7 +133,9 @@ fn colour_line(line: &str) -> String {
             out.push_str("\x1b[0m");
             break;
         } else if !prev_ident && (c.is_uppercase() || c == '_') {
-            let end = line[i..].find(|ch: char| !(ch.is_alphanumeric() || ch == '_')).map_or(line.len(), |j| i + j);
+            let end = line[i..]
+                .find(|ch: char| !(ch.is_alphanumeric() || ch == '_'))
+                .map_or(line.len(), |j| i + j);
             out.push_str("\x1b[32m");
             out.push_str(&line[i..end]);
             out.push_str("\x1b[0m");
@@ -151,8 +189,14 @@ mod tests {
     #[test]
     fn completes_commands_and_predicates() {
         let preds = vec!["dispMag".to_string(), "handMotion".to_string()];
-        assert_eq!(complete_words(":lo", 3, &preds), (0, vec![":load ".to_string()]));
-        assert_eq!(complete_words("?- disp", 7, &preds), (3, vec!["dispMag".to_string()]));
+        assert_eq!(
+            complete_words(":lo", 3, &preds),
+            (0, vec![":load ".to_string()])
+        );
+        assert_eq!(
+            complete_words("?- disp", 7, &preds),
+            (3, vec!["dispMag".to_string()])
+        );
         assert_eq!(complete_words("?- X", 4, &preds).1, Vec::<String>::new());
     }
 

@@ -18,15 +18,15 @@
 
 use super::settings::Format;
 use super::{cache, Repl};
+use crate::output;
+use std::sync::atomic::Ordering;
 use tablog_core::diagnostics::{Diagnostic, ErrorClass};
 use tablog_core::ir::pretty::format_g;
 use tablog_core::ir::symbol::sym;
 use tablog_core::ir::term::PredKey;
-use crate::output;
 use tablog_core::session::Session;
 use tablog_core::source::{FileId, Span};
 use tablog_core::syntax::{self, ast};
-use std::sync::atomic::Ordering;
 
 const HELPER: &str = "$repl_q";
 
@@ -43,7 +43,12 @@ pub struct Prepared {
 /// was answered under the same evidence and actions and no change since can reach it,
 /// otherwise grounded and compiled afresh (and kept).
 pub fn run(repl: &mut Repl, input: &str) -> String {
-    let key = cache::Key { kind: "query", input: input.trim().to_string(), evidence: repl.evidence.clone(), actions: repl.actions.clone() };
+    let key = cache::Key {
+        kind: "query",
+        input: input.trim().to_string(),
+        evidence: repl.evidence.clone(),
+        actions: repl.actions.clone(),
+    };
     if let Some(out) = cached(repl, &key) {
         return out;
     }
@@ -54,22 +59,42 @@ pub fn run(repl: &mut Repl, input: &str) -> String {
         Ok(p) => p,
         Err(text) => return text,
     };
-    let Prepared { mut session, vars, ground } = prepared;
+    let Prepared {
+        mut session,
+        vars,
+        ground,
+    } = prepared;
     if let Some(flag) = repl.interrupt {
         flag.store(false, Ordering::SeqCst);
     }
     let options = repl.options.clone();
-    let result = session.ground(&options, repl.interrupt).and_then(|(gp, output)| {
-        let circuit = session.compile(&gp, &options)?;
-        let answers = session.answers(&gp, &circuit, output.clone(), &options)?;
-        Ok((gp, circuit, output, answers))
-    });
+    let result = session
+        .ground(&options, repl.interrupt)
+        .and_then(|(gp, output)| {
+            let circuit = session.compile(&gp, &options)?;
+            let answers = session.answers(&gp, &circuit, output.clone(), &options)?;
+            Ok((gp, circuit, output, answers))
+        });
     let mut out = match result {
         Ok((gp, circuit, output, answers)) => {
             let text = format_answers(repl.format, answers, &vars);
             if repl.cache.enabled {
-                let deps = repl.cache.deps(&repl.session.program, &session.program, &[HELPER, "query", "evidence"]);
-                repl.cache.insert(key, cache::Entry { gp, circuit, output, vars, ground, deps });
+                let deps = repl.cache.deps(
+                    &repl.session.program,
+                    &session.program,
+                    &[HELPER, "query", "evidence"],
+                );
+                repl.cache.insert(
+                    key,
+                    cache::Entry {
+                        gp,
+                        circuit,
+                        output,
+                        vars,
+                        ground,
+                        deps,
+                    },
+                );
             }
             text
         }
@@ -84,22 +109,41 @@ fn cached(repl: &mut Repl, key: &cache::Key) -> Option<String> {
     let entry = repl.cache.get(key)?;
     let start = std::time::Instant::now();
     // An evaluation error is rendered by the fresh path, which has the sources.
-    let answers = tablog_core::session::answers(&entry.gp, &entry.circuit, entry.output.clone(), &repl.options).ok()?;
+    let answers = tablog_core::session::answers(
+        &entry.gp,
+        &entry.circuit,
+        entry.output.clone(),
+        &repl.options,
+    )
+    .ok()?;
     let out = format_answers(repl.format, answers, &entry.vars);
-    Some(kept_reply(repl, out, start, "the ground program and circuit of this query"))
+    Some(kept_reply(
+        repl,
+        out,
+        start,
+        "the ground program and circuit of this query",
+    ))
 }
 
 /// `answered` (from a kept entry, evaluated since `start`) as the reply: the sources are
 /// named as a fresh run would name them (`prepare` names the evidence and the input), so
 /// later diagnostics read the same, and `:time on` says what was `reused`.
-fn kept_reply(repl: &mut Repl, mut answered: String, start: std::time::Instant, reused: &str) -> String {
+fn kept_reply(
+    repl: &mut Repl,
+    mut answered: String,
+    start: std::time::Instant,
+    reused: &str,
+) -> String {
     let elapsed = start.elapsed();
     if !repl.evidence.is_empty() {
         repl.next_source_name();
     }
     repl.next_source_name();
     if repl.time {
-        answered.push_str(&format!("% reused: {reused}\n% evaluate: {:.6} s\n", elapsed.as_secs_f64()));
+        answered.push_str(&format!(
+            "% reused: {reused}\n% evaluate: {:.6} s\n",
+            elapsed.as_secs_f64()
+        ));
         answered.push_str(&repl.total());
     }
     answered
@@ -117,11 +161,22 @@ fn with_more_evidence(repl: &mut Repl, key: &cache::Key) -> Option<String> {
         repl.cache.insert(old_key, entry);
         return None;
     }
-    let answers = tablog_core::session::answers(&entry.gp, &entry.circuit, entry.output.clone(), &repl.options).ok()?;
+    let answers = tablog_core::session::answers(
+        &entry.gp,
+        &entry.circuit,
+        entry.output.clone(),
+        &repl.options,
+    )
+    .ok()?;
     let out = format_answers(repl.format, answers, &entry.vars);
     repl.cache.insert(key.clone(), entry);
     repl.cache.extended += 1;
-    Some(kept_reply(repl, out, start, "the circuit of this query, the new evidence conjoined"))
+    Some(kept_reply(
+        repl,
+        out,
+        start,
+        "the circuit of this query, the new evidence conjoined",
+    ))
 }
 
 /// Conjoins `added` evidence into a kept entry's circuit, when that is exactly what a fresh
@@ -147,11 +202,15 @@ fn conjoin_evidence(entry: &mut cache::Entry, added: &[(String, bool)]) -> bool 
     }
     let mut found = Vec::with_capacity(added.len());
     for (atom, value) in added {
-        let Some(atom) = printed_form(atom) else { return false };
+        let Some(atom) = printed_form(atom) else {
+            return false;
+        };
         let mut named = (0..gp.nodes.len() as u32)
             .map(NodeId)
             .filter(|&n| matches!(gp.node(n).kind, NodeKind::Atom(_)) && gp.node_name(n) == atom);
-        let (Some(n), None) = (named.next(), named.next()) else { return false };
+        let (Some(n), None) = (named.next(), named.next()) else {
+            return false;
+        };
         if !compiled_acyclic[n.0 as usize] {
             return false;
         }
@@ -163,10 +222,21 @@ fn conjoin_evidence(entry: &mut cache::Entry, added: &[(String, bool)]) -> bool 
     let span = gp.evidence.first().map(|(t, _)| t.span).unwrap_or_default();
     for (n, value, name) in found {
         let f = circuit.node_bdd[n.0 as usize];
-        let Ok(f) = (if value { Ok(f) } else { circuit.bdd.not(f) }) else { return false };
-        let Ok(e) = circuit.bdd.and(evidence, f) else { return false };
+        let Ok(f) = (if value { Ok(f) } else { circuit.bdd.not(f) }) else {
+            return false;
+        };
+        let Ok(e) = circuit.bdd.and(evidence, f) else {
+            return false;
+        };
         evidence = e;
-        targets.push((Target { name, lit: Some(Lit::pos(n)), span }, value));
+        targets.push((
+            Target {
+                name,
+                lit: Some(Lit::pos(n)),
+                span,
+            },
+            value,
+        ));
     }
     circuit.evidence = evidence;
     entry.gp.evidence.extend(targets);
@@ -186,7 +256,10 @@ fn printed_form(atom: &str) -> Option<String> {
         if c.is_whitespace() {
             let next = chars.peek().copied();
             let after_open = matches!(out.chars().last(), Some('(' | ','));
-            if after_open || matches!(next, Some(')' | ',')) || next.is_some_and(char::is_whitespace) {
+            if after_open
+                || matches!(next, Some(')' | ','))
+                || next.is_some_and(char::is_whitespace)
+            {
                 continue;
             }
         }
@@ -196,7 +269,11 @@ fn printed_form(atom: &str) -> Option<String> {
 }
 
 /// The printed answers: one `goal: p` line each (bindings below certain answers), or JSON.
-fn format_answers(format: Format, mut answers: tablog_core::session::Answers, vars: &[String]) -> String {
+fn format_answers(
+    format: Format,
+    mut answers: tablog_core::session::Answers,
+    vars: &[String],
+) -> String {
     let mut out = String::new();
     out.push_str(&answers.output);
     if format == Format::Json {
@@ -234,9 +311,15 @@ pub fn prepare(repl: &mut Repl, input: &str) -> Result<Prepared, String> {
         (true, _) => {
             let span = Span::new(file, 0, input.trim_end().len());
             errors.push(
-                Diagnostic::new(ErrorClass::ParseError, "tablog::repl::one_query", "expected exactly one query `?- Goal.`")
-                    .at(span, "this input")
-                    .help("type one `?- Goal.` per input; clauses without `?-` are added to the program"),
+                Diagnostic::new(
+                    ErrorClass::ParseError,
+                    "tablog::repl::one_query",
+                    "expected exactly one query `?- Goal.`",
+                )
+                .at(span, "this input")
+                .help(
+                    "type one `?- Goal.` per input; clauses without `?-` are added to the program",
+                ),
             );
             return Err(repl.render(&session, &errors));
         }
@@ -248,16 +331,46 @@ pub fn prepare(repl: &mut Repl, input: &str) -> Result<Prepared, String> {
     let body = goal.clone();
     let span = goal.span;
     let mut args = vec![goal];
-    args.extend(vars.iter().map(|v| ast::Term { span, kind: ast::TermKind::Var(v.clone()) }));
-    let head = ast::Term { span, kind: ast::TermKind::Compound(HELPER.into(), args) };
-    let query = ast::Term { span, kind: ast::TermKind::Compound("query".into(), vec![head.clone()]) };
-    session.program.preds.remove(&PredKey { name: sym::QUERY, arity: 1 });
-    session.lower_item(ast::Item::Clause { head: ast::Head::Plain(head), body: Some(body), span }, &mut errors);
-    session.lower_item(ast::Item::Clause { head: ast::Head::Plain(query), body: None, span }, &mut errors);
+    args.extend(vars.iter().map(|v| ast::Term {
+        span,
+        kind: ast::TermKind::Var(v.clone()),
+    }));
+    let head = ast::Term {
+        span,
+        kind: ast::TermKind::Compound(HELPER.into(), args),
+    };
+    let query = ast::Term {
+        span,
+        kind: ast::TermKind::Compound("query".into(), vec![head.clone()]),
+    };
+    session.program.preds.remove(&PredKey {
+        name: sym::QUERY,
+        arity: 1,
+    });
+    session.lower_item(
+        ast::Item::Clause {
+            head: ast::Head::Plain(head),
+            body: Some(body),
+            span,
+        },
+        &mut errors,
+    );
+    session.lower_item(
+        ast::Item::Clause {
+            head: ast::Head::Plain(query),
+            body: None,
+            span,
+        },
+        &mut errors,
+    );
     if !errors.is_empty() {
         return Err(repl.render(&session, &errors));
     }
-    Ok(Prepared { session, vars, ground })
+    Ok(Prepared {
+        session,
+        vars,
+        ground,
+    })
 }
 
 /// Whether a variable (named or not) occurs in `t`.
@@ -283,11 +396,16 @@ fn collect_vars(t: &ast::Term, out: &mut Vec<String>) {
 pub fn goal_text(name: &str) -> String {
     let Ok(term) = syntax::parse_term(FileId(0), name) else {
         // An operator goal the printer leaves unparenthesised (`'$repl_q'(a; b)`).
-        let inner = name.strip_prefix("'$repl_q'(").and_then(|r| r.strip_suffix(')'));
+        let inner = name
+            .strip_prefix("'$repl_q'(")
+            .and_then(|r| r.strip_suffix(')'));
         return inner.unwrap_or(name).to_string();
     };
     match term.callable() {
-        Some((_, [goal, ..])) => name.get(goal.span.start as usize..goal.span.end as usize).unwrap_or(name).to_string(),
+        Some((_, [goal, ..])) => name
+            .get(goal.span.start as usize..goal.span.end as usize)
+            .unwrap_or(name)
+            .to_string(),
         _ => name.to_string(),
     }
 }
@@ -298,13 +416,21 @@ fn format_answer(name: &str, value: &str, p: f64, vars: &[String]) -> String {
     let Ok(term) = syntax::parse_term(FileId(0), name) else {
         return format!("{name}: {value}\n");
     };
-    let text = |t: &ast::Term| name.get(t.span.start as usize..t.span.end as usize).unwrap_or("?").to_string();
+    let text = |t: &ast::Term| {
+        name.get(t.span.start as usize..t.span.end as usize)
+            .unwrap_or("?")
+            .to_string()
+    };
     let Some((_, [goal, values @ ..])) = term.callable() else {
         return format!("{name}: {value}\n");
     };
     let mut out = format!("{}: {value}\n", text(goal));
     if p == 1.0 && !vars.is_empty() {
-        let bindings: Vec<String> = vars.iter().zip(values).map(|(v, t)| format!("{v} = {}", text(t))).collect();
+        let bindings: Vec<String> = vars
+            .iter()
+            .zip(values)
+            .map(|(v, t)| format!("{v} = {}", text(t)))
+            .collect();
         out.push_str(&format!("  {}\n", bindings.join(", ")));
     }
     out

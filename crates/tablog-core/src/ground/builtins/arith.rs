@@ -1,20 +1,28 @@
 //! Arithmetic builtins: `is/2`, the comparisons, `between/3`, `succ/2`, `plus/3`.
 
-use super::{mode_error, unify_then, int_arg, Builtin};
+use super::{int_arg, mode_error, unify_then, Builtin};
+use crate::ground::arith::{self, Num};
 use crate::ground::engine::{Cont, Engine, Res};
 use crate::ground::heap::TermRef;
 use crate::ir::term::Cell;
-use crate::ground::arith::{self, Num};
 use std::cmp::Ordering;
 
 pub const TABLE: &[(&str, u32, Builtin)] = &[
     ("is", 2, is),
     ("<", 2, |e, a, k| num_cmp(e, a, k, |o| o == Ordering::Less)),
-    (">", 2, |e, a, k| num_cmp(e, a, k, |o| o == Ordering::Greater)),
-    ("=<", 2, |e, a, k| num_cmp(e, a, k, |o| o != Ordering::Greater)),
+    (">", 2, |e, a, k| {
+        num_cmp(e, a, k, |o| o == Ordering::Greater)
+    }),
+    ("=<", 2, |e, a, k| {
+        num_cmp(e, a, k, |o| o != Ordering::Greater)
+    }),
     (">=", 2, |e, a, k| num_cmp(e, a, k, |o| o != Ordering::Less)),
-    ("=:=", 2, |e, a, k| num_cmp(e, a, k, |o| o == Ordering::Equal)),
-    ("=\\=", 2, |e, a, k| num_cmp(e, a, k, |o| o != Ordering::Equal)),
+    ("=:=", 2, |e, a, k| {
+        num_cmp(e, a, k, |o| o == Ordering::Equal)
+    }),
+    ("=\\=", 2, |e, a, k| {
+        num_cmp(e, a, k, |o| o != Ordering::Equal)
+    }),
     ("between", 3, between),
     ("succ", 2, succ),
     ("plus", 3, plus),
@@ -40,7 +48,8 @@ fn num_cmp(e: &mut Engine, args: TermRef, k: Cont, test: fn(Ordering) -> bool) -
 }
 
 fn between(e: &mut Engine, args: TermRef, k: Cont) -> Res {
-    let lo = int_arg(e, args).ok_or_else(|| mode_error(e, "between/3 needs an integer lower bound"))?;
+    let lo =
+        int_arg(e, args).ok_or_else(|| mode_error(e, "between/3 needs an integer lower bound"))?;
     let hi = match e.heap.cell(e.heap.deref(args + 1)) {
         Cell::Int(i) => i,
         Cell::Atom(a) if matches!(e.name(a), "inf" | "infinite") => i64::MAX,
@@ -50,7 +59,10 @@ fn between(e: &mut Engine, args: TermRef, k: Cont) -> Res {
         return if lo <= x && x <= hi { k(e) } else { Ok(()) };
     }
     if !e.heap.is_var(args + 2) {
-        return Err(mode_error(e, "between/3: third argument must be an integer or unbound"));
+        return Err(mode_error(
+            e,
+            "between/3: third argument must be an integer or unbound",
+        ));
     }
     let mut i = lo;
     while i <= hi {

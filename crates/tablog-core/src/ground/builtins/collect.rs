@@ -15,8 +15,12 @@ use crate::ground::heap::{KeyId, TermRef};
 
 pub const TABLE: &[(&str, u32, Builtin)] = &[
     ("findall", 3, |e, a, k| collect(e, a, k, Mode::Proofs)),
-    ("all", 3, |e, a, k| collect(e, a, k, Mode::Answers { allow_none: false })),
-    ("all_or_none", 3, |e, a, k| collect(e, a, k, Mode::Answers { allow_none: true })),
+    ("all", 3, |e, a, k| {
+        collect(e, a, k, Mode::Answers { allow_none: false })
+    }),
+    ("all_or_none", 3, |e, a, k| {
+        collect(e, a, k, Mode::Answers { allow_none: true })
+    }),
 ];
 
 #[derive(Clone, Copy, PartialEq)]
@@ -66,7 +70,10 @@ fn collect(e: &mut Engine, args: TermRef, k: Cont, mode: Mode) -> Res {
         return Err(e.error(
             ErrorClass::IndirectCallCycleError,
             "tablog::builtin::collect_cycle",
-            format!("indirect cycle: the collected goal depends on the caller (through {})", involved.join(", ")),
+            format!(
+                "indirect cycle: the collected goal depends on the caller (through {})",
+                involved.join(", ")
+            ),
         ));
     }
     let elements = match mode {
@@ -86,7 +93,10 @@ fn collect(e: &mut Engine, args: TermRef, k: Cont, mode: Mode) -> Res {
 /// literal when first met, a conjunction of two or more literals right after its literals, a
 /// fact without probability when it is used (so a certain proof is a fresh node). A proof that
 /// is one negated literal sorts first (ProbLog keys it by the negative node number).
-fn proof_elements(e: &mut Engine, found: Vec<(KeyId, KeyId, Vec<Lit>)>) -> Result<Vec<Element>, Halt> {
+fn proof_elements(
+    e: &mut Engine,
+    found: Vec<(KeyId, KeyId, Vec<Lit>)>,
+) -> Result<Vec<Element>, Halt> {
     let mut numbered: rustc_hash::FxHashMap<u32, i64> = rustc_hash::FxHashMap::default();
     let mut next = 0i64;
     let mut fresh = || {
@@ -95,7 +105,9 @@ fn proof_elements(e: &mut Engine, found: Vec<(KeyId, KeyId, Vec<Lit>)>) -> Resul
     };
     let mut groups: Vec<(KeyId, Vec<(i64, Element)>)> = Vec::new();
     for (key, answer, lits) in found {
-        let proofs = e.branches(&lits, MAX_BRANCHES).unwrap_or_else(|| vec![lits.clone()]);
+        let proofs = e
+            .branches(&lits, MAX_BRANCHES)
+            .unwrap_or_else(|| vec![lits.clone()]);
         for p in proofs {
             let mut newest = 0;
             for l in &p {
@@ -107,7 +119,10 @@ fn proof_elements(e: &mut Engine, found: Vec<(KeyId, KeyId, Vec<Lit>)>) -> Resul
                 [_] => newest,
                 _ => fresh(),
             };
-            let el = Element { key, lit: e.or_node(vec![p])? };
+            let el = Element {
+                key,
+                lit: e.or_node(vec![p])?,
+            };
             match groups.iter_mut().find(|g| g.0 == answer) {
                 Some(g) => g.1.push((order, el)),
                 None => groups.push((answer, vec![(order, el)])),
@@ -119,7 +134,10 @@ fn proof_elements(e: &mut Engine, found: Vec<(KeyId, KeyId, Vec<Lit>)>) -> Resul
     Ok(out.into_iter().map(|(_, el)| el).collect())
 }
 
-fn answer_elements(e: &mut Engine, found: Vec<(KeyId, KeyId, Vec<Lit>)>) -> Result<Vec<Element>, Halt> {
+fn answer_elements(
+    e: &mut Engine,
+    found: Vec<(KeyId, KeyId, Vec<Lit>)>,
+) -> Result<Vec<Element>, Halt> {
     let mut groups: Vec<(KeyId, KeyId, Vec<Vec<Lit>>)> = Vec::new();
     for (key, answer, lits) in found {
         match groups.iter_mut().find(|g| g.1 == answer) {
@@ -127,13 +145,29 @@ fn answer_elements(e: &mut Engine, found: Vec<(KeyId, KeyId, Vec<Lit>)>) -> Resu
             None => groups.push((key, answer, vec![lits])),
         }
     }
-    groups.into_iter().map(|(key, _, bodies)| Ok(Element { key, lit: e.or_node(bodies)? })).collect()
+    groups
+        .into_iter()
+        .map(|(key, _, bodies)| {
+            Ok(Element {
+                key,
+                lit: e.or_node(bodies)?,
+            })
+        })
+        .collect()
 }
 
 /// Every consistent choice of present elements gives a list, conditioned on the present
 /// elements holding and the absent ones not.
-fn emit_lists(e: &mut Engine, result: TermRef, elements: &[Element], allow_none: bool, k: Cont) -> Res {
-    let uncertain: Vec<usize> = (0..elements.len()).filter(|&i| elements[i].lit.is_some()).collect();
+fn emit_lists(
+    e: &mut Engine,
+    result: TermRef,
+    elements: &[Element],
+    allow_none: bool,
+    k: Cont,
+) -> Res {
+    let uncertain: Vec<usize> = (0..elements.len())
+        .filter(|&i| elements[i].lit.is_some())
+        .collect();
     if uncertain.len() > MAX_UNCERTAIN {
         return Err(e.error(
             ErrorClass::GroundingLimit,
@@ -159,11 +193,15 @@ fn emit_lists(e: &mut Engine, result: TermRef, elements: &[Element], allow_none:
         }
         cond.sort_unstable();
         cond.dedup();
-        if cond.windows(2).any(|w| w[0].node() == w[1].node()) || (items.is_empty() && !allow_none) {
+        if cond.windows(2).any(|w| w[0].node() == w[1].node()) || (items.is_empty() && !allow_none)
+        {
             continue;
         }
         let m = e.heap.mark();
-        let terms: Vec<TermRef> = items.iter().map(|&key| e.keys.decode(key, &mut e.heap)).collect();
+        let terms: Vec<TermRef> = items
+            .iter()
+            .map(|&key| e.keys.decode(key, &mut e.heap))
+            .collect();
         let list = e.heap.list(&terms, None);
         let base = e.lits.len();
         e.lits.extend_from_slice(&cond);

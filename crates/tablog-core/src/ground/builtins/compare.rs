@@ -3,19 +3,55 @@
 use super::{unify_then, Builtin};
 use crate::ground::engine::{Cont, Engine, Res};
 use crate::ground::heap::TermRef;
-use crate::ir::term::Cell;
 use crate::ir::symbol::sym;
+use crate::ir::term::Cell;
 use std::cmp::Ordering;
 
 pub const TABLE: &[(&str, u32, Builtin)] = &[
     ("=", 2, unify),
     ("\\=", 2, not_unify),
-    ("==", 2, |e, a, k| if order(e, a) == Ordering::Equal { k(e) } else { Ok(()) }),
-    ("\\==", 2, |e, a, k| if order(e, a) != Ordering::Equal { k(e) } else { Ok(()) }),
-    ("@<", 2, |e, a, k| if order(e, a) == Ordering::Less { k(e) } else { Ok(()) }),
-    ("@>", 2, |e, a, k| if order(e, a) == Ordering::Greater { k(e) } else { Ok(()) }),
-    ("@=<", 2, |e, a, k| if order(e, a) != Ordering::Greater { k(e) } else { Ok(()) }),
-    ("@>=", 2, |e, a, k| if order(e, a) != Ordering::Less { k(e) } else { Ok(()) }),
+    ("==", 2, |e, a, k| {
+        if order(e, a) == Ordering::Equal {
+            k(e)
+        } else {
+            Ok(())
+        }
+    }),
+    ("\\==", 2, |e, a, k| {
+        if order(e, a) != Ordering::Equal {
+            k(e)
+        } else {
+            Ok(())
+        }
+    }),
+    ("@<", 2, |e, a, k| {
+        if order(e, a) == Ordering::Less {
+            k(e)
+        } else {
+            Ok(())
+        }
+    }),
+    ("@>", 2, |e, a, k| {
+        if order(e, a) == Ordering::Greater {
+            k(e)
+        } else {
+            Ok(())
+        }
+    }),
+    ("@=<", 2, |e, a, k| {
+        if order(e, a) != Ordering::Greater {
+            k(e)
+        } else {
+            Ok(())
+        }
+    }),
+    ("@>=", 2, |e, a, k| {
+        if order(e, a) != Ordering::Less {
+            k(e)
+        } else {
+            Ok(())
+        }
+    }),
     ("compare", 3, compare),
 ];
 
@@ -36,13 +72,15 @@ fn not_unify(e: &mut Engine, args: TermRef, k: Cont) -> Res {
 
 fn order(e: &Engine, args: TermRef) -> Ordering {
     let interner = &e.interner;
-    e.heap.compare(args, args + 1, &|s| interner.name(s).to_string())
+    e.heap
+        .compare(args, args + 1, &|s| interner.name(s).to_string())
 }
 
 fn compare(e: &mut Engine, args: TermRef, k: Cont) -> Res {
     let o = {
         let interner = &e.interner;
-        e.heap.compare(args + 1, args + 2, &|s| interner.name(s).to_string())
+        e.heap
+            .compare(args + 1, args + 2, &|s| interner.name(s).to_string())
     };
     let name = match o {
         Ordering::Less => "<",

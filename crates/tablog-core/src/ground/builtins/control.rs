@@ -2,9 +2,9 @@
 //! `write/1 writeln/1 print/1 nl/0` (to the side channel, never the query output).
 
 use super::Builtin;
-use crate::ir::symbol::sym;
 use crate::ground::engine::{Cont, Engine, Halt, Res};
 use crate::ground::heap::TermRef;
+use crate::ir::symbol::sym;
 use crate::ir::term::Cell;
 
 pub const TABLE: &[(&str, u32, Builtin)] = &[

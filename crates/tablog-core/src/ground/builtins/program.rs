@@ -39,7 +39,9 @@ fn clause(e: &mut Engine, args: TermRef, k: Cont, with_prob: bool) -> Res {
     let prog = e.prog;
     let ids: Vec<u32> = match e.heap.functor_of(args) {
         Some((f, n, _)) => prog.clauses_of(PredKey { name: f, arity: n }).to_vec(),
-        None if e.heap.is_var(args) => (0..prog.clauses.len() as u32).filter(|&c| user_clause(e, c)).collect(),
+        None if e.heap.is_var(args) => (0..prog.clauses.len() as u32)
+            .filter(|&c| user_clause(e, c))
+            .collect(),
         None => return Err(mode_error(e, "clause/2 needs a callable head")),
     };
     for cid in ids {
@@ -51,7 +53,9 @@ fn clause(e: &mut Engine, args: TermRef, k: Cont, with_prob: bool) -> Res {
         let base = e.heap.instantiate(&c.template, c.nvars);
         let (body, prob) = split_body(e, c.body.map(|b| base + b))?;
         let p = e.heap.push(prob);
-        let ok = e.heap.unify(args, base + c.head) && e.heap.unify(args + 1, body) && (!with_prob || e.heap.unify(args + 2, p));
+        let ok = e.heap.unify(args, base + c.head)
+            && e.heap.unify(args + 1, body)
+            && (!with_prob || e.heap.unify(args + 2, p));
         let r = if ok { k(e) } else { Ok(()) };
         e.heap.undo(m);
         r?;
@@ -76,7 +80,9 @@ fn split_body(e: &mut Engine, body: Option<TermRef>) -> Result<(TermRef, Cell), 
     let Some(b) = body.map(|b| e.heap.deref(b)) else {
         return Ok((e.heap.push(Cell::Atom(sym::TRUE)), Cell::Float(1.0)));
     };
-    let choice = |e: &Engine, t: TermRef| matches!(e.heap.cell(e.heap.deref(t)), Cell::Functor(sym::CHOICE, 5));
+    let choice = |e: &Engine, t: TermRef| {
+        matches!(e.heap.cell(e.heap.deref(t)), Cell::Functor(sym::CHOICE, 5))
+    };
     let (written, choice_goal) = if choice(e, b) {
         (e.heap.push(Cell::Atom(sym::TRUE)), Some(e.heap.deref(b)))
     } else if matches!(e.heap.cell(b), Cell::Functor(sym::COMMA, 2)) && choice(e, b + 2) {
@@ -101,7 +107,9 @@ fn split_body(e: &mut Engine, body: Option<TermRef>) -> Result<(TermRef, Cell), 
 
 fn try_call(e: &mut Engine, args: TermRef, extra: u32, k: Cont) -> Res {
     let goal = e.add_args(args, extra, args + 1)?;
-    let Some((f, n, _)) = e.heap.functor_of(goal) else { return Ok(()) };
+    let Some((f, n, _)) = e.heap.functor_of(goal) else {
+        return Ok(());
+    };
     let pred = PredKey { name: f, arity: n };
     if !e.prog.is_defined(pred) && !e.builtins.is_builtin(e.name(f), n as usize) {
         return Ok(());
@@ -167,7 +175,11 @@ fn user_error(e: &Engine, args: TermRef, n: u32) -> Halt {
 /// with the session's evaluator, and gives each answer with its probability.
 fn subquery(e: &mut Engine, args: TermRef, evidence: Option<TermRef>, k: Cont) -> Res {
     let Some(evaluate) = e.evaluator else {
-        return Err(e.error(ErrorClass::UnsupportedFeature, "tablog::builtin::subquery", "subquery/2 needs an evaluator".into()));
+        return Err(e.error(
+            ErrorClass::UnsupportedFeature,
+            "tablog::builtin::subquery",
+            "subquery/2 needs an evaluator".into(),
+        ));
     };
     let mut sub = Engine::new(e.prog, e.builtins.clone());
     sub.interner = e.interner.clone();
@@ -177,7 +189,10 @@ fn subquery(e: &mut Engine, args: TermRef, evidence: Option<TermRef>, k: Cont) -
     let goal = copy_into(e, args, &mut sub);
     let answers = sub.answers_of(goal)?;
     let items = match evidence {
-        Some(ev) => e.heap.list_items(ev).ok_or_else(|| mode_error(e, "subquery/3 needs a list of evidence"))?,
+        Some(ev) => e
+            .heap
+            .list_items(ev)
+            .ok_or_else(|| mode_error(e, "subquery/3 needs a list of evidence"))?,
         None => Vec::new(),
     };
     for it in items {
@@ -190,13 +205,28 @@ fn subquery(e: &mut Engine, args: TermRef, evidence: Option<TermRef>, k: Cont) -
         let found = sub.answers_of(t)?;
         let span = sub.goal_span;
         let target = match found.first() {
-            Some(&(_, node)) => Target { name: String::new(), lit: Some(Lit::pos(node)), span },
-            None => Target { name: String::new(), lit: None, span },
+            Some(&(_, node)) => Target {
+                name: String::new(),
+                lit: Some(Lit::pos(node)),
+                span,
+            },
+            None => Target {
+                name: String::new(),
+                lit: None,
+                span,
+            },
         };
         sub.gp.evidence.push((target, value));
     }
     let span = sub.goal_span;
-    sub.gp.queries = answers.iter().map(|&(_, node)| Target { name: String::new(), lit: Some(Lit::pos(node)), span }).collect();
+    sub.gp.queries = answers
+        .iter()
+        .map(|&(_, node)| Target {
+            name: String::new(),
+            lit: Some(Lit::pos(node)),
+            span,
+        })
+        .collect();
     let mut gp = std::mem::take(&mut sub.gp);
     gp.keys = std::mem::take(&mut sub.keys);
     gp.interner = std::mem::take(&mut sub.interner);
@@ -207,8 +237,14 @@ fn subquery(e: &mut Engine, args: TermRef, evidence: Option<TermRef>, k: Cont) -
         let words = gp.keys.words(key).to_vec();
         let local = e.keys.intern_words(&words);
         let answer = e.keys.decode(local, &mut e.heap);
-        let pt = e.heap.push(Cell::Float(crate::ir::pretty::problog_round(p)));
-        let r = if e.heap.unify(args, answer) { unify_then(e, args + 1, pt, k) } else { Ok(()) };
+        let pt = e
+            .heap
+            .push(Cell::Float(crate::ir::pretty::problog_round(p)));
+        let r = if e.heap.unify(args, answer) {
+            unify_then(e, args + 1, pt, k)
+        } else {
+            Ok(())
+        };
         e.heap.undo(m);
         r?;
     }

@@ -1,25 +1,59 @@
 //! Term construction and inspection: `functor/3 arg/3 =../2 copy_term/2 length/2 sort/2 msort/2`
 //! and the type checks (`var/1` … `is_list/1`).
 
-use super::{mode_error, unify_then, int_arg, Builtin};
+use super::{int_arg, mode_error, unify_then, Builtin};
 use crate::ground::engine::{Cont, Engine, Res};
 use crate::ground::heap::TermRef;
 use crate::ir::term::Cell;
 use std::cmp::Ordering;
 
 pub const TABLE: &[(&str, u32, Builtin)] = &[
-    ("var", 1, |e, a, k| if e.heap.is_var(a) { k(e) } else { Ok(()) }),
-    ("nonvar", 1, |e, a, k| if !e.heap.is_var(a) { k(e) } else { Ok(()) }),
-    ("atom", 1, |e, a, k| type_check(e, a, k, |c| matches!(c, Cell::Atom(_)))),
-    ("number", 1, |e, a, k| type_check(e, a, k, |c| matches!(c, Cell::Int(_) | Cell::Float(_)))),
-    ("integer", 1, |e, a, k| type_check(e, a, k, |c| matches!(c, Cell::Int(_)))),
-    ("float", 1, |e, a, k| type_check(e, a, k, |c| matches!(c, Cell::Float(_)))),
-    ("atomic", 1, |e, a, k| type_check(e, a, k, |c| !matches!(c, Cell::Functor(..) | Cell::Ref(_)))),
-    ("compound", 1, |e, a, k| type_check(e, a, k, |c| matches!(c, Cell::Functor(..)))),
-    ("callable", 1, |e, a, k| type_check(e, a, k, |c| matches!(c, Cell::Functor(..) | Cell::Atom(_)))),
-    ("string", 1, |e, a, k| type_check(e, a, k, |c| matches!(c, Cell::Str(_)))),
-    ("is_list", 1, |e, a, k| if e.heap.list_items(a).is_some() { k(e) } else { Ok(()) }),
-    ("ground", 1, |e, a, k| if e.heap.is_ground(a) { k(e) } else { Ok(()) }),
+    (
+        "var",
+        1,
+        |e, a, k| if e.heap.is_var(a) { k(e) } else { Ok(()) },
+    ),
+    (
+        "nonvar",
+        1,
+        |e, a, k| if !e.heap.is_var(a) { k(e) } else { Ok(()) },
+    ),
+    ("atom", 1, |e, a, k| {
+        type_check(e, a, k, |c| matches!(c, Cell::Atom(_)))
+    }),
+    ("number", 1, |e, a, k| {
+        type_check(e, a, k, |c| matches!(c, Cell::Int(_) | Cell::Float(_)))
+    }),
+    ("integer", 1, |e, a, k| {
+        type_check(e, a, k, |c| matches!(c, Cell::Int(_)))
+    }),
+    ("float", 1, |e, a, k| {
+        type_check(e, a, k, |c| matches!(c, Cell::Float(_)))
+    }),
+    ("atomic", 1, |e, a, k| {
+        type_check(e, a, k, |c| !matches!(c, Cell::Functor(..) | Cell::Ref(_)))
+    }),
+    ("compound", 1, |e, a, k| {
+        type_check(e, a, k, |c| matches!(c, Cell::Functor(..)))
+    }),
+    ("callable", 1, |e, a, k| {
+        type_check(e, a, k, |c| matches!(c, Cell::Functor(..) | Cell::Atom(_)))
+    }),
+    ("string", 1, |e, a, k| {
+        type_check(e, a, k, |c| matches!(c, Cell::Str(_)))
+    }),
+    ("is_list", 1, |e, a, k| {
+        if e.heap.list_items(a).is_some() {
+            k(e)
+        } else {
+            Ok(())
+        }
+    }),
+    (
+        "ground",
+        1,
+        |e, a, k| if e.heap.is_ground(a) { k(e) } else { Ok(()) },
+    ),
     ("functor", 3, functor),
     ("arg", 3, arg),
     ("=..", 2, univ),
@@ -45,7 +79,8 @@ fn functor(e: &mut Engine, args: TermRef, k: Cont) -> Res {
     match e.heap.cell(t) {
         Cell::Ref(_) => {
             let name = e.heap.deref(args + 1);
-            let n = int_arg(e, args + 2).ok_or_else(|| mode_error(e, "functor/3 needs an arity"))?;
+            let n =
+                int_arg(e, args + 2).ok_or_else(|| mode_error(e, "functor/3 needs an arity"))?;
             let built = match e.heap.cell(name) {
                 Cell::Atom(f) if n > 0 => {
                     let vars: Vec<TermRef> = (0..n).map(|_| e.heap.new_var()).collect();
@@ -60,14 +95,22 @@ fn functor(e: &mut Engine, args: TermRef, k: Cont) -> Res {
             let name = e.heap.push(Cell::Atom(f));
             let arity = e.heap.push(Cell::Int(n as i64));
             let m = e.heap.mark();
-            let r = if e.heap.unify(args + 1, name) && e.heap.unify(args + 2, arity) { k(e) } else { Ok(()) };
+            let r = if e.heap.unify(args + 1, name) && e.heap.unify(args + 2, arity) {
+                k(e)
+            } else {
+                Ok(())
+            };
             e.heap.undo(m);
             r
         }
         _ => {
             let arity = e.heap.push(Cell::Int(0));
             let m = e.heap.mark();
-            let r = if e.heap.unify(args + 1, t) && e.heap.unify(args + 2, arity) { k(e) } else { Ok(()) };
+            let r = if e.heap.unify(args + 1, t) && e.heap.unify(args + 2, arity) {
+                k(e)
+            } else {
+                Ok(())
+            };
             e.heap.undo(m);
             r
         }
@@ -86,7 +129,11 @@ fn arg(e: &mut Engine, args: TermRef, k: Cont) -> Res {
             for i in 1..=n {
                 let idx = e.heap.push(Cell::Int(i as i64));
                 let m = e.heap.mark();
-                let r = if e.heap.unify(args, idx) && e.heap.unify(args + 2, t + i) { k(e) } else { Ok(()) };
+                let r = if e.heap.unify(args, idx) && e.heap.unify(args + 2, t + i) {
+                    k(e)
+                } else {
+                    Ok(())
+                };
                 e.heap.undo(m);
                 r?;
             }
@@ -99,7 +146,10 @@ fn univ(e: &mut Engine, args: TermRef, k: Cont) -> Res {
     let t = e.heap.deref(args);
     match e.heap.cell(t) {
         Cell::Ref(_) => {
-            let items = e.heap.list_items(args + 1).ok_or_else(|| mode_error(e, "=../2 needs a proper list"))?;
+            let items = e
+                .heap
+                .list_items(args + 1)
+                .ok_or_else(|| mode_error(e, "=../2 needs a proper list"))?;
             let Some((&head, rest)) = items.split_first() else {
                 return Err(mode_error(e, "=../2 needs a non-empty list"));
             };
@@ -142,13 +192,18 @@ fn length(e: &mut Engine, args: TermRef, k: Cont) -> Res {
             let list = e.heap.list(&vars, None);
             unify_then(e, args, list, k)
         }
-        _ => Err(mode_error(e, "length/2 needs a proper list or an integer length")),
+        _ => Err(mode_error(
+            e,
+            "length/2 needs a proper list or an integer length",
+        )),
     }
 }
 
-
 fn sort(e: &mut Engine, args: TermRef, k: Cont, dedup: bool) -> Res {
-    let mut items = e.heap.list_items(args).ok_or_else(|| mode_error(e, "sort/2 needs a proper list"))?;
+    let mut items = e
+        .heap
+        .list_items(args)
+        .ok_or_else(|| mode_error(e, "sort/2 needs a proper list"))?;
     {
         let heap = &e.heap;
         let interner = &e.interner;
@@ -161,4 +216,3 @@ fn sort(e: &mut Engine, args: TermRef, k: Cont, dedup: bool) -> Res {
     let list = e.heap.list(&items, None);
     unify_then(e, args + 1, list, k)
 }
-

@@ -37,7 +37,10 @@ impl Engine<'_> {
         // of the identity as variables; any other non-ground variable is an error, as in
         // ProbLog.
         let vars = self.heap.list_items(vars_t).unwrap_or_default();
-        let unbound = src.must_be_ground.iter().any(|&i| vars.get(i as usize).is_some_and(|&v| !self.heap.is_ground(v)));
+        let unbound = src.must_be_ground.iter().any(|&i| {
+            vars.get(i as usize)
+                .is_some_and(|&v| !self.heap.is_ground(v))
+        });
         if unbound || !self.heap.is_ground(head_t) {
             let shown = self.show(head_t);
             let d = Diagnostic::new(
@@ -86,12 +89,21 @@ impl Engine<'_> {
                     return Err(Halt::Error(Box::new(d)));
                 }
                 let g = self.gp.groups.len() as u32;
-                self.gp.groups.push(Group { kind, source, probs, members: Vec::new() });
+                self.gp.groups.push(Group {
+                    kind,
+                    source,
+                    probs,
+                    members: Vec::new(),
+                });
                 self.group_of.insert(gkey, g);
                 g
             }
         };
-        let p = self.gp.groups[group as usize].probs.get(index as usize).copied().unwrap_or(f64::NAN);
+        let p = self.gp.groups[group as usize]
+            .probs
+            .get(index as usize)
+            .copied()
+            .unwrap_or(f64::NAN);
         if kind == GroupKind::Probabilistic {
             if p >= 1.0 {
                 return k(self);
@@ -112,5 +124,4 @@ impl Engine<'_> {
         };
         self.with_lit(Lit::pos(node), k)
     }
-
 }

@@ -49,21 +49,36 @@ impl Engine<'_> {
         Some(out)
     }
 
-    fn conj_branches(&self, lits: &[Lit], limit: usize, path: &mut Vec<NodeId>) -> Option<Vec<Vec<Lit>>> {
+    fn conj_branches(
+        &self,
+        lits: &[Lit],
+        limit: usize,
+        path: &mut Vec<NodeId>,
+    ) -> Option<Vec<Vec<Lit>>> {
         let mut acc: Vec<Vec<Lit>> = vec![Vec::new()];
         for &l in lits {
             let alts = self.lit_branches(l, limit, path)?;
             if acc.len() * alts.len() > limit {
                 return None;
             }
-            acc = acc.iter().flat_map(|a| alts.iter().map(move |b| a.iter().chain(b).copied().collect())).collect();
+            acc = acc
+                .iter()
+                .flat_map(|a| {
+                    alts.iter()
+                        .map(move |b| a.iter().chain(b).copied().collect())
+                })
+                .collect();
         }
         Some(acc)
     }
 
     fn lit_branches(&self, l: Lit, limit: usize, path: &mut Vec<NodeId>) -> Option<Vec<Vec<Lit>>> {
         let node = &self.gp.nodes[l.node().0 as usize];
-        if l.is_neg() || matches!(node.kind, NodeKind::Choice { .. }) || node.bodies.is_empty() || path.contains(&l.node()) {
+        if l.is_neg()
+            || matches!(node.kind, NodeKind::Choice { .. })
+            || node.bodies.is_empty()
+            || path.contains(&l.node())
+        {
             return Some(vec![vec![l]]);
         }
         path.push(l.node());
@@ -87,7 +102,14 @@ impl Engine<'_> {
     /// `(C -> T ; E)` and `(C *-> T ; E)`. World by world, `->` takes the first solution of
     /// `C` that holds (so solution i is conditioned on solutions 1..i-1 failing), `*->` every
     /// one; `E` runs where no solution holds. A certain solution ends the enumeration.
-    pub(super) fn if_then_else(&mut self, cond: TermRef, then: TermRef, otherwise: Option<TermRef>, soft: bool, k: Cont) -> Res {
+    pub(super) fn if_then_else(
+        &mut self,
+        cond: TermRef,
+        then: TermRef,
+        otherwise: Option<TermRef>,
+        soft: bool,
+        k: Cont,
+    ) -> Res {
         let tag = self.fresh_tag();
         let mut sols: Vec<(KeyId, Vec<Lit>)> = Vec::new();
         let r = self.all_solutions(cond, &mut |e, lits| {
@@ -161,5 +183,4 @@ impl Engine<'_> {
         }
         Ok(out)
     }
-
 }
