@@ -7,6 +7,8 @@
 //! `tablog sim` and `tablog explore` drive the simulated tabletop (`tablog::tabletop_cli`).
 //! Exit status: 0 success, 1 program error, 2 usage error.
 
+#![forbid(unsafe_code)]
+
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;

@@ -38,7 +38,7 @@ pub fn clauses(
             .at(span, "loaded here"),
         )
     })?;
-    let rows = rows(&text);
+    let rows = rows(text);
     let mut data = rows.iter().skip(1).filter(|(_, r)| !r.is_empty());
     let Some((_, first)) = data.next() else {
         return Err(Box::new(

@@ -3,6 +3,7 @@
 //! - `run_each`: one big-stack thread that runs every input of one program, each caught on
 //!   its own, so that a panic names the input;
 //! - `tablog`: runs the `tablog` binary from the crate root, returning exit code and output.
+//!
 //! The random-program helpers of the property tests live in `tablog-core`'s tests.
 
 use std::path::{Path, PathBuf};
