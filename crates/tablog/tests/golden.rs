@@ -11,8 +11,17 @@
 //! `----- MPE` with `atom: 0|1` lines and `PROBABILITY: P(w ∧ e)` (the most probable world), or
 //! `----- ERROR` with the rendered diagnostic (compared exactly). The task is `tablog prob`,
 //! except for a file with a line `% task: dt`, `% task: dt local`, `% task: map`,
-//! `% task: map marginal`, `% task: mpe`, `% task: explain`, `% task: sample N SEED` or `% task: lfi EXAMPLES [-s SEED] [-n N] [--nonormalize]`. Bless with `UPDATE_GOLDEN=1 cargo test --test golden`; a missing
-//! `.expected` is created. Files ending in `.inc.pl` are only loaded by other cases.
+//! `% task: map marginal`, `% task: mpe`, `% task: explain`, `% task: sample N SEED` or
+//! `% task: lfi EXAMPLES [-s SEED] [-n N] [--nonormalize]`. Files ending in `.inc.pl` are only
+//! loaded by other cases.
+//!
+//! Blessing: `UPDATE_GOLDEN=1 cargo test --test golden` rewrites every expected file that
+//! differs, and a case without an `.expected` gets one on its first run; review with `git diff`.
+//! Two guards keep a wrong output from being blessed by accident:
+//! - a case that panics fails (its output is a `----- PANIC` section), in every mode: a panic
+//!   is never written to an expected file, and an expected file holding one never passes;
+//! - under `CI=true` nothing is written: a missing `.expected` fails, and `UPDATE_GOLDEN`
+//!   is refused.
 
 use std::path::{Path, PathBuf};
 use tablog_core::diagnostics;
@@ -20,6 +29,9 @@ use tablog_core::dt::Strategy;
 use tablog_core::session::{DtSearch, MapMode, RunOptions, Session};
 
 const TOLERANCE: f64 = 1e-9;
+
+/// The output of a case whose run panicked; never blessed, never a pass.
+const PANIC: &str = "----- PANIC\n";
 
 fn cases(dir: &Path, out: &mut Vec<PathBuf>) {
     let mut entries: Vec<_> = std::fs::read_dir(dir)
@@ -263,6 +275,12 @@ fn main() {
     cases(&root, &mut all);
     let filter: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with('-'));
     let update = std::env::var_os("UPDATE_GOLDEN").is_some();
+    // Under CI the expected files are only read: a missing one is a failure, not a blessing.
+    let ci = std::env::var("CI").is_ok_and(|v| v == "true");
+    if ci && update {
+        eprintln!("UPDATE_GOLDEN is refused under CI=true: bless locally and commit the files");
+        std::process::exit(1);
+    }
     let (mut passed, mut failed) = (0, 0);
     for path in all {
         let name = path
@@ -281,14 +299,27 @@ fn main() {
             .spawn(move || run_case(&p))
             .expect("spawn")
             .join()
-            .unwrap_or_else(|_| "----- PANIC\n".to_string());
+            .unwrap_or_else(|_| PANIC.to_string());
+        let panicked = actual.contains(PANIC);
         let expected = std::fs::read_to_string(&expected_path).ok();
         match expected {
-            Some(e) if matches(&e, &actual) => {
+            Some(e) if !panicked && matches(&e, &actual) => {
                 println!("test golden::{name} ... ok");
                 passed += 1;
             }
-            _ if update || !expected_path.exists() => {
+            _ if panicked => {
+                println!("test golden::{name} ... FAILED (panicked; a panic is never blessed)");
+                failed += 1;
+            }
+            None if ci => {
+                println!(
+                    "test golden::{name} ... FAILED (no {}: under CI=true a missing expected \
+                     file fails; bless locally with UPDATE_GOLDEN=1 and commit it)\n--- actual\n{actual}",
+                    expected_path.display()
+                );
+                failed += 1;
+            }
+            missing if update || missing.is_none() => {
                 std::fs::write(&expected_path, &actual).expect("write expected");
                 println!("test golden::{name} ... blessed");
                 passed += 1;

@@ -2,7 +2,9 @@
 //! the repository root, so paths in it are relative to it) and its stdout compared exactly with
 //! the sibling `<case>.out`. The replies are plain (stdin is not a terminal: no prompt, no
 //! colour). Bless with `UPDATE_REPL=1 cargo test --test repl` (a missing `.out` is created)
-//! and review with `git diff tests/repl`.
+//! and review with `git diff tests/repl`. A case whose `tablog repl` exits unsuccessfully (a
+//! panic, say) fails and is never written. Under `CI=true` nothing is written: a missing
+//! `.out` fails, and `UPDATE_REPL` is refused.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -83,28 +85,42 @@ fn transcripts() {
     cases.sort();
     assert!(!cases.is_empty());
     let bless = std::env::var_os("UPDATE_REPL").is_some();
+    // Under CI the transcripts are only read: a missing `.out` is a failure, not a blessing.
+    let ci = std::env::var("CI").is_ok_and(|v| v == "true");
+    assert!(
+        !(ci && bless),
+        "UPDATE_REPL is refused under CI=true: bless locally and commit the files"
+    );
     let mut failed = Vec::new();
     for case in &cases {
         let got = run_case(case);
         let expected_path = case.with_extension("out");
-        match std::fs::read_to_string(&expected_path) {
-            Ok(expected) if same(&expected, &got) => {}
-            Ok(_) | Err(_) if bless || !expected_path.exists() => {
+        match std::fs::read_to_string(&expected_path).ok() {
+            Some(expected) if same(&expected, &got) => {}
+            None if ci => {
+                eprintln!(
+                    "--- {} is missing (under CI=true a missing .out fails; bless locally \
+                     and commit it)\n--- got\n{got}",
+                    expected_path.display()
+                );
+                failed.push(case.display().to_string());
+            }
+            missing if bless || missing.is_none() => {
                 std::fs::write(&expected_path, &got).expect("write .out")
             }
-            Ok(expected) => {
+            Some(expected) => {
                 eprintln!(
                     "--- {} expected\n{expected}--- got\n{got}",
                     expected_path.display()
                 );
                 failed.push(case.display().to_string());
             }
-            Err(_) => unreachable!("handled above"),
+            None => unreachable!("handled above"),
         }
     }
     assert!(
         failed.is_empty(),
-        "transcripts differ (bless with UPDATE_REPL=1): {failed:?}"
+        "transcripts differ or lack their .out (bless with UPDATE_REPL=1, not under CI): {failed:?}"
     );
 }
 
