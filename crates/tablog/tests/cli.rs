@@ -35,10 +35,47 @@ fn json_and_prolog_formats() {
         .any(|l| l.starts_with("problog_result(reachable_from_a(d), 0.34")));
 }
 
+/// `--dump ast` prints each parsed item, in order, with its spans (byte offsets): an annotated
+/// fact, then a rule whose body is a conjunction with a negated compound goal.
+#[test]
+fn dump_ast_prints_the_parsed_items() {
+    let program = std::env::temp_dir().join(format!("tablog-dump-ast-{}.pl", std::process::id()));
+    std::fs::write(&program, "0.3::a.\nb :- a, \\+ c(1).\n").expect("write the program");
+    let (code, out, err) = tablog(&[program.to_str().expect("utf-8 path"), "--dump", "ast"]);
+    let _ = std::fs::remove_file(&program);
+    assert_eq!(code, 0, "{err}");
+    let span =
+        |start: u32, end: u32| format!("Span {{ file: FileId(0), start: {start}, end: {end} }}");
+    let term =
+        |start, end, kind: &str| format!("Term {{ span: {}, kind: {kind} }}", span(start, end));
+    let fact = format!(
+        "Clause {{ head: Choices([Choice {{ annotation: Value({}), atom: {}, span: {} }}]), \
+         body: None, span: {} }}",
+        term(0, 3, "Float(0.3)"),
+        term(5, 6, "Atom(\"a\")"),
+        span(0, 6),
+        span(0, 6),
+    );
+    // `b :- a, \+ c(1).`: offsets 8..23 of the text.
+    let c1 = term(
+        19,
+        23,
+        &format!("Compound(\"c\", [{}])", term(21, 22, "Int(1)")),
+    );
+    let negation = term(16, 23, &format!("Compound(\"\\\\+\", [{c1}])"));
+    let a = term(13, 14, "Atom(\"a\")");
+    let body = term(13, 23, &format!("Compound(\",\", [{a}, {negation}])"));
+    let rule = format!(
+        "Clause {{ head: Plain({}), body: Some({body}), span: {} }}",
+        term(8, 9, "Atom(\"b\")"),
+        span(8, 23),
+    );
+    assert_eq!(out, format!("{fact}\n{rule}\n"));
+}
+
 #[test]
 fn every_dump_stage_prints() {
     for (stage, needle) in [
-        ("ast", "Clause"),
         ("ir", "% alarm/0"),
         ("ground", "burglary :- burglary#"),
         ("circuit", "evidence = n"),
