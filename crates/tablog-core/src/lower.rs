@@ -437,7 +437,29 @@ fn check_body(body: &Term, errors: &mut Vec<Diagnostic>) {
         TermKind::Compound(f, args) if matches!(f.as_str(), "\\+" | "not") && args.len() == 1 => {
             check_body(&args[0], errors)
         }
-        _ => {}
+        _ => reject_choice_goals(body, errors),
+    }
+}
+
+/// `'$choice'/5` is the goal lowering writes for annotated clauses (pass 3), whose arguments
+/// name the lowered clause: a body may not hold one, neither as a goal nor as a term that a
+/// meta-call (`call/N`, `findall/3`, ...) could run. As a head it is refused by [`store`]; one
+/// built at run time is refused by the engine (`tablog::ground::reserved_choice`).
+fn reject_choice_goals(t: &Term, errors: &mut Vec<Diagnostic>) {
+    if let TermKind::Compound(f, args) = &t.kind {
+        if f == "$choice" && args.len() == 5 {
+            errors.push(
+                Diagnostic::new(
+                    ErrorClass::UserError,
+                    "tablog::lower::reserved_choice",
+                    "'$choice'/5 is internal to tablog and cannot be used in a program",
+                )
+                .at(t.span, "reserved goal")
+                .help("write the probabilistic clause itself, e.g. `0.5::p :- body.`, instead of its lowered choice goal"),
+            );
+            return;
+        }
+        args.iter().for_each(|a| reject_choice_goals(a, errors));
     }
 }
 

@@ -17,13 +17,27 @@ impl Engine<'_> {
 
     /// `'$choice'(Source, Index, Probs, Vars, Head)`: the probabilistic choice of a clause instance.
     pub(super) fn choice(&mut self, args: TermRef, k: Cont) -> Res {
-        let source = match self.heap.cell(self.heap.deref(args)) {
-            Cell::Int(i) => i as u32,
-            _ => unreachable!("lowering emits integer choice sources"),
+        // Lowering writes a clause's choice source and head index; a program cannot write the
+        // goal (lowering refuses it), but may build one at run time (`=..` then `call/1`).
+        let int = |e: &Self, t: TermRef| match e.heap.cell(e.heap.deref(t)) {
+            Cell::Int(i) => u32::try_from(i).ok(),
+            _ => None,
         };
-        let index = match self.heap.cell(self.heap.deref(args + 1)) {
-            Cell::Int(i) => i as u32,
-            _ => unreachable!("lowering emits integer choice indices"),
+        let lowered = int(self, args).zip(int(self, args + 1)).filter(|&(s, i)| {
+            self.prog
+                .choices
+                .get(s as usize)
+                .is_some_and(|c| (i as usize) < c.heads.len())
+        });
+        let Some((source, index)) = lowered else {
+            let d = Diagnostic::new(
+                ErrorClass::UserError,
+                "tablog::ground::reserved_choice",
+                "'$choice'/5 is internal to tablog and cannot be called by a program",
+            )
+            .at(self.here(), "while grounding this clause")
+            .help("write the probabilistic clause itself, e.g. `0.5::p :- body.`, instead of calling its lowered choice goal");
+            return Err(Halt::Error(Box::new(d)));
         };
         let (probs_t, vars_t, head_t) = (args + 2, args + 3, args + 4);
         let src = &self.prog.choices[source as usize];
