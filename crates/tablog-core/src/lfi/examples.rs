@@ -12,6 +12,7 @@ use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::session::Session;
 use crate::source::{SourceMap, Span};
 use crate::syntax::{self, ast};
+use std::ops::Range;
 
 /// One interpretation: observed atoms (canonical text) and their values, in file order.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -200,18 +201,26 @@ pub fn parse_csv(
     sources: &mut SourceMap,
 ) -> Result<Vec<Example>, Vec<Diagnostic>> {
     let file = sources.add(name, text);
-    let mut rows = csv_rows(text);
-    let Some((header_start, header)) = rows.next() else {
+    let span = |range: &Range<usize>| Span {
+        file,
+        start: range.start as u32,
+        end: range.end as u32,
+    };
+    let rows = csv_rows(text).map_err(|e| {
+        vec![Diagnostic::new(
+            ErrorClass::ParseError,
+            "tablog::lfi::csv",
+            format!("{name} is not a CSV table: {e}"),
+        )]
+    })?;
+    let mut rows = rows.into_iter();
+    let Some(header) = rows.next() else {
         return Ok(Vec::new());
     };
     let mut atoms = Vec::with_capacity(header.len());
     let mut errors = Vec::new();
-    for (offset, cell) in &header {
-        let at = Span {
-            file,
-            start: (header_start + offset) as u32,
-            end: (header_start + offset + cell.len()) as u32,
-        };
+    for (range, cell) in &header {
+        let at = span(range);
         match syntax::parse_term(file, cell.trim()) {
             Ok(t) if matches!(t.kind, ast::TermKind::Atom(_) | ast::TermKind::Compound(..)) && !has_var(&t) => atoms.push(canonical(&t)),
             _ => errors.push(
@@ -222,22 +231,18 @@ pub fn parse_csv(
         }
     }
     let mut examples = Vec::new();
-    for (line_start, row) in rows {
+    for row in rows {
         if row.iter().all(|(_, c)| c.trim().is_empty()) {
             continue;
         }
         let mut observed = Vec::new();
-        for (k, (offset, cell)) in row.iter().enumerate() {
+        for (k, (range, cell)) in row.iter().enumerate() {
             let value = match cell.trim() {
                 "" => continue,
                 "1" | "true" | "t" | "yes" => true,
                 "0" | "false" | "f" | "no" => false,
                 other => {
-                    let at = Span {
-                        file,
-                        start: (line_start + offset) as u32,
-                        end: (line_start + offset + cell.len()) as u32,
-                    };
+                    let at = span(range);
                     errors.push(
                         Diagnostic::new(ErrorClass::InvalidValue, "tablog::lfi::csv_value", format!("`{other}` is not a truth value"))
                             .at(at, "here")
@@ -249,11 +254,7 @@ pub fn parse_csv(
             match atoms.get(k) {
                 Some(a) => observed.push((a.clone(), value)),
                 None => {
-                    let at = Span {
-                        file,
-                        start: (line_start + offset) as u32,
-                        end: (line_start + offset + cell.len()) as u32,
-                    };
+                    let at = span(range);
                     errors.push(
                         Diagnostic::new(
                             ErrorClass::ParseError,
@@ -276,40 +277,55 @@ pub fn parse_csv(
     }
 }
 
-/// Rows of a CSV text: each row's start offset and its cells with their offsets in the row.
-fn csv_rows(text: &str) -> impl Iterator<Item = (usize, Vec<(usize, String)>)> + '_ {
-    let mut offset = 0;
-    text.split_inclusive('\n').map(move |line| {
-        let start = offset;
-        offset += line.len();
-        let line = line.trim_end_matches(['\n', '\r']);
-        let mut cells = Vec::new();
-        let mut cell = String::new();
-        let mut cell_start = 0;
-        let mut quoted = false;
-        let mut chars = line.char_indices().peekable();
-        while let Some((i, c)) = chars.next() {
-            match c {
-                '"' if quoted && chars.peek().is_some_and(|&(_, n)| n == '"') => {
-                    cell.push('"');
-                    chars.next();
-                }
-                '"' => quoted = !quoted,
-                ',' if !quoted => {
-                    cells.push((cell_start, std::mem::take(&mut cell)));
-                    cell_start = i + 1;
-                }
-                c => cell.push(c),
+/// A CSV row: each cell's byte range in the text and its value.
+type Row = Vec<(Range<usize>, String)>;
+
+/// The rows of a CSV text (RFC 4180: comma-separated, `"` quotes with `""` inside, a quoted cell
+/// may hold commas and line breaks; empty lines are no rows), each cell with the byte range of
+/// its text in `text`, quotes included.
+fn csv_rows(text: &str) -> Result<Vec<Row>, csv::Error> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let bytes = text.as_bytes();
+    let mut rows = Vec::new();
+    let mut record = csv::StringRecord::new();
+    let mut end = 0;
+    while reader.read_record(&mut record)? {
+        // The reader's position is past the previous row, before the line breaks it skipped.
+        let mut at = text.len() - text[end..].trim_start_matches(['\r', '\n']).len();
+        end = reader.position().byte() as usize;
+        let row_end = at + text[at..end].trim_end_matches(['\r', '\n']).len();
+        let mut exact = true;
+        let mut cells = Vec::with_capacity(record.len());
+        for cell in &record {
+            // A quoted cell's text is its value, with `""` for each `"`, between quotes.
+            let width = match bytes.get(at) {
+                Some(b'"') => cell.len() + cell.matches('"').count() + 2,
+                _ => cell.len(),
+            };
+            let cell_end = at + width;
+            // Only text after a closing quote that holds a quote again (`"a"b"`) has another
+            // width: from there on, each cell is shown as the rest of the row.
+            exact =
+                exact && (cell_end == row_end || (cell_end < row_end && bytes[cell_end] == b','));
+            if !exact {
+                cells.push((at..row_end, cell.to_string()));
+                continue;
             }
+            cells.push((at..cell_end, cell.to_string()));
+            at = (cell_end + 1).min(row_end);
         }
-        cells.push((cell_start, cell));
-        (start, cells)
-    })
+        rows.push(cells);
+    }
+    Ok(rows)
 }
 
 #[cfg(test)]
 mod tests {
     use super::{parse_csv, parse_ev, Example};
+    use crate::diagnostics::Diagnostic;
     use crate::source::SourceMap;
 
     #[test]
@@ -347,5 +363,32 @@ mod tests {
         let bad = parse_csv("t.csv", "a,b\n1,2\n", &mut SourceMap::default())
             .expect_err("2 is not a truth value");
         assert!(bad[0].message.contains("`2`"));
+    }
+
+    /// Quoted cells may hold commas and line breaks (RFC 4180, as `csv_load/2` reads them);
+    /// errors after them still point at their cell.
+    #[test]
+    fn csv_quoted_comma_and_newline() {
+        let text = "a,\"b(1,\r\n  x)\",\"c\"\r\n\"1\",\"0\n\",\r\n\r\n,,\"true\"\r\n";
+        let ex = parse_csv("t.csv", text, &mut SourceMap::default()).expect("parses");
+        assert_eq!(
+            ex,
+            vec![
+                Example {
+                    atoms: vec![("a".into(), true), ("b(1,x)".into(), false)]
+                },
+                Example {
+                    atoms: vec![("c".into(), true)]
+                }
+            ]
+        );
+        let text = "\"p(\"\"a,b\"\")\",\"q(1,\n2)\"\n1,maybe,\"1\"\n";
+        let bad = parse_csv("t.csv", text, &mut SourceMap::default()).expect_err("bad cells");
+        assert_eq!(bad.len(), 2, "{bad:?}");
+        let at = |d: &Diagnostic| d.span.map(|s| &text[s.start as usize..s.end as usize]);
+        assert_eq!(bad[0].message, "`maybe` is not a truth value");
+        assert_eq!(at(&bad[0]), Some("maybe"));
+        assert_eq!(bad[1].code, "tablog::lfi::csv_width");
+        assert_eq!(at(&bad[1]), Some("\"1\""));
     }
 }

@@ -38,8 +38,17 @@ pub fn clauses(
             .at(span, "loaded here"),
         )
     })?;
-    let rows = rows(text);
-    let mut data = rows.iter().skip(1).filter(|(_, r)| !r.is_empty());
+    let rows = rows(text).map_err(|e| {
+        Box::new(
+            Diagnostic::new(
+                ErrorClass::InvalidValue,
+                "tablog::db::csv",
+                format!("csv file '{shown}' cannot be read: {e}"),
+            )
+            .at(span, "loaded here"),
+        )
+    })?;
+    let mut data = rows.iter().skip(1);
     let Some((_, first)) = data.next() else {
         return Err(Box::new(
             Diagnostic::new(
@@ -58,7 +67,7 @@ pub fn clauses(
         .map(|cell| column_of(cell))
         .collect();
     let mut items = Vec::new();
-    for (line, row) in rows.iter().skip(1).filter(|(_, r)| !r.is_empty()) {
+    for (line, row) in rows.iter().skip(1) {
         if row.len() < width {
             return Err(Box::new(
                 Diagnostic::new(
@@ -139,72 +148,87 @@ fn cell_term(cell: &str, column: Column, span: Span) -> Option<Term> {
     Some(Term { span, kind })
 }
 
-/// The rows of a CSV text as Python's `csv.reader` reads them (comma-separated, `"` quotes
-/// with `""` inside, quoted cells may span lines; an empty line is an empty row), each with
-/// its 1-based line number.
-fn rows(text: &str) -> Vec<(usize, Vec<String>)> {
+/// The rows of a CSV text (RFC 4180, as Python's `csv.reader` reads them: comma-separated, `"`
+/// quotes with `""` inside, quoted cells may span lines; empty lines are no rows), each with
+/// the 1-based line it starts on.
+fn rows(text: &str) -> Result<Vec<(usize, Vec<String>)>, csv::Error> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(text.as_bytes());
     let mut out = Vec::new();
-    let mut chars = text.chars().peekable();
-    let mut line = 1;
-    while chars.peek().is_some() {
-        let start = line;
-        let mut row = Vec::new();
-        let mut cell = String::new();
-        let mut at_start = true;
-        let mut quoted = false;
-        let mut any = false;
-        while let Some(c) = chars.next() {
-            match c {
-                '"' if quoted && chars.peek() == Some(&'"') => {
-                    chars.next();
-                    cell.push('"');
-                }
-                '"' if quoted => quoted = false,
-                '"' if at_start => {
-                    quoted = true;
-                    at_start = false;
-                    any = true;
-                }
-                '\n' | '\r' if !quoted => {
-                    if c == '\r' && chars.peek() == Some(&'\n') {
-                        chars.next();
-                    }
-                    line += 1;
-                    break;
-                }
-                ',' if !quoted => {
-                    row.push(std::mem::take(&mut cell));
-                    at_start = true;
-                    any = true;
-                }
-                c => {
-                    if c == '\n' {
-                        line += 1;
-                    }
-                    cell.push(c);
-                    at_start = false;
-                    any = true;
-                }
-            }
-        }
-        if any {
-            row.push(cell);
-        }
-        out.push((start, row));
+    let mut record = csv::StringRecord::new();
+    // The byte offset and line where the previous row ended.
+    let (mut end, mut line) = (0, 1);
+    while reader.read_record(&mut record)? {
+        // The reader's position is past the previous row, before the line breaks it skipped.
+        let start = text.len() - text[end..].trim_start_matches(['\r', '\n']).len();
+        line += text[end..start].matches('\n').count();
+        out.push((line, record.iter().map(str::to_string).collect()));
+        end = reader.position().byte() as usize;
+        line += text[start..end].matches('\n').count();
     }
-    out
+    Ok(out)
 }
 
 #[cfg(test)]
 mod tests {
-    use super::rows;
+    use super::{clauses, rows};
+    use crate::syntax::ast::{Head, TermKind};
 
     #[test]
     fn rows_read_like_python_csv() {
-        let r = rows("a,b\n\"x, y\",\"say \"\"hi\"\"\"\n\n1,\n");
+        let r = rows("a,b\n\"x, y\",\"say \"\"hi\"\"\"\n\n1,\n").expect("reads");
         assert_eq!(r[0].1, vec!["a", "b"]);
         assert_eq!(r[1].1, vec!["x, y", "say \"hi\""]);
-        assert!(r[2].1.is_empty());
-        assert_eq!(r[3], (4, vec!["1".to_string(), String::new()]));
+        assert_eq!(r[2], (4, vec!["1".to_string(), String::new()]));
+        assert_eq!(r.len(), 3, "the empty line is no row");
+    }
+
+    /// A quoted cell may hold a comma and a line break; the rows after it keep their line
+    /// numbers (also with CRLF line ends).
+    #[test]
+    fn quoted_newline_and_comma() {
+        for eol in ["\n", "\r\n"] {
+            let text = [
+                "name,note",
+                "ann,\"two",
+                "lines, one cell\"",
+                "bob,plain",
+                "",
+            ]
+            .join(eol);
+            let r = rows(&text).expect("reads");
+            let note = format!("two{eol}lines, one cell");
+            assert_eq!(r[1], (2, vec!["ann".to_string(), note]), "{eol:?}");
+            assert_eq!(
+                r[2],
+                (4, vec!["bob".to_string(), "plain".to_string()]),
+                "{eol:?}"
+            );
+            assert_eq!(r.len(), 3);
+        }
+    }
+
+    /// Through `clauses`: the quoted cell is one atom, and a later error names its line.
+    #[test]
+    fn clauses_of_a_quoted_multiline_cell() {
+        let span = crate::source::Span::default();
+        let items = clauses(Some("name,n\n\"a,\nb\",1\nc,2\n"), "t.csv", "p", span).expect("loads");
+        assert_eq!(items.len(), 2);
+        let crate::syntax::ast::Item::Clause {
+            head: Head::Plain(head),
+            ..
+        } = &items[0]
+        else {
+            panic!("a fact");
+        };
+        let Some(("p", [name, _])) = head.callable() else {
+            panic!("p/2: {head:?}");
+        };
+        assert_eq!(name.kind, TermKind::Atom("a,\nb".into()));
+        let err = clauses(Some("name,n\n\"a,\nb\",1\nc,x\n"), "t.csv", "p", span)
+            .expect_err("x is no int");
+        assert_eq!(err.message, "t.csv:4. Expected type int, found value x");
     }
 }
