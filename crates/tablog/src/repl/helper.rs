@@ -9,7 +9,7 @@
 
 use super::commands::COMMANDS;
 use rustyline::completion::{Completer, FilenameCompleter, Pair};
-use rustyline::highlight::{Highlighter, MatchingBracketHighlighter};
+use rustyline::highlight::{CmdKind, Highlighter, MatchingBracketHighlighter};
 use rustyline::hint::Hinter;
 use rustyline::validate::{ValidationContext, ValidationResult, Validator};
 use rustyline::{Context, Helper};
@@ -163,9 +163,10 @@ impl Highlighter for ReplHelper {
         Cow::Owned(colour_line(line))
     }
 
-    fn highlight_char(&self, line: &str, pos: usize, forced: bool) -> bool {
-        // Redraw on every key, so colours follow the text and the bracket match the cursor.
-        let _ = (line, pos, forced);
+    fn highlight_char(&self, line: &str, pos: usize, kind: CmdKind) -> bool {
+        // The bracket highlighter remembers the bracket at the cursor here (none on the final,
+        // forced refresh); redraw on every key, so colours follow the text.
+        self.brackets.highlight_char(line, pos, kind);
         true
     }
 }
