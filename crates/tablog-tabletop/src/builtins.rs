@@ -291,8 +291,8 @@ fn sim_error(e: &Engine, err: &SimError) -> Halt {
     )
 }
 
-/// The identity of the action call whose argument is at `args` (see the module docs of
-/// `crate::tabletop`).
+/// The identity of the action call whose argument is at `args` (see [`CallSite`] and the
+/// crate docs).
 fn call_site(e: &mut Engine, args: TermRef) -> CallSite {
     let action = e.keys.encode(&e.heap, args);
     match (e.clause_frames.last(), e.clause_stack.last()) {

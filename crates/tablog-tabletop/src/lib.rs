@@ -1,6 +1,6 @@
 //! The only bridge between the logic and the simulated tabletop (`tablog_sim`): the
-//! `library(tabletop)` builtins, the scene loaded from facts, and the `sim` / `explore`
-//! commands.
+//! `library(tabletop)` builtins and the scene loaded from facts, added to a session as an
+//! [`Extension`] (the `sim` / `explore` commands that use them live in the `tablog` binary).
 //!
 //! Input: a program with `scene_object(Name, Shape, X, Y)` facts (cm; optional
 //! `scene_option(Key, Value)` facts) and calls of `tt_*` builtins.
@@ -14,9 +14,10 @@
 //! next state. Grounding is depth-first, left to right, evidence before queries (each in
 //! program order), so the grounder first reaches calls in Prolog's program order.
 //!
-//! 1. **An action call is identified by its call site and its action**: the call site is the
-//!    tabled call being evaluated (its variant), the clause, and the position of the `tt_act`
-//!    goal in that clause (for a top-level query or evidence term: its source position).
+//! 1. **An action call is identified by its call site and its action** ([`CallSite`]): the
+//!    call site is the tabled call being evaluated (its variant), the clause, and the position
+//!    of the `tt_act` goal's argument in that clause (for a top-level query or evidence term:
+//!    its source position and its place on the heap).
 //! 2. **The first time** a call identity is reached, the action executes on the *latest*
 //!    state (the real world only moves forward) and its outcome is memoised. An action whose
 //!    preconditions fail (a blocked grasp, a taken insertion spot) leaves the world alone and
@@ -66,9 +67,11 @@ pub fn extension() -> Extension {
     }
 }
 
-/// The identity of one action call (see the module docs): the tabled call's variant key (or
-/// `u32::MAX` at top level), the clause (or the goal's file), the goal's offset in the clause
-/// (or its source offset), and the ground action term.
+/// The identity of one action call (see the module docs), from the engine's innermost
+/// `clause_frames` and `clause_stack` entries: inside a clause, the tabled call's variant key,
+/// the clause id, and the offset of the action argument in the clause's instance (`u32::MAX`
+/// when the argument was built elsewhere); for a top-level query or evidence goal, `u32::MAX`,
+/// the goal's source offset, and the argument's heap address. Last, the action term's key.
 pub type CallSite = (u32, u32, u32, KeyId);
 
 /// One executed action.

@@ -5,6 +5,7 @@
 //! completed tables (ProbLog resets its tabling cache), so a later call of the same variant is
 //! evaluated again against the changed database. Tables still being evaluated are kept.
 
+use super::tables::TableState;
 use super::{Cont, Engine, Res};
 use crate::ground::heap::{KeyId, TermRef};
 use crate::ir::symbol::sym;
@@ -105,10 +106,10 @@ impl Engine<'_> {
     fn forget_complete_tables(&mut self) {
         let tables = &self.tables;
         self.table_of
-            .retain(|_, t| tables[*t as usize].state != super::TableState::Complete);
+            .retain(|_, t| tables[*t as usize].state != TableState::Complete);
         let live: rustc_hash::FxHashSet<KeyId> = tables
             .iter()
-            .filter(|t| t.state != super::TableState::Complete)
+            .filter(|t| t.state != TableState::Complete)
             .flat_map(|t| t.answers.iter().map(|a| a.0))
             .collect();
         self.atom_node.retain(|k, _| live.contains(k));

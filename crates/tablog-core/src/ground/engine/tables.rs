@@ -1,0 +1,247 @@
+//! Variant tables: one per distinct call (up to variable renaming) of a user predicate, with
+//! its answers so far. A call finds or creates its table, has it evaluated (see
+//! [`completion`](super::completion)), and consumes its answers; evaluating a table runs the
+//! predicate's clauses once and adds each derivation to its answer's node.
+
+use super::{index, Cont, Engine, Halt, Res};
+use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::ground::ground_program::{Lit, NodeId};
+use crate::ground::heap::{KeyId, TermRef};
+use crate::ir::symbol::sym;
+use crate::ir::term::PredKey;
+use rustc_hash::FxHashSet;
+
+/// Where a table is in its evaluation: `dfn` is its position on the completion stack
+/// (`u32::MAX` before its evaluation starts).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub(super) enum TableState {
+    Incomplete { dfn: u32 },
+    Complete,
+}
+
+/// The table of one call variant: its answers in order of discovery, each with its atom's node.
+pub(super) struct Table {
+    pub(super) key: KeyId,
+    pub(super) pred: PredKey,
+    pub(super) state: TableState,
+    pub(super) answers: Vec<(KeyId, NodeId)>,
+    /// The answers' keys, for deduplication (dropped when the table completes).
+    pub(super) answer_set: FxHashSet<KeyId>,
+}
+
+impl Engine<'_> {
+    fn table_for(&mut self, goal: TermRef, pred: PredKey) -> Result<u32, Halt> {
+        let key = self.keys.encode(&self.heap, goal);
+        if let Some(&t) = self.table_of.get(&key) {
+            return Ok(t);
+        }
+        if self.tables.len() >= self.budget.max_tables {
+            return Err(self.error(
+                ErrorClass::GroundingLimit,
+                "tablog::ground::table_budget",
+                format!(
+                    "more than {} distinct calls: the program may generate infinitely many terms",
+                    self.budget.max_tables
+                ),
+            ));
+        }
+        let t = self.tables.len() as u32;
+        self.tables.push(Table {
+            key,
+            pred,
+            state: TableState::Incomplete { dfn: u32::MAX },
+            answers: Vec::new(),
+            answer_set: FxHashSet::default(),
+        });
+        self.table_of.insert(key, t);
+        Ok(t)
+    }
+
+    fn unknown_predicate(&self, pred: PredKey) -> Halt {
+        let name = self.name(pred.name).to_string();
+        let mut d = Diagnostic::new(
+            ErrorClass::UnknownClause,
+            "tablog::ground::unknown_predicate",
+            format!("no clauses found for '{}/{}'", name, pred.arity),
+        )
+        .at(self.here(), format!("calls {}/{}", name, pred.arity));
+        let similar = self.prog.similar_to(&name, pred);
+        d = if similar.is_empty() {
+            d.help("define the predicate, declare it `:- dynamic name/arity.`, or use `:- unknown(fail).`")
+        } else {
+            let names: Vec<String> = similar
+                .iter()
+                .map(|k| format!("{}/{}", self.name(k.name), k.arity))
+                .collect();
+            d.help(format!("did you mean {}?", names.join(" or ")))
+        };
+        Halt::Error(Box::new(d))
+    }
+
+    /// Calls a user predicate through its table.
+    pub(super) fn call_user(&mut self, goal: TermRef, pred: PredKey, k: Cont) -> Res {
+        if !self.prog.is_defined(pred) && !self.asserted.contains_key(&pred) {
+            if self.prog.unknown_fail {
+                return Ok(());
+            }
+            return Err(self.unknown_predicate(pred));
+        }
+        if self.untabled.is_some() && !self.prog.negated.contains(&pred) {
+            return self.call_untabled(goal, pred, k);
+        }
+        let t = self.table_for(goal, pred)?;
+        self.ensure_evaluated(t)?;
+        if self.prog.negated.contains(&pred) {
+            // Each answer holds only where none of the predicate's negative clauses fires.
+            let neg = self.interner.intern("$neg");
+            return self.consume(goal, t, &mut |e: &mut Engine| {
+                let blocked = e.heap.compound(neg, &[goal]);
+                e.negation(blocked, k)
+            });
+        }
+        self.consume(goal, t, k)
+    }
+
+    fn consume(&mut self, goal: TermRef, t: u32, k: Cont) -> Res {
+        let n = self.tables[t as usize].answers.len();
+        let ground_goal = self.heap.is_ground(goal);
+        for i in 0..n {
+            let (ans, node) = self.tables[t as usize].answers[i];
+            let m = self.heap.mark();
+            let ok = ground_goal || {
+                let a = self.keys.decode(ans, &mut self.heap);
+                self.heap.unify(goal, a)
+            };
+            let r = if ok {
+                if self.gp.nodes[node.0 as usize].certain {
+                    k(self)
+                } else {
+                    self.with_lit(Lit::pos(node), k)
+                }
+            } else {
+                Ok(())
+            };
+            self.heap.undo(m);
+            r?;
+        }
+        Ok(())
+    }
+
+    pub(super) fn run_clauses(&mut self, t: u32) -> Res {
+        let (key, pred) = {
+            let table = &self.tables[t as usize];
+            (table.key, table.pred)
+        };
+        let call_arg = self.keys.first_arg(key);
+        let prog = self.prog;
+        let m0 = self.heap.mark();
+        let goal = self.keys.decode(key, &mut self.heap);
+        let indexed = call_arg.and_then(|a| index::candidates(prog, pred, a));
+        for &cid in indexed.as_deref().unwrap_or(prog.clauses_of(pred)) {
+            let clause = &prog.clauses[cid as usize];
+            if let (Some(a), Some(b)) = (call_arg, clause.first_arg) {
+                if a != b {
+                    continue;
+                }
+            }
+            if self.retracted.contains(&cid) {
+                continue;
+            }
+            let m = self.heap.mark();
+            let base = self.heap.instantiate(&clause.template, clause.nvars);
+            let head = base + clause.head;
+            if self.heap.unify(goal, head) {
+                self.clause_stack.push(cid);
+                self.clause_frames.push((key, base));
+                let lit_base = self.lits.len();
+                let r = match clause.body {
+                    // The fact's own instance: equal to the goal, but for a quote-carrying atom
+                    // it names the answer as ProbLog's table lookup does (`'ann'`).
+                    None => self.add_answer(t, head, lit_base),
+                    Some(b) => self.solve(base + b, &mut |e: &mut Engine| {
+                        e.add_answer(t, goal, lit_base)
+                    }),
+                };
+                self.clause_stack.pop();
+                self.clause_frames.pop();
+                if let Err(e) = r {
+                    self.heap.undo(m0);
+                    return Err(e);
+                }
+            }
+            self.heap.undo(m);
+        }
+        let lit_base = self.lits.len();
+        let r = self.run_asserted(goal, pred, &mut |e: &mut Engine| {
+            e.add_answer(t, goal, lit_base)
+        });
+        self.heap.undo(m0);
+        r
+    }
+
+    fn add_answer(&mut self, t: u32, goal: TermRef, lit_base: usize) -> Res {
+        // A derivation that needs a literal and its negation is no derivation (ProbLog's
+        // conjunction of `a` and `\+ a` is false), so it adds no answer either.
+        let mut scratch = std::mem::take(&mut self.body_scratch);
+        scratch.clear();
+        scratch.extend_from_slice(&self.lits[lit_base..]);
+        let consistent = Self::normalise(&mut scratch);
+        self.body_scratch = scratch;
+        if !consistent {
+            return Ok(());
+        }
+        let ans = self.keys.encode(&self.heap, goal);
+        let node = self.atom_node(ans)?;
+        let lits = std::mem::take(&mut self.lits);
+        self.add_body(node, &lits[lit_base..]);
+        self.lits = lits;
+        let table = &mut self.tables[t as usize];
+        if table.answer_set.insert(ans) {
+            table.answers.push((ans, node));
+            self.changes += 1;
+        }
+        Ok(())
+    }
+
+    /// Grounds a call at top level and returns its answers (ground atom key, node).
+    pub fn answers_of(&mut self, goal: TermRef) -> Result<Vec<(KeyId, NodeId)>, Halt> {
+        let (f, n, _) = match self.heap.functor_of(goal) {
+            Some(x) => x,
+            None => {
+                let shown = self.show(goal);
+                return Err(self.error(
+                    ErrorClass::CallModeError,
+                    "tablog::ground::not_callable",
+                    format!("`{shown}` is not callable"),
+                ));
+            }
+        };
+        let pred = PredKey { name: f, arity: n };
+        if self.prog.negated.contains(&pred) {
+            return self.filtered_answers(goal);
+        }
+        if self.builtin(pred).is_some() || matches!(f, sym::COMMA | sym::SEMI | sym::NOT_PROVABLE) {
+            // Builtin or control construct as a query: solve it and record each instance.
+            let mut out = Vec::new();
+            self.all_solutions(goal, &mut |e, lits| {
+                let key = e.keys.encode(&e.heap, goal);
+                let node = e.atom_node(key)?;
+                e.add_body(node, lits);
+                out.push((key, node));
+                Ok(())
+            })?;
+            out.sort();
+            out.dedup();
+            return Ok(out);
+        }
+        if !self.prog.is_defined(pred) && !self.asserted.contains_key(&pred) {
+            if self.prog.unknown_fail {
+                return Ok(Vec::new());
+            }
+            return Err(self.unknown_predicate(pred));
+        }
+        let t = self.table_for(goal, pred)?;
+        self.ensure_evaluated(t)?;
+        Ok(self.tables[t as usize].answers.clone())
+    }
+}
