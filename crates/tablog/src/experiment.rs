@@ -4,7 +4,8 @@
 //!
 //! Stages, one module each, every one a pure function of the seed:
 //! 1. [`affordance`]: random two-object trials in the simulator, `tablog lfi` on the template
-//!    `affordance_template.pl`, accuracy of argmax_A P(A | O, E) on held-out trials;
+//!    `affordance_template.pl`, accuracy of argmax_A P(A | O, E) on held-out trials, and the
+//!    model's view of bystanders ([`affordance::Interactions`]) for the planner;
 //! 2. [`concepts`]: the five concepts, their scripted demonstrations (the demonstrator's actions
 //!    are hidden from the recogniser), and recognition of each step's basic action by
 //!    argmax_A Π_i P(A | O_t^i, E_t^i);
@@ -14,6 +15,10 @@
 //! 4. [`planner`]: goal configurations from the valid concept sequences, and the
 //!    perceive → plan (`tablog dt`) → execute → re-plan loop scored by the 5 cm test;
 //! 5. [`report`]: the markdown report with the tables.
+//!
+//! A stage uses only the stages before it (and this module's options and errors), so the
+//! modules depend on each other one way: affordance ← concepts ← concept_model ← planner ←
+//! report.
 //!
 //! Design choices where the paper is silent are stated in `docs/experiment.md`.
 
@@ -122,7 +127,7 @@ pub struct Results {
     pub demonstrations: Vec<concepts::Demonstrations>,
     pub recognition: Vec<concepts::Recognition>,
     pub concept_models: Vec<concept_model::ConceptModel>,
-    pub interactions: concept_model::Interactions,
+    pub interactions: affordance::Interactions,
     pub evaluation: planner::Evaluation,
     pub stage_times: Vec<(&'static str, Duration)>,
 }

@@ -241,13 +241,34 @@ pub fn accuracy(model: &Model, test: &[Trial]) -> Result<Accuracy, ExperimentErr
     Ok(acc)
 }
 
+/// What the affordance model and the exploration data say about objects that get hit.
+#[derive(Clone, Debug, Default)]
+pub struct Interactions {
+    /// `(action, relDist, relOri, P(the secondary object moves))` from the learned model.
+    pub p_move: Vec<(&'static str, u8, u8, f64)>,
+    /// Mean displacement (cm) of a secondary object that moved, per action.
+    pub push_shift: Vec<(&'static str, [f64; 2])>,
+}
+
+impl Interactions {
+    /// The `p_move/4` and `push_shift/3` facts of the planning program.
+    pub fn facts(&self) -> String {
+        let mut out = String::from("% From the learned affordance model: P(a secondary object moves | A, relDist, relOri).\n");
+        for (a, d, r, p) in &self.p_move {
+            let _ = writeln!(out, "p_move({a}, {d}, {r}, {p:.6}).");
+        }
+        out.push_str("% From the exploration data: how far a secondary object that moved went.\n");
+        for (a, [x, y]) in &self.push_shift {
+            let _ = writeln!(out, "push_shift({a}, {x:.2}, {y:.2}).");
+        }
+        out
+    }
+}
+
 /// The affordance model's view of bystanders for the planner: P(a secondary object moves | A,
 /// relDist, relOri) for every combination (from the learned program), and the mean
 /// displacement of secondary objects that moved under each action (from the training trials).
-pub fn interactions(
-    model: &Model,
-    train: &[Trial],
-) -> Result<super::concept_model::Interactions, ExperimentError> {
+pub fn interactions(model: &Model, train: &[Trial]) -> Result<Interactions, ExperimentError> {
     let mut p_move = Vec::new();
     for a in ACTIONS {
         for d in 1..=4u8 {
@@ -297,5 +318,5 @@ pub fn interactions(
             / n;
         push_shift.push((a, [mean.x, mean.y]));
     }
-    Ok(super::concept_model::Interactions { p_move, push_shift })
+    Ok(Interactions { p_move, push_shift })
 }

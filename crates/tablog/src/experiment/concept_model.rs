@@ -20,19 +20,23 @@
 //! a secondary object moves, P(dispMag(sec) > 1 | handMotion(A_t), initRelDist, initRelOri),
 //! for X's relation to the acting object there (its place from the demonstrations), and a hit
 //! moves it by the mean displacement of moved secondary objects under A_t in the exploration
-//! data ([`Interactions`]).
+//! data ([`Interactions`], from the affordance stage).
 //!
 //! Predicted positions are kept on a 1 cm grid (`X is round(BX + DX)`): outcomes that differ by
 //! less than the grid share one state, so the states reachable in a few concepts stay few (a
 //! three-concept lookahead grounds in 2 s; unrounded, it passed five million tabled calls).
 
 use super::concepts::{
-    relation, Concept, Demonstrations, Recognition, Role, StepRecognition, DEMO_NAMES,
+    relation, Concept, Demo, Demonstrations, Recognition, Role, StepRecognition, DEMO_NAMES,
 };
 use nalgebra::Vector2;
 use std::fmt::Write;
 use tablog_sim::actions::INSERT_AT;
 use tablog_sim::{Object, Shape, State};
+
+/// Built by the affordance stage ([`super::affordance::interactions`]) and written into the
+/// concept program by [`program`]; re-exported for callers that name it from here.
+pub use super::affordance::Interactions;
 
 /// Shared rules: relations read off positions, the frame, and the run's bookkeeping.
 pub const GEOMETRY: &str = "\
@@ -62,29 +66,6 @@ live(C2) :- step(C2), C1 is C2 - 1, \\+ ended(C1).
 hs(X, Concept, T, C2, DX, DY) :- hit(X, Concept, T, C2), step_action(Concept, T, A), push_shift(A, DX, DY).
 hs(X, Concept, T, C2, 0.0, 0.0) :- \\+ hit(X, Concept, T, C2).
 ";
-
-/// What the affordance model and the exploration data say about objects that get hit.
-#[derive(Clone, Debug, Default)]
-pub struct Interactions {
-    /// `(action, relDist, relOri, P(the secondary object moves))` from the learned model.
-    pub p_move: Vec<(&'static str, u8, u8, f64)>,
-    /// Mean displacement (cm) of a secondary object that moved, per action.
-    pub push_shift: Vec<(&'static str, [f64; 2])>,
-}
-
-impl Interactions {
-    fn facts(&self) -> String {
-        let mut out = String::from("% From the learned affordance model: P(a secondary object moves | A, relDist, relOri).\n");
-        for (a, d, r, p) in &self.p_move {
-            let _ = writeln!(out, "p_move({a}, {d}, {r}, {p:.6}).");
-        }
-        out.push_str("% From the exploration data: how far a secondary object that moved went.\n");
-        for (a, [x, y]) in &self.push_shift {
-            let _ = writeln!(out, "push_shift({a}, {x:.2}, {y:.2}).");
-        }
-        out
-    }
-}
 
 /// One basic action of a concept as the robot will execute it.
 #[derive(Clone, Debug)]
@@ -152,7 +133,7 @@ fn fmt2(v: f64) -> String {
 impl ConceptModel {
     pub fn from_demonstrations(d: &Demonstrations, r: &Recognition) -> ConceptModel {
         let [na, nb] = DEMO_NAMES;
-        let start = |x: &super::concepts::Demo| relation(at(&x.start, na), at(&x.start, nb));
+        let start = |x: &Demo| relation(at(&x.start, na), at(&x.start, nb));
         let pre_dist = agreed(d.demos.iter().map(|x| start(x).0));
         let pre_ori = agreed(d.demos.iter().map(|x| start(x).1));
         let shape = |s: &State, n: &str| {

@@ -18,7 +18,8 @@
 //!   it is not; −100 when a concept is executed where its preconditions fail (undefined).
 //! - **Score**: an object is placed when it ends within 5 cm of its position in the goal.
 
-use super::concept_model::{self, cm, spot, ConceptModel, Interactions};
+use super::affordance::Interactions;
+use super::concept_model::{self, cm, spot, ConceptModel};
 use super::concepts::{execute_concept, relation, Concept};
 use super::{ExperimentError, Options};
 use nalgebra::Vector2;
