@@ -211,7 +211,18 @@ impl ConceptModel {
     /// it where its preconditions fail, and its effect on the objects outside it.
     pub fn rules(&self) -> String {
         let c = self.concept.name();
+        let when = format!("{c}(O1, O2, C2), C1 is C2 - 1, pre({c}, O1, O2, C1)");
         let mut out = String::new();
+        self.write_header(&mut out);
+        self.write_preconditions(&mut out);
+        self.write_postconditions(&mut out, &when);
+        self.write_bystanders(&mut out, &when);
+        out
+    }
+
+    /// The comment lines: what the concept does and its recognised basic actions.
+    fn write_header(&self, out: &mut String) {
+        let c = self.concept.name();
         let _ = writeln!(out, "% {c}(O1, O2, C): {}.", self.concept.description());
         let script: Vec<String> = self
             .script
@@ -228,6 +239,12 @@ impl ConceptModel {
             },
             script.join(", ")
         );
+    }
+
+    /// `pre/4` from the agreed properties, and the bookkeeping of a step that executes the
+    /// concept: `acted/1`, `undefined/1` where the preconditions fail, `inserting/1`.
+    fn write_preconditions(&self, out: &mut String) {
+        let c = self.concept.name();
         let _ = writeln!(
             out,
             "% Preconditions: the properties equal in all {} demonstrations.",
@@ -256,7 +273,6 @@ impl ConceptModel {
             }
         }
         let _ = writeln!(out, "pre({c}, O1, O2, C) :- {}.", pre.join(", "));
-        let when = format!("{c}(O1, O2, C2), C1 is C2 - 1, pre({c}, O1, O2, C1)");
         let _ = writeln!(out, "acted(C2) :- {c}(_, _, C2).");
         let _ = writeln!(
             out,
@@ -265,6 +281,12 @@ impl ConceptModel {
         if self.concept.inserts() {
             let _ = writeln!(out, "inserting(C2) :- {c}(_, _, C2).");
         }
+    }
+
+    /// The demonstrated effects as one AD over `effect/5`, their displacements, and the new
+    /// positions of O1 and O2 (`when`: the concept is executed where its preconditions hold).
+    fn write_postconditions(&self, out: &mut String, when: &str) {
+        let c = self.concept.name();
         let _ = writeln!(
             out,
             "% Postconditions: the {} demonstrated effects, equally likely (displacements in cm).",
@@ -293,6 +315,12 @@ impl ConceptModel {
         };
         let _ = writeln!(out, "pos(O1, X, Y, C2) :- effect({c}, I, O1, O2, C2), C1 is C2 - 1, {o1_base}, displaced({c}, I, DX, DY, _, _),\n    X is round(BX + DX), Y is round(BY + DY).");
         let _ = writeln!(out, "pos(O2, X, Y, C2) :- effect({c}, I, O1, O2, C2), C1 is C2 - 1, pos(O2, BX, BY, C1), displaced({c}, I, _, _, DX, DY),\n    X is round(BX + DX), Y is round(BY + DY).");
+    }
+
+    /// The objects outside the concept: a `hit/4` per basic action through the affordance
+    /// model, and their new positions after the hits' shifts.
+    fn write_bystanders(&self, out: &mut String, when: &str) {
+        let c = self.concept.name();
         let _ = writeln!(
             out,
             "% Objects outside the concept (notinC), hit through the affordance model."
@@ -329,7 +357,6 @@ impl ConceptModel {
             sum_x.concat(),
             sum_y.concat()
         );
-        out
     }
 }
 

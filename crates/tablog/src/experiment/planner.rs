@@ -322,6 +322,26 @@ pub fn planning_program(
     for c in 1..=horizon {
         let _ = writeln!(p, "step({c}).");
     }
+    write_perceived(&mut p, state, shapes);
+    write_decisions(&mut p, state, horizon);
+    write_end_state(&mut p, horizon);
+    // Every pair of the goal, and each object seen from the insertion spot (the robot's one
+    // landmark: it tells a row on the left from a column in front).
+    let mut pairs: Vec<(String, Vector2<f64>, String, Vector2<f64>)> = Vec::new();
+    for (i, a) in goal.objects.iter().enumerate() {
+        pairs.push(("spot".into(), spot(), a.name.clone(), cm(a)));
+        for b in &goal.objects[i + 1..] {
+            pairs.push((a.name.clone(), cm(a), b.name.clone(), cm(b)));
+        }
+    }
+    for (x, pa, y, pb) in &pairs {
+        write_pair_rewards(&mut p, x, *pa, y, *pb);
+    }
+    p
+}
+
+/// The perceived state (step 0): positions and shapes, and the objects still to bring in.
+fn write_perceived(p: &mut String, state: &State, shapes: &[Shape; 4]) {
     p.push_str("\n% The perceived state (step 0) and the objects still to bring in.\n");
     for o in &state.objects {
         let c = cm(o);
@@ -347,6 +367,10 @@ pub fn planning_program(
         NEW.len(),
         NEW.iter().filter(|n| state.index_of(n).is_some()).count()
     );
+}
+
+/// One decision AD per step: the applicable concept instances.
+fn write_decisions(p: &mut String, state: &State, horizon: usize) {
     p.push_str("\n% One concept per step.\n");
     for c in 1..=horizon {
         let steps = if c == 1 {
@@ -367,6 +391,11 @@ pub fn planning_program(
             .collect();
         let _ = writeln!(p, "{}.", decisions.join("; "));
     }
+}
+
+/// The state where the run ends, the relations read off it, and the penalty for executing a
+/// concept where its preconditions fail.
+fn write_end_state(p: &mut String, horizon: usize) {
     p.push_str("\n% Rewards: the goal's relations in the state where the run ends.\n");
     let _ = writeln!(
         p,
@@ -389,50 +418,40 @@ pub fn planning_program(
     for c in 1..=horizon {
         let _ = writeln!(p, "utility(undefined_live({c}), {UNDEFINED}).");
     }
-    // Every pair of the goal, and each object seen from the insertion spot (the robot's one
-    // landmark: it tells a row on the left from a column in front).
-    let mut pairs: Vec<(String, Vector2<f64>, String, Vector2<f64>)> = Vec::new();
-    for (i, a) in goal.objects.iter().enumerate() {
-        pairs.push(("spot".into(), spot(), a.name.clone(), cm(a)));
-        for b in &goal.objects[i + 1..] {
-            pairs.push((a.name.clone(), cm(a), b.name.clone(), cm(b)));
-        }
+}
+
+/// The rewards of one goal pair: B (`y`, at `pb` in the goal) seen from A (`x`, at `pa`).
+fn write_pair_rewards(p: &mut String, x: &str, pa: Vector2<f64>, y: &str, pb: Vector2<f64>) {
+    let (gd, gr) = relation(pa, pb);
+    let adj_d: Vec<u8> = [gd.wrapping_sub(1), gd + 1]
+        .into_iter()
+        .filter(|d| (1..=4).contains(d))
+        .collect();
+    let adj_r = [(gr + 6) % 8 + 1, gr % 8 + 1];
+    let _ = writeln!(p, "goal_dist({x},{y}) :- final({x}, {y}, {gd}, _).");
+    let _ = writeln!(p, "goal_ori({x},{y}) :- final({x}, {y}, _, {gr}).");
+    for d in adj_d {
+        let _ = writeln!(p, "near_dist({x},{y}) :- final({x}, {y}, {d}, _).");
     }
-    for (x, pa, y, pb) in &pairs {
-        {
-            let (gd, gr) = relation(*pa, *pb);
-            let adj_d: Vec<u8> = [gd.wrapping_sub(1), gd + 1]
-                .into_iter()
-                .filter(|d| (1..=4).contains(d))
-                .collect();
-            let adj_r = [(gr + 6) % 8 + 1, gr % 8 + 1];
-            let _ = writeln!(p, "goal_dist({x},{y}) :- final({x}, {y}, {gd}, _).");
-            let _ = writeln!(p, "goal_ori({x},{y}) :- final({x}, {y}, _, {gr}).");
-            for d in adj_d {
-                let _ = writeln!(p, "near_dist({x},{y}) :- final({x}, {y}, {d}, _).");
-            }
-            for r in adj_r {
-                let _ = writeln!(p, "near_ori({x},{y}) :- final({x}, {y}, _, {r}).");
-            }
-            let _ = writeln!(
-                p,
-                "utility(goal_dist({x},{y}), {EXACT}). utility(goal_ori({x},{y}), {EXACT})."
-            );
-            let _ = writeln!(
-                p,
-                "utility(near_dist({x},{y}), {ADJACENT}). utility(near_ori({x},{y}), {ADJACENT})."
-            );
-            let g = pb - pa;
-            let _ = writeln!(
-                p,
-                "goal_close({x},{y}) :- final_close({x}, {y}, {:.2}, {:.2}).\nutility(goal_close({x},{y}), {CLOSE}).\n\
-                 lost({x},{y}) :- endstep(C), on_table({x}, C), on_table({y}, C), \\+ goal_close({x},{y}).\nutility(lost({x},{y}), {LOST}).",
-                g.x + 0.0,
-                g.y + 0.0
-            );
-        }
+    for r in adj_r {
+        let _ = writeln!(p, "near_ori({x},{y}) :- final({x}, {y}, _, {r}).");
     }
-    p
+    let _ = writeln!(
+        p,
+        "utility(goal_dist({x},{y}), {EXACT}). utility(goal_ori({x},{y}), {EXACT})."
+    );
+    let _ = writeln!(
+        p,
+        "utility(near_dist({x},{y}), {ADJACENT}). utility(near_ori({x},{y}), {ADJACENT})."
+    );
+    let g = pb - pa;
+    let _ = writeln!(
+        p,
+        "goal_close({x},{y}) :- final_close({x}, {y}, {:.2}, {:.2}).\nutility(goal_close({x},{y}), {CLOSE}).\n\
+         lost({x},{y}) :- endstep(C), on_table({x}, C), on_table({y}, C), \\+ goal_close({x},{y}).\nutility(lost({x},{y}), {LOST}).",
+        g.x + 0.0,
+        g.y + 0.0
+    );
 }
 
 /// Parses a decision name `nextTo(o3,o1,1)` back into (step number, step).
