@@ -295,6 +295,8 @@ impl From<Exhausted> for CompileError {
     }
 }
 
+/// Compiles the ground program with one portfolio member's variable order: choices, atoms
+/// component by component, then the roots; the dead nodes are collected at the end.
 fn compile_with<'c>(
     gp: &GroundProgram,
     member: Order,
@@ -314,113 +316,13 @@ fn compile_with<'c>(
     let mut vars = Vec::new();
     build_choices(gp, &order, &mut bdd, &mut node_bdd, &mut vars)?;
     let pruned = false_under_evidence(gp);
-    let sccs = gp.components(&pruned);
-    bdd.status.components = sccs.len();
-    let needed = needed_atoms(gp, options, &sccs);
-    let mut collect_at = COLLECT_FROM;
-    for scc in sccs {
-        compile_component(gp, &scc, needed.as_deref(), &mut bdd, &mut node_bdd)?;
-        bdd.status.components_done += 1;
-        bdd.report(false);
-        if bdd.nodes.len() > collect_at {
-            // Between components only the nodes' BDDs are live.
-            bdd.compact(&mut node_bdd);
-            collect_at = (2 * bdd.nodes.len()).max(COLLECT_FROM);
-        }
-    }
-    let lit = literal;
-    // The pruned atoms are FALSE above; the evidence says they are false exactly when no rule
-    // for them fires in the pruned program.
-    let mut conjuncts = Vec::new();
-    for (i, _) in pruned.iter().enumerate().filter(|(_, &p)| p) {
-        for &b in &gp.nodes[i].bodies {
-            let fires = conjunction(&mut bdd, &node_bdd, &gp.bodies[b as usize])?;
-            conjuncts.push(bdd.not(fires)?);
-        }
-    }
-    for (target, value) in &gp.evidence {
-        let f = match target.lit {
-            Some(l) => lit(&mut bdd, &node_bdd, l)?,
-            None => FALSE,
-        };
-        conjuncts.push(if *value { f } else { bdd.not(f)? });
-    }
-    let evidence = conjoin_deepest_first(&mut bdd, conjuncts)?;
-    let mut queries = Vec::with_capacity(gp.queries.len());
-    let mut query_vars = Vec::with_capacity(gp.queries.len());
-    for q in &gp.queries {
-        let f = match q.lit {
-            Some(l) => lit(&mut bdd, &node_bdd, l)?,
-            None => FALSE,
-        };
-        let node = bdd.nodes[f as usize];
-        let single = match (node.lo, node.hi) {
-            _ if f < 2 => None,
-            (FALSE, TRUE) => Some((node.level, true)),
-            (TRUE, FALSE) => Some((node.level, false)),
-            _ => None,
-        };
-        query_vars.push(single);
-        // Not conjoined with E: the evaluator counts `q ∧ E` without building it, which keeps
-        // the circuit linear where many queries each touch the whole evidence (`coins`).
-        queries.push(f);
-    }
-    let mut utilities = Vec::with_capacity(gp.utilities.len());
-    for u in &gp.utilities {
-        let f = match u.target.lit {
-            Some(l) => lit(&mut bdd, &node_bdd, l)?,
-            None => FALSE,
-        };
-        let f = if u.positive { f } else { bdd.not(f)? };
-        utilities.push(bdd.and(f, evidence)?);
-    }
-    let mut violations = Vec::with_capacity(gp.constraints.len());
-    for (c, required) in &gp.constraints {
-        let f = match c.lit {
-            Some(l) => lit(&mut bdd, &node_bdd, l)?,
-            None => FALSE,
-        };
-        let bad = if *required { bdd.not(f)? } else { f };
-        violations.push(bdd.and(bad, evidence)?);
-    }
+    compile_atoms(gp, options, &pruned, &mut bdd, &mut node_bdd)?;
+    let evidence = evidence_root(gp, &pruned, &mut bdd, &node_bdd)?;
+    let queries = query_roots(gp, &mut bdd, &node_bdd)?;
+    let query_vars = queries.iter().map(|&f| single_variable(&bdd, f)).collect();
+    let (utilities, violations) = decision_roots(gp, evidence, &mut bdd, &node_bdd)?;
     bdd.report(true);
-    // Drop the dead intermediates, so that evaluation sweeps only the circuit (not worth its
-    // cost on small arenas).
-    if bdd.nodes.len() < FINAL_COLLECT_FROM {
-        return Ok(Circuit {
-            bdd,
-            vars,
-            evidence,
-            queries,
-            query_vars,
-            utilities,
-            violations,
-            node_bdd,
-            front_levels,
-        });
-    }
-    let mut live: Vec<BddRef> =
-        Vec::with_capacity(node_bdd.len() + 1 + queries.len() + utilities.len() + violations.len());
-    live.extend(
-        node_bdd
-            .iter()
-            .chain([&evidence])
-            .chain(&queries)
-            .chain(&utilities)
-            .chain(&violations),
-    );
-    bdd.compact(&mut live);
-    let mut live = live.into_iter();
-    let mut next = |v: &mut BddRef| *v = live.next().expect("one new index per root");
-    node_bdd.iter_mut().for_each(&mut next);
-    let mut evidence = evidence;
-    next(&mut evidence);
-    queries
-        .iter_mut()
-        .chain(utilities.iter_mut())
-        .chain(violations.iter_mut())
-        .for_each(&mut next);
-    Ok(Circuit {
+    let mut circuit = Circuit {
         bdd,
         vars,
         evidence,
@@ -430,7 +332,150 @@ fn compile_with<'c>(
         violations,
         node_bdd,
         front_levels,
-    })
+    };
+    // Drop the dead intermediates, so that evaluation sweeps only the circuit (not worth its
+    // cost on small arenas).
+    if circuit.bdd.nodes.len() >= FINAL_COLLECT_FROM {
+        collect_dead(&mut circuit);
+    }
+    Ok(circuit)
+}
+
+/// The atoms' BDDs into `node_bdd`, one strongly connected component at a time in dependency
+/// order (the atoms false under the evidence, `pruned`, left out), collecting dead nodes
+/// between components once the arena is large.
+fn compile_atoms(
+    gp: &GroundProgram,
+    options: &CompileOptions,
+    pruned: &[bool],
+    bdd: &mut Bdd<'_>,
+    node_bdd: &mut [BddRef],
+) -> Result<(), CompileError> {
+    let sccs = gp.components(pruned);
+    bdd.status.components = sccs.len();
+    let needed = needed_atoms(gp, options, &sccs);
+    let mut collect_at = COLLECT_FROM;
+    for scc in sccs {
+        compile_component(gp, &scc, needed.as_deref(), bdd, node_bdd)?;
+        bdd.status.components_done += 1;
+        bdd.report(false);
+        if bdd.nodes.len() > collect_at {
+            // Between components only the nodes' BDDs are live.
+            bdd.compact(node_bdd);
+            collect_at = (2 * bdd.nodes.len()).max(COLLECT_FROM);
+        }
+    }
+    Ok(())
+}
+
+/// E: the conjunction of the evidence literals, and of the pruned atoms being false.
+fn evidence_root(
+    gp: &GroundProgram,
+    pruned: &[bool],
+    bdd: &mut Bdd<'_>,
+    node_bdd: &[BddRef],
+) -> Result<BddRef, CompileError> {
+    // The pruned atoms are FALSE above; the evidence says they are false exactly when no rule
+    // for them fires in the pruned program.
+    let mut conjuncts = Vec::new();
+    for (i, _) in pruned.iter().enumerate().filter(|(_, &p)| p) {
+        for &b in &gp.nodes[i].bodies {
+            let fires = conjunction(bdd, node_bdd, &gp.bodies[b as usize])?;
+            conjuncts.push(bdd.not(fires)?);
+        }
+    }
+    for (target, value) in &gp.evidence {
+        let f = match target.lit {
+            Some(l) => literal(bdd, node_bdd, l)?,
+            None => FALSE,
+        };
+        conjuncts.push(if *value { f } else { bdd.not(f)? });
+    }
+    Ok(conjoin_deepest_first(bdd, conjuncts)?)
+}
+
+/// Every query's own function, not conjoined with E: the evaluator counts `q ∧ E` without
+/// building it, which keeps the circuit linear where many queries each touch the whole
+/// evidence (`coins`).
+fn query_roots(
+    gp: &GroundProgram,
+    bdd: &mut Bdd<'_>,
+    node_bdd: &[BddRef],
+) -> Result<Vec<BddRef>, CompileError> {
+    let mut queries = Vec::with_capacity(gp.queries.len());
+    for q in &gp.queries {
+        let f = match q.lit {
+            Some(l) => literal(bdd, node_bdd, l)?,
+            None => FALSE,
+        };
+        queries.push(f);
+    }
+    Ok(queries)
+}
+
+/// `Some((level, positive))` when `f` is a single variable or its negation.
+fn single_variable(bdd: &Bdd<'_>, f: BddRef) -> Option<(u32, bool)> {
+    let node = bdd.nodes[f as usize];
+    match (node.lo, node.hi) {
+        _ if f < 2 => None,
+        (FALSE, TRUE) => Some((node.level, true)),
+        (TRUE, FALSE) => Some((node.level, false)),
+        _ => None,
+    }
+}
+
+/// The utilities' roots (`literal ∧ E`) and the strategy constraints' violations.
+fn decision_roots(
+    gp: &GroundProgram,
+    evidence: BddRef,
+    bdd: &mut Bdd<'_>,
+    node_bdd: &[BddRef],
+) -> Result<(Vec<BddRef>, Vec<BddRef>), CompileError> {
+    let mut utilities = Vec::with_capacity(gp.utilities.len());
+    for u in &gp.utilities {
+        let f = match u.target.lit {
+            Some(l) => literal(bdd, node_bdd, l)?,
+            None => FALSE,
+        };
+        let f = if u.positive { f } else { bdd.not(f)? };
+        utilities.push(bdd.and(f, evidence)?);
+    }
+    let mut violations = Vec::with_capacity(gp.constraints.len());
+    for (c, required) in &gp.constraints {
+        let f = match c.lit {
+            Some(l) => literal(bdd, node_bdd, l)?,
+            None => FALSE,
+        };
+        let bad = if *required { bdd.not(f)? } else { f };
+        violations.push(bdd.and(bad, evidence)?);
+    }
+    Ok((utilities, violations))
+}
+
+/// Compacts the arena to the nodes reachable from the circuit's roots and every atom's BDD,
+/// renumbering them in place.
+fn collect_dead(c: &mut Circuit<'_>) {
+    let mut live: Vec<BddRef> = Vec::with_capacity(
+        c.node_bdd.len() + 1 + c.queries.len() + c.utilities.len() + c.violations.len(),
+    );
+    live.extend(
+        c.node_bdd
+            .iter()
+            .chain([&c.evidence])
+            .chain(&c.queries)
+            .chain(&c.utilities)
+            .chain(&c.violations),
+    );
+    c.bdd.compact(&mut live);
+    let mut live = live.into_iter();
+    let mut next = |v: &mut BddRef| *v = live.next().expect("one new index per root");
+    c.node_bdd.iter_mut().for_each(&mut next);
+    next(&mut c.evidence);
+    c.queries
+        .iter_mut()
+        .chain(c.utilities.iter_mut())
+        .chain(c.violations.iter_mut())
+        .for_each(&mut next);
 }
 
 /// The AND of `fs`, those with the deepest variables first. Conjoining `f` into `g` rebuilds

@@ -235,9 +235,32 @@ pub fn svg(frames: &[Frame]) -> String {
     c.out
 }
 
+/// One frame at the canvas origin: the table, then (bottom to top) the old places of the
+/// objects that moved, the hand's path, the objects, their motion and contacts, the labels,
+/// and the caption below.
 fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
+    draw_table(c, &f.title, w, h);
+    draw_old_places(c, f);
+    draw_hand_path(c, &f.hand_path);
+    draw_objects(c, f);
+    draw_motion(c, f);
+    draw_labels(c, f);
     let (ox, oy) = (c.ox, c.oy);
-    c.text(ox + w / 2.0, oy - 9.0, 15.0, "middle", &f.title);
+    for (n, line) in caption(f).iter().enumerate() {
+        c.text(
+            ox + 2.0,
+            oy + h + 30.0 + n as f64 * CAPTION_LINE,
+            11.0,
+            "start",
+            line,
+        );
+    }
+}
+
+/// The title, the table top with its 10 cm grid, and the robot's side.
+fn draw_table(c: &mut Canvas, title: &str, w: f64, h: f64) {
+    let (ox, oy) = (c.ox, c.oy);
+    c.text(ox + w / 2.0, oy - 9.0, 15.0, "middle", title);
     let _ = writeln!(
         c.out,
         r##"<rect x="{ox:.1}" y="{oy:.1}" width="{w:.1}" height="{h:.1}" fill="#f1e2c4" stroke="#8b6b3d" stroke-width="2"/>"##
@@ -267,6 +290,10 @@ fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
     }
     c.out.push_str("</g>\n");
     c.text(ox + w / 2.0, oy + h + 14.0, 11.0, "middle", "robot");
+}
+
+/// Dashed outlines where the objects that moved stood before the action.
+fn draw_old_places(c: &mut Canvas, f: &Frame) {
     if let (Some(before), Some(fx)) = (&f.before, &f.effects) {
         for (o, d) in before.objects.iter().zip(&fx.disp) {
             if d.mag > 1 {
@@ -277,9 +304,12 @@ fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
             }
         }
     }
-    if f.hand_path.len() >= 2 {
-        let pts: Vec<String> = f
-            .hand_path
+}
+
+/// The hand's path (dashed, arrow at its end, a dot at its start).
+fn draw_hand_path(c: &mut Canvas, hand_path: &[[f32; 3]]) {
+    if hand_path.len() >= 2 {
+        let pts: Vec<String> = hand_path
             .iter()
             .map(|p| {
                 let (x, y) = c.px(f64::from(p[0]) * 100.0, f64::from(p[1]) * 100.0);
@@ -292,14 +322,18 @@ fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
             pts.join(" ")
         );
         let (sx, sy) = c.px(
-            f64::from(f.hand_path[0][0]) * 100.0,
-            f64::from(f.hand_path[0][1]) * 100.0,
+            f64::from(hand_path[0][0]) * 100.0,
+            f64::from(hand_path[0][1]) * 100.0,
         );
         let _ = writeln!(
             c.out,
             r##"<circle cx="{sx:.1}" cy="{sy:.1}" r="3" fill="#e67e00"/>"##
         );
     }
+}
+
+/// The objects, filled in their palette colours.
+fn draw_objects(c: &mut Canvas, f: &Frame) {
     for (i, o) in f.state.objects.iter().enumerate() {
         let colour = PALETTE[i % PALETTE.len()];
         c.shape(
@@ -307,6 +341,11 @@ fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
             &format!(r##"fill="{colour}" fill-opacity="0.85" stroke="#222" stroke-width="1""##),
         );
     }
+}
+
+/// A displacement arrow for every object that moved, and a red link between objects that
+/// touched during the action.
+fn draw_motion(c: &mut Canvas, f: &Frame) {
     if let (Some(before), Some(fx)) = (&f.before, &f.effects) {
         for (i, d) in fx.disp.iter().enumerate() {
             let (Some(b), Some(a)) = (before.objects.get(i), f.state.objects.get(i)) else {
@@ -328,6 +367,10 @@ fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
             );
         }
     }
+}
+
+/// The objects' names.
+fn draw_labels(c: &mut Canvas, f: &Frame) {
     for o in &f.state.objects {
         let (x, y) = c.at(o);
         let _ = writeln!(
@@ -335,15 +378,6 @@ fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
             r##"<text x="{x:.1}" y="{:.1}" font-size="11" text-anchor="middle" fill="white" font-weight="bold">{}</text>"##,
             y + 4.0,
             esc(&o.name)
-        );
-    }
-    for (n, line) in caption(f).iter().enumerate() {
-        c.text(
-            ox + 2.0,
-            oy + h + 30.0 + n as f64 * CAPTION_LINE,
-            11.0,
-            "start",
-            line,
         );
     }
 }

@@ -118,117 +118,14 @@ pub fn depth_first(gp: &GroundProgram) -> Vec<NodeId> {
 /// mean position of the choices below them, so the walk's locality is the starting point.
 pub fn force(gp: &GroundProgram, initial: &[NodeId]) -> (Vec<NodeId>, f64) {
     let relevant = gp.relevant_nodes();
-    let n = gp.nodes.len();
-    // Vertex of each node: the group for a choice, the node itself otherwise.
+    let graph = Hypergraph::new(gp, &relevant);
+    let (pos, active) = graph.start(gp, &relevant, initial);
+    let (best_span, pos) = graph.iterate(pos, &active);
     let groups = gp.groups.len();
-    let vertex = |m: NodeId| -> usize {
-        match gp.node(m).kind {
-            NodeKind::Choice { group, .. } => group as usize,
-            _ => groups + m.0 as usize,
-        }
-    };
-    let vertices = groups + n;
-    let mut edges: Vec<Vec<usize>> = Vec::new();
-    for &v in &relevant {
-        for &b in &gp.node(v).bodies {
-            let mut e: Vec<usize> = std::iter::once(vertex(v))
-                .chain(gp.bodies[b as usize].iter().map(|l| vertex(l.node())))
-                .collect();
-            e.sort_unstable();
-            e.dedup();
-            if e.len() > 1 {
-                edges.push(e);
-            }
-        }
-    }
-    let mut incident: Vec<Vec<u32>> = vec![Vec::new(); vertices];
-    for (i, e) in edges.iter().enumerate() {
-        for &x in e {
-            incident[x].push(i as u32);
-        }
-    }
-    // Start: choices at their rank in `initial`; derived atoms at the mean of their choices,
-    // bottom-up (repeated so that atoms above atoms get positions too; cycles keep the default).
-    let mut pos = vec![f64::NAN; vertices];
-    for (rank, &c) in initial.iter().enumerate() {
-        let x = vertex(c);
-        if pos[x].is_nan() {
-            pos[x] = rank as f64;
-        }
-    }
-    for _ in 0..4 {
-        for &v in &relevant {
-            let x = vertex(v);
-            if !pos[x].is_nan() {
-                continue;
-            }
-            let (mut sum, mut count) = (0.0, 0usize);
-            for &b in &gp.node(v).bodies {
-                for l in gp.bodies[b as usize].iter() {
-                    let p = pos[vertex(l.node())];
-                    if !p.is_nan() {
-                        sum += p;
-                        count += 1;
-                    }
-                }
-            }
-            if count > 0 {
-                pos[x] = sum / count as f64;
-            }
-        }
-    }
-    let active: Vec<usize> = (0..vertices)
-        .filter(|&x| !incident[x].is_empty() || (x < groups && !pos[x].is_nan()))
-        .collect();
-    for &x in &active {
-        if pos[x].is_nan() {
-            pos[x] = 0.0;
-        }
-    }
-    let rerank = |pos: &mut Vec<f64>, active: &[usize]| {
-        let mut sorted = active.to_vec();
-        sorted.sort_by(|&a, &b| pos[a].total_cmp(&pos[b]));
-        for (rank, &x) in sorted.iter().enumerate() {
-            pos[x] = rank as f64;
-        }
-    };
-    rerank(&mut pos, &active);
-    let span = |pos: &[f64]| -> f64 {
-        edges
-            .iter()
-            .map(|e| {
-                let (lo, hi) = e.iter().fold((f64::MAX, f64::MIN), |(lo, hi), &x| {
-                    (lo.min(pos[x]), hi.max(pos[x]))
-                });
-                hi - lo
-            })
-            .sum()
-    };
-    let mut best = (span(&pos), pos.clone());
-    let mut cog = vec![0.0; edges.len()];
-    for _ in 0..64 {
-        for (i, e) in edges.iter().enumerate() {
-            cog[i] = e.iter().map(|&x| pos[x]).sum::<f64>() / e.len() as f64;
-        }
-        for &x in &active {
-            if !incident[x].is_empty() {
-                pos[x] = incident[x].iter().map(|&i| cog[i as usize]).sum::<f64>()
-                    / incident[x].len() as f64;
-            }
-        }
-        rerank(&mut pos, &active);
-        let s = span(&pos);
-        if s < best.0 * 0.999 {
-            best = (s, pos.clone());
-        } else if s >= best.0 {
-            break;
-        }
-    }
-    let (best_span, pos) = best;
     let mut chosen: Vec<usize> = Vec::new();
     let mut seen = vec![false; groups];
     for &c in initial {
-        let g = vertex(c);
+        let g = graph.vertex(gp, c);
         if !std::mem::replace(&mut seen[g], true) {
             chosen.push(g);
         }
@@ -241,4 +138,158 @@ pub fn force(gp: &GroundProgram, initial: &[NodeId]) -> (Vec<NodeId>, f64) {
             .collect(),
         best_span,
     )
+}
+
+/// FORCE's hypergraph: vertices are the choice groups (`0..groups`), then every node
+/// (`groups + node`); one hyperedge per rule of a relevant node.
+struct Hypergraph {
+    groups: usize,
+    vertices: usize,
+    edges: Vec<Vec<usize>>,
+    /// The hyperedges each vertex is in.
+    incident: Vec<Vec<u32>>,
+}
+
+impl Hypergraph {
+    fn new(gp: &GroundProgram, relevant: &[NodeId]) -> Hypergraph {
+        let groups = gp.groups.len();
+        let mut graph = Hypergraph {
+            groups,
+            vertices: groups + gp.nodes.len(),
+            edges: Vec::new(),
+            incident: Vec::new(),
+        };
+        for &v in relevant {
+            for &b in &gp.node(v).bodies {
+                let mut e: Vec<usize> = std::iter::once(graph.vertex(gp, v))
+                    .chain(
+                        gp.bodies[b as usize]
+                            .iter()
+                            .map(|l| graph.vertex(gp, l.node())),
+                    )
+                    .collect();
+                e.sort_unstable();
+                e.dedup();
+                if e.len() > 1 {
+                    graph.edges.push(e);
+                }
+            }
+        }
+        graph.incident = vec![Vec::new(); graph.vertices];
+        for (i, e) in graph.edges.iter().enumerate() {
+            for &x in e {
+                graph.incident[x].push(i as u32);
+            }
+        }
+        graph
+    }
+
+    /// Vertex of a node: the group for a choice, the node itself otherwise.
+    fn vertex(&self, gp: &GroundProgram, m: NodeId) -> usize {
+        match gp.node(m).kind {
+            NodeKind::Choice { group, .. } => group as usize,
+            _ => self.groups + m.0 as usize,
+        }
+    }
+
+    /// The starting positions, ranked, and the vertices that take part. Choices start at
+    /// their rank in `initial`; derived atoms at the mean of their choices, bottom-up
+    /// (repeated so that atoms above atoms get positions too; cycles keep the default).
+    fn start(
+        &self,
+        gp: &GroundProgram,
+        relevant: &[NodeId],
+        initial: &[NodeId],
+    ) -> (Vec<f64>, Vec<usize>) {
+        let mut pos = vec![f64::NAN; self.vertices];
+        for (rank, &c) in initial.iter().enumerate() {
+            let x = self.vertex(gp, c);
+            if pos[x].is_nan() {
+                pos[x] = rank as f64;
+            }
+        }
+        for _ in 0..4 {
+            for &v in relevant {
+                let x = self.vertex(gp, v);
+                if !pos[x].is_nan() {
+                    continue;
+                }
+                let (mut sum, mut count) = (0.0, 0usize);
+                for &b in &gp.node(v).bodies {
+                    for l in gp.bodies[b as usize].iter() {
+                        let p = pos[self.vertex(gp, l.node())];
+                        if !p.is_nan() {
+                            sum += p;
+                            count += 1;
+                        }
+                    }
+                }
+                if count > 0 {
+                    pos[x] = sum / count as f64;
+                }
+            }
+        }
+        let active: Vec<usize> = (0..self.vertices)
+            .filter(|&x| !self.incident[x].is_empty() || (x < self.groups && !pos[x].is_nan()))
+            .collect();
+        for &x in &active {
+            if pos[x].is_nan() {
+                pos[x] = 0.0;
+            }
+        }
+        rerank(&mut pos, &active);
+        (pos, active)
+    }
+
+    /// The total span of the hyperedges at positions `pos`.
+    fn span(&self, pos: &[f64]) -> f64 {
+        self.edges
+            .iter()
+            .map(|e| {
+                let (lo, hi) = e.iter().fold((f64::MAX, f64::MIN), |(lo, hi), &x| {
+                    (lo.min(pos[x]), hi.max(pos[x]))
+                });
+                hi - lo
+            })
+            .sum()
+    }
+
+    /// Up to 64 rounds of moving every active vertex to the mean centre of gravity of its
+    /// hyperedges; stops when a round does not shrink the span. The smallest span and its
+    /// positions.
+    fn iterate(&self, mut pos: Vec<f64>, active: &[usize]) -> (f64, Vec<f64>) {
+        let mut best = (self.span(&pos), pos.clone());
+        let mut cog = vec![0.0; self.edges.len()];
+        for _ in 0..64 {
+            for (i, e) in self.edges.iter().enumerate() {
+                cog[i] = e.iter().map(|&x| pos[x]).sum::<f64>() / e.len() as f64;
+            }
+            for &x in active {
+                if !self.incident[x].is_empty() {
+                    pos[x] = self.incident[x]
+                        .iter()
+                        .map(|&i| cog[i as usize])
+                        .sum::<f64>()
+                        / self.incident[x].len() as f64;
+                }
+            }
+            rerank(&mut pos, active);
+            let s = self.span(&pos);
+            if s < best.0 * 0.999 {
+                best = (s, pos.clone());
+            } else if s >= best.0 {
+                break;
+            }
+        }
+        best
+    }
+}
+
+/// Replaces the active vertices' positions by their ranks.
+fn rerank(pos: &mut [f64], active: &[usize]) {
+    let mut sorted = active.to_vec();
+    sorted.sort_by(|&a, &b| pos[a].total_cmp(&pos[b]));
+    for (rank, &x) in sorted.iter().enumerate() {
+        pos[x] = rank as f64;
+    }
 }
