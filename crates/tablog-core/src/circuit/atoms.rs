@@ -1,0 +1,227 @@
+//! Step 3 of compilation: the atoms' BDDs, one strongly connected component of the ground
+//! program at a time in dependency order. An acyclic atom is the OR of its bodies' ANDs
+//! ([`disjunction`], with a shared atom factored out); a cyclic component gets its least
+//! fixpoint from [`fixpoint`](super::fixpoint). Atoms the evidence makes false are cut out
+//! first ([`false_under_evidence`]), which splits cyclic components.
+
+use super::bdd::{Bdd, BddRef, FALSE, TRUE};
+use super::{conjunction, fixpoint, CompileError, CompileOptions, COLLECT_FROM};
+use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::ground::ground_program::{GroundProgram, Lit, NodeId, NodeKind};
+
+/// The atoms' BDDs into `node_bdd`, one strongly connected component at a time in dependency
+/// order (the atoms false under the evidence, `pruned`, left out), collecting dead nodes
+/// between components once the arena is large.
+pub(super) fn compile_atoms(
+    gp: &GroundProgram,
+    options: &CompileOptions,
+    pruned: &[bool],
+    bdd: &mut Bdd<'_>,
+    node_bdd: &mut [BddRef],
+) -> Result<(), CompileError> {
+    let sccs = gp.components(pruned);
+    bdd.status.components = sccs.len();
+    let needed = needed_atoms(gp, options, &sccs);
+    let mut collect_at = COLLECT_FROM;
+    for scc in sccs {
+        compile_component(gp, &scc, needed.as_deref(), bdd, node_bdd)?;
+        bdd.status.components_done += 1;
+        bdd.report(false);
+        if bdd.nodes.len() > collect_at {
+            // Between components only the nodes' BDDs are live.
+            bdd.compact(node_bdd);
+            collect_at = (2 * bdd.nodes.len()).max(COLLECT_FROM);
+        }
+    }
+    Ok(())
+}
+
+/// Derived atoms that the evidence makes false, so that they need no BDD: the atoms of negative
+/// evidence and, recursively, the atoms that are the whole body of a rule for one of them
+/// (`moved(O) :- hits(_, O)` with `evidence(moved(o4), false)` prunes every `hits(_, o4)`).
+///
+/// Why this is exact: let F be these atoms, P' the program without their rules, M and M' the
+/// least models of a world. M' ⊆ M, and M' = M exactly when no rule for an F atom has a true
+/// body in M' (then M' is a model of P). In every world of the evidence, F ∩ M = ∅, so
+/// derivations in M never use F and M = M'. Hence `q ∧ E` = `q' ∧ E'` where primes are computed
+/// in P' and `E'` = the evidence in P' ∧ "no rule for an F atom fires in P'". Cutting F out of
+/// the dependency graph splits cyclic components: in `afford` a table-wide chain-reaction
+/// component falls apart where the evidence says an object did not move.
+pub(super) fn false_under_evidence(gp: &GroundProgram) -> Vec<bool> {
+    let mut pruned = vec![false; gp.nodes.len()];
+    let derived = |n: NodeId| !matches!(gp.node(n).kind, NodeKind::Choice { .. });
+    let mut stack: Vec<NodeId> = gp
+        .evidence
+        .iter()
+        .filter_map(|(t, value)| t.lit.filter(|l| l.is_neg() == *value).map(Lit::node))
+        .filter(|&n| derived(n) && !gp.node(n).certain)
+        .collect();
+    while let Some(n) = stack.pop() {
+        if std::mem::replace(&mut pruned[n.0 as usize], true) {
+            continue;
+        }
+        for &b in &gp.node(n).bodies {
+            if let [l] = *gp.bodies[b as usize] {
+                if !l.is_neg() && derived(l.node()) && !pruned[l.node().0 as usize] {
+                    stack.push(l.node());
+                }
+            }
+        }
+    }
+    pruned
+}
+
+/// The derived atoms whose BDD something outside their own SCC uses: a target, a body of
+/// another SCC or of a pruned atom (the evidence's "no rule fires"). `None` when every atom
+/// must be compiled (`CompileOptions::every_atom`).
+fn needed_atoms(
+    gp: &GroundProgram,
+    options: &CompileOptions,
+    sccs: &[Vec<NodeId>],
+) -> Option<Vec<bool>> {
+    if options.every_atom {
+        return None;
+    }
+    let mut scc_of = vec![u32::MAX; gp.nodes.len()];
+    for (i, scc) in sccs.iter().enumerate() {
+        for n in scc {
+            scc_of[n.0 as usize] = i as u32;
+        }
+    }
+    let mut needed = vec![false; gp.nodes.len()];
+    for t in gp.targets() {
+        if let Some(l) = t.lit {
+            needed[l.node().0 as usize] = true;
+        }
+    }
+    for v in gp.relevant_nodes() {
+        let own = scc_of[v.0 as usize];
+        for &b in &gp.node(v).bodies {
+            for l in gp.bodies[b as usize].iter() {
+                if own == u32::MAX || scc_of[l.node().0 as usize] != own {
+                    needed[l.node().0 as usize] = true;
+                }
+            }
+        }
+    }
+    Some(needed)
+}
+
+/// The BDD of every atom of one component: the OR of its bodies for a single acyclic atom,
+/// the least fixpoint for a cycle (an error if the cycle passes through a negation).
+fn compile_component(
+    gp: &GroundProgram,
+    scc: &[NodeId],
+    needed: Option<&[bool]>,
+    bdd: &mut Bdd,
+    node_bdd: &mut [BddRef],
+) -> Result<(), CompileError> {
+    let cyclic = gp.is_cyclic(scc);
+    if cyclic {
+        let members: rustc_hash::FxHashSet<NodeId> = scc.iter().copied().collect();
+        for &n in scc {
+            for &b in &gp.node(n).bodies {
+                if let Some(l) = gp.bodies[b as usize]
+                    .iter()
+                    .find(|l| l.is_neg() && members.contains(&l.node()))
+                {
+                    return Err(CompileError::Fatal(vec![Diagnostic::new(
+                        ErrorClass::NegativeCycle,
+                        "tablog::circuit::negative_cycle",
+                        format!(
+                            "negative cycle between {} and {}",
+                            gp.node_name(n),
+                            gp.node_name(l.node())
+                        ),
+                    )]));
+                }
+            }
+        }
+    }
+    if !cyclic {
+        let n = scc[0];
+        let bodies: Vec<&[Lit]> = gp
+            .node(n)
+            .bodies
+            .iter()
+            .map(|&b| &gp.bodies[b as usize][..])
+            .collect();
+        node_bdd[n.0 as usize] = disjunction(bdd, node_bdd, &bodies)?;
+        return Ok(());
+    }
+    fixpoint::least_fixpoint(gp, scc, needed, bdd, node_bdd)
+}
+
+/// The OR of `bodies` (each an AND of literals), with the atom that occurs in the most bodies
+/// factored out: `(x ∧ ⋁ rest⁺) ∨ (¬x ∧ ⋁ rest⁻) ∨ ⋁ others`, recursively. A CPT row set
+/// `a∧b∧c1 ∨ a∧¬b∧c2 ∨ ¬a∧b∧c3 ∨ ¬a∧¬b∧c4` then costs two products with `a` of small
+/// functions instead of four products `a ∧ b` (`bn_6`: 60k → 36k arena nodes).
+fn disjunction(
+    bdd: &mut Bdd,
+    node_bdd: &[BddRef],
+    bodies: &[&[Lit]],
+) -> Result<BddRef, CompileError> {
+    let plain = |bdd: &mut Bdd| -> Result<BddRef, CompileError> {
+        let mut f = FALSE;
+        for body in bodies {
+            let conj = conjunction(bdd, node_bdd, body)?;
+            f = bdd.or(f, conj)?;
+            if f == TRUE {
+                break;
+            }
+        }
+        Ok(f)
+    };
+    if bodies.len() < 3 {
+        return plain(bdd);
+    }
+    let mut count: rustc_hash::FxHashMap<NodeId, usize> = rustc_hash::FxHashMap::default();
+    for body in bodies {
+        for l in body.iter() {
+            *count.entry(l.node()).or_default() += 1;
+        }
+    }
+    let Some((x, _)) = count
+        .into_iter()
+        .filter(|&(_, c)| c >= 2)
+        .max_by_key(|&(n, c)| (c, std::cmp::Reverse(n.0)))
+    else {
+        return plain(bdd);
+    };
+    let mut pos: Vec<Vec<Lit>> = Vec::new();
+    let mut neg: Vec<Vec<Lit>> = Vec::new();
+    let mut other: Vec<&[Lit]> = Vec::new();
+    for &body in bodies {
+        if let Some(i) = body.iter().position(|l| l.node() == x && !l.is_neg()) {
+            pos.push(
+                body.iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .map(|(_, &l)| l)
+                    .collect(),
+            );
+        } else if let Some(i) = body.iter().position(|l| l.node() == x) {
+            neg.push(
+                body.iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .map(|(_, &l)| l)
+                    .collect(),
+            );
+        } else {
+            other.push(body);
+        }
+    }
+    let xf = node_bdd[x.0 as usize];
+    let pos: Vec<&[Lit]> = pos.iter().map(|b| &b[..]).collect();
+    let neg: Vec<&[Lit]> = neg.iter().map(|b| &b[..]).collect();
+    let fp = disjunction(bdd, node_bdd, &pos)?;
+    let fp = bdd.and(xf, fp)?;
+    let fn_ = disjunction(bdd, node_bdd, &neg)?;
+    let nx = bdd.not(xf)?;
+    let fn_ = bdd.and(nx, fn_)?;
+    let mut f = bdd.or(fp, fn_)?;
+    let fo = disjunction(bdd, node_bdd, &other)?;
+    f = bdd.or(f, fo)?;
+    Ok(f)
+}
