@@ -9,8 +9,8 @@
 //! 2. choices: an AD instance with heads h1..hk becomes Boolean variables b1..bk with
 //!    `hj = ¬b1 ∧ … ∧ ¬b(j-1) ∧ bj` and weight `pj / (1 − p1 − … − p(j-1))`: every variable is
 //!    normalised (w(b) + w(¬b) = 1), so no exactly-one constraint and no smoothing are needed;
-//! 3. atoms, one strongly connected component at a time in dependency order: acyclic atoms are
-//!    the OR of their bodies' ANDs; a cyclic component gets its least fixpoint (the
+//! 3. atoms ([`atoms`]), one strongly connected component at a time in dependency order: acyclic
+//!    atoms are the OR of their bodies' ANDs; a cyclic component gets its least fixpoint (the
 //!    immediate-consequence operator's, for all worlds at once) from [`fixpoint`]: Gaussian
 //!    elimination when no body joins two members, semi-naive iteration otherwise;
 //! 4. roots: E = AND of the evidence literals, and every query's own function `q` (the
@@ -19,6 +19,7 @@
 //!
 //! A BDD is a deterministic, decomposable circuit, so evaluation is a single sweep.
 
+mod atoms;
 pub mod bdd;
 pub mod fixpoint;
 pub mod order;
@@ -26,6 +27,7 @@ mod portfolio;
 
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
+use atoms::{compile_atoms, false_under_evidence};
 use bdd::{Bdd, BddRef, Exhausted, Limits, ProgressHook, Status, FALSE, TRUE};
 use std::fmt::Write;
 use std::sync::atomic::Ordering;
@@ -295,6 +297,8 @@ impl From<Exhausted> for CompileError {
     }
 }
 
+/// Compiles the ground program with one portfolio member's variable order: choices, atoms
+/// component by component, then the roots; the dead nodes are collected at the end.
 fn compile_with<'c>(
     gp: &GroundProgram,
     member: Order,
@@ -314,113 +318,13 @@ fn compile_with<'c>(
     let mut vars = Vec::new();
     build_choices(gp, &order, &mut bdd, &mut node_bdd, &mut vars)?;
     let pruned = false_under_evidence(gp);
-    let sccs = gp.components(&pruned);
-    bdd.status.components = sccs.len();
-    let needed = needed_atoms(gp, options, &sccs);
-    let mut collect_at = COLLECT_FROM;
-    for scc in sccs {
-        compile_component(gp, &scc, needed.as_deref(), &mut bdd, &mut node_bdd)?;
-        bdd.status.components_done += 1;
-        bdd.report(false);
-        if bdd.nodes.len() > collect_at {
-            // Between components only the nodes' BDDs are live.
-            bdd.compact(&mut node_bdd);
-            collect_at = (2 * bdd.nodes.len()).max(COLLECT_FROM);
-        }
-    }
-    let lit = literal;
-    // The pruned atoms are FALSE above; the evidence says they are false exactly when no rule
-    // for them fires in the pruned program.
-    let mut conjuncts = Vec::new();
-    for (i, _) in pruned.iter().enumerate().filter(|(_, &p)| p) {
-        for &b in &gp.nodes[i].bodies {
-            let fires = conjunction(&mut bdd, &node_bdd, &gp.bodies[b as usize])?;
-            conjuncts.push(bdd.not(fires)?);
-        }
-    }
-    for (target, value) in &gp.evidence {
-        let f = match target.lit {
-            Some(l) => lit(&mut bdd, &node_bdd, l)?,
-            None => FALSE,
-        };
-        conjuncts.push(if *value { f } else { bdd.not(f)? });
-    }
-    let evidence = conjoin_deepest_first(&mut bdd, conjuncts)?;
-    let mut queries = Vec::with_capacity(gp.queries.len());
-    let mut query_vars = Vec::with_capacity(gp.queries.len());
-    for q in &gp.queries {
-        let f = match q.lit {
-            Some(l) => lit(&mut bdd, &node_bdd, l)?,
-            None => FALSE,
-        };
-        let node = bdd.nodes[f as usize];
-        let single = match (node.lo, node.hi) {
-            _ if f < 2 => None,
-            (FALSE, TRUE) => Some((node.level, true)),
-            (TRUE, FALSE) => Some((node.level, false)),
-            _ => None,
-        };
-        query_vars.push(single);
-        // Not conjoined with E: the evaluator counts `q ∧ E` without building it, which keeps
-        // the circuit linear where many queries each touch the whole evidence (`coins`).
-        queries.push(f);
-    }
-    let mut utilities = Vec::with_capacity(gp.utilities.len());
-    for u in &gp.utilities {
-        let f = match u.target.lit {
-            Some(l) => lit(&mut bdd, &node_bdd, l)?,
-            None => FALSE,
-        };
-        let f = if u.positive { f } else { bdd.not(f)? };
-        utilities.push(bdd.and(f, evidence)?);
-    }
-    let mut violations = Vec::with_capacity(gp.constraints.len());
-    for (c, required) in &gp.constraints {
-        let f = match c.lit {
-            Some(l) => lit(&mut bdd, &node_bdd, l)?,
-            None => FALSE,
-        };
-        let bad = if *required { bdd.not(f)? } else { f };
-        violations.push(bdd.and(bad, evidence)?);
-    }
+    compile_atoms(gp, options, &pruned, &mut bdd, &mut node_bdd)?;
+    let evidence = evidence_root(gp, &pruned, &mut bdd, &node_bdd)?;
+    let queries = query_roots(gp, &mut bdd, &node_bdd)?;
+    let query_vars = queries.iter().map(|&f| single_variable(&bdd, f)).collect();
+    let (utilities, violations) = decision_roots(gp, evidence, &mut bdd, &node_bdd)?;
     bdd.report(true);
-    // Drop the dead intermediates, so that evaluation sweeps only the circuit (not worth its
-    // cost on small arenas).
-    if bdd.nodes.len() < FINAL_COLLECT_FROM {
-        return Ok(Circuit {
-            bdd,
-            vars,
-            evidence,
-            queries,
-            query_vars,
-            utilities,
-            violations,
-            node_bdd,
-            front_levels,
-        });
-    }
-    let mut live: Vec<BddRef> =
-        Vec::with_capacity(node_bdd.len() + 1 + queries.len() + utilities.len() + violations.len());
-    live.extend(
-        node_bdd
-            .iter()
-            .chain([&evidence])
-            .chain(&queries)
-            .chain(&utilities)
-            .chain(&violations),
-    );
-    bdd.compact(&mut live);
-    let mut live = live.into_iter();
-    let mut next = |v: &mut BddRef| *v = live.next().expect("one new index per root");
-    node_bdd.iter_mut().for_each(&mut next);
-    let mut evidence = evidence;
-    next(&mut evidence);
-    queries
-        .iter_mut()
-        .chain(utilities.iter_mut())
-        .chain(violations.iter_mut())
-        .for_each(&mut next);
-    Ok(Circuit {
+    let mut circuit = Circuit {
         bdd,
         vars,
         evidence,
@@ -430,7 +334,123 @@ fn compile_with<'c>(
         violations,
         node_bdd,
         front_levels,
-    })
+    };
+    // Drop the dead intermediates, so that evaluation sweeps only the circuit (not worth its
+    // cost on small arenas).
+    if circuit.bdd.nodes.len() >= FINAL_COLLECT_FROM {
+        collect_dead(&mut circuit);
+    }
+    Ok(circuit)
+}
+
+/// E: the conjunction of the evidence literals, and of the pruned atoms being false.
+fn evidence_root(
+    gp: &GroundProgram,
+    pruned: &[bool],
+    bdd: &mut Bdd<'_>,
+    node_bdd: &[BddRef],
+) -> Result<BddRef, CompileError> {
+    // The pruned atoms are FALSE above; the evidence says they are false exactly when no rule
+    // for them fires in the pruned program.
+    let mut conjuncts = Vec::new();
+    for (i, _) in pruned.iter().enumerate().filter(|(_, &p)| p) {
+        for &b in &gp.nodes[i].bodies {
+            let fires = conjunction(bdd, node_bdd, &gp.bodies[b as usize])?;
+            conjuncts.push(bdd.not(fires)?);
+        }
+    }
+    for (target, value) in &gp.evidence {
+        let f = match target.lit {
+            Some(l) => literal(bdd, node_bdd, l)?,
+            None => FALSE,
+        };
+        conjuncts.push(if *value { f } else { bdd.not(f)? });
+    }
+    Ok(conjoin_deepest_first(bdd, conjuncts)?)
+}
+
+/// Every query's own function, not conjoined with E: the evaluator counts `q ∧ E` without
+/// building it, which keeps the circuit linear where many queries each touch the whole
+/// evidence (`coins`).
+fn query_roots(
+    gp: &GroundProgram,
+    bdd: &mut Bdd<'_>,
+    node_bdd: &[BddRef],
+) -> Result<Vec<BddRef>, CompileError> {
+    let mut queries = Vec::with_capacity(gp.queries.len());
+    for q in &gp.queries {
+        let f = match q.lit {
+            Some(l) => literal(bdd, node_bdd, l)?,
+            None => FALSE,
+        };
+        queries.push(f);
+    }
+    Ok(queries)
+}
+
+/// `Some((level, positive))` when `f` is a single variable or its negation.
+fn single_variable(bdd: &Bdd<'_>, f: BddRef) -> Option<(u32, bool)> {
+    let node = bdd.nodes[f as usize];
+    match (node.lo, node.hi) {
+        _ if f < 2 => None,
+        (FALSE, TRUE) => Some((node.level, true)),
+        (TRUE, FALSE) => Some((node.level, false)),
+        _ => None,
+    }
+}
+
+/// The utilities' roots (`literal ∧ E`) and the strategy constraints' violations.
+fn decision_roots(
+    gp: &GroundProgram,
+    evidence: BddRef,
+    bdd: &mut Bdd<'_>,
+    node_bdd: &[BddRef],
+) -> Result<(Vec<BddRef>, Vec<BddRef>), CompileError> {
+    let mut utilities = Vec::with_capacity(gp.utilities.len());
+    for u in &gp.utilities {
+        let f = match u.target.lit {
+            Some(l) => literal(bdd, node_bdd, l)?,
+            None => FALSE,
+        };
+        let f = if u.positive { f } else { bdd.not(f)? };
+        utilities.push(bdd.and(f, evidence)?);
+    }
+    let mut violations = Vec::with_capacity(gp.constraints.len());
+    for (c, required) in &gp.constraints {
+        let f = match c.lit {
+            Some(l) => literal(bdd, node_bdd, l)?,
+            None => FALSE,
+        };
+        let bad = if *required { bdd.not(f)? } else { f };
+        violations.push(bdd.and(bad, evidence)?);
+    }
+    Ok((utilities, violations))
+}
+
+/// Compacts the arena to the nodes reachable from the circuit's roots and every atom's BDD,
+/// renumbering them in place.
+fn collect_dead(c: &mut Circuit<'_>) {
+    let mut live: Vec<BddRef> = Vec::with_capacity(
+        c.node_bdd.len() + 1 + c.queries.len() + c.utilities.len() + c.violations.len(),
+    );
+    live.extend(
+        c.node_bdd
+            .iter()
+            .chain([&c.evidence])
+            .chain(&c.queries)
+            .chain(&c.utilities)
+            .chain(&c.violations),
+    );
+    c.bdd.compact(&mut live);
+    let mut live = live.into_iter();
+    let mut next = |v: &mut BddRef| *v = live.next().expect("one new index per root");
+    c.node_bdd.iter_mut().for_each(&mut next);
+    next(&mut c.evidence);
+    c.queries
+        .iter_mut()
+        .chain(c.utilities.iter_mut())
+        .chain(c.violations.iter_mut())
+        .for_each(&mut next);
 }
 
 /// The AND of `fs`, those with the deepest variables first. Conjoining `f` into `g` rebuilds
@@ -565,194 +585,6 @@ fn build_choices(
         }
     }
     Ok(())
-}
-
-/// Derived atoms that the evidence makes false, so that they need no BDD: the atoms of negative
-/// evidence and, recursively, the atoms that are the whole body of a rule for one of them
-/// (`moved(O) :- hits(_, O)` with `evidence(moved(o4), false)` prunes every `hits(_, o4)`).
-///
-/// Why this is exact: let F be these atoms, P' the program without their rules, M and M' the
-/// least models of a world. M' ⊆ M, and M' = M exactly when no rule for an F atom has a true
-/// body in M' (then M' is a model of P). In every world of the evidence, F ∩ M = ∅, so
-/// derivations in M never use F and M = M'. Hence `q ∧ E` = `q' ∧ E'` where primes are computed
-/// in P' and `E'` = the evidence in P' ∧ "no rule for an F atom fires in P'". Cutting F out of
-/// the dependency graph splits cyclic components: in `afford` a table-wide chain-reaction
-/// component falls apart where the evidence says an object did not move.
-fn false_under_evidence(gp: &GroundProgram) -> Vec<bool> {
-    let mut pruned = vec![false; gp.nodes.len()];
-    let derived = |n: NodeId| !matches!(gp.node(n).kind, NodeKind::Choice { .. });
-    let mut stack: Vec<NodeId> = gp
-        .evidence
-        .iter()
-        .filter_map(|(t, value)| t.lit.filter(|l| l.is_neg() == *value).map(Lit::node))
-        .filter(|&n| derived(n) && !gp.node(n).certain)
-        .collect();
-    while let Some(n) = stack.pop() {
-        if std::mem::replace(&mut pruned[n.0 as usize], true) {
-            continue;
-        }
-        for &b in &gp.node(n).bodies {
-            if let [l] = *gp.bodies[b as usize] {
-                if !l.is_neg() && derived(l.node()) && !pruned[l.node().0 as usize] {
-                    stack.push(l.node());
-                }
-            }
-        }
-    }
-    pruned
-}
-
-fn compile_component(
-    gp: &GroundProgram,
-    scc: &[NodeId],
-    needed: Option<&[bool]>,
-    bdd: &mut Bdd,
-    node_bdd: &mut [BddRef],
-) -> Result<(), CompileError> {
-    let cyclic = gp.is_cyclic(scc);
-    if cyclic {
-        let members: rustc_hash::FxHashSet<NodeId> = scc.iter().copied().collect();
-        for &n in scc {
-            for &b in &gp.node(n).bodies {
-                if let Some(l) = gp.bodies[b as usize]
-                    .iter()
-                    .find(|l| l.is_neg() && members.contains(&l.node()))
-                {
-                    return Err(CompileError::Fatal(vec![Diagnostic::new(
-                        ErrorClass::NegativeCycle,
-                        "tablog::circuit::negative_cycle",
-                        format!(
-                            "negative cycle between {} and {}",
-                            gp.node_name(n),
-                            gp.node_name(l.node())
-                        ),
-                    )]));
-                }
-            }
-        }
-    }
-    if !cyclic {
-        let n = scc[0];
-        let bodies: Vec<&[Lit]> = gp
-            .node(n)
-            .bodies
-            .iter()
-            .map(|&b| &gp.bodies[b as usize][..])
-            .collect();
-        node_bdd[n.0 as usize] = disjunction(bdd, node_bdd, &bodies)?;
-        return Ok(());
-    }
-    fixpoint::least_fixpoint(gp, scc, needed, bdd, node_bdd)
-}
-
-/// The derived atoms whose BDD something outside their own SCC uses: a target, a body of
-/// another SCC or of a pruned atom (the evidence's "no rule fires"). `None` when every atom
-/// must be compiled (`CompileOptions::every_atom`).
-fn needed_atoms(
-    gp: &GroundProgram,
-    options: &CompileOptions,
-    sccs: &[Vec<NodeId>],
-) -> Option<Vec<bool>> {
-    if options.every_atom {
-        return None;
-    }
-    let mut scc_of = vec![u32::MAX; gp.nodes.len()];
-    for (i, scc) in sccs.iter().enumerate() {
-        for n in scc {
-            scc_of[n.0 as usize] = i as u32;
-        }
-    }
-    let mut needed = vec![false; gp.nodes.len()];
-    for t in gp.targets() {
-        if let Some(l) = t.lit {
-            needed[l.node().0 as usize] = true;
-        }
-    }
-    for v in gp.relevant_nodes() {
-        let own = scc_of[v.0 as usize];
-        for &b in &gp.node(v).bodies {
-            for l in gp.bodies[b as usize].iter() {
-                if own == u32::MAX || scc_of[l.node().0 as usize] != own {
-                    needed[l.node().0 as usize] = true;
-                }
-            }
-        }
-    }
-    Some(needed)
-}
-
-/// The OR of `bodies` (each an AND of literals), with the atom that occurs in the most bodies
-/// factored out: `(x ∧ ⋁ rest⁺) ∨ (¬x ∧ ⋁ rest⁻) ∨ ⋁ others`, recursively. A CPT row set
-/// `a∧b∧c1 ∨ a∧¬b∧c2 ∨ ¬a∧b∧c3 ∨ ¬a∧¬b∧c4` then costs two products with `a` of small
-/// functions instead of four products `a ∧ b` (`bn_6`: 60k → 36k arena nodes).
-fn disjunction(
-    bdd: &mut Bdd,
-    node_bdd: &[BddRef],
-    bodies: &[&[Lit]],
-) -> Result<BddRef, CompileError> {
-    let plain = |bdd: &mut Bdd| -> Result<BddRef, CompileError> {
-        let mut f = FALSE;
-        for body in bodies {
-            let conj = conjunction(bdd, node_bdd, body)?;
-            f = bdd.or(f, conj)?;
-            if f == TRUE {
-                break;
-            }
-        }
-        Ok(f)
-    };
-    if bodies.len() < 3 {
-        return plain(bdd);
-    }
-    let mut count: rustc_hash::FxHashMap<NodeId, usize> = rustc_hash::FxHashMap::default();
-    for body in bodies {
-        for l in body.iter() {
-            *count.entry(l.node()).or_default() += 1;
-        }
-    }
-    let Some((x, _)) = count
-        .into_iter()
-        .filter(|&(_, c)| c >= 2)
-        .max_by_key(|&(n, c)| (c, std::cmp::Reverse(n.0)))
-    else {
-        return plain(bdd);
-    };
-    let mut pos: Vec<Vec<Lit>> = Vec::new();
-    let mut neg: Vec<Vec<Lit>> = Vec::new();
-    let mut other: Vec<&[Lit]> = Vec::new();
-    for &body in bodies {
-        if let Some(i) = body.iter().position(|l| l.node() == x && !l.is_neg()) {
-            pos.push(
-                body.iter()
-                    .enumerate()
-                    .filter(|&(j, _)| j != i)
-                    .map(|(_, &l)| l)
-                    .collect(),
-            );
-        } else if let Some(i) = body.iter().position(|l| l.node() == x) {
-            neg.push(
-                body.iter()
-                    .enumerate()
-                    .filter(|&(j, _)| j != i)
-                    .map(|(_, &l)| l)
-                    .collect(),
-            );
-        } else {
-            other.push(body);
-        }
-    }
-    let xf = node_bdd[x.0 as usize];
-    let pos: Vec<&[Lit]> = pos.iter().map(|b| &b[..]).collect();
-    let neg: Vec<&[Lit]> = neg.iter().map(|b| &b[..]).collect();
-    let fp = disjunction(bdd, node_bdd, &pos)?;
-    let fp = bdd.and(xf, fp)?;
-    let fn_ = disjunction(bdd, node_bdd, &neg)?;
-    let nx = bdd.not(xf)?;
-    let fn_ = bdd.and(nx, fn_)?;
-    let mut f = bdd.or(fp, fn_)?;
-    let fo = disjunction(bdd, node_bdd, &other)?;
-    f = bdd.or(f, fo)?;
-    Ok(f)
 }
 
 /// The AND of a body's literals, given the BDD of every node.
