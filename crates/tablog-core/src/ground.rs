@@ -5,7 +5,6 @@
 //! `utility(L, R)` and the `ensure_true` / `ensure_false` constraints; each one is then
 //! called through the tabled engine, whose tables record the ground program as they fill.
 
-pub mod arith;
 pub mod builtins;
 pub mod engine;
 pub mod evidence_propagation;
@@ -17,6 +16,7 @@ use crate::ir::program::Program;
 use crate::ir::symbol::sym;
 use crate::ir::term::{Cell, PredKey};
 use builtins::Builtins;
+use engine::arith;
 use engine::{Budget, Engine, Halt};
 use ground_program::{GroundProgram, Lit, Target, Utility};
 use heap::KeyId;

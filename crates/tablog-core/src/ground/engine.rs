@@ -23,6 +23,7 @@
 //! - [`database`]: `assertz/1` and `retract/1` while grounding;
 //! - [`index`]: first-argument indexing of clauses.
 
+pub mod arith;
 mod choice;
 mod completion;
 mod control;
@@ -30,10 +31,10 @@ mod database;
 mod index;
 mod nodes;
 mod proofs;
+pub mod registry;
 mod tables;
 mod untabled;
 
-use super::builtins::{Builtin, Builtins};
 use super::ground_program::{GroundProgram, Lit, NodeId};
 use super::heap::{Heap, KeyId, KeyStore, TermRef};
 use crate::diagnostics::{Diagnostic, ErrorClass};
@@ -42,6 +43,7 @@ use crate::ir::program::{ClauseId, Program};
 use crate::ir::symbol::{Interner, Sym};
 use crate::ir::term::PredKey;
 use crate::source::Span;
+use registry::{Builtin, Builtins};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::any::Any;
 use std::sync::atomic::{AtomicBool, Ordering};

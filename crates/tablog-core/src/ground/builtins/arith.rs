@@ -1,7 +1,7 @@
 //! Arithmetic builtins: `is/2`, the comparisons, `between/3`, `succ/2`, `plus/3`.
 
 use super::{int_arg, mode_error, unify_then, Builtin};
-use crate::ground::arith::{self, Num};
+use crate::ground::engine::arith::{self, Num};
 use crate::ground::engine::{Cont, Engine, Res};
 use crate::ground::heap::TermRef;
 use crate::ir::term::Cell;

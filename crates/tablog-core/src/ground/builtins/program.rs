@@ -96,7 +96,7 @@ fn split_body(e: &mut Engine, body: Option<TermRef>) -> Result<(TermRef, Cell), 
             let index = super::int_arg(e, g + 2).unwrap_or(0) as usize;
             let items = e.heap.list_items(g + 3).unwrap_or_default();
             match items.get(index) {
-                Some(&t) if e.heap.is_ground(t) => crate::ground::arith::eval(e, t)?.cell(),
+                Some(&t) if e.heap.is_ground(t) => crate::ground::engine::arith::eval(e, t)?.cell(),
                 Some(&t) => e.heap.arg_cell(t),
                 None => Cell::Float(1.0),
             }

@@ -11,7 +11,7 @@ use crate::ir::term::Cell;
 impl Engine<'_> {
     /// Evaluates an arithmetic probability expression.
     fn probability(&mut self, t: TermRef) -> Result<f64, Halt> {
-        let v = crate::ground::arith::eval(self, t)?;
+        let v = crate::ground::engine::arith::eval(self, t)?;
         Ok(v.as_f64())
     }
 

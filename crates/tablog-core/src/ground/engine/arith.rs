@@ -2,9 +2,9 @@
 //! its Python-based semantics (`/` is float division, `//` and `mod` floor, `round` rounds half
 //! to even, integer `**` stays integral for non-negative exponents).
 
-use super::engine::{Engine, Halt};
-use super::heap::TermRef;
+use super::{Engine, Halt};
 use crate::diagnostics::ErrorClass;
+use crate::ground::heap::TermRef;
 use crate::ir::term::Cell;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
