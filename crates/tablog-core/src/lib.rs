@@ -28,5 +28,7 @@ pub mod session;
 pub mod source;
 pub mod stdlib;
 pub mod syntax;
+pub mod term;
 
 pub use session::Session;
+pub use term::{Literal, Term};

@@ -4,6 +4,7 @@
 
 use crate::ir::symbol::Sym;
 use crate::ir::term::{Cell, Template};
+use crate::term::Term;
 use rustc_hash::FxHashMap;
 use std::cmp::Ordering;
 
@@ -426,6 +427,53 @@ impl KeyStore {
         .to_string(root)
     }
 
+    /// The owned term of key `k`; the variable numbered `n` (by first occurrence, from 0)
+    /// is named `var_name(n)`.
+    pub fn term(
+        &self,
+        k: KeyId,
+        interner: &crate::ir::symbol::Interner,
+        var_name: &dyn Fn(u32) -> String,
+    ) -> Term {
+        let mut pos = 0;
+        decode_term(&self.keys[k as usize], &mut pos, interner, var_name)
+    }
+
+    /// The key of a ground `term`, if it is interned (`None` also for a term with variables
+    /// or with a name the interner has never seen).
+    pub fn find(&self, term: &Term, interner: &crate::ir::symbol::Interner) -> Option<KeyId> {
+        fn encode(t: &Term, interner: &crate::ir::symbol::Interner, out: &mut Vec<u32>) -> bool {
+            let sym = |name: &str| interner.lookup(name).map(|s| s.0);
+            match t {
+                Term::Var(_) => return false,
+                Term::Atom(a) => match sym(a) {
+                    Some(s) => out.extend([T_ATOM, s]),
+                    None => return false,
+                },
+                Term::Str(a) => match sym(a) {
+                    Some(s) => out.extend([T_STR, s]),
+                    None => return false,
+                },
+                Term::Int(i) => out.extend([T_INT, *i as u64 as u32, ((*i as u64) >> 32) as u32]),
+                Term::Float(x) => {
+                    let b = x.to_bits();
+                    out.extend([T_FLOAT, b as u32, (b >> 32) as u32]);
+                }
+                Term::Compound(f, args) => {
+                    let Some(s) = sym(f) else { return false };
+                    out.extend([T_FUNCTOR, s, args.len() as u32]);
+                    return args.iter().all(|a| encode(a, interner, out));
+                }
+            }
+            true
+        }
+        let mut words = Vec::new();
+        if !encode(term, interner, &mut words) {
+            return None;
+        }
+        self.map.get(words.as_slice()).copied()
+    }
+
     /// First-argument index key of an encoded call, if its first argument is bound.
     pub fn first_arg(&self, k: KeyId) -> Option<crate::ir::program::ArgKey> {
         use crate::ir::program::ArgKey;
@@ -442,6 +490,47 @@ impl KeyStore {
             T_FUNCTOR => ArgKey::Functor(Sym(a[1]), a[2]),
             _ => return None,
         })
+    }
+}
+
+fn decode_term(
+    words: &[u32],
+    pos: &mut usize,
+    interner: &crate::ir::symbol::Interner,
+    var_name: &dyn Fn(u32) -> String,
+) -> Term {
+    let tag = words[*pos];
+    let wide = |at: usize| words[at] as u64 | ((words[at + 1] as u64) << 32);
+    match tag {
+        T_VAR => {
+            *pos += 2;
+            Term::Var(var_name(words[*pos - 1]))
+        }
+        T_ATOM => {
+            *pos += 2;
+            Term::Atom(interner.name(Sym(words[*pos - 1])).to_string())
+        }
+        T_STR => {
+            *pos += 2;
+            Term::Str(interner.name(Sym(words[*pos - 1])).to_string())
+        }
+        T_INT => {
+            *pos += 3;
+            Term::Int(wide(*pos - 2) as i64)
+        }
+        T_FLOAT => {
+            *pos += 3;
+            Term::Float(f64::from_bits(wide(*pos - 2)))
+        }
+        _ => {
+            let name = interner.name(Sym(words[*pos + 1])).to_string();
+            let n = words[*pos + 2];
+            *pos += 3;
+            let args = (0..n)
+                .map(|_| decode_term(words, pos, interner, var_name))
+                .collect();
+            Term::compound(name, args)
+        }
     }
 }
 

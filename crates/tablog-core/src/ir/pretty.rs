@@ -1,7 +1,7 @@
 //! Printing terms as ProbLog prints them: `f(a,b)`, lists as `[a, b]`, floats with a decimal
 //! point (`2.0`), atoms quoted only when needed, operators infix with minimal parentheses.
 
-use super::symbol::{sym, Interner};
+use super::symbol::Interner;
 use super::term::Cell;
 use std::fmt::Write;
 
@@ -82,15 +82,17 @@ fn is_symbol_char(c: char) -> bool {
     "+-*/\\^<>=~:.?@#&$".contains(c)
 }
 
+/// The atom a name that carries its own quotes reads as (`ann` for `'ann'`), or `None`.
+pub fn carried_quotes(name: &str) -> Option<&str> {
+    let inner = name.strip_prefix('\'')?.strip_suffix('\'')?;
+    (!inner.contains(['\'', '\\', '\n'])).then_some(inner)
+}
+
 /// Writes an atom name, quoted if it would not read back as the same atom. A name that carries
 /// its own quotes (`'ann'`, the text cells of `csv_load/2`, named as ProbLog names them) is
 /// written as it is, as ProbLog writes it.
 pub fn write_atom(out: &mut String, name: &str) {
-    let carries_quotes = name.len() >= 2
-        && name.starts_with('\'')
-        && name.ends_with('\'')
-        && !name[1..name.len() - 1].contains(['\'', '\\', '\n']);
-    if carries_quotes {
+    if carried_quotes(name).is_some() {
         out.push_str(name);
         return;
     }
@@ -146,6 +148,199 @@ fn prefix(name: &str) -> Option<(u32, u32)> {
     }
 }
 
+/// What the printer sees of one node of a term: the same printer serves the cells of a
+/// clause template or the engine heap ([`TermPrinter`]) and the owned [`crate::term::Term`].
+pub(crate) enum View<'a> {
+    /// A template variable (`_V3`), an unbound heap cell (`_17`), or a named variable.
+    TemplateVar(u32),
+    HeapVar(u32),
+    NamedVar(&'a str),
+    Atom(&'a str),
+    Int(i64),
+    Float(f64),
+    Str(&'a str),
+    /// Functor name and arity; the arguments come from [`Tree::arg`].
+    Compound(&'a str, u32),
+}
+
+/// A term store the printer can walk: `Node` names one (dereferenced) node.
+pub(crate) trait Tree {
+    type Node: Copy;
+    fn view(&self, n: Self::Node) -> View<'_>;
+    /// Argument `k` (from 0) of a compound node.
+    fn arg(&self, n: Self::Node, k: u32) -> Self::Node;
+}
+
+/// Writes `node` of `tree` in a context of priority `max_priority` (1200 at the top, 999 for
+/// an argument). With `bare`, the node itself gets no parentheses even where the context
+/// would need them (its subterms still do): the text of an argument without its brackets.
+pub(crate) fn write_node<T: Tree>(
+    tree: &T,
+    out: &mut String,
+    node: T::Node,
+    max_priority: u32,
+    bare: bool,
+) {
+    Printer { tree }.write(out, node, max_priority, !bare);
+}
+
+struct Printer<'t, T> {
+    tree: &'t T,
+}
+
+impl<T: Tree> Printer<'_, T> {
+    fn write(&self, out: &mut String, node: T::Node, max_priority: u32, may_open: bool) {
+        match self.tree.view(node) {
+            View::HeapVar(v) => {
+                let _ = write!(out, "_{v}");
+            }
+            View::TemplateVar(v) => {
+                let _ = write!(out, "_V{v}");
+            }
+            View::NamedVar(name) => out.push_str(name),
+            View::Atom(name) => {
+                if may_open
+                    && max_priority < 999
+                    && (infix(name).is_some() || prefix(name).is_some())
+                    && name != "[]"
+                {
+                    out.push('(');
+                    write_atom(out, name);
+                    out.push(')');
+                } else {
+                    write_atom(out, name);
+                }
+            }
+            View::Int(i) => {
+                let _ = write!(out, "{i}");
+            }
+            View::Float(x) => out.push_str(&format_float(x)),
+            View::Str(s) => {
+                out.push('"');
+                for c in s.chars() {
+                    match c {
+                        '"' => out.push_str("\\\""),
+                        '\\' => out.push_str("\\\\"),
+                        '\n' => out.push_str("\\n"),
+                        c => out.push(c),
+                    }
+                }
+                out.push('"');
+            }
+            View::Compound(name, n) => {
+                self.write_compound(out, node, name, n, max_priority, may_open)
+            }
+        }
+    }
+
+    fn write_compound(
+        &self,
+        out: &mut String,
+        node: T::Node,
+        name: &str,
+        n: u32,
+        max_priority: u32,
+        may_open: bool,
+    ) {
+        let arg = |k: u32| self.tree.arg(node, k);
+        if name == "." && n == 2 {
+            return self.write_list(out, node);
+        }
+        if name == "{}" && n == 1 {
+            out.push('{');
+            self.write(out, arg(0), 1200, true);
+            out.push('}');
+            return;
+        }
+        if n == 2 {
+            if let Some((p, lp, rp)) = infix(name) {
+                // As ProbLog prints them: `a; b` and `a->b` bare in argument positions.
+                let bare = matches!(name, ";" | "->" | "*->") && max_priority == 999;
+                // The left operand of `,` is printed below argument priority, so that a `;`
+                // there keeps its parentheses: `((a; b), c)`.
+                let lp = if name == "," { lp - 1 } else { lp };
+                // ProbLog parenthesises every conjunction except a `,` chain's tail.
+                let open = may_open
+                    && ((p > max_priority && !bare) || (name == "," && max_priority != 1000));
+                if open {
+                    out.push('(');
+                }
+                self.write(out, arg(0), lp, true);
+                let alpha = name.chars().all(|c| c.is_ascii_alphabetic());
+                match name {
+                    "," => out.push_str(", "),
+                    ";" => out.push_str("; "),
+                    _ if alpha => {
+                        let _ = write!(out, " {name} ");
+                    }
+                    _ => out.push_str(name),
+                }
+                self.write(out, arg(1), rp, true);
+                if open {
+                    out.push(')');
+                }
+                return;
+            }
+        }
+        if n == 1 {
+            if let Some((p, ap)) = prefix(name) {
+                let open = may_open && p > max_priority;
+                if open {
+                    out.push('(');
+                }
+                out.push_str(name);
+                let needs_space = name.chars().all(|c| c.is_ascii_alphabetic())
+                    || match self.tree.view(arg(0)) {
+                        View::Int(_) | View::Float(_) => true,
+                        View::Atom(s) => s.chars().all(is_symbol_char),
+                        View::Compound(g, 1 | 2) => prefix(g).is_some() || infix(g).is_some(),
+                        _ => false,
+                    };
+                if needs_space {
+                    out.push(' ');
+                }
+                self.write(out, arg(0), ap, true);
+                if open {
+                    out.push(')');
+                }
+                return;
+            }
+        }
+        write_atom(out, name);
+        out.push('(');
+        for k in 0..n {
+            if k > 0 {
+                out.push(',');
+            }
+            self.write(out, arg(k), 999, true);
+        }
+        out.push(')');
+    }
+
+    fn write_list(&self, out: &mut String, mut node: T::Node) {
+        out.push('[');
+        let mut first = true;
+        loop {
+            if !first {
+                out.push_str(", ");
+            }
+            first = false;
+            self.write(out, self.tree.arg(node, 0), 999, true);
+            let tail = self.tree.arg(node, 1);
+            match self.tree.view(tail) {
+                View::Compound(".", 2) => node = tail,
+                View::Atom("[]") => break,
+                _ => {
+                    out.push_str(" | ");
+                    self.write(out, tail, 999, true);
+                    break;
+                }
+            }
+        }
+        out.push(']');
+    }
+}
+
 /// Prints terms stored as cells (a clause template or the engine heap).
 pub struct TermPrinter<'a> {
     pub cells: &'a [Cell],
@@ -169,149 +364,27 @@ impl TermPrinter<'_> {
     }
 
     pub fn write(&self, out: &mut String, idx: u32, max_priority: u32) {
-        let idx = self.deref(idx);
-        match self.cells[idx as usize] {
-            Cell::Ref(v) => {
-                let _ = write!(out, "_{v}");
-            }
-            Cell::Var(v) => {
-                let _ = write!(out, "_V{v}");
-            }
-            Cell::Atom(a) => {
-                let name = self.interner.name(a);
-                if max_priority < 999
-                    && (infix(name).is_some() || prefix(name).is_some())
-                    && name != "[]"
-                {
-                    out.push('(');
-                    write_atom(out, name);
-                    out.push(')');
-                } else {
-                    write_atom(out, name);
-                }
-            }
-            Cell::Int(i) => {
-                let _ = write!(out, "{i}");
-            }
-            Cell::Float(x) => out.push_str(&format_float(x)),
-            Cell::Str(s) => {
-                out.push('"');
-                for c in self.interner.name(s).chars() {
-                    match c {
-                        '"' => out.push_str("\\\""),
-                        '\\' => out.push_str("\\\\"),
-                        '\n' => out.push_str("\\n"),
-                        c => out.push(c),
-                    }
-                }
-                out.push('"');
-            }
-            Cell::Functor(f, n) => self.write_compound(out, idx, f, n, max_priority),
+        write_node(self, out, self.deref(idx), max_priority, false);
+    }
+}
+
+impl Tree for TermPrinter<'_> {
+    type Node = u32;
+
+    fn view(&self, i: u32) -> View<'_> {
+        match self.cells[i as usize] {
+            Cell::Ref(v) => View::HeapVar(v),
+            Cell::Var(v) => View::TemplateVar(v),
+            Cell::Atom(a) => View::Atom(self.interner.name(a)),
+            Cell::Int(i) => View::Int(i),
+            Cell::Float(x) => View::Float(x),
+            Cell::Str(s) => View::Str(self.interner.name(s)),
+            Cell::Functor(f, n) => View::Compound(self.interner.name(f), n),
         }
     }
 
-    fn write_compound(
-        &self,
-        out: &mut String,
-        idx: u32,
-        f: super::symbol::Sym,
-        n: u32,
-        max_priority: u32,
-    ) {
-        let arg = |k: u32| idx + 1 + k;
-        if f == sym::DOT && n == 2 {
-            return self.write_list(out, idx);
-        }
-        let name = self.interner.name(f);
-        if f == sym::CURLY && n == 1 {
-            out.push('{');
-            self.write(out, arg(0), 1200);
-            out.push('}');
-            return;
-        }
-        if n == 2 {
-            if let Some((p, lp, rp)) = infix(name) {
-                // As ProbLog prints them: `a; b` and `a->b` bare in argument positions.
-                let bare = matches!(name, ";" | "->" | "*->") && max_priority == 999;
-                // The left operand of `,` is printed below argument priority, so that a `;`
-                // there keeps its parentheses: `((a; b), c)`.
-                let lp = if name == "," { lp - 1 } else { lp };
-                // ProbLog parenthesises every conjunction except a `,` chain's tail.
-                let open = (p > max_priority && !bare) || (name == "," && max_priority != 1000);
-                if open {
-                    out.push('(');
-                }
-                self.write(out, arg(0), lp);
-                let alpha = name.chars().all(|c| c.is_ascii_alphabetic());
-                match name {
-                    "," => out.push_str(", "),
-                    ";" => out.push_str("; "),
-                    _ if alpha => {
-                        let _ = write!(out, " {name} ");
-                    }
-                    _ => out.push_str(name),
-                }
-                self.write(out, arg(1), rp);
-                if open {
-                    out.push(')');
-                }
-                return;
-            }
-        }
-        if n == 1 {
-            if let Some((p, ap)) = prefix(name) {
-                let open = p > max_priority;
-                if open {
-                    out.push('(');
-                }
-                out.push_str(name);
-                let a = self.deref(arg(0));
-                let needs_space = name.chars().all(|c| c.is_ascii_alphabetic())
-                    || matches!(self.cells[a as usize], Cell::Int(_) | Cell::Float(_))
-                    || matches!(self.cells[a as usize], Cell::Atom(s) if self.interner.name(s).chars().all(is_symbol_char))
-                    || matches!(self.cells[a as usize], Cell::Functor(g, 1|2) if prefix(self.interner.name(g)).is_some() || infix(self.interner.name(g)).is_some());
-                if needs_space {
-                    out.push(' ');
-                }
-                self.write(out, arg(0), ap);
-                if open {
-                    out.push(')');
-                }
-                return;
-            }
-        }
-        write_atom(out, name);
-        out.push('(');
-        for k in 0..n {
-            if k > 0 {
-                out.push(',');
-            }
-            self.write(out, arg(k), 999);
-        }
-        out.push(')');
-    }
-
-    fn write_list(&self, out: &mut String, mut idx: u32) {
-        out.push('[');
-        let mut first = true;
-        loop {
-            if !first {
-                out.push_str(", ");
-            }
-            first = false;
-            self.write(out, idx + 1, 999);
-            let tail = self.deref(idx + 2);
-            match self.cells[tail as usize] {
-                Cell::Functor(f, 2) if f == sym::DOT => idx = tail,
-                Cell::Atom(a) if a == sym::NIL => break,
-                _ => {
-                    out.push_str(" | ");
-                    self.write(out, tail, 999);
-                    break;
-                }
-            }
-        }
-        out.push(']');
+    fn arg(&self, i: u32, k: u32) -> u32 {
+        self.deref(i + 1 + k)
     }
 }
 
