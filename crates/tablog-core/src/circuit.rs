@@ -142,7 +142,7 @@ impl Circuit<'_> {
         }
         let _ = writeln!(out, "evidence = n{}", self.evidence);
         for (q, r) in gp.queries.iter().zip(&self.queries) {
-            let _ = writeln!(out, "query {} = n{}", q.name, r);
+            let _ = writeln!(out, "query {} = n{}", q.term, r);
         }
         out
     }

@@ -21,13 +21,14 @@ use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::evaluate;
 use crate::evaluate::semiring::Probability;
 use crate::ground::ground_program::{GroundProgram, GroupKind, NodeKind};
+use crate::term::{Literal, Term};
 use rustc_hash::FxHashMap;
 use search::Component;
 
 /// One ground decision: the atom it makes true, its circuit level, its choice group and head.
 #[derive(Clone, Debug)]
 pub struct Decision {
-    pub name: String,
+    pub term: Term,
     pub level: u32,
     pub group: u32,
     pub index: u32,
@@ -36,8 +37,8 @@ pub struct Decision {
 /// The answer of a DTProbLog run.
 #[derive(Clone, Debug)]
 pub struct Strategy {
-    /// Every ground decision and its value, sorted by name.
-    pub choices: Vec<(String, bool)>,
+    /// Every ground decision and its value, sorted by name (see [`sorted_choices`]).
+    pub choices: Vec<Literal>,
     pub score: f64,
     /// False for local search (a local optimum).
     pub exact: bool,
@@ -58,12 +59,12 @@ pub fn decisions(gp: &GroundProgram, circuit: &Circuit) -> Vec<Decision> {
         .enumerate()
         .filter(|(_, v)| gp.groups[v.group as usize].kind == GroupKind::Decision)
         .map(|(level, v)| {
-            let name = match gp.node(v.node).kind {
-                NodeKind::Choice { head, .. } => gp.key_name(head),
-                _ => gp.node_name(v.node),
+            let term = match gp.node(v.node).kind {
+                NodeKind::Choice { head, .. } => gp.key_term(head),
+                _ => gp.node_term(v.node),
             };
             Decision {
-                name,
+                term,
                 level: level as u32,
                 group: v.group,
                 index: v.index,
@@ -138,7 +139,7 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
         .map(|d| {
             gp.utilities
                 .iter()
-                .any(|u| u.positive && u.reward > 0.0 && u.target.name == d.name)
+                .any(|u| u.positive && u.reward > 0.0 && u.target.term == d.term)
         })
         .collect();
     let mut evaluated = 0;
@@ -367,14 +368,25 @@ fn no_strategy(gp: &GroundProgram) -> Diagnostic {
     d
 }
 
-fn named(decisions: &[Decision], assignment: &[bool]) -> Vec<(String, bool)> {
-    let mut out: Vec<(String, bool)> = decisions
-        .iter()
-        .map(|d| (d.name.clone(), assignment[d.level as usize]))
+fn named(decisions: &[Decision], assignment: &[bool]) -> Vec<Literal> {
+    sorted_choices(
+        decisions
+            .iter()
+            .map(|d| Literal::new(d.term.clone(), assignment[d.level as usize]))
+            .collect(),
+    )
+}
+
+/// A strategy's choices as they are printed: sorted by printed name (false before true), one
+/// per name.
+pub fn sorted_choices(choices: Vec<Literal>) -> Vec<Literal> {
+    let mut named: Vec<(String, Literal)> = choices
+        .into_iter()
+        .map(|c| (c.term.to_string(), c))
         .collect();
-    out.sort();
-    out.dedup_by(|a, b| a.0 == b.0);
-    out
+    named.sort_by(|a, b| (&a.0, a.1.value).cmp(&(&b.0, b.1.value)));
+    named.dedup_by(|a, b| a.0 == b.0);
+    named.into_iter().map(|(_, c)| c).collect()
 }
 
 /// The expected utility of a strategy (`assignment[level]` for each decision level; other

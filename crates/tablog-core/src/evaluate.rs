@@ -247,9 +247,9 @@ fn inconsistent_evidence(gp: &GroundProgram) -> Diagnostic {
         .take(5)
         .map(|(t, v)| {
             if *v {
-                t.name.clone()
+                t.name()
             } else {
-                format!("\\+{}", t.name)
+                format!("\\+{}", t.term)
             }
         })
         .collect();

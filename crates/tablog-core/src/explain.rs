@@ -21,6 +21,7 @@ use crate::circuit::{self, Circuit};
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::evaluate::{self, semiring::Probability};
 use crate::ground::ground_program::{GroundProgram, Lit, NodeId, NodeKind};
+use crate::term::{Literal, Term};
 
 /// Largest number of proofs kept for one atom before giving up.
 const MAX_PROOFS: usize = 10_000;
@@ -28,8 +29,8 @@ const MAX_PROOFS: usize = 10_000;
 /// One proof of a query.
 #[derive(Clone, Debug)]
 pub struct Proof {
-    /// The choices by name, true or false, in node order.
-    pub literals: Vec<(String, bool)>,
+    /// The choices (by [`crate::label`] name), true or false, in node order.
+    pub literals: Vec<Literal>,
     /// The probability of the proof's choices.
     pub probability: f64,
     /// The probability it adds to the proofs listed before it.
@@ -39,7 +40,8 @@ pub struct Proof {
 /// The proofs of one query.
 #[derive(Clone, Debug)]
 pub struct QueryProofs {
-    pub name: String,
+    /// The query atom (`\+(A)` for a negated query).
+    pub term: Term,
     /// `None`: the query has no derivation at all; `Some(empty)` with `certain`: it is true in
     /// every world.
     pub proofs: Option<Vec<Proof>>,
@@ -53,14 +55,14 @@ pub struct QueryProofs {
 /// A DNF: minimal terms, each a sorted list of choice literals.
 type Dnf = Vec<Vec<Lit>>;
 
-/// Signed choices by name.
+/// Signed choices by printed name (the order of proofs of equal probability).
 type Named = Vec<(String, bool)>;
 
 /// The proofs of every query (in query order, duplicates removed).
 pub fn explain(
     gp: &GroundProgram,
     circuit: &mut Circuit,
-    labels: &[Option<String>],
+    labels: &[Option<Term>],
 ) -> Result<Vec<QueryProofs>, Vec<Diagnostic>> {
     evaluate::check_weights(gp, circuit, false)?;
     let conditional = if gp.evidence.is_empty() {
@@ -72,11 +74,11 @@ pub fn explain(
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
     let mut out: Vec<QueryProofs> = Vec::new();
     for (i, q) in gp.queries.iter().enumerate() {
-        if out.iter().any(|e| e.name == q.name) {
+        if out.iter().any(|e| e.term == q.term) {
             continue;
         }
         let mut entry = QueryProofs {
-            name: q.name.clone(),
+            term: q.term.clone(),
             proofs: None,
             certain: false,
             probability: 0.0,
@@ -101,20 +103,22 @@ fn proofs(
     gp: &GroundProgram,
     circuit: &mut Circuit,
     weights: &[f64],
-    labels: &[Option<String>],
+    labels: &[Option<Term>],
     dnf: Dnf,
 ) -> Result<Vec<Proof>, Exhausted> {
     let name = |n: NodeId| {
         labels[n.0 as usize]
             .clone()
-            .unwrap_or_else(|| gp.node_name(n))
+            .unwrap_or_else(|| gp.node_term(n))
     };
     let mut terms: Vec<(f64, Named, Vec<Lit>)> = dnf
         .into_iter()
         .map(|t| {
             (
                 term_probability(gp, &t),
-                t.iter().map(|l| (name(l.node()), !l.is_neg())).collect(),
+                t.iter()
+                    .map(|l| (name(l.node()).to_string(), !l.is_neg()))
+                    .collect(),
                 t,
             )
         })
@@ -124,7 +128,11 @@ fn proofs(
     terms.sort_by(|a, b| key(a.0).cmp(&key(b.0)).then_with(|| a.1.cmp(&b.1)));
     let mut covered = FALSE;
     let mut out = Vec::with_capacity(terms.len());
-    for (probability, literals, term) in terms {
+    for (probability, _, term) in terms {
+        let literals = term
+            .iter()
+            .map(|l| Literal::new(name(l.node()), !l.is_neg()))
+            .collect();
         // Conjoined deepest first, each literal lands above the conjunction so far: linear.
         let mut lits = Vec::with_capacity(term.len());
         for &l in &term {

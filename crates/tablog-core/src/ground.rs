@@ -16,6 +16,7 @@ use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ir::program::Program;
 use crate::ir::symbol::sym;
 use crate::ir::term::{Cell, PredKey};
+use crate::term::Term;
 use builtins::Builtins;
 use engine::{Budget, Engine, Halt};
 use ground_program::{GroundProgram, Lit, Target, Utility};
@@ -283,7 +284,6 @@ fn ground_request(
     let query_vars = engine.keys.var_count(request_key);
     let answers = engine.answers_of(goal)?;
     engine.heap.undo(m);
-    let prefix = if negated_query { "\\+" } else { "" };
     let mut targets = Vec::new();
     for (key, node) in answers {
         if query_vars > 0
@@ -308,67 +308,39 @@ fn ground_request(
                 .help("query ground atoms, or make sure every answer binds all variables"),
             )));
         }
-        let name = format!("{prefix}{}", answer_name(engine, key, query_vars));
+        let term = answer_term(engine, key, query_vars, negated_query);
         let lit = if negated_query {
             Lit::neg(node)
         } else {
             Lit::pos(node)
         };
         targets.push(Target {
-            name,
+            term,
             lit: Some(lit),
             span,
         });
     }
     if targets.is_empty() {
-        let name = format!("{prefix}{}", answer_name(engine, request_key, query_vars));
+        let term = answer_term(engine, request_key, query_vars, negated_query);
         let lit = if negated_query {
             Some(Lit::pos(engine.certain_node()?))
         } else {
             None
         };
-        targets.push(Target { name, lit, span });
+        targets.push(Target { term, lit, span });
     }
     Ok((targets, value))
 }
 
-/// Prints an answer as ProbLog does: variables left in it are named `X<n>`, numbered in order
-/// of appearance after the query's own variables.
-fn answer_name(engine: &Engine, key: KeyId, query_vars: u32) -> String {
-    let shown = engine.keys.show(key, &engine.interner);
-    if engine.keys.is_ground(key) {
-        return shown;
+/// An answer as ProbLog names it: variables left in it are named `X<n>`, numbered in order
+/// of appearance after the query's own variables; `\+(A)` for a negated query.
+fn answer_term(engine: &Engine, key: KeyId, query_vars: u32, negated: bool) -> Term {
+    let term = engine.keys.term(key, &engine.interner, &|n| {
+        format!("X{}", query_vars + n + 1)
+    });
+    if negated {
+        Term::compound("\\+", vec![term])
+    } else {
+        term
     }
-    let mut out = String::with_capacity(shown.len());
-    let mut seen: Vec<String> = Vec::new();
-    let chars: Vec<char> = shown.chars().collect();
-    let mut i = 0;
-    let mut quoted = false;
-    while i < chars.len() {
-        let c = chars[i];
-        if c == '\'' {
-            quoted = !quoted;
-        }
-        let boundary = i == 0 || !(chars[i - 1].is_alphanumeric() || chars[i - 1] == '_');
-        if !quoted && c == '_' && boundary && chars.get(i + 1).is_some_and(|d| d.is_ascii_digit()) {
-            let mut j = i + 1;
-            while j < chars.len() && chars[j].is_ascii_digit() {
-                j += 1;
-            }
-            let var: String = chars[i..j].iter().collect();
-            let n = match seen.iter().position(|v| *v == var) {
-                Some(p) => p,
-                None => {
-                    seen.push(var);
-                    seen.len() - 1
-                }
-            };
-            out.push_str(&format!("X{}", query_vars as usize + n + 1));
-            i = j;
-            continue;
-        }
-        out.push(c);
-        i += 1;
-    }
-    out
 }

@@ -1,5 +1,5 @@
 //! Names of ground probabilistic choices for `mpe`, `sample` and `explain`: choice node →
-//! printable name.
+//! its [`Term`], as printed.
 //!
 //! A choice of a probabilistic fact or annotated-disjunction fact is named after its ground head
 //! (`burglary`, `c(r)`), as ProbLog names it. A choice of a clause with a body has no atom of
@@ -10,13 +10,14 @@
 use crate::ground::ground_program::{GroundProgram, NodeId, NodeKind};
 use crate::ir::program::Program;
 use crate::source::SourceMap;
+use crate::term::Term;
 
-/// The printable name of every choice node (`None` for the other nodes), indexed by node id.
+/// The name of every choice node (`None` for the other nodes), indexed by node id.
 pub fn choice_labels(
     gp: &GroundProgram,
     program: &Program,
     sources: &SourceMap,
-) -> Vec<Option<String>> {
+) -> Vec<Option<Term>> {
     let mut is_rule: Vec<Option<bool>> = vec![None; program.choices.len()];
     gp.nodes
         .iter()
@@ -34,9 +35,10 @@ pub fn choice_labels(
                     .unwrap_or("");
                 clause.contains(":-") || clause.contains('←')
             });
-            let head = gp.node_name(NodeId(i as u32));
+            let head = gp.node_term(NodeId(i as u32));
             Some(if rule {
-                format!("choice({},{index},{head})", sources.line_of(src.span))
+                let line = Term::Int(sources.line_of(src.span) as i64);
+                Term::compound("choice", vec![line, Term::Int(index as i64), head])
             } else {
                 head
             })

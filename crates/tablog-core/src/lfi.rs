@@ -35,7 +35,9 @@ use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeK
 use crate::ground::{self, GroundOptions};
 use crate::session::Session;
 use crate::syntax::ast;
+use crate::term::Term;
 use examples::Example;
+pub use model_text::Parameter;
 use rustc_hash::FxHashMap;
 
 #[derive(Clone, Debug)]
@@ -85,9 +87,9 @@ pub struct Tunable {
 #[derive(Clone, Debug)]
 pub struct Learned {
     pub tunables: Vec<Tunable>,
-    /// Per tunable: `(key, value)` in order of first appearance (one entry with key `""` for
-    /// an unkeyed parameter).
-    pub values: Vec<Vec<(String, f64)>>,
+    /// Per tunable: its parameters in order of first appearance (one with an empty key for an
+    /// unkeyed parameter).
+    pub values: Vec<Vec<Parameter>>,
     pub log_likelihood: f64,
     pub iterations: usize,
     /// Distinct examples, and examples ignored because their evidence is impossible.
@@ -100,8 +102,8 @@ impl Learned {
     pub fn named(&self) -> Vec<(String, f64)> {
         let mut out = Vec::new();
         for (t, vals) in self.tunables.iter().zip(&self.values) {
-            for (key, v) in vals {
-                out.push((model_text::parameter_name(t, key), *v));
+            for p in vals {
+                out.push((model_text::parameter_name(t, &p.key), p.value));
             }
         }
         out
@@ -208,9 +210,10 @@ pub fn learn(
         delta = score - previous;
         previous = score;
     }
+    let key_terms = keys.iter().zip(instances.iter().map(|i| i.key.as_slice()));
     Ok(Learned {
         tunables,
-        values: params.values,
+        values: model_text::parameters(params.values, key_terms),
         log_likelihood,
         iterations,
         distinct_examples: distinct.len(),
@@ -345,7 +348,7 @@ struct Instance {
     heads: Vec<Option<usize>>,
     /// Fixed probabilities of the clause's other heads, by head index (NaN for tunables).
     fixed: Vec<f64>,
-    key: Vec<String>,
+    key: Vec<Term>,
     /// The body instance's ground-program literals' OR-of-ANDs, and the choice node per head.
     bodies: Vec<Vec<Lit>>,
     members: Vec<(u32, NodeId)>,
@@ -394,7 +397,8 @@ fn instances(gp: &GroundProgram, tunables: &[Tunable]) -> Result<Vec<Instance>, 
             continue;
         };
         let t = &tunables[heads[members[0].0 as usize].unwrap_or(heads_of[0].1)];
-        let key = model_text::key_of(t, &gp.key_name(head))?;
+        let head = gp.key_term(head);
+        let key = model_text::key_of(t, &head)?;
         let mut bodies: Vec<Vec<Lit>> = members
             .iter()
             .flat_map(|(_, m)| bodies_of.get(m).cloned().unwrap_or_default())
@@ -409,7 +413,7 @@ fn instances(gp: &GroundProgram, tunables: &[Tunable]) -> Result<Vec<Instance>, 
             .collect();
         let patterns: Vec<Option<&ast::Term>> =
             heads.iter().map(|h| h.map(|k| &tunables[k].atom)).collect();
-        let args = model_text::head_args(&patterns, members[0].0 as usize, &gp.key_name(head));
+        let args = model_text::head_args(&patterns, members[0].0 as usize, &head);
         out.push(Instance {
             heads,
             fixed,

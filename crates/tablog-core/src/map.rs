@@ -14,10 +14,11 @@
 use crate::circuit::bdd::{BddRef, FALSE, TERMINAL, TRUE};
 use crate::circuit::Circuit;
 use crate::diagnostics::{Diagnostic, ErrorClass};
-use crate::dt::Strategy;
+use crate::dt::{sorted_choices, Strategy};
 use crate::evaluate;
 use crate::evaluate::semiring::Probability;
 use crate::ground::ground_program::{GroundProgram, GroupKind, NodeKind};
+use crate::term::Literal;
 
 /// How a query atom is assigned.
 #[derive(Clone, Copy, Debug)]
@@ -68,7 +69,7 @@ fn roles(gp: &GroundProgram) -> Result<Vec<Role>, Vec<Diagnostic>> {
                 return Err(vec![Diagnostic::new(
                     ErrorClass::UnsupportedFeature,
                     "tablog::map::not_a_fact",
-                    format!("MAP query `{}` is not a probabilistic fact", q.name),
+                    format!("MAP query `{}` is not a probabilistic fact", q.term),
                 )
                 .at(q.span, "queried here")
                 .help("MAP assigns probabilistic facts (`p::a.`); query the facts a derived atom depends on")]);
@@ -148,7 +149,7 @@ pub fn solve(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diag
         f = if take_hi { n.hi } else { n.lo };
     }
     let level_of_group = |g: u32| (0..k).find(|&l| circuit.vars[l as usize].group == g);
-    let mut choices: Vec<(String, bool)> = gp
+    let choices: Vec<Literal> = gp
         .queries
         .iter()
         .zip(&roles)
@@ -159,13 +160,11 @@ pub fn solve(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diag
                     .map(|l| assignment[l as usize])
                     .unwrap_or(false),
             };
-            (q.name.clone(), v)
+            Literal::new(q.term.clone(), v)
         })
         .collect();
-    choices.sort();
-    choices.dedup_by(|a, b| a.0 == b.0);
     Ok(Strategy {
-        choices,
+        choices: sorted_choices(choices),
         score: best / z,
         exact: true,
         evaluated: 0,
@@ -196,12 +195,10 @@ pub fn marginal_map(gp: &GroundProgram, marginals: &[f64]) -> Result<Strategy, V
     for (q, &p) in gp.queries.iter().zip(marginals) {
         let v = p > 0.5;
         score += if v { p } else { 1.0 - p };
-        choices.push((q.name.clone(), v));
+        choices.push(Literal::new(q.term.clone(), v));
     }
-    choices.sort();
-    choices.dedup_by(|a, b| a.0 == b.0);
     Ok(Strategy {
-        choices,
+        choices: sorted_choices(choices),
         score,
         exact: false,
         evaluated: 0,

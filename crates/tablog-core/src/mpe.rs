@@ -21,6 +21,7 @@ use crate::circuit::Circuit;
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::evaluate;
 use crate::ground::ground_program::{GroundProgram, Lit, NodeId};
+use crate::term::{Literal, Term};
 
 /// The most probable world.
 #[derive(Clone, Debug)]
@@ -28,10 +29,10 @@ pub struct Mpe {
     /// The queries whose value depends on the choices, in query order (duplicates removed),
     /// with their value in the world. Queries that are certain or impossible are left out, as
     /// `problog mpe` does.
-    pub queries: Vec<(String, bool)>,
+    pub queries: Vec<Literal>,
     /// Every relevant choice in node order, by its [`crate::label`] name, true iff the world
     /// chooses it.
-    pub choices: Vec<(String, bool)>,
+    pub choices: Vec<Literal>,
     /// `ln P(world ∧ evidence)`.
     pub log_probability: f64,
     pub circuit_nodes: usize,
@@ -161,7 +162,7 @@ impl Levels {
 pub fn solve(
     gp: &GroundProgram,
     circuit: &Circuit,
-    labels: &[Option<String>],
+    labels: &[Option<Term>],
 ) -> Result<Mpe, Vec<Diagnostic>> {
     evaluate::check_weights(gp, circuit, false)?;
     let bdd = &circuit.bdd;
@@ -228,21 +229,20 @@ pub fn solve(
     let choices = choices
         .into_iter()
         .map(|(n, v)| {
-            (
-                labels[n.0 as usize]
-                    .clone()
-                    .unwrap_or_else(|| gp.node_name(n)),
-                v,
-            )
+            let name = labels[n.0 as usize].clone();
+            Literal::new(name.unwrap_or_else(|| gp.node_term(n)), v)
         })
         .collect();
-    let mut queries: Vec<(String, bool)> = Vec::new();
+    let mut queries: Vec<Literal> = Vec::new();
     for q in &gp.queries {
         let Some(lit) = q.lit else { continue };
-        if gp.node(lit.node()).certain || queries.iter().any(|(n, _)| *n == q.name) {
+        if gp.node(lit.node()).certain || queries.iter().any(|l| l.term == q.term) {
             continue;
         }
-        queries.push((q.name.clone(), value_of(circuit, lit, &assignment)));
+        queries.push(Literal::new(
+            q.term.clone(),
+            value_of(circuit, lit, &assignment),
+        ));
     }
     Ok(Mpe {
         queries,

@@ -16,6 +16,8 @@
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
 use crate::pyrandom::PyRandom;
+use crate::session::Answer;
+use crate::term::Term;
 
 #[derive(Clone, Debug)]
 pub struct SampleOptions {
@@ -52,8 +54,8 @@ pub struct World {
 
 #[derive(Clone, Debug, Default)]
 pub struct Samples {
-    /// Query names, in query order, duplicates removed.
-    pub queries: Vec<String>,
+    /// The queries, in query order, duplicates removed.
+    pub queries: Vec<Term>,
     /// The relevant choice nodes, in node order.
     pub choices: Vec<NodeId>,
     /// The accepted worlds, if kept.
@@ -66,15 +68,22 @@ pub struct Samples {
 
 impl Samples {
     /// The estimated `P(q | e)` of every query, sorted by name.
-    pub fn estimates(&self) -> Vec<(String, f64)> {
-        let mut out: Vec<(String, f64)> = self
+    pub fn estimates(&self) -> Vec<Answer> {
+        let mut out: Vec<(String, Answer)> = self
             .queries
             .iter()
             .zip(&self.counts)
-            .map(|(q, &c)| (q.clone(), c as f64 / self.accepted.max(1) as f64))
+            .map(|(q, &c)| {
+                let probability = c as f64 / self.accepted.max(1) as f64;
+                let answer = Answer {
+                    term: q.clone(),
+                    probability,
+                };
+                (q.to_string(), answer)
+            })
             .collect();
         out.sort_by(|a, b| a.0.cmp(&b.0));
-        out
+        out.into_iter().map(|(_, a)| a).collect()
     }
 }
 
@@ -92,10 +101,10 @@ pub fn sample(gp: &GroundProgram, options: &SampleOptions) -> Result<Samples, Ve
     check_groups(gp, &groups)?;
     let components = gp.all_components();
     check_cycles(gp, &components)?;
-    let mut queries: Vec<(String, Option<Lit>)> = Vec::new();
+    let mut queries: Vec<(Term, Option<Lit>)> = Vec::new();
     for q in &gp.queries {
-        if !queries.iter().any(|(n, _)| *n == q.name) {
-            queries.push((q.name.clone(), q.lit));
+        if !queries.iter().any(|(n, _)| *n == q.term) {
+            queries.push((q.term.clone(), q.lit));
         }
     }
     let mut out = Samples {

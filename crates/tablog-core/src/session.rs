@@ -25,6 +25,7 @@ use crate::sample::{self, SampleOptions, Samples};
 use crate::source::{FileId, SourceMap, Span};
 use crate::stdlib;
 use crate::syntax::{self, ast};
+use crate::term::{Literal, Term};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
@@ -50,10 +51,24 @@ pub struct Timings {
     pub stages: Vec<(&'static str, Duration)>,
 }
 
+/// One query answer: the ground atom (`\+(A)` for a negated query) and its probability.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Answer {
+    pub term: Term,
+    pub probability: f64,
+}
+
+impl Answer {
+    /// The answer as tablog prints it (`burglary`, `\+alarm`, `p(1,[a, b])`).
+    pub fn name(&self) -> String {
+        self.term.to_string()
+    }
+}
+
 /// Query results in output order (sorted by name).
 #[derive(Clone, Debug, Default)]
 pub struct Answers {
-    pub results: Vec<(String, f64)>,
+    pub results: Vec<Answer>,
     /// `ln P(q | e)` of each result, when evaluated in log space (empty otherwise).
     pub logs: Vec<f64>,
     /// Text printed by write/1 and friends during grounding.
@@ -404,12 +419,19 @@ pub fn answers(
         let (values, edges) = evaluate::probabilities_counted(gp, circuit)?;
         (Vec::new(), values, edges)
     };
-    let mut results: Vec<(String, f64, f64)> = gp
+    // (name, answer, ln P): sorted by the printed name, duplicates removed.
+    let mut results: Vec<(String, Answer, f64)> = gp
         .queries
         .iter()
         .zip(values)
         .enumerate()
-        .map(|(i, (q, v))| (q.name.clone(), v, logs.get(i).copied().unwrap_or(f64::NAN)))
+        .map(|(i, (q, v))| {
+            let answer = Answer {
+                term: q.term.clone(),
+                probability: v,
+            };
+            (q.name(), answer, logs.get(i).copied().unwrap_or(f64::NAN))
+        })
         .collect();
     results.sort_by(|a, b| a.0.cmp(&b.0));
     results.dedup_by(|a, b| a.0 == b.0);
@@ -418,7 +440,7 @@ pub fn answers(
     } else {
         Vec::new()
     };
-    let results = results.into_iter().map(|(n, v, _)| (n, v)).collect();
+    let results = results.into_iter().map(|(_, a, _)| a).collect();
     let circuit_nodes = circuit.bdd.size(&circuit.roots());
     Ok(Answers {
         results,
@@ -501,12 +523,13 @@ impl Session {
         Ok(strategy)
     }
 
-    /// The expected utility of a strategy given as `(decision atom, value)` pairs; decisions
-    /// not listed are 0. `None` when the strategy is not admissible.
+    /// The expected utility of a strategy given as decision atoms and their values (a
+    /// [`Strategy`]'s choices, for example); decisions not listed are 0. `None` when the
+    /// strategy is not admissible.
     pub fn expected_utility(
         &mut self,
         options: &RunOptions,
-        choices: &[(String, bool)],
+        choices: &[Literal],
     ) -> Result<Option<f64>, Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Decisions;
@@ -514,18 +537,18 @@ impl Session {
         let circuit = self.compile(&gp, &options)?;
         evaluate::check_weights(&gp, &circuit, true)?;
         let decisions = dt::decisions(&gp, &circuit);
-        for (name, _) in choices {
-            if !decisions.iter().any(|d| &d.name == name) {
+        for c in choices {
+            if !decisions.iter().any(|d| d.term == c.term) {
                 return Err(vec![Diagnostic::new(
                     ErrorClass::UnknownClause,
                     "tablog::dt::unknown_decision",
-                    format!("`{name}` is not a ground decision of the program"),
+                    format!("`{}` is not a ground decision of the program", c.term),
                 )]);
             }
         }
         let mut assignment = vec![false; circuit.vars.len()];
         for d in &decisions {
-            assignment[d.level as usize] = choices.iter().any(|(n, v)| *v && *n == d.name);
+            assignment[d.level as usize] = choices.iter().any(|c| c.value && c.term == d.term);
         }
         Ok(dt::expected_utility(&gp, &circuit, &assignment))
     }
@@ -618,13 +641,13 @@ impl Session {
     }
 
     /// Forward sampling of worlds given the evidence (by rejection; see [`crate::sample`]);
-    /// with the printable name of each sampled choice.
+    /// with the [`label`] name of each sampled choice.
     pub fn sample(
         &mut self,
         options: &RunOptions,
         sampling: &SampleOptions,
         interrupt: Option<&AtomicBool>,
-    ) -> Result<(Samples, Vec<String>, String), Vec<Diagnostic>> {
+    ) -> Result<(Samples, Vec<Term>, String), Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Marginals;
         let (gp, output) = self.ground(&options, interrupt)?;
@@ -639,7 +662,7 @@ impl Session {
             .map(|n| {
                 labels[n.0 as usize]
                     .clone()
-                    .unwrap_or_else(|| gp.node_name(*n))
+                    .unwrap_or_else(|| gp.node_term(*n))
             })
             .collect();
         Ok((samples, names, output))

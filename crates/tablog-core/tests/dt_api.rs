@@ -3,6 +3,7 @@
 
 use std::path::Path;
 use tablog_core::session::{DtSearch, RunOptions, Session};
+use tablog_core::{Literal, Term};
 
 const MODEL: &str = "
 % The state arrives as facts: rain/0 and wind/0 may have none.
@@ -17,6 +18,11 @@ utility(dry, 60).
 utility(take(umbrella), -2).
 utility(take(coat), -20).
 ";
+
+/// The decision `take(what)` with its value.
+fn take(what: &str, value: bool) -> Literal {
+    Literal::new(Term::compound("take", vec![Term::atom(what)]), value)
+}
 
 fn model() -> Session {
     let mut s = Session::new();
@@ -36,13 +42,7 @@ fn state_facts_change_the_plan_without_changing_the_model() {
     let (best, _) = calm
         .decide(&options, DtSearch::Exact, None)
         .expect("solves");
-    assert_eq!(
-        best.choices,
-        vec![
-            ("take(coat)".to_string(), false),
-            ("take(umbrella)".to_string(), true)
-        ]
-    );
+    assert_eq!(best.choices, [take("coat", false), take("umbrella", true)]);
     assert!((best.score - 58.0).abs() < 1e-12);
     // Rain and wind: only the coat keeps one dry.
     let mut windy = base
@@ -51,17 +51,11 @@ fn state_facts_change_the_plan_without_changing_the_model() {
     let (best, _) = windy
         .decide(&options, DtSearch::Exact, None)
         .expect("solves");
-    assert_eq!(
-        best.choices,
-        vec![
-            ("take(coat)".to_string(), true),
-            ("take(umbrella)".to_string(), false)
-        ]
-    );
+    assert_eq!(best.choices, [take("coat", true), take("umbrella", false)]);
     assert!((best.score - 40.0).abs() < 1e-12);
     // The expected utility of a given strategy; the base model is untouched (no rain: dry).
     let eu = windy
-        .expected_utility(&options, &[("take(umbrella)".into(), true)])
+        .expected_utility(&options, &[take("umbrella", true)])
         .expect("evaluates");
     assert_eq!(eu, Some(-2.0));
     let mut base = base;
@@ -73,7 +67,7 @@ fn state_facts_change_the_plan_without_changing_the_model() {
 fn unknown_decisions_are_reported() {
     let mut s = model();
     let err = s
-        .expected_utility(&RunOptions::default(), &[("take(hat)".into(), true)])
+        .expected_utility(&RunOptions::default(), &[take("hat", true)])
         .expect_err("no such decision");
     assert!(err[0].message.contains("take(hat)"), "{}", err[0].message);
 }
@@ -105,11 +99,11 @@ fn decision_ads_compile_to_one_move_per_step() {
         .decide(&RunOptions::default(), DtSearch::Exact, None)
         .expect("solves");
     assert!((best.score - 5.0).abs() < 1e-12, "{}", best.score);
-    let chosen: Vec<&str> = best
+    let chosen: Vec<String> = best
         .choices
         .iter()
-        .filter(|(_, v)| *v)
-        .map(|(n, _)| n.as_str())
+        .filter(|c| c.value)
+        .map(|c| c.term.to_string())
         .collect();
     assert_eq!(chosen.len(), 3, "{chosen:?}");
     assert!(best.circuit_nodes < 400, "{} nodes", best.circuit_nodes);

@@ -251,8 +251,8 @@ fn read_strategy(p: &Program, s: &DtStrategy) -> (u32, Option<usize>) {
     let value = |name: &str| {
         s.choices
             .iter()
-            .find(|(n, _)| n == name)
-            .is_some_and(|(_, v)| *v)
+            .find(|c| c.term.as_atom() == Some(name))
+            .is_some_and(|c| c.value)
     };
     let bits = (0..p.decisions)
         .filter(|d| value(&format!("d{d}")))
@@ -295,7 +295,7 @@ proptest! {
         prop_assert!(eu.is_some_and(|eu| (eu - best).abs() < 1e-9), "returned strategy has EU {:?}, best {}\n{}", eu, best, text);
         // Among the optimal strategies, the first in program order (d0 first, 0 before 1).
         // The key lists the values of the ground decisions (those the strategy reports).
-        let reported = |name: String| found.choices.iter().any(|(n, _)| *n == name);
+        let reported = |name: String| found.choices.iter().any(|c| c.term.as_atom() == Some(name.as_str()));
         let used: Vec<bool> = (0..3).map(|j| reported(format!("e{j}"))).collect();
         let order_key = |d: u32, h: Option<usize>| {
             let mut key: Vec<bool> = (0..p.decisions).filter(|&i| reported(format!("d{i}"))).map(|i| d >> i & 1 == 1).collect();
@@ -387,7 +387,7 @@ proptest! {
         let best = joint.values().fold(0.0f64, |a, &b| a.max(b)) / z;
         let (s, _) = result.map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
         prop_assert!((s.score - best).abs() < 1e-9, "score {} vs {}\n{}", s.score, best, text);
-        let key = s.choices.iter().filter(|(_, v)| *v).map(|(name, _)| name[1..].parse::<u32>().expect("f<i>")).fold(0, |acc, i| acc | 1 << i);
+        let key = s.choices.iter().filter(|c| c.value).map(|c| c.term.as_atom().expect("f<i>")[1..].parse::<u32>().expect("f<i>")).fold(0, |acc, i| acc | 1 << i);
         let p_key = joint.get(&key).copied().unwrap_or(0.0) / z;
         prop_assert!((p_key - best).abs() < 1e-9, "returned assignment has probability {} vs {}\n{}", p_key, best, text);
     }

@@ -192,8 +192,9 @@ fn check(p: &Program) -> Result<(), TestCaseError> {
         Some(expected) => {
             let answers = result.map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
             prop_assert_eq!(answers.results.len(), 6);
-            for (i, (name, value)) in answers.results.iter().enumerate() {
-                prop_assert_eq!(name, &format!("a{i}"));
+            for (i, answer) in answers.results.iter().enumerate() {
+                let value = answer.probability;
+                prop_assert_eq!(answer.name(), format!("a{i}"));
                 prop_assert!(
                     (value - expected[i]).abs() < 1e-9,
                     "a{}: {} vs {}\n{}",
@@ -233,7 +234,7 @@ proptest! {
         let (mpe, _) = result.map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
         let score = mpe.log_probability.exp();
         prop_assert!((score - best).abs() <= 1e-9 * best.max(1e-300) + 1e-15, "score {} vs {}\n{}", score, best, text);
-        let value = |name: &str| mpe.queries.iter().find(|(n, _)| n == name).map(|(_, v)| *v);
+        let value = |name: &str| mpe.queries.iter().find(|l| l.term.as_atom() == Some(name)).map(|l| l.value);
         let mask: u32 = (0..p.facts.len()).filter(|&i| value(&format!("f{i}")) == Some(true)).map(|i| 1 << i).sum();
         let ad = match (value("x0"), value("x1")) {
             (Some(true), _) => 0,
@@ -252,14 +253,14 @@ proptest! {
 }
 
 /// Whether a world (facts `mask`, AD outcome `ad`) satisfies a proof's signed choices.
-fn world_satisfies(mask: u32, ad: usize, literals: &[(String, bool)]) -> bool {
-    literals.iter().all(|(name, v)| {
-        let holds = match name.as_str() {
+fn world_satisfies(mask: u32, ad: usize, literals: &[tablog_core::Literal]) -> bool {
+    literals.iter().all(|l| {
+        let holds = match l.term.as_atom().expect("choices are atoms") {
             "x0" => ad == 0,
             "x1" => ad == 1,
             f => mask >> f[1..].parse::<u32>().expect("fact name f<i>") & 1 == 1,
         };
-        holds == *v
+        holds == l.value
     })
 }
 
@@ -276,19 +277,20 @@ proptest! {
         let (queries, _) = session.explain(&RunOptions::default(), None).map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
         let all = worlds(&Program { evidence: None, ..p.clone() });
         for q in &queries {
-            let a: usize = q.name[1..].parse().expect("query a<i>");
+            let name = q.term.to_string();
+            let a: usize = name[1..].parse().expect("query a<i>");
             let exact: f64 = all.iter().filter(|w| w.3[a]).map(|w| w.0).sum();
-            prop_assert!((q.probability - exact).abs() < 1e-9, "P({}) = {} vs {}\n{}", q.name, q.probability, exact, text);
+            prop_assert!((q.probability - exact).abs() < 1e-9, "P({}) = {} vs {}\n{}", name, q.probability, exact, text);
             let proofs = q.proofs.clone().unwrap_or_default();
             let added: f64 = proofs.iter().map(|pr| pr.added).sum();
-            prop_assert!((added - exact).abs() < 1e-9, "{}: proofs add up to {} of {}\n{}", q.name, added, exact, text);
-            let entails = |lits: &[(String, bool)]| all.iter().filter(|w| world_satisfies(w.1, w.2, lits)).all(|w| w.3[a]);
+            prop_assert!((added - exact).abs() < 1e-9, "{}: proofs add up to {} of {}\n{}", name, added, exact, text);
+            let entails = |lits: &[tablog_core::Literal]| all.iter().filter(|w| world_satisfies(w.1, w.2, lits)).all(|w| w.3[a]);
             for pr in &proofs {
-                prop_assert!(entails(&pr.literals), "{} :- {:?} does not entail it\n{}", q.name, pr.literals, text);
+                prop_assert!(entails(&pr.literals), "{} :- {:?} does not entail it\n{}", name, pr.literals, text);
             }
             for (i, x) in proofs.iter().enumerate() {
                 for (j, y) in proofs.iter().enumerate() {
-                    prop_assert!(i == j || !x.literals.iter().all(|l| y.literals.contains(l)), "{}: {:?} absorbs {:?}\n{}", q.name, x.literals, y.literals, text);
+                    prop_assert!(i == j || !x.literals.iter().all(|l| y.literals.contains(l)), "{}: {:?} absorbs {:?}\n{}", name, x.literals, y.literals, text);
                 }
             }
         }

@@ -5,7 +5,8 @@ use tablog_core::explain::QueryProofs;
 use tablog_core::lfi::Learned;
 use tablog_core::mpe::Mpe;
 use tablog_core::sample::Samples;
-use tablog_core::session::Answers;
+use tablog_core::session::{Answer, Answers};
+use tablog_core::{Literal, Term};
 
 /// `%.{prec}g` of `e^ln_x`, also where `e^ln_x` underflows f64 (`8.7098098e-603`): the
 /// mantissa and the decimal exponent come from the logarithm.
@@ -33,38 +34,59 @@ pub fn format_g_ln(ln_x: f64, prec: usize) -> String {
 fn result_text(answers: &Answers, i: usize, prec: usize) -> String {
     match answers.logs.get(i) {
         Some(&l) => format_g_ln(l, prec),
-        None => tablog_core::ir::pretty::format_g(answers.results[i].1, prec),
+        None => tablog_core::ir::pretty::format_g(answers.results[i].probability, prec),
     }
 }
 
 /// ProbLog's default layout: names right-aligned, a colon, a tab, the value.
 pub fn text(answers: &Answers) -> String {
-    let width = answers
-        .results
+    aligned(
+        answers
+            .results
+            .iter()
+            .enumerate()
+            .map(|(i, a)| (a.name(), result_text(answers, i, 8)))
+            .collect(),
+    )
+}
+
+/// `name:<TAB>value` lines, the names right-aligned, the values padded to 10 characters.
+fn aligned(rows: Vec<(String, String)>) -> String {
+    let width = rows
         .iter()
         .map(|(n, _)| n.chars().count())
         .max()
         .unwrap_or(0);
     let mut out = String::new();
-    for (i, (name, _)) in answers.results.iter().enumerate() {
+    for (name, value) in rows {
         let pad = width - name.chars().count();
         out.push_str(&" ".repeat(pad));
-        out.push_str(name);
+        out.push_str(&name);
         out.push_str(":\t");
-        out.push_str(&format!("{:<10}", result_text(answers, i, 8)));
+        out.push_str(&format!("{value:<10}"));
         out.push('\n');
     }
     out
 }
 
 pub fn json(answers: &Answers) -> String {
+    json_named(answers, &Answer::name)
+}
+
+/// [`json`] with each answer's `query` text given by `name` (the REPL names its goal).
+pub fn json_named(answers: &Answers, name: &dyn Fn(&Answer) -> String) -> String {
     let items: Vec<serde_json::Value> = answers
         .results
         .iter()
         .enumerate()
-        .map(|(i, (n, p))| match answers.logs.get(i) {
-            Some(l) => serde_json::json!({ "query": n, "probability": p, "log_probability": l }),
-            None => serde_json::json!({ "query": n, "probability": p }),
+        .map(|(i, a)| {
+            let (n, p) = (name(a), a.probability);
+            match answers.logs.get(i) {
+                Some(l) => {
+                    serde_json::json!({ "query": n, "probability": p, "log_probability": l })
+                }
+                None => serde_json::json!({ "query": n, "probability": p }),
+            }
         })
         .collect();
     let mut s = serde_json::to_string_pretty(&serde_json::json!({ "results": items }))
@@ -83,24 +105,20 @@ pub fn prolog(answers: &Answers) -> String {
         .results
         .iter()
         .enumerate()
-        .map(|(i, (n, p))| format!("problog_result({n}, {}).\n", value(i, *p)))
+        .map(|(i, a)| format!("problog_result({}, {}).\n", a.term, value(i, a.probability)))
         .collect()
 }
 
 /// `problog dt` / `problog map` layout: one `name:<TAB>0|1` line per decision (names
 /// right-aligned, sorted), then `SCORE: value` with the value as Python prints a float.
 pub fn strategy_text(s: &Strategy) -> String {
-    let width = s
-        .choices
-        .iter()
-        .map(|(n, _)| n.chars().count())
-        .max()
-        .unwrap_or(0);
+    let names: Vec<String> = s.choices.iter().map(|c| c.term.to_string()).collect();
+    let width = names.iter().map(|n| n.chars().count()).max().unwrap_or(0);
     let mut out = String::new();
-    for (name, v) in &s.choices {
+    for (name, c) in names.iter().zip(&s.choices) {
         out.push_str(&" ".repeat(width - name.chars().count()));
         out.push_str(name);
-        out.push_str(if *v { ":\t1 \n" } else { ":\t0 \n" });
+        out.push_str(if c.value { ":\t1 \n" } else { ":\t0 \n" });
     }
     if s.choices.is_empty() {
         out.push('\n');
@@ -116,7 +134,7 @@ pub fn strategy_json(s: &Strategy) -> String {
     let choices: Vec<serde_json::Value> = s
         .choices
         .iter()
-        .map(|(n, v)| serde_json::json!({ "decision": n, "value": u8::from(*v) }))
+        .map(|c| serde_json::json!({ "decision": c.term.to_string(), "value": u8::from(c.value) }))
         .collect();
     let mut text = serde_json::to_string_pretty(
         &serde_json::json!({ "choices": choices, "score": s.score, "exact": s.exact }),
@@ -166,11 +184,11 @@ pub fn learned_json(l: &Learned) -> String {
 /// choice when the program has no queries; `full`: the queries and then every choice), then
 /// `% Probability: p` as `%.10g`.
 pub fn mpe_text(m: &Mpe, full: bool) -> String {
-    let signed = |(name, v): &(String, bool)| {
-        if *v {
-            format!("{name}\n")
+    let signed = |l: &Literal| {
+        if l.value {
+            format!("{}\n", l.term)
         } else {
-            format!("\\+{name}\n")
+            format!("\\+{}\n", l.term)
         }
     };
     let mut out: String = m.queries.iter().map(signed).collect();
@@ -178,7 +196,7 @@ pub fn mpe_text(m: &Mpe, full: bool) -> String {
         out.extend(
             m.choices
                 .iter()
-                .filter(|(n, _)| !m.queries.iter().any(|(q, _)| q == n))
+                .filter(|c| !m.queries.iter().any(|q| q.term == c.term))
                 .map(signed),
         );
     }
@@ -190,9 +208,9 @@ pub fn mpe_text(m: &Mpe, full: bool) -> String {
 }
 
 pub fn mpe_json(m: &Mpe) -> String {
-    let atoms = |v: &[(String, bool)]| -> Vec<serde_json::Value> {
+    let atoms = |v: &[Literal]| -> Vec<serde_json::Value> {
         v.iter()
-            .map(|(n, b)| serde_json::json!({ "atom": n, "value": b }))
+            .map(|l| serde_json::json!({ "atom": l.term.to_string(), "value": l.value }))
             .collect()
     };
     let mut text = serde_json::to_string_pretty(&serde_json::json!({
@@ -221,8 +239,8 @@ pub struct SampleLayout {
 
 /// `problog sample`'s layout: per world the true queries as `q.` (and the choices with
 /// `with_facts`), worlds separated by a `----------------` line.
-pub fn samples_text(s: &Samples, choice_names: &[String], layout: SampleLayout) -> String {
-    let line = |name: &str, v: bool| match (layout.as_evidence, v) {
+pub fn samples_text(s: &Samples, choice_names: &[Term], layout: SampleLayout) -> String {
+    let line = |name: &Term, v: bool| match (layout.as_evidence, v) {
         (false, true) => Some(format!("{name}.")),
         (false, false) => None,
         (true, true) => Some(format!("evidence({name}).")),
@@ -280,22 +298,38 @@ pub fn estimates_text(s: &Samples, seconds: f64) -> String {
 /// query with the probability each adds (`% P=`), the queries' probabilities ignoring the
 /// evidence, and (tablog's addition) the probabilities given the evidence.
 pub fn explain_text(queries: &[QueryProofs]) -> String {
+    explain_text_named(queries, &|q| q.term.to_string())
+}
+
+/// [`explain_text`] with each query's text given by `name` (the REPL names its goal), the
+/// tables sorted by it.
+pub fn explain_text_named(
+    queries: &[QueryProofs],
+    name: &dyn Fn(&QueryProofs) -> String,
+) -> String {
     let mut lines: Vec<String> = Vec::new();
     for q in queries {
+        let q_name = name(q);
         match &q.proofs {
-            None => lines.push(format!("{} :- fail.", q.name)),
-            Some(proofs) if proofs.is_empty() => lines.push(format!("{} :- fail.", q.name)),
-            Some(_) if q.certain => lines.push(format!("{} :- true.", q.name)),
+            None => lines.push(format!("{q_name} :- fail.")),
+            Some(proofs) if proofs.is_empty() => lines.push(format!("{q_name} :- fail.")),
+            Some(_) if q.certain => lines.push(format!("{q_name} :- true.")),
             Some(proofs) => {
                 for p in proofs {
                     let lits: Vec<String> = p
                         .literals
                         .iter()
-                        .map(|(n, v)| if *v { n.clone() } else { format!("\\+{n}") })
+                        .map(|l| {
+                            if l.value {
+                                l.term.to_string()
+                            } else {
+                                format!("\\+{}", l.term)
+                            }
+                        })
                         .collect();
                     lines.push(format!(
                         "{} :- {}.  % P={}",
-                        q.name,
+                        q_name,
                         lits.join(", "),
                         tablog_core::ir::pretty::format_g(p.added, 8)
                     ));
@@ -307,27 +341,26 @@ pub fn explain_text(queries: &[QueryProofs]) -> String {
     let table = |values: Vec<(String, f64)>| {
         let mut values = values;
         values.sort_by(|a, b| a.0.cmp(&b.0));
-        text(&Answers {
-            results: values,
-            ..Answers::default()
-        })
+        aligned(
+            values
+                .into_iter()
+                .map(|(n, p)| (n, tablog_core::ir::pretty::format_g(p, 8)))
+                .collect(),
+        )
     };
     let mut out = format!(
         "Proofs\n------\n{}\n\nProbabilities\n-------------\n",
         lines.join("\n")
     );
     out.push_str(&table(
-        queries
-            .iter()
-            .map(|q| (q.name.clone(), q.probability))
-            .collect(),
+        queries.iter().map(|q| (name(q), q.probability)).collect(),
     ));
     if queries.iter().any(|q| q.conditional.is_some()) {
         out.push_str("\nProbabilities given the evidence\n--------------------------------\n");
         out.push_str(&table(
             queries
                 .iter()
-                .map(|q| (q.name.clone(), q.conditional.unwrap_or(f64::NAN)))
+                .map(|q| (name(q), q.conditional.unwrap_or(f64::NAN)))
                 .collect(),
         ));
     }
@@ -335,18 +368,26 @@ pub fn explain_text(queries: &[QueryProofs]) -> String {
 }
 
 pub fn explain_json(queries: &[QueryProofs]) -> String {
+    explain_json_named(queries, &|q| q.term.to_string())
+}
+
+/// [`explain_json`] with each query's text given by `name`.
+pub fn explain_json_named(
+    queries: &[QueryProofs],
+    name: &dyn Fn(&QueryProofs) -> String,
+) -> String {
     let items: Vec<serde_json::Value> = queries
         .iter()
         .map(|q| {
             let proofs: Option<Vec<serde_json::Value>> = q.proofs.as_ref().map(|ps| {
                 ps.iter()
                     .map(|p| {
-                        let lits: Vec<serde_json::Value> = p.literals.iter().map(|(n, v)| serde_json::json!({ "choice": n, "value": v })).collect();
+                        let lits: Vec<serde_json::Value> = p.literals.iter().map(|l| serde_json::json!({ "choice": l.term.to_string(), "value": l.value })).collect();
                         serde_json::json!({ "literals": lits, "probability": p.probability, "added": p.added })
                     })
                     .collect()
             });
-            serde_json::json!({ "query": q.name, "proofs": proofs, "certain": q.certain, "probability": q.probability, "conditional": q.conditional })
+            serde_json::json!({ "query": name(q), "proofs": proofs, "certain": q.certain, "probability": q.probability, "conditional": q.conditional })
         })
         .collect();
     let mut text = serde_json::to_string_pretty(&serde_json::json!({ "queries": items }))

@@ -122,7 +122,7 @@ fn the_same_program_within_budget_answers() {
 fn answers_of(
     file: &str,
     options: &tablog_core::session::RunOptions,
-) -> Result<Vec<(String, f64)>, String> {
+) -> Result<Vec<tablog_core::session::Answer>, String> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/budgets")
         .join(file);
@@ -149,8 +149,9 @@ fn reproducible_compilation_grows_its_budget_and_keeps_the_limit() {
     options.compile.reproducible = true;
     let in_turn = answers_of("bn7.pl", &options).expect("in turn");
     assert_eq!(raced.len(), in_turn.len());
-    for ((n1, p1), (n2, p2)) in raced.iter().zip(&in_turn) {
-        assert_eq!(n1, n2);
+    for (a1, a2) in raced.iter().zip(&in_turn) {
+        let (n1, p1, p2) = (a1.name(), a1.probability, a2.probability);
+        assert_eq!(a1.term, a2.term);
         assert!((p1 - p2).abs() < 1e-12, "{n1}: {p1} vs {p2}");
     }
     // Same again: to the last bit.

@@ -50,8 +50,8 @@ fn task_of(path: &Path) -> String {
 
 fn render_strategy(s: &Strategy) -> String {
     let mut out = String::from("----- DECISIONS\n");
-    for (name, v) in &s.choices {
-        out.push_str(&format!("{name}: {}\n", u8::from(*v)));
+    for c in &s.choices {
+        out.push_str(&format!("{}: {}\n", c.term, u8::from(c.value)));
     }
     out.push_str(&format!("SCORE: {:.15}\n", s.score));
     out
@@ -60,12 +60,12 @@ fn render_strategy(s: &Strategy) -> String {
 /// The queries of the most probable world (every choice without queries) and `P(w ∧ e)`.
 fn render_mpe(m: &tablog_core::mpe::Mpe) -> String {
     let mut out = String::from("----- MPE\n");
-    for (name, v) in if m.queries.is_empty() {
+    for l in if m.queries.is_empty() {
         &m.choices
     } else {
         &m.queries
     } {
-        out.push_str(&format!("{name}: {}\n", u8::from(*v)));
+        out.push_str(&format!("{}: {}\n", l.term, u8::from(l.value)));
     }
     out.push_str(&format!("PROBABILITY: {:.15}\n", m.log_probability.exp()));
     out
@@ -82,22 +82,28 @@ fn render_explain(queries: &[tablog_core::explain::QueryProofs]) -> String {
                     let lits: Vec<String> = p
                         .literals
                         .iter()
-                        .map(|(n, v)| if *v { n.clone() } else { format!("\\+{n}") })
+                        .map(|l| {
+                            if l.value {
+                                l.term.to_string()
+                            } else {
+                                format!("\\+{}", l.term)
+                            }
+                        })
                         .collect();
                     out.push_str(&format!(
                         "{} :- {}: {:.15}\n",
-                        q.name,
+                        q.term,
                         lits.join(", "),
                         p.added
                     ));
                 }
             }
-            _ if q.certain => out.push_str(&format!("{} :- true: 1\n", q.name)),
-            _ => out.push_str(&format!("{} :- fail: 0\n", q.name)),
+            _ if q.certain => out.push_str(&format!("{} :- true: 1\n", q.term)),
+            _ => out.push_str(&format!("{} :- fail: 0\n", q.term)),
         }
-        out.push_str(&format!("P({}): {:.15}\n", q.name, q.probability));
+        out.push_str(&format!("P({}): {:.15}\n", q.term, q.probability));
         if let Some(c) = q.conditional {
-            out.push_str(&format!("P({} | e): {c:.15}\n", q.name));
+            out.push_str(&format!("P({} | e): {c:.15}\n", q.term));
         }
     }
     out
@@ -166,8 +172,8 @@ fn run_case(path: &Path) -> String {
             )
             .map(|answers| {
                 let mut s = String::from("----- LOG QUERIES\n");
-                for ((name, _), l) in answers.results.iter().zip(&answers.logs) {
-                    s.push_str(&format!("{name}: {l:.12}\n"));
+                for (a, l) in answers.results.iter().zip(&answers.logs) {
+                    s.push_str(&format!("{}: {l:.12}\n", a.term));
                 }
                 s
             }),
@@ -185,8 +191,8 @@ fn run_case(path: &Path) -> String {
                 .sample(&options, &sampling, None)
                 .map(|(samples, _, _)| {
                     let mut s = String::from("----- ESTIMATES\n");
-                    for (name, p) in samples.estimates() {
-                        s.push_str(&format!("{name}: {p:.15}\n"));
+                    for a in samples.estimates() {
+                        s.push_str(&format!("{}: {:.15}\n", a.term, a.probability));
                     }
                     s
                 })
@@ -198,8 +204,8 @@ fn run_case(path: &Path) -> String {
         t if t.starts_with("lfi ") => run_lfi(&mut session, path, &t[4..]),
         _ => session.probabilities(&options, None).map(|answers| {
             let mut s = String::from("----- QUERIES\n");
-            for (name, p) in &answers.results {
-                s.push_str(&format!("{name}: {p:.15}\n"));
+            for a in &answers.results {
+                s.push_str(&format!("{}: {:.15}\n", a.term, a.probability));
             }
             s
         }),

@@ -4,6 +4,7 @@
 use std::path::Path;
 use tablog_core::sample::SampleOptions;
 use tablog_core::session::{RunOptions, Session};
+use tablog_core::Term;
 
 /// Four to five standard errors of an estimate from 20,000 samples (at most 0.0035 each).
 const TOLERANCE: f64 = 0.015;
@@ -41,8 +42,9 @@ fn estimates_are_close_to_the_exact_probabilities() {
             .expect("sampling");
         let estimates = samples.estimates();
         assert_eq!(estimates.len(), exact.len());
-        for ((name, p), (name2, e)) in exact.iter().zip(&estimates) {
-            assert_eq!(name, name2);
+        for (exact, estimate) in exact.iter().zip(&estimates) {
+            let (name, p, e) = (exact.name(), exact.probability, estimate.probability);
+            assert_eq!(exact.term, estimate.term);
             assert!(
                 (p - e).abs() < TOLERANCE,
                 "{file} seed {seed}: {name} exact {p}, estimated {e}"
@@ -87,7 +89,7 @@ fn rejection_keeps_only_worlds_with_the_evidence() {
     let (samples, names, _) = s
         .sample(&RunOptions::default(), &options, None)
         .expect("sampling");
-    assert_eq!(names, ["a", "b"]);
+    assert_eq!(names, [Term::atom("a"), Term::atom("b")]);
     assert_eq!(samples.worlds.len(), 2000);
     assert!(samples.rejected > 0);
     // P(c) = 0.72: about 0.28 / 0.72 rejections per accepted world.

@@ -8,6 +8,7 @@
 use super::heap::{KeyId, KeyStore};
 use crate::ir::symbol::Interner;
 use crate::source::Span;
+use crate::term::Term;
 use std::fmt::Write;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -77,7 +78,9 @@ pub struct Group {
 /// A query or evidence atom after grounding.
 #[derive(Clone, Debug)]
 pub struct Target {
-    pub name: String,
+    /// The ground atom (`\+(A)` for a negated query); variables left in a certain answer are
+    /// named `X<n>` as ProbLog names them.
+    pub term: Term,
     /// `None` when the atom has no derivation at all (probability 0).
     pub lit: Option<Lit>,
     pub span: Span,
@@ -98,6 +101,13 @@ pub struct GroundProgram {
     pub utilities: Vec<Utility>,
     /// Strategy constraints: `ensure_true` (must hold, `true`) and `ensure_false` (`false`).
     pub constraints: Vec<(Target, bool)>,
+}
+
+impl Target {
+    /// The atom as tablog prints it (`\+a` for a negated query).
+    pub fn name(&self) -> String {
+        self.term.to_string()
+    }
 }
 
 /// `utility(Literal, Reward)`: `Reward` is earned in the worlds where the literal holds.
@@ -126,6 +136,29 @@ impl GroundProgram {
     /// Prints an encoded term as ProbLog would.
     pub fn key_name(&self, key: KeyId) -> String {
         self.keys.show(key, &self.interner)
+    }
+
+    /// An encoded term as an owned [`Term`] (variables named `X1`, `X2`, ...).
+    pub fn key_term(&self, key: KeyId) -> Term {
+        self.keys
+            .term(key, &self.interner, &|n| format!("X{}", n + 1))
+    }
+
+    /// The term of a node: its atom, a choice's head, `aux<id>` for an auxiliary node.
+    pub fn node_term(&self, n: NodeId) -> Term {
+        match &self.node(n).kind {
+            NodeKind::Atom(key) => self.key_term(*key),
+            NodeKind::Choice { head, .. } => self.key_term(*head),
+            NodeKind::Aux => Term::atom(format!("aux{}", n.0)),
+        }
+    }
+
+    /// The derived atom node of a ground `term`, if the program has one.
+    pub fn atom_node(&self, term: &Term) -> Option<NodeId> {
+        let key = self.keys.find(term, &self.interner)?;
+        (0..self.nodes.len() as u32)
+            .map(NodeId)
+            .find(|&n| self.node(n).kind == NodeKind::Atom(key))
     }
 
     fn lit_name(&self, l: Lit) -> String {
@@ -306,21 +339,21 @@ impl GroundProgram {
             }
         }
         for q in &self.queries {
-            let _ = writeln!(out, "query({}).", q.name);
+            let _ = writeln!(out, "query({}).", q.term);
         }
         for (e, v) in &self.evidence {
-            let _ = writeln!(out, "evidence({}, {}).", e.name, v);
+            let _ = writeln!(out, "evidence({}, {}).", e.term, v);
         }
         for u in &self.utilities {
             let sign = if u.positive { "" } else { "\\+" };
-            let _ = writeln!(out, "utility({sign}{}, {}).", u.target.name, u.reward);
+            let _ = writeln!(out, "utility({sign}{}, {}).", u.target.term, u.reward);
         }
         for (c, v) in &self.constraints {
             let _ = writeln!(
                 out,
                 "{}({}).",
                 if *v { "ensure_true" } else { "ensure_false" },
-                c.name
+                c.term
             );
         }
         out

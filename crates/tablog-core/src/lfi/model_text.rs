@@ -5,56 +5,119 @@
 use super::examples::{canonical, Example};
 use super::{Learned, Tunable};
 use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::ir::pretty;
 use crate::source::FileId;
 use crate::syntax::{self, ast, token};
+use crate::term::Term;
 use rustc_hash::FxHashMap;
 
 /// Separator of key values inside a parameter key.
 const KEY_SEP: char = '\u{1f}';
 
-pub fn key_string(values: &[String]) -> String {
-    values.join(&KEY_SEP.to_string())
+/// One learned parameter of a tunable: the values of its key variables (the `X` of
+/// `t(_, X)`, none for an unkeyed parameter) and the learned probability.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameter {
+    pub key: Vec<Term>,
+    pub value: f64,
 }
 
-fn key_values(key: &str) -> Vec<&str> {
-    if key.is_empty() {
-        Vec::new()
-    } else {
-        key.split(KEY_SEP).collect()
+/// The learned values, keyed by [`key_string`] texts, as [`Parameter`]s: `key_terms` pairs
+/// each instance's key text with its terms (an unkeyed parameter's key is empty).
+pub fn parameters<'a>(
+    values: Vec<Vec<(String, f64)>>,
+    key_terms: impl Iterator<Item = (&'a String, &'a [Term])>,
+) -> Vec<Vec<Parameter>> {
+    let terms: FxHashMap<&str, &[Term]> = key_terms.map(|(k, t)| (k.as_str(), t)).collect();
+    let parameter = |(key, value): (String, f64)| Parameter {
+        key: terms
+            .get(key.as_str())
+            .map_or_else(Vec::new, |t| t.to_vec()),
+        value,
+    };
+    values
+        .into_iter()
+        .map(|vals| vals.into_iter().map(parameter).collect())
+        .collect()
+}
+
+/// The key's values as one text (the parameters' map key).
+pub fn key_string(values: &[Term]) -> String {
+    let texts: Vec<String> = values.iter().map(canonical_term).collect();
+    texts.join(&KEY_SEP.to_string())
+}
+
+/// The text [`canonical`] gives the term that `t`'s printed form reads as: names without the
+/// quotes they carry (`'ann'` reads as `ann`), compounds in functional notation.
+pub fn canonical_term(t: &Term) -> String {
+    let mut out = String::new();
+    write_canonical(&mut out, t);
+    out
+}
+
+fn write_canonical(out: &mut String, t: &Term) {
+    match t {
+        Term::Atom(a) => pretty::write_atom(out, read_name(a)),
+        Term::Var(v) => out.push_str(v),
+        Term::Int(i) => out.push_str(&i.to_string()),
+        Term::Float(x) => out.push_str(&pretty::format_float(*x)),
+        Term::Str(s) => {
+            out.push('"');
+            out.push_str(s);
+            out.push('"');
+        }
+        Term::Compound(f, args) => {
+            pretty::write_atom(out, read_name(f));
+            out.push('(');
+            for (i, a) in args.iter().enumerate() {
+                if i > 0 {
+                    out.push(',');
+                }
+                write_canonical(out, a);
+            }
+            out.push(')');
+        }
     }
 }
 
-/// Binds the variables of `pattern` to the subterms of `ground` (canonical text).
-fn bind(pattern: &ast::Term, ground: &ast::Term, out: &mut FxHashMap<String, String>) -> bool {
-    match (&pattern.kind, &ground.kind) {
+/// The name an atom's printed form reads back as.
+fn read_name(name: &str) -> &str {
+    pretty::carried_quotes(name).unwrap_or(name)
+}
+
+/// Binds the variables of `pattern` to the subterms of the ground atom `ground`.
+fn bind(pattern: &ast::Term, ground: &Term, out: &mut FxHashMap<String, Term>) -> bool {
+    match (&pattern.kind, ground) {
         (ast::TermKind::Var(v), _) => {
-            let text = canonical(ground);
             if v.starts_with('_') {
                 return true;
             }
             match out.get(v) {
-                Some(prev) => *prev == text,
+                Some(prev) => canonical_term(prev) == canonical_term(ground),
                 None => {
-                    out.insert(v.clone(), text);
+                    out.insert(v.clone(), ground.clone());
                     true
                 }
             }
         }
-        (ast::TermKind::Compound(f, a), ast::TermKind::Compound(g, b)) => {
-            f == g && a.len() == b.len() && a.iter().zip(b).all(|(x, y)| bind(x, y, out))
+        (ast::TermKind::Compound(f, a), Term::Compound(g, b)) => {
+            f == read_name(g) && a.len() == b.len() && a.iter().zip(b).all(|(x, y)| bind(x, y, out))
         }
-        (x, y) => x == y,
+        (ast::TermKind::Atom(a), Term::Atom(b)) => a == read_name(b),
+        (ast::TermKind::Int(i), Term::Int(j)) => i == j,
+        (ast::TermKind::Float(x), Term::Float(y)) => x == y,
+        (ast::TermKind::Str(s), Term::Str(t)) => s == t,
+        _ => false,
     }
 }
 
 /// The key of a tunable's ground instance, read from the instance's ground head.
-pub fn key_of(t: &Tunable, ground_head: &str) -> Result<Vec<String>, Vec<Diagnostic>> {
+pub fn key_of(t: &Tunable, ground_head: &Term) -> Result<Vec<Term>, Vec<Diagnostic>> {
     if t.key_vars.is_empty() {
         return Ok(Vec::new());
     }
-    let ground = syntax::parse_term(FileId(0), ground_head).map_err(|_| internal(ground_head))?;
     let mut bound = FxHashMap::default();
-    if !bind(&t.atom, &ground, &mut bound) {
+    if !bind(&t.atom, ground_head, &mut bound) {
         return Err(internal(ground_head));
     }
     t.key_vars
@@ -73,7 +136,7 @@ pub fn key_of(t: &Tunable, ground_head: &str) -> Result<Vec<String>, Vec<Diagnos
         .collect()
 }
 
-fn internal(head: &str) -> Vec<Diagnostic> {
+fn internal(head: &Term) -> Vec<Diagnostic> {
     vec![Diagnostic::new(
         ErrorClass::UnsupportedFeature,
         "tablog::lfi::head",
@@ -86,15 +149,12 @@ fn internal(head: &str) -> Vec<Diagnostic> {
 pub fn head_args(
     patterns: &[Option<&ast::Term>],
     known: usize,
-    ground_head: &str,
+    ground_head: &Term,
 ) -> Vec<Option<String>> {
     let mut bound = FxHashMap::default();
-    let ok = match (
-        patterns.get(known).copied().flatten(),
-        syntax::parse_term(FileId(0), ground_head),
-    ) {
-        (Some(p), Ok(g)) => bind(p, &g, &mut bound),
-        _ => false,
+    let ok = match patterns.get(known).copied().flatten() {
+        Some(p) => bind(p, ground_head, &mut bound),
+        None => false,
     };
     patterns
         .iter()
@@ -121,9 +181,9 @@ pub fn head_args(
 }
 
 /// The canonical text of `t` under `bound`, or `None` if a variable of it is unbound.
-fn instantiate(t: &ast::Term, bound: &FxHashMap<String, String>) -> Option<String> {
+fn instantiate(t: &ast::Term, bound: &FxHashMap<String, Term>) -> Option<String> {
     match &t.kind {
-        ast::TermKind::Var(v) => bound.get(v).cloned(),
+        ast::TermKind::Var(v) => bound.get(v).map(canonical_term),
         ast::TermKind::Compound(f, args) => {
             let mut out = String::new();
             crate::ir::pretty::write_atom(&mut out, f);
@@ -142,10 +202,10 @@ fn instantiate(t: &ast::Term, bound: &FxHashMap<String, String>) -> Option<Strin
 }
 
 /// Writes `t` with the key variables replaced by `subst`; anonymous variables print as `_`.
-fn write_substituted(out: &mut String, t: &ast::Term, subst: &FxHashMap<&str, &str>) {
+fn write_substituted(out: &mut String, t: &ast::Term, subst: &FxHashMap<&str, String>) {
     match &t.kind {
         ast::TermKind::Var(v) if v.starts_with('_') => out.push('_'),
-        ast::TermKind::Var(v) => out.push_str(subst.get(v.as_str()).copied().unwrap_or(v)),
+        ast::TermKind::Var(v) => out.push_str(subst.get(v.as_str()).unwrap_or(v)),
         ast::TermKind::Compound(f, args) if !(f == "." && args.len() == 2) => {
             crate::ir::pretty::write_atom(out, f);
             out.push('(');
@@ -161,16 +221,17 @@ fn write_substituted(out: &mut String, t: &ast::Term, subst: &FxHashMap<&str, &s
     }
 }
 
-fn substitution<'a>(t: &'a Tunable, key: &'a str) -> FxHashMap<&'a str, &'a str> {
+/// The text of each key variable's value.
+fn substitution<'a>(t: &'a Tunable, key: &[Term]) -> FxHashMap<&'a str, String> {
     t.key_vars
         .iter()
         .map(String::as_str)
-        .zip(key_values(key))
+        .zip(key.iter().map(canonical_term))
         .collect()
 }
 
 /// ProbLog's name of a parameter: `t(_)::heads`, `t(0.5)::h`, `t(_,blue)::likes(X,blue)`.
-pub fn parameter_name(t: &Tunable, key: &str) -> String {
+pub fn parameter_name(t: &Tunable, key: &[Term]) -> String {
     let subst = substitution(t, key);
     let mut out = String::new();
     write_substituted(&mut out, &t.annotation, &subst);
@@ -370,18 +431,18 @@ pub fn learned_program(source: &str, file: FileId, learned: &Learned) -> String 
         let keyed = members
             .iter()
             .any(|&k| !learned.tunables[k].key_vars.is_empty());
-        let keys: Vec<String> = if keyed {
-            let mut keys: Vec<String> = Vec::new();
+        let keys: Vec<&[Term]> = if keyed {
+            let mut keys: Vec<&[Term]> = Vec::new();
             for &k in &members {
-                for (key, _) in &learned.values[k] {
-                    if !keys.contains(key) {
-                        keys.push(key.clone());
+                for p in &learned.values[k] {
+                    if !keys.contains(&p.key.as_slice()) {
+                        keys.push(&p.key);
                     }
                 }
             }
             keys
         } else {
-            vec![String::new()]
+            vec![&[]]
         };
         let copies: Vec<String> = keys
             .iter()
@@ -402,7 +463,7 @@ fn rewrite_clause(
     end: usize,
     members: &[usize],
     learned: &Learned,
-    key: &str,
+    key: &[Term],
 ) -> String {
     let text = &source[start..end];
     // Replacements: each annotation `t(...)::` by `value::`, and key variables by their values.
@@ -411,14 +472,13 @@ fn rewrite_clause(
         let t = &learned.tunables[k];
         let value = learned.values[k]
             .iter()
-            .find(|(kk, _)| kk == key)
-            .map(|(_, v)| *v)
-            .unwrap_or(t.start);
+            .find(|p| p.key == key)
+            .map_or(t.start, |p| p.value);
         let from = t.annotation.span.start as usize - start;
         let to = t.atom.span.start as usize - start;
         edits.push((from, to, format!("{}::", weight_text(value))));
     }
-    let subst: FxHashMap<&str, &str> = members
+    let subst: FxHashMap<&str, String> = members
         .first()
         .map(|&k| substitution(&learned.tunables[k], key))
         .unwrap_or_default();
@@ -428,7 +488,7 @@ fn rewrite_clause(
             if let token::Tok::Var(v) = tok {
                 if let Some(val) = subst.get(v.as_str()) {
                     if !edits.iter().any(|(a, b, _)| (*a..*b).contains(&s)) {
-                        edits.push((s, e, val.to_string()));
+                        edits.push((s, e, val.clone()));
                     }
                 }
             }

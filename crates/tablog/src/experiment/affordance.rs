@@ -193,12 +193,16 @@ impl Model {
             }
         };
         let mut out = [0.0; 3];
-        for (name, p) in answers.results {
-            if let Some(i) = ACTIONS
-                .iter()
-                .position(|a| name == format!("handMotion(main,sec,{a})"))
-            {
-                out[i] = p;
+        for answer in answers.results {
+            let t = &answer.term;
+            let [main, sec, action] = t.args() else {
+                continue;
+            };
+            let (main, sec) = (main.as_atom(), sec.as_atom());
+            if t.is_functor("handMotion", 3) && main == Some("main") && sec == Some("sec") {
+                if let Some(i) = action.as_atom().and_then(action_index) {
+                    out[i] = answer.probability;
+                }
             }
         }
         Ok(out)
@@ -264,7 +268,7 @@ pub fn interactions(
                 // A situation the exploration never produced (impossible under the model)
                 // gives no reason to expect a bystander to move.
                 let still = match session.probabilities(&super::reproducible(), None) {
-                    Ok(answers) => answers.results.first().map_or(1.0, |(_, p)| *p),
+                    Ok(answers) => answers.results.first().map_or(1.0, |a| a.probability),
                     Err(d)
                         if d.iter()
                             .all(|x| x.class == ErrorClass::InconsistentEvidenceError) =>

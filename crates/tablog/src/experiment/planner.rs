@@ -27,6 +27,7 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 use tablog_core::diagnostics::ErrorClass;
 use tablog_core::session::DtSearch;
+use tablog_core::Term;
 use tablog_sim::actions::Outcome;
 use tablog_sim::rng::{derive, Rng};
 use tablog_sim::{render, Object, Shape, State};
@@ -434,18 +435,13 @@ pub fn planning_program(
     p
 }
 
-/// Parses a decision name `nextTo(o3,o1,1)` back into (step number, step).
-fn parse_decision(name: &str) -> Option<(usize, Step)> {
-    let (f, rest) = name.split_once('(')?;
+/// A decision atom `nextTo(o3,o1,1)` as (step number, step).
+fn decision_step(decision: &Term) -> Option<(usize, Step)> {
+    let (f, _) = decision.functor()?;
     let concept = Concept::ALL.into_iter().find(|c| c.name() == f)?;
-    let args: Vec<&str> = rest
-        .trim_end_matches(')')
-        .split(',')
-        .map(str::trim)
-        .collect();
-    match args.as_slice() {
+    match decision.args() {
         [a, b, c] => Some((
-            c.parse().ok()?,
+            usize::try_from(c.as_int()?).ok()?,
             Step {
                 concept,
                 objects: [a.to_string(), b.to_string()],
@@ -506,8 +502,8 @@ pub fn plan_step(
     Ok(strategy
         .choices
         .iter()
-        .filter(|(_, v)| *v)
-        .filter_map(|(n, _)| parse_decision(n))
+        .filter(|c| c.value)
+        .filter_map(|c| decision_step(&c.term))
         .min_by_key(|(c, _)| *c)
         .map(|(_, s)| s))
 }

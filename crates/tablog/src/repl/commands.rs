@@ -13,6 +13,7 @@ use std::sync::atomic::Ordering;
 use tablog_core::circuit::Circuit;
 use tablog_core::diagnostics::Diagnostic;
 use tablog_core::dt::Strategy;
+use tablog_core::explain::QueryProofs;
 use tablog_core::ground::ground_program::GroundProgram;
 use tablog_core::session::{DtSearch, MapMode, Session};
 use tablog_core::syntax;
@@ -444,16 +445,16 @@ fn explain(repl: &mut Repl, arg: &str) -> String {
             };
             let only_actions = repl.evidence.is_empty() && !evidence(1) && !evidence(2);
             for q in &mut queries {
-                q.name = query::goal_text(&q.name);
                 if only_actions {
                     q.conditional = None;
                 }
             }
-            queries.sort_by(|a, b| a.name.cmp(&b.name));
+            let goal = |q: &QueryProofs| query::goal_text(&q.term);
+            queries.sort_by_cached_key(goal);
             let body = match repl.format {
-                Format::Json => output::explain_json(&queries),
+                Format::Json => output::explain_json_named(&queries, &goal),
                 Format::Text if queries.is_empty() => "false.\n".to_string(),
-                Format::Text => output::explain_text(&queries),
+                Format::Text => output::explain_text_named(&queries, &goal),
             };
             format!("{text}{body}")
         }
@@ -502,7 +503,7 @@ fn sample(repl: &mut Repl, arg: &str) -> String {
             let mut estimates: Vec<(String, f64)> = samples
                 .estimates()
                 .into_iter()
-                .map(|(name, p)| (query::goal_text(&name), p))
+                .map(|a| (query::goal_text(&a.term), a.probability))
                 .collect();
             estimates.sort_by(|a, b| a.0.cmp(&b.0));
             let mut body = format!(

@@ -24,9 +24,10 @@ use tablog_core::diagnostics::{Diagnostic, ErrorClass};
 use tablog_core::ir::pretty::format_g;
 use tablog_core::ir::symbol::sym;
 use tablog_core::ir::term::PredKey;
-use tablog_core::session::Session;
+use tablog_core::session::{Answer, Answers, Session};
 use tablog_core::source::{FileId, Span};
 use tablog_core::syntax::{self, ast};
+use tablog_core::Term;
 
 const HELPER: &str = "$repl_q";
 
@@ -180,19 +181,22 @@ fn with_more_evidence(repl: &mut Repl, key: &cache::Key) -> Option<String> {
 }
 
 /// Conjoins `added` evidence into a kept entry's circuit, when that is exactly what a fresh
-/// run would compute: each atom must be one derived atom of the kept ground program (its
-/// printed name equal to the typed text), in a component of the kept targets' dependency
-/// graph (so its table was grounded in full and it is compiled) that is not a cycle (a
-/// cyclic component's members that nothing else used may have been eliminated unsolved). The goal is ground
-/// (evidence can rule out answers of a non-ground one, see `ground::evidence_propagation`),
-/// and grounding printed nothing (a fresh run could print in another order). `false`
-/// leaves the entry unchanged.
+/// run would compute: each atom must be one derived atom of the kept ground program (the
+/// term the typed text reads as), in a component of the kept targets' dependency graph (so
+/// its table was grounded in full and it is compiled) that is not a cycle (a cyclic
+/// component's members that nothing else used may have been eliminated unsolved). The goal
+/// is ground (evidence can rule out answers of a non-ground one, see
+/// `ground::evidence_propagation`), and grounding printed nothing (a fresh run could print in
+/// another order). `false` leaves the entry unchanged.
 fn conjoin_evidence(entry: &mut cache::Entry, added: &[(String, bool)]) -> bool {
-    use tablog_core::ground::ground_program::{Lit, NodeId, NodeKind, Target};
+    use tablog_core::ground::ground_program::{Lit, Target};
     let gp = &entry.gp;
     if !entry.output.is_empty() || !entry.ground {
         return false;
     }
+    let Some(added) = evidence_terms(added) else {
+        return false;
+    };
     // The components cover exactly the derived atoms the targets reach.
     let mut compiled_acyclic = vec![false; gp.nodes.len()];
     for scc in gp.all_components() {
@@ -201,26 +205,20 @@ fn conjoin_evidence(entry: &mut cache::Entry, added: &[(String, bool)]) -> bool 
         }
     }
     let mut found = Vec::with_capacity(added.len());
-    for (atom, value) in added {
-        let Some(atom) = printed_form(atom) else {
-            return false;
-        };
-        let mut named = (0..gp.nodes.len() as u32)
-            .map(NodeId)
-            .filter(|&n| matches!(gp.node(n).kind, NodeKind::Atom(_)) && gp.node_name(n) == atom);
-        let (Some(n), None) = (named.next(), named.next()) else {
-            return false;
-        };
-        if !compiled_acyclic[n.0 as usize] {
+    for (term, value) in added {
+        if term.is_functor("\\+", 1) || term.is_functor("not", 1) {
             return false;
         }
-        found.push((n, *value, atom));
+        match gp.atom_node(&term) {
+            Some(n) if compiled_acyclic[n.0 as usize] => found.push((n, value, term)),
+            _ => return false,
+        }
     }
     let circuit = &mut entry.circuit;
     let mut evidence = circuit.evidence;
     let mut targets = Vec::with_capacity(found.len());
     let span = gp.evidence.first().map(|(t, _)| t.span).unwrap_or_default();
-    for (n, value, name) in found {
+    for (n, value, term) in found {
         let f = circuit.node_bdd[n.0 as usize];
         let Ok(f) = (if value { Ok(f) } else { circuit.bdd.not(f) }) else {
             return false;
@@ -231,7 +229,7 @@ fn conjoin_evidence(entry: &mut cache::Entry, added: &[(String, bool)]) -> bool 
         evidence = e;
         targets.push((
             Target {
-                name,
+                term,
                 lit: Some(Lit::pos(n)),
                 span,
             },
@@ -243,54 +241,37 @@ fn conjoin_evidence(entry: &mut cache::Entry, added: &[(String, bool)]) -> bool 
     true
 }
 
-/// The typed atom as a ground atom's name prints, for the simple texts where that is a
-/// matter of spaces: blanks after `(` and `,` and before `)` and `,` are dropped (they never
-/// change the term). `None` for a text with quotes, whose blanks may be part of a name.
-fn printed_form(atom: &str) -> Option<String> {
-    if atom.contains(['\'', '"', '`', '%']) {
-        return None;
-    }
-    let mut out = String::with_capacity(atom.len());
-    let mut chars = atom.trim().chars().peekable();
-    while let Some(c) = chars.next() {
-        if c.is_whitespace() {
-            let next = chars.peek().copied();
-            let after_open = matches!(out.chars().last(), Some('(' | ','));
-            if after_open
-                || matches!(next, Some(')' | ','))
-                || next.is_some_and(char::is_whitespace)
-            {
-                continue;
+/// The typed `:evidence` atoms as terms, read as a fresh run reads them (the argument of
+/// `evidence(Atom, Value)`); `None` if one does not read so.
+fn evidence_terms(typed: &[(String, bool)]) -> Option<Vec<(Term, bool)>> {
+    typed
+        .iter()
+        .map(|(atom, value)| {
+            let wrapped = syntax::parse_term(FileId(0), &format!("evidence({atom}, true)")).ok()?;
+            match wrapped.callable() {
+                Some(("evidence", [t, _])) => Some((Term::from_ast(t), *value)),
+                _ => None,
             }
-        }
-        out.push(c);
-    }
-    Some(out)
+        })
+        .collect()
 }
 
 /// The printed answers: one `goal: p` line each (bindings below certain answers), or JSON.
-fn format_answers(
-    format: Format,
-    mut answers: tablog_core::session::Answers,
-    vars: &[String],
-) -> String {
+fn format_answers(format: Format, answers: Answers, vars: &[String]) -> String {
     let mut out = String::new();
     out.push_str(&answers.output);
     if format == Format::Json {
-        for (name, _) in &mut answers.results {
-            *name = goal_text(name);
-        }
-        out.push_str(&output::json(&answers));
+        out.push_str(&output::json_named(&answers, &|a| goal_text(&a.term)));
     } else if answers.results.is_empty() {
         out.push_str("false.\n");
     }
     if format == Format::Text {
-        for (i, (name, p)) in answers.results.iter().enumerate() {
+        for (i, answer) in answers.results.iter().enumerate() {
             let value = match answers.logs.get(i) {
                 Some(&ln) => output::format_g_ln(ln, 8),
-                None => format_g(*p, 8),
+                None => format_g(answer.probability, 8),
             };
-            out.push_str(&format_answer(name, &value, *p, vars));
+            out.push_str(&format_answer(answer, &value, vars));
         }
     }
     out
@@ -391,45 +372,35 @@ fn collect_vars(t: &ast::Term, out: &mut Vec<String>) {
     }
 }
 
-/// The goal instance of a helper answer `'$repl_q'(Goal, V1..Vn)` as typed (`name` itself when
-/// it is not one).
-pub fn goal_text(name: &str) -> String {
-    let Ok(term) = syntax::parse_term(FileId(0), name) else {
-        // An operator goal the printer leaves unparenthesised (`'$repl_q'(a; b)`).
-        let inner = name
-            .strip_prefix("'$repl_q'(")
-            .and_then(|r| r.strip_suffix(')'));
-        return inner.unwrap_or(name).to_string();
-    };
-    match term.callable() {
-        Some((_, [goal, ..])) => name
-            .get(goal.span.start as usize..goal.span.end as usize)
-            .unwrap_or(name)
-            .to_string(),
-        _ => name.to_string(),
+/// The goal instance of a helper answer `'$repl_q'(Goal, V1..Vn)` as typed (the answer
+/// itself when it is not one).
+pub fn goal_text(answer: &Term) -> String {
+    match helper_args(answer) {
+        Some([goal, ..]) => goal.argument_text(),
+        _ => answer.to_string(),
     }
 }
 
-/// `goal: value` (`value` is `p` printed), and `  X = a, Y = b` below it when the answer is
-/// certain.
-fn format_answer(name: &str, value: &str, p: f64, vars: &[String]) -> String {
-    let Ok(term) = syntax::parse_term(FileId(0), name) else {
-        return format!("{name}: {value}\n");
+/// The arguments `Goal, V1..Vn` of a helper answer.
+fn helper_args(answer: &Term) -> Option<&[Term]> {
+    match answer.functor() {
+        Some((HELPER, n)) if n > 0 => Some(answer.args()),
+        _ => None,
+    }
+}
+
+/// `goal: value` (`value` is the probability printed), and `  X = a, Y = b` below it when the
+/// answer is certain: the values of the goal's variables are the helper answer's arguments.
+fn format_answer(answer: &Answer, value: &str, vars: &[String]) -> String {
+    let Some([goal, values @ ..]) = helper_args(&answer.term) else {
+        return format!("{}: {value}\n", answer.term);
     };
-    let text = |t: &ast::Term| {
-        name.get(t.span.start as usize..t.span.end as usize)
-            .unwrap_or("?")
-            .to_string()
-    };
-    let Some((_, [goal, values @ ..])) = term.callable() else {
-        return format!("{name}: {value}\n");
-    };
-    let mut out = format!("{}: {value}\n", text(goal));
-    if p == 1.0 && !vars.is_empty() {
+    let mut out = format!("{}: {value}\n", goal.argument_text());
+    if answer.probability == 1.0 && !vars.is_empty() {
         let bindings: Vec<String> = vars
             .iter()
             .zip(values)
-            .map(|(v, t)| format!("{v} = {}", text(t)))
+            .map(|(v, t)| format!("{v} = {}", t.argument_text()))
             .collect();
         out.push_str(&format!("  {}\n", bindings.join(", ")));
     }

@@ -10,6 +10,7 @@ use crate::ground::ground_program::{Lit, Target};
 use crate::ground::heap::TermRef;
 use crate::ir::symbol::sym;
 use crate::ir::term::{Cell, PredKey};
+use crate::term::Term;
 
 pub const TABLE: &[(&str, u32, Builtin)] = &[
     ("clause", 2, |e, a, k| clause(e, a, k, false)),
@@ -206,12 +207,12 @@ fn subquery(e: &mut Engine, args: TermRef, evidence: Option<TermRef>, k: Cont) -
         let span = sub.goal_span;
         let target = match found.first() {
             Some(&(_, node)) => Target {
-                name: String::new(),
+                term: Term::atom(""),
                 lit: Some(Lit::pos(node)),
                 span,
             },
             None => Target {
-                name: String::new(),
+                term: Term::atom(""),
                 lit: None,
                 span,
             },
@@ -222,7 +223,7 @@ fn subquery(e: &mut Engine, args: TermRef, evidence: Option<TermRef>, k: Cont) -
     sub.gp.queries = answers
         .iter()
         .map(|&(_, node)| Target {
-            name: String::new(),
+            term: Term::atom(""),
             lit: Some(Lit::pos(node)),
             span,
         })
