@@ -6,6 +6,7 @@
 //! [`Builtins`]). Files are read only through the session's [`Loader`].
 
 mod csv_load;
+mod more_evidence;
 
 use crate::circuit::{self, Circuit, CompileOptions};
 use crate::diagnostics::{Diagnostic, ErrorClass};
@@ -386,6 +387,22 @@ impl Session {
         let (gp, output) = self.ground(options, interrupt)?;
         let circuit = self.compile(&gp, options)?;
         self.answers(&gp, &circuit, output, options)
+    }
+
+    /// Adds evidence to a ground program already compiled (the REPL keeps both for repeated
+    /// queries): each ground atom of `added` is conjoined with its value into the circuit's
+    /// evidence root, so only [`answers`] need run again. Done only when it is exactly what
+    /// grounding and compiling afresh with the evidence would give: every atom is a derived
+    /// atom of `gp` that its targets reach (so it is compiled) outside any cycle. The caller
+    /// must know that the new evidence cannot change the grounding itself: it cannot rule
+    /// out answers of a non-ground query (see [`ground::evidence_propagation`]) or reorder
+    /// what grounding printed. `false` leaves `gp` and `circuit` as they were.
+    pub fn conjoin_evidence(
+        gp: &mut GroundProgram,
+        circuit: &mut Circuit,
+        added: &[(Term, bool)],
+    ) -> bool {
+        more_evidence::conjoin(gp, circuit, added)
     }
 
     /// The last stage of [`Session::probabilities`] alone: the answers of a ground program

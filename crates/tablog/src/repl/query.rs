@@ -151,14 +151,23 @@ fn kept_reply(
 }
 
 /// The reply from the entry of the same goal under fewer `:evidence` atoms, when the newer
-/// atoms can be conjoined into its circuit (see [`conjoin_evidence`]): the evidence root
-/// grows by one BDD conjunction per atom and only the evaluation sweep runs. `None` (the
-/// entry is put back) sends the query down the fresh path, as does an evaluation error
-/// (inconsistent evidence: the fresh path renders it with its sources).
+/// atoms can be conjoined into its circuit ([`Session::conjoin_evidence`]): the evidence root
+/// grows by one BDD conjunction per atom and only the evaluation sweep runs. Only for a
+/// ground goal (evidence can rule out answers of a non-ground one, see
+/// `ground::evidence_propagation`) whose grounding printed nothing (a fresh run could print
+/// in another order). `None` (the entry is put back) sends the query down the fresh path, as
+/// does an evaluation error (inconsistent evidence: the fresh path renders it with its
+/// sources).
 fn with_more_evidence(repl: &mut Repl, key: &cache::Key) -> Option<String> {
     let (old_key, mut entry) = repl.cache.take_prefix(key)?;
     let start = std::time::Instant::now();
-    if !conjoin_evidence(&mut entry, &key.evidence[old_key.evidence.len()..]) {
+    let added = evidence_terms(&key.evidence[old_key.evidence.len()..]);
+    let extended = entry.output.is_empty()
+        && entry.ground
+        && added.is_some_and(|added| {
+            Session::conjoin_evidence(&mut entry.gp, &mut entry.circuit, &added)
+        });
+    if !extended {
         repl.cache.insert(old_key, entry);
         return None;
     }
@@ -178,67 +187,6 @@ fn with_more_evidence(repl: &mut Repl, key: &cache::Key) -> Option<String> {
         start,
         "the circuit of this query, the new evidence conjoined",
     ))
-}
-
-/// Conjoins `added` evidence into a kept entry's circuit, when that is exactly what a fresh
-/// run would compute: each atom must be one derived atom of the kept ground program (the
-/// term the typed text reads as), in a component of the kept targets' dependency graph (so
-/// its table was grounded in full and it is compiled) that is not a cycle (a cyclic
-/// component's members that nothing else used may have been eliminated unsolved). The goal
-/// is ground (evidence can rule out answers of a non-ground one, see
-/// `ground::evidence_propagation`), and grounding printed nothing (a fresh run could print in
-/// another order). `false` leaves the entry unchanged.
-fn conjoin_evidence(entry: &mut cache::Entry, added: &[(String, bool)]) -> bool {
-    use tablog_core::ground::ground_program::{Lit, Target};
-    let gp = &entry.gp;
-    if !entry.output.is_empty() || !entry.ground {
-        return false;
-    }
-    let Some(added) = evidence_terms(added) else {
-        return false;
-    };
-    // The components cover exactly the derived atoms the targets reach.
-    let mut compiled_acyclic = vec![false; gp.nodes.len()];
-    for scc in gp.all_components() {
-        if !gp.is_cyclic(&scc) {
-            compiled_acyclic[scc[0].0 as usize] = true;
-        }
-    }
-    let mut found = Vec::with_capacity(added.len());
-    for (term, value) in added {
-        if term.is_functor("\\+", 1) || term.is_functor("not", 1) {
-            return false;
-        }
-        match gp.atom_node(&term) {
-            Some(n) if compiled_acyclic[n.0 as usize] => found.push((n, value, term)),
-            _ => return false,
-        }
-    }
-    let circuit = &mut entry.circuit;
-    let mut evidence = circuit.evidence;
-    let mut targets = Vec::with_capacity(found.len());
-    let span = gp.evidence.first().map(|(t, _)| t.span).unwrap_or_default();
-    for (n, value, term) in found {
-        let f = circuit.node_bdd[n.0 as usize];
-        let Ok(f) = (if value { Ok(f) } else { circuit.bdd.not(f) }) else {
-            return false;
-        };
-        let Ok(e) = circuit.bdd.and(evidence, f) else {
-            return false;
-        };
-        evidence = e;
-        targets.push((
-            Target {
-                term,
-                lit: Some(Lit::pos(n)),
-                span,
-            },
-            value,
-        ));
-    }
-    circuit.evidence = evidence;
-    entry.gp.evidence.extend(targets);
-    true
 }
 
 /// The typed `:evidence` atoms as terms, read as a fresh run reads them (the argument of
