@@ -233,6 +233,13 @@ fn cached_answers_equal_fresh_ones() {
         "?- t2(1).",
         ":evidence t1( 1 , 2 ) false",
         "?- t2(1).",
+        // Evidence typed with quotes and operators: read as terms, so matched as well.
+        "0.5::'Q x'. 0.5::qy(1 - 2). qq :- 'Q x'. qq :- qy(1 - 2).",
+        "?- qq.",
+        ":evidence 'Q x' false",
+        "?- qq.",
+        ":evidence qy(1-2)",
+        "?- qq.",
         // A non-ground goal: evidence may rule answers out, so it is grounded again.
         "u1(a). u1(b). 0.5::u2(X) :- u1(X). u3(X) :- u2(X).",
         "?- u3(X).",
@@ -250,7 +257,7 @@ fn cached_answers_equal_fresh_ones() {
     }
     assert!(cached.cache.hits >= 5, "hits: {}", cached.cache.hits);
     assert!(
-        cached.cache.extended >= 4,
+        cached.cache.extended >= 6,
         "extended: {}",
         cached.cache.extended
     );
