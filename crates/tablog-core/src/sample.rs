@@ -16,7 +16,7 @@
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
 use crate::pyrandom::PyRandom;
-use crate::session::Answer;
+use crate::term::Answer;
 use crate::term::Term;
 
 #[derive(Clone, Debug)]

@@ -52,19 +52,7 @@ pub struct Timings {
     pub stages: Vec<(&'static str, Duration)>,
 }
 
-/// One query answer: the ground atom (`\+(A)` for a negated query) and its probability.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Answer {
-    pub term: Term,
-    pub probability: f64,
-}
-
-impl Answer {
-    /// The answer as tablog prints it (`burglary`, `\+alarm`, `p(1,[a, b])`).
-    pub fn name(&self) -> String {
-        self.term.to_string()
-    }
-}
+pub use crate::term::Answer;
 
 /// Query results in output order (sorted by name).
 #[derive(Clone, Debug, Default)]

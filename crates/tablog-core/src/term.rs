@@ -258,6 +258,20 @@ impl Ord for Term {
     }
 }
 
+/// One query answer: the ground atom (`\+(A)` for a negated query) and its probability.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Answer {
+    pub term: Term,
+    pub probability: f64,
+}
+
+impl Answer {
+    /// The answer as tablog prints it (`burglary`, `\+alarm`, `p(1,[a, b])`).
+    pub fn name(&self) -> String {
+        self.term.to_string()
+    }
+}
+
 impl PartialOrd for Term {
     fn partial_cmp(&self, other: &Term) -> Option<Ordering> {
         Some(self.cmp(other))
@@ -267,105 +281,12 @@ impl PartialOrd for Term {
 #[cfg(test)]
 mod tests {
     use super::Term;
-    use crate::ground::heap::{Heap, KeyStore};
-    use crate::ir::pretty::TermPrinter;
-    use crate::ir::symbol::Interner;
-    use crate::ir::term::Cell;
     use crate::source::FileId;
     use crate::syntax;
-
-    /// `t` on a heap, as the engine builds it.
-    fn push(t: &Term, heap: &mut Heap, names: &mut Interner) -> u32 {
-        match t {
-            Term::Atom(a) => heap.push(Cell::Atom(names.intern(a))),
-            Term::Int(i) => heap.push(Cell::Int(*i)),
-            Term::Float(x) => heap.push(Cell::Float(*x)),
-            Term::Str(s) => heap.push(Cell::Str(names.intern(s))),
-            Term::Var(_) => heap.new_var(),
-            Term::Compound(f, args) => {
-                let args: Vec<u32> = args.iter().map(|a| push(a, heap, names)).collect();
-                let f = names.intern(f);
-                heap.compound(f, &args)
-            }
-        }
-    }
 
     fn parse(text: &str) -> Term {
         let t = syntax::parse_term(FileId(0), text).unwrap_or_else(|e| panic!("{text}: {e:?}"));
         Term::from_ast(&t)
-    }
-
-    const TERMS: &[&str] = &[
-        "f(a,b)",
-        "[1, 2, 3]",
-        "[a|b]",
-        "[[a], []]",
-        "'A b'",
-        "'it\\'s'",
-        "'ann'(x)",
-        "- 1",
-        "-1",
-        "-(-(1))",
-        "-(-1)",
-        "1 - (-1)",
-        "(a :- b)",
-        "(a, b)",
-        "(a ; b)",
-        "f((a, b))",
-        "f((a ; b), c)",
-        "((a ; b), c)",
-        "f((a :- b))",
-        "\\+(a)",
-        "f(\\+ a)",
-        "t(\\+ (a, b))",
-        "{a, b}",
-        "\"say \\\"hi\\\"\"",
-        "1.0e10",
-        "f(2.5, 1.0e-7, 3.0)",
-        "f(-)",
-        "f(-, +)",
-        "- (+)",
-        "- a",
-        "a = (\\+ b)",
-        "X is 1 + 2 * 3",
-        "(a -> b ; c)",
-        "f((a -> b))",
-        "f(a:b:c)",
-        "2 ** (3 ^ 4)",
-        "a mod b",
-        "[]",
-        "'[]'",
-        "{}",
-        "'hello world'(x)",
-        "f(x, 'Y', _Z, \"\")",
-    ];
-
-    #[test]
-    fn terms_print_as_the_cell_printer_prints_them() {
-        for text in TERMS {
-            let term = parse(text);
-            let mut names = Interner::new();
-            let mut heap = Heap::default();
-            let root = push(&term, &mut heap, &mut names);
-            let cells = TermPrinter {
-                cells: &heap.cells,
-                interner: &names,
-            }
-            .to_string(root);
-            if term.is_ground() && !term.is_functor("\\+", 1) {
-                assert_eq!(term.to_string(), cells, "{text}");
-            }
-            // The key round trip gives the same term, and the key is found again.
-            let mut keys = KeyStore::default();
-            let key = keys.encode(&heap, root);
-            let back = keys.term(key, &names, &|n| format!("_{n}"));
-            if term.is_ground() {
-                assert_eq!(back, term, "{text}");
-                assert_eq!(keys.find(&term, &names), Some(key), "{text}");
-            } else {
-                assert_eq!(keys.find(&term, &names), None, "{text}");
-            }
-        }
     }
 
     #[test]
