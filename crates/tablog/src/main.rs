@@ -446,72 +446,71 @@ fn load(files: &[PathBuf]) -> Result<Session, ExitCode> {
     }
 }
 
-/// `tablog dt` and `tablog map`: load, optimise, print the strategy.
-fn run_strategy(
-    args: &CommonArgs,
-    run: impl Fn(&mut Session, &RunOptions) -> Result<(Strategy, String), Vec<Diagnostic>>,
-) -> ExitCode {
-    let start = std::time::Instant::now();
-    let mut session = match load(&args.files) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
-    let options = args.budget.options(start, args.verbose);
-    let result = run(&mut session, &options);
-    if args.verbose {
-        for (stage, t) in &session.timings.stages {
-            eprintln!("% {stage}: {:.6} s", t.as_secs_f64());
-        }
-    }
-    match result {
-        Ok((strategy, output)) => {
-            eprint!("{output}");
-            if strategy.choices.is_empty() {
-                eprintln!("% warning: no decisions found");
-            }
-            if args.verbose {
-                eprintln!("% circuit: {} nodes", strategy.circuit_nodes);
-                if strategy.exact {
-                    eprintln!(
-                        "% exact: {} decisions in {} components, {} complete strategies evaluated",
-                        strategy.choices.len(),
-                        strategy.components,
-                        strategy.evaluated
-                    );
-                } else {
-                    eprintln!("% approximate: {} strategies evaluated", strategy.evaluated);
-                }
-            }
-            let text = match args.format {
-                StrategyFormat::Text => tablog::output::strategy_text(&strategy),
-                StrategyFormat::Json => tablog::output::strategy_json(&strategy),
-            };
-            let _ = std::io::stdout().lock().write_all(text.as_bytes());
-            ExitCode::SUCCESS
-        }
-        Err(diags) => report(&session, &diags),
+/// Writes a command's result to stdout.
+fn print(text: &str) {
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+}
+
+/// Prints the stage times of the last run (`-v`).
+fn print_timings(session: &Session) {
+    for (stage, t) in &session.timings.stages {
+        eprintln!("% {stage}: {:.6} s", t.as_secs_f64());
     }
 }
 
-/// Loads the files, runs `run` with the common options, prints the stage times with `-v`.
+/// `tablog dt` and `tablog map`: load, optimise, print the strategy.
+fn run_strategy(
+    args: &CommonArgs,
+    run: impl FnOnce(&mut Session, &RunOptions) -> Result<(Strategy, String), Vec<Diagnostic>>,
+) -> ExitCode {
+    let (strategy, output) = match run_common(args, |_| {}, run) {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
+    eprint!("{output}");
+    if strategy.choices.is_empty() {
+        eprintln!("% warning: no decisions found");
+    }
+    if args.verbose {
+        eprintln!("% circuit: {} nodes", strategy.circuit_nodes);
+        if strategy.exact {
+            eprintln!(
+                "% exact: {} decisions in {} components, {} complete strategies evaluated",
+                strategy.choices.len(),
+                strategy.components,
+                strategy.evaluated
+            );
+        } else {
+            eprintln!("% approximate: {} strategies evaluated", strategy.evaluated);
+        }
+    }
+    print(&match args.format {
+        StrategyFormat::Text => tablog::output::strategy_text(&strategy),
+        StrategyFormat::Json => tablog::output::strategy_json(&strategy),
+    });
+    ExitCode::SUCCESS
+}
+
+/// Loads the files, runs `run` with the common options (adjusted by `adjust`), prints the
+/// stage times with `-v` and reports errors: what every command that runs a program shares.
 fn run_common<T>(
     args: &CommonArgs,
+    adjust: impl FnOnce(&mut RunOptions),
     run: impl FnOnce(&mut Session, &RunOptions) -> Result<T, Vec<Diagnostic>>,
 ) -> Result<T, ExitCode> {
     let start = std::time::Instant::now();
     let mut session = load(&args.files)?;
-    let options = args.budget.options(start, args.verbose);
+    let mut options = args.budget.options(start, args.verbose);
+    adjust(&mut options);
     let result = run(&mut session, &options);
     if args.verbose {
-        for (stage, t) in &session.timings.stages {
-            eprintln!("% {stage}: {:.6} s", t.as_secs_f64());
-        }
+        print_timings(&session);
     }
     result.map_err(|diags| report(&session, &diags))
 }
 
 fn run_mpe(args: MpeArgs) -> ExitCode {
-    let (mpe, output) = match run_common(&args.common, |s, o| s.mpe(o, None)) {
+    let (mpe, output) = match run_common(&args.common, |_| {}, |s, o| s.mpe(o, None)) {
         Ok(r) => r,
         Err(code) => return code,
     };
@@ -519,11 +518,10 @@ fn run_mpe(args: MpeArgs) -> ExitCode {
     if args.common.verbose {
         eprintln!("% circuit: {} nodes", mpe.circuit_nodes);
     }
-    let text = match args.common.format {
+    print(&match args.common.format {
         StrategyFormat::Text => tablog::output::mpe_text(&mpe, args.full),
         StrategyFormat::Json => tablog::output::mpe_json(&mpe),
-    };
-    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    });
     ExitCode::SUCCESS
 }
 
@@ -541,10 +539,11 @@ fn run_sample(args: SampleArgs) -> ExitCode {
         ..Default::default()
     };
     let start = std::time::Instant::now();
-    let (samples, names, output) = match run_common(&common, |s, o| s.sample(o, &sampling, None)) {
-        Ok(r) => r,
-        Err(code) => return code,
-    };
+    let (samples, names, output) =
+        match run_common(&common, |_| {}, |s, o| s.sample(o, &sampling, None)) {
+            Ok(r) => r,
+            Err(code) => return code,
+        };
     eprint!("{output}");
     if args.verbose {
         eprintln!(
@@ -563,21 +562,20 @@ fn run_sample(args: SampleArgs) -> ExitCode {
         };
         tablog::output::samples_text(&samples, &names, layout)
     };
-    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    print(&text);
     ExitCode::SUCCESS
 }
 
 fn run_explain(args: CommonArgs) -> ExitCode {
-    let (queries, output) = match run_common(&args, |s, o| s.explain(o, None)) {
+    let (queries, output) = match run_common(&args, |_| {}, |s, o| s.explain(o, None)) {
         Ok(r) => r,
         Err(code) => return code,
     };
     eprint!("{output}");
-    let text = match args.format {
+    print(&match args.format {
         StrategyFormat::Text => tablog::output::explain_text(&queries),
         StrategyFormat::Json => tablog::output::explain_json(&queries),
-    };
-    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    });
     ExitCode::SUCCESS
 }
 
@@ -627,80 +625,72 @@ fn run_lfi(args: LfiArgs) -> ExitCode {
             start.elapsed().as_secs_f64()
         );
     }
-    let text = match args.format {
+    print(&match args.format {
         StrategyFormat::Text => tablog::output::learned_text(&learned),
         StrategyFormat::Json => tablog::output::learned_json(&learned),
-    };
-    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    });
     ExitCode::SUCCESS
 }
 
 fn run_prob(args: ProbArgs) -> ExitCode {
-    let start = std::time::Instant::now();
-    let mut session = match load(&args.files) {
-        Ok(s) => s,
-        Err(code) => return code,
+    let common = CommonArgs {
+        files: args.files,
+        format: StrategyFormat::Text,
+        verbose: args.verbose,
+        budget: args.budget,
     };
-    let options = RunOptions {
-        logspace: args.logspace,
-        ..args.budget.options(start, args.verbose)
-    };
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    let result = match args.dump {
-        Some(Stage::Ast) => {
-            for (_, ast) in &session.asts {
-                for item in &ast.items {
-                    let _ = writeln!(out, "{item:?}");
+    let logspace = args.logspace;
+    let result = run_common(
+        &common,
+        |o| o.logspace = logspace,
+        |session, options| match args.dump {
+            Some(Stage::Ast) => Ok(session
+                .asts
+                .iter()
+                .flat_map(|(_, ast)| ast.items.iter().map(|item| format!("{item:?}\n")))
+                .collect()),
+            Some(Stage::Ir) => Ok(dump_ir(session)),
+            Some(Stage::Ground) => session.ground(options, None).map(|(gp, _)| gp.dump()),
+            Some(Stage::Circuit) => session.ground(options, None).and_then(|(gp, _)| {
+                let c = session.compile(&gp, options)?;
+                Ok(c.dump(&gp))
+            }),
+            None => session.probabilities(options, None).map(|answers| {
+                eprint!("{}", answers.output);
+                if args.verbose {
+                    print_evaluation(session, &answers);
                 }
-            }
-            Ok(())
-        }
-        Some(Stage::Ir) => {
-            let _ = write!(out, "{}", dump_ir(&session));
-            Ok(())
-        }
-        Some(Stage::Ground) => session.ground(&options, None).map(|(gp, _)| {
-            let _ = write!(out, "{}", gp.dump());
-        }),
-        Some(Stage::Circuit) => session.ground(&options, None).and_then(|(gp, _)| {
-            let c = session.compile(&gp, &options)?;
-            let _ = write!(out, "{}", c.dump(&gp));
-            Ok(())
-        }),
-        None => session.probabilities(&options, None).map(|answers| {
-            eprint!("{}", answers.output);
-            let text = match args.format {
-                Format::Text => tablog::output::text(&answers),
-                Format::Json => tablog::output::json(&answers),
-                Format::Prolog => tablog::output::prolog(&answers),
-            };
-            let _ = out.write_all(text.as_bytes());
-            if args.verbose {
-                eprintln!("% circuit: {} nodes", answers.circuit_nodes);
-                if let Some(&(_, t)) = session
-                    .timings
-                    .stages
-                    .iter()
-                    .find(|(stage, _)| *stage == "evaluate")
-                {
-                    let rate = answers.edges_evaluated as f64 / t.as_secs_f64().max(1e-9);
-                    eprintln!(
-                        "% evaluated: {} edges, {:.3e} edges/s",
-                        answers.edges_evaluated, rate
-                    );
+                match args.format {
+                    Format::Text => tablog::output::text(&answers),
+                    Format::Json => tablog::output::json(&answers),
+                    Format::Prolog => tablog::output::prolog(&answers),
                 }
-            }
-        }),
-    };
-    if args.verbose {
-        for (stage, t) in &session.timings.stages {
-            eprintln!("% {stage}: {:.6} s", t.as_secs_f64());
-        }
-    }
+            }),
+        },
+    );
     match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(diags) => report(&session, &diags),
+        Ok(text) => {
+            print(&text);
+            ExitCode::SUCCESS
+        }
+        Err(code) => code,
+    }
+}
+
+/// `-v` of `tablog prob`: the circuit's size and the evaluation's speed.
+fn print_evaluation(session: &Session, answers: &tablog_core::session::Answers) {
+    eprintln!("% circuit: {} nodes", answers.circuit_nodes);
+    let evaluate = session
+        .timings
+        .stages
+        .iter()
+        .find(|(stage, _)| *stage == "evaluate");
+    if let Some(&(_, t)) = evaluate {
+        let rate = answers.edges_evaluated as f64 / t.as_secs_f64().max(1e-9);
+        eprintln!(
+            "% evaluated: {} edges, {:.3e} edges/s",
+            answers.edges_evaluated, rate
+        );
     }
 }
 
