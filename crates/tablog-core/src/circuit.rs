@@ -232,9 +232,8 @@ const FINAL_COLLECT_FROM: usize = 1 << 17;
 /// the answers do not depend on which one wins (up to float rounding in the last digits).
 /// Small programs are probed first on one thread ([`portfolio::probe`]); in the race the
 /// FORCE member gets a head start of [`portfolio::HEAD_START`]: most programs are done by then,
-/// and a second thread would only compete for the cores (bn_6: 20 ms alone, up to 60 ms
-/// against the depth-first member on two busy cores). A member that runs out of nodes or
-/// memory starts the next one at once.
+/// and a second thread would only compete for the cores (docs/benchmarks.md, "Design
+/// measurements"). A member that runs out of nodes or memory starts the next one at once.
 pub fn compile(
     gp: &GroundProgram,
     options: &CompileOptions,
@@ -550,7 +549,7 @@ fn build_choices(
             // with at most one head of a decision AD chosen (checked on the strategy side).
             // Under that rule head k is equivalent to "k and none before it", and compiling it
             // so keeps the circuit from spelling out worlds where several heads act at once
-            // (a two-step plan over 48 decisions: 40 s and 2M+ nodes midway → 0.06 s).
+            // (docs/benchmarks.md, "Design measurements").
             let mut none_before = TRUE;
             for &(_, m) in &members {
                 let level = level_of[m.0 as usize];

@@ -155,7 +155,7 @@ fn compile_component(
 /// The OR of `bodies` (each an AND of literals), with the atom that occurs in the most bodies
 /// factored out: `(x ∧ ⋁ rest⁺) ∨ (¬x ∧ ⋁ rest⁻) ∨ ⋁ others`, recursively. A CPT row set
 /// `a∧b∧c1 ∨ a∧¬b∧c2 ∨ ¬a∧b∧c3 ∨ ¬a∧¬b∧c4` then costs two products with `a` of small
-/// functions instead of four products `a ∧ b` (`bn_6`: 60k → 36k arena nodes).
+/// functions instead of four products `a ∧ b` (docs/benchmarks.md, "Design measurements").
 fn disjunction(
     bdd: &mut Bdd,
     node_bdd: &[BddRef],

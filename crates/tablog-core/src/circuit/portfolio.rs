@@ -23,9 +23,8 @@ const PROBE_NODES: usize = 1 << 16;
 /// Small programs need no race: each order in turn gets a small node budget
 /// ([`PROBE_NODES`]: 64k nodes) on one thread, and the first to finish wins. This
 /// wastes at most a few milliseconds on the orders that run out, where a race would put two
-/// threads on cores that others may be using (`coins_40`: depth-first done in 4.5k nodes, while
-/// FORCE runs for 30 ms; `bn_6`: FORCE done in 36k). `None`: every probe ran out of nodes,
-/// and the portfolio takes over.
+/// threads on cores that others may be using (docs/benchmarks.md, "Design measurements").
+/// `None`: every probe ran out of nodes, and the portfolio takes over.
 pub(super) fn probe<'c>(
     gp: &GroundProgram,
     orders: &[Order],

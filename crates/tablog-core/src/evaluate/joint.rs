@@ -3,8 +3,8 @@
 //! memoised instead of a node being made).
 //!
 //! `a ∧ e` for each query `a` and the evidence `e` used to be conjoined in the circuit, which
-//! made the circuit quadratic where many queries each touch the whole evidence (`coins_300`:
-//! 2.8M nodes, 975 MiB); counting the pairs costs about as many steps as the conjunction
+//! made the circuit quadratic where many queries each touch the whole evidence (measured in
+//! docs/benchmarks.md, "Design measurements"); counting the pairs costs about as many steps as the conjunction
 //! would have made nodes, but needs memory only for one query at a time, and nothing is left
 //! in the arena.
 

@@ -23,8 +23,8 @@
 //! data ([`Interactions`], from the affordance stage).
 //!
 //! Predicted positions are kept on a 1 cm grid (`X is round(BX + DX)`): outcomes that differ by
-//! less than the grid share one state, so the states reachable in a few concepts stay few (a
-//! three-concept lookahead grounds in 2 s; unrounded, it passed five million tabled calls).
+//! less than the grid share one state, so the states reachable in a few concepts stay few
+//! (measured in docs/benchmarks.md, "Design measurements").
 
 use super::concepts::{
     relation, Concept, Demo, Demonstrations, Recognition, Role, StepRecognition, DEMO_NAMES,
