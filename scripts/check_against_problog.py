@@ -2,7 +2,7 @@
 """Checks golden cases against reference ProbLog 2.3 (a developer tool; never run by tests or CI).
 
 usage: scripts/check_against_problog.py [PROBLOG] [CASE.pl ...]
-Default: every tests/golden/**/*.pl with `problog` from PATH. For each case it runs ProbLog with
+Default: every crates/tablog/tests/golden/**/*.pl with `problog` from PATH. For each case it runs ProbLog with
 `--format prolog` and compares its numbers with the `----- QUERIES` section of the sibling
 `.expected` file (absolute tolerance 1e-9); for `----- ERROR` cases it compares the error class.
 A case with a `% task: dt [local]` or `% task: map [marginal]` line runs `problog dt [-s local]`
@@ -180,7 +180,7 @@ def main():
     problog = "problog"
     if args and not args[0].endswith(".pl"):
         problog, args = args[0], args[1:]
-    root = os.path.join(os.path.dirname(__file__), "..", "tests", "golden")
+    root = os.path.join(os.path.dirname(__file__), "..", "crates", "tablog", "tests", "golden")
     files = args or sorted(f for f in glob.glob(os.path.join(root, "**", "*.pl"), recursive=True) if not f.endswith(".inc.pl"))
     bad = 0
     for f in files:
