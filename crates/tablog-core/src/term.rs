@@ -45,6 +45,17 @@ impl Literal {
     }
 }
 
+/// `term` for a true literal, `\+term` for a false one (as proofs and worlds print them).
+impl fmt::Display for Literal {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.value {
+            write!(f, "{}", self.term)
+        } else {
+            write!(f, "\\+{}", self.term)
+        }
+    }
+}
+
 impl Term {
     pub fn atom(name: impl Into<String>) -> Term {
         Term::Atom(name.into())

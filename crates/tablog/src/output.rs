@@ -184,13 +184,7 @@ pub fn learned_json(l: &Learned) -> String {
 /// choice when the program has no queries; `full`: the queries and then every choice), then
 /// `% Probability: p` as `%.10g`.
 pub fn mpe_text(m: &Mpe, full: bool) -> String {
-    let signed = |l: &Literal| {
-        if l.value {
-            format!("{}\n", l.term)
-        } else {
-            format!("\\+{}\n", l.term)
-        }
-    };
+    let signed = |l: &Literal| format!("{l}\n");
     let mut out: String = m.queries.iter().map(signed).collect();
     if full || m.queries.is_empty() {
         out.extend(
@@ -316,17 +310,7 @@ pub fn explain_text_named(
             Some(_) if q.certain => lines.push(format!("{q_name} :- true.")),
             Some(proofs) => {
                 for p in proofs {
-                    let lits: Vec<String> = p
-                        .literals
-                        .iter()
-                        .map(|l| {
-                            if l.value {
-                                l.term.to_string()
-                            } else {
-                                format!("\\+{}", l.term)
-                            }
-                        })
-                        .collect();
+                    let lits: Vec<String> = p.literals.iter().map(|l| l.to_string()).collect();
                     lines.push(format!(
                         "{} :- {}.  % P={}",
                         q_name,

@@ -91,17 +91,7 @@ fn render_explain(queries: &[tablog_core::explain::QueryProofs]) -> String {
         match &q.proofs {
             Some(proofs) if !proofs.is_empty() && !q.certain => {
                 for p in proofs {
-                    let lits: Vec<String> = p
-                        .literals
-                        .iter()
-                        .map(|l| {
-                            if l.value {
-                                l.term.to_string()
-                            } else {
-                                format!("\\+{}", l.term)
-                            }
-                        })
-                        .collect();
+                    let lits: Vec<String> = p.literals.iter().map(|l| l.to_string()).collect();
                     out.push_str(&format!(
                         "{} :- {}: {:.15}\n",
                         q.term,
