@@ -11,7 +11,8 @@ use super::{Object, Shape, State};
 use rapier3d::math::{Pose, Rotation, Vector};
 use rapier3d::parry::query;
 use rapier3d::prelude::{
-    ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, RigidBodyType,
+    Collider, ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
+    RigidBodyType,
 };
 use std::collections::BTreeSet;
 
@@ -230,35 +231,28 @@ impl World {
 
     /// Pairs of objects (i < j) closer than [`CONTACT_EPS`] right now (exact distance query).
     pub fn touching(&self) -> Vec<(usize, usize)> {
-        let mut out = Vec::new();
-        for i in 0..self.bodies.len() {
-            for j in i + 1..self.bodies.len() {
-                let (a, b) = (
-                    &self.pw.colliders[self.bodies[i].collider],
-                    &self.pw.colliders[self.bodies[j].collider],
-                );
-                if query::distance(a.position(), a.shape(), b.position(), b.shape())
-                    .is_ok_and(|d| d.distance < CONTACT_EPS)
-                {
-                    out.push((i, j));
-                }
-            }
-        }
-        out
+        self.pairs_where(|a, b| {
+            query::distance(a.position(), a.shape(), b.position(), b.shape())
+                .is_ok_and(|d| d.distance < CONTACT_EPS)
+        })
     }
 
     /// Pairs of objects (i < j) that interpenetrate by more than [`CONTACT_EPS`].
     pub fn overlapping(&self) -> Vec<(usize, usize)> {
+        self.pairs_where(|a, b| {
+            query::contact(a.position(), a.shape(), b.position(), b.shape(), 0.0)
+                .is_ok_and(|c| c.is_some_and(|c| c.dist < -CONTACT_EPS))
+        })
+    }
+
+    /// Pairs of objects (i < j) whose colliders satisfy `test`.
+    fn pairs_where(&self, test: impl Fn(&Collider, &Collider) -> bool) -> Vec<(usize, usize)> {
         let mut out = Vec::new();
         for i in 0..self.bodies.len() {
             for j in i + 1..self.bodies.len() {
-                let (a, b) = (
-                    &self.pw.colliders[self.bodies[i].collider],
-                    &self.pw.colliders[self.bodies[j].collider],
-                );
-                if query::contact(a.position(), a.shape(), b.position(), b.shape(), 0.0)
-                    .is_ok_and(|c| c.is_some_and(|c| c.dist < -CONTACT_EPS))
-                {
+                let a = &self.pw.colliders[self.bodies[i].collider];
+                let b = &self.pw.colliders[self.bodies[j].collider];
+                if test(a, b) {
                     out.push((i, j));
                 }
             }
