@@ -24,7 +24,7 @@ use tablog_core::diagnostics::{Diagnostic, ErrorClass};
 use tablog_core::ir::pretty::format_g;
 use tablog_core::ir::symbol::sym;
 use tablog_core::ir::term::PredKey;
-use tablog_core::session::{Answer, Answers, Session};
+use tablog_core::session::{Answer, Answers, RunOptions, Session};
 use tablog_core::source::{FileId, Span};
 use tablog_core::syntax::{self, ast};
 use tablog_core::Term;
@@ -105,19 +105,20 @@ pub fn run(repl: &mut Repl, input: &str) -> String {
     out
 }
 
+/// The answers of a kept entry, formatted; `None` on an evaluation error, which the fresh path
+/// renders (it has the sources).
+fn evaluate_entry(entry: &cache::Entry, options: &RunOptions, format: Format) -> Option<String> {
+    let answers =
+        tablog_core::session::answers(&entry.gp, &entry.circuit, entry.output.clone(), options)
+            .ok()?;
+    Some(format_answers(format, answers, &entry.vars))
+}
+
 /// The reply from a kept entry (only the evaluation sweep runs), or `None`.
 fn cached(repl: &mut Repl, key: &cache::Key) -> Option<String> {
     let entry = repl.cache.get(key)?;
     let start = std::time::Instant::now();
-    // An evaluation error is rendered by the fresh path, which has the sources.
-    let answers = tablog_core::session::answers(
-        &entry.gp,
-        &entry.circuit,
-        entry.output.clone(),
-        &repl.options,
-    )
-    .ok()?;
-    let out = format_answers(repl.format, answers, &entry.vars);
+    let out = evaluate_entry(entry, &repl.options, repl.format)?;
     Some(kept_reply(
         repl,
         out,
@@ -171,14 +172,7 @@ fn with_more_evidence(repl: &mut Repl, key: &cache::Key) -> Option<String> {
         repl.cache.insert(old_key, entry);
         return None;
     }
-    let answers = tablog_core::session::answers(
-        &entry.gp,
-        &entry.circuit,
-        entry.output.clone(),
-        &repl.options,
-    )
-    .ok()?;
-    let out = format_answers(repl.format, answers, &entry.vars);
+    let out = evaluate_entry(&entry, &repl.options, repl.format)?;
     repl.cache.insert(key.clone(), entry);
     repl.cache.extended += 1;
     Some(kept_reply(
