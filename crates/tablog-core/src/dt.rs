@@ -19,6 +19,7 @@ use crate::circuit::bdd::BddRef;
 use crate::circuit::Circuit;
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::evaluate;
+use crate::evaluate::flat::Flat;
 use crate::evaluate::semiring::Probability;
 use crate::ground::ground_program::{GroundProgram, GroupKind, NodeKind};
 use rustc_hash::FxHashMap;
@@ -304,42 +305,38 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
 /// For every node reachable from the circuit's roots, the decisions (indices into the
 /// decision list) its function depends on.
 struct Supports {
-    /// Bitset words per node, `words` each, for the nodes in `slot`.
+    /// Bitset words per node of the flat circuit, `words` each.
     bits: Vec<u64>,
     words: usize,
+    /// The flat index of each root.
     slot: FxHashMap<BddRef, usize>,
 }
 
 impl Supports {
     fn new(circuit: &Circuit, decisions: &[Decision]) -> Supports {
-        let bdd = &circuit.bdd;
         let words = decisions.len().div_ceil(64).max(1);
-        let decision_at: FxHashMap<u32, usize> = decisions
-            .iter()
-            .enumerate()
-            .map(|(k, d)| (d.level, k))
-            .collect();
-        let seen = bdd.reachable(&circuit.roots());
-        let mut slot = FxHashMap::default();
-        let mut bits: Vec<u64> = vec![0; 2 * words];
-        slot.insert(0, 0);
-        slot.insert(1, 1);
-        // Children have smaller indices: one ascending sweep.
-        for (i, n) in bdd.nodes.iter().enumerate().skip(2) {
-            if !seen[i] {
-                continue;
-            }
-            let (lo, hi) = (slot[&n.lo], slot[&n.hi]);
-            let me = bits.len() / words;
-            for k in 0..words {
-                let v = bits[lo * words + k] | bits[hi * words + k];
-                bits.push(v);
-            }
-            if let Some(&d) = decision_at.get(&n.level) {
-                bits[me * words + d / 64] |= 1 << (d % 64);
-            }
-            slot.insert(i as BddRef, me);
+        let mut decision_at = vec![None; circuit.vars.len()];
+        for (k, d) in decisions.iter().enumerate() {
+            decision_at[d.level as usize] = Some(k);
         }
+        let roots = circuit.roots();
+        let flat = Flat::new(circuit, &roots);
+        let mut bits: Vec<u64> = vec![0; flat.len() * words];
+        // Children come first: one ascending sweep.
+        for i in 2..flat.len() {
+            let (lo, hi) = (flat.lo[i] as usize, flat.hi[i] as usize);
+            for k in 0..words {
+                bits[i * words + k] = bits[lo * words + k] | bits[hi * words + k];
+            }
+            if let Some(d) = decision_at[flat.level[i] as usize] {
+                bits[i * words + d / 64] |= 1 << (d % 64);
+            }
+        }
+        let slot = roots
+            .iter()
+            .zip(&flat.roots)
+            .map(|(&r, &i)| (r, i as usize))
+            .collect();
         Supports { bits, words, slot }
     }
 

@@ -1,66 +1,58 @@
 //! Evaluation: [`Circuit`] + weights → values of its roots, through a [`Semiring`].
 //!
-//! One ascending sweep over the shared BDD evaluates every node reachable from any root (the
-//! evidence `E` and every query `q`); `WMC(q ∧ E)` then comes from a paired count over `q` and
-//! `E` ([`joint`]), or, for queries that are single variables, from one descending
-//! (differential) pass over `E`; then P(q | e) = WMC(q ∧ e) / WMC(e).
+//! Every evaluation of a circuit goes through one representation and one evaluator
+//! ([`flat`]): the BDD nodes reachable from the roots are copied once into an index arena
+//! whose children precede their parents, and one ascending sweep computes every node's value
+//! in a semiring. The semirings have a file each: probabilities and log-probabilities
+//! ([`semiring`]), the max-product of MPE ([`max_product`]), the max-then-sum of joint MAP
+//! ([`map_product`]) and the DT search's bounds over free decisions ([`bounds`]); the max
+//! semirings read their maximiser off a descent over the same arena.
+//!
+//! For queries, one sweep evaluates the evidence `E` and every compiled query `q`;
+//! `WMC(q ∧ E)` then comes from a paired count over `q` and `E` ([`joint`]), or, for queries
+//! that are single variables, from one descending (differential) pass over `E`; then
+//! P(q | e) = WMC(q ∧ e) / WMC(e).
 
+pub mod bounds;
+pub mod flat;
 pub mod joint;
+pub mod map_product;
+pub mod max_product;
 pub mod semiring;
 
-use crate::circuit::bdd::TERMINAL;
 use crate::circuit::Circuit;
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, GroupKind};
+use flat::Flat;
 use semiring::{LogProbability, Probability, Semiring};
 
 /// Evaluates every node reachable from `roots` bottom-up; returns the value of each root.
 pub fn evaluate_roots<S: Semiring>(circuit: &Circuit, s: &S, roots: &[u32]) -> Vec<S::Value> {
-    let (value, _) = upward(circuit, s, roots);
-    let gap0 = |r: u32| gap(circuit, s, 0, circuit.bdd.level(r));
-    roots
-        .iter()
-        .map(|&r| s.times(gap0(r), value[r as usize]))
-        .collect()
-}
-
-/// Product of `w(x) ⊕ w(¬x)` over the levels in `from..to` (one for normalised semirings).
-fn gap<S: Semiring>(circuit: &Circuit, s: &S, from: u32, to: u32) -> S::Value {
-    let mut acc = s.one();
-    if !s.normalised() {
-        let to = if to == TERMINAL {
-            circuit.vars.len() as u32
-        } else {
-            to
-        };
-        for l in from..to {
-            let (t, f) = s.weights(l);
-            acc = s.times(acc, s.plus(t, f));
-        }
-    }
-    acc
+    let flat = Flat::new(circuit, roots);
+    let value = flat::sweep(&flat, s);
+    flat::root_values(&flat, s, &value)
 }
 
 /// The downward (differential) pass: for each requested level `l` (sorted), the weighted count
-/// of `x_l ∧ root` — for all requested variables in one sweep from the root down. Needs a
-/// normalised semiring (skipped variables then contribute a factor of one).
+/// of `x_l ∧ root` — for all requested variables in one sweep from the root (a flat index)
+/// down, given every node's upward `value`. Needs a normalised semiring (skipped variables then
+/// contribute a factor of one). Returns the marginals and the number of nodes below the root.
 pub fn variable_marginals<S: Semiring>(
-    circuit: &Circuit,
+    flat: &Flat,
     s: &S,
+    value: &[S::Value],
     root: u32,
     levels: &[u32],
-) -> Vec<S::Value> {
+) -> (Vec<S::Value>, usize) {
     assert!(
         s.normalised(),
         "the downward pass assumes normalised weights"
     );
-    let bdd = &circuit.bdd;
-    let (value, seen) = upward(circuit, s, &[root]);
-    let mut down = vec![s.zero(); bdd.nodes.len()];
+    let seen = flat.reachable(&[root]);
+    let mut down = vec![s.zero(); flat.len()];
     let mut out = vec![s.zero(); levels.len()];
     // Requested levels strictly between `from` and `to` see this flow with x true.
     let skipped = |out: &mut Vec<S::Value>, from: i64, to: u32, flow: S::Value| {
-        let to = if to == TERMINAL { u32::MAX } else { to };
         let start = levels.partition_point(|&l| (l as i64) <= from);
         for (k, &l) in levels.iter().enumerate().skip(start) {
             if l >= to {
@@ -69,59 +61,41 @@ pub fn variable_marginals<S: Semiring>(
             out[k] = s.plus(out[k], s.times(s.weights(l).0, flow));
         }
     };
-    skipped(&mut out, -1, bdd.level(root), value[root as usize]);
+    skipped(
+        &mut out,
+        -1,
+        flat.level[root as usize],
+        value[root as usize],
+    );
     down[root as usize] = s.one();
-    for i in (2..bdd.nodes.len()).rev() {
+    let mut nodes = 0;
+    for i in (2..flat.len()).rev() {
         if !seen[i] {
             continue;
         }
-        let n = bdd.nodes[i];
-        let (wt, wf) = s.weights(n.level);
+        nodes += 1;
+        let (level, hi, lo) = (flat.level[i], flat.hi[i] as usize, flat.lo[i] as usize);
+        let (wt, wf) = s.weights(level);
         let d = down[i];
-        let hi_flow = s.times(s.times(d, wt), value[n.hi as usize]);
-        let lo_flow = s.times(s.times(d, wf), value[n.lo as usize]);
-        if let Ok(k) = levels.binary_search(&n.level) {
+        let hi_flow = s.times(s.times(d, wt), value[hi]);
+        let lo_flow = s.times(s.times(d, wf), value[lo]);
+        if let Ok(k) = levels.binary_search(&level) {
             out[k] = s.plus(out[k], hi_flow);
         }
-        skipped(&mut out, n.level as i64, bdd.level(n.hi), hi_flow);
-        skipped(&mut out, n.level as i64, bdd.level(n.lo), lo_flow);
-        down[n.hi as usize] = s.plus(down[n.hi as usize], s.times(d, wt));
-        down[n.lo as usize] = s.plus(down[n.lo as usize], s.times(d, wf));
+        skipped(&mut out, level as i64, flat.level[hi], hi_flow);
+        skipped(&mut out, level as i64, flat.level[lo], lo_flow);
+        down[hi] = s.plus(down[hi], s.times(d, wt));
+        down[lo] = s.plus(down[lo], s.times(d, wf));
     }
-    out
-}
-
-/// Values of every node reachable from `roots` (the weighted count of the function each
-/// node represents, over the levels below it), and which nodes those are.
-pub fn upward<S: Semiring>(circuit: &Circuit, s: &S, roots: &[u32]) -> (Vec<S::Value>, Vec<bool>) {
-    let bdd = &circuit.bdd;
-    let seen = bdd.reachable(roots);
-    let mut value = vec![s.zero(); bdd.nodes.len()];
-    value[1] = s.one();
-    for i in 2..bdd.nodes.len() {
-        if !seen[i] {
-            continue;
-        }
-        let n = bdd.nodes[i];
-        let (wt, wf) = s.weights(n.level);
-        let hi = s.times(
-            gap(circuit, s, n.level + 1, bdd.level(n.hi)),
-            value[n.hi as usize],
-        );
-        let lo = s.times(
-            gap(circuit, s, n.level + 1, bdd.level(n.lo)),
-            value[n.lo as usize],
-        );
-        value[i] = s.plus(s.times(wt, hi), s.times(wf, lo));
-    }
-    (value, seen)
+    (out, nodes)
 }
 
 /// `P(q ∧ e)` for every query, as semiring values: a paired count over `q` and `e` for
 /// compiled queries ([`joint::PairCounter`]: the conjunction is never built), the downward
-/// pass for single-variable queries. Needs a normalised semiring. `None` when `accept` rejects
-/// `P(e)` (checked before any query is counted). Also returns the number of edges evaluated
-/// (two per node of each sweep and per pair counted).
+/// pass for single-variable queries, both over one flat circuit and its upward sweep. Needs a
+/// normalised semiring. `None` when `accept` rejects `P(e)` (checked before any query is
+/// counted). Also returns the number of edges evaluated (two per node of each sweep and per
+/// pair counted).
 fn joint_values<S: Semiring>(
     circuit: &Circuit,
     s: &S,
@@ -137,15 +111,16 @@ fn joint_values<S: Semiring>(
             .filter(|(_, v)| v.is_none())
             .map(|(&r, _)| r),
     );
-    let (value, seen) = upward(circuit, s, &roots);
-    let mut edges = 2 * seen.iter().skip(2).filter(|&&v| v).count() as u64;
-    let e = circuit.evidence;
+    let flat = Flat::new(circuit, &roots);
+    let value = flat::sweep(&flat, s);
+    let mut edges = 2 * (flat.len() - 2) as u64;
+    let e = flat.roots[0];
     if !accept(value[e as usize]) {
         return None;
     }
-    let mut counter = joint::PairCounter::new(&circuit.bdd, s, &value, circuit.vars.len());
+    let mut counter = joint::PairCounter::new(&flat, s, &value);
     let up: Vec<S::Value> = std::iter::once(value[e as usize])
-        .chain(roots[1..].iter().map(|&q| counter.count(s, q, e)))
+        .chain(flat.roots[1..].iter().map(|&q| counter.count(s, q, e)))
         .collect();
     let mut levels: Vec<u32> = circuit
         .query_vars
@@ -159,9 +134,10 @@ fn joint_values<S: Semiring>(
     let marginals = if levels.is_empty() {
         Vec::new()
     } else {
+        let (marginals, nodes) = variable_marginals(&flat, s, &value, e, &levels);
         // An upward and a downward sweep over E.
-        edges += 4 * circuit.bdd.size(&[circuit.evidence]) as u64;
-        variable_marginals(circuit, s, circuit.evidence, &levels)
+        edges += 4 * nodes as u64;
+        marginals
     };
     let mut next_root = 1;
     let mut out = vec![up[0]];
@@ -228,7 +204,7 @@ fn log_values(gp: &GroundProgram, circuit: &Circuit) -> Result<(Vec<f64>, u64), 
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
     let (logs, edges) = joint_values(
         circuit,
-        &LogProbability { weights: &weights },
+        &LogProbability::new(&weights),
         |_| true,
         |z, m| z + (-(m - z).exp()).ln_1p(),
     )

@@ -10,8 +10,8 @@
 //!    are counted, not repeated) its evidence conjunction `E_x` is built in the same BDD, and per
 //!    tunable clause instance relevant to it (reachable from its evidence) the roots
 //!    `body ∧ E_x` and `head_i ∧ body ∧ E_x`.
-//! 3. **EM.** The roots are flattened into one array; every iteration evaluates all of them in
-//!    one sweep with the current parameters (in log space), giving `P(body | e)` and
+//! 3. **EM.** The roots are flattened into one circuit ([`Flat`]); every iteration evaluates
+//!    all of them in one sweep with the current parameters (the log-probability semiring), giving `P(body | e)` and
 //!    `P(head_i ∧ body | e)` per instance; a parameter becomes Σ counts(head ∧ body) / Σ
 //!    counts(body) (kept when no example makes its body possible), ADs are normalised
 //!    (`--normalize`, the default), and iteration stops as ProbLog's does: after `-n` rounds, or
@@ -30,7 +30,8 @@ pub mod model_text;
 use crate::circuit::bdd::{Bdd, BddRef, FALSE, TRUE};
 use crate::circuit::{self, CompileOptions};
 use crate::diagnostics::{Diagnostic, ErrorClass};
-use crate::evaluate::semiring::log_add;
+use crate::evaluate::flat::{self, Flat};
+use crate::evaluate::semiring::LogProbability;
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
 use crate::ground::{self, GroundOptions};
 use crate::session::Session;
@@ -176,7 +177,7 @@ pub fn learn(
         .map_err(|_| budget_error())?;
         plans.push((plan, *count));
     }
-    let flat = Flat::new(&circuit.bdd, &roots.list);
+    let flat = Flat::new(&circuit, &roots.list);
     let mut params = Params::new(&tunables);
     let mut log_likelihood = 0.0;
     let mut iterations = 0;
@@ -197,7 +198,7 @@ pub fn learn(
         iterations += 1;
         let probs = head_probabilities(&instances, &keys, &params);
         let weights = level_weights(&circuit.vars, &level_of, &instances, &probs);
-        let values = flat.log_values(&weights);
+        let values = log_values(&flat, &weights);
         let (counts, ll, skipped) = expected_counts(&plans, &values, &instances, &keys, &probs);
         log_likelihood = ll;
         ignored = skipped;
@@ -569,50 +570,11 @@ fn reachable_choices(gp: &GroundProgram, start: &[NodeId]) -> rustc_hash::FxHash
     groups
 }
 
-/// The reachable part of the BDD as flat arrays (children first), for repeated sweeps.
-struct Flat {
-    level: Vec<u32>,
-    lo: Vec<u32>,
-    hi: Vec<u32>,
-    roots: Vec<u32>,
-}
-
-impl Flat {
-    fn new(bdd: &Bdd, roots: &[BddRef]) -> Flat {
-        let seen = bdd.reachable(roots);
-        let mut index = vec![u32::MAX; bdd.nodes.len()];
-        index[0] = 0;
-        index[1] = 1;
-        let mut flat = Flat {
-            level: vec![u32::MAX; 2],
-            lo: vec![0, 1],
-            hi: vec![0, 1],
-            roots: Vec::new(),
-        };
-        for i in 2..bdd.nodes.len() {
-            if seen[i] {
-                let n = bdd.nodes[i];
-                index[i] = flat.level.len() as u32;
-                flat.level.push(n.level);
-                flat.lo.push(index[n.lo as usize]);
-                flat.hi.push(index[n.hi as usize]);
-            }
-        }
-        flat.roots = roots.iter().map(|&r| index[r as usize]).collect();
-        flat
-    }
-
-    /// Natural logarithm of every root's weighted count (normalised weights per level).
-    fn log_values(&self, weights: &[f64]) -> Vec<f64> {
-        let mut v = vec![0.0f64; self.level.len()];
-        v[0] = f64::NEG_INFINITY;
-        let logs: Vec<(f64, f64)> = weights.iter().map(|&w| (w.ln(), (1.0 - w).ln())).collect();
-        for i in 2..self.level.len() {
-            let (lw, lnw) = logs[self.level[i] as usize];
-            v[i] = log_add(lw + v[self.hi[i] as usize], lnw + v[self.lo[i] as usize]);
-        }
-        self.roots.iter().map(|&r| v[r as usize]).collect()
-    }
+/// Natural logarithm of every root's weighted count (the flat circuit's roots, in order).
+fn log_values(flat: &Flat, weights: &[f64]) -> Vec<f64> {
+    let semiring = LogProbability::new(weights);
+    let value = flat::sweep(flat, &semiring);
+    flat::root_values(flat, &semiring, &value)
 }
 
 /// Current parameter values: per tunable, values by key (in order of first appearance).

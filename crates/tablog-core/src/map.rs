@@ -1,9 +1,10 @@
 //! MAP inference: ground program + a circuit with the query facts' variables on its first levels
 //! → the most probable joint assignment of the query atoms given the evidence.
 //!
-//! `argmax_q P(Q = q | e)`: one pass over the evidence's circuit that maximises at the MAP
-//! levels and sums below them (a max-product semiring on the top part, weighted counting in the
-//! chance sub-circuits), then one descent that reads off the maximising assignment. Query atoms
+//! `argmax_q P(Q = q | e)`: one sweep of the evidence's flat circuit in the [`MapProduct`]
+//! semiring, which maximises at the MAP levels and sums below them (max-product on the top
+//! part, weighted counting in the chance sub-circuits), then one descent that reads off the
+//! maximising assignment ([`flat::argmax_path`]). Query atoms
 //! must be probabilistic facts (an atom defined by one probabilistic fact or clause instance,
 //! possibly through `b :- a.` copies), or atoms whose value is certain.
 //!
@@ -11,11 +12,12 @@
 //! value (`P(q | e) > 0.5`) and scores `Σ_q max(P(q | e), 1 − P(q | e))`; [`marginal_map`]
 //! reproduces that on request.
 
-use crate::circuit::bdd::{BddRef, FALSE, TERMINAL, TRUE};
 use crate::circuit::Circuit;
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::dt::Strategy;
 use crate::evaluate;
+use crate::evaluate::flat::{self, Flat};
+use crate::evaluate::map_product::MapProduct;
 use crate::evaluate::semiring::Probability;
 use crate::ground::ground_program::{GroundProgram, GroupKind, NodeKind};
 
@@ -102,50 +104,22 @@ pub fn solve(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diag
     let roles = roles(gp)?;
     let w: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
     let k = circuit.front_levels;
-    let root = circuit.evidence;
-    let (value, seen) = evaluate::upward(circuit, &Probability { weights: &w }, &[root]);
-    let z = evaluate::evaluate_roots(circuit, &Probability { weights: &w }, &[root])[0];
-    if root == FALSE || z <= 0.0 {
+    let flat = Flat::new(circuit, &[circuit.evidence]);
+    let probability = Probability { weights: &w };
+    let z = flat::root_value(&flat, &probability, &flat::sweep(&flat, &probability), 0);
+    if flat.roots[0] == 0 || z <= 0.0 {
         return Err(vec![inconsistent(gp)]);
     }
-    let bdd = &circuit.bdd;
-    let best_of = |l: u32| w[l as usize].max(1.0 - w[l as usize]);
-    // Product of the best weights of the MAP levels in from..to (the levels a path skips).
-    let skipped = |from: u32, to: u32| -> f64 {
-        let to = if to == TERMINAL { k } else { to.min(k) };
-        (from..to).map(best_of).product()
+    let semiring = MapProduct {
+        weights: &w,
+        map_levels: k,
     };
-    let mut max = vec![0.0f64; bdd.nodes.len()];
-    max[TRUE as usize] = 1.0;
-    for i in 2..bdd.nodes.len() {
-        if !seen[i] {
-            continue;
-        }
-        let n = bdd.nodes[i];
-        max[i] = if n.level >= k {
-            value[i]
-        } else {
-            let hi =
-                w[n.level as usize] * skipped(n.level + 1, bdd.level(n.hi)) * max[n.hi as usize];
-            let lo = (1.0 - w[n.level as usize])
-                * skipped(n.level + 1, bdd.level(n.lo))
-                * max[n.lo as usize];
-            hi.max(lo)
-        };
-    }
-    let best = skipped(0, bdd.level(root)) * max[root as usize];
+    let max = flat::sweep(&flat, &semiring);
+    let best = flat::root_value(&flat, &semiring, &max, 0);
     // Descend along a maximising path; skipped levels take their more probable value.
     let mut assignment: Vec<bool> = (0..k).map(|l| w[l as usize] > 0.5).collect();
-    let mut f: BddRef = root;
-    while bdd.level(f) < k {
-        let n = bdd.nodes[f as usize];
-        let hi = w[n.level as usize] * skipped(n.level + 1, bdd.level(n.hi)) * max[n.hi as usize];
-        let lo = (1.0 - w[n.level as usize])
-            * skipped(n.level + 1, bdd.level(n.lo))
-            * max[n.lo as usize];
-        let take_hi = hi > lo * (1.0 + 1e-12);
-        assignment[n.level as usize] = take_hi;
-        f = if take_hi { n.hi } else { n.lo };
+    for (level, take_hi) in flat::argmax_path(&flat, &semiring, &max, 0) {
+        assignment[level as usize] = take_hi;
     }
     let level_of_group = |g: u32| (0..k).find(|&l| circuit.vars[l as usize].group == g);
     let mut choices: Vec<(String, bool)> = gp

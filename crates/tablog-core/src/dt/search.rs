@@ -19,8 +19,11 @@
 //! program order is returned, like the first optimum of ProbLog's enumeration.
 
 use super::{Decision, Exclusive};
-use crate::circuit::bdd::{BddRef, FALSE, TERMINAL, TRUE};
+use crate::circuit::bdd::BddRef;
 use crate::circuit::Circuit;
+use crate::evaluate::bounds::Bounds;
+use crate::evaluate::flat::{self, Flat};
+use crate::evaluate::semiring::Probability;
 
 /// Relative tolerance under which two scores count as tied.
 const TIE: f64 = 1e-12;
@@ -28,67 +31,16 @@ const TIE: f64 = 1e-12;
 /// Bounds are computed only above subtrees with at least this many free decisions.
 const MIN_FREE_TO_BOUND: usize = 2;
 
-/// A flat copy of the part of the circuit one component needs, children before parents.
-struct Flat {
-    lo: Vec<u32>,
-    hi: Vec<u32>,
-    /// Weight of the node's variable (chance nodes).
-    weight: Vec<f64>,
-    /// Index (in search order) of the node's decision, or `u32::MAX` for chance nodes.
-    decision: Vec<u32>,
-    /// `band[k]..band[k+1]`: the nodes re-evaluated after fixing search decision `k`
-    /// (`band[0]` starts the nodes below every decision).
-    band: Vec<usize>,
-}
-
-const CHANCE: u32 = u32::MAX;
-
-impl Flat {
-    /// Copies the nodes reachable from `roots`; `search_levels` are the component's decision
-    /// levels, deepest first. Returns the flat circuit and the flat index of each root.
-    fn new(circuit: &Circuit, roots: &[BddRef], search_levels: &[u32]) -> (Flat, Vec<u32>) {
-        let bdd = &circuit.bdd;
-        let seen = bdd.reachable(roots);
-        let mut order: Vec<u32> = (2..bdd.nodes.len() as u32)
-            .filter(|&i| seen[i as usize])
-            .collect();
-        // Deepest level first: children always lie deeper than their parents.
-        order.sort_by_key(|&i| std::cmp::Reverse(bdd.nodes[i as usize].level));
-        let mut index = vec![u32::MAX; bdd.nodes.len()];
-        index[FALSE as usize] = 0;
-        index[TRUE as usize] = 1;
-        let mut flat = Flat {
-            lo: vec![0, 1],
-            hi: vec![0, 1],
-            weight: vec![0.0, 0.0],
-            decision: vec![CHANCE, CHANCE],
-            band: Vec::new(),
-        };
-        let mut search_index = rustc_hash::FxHashMap::default();
-        for (k, &l) in search_levels.iter().enumerate() {
-            search_index.insert(l, k as u32);
-        }
-        for &i in &order {
-            let n = bdd.nodes[i as usize];
-            index[i as usize] = flat.lo.len() as u32;
-            flat.lo.push(index[n.lo as usize]);
-            flat.hi.push(index[n.hi as usize]);
-            flat.weight.push(circuit.vars[n.level as usize].weight);
-            flat.decision
-                .push(search_index.get(&n.level).copied().unwrap_or(CHANCE));
-        }
-        // Band boundaries: the first flat node at or above each decision level.
-        let levels: Vec<u32> = order.iter().map(|&i| bdd.nodes[i as usize].level).collect();
-        let start_of = |l: u32| 2 + levels.partition_point(|&x| x > l);
-        flat.band.push(2);
-        for &l in search_levels {
-            flat.band.push(start_of(l));
-        }
-        flat.band.push(flat.lo.len());
-        let mapped = roots.iter().map(|&r| index[r as usize]).collect();
-        debug_assert!(levels.iter().all(|&l| l != TERMINAL));
-        (flat, mapped)
-    }
+/// The nodes of `flat` (deepest level first) re-evaluated after fixing each decision:
+/// `band[k]..band[k+1]` for search decision `k − 1` (`band[0]` starts the nodes below every
+/// decision), for the decision `levels` deepest first.
+fn bands(flat: &Flat, levels: &[u32]) -> Vec<usize> {
+    // The first flat node at or above each decision level.
+    let start_of = |l: u32| 2 + flat.level[2..].partition_point(|&x| x > l);
+    let mut band = vec![2];
+    band.extend(levels.iter().map(|&l| start_of(l)));
+    band.push(flat.len());
+    band
 }
 
 /// One component's problem: its decisions in search order and its roots.
@@ -112,11 +64,19 @@ pub struct Optimum {
 }
 
 struct Search {
+    /// The component's circuit, deepest level first, and its bands.
     flat: Flat,
-    /// Exact values with the fixed decisions; upper and lower bounds over the free ones.
+    band: Vec<usize>,
+    /// The level of each search decision.
+    levels: Vec<u32>,
+    /// By level: the chance variables' weights, and 1 or 0 for each decision as `sigma` fixes
+    /// it (set when its band is evaluated).
+    weights: Vec<f64>,
+    /// By level: whether it is one of the component's decisions.
+    decision: Vec<bool>,
+    /// Exact values with the fixed decisions; `(upper, lower)` bounds over the free ones.
     value: Vec<f64>,
-    upper: Vec<f64>,
-    lower: Vec<f64>,
+    bounds: Vec<(f64, f64)>,
     sigma: Vec<bool>,
     evidence: u32,
     utilities: Vec<(u32, f64)>,
@@ -134,44 +94,40 @@ struct Search {
 }
 
 impl Search {
+    /// Evaluates band `k` exactly, in the probability semiring with the decision below it
+    /// (the band's only one) fixed as in `sigma`; its bounds are its values.
     fn eval_band(&mut self, k: usize) {
-        let f = &self.flat;
-        for i in f.band[k]..f.band[k + 1] {
-            let (lo, hi) = (f.lo[i] as usize, f.hi[i] as usize);
-            let v = match f.decision[i] {
-                CHANCE => f.weight[i] * self.value[hi] + (1.0 - f.weight[i]) * self.value[lo],
-                d if self.sigma[d as usize] => self.value[hi],
-                _ => self.value[lo],
-            };
-            self.value[i] = v;
-            self.upper[i] = v;
-            self.lower[i] = v;
+        if k > 0 {
+            self.weights[self.levels[k - 1] as usize] = if self.sigma[k - 1] { 1.0 } else { 0.0 };
+        }
+        let range = self.band[k]..self.band[k + 1];
+        let s = Probability {
+            weights: &self.weights,
+        };
+        flat::sweep_range(&self.flat, &s, &mut self.value, range.clone());
+        for i in range {
+            self.bounds[i] = (self.value[i], self.value[i]);
         }
     }
 
     /// Bounds for the bands above `k` with the decisions there free.
     fn bound_bands(&mut self, k: usize) {
-        let f = &self.flat;
-        for i in f.band[k + 1]..f.band[f.band.len() - 1] {
-            let (lo, hi) = (f.lo[i] as usize, f.hi[i] as usize);
-            // Only free decisions lie above band `k`: the fixed ones are all deeper.
-            if f.decision[i] == CHANCE {
-                let w = f.weight[i];
-                self.upper[i] = w * self.upper[hi] + (1.0 - w) * self.upper[lo];
-                self.lower[i] = w * self.lower[hi] + (1.0 - w) * self.lower[lo];
-            } else {
-                self.upper[i] = self.upper[hi].max(self.upper[lo]);
-                self.lower[i] = self.lower[hi].min(self.lower[lo]);
-            }
-        }
+        // Only free decisions lie above band `k`: the fixed ones are all deeper.
+        let range = self.band[k + 1]..self.band[self.band.len() - 1];
+        let s = Bounds {
+            weights: &self.weights,
+            decision: &self.decision,
+        };
+        flat::sweep_range(&self.flat, &s, &mut self.bounds, range);
     }
 
     fn bound(&self) -> f64 {
-        if self.upper[self.evidence as usize] <= 0.0
+        let (zu, zl) = self.bounds[self.evidence as usize];
+        if zu <= 0.0
             || self
                 .violations
                 .iter()
-                .any(|&v| self.lower[v as usize] > 0.0)
+                .any(|&v| self.bounds[v as usize].1 > 0.0)
         {
             return f64::NEG_INFINITY;
         }
@@ -179,17 +135,14 @@ impl Search {
             .utilities
             .iter()
             .map(|&(r, w)| {
+                let (upper, lower) = self.bounds[r as usize];
                 if w > 0.0 {
-                    w * self.upper[r as usize]
+                    w * upper
                 } else {
-                    w * self.lower[r as usize]
+                    w * lower
                 }
             })
             .sum();
-        let (zl, zu) = (
-            self.lower[self.evidence as usize],
-            self.upper[self.evidence as usize],
-        );
         if numerator >= 0.0 {
             if zl > 0.0 {
                 numerator / zl
@@ -322,8 +275,10 @@ pub fn optimise(
     let mut roots = vec![component.evidence];
     roots.extend(component.utilities.iter().map(|&(r, _)| r));
     roots.extend(&component.violations);
-    let (flat, mapped) = Flat::new(circuit, &roots, &levels);
-    let n = flat.lo.len();
+    let flat = Flat::deepest_first(circuit, &roots);
+    let band = bands(&flat, &levels);
+    let mapped = flat.roots.clone();
+    let n = flat.len();
     let m = component.decisions.len();
     let level_to_search: rustc_hash::FxHashMap<u32, u32> = levels
         .iter()
@@ -349,11 +304,20 @@ pub fn optimise(
     }
     let mut value = vec![0.0; n];
     value[1] = 1.0;
+    let mut bounds = vec![(0.0, 0.0); n];
+    bounds[1] = (1.0, 1.0);
+    let mut decision = vec![false; circuit.vars.len()];
+    for &l in &levels {
+        decision[l as usize] = true;
+    }
     let mut search = Search {
         flat,
-        upper: value.clone(),
-        lower: value.clone(),
+        band,
+        weights: circuit.vars.iter().map(|v| v.weight).collect(),
+        decision,
+        levels,
         value,
+        bounds,
         sigma: start,
         evidence: mapped[0],
         utilities: component

@@ -1,6 +1,6 @@
-//! The weighted count of a conjunction `a ∧ b` of two BDDs of one manager, without building
-//! it: a simultaneous descent over the pair (the apply of AND, but every pair's value is
-//! memoised instead of a node being made).
+//! The weighted count of a conjunction `a ∧ b` of two nodes of one flat circuit, without
+//! building it: a simultaneous descent over the pair (the apply of AND, but every pair's value
+//! is memoised instead of a node being made).
 //!
 //! `a ∧ e` for each query `a` and the evidence `e` used to be conjoined in the circuit, which
 //! made the circuit quadratic where many queries each touch the whole evidence (`coins_300`:
@@ -8,13 +8,17 @@
 //! would have made nodes, but needs memory only for one query at a time, and nothing is left
 //! in the arena.
 
-use crate::circuit::bdd::{Bdd, BddRef, FALSE, TRUE};
+use crate::evaluate::flat::Flat;
 use crate::evaluate::semiring::Semiring;
 use rustc_hash::FxHashMap;
 
-/// Counts `a ∧ b` for many pairs over one manager, reusing its memo and the weights table.
+/// Flat indices of the terminals.
+const FALSE: u32 = 0;
+const TRUE: u32 = 1;
+
+/// Counts `a ∧ b` for many pairs over one flat circuit, reusing its memo and the weights table.
 pub struct PairCounter<'a, S: Semiring> {
-    bdd: &'a Bdd<'a>,
+    flat: &'a Flat,
     /// The upward values of every node reachable from the pairs counted (the weighted count of
     /// each node's function over the levels below it).
     value: &'a [S::Value],
@@ -22,7 +26,7 @@ pub struct PairCounter<'a, S: Semiring> {
     weights: Vec<(S::Value, S::Value)>,
     zero: S::Value,
     memo: FxHashMap<u64, S::Value>,
-    stack: Vec<(BddRef, BddRef)>,
+    stack: Vec<(u32, u32)>,
     /// Pairs evaluated so far (each combines two children: two edges).
     pub pairs: u64,
 }
@@ -30,14 +34,15 @@ pub struct PairCounter<'a, S: Semiring> {
 impl<'a, S: Semiring> PairCounter<'a, S> {
     /// The semiring must be normalised: a level that one side skips then contributes a factor
     /// of one.
-    pub fn new(bdd: &'a Bdd<'a>, s: &S, value: &'a [S::Value], levels: usize) -> Self {
+    pub fn new(flat: &'a Flat, s: &S, value: &'a [S::Value]) -> Self {
         assert!(
             s.normalised(),
             "the paired count assumes normalised weights"
         );
-        let weights = (0..levels as u32).map(|l| s.weights(l)).collect();
+        // The terminals' level is the number of levels.
+        let weights = (0..flat.level[0]).map(|l| s.weights(l)).collect();
         PairCounter {
-            bdd,
+            flat,
             value,
             weights,
             zero: s.zero(),
@@ -49,7 +54,7 @@ impl<'a, S: Semiring> PairCounter<'a, S> {
 
     /// The value of a pair if it is known without descending: a terminal side, equal sides,
     /// or memoised.
-    fn known(&self, x: BddRef, y: BddRef) -> Option<S::Value> {
+    fn known(&self, x: u32, y: u32) -> Option<S::Value> {
         if x == FALSE || y == FALSE {
             Some(self.zero)
         } else if x == TRUE || x == y {
@@ -62,7 +67,7 @@ impl<'a, S: Semiring> PairCounter<'a, S> {
     }
 
     /// `WMC(a ∧ b)`.
-    pub fn count(&mut self, s: &S, a: BddRef, b: BddRef) -> S::Value {
+    pub fn count(&mut self, s: &S, a: u32, b: u32) -> S::Value {
         if let Some(v) = self.known(a, b) {
             return v;
         }
@@ -74,15 +79,16 @@ impl<'a, S: Semiring> PairCounter<'a, S> {
                 self.stack.pop();
                 continue;
             }
-            let (nx, ny) = (self.bdd.nodes[x as usize], self.bdd.nodes[y as usize]);
-            let level = nx.level.min(ny.level);
-            let (x0, x1) = if nx.level == level {
-                (nx.lo, nx.hi)
+            let f = self.flat;
+            let (lx, ly) = (f.level[x as usize], f.level[y as usize]);
+            let level = lx.min(ly);
+            let (x0, x1) = if lx == level {
+                (f.lo[x as usize], f.hi[x as usize])
             } else {
                 (x, x)
             };
-            let (y0, y1) = if ny.level == level {
-                (ny.lo, ny.hi)
+            let (y0, y1) = if ly == level {
+                (f.lo[y as usize], f.hi[y as usize])
             } else {
                 (y, y)
             };
@@ -108,7 +114,7 @@ impl<'a, S: Semiring> PairCounter<'a, S> {
     }
 }
 
-fn ordered(x: BddRef, y: BddRef) -> (BddRef, BddRef) {
+fn ordered(x: u32, y: u32) -> (u32, u32) {
     if x < y {
         (x, y)
     } else {
@@ -117,7 +123,7 @@ fn ordered(x: BddRef, y: BddRef) -> (BddRef, BddRef) {
 }
 
 /// The memo key of an unordered pair.
-fn key(x: BddRef, y: BddRef) -> u64 {
+fn key(x: u32, y: u32) -> u64 {
     let (x, y) = ordered(x, y);
     (x as u64) << 32 | y as u64
 }

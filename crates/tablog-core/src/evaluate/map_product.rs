@@ -1,0 +1,68 @@
+//! The semiring of joint MAP: max-product over the MAP levels (the first `k`, the query facts'
+//! variables), sum-product (probabilities) below them.
+//!
+//! Every node at a level `≥ k` gets its probability, so the value of a node above is the
+//! largest `P(q ∧ e)` over the assignments `q` of the MAP variables below it. A MAP level an
+//! edge skips takes its more probable value (factor `max(w, 1 − w)`); a skipped chance level
+//! sums to one. [`crate::evaluate::flat::argmax_path`] reads the maximiser off the MAP levels.
+
+use crate::evaluate::semiring::{Maximising, Semiring};
+
+pub struct MapProduct<'a> {
+    pub weights: &'a [f64],
+    /// The number of MAP levels (they come first).
+    pub map_levels: u32,
+}
+
+impl MapProduct<'_> {
+    fn best(&self, level: u32) -> f64 {
+        let w = self.weights[level as usize];
+        w.max(1.0 - w)
+    }
+}
+
+impl Semiring for MapProduct<'_> {
+    type Value = f64;
+    fn zero(&self) -> f64 {
+        0.0
+    }
+    fn one(&self) -> f64 {
+        1.0
+    }
+    fn plus(&self, a: f64, b: f64) -> f64 {
+        a + b
+    }
+    fn times(&self, a: f64, b: f64) -> f64 {
+        a * b
+    }
+    fn weights(&self, level: u32) -> (f64, f64) {
+        let w = self.weights[level as usize];
+        (w, 1.0 - w)
+    }
+    fn normalised(&self) -> bool {
+        false
+    }
+    fn plus_at(&self, level: u32, a: f64, b: f64) -> f64 {
+        if level < self.map_levels {
+            a.max(b)
+        } else {
+            a + b
+        }
+    }
+    /// The product of the best weights of the MAP levels in `from..to`.
+    fn skipped(&self, from: u32, to: u32) -> f64 {
+        (from..to.min(self.map_levels))
+            .map(|l| self.best(l))
+            .product()
+    }
+}
+
+impl Maximising for MapProduct<'_> {
+    fn maximises(&self, level: u32) -> bool {
+        level < self.map_levels
+    }
+    /// Ties (within a relative 1e-12) go to the false branch.
+    fn takes_hi(&self, hi: f64, lo: f64) -> bool {
+        hi > lo * (1.0 + 1e-12)
+    }
+}
