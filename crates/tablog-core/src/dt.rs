@@ -324,11 +324,12 @@ impl Supports {
         let mut bits: Vec<u64> = vec![0; flat.len() * words];
         // Children come first: one ascending sweep.
         for i in 2..flat.len() {
-            let (lo, hi) = (flat.lo[i] as usize, flat.hi[i] as usize);
+            let n = flat.nodes[i];
+            let (lo, hi) = (n.lo as usize, n.hi as usize);
             for k in 0..words {
                 bits[i * words + k] = bits[lo * words + k] | bits[hi * words + k];
             }
-            if let Some(d) = decision_at[flat.level[i] as usize] {
+            if let Some(d) = decision_at[n.level as usize] {
                 bits[i * words + d / 64] |= 1 << (d % 64);
             }
         }

@@ -64,7 +64,7 @@ pub fn variable_marginals<S: Semiring>(
     skipped(
         &mut out,
         -1,
-        flat.level[root as usize],
+        flat.nodes[root as usize].level,
         value[root as usize],
     );
     down[root as usize] = s.one();
@@ -74,7 +74,8 @@ pub fn variable_marginals<S: Semiring>(
             continue;
         }
         nodes += 1;
-        let (level, hi, lo) = (flat.level[i], flat.hi[i] as usize, flat.lo[i] as usize);
+        let n = flat.nodes[i];
+        let (level, hi, lo) = (n.level, n.hi as usize, n.lo as usize);
         let (wt, wf) = s.weights(level);
         let d = down[i];
         let hi_flow = s.times(s.times(d, wt), value[hi]);
@@ -82,8 +83,8 @@ pub fn variable_marginals<S: Semiring>(
         if let Ok(k) = levels.binary_search(&level) {
             out[k] = s.plus(out[k], hi_flow);
         }
-        skipped(&mut out, level as i64, flat.level[hi], hi_flow);
-        skipped(&mut out, level as i64, flat.level[lo], lo_flow);
+        skipped(&mut out, level as i64, flat.nodes[hi].level, hi_flow);
+        skipped(&mut out, level as i64, flat.nodes[lo].level, lo_flow);
         down[hi] = s.plus(down[hi], s.times(d, wt));
         down[lo] = s.plus(down[lo], s.times(d, wf));
     }

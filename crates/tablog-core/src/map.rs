@@ -106,7 +106,8 @@ pub fn solve(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diag
     let k = circuit.front_levels;
     let flat = Flat::new(circuit, &[circuit.evidence]);
     let probability = Probability { weights: &w };
-    let z = flat::root_value(&flat, &probability, &flat::sweep(&flat, &probability), 0);
+    let mut max = flat::sweep(&flat, &probability);
+    let z = flat::root_value(&flat, &probability, &max, 0);
     if flat.roots[0] == 0 || z <= 0.0 {
         return Err(vec![inconsistent(gp)]);
     }
@@ -114,7 +115,9 @@ pub fn solve(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diag
         weights: &w,
         map_levels: k,
     };
-    let max = flat::sweep(&flat, &semiring);
+    // Below the MAP levels the semiring sums: the probabilities are its values there.
+    let map_nodes = (2..flat.len()).filter(|&i| flat.nodes[i].level < k);
+    flat::sweep_nodes(&flat, &semiring, &mut max, map_nodes);
     let best = flat::root_value(&flat, &semiring, &max, 0);
     // Descend along a maximising path; skipped levels take their more probable value.
     let mut assignment: Vec<bool> = (0..k).map(|l| w[l as usize] > 0.5).collect();

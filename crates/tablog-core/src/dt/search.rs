@@ -36,7 +36,7 @@ const MIN_FREE_TO_BOUND: usize = 2;
 /// decision), for the decision `levels` deepest first.
 fn bands(flat: &Flat, levels: &[u32]) -> Vec<usize> {
     // The first flat node at or above each decision level.
-    let start_of = |l: u32| 2 + flat.level[2..].partition_point(|&x| x > l);
+    let start_of = |l: u32| 2 + flat.nodes[2..].partition_point(|n| n.level > l);
     let mut band = vec![2];
     band.extend(levels.iter().map(|&l| start_of(l)));
     band.push(flat.len());

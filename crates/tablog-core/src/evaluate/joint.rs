@@ -39,8 +39,7 @@ impl<'a, S: Semiring> PairCounter<'a, S> {
             s.normalised(),
             "the paired count assumes normalised weights"
         );
-        // The terminals' level is the number of levels.
-        let weights = (0..flat.level[0]).map(|l| s.weights(l)).collect();
+        let weights = (0..flat.levels()).map(|l| s.weights(l)).collect();
         PairCounter {
             flat,
             value,
@@ -79,16 +78,15 @@ impl<'a, S: Semiring> PairCounter<'a, S> {
                 self.stack.pop();
                 continue;
             }
-            let f = self.flat;
-            let (lx, ly) = (f.level[x as usize], f.level[y as usize]);
-            let level = lx.min(ly);
-            let (x0, x1) = if lx == level {
-                (f.lo[x as usize], f.hi[x as usize])
+            let (nx, ny) = (self.flat.nodes[x as usize], self.flat.nodes[y as usize]);
+            let level = nx.level.min(ny.level);
+            let (x0, x1) = if nx.level == level {
+                (nx.lo, nx.hi)
             } else {
                 (x, x)
             };
-            let (y0, y1) = if ly == level {
-                (f.lo[y as usize], f.hi[y as usize])
+            let (y0, y1) = if ny.level == level {
+                (ny.lo, ny.hi)
             } else {
                 (y, y)
             };
