@@ -99,27 +99,18 @@ pub fn variable_marginals<S: Semiring>(
 /// pair counted).
 fn joint_values<S: Semiring>(
     circuit: &Circuit,
+    flat: &Flat,
     s: &S,
     accept: impl Fn(S::Value) -> bool,
     negate: impl Fn(S::Value, S::Value) -> S::Value,
 ) -> Option<(Vec<S::Value>, u64)> {
-    let mut roots = vec![circuit.evidence];
-    roots.extend(
-        circuit
-            .queries
-            .iter()
-            .zip(&circuit.query_vars)
-            .filter(|(_, v)| v.is_none())
-            .map(|(&r, _)| r),
-    );
-    let flat = Flat::new(circuit, &roots);
-    let value = flat::sweep(&flat, s);
+    let value = flat::sweep(flat, s);
     let mut edges = 2 * (flat.len() - 2) as u64;
     let e = flat.roots[0];
     if !accept(value[e as usize]) {
         return None;
     }
-    let mut counter = joint::PairCounter::new(&flat, s, &value);
+    let mut counter = joint::PairCounter::new(flat, s, &value);
     let up: Vec<S::Value> = std::iter::once(value[e as usize])
         .chain(flat.roots[1..].iter().map(|&q| counter.count(s, q, e)))
         .collect();
@@ -135,7 +126,7 @@ fn joint_values<S: Semiring>(
     let marginals = if levels.is_empty() {
         Vec::new()
     } else {
-        let (marginals, nodes) = variable_marginals(&flat, s, &value, e, &levels);
+        let (marginals, nodes) = variable_marginals(flat, s, &value, e, &levels);
         // An upward and a downward sweep over E.
         edges += 4 * nodes as u64;
         marginals
@@ -167,10 +158,11 @@ pub fn probabilities_counted(
     gp: &GroundProgram,
     circuit: &Circuit,
 ) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
-    check_weights(gp, circuit, false)?;
+    let flat = query_flat(gp, circuit)?;
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
     if let Some((values, edges)) = joint_values(
         circuit,
+        &flat,
         &Probability { weights: &weights },
         |z| z > 1e-250,
         |z, m| z - m,
@@ -184,7 +176,7 @@ pub fn probabilities_counted(
         ));
     }
     // P(e) is tiny (many evidence atoms): redo the sweep in log space, where it cannot underflow.
-    let (logs, edges) = log_values(gp, circuit)?;
+    let (logs, edges) = log_values(gp, circuit, &flat)?;
     Ok((
         logs.iter().map(|&v| v.exp().clamp(0.0, 1.0)).collect(),
         edges,
@@ -197,14 +189,48 @@ pub fn log_probabilities_counted(
     gp: &GroundProgram,
     circuit: &Circuit,
 ) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
-    check_weights(gp, circuit, false)?;
-    log_values(gp, circuit)
+    let flat = query_flat(gp, circuit)?;
+    log_values(gp, circuit, &flat)
 }
 
-fn log_values(gp: &GroundProgram, circuit: &Circuit) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
+/// The flat circuit of the evidence and the compiled queries (the single-variable queries are
+/// read off the evidence), once the weights they use are checked ([`check_weights`]).
+fn query_flat(gp: &GroundProgram, circuit: &Circuit) -> Result<Flat, Vec<Diagnostic>> {
+    let mut roots = vec![circuit.evidence];
+    roots.extend(
+        circuit
+            .queries
+            .iter()
+            .zip(&circuit.query_vars)
+            .filter(|(_, v)| v.is_none())
+            .map(|(&r, _)| r),
+    );
+    let flat = Flat::new(circuit, &roots);
+    if circuit.utilities.is_empty() && circuit.violations.is_empty() {
+        // These roots and the variables' nodes are all the circuit's roots reach.
+        let mut used = vec![false; circuit.vars.len()];
+        for n in &flat.nodes[2..] {
+            used[n.level as usize] = true;
+        }
+        for &(l, _) in circuit.query_vars.iter().flatten() {
+            used[l as usize] = true;
+        }
+        check_used_weights(gp, circuit, &used, false)?;
+    } else {
+        check_weights(gp, circuit, false)?;
+    }
+    Ok(flat)
+}
+
+fn log_values(
+    gp: &GroundProgram,
+    circuit: &Circuit,
+    flat: &Flat,
+) -> Result<(Vec<f64>, u64), Vec<Diagnostic>> {
     let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
     let (logs, edges) = joint_values(
         circuit,
+        flat,
         &LogProbability::new(&weights),
         |_| true,
         |z, m| z + (-(m - z).exp()).ln_1p(),
@@ -263,6 +289,16 @@ pub fn check_weights(
             used[n.level as usize] = true;
         }
     }
+    check_used_weights(gp, circuit, &used, decisions_allowed)
+}
+
+/// [`check_weights`] for the levels marked in `used`.
+fn check_used_weights(
+    gp: &GroundProgram,
+    circuit: &Circuit,
+    used: &[bool],
+    decisions_allowed: bool,
+) -> Result<(), Vec<Diagnostic>> {
     for (level, v) in circuit.vars.iter().enumerate() {
         let g = &gp.groups[v.group as usize];
         if decisions_allowed && g.kind == GroupKind::Decision {
