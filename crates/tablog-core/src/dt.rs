@@ -145,7 +145,78 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
         .collect();
     let mut evaluated = 0;
     let exclusive = exclusive_groups(gp, &decisions);
-    let supports = Supports::new(circuit, &decisions);
+    let Partition {
+        components,
+        constant,
+        fixed_violations,
+        coupled,
+    } = partition(gp, circuit, &decisions, &exclusive);
+    let w = weights(circuit);
+    let mut roots = vec![circuit.evidence];
+    roots.extend(constant.iter().map(|&(r, _)| r));
+    roots.extend(&fixed_violations);
+    // With coupled evidence there are no constant roots, and the components check P(e | σ).
+    let values = if coupled {
+        vec![1.0]
+    } else {
+        evaluate::evaluate_roots(circuit, &Probability { weights: &w }, &roots)
+    };
+    if values[0] <= 0.0 || values[1 + constant.len()..].iter().any(|&v| v > 0.0) {
+        return Err(vec![no_strategy(gp)]);
+    }
+    let mut score: f64 = constant
+        .iter()
+        .zip(&values[1..])
+        .map(|(&(_, r), &p)| r * p / values[0])
+        .sum();
+    let mut assignment = vec![false; circuit.vars.len()];
+    let count = components.len();
+    for mut c in components {
+        c.decisions
+            .sort_by_key(|&d| std::cmp::Reverse(decisions[d].level));
+        let seed: Vec<bool> = c.decisions.iter().map(|&d| start[d]).collect();
+        let best = search::optimise(circuit, &decisions, &exclusive, &c, seed, exact);
+        if best.score == f64::NEG_INFINITY {
+            return Err(vec![no_strategy(gp)]);
+        }
+        score += best.score;
+        evaluated += best.leaves;
+        for (&d, &v) in c.decisions.iter().zip(&best.values) {
+            assignment[decisions[d].level as usize] = v;
+        }
+    }
+    Ok(Strategy {
+        choices: named(&decisions, &assignment),
+        score,
+        exact,
+        evaluated,
+        components: count,
+        circuit_nodes: 0,
+    })
+}
+
+/// The search problem split into independent parts: the components of linked decisions with
+/// their roots, and the roots that depend on no decision.
+struct Partition {
+    components: Vec<Component>,
+    /// Utilities (root, reward) that depend on no decision.
+    constant: Vec<(BddRef, f64)>,
+    /// Constraint violations that depend on no decision.
+    fixed_violations: Vec<BddRef>,
+    /// The evidence depends on decisions, so every root is in one component.
+    coupled: bool,
+}
+
+/// Links decisions that share a utility, a constraint or a decision AD (union-find; evidence
+/// that depends on decisions couples every utility through the normalisation), and gives each
+/// component its roots.
+fn partition(
+    gp: &GroundProgram,
+    circuit: &Circuit,
+    decisions: &[Decision],
+    exclusive: &[Exclusive],
+) -> Partition {
+    let supports = Supports::new(circuit, decisions);
     let evidence_support = supports.of(circuit.evidence);
     // Union-find over decisions: a utility, a constraint or a decision AD links its decisions;
     // evidence that depends on decisions couples every utility through the normalisation.
@@ -170,7 +241,7 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
     for s in utility_supports.iter().chain(&violation_supports) {
         link(s, &mut parent);
     }
-    for group in &exclusive {
+    for group in exclusive {
         let ds: Vec<usize> = group
             .levels
             .iter()
@@ -200,7 +271,7 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
     {
         relevant[d] = true;
     }
-    for group in &exclusive {
+    for group in exclusive {
         for l in &group.levels {
             if let Some(d) = decisions.iter().position(|d| d.level == *l) {
                 relevant[d] = true;
@@ -259,48 +330,12 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
             None => fixed_violations.push(root),
         }
     }
-    let w = weights(circuit);
-    let mut roots = vec![circuit.evidence];
-    roots.extend(constant.iter().map(|&(r, _)| r));
-    roots.extend(&fixed_violations);
-    // With coupled evidence there are no constant roots, and the components check P(e | σ).
-    let values = if coupled {
-        vec![1.0]
-    } else {
-        evaluate::evaluate_roots(circuit, &Probability { weights: &w }, &roots)
-    };
-    if values[0] <= 0.0 || values[1 + constant.len()..].iter().any(|&v| v > 0.0) {
-        return Err(vec![no_strategy(gp)]);
+    Partition {
+        components,
+        constant,
+        fixed_violations,
+        coupled,
     }
-    let mut score: f64 = constant
-        .iter()
-        .zip(&values[1..])
-        .map(|(&(_, r), &p)| r * p / values[0])
-        .sum();
-    let mut assignment = vec![false; circuit.vars.len()];
-    let count = components.len();
-    for mut c in components {
-        c.decisions
-            .sort_by_key(|&d| std::cmp::Reverse(decisions[d].level));
-        let seed: Vec<bool> = c.decisions.iter().map(|&d| start[d]).collect();
-        let best = search::optimise(circuit, &decisions, &exclusive, &c, seed, exact);
-        if best.score == f64::NEG_INFINITY {
-            return Err(vec![no_strategy(gp)]);
-        }
-        score += best.score;
-        evaluated += best.leaves;
-        for (&d, &v) in c.decisions.iter().zip(&best.values) {
-            assignment[decisions[d].level as usize] = v;
-        }
-    }
-    Ok(Strategy {
-        choices: named(&decisions, &assignment),
-        score,
-        exact,
-        evaluated,
-        components: count,
-        circuit_nodes: 0,
-    })
 }
 
 /// For every node reachable from the circuit's roots, the decisions (indices into the

@@ -120,29 +120,8 @@ pub fn learn(
 ) -> Result<Learned, Vec<Diagnostic>> {
     let tunables = tunables(session, model_file, options.seed)?;
     let examples = infer_ad_values(&tunables, examples);
-    // Distinct examples with their multiplicity.
-    let mut distinct: Vec<(Example, f64)> = Vec::new();
-    let mut index_of: FxHashMap<Example, usize> = FxHashMap::default();
-    for e in examples {
-        match index_of.get(&e) {
-            Some(&i) => distinct[i].1 += 1.0,
-            None => {
-                index_of.insert(e.clone(), distinct.len());
-                distinct.push((e, 1.0));
-            }
-        }
-    }
-    // Ground once for every observed atom.
-    let mut atoms: Vec<String> = Vec::new();
-    let mut atom_index: FxHashMap<String, usize> = FxHashMap::default();
-    for (e, _) in &distinct {
-        for (a, _) in &e.atoms {
-            if !atom_index.contains_key(a) {
-                atom_index.insert(a.clone(), atoms.len());
-                atoms.push(a.clone());
-            }
-        }
-    }
+    let distinct = distinct_examples(examples);
+    let (atoms, atom_index) = observed_atoms(&distinct);
     let queries: String = atoms.iter().map(|a| format!("query({a}).\n")).collect();
     let mut grounded = session.with_facts("<examples>", &queries)?;
     let (gp, _) = ground::ground(
@@ -220,6 +199,38 @@ pub fn learn(
         distinct_examples: distinct.len(),
         ignored_examples: ignored,
     })
+}
+
+/// The distinct examples with their multiplicity, in first-seen order.
+fn distinct_examples(examples: Vec<Example>) -> Vec<(Example, f64)> {
+    let mut distinct: Vec<(Example, f64)> = Vec::new();
+    let mut index_of: FxHashMap<Example, usize> = FxHashMap::default();
+    for e in examples {
+        match index_of.get(&e) {
+            Some(&i) => distinct[i].1 += 1.0,
+            None => {
+                index_of.insert(e.clone(), distinct.len());
+                distinct.push((e, 1.0));
+            }
+        }
+    }
+    distinct
+}
+
+/// Every atom the examples observe, in first-seen order, and each one's index: the program is
+/// grounded once for all of them.
+fn observed_atoms(distinct: &[(Example, f64)]) -> (Vec<String>, FxHashMap<String, usize>) {
+    let mut atoms: Vec<String> = Vec::new();
+    let mut atom_index: FxHashMap<String, usize> = FxHashMap::default();
+    for (e, _) in distinct {
+        for (a, _) in &e.atoms {
+            if !atom_index.contains_key(a) {
+                atom_index.insert(a.clone(), atoms.len());
+                atoms.push(a.clone());
+            }
+        }
+    }
+    (atoms, atom_index)
 }
 
 fn budget_error() -> Vec<Diagnostic> {

@@ -255,24 +255,9 @@ fn check_groups(gp: &GroundProgram, groups: &[u32]) -> Result<(), Vec<Diagnostic
 
 /// A negation inside a cycle has no least model (the compiler reports the same).
 fn check_cycles(gp: &GroundProgram, components: &[Vec<NodeId>]) -> Result<(), Vec<Diagnostic>> {
-    for scc in components.iter().filter(|c| gp.is_cyclic(c)) {
-        for &n in scc {
-            for &b in &gp.node(n).bodies {
-                if let Some(l) = gp.bodies[b as usize]
-                    .iter()
-                    .find(|l| l.is_neg() && scc.contains(&l.node()))
-                {
-                    return Err(vec![Diagnostic::new(
-                        ErrorClass::NegativeCycle,
-                        "tablog::sample::negative_cycle",
-                        format!(
-                            "negative cycle between {} and {}",
-                            gp.node_name(n),
-                            gp.node_name(l.node())
-                        ),
-                    )]);
-                }
-            }
+    for scc in components {
+        if let Some(d) = gp.negative_cycle(scc, "tablog::sample::negative_cycle") {
+            return Err(vec![d]);
         }
     }
     Ok(())

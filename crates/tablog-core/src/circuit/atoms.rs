@@ -6,7 +6,6 @@
 
 use super::bdd::{Bdd, BddRef, FALSE, TRUE};
 use super::{conjunction, fixpoint, CompileError, CompileOptions, COLLECT_FROM};
-use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, Lit, NodeId, NodeKind};
 
 /// The atoms' BDDs into `node_bdd`, one strongly connected component at a time in dependency
@@ -116,28 +115,10 @@ fn compile_component(
     bdd: &mut Bdd,
     node_bdd: &mut [BddRef],
 ) -> Result<(), CompileError> {
-    let cyclic = gp.is_cyclic(scc);
-    if cyclic {
-        let members: rustc_hash::FxHashSet<NodeId> = scc.iter().copied().collect();
-        for &n in scc {
-            for &b in &gp.node(n).bodies {
-                if let Some(l) = gp.bodies[b as usize]
-                    .iter()
-                    .find(|l| l.is_neg() && members.contains(&l.node()))
-                {
-                    return Err(CompileError::Fatal(vec![Diagnostic::new(
-                        ErrorClass::NegativeCycle,
-                        "tablog::circuit::negative_cycle",
-                        format!(
-                            "negative cycle between {} and {}",
-                            gp.node_name(n),
-                            gp.node_name(l.node())
-                        ),
-                    )]));
-                }
-            }
-        }
+    if let Some(d) = gp.negative_cycle(scc, "tablog::circuit::negative_cycle") {
+        return Err(CompileError::Fatal(vec![d]));
     }
+    let cyclic = gp.is_cyclic(scc);
     if !cyclic {
         let n = scc[0];
         let bodies: Vec<&[Lit]> = gp

@@ -6,6 +6,7 @@
 //! to nodes that do not depend on the negating atom (stratification is checked by the grounder).
 
 use super::heap::{KeyId, KeyStore};
+use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ir::symbol::Interner;
 use crate::source::Span;
 use crate::term::Term;
@@ -266,6 +267,31 @@ impl GroundProgram {
             }
         }
         out
+    }
+
+    /// The error for a negation inside the cycle `scc` (such a component has no least model),
+    /// if one of its members' bodies negates a member; `code` names the stage that found it.
+    pub fn negative_cycle(&self, scc: &[NodeId], code: &'static str) -> Option<Diagnostic> {
+        if !self.is_cyclic(scc) {
+            return None;
+        }
+        let members: rustc_hash::FxHashSet<NodeId> = scc.iter().copied().collect();
+        for &n in scc {
+            for &b in &self.node(n).bodies {
+                let negated = self.bodies[b as usize]
+                    .iter()
+                    .find(|l| l.is_neg() && members.contains(&l.node()));
+                if let Some(l) = negated {
+                    let message = format!(
+                        "negative cycle between {} and {}",
+                        self.node_name(n),
+                        self.node_name(l.node())
+                    );
+                    return Some(Diagnostic::new(ErrorClass::NegativeCycle, code, message));
+                }
+            }
+        }
+        None
     }
 
     /// Whether a strongly connected component of the dependency graph is a cycle: more than
