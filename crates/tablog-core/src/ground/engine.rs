@@ -80,6 +80,9 @@ impl Default for Budget {
     }
 }
 
+/// The table index of nodes that belong to no table (a builtin query's instances).
+const NO_TABLE: u32 = u32::MAX;
+
 pub struct Engine<'p> {
     pub prog: &'p Program,
     pub heap: Heap,
@@ -91,7 +94,11 @@ pub struct Engine<'p> {
     cur_low: u32,
     consumptions: u64,
     changes: u64,
-    atom_node: FxHashMap<KeyId, NodeId>,
+    /// The node of each answer of each table, by (table, answer): an answer's derivations
+    /// are those its own table found (as in ProbLog, where `==`, `var/1` or `\+` can make an
+    /// atom's derivations depend on the call that found it). [`NO_TABLE`] for the instances
+    /// of a builtin query.
+    atom_node: FxHashMap<(u32, KeyId), NodeId>,
     body_ids: FxHashMap<Box<[Lit]>, u32>,
     /// (node, body) pairs already recorded, so rediscovered derivations are dropped cheaply.
     node_bodies: FxHashSet<(NodeId, u32)>,

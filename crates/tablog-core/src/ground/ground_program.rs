@@ -10,6 +10,7 @@ use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ir::symbol::Interner;
 use crate::source::Span;
 use crate::term::Term;
+use rustc_hash::FxHashMap;
 use std::fmt::Write;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -102,6 +103,10 @@ pub struct GroundProgram {
     pub utilities: Vec<Utility>,
     /// Strategy constraints: `ensure_true` (must hold, `true`) and `ensure_false` (`false`).
     pub constraints: Vec<(Target, bool)>,
+    /// The literal of each ground call's answer: the atom's own derivations, as its
+    /// consumers use them (an atom can also be the answer of more general calls, with nodes of
+    /// their own).
+    pub ground_calls: FxHashMap<KeyId, Lit>,
 }
 
 impl Target {
@@ -154,12 +159,10 @@ impl GroundProgram {
         }
     }
 
-    /// The derived atom node of a ground `term`, if the program has one.
-    pub fn atom_node(&self, term: &Term) -> Option<NodeId> {
+    /// The literal of a ground `term` called as a goal, if the program made that call.
+    pub fn atom_lit(&self, term: &Term) -> Option<Lit> {
         let key = self.keys.find(term, &self.interner)?;
-        (0..self.nodes.len() as u32)
-            .map(NodeId)
-            .find(|&n| self.node(n).kind == NodeKind::Atom(key))
+        self.ground_calls.get(&key).copied()
     }
 
     fn lit_name(&self, l: Lit) -> String {

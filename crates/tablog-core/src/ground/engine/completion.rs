@@ -46,10 +46,12 @@ impl Engine<'_> {
         let low = self.cur_low;
         r?;
         if low >= dfn {
-            for &m in &self.scc_stack[dfn as usize..] {
+            for i in dfn as usize..self.scc_stack.len() {
+                let m = self.scc_stack[i];
                 let table = &mut self.tables[m as usize];
                 table.state = TableState::Complete;
                 table.answer_set = FxHashSet::default();
+                self.canonicalise(m);
             }
             self.scc_stack.truncate(dfn as usize);
             self.cur_low = saved_low;

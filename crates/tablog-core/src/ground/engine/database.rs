@@ -6,7 +6,7 @@
 //! evaluated again against the changed database. Tables still being evaluated are kept.
 
 use super::tables::TableState;
-use super::{Cont, Engine, Res};
+use super::{Cont, Engine, Res, NO_TABLE};
 use crate::ground::heap::{KeyId, TermRef};
 use crate::ir::symbol::sym;
 use crate::ir::term::{Cell, PredKey};
@@ -107,11 +107,8 @@ impl Engine<'_> {
         let tables = &self.tables;
         self.table_of
             .retain(|_, t| tables[*t as usize].state != TableState::Complete);
-        let live: rustc_hash::FxHashSet<KeyId> = tables
-            .iter()
-            .filter(|t| t.state != TableState::Complete)
-            .flat_map(|t| t.answers.iter().map(|a| a.0))
-            .collect();
-        self.atom_node.retain(|k, _| live.contains(k));
+        self.atom_node.retain(|(t, _), _| {
+            *t == NO_TABLE || tables[*t as usize].state != TableState::Complete
+        });
     }
 }

@@ -54,13 +54,13 @@ impl Engine<'_> {
         Ok(n)
     }
 
-    /// The node of a ground (or variant) atom, created on first use.
-    pub fn atom_node(&mut self, key: KeyId) -> Result<NodeId, Halt> {
-        if let Some(&n) = self.atom_node.get(&key) {
+    /// The node of answer `key` of table `table` (or [`NO_TABLE`]), created on first use.
+    pub(super) fn atom_node(&mut self, table: u32, key: KeyId) -> Result<NodeId, Halt> {
+        if let Some(&n) = self.atom_node.get(&(table, key)) {
             return Ok(n);
         }
         let n = self.new_node(NodeKind::Atom(key))?;
-        self.atom_node.insert(key, n);
+        self.atom_node.insert((table, key), n);
         Ok(n)
     }
 

@@ -3,9 +3,9 @@
 //! [`completion`](super::completion)), and consumes its answers; evaluating a table runs the
 //! predicate's clauses once and adds each derivation to its answer's node.
 
-use super::{index, Cont, Engine, Halt, Res};
+use super::{index, Cont, Engine, Halt, Res, NO_TABLE};
 use crate::diagnostics::{Diagnostic, ErrorClass};
-use crate::ground::ground_program::{Lit, NodeId};
+use crate::ground::ground_program::{Lit, NodeId, NodeKind};
 use crate::ground::heap::{KeyId, TermRef};
 use crate::ir::symbol::sym;
 use crate::ir::term::PredKey;
@@ -25,6 +25,9 @@ pub(super) struct Table {
     pub(super) pred: PredKey,
     pub(super) state: TableState,
     pub(super) answers: Vec<(KeyId, NodeId)>,
+    /// Set when the table completes: the literal each answer's consumers use, equal to its
+    /// node but shared with every equal complete node (see [`Engine::canonicalise`]).
+    pub(super) canonical: Vec<Lit>,
     /// The answers' keys, for deduplication (dropped when the table completes).
     pub(super) answer_set: FxHashSet<KeyId>,
 }
@@ -51,6 +54,7 @@ impl Engine<'_> {
             pred,
             state: TableState::Incomplete { dfn: u32::MAX },
             answers: Vec::new(),
+            canonical: Vec::new(),
             answer_set: FxHashSet::default(),
         });
         self.table_of.insert(key, t);
@@ -106,7 +110,9 @@ impl Engine<'_> {
         let n = self.tables[t as usize].answers.len();
         let ground_goal = self.heap.is_ground(goal);
         for i in 0..n {
-            let (ans, node) = self.tables[t as usize].answers[i];
+            let table = &self.tables[t as usize];
+            let (ans, node) = table.answers[i];
+            let lit = table.canonical.get(i).copied().unwrap_or(Lit::pos(node));
             let m = self.heap.mark();
             let ok = ground_goal || {
                 let a = self.keys.decode(ans, &mut self.heap);
@@ -116,7 +122,7 @@ impl Engine<'_> {
                 if self.gp.nodes[node.0 as usize].certain {
                     k(self)
                 } else {
-                    self.with_lit(Lit::pos(node), k)
+                    self.with_lit(lit, k)
                 }
             } else {
                 Ok(())
@@ -179,6 +185,44 @@ impl Engine<'_> {
         r
     }
 
+    /// Gives each answer of a table that has just completed its canonical literal: an answer
+    /// with one derivation of one literal is that literal, and answers (of any table) or
+    /// disjunction nodes with the same derivations are one node. Each table keeps its own
+    /// answer nodes, since with `==`, `var/1` or `\+` on unbound arguments the same atom can
+    /// have other derivations in another call; this sharing gives back what equal derivations
+    /// have in common (a derivation that needs `t(1)` from one call and `\+ t(1)` from another
+    /// is none, and equal subcircuits are compiled once).
+    pub(super) fn canonicalise(&mut self, t: u32) {
+        let answers = std::mem::take(&mut self.tables[t as usize].answers);
+        let mut canonical = Vec::with_capacity(answers.len());
+        for &(_, node) in &answers {
+            canonical.push(self.canonical_lit(node));
+        }
+        let table = &mut self.tables[t as usize];
+        if let ([(key, _)], [lit]) = (&answers[..], &canonical[..]) {
+            if *key == table.key {
+                self.gp.ground_calls.insert(*key, *lit);
+            }
+        }
+        table.answers = answers;
+        table.canonical = canonical;
+    }
+
+    fn canonical_lit(&mut self, node: NodeId) -> Lit {
+        let n = &self.gp.nodes[node.0 as usize];
+        if n.certain {
+            return Lit::pos(node);
+        }
+        if let [b] = n.bodies[..] {
+            if let [l] = self.gp.bodies[b as usize][..] {
+                return l;
+            }
+        }
+        let mut ids = n.bodies.clone();
+        ids.sort_unstable();
+        Lit::pos(*self.aux_nodes.entry(ids).or_insert(node))
+    }
+
     fn add_answer(&mut self, t: u32, goal: TermRef, lit_base: usize) -> Res {
         // A derivation that needs a literal and its negation is no derivation (ProbLog's
         // conjunction of `a` and `\+ a` is false), so it adds no answer either.
@@ -191,7 +235,7 @@ impl Engine<'_> {
             return Ok(());
         }
         let ans = self.keys.encode(&self.heap, goal);
-        let node = self.atom_node(ans)?;
+        let node = self.atom_node(t, ans)?;
         let lits = std::mem::take(&mut self.lits);
         self.add_body(node, &lits[lit_base..]);
         self.lits = lits;
@@ -225,7 +269,7 @@ impl Engine<'_> {
             let mut out = Vec::new();
             self.all_solutions(goal, &mut |e, lits| {
                 let key = e.keys.encode(&e.heap, goal);
-                let node = e.atom_node(key)?;
+                let node = e.atom_node(NO_TABLE, key)?;
                 e.add_body(node, lits);
                 out.push((key, node));
                 Ok(())
@@ -242,6 +286,20 @@ impl Engine<'_> {
         }
         let t = self.table_for(goal, pred)?;
         self.ensure_evaluated(t)?;
-        Ok(self.tables[t as usize].answers.clone())
+        // An answer equal to one found before (the evidence's, say) is reported by that node,
+        // so what the evidence fixed about it holds for the query too.
+        let table = &self.tables[t as usize];
+        let nodes = &self.gp.nodes;
+        Ok(table
+            .answers
+            .iter()
+            .zip(&table.canonical)
+            .map(|(&(key, node), &lit)| {
+                let shared = lit.node();
+                let usable = !lit.is_neg()
+                    && !matches!(nodes[shared.0 as usize].kind, NodeKind::Choice { .. });
+                (key, if usable { shared } else { node })
+            })
+            .collect())
     }
 }

@@ -1,0 +1,231 @@
+//! Differential test against an independent oracle: on random small programs with non-ground
+//! calls (see `sld/generate.rs`), tablog's probability of every query answer equals the sum,
+//! over all possible worlds, of the worlds' probabilities where a plain SLD interpreter
+//! (`sld/interpreter.rs`, no tables, no code shared with the engine) finds that answer, given
+//! the evidence, to 1e-9.
+//!
+//! `TABLOG_ORACLE_PROGRAMS=N` sets how many programs run (default 250, the CI count);
+//! `TABLOG_ORACLE_SEED=S` runs the one program of seed S and prints it.
+
+#[path = "sld/generate.rs"]
+mod generate;
+#[path = "sld/interpreter.rs"]
+mod interpreter;
+
+use generate::Program;
+use interpreter::{Clause, Machine, Term, Undecided};
+use std::collections::BTreeMap;
+use std::path::Path;
+use tablog_core::session::{RunOptions, Session};
+
+const MAX_STEPS: u64 = 200_000;
+
+/// What the oracle found for one program.
+enum Verdict {
+    /// Each query answer's probability given the evidence.
+    Answers(BTreeMap<String, f64>),
+    /// The evidence has probability zero.
+    ImpossibleEvidence,
+    /// The oracle cannot decide (and says why): the program is not compared.
+    Skip(String),
+}
+
+/// Every world: its probability and its clauses.
+fn worlds(p: &Program) -> Vec<(f64, Vec<Clause>)> {
+    let mut out = vec![(1.0, p.clauses.clone())];
+    for choice in &p.choices {
+        let none = 1.0 - choice.outcomes.iter().map(|o| o.0).sum::<f64>();
+        let mut next = Vec::with_capacity(out.len() * (choice.outcomes.len() + 1));
+        for (w, clauses) in &out {
+            for (q, clause) in &choice.outcomes {
+                let mut c = clauses.clone();
+                c.push(clause.clone());
+                next.push((w * q, c));
+            }
+            if none > 1e-12 {
+                next.push((w * none, clauses.clone()));
+            }
+        }
+        out = next;
+    }
+    out
+}
+
+fn has_variables(t: &Term) -> bool {
+    match t {
+        Term::Var(_) => true,
+        Term::Compound(_, args) => args.iter().any(has_variables),
+        _ => false,
+    }
+}
+
+/// The answers of every query and whether the evidence holds, in one world.
+fn world_answers(
+    clauses: &[Clause],
+    p: &Program,
+    nesting: usize,
+) -> Result<(Vec<Vec<Term>>, bool), Undecided> {
+    let mut m = Machine::new(clauses, nesting, MAX_STEPS);
+    let mut answers = Vec::new();
+    for q in &p.queries {
+        answers.push(m.answers(q)?);
+    }
+    let holds = match &p.evidence {
+        None => true,
+        Some((atom, value)) => m.answers(atom)?.is_empty() != *value,
+    };
+    Ok((answers, holds))
+}
+
+fn oracle(p: &Program) -> Verdict {
+    let worlds = worlds(p);
+    let bounds: &[usize] = if p.recursive { &[4, 6] } else { &[1000] };
+    let mut per_bound: Vec<(BTreeMap<String, f64>, f64)> = Vec::new();
+    for &nesting in bounds {
+        let mut totals: BTreeMap<String, f64> = BTreeMap::new();
+        let mut z = 0.0;
+        for (w, clauses) in &worlds {
+            let (answers, holds) = match world_answers(clauses, p, nesting) {
+                Ok(x) => x,
+                Err(e) => return Verdict::Skip(format!("{e:?}")),
+            };
+            for a in answers.iter().flatten() {
+                if has_variables(a) {
+                    return Verdict::Skip(format!("non-ground answer {a}"));
+                }
+                totals.entry(a.to_string()).or_insert(0.0);
+            }
+            if !holds {
+                continue;
+            }
+            z += w;
+            for a in answers.iter().flatten() {
+                *totals.get_mut(&a.to_string()).unwrap() += w;
+            }
+        }
+        per_bound.push((totals, z));
+    }
+    if per_bound.windows(2).any(|w| {
+        w[0].0.len() != w[1].0.len()
+            || w[0]
+                .0
+                .iter()
+                .zip(&w[1].0)
+                .any(|(a, b)| a.0 != b.0 || (a.1 - b.1).abs() > 1e-12)
+    }) {
+        return Verdict::Skip("deeper recursion finds more".into());
+    }
+    let (totals, z) = per_bound.pop().unwrap();
+    if z <= 1e-12 {
+        return Verdict::ImpossibleEvidence;
+    }
+    Verdict::Answers(totals.into_iter().map(|(k, v)| (k, v / z)).collect())
+}
+
+/// Compares tablog with the oracle on one program: `Ok(None)` compared, `Ok(Some(why))`
+/// skipped.
+fn check(seed: u64) -> Result<Option<String>, String> {
+    let p = generate::program(seed);
+    let verdict = oracle(&p);
+    let mut session = Session::new();
+    let loaded = session.load_source("random.pl", &p.text, Path::new("."));
+    let result = loaded.and_then(|_| session.probabilities(&RunOptions::default(), None));
+    let fail = |what: String| Err(format!("seed {seed}: {what}\n{}", p.text));
+    match verdict {
+        Verdict::Skip(why) => Ok(Some(why)),
+        Verdict::ImpossibleEvidence => match result {
+            Err(d) if d[0].class.name() == "InconsistentEvidenceError" => Ok(None),
+            Err(d) => fail(format!(
+                "expected InconsistentEvidenceError, got {:?}",
+                d[0]
+            )),
+            Ok(a) => fail(format!(
+                "expected InconsistentEvidenceError, got {} answers",
+                a.results.len()
+            )),
+        },
+        Verdict::Answers(expected) => {
+            let answers = match result {
+                Ok(a) => a,
+                // A documented budget (2^20 lists of a collected goal), not a wrong answer.
+                Err(d) if d[0].code == "tablog::builtin::collect_budget" => {
+                    return Ok(Some("tablog's findall budget".into()))
+                }
+                Err(d) => return fail(format!("tablog failed: {:?}", d[0])),
+            };
+            let mut got: BTreeMap<String, f64> = BTreeMap::new();
+            for a in &answers.results {
+                got.insert(a.name(), a.probability);
+            }
+            for (name, &value) in &got {
+                let want = expected.get(name).copied().unwrap_or(0.0);
+                if (value - want).abs() > 1e-9 {
+                    return fail(format!("{name}: tablog {value}, oracle {want}"));
+                }
+            }
+            for (name, &want) in &expected {
+                if want > 1e-9 && !got.contains_key(name) {
+                    return fail(format!("{name} missing (oracle {want})"));
+                }
+            }
+            Ok(None)
+        }
+    }
+}
+
+#[test]
+fn tablog_equals_sld_oracle_on_random_programs() {
+    // The interpreter recurses once per goal: give it room.
+    std::thread::Builder::new()
+        .stack_size(1 << 28)
+        .spawn(run_programs)
+        .unwrap()
+        .join()
+        .unwrap();
+}
+
+fn run_programs() {
+    if let Ok(seed) = std::env::var("TABLOG_ORACLE_SEED") {
+        let seed: u64 = seed.parse().expect("a number");
+        println!("{}", generate::program(seed).text);
+        if let Err(e) = check(seed) {
+            panic!("{e}");
+        }
+        return;
+    }
+    let count: u64 = std::env::var("TABLOG_ORACLE_PROGRAMS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(250);
+    let mut compared = 0;
+    let mut failures = Vec::new();
+    let mut skipped: BTreeMap<String, usize> = BTreeMap::new();
+    for seed in 0..count {
+        if std::env::var_os("TABLOG_ORACLE_TRACE").is_some() {
+            eprintln!("seed {seed}");
+        }
+        match check(seed) {
+            Ok(None) => compared += 1,
+            Ok(Some(why)) => *skipped.entry(why).or_default() += 1,
+            Err(e) => failures.push(e),
+        }
+    }
+    println!(
+        "compared {compared} of {count} programs ({} differ)",
+        failures.len()
+    );
+    for (why, n) in &skipped {
+        println!("  skipped {n}: {why}");
+    }
+    assert!(
+        failures.is_empty(),
+        "{} programs differ; the first:\n{}",
+        failures.len(),
+        failures[0]
+    );
+    // The generator must keep producing comparable programs (a regression would silently skip).
+    assert!(
+        compared * 10 >= count * 6,
+        "only {compared} of {count} programs were compared"
+    );
+}
