@@ -76,11 +76,11 @@ struct Request<V> {
 }
 
 /// Solves every clause of `pred` and turns each solution's head into a request with `value`.
-/// With `deterministic`, a solution that depends on probabilistic facts is an error.
+/// As in ProbLog, a body that depends on probabilistic facts only says which terms are asked
+/// (`query(bid(I, T)) :- appears(I, T).` asks every `bid(I, T)` that can appear).
 fn collect<V>(
     engine: &mut Engine,
     pred: PredKey,
-    deterministic: bool,
     value: &mut dyn FnMut(&mut Engine, TermRef, crate::source::Span) -> Result<V, Halt>,
 ) -> Result<Vec<Request<V>>, Halt> {
     let mut out = Vec::new();
@@ -95,18 +95,7 @@ fn collect<V>(
         let true_goal = engine.heap.push(Cell::Atom(sym::TRUE));
         let mut found: Vec<(KeyId, V)> = Vec::new();
         let span = clause.span;
-        engine.all_solutions(body.unwrap_or(true_goal), &mut |e, lits| {
-            if deterministic && !lits.is_empty() {
-                return Err(Halt::Error(Box::new(
-                    Diagnostic::new(
-                        ErrorClass::UnsupportedFeature,
-                        "tablog::ground::probabilistic_query",
-                        "the body of a query/evidence rule depends on probabilistic facts",
-                    )
-                    .at(span, "here")
-                    .help("query and evidence rules must be deterministic"),
-                )));
-            }
+        engine.all_solutions(body.unwrap_or(true_goal), &mut |e, _| {
             let term = if pred.arity == 0 {
                 e.keys.encode(&e.heap, head)
             } else {
@@ -178,13 +167,12 @@ fn reward(e: &mut Engine, head: TermRef, span: crate::source::Span) -> Result<f6
 
 fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
     let pred = |name, arity| PredKey { name, arity };
-    let mut evidence = collect(engine, pred(sym::EVIDENCE, 1), true, &mut |e, h, s| {
+    let mut evidence = collect(engine, pred(sym::EVIDENCE, 1), &mut |e, h, s| {
         evidence_value(e, h, s, 1)
     })?;
     evidence.extend(collect(
         engine,
         pred(sym::EVIDENCE, 2),
-        true,
         &mut |e, h, s| evidence_value(e, h, s, 2),
     )?);
     for req in evidence {
@@ -197,7 +185,7 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
         (!engine.gp.evidence.is_empty()).then(|| evidence_propagation::Propagated::new(&engine.gp));
     match task {
         GroundTask::Marginals => {
-            for req in collect(engine, pred(sym::QUERY, 1), true, &mut |_, _, _| Ok(()))? {
+            for req in collect(engine, pred(sym::QUERY, 1), &mut |_, _, _| Ok(()))? {
                 let (targets, _) =
                     ground_request(engine, req.term, req.span, true, false, propagated.as_mut())?;
                 engine.gp.queries.extend(targets);
@@ -206,7 +194,7 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
         GroundTask::Decisions => {
             let utility = engine.prog.interner.lookup("utility");
             let utilities = match utility {
-                Some(u) => collect(engine, pred(u, 2), false, &mut reward)?,
+                Some(u) => collect(engine, pred(u, 2), &mut reward)?,
                 None => Vec::new(),
             };
             for req in utilities {

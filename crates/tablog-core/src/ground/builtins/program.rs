@@ -1,6 +1,6 @@
 //! Access to the program itself: `clause/2`, `clause/3` (with the clause's probability),
 //! `try_call/1..8` (fails where `call` would raise `UnknownClause`), `error/1..9` (a
-//! `UserError`), and `subquery/2,3` (nested inference: the probability of each answer of a
+//! `UserError`), and `subquery/2,3,5` (nested inference: the probability of each answer of a
 //! goal, optionally given evidence, as a number).
 
 use super::{mode_error, unify_then, Builtin};
@@ -32,7 +32,53 @@ pub const TABLE: &[(&str, u32, Builtin)] = &[
     ("retractall", 1, |e, a, k| retract(e, a, k, true)),
     ("subquery", 2, |e, a, k| subquery(e, a, None, k)),
     ("subquery", 3, |e, a, k| subquery(e, a, Some(a + 2), k)),
+    ("subquery", 5, |e, a, k| {
+        check_subquery_names(e, a + 3, a + 4)?;
+        subquery(e, a, Some(a + 2), k)
+    }),
 ];
+
+/// ProbLog's semirings whose result is the probability, and its compilers.
+const PROBABILITY_SEMIRINGS: &[&str] = &["prob", "logprob"];
+const PROBLOG_EVALUATORS: &[&str] = &["sdd", "sddx", "bdd", "nnf", "ddnnf", "kbest", "fsdd", "fbdd"];
+
+/// `subquery/5`'s semiring and evaluator names: any of ProbLog's, as strings or atoms. The
+/// evaluator only picks ProbLog's compiler, so tablog uses its own for every name.
+fn check_subquery_names(e: &Engine, semiring: TermRef, evaluator: TermRef) -> Result<(), Halt> {
+    let text = |t: TermRef| match e.heap.cell(e.heap.deref(t)) {
+        Cell::Atom(a) | Cell::Str(a) => Some(e.name(a).to_string()),
+        _ => None,
+    };
+    let Some(s) = text(semiring) else {
+        return Err(mode_error(e, "subquery/5: the semiring must be a string"));
+    };
+    if !PROBABILITY_SEMIRINGS.contains(&s.as_str()) {
+        let (class, what) = if s == "symbolic" {
+            (ErrorClass::UnsupportedFeature, "is not supported (tablog computes numbers)")
+        } else {
+            (ErrorClass::GroundingError, "is not one of ProbLog's")
+        };
+        return Err(e.error(
+            class,
+            "tablog::builtin::subquery_semiring",
+            format!("subquery/5: the semiring \"{s}\" {what}; use \"prob\" or \"logprob\""),
+        ));
+    }
+    let Some(v) = text(evaluator) else {
+        return Err(mode_error(e, "subquery/5: the evaluator must be a string"));
+    };
+    if !PROBLOG_EVALUATORS.contains(&v.as_str()) {
+        return Err(e.error(
+            ErrorClass::GroundingError,
+            "tablog::builtin::subquery_evaluator",
+            format!(
+                "subquery/5: the evaluator \"{v}\" is not one of ProbLog's ({})",
+                PROBLOG_EVALUATORS.join(", ")
+            ),
+        ));
+    }
+    Ok(())
+}
 
 /// Each clause whose head unifies with the first argument; the body as written (probabilistic
 /// annotations stripped) and, for `clause/3`, the probability of the clause.

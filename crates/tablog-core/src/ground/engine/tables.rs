@@ -185,9 +185,8 @@ impl Engine<'_> {
         r
     }
 
-    /// Gives each answer of a table that has just completed its canonical literal: an answer
-    /// with one derivation of one literal is that literal, and answers (of any table) or
-    /// disjunction nodes with the same derivations are one node. Each table keeps its own
+    /// Gives each answer of a table that has just completed its canonical literal: answers
+    /// (of any table) or disjunction nodes with the same derivations are one node. Each table keeps its own
     /// answer nodes, since with `==`, `var/1` or `\+` on unbound arguments the same atom can
     /// have other derivations in another call; this sharing gives back what equal derivations
     /// have in common (a derivation that needs `t(1)` from one call and `\+ t(1)` from another
@@ -212,11 +211,6 @@ impl Engine<'_> {
         let n = &self.gp.nodes[node.0 as usize];
         if n.certain {
             return Lit::pos(node);
-        }
-        if let [b] = n.bodies[..] {
-            if let [l] = self.gp.bodies[b as usize][..] {
-                return l;
-            }
         }
         let mut ids = n.bodies.clone();
         ids.sort_unstable();
