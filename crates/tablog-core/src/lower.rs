@@ -298,10 +298,16 @@ fn lower_clause(
 }
 
 /// `p(G1, .., agg<X>, .., Gn) :- B.` ⇒ `p(G1, .., R, .., Gn) :- '$aggregate'(agg, X, [G1, .., Gn], B, R).`
+/// A scoped head `s:p(.., agg<X>, ..)` (library(scope)) aggregates the same way inside its scope.
 fn aggregate_to_call(head: Term, body: Option<Term>) -> (Term, Option<Term>) {
     let TermKind::Compound(name, args) = &head.kind else {
         return (head, body);
     };
+    if name == ":" && args.len() == 2 {
+        let (inner, body) = aggregate_to_call(args[1].clone(), body);
+        let kind = TermKind::Compound(name.clone(), vec![args[0].clone(), inner]);
+        return (Term { span: head.span, kind }, body);
+    }
     let Some(pos) = args.iter().position(|a| a.is_functor("$agg", 2)) else {
         return (head, body);
     };

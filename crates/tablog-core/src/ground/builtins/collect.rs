@@ -7,7 +7,7 @@
 //! `all_or_none/3` also gives the empty list. A goal inside a cycle through the caller is an
 //! `IndirectCallCycleError`, since its solutions are not known yet.
 
-use super::{unify_then, Builtin};
+use super::{mode_error, terms, unify_then, Builtin};
 use crate::diagnostics::ErrorClass;
 use crate::ground::engine::{Cont, Engine, Halt, Res};
 use crate::ground::ground_program::Lit;
@@ -44,6 +44,15 @@ struct Element {
 }
 
 fn collect(e: &mut Engine, args: TermRef, k: Cont, mode: Mode) -> Res {
+    // ProbLog's modes: the result is a variable or a (possibly partial) list.
+    let result = e.heap.deref(args + 2);
+    if !e.heap.is_var(result) && !terms::is_list(e, result) {
+        let shown = e.show(result);
+        return Err(mode_error(
+            e,
+            &format!("the result `{shown}` of a collecting call is neither a variable nor a list"),
+        ));
+    }
     let mut found: Vec<(KeyId, KeyId, Vec<Lit>)> = Vec::new();
     let template = args;
     let goal = args + 1;

@@ -4,6 +4,7 @@
 use super::{int_arg, mode_error, unify_then, Builtin};
 use crate::ground::engine::{Cont, Engine, Res};
 use crate::ground::heap::TermRef;
+use crate::ir::symbol::sym;
 use crate::ir::term::Cell;
 use std::cmp::Ordering;
 
@@ -42,13 +43,7 @@ pub const TABLE: &[(&str, u32, Builtin)] = &[
     ("string", 1, |e, a, k| {
         type_check(e, a, k, |c| matches!(c, Cell::Str(_)))
     }),
-    ("is_list", 1, |e, a, k| {
-        if e.heap.list_items(a).is_some() {
-            k(e)
-        } else {
-            Ok(())
-        }
-    }),
+    ("is_list", 1, |e, a, k| if is_list(e, a) { k(e) } else { Ok(()) }),
     (
         "ground",
         1,
@@ -215,4 +210,21 @@ fn sort(e: &mut Engine, args: TermRef, k: Cont, dedup: bool) -> Res {
     }
     let list = e.heap.list(&items, None);
     unify_then(e, args + 1, list, k)
+}
+
+/// ProbLog 2.3's `is_list/1`: `[]`, or a list cell whose last tail is `[]` or unbound (so a
+/// partial list `[a|_]` is a list, a bare variable is not).
+pub(super) fn is_list(e: &Engine, t: TermRef) -> bool {
+    let mut cur = e.heap.deref(t);
+    let mut cells = 0usize;
+    loop {
+        match e.heap.cell(cur) {
+            Cell::Atom(sym::NIL) => return true,
+            Cell::Functor(sym::DOT, 2) => {
+                cells += 1;
+                cur = e.heap.deref(cur + 2);
+            }
+            _ => return cells > 0 && e.heap.is_var(cur),
+        }
+    }
 }
