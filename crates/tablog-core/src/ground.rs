@@ -170,11 +170,9 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
     let mut evidence = collect(engine, pred(sym::EVIDENCE, 1), &mut |e, h, s| {
         evidence_value(e, h, s, 1)
     })?;
-    evidence.extend(collect(
-        engine,
-        pred(sym::EVIDENCE, 2),
-        &mut |e, h, s| evidence_value(e, h, s, 2),
-    )?);
+    evidence.extend(collect(engine, pred(sym::EVIDENCE, 2), &mut |e, h, s| {
+        evidence_value(e, h, s, 2)
+    })?);
     for req in evidence {
         let (targets, value) = ground_request(engine, req.term, req.span, req.value, true, None)?;
         for t in targets {

@@ -4,11 +4,16 @@
 //! and example files for learning all go through the session's loader: a front end that works
 //! on the real disk passes [`FileSystem`]; tests, the Python package or a web playground pass
 //! [`MemoryFiles`] (or their own loader) and so decide what a program can see.
+//!
+//! Databases (`:- sqlite_load('file.db').`, library(db)) are opened through the loader too,
+//! as a [`Database`]: the core looks rows up through that trait and links no database
+//! engine; the `tablog-sqlite` crate's loader opens SQLite files.
 
 use std::collections::HashMap;
 use std::fmt;
 use std::io;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Where a session's files come from.
 pub trait Loader: fmt::Debug + Send + Sync {
@@ -22,6 +27,41 @@ pub trait Loader: fmt::Debug + Send + Sync {
     fn canonical(&self, path: &Path) -> PathBuf {
         path.to_path_buf()
     }
+
+    /// The database in the file at `path` (`sqlite_load/1,2`); by default there is none.
+    fn open_database(&self, path: &Path) -> io::Result<Arc<dyn Database>> {
+        Err(io::Error::new(
+            io::ErrorKind::Unsupported,
+            format!("this front end opens no databases ({})", path.display()),
+        ))
+    }
+}
+
+/// One value of a database row: ProbLog's integers, floats and text (an atom carrying its
+/// quotes, as ProbLog reads it); `Null` is the atom `null`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DbValue {
+    Int(i64),
+    Float(f64),
+    Text(String),
+    Null,
+}
+
+/// A table's name and its column names, in order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TableSchema {
+    pub name: String,
+    pub columns: Vec<String>,
+}
+
+/// An open database whose tables become predicates: each call looks up only the rows whose
+/// columns equal the call's bound arguments.
+pub trait Database: fmt::Debug + Send + Sync {
+    fn tables(&self) -> Vec<TableSchema>;
+
+    /// The rows of `table` (all its columns, in order) whose column `i` equals `v` for every
+    /// `(i, v)` of `bound`.
+    fn rows(&self, table: &str, bound: &[(usize, DbValue)]) -> Result<Vec<Vec<DbValue>>, String>;
 }
 
 /// The real file system.

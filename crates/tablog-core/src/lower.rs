@@ -306,7 +306,13 @@ fn aggregate_to_call(head: Term, body: Option<Term>) -> (Term, Option<Term>) {
     if name == ":" && args.len() == 2 {
         let (inner, body) = aggregate_to_call(args[1].clone(), body);
         let kind = TermKind::Compound(name.clone(), vec![args[0].clone(), inner]);
-        return (Term { span: head.span, kind }, body);
+        return (
+            Term {
+                span: head.span,
+                kind,
+            },
+            body,
+        );
     }
     let Some(pos) = args.iter().position(|a| a.is_functor("$agg", 2)) else {
         return (head, body);

@@ -7,6 +7,7 @@
 
 mod csv_load;
 mod more_evidence;
+mod sqlite_load;
 
 use crate::circuit::{self, Circuit, CompileOptions};
 use crate::diagnostics::{Diagnostic, ErrorClass};
@@ -203,8 +204,13 @@ impl Session {
         span: Span,
         dir: &Path,
     ) -> Result<(), Vec<Diagnostic>> {
-        if let Some(("csv_load", [file, pred])) = goal.callable() {
-            return self.load_csv(file, pred, span, dir);
+        match goal.callable() {
+            Some(("csv_load", [file, pred])) => return self.load_csv(file, pred, span, dir),
+            Some(("sqlite_load", [file])) => return self.load_sqlite(file, None, span, dir),
+            Some(("sqlite_load", [file, table])) => {
+                return self.load_sqlite(file, Some(table), span, dir)
+            }
+            _ => {}
         }
         let Some((_, [arg, ..])) = goal.callable() else {
             return Ok(());
@@ -338,6 +344,53 @@ impl Session {
         } else {
             Err(errors)
         }
+    }
+
+    /// `:- sqlite_load(File).` / `:- sqlite_load(File, Table).`: the database's tables (or one)
+    /// as predicates whose rows are looked up while grounding (see [`sqlite_load`]).
+    fn load_sqlite(
+        &mut self,
+        file: &ast::Term,
+        table: Option<&ast::Term>,
+        span: Span,
+        dir: &Path,
+    ) -> Result<(), Vec<Diagnostic>> {
+        let (ast::TermKind::Atom(name) | ast::TermKind::Str(name)) = &file.kind else {
+            return Err(vec![bad_load(file.span)]);
+        };
+        let only = match table.map(|t| &t.kind) {
+            None => None,
+            Some(ast::TermKind::Atom(t) | ast::TermKind::Str(t)) => Some(t.as_str()),
+            Some(_) => {
+                return Err(vec![Diagnostic::new(
+                    ErrorClass::CallModeError,
+                    "tablog::db::table",
+                    "sqlite_load/2 needs a table name",
+                )
+                .at(table.map_or(span, |t| t.span), "not an atom")])
+            }
+        };
+        let path = dir.join(name);
+        if !self.loader.exists(&path) {
+            return Err(vec![Diagnostic::new(
+                ErrorClass::UserError,
+                "tablog::db::missing",
+                format!("Can't find database '{}'", path.display()),
+            )
+            .at(file.span, "loaded here")]);
+        }
+        let db = self.loader.open_database(&path).map_err(|e| {
+            vec![Diagnostic::new(
+                ErrorClass::IoError,
+                "tablog::db::open",
+                format!("cannot open the database `{name}`: {e}"),
+            )
+            .at(file.span, "loaded here")]
+        })?;
+        let index = self.program.databases.len();
+        let text = sqlite_load::clauses(db.as_ref(), index, only, span).map_err(|d| vec![*d])?;
+        self.program.databases.push(db);
+        self.load_source(&format!("sqlite({name})"), &text, dir)
     }
 
     /// Grounds the loaded program for its queries and evidence.
@@ -688,6 +741,7 @@ fn is_load_directive(goal: &ast::Term) -> bool {
                 "consult" | "use_module" | "ensure_loaded" | "include",
                 [_, ..]
             ) | ("csv_load", [_, _])
+                | ("sqlite_load", [_] | [_, _])
         )
     )
 }

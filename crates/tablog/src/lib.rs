@@ -13,13 +13,12 @@ pub mod tabletop_cli;
 
 use std::sync::Arc;
 use tablog_core::ground::builtins::Builtins;
-use tablog_core::loader::FileSystem;
 use tablog_core::Session;
 
 /// A session with every builtin (the standard ones and `library(tabletop)`) that reads files
-/// from disk.
+/// from disk and opens SQLite databases (`sqlite_load/1,2`).
 pub fn session() -> Session {
     Session::new()
         .with_builtins(Builtins::standard().with(tablog_tabletop::extension()))
-        .with_loader(Arc::new(FileSystem))
+        .with_loader(Arc::new(tablog_sqlite::DiskWithSqlite))
 }

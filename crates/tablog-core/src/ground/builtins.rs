@@ -18,6 +18,7 @@ pub mod arith;
 pub mod collect;
 pub mod compare;
 pub mod control;
+pub mod db;
 pub mod program;
 pub mod terms;
 pub mod text;
@@ -30,6 +31,7 @@ const FAMILIES: &[Table] = &[
     text::TABLE,
     collect::TABLE,
     program::TABLE,
+    db::TABLE,
 ];
 
 impl Builtins {

@@ -110,6 +110,9 @@ pub struct Program {
     /// Atoms whose names carry their quotes (`'ann'`, the text cells of `csv_load/2`) → the
     /// plain atom they unify with (`ann`), as ProbLog's table lookups match them.
     pub quoted_aliases: FxHashMap<Sym, Sym>,
+    /// Databases opened by `sqlite_load/1,2`, by the index their predicates' clauses name
+    /// (`'$db_rows'(Index, Table, Row)`).
+    pub databases: Vec<std::sync::Arc<dyn crate::loader::Database>>,
 }
 
 impl Program {

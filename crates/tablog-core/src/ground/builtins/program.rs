@@ -40,7 +40,9 @@ pub const TABLE: &[(&str, u32, Builtin)] = &[
 
 /// ProbLog's semirings whose result is the probability, and its compilers.
 const PROBABILITY_SEMIRINGS: &[&str] = &["prob", "logprob"];
-const PROBLOG_EVALUATORS: &[&str] = &["sdd", "sddx", "bdd", "nnf", "ddnnf", "kbest", "fsdd", "fbdd"];
+const PROBLOG_EVALUATORS: &[&str] = &[
+    "sdd", "sddx", "bdd", "nnf", "ddnnf", "kbest", "fsdd", "fbdd",
+];
 
 /// `subquery/5`'s semiring and evaluator names: any of ProbLog's, as strings or atoms. The
 /// evaluator only picks ProbLog's compiler, so tablog uses its own for every name.
@@ -54,7 +56,10 @@ fn check_subquery_names(e: &Engine, semiring: TermRef, evaluator: TermRef) -> Re
     };
     if !PROBABILITY_SEMIRINGS.contains(&s.as_str()) {
         let (class, what) = if s == "symbolic" {
-            (ErrorClass::UnsupportedFeature, "is not supported (tablog computes numbers)")
+            (
+                ErrorClass::UnsupportedFeature,
+                "is not supported (tablog computes numbers)",
+            )
         } else {
             (ErrorClass::GroundingError, "is not one of ProbLog's")
         };

@@ -43,7 +43,11 @@ pub const TABLE: &[(&str, u32, Builtin)] = &[
     ("string", 1, |e, a, k| {
         type_check(e, a, k, |c| matches!(c, Cell::Str(_)))
     }),
-    ("is_list", 1, |e, a, k| if is_list(e, a) { k(e) } else { Ok(()) }),
+    (
+        "is_list",
+        1,
+        |e, a, k| if is_list(e, a) { k(e) } else { Ok(()) },
+    ),
     (
         "ground",
         1,
