@@ -125,14 +125,15 @@ fn lower_directive(
             "discontiguous" | "set_prolog_flag" | "style_check" | "table" | "ensure_loaded",
             _,
         )) => {}
+        // The session loads `sqlite_load/1,2` before lowering; other arities land here.
         Some(("sqlite_load", _)) => errors.push(
             Diagnostic::new(
-                ErrorClass::UnsupportedFeature,
+                ErrorClass::CallModeError,
                 "tablog::lower::db",
-                "sqlite_load/1 (library(db)) is not supported",
+                "sqlite_load takes a database file, or a file and a table name",
             )
-            .at(span, "loads facts from an SQLite database")
-            .help("export the tables to CSV and load them with `:- csv_load('table.csv', name).`"),
+            .at(span, "loads an SQLite database")
+            .help("write `:- sqlite_load('file.db').` or `:- sqlite_load('file.db', table).`"),
         ),
         Some(("assertz" | "assert", [clause])) => {
             if let Some(item) = crate::syntax::ast::classify(clause.clone(), errors) {

@@ -5,7 +5,9 @@
 //! the evidence, to 1e-9.
 //!
 //! `TABLOG_ORACLE_PROGRAMS=N` sets how many programs run (default 250, the CI count);
-//! `TABLOG_ORACLE_SEED=S` runs the one program of seed S and prints it.
+//! `TABLOG_ORACLE_SEED=S` runs the one program of seed S and prints it;
+//! `TABLOG_ORACLE_DUMP=DIR` also writes every program to `DIR/seed<S>.pl` (to run the
+//! reference ProbLog on them: `scripts/check_random_against_problog.py`).
 
 #[path = "sld/generate.rs"]
 mod generate;
@@ -203,6 +205,10 @@ fn run_programs() {
     for seed in 0..count {
         if std::env::var_os("TABLOG_ORACLE_TRACE").is_some() {
             eprintln!("seed {seed}");
+        }
+        if let Some(dir) = std::env::var_os("TABLOG_ORACLE_DUMP") {
+            let path = Path::new(&dir).join(format!("seed{seed}.pl"));
+            std::fs::write(path, generate::program(seed).text).expect("writable dump directory");
         }
         match check(seed) {
             Ok(None) => compared += 1,
