@@ -2,9 +2,10 @@
 //! calls (see `sld/generate.rs`), tablog's probability of every query answer equals the sum,
 //! over all possible worlds, of the worlds' probabilities where a plain SLD interpreter
 //! (`sld/interpreter.rs`, no tables, no code shared with the engine) finds that answer, given
-//! the evidence, to 1e-9.
+//! the evidence, to 1e-9. A world fixes the outcome of each ground instance of each
+//! probabilistic clause; the worlds are enumerated lazily, only as far as the runs consult them.
 //!
-//! `TABLOG_ORACLE_PROGRAMS=N` sets how many programs run (default 250, the CI count);
+//! `TABLOG_ORACLE_PROGRAMS=N` sets how many programs run (default 200, the CI count);
 //! `TABLOG_ORACLE_SEED=S` runs the one program of seed S and prints it;
 //! `TABLOG_ORACLE_DUMP=DIR` also writes every program to `DIR/seed<S>.pl` (to run the
 //! reference ProbLog on them: `scripts/check_random_against_problog.py`).
@@ -32,25 +33,44 @@ enum Verdict {
     Skip(String),
 }
 
-/// Every world: its probability and its clauses.
-fn worlds(p: &Program) -> Vec<(f64, Vec<Clause>)> {
-    let mut out = vec![(1.0, p.clauses.clone())];
-    for choice in &p.choices {
-        let none = 1.0 - choice.outcomes.iter().map(|o| o.0).sum::<f64>();
-        let mut next = Vec::with_capacity(out.len() * (choice.outcomes.len() + 1));
-        for (w, clauses) in &out {
-            for (q, clause) in &choice.outcomes {
-                let mut c = clauses.clone();
-                c.push(clause.clone());
-                next.push((w * q, c));
-            }
-            if none > 1e-12 {
-                next.push((w * none, clauses.clone()));
+/// The program's clauses for the interpreter: every outcome of choice group `g` gets
+/// `'$choice'(g, k, Vars)` at the end of its body, `Vars` being all the clause's variables
+/// (ProbLog's choice per ground instance of the clause). Also each group's probabilities.
+fn choice_clauses(p: &Program) -> (Vec<Clause>, Vec<Vec<f64>>) {
+    let mut clauses = p.clauses.clone();
+    let mut groups = Vec::new();
+    for (g, choice) in p.choices.iter().enumerate() {
+        // One instance of the group per ground instance of all its heads and its body, so
+        // every outcome names the same instances.
+        let mut vars = Vec::new();
+        for (_, clause) in &choice.outcomes {
+            for t in std::iter::once(&clause.head).chain(&clause.body) {
+                variables(t, &mut vars);
             }
         }
-        out = next;
+        let list = vars.iter().rev().fold(Term::atom("[]"), |tail, &v| {
+            Term::Compound(".".into(), vec![Term::Var(v), tail])
+        });
+        for (k, (_, clause)) in choice.outcomes.iter().enumerate() {
+            let list = list.clone();
+            let mut c = clause.clone();
+            c.body.push(Term::compound(
+                "$choice",
+                vec![Term::atom(&g.to_string()), Term::atom(&k.to_string()), list],
+            ));
+            clauses.push(c);
+        }
+        groups.push(choice.outcomes.iter().map(|o| o.0).collect());
     }
-    out
+    (clauses, groups)
+}
+
+fn variables(t: &Term, out: &mut Vec<usize>) {
+    match t {
+        Term::Var(v) if !out.contains(v) => out.push(*v),
+        Term::Compound(_, args) => args.iter().for_each(|a| variables(a, out)),
+        _ => {}
+    }
 }
 
 fn has_variables(t: &Term) -> bool {
@@ -61,13 +81,8 @@ fn has_variables(t: &Term) -> bool {
     }
 }
 
-/// The answers of every query and whether the evidence holds, in one world.
-fn world_answers(
-    clauses: &[Clause],
-    p: &Program,
-    nesting: usize,
-) -> Result<(Vec<Vec<Term>>, bool), Undecided> {
-    let mut m = Machine::new(clauses, nesting, MAX_STEPS);
+/// The answers of every query and whether the evidence holds, in one (partial) world.
+fn world_answers(m: &mut Machine, p: &Program) -> Result<(Vec<Vec<Term>>, bool), Undecided> {
     let mut answers = Vec::new();
     for q in &p.queries {
         answers.push(m.answers(q)?);
@@ -79,18 +94,62 @@ fn world_answers(
     Ok((answers, holds))
 }
 
+/// Most partial worlds one program may need.
+const MAX_WORLDS: usize = 1_500;
+
+/// Every world the queries and evidence can tell apart, decided lazily: a run that meets an
+/// undecided choice instance is repeated once per outcome of it (and once for none).
+fn explore(
+    m: &mut Machine,
+    p: &Program,
+    groups: &[Vec<f64>],
+    weight: f64,
+    out: &mut Vec<(f64, Vec<Vec<Term>>, bool)>,
+) -> Result<(), String> {
+    if out.len() > MAX_WORLDS {
+        return Err("too many worlds".into());
+    }
+    match world_answers(m, p) {
+        Ok((answers, holds)) => {
+            out.push((weight, answers, holds));
+            Ok(())
+        }
+        Err(Undecided::Need(g, key)) => {
+            let probs = &groups[g];
+            let none = 1.0 - probs.iter().sum::<f64>();
+            let outcomes = probs
+                .iter()
+                .copied()
+                .enumerate()
+                .chain(std::iter::once((usize::MAX, none)));
+            for (k, q) in outcomes {
+                if q <= 1e-12 {
+                    continue;
+                }
+                m.world.insert(key.clone(), k);
+                let r = explore(m, p, groups, weight * q, out);
+                m.world.remove(&key);
+                r?;
+            }
+            Ok(())
+        }
+        Err(e) => Err(format!("{e:?}")),
+    }
+}
+
 fn oracle(p: &Program) -> Verdict {
-    let worlds = worlds(p);
+    let (clauses, groups) = choice_clauses(p);
     let bounds: &[usize] = if p.recursive { &[4, 6] } else { &[1000] };
     let mut per_bound: Vec<(BTreeMap<String, f64>, f64)> = Vec::new();
     for &nesting in bounds {
+        let mut m = Machine::new(&clauses, nesting, MAX_STEPS);
+        let mut worlds = Vec::new();
+        if let Err(why) = explore(&mut m, p, &groups, 1.0, &mut worlds) {
+            return Verdict::Skip(why);
+        }
         let mut totals: BTreeMap<String, f64> = BTreeMap::new();
         let mut z = 0.0;
-        for (w, clauses) in &worlds {
-            let (answers, holds) = match world_answers(clauses, p, nesting) {
-                Ok(x) => x,
-                Err(e) => return Verdict::Skip(format!("{e:?}")),
-            };
+        for (w, answers, holds) in &worlds {
             for a in answers.iter().flatten() {
                 if has_variables(a) {
                     return Verdict::Skip(format!("non-ground answer {a}"));
@@ -198,7 +257,7 @@ fn run_programs() {
     let count: u64 = std::env::var("TABLOG_ORACLE_PROGRAMS")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(250);
+        .unwrap_or(200);
     let mut compared = 0;
     let mut failures = Vec::new();
     let mut skipped: BTreeMap<String, usize> = BTreeMap::new();

@@ -19,13 +19,15 @@ pub(super) fn clauses(
     if let Some(name) = only {
         if !tables.iter().any(|t| t.name == name) {
             let names: Vec<&str> = tables.iter().map(|t| t.name.as_str()).collect();
-            return Err(Box::new(Diagnostic::new(
-                ErrorClass::UserError,
-                "tablog::db::table",
-                format!("the database has no table `{name}`"),
-            )
-            .at(span, "loaded here")
-            .help(format!("its tables: {}", names.join(", ")))));
+            return Err(Box::new(
+                Diagnostic::new(
+                    ErrorClass::UserError,
+                    "tablog::db::table",
+                    format!("the database has no table `{name}`"),
+                )
+                .at(span, "loaded here")
+                .help(format!("its tables: {}", names.join(", "))),
+            ));
         }
     }
     let mut text = String::new();

@@ -213,6 +213,39 @@ fn goal(b: &mut ClauseBuilder, rng: &mut Rng, lower: &[Pred], own: Option<&Pred>
     }
 }
 
+/// The clause with `dom(V)` appended for each of its variables, and its negations and
+/// collections replaced by `true` (their local variables would stay unbound).
+fn ground_by_dom(mut c: Clause) -> Clause {
+    let mut body: Vec<Term> = Vec::new();
+    for g in c.body.drain(..) {
+        let local =
+            matches!(&g, Term::Compound(n, _) if n == "\\+" || n == "findall" || n == "sort");
+        if !local {
+            body.push(g);
+        }
+    }
+    let mut vars = Vec::new();
+    for t in std::iter::once(&c.head).chain(&body) {
+        collect_vars(t, &mut vars);
+    }
+    body.extend(
+        vars.into_iter()
+            .map(|v| Term::compound("dom", vec![Term::Var(v)])),
+    );
+    if body.is_empty() {
+        body.push(Term::atom("true"));
+    }
+    Clause { head: c.head, body }
+}
+
+fn collect_vars(t: &Term, out: &mut Vec<usize>) {
+    match t {
+        Term::Var(v) if !out.contains(v) => out.push(*v),
+        Term::Compound(_, args) => args.iter().for_each(|a| collect_vars(a, out)),
+        _ => {}
+    }
+}
+
 fn rng_pick_pred<'a>(rng: &mut Rng, preds: &'a [Pred]) -> &'a Pred {
     rng.pick(preds)
 }
@@ -380,7 +413,37 @@ pub fn program(seed: u64) -> Program {
         for j in 0..1 + rng.below(3) {
             // The first clause never recurses, so a recursive predicate has a base case.
             let c = derived_clause(&mut rng, &head, &preds, own && j > 0);
-            if rng.chance(12) {
+            if rng.chance(14) {
+                // A probabilistic rule or annotated disjunction with variables: the body
+                // (calls and tests only) binds them, `dom/1` grounds what it leaves, and every
+                // ground instance of the clause is its own choice.
+                let rule = ground_by_dom(derived_clause(&mut rng, &head, &preds, false));
+                let (p, q) = (rng.tenths(), 1 + rng.below(9 - 1) as u32);
+                if rng.chance(50) || q + p > 10 {
+                    text.push_str(&format!("0.{p}::{}\n", show_clause(&rule)));
+                    choices.push(Choice {
+                        outcomes: vec![(p as f64 / 10.0, rule)],
+                    });
+                } else {
+                    // A second head: the same predicate with the arguments swapped or a
+                    // constant in place of one.
+                    let mut other = rule.clone();
+                    if let Term::Compound(_, args) = &mut other.head {
+                        if args.len() == 2 {
+                            args.swap(0, 1);
+                        } else {
+                            args[0] = constant(&mut rng);
+                        }
+                    }
+                    let heads =
+                        format!("0.{p}::{}; 0.{q}::{}", show(&rule.head), show(&other.head));
+                    let body: Vec<String> = rule.body.iter().map(show).collect();
+                    text.push_str(&format!("{heads} :- {}.\n", body.join(", ")));
+                    choices.push(Choice {
+                        outcomes: vec![(p as f64 / 10.0, rule), (q as f64 / 10.0, other)],
+                    });
+                }
+            } else if rng.chance(12) {
                 // A probabilistic rule: ground head, body of ground calls of 0-ary or
                 // lower predicates.
                 let p = rng.tenths();

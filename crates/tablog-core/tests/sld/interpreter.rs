@@ -5,7 +5,9 @@
 //! order; a call that is a variant of one of its ancestors is pruned (the ancestor finds
 //! the same answers by a shorter derivation), so positive recursion terminates. It knows
 //! only the builtins the generator writes: `true fail , ; = \= == \== var nonvar \+
-//! findall/3 sort/2`.
+//! findall/3 sort/2`, and `'$choice'(Group, Outcome, Vars)`, true when the world gives the
+//! ground instance `Vars` of choice group `Group` that outcome (a world is decided lazily: a
+//! choice it does not fix yet stops the run and names itself, see `sld_oracle.rs`).
 
 use std::collections::BTreeMap;
 use std::fmt;
@@ -107,11 +109,15 @@ pub enum Undecided {
     Steps,
     /// A goal the interpreter does not know.
     Unknown(String),
+    /// The world does not fix this choice yet: its group and its instance.
+    Need(usize, String),
+    /// A choice reached with unbound variables.
+    NonGroundChoice,
 }
 
 /// The clauses of one world, by predicate.
 pub struct Machine {
-    clauses: BTreeMap<(String, usize), Vec<Clause>>,
+    clauses: BTreeMap<(String, usize), std::rc::Rc<[Clause]>>,
     bindings: Vec<Option<Term>>,
     trail: Vec<usize>,
     /// The predicates of the calls being run, outermost first.
@@ -121,6 +127,8 @@ pub struct Machine {
     max_steps: u64,
     /// An error met inside a continuation, passed out by stopping the search.
     pending: Option<Undecided>,
+    /// The outcome of each choice instance decided so far (`usize::MAX`: none holds).
+    pub world: BTreeMap<String, usize>,
 }
 
 type Flow = Result<bool, Undecided>;
@@ -133,7 +141,7 @@ impl Machine {
             by_pred.entry(key).or_default().push(c.clone());
         }
         Machine {
-            clauses: by_pred,
+            clauses: by_pred.into_iter().map(|(k, v)| (k, v.into())).collect(),
             bindings: Vec::new(),
             trail: Vec::new(),
             ancestors: Vec::new(),
@@ -141,6 +149,7 @@ impl Machine {
             steps: 0,
             max_steps,
             pending: None,
+            world: BTreeMap::new(),
         }
     }
 
@@ -307,6 +316,23 @@ impl Machine {
                     self.solve(rest, on_solution)
                 }
             }
+            ("$choice", 3) => {
+                let vars = self.resolve(&args[2]);
+                if vars.max_var().is_some() {
+                    return Err(Undecided::NonGroundChoice);
+                }
+                let number = |t: &Term| match t {
+                    Term::Atom(a) => a.parse::<usize>().expect("a number"),
+                    _ => panic!("choice numbers are atoms"),
+                };
+                let (group, outcome) = (number(&args[0]), number(&args[1]));
+                let key = format!("{group}/{vars}");
+                match self.world.get(&key) {
+                    None => Err(Undecided::Need(group, key)),
+                    Some(&o) if o == outcome => self.solve(rest, on_solution),
+                    Some(_) => Ok(false),
+                }
+            }
             ("findall", 3) => {
                 let mut items = Vec::new();
                 let mark = self.trail.len();
@@ -407,7 +433,7 @@ impl Machine {
         let Some(clauses) = self.clauses.get(&key).cloned() else {
             return Err(Undecided::Unknown(format!("{}/{}", key.0, key.1)));
         };
-        for clause in &clauses {
+        for clause in clauses.iter() {
             let base = self.fresh(clause.nvars());
             let head = shift(&clause.head, base);
             let mark = self.trail.len();
