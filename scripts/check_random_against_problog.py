@@ -7,26 +7,13 @@ Typical use, with the SLD oracle's random programs:
     mkdir -p /tmp/oracle && TABLOG_ORACLE_DUMP=/tmp/oracle TABLOG_ORACLE_PROGRAMS=500 \\
         cargo test --release -p tablog-core --test sld_oracle
     scripts/check_random_against_problog.py ~/venv/bin/problog target/release/tablog /tmp/oracle
-Prints one line per program that differs (answers to 1e-9, or the error class) and a summary.
+Both run with `--format prolog` (read by check_against_problog.problog_run). Prints one line per
+program that differs (answers to 1e-9, or one side failing) and a summary.
 """
-import glob, os, re, subprocess, sys
+import glob, os, sys
 
-def run(cmd):
-    try:
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-    except subprocess.TimeoutExpired:
-        return None, "timeout"
-    vals = {}
-    for line in r.stdout.splitlines():
-        m = re.match(r"\s*(.*):\s+([0-9.e+-]+)\s*$", line)
-        if m:
-            vals[m.group(1).replace(" ", "")] = float(m.group(2))
-    err = None
-    if r.returncode != 0:
-        text = (r.stderr + r.stdout).strip()
-        m = re.search(r"(\w+(?:Error|Clause|Query|Cycle|Limit|Value|Feature))", text)
-        err = m.group(1) if m else "error"
-    return vals, err
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_against_problog import problog_run  # noqa: E402
 
 def main():
     args = sys.argv[1:]
@@ -39,8 +26,8 @@ def main():
     files = sorted(glob.glob(os.path.join(directory, "*.pl")), key=lambda f: (len(f), f))[:limit]
     same = differ = 0
     for f in files:
-        pv, pe = run([problog, f])
-        tv, te = run([tablog, f])
+        pv, pe = problog_run(problog, f)
+        tv, te = problog_run(tablog, f)
         if pe or te:
             ok = pe is not None and te is not None
             detail = "errors: problog %s, tablog %s" % (pe, te)

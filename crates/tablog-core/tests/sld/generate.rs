@@ -109,15 +109,23 @@ impl ClauseBuilder {
 
     /// An argument of a call: a variable seen before, a new one (kept), a constant, or `_`.
     fn argument(&mut self, rng: &mut Rng) -> Term {
-        match rng.below(100) {
-            0..=39 if !self.known.is_empty() => Term::Var(*rng.pick(&self.known)),
-            0..=59 => {
-                let v = self.fresh();
-                self.known.push(v);
-                Term::Var(v)
-            }
-            60..=84 => constant(rng),
-            _ => Term::Var(self.fresh()),
+        self.argument_in(rng, [40, 60, 85])
+    }
+
+    /// An argument drawn with these cumulative percentages: below `odds[0]` a variable seen
+    /// before (if any), below `odds[1]` a new kept one, below `odds[2]` a constant, else `_`.
+    fn argument_in(&mut self, rng: &mut Rng, odds: [usize; 3]) -> Term {
+        let r = rng.below(100);
+        if r < odds[0] && !self.known.is_empty() {
+            Term::Var(*rng.pick(&self.known))
+        } else if r < odds[1] {
+            let v = self.fresh();
+            self.known.push(v);
+            Term::Var(v)
+        } else if r < odds[2] {
+            constant(rng)
+        } else {
+            Term::Var(self.fresh())
         }
     }
 
@@ -255,19 +263,9 @@ fn derived_clause(rng: &mut Rng, head: &Pred, lower: &[Pred], recursive: bool) -
         nvars: 0,
         known: Vec::new(),
     };
-    let mut args = Vec::new();
-    for _ in 0..head.1 {
-        args.push(match rng.below(100) {
-            0..=24 if !b.known.is_empty() => Term::Var(*rng.pick(&b.known)),
-            0..=64 => {
-                let v = b.fresh();
-                b.known.push(v);
-                Term::Var(v)
-            }
-            65..=84 => constant(rng),
-            _ => Term::Var(b.fresh()),
-        });
-    }
+    let args = (0..head.1)
+        .map(|_| b.argument_in(rng, [25, 65, 85]))
+        .collect();
     let mut body = Vec::new();
     for _ in 0..1 + rng.below(3) {
         body.extend(goal(&mut b, rng, lower, recursive.then_some(head)));
