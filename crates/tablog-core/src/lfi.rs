@@ -425,7 +425,14 @@ fn instances(gp: &GroundProgram, tunables: &[Tunable]) -> Result<Vec<Instance>, 
             .collect();
         let patterns: Vec<Option<&ast::Term>> =
             heads.iter().map(|h| h.map(|k| &tunables[k].atom)).collect();
-        let args = model_text::head_args(&patterns, members[0].0 as usize, &head);
+        let known: Vec<(usize, Term)> = members
+            .iter()
+            .filter_map(|&(index, m)| match gp.node(m).kind {
+                NodeKind::Choice { head, .. } => Some((index as usize, gp.key_term(head))),
+                _ => None,
+            })
+            .collect();
+        let args = model_text::head_args(&patterns, &known);
         out.push(Instance {
             heads,
             fixed,

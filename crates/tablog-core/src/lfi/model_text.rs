@@ -144,18 +144,19 @@ fn internal(head: &Term) -> Vec<Diagnostic> {
     )]
 }
 
-/// The argument list of every head of an AD instance, given the ground atom of head `known`:
-/// its bindings instantiate the other heads' patterns (`None` where a variable stays unbound).
-pub fn head_args(
-    patterns: &[Option<&ast::Term>],
-    known: usize,
-    ground_head: &Term,
-) -> Vec<Option<String>> {
+/// The argument list of every head of an AD instance, given the ground atoms of the heads it
+/// has (`known`: head index and atom): their bindings instantiate the other heads' patterns,
+/// so a head whose variables only the body ties to the others' (`red(S); blue(T) :- S = T`)
+/// is named once any head is (`None` where a variable stays unbound).
+pub fn head_args(patterns: &[Option<&ast::Term>], known: &[(usize, Term)]) -> Vec<Option<String>> {
     let mut bound = FxHashMap::default();
-    let ok = match patterns.get(known).copied().flatten() {
-        Some(p) => bind(p, ground_head, &mut bound),
-        None => false,
-    };
+    let ok = !known.is_empty()
+        && known.iter().all(
+            |(i, ground_head)| match patterns.get(*i).copied().flatten() {
+                Some(p) => bind(p, ground_head, &mut bound),
+                None => false,
+            },
+        );
     patterns
         .iter()
         .map(|p| {
