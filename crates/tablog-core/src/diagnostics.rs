@@ -176,10 +176,25 @@ pub fn render(diags: &[Diagnostic], sources: &SourceMap, colour: bool) -> String
     let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(100);
     let mut out = String::new();
     for diag in diags {
-        let source = diag.span.map(|s| {
-            let file = sources.get(s.file);
-            miette::NamedSource::new(file.name.clone(), file.text.clone())
+        let source = diag.span.and_then(|s| {
+            let file = sources.try_get(s.file)?;
+            Some(miette::NamedSource::new(
+                file.name.clone(),
+                file.text.clone(),
+            ))
         });
+        // A span into a source this map lacks is shown without its source.
+        let shown;
+        let diag = if diag.span.is_some() && source.is_none() {
+            shown = Diagnostic {
+                span: None,
+                related: Vec::new(),
+                ..diag.clone()
+            };
+            &shown
+        } else {
+            diag
+        };
         let view = MietteView { diag, source };
         if handler.render_report(&mut out, &view).is_err() {
             out.push_str(&diag.headline());
@@ -187,7 +202,9 @@ pub fn render(diags: &[Diagnostic], sources: &SourceMap, colour: bool) -> String
         }
         for (span, text) in &diag.related {
             if Some(span.file) != diag.span.map(|s| s.file) {
-                let file = sources.get(span.file);
+                let Some(file) = sources.try_get(span.file) else {
+                    continue;
+                };
                 out.push_str(&format!(
                     "  note: {} ({}:{})\n",
                     text,

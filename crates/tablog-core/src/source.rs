@@ -78,9 +78,19 @@ impl SourceMap {
         &self.files[id.0 as usize]
     }
 
-    /// 1-based line number of a byte offset, for messages that name a line.
+    /// The source `id`, if this map has it (a diagnostic can come from a copy of a session
+    /// that added sources of its own, such as the queries `lfi` grounds).
+    pub fn try_get(&self, id: FileId) -> Option<&SourceFile> {
+        self.files.get(id.0 as usize)
+    }
+
+    /// 1-based line number of a byte offset, for messages that name a line (0 when the source
+    /// is not in this map).
     pub fn line_of(&self, span: Span) -> usize {
-        let text = &self.get(span.file).text;
+        let Some(file) = self.try_get(span.file) else {
+            return 0;
+        };
+        let text = &file.text;
         let end = (span.start as usize).min(text.len());
         text.as_bytes()[..end]
             .iter()

@@ -275,3 +275,22 @@ fn explain_prints_proofs_and_probabilities_like_problog() {
         "{out}"
     );
 }
+
+/// An error raised while grounding the examples' queries (ProbLog's completion of AD evidence
+/// asks `c(1,1)`, an unknown predicate, as ProbLog does) is reported, not a crash: its span
+/// points into a source of the learner's own copy of the session.
+#[test]
+fn lfi_errors_in_the_example_queries_are_reported() {
+    let (code, out, err) = tablog(&[
+        "lfi",
+        "tests/golden/errors/lfi_completion_unknown.model",
+        "tests/golden/errors/lfi_completion_unknown.ev",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(out.is_empty());
+    assert!(
+        err.contains("UnknownClause: no clauses found for 'c/2'"),
+        "{err}"
+    );
+    assert!(!err.contains("internal error"), "{err}");
+}
