@@ -103,10 +103,10 @@ pub struct GroundProgram {
     pub utilities: Vec<Utility>,
     /// Strategy constraints: `ensure_true` (must hold, `true`) and `ensure_false` (`false`).
     pub constraints: Vec<(Target, bool)>,
-    /// The literal of each ground call's answer: the atom's own derivations, as its
-    /// consumers use them (an atom can also be the answer of more general calls, with nodes of
-    /// their own).
-    pub ground_calls: FxHashMap<KeyId, Lit>,
+    /// The node of each ground call's answer, as its consumers use it: the atom's own
+    /// derivations (an atom can also be the answer of more general calls, with nodes of their
+    /// own).
+    pub ground_calls: FxHashMap<KeyId, NodeId>,
 }
 
 impl Target {
@@ -159,8 +159,8 @@ impl GroundProgram {
         }
     }
 
-    /// The literal of a ground `term` called as a goal, if the program made that call.
-    pub fn atom_lit(&self, term: &Term) -> Option<Lit> {
+    /// The node of a ground `term` called as a goal, if the program made that call.
+    pub fn atom_node(&self, term: &Term) -> Option<NodeId> {
         let key = self.keys.find(term, &self.interner)?;
         self.ground_calls.get(&key).copied()
     }

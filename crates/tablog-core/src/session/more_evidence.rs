@@ -4,7 +4,7 @@
 //! otherwise both are left unchanged (see [`super::Session::conjoin_evidence`]).
 
 use crate::circuit::Circuit;
-use crate::ground::ground_program::{GroundProgram, Lit, NodeKind, Target};
+use crate::ground::ground_program::{GroundProgram, Lit, NodeId, Target};
 use crate::term::Term;
 
 /// Conjoins `added` into the evidence of `gp` and `circuit`; `false` (nothing changed) when
@@ -23,31 +23,21 @@ pub(super) fn conjoin(
             compiled_acyclic[scc[0].0 as usize] = true;
         }
     }
-    // A choice the targets reach is a variable of the circuit.
-    for n in gp.relevant_nodes() {
-        if matches!(gp.node(n).kind, NodeKind::Choice { .. }) {
-            compiled_acyclic[n.0 as usize] = true;
-        }
-    }
-    let mut found: Vec<(Lit, bool)> = Vec::with_capacity(added.len());
+    let mut found: Vec<(NodeId, bool)> = Vec::with_capacity(added.len());
     for (term, value) in added {
         // `\+ A` is a literal, not an atom (a fresh run flips the value).
         if term.is_functor("\\+", 1) || term.is_functor("not", 1) {
             return false;
         }
-        match gp.atom_lit(term) {
-            Some(l) if compiled_acyclic[l.node().0 as usize] => found.push((l, *value)),
+        match gp.atom_node(term) {
+            Some(n) if compiled_acyclic[n.0 as usize] => found.push((n, *value)),
             _ => return false,
         }
     }
     let mut evidence = circuit.evidence;
-    for &(l, value) in &found {
-        let f = circuit.node_bdd[l.node().0 as usize];
-        let Ok(f) = (if value != l.is_neg() {
-            Ok(f)
-        } else {
-            circuit.bdd.not(f)
-        }) else {
+    for &(n, value) in &found {
+        let f = circuit.node_bdd[n.0 as usize];
+        let Ok(f) = (if value { Ok(f) } else { circuit.bdd.not(f) }) else {
             return false;
         };
         let Ok(e) = circuit.bdd.and(evidence, f) else {
@@ -57,10 +47,10 @@ pub(super) fn conjoin(
     }
     circuit.evidence = evidence;
     let span = gp.evidence.first().map(|(t, _)| t.span).unwrap_or_default();
-    for ((term, _), (l, value)) in added.iter().zip(found) {
+    for ((term, _), (n, value)) in added.iter().zip(found) {
         let target = Target {
             term: term.clone(),
-            lit: Some(l),
+            lit: Some(Lit::pos(n)),
             span,
         };
         gp.evidence.push((target, value));

@@ -5,7 +5,7 @@
 
 use super::{index, Cont, Engine, Halt, Res, NO_TABLE};
 use crate::diagnostics::{Diagnostic, ErrorClass};
-use crate::ground::ground_program::{Lit, NodeId, NodeKind};
+use crate::ground::ground_program::{Lit, NodeId};
 use crate::ground::heap::{KeyId, TermRef};
 use crate::ir::symbol::sym;
 use crate::ir::term::PredKey;
@@ -25,11 +25,20 @@ pub(super) struct Table {
     pub(super) pred: PredKey,
     pub(super) state: TableState,
     pub(super) answers: Vec<(KeyId, NodeId)>,
-    /// Set when the table completes: the literal each answer's consumers use, equal to its
-    /// node but shared with every equal complete node (see [`Engine::canonicalise`]).
-    pub(super) canonical: Vec<Lit>,
+    /// Set when the table completes: the node each answer's consumers use, equal to its own
+    /// but shared with every equal complete node (see [`Engine::canonicalise`]).
+    pub(super) canonical: Vec<NodeId>,
     /// The answers' keys, for deduplication (dropped when the table completes).
     pub(super) answer_set: FxHashSet<KeyId>,
+}
+
+impl Table {
+    /// Answer `i`: its key and the node that stands for it (its canonical node once the
+    /// table is complete, its own before).
+    fn answer(&self, i: usize) -> (KeyId, NodeId) {
+        let (key, node) = self.answers[i];
+        (key, self.canonical.get(i).copied().unwrap_or(node))
+    }
 }
 
 impl Engine<'_> {
@@ -110,9 +119,7 @@ impl Engine<'_> {
         let n = self.tables[t as usize].answers.len();
         let ground_goal = self.heap.is_ground(goal);
         for i in 0..n {
-            let table = &self.tables[t as usize];
-            let (ans, node) = table.answers[i];
-            let lit = table.canonical.get(i).copied().unwrap_or(Lit::pos(node));
+            let (ans, node) = self.tables[t as usize].answer(i);
             let m = self.heap.mark();
             let ok = ground_goal || {
                 let a = self.keys.decode(ans, &mut self.heap);
@@ -122,7 +129,7 @@ impl Engine<'_> {
                 if self.gp.nodes[node.0 as usize].certain {
                     k(self)
                 } else {
-                    self.with_lit(lit, k)
+                    self.with_lit(Lit::pos(node), k)
                 }
             } else {
                 Ok(())
@@ -193,28 +200,28 @@ impl Engine<'_> {
     /// is none, and equal subcircuits are compiled once).
     pub(super) fn canonicalise(&mut self, t: u32) {
         let answers = std::mem::take(&mut self.tables[t as usize].answers);
-        let mut canonical = Vec::with_capacity(answers.len());
-        for &(_, node) in &answers {
-            canonical.push(self.canonical_lit(node));
-        }
+        let canonical: Vec<NodeId> = answers
+            .iter()
+            .map(|&(_, n)| self.canonical_node(n))
+            .collect();
         let table = &mut self.tables[t as usize];
-        if let ([(key, _)], [lit]) = (&answers[..], &canonical[..]) {
+        if let ([(key, _)], [node]) = (&answers[..], &canonical[..]) {
             if *key == table.key {
-                self.gp.ground_calls.insert(*key, *lit);
+                self.gp.ground_calls.insert(*key, *node);
             }
         }
         table.answers = answers;
         table.canonical = canonical;
     }
 
-    fn canonical_lit(&mut self, node: NodeId) -> Lit {
+    fn canonical_node(&mut self, node: NodeId) -> NodeId {
         let n = &self.gp.nodes[node.0 as usize];
         if n.certain {
-            return Lit::pos(node);
+            return node;
         }
         let mut ids = n.bodies.clone();
         ids.sort_unstable();
-        Lit::pos(*self.aux_nodes.entry(ids).or_insert(node))
+        *self.aux_nodes.entry(ids).or_insert(node)
     }
 
     fn add_answer(&mut self, t: u32, goal: TermRef, lit_base: usize) -> Res {
@@ -283,17 +290,6 @@ impl Engine<'_> {
         // An answer equal to one found before (the evidence's, say) is reported by that node,
         // so what the evidence fixed about it holds for the query too.
         let table = &self.tables[t as usize];
-        let nodes = &self.gp.nodes;
-        Ok(table
-            .answers
-            .iter()
-            .zip(&table.canonical)
-            .map(|(&(key, node), &lit)| {
-                let shared = lit.node();
-                let usable = !lit.is_neg()
-                    && !matches!(nodes[shared.0 as usize].kind, NodeKind::Choice { .. });
-                (key, if usable { shared } else { node })
-            })
-            .collect())
+        Ok((0..table.answers.len()).map(|i| table.answer(i)).collect())
     }
 }
