@@ -45,13 +45,10 @@ fn db_rows(e: &mut Engine, args: TermRef, k: Cont) -> Res {
         let value = match e.heap.cell(a) {
             Cell::Int(v) => DbValue::Int(v),
             Cell::Float(v) => DbValue::Float(v),
+            // A quote-carrying atom (a cell read before) asks for its plain text.
             Cell::Atom(s) | Cell::Str(s) => {
-                let name = e.name(s);
-                let plain = name
-                    .strip_prefix('\'')
-                    .and_then(|n| n.strip_suffix('\''))
-                    .unwrap_or(name);
-                DbValue::Text(plain.to_string())
+                let plain = e.heap.aliases.get(&s).copied().unwrap_or(s);
+                DbValue::Text(e.name(plain).to_string())
             }
             // A compound matches no cell.
             Cell::Functor(..) => return Ok(()),
