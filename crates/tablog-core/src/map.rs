@@ -113,7 +113,7 @@ pub fn solve(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diag
         return Err(vec![inconsistent(gp)]);
     }
     let semiring = MapProduct {
-        weights: &w,
+        probability: Probability { weights: &w },
         map_levels: k,
     };
     // Below the MAP levels the semiring sums: the probabilities are its values there.

@@ -6,39 +6,40 @@
 //! edge skips takes its more probable value (factor `max(w, 1 − w)`); a skipped chance level
 //! sums to one. [`crate::evaluate::flat::argmax_path`] reads the maximiser off the MAP levels.
 
-use crate::evaluate::semiring::{Maximising, Semiring};
+use crate::evaluate::semiring::{Maximising, Probability, Semiring};
 
+/// [`Probability`] below the MAP levels, maximising at them.
 pub struct MapProduct<'a> {
-    pub weights: &'a [f64],
+    pub probability: Probability<'a>,
     /// The number of MAP levels (they come first).
     pub map_levels: u32,
 }
 
 impl MapProduct<'_> {
     fn best(&self, level: u32) -> f64 {
-        let w = self.weights[level as usize];
-        w.max(1.0 - w)
+        let (t, f) = self.probability.weights(level);
+        t.max(f)
     }
 }
 
 impl Semiring for MapProduct<'_> {
     type Value = f64;
     fn zero(&self) -> f64 {
-        0.0
+        self.probability.zero()
     }
     fn one(&self) -> f64 {
-        1.0
+        self.probability.one()
     }
     fn plus(&self, a: f64, b: f64) -> f64 {
-        a + b
+        self.probability.plus(a, b)
     }
     fn times(&self, a: f64, b: f64) -> f64 {
-        a * b
+        self.probability.times(a, b)
     }
     fn weights(&self, level: u32) -> (f64, f64) {
-        let w = self.weights[level as usize];
-        (w, 1.0 - w)
+        self.probability.weights(level)
     }
+    /// The maximised levels do not sum to one.
     fn normalised(&self) -> bool {
         false
     }

@@ -12,12 +12,13 @@
 //! maximiser of a skipped stretch; [`crate::evaluate::flat::argmax_path`] the rest.
 
 use crate::circuit::Circuit;
-use crate::evaluate::semiring::{Maximising, Semiring};
+use crate::evaluate::semiring::{LogProbability, Maximising, Semiring};
 
 /// Per-level tables of the group-wise maximisation (all in log space).
 pub struct MaxProduct {
-    lw: Vec<f64>,
-    lnw: Vec<f64>,
+    /// `(ln w, ln(1 − w))` by level, and the product (+) of log space.
+    logs: LogProbability,
+    levels: u32,
     /// First level of each level's choice group, and the level after its last.
     pub group_start: Vec<u32>,
     pub group_end: Vec<u32>,
@@ -30,11 +31,8 @@ pub struct MaxProduct {
 impl MaxProduct {
     pub fn new(circuit: &Circuit) -> MaxProduct {
         let n = circuit.vars.len();
-        let (lw, lnw): (Vec<f64>, Vec<f64>) = circuit
-            .vars
-            .iter()
-            .map(|v| (v.weight.ln(), (1.0 - v.weight).ln()))
-            .unzip();
+        let weights: Vec<f64> = circuit.vars.iter().map(|v| v.weight).collect();
+        let logs = LogProbability::new(&weights);
         let mut group_start = vec![0u32; n];
         let mut group_end = vec![n as u32; n];
         for l in 0..n {
@@ -52,7 +50,8 @@ impl MaxProduct {
             } else {
                 suffix[l + 1]
             };
-            suffix[l] = lw[l].max(lnw[l] + next);
+            let (lw, lnw) = logs.weights(l as u32);
+            suffix[l] = lw.max(lnw + next);
         }
         let mut cum = vec![0.0; n + 1];
         for l in 0..n {
@@ -64,8 +63,8 @@ impl MaxProduct {
                 };
         }
         MaxProduct {
-            lw,
-            lnw,
+            logs,
+            levels: n as u32,
             group_start,
             group_end,
             suffix,
@@ -75,12 +74,12 @@ impl MaxProduct {
 
     /// Number of levels.
     pub fn len(&self) -> u32 {
-        self.lw.len() as u32
+        self.levels
     }
 
     /// True for a circuit without variables.
     pub fn is_empty(&self) -> bool {
-        self.lw.is_empty()
+        self.levels == 0
     }
 
     /// Sets the levels `from..to` of `assignment` to the maximiser of [`Semiring::skipped`].
@@ -96,7 +95,8 @@ impl MaxProduct {
             } else {
                 self.suffix[l as usize + 1]
             };
-            if self.lw[l as usize] > self.lnw[l as usize] + next {
+            let (lw, lnw) = self.logs.weights(l);
+            if lw > lnw + next {
                 assignment[l as usize] = true;
                 l = end;
             } else {
@@ -109,19 +109,19 @@ impl MaxProduct {
 impl Semiring for MaxProduct {
     type Value = f64;
     fn zero(&self) -> f64 {
-        f64::NEG_INFINITY
+        self.logs.zero()
     }
     fn one(&self) -> f64 {
-        0.0
+        self.logs.one()
     }
     fn plus(&self, a: f64, b: f64) -> f64 {
         a.max(b)
     }
     fn times(&self, a: f64, b: f64) -> f64 {
-        a + b
+        self.logs.times(a, b)
     }
     fn weights(&self, level: u32) -> (f64, f64) {
-        (self.lw[level as usize], self.lnw[level as usize])
+        self.logs.weights(level)
     }
     fn normalised(&self) -> bool {
         false
@@ -134,7 +134,7 @@ impl Semiring for MaxProduct {
             return 0.0;
         }
         let end = self.group_end[from as usize];
-        let falses = |a: u32, b: u32| (a..b).map(|l| self.lnw[l as usize]).sum::<f64>();
+        let falses = |a: u32, b: u32| (a..b).map(|l| self.logs.weights(l).1).sum::<f64>();
         if to < end {
             // Entering mid-group: only the path with the skipped heads false reaches `to`.
             return falses(from, to);
