@@ -172,25 +172,18 @@ fn disjunction(
     let mut pos: Vec<Vec<Lit>> = Vec::new();
     let mut neg: Vec<Vec<Lit>> = Vec::new();
     let mut other: Vec<&[Lit]> = Vec::new();
+    // A normalised body holds a node at most once, with one sign.
     for &body in bodies {
-        if let Some(i) = body.iter().position(|l| l.node() == x && !l.is_neg()) {
-            pos.push(
-                body.iter()
-                    .enumerate()
-                    .filter(|&(j, _)| j != i)
-                    .map(|(_, &l)| l)
-                    .collect(),
-            );
-        } else if let Some(i) = body.iter().position(|l| l.node() == x) {
-            neg.push(
-                body.iter()
-                    .enumerate()
-                    .filter(|&(j, _)| j != i)
-                    .map(|(_, &l)| l)
-                    .collect(),
-            );
-        } else {
-            other.push(body);
+        match body.iter().position(|l| l.node() == x) {
+            Some(i) => {
+                let rest: Vec<Lit> = [&body[..i], &body[i + 1..]].concat();
+                if body[i].is_neg() {
+                    neg.push(rest);
+                } else {
+                    pos.push(rest);
+                }
+            }
+            None => other.push(body),
         }
     }
     let xf = node_bdd[x.0 as usize];
