@@ -8,7 +8,8 @@ Default: every crates/tablog/tests/golden/**/*.pl with `problog` from PATH. For 
 A case with a `% task: dt [local]` or `% task: map [marginal]` line runs `problog dt [-s local]`
 or `problog map` and is compared with the `----- DECISIONS` section (decisions exactly, SCORE
 to 1e-9); `% task: lfi EXAMPLES ARGS` runs `problog lfi` (a CSV table converted to .ev) and
-compares the parameters in order (to 1e-7, ProbLog prints 8 decimals) and the iterations;
+compares the parameters by name (to 1e-7, ProbLog prints 8 decimals; ProbLog's order of keyed
+parameters follows a Python set) and the iterations;
 `% task: mpe` runs `problog mpe` and compares the signed atoms and the probability (to 1e-9);
 `% task: explain` runs `problog explain` and compares, per query, the `% P=` value of each
 proof in order and the probabilities (to 1e-8: ProbLog prints 8 digits; choice names differ,
@@ -88,6 +89,16 @@ def csv_to_ev(path):
     f.close()
     return f.name
 
+def by_name(pairs):
+    """Learned parameters keyed `name#k` (the k-th parameter of that name): ProbLog lists keyed
+    parameters in the order of a Python set, which changes from run to run for atom keys."""
+    vals, seen = {}, {}
+    for n, w in pairs:
+        n = n.replace(" ", "")
+        seen[n] = seen.get(n, -1) + 1
+        vals["%s#%d" % (n, seen[n])] = w
+    return vals
+
 def problog_lfi(problog, path, args):
     ev = os.path.join(os.path.dirname(path), args[0])
     if ev.endswith(".csv"):
@@ -101,7 +112,7 @@ def problog_lfi(problog, path, args):
         return None, (r.stdout.strip().splitlines() or ["error"])[-1]
     weights = [float(w) for w in split_top(m.group(2))]
     names = split_top(m.group(3))
-    vals = {"%d:%s" % (i, n): w for i, (n, w) in enumerate(zip(names, weights))}
+    vals = by_name(zip(names, weights))
     vals["ITERATIONS"] = float(m.group(4))
     return vals, None
 
@@ -169,10 +180,9 @@ def expected_of(path):
                 vals["%s#%d" % (q, i)] = float(value)
         return vals, None
     if text.startswith("----- PARAMETERS"):
-        vals = {}
-        for i, line in enumerate(text.splitlines()[1:]):
-            name, value = line.rsplit(": ", 1)
-            vals[name if name == "ITERATIONS" else "%d:%s" % (i, name)] = float(value)
+        pairs = [line.rsplit(": ", 1) for line in text.splitlines()[1:]]
+        vals = by_name((n, float(v)) for n, v in pairs if n != "ITERATIONS")
+        vals.update({n: float(v) for n, v in pairs if n == "ITERATIONS"})
         return vals, None
 
 def main():

@@ -30,6 +30,9 @@ pub struct GroundOptions {
     pub task: GroundTask,
     /// Nested inference for `subquery/2,3` (the session passes compile + evaluate).
     pub evaluator: Option<engine::Evaluator>,
+    /// Record which tables each table called and the choices it reached
+    /// ([`GroundProgram::call_graph`]), as learning needs.
+    pub record_calls: bool,
 }
 
 /// Which targets the ground program is built for (evidence is always included).
@@ -53,9 +56,16 @@ pub fn ground(
     engine.budget = options.budget.clone();
     engine.evaluator = options.evaluator;
     engine.interrupt = interrupt;
+    if options.record_calls {
+        engine.call_graph = Some(Default::default());
+    }
     match ground_all(&mut engine, options.task) {
         Ok(()) => {
             let mut gp = std::mem::take(&mut engine.gp);
+            gp.call_graph = engine.call_graph.take().map(|mut g| {
+                g.finish();
+                g
+            });
             gp.keys = std::mem::take(&mut engine.keys);
             gp.interner = std::mem::take(&mut engine.interner);
             Ok((gp, std::mem::take(&mut engine.output)))
@@ -186,6 +196,10 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
             for req in collect(engine, pred(sym::QUERY, 1), &mut |_, _, _| Ok(()))? {
                 let (targets, _) =
                     ground_request(engine, req.term, req.span, true, false, propagated.as_mut())?;
+                if let Some(g) = &mut engine.call_graph {
+                    let t = engine.last_table;
+                    g.query_tables.extend(targets.iter().map(|_| t));
+                }
                 engine.gp.queries.extend(targets);
             }
         }

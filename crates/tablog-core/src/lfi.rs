@@ -32,7 +32,7 @@ use crate::circuit::{self, CompileOptions};
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::evaluate::flat::{self, Flat};
 use crate::evaluate::semiring::LogProbability;
-use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
+use crate::ground::ground_program::{self, GroundProgram, GroupKind, Lit, NodeId, NodeKind};
 use crate::ground::{self, GroundOptions};
 use crate::session::Session;
 use crate::syntax::ast;
@@ -77,9 +77,17 @@ pub struct Tunable {
     /// The annotation `t(...)` and the head atom as written.
     pub annotation: ast::Term,
     pub atom: ast::Term,
-    /// Variables of `t(_, X, ...)` that key the parameter.
+    /// Variables that key the parameter: those of the clause's last head's `t(_, X, ...)`,
+    /// as in ProbLog.
     pub key_vars: Vec<String>,
+    /// This head's own `t(_, X, ...)` arguments after the first, which name a keyed
+    /// parameter position by position (`t(_,1)::c(1)`).
+    pub name_vars: Vec<Option<String>>,
+    /// The clause's variables, in the order of a ground instance's variable list.
+    pub clause_vars: Vec<String>,
     pub start: f64,
+    /// The mass the clause's tunable heads share: 1 minus its fixed heads' probabilities.
+    pub available: f64,
     /// Span of the whole clause and of the annotation, for the learned program's text.
     pub clause_span: crate::source::Span,
 }
@@ -124,15 +132,24 @@ pub fn learn(
     let (atoms, atom_index) = observed_atoms(&distinct);
     let queries: String = atoms.iter().map(|a| format!("query({a}).\n")).collect();
     let mut grounded = session.with_facts("<examples>", &queries)?;
-    let (gp, _) = ground::ground(
+    let ground_options = GroundOptions {
+        record_calls: true,
+        ..options.ground.clone()
+    };
+    let (mut gp, _) = ground::ground(
         &grounded.program,
         grounded.builtins(),
-        &options.ground,
+        &ground_options,
         None,
     )?;
     grounded.timings = Default::default();
     let model_queries = gp.queries.len() - atoms.len();
     let atom_lits: Vec<Option<Lit>> = gp.queries[model_queries..].iter().map(|t| t.lit).collect();
+    let atom_tables: Vec<Option<u32>> = match &gp.call_graph {
+        Some(g) => g.query_tables[model_queries..].to_vec(),
+        None => vec![None; atom_lits.len()],
+    };
+    add_unused_tunables(&mut gp);
     // The tunable instances' bodies may use any atom: compile them all.
     let compile_options = circuit::CompileOptions {
         every_atom: true,
@@ -152,6 +169,7 @@ pub fn learn(
             example,
             &atom_index,
             &atom_lits,
+            &atom_tables,
             &instances,
             &mut roots,
         )
@@ -191,14 +209,57 @@ pub fn learn(
         previous = score;
     }
     let key_terms = keys.iter().zip(instances.iter().map(|i| i.key.as_slice()));
+    let mut values = model_text::parameters(params.values, key_terms);
+    // A keyed parameter no example reaches keeps its start, under its unkeyed name (ProbLog).
+    for (vals, t) in values.iter_mut().zip(&tunables) {
+        if vals.is_empty() {
+            vals.push(Parameter {
+                key: Vec::new(),
+                value: t.start,
+            });
+        }
+    }
     Ok(Learned {
         tunables,
-        values: model_text::parameters(params.values, key_terms),
+        values,
         log_likelihood,
         iterations,
         distinct_examples: distinct.len(),
         ignored_examples: ignored,
     })
+}
+
+/// Makes the atoms that hold a tunable choice no target reaches targets too, so the circuit
+/// has their variables: a choice met only on a failed branch (`path(a,a)` tried `edge(a,b)`)
+/// still counts for the example that met it, with `P(head | e)` its prior.
+fn add_unused_tunables(gp: &mut GroundProgram) {
+    let relevant = gp.relevant_nodes();
+    let mut is_relevant = vec![false; gp.nodes.len()];
+    for n in relevant {
+        is_relevant[n.0 as usize] = true;
+    }
+    let tunable_choice = |gp: &GroundProgram, l: &Lit| {
+        !l.is_neg()
+            && !is_relevant[l.node().0 as usize]
+            && matches!(gp.node(l.node()).kind, NodeKind::Choice { group, .. }
+                if gp.groups[group as usize].kind == GroupKind::Tunable)
+    };
+    let owners: Vec<NodeId> = (0..gp.nodes.len() as u32)
+        .map(NodeId)
+        .filter(|&n| {
+            gp.node(n).bodies.iter().any(|&b| {
+                gp.bodies[b as usize].iter().any(|l| tunable_choice(gp, l))
+            })
+        })
+        .collect();
+    for n in owners {
+        let term = gp.node_term(n);
+        gp.queries.push(ground_program::Target {
+            term,
+            lit: Some(Lit::pos(n)),
+            span: Default::default(),
+        });
+    }
 }
 
 /// The distinct examples with their multiplicity, in first-seen order.
@@ -268,21 +329,32 @@ fn tunables(
             ast::Item::Clause { span, .. } | ast::Item::Directive { span, .. } => *span,
         };
         // ProbLog draws one more number than there are random starts, for every clause.
-        let mut prior = 0.0;
+        let (mut prior, mut fixed) = (0.0, 0.0);
         let mut random_heads = 0;
         for c in choices {
-            if let ast::Annotation::Tunable { init, .. } = &c.annotation {
-                match number(init) {
+            match &c.annotation {
+                ast::Annotation::Tunable { init, .. } => match number(init) {
                     Some(p) => prior += p,
                     None => random_heads += 1,
-                }
+                },
+                ast::Annotation::Value(p) => fixed += number(p).unwrap_or(0.0),
+                ast::Annotation::Decision => {}
             }
         }
         let draws: Vec<f64> = (0..=random_heads).map(|_| rng.random()).collect();
-        let norm = (1.0 - prior) / draws.iter().sum::<f64>();
+        let norm = (1.0 - prior - fixed) / draws.iter().sum::<f64>();
         let mut pool: Vec<f64> = draws.iter().map(|r| r * norm).collect();
         let Some(source) = session.program.choices.iter().position(|s| s.span == span) else {
             continue;
+        };
+        // ProbLog keys every head of a clause by the variables of its *last* head's
+        // annotation (so `t(_,X)::c(X); t(_)::b(X)` has one unkeyed parameter per head).
+        let key_vars: Vec<String> = match choices.last().map(|c| &c.annotation) {
+            Some(ast::Annotation::Tunable { init, args }) => std::iter::once(init)
+                .chain(args)
+                .filter_map(named_var)
+                .collect(),
+            _ => Vec::new(),
         };
         for (index, c) in choices.iter().enumerate() {
             let ast::Annotation::Tunable { init, args } = &c.annotation else {
@@ -292,13 +364,7 @@ fn tunables(
                 Some(p) => p,
                 None => pool.pop().expect("one draw per random start"),
             };
-            let key_vars = args
-                .iter()
-                .filter_map(|a| match &a.kind {
-                    ast::TermKind::Var(v) if !v.starts_with('_') => Some(v.clone()),
-                    _ => None,
-                })
-                .collect();
+            let name_vars = args.iter().map(named_var).collect();
             let annotation = ast::Term {
                 span: c.span,
                 kind: ast::TermKind::Compound(
@@ -313,13 +379,24 @@ fn tunables(
                 index: index as u32,
                 annotation,
                 atom: c.atom.clone(),
-                key_vars,
+                key_vars: key_vars.clone(),
+                name_vars,
+                clause_vars: session.program.choices[source].var_names.clone(),
                 start,
+                available: 1.0 - fixed,
                 clause_span: span,
             });
         }
     }
     Ok(out)
+}
+
+/// The name of a variable that is not anonymous.
+fn named_var(t: &ast::Term) -> Option<String> {
+    match &t.kind {
+        ast::TermKind::Var(v) if !v.starts_with('_') => Some(v.clone()),
+        _ => None,
+    }
 }
 
 fn number(t: &ast::Term) -> Option<f64> {
@@ -404,13 +481,20 @@ fn instances(gp: &GroundProgram, tunables: &[Tunable]) -> Result<Vec<Instance>, 
         }
         let mut members = group.members.clone();
         members.sort();
-        let (_, first) = members[0];
-        let NodeKind::Choice { head, .. } = gp.node(first).kind else {
-            continue;
+        // The key, from the first materialised tunable head or else the instance's bindings.
+        let tunable_head = members.iter().find_map(|&(index, m)| {
+            let k = heads[index as usize]?;
+            match gp.node(m).kind {
+                NodeKind::Choice { head, .. } => Some((k, gp.key_term(head))),
+                _ => None,
+            }
+        });
+        let (t, head) = match tunable_head {
+            Some((k, head)) => (&tunables[k], Some(head)),
+            None => (&tunables[heads_of[0].1], None),
         };
-        let t = &tunables[heads[members[0].0 as usize].unwrap_or(heads_of[0].1)];
-        let head = gp.key_term(head);
-        let key = model_text::key_of(t, &head)?;
+        let bindings = group.vars.map(|v| gp.key_term(v));
+        let key = model_text::key_of(t, head.as_ref(), bindings.as_ref())?;
         let mut bodies: Vec<Vec<Lit>> = members
             .iter()
             .flat_map(|(_, m)| bodies_of.get(m).cloned().unwrap_or_default())
@@ -490,32 +574,47 @@ fn plan_example(
     example: &Example,
     atom_index: &FxHashMap<String, usize>,
     atom_lits: &[Option<Lit>],
+    atom_tables: &[Option<u32>],
     instances: &[Instance],
     roots: &mut RootSet,
 ) -> Result<ExamplePlan, crate::circuit::bdd::Exhausted> {
     let lit_bdd = |bdd: &mut Bdd, l: Lit| circuit::literal(bdd, node_bdd, l);
     let mut e = base_evidence;
-    let mut start_nodes = Vec::new();
+    let (mut start_nodes, mut start_tables) = (Vec::new(), Vec::new());
     for (atom, value) in &example.atoms {
-        let f = match atom_lits[atom_index[atom]] {
+        let i = atom_index[atom];
+        let f = match atom_lits[i] {
             Some(l) => {
-                start_nodes.push(l.node());
+                match atom_tables[i] {
+                    Some(t) => start_tables.push(t),
+                    None => start_nodes.push(l.node()),
+                }
                 lit_bdd(bdd, l)?
             }
-            None => FALSE,
+            None => {
+                start_tables.extend(atom_tables[i]);
+                FALSE
+            }
         };
         let f = if *value { f } else { bdd.not(f)? };
         e = bdd.and(e, f)?;
     }
-    // Instances relevant to the example: their choices are reachable from its evidence.
-    let reachable = reachable_choices(gp, &start_nodes);
+    // Instances relevant to the example: the choices its own grounding would touch, as
+    // ProbLog grounds each example on its own and keeps every fact it met, on failed
+    // branches too (a query without a table: the choices its derivations hold).
+    let mut reachable = reachable_choices(gp, &start_nodes);
+    if let Some(g) = &gp.call_graph {
+        reachable.extend(g.touched(&start_tables));
+    }
     let mut plans = Vec::new();
     for (i, inst) in instances.iter().enumerate() {
-        // The heads this example's ground program reaches; none: the instance is irrelevant.
+        // The tunable heads this example's ground program reaches; none: the instance is
+        // irrelevant (ProbLog queries only the tunable heads its ground program holds, so a
+        // fixed head beside them does not make the instance count).
         let reached: Vec<u32> = inst
             .members
             .iter()
-            .filter(|(_, m)| reachable.contains(m))
+            .filter(|(index, m)| inst.heads[*index as usize].is_some() && reachable.contains(m))
             .map(|&(index, _)| index)
             .collect();
         if reached.is_empty() {
@@ -658,7 +757,8 @@ impl Params {
         score
     }
 
-    /// Scales each tunable AD's weights (per key) to the mass its fixed heads leave.
+    /// Scales each tunable AD's weights (per key) to the mass its fixed heads leave, as ProbLog's
+    /// `_normalize_weights` does.
     fn normalize(&mut self, tunables: &[Tunable]) {
         let mut ads: Vec<(u32, Vec<usize>)> = Vec::new();
         for (k, t) in tunables.iter().enumerate() {
@@ -687,7 +787,8 @@ impl Params {
                             .unwrap_or(0.0)
                     })
                     .sum();
-                let n = if w != 0.0 { 1.0 / w } else { 1.0 };
+                let available = tunables[members[0]].available;
+                let n = if w != 0.0 { available / w } else { available };
                 for &m in &members {
                     let v = self.values[m]
                         .iter()

@@ -210,23 +210,29 @@ fn lower_clause(
     match head {
         Head::Plain(h) => store(program, &h, body.as_ref(), span, is_builtin, errors),
         Head::Choices(choices) => {
-            let kind = match choices[0].annotation {
-                Annotation::Decision => ChoiceKind::Decision,
-                Annotation::Tunable { .. } => ChoiceKind::Tunable,
-                Annotation::Value(_) => ChoiceKind::Probabilistic,
+            // Fixed probabilities may sit beside `t(...)` heads (they keep their value while
+            // the tunable heads share the rest, as in ProbLog); decisions stand alone.
+            let decisions = choices
+                .iter()
+                .filter(|c| matches!(c.annotation, Annotation::Decision))
+                .count();
+            let tunable = choices
+                .iter()
+                .any(|c| matches!(c.annotation, Annotation::Tunable { .. }));
+            let kind = match (decisions, tunable) {
+                (0, true) => ChoiceKind::Tunable,
+                (0, false) => ChoiceKind::Probabilistic,
+                _ => ChoiceKind::Decision,
             };
-            if choices.iter().any(|c| {
-                std::mem::discriminant(&c.annotation)
-                    != std::mem::discriminant(&choices[0].annotation)
-            }) {
+            if decisions > 0 && decisions < choices.len() {
                 errors.push(
                     Diagnostic::new(
                         ErrorClass::ParseError,
                         "tablog::lower::mixed_annotations",
                         "an annotated disjunction mixes kinds of annotation",
                     )
-                    .at(span, "probabilities, `t(_)` and `?` in one disjunction")
-                    .help("use one kind of annotation for all heads"),
+                    .at(span, "decisions `?` beside other heads in one disjunction")
+                    .help("a decision is a head of its own: write `?::a; ?::b.` or separate clauses"),
                 );
                 return;
             }
@@ -255,6 +261,7 @@ fn lower_clause(
                 span,
                 heads: choices.iter().map(|c| c.span).collect(),
                 must_be_ground,
+                var_names: var_names.clone(),
             }));
             let at = |s: Span, kind| Term { span: s, kind };
             let vars: Vec<Term> = var_names

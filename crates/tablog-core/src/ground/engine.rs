@@ -24,6 +24,7 @@
 //! - [`index`]: first-argument indexing of clauses.
 
 pub mod arith;
+pub mod call_graph;
 mod choice;
 mod completion;
 mod control;
@@ -142,6 +143,10 @@ pub struct Engine<'p> {
     /// `tablog_tabletop::Timeline` here), created by the extension's first call and dropped
     /// with the engine.
     pub extension: Option<Box<dyn Any + Send>>,
+    /// What each table called and which choices it reached, when asked for (learning).
+    pub call_graph: Option<call_graph::CallGraph>,
+    /// The table of the last top-level call [`Engine::answers_of`] made.
+    pub last_table: Option<u32>,
 }
 
 /// Probabilities of a ground program's queries given its evidence.
@@ -188,6 +193,8 @@ impl<'p> Engine<'p> {
             retracted: FxHashSet::default(),
             clause_frames: Vec::new(),
             extension: None,
+            call_graph: None,
+            last_table: None,
         }
     }
 

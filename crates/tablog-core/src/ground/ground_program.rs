@@ -75,6 +75,9 @@ pub struct Group {
     pub probs: Vec<f64>,
     /// The choice node of each head that occurs in the ground program.
     pub members: Vec<(u32, NodeId)>,
+    /// For a tunable group, the ground instance's variable list (the source's
+    /// `var_names`, bound): learning reads a parameter's key from it.
+    pub vars: Option<KeyId>,
 }
 
 /// A query or evidence atom after grounding.
@@ -107,6 +110,9 @@ pub struct GroundProgram {
     /// derivations (an atom can also be the answer of more general calls, with nodes of their
     /// own).
     pub ground_calls: FxHashMap<KeyId, NodeId>,
+    /// What each table called and which choices it reached, when grounding was asked to
+    /// record it (learning).
+    pub call_graph: Option<super::engine::call_graph::CallGraph>,
 }
 
 impl Target {

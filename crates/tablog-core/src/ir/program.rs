@@ -70,6 +70,10 @@ pub struct ChoiceSource {
     /// choice is made: all but those that occur only inside `\+`, `not/1` or a collecting
     /// goal, which ProbLog's grounding never binds (it checks the others).
     pub must_be_ground: Vec<u32>,
+    /// The names of the choice's variable list, in order (head, annotation, then body
+    /// variables), so a ground instance's bindings can be read back (learning keys a
+    /// `t(_, I)` parameter by `I`, which may occur only in the body).
+    pub var_names: Vec<String>,
 }
 
 #[derive(Clone, Debug, Default)]

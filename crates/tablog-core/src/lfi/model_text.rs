@@ -112,25 +112,38 @@ fn bind(pattern: &ast::Term, ground: &Term, out: &mut FxHashMap<String, Term>) -
 }
 
 /// The key of a tunable's ground instance, read from the instance's ground head.
-pub fn key_of(t: &Tunable, ground_head: &Term) -> Result<Vec<Term>, Vec<Diagnostic>> {
+pub fn key_of(
+    t: &Tunable,
+    ground_head: Option<&Term>,
+    instance_vars: Option<&Term>,
+) -> Result<Vec<Term>, Vec<Diagnostic>> {
     if t.key_vars.is_empty() {
         return Ok(Vec::new());
     }
     let mut bound = FxHashMap::default();
-    if !bind(&t.atom, ground_head, &mut bound) {
-        return Err(internal(ground_head));
+    if let Some(h) = ground_head {
+        if !bind(&t.atom, h, &mut bound) {
+            return Err(internal(h));
+        }
     }
+    // A key variable the head lacks (`t(_, I)::pick :- item(I).`) takes its value from the
+    // instance's bindings, the clause's variable list.
+    let values = instance_vars.and_then(|v| v.list_items()).unwrap_or_default();
     t.key_vars
         .iter()
         .map(|v| {
-            bound.get(v).cloned().ok_or_else(|| {
+            let from_body = || {
+                let i = t.clause_vars.iter().position(|n| n == v)?;
+                values.get(i).filter(|x| x.is_ground()).map(|x| (*x).clone())
+            };
+            bound.get(v).cloned().or_else(from_body).ok_or_else(|| {
                 vec![Diagnostic::new(
-                    ErrorClass::UnsupportedFeature,
+                    ErrorClass::NonGroundProbabilisticClause,
                     "tablog::lfi::key_variable",
-                    format!("the parameter key `{v}` does not occur in the head"),
+                    format!("the parameter key `{v}` is not bound by the clause"),
                 )
                 .at(t.annotation.span, "in this annotation")
-                .help("a key variable of t(_, X) must occur in the annotated head")]
+                .help("a key variable of t(_, X) must be bound by the head or the body")]
             })
         })
         .collect()
@@ -150,13 +163,12 @@ fn internal(head: &Term) -> Vec<Diagnostic> {
 /// is named once any head is (`None` where a variable stays unbound).
 pub fn head_args(patterns: &[Option<&ast::Term>], known: &[(usize, Term)]) -> Vec<Option<String>> {
     let mut bound = FxHashMap::default();
-    let ok = !known.is_empty()
-        && known.iter().all(
-            |(i, ground_head)| match patterns.get(*i).copied().flatten() {
-                Some(p) => bind(p, ground_head, &mut bound),
-                None => false,
-            },
-        );
+    // Heads without a pattern (fixed probabilities beside tunable ones) name nothing.
+    let known: Vec<(&ast::Term, &Term)> = known
+        .iter()
+        .filter_map(|(i, h)| Some((patterns.get(*i).copied().flatten()?, h)))
+        .collect();
+    let ok = !known.is_empty() && known.iter().all(|(p, h)| bind(p, h, &mut bound));
     patterns
         .iter()
         .map(|p| {
@@ -231,9 +243,15 @@ fn substitution<'a>(t: &'a Tunable, key: &[Term]) -> FxHashMap<&'a str, String> 
         .collect()
 }
 
-/// ProbLog's name of a parameter: `t(_)::heads`, `t(0.5)::h`, `t(_,blue)::likes(X,blue)`.
+/// ProbLog's name of a parameter: `t(_)::heads`, `t(0.5)::h`, `t(_,blue)::likes(X,blue)`: the
+/// head's own annotation arguments, position by position, take the key's values.
 pub fn parameter_name(t: &Tunable, key: &[Term]) -> String {
-    let subst = substitution(t, key);
+    let subst: FxHashMap<&str, String> = t
+        .name_vars
+        .iter()
+        .zip(key.iter().map(canonical_term))
+        .filter_map(|(v, k)| Some((v.as_deref()?, k)))
+        .collect();
     let mut out = String::new();
     write_substituted(&mut out, &t.annotation, &subst);
     out.push_str("::");

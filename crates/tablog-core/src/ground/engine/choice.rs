@@ -61,6 +61,7 @@ impl Engine<'_> {
             }
         }
         let node = self.choice_leaf(group, index, head_t)?;
+        self.record_choice(node);
         self.with_lit(Lit::pos(node), k)
     }
 
@@ -101,12 +102,14 @@ impl Engine<'_> {
             return Ok(g);
         }
         let probs = self.group_probs(source, kind, probs_t)?;
+        let vars = (kind == GroupKind::Tunable).then(|| self.keys.encode(&self.heap, vars_t));
         let g = self.gp.groups.len() as u32;
         self.gp.groups.push(Group {
             kind,
             source,
             probs,
             members: Vec::new(),
+            vars,
         });
         self.group_of.insert(gkey, g);
         Ok(g)

@@ -103,6 +103,7 @@ impl Engine<'_> {
             return self.call_untabled(goal, pred, k);
         }
         let t = self.table_for(goal, pred)?;
+        self.record_call(t);
         self.ensure_evaluated(t)?;
         if self.prog.negated.contains(&pred) {
             // Each answer holds only where none of the predicate's negative clauses fires.
@@ -141,6 +142,13 @@ impl Engine<'_> {
     }
 
     pub(super) fn run_clauses(&mut self, t: u32) -> Res {
+        self.enter_table(t);
+        let r = self.run_table_clauses(t);
+        self.leave_table();
+        r
+    }
+
+    fn run_table_clauses(&mut self, t: u32) -> Res {
         let (key, pred) = {
             let table = &self.tables[t as usize];
             (table.key, table.pred)
@@ -250,6 +258,7 @@ impl Engine<'_> {
 
     /// Grounds a call at top level and returns its answers (ground atom key, node).
     pub fn answers_of(&mut self, goal: TermRef) -> Result<Vec<(KeyId, NodeId)>, Halt> {
+        self.last_table = None;
         let (f, n, _) = match self.heap.functor_of(goal) {
             Some(x) => x,
             None => {
@@ -286,6 +295,8 @@ impl Engine<'_> {
             return Err(self.unknown_predicate(pred));
         }
         let t = self.table_for(goal, pred)?;
+        self.last_table = Some(t);
+        self.record_call(t);
         self.ensure_evaluated(t)?;
         // An answer equal to one found before (the evidence's, say) is reported by that node,
         // so what the evidence fixed about it holds for the query too.

@@ -1,5 +1,4 @@
 % task: lfi keys2.ev -s 1
-% differs from ProbLog 2.3: the three parameters are listed in another order (the values agree, checked by hand).
 % A parameter keyed by two variables: one learned value per (colour, size) pair.
 col(o1, red). col(o2, red). col(o3, blue). col(o4, red).
 size(o1, big). size(o2, small). size(o3, big). size(o4, big).
