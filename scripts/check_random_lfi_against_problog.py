@@ -86,7 +86,18 @@ def cyclic(r, p):
     p.lines.append("path(X,Y) :- edge(X,Z), path(Z,Y).")
     p.atoms += ["path(%s,%s)" % (x, y) for x in nodes for y in nodes]
 
-FORMS = {"facts": tunable_facts, "keyed": keyed, "ad": ad_plain, "advars": ad_vars,
+def keyed_ad(r, p):
+    p.lines.append("t(_,X)::k0(X); t(_,X)::k1(X) :- d(X).")
+    p.atoms += ["k%d(%s)" % (i, x) for i in range(2) for x in DOM]
+
+def var_rules(r, p):
+    p.lines.append("t(_)::q(X) :- d(X), \\+ blocked(X).")
+    p.lines.append("0.4::blocked(2).")
+    p.lines.append("t(_)::s(X) :- q(X).")
+    p.lines.append("some :- s(_).")
+    p.atoms += ["q(%s)" % x for x in DOM] + ["s(1)", "s(3)", "some", "blocked(2)"]
+
+FORMS = {"facts": tunable_facts, "keyedad": keyed_ad, "varrules": var_rules, "keyed": keyed, "ad": ad_plain, "advars": ad_vars,
          "adbound": ad_body_bound, "rules": rules, "cyclic": cyclic}
 
 class Program:

@@ -8,14 +8,22 @@
 //! 2. **One ground program, one circuit** for all examples: the program is grounded once for the
 //!    union of all observed atoms and compiled once. Per distinct example (identical examples
 //!    are counted, not repeated) its evidence conjunction `E_x` is built in the same BDD, and per
-//!    tunable clause instance relevant to it (reachable from its evidence) the roots
-//!    `body ∧ E_x` and `head_i ∧ body ∧ E_x`.
+//!    tunable clause instance relevant to it the roots `body ∧ E_x` and `head_i ∧ body ∧ E_x`.
+//!    Relevant, as in ProbLog's own grounding of each example, means met while grounding the
+//!    example's atoms, on failed branches too: grounding records which tables each table
+//!    called and which choices it reached ([`CallGraph`](crate::ground::engine::call_graph)).
+//!    Modules: [`instances`] (the ground tunable clauses), [`plan`] (the roots per example),
+//!    [`em`] (weights, expected counts, the M step).
 //! 3. **EM.** The roots are flattened into one circuit ([`Flat`]); every iteration evaluates
 //!    all of them in one sweep with the current parameters (the log-probability semiring), giving `P(body | e)` and
 //!    `P(head_i ∧ body | e)` per instance; a parameter becomes Σ counts(head ∧ body) / Σ
 //!    counts(body) (kept when no example makes its body possible), ADs are normalised
 //!    (`--normalize`, the default), and iteration stops as ProbLog's does: after `-n` rounds, or
 //!    when the sum of the log-parameters improves by less than `-d`.
+//!
+//! Parameters are keyed as ProbLog keys them: by the variables of the clause's last head's
+//! annotation, bound by the head or the body; fixed heads beside tunable ones keep their
+//! probability and the tunable ones share the rest.
 //!
 //! The counts follow ProbLog's estimator exactly, including its treatment of AD heads: a head
 //! counts only when its arguments are among those of the heads the example reaches, and the
@@ -24,20 +32,23 @@
 //! reported score is the true log-likelihood `Σ log P(e)` (ProbLog's is altered by its
 //! evidence propagation).
 
+mod em;
 pub mod examples;
+mod instances;
 pub mod model_text;
+mod plan;
 
-use crate::circuit::bdd::{Bdd, BddRef, FALSE, TRUE};
 use crate::circuit::{self, CompileOptions};
 use crate::diagnostics::{Diagnostic, ErrorClass};
-use crate::evaluate::flat::{self, Flat};
-use crate::evaluate::semiring::LogProbability;
-use crate::ground::ground_program::{self, GroundProgram, GroupKind, Lit, NodeId, NodeKind};
+use crate::evaluate::flat::Flat;
+use crate::ground::ground_program::{Lit, NodeId};
 use crate::ground::{self, GroundOptions};
 use crate::session::Session;
 use crate::syntax::ast;
-use crate::term::Term;
+use em::{expected_counts, head_probabilities, level_weights, log_values, Params};
 use examples::Example;
+use instances::add_unused_tunables;
+use plan::{plan_example, RootSet};
 pub use model_text::Parameter;
 use rustc_hash::FxHashMap;
 
@@ -156,7 +167,7 @@ pub fn learn(
         ..options.compile.clone()
     };
     let mut circuit = circuit::compile(&gp, &compile_options)?;
-    let instances = instances(&gp, &tunables)?;
+    let instances = instances::instances(&gp, &tunables)?;
     let mut roots = RootSet::default();
     let base_evidence = circuit.evidence;
     let mut plans = Vec::with_capacity(distinct.len());
@@ -196,9 +207,27 @@ pub fn learn(
     while iterations < options.max_iter && (delta < 0.0 || delta > options.min_improv) {
         iterations += 1;
         let probs = head_probabilities(&instances, &keys, &params);
-        let weights = level_weights(&circuit.vars, &level_of, &instances, &probs);
+        let weights = level_weights(&circuit.vars, &level_of, &instances, &probs, &[]);
         let values = log_values(&flat, &weights);
-        let (counts, ll, skipped) = expected_counts(&plans, &values, &instances, &keys, &probs);
+        // An example that met only some heads of an AD whose weights sum to more than 1 is
+        // evaluated without the others, as ProbLog's own ground program of it has them not.
+        let over_full: Vec<bool> = probs
+            .iter()
+            .map(|p| p.iter().sum::<f64>() > 1.0 + 1e-12)
+            .collect();
+        let own_values: Vec<Option<Vec<f64>>> = plans
+            .iter()
+            .map(|(plan, _)| {
+                let absent: Vec<&(usize, Vec<NodeId>)> =
+                    plan.absent.iter().filter(|(i, _)| over_full[*i]).collect();
+                (!absent.is_empty()).then(|| {
+                    let w = level_weights(&circuit.vars, &level_of, &instances, &probs, &absent);
+                    log_values(&flat, &w)
+                })
+            })
+            .collect();
+        let (counts, ll, skipped) =
+            expected_counts(&plans, &values, &own_values, &instances, &keys, &probs);
         log_likelihood = ll;
         ignored = skipped;
         let score = params.update(&counts);
@@ -209,16 +238,9 @@ pub fn learn(
         previous = score;
     }
     let key_terms = keys.iter().zip(instances.iter().map(|i| i.key.as_slice()));
-    let mut values = model_text::parameters(params.values, key_terms);
-    // A keyed parameter no example reaches keeps its start, under its unkeyed name (ProbLog).
-    for (vals, t) in values.iter_mut().zip(&tunables) {
-        if vals.is_empty() {
-            vals.push(Parameter {
-                key: Vec::new(),
-                value: t.start,
-            });
-        }
-    }
+    // A keyed parameter no example reaches keeps its (normalised) start, under its unkeyed
+    // name, as in ProbLog.
+    let values = model_text::parameters(params.values, key_terms);
     Ok(Learned {
         tunables,
         values,
@@ -227,39 +249,6 @@ pub fn learn(
         distinct_examples: distinct.len(),
         ignored_examples: ignored,
     })
-}
-
-/// Makes the atoms that hold a tunable choice no target reaches targets too, so the circuit
-/// has their variables: a choice met only on a failed branch (`path(a,a)` tried `edge(a,b)`)
-/// still counts for the example that met it, with `P(head | e)` its prior.
-fn add_unused_tunables(gp: &mut GroundProgram) {
-    let relevant = gp.relevant_nodes();
-    let mut is_relevant = vec![false; gp.nodes.len()];
-    for n in relevant {
-        is_relevant[n.0 as usize] = true;
-    }
-    let tunable_choice = |gp: &GroundProgram, l: &Lit| {
-        !l.is_neg()
-            && !is_relevant[l.node().0 as usize]
-            && matches!(gp.node(l.node()).kind, NodeKind::Choice { group, .. }
-                if gp.groups[group as usize].kind == GroupKind::Tunable)
-    };
-    let owners: Vec<NodeId> = (0..gp.nodes.len() as u32)
-        .map(NodeId)
-        .filter(|&n| {
-            gp.node(n).bodies.iter().any(|&b| {
-                gp.bodies[b as usize].iter().any(|l| tunable_choice(gp, l))
-            })
-        })
-        .collect();
-    for n in owners {
-        let term = gp.node_term(n);
-        gp.queries.push(ground_program::Target {
-            term,
-            lit: Some(Lit::pos(n)),
-            span: Default::default(),
-        });
-    }
 }
 
 /// The distinct examples with their multiplicity, in first-seen order.
@@ -431,482 +420,3 @@ fn infer_ad_values(tunables: &[Tunable], examples: &[Example]) -> Vec<Example> {
         .collect()
 }
 
-/// One ground instance of a tunable clause: its parameters and the circuit functions.
-struct Instance {
-    /// Tunables (indices into the tunable list) of the clause, by head index.
-    heads: Vec<Option<usize>>,
-    /// Fixed probabilities of the clause's other heads, by head index (NaN for tunables).
-    fixed: Vec<f64>,
-    key: Vec<Term>,
-    /// The body instance's ground-program literals' OR-of-ANDs, and the choice node per head.
-    bodies: Vec<Vec<Lit>>,
-    members: Vec<(u32, NodeId)>,
-    /// The arguments of each head's atom in this instance (canonical text; `None` when a
-    /// head has variables the other heads do not bind).
-    args: Vec<Option<String>>,
-}
-
-/// The tunable clause instances of the ground program.
-fn instances(gp: &GroundProgram, tunables: &[Tunable]) -> Result<Vec<Instance>, Vec<Diagnostic>> {
-    let mut by_source: FxHashMap<u32, Vec<(u32, usize)>> = FxHashMap::default();
-    for (k, t) in tunables.iter().enumerate() {
-        by_source.entry(t.source).or_default().push((t.index, k));
-    }
-    // The bodies each choice node occurs in, without the choice itself.
-    let mut bodies_of: FxHashMap<NodeId, Vec<Vec<Lit>>> = FxHashMap::default();
-    for n in 0..gp.nodes.len() {
-        for &b in &gp.nodes[n].bodies {
-            let body = &gp.bodies[b as usize];
-            for l in body.iter() {
-                if matches!(gp.node(l.node()).kind, NodeKind::Choice { .. }) && !l.is_neg() {
-                    let rest: Vec<Lit> = body.iter().copied().filter(|x| x != l).collect();
-                    bodies_of.entry(l.node()).or_default().push(rest);
-                }
-            }
-        }
-    }
-    let mut out = Vec::new();
-    for group in &gp.groups {
-        if group.kind != GroupKind::Tunable {
-            continue;
-        }
-        let Some(heads_of) = by_source.get(&group.source) else {
-            continue;
-        };
-        let mut heads = vec![None; group.probs.len()];
-        for &(index, k) in heads_of {
-            if let Some(slot) = heads.get_mut(index as usize) {
-                *slot = Some(k);
-            }
-        }
-        let mut members = group.members.clone();
-        members.sort();
-        // The key, from the first materialised tunable head or else the instance's bindings.
-        let tunable_head = members.iter().find_map(|&(index, m)| {
-            let k = heads[index as usize]?;
-            match gp.node(m).kind {
-                NodeKind::Choice { head, .. } => Some((k, gp.key_term(head))),
-                _ => None,
-            }
-        });
-        let (t, head) = match tunable_head {
-            Some((k, head)) => (&tunables[k], Some(head)),
-            None => (&tunables[heads_of[0].1], None),
-        };
-        let bindings = group.vars.map(|v| gp.key_term(v));
-        let key = model_text::key_of(t, head.as_ref(), bindings.as_ref())?;
-        let mut bodies: Vec<Vec<Lit>> = members
-            .iter()
-            .flat_map(|(_, m)| bodies_of.get(m).cloned().unwrap_or_default())
-            .collect();
-        bodies.sort();
-        bodies.dedup();
-        let fixed = group
-            .probs
-            .iter()
-            .enumerate()
-            .map(|(i, p)| if heads[i].is_some() { f64::NAN } else { *p })
-            .collect();
-        let patterns: Vec<Option<&ast::Term>> =
-            heads.iter().map(|h| h.map(|k| &tunables[k].atom)).collect();
-        let known: Vec<(usize, Term)> = members
-            .iter()
-            .filter_map(|&(index, m)| match gp.node(m).kind {
-                NodeKind::Choice { head, .. } => Some((index as usize, gp.key_term(head))),
-                _ => None,
-            })
-            .collect();
-        let args = model_text::head_args(&patterns, &known);
-        out.push(Instance {
-            heads,
-            fixed,
-            key,
-            bodies,
-            members,
-            args,
-        });
-    }
-    Ok(out)
-}
-
-/// Roots of all examples, deduplicated.
-#[derive(Default)]
-struct RootSet {
-    list: Vec<BddRef>,
-    slot: FxHashMap<BddRef, usize>,
-}
-
-impl RootSet {
-    fn add(&mut self, r: BddRef) -> usize {
-        *self.slot.entry(r).or_insert_with(|| {
-            self.list.push(r);
-            self.list.len() - 1
-        })
-    }
-}
-
-/// What to read from the sweep for one example: its evidence root, and per relevant instance
-/// the body root and a root per head (`None` for heads not in the circuit: their count
-/// follows from the `none` root).
-struct ExamplePlan {
-    evidence: usize,
-    instances: Vec<InstancePlan>,
-}
-
-struct InstancePlan {
-    instance: usize,
-    body: usize,
-    heads: Vec<Option<usize>>,
-    /// `body ∧ no materialised head ∧ e`, when some heads are not in the circuit.
-    none: Option<usize>,
-    /// Which heads count their body (ProbLog's queries, see `plan_example`), and how many
-    /// times the rule's body is counted.
-    counted: Vec<bool>,
-    multiplicity: f64,
-}
-
-#[allow(clippy::too_many_arguments)]
-fn plan_example(
-    gp: &GroundProgram,
-    bdd: &mut Bdd,
-    node_bdd: &[BddRef],
-    base_evidence: BddRef,
-    example: &Example,
-    atom_index: &FxHashMap<String, usize>,
-    atom_lits: &[Option<Lit>],
-    atom_tables: &[Option<u32>],
-    instances: &[Instance],
-    roots: &mut RootSet,
-) -> Result<ExamplePlan, crate::circuit::bdd::Exhausted> {
-    let lit_bdd = |bdd: &mut Bdd, l: Lit| circuit::literal(bdd, node_bdd, l);
-    let mut e = base_evidence;
-    let (mut start_nodes, mut start_tables) = (Vec::new(), Vec::new());
-    for (atom, value) in &example.atoms {
-        let i = atom_index[atom];
-        let f = match atom_lits[i] {
-            Some(l) => {
-                match atom_tables[i] {
-                    Some(t) => start_tables.push(t),
-                    None => start_nodes.push(l.node()),
-                }
-                lit_bdd(bdd, l)?
-            }
-            None => {
-                start_tables.extend(atom_tables[i]);
-                FALSE
-            }
-        };
-        let f = if *value { f } else { bdd.not(f)? };
-        e = bdd.and(e, f)?;
-    }
-    // Instances relevant to the example: the choices its own grounding would touch, as
-    // ProbLog grounds each example on its own and keeps every fact it met, on failed
-    // branches too (a query without a table: the choices its derivations hold).
-    let mut reachable = reachable_choices(gp, &start_nodes);
-    if let Some(g) = &gp.call_graph {
-        reachable.extend(g.touched(&start_tables));
-    }
-    let mut plans = Vec::new();
-    for (i, inst) in instances.iter().enumerate() {
-        // The tunable heads this example's ground program reaches; none: the instance is
-        // irrelevant (ProbLog queries only the tunable heads its ground program holds, so a
-        // fixed head beside them does not make the instance count).
-        let reached: Vec<u32> = inst
-            .members
-            .iter()
-            .filter(|(index, m)| inst.heads[*index as usize].is_some() && reachable.contains(m))
-            .map(|&(index, _)| index)
-            .collect();
-        if reached.is_empty() {
-            continue;
-        }
-        // ProbLog queries every head of the AD with the arguments of each reached head; a
-        // query whose arguments are not that head's own names no atom and counts 0. So a head
-        // counts its body only if its arguments are among the reached heads', and the body
-        // of the rule is counted once per head that does.
-        let reached_args: Vec<&Option<String>> =
-            reached.iter().map(|&h| &inst.args[h as usize]).collect();
-        let counted: Vec<bool> = inst
-            .args
-            .iter()
-            .map(|a| a.is_some() && reached_args.contains(&a))
-            .collect();
-        let multiplicity = counted.iter().filter(|&&c| c).count().max(1) as f64;
-        let mut body = FALSE;
-        for b in &inst.bodies {
-            let mut conj = TRUE;
-            for &l in b {
-                let f = lit_bdd(bdd, l)?;
-                conj = bdd.and(conj, f)?;
-            }
-            body = bdd.or(body, conj)?;
-        }
-        let body_e = bdd.and(body, e)?;
-        let mut heads = vec![None; inst.heads.len()];
-        let mut any = FALSE;
-        for &(index, m) in &inst.members {
-            let h = node_bdd[m.0 as usize];
-            any = bdd.or(any, h)?;
-            let r = bdd.and(h, body_e)?;
-            heads[index as usize] = Some(roots.add(r));
-        }
-        let none = if inst.members.len() < inst.heads.len() {
-            let not_any = bdd.not(any)?;
-            Some(roots.add(bdd.and(not_any, body_e)?))
-        } else {
-            None
-        };
-        plans.push(InstancePlan {
-            instance: i,
-            body: roots.add(body_e),
-            heads,
-            none,
-            counted,
-            multiplicity,
-        });
-    }
-    Ok(ExamplePlan {
-        evidence: roots.add(e),
-        instances: plans,
-    })
-}
-
-/// Choice nodes reachable from `start` through bodies: the choices of the example's own
-/// ground program.
-fn reachable_choices(gp: &GroundProgram, start: &[NodeId]) -> rustc_hash::FxHashSet<NodeId> {
-    let mut seen = vec![false; gp.nodes.len()];
-    let mut stack: Vec<NodeId> = start.to_vec();
-    let mut groups = rustc_hash::FxHashSet::default();
-    while let Some(n) = stack.pop() {
-        if std::mem::replace(&mut seen[n.0 as usize], true) {
-            continue;
-        }
-        if let NodeKind::Choice { .. } = gp.node(n).kind {
-            groups.insert(n);
-        }
-        for &b in &gp.node(n).bodies {
-            stack.extend(gp.bodies[b as usize].iter().map(|l| l.node()));
-        }
-    }
-    groups
-}
-
-/// Natural logarithm of every root's weighted count (the flat circuit's roots, in order).
-fn log_values(flat: &Flat, weights: &[f64]) -> Vec<f64> {
-    let semiring = LogProbability::new(weights);
-    let value = flat::sweep(flat, &semiring);
-    flat::root_values(flat, &semiring, &value)
-}
-
-/// Current parameter values: per tunable, values by key (in order of first appearance).
-struct Params {
-    values: Vec<Vec<(String, f64)>>,
-    starts: Vec<f64>,
-}
-
-impl Params {
-    fn new(tunables: &[Tunable]) -> Params {
-        Params {
-            values: tunables
-                .iter()
-                .map(|t| {
-                    if t.key_vars.is_empty() {
-                        vec![(String::new(), t.start)]
-                    } else {
-                        Vec::new()
-                    }
-                })
-                .collect(),
-            starts: tunables.iter().map(|t| t.start).collect(),
-        }
-    }
-
-    fn get(&self, t: usize, key: &str) -> f64 {
-        self.values[t]
-            .iter()
-            .find(|(k, _)| k == key)
-            .map(|(_, v)| *v)
-            .unwrap_or(self.starts[t])
-    }
-
-    fn set(&mut self, t: usize, key: &str, v: f64) {
-        match self.values[t].iter_mut().find(|(k, _)| k == key) {
-            Some(slot) => slot.1 = v,
-            None => self.values[t].push((key.to_string(), v)),
-        }
-    }
-
-    /// The M step; returns ProbLog's convergence score (Σ log of the updated parameters).
-    fn update(&mut self, counts: &Counts) -> f64 {
-        let mut score = 0.0;
-        for ((t, key), (body, par)) in counts {
-            let p = if *par <= 1e-15 {
-                // No example makes this body possible: the parameter keeps its value.
-                self.get(*t, key)
-            } else if *body <= 1e-15 {
-                0.0
-            } else {
-                let p = body / par;
-                if p > 0.0 {
-                    score += p.ln();
-                }
-                p
-            };
-            self.set(*t, key, p);
-        }
-        score
-    }
-
-    /// Scales each tunable AD's weights (per key) to the mass its fixed heads leave, as ProbLog's
-    /// `_normalize_weights` does.
-    fn normalize(&mut self, tunables: &[Tunable]) {
-        let mut ads: Vec<(u32, Vec<usize>)> = Vec::new();
-        for (k, t) in tunables.iter().enumerate() {
-            match ads.iter_mut().find(|(s, _)| *s == t.source) {
-                Some((_, v)) => v.push(k),
-                None => ads.push((t.source, vec![k])),
-            }
-        }
-        for (_, members) in ads.into_iter().filter(|(_, m)| m.len() > 1) {
-            let mut keys: Vec<String> = Vec::new();
-            for &m in &members {
-                for (k, _) in &self.values[m] {
-                    if !keys.contains(k) {
-                        keys.push(k.clone());
-                    }
-                }
-            }
-            for key in keys {
-                let w: f64 = members
-                    .iter()
-                    .map(|&m| {
-                        self.values[m]
-                            .iter()
-                            .find(|(k, _)| *k == key)
-                            .map(|(_, v)| *v)
-                            .unwrap_or(0.0)
-                    })
-                    .sum();
-                let available = tunables[members[0]].available;
-                let n = if w != 0.0 { available / w } else { available };
-                for &m in &members {
-                    let v = self.values[m]
-                        .iter()
-                        .find(|(k, _)| *k == key)
-                        .map(|(_, v)| *v)
-                        .unwrap_or(0.0);
-                    self.set(m, &key, v * n);
-                }
-            }
-        }
-    }
-}
-
-/// Per instance, the current probability of each head (fixed heads keep theirs).
-fn head_probabilities(instances: &[Instance], keys: &[String], params: &Params) -> Vec<Vec<f64>> {
-    instances
-        .iter()
-        .zip(keys)
-        .map(|(inst, key)| {
-            inst.heads
-                .iter()
-                .enumerate()
-                .map(|(i, h)| match h {
-                    Some(t) => params.get(*t, key),
-                    None if inst.fixed[i].is_nan() => 0.0,
-                    None => inst.fixed[i],
-                })
-                .collect()
-        })
-        .collect()
-}
-
-/// Circuit weights for the current parameters: each instance's materialised heads become
-/// sequentially normalised variables, as the compiler encodes them.
-fn level_weights(
-    vars: &[crate::circuit::Variable],
-    level_of: &FxHashMap<NodeId, usize>,
-    instances: &[Instance],
-    probs: &[Vec<f64>],
-) -> Vec<f64> {
-    let mut weights: Vec<f64> = vars.iter().map(|v| v.weight).collect();
-    for (inst, p) in instances.iter().zip(probs) {
-        let mut remaining = 1.0;
-        for &(index, m) in &inst.members {
-            let q = p[index as usize];
-            let w = if remaining <= 1e-15 {
-                0.0
-            } else {
-                (q / remaining).clamp(0.0, 1.0)
-            };
-            remaining -= q;
-            if let Some(&l) = level_of.get(&m) {
-                weights[l] = w;
-            }
-        }
-    }
-    weights
-}
-
-/// ProbLog 2.3 reads a conditional probability below 1e-6 as 0 when it collects the counts;
-/// the estimator keeps that rule so the learned numbers agree.
-fn floor(p: f64) -> f64 {
-    if p < 1e-6 {
-        0.0
-    } else {
-        p
-    }
-}
-
-/// Expected counts per parameter: `(tunable, key) → (Σ m·P(head ∧ body | e), Σ m·P(body | e))`.
-type Counts = Vec<((usize, String), (f64, f64))>;
-
-/// The E step over all examples, in order of first appearance of each parameter; also the
-/// log-likelihood and the number of examples whose evidence is impossible (skipped).
-fn expected_counts(
-    plans: &[(ExamplePlan, f64)],
-    values: &[f64],
-    instances: &[Instance],
-    keys: &[String],
-    probs: &[Vec<f64>],
-) -> (Counts, f64, usize) {
-    let mut counts: Counts = Vec::new();
-    let mut slot: FxHashMap<(usize, String), usize> = FxHashMap::default();
-    let (mut log_likelihood, mut ignored) = (0.0, 0);
-    for (plan, m) in plans {
-        let z = values[plan.evidence];
-        if z == f64::NEG_INFINITY {
-            ignored += 1;
-            continue;
-        }
-        log_likelihood += m * z;
-        for ip in &plan.instances {
-            let inst = &instances[ip.instance];
-            let p = &probs[ip.instance];
-            let key = &keys[ip.instance];
-            let par = floor((values[ip.body] - z).exp()) * ip.multiplicity;
-            // A head outside the circuit is chosen only when no materialised head is: it takes
-            // its share p_j / (1 − Σ p_materialised) of the worlds where none of them is.
-            let materialised: f64 = inst.members.iter().map(|&(j, _)| p[j as usize]).sum();
-            for (i, h) in inst.heads.iter().enumerate() {
-                let Some(t) = h else { continue };
-                let body = match (ip.heads[i], ip.none) {
-                    _ if !ip.counted[i] => 0.0,
-                    (Some(r), _) => floor((values[r] - z).exp()),
-                    (None, Some(r)) if materialised < 1.0 - 1e-15 => {
-                        floor((values[r] - z).exp() * p[i] / (1.0 - materialised))
-                    }
-                    _ => 0.0,
-                };
-                let k = (*t, key.clone());
-                let s = *slot.entry(k.clone()).or_insert_with(|| {
-                    counts.push((k, (0.0, 0.0)));
-                    counts.len() - 1
-                });
-                counts[s].1 .0 += m * body;
-                counts[s].1 .1 += m * par;
-            }
-        }
-    }
-    (counts, log_likelihood, ignored)
-}
