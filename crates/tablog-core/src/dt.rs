@@ -51,8 +51,10 @@ pub struct Strategy {
     pub circuit_nodes: usize,
 }
 
-/// The circuit's decision variables in program order (the decision clauses' order, then their
-/// ground instances in the order grounding met them, then the heads of a decision AD).
+/// The circuit's decision variables in ProbLog's order: the order in which grounding met them,
+/// the utilities first (in the order of their clauses), then the evidence, which is the order
+/// of the decision atoms in `problog dt`'s ground program. Its local search flips in this
+/// order, and among equal strategies its enumeration keeps the first, the smallest in it.
 pub fn decisions(gp: &GroundProgram, circuit: &Circuit) -> Vec<Decision> {
     let mut out: Vec<Decision> = circuit
         .vars
@@ -72,8 +74,8 @@ pub fn decisions(gp: &GroundProgram, circuit: &Circuit) -> Vec<Decision> {
             }
         })
         .collect();
-    // Program order: by the decision clause, then ground instance, then head.
-    out.sort_by_key(|d| (gp.groups[d.group as usize].source, d.group, d.index));
+    // Grounding order: each choice node is created when grounding first meets it.
+    out.sort_by_key(|d| circuit.vars[d.level as usize].node);
     out
 }
 
@@ -187,7 +189,8 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
     }
     Ok(Strategy {
         choices: named(&decisions, &assignment),
-        score,
+        // A sum of no terms, or of -0.0 ones, is -0.0 in Rust; ProbLog's starts from 0.0.
+        score: score + 0.0,
         exact,
         evaluated,
         components: count,

@@ -183,62 +183,90 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
     evidence.extend(collect(engine, pred(sym::EVIDENCE, 2), &mut |e, h, s| {
         evidence_value(e, h, s, 2)
     })?);
+    if task == GroundTask::Decisions {
+        // As `problog dt` does: the utilities first, then the evidence, so the decisions are
+        // met (and ordered, see `dt::decisions`) as ProbLog's ground program orders them.
+        ground_decision_targets(engine)?;
+        return ground_evidence(engine, evidence);
+    }
+    ground_evidence(engine, evidence)?;
+    let mut propagated =
+        (!engine.gp.evidence.is_empty()).then(|| evidence_propagation::Propagated::new(&engine.gp));
+    for req in collect(engine, pred(sym::QUERY, 1), &mut |_, _, _| Ok(()))? {
+        let (targets, _) =
+            ground_request(engine, req.term, req.span, true, false, propagated.as_mut())?;
+        if let Some(g) = &mut engine.call_graph {
+            let t = engine.last_table;
+            g.query_tables.extend(targets.iter().map(|_| t));
+        }
+        engine.gp.queries.extend(targets);
+    }
+    Ok(())
+}
+
+fn ground_evidence(engine: &mut Engine, evidence: Vec<Request<bool>>) -> Result<(), Halt> {
     for req in evidence {
         let (targets, value) = ground_request(engine, req.term, req.span, req.value, true, None)?;
         for t in targets {
             engine.gp.evidence.push((t, value));
         }
     }
-    let mut propagated =
-        (!engine.gp.evidence.is_empty()).then(|| evidence_propagation::Propagated::new(&engine.gp));
-    match task {
-        GroundTask::Marginals => {
-            for req in collect(engine, pred(sym::QUERY, 1), &mut |_, _, _| Ok(()))? {
-                let (targets, _) =
-                    ground_request(engine, req.term, req.span, true, false, propagated.as_mut())?;
-                if let Some(g) = &mut engine.call_graph {
-                    let t = engine.last_table;
-                    g.query_tables.extend(targets.iter().map(|_| t));
-                }
-                engine.gp.queries.extend(targets);
+    Ok(())
+}
+
+/// The utilities and the `ensure_true` / `ensure_false` constraints of a decision problem.
+fn ground_decision_targets(engine: &mut Engine) -> Result<(), Halt> {
+    let pred = |name, arity| PredKey { name, arity };
+    let utility = engine.prog.interner.lookup("utility");
+    let utilities = match utility {
+        Some(u) => collect(engine, pred(u, 2), &mut reward)?,
+        None => Vec::new(),
+    };
+    // As in `problog dt`, which reads the distinct solutions of `utility(L, R)` into a
+    // dictionary: one utility per literal, in the place of its first one, with the reward of
+    // its last distinct solution (`utility(a, 1). utility(a, -1). utility(a, 1).` is -1).
+    let mut unique: Vec<Request<f64>> = Vec::with_capacity(utilities.len());
+    let mut slot: rustc_hash::FxHashMap<KeyId, usize> = Default::default();
+    let mut seen: rustc_hash::FxHashSet<(KeyId, u64)> = Default::default();
+    for req in utilities {
+        if !seen.insert((req.term, req.value.to_bits())) {
+            continue;
+        }
+        match slot.get(&req.term) {
+            Some(&i) => unique[i].value = req.value,
+            None => {
+                slot.insert(req.term, unique.len());
+                unique.push(req);
             }
         }
-        GroundTask::Decisions => {
-            let utility = engine.prog.interner.lookup("utility");
-            let utilities = match utility {
-                Some(u) => collect(engine, pred(u, 2), &mut reward)?,
-                None => Vec::new(),
-            };
-            for req in utilities {
-                let (targets, positive) =
-                    ground_request(engine, req.term, req.span, true, true, None)?;
-                for target in targets {
-                    engine.gp.utilities.push(Utility {
-                        target,
-                        positive,
-                        reward: req.value,
-                    });
-                }
-            }
-            for (name, required) in [("ensure_true", true), ("ensure_false", false)] {
-                let Some(s) = engine.prog.interner.lookup(name) else {
-                    continue;
-                };
-                if !engine.prog.is_defined(pred(s, 0)) {
-                    continue;
-                }
-                let m = engine.heap.mark();
-                let atom = engine.heap.push(Cell::Atom(s));
-                let term = engine.keys.encode(&engine.heap, atom);
-                engine.heap.undo(m);
-                let span = engine.prog.clauses[engine.prog.clauses_of(pred(s, 0))[0] as usize].span;
-                let (targets, _) = ground_request(engine, term, span, true, true, None)?;
-                engine
-                    .gp
-                    .constraints
-                    .extend(targets.into_iter().map(|t| (t, required)));
-            }
+    }
+    for req in unique {
+        let (targets, positive) = ground_request(engine, req.term, req.span, true, true, None)?;
+        for target in targets {
+            engine.gp.utilities.push(Utility {
+                target,
+                positive,
+                reward: req.value,
+            });
         }
+    }
+    for (name, required) in [("ensure_true", true), ("ensure_false", false)] {
+        let Some(s) = engine.prog.interner.lookup(name) else {
+            continue;
+        };
+        if !engine.prog.is_defined(pred(s, 0)) {
+            continue;
+        }
+        let m = engine.heap.mark();
+        let atom = engine.heap.push(Cell::Atom(s));
+        let term = engine.keys.encode(&engine.heap, atom);
+        engine.heap.undo(m);
+        let span = engine.prog.clauses[engine.prog.clauses_of(pred(s, 0))[0] as usize].span;
+        let (targets, _) = ground_request(engine, term, span, true, true, None)?;
+        engine
+            .gp
+            .constraints
+            .extend(targets.into_iter().map(|t| (t, required)));
     }
     Ok(())
 }

@@ -11,7 +11,7 @@
 //!    tunable clause instance relevant to it the roots `body ∧ E_x` and `head_i ∧ body ∧ E_x`.
 //!    Relevant, as in ProbLog's own grounding of each example, means met while grounding the
 //!    example's atoms, on failed branches too: grounding records which tables each table
-//!    called and which choices it reached ([`CallGraph`](crate::ground::engine::call_graph)).
+//!    called and which choices it reached ([`CallGraph`](crate::ground::ground_program::CallGraph)).
 //!    Modules: [`instances`] (the ground tunable clauses), [`plan`] (the roots per example),
 //!    [`em`] (weights, expected counts, the M step).
 //! 3. **EM.** The roots are flattened into one circuit ([`Flat`]); every iteration evaluates
@@ -48,8 +48,8 @@ use crate::syntax::ast;
 use em::{expected_counts, head_probabilities, level_weights, log_values, Params};
 use examples::Example;
 use instances::add_unused_tunables;
-use plan::{plan_example, RootSet};
 pub use model_text::Parameter;
+use plan::{plan_example, RootSet};
 use rustc_hash::FxHashMap;
 
 #[derive(Clone, Debug)]
@@ -419,4 +419,3 @@ fn infer_ad_values(tunables: &[Tunable], examples: &[Example]) -> Vec<Example> {
         .map(|e| model_text::complete_ad_evidence(&groups, tunables, e))
         .collect()
 }
-

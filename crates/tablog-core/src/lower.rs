@@ -232,7 +232,9 @@ fn lower_clause(
                         "an annotated disjunction mixes kinds of annotation",
                     )
                     .at(span, "decisions `?` beside other heads in one disjunction")
-                    .help("a decision is a head of its own: write `?::a; ?::b.` or separate clauses"),
+                    .help(
+                        "a decision is a head of its own: write `?::a; ?::b.` or separate clauses",
+                    ),
                 );
                 return;
             }

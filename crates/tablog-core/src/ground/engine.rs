@@ -144,7 +144,7 @@ pub struct Engine<'p> {
     /// with the engine.
     pub extension: Option<Box<dyn Any + Send>>,
     /// What each table called and which choices it reached, when asked for (learning).
-    pub call_graph: Option<call_graph::CallGraph>,
+    pub call_graph: Option<crate::ground::ground_program::CallGraph>,
     /// The table of the last top-level call [`Engine::answers_of`] made.
     pub last_table: Option<u32>,
 }

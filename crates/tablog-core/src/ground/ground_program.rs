@@ -10,7 +10,7 @@ use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ir::symbol::Interner;
 use crate::source::Span;
 use crate::term::Term;
-use rustc_hash::FxHashMap;
+use rustc_hash::{FxHashMap, FxHashSet};
 use std::fmt::Write;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -112,7 +112,7 @@ pub struct GroundProgram {
     pub ground_calls: FxHashMap<KeyId, NodeId>,
     /// What each table called and which choices it reached, when grounding was asked to
     /// record it (learning).
-    pub call_graph: Option<super::engine::call_graph::CallGraph>,
+    pub call_graph: Option<CallGraph>,
 }
 
 impl Target {
@@ -392,5 +392,60 @@ impl GroundProgram {
             );
         }
         out
+    }
+}
+
+/// What a grounding called, for learning (see `ground/engine/call_graph.rs`).
+#[derive(Clone, Debug, Default)]
+pub struct CallGraph {
+    /// Per table: the tables its evaluation called (sorted, without repeats once grounding
+    /// ends).
+    pub callees: Vec<Vec<u32>>,
+    /// Per table: the choice leaves its evaluation reached.
+    pub choices: Vec<Vec<NodeId>>,
+    /// The table of each query target, in `GroundProgram::queries` order (`None` for a
+    /// builtin or control construct queried directly).
+    pub query_tables: Vec<Option<u32>>,
+    /// The tables being evaluated, innermost last (while grounding).
+    pub(crate) running: Vec<u32>,
+}
+
+impl CallGraph {
+    /// The choice leaves touched by evaluating the given tables and everything they called.
+    pub fn touched(&self, roots: &[u32]) -> FxHashSet<NodeId> {
+        let mut seen = vec![false; self.callees.len()];
+        let mut stack: Vec<u32> = roots.to_vec();
+        let mut out = FxHashSet::default();
+        while let Some(t) = stack.pop() {
+            let Some(slot) = seen.get_mut(t as usize) else {
+                continue;
+            };
+            if std::mem::replace(slot, true) {
+                continue;
+            }
+            out.extend(self.choices[t as usize].iter().copied());
+            stack.extend(self.callees[t as usize].iter().copied());
+        }
+        out
+    }
+
+    pub(crate) fn slot(&mut self, t: u32) {
+        let n = t as usize + 1;
+        if self.callees.len() < n {
+            self.callees.resize_with(n, Vec::new);
+            self.choices.resize_with(n, Vec::new);
+        }
+    }
+
+    /// Sorts and deduplicates the lists (a table re-run to its fixpoint repeats its calls).
+    pub(crate) fn finish(&mut self) {
+        for list in &mut self.callees {
+            list.sort_unstable();
+            list.dedup();
+        }
+        for list in &mut self.choices {
+            list.sort_unstable();
+            list.dedup();
+        }
     }
 }

@@ -127,7 +127,11 @@ impl Params {
 }
 
 /// Per instance, the current probability of each head (fixed heads keep theirs).
-pub(super) fn head_probabilities(instances: &[Instance], keys: &[String], params: &Params) -> Vec<Vec<f64>> {
+pub(super) fn head_probabilities(
+    instances: &[Instance],
+    keys: &[String],
+    params: &Params,
+) -> Vec<Vec<f64>> {
     instances
         .iter()
         .zip(keys)

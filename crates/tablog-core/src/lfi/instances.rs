@@ -27,9 +27,10 @@ pub(super) fn add_unused_tunables(gp: &mut GroundProgram) {
     let owners: Vec<NodeId> = (0..gp.nodes.len() as u32)
         .map(NodeId)
         .filter(|&n| {
-            gp.node(n).bodies.iter().any(|&b| {
-                gp.bodies[b as usize].iter().any(|l| tunable_choice(gp, l))
-            })
+            gp.node(n)
+                .bodies
+                .iter()
+                .any(|&b| gp.bodies[b as usize].iter().any(|l| tunable_choice(gp, l)))
         })
         .collect();
     for n in owners {
@@ -58,7 +59,10 @@ pub(super) struct Instance {
 }
 
 /// The tunable clause instances of the ground program.
-pub(super) fn instances(gp: &GroundProgram, tunables: &[Tunable]) -> Result<Vec<Instance>, Vec<Diagnostic>> {
+pub(super) fn instances(
+    gp: &GroundProgram,
+    tunables: &[Tunable],
+) -> Result<Vec<Instance>, Vec<Diagnostic>> {
     let mut by_source: FxHashMap<u32, Vec<(u32, usize)>> = FxHashMap::default();
     for (k, t) in tunables.iter().enumerate() {
         by_source.entry(t.source).or_default().push((t.index, k));

@@ -128,13 +128,18 @@ pub fn key_of(
     }
     // A key variable the head lacks (`t(_, I)::pick :- item(I).`) takes its value from the
     // instance's bindings, the clause's variable list.
-    let values = instance_vars.and_then(|v| v.list_items()).unwrap_or_default();
+    let values = instance_vars
+        .and_then(|v| v.list_items())
+        .unwrap_or_default();
     t.key_vars
         .iter()
         .map(|v| {
             let from_body = || {
                 let i = t.clause_vars.iter().position(|n| n == v)?;
-                values.get(i).filter(|x| x.is_ground()).map(|x| (*x).clone())
+                values
+                    .get(i)
+                    .filter(|x| x.is_ground())
+                    .map(|x| (*x).clone())
             };
             bound.get(v).cloned().or_else(from_body).ok_or_else(|| {
                 vec![Diagnostic::new(

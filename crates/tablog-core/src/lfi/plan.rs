@@ -4,8 +4,8 @@
 
 use super::examples::Example;
 use super::instances::Instance;
-use crate::circuit::bdd::{Bdd, BddRef, FALSE, TRUE};
 use crate::circuit;
+use crate::circuit::bdd::{Bdd, BddRef, FALSE, TRUE};
 use crate::ground::ground_program::{GroundProgram, Lit, NodeId, NodeKind};
 use rustc_hash::FxHashMap;
 
@@ -171,7 +171,10 @@ pub(super) fn plan_example(
 
 /// Choice nodes reachable from `start` through bodies: the choices of the example's own
 /// ground program.
-pub(super) fn reachable_choices(gp: &GroundProgram, start: &[NodeId]) -> rustc_hash::FxHashSet<NodeId> {
+pub(super) fn reachable_choices(
+    gp: &GroundProgram,
+    start: &[NodeId],
+) -> rustc_hash::FxHashSet<NodeId> {
     let mut seen = vec![false; gp.nodes.len()];
     let mut stack: Vec<NodeId> = start.to_vec();
     let mut groups = rustc_hash::FxHashSet::default();
