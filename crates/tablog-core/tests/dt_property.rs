@@ -191,7 +191,7 @@ fn expected_utility(p: &Program, decisions: u32, head: Option<usize>) -> Option<
                 }
             }
             z += w;
-            for (l, r) in &p.utilities {
+            for (l, r) in &utility_table(p) {
                 let holds = match *l {
                     Literal::Atom(a, pos) => truth[a] == pos,
                     Literal::Decision(d, _) => decisions >> d & 1 == 1,
@@ -205,6 +205,100 @@ fn expected_utility(p: &Program, decisions: u32, head: Option<usize>) -> Option<
         }
     }
     (z > 1e-12).then(|| total / z)
+}
+
+/// The utilities as `problog dt` reads them: a dictionary of the distinct `(literal, reward)`
+/// solutions, so each literal counts once, with its last distinct reward.
+fn utility_table(p: &Program) -> Vec<(Literal, i32)> {
+    let mut out: Vec<(Literal, i32)> = Vec::new();
+    let mut seen: Vec<(String, i32)> = Vec::new();
+    for (l, r) in &p.utilities {
+        let text = literal_text(l);
+        if seen.contains(&(text.clone(), *r)) {
+            continue;
+        }
+        seen.push((text.clone(), *r));
+        match out.iter_mut().find(|(m, _)| literal_text(m) == text) {
+            Some(slot) => slot.1 = *r,
+            None => out.push((l.clone(), *r)),
+        }
+    }
+    out
+}
+
+/// The decisions (`d<i>`, and `e<j>` with the AD) in the order grounding meets them, as
+/// `problog dt`'s ground program lists them: the utilities' literals (each once, in order),
+/// then the constraint, then the evidence; a rule body left to right, stopping at an atom
+/// without derivations. `None` when a positive cycle makes the order depend on when a table's
+/// later answers resume its callers.
+fn grounding_order(p: &Program) -> Option<Vec<String>> {
+    struct Walk<'a> {
+        p: &'a Program,
+        state: [u8; ATOMS], // 0 new, 1 running, 2 no answer, 3 answers
+        order: Vec<String>,
+        cyclic: bool,
+    }
+    impl Walk<'_> {
+        fn meet(&mut self, name: String) {
+            if !self.order.contains(&name) {
+                self.order.push(name);
+            }
+        }
+        /// Whether the literal can hold (a probabilistic one always can).
+        fn literal(&mut self, l: &Literal) -> bool {
+            match *l {
+                Literal::Fact(..) => true,
+                Literal::Decision(d, _) => {
+                    self.meet(format!("d{d}"));
+                    true
+                }
+                Literal::Choice(x) => {
+                    if self.p.with_ad {
+                        self.meet(format!("e{x}"));
+                    }
+                    true
+                }
+                // Below a negation an atom is never certain here, so `\+ a` can hold.
+                Literal::Atom(a, pos) => self.atom(a) || !pos,
+            }
+        }
+        fn atom(&mut self, a: usize) -> bool {
+            match self.state[a] {
+                1 => {
+                    self.cyclic = true;
+                    return false;
+                }
+                0 => {}
+                s => return s == 3,
+            }
+            self.state[a] = 1;
+            let mut found = false;
+            for (h, body) in &self.p.rules {
+                if *h == a && body.iter().all(|l| self.literal(l)) {
+                    found = true;
+                }
+            }
+            self.state[a] = if found { 3 } else { 2 };
+            found
+        }
+    }
+    let mut walk = Walk {
+        p,
+        state: [0; ATOMS],
+        order: Vec::new(),
+        cyclic: false,
+    };
+    for (l, _) in utility_table(p) {
+        walk.literal(&l);
+    }
+    if let Some((i, j)) = p.forbid {
+        walk.meet(format!("d{i}"));
+        walk.meet(format!("d{j}"));
+    }
+    if let Some((a, _)) = p.evidence {
+        walk.atom(a);
+    }
+    (!walk.cyclic).then_some(walk.order)
 }
 
 /// Every admissible strategy's expected utility.
@@ -293,17 +387,24 @@ proptest! {
         let (bits, head) = read_strategy(&p, &found);
         let eu = expected_utility(&p, bits, head);
         prop_assert!(eu.is_some_and(|eu| (eu - best).abs() < 1e-9), "returned strategy has EU {:?}, best {}\n{}", eu, best, text);
-        // Among the optimal strategies, the first in program order (d0 first, 0 before 1).
-        // The key lists the values of the ground decisions (those the strategy reports).
-        let reported = |name: String| found.choices.iter().any(|c| c.term.as_atom() == Some(name.as_str()));
-        let used: Vec<bool> = (0..3).map(|j| reported(format!("e{j}"))).collect();
-        let order_key = |d: u32, h: Option<usize>| {
-            let mut key: Vec<bool> = (0..p.decisions).filter(|&i| reported(format!("d{i}"))).map(|i| d >> i & 1 == 1).collect();
-            if let Some(h) = h { key.extend((0..3).filter(|&j| used[j]).map(|j| j == h)); }
-            key
-        };
-        let first = strategies.iter().filter(|s| (s.2 - best).abs() < 1e-10).map(|s| order_key(s.0, s.1)).min().expect("an optimum");
-        prop_assert_eq!(order_key(bits, head), first, "tie-break\n{}", text);
+        // Among the optimal strategies, the first in ProbLog's order of the decisions (the
+        // order grounding meets them), 0 before 1. The key lists the values of the ground
+        // decisions (those the strategy reports).
+        if let Some(order) = grounding_order(&p) {
+            let reported = |name: &String| found.choices.iter().any(|c| c.term.as_atom() == Some(name.as_str()));
+            for c in &found.choices {
+                let name = c.term.to_string();
+                prop_assert!(order.contains(&name), "decision {} not met by the model walk\n{}", name, text);
+            }
+            let order_key = |d: u32, h: Option<usize>| -> Vec<bool> {
+                order.iter().filter(|n| reported(n)).map(|n| {
+                    let i: u32 = n[1..].parse().expect("d<i> or e<j>");
+                    if n.starts_with('d') { d >> i & 1 == 1 } else { h == Some(i as usize) }
+                }).collect()
+            };
+            let first = strategies.iter().filter(|s| (s.2 - best).abs() < 1e-10).map(|s| order_key(s.0, s.1)).min().expect("an optimum");
+            prop_assert_eq!(order_key(bits, head), first, "tie-break\n{}", text);
+        }
 
         // Local search may miss every admissible strategy (it then says so); when it returns
         // one, its score is that strategy's true expected utility.
