@@ -192,6 +192,39 @@ fn lfi_prints_problogs_line_and_writes_the_learned_program() {
 }
 
 #[test]
+fn lfi_learned_program_keeps_every_learnable_clause() {
+    // A keyed clause no example reaches (unseen/1) is written with its start value, keys bound
+    // only by the body get one copy per key, and the comments and facts stay.
+    let out_model =
+        std::env::temp_dir().join(format!("tablog-lfi-keys-{}.pl", std::process::id()));
+    let out_arg = out_model.display().to_string();
+    let (code, _, err) = tablog(&[
+        "lfi",
+        "tests/golden/lfi/key_in_body.pl",
+        "tests/golden/lfi/key_in_body.ev",
+        "-s",
+        "1",
+        "-O",
+        &out_arg,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let learned = std::fs::read_to_string(&out_model).expect("learned program written");
+    let _ = std::fs::remove_file(&out_model);
+    for line in [
+        "% Key variables bound only by the body",
+        "item(1). item(2). item(3).",
+        "1.0::pick(1) :- item(1).",
+        "0.0::pick(2) :- item(2).",
+        "1.0::pick(3) :- item(3).",
+        "0.2062994740159::keep :- item(1).",
+        "0.2062994740159::keep :- item(3).",
+        "0.54760425753053::unseen(X) :- item(X).",
+    ] {
+        assert!(learned.lines().any(|l| l.starts_with(line)), "{line} missing:\n{learned}");
+    }
+}
+
+#[test]
 fn logspace_prints_probabilities_below_f64s_range() {
     let (code, out, _) = tablog(&["tests/golden/logspace/underflow.pl", "--logspace"]);
     assert_eq!(code, 0);
