@@ -195,8 +195,7 @@ fn lfi_prints_problogs_line_and_writes_the_learned_program() {
 fn lfi_learned_program_keeps_every_learnable_clause() {
     // A keyed clause no example reaches (unseen/1) is written with its start value, keys bound
     // only by the body get one copy per key, and the comments and facts stay.
-    let out_model =
-        std::env::temp_dir().join(format!("tablog-lfi-keys-{}.pl", std::process::id()));
+    let out_model = std::env::temp_dir().join(format!("tablog-lfi-keys-{}.pl", std::process::id()));
     let out_arg = out_model.display().to_string();
     let (code, _, err) = tablog(&[
         "lfi",
@@ -220,7 +219,10 @@ fn lfi_learned_program_keeps_every_learnable_clause() {
         "0.2062994740159::keep :- item(3).",
         "0.54760425753053::unseen(X) :- item(X).",
     ] {
-        assert!(learned.lines().any(|l| l.starts_with(line)), "{line} missing:\n{learned}");
+        assert!(
+            learned.lines().any(|l| l.starts_with(line)),
+            "{line} missing:\n{learned}"
+        );
     }
 }
 
