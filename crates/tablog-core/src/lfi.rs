@@ -112,9 +112,10 @@ pub struct Learned {
     pub values: Vec<Vec<Parameter>>,
     pub log_likelihood: f64,
     pub iterations: usize,
-    /// Distinct examples, and examples ignored because their evidence is impossible.
+    /// Distinct examples, and the examples skipped in the last iteration because their
+    /// evidence is impossible (numbers from 1, in the order given).
     pub distinct_examples: usize,
-    pub ignored_examples: usize,
+    pub ignored_examples: Vec<usize>,
 }
 
 impl Learned {
@@ -138,10 +139,12 @@ pub fn learn(
     options: &LfiOptions,
 ) -> Result<Learned, Vec<Diagnostic>> {
     let tunables = tunables(session, model_file, options.seed)?;
+    let given = examples;
     let examples = infer_ad_values(&tunables, examples);
-    let distinct = distinct_examples(examples);
+    let distinct = distinct_examples(examples.clone());
     let (atoms, atom_index) = observed_atoms(&distinct);
     let queries: String = atoms.iter().map(|a| format!("query({a}).\n")).collect();
+    let examples_file = crate::source::FileId(session.sources.len() as u32);
     let mut grounded = session.with_facts("<examples>", &queries)?;
     let ground_options = GroundOptions {
         record_calls: true,
@@ -152,7 +155,8 @@ pub fn learn(
         grounded.builtins(),
         &ground_options,
         None,
-    )?;
+    )
+    .map_err(|ds| at_examples(ds, examples_file, &queries, &atoms, given))?;
     grounded.timings = Default::default();
     let model_queries = gp.queries.len() - atoms.len();
     let atom_lits: Vec<Option<Lit>> = gp.queries[model_queries..].iter().map(|t| t.lit).collect();
@@ -191,7 +195,7 @@ pub fn learn(
     let mut params = Params::new(&tunables);
     let mut log_likelihood = 0.0;
     let mut iterations = 0;
-    let mut ignored = 0;
+    let mut ignored = Vec::new();
     let (mut delta, mut previous) = (1000.0f64, -1e10f64);
     // Fixed over the iterations: each instance's parameter key, each choice node's level.
     let keys: Vec<String> = instances
@@ -247,8 +251,47 @@ pub fn learn(
         log_likelihood,
         iterations,
         distinct_examples: distinct.len(),
-        ignored_examples: ignored,
+        ignored_examples: (0..examples.len())
+            .filter(|&i| ignored.iter().any(|&d| distinct[d].0 == examples[i]))
+            .map(|i| i + 1)
+            .collect(),
     })
+}
+
+/// A grounding error at one of the examples' atoms (an undefined predicate, say) points into
+/// the query text written for them: say instead which atom it is and which example (counted
+/// from 1, in the file's order) first observes it.
+fn at_examples(
+    diagnostics: Vec<Diagnostic>,
+    file: crate::source::FileId,
+    queries: &str,
+    atoms: &[String],
+    examples: &[Example],
+) -> Vec<Diagnostic> {
+    diagnostics
+        .into_iter()
+        .map(|mut d| {
+            let Some(span) = d.span.filter(|s| s.file == file) else {
+                return d;
+            };
+            let line = queries
+                .get(..span.start as usize)
+                .map_or(0, |t| t.matches('\n').count());
+            let Some(atom) = atoms.get(line) else {
+                return d;
+            };
+            let first = examples
+                .iter()
+                .position(|e| e.atoms.iter().any(|(a, _)| a == atom));
+            d.message = match first {
+                Some(i) => format!("{} (`{atom}`, observed in example {})", d.message, i + 1),
+                None => format!("{} (`{atom}`, observed in the examples)", d.message),
+            };
+            d.span = None;
+            d.label.clear();
+            d
+        })
+        .collect()
 }
 
 /// The distinct examples with their multiplicity, in first-seen order.

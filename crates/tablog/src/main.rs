@@ -615,12 +615,25 @@ fn run_lfi(args: LfiArgs) -> ExitCode {
             return ExitCode::from(1);
         }
     }
+    if !learned.ignored_examples.is_empty() {
+        let numbers: Vec<String> = learned
+            .ignored_examples
+            .iter()
+            .map(|n| n.to_string())
+            .collect();
+        eprintln!(
+            "% warning: {} of {} examples have impossible evidence (probability 0) and were skipped: {}",
+            numbers.len(),
+            examples.len(),
+            numbers.join(", ")
+        );
+    }
     if args.verbose {
         eprintln!(
             "% {} examples ({} distinct, {} with impossible evidence skipped), {} iterations, {:.6} s",
             examples.len(),
             learned.distinct_examples,
-            learned.ignored_examples,
+            learned.ignored_examples.len(),
             learned.iterations,
             start.elapsed().as_secs_f64()
         );

@@ -186,6 +186,32 @@ fn lfi_prints_problogs_line_and_writes_the_learned_program() {
     let learned = std::fs::read_to_string(&out_model).expect("learned program written");
     assert!(learned.contains("0.75::a; 0.25::b."), "{learned}");
     let _ = std::fs::remove_file(out_model);
+    // Impossible examples are named; an undefined observed atom names its example.
+    let dir = std::env::temp_dir();
+    let ev = dir.join(format!("tablog-lfi-bad-{}.ev", std::process::id()));
+    std::fs::write(
+        &ev,
+        "evidence(a,true).\n---\nevidence(a,true).\nevidence(b,true).\n",
+    )
+    .expect("temporary file");
+    let ev_arg = ev.display().to_string();
+    let (code, _, err) = tablog(&["lfi", "tests/golden/lfi/ad.pl", &ev_arg]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains(
+            "1 of 2 examples have impossible evidence (probability 0) and were skipped: 2"
+        ),
+        "{err}"
+    );
+    std::fs::write(&ev, "evidence(a,true).\n---\nevidence(nosuch(1),false).\n")
+        .expect("temporary file");
+    let (code, _, err) = tablog(&["lfi", "tests/golden/lfi/ad.pl", &ev_arg]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("UnknownClause") && err.contains("`nosuch(1)`, observed in example 2"),
+        "{err}"
+    );
+    let _ = std::fs::remove_file(&ev);
     let (code, _, err) = tablog(&["lfi", "tests/golden/lfi/ad.pl", "no/such.ev"]);
     assert_eq!(code, 1);
     assert!(err.contains("IOError"), "{err}");

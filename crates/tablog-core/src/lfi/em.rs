@@ -195,7 +195,7 @@ pub(super) fn floor(p: f64) -> f64 {
 pub(super) type Counts = Vec<((usize, String), (f64, f64))>;
 
 /// The E step over all examples, in order of first appearance of each parameter; also the
-/// log-likelihood and the number of examples whose evidence is impossible (skipped).
+/// log-likelihood and the (distinct) examples whose evidence is impossible, which it skips.
 pub(super) fn expected_counts(
     plans: &[(ExamplePlan, f64)],
     values: &[f64],
@@ -203,15 +203,15 @@ pub(super) fn expected_counts(
     instances: &[Instance],
     keys: &[String],
     probs: &[Vec<f64>],
-) -> (Counts, f64, usize) {
+) -> (Counts, f64, Vec<usize>) {
     let mut counts: Counts = Vec::new();
     let mut slot: FxHashMap<(usize, String), usize> = FxHashMap::default();
-    let (mut log_likelihood, mut ignored) = (0.0, 0);
-    for ((plan, m), own) in plans.iter().zip(own_values) {
+    let (mut log_likelihood, mut ignored) = (0.0, Vec::new());
+    for (i, ((plan, m), own)) in plans.iter().zip(own_values).enumerate() {
         let values = own.as_deref().unwrap_or(values);
         let z = values[plan.evidence];
         if z == f64::NEG_INFINITY {
-            ignored += 1;
+            ignored.push(i);
             continue;
         }
         log_likelihood += m * z;
