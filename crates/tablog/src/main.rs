@@ -216,7 +216,7 @@ struct LfiArgs {
 #[derive(clap::Args)]
 struct BudgetArgs {
     /// Time budget in seconds for grounding and compilation together.
-    #[arg(long, default_value_t = 300.0)]
+    #[arg(long, default_value_t = 300.0, value_parser = seconds, allow_negative_numbers = true)]
     timeout: f64,
     /// Node budget of the circuit (BDD nodes of one compilation).
     #[arg(long, default_value_t = 60_000_000)]
@@ -224,6 +224,17 @@ struct BudgetArgs {
     /// Memory budget of the circuits in MiB [default: 3/4 of the machine's memory].
     #[arg(long, value_name = "MIB")]
     max_memory: Option<usize>,
+}
+
+/// A time budget: a finite number of seconds, more than zero.
+fn seconds(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(s) if s.is_finite() && s > 0.0 => Ok(s),
+        Ok(_) => Err(format!(
+            "the time budget must be a finite number of seconds above 0, not `{text}`"
+        )),
+        Err(_) => Err(format!("`{text}` is not a number of seconds")),
+    }
 }
 
 impl BudgetArgs {

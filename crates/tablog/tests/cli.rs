@@ -355,3 +355,13 @@ fn lfi_errors_in_the_example_queries_are_reported() {
     );
     assert!(!err.contains("internal error"), "{err}");
 }
+
+#[test]
+fn a_time_budget_that_is_not_a_positive_number_is_a_usage_error() {
+    for bad in ["nan", "inf", "-1", "0", "soon"] {
+        let (code, _, err) = tablog(&["tests/golden/lfi/ad.pl", "--timeout", bad]);
+        assert_eq!(code, 2, "--timeout {bad}: {err}");
+        assert!(err.contains("--timeout"), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}

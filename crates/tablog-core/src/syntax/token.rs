@@ -293,9 +293,10 @@ fn contextualise(
                     )) = raw.get(i + 1)
                     {
                         if *s == end || text[end..*s].chars().all(char::is_whitespace) {
-                            let lit = number(&text[*s..*e], &raw[i + 1].1, file, *s, *e, errors);
+                            // Parsed with its sign, so -9223372036854775808 fits.
+                            let lit =
+                                number(&text[*s..*e], &raw[i + 1].1, file, *s, *e, true, errors);
                             let neg = match lit {
-                                Tok::Int(v) => Tok::Int(v.wrapping_neg()),
                                 Tok::Float(v) => Tok::Float(-v),
                                 other => other,
                             };
@@ -312,7 +313,7 @@ fn contextualise(
             }
             Raw::Var => push(Tok::Var(slice.to_string()), start, end),
             Raw::Int | Raw::Hex | Raw::Octal | Raw::Binary | Raw::CharCode | Raw::Float => {
-                let tok = number(slice, kind, file, start, end, errors);
+                let tok = number(slice, kind, file, start, end, false, errors);
                 push(tok, start, end)
             }
             Raw::DoubleQuoted => {
@@ -343,14 +344,18 @@ fn number(
     file: FileId,
     start: usize,
     end: usize,
+    negative: bool,
     errors: &mut Vec<Diagnostic>,
 ) -> Tok {
     let digits: String = slice.chars().filter(|&c| c != '_').collect();
+    // An integer literal is read with its sign (`negative`: a `-` glued before it).
+    let sign = if negative { "-" } else { "" };
+    let radix = |r: u32| i64::from_str_radix(&format!("{sign}{}", &digits[2..]), r).ok();
     let parsed = match kind {
-        Raw::Int => digits.parse::<i64>().ok().map(Tok::Int),
-        Raw::Hex => i64::from_str_radix(&digits[2..], 16).ok().map(Tok::Int),
-        Raw::Octal => i64::from_str_radix(&digits[2..], 8).ok().map(Tok::Int),
-        Raw::Binary => i64::from_str_radix(&digits[2..], 2).ok().map(Tok::Int),
+        Raw::Int => format!("{sign}{digits}").parse::<i64>().ok().map(Tok::Int),
+        Raw::Hex => radix(16).map(Tok::Int),
+        Raw::Octal => radix(8).map(Tok::Int),
+        Raw::Binary => radix(2).map(Tok::Int),
         Raw::CharCode => {
             let body = &slice[2..];
             let code = match body {

@@ -2,11 +2,25 @@
 //! and the type checks (`var/1` … `is_list/1`).
 
 use super::{int_arg, mode_error, unify_then, Builtin};
+use crate::diagnostics::ErrorClass;
+use crate::ground::engine::Halt;
 use crate::ground::engine::{Cont, Engine, Res};
 use crate::ground::heap::TermRef;
 use crate::ir::symbol::sym;
 use crate::ir::term::Cell;
 use std::cmp::Ordering;
+
+/// The most arguments or list elements `functor/3` and `length/2` build at once: beyond it
+/// the term would not fit in memory, and the call is a grounding-limit error instead.
+const MAX_BUILT_TERM: i64 = 10_000_000;
+
+fn too_large(e: &Engine, what: &str, n: i64) -> Halt {
+    e.error(
+        ErrorClass::GroundingLimit,
+        "tablog::builtin::term_size",
+        format!("{what} would build a term of {n} arguments or list elements, more than {MAX_BUILT_TERM}"),
+    )
+}
 
 pub const TABLE: &[(&str, u32, Builtin)] = &[
     (
@@ -80,6 +94,9 @@ fn functor(e: &mut Engine, args: TermRef, k: Cont) -> Res {
             let name = e.heap.deref(args + 1);
             let n =
                 int_arg(e, args + 2).ok_or_else(|| mode_error(e, "functor/3 needs an arity"))?;
+            if n > MAX_BUILT_TERM {
+                return Err(too_large(e, "functor/3", n));
+            }
             let built = match e.heap.cell(name) {
                 Cell::Atom(f) if n > 0 => {
                     let vars: Vec<TermRef> = (0..n).map(|_| e.heap.new_var()).collect();
@@ -186,6 +203,7 @@ fn length(e: &mut Engine, args: TermRef, k: Cont) -> Res {
         return unify_then(e, args + 1, t, k);
     }
     match int_arg(e, args + 1) {
+        Some(n) if n > MAX_BUILT_TERM => Err(too_large(e, "length/2", n)),
         Some(n) if n >= 0 => {
             let vars: Vec<TermRef> = (0..n).map(|_| e.heap.new_var()).collect();
             let list = e.heap.list(&vars, None);

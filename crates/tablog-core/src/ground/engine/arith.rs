@@ -188,23 +188,20 @@ fn binary(e: &Engine, name: &str, x: Num, y: Num) -> Result<Num, Halt> {
             }
             Float(fx / fy)
         }
-        ("//", Int(a), Int(b)) => {
+        ("//" | "div", Int(a), Int(b)) => {
             if b == 0 {
                 return Err(zero_div());
             }
-            Int(floor_div(a, b))
-        }
-        ("div", Int(a), Int(b)) => {
-            if b == 0 {
-                return Err(zero_div());
-            }
-            Int(floor_div(a, b))
+            Int(floor_div(a, b).ok_or_else(|| overflow(e, name))?)
         }
         ("mod" | "rem", Int(a), Int(b)) => {
             if b == 0 {
                 return Err(zero_div());
             }
-            Int(a - b * floor_div(a, b))
+            // Python's `%` (the sign of the divisor); never overflows (MIN mod -1 is 0).
+            Int(a
+                .checked_rem_euclid(b)
+                .map_or(0, |r| if r != 0 && b < 0 { r + b } else { r }))
         }
         ("//" | "div" | "mod" | "rem", _, _) => {
             return Err(err(e, format!("`{name}` needs integer arguments")))
@@ -244,10 +241,14 @@ fn binary(e: &Engine, name: &str, x: Num, y: Num) -> Result<Num, Halt> {
         ("/\\", a, b) => Int(int_of(e, a, name)? & int_of(e, b, name)?),
         ("\\/", a, b) => Int(int_of(e, a, name)? | int_of(e, b, name)?),
         ("xor", a, b) => Int(int_of(e, a, name)? ^ int_of(e, b, name)?),
-        ("<<", a, b) => Int(int_of(e, a, name)?
-            .checked_shl(int_of(e, b, name)? as u32)
-            .ok_or_else(|| overflow(e, "<<"))?),
-        (">>", a, b) => Int(int_of(e, a, name)? >> int_of(e, b, name)?.clamp(0, 63)),
+        ("<<", a, b) => Int(shift_left(e, int_of(e, a, name)?, int_of(e, b, name)?)?),
+        (">>", a, b) => {
+            let (a, b) = (int_of(e, a, name)?, int_of(e, b, name)?);
+            if b < 0 {
+                return Err(negative_shift(e));
+            }
+            Int(a >> b.min(63))
+        }
         ("gcd", a, b) => {
             let (mut a, mut b) = (int_of(e, a, name)?.abs(), int_of(e, b, name)?.abs());
             while b != 0 {
@@ -260,13 +261,32 @@ fn binary(e: &Engine, name: &str, x: Num, y: Num) -> Result<Num, Halt> {
     })
 }
 
-fn floor_div(a: i64, b: i64) -> i64 {
-    let q = a / b;
-    if (a % b != 0) && ((a < 0) != (b < 0)) {
+/// Python's `//` (rounds towards minus infinity); `None` when the quotient does not fit
+/// (`MIN // -1`).
+fn floor_div(a: i64, b: i64) -> Option<i64> {
+    let q = a.checked_div(b)?;
+    Some(if (a % b != 0) && ((a < 0) != (b < 0)) {
         q - 1
     } else {
         q
+    })
+}
+
+/// `a << b` as Python computes it, or an overflow error when the result needs more than 64
+/// bits; a negative shift is an error, as in Python.
+fn shift_left(e: &Engine, a: i64, b: i64) -> Result<i64, Halt> {
+    if b < 0 {
+        return Err(negative_shift(e));
     }
+    if a == 0 {
+        return Ok(0);
+    }
+    let shifted = (b < 64).then(|| a << b).filter(|r| r >> b == a);
+    shifted.ok_or_else(|| overflow(e, "<<"))
+}
+
+fn negative_shift(e: &Engine) -> Halt {
+    err(e, "negative shift count".into())
 }
 
 fn int_pow(e: &Engine, a: i64, b: i64) -> Result<i64, Halt> {
