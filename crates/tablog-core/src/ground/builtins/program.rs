@@ -284,6 +284,11 @@ fn subquery(e: &mut Engine, args: TermRef, evidence: Option<TermRef>, k: Cont) -
     gp.interner = std::mem::take(&mut sub.interner);
     let probs = evaluate(&gp).map_err(|mut d| Halt::Error(Box::new(d.remove(0))))?;
     e.interner = std::mem::take(&mut gp.interner);
+    if answers.is_empty() {
+        // No answer at all: probability 0, as ProbLog reports it (the goal left as given).
+        let pt = e.heap.push(Cell::Float(0.0));
+        return unify_then(e, args + 1, pt, k);
+    }
     for (&(key, _), p) in answers.iter().zip(probs) {
         let m = e.heap.mark();
         let words = gp.keys.words(key).to_vec();

@@ -274,7 +274,11 @@ impl Engine<'_> {
         if self.prog.negated.contains(&pred) {
             return self.filtered_answers(goal);
         }
-        if self.builtin(pred).is_some() || matches!(f, sym::COMMA | sym::SEMI | sym::NOT_PROVABLE) {
+        let control = matches!(
+            f,
+            sym::COMMA | sym::SEMI | sym::NOT_PROVABLE | sym::TRUE | sym::FAIL | sym::FALSE
+        );
+        if self.builtin(pred).is_some() || control {
             // Builtin or control construct as a query: solve it and record each instance.
             let mut out = Vec::new();
             self.all_solutions(goal, &mut |e, lits| {
