@@ -89,6 +89,17 @@ def csv_to_ev(path):
     f.close()
     return f.name
 
+def options(args, defaults):
+    """Takes `--name value` options with the given defaults out of `args`; returns them and the
+    positional arguments left."""
+    args, opt = list(args), dict(defaults)
+    for k in defaults:
+        if k in args:
+            i = args.index(k)
+            opt[k] = args[i + 1]
+            del args[i:i + 2]
+    return opt, args
+
 def by_name(pairs):
     """Learned parameters keyed `name#k` (the k-th parameter of that name): ProbLog lists keyed
     parameters in the order of a Python set, which changes from run to run for atom keys."""

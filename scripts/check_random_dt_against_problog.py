@@ -12,6 +12,9 @@ differ are listed (and kept in DIR with `--keep`).
 """
 import os, random, re, subprocess, sys, tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_against_problog import options  # noqa: E402
+
 def generate(r):
     lines = []
     nd = r.randint(2, 5)
@@ -69,14 +72,7 @@ def solve(cmd, path, local):
     return (choices, score), None
 
 def main():
-    args = sys.argv[1:]
-    opt = {"--n": "200", "--seed": "0", "--keep": None}
-    for k in list(opt):
-        if k in args:
-            i = args.index(k)
-            opt[k] = args[i + 1]
-            del args[i:i + 2]
-    problog, tablog = args
+    opt, (problog, tablog) = options(sys.argv[1:], {"--n": "200", "--seed": "0", "--keep": None})
     r = random.Random(int(opt["--seed"]))
     work = opt["--keep"] or tempfile.mkdtemp()
     os.makedirs(work, exist_ok=True)

@@ -16,7 +16,7 @@ learned programs (`-O`) clause by clause, without layout, comments or the order 
 import os, random, re, subprocess, sys, tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_against_problog import split_top  # noqa: E402
+from check_against_problog import options, split_top  # noqa: E402
 
 DOM = ["1", "2", "3"]
 
@@ -159,13 +159,8 @@ def main():
     args = sys.argv[1:]
     if "--programs" in args:
         args.remove("--programs")
-    opt = {"--n": "200", "--seed": "0", "--keep": None, "--only": ",".join(FORMS)}
-    for k in list(opt):
-        if k in args:
-            i = args.index(k)
-            opt[k] = args[i + 1]
-            del args[i:i + 2]
-    problog, tablog = args
+    defaults = {"--n": "200", "--seed": "0", "--keep": None, "--only": ",".join(FORMS)}
+    opt, (problog, tablog) = options(args, defaults)
     forms = opt["--only"].split(",")
     r = random.Random(int(opt["--seed"]))
     work = opt["--keep"] or tempfile.mkdtemp()
