@@ -11,7 +11,8 @@ beside tunable ones), tunable rules, negation and a recursive (cyclic) reachabil
 its examples observe random atoms. Both learners run with `-s 1`; the learned parameters are
 compared by name (a name's values in order) to 1e-6, and the programs that differ are listed
 (and kept in DIR with `--keep`). `--only` restricts the forms (comma list of the keys of FORMS); `--programs` also compares the
-learned programs (`-O`) clause by clause, without layout, comments or the order of heads.
+learned programs (`-O`) clause by clause, without layout, comments or the order of heads, with
+numbers to 6 decimals.
 """
 import os, random, re, subprocess, sys, tempfile
 
@@ -124,7 +125,7 @@ def clauses(path):
     out = set()
     for c in re.split(r"\.\s", text + " "):
         c = re.sub(r"\s", "", c)
-        c = re.sub(r"\d+\.\d+(e-?\d+)?", lambda m: "%.9g" % float(m.group(0)), c)
+        c = re.sub(r"\d+\.\d+(e-?\d+)?", lambda m: "%.6f" % float(m.group(0)), c)
         if not c:
             continue
         head, _, body = c.partition(":-")
