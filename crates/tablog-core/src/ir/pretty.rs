@@ -96,8 +96,10 @@ pub fn write_atom(out: &mut String, name: &str) {
         out.push_str(name);
         return;
     }
-    let plain = name.chars().next().is_some_and(|c| c.is_ascii_lowercase())
-        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    // As the lexer reads a name (`syntax::token`): a lowercase letter, then letters, digits
+    // and `_`, in any script.
+    let plain = name.chars().next().is_some_and(char::is_lowercase)
+        && name.chars().all(|c| c.is_alphanumeric() || c == '_');
     let symbolic = !name.is_empty() && name.chars().all(is_symbol_char);
     if plain || symbolic || matches!(name, "[]" | "!" | ";" | "{}") {
         out.push_str(name);

@@ -15,9 +15,11 @@ use std::fmt;
 #[logos(skip(r"%[^\n]*", allow_greedy = true))]
 #[logos(skip r"/\*([^*]|\*+[^*/])*\*+/")]
 enum Raw {
-    #[regex(r"[a-z][a-zA-Z0-9_]*")]
+    // Letters as ProbLog (Python's `str.islower`/`isupper`/`isalnum`) reads them: `café` is an
+    // atom and `Éric` a variable.
+    #[regex(r"\p{Lowercase}[\p{Alphabetic}\p{N}_]*")]
     Name,
-    #[regex(r"[A-Z_][a-zA-Z0-9_]*")]
+    #[regex(r"[\p{Uppercase}\p{Lt}_][\p{Alphabetic}\p{N}_]*")]
     Var,
     #[regex(r"[0-9][0-9_]*")]
     Int,
@@ -185,6 +187,20 @@ pub fn tokenize(file: FileId, text: &str) -> (Vec<Spanned>, Vec<Diagnostic>) {
     while let Some(item) = lexer.next() {
         let range = lexer.span();
         match item {
+            // A closed comment is skipped whole (the longer match), so a symbol that starts
+            // one opens a comment that runs to the end of the file.
+            Ok(Raw::Symbol) if text[range.clone()].starts_with("/*") => {
+                errors.push(
+                    Diagnostic::new(
+                        ErrorClass::UnmatchedCharacter,
+                        "tablog::parse::lexical",
+                        "unterminated block comment",
+                    )
+                    .at(Span::new(file, range.start, range.start + 2), "opened here")
+                    .help("close the comment with `*/`"),
+                );
+                break;
+            }
             Ok(kind) => raw.push((range.start, kind, range.end)),
             Err(()) => {
                 let snippet = &text[range.clone()];

@@ -131,7 +131,21 @@ impl Engine<'_> {
             let p = match (kind, self.heap.cell(d)) {
                 (GroupKind::Decision, _) => f64::NAN,
                 (GroupKind::Tunable, Cell::Ref(_)) => f64::NAN,
-                _ => self.probability(d)?,
+                _ => {
+                    let p = self.probability(d)?;
+                    if p.is_nan() {
+                        // NaN marks an unset parameter below: a computed NaN is no probability.
+                        let d = Diagnostic::new(
+                            ErrorClass::InvalidValue,
+                            "tablog::ground::probability_nan",
+                            "the computed probability is NaN, not a number in [0, 1]",
+                        )
+                        .at(src_span, "computed by this clause")
+                        .help("a computed probability must be a number between 0 and 1");
+                        return Err(Halt::Error(Box::new(d)));
+                    }
+                    p
+                }
             };
             if !p.is_nan() && !(0.0..=1.0 + 1e-9).contains(&p) {
                 let d = Diagnostic::new(
