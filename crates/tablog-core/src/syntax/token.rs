@@ -187,9 +187,13 @@ pub fn tokenize(file: FileId, text: &str) -> (Vec<Spanned>, Vec<Diagnostic>) {
     while let Some(item) = lexer.next() {
         let range = lexer.span();
         match item {
-            // A closed comment is skipped whole (the longer match), so a symbol that starts
-            // one opens a comment that runs to the end of the file.
-            Ok(Raw::Symbol) if text[range.clone()].starts_with("/*") => {
+            // A closed comment is skipped whole (the longer match, unless symbol characters
+            // follow it: `=/**/=`), so a symbol that starts one with no `*/` after it opens a
+            // comment that runs to the end of the file.
+            Ok(Raw::Symbol)
+                if text[range.clone()].starts_with("/*")
+                    && !text[range.start + 2..].contains("*/") =>
+            {
                 errors.push(
                     Diagnostic::new(
                         ErrorClass::UnmatchedCharacter,

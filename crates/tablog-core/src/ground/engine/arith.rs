@@ -250,11 +250,15 @@ fn binary(e: &Engine, name: &str, x: Num, y: Num) -> Result<Num, Halt> {
             Int(a >> b.min(63))
         }
         ("gcd", a, b) => {
-            let (mut a, mut b) = (int_of(e, a, name)?.abs(), int_of(e, b, name)?.abs());
+            // On magnitudes (|MIN| does not fit in an i64, but the gcd usually does).
+            let (mut a, mut b) = (
+                int_of(e, a, name)?.unsigned_abs(),
+                int_of(e, b, name)?.unsigned_abs(),
+            );
             while b != 0 {
                 (a, b) = (b, a % b);
             }
-            Int(a)
+            Int(i64::try_from(a).map_err(|_| overflow(e, "gcd"))?)
         }
         ("copysign", _, _) => Float(fx.copysign(fy)),
         _ => return Err(err(e, format!("unknown arithmetic function `{name}/2`"))),

@@ -28,7 +28,11 @@ impl Engine<'_> {
         if let Some(g) = &mut self.call_graph {
             g.slot(t);
             if let Some(&caller) = g.running.last() {
-                g.callees[caller as usize].push(t);
+                // A table re-run to its fixpoint repeats its calls: keep the list short.
+                let callees = &mut g.callees[caller as usize];
+                if callees.last() != Some(&t) {
+                    callees.push(t);
+                }
             }
         }
     }
@@ -37,7 +41,10 @@ impl Engine<'_> {
     pub(super) fn record_choice(&mut self, n: NodeId) {
         if let Some(g) = &mut self.call_graph {
             if let Some(&t) = g.running.last() {
-                g.choices[t as usize].push(n);
+                let choices = &mut g.choices[t as usize];
+                if choices.last() != Some(&n) {
+                    choices.push(n);
+                }
             }
         }
     }
