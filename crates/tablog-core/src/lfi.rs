@@ -91,8 +91,11 @@ pub struct Tunable {
     /// Variables that key the parameter: those of the clause's last head's `t(_, X, ...)`,
     /// as in ProbLog.
     pub key_vars: Vec<String>,
+    /// ProbLog's key, element by element: a key variable's value or a term written in the
+    /// last head's annotation.
+    pub key_layout: Vec<KeyPart>,
     /// This head's own `t(_, X, ...)` arguments after the first, which name a keyed
-    /// parameter position by position (`t(_,1)::c(1)`).
+    /// parameter position by position against `key_layout` (`t(_,1)::c(1)`).
     pub name_vars: Vec<Option<String>>,
     /// The clause's variables, in the order of a ground instance's variable list.
     pub clause_vars: Vec<String>,
@@ -101,6 +104,15 @@ pub struct Tunable {
     pub available: f64,
     /// Span of the whole clause and of the annotation, for the learned program's text.
     pub clause_span: crate::source::Span,
+}
+
+/// One element of ProbLog's parameter key.
+#[derive(Clone, Debug)]
+pub enum KeyPart {
+    /// The value of key variable `i` (an index into `Tunable::key_vars`).
+    Var(usize),
+    /// A term written in the annotation (`a` in `t(_, a, X)`).
+    Written(String),
 }
 
 /// The learned parameters.
@@ -379,15 +391,29 @@ fn tunables(
         let Some(source) = session.program.choices.iter().position(|s| s.span == span) else {
             continue;
         };
-        // ProbLog keys every head of a clause by the variables of its *last* head's
-        // annotation (so `t(_,X)::c(X); t(_)::b(X)` has one unkeyed parameter per head).
-        let key_vars: Vec<String> = match choices.last().map(|c| &c.annotation) {
-            Some(ast::Annotation::Tunable { init, args }) => std::iter::once(init)
-                .chain(args)
-                .filter_map(named_var)
-                .collect(),
-            _ => Vec::new(),
-        };
+        // ProbLog keys every head of a clause by its *last* head's annotation arguments that
+        // are neither numbers nor `_` (so `t(_,X)::c(X); t(_)::b(X)` has one unkeyed
+        // parameter per head); the variables among them take the instance's values.
+        let (mut key_vars, mut key_layout) = (Vec::new(), Vec::new());
+        if let Some(ast::Annotation::Tunable { init, args }) = choices.last().map(|c| &c.annotation)
+        {
+            for a in std::iter::once(init).chain(args) {
+                match (&a.kind, named_var(a)) {
+                    (_, Some(v)) => {
+                        key_layout.push(KeyPart::Var(key_vars.len()));
+                        key_vars.push(v);
+                    }
+                    (
+                        ast::TermKind::Var(_)
+                        | ast::TermKind::Int(_)
+                        | ast::TermKind::Float(_)
+                        | ast::TermKind::Str(_),
+                        None,
+                    ) => {}
+                    _ => key_layout.push(KeyPart::Written(examples::canonical(a))),
+                }
+            }
+        }
         for (index, c) in choices.iter().enumerate() {
             let ast::Annotation::Tunable { init, args } = &c.annotation else {
                 continue;
@@ -412,6 +438,7 @@ fn tunables(
                 annotation,
                 atom: c.atom.clone(),
                 key_vars: key_vars.clone(),
+                key_layout: key_layout.clone(),
                 name_vars,
                 clause_vars: session.program.choices[source].var_names.clone(),
                 start,

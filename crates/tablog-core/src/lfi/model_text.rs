@@ -254,8 +254,14 @@ pub fn parameter_name(t: &Tunable, key: &[Term]) -> String {
     let subst: FxHashMap<&str, String> = t
         .name_vars
         .iter()
-        .zip(key.iter().map(canonical_term))
-        .filter_map(|(v, k)| Some((v.as_deref()?, k)))
+        .zip(&t.key_layout)
+        .filter_map(|(v, part)| {
+            let value = match part {
+                super::KeyPart::Var(i) => canonical_term(key.get(*i)?),
+                super::KeyPart::Written(text) => text.clone(),
+            };
+            Some((v.as_deref()?, value))
+        })
         .collect();
     let mut out = String::new();
     write_substituted(&mut out, &t.annotation, &subst);
