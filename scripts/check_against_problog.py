@@ -118,7 +118,9 @@ def problog_lfi(problog, path, args):
         r = subprocess.run([problog, "lfi", path, ev] + args[1:], capture_output=True, text=True, timeout=300)
     except subprocess.TimeoutExpired:
         return None, "timeout"
-    m = re.match(r"(\S+) \[(.*?)\] \[(.*)\] (\d+)$", r.stdout.strip())
+    # ProbLog prints its warnings (skipped examples) on stdout too: the result is the last line.
+    found = [re.match(r"(\S+) \[(.*?)\] \[(.*)\] (\d+)$", l) for l in r.stdout.splitlines()]
+    m = next((x for x in reversed(found) if x), None)
     if not m:
         return None, (r.stdout.strip().splitlines() or ["error"])[-1]
     weights = [float(w) for w in split_top(m.group(2))]

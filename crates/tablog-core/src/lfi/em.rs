@@ -167,8 +167,13 @@ pub(super) fn level_weights(
                 Some(out) if out.contains(&m) => 0.0,
                 _ => p[index as usize],
             };
+            // A head that takes all that is left (to rounding) takes exactly all of it: an
+            // AD normalised to 1 leaves no "none" world, so an example that needs one is
+            // impossible, as ProbLog finds it.
             let w = if remaining <= 1e-15 {
                 0.0
+            } else if q / remaining > 1.0 - 1e-12 {
+                1.0
             } else {
                 (q / remaining).clamp(0.0, 1.0)
             };
