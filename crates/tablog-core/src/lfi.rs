@@ -153,7 +153,7 @@ pub fn learn(
     let tunables = tunables(session, model_file, options.seed)?;
     let given = examples;
     let examples = infer_ad_values(&tunables, examples);
-    let distinct = distinct_examples(examples.clone());
+    let (distinct, origin) = distinct_examples(examples);
     let (atoms, atom_index) = observed_atoms(&distinct);
     let queries: String = atoms.iter().map(|a| format!("query({a}).\n")).collect();
     let examples_file = crate::source::FileId(session.sources.len() as u32);
@@ -263,8 +263,8 @@ pub fn learn(
         log_likelihood,
         iterations,
         distinct_examples: distinct.len(),
-        ignored_examples: (0..examples.len())
-            .filter(|&i| ignored.iter().any(|&d| distinct[d].0 == examples[i]))
+        ignored_examples: (0..origin.len())
+            .filter(|&i| ignored.contains(&origin[i]))
             .map(|i| i + 1)
             .collect(),
     })
@@ -306,20 +306,27 @@ fn at_examples(
         .collect()
 }
 
-/// The distinct examples with their multiplicity, in first-seen order.
-fn distinct_examples(examples: Vec<Example>) -> Vec<(Example, f64)> {
+/// The distinct examples with their multiplicity, in first-seen order, and for each given
+/// example the index of its distinct one.
+fn distinct_examples(examples: Vec<Example>) -> (Vec<(Example, f64)>, Vec<usize>) {
     let mut distinct: Vec<(Example, f64)> = Vec::new();
+    let mut origin = Vec::with_capacity(examples.len());
     let mut index_of: FxHashMap<Example, usize> = FxHashMap::default();
     for e in examples {
-        match index_of.get(&e) {
-            Some(&i) => distinct[i].1 += 1.0,
+        let i = match index_of.get(&e) {
+            Some(&i) => {
+                distinct[i].1 += 1.0;
+                i
+            }
             None => {
                 index_of.insert(e.clone(), distinct.len());
                 distinct.push((e, 1.0));
+                distinct.len() - 1
             }
-        }
+        };
+        origin.push(i);
     }
-    distinct
+    (distinct, origin)
 }
 
 /// Every atom the examples observe, in first-seen order, and each one's index: the program is
