@@ -5,6 +5,8 @@
 //! without colour) whose first line starts with ProbLog's error class name, so scripts can tell
 //! errors apart (`ParseError`, `UnknownClause`, ...).
 
+mod excerpt;
+
 use crate::source::{SourceMap, Span};
 use std::fmt;
 
@@ -29,6 +31,7 @@ pub enum ErrorClass {
     UnsupportedFeature,
     UserError,
     IoError,
+    OccursCheck,
 }
 
 impl ErrorClass {
@@ -52,6 +55,7 @@ impl ErrorClass {
             ErrorClass::UnsupportedFeature => "UnsupportedFeature",
             ErrorClass::UserError => "UserError",
             ErrorClass::IoError => "IOError",
+            ErrorClass::OccursCheck => "OccursCheck",
         }
     }
 }
@@ -112,10 +116,13 @@ impl fmt::Display for Diagnostic {
     }
 }
 
-/// Adapter that lets miette's graphical handler draw one [`Diagnostic`] over its source file.
+/// Adapter that lets miette's graphical handler draw one [`Diagnostic`] over an excerpt of
+/// its source file (spans already moved into the excerpt).
 struct MietteView<'a> {
     diag: &'a Diagnostic,
-    source: Option<miette::NamedSource<String>>,
+    source: Option<excerpt::Excerpt>,
+    /// The main span and the related ones shown with it, in excerpt offsets.
+    labels: Vec<(usize, usize, String)>,
 }
 
 impl fmt::Debug for MietteView<'_> {
@@ -149,22 +156,25 @@ impl miette::Diagnostic for MietteView<'_> {
     }
 
     fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
-        let main = self.diag.span?;
-        let mut labels = vec![miette::LabeledSpan::new_primary_with_span(
-            Some(self.diag.label.clone()),
-            (main.start as usize, main.len()),
-        )];
-        for (span, text) in &self.diag.related {
-            if span.file == main.file {
-                labels.push(miette::LabeledSpan::new_with_span(
-                    Some(text.clone()),
-                    (span.start as usize, span.len()),
-                ));
-            }
-        }
-        Some(Box::new(labels.into_iter()))
+        self.source.as_ref()?;
+        let labels = self
+            .labels
+            .iter()
+            .enumerate()
+            .map(|(i, (start, len, text))| {
+                if i == 0 {
+                    miette::LabeledSpan::new_primary_with_span(Some(text.clone()), (*start, *len))
+                } else {
+                    miette::LabeledSpan::new_with_span(Some(text.clone()), (*start, *len))
+                }
+            });
+        Some(Box::new(labels.collect::<Vec<_>>().into_iter()))
     }
 }
+
+/// Related spans further than this many lines from the main one are listed as notes instead
+/// of being drawn (the excerpt would otherwise hold every line between them).
+const DRAWN_RELATED_LINES: usize = 30;
 
 /// Renders diagnostics; `colour` selects ANSI styling (off for tests and pipes).
 pub fn render(diags: &[Diagnostic], sources: &SourceMap, colour: bool) -> String {
@@ -176,16 +186,10 @@ pub fn render(diags: &[Diagnostic], sources: &SourceMap, colour: bool) -> String
     let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(100);
     let mut out = String::new();
     for diag in diags {
-        let source = diag.span.and_then(|s| {
-            let file = sources.try_get(s.file)?;
-            Some(miette::NamedSource::new(
-                file.name.clone(),
-                file.text.clone(),
-            ))
-        });
+        let file = diag.span.and_then(|s| sources.try_get(s.file));
         // A span into a source this map lacks is shown without its source.
         let shown;
-        let diag = if diag.span.is_some() && source.is_none() {
+        let diag = if diag.span.is_some() && file.is_none() {
             shown = Diagnostic {
                 span: None,
                 related: Vec::new(),
@@ -195,10 +199,52 @@ pub fn render(diags: &[Diagnostic], sources: &SourceMap, colour: bool) -> String
         } else {
             diag
         };
-        let view = MietteView { diag, source };
+        let mut noted: Vec<&(Span, String)> = Vec::new();
+        let view = match (diag.span, file) {
+            (Some(main), Some(file)) => {
+                let main_line = sources.line_of(main);
+                let mut spans = vec![(main.start as usize, main.len(), diag.label.clone())];
+                for related in &diag.related {
+                    let (span, text) = related;
+                    if span.file != main.file {
+                        continue;
+                    }
+                    if sources.line_of(*span).abs_diff(main_line) <= DRAWN_RELATED_LINES {
+                        spans.push((span.start as usize, span.len(), text.clone()));
+                    } else {
+                        noted.push(related);
+                    }
+                }
+                let offsets: Vec<(usize, usize)> = spans.iter().map(|&(s, l, _)| (s, l)).collect();
+                let (source, moved) = excerpt::excerpt(&file.name, &file.text, &offsets);
+                let labels = moved
+                    .into_iter()
+                    .zip(spans)
+                    .map(|((s, l), (_, _, text))| (s, l, text))
+                    .collect();
+                MietteView {
+                    diag,
+                    source: Some(source),
+                    labels,
+                }
+            }
+            _ => MietteView {
+                diag,
+                source: None,
+                labels: Vec::new(),
+            },
+        };
         if handler.render_report(&mut out, &view).is_err() {
             out.push_str(&diag.headline());
             out.push('\n');
+        }
+        for (span, text) in noted {
+            out.push_str(&format!(
+                "  note: {} ({}:{})\n",
+                text,
+                file.map_or("", |f| f.name.as_str()),
+                sources.line_of(*span)
+            ));
         }
         for (span, text) in &diag.related {
             if Some(span.file) != diag.span.map(|s| s.file) {

@@ -13,6 +13,27 @@ use crate::source::{FileId, Span};
 use lalrpop_util::ParseError;
 use token::Tok;
 
+/// The most tokens one clause (or one term read by the REPL or a builtin) may have. A term is
+/// never nested deeper than its token count, and the stages after parsing walk terms
+/// recursively; this bound keeps that recursion far inside the stack the binaries run on
+/// (a clause of 2 million tokens is a list of a million items or a term nested 700,000 deep).
+pub const MAX_CLAUSE_TOKENS: usize = 2_000_000;
+
+/// The error for a clause longer than [`MAX_CLAUSE_TOKENS`].
+fn clause_too_long(file: FileId, clause: &[token::Spanned]) -> Diagnostic {
+    let (l, _, r) = clause[0];
+    Diagnostic::new(
+        ErrorClass::ParseError,
+        "tablog::parse::clause_too_long",
+        format!(
+            "clause too long: {} tokens, more than the {MAX_CLAUSE_TOKENS} one clause may have",
+            clause.len()
+        ),
+    )
+    .at(Span::new(file, l, r), "this clause starts here")
+    .help("split the data over several facts (one fact per item), or load it with `csv_load/2`")
+}
+
 /// Parses one source file.
 pub fn parse(file: FileId, text: &str) -> (ast::Program, Vec<Diagnostic>) {
     let (tokens, mut errors) = token::tokenize(file, text);
@@ -38,6 +59,11 @@ pub fn parse(file: FileId, text: &str) -> (ast::Program, Vec<Diagnostic>) {
             );
             break;
         };
+        if end - start > MAX_CLAUSE_TOKENS {
+            errors.push(clause_too_long(file, &tokens[start..end]));
+            start = end;
+            continue;
+        }
         let rewritten = rewrite_aggregates(&tokens[start..end]);
         let clause = rewritten.as_deref().unwrap_or(&tokens[start..end]);
         match parser.parse(file, clause.iter().cloned()) {
@@ -129,6 +155,9 @@ pub fn parse_term(file: FileId, text: &str) -> Result<ast::Term, Vec<Diagnostic>
     }
     if !errors.is_empty() {
         return Err(errors);
+    }
+    if tokens.len() > MAX_CLAUSE_TOKENS {
+        return Err(vec![clause_too_long(file, &tokens)]);
     }
     match grammar::ClauseParser::new().parse(file, tokens.iter().cloned()) {
         Ok(t) => Ok(t),

@@ -221,7 +221,8 @@ struct BudgetArgs {
     /// Node budget of the circuit (BDD nodes of one compilation).
     #[arg(long, default_value_t = 60_000_000)]
     max_nodes: usize,
-    /// Memory budget of the circuits in MiB [default: 3/4 of the machine's memory].
+    /// Memory budget in MiB: the process's resident memory while grounding, the circuits'
+    /// size while compiling [default: 3/4 of the machine's memory].
     #[arg(long, value_name = "MIB")]
     max_memory: Option<usize>,
 }
@@ -256,6 +257,7 @@ impl BudgetArgs {
             Some(mib) => mib.saturating_mul(1 << 20),
             None => physical_memory().map_or(8 << 30, |m| m / 4 * 3),
         };
+        options.ground.budget.max_resident_bytes = options.compile.max_bytes;
         options
     }
 }

@@ -47,9 +47,14 @@ fn garbled_programs_never_panic() {
             let mut options = RunOptions::default();
             options.ground.budget.max_seconds = 5.0;
             options.compile.max_nodes = 1_000_000;
-            let _ = session
+            let result = session
                 .load_source("garbled.pl", v, &dir)
                 .and_then(|()| session.probabilities(&options, None).map(|_| ()));
+            // Rendering is part of never panicking (a long line once broke the renderer).
+            if let Err(diags) = result {
+                let text = tablog_core::diagnostics::render(&diags, &session.sources, false);
+                assert!(!text.is_empty());
+            }
         });
     }
     assert!(runs > 1000, "only {runs} variants ran");
@@ -73,10 +78,24 @@ fn inference_tasks_never_panic() {
                 ..Default::default()
             };
             let mut session = tablog::session();
-            if session.load_source("input.pl", v, &dir).is_ok() {
-                let _ = session.clone().mpe(&options, None);
-                let _ = session.clone().explain(&options, None);
-                let _ = session.sample(&options, &sampling, None);
+            let render = |session: &tablog_core::session::Session, diags: Vec<_>| {
+                tablog_core::diagnostics::render(&diags, &session.sources, false)
+            };
+            match session.load_source("input.pl", v, &dir) {
+                Ok(()) => {
+                    if let Err(d) = session.clone().mpe(&options, None) {
+                        render(&session, d);
+                    }
+                    if let Err(d) = session.clone().explain(&options, None) {
+                        render(&session, d);
+                    }
+                    if let Err(d) = session.clone().sample(&options, &sampling, None) {
+                        render(&session, d);
+                    }
+                }
+                Err(d) => {
+                    render(&session, d);
+                }
             }
         });
     }

@@ -63,7 +63,11 @@ pub(crate) fn mode_error(e: &Engine, what: &str) -> Halt {
 /// Unifies `a` and `b`, runs `k` on success, and undoes the bindings.
 pub(crate) fn unify_then(e: &mut Engine, a: TermRef, b: TermRef, k: Cont) -> Res {
     let m = e.heap.mark();
-    let r = if e.heap.unify(a, b) { k(e) } else { Ok(()) };
+    let r = if e.heap.unify(a, b) {
+        k(e)
+    } else {
+        e.occurs_check()
+    };
     e.heap.undo(m);
     r
 }

@@ -21,9 +21,11 @@
 //!   predicates with negative heads;
 //! - [`untabled`]: `findall/3`'s untabled proof enumeration;
 //! - [`database`]: `assertz/1` and `retract/1` while grounding;
-//! - [`index`]: first-argument indexing of clauses.
+//! - [`index`]: first-argument indexing of clauses;
+//! - [`budget`]: the budgets (steps, time, memory, interrupt) and their checks.
 
 pub mod arith;
+mod budget;
 pub mod call_graph;
 mod choice;
 mod completion;
@@ -47,7 +49,7 @@ use crate::source::Span;
 use registry::{Builtin, Builtins};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::any::Any;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 use tables::Table;
 use untabled::Untabled;
@@ -61,25 +63,7 @@ pub enum Halt {
 pub type Res = Result<(), Halt>;
 pub type Cont<'c> = &'c mut dyn FnMut(&mut Engine) -> Res;
 
-/// Limits that turn runaway grounding into a clear error.
-#[derive(Clone, Debug)]
-pub struct Budget {
-    pub max_depth: u32,
-    pub max_tables: usize,
-    pub max_nodes: usize,
-    pub max_seconds: f64,
-}
-
-impl Default for Budget {
-    fn default() -> Self {
-        Budget {
-            max_depth: 100_000,
-            max_tables: 5_000_000,
-            max_nodes: 20_000_000,
-            max_seconds: 300.0,
-        }
-    }
-}
+pub use budget::Budget;
 
 /// The table index of nodes that belong to no table (a builtin query's instances).
 const NO_TABLE: u32 = u32::MAX;
@@ -112,6 +96,10 @@ pub struct Engine<'p> {
     depth: u32,
     next_tag: u32,
     steps: u64,
+    /// The step count at which [`Engine::charge`] next checks the budgets.
+    next_check: u64,
+    /// When the resident memory was last read (it is read at most every few milliseconds).
+    memory_checked: Instant,
     started: Instant,
     pub budget: Budget,
     pub interrupt: Option<&'p AtomicBool>,
@@ -178,6 +166,8 @@ impl<'p> Engine<'p> {
             depth: 0,
             next_tag: 0,
             steps: 0,
+            next_check: 0x1000,
+            memory_checked: Instant::now(),
             started: Instant::now(),
             budget: Budget::default(),
             interrupt: None,
@@ -242,31 +232,18 @@ impl<'p> Engine<'p> {
         self.next_tag
     }
 
-    fn tick(&mut self) -> Res {
-        self.steps += 1;
-        if self.steps & 0xFFF == 0 {
-            if self.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
-                return Err(self.error(
-                    ErrorClass::GroundingLimit,
-                    "tablog::ground::interrupted",
-                    "interrupted".into(),
-                ));
-            }
-            let elapsed = self.started.elapsed().as_secs_f64();
-            if elapsed > self.budget.max_seconds {
-                return Err(self.error(
-                    ErrorClass::GroundingLimit,
-                    "tablog::ground::time_budget",
-                    format!(
-                        "ground stage ran out of time: grounding took longer than the {} s budget (`--timeout`); ground program so far: {} atoms and choices, {} rules",
-                        self.budget.max_seconds,
-                        self.gp.nodes.len(),
-                        self.gp.bodies.len()
-                    ),
-                ));
-            }
+    /// ProbLog's `OccursCheck` error if a unification since the last check would have built
+    /// a cyclic term.
+    pub fn occurs_check(&mut self) -> Res {
+        if !self.heap.occurs_violation {
+            return Ok(());
         }
-        Ok(())
+        self.heap.occurs_violation = false;
+        Err(self.error(
+            ErrorClass::OccursCheck,
+            "tablog::ground::occurs_check",
+            "infinite unification: a variable would be bound to a term that contains it (tablog, like ProbLog, unifies with the occurs check)".into(),
+        ))
     }
 
     /// Runs `k` after pushing literal `l` on the body stack.

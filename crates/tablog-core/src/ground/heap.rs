@@ -15,6 +15,13 @@ pub struct Heap {
     pub cells: Vec<Cell>,
     trail: Vec<u32>,
     var_map: Vec<u32>,
+    /// Pending pairs of [`Heap::unify`] and pending terms of the term walks (no recursion on
+    /// term depth).
+    unify_stack: Vec<(TermRef, TermRef)>,
+    walk_stack: Vec<TermRef>,
+    /// Set when a unification failed because it would have built a cyclic term (the occurs
+    /// check); the engine turns it into ProbLog's `OccursCheck` error.
+    pub occurs_violation: bool,
     /// Quote-carrying atoms and the plain atoms they unify with (`Program::quoted_aliases`).
     pub aliases: FxHashMap<Sym, Sym>,
 }
@@ -116,9 +123,57 @@ impl Heap {
         }
     }
 
-    fn bind(&mut self, var: TermRef, value: TermRef) {
-        self.cells[var as usize] = self.arg_cell(value);
+    /// Binds unbound `var` to `value`, unless `value` is a compound term that contains `var`
+    /// (ProbLog's occurs check: such a binding would make a cyclic term).
+    fn bind(&mut self, var: TermRef, value: TermRef) -> bool {
+        let cell = self.arg_cell(value);
+        if let Cell::Ref(target) = cell {
+            if matches!(self.cells[target as usize], Cell::Functor(..))
+                && self.occurs_in(var, target)
+            {
+                self.occurs_violation = true;
+                return false;
+            }
+        }
+        self.cells[var as usize] = cell;
         self.trail.push(var);
+        true
+    }
+
+    /// True if unbound variable `var` occurs in the term at `t`. The walk is iterative; past
+    /// a few thousand cells it remembers the compound cells it has seen, so a term with
+    /// shared subterms is walked in time linear in its cells, not in its paths.
+    fn occurs_in(&mut self, var: TermRef, t: TermRef) -> bool {
+        const PLAIN_WALK: usize = 4096;
+        let mut stack = std::mem::take(&mut self.walk_stack);
+        stack.clear();
+        stack.push(t);
+        let mut steps = 0usize;
+        let mut seen: Option<rustc_hash::FxHashSet<TermRef>> = None;
+        let mut found = false;
+        while let Some(x) = stack.pop() {
+            let d = self.deref(x);
+            match self.cells[d as usize] {
+                Cell::Ref(_) if d == var => {
+                    found = true;
+                    break;
+                }
+                Cell::Functor(_, n) => {
+                    steps += 1;
+                    if steps > PLAIN_WALK {
+                        let seen = seen.get_or_insert_with(Default::default);
+                        if !seen.insert(d) {
+                            continue;
+                        }
+                    }
+                    stack.extend((1..=n).map(|k| d + k));
+                }
+                _ => {}
+            }
+        }
+        stack.clear();
+        self.walk_stack = stack;
+        found
     }
 
     /// Copies a template into the heap with fresh variables; returns the base offset to add to
@@ -147,8 +202,32 @@ impl Heap {
         base
     }
 
-    /// Unifies two heap terms (no occurs check, as in ProbLog); bindings are trailed.
+    /// Unifies two heap terms; bindings are trailed. With ProbLog's occurs check: a binding
+    /// that would make a cyclic term fails the unification and sets
+    /// [`Heap::occurs_violation`]. Iterative, so term depth costs no stack.
     pub fn unify(&mut self, a: TermRef, b: TermRef) -> bool {
+        let mut pending = std::mem::take(&mut self.unify_stack);
+        pending.clear();
+        pending.push((a, b));
+        let mut ok = true;
+        while let Some((a, b)) = pending.pop() {
+            if !self.unify_step(a, b, &mut pending) {
+                ok = false;
+                break;
+            }
+        }
+        pending.clear();
+        self.unify_stack = pending;
+        ok
+    }
+
+    /// One pair of a unification: binds, compares atomic cells, or queues the arguments.
+    fn unify_step(
+        &mut self,
+        a: TermRef,
+        b: TermRef,
+        pending: &mut Vec<(TermRef, TermRef)>,
+    ) -> bool {
         let a = self.deref(a);
         let b = self.deref(b);
         if a == b {
@@ -158,21 +237,19 @@ impl Heap {
             (Cell::Ref(x), _) if x == a => {
                 // Bind the younger variable to the older one to keep chains short.
                 if matches!(self.cells[b as usize], Cell::Ref(y) if y == b) && b > a {
-                    self.bind(b, a);
+                    self.bind(b, a)
                 } else {
-                    self.bind(a, b);
+                    self.bind(a, b)
                 }
-                true
             }
-            (_, Cell::Ref(y)) if y == b => {
-                self.bind(b, a);
-                true
-            }
+            (_, Cell::Ref(y)) if y == b => self.bind(b, a),
             (Cell::Functor(f, n), Cell::Functor(g, m)) => {
                 if f != g || n != m {
                     return false;
                 }
-                (1..=n).all(|k| self.unify(a + k, b + k))
+                // Last argument first out, so a list's spine is walked in order.
+                pending.extend((1..=n).rev().map(|k| (a + k, b + k)));
+                true
             }
             (Cell::Float(x), Cell::Float(y)) => x.to_bits() == y.to_bits() || x == y,
             (Cell::Atom(x), Cell::Atom(y)) => {
@@ -243,13 +320,32 @@ impl Heap {
         }
     }
 
+    /// True if the term has no unbound variable (iterative: no recursion on depth).
     pub fn is_ground(&self, t: TermRef) -> bool {
-        let d = self.deref(t);
-        match self.cells[d as usize] {
-            Cell::Ref(x) => x != d,
-            Cell::Functor(_, n) => (1..=n).all(|k| self.is_ground(d + k)),
-            _ => true,
+        let root = self.deref(t);
+        let n = match self.cells[root as usize] {
+            Cell::Ref(_) => return false,
+            Cell::Functor(_, n) => n,
+            _ => return true,
+        };
+        let mut stack: Vec<TermRef> = Vec::new();
+        for k in 1..=n {
+            let d = self.deref(root + k);
+            match self.cells[d as usize] {
+                Cell::Ref(_) => return false,
+                Cell::Functor(..) => stack.push(d),
+                _ => {}
+            }
         }
+        while let Some(x) = stack.pop() {
+            let d = self.deref(x);
+            match self.cells[d as usize] {
+                Cell::Ref(_) => return false,
+                Cell::Functor(_, n) => stack.extend((1..=n).map(|k| d + k)),
+                _ => {}
+            }
+        }
+        true
     }
 
     /// Elements of a proper list, or `None` for partial / improper lists.
@@ -286,8 +382,16 @@ pub struct KeyStore {
     map: FxHashMap<Box<[u32]>, KeyId>,
     keys: Vec<Box<[u32]>>,
     scratch: Vec<u32>,
+    /// Numbers of the variables met by the encoding under way, by heap address: a short
+    /// list searched in order, then a hash map once a term has many variables.
     var_seen: Vec<(u32, u32)>,
+    var_numbers: FxHashMap<u32, u32>,
+    /// Pending terms of the encoding under way (no recursion on term depth).
+    pending: Vec<TermRef>,
 }
+
+/// Variables an encoding numbers by a linear search before it switches to a hash map.
+const FEW_VARS: usize = 16;
 
 impl KeyStore {
     pub fn len(&self) -> usize {
@@ -308,6 +412,22 @@ impl KeyStore {
         self.var_seen.clear();
         self.encode_into(heap, t);
         self.intern_scratch()
+    }
+
+    /// A copy of heap term `t` with fresh variables (`copy_term/2`), built without interning
+    /// its encoding.
+    pub fn copy_fresh(&mut self, heap: &mut Heap, t: TermRef) -> TermRef {
+        self.scratch.clear();
+        self.var_seen.clear();
+        self.encode_into(heap, t);
+        let words = std::mem::take(&mut self.scratch);
+        let mut vars = Vec::new();
+        let root = match decode_cell(&words, &mut 0, heap, &mut vars) {
+            Cell::Ref(r) => r,
+            c => heap.push(c),
+        };
+        self.scratch = words;
+        root
     }
 
     /// Interns the encoding of a sequence of terms (used for choice-group identities).
@@ -339,37 +459,54 @@ impl KeyStore {
         k
     }
 
+    /// The number of variable `v` in the encoding under way (numbered by first occurrence).
+    fn var_number(&mut self, v: u32) -> u32 {
+        if self.var_seen.len() < FEW_VARS {
+            if let Some(&(_, n)) = self.var_seen.iter().find(|(x, _)| *x == v) {
+                return n;
+            }
+            let n = self.var_seen.len() as u32;
+            self.var_seen.push((v, n));
+            if self.var_seen.len() == FEW_VARS {
+                self.var_numbers.clear();
+                self.var_numbers.extend(self.var_seen.iter().copied());
+            }
+            return n;
+        }
+        let next = self.var_numbers.len() as u32;
+        *self.var_numbers.entry(v).or_insert(next)
+    }
+
+    /// Appends the encoding of `t` to the scratch buffer: preorder, arguments left to right,
+    /// with an explicit stack.
     fn encode_into(&mut self, heap: &Heap, t: TermRef) {
-        let d = heap.deref(t);
-        match heap.cells[d as usize] {
-            Cell::Ref(_) | Cell::Var(_) => {
-                let n = match self.var_seen.iter().find(|(v, _)| *v == d) {
-                    Some(&(_, n)) => n,
-                    None => {
-                        let n = self.var_seen.len() as u32;
-                        self.var_seen.push((d, n));
-                        n
-                    }
-                };
-                self.scratch.extend([T_VAR, n]);
-            }
-            Cell::Atom(a) => self.scratch.extend([T_ATOM, a.0]),
-            Cell::Int(i) => {
-                self.scratch
-                    .extend([T_INT, i as u64 as u32, ((i as u64) >> 32) as u32])
-            }
-            Cell::Float(x) => {
-                let b = x.to_bits();
-                self.scratch.extend([T_FLOAT, b as u32, (b >> 32) as u32]);
-            }
-            Cell::Str(s) => self.scratch.extend([T_STR, s.0]),
-            Cell::Functor(f, n) => {
-                self.scratch.extend([T_FUNCTOR, f.0, n]);
-                for k in 1..=n {
-                    self.encode_into(heap, d + k);
+        let mut pending = std::mem::take(&mut self.pending);
+        pending.clear();
+        pending.push(t);
+        while let Some(t) = pending.pop() {
+            let d = heap.deref(t);
+            match heap.cells[d as usize] {
+                Cell::Ref(_) | Cell::Var(_) => {
+                    let n = self.var_number(d);
+                    self.scratch.extend([T_VAR, n]);
+                }
+                Cell::Atom(a) => self.scratch.extend([T_ATOM, a.0]),
+                Cell::Int(i) => {
+                    self.scratch
+                        .extend([T_INT, i as u64 as u32, ((i as u64) >> 32) as u32])
+                }
+                Cell::Float(x) => {
+                    let b = x.to_bits();
+                    self.scratch.extend([T_FLOAT, b as u32, (b >> 32) as u32]);
+                }
+                Cell::Str(s) => self.scratch.extend([T_STR, s.0]),
+                Cell::Functor(f, n) => {
+                    self.scratch.extend([T_FUNCTOR, f.0, n]);
+                    pending.extend((1..=n).rev().map(|k| d + k));
                 }
             }
         }
+        self.pending = pending;
     }
 
     /// Number of distinct variables in a key.
@@ -534,52 +671,60 @@ fn decode_term(
     }
 }
 
+/// Rebuilds encoded words on the heap (preorder, with an explicit stack of argument slots to
+/// fill); returns the cell for the root: atomic, a fresh variable's `Ref` or a compound's `Ref`.
 fn decode_cell(words: &[u32], pos: &mut usize, heap: &mut Heap, vars: &mut Vec<TermRef>) -> Cell {
-    let tag = words[*pos];
-    match tag {
-        T_VAR => {
-            let n = words[*pos + 1] as usize;
-            *pos += 2;
-            if n < vars.len() {
-                Cell::Ref(vars[n])
-            } else {
-                let v = heap.new_var();
-                vars.push(v);
-                Cell::Ref(v)
+    const ROOT: u32 = u32::MAX;
+    let mut slots: Vec<u32> = vec![ROOT];
+    let mut root = Cell::Int(0);
+    while let Some(slot) = slots.pop() {
+        let wide = |at: usize| words[at] as u64 | ((words[at + 1] as u64) << 32);
+        let cell = match words[*pos] {
+            T_VAR => {
+                let n = words[*pos + 1] as usize;
+                *pos += 2;
+                if n < vars.len() {
+                    Cell::Ref(vars[n])
+                } else {
+                    let v = heap.new_var();
+                    vars.push(v);
+                    Cell::Ref(v)
+                }
             }
-        }
-        T_ATOM => {
-            *pos += 2;
-            Cell::Atom(Sym(words[*pos - 1]))
-        }
-        T_STR => {
-            *pos += 2;
-            Cell::Str(Sym(words[*pos - 1]))
-        }
-        T_INT => {
-            let v = words[*pos + 1] as u64 | ((words[*pos + 2] as u64) << 32);
-            *pos += 3;
-            Cell::Int(v as i64)
-        }
-        T_FLOAT => {
-            let v = words[*pos + 1] as u64 | ((words[*pos + 2] as u64) << 32);
-            *pos += 3;
-            Cell::Float(f64::from_bits(v))
-        }
-        _ => {
-            let f = Sym(words[*pos + 1]);
-            let n = words[*pos + 2];
-            *pos += 3;
-            let h = heap.push(Cell::Functor(f, n));
-            for _ in 0..n {
-                heap.cells.push(Cell::Int(0));
+            T_ATOM => {
+                *pos += 2;
+                Cell::Atom(Sym(words[*pos - 1]))
             }
-            for k in 1..=n {
-                let c = decode_cell(words, pos, heap, vars);
+            T_STR => {
+                *pos += 2;
+                Cell::Str(Sym(words[*pos - 1]))
+            }
+            T_INT => {
+                *pos += 3;
+                Cell::Int(wide(*pos - 2) as i64)
+            }
+            T_FLOAT => {
+                *pos += 3;
+                Cell::Float(f64::from_bits(wide(*pos - 2)))
+            }
+            _ => {
+                let f = Sym(words[*pos + 1]);
+                let n = words[*pos + 2];
+                *pos += 3;
+                let h = heap.push(Cell::Functor(f, n));
+                for _ in 0..n {
+                    heap.cells.push(Cell::Int(0));
+                }
+                slots.extend((1..=n).rev().map(|k| h + k));
                 // A fresh variable decoded directly into its slot would point elsewhere; keep Ref.
-                heap.cells[(h + k) as usize] = c;
+                Cell::Ref(h)
             }
-            Cell::Ref(h)
+        };
+        if slot == ROOT {
+            root = cell;
+        } else {
+            heap.cells[slot as usize] = cell;
         }
     }
+    root
 }

@@ -112,8 +112,10 @@ fn proof_elements(
         next += 1;
         next
     };
-    let mut groups: Vec<(KeyId, Vec<(i64, Element)>)> = Vec::new();
+    let mut groups: Vec<Vec<(i64, Element)>> = Vec::new();
+    let mut group_of: rustc_hash::FxHashMap<KeyId, usize> = rustc_hash::FxHashMap::default();
     for (key, answer, lits) in found {
+        e.charge(lits.len() as u64)?;
         let proofs = e
             .branches(&lits, MAX_BRANCHES)
             .unwrap_or_else(|| vec![lits.clone()]);
@@ -132,13 +134,14 @@ fn proof_elements(
                 key,
                 lit: e.or_node(vec![p])?,
             };
-            match groups.iter_mut().find(|g| g.0 == answer) {
-                Some(g) => g.1.push((order, el)),
-                None => groups.push((answer, vec![(order, el)])),
-            }
+            let g = *group_of.entry(answer).or_insert_with(|| {
+                groups.push(Vec::new());
+                groups.len() - 1
+            });
+            groups[g].push((order, el));
         }
     }
-    let mut out: Vec<(i64, Element)> = groups.into_iter().flat_map(|g| g.1).collect();
+    let mut out: Vec<(i64, Element)> = groups.into_iter().flatten().collect();
     out.sort_by_key(|(order, _)| *order);
     Ok(out.into_iter().map(|(_, el)| el).collect())
 }
@@ -147,16 +150,21 @@ fn answer_elements(
     e: &mut Engine,
     found: Vec<(KeyId, KeyId, Vec<Lit>)>,
 ) -> Result<Vec<Element>, Halt> {
-    let mut groups: Vec<(KeyId, KeyId, Vec<Vec<Lit>>)> = Vec::new();
+    let mut groups: Vec<(KeyId, Vec<Vec<Lit>>)> = Vec::new();
+    let mut group_of: rustc_hash::FxHashMap<KeyId, usize> = rustc_hash::FxHashMap::default();
     for (key, answer, lits) in found {
-        match groups.iter_mut().find(|g| g.1 == answer) {
-            Some(g) => g.2.push(lits),
-            None => groups.push((key, answer, vec![lits])),
+        e.charge(lits.len() as u64)?;
+        match group_of.get(&answer) {
+            Some(&g) => groups[g].1.push(lits),
+            None => {
+                group_of.insert(answer, groups.len());
+                groups.push((key, vec![lits]));
+            }
         }
     }
     groups
         .into_iter()
-        .map(|(key, _, bodies)| {
+        .map(|(key, bodies)| {
             Ok(Element {
                 key,
                 lit: e.or_node(bodies)?,

@@ -63,6 +63,7 @@ fn not_unify(e: &mut Engine, args: TermRef, k: Cont) -> Res {
     let m = e.heap.mark();
     let unifiable = e.heap.unify(args, args + 1);
     e.heap.undo(m);
+    e.occurs_check()?;
     if unifiable {
         Ok(())
     } else {

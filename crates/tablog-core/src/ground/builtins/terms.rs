@@ -192,8 +192,7 @@ fn univ(e: &mut Engine, args: TermRef, k: Cont) -> Res {
 }
 
 fn copy_term(e: &mut Engine, args: TermRef, k: Cont) -> Res {
-    let key = e.keys.encode(&e.heap, args);
-    let copy = e.keys.decode(key, &mut e.heap);
+    let copy = e.keys.copy_fresh(&mut e.heap, args);
     unify_then(e, args + 1, copy, k)
 }
 

@@ -74,7 +74,7 @@ impl Engine<'_> {
         loop {
             // One pass can be slow (answers that grow each pass): make this tick check the
             // time budget and the interrupt flag.
-            self.steps |= 0xFFF;
+            self.next_check = 0;
             self.tick()?;
             let before = self.changes;
             let top = self.scc_stack.len();

@@ -44,6 +44,8 @@ impl Table {
 impl Engine<'_> {
     fn table_for(&mut self, goal: TermRef, pred: PredKey) -> Result<u32, Halt> {
         let key = self.keys.encode(&self.heap, goal);
+        // A long call (a list argument) costs its length in the budgets' step count.
+        self.charge(self.keys.words(key).len() as u64 / 16)?;
         if let Some(&t) = self.table_of.get(&key) {
             return Ok(t);
         }
@@ -171,7 +173,16 @@ impl Engine<'_> {
             let m = self.heap.mark();
             let base = self.heap.instantiate(&clause.template, clause.nvars);
             let head = base + clause.head;
-            if self.heap.unify(goal, head) {
+            let unified = self.heap.unify(goal, head);
+            if self.heap.occurs_violation {
+                // Blame the clause whose head would have made the cycle (as ProbLog does).
+                self.clause_stack.push(cid);
+                let r = self.occurs_check();
+                self.clause_stack.pop();
+                self.heap.undo(m0);
+                return r;
+            }
+            if unified {
                 self.clause_stack.push(cid);
                 self.clause_frames.push((key, base));
                 let lit_base = self.lits.len();
@@ -244,6 +255,7 @@ impl Engine<'_> {
             return Ok(());
         }
         let ans = self.keys.encode(&self.heap, goal);
+        self.charge(self.keys.words(ans).len() as u64 / 16)?;
         let node = self.atom_node(t, ans)?;
         let lits = std::mem::take(&mut self.lits);
         self.add_body(node, &lits[lit_base..]);
@@ -258,6 +270,12 @@ impl Engine<'_> {
 
     /// Grounds a call at top level and returns its answers (ground atom key, node).
     pub fn answers_of(&mut self, goal: TermRef) -> Result<Vec<(KeyId, NodeId)>, Halt> {
+        let answers = self.answers_of_goal(goal)?;
+        self.occurs_check()?;
+        Ok(answers)
+    }
+
+    fn answers_of_goal(&mut self, goal: TermRef) -> Result<Vec<(KeyId, NodeId)>, Halt> {
         self.last_table = None;
         let (f, n, _) = match self.heap.functor_of(goal) {
             Some(x) => x,

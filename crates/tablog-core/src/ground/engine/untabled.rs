@@ -76,14 +76,17 @@ impl Engine<'_> {
             let clause = &prog.clauses[cid as usize];
             let m = self.heap.mark();
             let base = self.heap.instantiate(&clause.template, clause.nvars);
-            if self.heap.unify(goal, base + clause.head) {
-                self.clause_stack.push(cid);
+            let unified = self.heap.unify(goal, base + clause.head);
+            self.clause_stack.push(cid);
+            if unified {
                 result = match clause.body {
                     None => k(self),
                     Some(b) => self.solve(base + b, k),
                 };
-                self.clause_stack.pop();
+            } else {
+                result = self.occurs_check();
             }
+            self.clause_stack.pop();
             self.heap.undo(m);
             if result.is_err() {
                 break;
