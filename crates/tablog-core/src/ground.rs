@@ -192,6 +192,12 @@ fn ground_all(engine: &mut Engine, task: GroundTask) -> Result<(), Halt> {
     ground_evidence(engine, evidence)?;
     let mut propagated =
         (!engine.gp.evidence.is_empty()).then(|| evidence_propagation::Propagated::new(&engine.gp));
+    if let Some(p) = &mut propagated {
+        // As ProbLog's grounder: from here on a derivation that needs a literal the evidence
+        // made false is not followed (so `q :- a, \+q.` with `evidence(a, false)` has no
+        // negative cycle to report: q is simply false).
+        engine.evidence_fixed = Some(p.fixed(&engine.gp).clone());
+    }
     for req in collect(engine, pred(sym::QUERY, 1), &mut |_, _, _| Ok(()))? {
         let (targets, _) =
             ground_request(engine, req.term, req.span, true, false, propagated.as_mut())?;
@@ -314,10 +320,14 @@ fn ground_request(
     engine.heap.undo(m);
     let mut targets = Vec::new();
     for (key, node) in answers {
+        // With the evidence's derivations cut (`Engine::evidence_fixed`), an answer's node can
+        // differ from the evidence's node of the same atom: that one is asked too.
+        let ground_call = engine.gp.ground_calls.get(&key).copied();
         if query_vars > 0
-            && propagated
-                .as_mut()
-                .is_some_and(|p| p.is_false(&engine.gp, node))
+            && propagated.as_mut().is_some_and(|p| {
+                p.is_false(&engine.gp, node)
+                    || ground_call.is_some_and(|n| p.is_false(&engine.gp, n))
+            })
         {
             continue;
         }

@@ -64,13 +64,94 @@ pub trait Database: fmt::Debug + Send + Sync {
     fn rows(&self, table: &str, bound: &[(usize, DbValue)]) -> Result<Vec<Vec<DbValue>>, String>;
 }
 
-/// The real file system.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct FileSystem;
+/// The real file system: only regular files (a FIFO, a device or a folder is refused, so
+/// loading `/dev/zero` or a pipe cannot hang or fill the memory), at most `max_file_bytes`
+/// each, and with `sandbox` set only files inside that folder (`--sandbox DIR`: `consult/1`,
+/// `csv_load/2`, databases and example files alike; `..` and symbolic links are resolved
+/// before the check).
+#[derive(Clone, Debug)]
+pub struct FileSystem {
+    pub max_file_bytes: u64,
+    pub sandbox: Option<PathBuf>,
+}
+
+/// The default cap on one file read through [`FileSystem`] (`--max-file-size`).
+pub const DEFAULT_MAX_FILE_BYTES: u64 = 256 << 20;
+
+impl Default for FileSystem {
+    fn default() -> Self {
+        FileSystem {
+            max_file_bytes: DEFAULT_MAX_FILE_BYTES,
+            sandbox: None,
+        }
+    }
+}
+
+impl FileSystem {
+    /// Whether `path` may be opened: inside the sandbox (if any) and a regular file.
+    pub fn check(&self, path: &Path) -> io::Result<std::fs::Metadata> {
+        if let Some(root) = &self.sandbox {
+            let root = root.canonicalize()?;
+            let real = path.canonicalize()?;
+            if !real.starts_with(&root) {
+                return Err(io::Error::new(
+                    io::ErrorKind::PermissionDenied,
+                    format!(
+                        "it is outside the sandbox folder {} (`--sandbox`)",
+                        root.display()
+                    ),
+                ));
+            }
+        }
+        let meta = std::fs::metadata(path)?;
+        if !meta.is_file() {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                "it is not a regular file (a folder, a pipe or a device)",
+            ));
+        }
+        if meta.len() > self.max_file_bytes {
+            return Err(too_big(self.max_file_bytes));
+        }
+        Ok(meta)
+    }
+}
+
+fn too_big(limit: u64) -> io::Error {
+    io::Error::new(
+        io::ErrorKind::InvalidData,
+        if limit >= 1 << 20 {
+            format!(
+                "it is larger than the {} MiB a file may have (`--max-file-size`)",
+                limit >> 20
+            )
+        } else {
+            format!("it is larger than the {limit} bytes a file may have (`--max-file-size`)")
+        },
+    )
+}
 
 impl Loader for FileSystem {
     fn read(&self, path: &Path) -> io::Result<String> {
-        std::fs::read_to_string(path)
+        use std::io::Read;
+        self.check(path)?;
+        // Read at most one byte past the cap: a file that grows while read is still cut off.
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)?
+            .take(self.max_file_bytes.saturating_add(1))
+            .read_to_end(&mut bytes)?;
+        if bytes.len() as u64 > self.max_file_bytes {
+            return Err(too_big(self.max_file_bytes));
+        }
+        String::from_utf8(bytes).map_err(|e| {
+            io::Error::new(
+                io::ErrorKind::InvalidData,
+                format!(
+                    "it is not UTF-8 text (invalid byte at offset {})",
+                    e.utf8_error().valid_up_to()
+                ),
+            )
+        })
     }
 
     fn exists(&self, path: &Path) -> bool {

@@ -11,24 +11,27 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 use tablog_core::loader::{Database, DbValue, FileSystem, Loader, TableSchema};
 
-/// The real file system, with SQLite databases.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct DiskWithSqlite;
+/// The real file system (with its limits and sandbox), with SQLite databases.
+#[derive(Clone, Debug, Default)]
+pub struct DiskWithSqlite {
+    pub files: FileSystem,
+}
 
 impl Loader for DiskWithSqlite {
     fn read(&self, path: &Path) -> io::Result<String> {
-        FileSystem.read(path)
+        self.files.read(path)
     }
 
     fn exists(&self, path: &Path) -> bool {
-        FileSystem.exists(path)
+        self.files.exists(path)
     }
 
     fn canonical(&self, path: &Path) -> PathBuf {
-        FileSystem.canonical(path)
+        self.files.canonical(path)
     }
 
     fn open_database(&self, path: &Path) -> io::Result<Arc<dyn Database>> {
+        self.files.check(path)?;
         let db = SqliteDatabase::open(path).map_err(io::Error::other)?;
         Ok(Arc::new(db))
     }

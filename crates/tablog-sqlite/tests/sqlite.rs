@@ -53,7 +53,7 @@ query(person(bob, _)).
 #[test]
 fn tables_are_predicates() {
     let dir = database("tables");
-    let mut session = Session::new().with_loader(Arc::new(DiskWithSqlite));
+    let mut session = Session::new().with_loader(Arc::new(DiskWithSqlite::default()));
     let got = answers(&mut session, &dir, MODEL);
     let expected = [
         ("adult('ann')", 1.0),
@@ -72,10 +72,10 @@ fn tables_are_predicates() {
 #[test]
 fn one_table_and_missing_files() {
     let dir = database("one");
-    let mut session = Session::new().with_loader(Arc::new(DiskWithSqlite));
+    let mut session = Session::new().with_loader(Arc::new(DiskWithSqlite::default()));
     let text = ":- sqlite_load('people.db', person).\nq :- person(cid, 17).\nquery(q).\n";
     assert_eq!(answers(&mut session, &dir, text), [("q".to_string(), 1.0)]);
-    let mut session = Session::new().with_loader(Arc::new(DiskWithSqlite));
+    let mut session = Session::new().with_loader(Arc::new(DiskWithSqlite::default()));
     session
         .load_source(
             "m.pl",
@@ -87,7 +87,7 @@ fn one_table_and_missing_files() {
         .probabilities(&RunOptions::default(), None)
         .unwrap_err();
     assert_eq!(err[0].class.name(), "UnknownClause");
-    let mut session = Session::new().with_loader(Arc::new(DiskWithSqlite));
+    let mut session = Session::new().with_loader(Arc::new(DiskWithSqlite::default()));
     let err = session
         .load_source("m.pl", ":- sqlite_load('nowhere.db').\n", &dir)
         .unwrap_err();
@@ -106,7 +106,8 @@ fn one_table_and_missing_files() {
         err[0].message
     );
     // A loader that opens no databases says so.
-    let mut session = Session::new().with_loader(Arc::new(tablog_core::loader::FileSystem));
+    let mut session =
+        Session::new().with_loader(Arc::new(tablog_core::loader::FileSystem::default()));
     let err = session
         .load_source("m.pl", ":- sqlite_load('people.db').\n", &dir)
         .unwrap_err();
@@ -140,11 +141,11 @@ struct CountingLoader(Lookups);
 
 impl Loader for CountingLoader {
     fn read(&self, path: &Path) -> io::Result<String> {
-        DiskWithSqlite.read(path)
+        DiskWithSqlite::default().read(path)
     }
 
     fn exists(&self, path: &Path) -> bool {
-        DiskWithSqlite.exists(path)
+        DiskWithSqlite::default().exists(path)
     }
 
     fn open_database(&self, path: &Path) -> io::Result<Arc<dyn Database>> {

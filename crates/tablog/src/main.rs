@@ -26,6 +26,13 @@ use tablog_core::session::{DtSearch, MapMode, RunOptions, Session};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Confine every file the program reads (`consult/1`, `csv_load/2`, databases, example
+    /// files) to this folder.
+    #[arg(long, global = true, value_name = "DIR")]
+    sandbox: Option<std::path::PathBuf>,
+    /// The largest file that may be read, in MiB.
+    #[arg(long, global = true, value_name = "MIB", default_value_t = 256)]
+    max_file_size: u64,
 }
 
 #[derive(Subcommand)]
@@ -69,18 +76,18 @@ struct ExperimentArgs {
     #[arg(long)]
     render: Option<PathBuf>,
     /// Exploration trials for learning (a third as many more are held out for testing).
-    #[arg(long, default_value_t = 1500)]
+    #[arg(long, default_value_t = 1500, value_parser = at_least_one)]
     trials: usize,
     /// Demonstrations per concept.
-    #[arg(long, default_value_t = 5)]
+    #[arg(long, default_value_t = 5, value_parser = at_least_one)]
     demos: usize,
     /// Goal configurations (the valid concept sequences are executed in turn until there are
     /// this many).
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = at_least_one)]
     goals: usize,
     /// Lookaheads of the planner, in concepts, each evaluated on every goal (1 is the paper's;
     /// 3 is allowed, and placed as many as 2 on seeds 1-3 at some 50 times the planning time).
-    #[arg(long, value_delimiter = ',', default_values_t = [1, 2])]
+    #[arg(long, value_delimiter = ',', default_values_t = [1, 2], value_parser = at_least_one)]
     lookahead: Vec<usize>,
     /// Write every planning program into this directory (`run_01_h2_step1_lookahead2.pl`: run,
     /// planner, step, and the lookahead it was written with).
@@ -225,6 +232,15 @@ struct BudgetArgs {
     /// size while compiling [default: 3/4 of the machine's memory].
     #[arg(long, value_name = "MIB")]
     max_memory: Option<usize>,
+}
+
+/// A count that must be at least 1 (trials, demonstrations, goals, lookahead).
+fn at_least_one(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(0) => Err("must be at least 1 (nothing can be learned, shown or planned from 0)".into()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("`{text}` is not a whole number")),
+    }
 }
 
 /// A time budget: a finite number of seconds, more than zero.
@@ -399,6 +415,10 @@ fn main() -> ExitCode {
         args.insert(1, "prob".into());
     }
     let cli = Cli::parse_from(args);
+    tablog::configure_files(tablog_core::loader::FileSystem {
+        max_file_bytes: cli.max_file_size.saturating_mul(1 << 20),
+        sandbox: cli.sandbox.clone(),
+    });
     // Deep recursion in user programs needs a large stack; the budget turns overflow into errors.
     let worker = std::thread::Builder::new()
         .stack_size(1 << 30)
@@ -429,7 +449,7 @@ fn main() -> ExitCode {
             Command::Experiment(a) => run_experiment(a),
         });
     match worker.map(|h| h.join()) {
-        Ok(Ok(code)) => code,
+        Ok(Ok(code)) => check_written(code),
         _ => {
             eprintln!("internal error: the worker thread failed");
             ExitCode::from(70)
@@ -459,9 +479,35 @@ fn load(files: &[PathBuf]) -> Result<Session, ExitCode> {
     }
 }
 
+/// Set when writing results to stdout failed (a full disk, a closed pipe): the run then
+/// ends with exit status 1 and a message, never silently with 0.
+static WRITE_FAILED: std::sync::Mutex<Option<String>> = std::sync::Mutex::new(None);
+
 /// Writes a command's result to stdout.
 fn print(text: &str) {
-    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        let mut failed = WRITE_FAILED.lock().unwrap_or_else(|p| p.into_inner());
+        failed.get_or_insert_with(|| e.to_string());
+    }
+}
+
+/// Exit status 1 with a message if any result could not be written (after a final flush).
+fn check_written(code: ExitCode) -> ExitCode {
+    use std::io::Write as _;
+    let flushed = std::io::stdout().lock().flush();
+    let failed = WRITE_FAILED
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .take();
+    let error = failed.or_else(|| flushed.err().map(|e| e.to_string()));
+    match error {
+        None => code,
+        Some(e) => {
+            eprintln!("IOError: cannot write the results to standard output: {e}");
+            ExitCode::from(1)
+        }
+    }
 }
 
 /// Prints the stage times of the last run (`-v`).
@@ -721,7 +767,7 @@ fn print_evaluation(session: &Session, answers: &tablog_core::session::Answers) 
 }
 
 fn print_report(r: tablog::tabletop_cli::Report, verbose: bool) -> ExitCode {
-    print!("{}", r.text);
+    print(&r.text);
     if verbose {
         eprint!("{}", r.timing);
     }
@@ -769,8 +815,8 @@ fn run_experiment(a: ExperimentArgs) -> ExitCode {
                 );
                 return ExitCode::FAILURE;
             }
-            print!("{}", report::summary(&results));
-            println!("report: {}", a.out.join("report.md").display());
+            print(&report::summary(&results));
+            print(&format!("report: {}\n", a.out.join("report.md").display()));
             ExitCode::SUCCESS
         }
         Err(e) => {

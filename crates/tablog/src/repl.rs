@@ -65,6 +65,9 @@ pub struct Repl {
     pub cache: cache::QueryCache,
     /// When the input being handled started (for `:time on`'s `% total` line).
     started: std::time::Instant,
+    /// Set whenever a reply reports an error (a diagnostic); the piped REPL sends such
+    /// replies to stderr and exits with status 1 at the end.
+    pub failed: std::cell::Cell<bool>,
 }
 
 impl Default for Repl {
@@ -92,6 +95,7 @@ impl Repl {
             quit: false,
             cache: cache::QueryCache::default(),
             started: std::time::Instant::now(),
+            failed: std::cell::Cell::new(false),
         }
     }
 
@@ -157,6 +161,7 @@ impl Repl {
     /// Renders diagnostics against the sources of `session` (which may be a copy holding the
     /// typed input).
     fn render(&self, session: &Session, diags: &[Diagnostic]) -> String {
+        self.failed.set(true);
         diagnostics::render(diags, &session.sources, self.colour)
     }
 

@@ -122,3 +122,30 @@ fn interactive_repl_prompt_completion_ctrl_c_ctrl_d() {
     );
     let _ = std::fs::remove_dir_all(&data_home);
 }
+
+/// The history is on disk as soon as an entry is entered: a REPL killed without a chance to
+/// clean up (a closed terminal, SIGKILL) loses nothing, and a second session appends to the
+/// first's entries instead of overwriting them.
+#[test]
+fn history_survives_a_killed_session() {
+    let data_home = std::env::temp_dir().join(format!("tablog-pty-history-{}", std::process::id()));
+    let history = data_home.join("tablog/history");
+    for (n, query) in ["?- earthquake.", "?- burglary."].iter().enumerate() {
+        let mut p = start(&data_home);
+        expect(&mut p, PROMPT);
+        send(&mut p, &format!("{query}\r"));
+        expect(&mut p, ": 0.");
+        expect(&mut p, PROMPT);
+        p.process_mut()
+            .kill(rexpect::process::Signal::SIGKILL)
+            .expect("kill the REPL");
+        let text = std::fs::read_to_string(&history).unwrap_or_default();
+        for earlier in &["?- earthquake.", "?- burglary."][..=n] {
+            assert!(
+                text.contains(earlier),
+                "history after session {n}: {text:?}"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&data_home);
+}

@@ -1,7 +1,7 @@
 //! REPL transcript tests: every `tests/repl/<case>.in` is piped into `tablog repl` (run from
 //! the repository root, so paths in it are relative to it) and its stdout compared exactly with
 //! the sibling `<case>.out`. The replies are plain (stdin is not a terminal: no prompt, no
-//! colour). Bless with `UPDATE_REPL=1 cargo test --test repl` (a missing `.out` is created)
+//! colour); error replies, which the piped REPL writes to stderr, are merged in order. Bless with `UPDATE_REPL=1 cargo test --test repl` (a missing `.out` is created)
 //! and review with `git diff tests/repl`. A case whose `tablog repl` exits unsuccessfully (a
 //! panic, say) fails and is never written. Under `CI=true` nothing is written: a missing
 //! `.out` fails, and `UPDATE_REPL` is refused.
@@ -13,8 +13,10 @@ use std::process::{Command, Stdio};
 fn run_case(input: &Path) -> String {
     // The repository root, two levels above this crate.
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_tablog"))
-        .arg("repl")
+    // Replies that report errors go to stderr: both streams into one pipe, in order (each
+    // reply is flushed as written).
+    let mut child = Command::new("sh")
+        .args(["-c", "exec \"$0\" repl 2>&1", env!("CARGO_BIN_EXE_tablog")])
         .current_dir(root)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -29,8 +31,9 @@ fn run_case(input: &Path) -> String {
         .write_all(&text)
         .expect("write stdin");
     let out = child.wait_with_output().expect("tablog repl finishes");
+    // Exit status 1 says some input failed; anything else (a panic's 101) is a failure.
     assert!(
-        out.status.success(),
+        matches!(out.status.code(), Some(0 | 1)),
         "{}: exit {:?}\n{}",
         input.display(),
         out.status,

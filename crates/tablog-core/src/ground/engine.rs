@@ -135,6 +135,9 @@ pub struct Engine<'p> {
     pub call_graph: Option<crate::ground::ground_program::CallGraph>,
     /// The table of the last top-level call [`Engine::answers_of`] made.
     pub last_table: Option<u32>,
+    /// The values the evidence fixed (by propagation), once the evidence is grounded: a
+    /// derivation that needs a literal they make false is cut, as ProbLog's grounder does.
+    pub evidence_fixed: Option<FxHashMap<NodeId, bool>>,
 }
 
 /// Probabilities of a ground program's queries given its evidence.
@@ -185,6 +188,7 @@ impl<'p> Engine<'p> {
             extension: None,
             call_graph: None,
             last_table: None,
+            evidence_fixed: None,
         }
     }
 
@@ -248,6 +252,11 @@ impl<'p> Engine<'p> {
 
     /// Runs `k` after pushing literal `l` on the body stack.
     pub fn with_lit(&mut self, l: Lit, k: Cont) -> Res {
+        if let Some(fixed) = &self.evidence_fixed {
+            if fixed.get(&l.node()) == Some(&l.is_neg()) {
+                return Ok(());
+            }
+        }
         self.lits.push(l);
         let r = k(self);
         self.lits.pop();

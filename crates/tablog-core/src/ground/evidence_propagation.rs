@@ -121,6 +121,13 @@ impl Propagated {
         }
     }
 
+    /// The values the evidence fixes by propagation (computed on the first call).
+    pub fn fixed(&mut self, gp: &GroundProgram) -> &FxHashMap<NodeId, bool> {
+        let evidence_nodes = self.evidence_nodes;
+        self.fixed
+            .get_or_insert_with(|| propagate(gp, evidence_nodes))
+    }
+
     /// Whether ProbLog would find no derivation of this node while grounding the queries: its
     /// propagated value is false, or (for a node the queries built) every body needs a false
     /// literal; a node the queries built is true when one body has only true literals.

@@ -172,7 +172,10 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
             repl.quit = true;
             String::new()
         }
-        _ => format!("unknown command `{cmd}`; type :help for the list\n"),
+        _ => {
+            repl.failed.set(true);
+            format!("unknown command `{cmd}`; type :help for the list\n")
+        }
     }
 }
 

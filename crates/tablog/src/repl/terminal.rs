@@ -30,33 +30,104 @@ pub fn run(files: &[PathBuf]) -> ExitCode {
     } else {
         let stdin = std::io::stdin();
         let stdout = std::io::stdout();
-        scripted(files, stdin.lock(), &mut stdout.lock());
-        ExitCode::SUCCESS
+        let stderr = std::io::stderr();
+        let outcome = scripted(files, stdin.lock(), &mut stdout.lock(), &mut stderr.lock());
+        match outcome {
+            Scripted::AllGood => ExitCode::SUCCESS,
+            Scripted::SomeFailed => ExitCode::from(1),
+            Scripted::WriteFailed(e) => {
+                eprintln!("IOError: cannot write the replies to standard output: {e}");
+                ExitCode::from(1)
+            }
+        }
     }
 }
 
-/// Reads inputs from `input` (line by line, joined until complete) and writes the replies.
-pub fn scripted(files: &[PathBuf], input: impl BufRead, out: &mut impl Write) {
+/// How a scripted session went: the exit status of a piped `tablog repl`.
+#[derive(Debug, PartialEq)]
+pub enum Scripted {
+    AllGood,
+    /// Some input gave an error (or was not UTF-8 text).
+    SomeFailed,
+    /// The replies could not be written; reading stopped there.
+    WriteFailed(String),
+}
+
+/// Reads inputs from `input` (line by line, joined until complete) and writes the replies:
+/// answers to `out`, replies that report an error to `err`. A line that is not UTF-8 text is
+/// reported and skipped.
+pub fn scripted(
+    files: &[PathBuf],
+    mut input: impl BufRead,
+    out: &mut impl Write,
+    err: &mut impl Write,
+) -> Scripted {
     let mut repl = Repl::new();
-    let _ = out.write_all(repl.load_files(files).as_bytes());
+    let mut emit = |to_err: bool, text: &str| -> std::io::Result<()> {
+        let stream: &mut dyn Write = if to_err { err } else { out };
+        stream.write_all(text.as_bytes())?;
+        stream.flush()
+    };
+    let mut any_failed = false;
+    let loaded = repl.load_files(files);
+    if let Err(e) = emit(repl.failed.get(), &loaded) {
+        return Scripted::WriteFailed(e.to_string());
+    }
+    any_failed |= repl.failed.replace(false);
     let mut pending = String::new();
-    for line in input.lines() {
-        let Ok(line) = line else { break };
-        pending.push_str(&line);
+    let mut line_number = 0;
+    let mut bytes = Vec::new();
+    loop {
+        bytes.clear();
+        match input.read_until(b'\n', &mut bytes) {
+            Ok(0) => break,
+            Ok(_) => {}
+            Err(e) => {
+                let _ = emit(true, &format!("IOError: cannot read the input: {e}\n"));
+                return Scripted::SomeFailed;
+            }
+        }
+        line_number += 1;
+        let line = match std::str::from_utf8(&bytes) {
+            Ok(line) => line.trim_end_matches(['\n', '\r']),
+            Err(e) => {
+                let message = format!(
+                    "ParseError: input line {line_number} is not UTF-8 text (invalid byte at column {}); the line is skipped\n",
+                    e.valid_up_to() + 1
+                );
+                if let Err(e) = emit(true, &message) {
+                    return Scripted::WriteFailed(e.to_string());
+                }
+                any_failed = true;
+                continue;
+            }
+        };
+        pending.push_str(line);
         pending.push('\n');
         if !is_complete(&pending) {
             continue;
         }
         let reply = repl.handle(&pending);
         pending.clear();
-        let _ = out.write_all(reply.as_bytes());
-        let _ = out.flush();
+        if let Err(e) = emit(repl.failed.get(), &reply) {
+            return Scripted::WriteFailed(e.to_string());
+        }
+        any_failed |= repl.failed.replace(false);
         if repl.quit {
-            return;
+            break;
         }
     }
-    if !pending.trim().is_empty() {
-        let _ = out.write_all(repl.handle(&pending).as_bytes());
+    if !pending.trim().is_empty() && !repl.quit {
+        let reply = repl.handle(&pending);
+        if let Err(e) = emit(repl.failed.get(), &reply) {
+            return Scripted::WriteFailed(e.to_string());
+        }
+        any_failed |= repl.failed.replace(false);
+    }
+    if any_failed {
+        Scripted::SomeFailed
+    } else {
+        Scripted::AllGood
     }
 }
 
@@ -86,6 +157,9 @@ fn interactive(files: &[PathBuf]) -> ExitCode {
     };
     let history = history_path();
     if let Some(h) = &history {
+        if let Some(dir) = h.parent() {
+            let _ = std::fs::create_dir_all(dir);
+        }
         let _ = editor.load_history(h);
     }
     print!("{}", repl.load_files(files));
@@ -97,6 +171,11 @@ fn interactive(files: &[PathBuf]) -> ExitCode {
         match editor.readline(PROMPT) {
             Ok(line) => {
                 let _ = editor.add_history_entry(line.as_str());
+                // Each entry reaches the file as it is entered (appended under a file lock, so
+                // two sessions keep both their entries and a killed terminal loses nothing).
+                if let Some(h) = &history {
+                    let _ = editor.append_history(h);
+                }
                 let reply = repl.handle(&line);
                 print!("{reply}");
                 let _ = std::io::stdout().flush();
@@ -115,24 +194,19 @@ fn interactive(files: &[PathBuf]) -> ExitCode {
             }
         }
     }
-    if let Some(h) = &history {
-        if let Some(dir) = h.parent() {
-            let _ = std::fs::create_dir_all(dir);
-        }
-        let _ = editor.save_history(h);
-    }
     ExitCode::SUCCESS
 }
 
 #[cfg(test)]
 mod tests {
-    use super::scripted;
+    use super::{scripted, Scripted};
 
     #[test]
     fn scripted_survives_garbage() {
         let input = "?- ).\n:nope\n((((\n\u{0}\u{7f}'x\n?- a(.\n:dump circuit\n:evidence\n:load /nonexistent\n";
-        let mut out = Vec::new();
-        scripted(&[], input.as_bytes(), &mut out);
-        assert!(!out.is_empty());
+        let (mut out, mut err) = (Vec::new(), Vec::new());
+        let outcome = scripted(&[], input.as_bytes(), &mut out, &mut err);
+        assert_eq!(outcome, Scripted::SomeFailed);
+        assert!(!err.is_empty());
     }
 }

@@ -66,6 +66,7 @@ fn between(e: &mut Engine, args: TermRef, k: Cont) -> Res {
     }
     let mut i = lo;
     while i <= hi {
+        e.charge(1)?;
         let t = e.heap.push(Cell::Int(i));
         unify_then(e, args + 2, t, k)?;
         e.heap.cells.pop();

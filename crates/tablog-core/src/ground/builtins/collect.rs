@@ -115,7 +115,7 @@ fn proof_elements(
     let mut groups: Vec<Vec<(i64, Element)>> = Vec::new();
     let mut group_of: rustc_hash::FxHashMap<KeyId, usize> = rustc_hash::FxHashMap::default();
     for (key, answer, lits) in found {
-        e.charge(lits.len() as u64)?;
+        e.charge(1 + lits.len() as u64)?;
         let proofs = e
             .branches(&lits, MAX_BRANCHES)
             .unwrap_or_else(|| vec![lits.clone()]);
@@ -153,7 +153,7 @@ fn answer_elements(
     let mut groups: Vec<(KeyId, Vec<Vec<Lit>>)> = Vec::new();
     let mut group_of: rustc_hash::FxHashMap<KeyId, usize> = rustc_hash::FxHashMap::default();
     for (key, answer, lits) in found {
-        e.charge(lits.len() as u64)?;
+        e.charge(1 + lits.len() as u64)?;
         match group_of.get(&answer) {
             Some(&g) => groups[g].1.push(lits),
             None => {
@@ -214,6 +214,7 @@ fn emit_lists(
         {
             continue;
         }
+        e.charge(items.len() as u64)?;
         let m = e.heap.mark();
         let terms: Vec<TermRef> = items
             .iter()

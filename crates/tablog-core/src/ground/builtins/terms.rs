@@ -192,7 +192,10 @@ fn univ(e: &mut Engine, args: TermRef, k: Cont) -> Res {
 }
 
 fn copy_term(e: &mut Engine, args: TermRef, k: Cont) -> Res {
+    let before = e.heap.cells.len();
     let copy = e.keys.copy_fresh(&mut e.heap, args);
+    // The copy's size counts towards the budgets' step count.
+    e.charge((e.heap.cells.len() - before) as u64)?;
     unify_then(e, args + 1, copy, k)
 }
 
@@ -204,6 +207,7 @@ fn length(e: &mut Engine, args: TermRef, k: Cont) -> Res {
     match int_arg(e, args + 1) {
         Some(n) if n > MAX_BUILT_TERM => Err(too_large(e, "length/2", n)),
         Some(n) if n >= 0 => {
+            e.charge(n as u64)?;
             let vars: Vec<TermRef> = (0..n).map(|_| e.heap.new_var()).collect();
             let list = e.heap.list(&vars, None);
             unify_then(e, args, list, k)
@@ -220,6 +224,7 @@ fn sort(e: &mut Engine, args: TermRef, k: Cont, dedup: bool) -> Res {
         .heap
         .list_items(args)
         .ok_or_else(|| mode_error(e, "sort/2 needs a proper list"))?;
+    e.charge(items.len() as u64 * 4)?;
     {
         let heap = &e.heap;
         let interner = &e.interner;
