@@ -19,12 +19,17 @@ pub struct Heap {
     /// term depth).
     unify_stack: Vec<(TermRef, TermRef)>,
     walk_stack: Vec<TermRef>,
+    /// Argument slots still to fill while a key is decoded (see `decode_cell`).
+    decode_slots: Vec<u32>,
     /// Set when a unification failed because it would have built a cyclic term (the occurs
     /// check); the engine turns it into ProbLog's `OccursCheck` error.
     pub occurs_violation: bool,
     /// Quote-carrying atoms and the plain atoms they unify with (`Program::quoted_aliases`).
     pub aliases: FxHashMap<Sym, Sym>,
 }
+
+/// How deep the term walks recurse before they continue with an explicit stack.
+const RECURSION_DEPTH: u32 = 256;
 
 /// A backtracking point: heap height and trail height.
 #[derive(Clone, Copy)]
@@ -204,8 +209,45 @@ impl Heap {
 
     /// Unifies two heap terms; bindings are trailed. With ProbLog's occurs check: a binding
     /// that would make a cyclic term fails the unification and sets
-    /// [`Heap::occurs_violation`]. Iterative, so term depth costs no stack.
+    /// [`Heap::occurs_violation`]. Shallow terms are unified by recursion (fast), terms deeper
+    /// than [`RECURSION_DEPTH`] with an explicit stack, so depth costs no call stack.
     pub fn unify(&mut self, a: TermRef, b: TermRef) -> bool {
+        self.unify_shallow(a, b, 0)
+    }
+
+    fn unify_shallow(&mut self, a: TermRef, b: TermRef, depth: u32) -> bool {
+        let a = self.deref(a);
+        let b = self.deref(b);
+        if a == b {
+            return true;
+        }
+        match (self.cells[a as usize], self.cells[b as usize]) {
+            (Cell::Functor(f, n), Cell::Functor(g, m)) => {
+                if f != g || n != m {
+                    return false;
+                }
+                if depth >= RECURSION_DEPTH {
+                    return self.unify_deep(a, b);
+                }
+                (1..=n).all(|k| self.unify_shallow(a + k, b + k, depth + 1))
+            }
+            (Cell::Atom(x), Cell::Atom(y)) if x == y => true,
+            (Cell::Ref(x), Cell::Atom(_) | Cell::Int(_)) if x == a => {
+                self.cells[a as usize] = self.cells[b as usize];
+                self.trail.push(a);
+                true
+            }
+            (Cell::Atom(_) | Cell::Int(_), Cell::Ref(y)) if y == b => {
+                self.cells[b as usize] = self.cells[a as usize];
+                self.trail.push(b);
+                true
+            }
+            _ => self.unify_step(a, b, &mut Vec::new()),
+        }
+    }
+
+    /// [`Heap::unify`] with an explicit stack of pending pairs.
+    fn unify_deep(&mut self, a: TermRef, b: TermRef) -> bool {
         let mut pending = std::mem::take(&mut self.unify_stack);
         pending.clear();
         pending.push((a, b));
@@ -222,6 +264,7 @@ impl Heap {
     }
 
     /// One pair of a unification: binds, compares atomic cells, or queues the arguments.
+    #[inline(always)]
     fn unify_step(
         &mut self,
         a: TermRef,
@@ -460,6 +503,7 @@ impl KeyStore {
     }
 
     /// The number of variable `v` in the encoding under way (numbered by first occurrence).
+    #[inline]
     fn var_number(&mut self, v: u32) -> u32 {
         if self.var_seen.len() < FEW_VARS {
             if let Some(&(_, n)) = self.var_seen.iter().find(|(x, _)| *x == v) {
@@ -477,33 +521,63 @@ impl KeyStore {
         *self.var_numbers.entry(v).or_insert(next)
     }
 
-    /// Appends the encoding of `t` to the scratch buffer: preorder, arguments left to right,
-    /// with an explicit stack.
+    /// Appends the encoding of `t` to the scratch buffer: preorder, arguments left to right.
+    /// Recursive for shallow terms; below [`RECURSION_DEPTH`] it goes on with an explicit stack.
     fn encode_into(&mut self, heap: &Heap, t: TermRef) {
+        self.encode_shallow(heap, t, 0)
+    }
+
+    fn encode_shallow(&mut self, heap: &Heap, t: TermRef, depth: u32) {
+        let d = heap.deref(t);
+        match heap.cells[d as usize] {
+            Cell::Functor(f, n) => {
+                if depth >= RECURSION_DEPTH {
+                    return self.encode_deep(heap, d);
+                }
+                self.scratch.extend([T_FUNCTOR, f.0, n]);
+                for k in 1..=n {
+                    self.encode_shallow(heap, d + k, depth + 1);
+                }
+            }
+            c => self.encode_cell(d, c),
+        }
+    }
+
+    /// The words of one non-compound cell at address `d`.
+    #[inline(always)]
+    fn encode_cell(&mut self, d: TermRef, c: Cell) {
+        match c {
+            Cell::Ref(_) | Cell::Var(_) => {
+                let n = self.var_number(d);
+                self.scratch.extend([T_VAR, n]);
+            }
+            Cell::Atom(a) => self.scratch.extend([T_ATOM, a.0]),
+            Cell::Int(i) => {
+                self.scratch
+                    .extend([T_INT, i as u64 as u32, ((i as u64) >> 32) as u32])
+            }
+            Cell::Float(x) => {
+                let b = x.to_bits();
+                self.scratch.extend([T_FLOAT, b as u32, (b >> 32) as u32]);
+            }
+            Cell::Str(s) => self.scratch.extend([T_STR, s.0]),
+            Cell::Functor(..) => unreachable!("compound cells are encoded by the walk"),
+        }
+    }
+
+    /// [`KeyStore::encode_into`] with an explicit stack of pending terms.
+    fn encode_deep(&mut self, heap: &Heap, t: TermRef) {
         let mut pending = std::mem::take(&mut self.pending);
         pending.clear();
         pending.push(t);
         while let Some(t) = pending.pop() {
             let d = heap.deref(t);
             match heap.cells[d as usize] {
-                Cell::Ref(_) | Cell::Var(_) => {
-                    let n = self.var_number(d);
-                    self.scratch.extend([T_VAR, n]);
-                }
-                Cell::Atom(a) => self.scratch.extend([T_ATOM, a.0]),
-                Cell::Int(i) => {
-                    self.scratch
-                        .extend([T_INT, i as u64 as u32, ((i as u64) >> 32) as u32])
-                }
-                Cell::Float(x) => {
-                    let b = x.to_bits();
-                    self.scratch.extend([T_FLOAT, b as u32, (b >> 32) as u32]);
-                }
-                Cell::Str(s) => self.scratch.extend([T_STR, s.0]),
                 Cell::Functor(f, n) => {
                     self.scratch.extend([T_FUNCTOR, f.0, n]);
                     pending.extend((1..=n).rev().map(|k| d + k));
                 }
+                c => self.encode_cell(d, c),
             }
         }
         self.pending = pending;
@@ -671,11 +745,74 @@ fn decode_term(
     }
 }
 
-/// Rebuilds encoded words on the heap (preorder, with an explicit stack of argument slots to
-/// fill); returns the cell for the root: atomic, a fresh variable's `Ref` or a compound's `Ref`.
+/// Rebuilds the encoded term at `pos` on the heap; returns the cell for its root: atomic, a
+/// fresh variable's `Ref` or a compound's `Ref`. Recursive for shallow terms, it goes on with
+/// an explicit stack ([`decode_deep`]) below [`RECURSION_DEPTH`].
 fn decode_cell(words: &[u32], pos: &mut usize, heap: &mut Heap, vars: &mut Vec<TermRef>) -> Cell {
+    decode_shallow(words, pos, heap, vars, 0)
+}
+
+fn decode_shallow(
+    words: &[u32],
+    pos: &mut usize,
+    heap: &mut Heap,
+    vars: &mut Vec<TermRef>,
+    depth: u32,
+) -> Cell {
+    let wide = |at: usize| words[at] as u64 | ((words[at + 1] as u64) << 32);
+    match words[*pos] {
+        T_VAR => {
+            let n = words[*pos + 1] as usize;
+            *pos += 2;
+            if n < vars.len() {
+                Cell::Ref(vars[n])
+            } else {
+                let v = heap.new_var();
+                vars.push(v);
+                Cell::Ref(v)
+            }
+        }
+        T_ATOM => {
+            *pos += 2;
+            Cell::Atom(Sym(words[*pos - 1]))
+        }
+        T_STR => {
+            *pos += 2;
+            Cell::Str(Sym(words[*pos - 1]))
+        }
+        T_INT => {
+            *pos += 3;
+            Cell::Int(wide(*pos - 2) as i64)
+        }
+        T_FLOAT => {
+            *pos += 3;
+            Cell::Float(f64::from_bits(wide(*pos - 2)))
+        }
+        _ if depth >= RECURSION_DEPTH => decode_deep(words, pos, heap, vars),
+        _ => {
+            let f = Sym(words[*pos + 1]);
+            let n = words[*pos + 2];
+            *pos += 3;
+            let h = heap.push(Cell::Functor(f, n));
+            for _ in 0..n {
+                heap.cells.push(Cell::Int(0));
+            }
+            for k in 1..=n {
+                let c = decode_shallow(words, pos, heap, vars, depth + 1);
+                // A fresh variable decoded directly into its slot would point elsewhere; keep Ref.
+                heap.cells[(h + k) as usize] = c;
+            }
+            Cell::Ref(h)
+        }
+    }
+}
+
+/// [`decode_cell`] with an explicit stack of the argument slots still to fill.
+fn decode_deep(words: &[u32], pos: &mut usize, heap: &mut Heap, vars: &mut Vec<TermRef>) -> Cell {
     const ROOT: u32 = u32::MAX;
-    let mut slots: Vec<u32> = vec![ROOT];
+    let mut slots = std::mem::take(&mut heap.decode_slots);
+    slots.clear();
+    slots.push(ROOT);
     let mut root = Cell::Int(0);
     while let Some(slot) = slots.pop() {
         let wide = |at: usize| words[at] as u64 | ((words[at + 1] as u64) << 32);
@@ -726,5 +863,6 @@ fn decode_cell(words: &[u32], pos: &mut usize, heap: &mut Heap, vars: &mut Vec<T
             heap.cells[slot as usize] = cell;
         }
     }
+    heap.decode_slots = slots;
     root
 }

@@ -43,34 +43,43 @@ impl Engine<'_> {
     /// Counts `work` steps (a builtin's loop or a long term's encoding weighs more than one
     /// call) and checks the interrupt flag and the clock once about 4096 steps have passed
     /// since the last check, so a long builtin is stopped as promptly as a long search.
+    #[inline]
     pub fn charge(&mut self, work: u64) -> Res {
-        self.occurs_check()?;
+        if self.heap.occurs_violation {
+            return self.occurs_check();
+        }
         self.steps += work;
         if self.steps >= self.next_check {
-            self.next_check = self.steps + 0x1000;
-            if self.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
-                return Err(self.error(
-                    ErrorClass::GroundingLimit,
-                    "tablog::ground::interrupted",
-                    "interrupted".into(),
-                ));
-            }
-            let elapsed = self.started.elapsed().as_secs_f64();
-            if elapsed > self.budget.max_seconds {
-                return Err(self.error(
-                    ErrorClass::GroundingLimit,
-                    "tablog::ground::time_budget",
-                    format!(
-                        "ground stage ran out of time: grounding took longer than the {} s budget (`--timeout`); ground program so far: {} atoms and choices, {} rules",
-                        self.budget.max_seconds,
-                        self.gp.nodes.len(),
-                        self.gp.bodies.len()
-                    ),
-                ));
-            }
-            self.check_memory()?;
+            return self.check_budgets();
         }
         Ok(())
+    }
+
+    /// The interrupt flag, the clock and the memory, once [`Engine::charge`] says it is time.
+    #[cold]
+    fn check_budgets(&mut self) -> Res {
+        self.next_check = self.steps + 0x1000;
+        if self.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
+            return Err(self.error(
+                ErrorClass::GroundingLimit,
+                "tablog::ground::interrupted",
+                "interrupted".into(),
+            ));
+        }
+        let elapsed = self.started.elapsed().as_secs_f64();
+        if elapsed > self.budget.max_seconds {
+            return Err(self.error(
+                ErrorClass::GroundingLimit,
+                "tablog::ground::time_budget",
+                format!(
+                    "ground stage ran out of time: grounding took longer than the {} s budget (`--timeout`); ground program so far: {} atoms and choices, {} rules",
+                    self.budget.max_seconds,
+                    self.gp.nodes.len(),
+                    self.gp.bodies.len()
+                ),
+            ));
+        }
+        self.check_memory()
     }
 
     /// The memory budget, read from the system at most every [`MEMORY_PERIOD`].
