@@ -110,6 +110,14 @@ fn cases() -> Vec<Case> {
             "0.5::a.\nq :- a, \\+q.\nevidence(a, false).\nquery(q).\n",
             Answer("q: 0"),
         ),
+        // Recursion over a list's suffixes keeps one copy of each ground suffix (shared
+        // subterms), so memory is linear: ProbLog 2.3 answers in 59 MB; tablog once took 2.3 GB
+        // for 5000 items.
+        Case {
+            name: "list_suffixes",
+            program: format!("{lists}p :- numlist(1, 5000, L), sum_list(L, S), S > 0.\nquery(p).\n"),
+            expect: AnswerOrLimit("p: 1"),
+        },
         case(
             "unknown_in_negation",
             "p :- \\+ nosuch.\nquery(p).\n",

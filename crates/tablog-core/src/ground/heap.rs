@@ -4,7 +4,6 @@
 
 use crate::ir::symbol::Sym;
 use crate::ir::term::{Cell, Template};
-use crate::term::Term;
 use rustc_hash::FxHashMap;
 use std::cmp::Ordering;
 
@@ -19,8 +18,15 @@ pub struct Heap {
     /// term depth).
     unify_stack: Vec<(TermRef, TermRef)>,
     walk_stack: Vec<TermRef>,
-    /// Argument slots still to fill while a key is decoded (see `decode_cell`).
+    /// Argument slots still to fill while a key is decoded (see `keys`).
     decode_slots: Vec<u32>,
+    /// Shared ground subterms of keys (`keys::T_GROUND`) decoded onto the heap and still
+    /// there: by key, by address, and the log (in address order) that undoing truncates.
+    /// Ground cells never change, so a key decoded again reuses its cells, and a term
+    /// encoded again is recognised without a walk.
+    shared_at: FxHashMap<u32, TermRef>,
+    shared_key_at: FxHashMap<TermRef, u32>,
+    shared_log: Vec<(TermRef, u32)>,
     /// Set when a unification failed because it would have built a cyclic term (the occurs
     /// check); the engine turns it into ProbLog's `OccursCheck` error.
     pub occurs_violation: bool,
@@ -38,6 +44,13 @@ pub struct Mark {
     trail: u32,
 }
 
+impl Mark {
+    /// The heap height at this mark.
+    pub fn height(self) -> u32 {
+        self.heap
+    }
+}
+
 impl Heap {
     pub fn mark(&self) -> Mark {
         Mark {
@@ -53,6 +66,19 @@ impl Heap {
             self.cells[v as usize] = Cell::Ref(v);
         }
         self.cells.truncate(m.heap as usize);
+        if self.shared_log.is_empty() {
+            return;
+        }
+        while let Some(&(at, key)) = self.shared_log.last() {
+            if at < m.heap {
+                break;
+            }
+            self.shared_log.pop();
+            self.shared_key_at.remove(&at);
+            if self.shared_at.get(&key) == Some(&at) {
+                self.shared_at.remove(&key);
+            }
+        }
     }
 
     pub fn deref(&self, mut i: TermRef) -> TermRef {
@@ -72,6 +98,19 @@ impl Heap {
         let i = self.cells.len() as u32;
         self.cells.push(Cell::Ref(i));
         i
+    }
+
+    /// True if the compound at `at` is a shared ground term decoded from a key.
+    #[inline(always)]
+    fn is_shared(&self, at: TermRef) -> bool {
+        !self.shared_key_at.is_empty() && self.shared_key_at.contains_key(&at)
+    }
+
+    /// Records that the cells at `at` hold shared ground key `key` (see `shared_at`).
+    fn remember_shared(&mut self, at: TermRef, key: u32) {
+        self.shared_at.insert(key, at);
+        self.shared_key_at.insert(at, key);
+        self.shared_log.push((at, key));
     }
 
     pub fn is_var(&self, i: TermRef) -> bool {
@@ -163,6 +202,8 @@ impl Heap {
                     found = true;
                     break;
                 }
+                // A shared ground term decoded from a key holds no variable.
+                Cell::Functor(..) if self.is_shared(d) => {}
                 Cell::Functor(_, n) => {
                     steps += 1;
                     if steps > PLAIN_WALK {
@@ -376,7 +417,7 @@ impl Heap {
             let d = self.deref(root + k);
             match self.cells[d as usize] {
                 Cell::Ref(_) => return false,
-                Cell::Functor(..) => stack.push(d),
+                Cell::Functor(..) if !self.is_shared(d) => stack.push(d),
                 _ => {}
             }
         }
@@ -384,6 +425,7 @@ impl Heap {
             let d = self.deref(x);
             match self.cells[d as usize] {
                 Cell::Ref(_) => return false,
+                Cell::Functor(..) if self.is_shared(d) => {}
                 Cell::Functor(_, n) => stack.extend((1..=n).map(|k| d + k)),
                 _ => {}
             }
@@ -408,461 +450,5 @@ impl Heap {
     }
 }
 
-// Key encoding tags.
-const T_VAR: u32 = 0;
-const T_ATOM: u32 = 1;
-const T_INT: u32 = 2;
-const T_FLOAT: u32 = 3;
-const T_STR: u32 = 4;
-const T_FUNCTOR: u32 = 5;
-
-/// Identifier of an interned encoded term.
-pub type KeyId = u32;
-
-/// Interned canonical encodings of terms (variant keys and ground atoms).
-#[derive(Default)]
-pub struct KeyStore {
-    map: FxHashMap<Box<[u32]>, KeyId>,
-    keys: Vec<Box<[u32]>>,
-    scratch: Vec<u32>,
-    /// Numbers of the variables met by the encoding under way, by heap address: a short
-    /// list searched in order, then a hash map once a term has many variables.
-    var_seen: Vec<(u32, u32)>,
-    var_numbers: FxHashMap<u32, u32>,
-    /// Pending terms of the encoding under way (no recursion on term depth).
-    pending: Vec<TermRef>,
-}
-
-/// Variables an encoding numbers by a linear search before it switches to a hash map.
-const FEW_VARS: usize = 16;
-
-impl KeyStore {
-    pub fn len(&self) -> usize {
-        self.keys.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.keys.is_empty()
-    }
-
-    pub fn words(&self, k: KeyId) -> &[u32] {
-        &self.keys[k as usize]
-    }
-
-    /// Interns the variant encoding of heap term `t`.
-    pub fn encode(&mut self, heap: &Heap, t: TermRef) -> KeyId {
-        self.scratch.clear();
-        self.var_seen.clear();
-        self.encode_into(heap, t);
-        self.intern_scratch()
-    }
-
-    /// A copy of heap term `t` with fresh variables (`copy_term/2`), built without interning
-    /// its encoding.
-    pub fn copy_fresh(&mut self, heap: &mut Heap, t: TermRef) -> TermRef {
-        self.scratch.clear();
-        self.var_seen.clear();
-        self.encode_into(heap, t);
-        let words = std::mem::take(&mut self.scratch);
-        let mut vars = Vec::new();
-        let root = match decode_cell(&words, &mut 0, heap, &mut vars) {
-            Cell::Ref(r) => r,
-            c => heap.push(c),
-        };
-        self.scratch = words;
-        root
-    }
-
-    /// Interns the encoding of a sequence of terms (used for choice-group identities).
-    pub fn encode_seq(&mut self, heap: &Heap, prefix: u32, ts: &[TermRef]) -> KeyId {
-        self.scratch.clear();
-        self.var_seen.clear();
-        self.scratch.push(prefix);
-        for &t in ts {
-            self.encode_into(heap, t);
-        }
-        self.intern_scratch()
-    }
-
-    /// Interns an encoding taken from another store (same interner).
-    pub fn intern_words(&mut self, words: &[u32]) -> KeyId {
-        self.scratch.clear();
-        self.scratch.extend_from_slice(words);
-        self.intern_scratch()
-    }
-
-    fn intern_scratch(&mut self) -> KeyId {
-        if let Some(&k) = self.map.get(self.scratch.as_slice()) {
-            return k;
-        }
-        let k = self.keys.len() as KeyId;
-        let boxed: Box<[u32]> = self.scratch.as_slice().into();
-        self.keys.push(boxed.clone());
-        self.map.insert(boxed, k);
-        k
-    }
-
-    /// The number of variable `v` in the encoding under way (numbered by first occurrence).
-    #[inline]
-    fn var_number(&mut self, v: u32) -> u32 {
-        if self.var_seen.len() < FEW_VARS {
-            if let Some(&(_, n)) = self.var_seen.iter().find(|(x, _)| *x == v) {
-                return n;
-            }
-            let n = self.var_seen.len() as u32;
-            self.var_seen.push((v, n));
-            if self.var_seen.len() == FEW_VARS {
-                self.var_numbers.clear();
-                self.var_numbers.extend(self.var_seen.iter().copied());
-            }
-            return n;
-        }
-        let next = self.var_numbers.len() as u32;
-        *self.var_numbers.entry(v).or_insert(next)
-    }
-
-    /// Appends the encoding of `t` to the scratch buffer: preorder, arguments left to right.
-    /// Recursive for shallow terms; below [`RECURSION_DEPTH`] it goes on with an explicit stack.
-    fn encode_into(&mut self, heap: &Heap, t: TermRef) {
-        self.encode_shallow(heap, t, 0)
-    }
-
-    fn encode_shallow(&mut self, heap: &Heap, t: TermRef, depth: u32) {
-        let d = heap.deref(t);
-        match heap.cells[d as usize] {
-            Cell::Functor(f, n) => {
-                if depth >= RECURSION_DEPTH {
-                    return self.encode_deep(heap, d);
-                }
-                self.scratch.extend([T_FUNCTOR, f.0, n]);
-                for k in 1..=n {
-                    self.encode_shallow(heap, d + k, depth + 1);
-                }
-            }
-            c => self.encode_cell(d, c),
-        }
-    }
-
-    /// The words of one non-compound cell at address `d`.
-    #[inline(always)]
-    fn encode_cell(&mut self, d: TermRef, c: Cell) {
-        match c {
-            Cell::Ref(_) | Cell::Var(_) => {
-                let n = self.var_number(d);
-                self.scratch.extend([T_VAR, n]);
-            }
-            Cell::Atom(a) => self.scratch.extend([T_ATOM, a.0]),
-            Cell::Int(i) => {
-                self.scratch
-                    .extend([T_INT, i as u64 as u32, ((i as u64) >> 32) as u32])
-            }
-            Cell::Float(x) => {
-                let b = x.to_bits();
-                self.scratch.extend([T_FLOAT, b as u32, (b >> 32) as u32]);
-            }
-            Cell::Str(s) => self.scratch.extend([T_STR, s.0]),
-            Cell::Functor(..) => unreachable!("compound cells are encoded by the walk"),
-        }
-    }
-
-    /// [`KeyStore::encode_into`] with an explicit stack of pending terms.
-    fn encode_deep(&mut self, heap: &Heap, t: TermRef) {
-        let mut pending = std::mem::take(&mut self.pending);
-        pending.clear();
-        pending.push(t);
-        while let Some(t) = pending.pop() {
-            let d = heap.deref(t);
-            match heap.cells[d as usize] {
-                Cell::Functor(f, n) => {
-                    self.scratch.extend([T_FUNCTOR, f.0, n]);
-                    pending.extend((1..=n).rev().map(|k| d + k));
-                }
-                c => self.encode_cell(d, c),
-            }
-        }
-        self.pending = pending;
-    }
-
-    /// Number of distinct variables in a key.
-    pub fn var_count(&self, k: KeyId) -> u32 {
-        let w = &self.keys[k as usize];
-        let (mut i, mut n) = (0, 0);
-        while i < w.len() {
-            match w[i] {
-                T_VAR => {
-                    n = n.max(w[i + 1] + 1);
-                    i += 2
-                }
-                T_ATOM | T_STR => i += 2,
-                _ => i += 3,
-            }
-        }
-        n
-    }
-
-    /// True if the key has no variables.
-    pub fn is_ground(&self, k: KeyId) -> bool {
-        let w = &self.keys[k as usize];
-        let mut i = 0;
-        while i < w.len() {
-            match w[i] {
-                T_VAR => return false,
-                T_ATOM | T_STR => i += 2,
-                T_INT | T_FLOAT => i += 3,
-                _ => i += 3,
-            }
-        }
-        true
-    }
-
-    /// Rebuilds key `k` on the heap with fresh variables; returns its root.
-    pub fn decode(&self, k: KeyId, heap: &mut Heap) -> TermRef {
-        let words = &self.keys[k as usize];
-        let mut vars: Vec<TermRef> = Vec::new();
-        let mut pos = 0;
-        let cell = decode_cell(words, &mut pos, heap, &mut vars);
-        match cell {
-            Cell::Ref(r) => r,
-            c => heap.push(c),
-        }
-    }
-
-    /// Prints an encoded term as ProbLog would.
-    pub fn show(&self, k: KeyId, interner: &crate::ir::symbol::Interner) -> String {
-        let mut heap = Heap::default();
-        let root = self.decode(k, &mut heap);
-        crate::ir::pretty::TermPrinter {
-            cells: &heap.cells,
-            interner,
-        }
-        .to_string(root)
-    }
-
-    /// The owned term of key `k`; the variable numbered `n` (by first occurrence, from 0)
-    /// is named `var_name(n)`.
-    pub fn term(
-        &self,
-        k: KeyId,
-        interner: &crate::ir::symbol::Interner,
-        var_name: &dyn Fn(u32) -> String,
-    ) -> Term {
-        let mut pos = 0;
-        decode_term(&self.keys[k as usize], &mut pos, interner, var_name)
-    }
-
-    /// The key of a ground `term`, if it is interned (`None` also for a term with variables
-    /// or with a name the interner has never seen).
-    pub fn find(&self, term: &Term, interner: &crate::ir::symbol::Interner) -> Option<KeyId> {
-        fn encode(t: &Term, interner: &crate::ir::symbol::Interner, out: &mut Vec<u32>) -> bool {
-            let sym = |name: &str| interner.lookup(name).map(|s| s.0);
-            match t {
-                Term::Var(_) => return false,
-                Term::Atom(a) => match sym(a) {
-                    Some(s) => out.extend([T_ATOM, s]),
-                    None => return false,
-                },
-                Term::Str(a) => match sym(a) {
-                    Some(s) => out.extend([T_STR, s]),
-                    None => return false,
-                },
-                Term::Int(i) => out.extend([T_INT, *i as u64 as u32, ((*i as u64) >> 32) as u32]),
-                Term::Float(x) => {
-                    let b = x.to_bits();
-                    out.extend([T_FLOAT, b as u32, (b >> 32) as u32]);
-                }
-                Term::Compound(f, args) => {
-                    let Some(s) = sym(f) else { return false };
-                    out.extend([T_FUNCTOR, s, args.len() as u32]);
-                    return args.iter().all(|a| encode(a, interner, out));
-                }
-            }
-            true
-        }
-        let mut words = Vec::new();
-        if !encode(term, interner, &mut words) {
-            return None;
-        }
-        self.map.get(words.as_slice()).copied()
-    }
-
-    /// First-argument index key of an encoded call, if its first argument is bound.
-    pub fn first_arg(&self, k: KeyId) -> Option<crate::ir::program::ArgKey> {
-        use crate::ir::program::ArgKey;
-        let w = &self.keys[k as usize];
-        if w[0] != T_FUNCTOR || w.len() < 4 {
-            return None;
-        }
-        let a = &w[3..];
-        Some(match a[0] {
-            T_ATOM => ArgKey::Atom(Sym(a[1])),
-            T_INT => ArgKey::Int((a[1] as u64 | ((a[2] as u64) << 32)) as i64),
-            T_FLOAT => ArgKey::Float(a[1] as u64 | ((a[2] as u64) << 32)),
-            T_STR => ArgKey::Str(Sym(a[1])),
-            T_FUNCTOR => ArgKey::Functor(Sym(a[1]), a[2]),
-            _ => return None,
-        })
-    }
-}
-
-fn decode_term(
-    words: &[u32],
-    pos: &mut usize,
-    interner: &crate::ir::symbol::Interner,
-    var_name: &dyn Fn(u32) -> String,
-) -> Term {
-    let tag = words[*pos];
-    let wide = |at: usize| words[at] as u64 | ((words[at + 1] as u64) << 32);
-    match tag {
-        T_VAR => {
-            *pos += 2;
-            Term::Var(var_name(words[*pos - 1]))
-        }
-        T_ATOM => {
-            *pos += 2;
-            Term::Atom(interner.name(Sym(words[*pos - 1])).to_string())
-        }
-        T_STR => {
-            *pos += 2;
-            Term::Str(interner.name(Sym(words[*pos - 1])).to_string())
-        }
-        T_INT => {
-            *pos += 3;
-            Term::Int(wide(*pos - 2) as i64)
-        }
-        T_FLOAT => {
-            *pos += 3;
-            Term::Float(f64::from_bits(wide(*pos - 2)))
-        }
-        _ => {
-            let name = interner.name(Sym(words[*pos + 1])).to_string();
-            let n = words[*pos + 2];
-            *pos += 3;
-            let args = (0..n)
-                .map(|_| decode_term(words, pos, interner, var_name))
-                .collect();
-            Term::compound(name, args)
-        }
-    }
-}
-
-/// Rebuilds the encoded term at `pos` on the heap; returns the cell for its root: atomic, a
-/// fresh variable's `Ref` or a compound's `Ref`. Recursive for shallow terms, it goes on with
-/// an explicit stack ([`decode_deep`]) below [`RECURSION_DEPTH`].
-fn decode_cell(words: &[u32], pos: &mut usize, heap: &mut Heap, vars: &mut Vec<TermRef>) -> Cell {
-    decode_shallow(words, pos, heap, vars, 0)
-}
-
-fn decode_shallow(
-    words: &[u32],
-    pos: &mut usize,
-    heap: &mut Heap,
-    vars: &mut Vec<TermRef>,
-    depth: u32,
-) -> Cell {
-    let wide = |at: usize| words[at] as u64 | ((words[at + 1] as u64) << 32);
-    match words[*pos] {
-        T_VAR => {
-            let n = words[*pos + 1] as usize;
-            *pos += 2;
-            if n < vars.len() {
-                Cell::Ref(vars[n])
-            } else {
-                let v = heap.new_var();
-                vars.push(v);
-                Cell::Ref(v)
-            }
-        }
-        T_ATOM => {
-            *pos += 2;
-            Cell::Atom(Sym(words[*pos - 1]))
-        }
-        T_STR => {
-            *pos += 2;
-            Cell::Str(Sym(words[*pos - 1]))
-        }
-        T_INT => {
-            *pos += 3;
-            Cell::Int(wide(*pos - 2) as i64)
-        }
-        T_FLOAT => {
-            *pos += 3;
-            Cell::Float(f64::from_bits(wide(*pos - 2)))
-        }
-        _ if depth >= RECURSION_DEPTH => decode_deep(words, pos, heap, vars),
-        _ => {
-            let f = Sym(words[*pos + 1]);
-            let n = words[*pos + 2];
-            *pos += 3;
-            let h = heap.push(Cell::Functor(f, n));
-            for _ in 0..n {
-                heap.cells.push(Cell::Int(0));
-            }
-            for k in 1..=n {
-                let c = decode_shallow(words, pos, heap, vars, depth + 1);
-                // A fresh variable decoded directly into its slot would point elsewhere; keep Ref.
-                heap.cells[(h + k) as usize] = c;
-            }
-            Cell::Ref(h)
-        }
-    }
-}
-
-/// [`decode_cell`] with an explicit stack of the argument slots still to fill.
-fn decode_deep(words: &[u32], pos: &mut usize, heap: &mut Heap, vars: &mut Vec<TermRef>) -> Cell {
-    const ROOT: u32 = u32::MAX;
-    let mut slots = std::mem::take(&mut heap.decode_slots);
-    slots.clear();
-    slots.push(ROOT);
-    let mut root = Cell::Int(0);
-    while let Some(slot) = slots.pop() {
-        let wide = |at: usize| words[at] as u64 | ((words[at + 1] as u64) << 32);
-        let cell = match words[*pos] {
-            T_VAR => {
-                let n = words[*pos + 1] as usize;
-                *pos += 2;
-                if n < vars.len() {
-                    Cell::Ref(vars[n])
-                } else {
-                    let v = heap.new_var();
-                    vars.push(v);
-                    Cell::Ref(v)
-                }
-            }
-            T_ATOM => {
-                *pos += 2;
-                Cell::Atom(Sym(words[*pos - 1]))
-            }
-            T_STR => {
-                *pos += 2;
-                Cell::Str(Sym(words[*pos - 1]))
-            }
-            T_INT => {
-                *pos += 3;
-                Cell::Int(wide(*pos - 2) as i64)
-            }
-            T_FLOAT => {
-                *pos += 3;
-                Cell::Float(f64::from_bits(wide(*pos - 2)))
-            }
-            _ => {
-                let f = Sym(words[*pos + 1]);
-                let n = words[*pos + 2];
-                *pos += 3;
-                let h = heap.push(Cell::Functor(f, n));
-                for _ in 0..n {
-                    heap.cells.push(Cell::Int(0));
-                }
-                slots.extend((1..=n).rev().map(|k| h + k));
-                // A fresh variable decoded directly into its slot would point elsewhere; keep Ref.
-                Cell::Ref(h)
-            }
-        };
-        if slot == ROOT {
-            root = cell;
-        } else {
-            heap.cells[slot as usize] = cell;
-        }
-    }
-    heap.decode_slots = slots;
-    root
-}
+mod keys;
+pub use keys::{KeyId, KeyStore};

@@ -291,9 +291,7 @@ fn subquery(e: &mut Engine, args: TermRef, evidence: Option<TermRef>, k: Cont) -
     }
     for (&(key, _), p) in answers.iter().zip(probs) {
         let m = e.heap.mark();
-        let words = gp.keys.words(key).to_vec();
-        let local = e.keys.intern_words(&words);
-        let answer = e.keys.decode(local, &mut e.heap);
+        let answer = gp.keys.decode(key, &mut e.heap);
         let pt = e
             .heap
             .push(Cell::Float(crate::ir::pretty::problog_round(p)));
@@ -308,10 +306,8 @@ fn subquery(e: &mut Engine, args: TermRef, evidence: Option<TermRef>, k: Cont) -
     Ok(())
 }
 
-/// Copies a term from `e`'s heap onto `sub`'s heap (through the key encoding).
+/// Copies a term from `e`'s heap onto `sub`'s heap (through `e`'s key encoding).
 fn copy_into(e: &mut Engine, t: TermRef, sub: &mut Engine) -> TermRef {
     let key = e.keys.encode(&e.heap, t);
-    let words = e.keys.words(key).to_vec();
-    let local = sub.keys.intern_words(&words);
-    sub.keys.decode(local, &mut sub.heap)
+    e.keys.decode(key, &mut sub.heap)
 }

@@ -45,7 +45,7 @@ impl Engine<'_> {
     fn table_for(&mut self, goal: TermRef, pred: PredKey) -> Result<u32, Halt> {
         let key = self.keys.encode(&self.heap, goal);
         // A long call (a list argument) costs its length in the budgets' step count.
-        self.charge(self.keys.words(key).len() as u64 / 16)?;
+        self.charge(self.keys.key_len(key) as u64 / 16)?;
         if let Some(&t) = self.table_of.get(&key) {
             return Ok(t);
         }
@@ -128,6 +128,8 @@ impl Engine<'_> {
                 let a = self.keys.decode(ans, &mut self.heap);
                 self.heap.unify(goal, a)
             };
+            // A long answer (a list) costs its size in the budgets' step count.
+            self.charge((self.heap.cells.len() as u64).saturating_sub(m.height() as u64) / 16)?;
             let r = if ok {
                 if self.gp.nodes[node.0 as usize].certain {
                     k(self)
@@ -159,6 +161,7 @@ impl Engine<'_> {
         let prog = self.prog;
         let m0 = self.heap.mark();
         let goal = self.keys.decode(key, &mut self.heap);
+        self.charge((self.heap.cells.len() as u64).saturating_sub(m0.height() as u64) / 16)?;
         let indexed = call_arg.and_then(|a| index::candidates(prog, pred, a));
         for &cid in indexed.as_deref().unwrap_or(prog.clauses_of(pred)) {
             let clause = &prog.clauses[cid as usize];
@@ -255,7 +258,7 @@ impl Engine<'_> {
             return Ok(());
         }
         let ans = self.keys.encode(&self.heap, goal);
-        self.charge(self.keys.words(ans).len() as u64 / 16)?;
+        self.charge(self.keys.key_len(ans) as u64 / 16)?;
         let node = self.atom_node(t, ans)?;
         let lits = std::mem::take(&mut self.lits);
         self.add_body(node, &lits[lit_base..]);
