@@ -106,6 +106,14 @@ impl Heap {
         !self.shared_key_at.is_empty() && self.shared_key_at.contains_key(&at)
     }
 
+    /// Allocates `f/n` with argument slots to be filled (placeholders); returns its address.
+    fn compound_shell(&mut self, f: Sym, n: u32) -> TermRef {
+        let h = self.push(Cell::Functor(f, n));
+        self.cells
+            .extend(std::iter::repeat_n(Cell::Int(0), n as usize));
+        h
+    }
+
     /// Records that the cells at `at` hold shared ground key `key` (see `shared_at`).
     fn remember_shared(&mut self, at: TermRef, key: u32) {
         self.shared_at.insert(key, at);

@@ -530,10 +530,7 @@ impl KeyStore {
         let f = Sym(words[*pos + 1]);
         let n = words[*pos + 2];
         *pos += 3;
-        let h = heap.push(Cell::Functor(f, n));
-        for _ in 0..n {
-            heap.cells.push(Cell::Int(0));
-        }
+        let h = heap.compound_shell(f, n);
         for k in 1..=n {
             let c = self.decode_shallow(words, pos, heap, vars, depth + 1);
             // A fresh variable decoded directly into its slot would point elsewhere; keep Ref.
@@ -595,14 +592,11 @@ impl KeyStore {
                 let f = Sym(seq[*at + 1]);
                 let n = seq[*at + 2];
                 *at += 3;
-                let h = heap.push(Cell::Functor(f, n));
+                let h = heap.compound_shell(f, n);
                 if let Some(id) = starts_shared {
                     // The root of a shared term: complete before anything can look it up
                     // (its own items are read first, in preorder).
                     heap.remember_shared(h, id);
-                }
-                for _ in 0..n {
-                    heap.cells.push(Cell::Int(0));
                 }
                 slots.extend((1..=n).rev().map(|k| h + k));
                 Cell::Ref(h)
