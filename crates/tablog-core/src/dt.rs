@@ -118,22 +118,48 @@ fn weights(circuit: &Circuit) -> Vec<f64> {
 }
 
 /// The exact MEU strategy (see [`search`]).
-pub fn solve_exact(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diagnostic>> {
-    solve(gp, circuit, true)
+pub fn solve_exact(
+    gp: &GroundProgram,
+    circuit: &Circuit,
+    limits: &SearchLimits,
+) -> Result<Strategy, Vec<Diagnostic>> {
+    solve(gp, circuit, true, limits)
+}
+
+/// When the strategy search must stop: the run's deadline (`--timeout`) and its interrupt flag
+/// (Ctrl-C), checked every 1024 nodes of the branch and bound.
+#[derive(Clone, Copy, Default)]
+pub struct SearchLimits<'a> {
+    pub deadline: Option<std::time::Instant>,
+    pub interrupt: Option<&'a std::sync::atomic::AtomicBool>,
+}
+
+impl SearchLimits<'_> {
+    fn expired(&self) -> bool {
+        self.deadline.is_some_and(|d| std::time::Instant::now() > d)
+            || self
+                .interrupt
+                .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
+    }
 }
 
 /// Greedy single-flip local search, started (as ProbLog does) from "every decision with a
 /// positive utility of its own is taken". Choosing a head of a decision AD clears the others,
 /// so the exactly-one constraint can be kept while moving. Stops at a local optimum.
 pub fn solve_local(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diagnostic>> {
-    solve(gp, circuit, false).map_err(|mut d| {
+    solve(gp, circuit, false, &SearchLimits::default()).map_err(|mut d| {
         d[0].message = "local search found no admissible strategy: from its start, no single change satisfies the evidence and the constraints".into();
         d[0].help = Some("the exact search (`-s exhaustive`) considers every strategy".into());
         d
     })
 }
 
-fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy, Vec<Diagnostic>> {
+fn solve(
+    gp: &GroundProgram,
+    circuit: &Circuit,
+    exact: bool,
+    limits: &SearchLimits,
+) -> Result<Strategy, Vec<Diagnostic>> {
     evaluate::check_weights(gp, circuit, true)?;
     let decisions = decisions(gp, circuit);
     // ProbLog's start strategy: the decisions with a positive utility of their own.
@@ -177,7 +203,10 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
         c.decisions
             .sort_by_key(|&d| std::cmp::Reverse(decisions[d].level));
         let seed: Vec<bool> = c.decisions.iter().map(|&d| start[d]).collect();
-        let best = search::optimise(circuit, &decisions, &exclusive, &c, seed, exact);
+        let best = search::optimise(circuit, &decisions, &exclusive, &c, seed, exact, limits);
+        if !best.complete {
+            return Err(vec![search_stopped(limits, c.decisions.len(), best.score)]);
+        }
         if best.score == f64::NEG_INFINITY {
             return Err(vec![no_strategy(gp)]);
         }
@@ -196,6 +225,33 @@ fn solve(gp: &GroundProgram, circuit: &Circuit, exact: bool) -> Result<Strategy,
         components: count,
         circuit_nodes: 0,
     })
+}
+
+/// The error for an exact search its limits stopped: which limit, and the best score of the
+/// component found so far.
+fn search_stopped(limits: &SearchLimits, decisions: usize, best: f64) -> Diagnostic {
+    let interrupted = limits
+        .interrupt
+        .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed));
+    let (code, why) = if interrupted {
+        ("tablog::dt::interrupted", "interrupted".to_string())
+    } else {
+        (
+            "tablog::dt::time_budget",
+            "ran out of time (`--timeout`)".to_string(),
+        )
+    };
+    let found = if best > f64::NEG_INFINITY {
+        format!("; the best strategy found so far for this part scores {best} (not proven optimal)")
+    } else {
+        String::new()
+    };
+    Diagnostic::new(
+        crate::diagnostics::ErrorClass::CompilationLimit,
+        code,
+        format!("the exact strategy search {why} on a part with {decisions} linked decisions{found}"),
+    )
+    .help("`-s local` (ProbLog's local search) is fast but may stop at a local optimum; or raise `--timeout`")
 }
 
 /// The search problem split into independent parts: the components of linked decisions with

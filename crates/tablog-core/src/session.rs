@@ -546,7 +546,14 @@ impl Session {
         interrupt: Option<&AtomicBool>,
     ) -> Result<(Strategy, String), Vec<Diagnostic>> {
         let (gp, circuit, output) = self.decision_circuit(options, interrupt)?;
-        Ok((self.solve_decisions(&gp, &circuit, search)?, output))
+        let limits = dt::SearchLimits {
+            deadline: options.compile.deadline,
+            interrupt,
+        };
+        Ok((
+            self.solve_decisions(&gp, &circuit, search, &limits)?,
+            output,
+        ))
     }
 
     /// The first stages of [`Session::decide`]: the ground program for the utilities,
@@ -569,10 +576,11 @@ impl Session {
         gp: &GroundProgram,
         circuit: &Circuit,
         search: DtSearch,
+        limits: &dt::SearchLimits,
     ) -> Result<Strategy, Vec<Diagnostic>> {
         let start = Instant::now();
         let result = match search {
-            DtSearch::Exact => dt::solve_exact(gp, circuit),
+            DtSearch::Exact => dt::solve_exact(gp, circuit, limits),
             DtSearch::Local => dt::solve_local(gp, circuit),
         };
         self.timings.stages.push(("optimise", start.elapsed()));

@@ -159,14 +159,16 @@ fn run(args: &[&str]) -> (Option<i32>, String, String, Duration, i64) {
     (code, out, err, elapsed, usage.ru_maxrss)
 }
 
-fn budget_args(file: &Path) -> Vec<String> {
-    vec![
+fn budget_args(command: &[&str], file: &Path) -> Vec<String> {
+    let mut args: Vec<String> = command.iter().map(|a| a.to_string()).collect();
+    args.extend([
         file.display().to_string(),
         "--timeout".into(),
         TIMEOUT_S.to_string(),
         "--max-memory".into(),
         MEMORY_MIB.to_string(),
-    ]
+    ]);
+    args
 }
 
 /// Every result line without ProbLog's alignment (`p:\t1` and `  p: 1` both read `p: 1`).
@@ -178,7 +180,11 @@ fn answers(stdout: &str) -> Vec<String> {
 }
 
 fn check(name: &str, file: &Path, expect: &Expect) {
-    let args = budget_args(file);
+    check_command(&[], name, file, expect)
+}
+
+fn check_command(command: &[&str], name: &str, file: &Path, expect: &Expect) {
+    let args = budget_args(command, file);
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     let (code, out, err, elapsed, peak_kib) = run(&args);
     let what = format!(
@@ -206,8 +212,10 @@ fn check(name: &str, file: &Path, expect: &Expect) {
             )
         }
         Expect::AnswerOrLimit(a) => assert!(
-            (has_answer(a) && code == Some(0)) || (has_error("GroundingLimit") && code == Some(1)),
-            "expected `{a}` or a GroundingLimit: {what}"
+            (has_answer(a) && code == Some(0))
+                || ((has_error("GroundingLimit") || has_error("CompilationLimit"))
+                    && code == Some(1)),
+            "expected `{a}` or a budget's error: {what}"
         ),
     }
     // A diagnostic shows a few lines around the error, never the whole (huge) input.
@@ -270,4 +278,36 @@ fn bad_budgets_are_usage_errors() {
         let (code, _, err, _, _) = run(&["examples/alarm.pl", "--timeout", bad]);
         assert_eq!(code, Some(2), "--timeout {bad}: {err}");
     }
+}
+
+/// The exact decision search is under `--timeout` too: 40 decisions linked in a chain, whose
+/// bounds prune little, stop at the deadline with the best score found so far.
+#[test]
+fn decision_search_stops_at_the_deadline() {
+    let mut program = String::new();
+    for i in 0..40 {
+        program.push_str(&format!(
+            "?::d{i}.\n0.5::p{i}.\nw{i} :- d{i}, p{i}.\nutility(w{i}, {}).\nutility(d{i}, -{}).\n",
+            i % 7 + 1,
+            i % 5 + 1
+        ));
+        if i > 0 {
+            program.push_str(&format!(
+                "c{i} :- d{}, d{i}.\nutility(c{i}, {}).\n",
+                i - 1,
+                i as i64 % 3 - 1
+            ));
+        }
+    }
+    let dir = scratch_dir().join("dt");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let file = dir.join("chain.pl");
+    std::fs::write(&file, program).expect("write");
+    check_command(
+        &["dt"],
+        "decision_chain",
+        &file,
+        &Expect::AnswerOrLimit("SCORE: 0"),
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

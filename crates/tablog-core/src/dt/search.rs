@@ -61,6 +61,8 @@ pub struct Optimum {
     /// Best `Σ r_u P(u ∧ e | σ) / P(e | σ)` over the component's utilities.
     pub score: f64,
     pub leaves: usize,
+    /// False if the branch and bound was stopped by its limits before it proved the optimum.
+    pub complete: bool,
 }
 
 struct Search {
@@ -91,6 +93,9 @@ struct Search {
     /// Per depth: bounds computed, and how many of them pruned.
     bound_tries: Vec<usize>,
     bound_prunes: Vec<usize>,
+    /// Nodes of the branch and bound visited, and whether its limits stopped it.
+    visited: u64,
+    stopped: bool,
 }
 
 impl Search {
@@ -225,7 +230,14 @@ impl Search {
         free >= MIN_FREE_TO_BOUND && (tries < 32 || prunes * 20 >= tries)
     }
 
-    fn dfs(&mut self, k: usize) {
+    fn dfs(&mut self, k: usize, limits: &super::SearchLimits) {
+        self.visited += 1;
+        if self.visited.is_multiple_of(1024) && limits.expired() {
+            self.stopped = true;
+        }
+        if self.stopped {
+            return;
+        }
         let last = k + 1 == self.sigma.len();
         for v in [false, true] {
             self.sigma[k] = v;
@@ -252,7 +264,7 @@ impl Search {
                     continue;
                 }
             }
-            self.dfs(k + 1);
+            self.dfs(k + 1, limits);
         }
     }
 }
@@ -266,6 +278,7 @@ pub fn optimise(
     component: &Component,
     start: Vec<bool>,
     exact: bool,
+    limits: &super::SearchLimits,
 ) -> Optimum {
     let levels: Vec<u32> = component
         .decisions
@@ -334,6 +347,8 @@ pub fn optimise(
         leaves: 0,
         bound_tries: vec![0; m],
         bound_prunes: vec![0; m],
+        visited: 0,
+        stopped: false,
     };
     search.eval_band(0);
     let local = search.local_search();
@@ -341,18 +356,21 @@ pub fn optimise(
         search.offer(local);
     }
     if exact && m > 0 {
-        search.dfs(0);
+        search.dfs(0, limits);
     }
+    let complete = !search.stopped;
     match search.best {
         Some((score, values)) => Optimum {
             values,
             score,
             leaves: search.leaves,
+            complete,
         },
         None => Optimum {
             values: vec![false; m],
             score: f64::NEG_INFINITY,
             leaves: search.leaves,
+            complete,
         },
     }
 }

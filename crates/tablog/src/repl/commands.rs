@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use tablog_core::circuit::Circuit;
 use tablog_core::diagnostics::Diagnostic;
+use tablog_core::dt::SearchLimits;
 use tablog_core::dt::Strategy;
 use tablog_core::explain::QueryProofs;
 use tablog_core::ground::ground_program::GroundProgram;
@@ -311,8 +312,9 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
         actions: repl.actions.clone(),
     };
     let mut scratch = crate::session();
+    let (search, limits) = (repl.search, search_limits(repl));
     if let Some(entry) = repl.cache.get(&key) {
-        let result = solve(&mut scratch, &entry.gp, &entry.circuit, dt, repl.search);
+        let result = solve(&mut scratch, &entry.gp, &entry.circuit, dt, search, &limits);
         let output = entry.output.clone();
         if let Ok(s) = result {
             // Name the evidence source as a fresh run would.
@@ -340,7 +342,7 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
         session.map_circuit(&repl.options, MapMode::Joint, repl.interrupt)
     };
     let result = compiled.and_then(|(gp, circuit, output)| {
-        let s = solve(&mut session, &gp, &circuit, dt, repl.search)?;
+        let s = solve(&mut session, &gp, &circuit, dt, search, &limits)?;
         Ok((s, gp, circuit, output))
     });
     let mut out = match result {
@@ -375,15 +377,26 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
     out
 }
 
+/// The strategy search stops at Ctrl-C and at `:set timeout` from now.
+fn search_limits(repl: &Repl) -> SearchLimits<'static> {
+    SearchLimits {
+        deadline: std::time::Instant::now().checked_add(std::time::Duration::from_secs_f64(
+            repl.options.ground.budget.max_seconds.min(1e9),
+        )),
+        interrupt: repl.interrupt,
+    }
+}
+
 fn solve(
     session: &mut Session,
     gp: &GroundProgram,
     circuit: &Circuit,
     dt: bool,
     search: DtSearch,
+    limits: &SearchLimits,
 ) -> Result<Strategy, Vec<Diagnostic>> {
     if dt {
-        session.solve_decisions(gp, circuit, search)
+        session.solve_decisions(gp, circuit, search, limits)
     } else {
         session.solve_map(gp, circuit, MapMode::Joint)
     }
