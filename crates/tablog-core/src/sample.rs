@@ -28,6 +28,8 @@ pub struct SampleOptions {
     pub keep_worlds: bool,
     /// Give up after this many rejected worlds in a row per accepted one (improbable evidence).
     pub max_rejections: usize,
+    /// Stop with an error past this instant (the run's `--timeout`), checked every 1024 draws.
+    pub deadline: Option<std::time::Instant>,
 }
 
 impl Default for SampleOptions {
@@ -37,6 +39,7 @@ impl Default for SampleOptions {
             seed: 0,
             keep_worlds: false,
             max_rejections: 100_000,
+            deadline: None,
         }
     }
 }
@@ -120,7 +123,24 @@ pub fn sample(gp: &GroundProgram, options: &SampleOptions) -> Result<Samples, Ve
         l.is_some_and(|l| value[l.node().0 as usize] != l.is_neg())
     };
     let mut rejected_in_a_row = 0;
+    let mut draws = 0u64;
     while out.accepted < options.samples {
+        draws += 1;
+        if draws.is_multiple_of(1024)
+            && options
+                .deadline
+                .is_some_and(|d| std::time::Instant::now() > d)
+        {
+            return Err(vec![crate::diagnostics::Diagnostic::new(
+                crate::diagnostics::ErrorClass::GroundingLimit,
+                "tablog::sample::time_budget",
+                format!(
+                    "sampling ran out of time (`--timeout`) after {} of {} samples ({} rejected)",
+                    out.accepted, options.samples, out.rejected
+                ),
+            )
+            .help("ask for fewer samples (`-N`) or raise `--timeout`")]);
+        }
         let probability = draw(gp, &groups, &mut rng, &mut chosen);
         for &n in &choices {
             let NodeKind::Choice { group, index, .. } = gp.node(n).kind else {

@@ -719,7 +719,9 @@ impl Session {
         let (gp, output) = self.ground(&options, interrupt)?;
         let labels = label::choice_labels(&gp, &self.program, &self.sources);
         let start = Instant::now();
-        let result = sample::sample(&gp, sampling);
+        let mut sampling = sampling.clone();
+        sampling.deadline = sampling.deadline.or(options.compile.deadline);
+        let result = sample::sample(&gp, &sampling);
         self.timings.stages.push(("sample", start.elapsed()));
         let samples = result?;
         let names = samples

@@ -291,7 +291,7 @@ fn main() {
         // A large stack, as in the CLI, for deeply recursive programs.
         let p = path.clone();
         let actual = std::thread::Builder::new()
-            .stack_size(256 << 20)
+            .stack_size(1 << 30)
             .spawn(move || run_case(&p))
             .expect("spawn")
             .join()

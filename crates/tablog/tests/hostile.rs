@@ -311,3 +311,24 @@ fn decision_search_stops_at_the_deadline() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Sampling is under `--timeout` too: a billion samples stop at the deadline.
+#[test]
+fn sampling_stops_at_the_deadline() {
+    let dir = scratch_dir().join("sample");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let file = dir.join("coins.pl");
+    std::fs::write(
+        &file,
+        "0.5::a.\n0.5::b.\nq :- a, b.\nevidence(q).\nquery(a).\n",
+    )
+    .expect("write");
+    let many = ["sample", "--estimate", "-N", "1000000000"];
+    check_command(
+        &many,
+        "sample_billion",
+        &file,
+        &Expect::Error("GroundingLimit"),
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

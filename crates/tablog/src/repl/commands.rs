@@ -509,6 +509,8 @@ fn sample(repl: &mut Repl, arg: &str) -> String {
     let options = tablog_core::sample::SampleOptions {
         samples: n,
         seed,
+        // Sampling stops at `:set timeout` from now, as the strategy search does.
+        deadline: search_limits(repl).deadline,
         ..Default::default()
     };
     let mut out = match prepared

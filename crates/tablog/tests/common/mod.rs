@@ -31,8 +31,8 @@ pub fn programs(folders: &[&str]) -> Vec<(PathBuf, String)> {
     out
 }
 
-/// Runs `run` on each input on one thread with a 256 MiB stack (cut and garbled programs may
-/// recurse deeply); each input is caught on its own, and a panic names `what` and the input.
+/// Runs `run` on each input on one thread with the binary's 1 GiB stack (cut and garbled
+/// programs may recurse as deep as the call-depth budget, and debug-build frames are large); each input is caught on its own, and a panic names `what` and the input.
 #[allow(dead_code)]
 pub fn run_each<F>(inputs: Vec<String>, what: String, run: F)
 where
@@ -40,7 +40,7 @@ where
 {
     let name = what.clone();
     let outcome = std::thread::Builder::new()
-        .stack_size(256 << 20)
+        .stack_size(1 << 30)
         .spawn(move || {
             for input in &inputs {
                 let result = std::panic::catch_unwind(|| run(input));
