@@ -15,9 +15,11 @@ use token::Tok;
 
 /// The most tokens one clause (or one term read by the REPL or a builtin) may have. A term is
 /// never nested deeper than its token count, and the stages after parsing walk terms
-/// recursively; this bound keeps that recursion far inside the stack the binaries run on
-/// (a clause of 2 million tokens is a list of a million items or a term nested 700,000 deep).
-pub const MAX_CLAUSE_TOKENS: usize = 2_000_000;
+/// recursively; this bound keeps that recursion well inside the 1 GiB stack the binaries run
+/// on (a clause of a million tokens is a list of 500,000 items or a term nested 500,000 deep;
+/// a release build has handled 2 million levels; a debug build, with its larger frames,
+/// 350,000).
+pub const MAX_CLAUSE_TOKENS: usize = 1_000_000;
 
 /// The error for a clause longer than [`MAX_CLAUSE_TOKENS`].
 fn clause_too_long(file: FileId, clause: &[token::Spanned]) -> Diagnostic {

@@ -59,12 +59,15 @@ fn cases() -> Vec<Case> {
             "p :- findall(X, X = [a|X], L), L = [_].\nquery(p).\n",
             Error("OccursCheck"),
         ),
+        // 1.2 million tokens (`f(` is one), past the million a clause may have (the issue's
+        // 3-million-deep file gives the same error; this one is smaller so that the debug build
+        // reads it fast).
         Case {
-            name: "deep_term_3m",
+            name: "deep_term_600k",
             program: format!(
                 "p({}a{}).\nquery(p(_)).\n",
-                "f(".repeat(3_000_000),
-                ")".repeat(3_000_000)
+                "f(".repeat(600_000),
+                ")".repeat(600_000)
             ),
             expect: Error("ParseError"),
         },
