@@ -225,6 +225,17 @@ fn check_command(command: &[&str], name: &str, file: &Path, expect: &Expect) {
     assert!(err.len() < 20_000, "stderr of {} bytes: {what}", err.len());
 }
 
+/// Writes `program` to a fresh scratch folder `sub`, runs `command` on it with the budgets,
+/// and checks the outcome; the folder is removed afterwards.
+fn check_program(sub: &str, command: &[&str], name: &str, program: &str, expect: &Expect) {
+    let dir = scratch_dir().join(sub);
+    std::fs::create_dir_all(&dir).expect("dir");
+    let file = dir.join(format!("{name}.pl"));
+    std::fs::write(&file, program).expect("write");
+    check_command(command, name, &file, expect);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 fn scratch_dir() -> PathBuf {
     let dir = std::env::temp_dir().join(format!("tablog-hostile-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("scratch dir");
@@ -302,36 +313,24 @@ fn decision_search_stops_at_the_deadline() {
             ));
         }
     }
-    let dir = scratch_dir().join("dt");
-    std::fs::create_dir_all(&dir).expect("dir");
-    let file = dir.join("chain.pl");
-    std::fs::write(&file, program).expect("write");
-    check_command(
+    check_program(
+        "dt",
         &["dt"],
         "decision_chain",
-        &file,
+        &program,
         &Expect::AnswerOrLimit("SCORE: 0"),
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Sampling is under `--timeout` too: a billion samples stop at the deadline.
 #[test]
 fn sampling_stops_at_the_deadline() {
-    let dir = scratch_dir().join("sample");
-    std::fs::create_dir_all(&dir).expect("dir");
-    let file = dir.join("coins.pl");
-    std::fs::write(
-        &file,
-        "0.5::a.\n0.5::b.\nq :- a, b.\nevidence(q).\nquery(a).\n",
-    )
-    .expect("write");
     let many = ["sample", "--estimate", "-N", "1000000000"];
-    check_command(
+    check_program(
+        "sample",
         &many,
         "sample_billion",
-        &file,
+        "0.5::a.\n0.5::b.\nq :- a, b.\nevidence(q).\nquery(a).\n",
         &Expect::Error("GroundingLimit"),
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
