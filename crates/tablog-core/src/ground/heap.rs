@@ -27,6 +27,10 @@ pub struct Heap {
     shared_at: FxHashMap<u32, TermRef>,
     shared_key_at: FxHashMap<TermRef, u32>,
     shared_log: Vec<(TermRef, u32)>,
+    /// The key store whose ids those are (`KeyStore::id`; 0 while none is recorded): a term
+    /// decoded from another store (`subquery/2`'s engine) is neither reused nor recorded, since
+    /// its ids mean other terms.
+    shared_owner: u64,
     /// Set when a unification failed because it would have built a cyclic term (the occurs
     /// check); the engine turns it into ProbLog's `OccursCheck` error.
     pub occurs_violation: bool,
@@ -79,6 +83,9 @@ impl Heap {
                 self.shared_at.remove(&key);
             }
         }
+        if self.shared_log.is_empty() {
+            self.shared_owner = 0;
+        }
     }
 
     pub fn deref(&self, mut i: TermRef) -> TermRef {
@@ -114,8 +121,30 @@ impl Heap {
         h
     }
 
-    /// Records that the cells at `at` hold shared ground key `key` (see `shared_at`).
-    fn remember_shared(&mut self, at: TermRef, key: u32) {
+    /// The cells that hold shared key `key` of store `store`, if they are on the heap.
+    fn shared_term(&self, store: u64, key: u32) -> Option<TermRef> {
+        (self.shared_owner == store)
+            .then(|| self.shared_at.get(&key).copied())
+            .flatten()
+    }
+
+    /// The shared key of store `store` whose cells are at `at`, if any.
+    #[inline(always)]
+    fn shared_key(&self, store: u64, at: TermRef) -> Option<u32> {
+        if self.shared_key_at.is_empty() || self.shared_owner != store {
+            return None;
+        }
+        self.shared_key_at.get(&at).copied()
+    }
+
+    /// Records that the cells at `at` hold shared ground key `key` of store `store` (see
+    /// `shared_at`); nothing is recorded for a second store.
+    fn remember_shared(&mut self, store: u64, at: TermRef, key: u32) {
+        if self.shared_owner == 0 {
+            self.shared_owner = store;
+        } else if self.shared_owner != store {
+            return;
+        }
         self.shared_at.insert(key, at);
         self.shared_key_at.insert(at, key);
         self.shared_log.push((at, key));

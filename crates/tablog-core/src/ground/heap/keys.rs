@@ -37,8 +37,9 @@ const FEW_VARS: usize = 16;
 pub type KeyId = u32;
 
 /// Interned canonical encodings of terms (variant keys and ground atoms).
-#[derive(Default)]
 pub struct KeyStore {
+    /// This store's identity (never 0): which store a heap's remembered shared terms belong to.
+    id: u64,
     /// Each key's words, stored once (the map shares them).
     map: FxHashMap<Arc<[u32]>, KeyId>,
     keys: Vec<Arc<[u32]>>,
@@ -50,6 +51,22 @@ pub struct KeyStore {
     /// Work of a deep encoding (see [`KeyStore::encode_deep`]).
     pending: Vec<Pending>,
     open: Vec<bool>,
+}
+
+impl Default for KeyStore {
+    fn default() -> Self {
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+        KeyStore {
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+            map: FxHashMap::default(),
+            keys: Vec::new(),
+            scratch: Vec::new(),
+            var_seen: Vec::new(),
+            var_numbers: FxHashMap::default(),
+            pending: Vec::new(),
+            open: Vec::new(),
+        }
+    }
 }
 
 /// One step of [`KeyStore::encode_deep`]: a term to encode, or the end of a compound whose
@@ -191,10 +208,7 @@ impl KeyStore {
     /// key's own words. True if it did.
     #[inline(always)]
     fn encode_known(&mut self, heap: &Heap, d: TermRef, depth: u32) -> bool {
-        if heap.shared_key_at.is_empty() {
-            return false;
-        }
-        let Some(&id) = heap.shared_key_at.get(&d) else {
+        let Some(id) = heap.shared_key(self.id, d) else {
             return false;
         };
         if depth > 0 {
@@ -517,13 +531,13 @@ impl KeyStore {
         if words[*pos] == T_GROUND {
             let id = words[*pos + 1];
             *pos += 2;
-            if let Some(&at) = heap.shared_at.get(&id) {
+            if let Some(at) = heap.shared_term(self.id, id) {
                 return Cell::Ref(at);
             }
             let shared = &self.keys[id as usize];
             let cell = self.decode_shallow(shared, &mut 0, heap, vars, depth + 1);
             if let Cell::Ref(at) = cell {
-                heap.remember_shared(at, id);
+                heap.remember_shared(self.id, at, id);
             }
             return cell;
         }
@@ -579,8 +593,8 @@ impl KeyStore {
             } else if seq[*at] == T_GROUND {
                 let id = seq[*at + 1];
                 *at += 2;
-                match heap.shared_at.get(&id) {
-                    Some(&known) => Cell::Ref(known),
+                match heap.shared_term(self.id, id) {
+                    Some(known) => Cell::Ref(known),
                     None => {
                         sources.push((id, 0));
                         // The shared term fills this same slot: read it next.
@@ -596,7 +610,7 @@ impl KeyStore {
                 if let Some(id) = starts_shared {
                     // The root of a shared term: complete before anything can look it up
                     // (its own items are read first, in preorder).
-                    heap.remember_shared(h, id);
+                    heap.remember_shared(self.id, h, id);
                 }
                 slots.extend((1..=n).rev().map(|k| h + k));
                 Cell::Ref(h)
