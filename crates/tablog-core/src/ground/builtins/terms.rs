@@ -192,10 +192,10 @@ fn univ(e: &mut Engine, args: TermRef, k: Cont) -> Res {
 }
 
 fn copy_term(e: &mut Engine, args: TermRef, k: Cont) -> Res {
-    let before = e.heap.cells.len();
+    let before = e.heap.mark();
     let copy = e.keys.copy_fresh(&mut e.heap, args);
     // The copy's size counts towards the budgets' step count.
-    e.charge((e.heap.cells.len() - before) as u64)?;
+    e.charge_growth(before, 1)?;
     unify_then(e, args + 1, copy, k)
 }
 

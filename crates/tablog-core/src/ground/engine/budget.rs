@@ -55,6 +55,13 @@ impl Engine<'_> {
         Ok(())
     }
 
+    /// Charges the heap cells allocated since `since`, one step per `cells_per_step` (a
+    /// decoded answer or call, a copied term).
+    pub fn charge_growth(&mut self, since: crate::ground::heap::Mark, cells_per_step: u64) -> Res {
+        let grown = (self.heap.cells.len() as u64).saturating_sub(since.height() as u64);
+        self.charge(grown / cells_per_step)
+    }
+
     /// The interrupt flag, the clock and the memory, once [`Engine::charge`] says it is time.
     #[cold]
     fn check_budgets(&mut self) -> Res {

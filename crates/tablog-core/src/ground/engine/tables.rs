@@ -129,8 +129,9 @@ impl Engine<'_> {
                 self.heap.unify(goal, a)
             };
             // A long answer (a list) costs its size in the budgets' step count.
-            self.charge((self.heap.cells.len() as u64).saturating_sub(m.height() as u64) / 16)?;
-            let r = if ok {
+            let r = if let Err(e) = self.charge_growth(m, 16) {
+                Err(e)
+            } else if ok {
                 if self.gp.nodes[node.0 as usize].certain {
                     k(self)
                 } else {
@@ -161,7 +162,10 @@ impl Engine<'_> {
         let prog = self.prog;
         let m0 = self.heap.mark();
         let goal = self.keys.decode(key, &mut self.heap);
-        self.charge((self.heap.cells.len() as u64).saturating_sub(m0.height() as u64) / 16)?;
+        if let Err(e) = self.charge_growth(m0, 16) {
+            self.heap.undo(m0);
+            return Err(e);
+        }
         let indexed = call_arg.and_then(|a| index::candidates(prog, pred, a));
         for &cid in indexed.as_deref().unwrap_or(prog.clauses_of(pred)) {
             let clause = &prog.clauses[cid as usize];
