@@ -89,7 +89,7 @@ impl Default for FileSystem {
 
 impl FileSystem {
     /// Whether `path` may be opened: inside the sandbox (if any) and a regular file.
-    pub fn check(&self, path: &Path) -> io::Result<std::fs::Metadata> {
+    pub fn check(&self, path: &Path) -> io::Result<()> {
         if let Some(root) = &self.sandbox {
             let root = root.canonicalize()?;
             let real = path.canonicalize()?;
@@ -113,7 +113,7 @@ impl FileSystem {
         if meta.len() > self.max_file_bytes {
             return Err(too_big(self.max_file_bytes));
         }
-        Ok(meta)
+        Ok(())
     }
 }
 

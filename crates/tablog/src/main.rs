@@ -31,7 +31,8 @@ struct Cli {
     #[arg(long, global = true, value_name = "DIR")]
     sandbox: Option<std::path::PathBuf>,
     /// The largest file that may be read, in MiB.
-    #[arg(long, global = true, value_name = "MIB", default_value_t = 256)]
+    #[arg(long, global = true, value_name = "MIB",
+          default_value_t = tablog_core::loader::DEFAULT_MAX_FILE_BYTES >> 20)]
     max_file_size: u64,
 }
 
