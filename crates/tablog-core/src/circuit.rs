@@ -30,7 +30,8 @@ use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeK
 use atoms::{compile_atoms, false_under_evidence};
 use bdd::{Bdd, BddRef, Exhausted, Limits, ProgressHook, Status, FALSE, TRUE};
 use std::fmt::Write;
-use std::sync::atomic::Ordering;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 #[derive(Clone, Debug)]
@@ -41,6 +42,9 @@ pub struct CompileOptions {
     pub max_bytes: usize,
     /// When compilation must stop (`--timeout`, counted from the start of the run).
     pub deadline: Option<Instant>,
+    /// Raised from outside to stop the whole run (the REPL's Ctrl-C, a caller's Stop button):
+    /// grounding, compilation, the strategy search, sampling and learning all check it.
+    pub interrupt: Option<Arc<AtomicBool>>,
     /// Choice groups whose variables take the first levels, in this order (DTProbLog puts the
     /// decisions first so that maximising over them can happen above all summing; MAP puts
     /// the MAP variables first). Empty: the order is chosen for size alone.
@@ -65,6 +69,7 @@ impl Default for CompileOptions {
             max_nodes: 60_000_000,
             max_bytes: usize::MAX,
             deadline: None,
+            interrupt: None,
             front_groups: Vec::new(),
             reproducible: false,
             progress: None,
@@ -171,6 +176,11 @@ pub(crate) fn budget_error(
             "ran out of time (`--timeout`)".to_string(),
             "raise `--timeout`",
         ),
+        Exhausted::Interrupted => (
+            "tablog::circuit::interrupted",
+            "was interrupted".to_string(),
+            "let it run longer",
+        ),
         Exhausted::Memory => (
             "tablog::circuit::memory_budget",
             format!(
@@ -241,6 +251,7 @@ pub fn compile(
     let started = Instant::now();
     let mut limits = Limits::new(options.deadline, options.max_bytes);
     limits.progress = options.progress.clone();
+    limits.interrupt = options.interrupt.clone();
     let limits = &limits;
     let orders: &[Order] = &[Order::Force, Order::Depth];
     let first = if options.reproducible {

@@ -143,6 +143,15 @@ impl Learned {
     }
 }
 
+/// Whether the run's interrupt flag (`CompileOptions::interrupt`) was raised.
+fn interrupted(options: &LfiOptions) -> bool {
+    options
+        .compile
+        .interrupt
+        .as_ref()
+        .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
+}
+
 /// Learns the parameters of the session's program from the examples.
 pub fn learn(
     session: &Session,
@@ -166,7 +175,7 @@ pub fn learn(
         &grounded.program,
         grounded.builtins(),
         &ground_options,
-        None,
+        options.compile.interrupt.as_deref(),
     )
     .map_err(|ds| at_examples(ds, examples_file, &queries, &atoms, given))?;
     grounded.timings = Default::default();
@@ -222,6 +231,13 @@ pub fn learn(
         .collect();
     while iterations < options.max_iter && (delta < 0.0 || delta > options.min_improv) {
         iterations += 1;
+        if interrupted(options) {
+            return Err(vec![Diagnostic::new(
+                crate::diagnostics::ErrorClass::CompilationLimit,
+                "tablog::lfi::interrupted",
+                format!("learning was interrupted in iteration {iterations}"),
+            )]);
+        }
         let probs = head_probabilities(&instances, &keys, &params);
         let weights = level_weights(&circuit.vars, &level_of, &instances, &probs, &[]);
         let values = log_values(&flat, &weights);

@@ -30,6 +30,8 @@ pub struct SampleOptions {
     pub max_rejections: usize,
     /// Stop with an error past this instant (the run's `--timeout`), checked every 1024 draws.
     pub deadline: Option<std::time::Instant>,
+    /// Stop with an error when raised (Ctrl-C, a caller's Stop), checked as often.
+    pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl Default for SampleOptions {
@@ -40,6 +42,7 @@ impl Default for SampleOptions {
             keep_worlds: false,
             max_rejections: 100_000,
             deadline: None,
+            interrupt: None,
         }
     }
 }
@@ -126,6 +129,21 @@ pub fn sample(gp: &GroundProgram, options: &SampleOptions) -> Result<Samples, Ve
     let mut draws = 0u64;
     while out.accepted < options.samples {
         draws += 1;
+        if draws.is_multiple_of(1024)
+            && options
+                .interrupt
+                .as_ref()
+                .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
+        {
+            return Err(vec![crate::diagnostics::Diagnostic::new(
+                crate::diagnostics::ErrorClass::GroundingLimit,
+                "tablog::sample::interrupted",
+                format!(
+                    "sampling was interrupted after {} of {} samples ({} rejected)",
+                    out.accepted, options.samples, out.rejected
+                ),
+            )]);
+        }
         if draws.is_multiple_of(1024)
             && options
                 .deadline

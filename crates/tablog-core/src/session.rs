@@ -30,7 +30,6 @@ use crate::syntax::{self, ast};
 use crate::term::{Literal, Term};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -397,12 +396,12 @@ impl Session {
     pub fn ground(
         &mut self,
         options: &RunOptions,
-        interrupt: Option<&AtomicBool>,
     ) -> Result<(GroundProgram, String), Vec<Diagnostic>> {
         let start = Instant::now();
         let program = &self.program;
         let mut ground_options = options.ground.clone();
         ground_options.evaluator.get_or_insert(nested_probabilities);
+        let interrupt = options.compile.interrupt.as_deref();
         let result = ground::ground(program, &self.builtins, &ground_options, interrupt);
         self.timings.stages.push(("ground", start.elapsed()));
         result
@@ -420,12 +419,8 @@ impl Session {
     }
 
     /// The whole pipeline: marginal probability of every query given the evidence.
-    pub fn probabilities(
-        &mut self,
-        options: &RunOptions,
-        interrupt: Option<&AtomicBool>,
-    ) -> Result<Answers, Vec<Diagnostic>> {
-        let (gp, output) = self.ground(options, interrupt)?;
+    pub fn probabilities(&mut self, options: &RunOptions) -> Result<Answers, Vec<Diagnostic>> {
+        let (gp, output) = self.ground(options)?;
         let circuit = self.compile(&gp, options)?;
         self.answers(&gp, &circuit, output, options)
     }
@@ -543,12 +538,11 @@ impl Session {
         &mut self,
         options: &RunOptions,
         search: DtSearch,
-        interrupt: Option<&AtomicBool>,
     ) -> Result<(Strategy, String), Vec<Diagnostic>> {
-        let (gp, circuit, output) = self.decision_circuit(options, interrupt)?;
+        let (gp, circuit, output) = self.decision_circuit(options)?;
         let limits = dt::SearchLimits {
             deadline: options.compile.deadline,
-            interrupt,
+            interrupt: options.compile.interrupt.as_deref(),
         };
         Ok((
             self.solve_decisions(&gp, &circuit, search, &limits)?,
@@ -558,14 +552,10 @@ impl Session {
 
     /// The first stages of [`Session::decide`]: the ground program for the utilities,
     /// the evidence and the constraints, its circuit, and the grounding's output.
-    pub fn decision_circuit(
-        &mut self,
-        options: &RunOptions,
-        interrupt: Option<&AtomicBool>,
-    ) -> Result<Compiled, Vec<Diagnostic>> {
+    pub fn decision_circuit(&mut self, options: &RunOptions) -> Result<Compiled, Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Decisions;
-        let (gp, output) = self.ground(&options, interrupt)?;
+        let (gp, output) = self.ground(&options)?;
         let circuit = self.compile(&gp, &options)?;
         Ok((gp, circuit, output))
     }
@@ -599,7 +589,7 @@ impl Session {
     ) -> Result<Option<f64>, Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Decisions;
-        let (gp, _) = self.ground(&options, None)?;
+        let (gp, _) = self.ground(&options)?;
         let circuit = self.compile(&gp, &options)?;
         evaluate::check_weights(&gp, &circuit, true)?;
         let decisions = dt::decisions(&gp, &circuit);
@@ -624,9 +614,8 @@ impl Session {
         &mut self,
         options: &RunOptions,
         mode: MapMode,
-        interrupt: Option<&AtomicBool>,
     ) -> Result<(Strategy, String), Vec<Diagnostic>> {
-        let (gp, circuit, output) = self.map_circuit(options, mode, interrupt)?;
+        let (gp, circuit, output) = self.map_circuit(options, mode)?;
         Ok((self.solve_map(&gp, &circuit, mode)?, output))
     }
 
@@ -636,11 +625,10 @@ impl Session {
         &mut self,
         options: &RunOptions,
         mode: MapMode,
-        interrupt: Option<&AtomicBool>,
     ) -> Result<Compiled, Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Marginals;
-        let (gp, output) = self.ground(&options, interrupt)?;
+        let (gp, output) = self.ground(&options)?;
         options.compile.front_groups = match mode {
             MapMode::Joint => map::map_groups(&gp)?,
             MapMode::Marginal => Vec::new(),
@@ -673,14 +661,10 @@ impl Session {
 
 impl Session {
     /// MPE: the most probable world given the evidence (see [`crate::mpe`]).
-    pub fn mpe(
-        &mut self,
-        options: &RunOptions,
-        interrupt: Option<&AtomicBool>,
-    ) -> Result<(Mpe, String), Vec<Diagnostic>> {
+    pub fn mpe(&mut self, options: &RunOptions) -> Result<(Mpe, String), Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Marginals;
-        let (gp, output) = self.ground(&options, interrupt)?;
+        let (gp, output) = self.ground(&options)?;
         let circuit = self.compile(&gp, &options)?;
         let labels = label::choice_labels(&gp, &self.program, &self.sources);
         let start = Instant::now();
@@ -693,11 +677,10 @@ impl Session {
     pub fn explain(
         &mut self,
         options: &RunOptions,
-        interrupt: Option<&AtomicBool>,
     ) -> Result<(Vec<QueryProofs>, String), Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Marginals;
-        let (gp, output) = self.ground(&options, interrupt)?;
+        let (gp, output) = self.ground(&options)?;
         let mut circuit = self.compile(&gp, &options)?;
         let labels = label::choice_labels(&gp, &self.program, &self.sources);
         let start = Instant::now();
@@ -712,15 +695,17 @@ impl Session {
         &mut self,
         options: &RunOptions,
         sampling: &SampleOptions,
-        interrupt: Option<&AtomicBool>,
     ) -> Result<(Samples, Vec<Term>, String), Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Marginals;
-        let (gp, output) = self.ground(&options, interrupt)?;
+        let (gp, output) = self.ground(&options)?;
         let labels = label::choice_labels(&gp, &self.program, &self.sources);
         let start = Instant::now();
         let mut sampling = sampling.clone();
         sampling.deadline = sampling.deadline.or(options.compile.deadline);
+        if sampling.interrupt.is_none() {
+            sampling.interrupt = options.compile.interrupt.clone();
+        }
         let result = sample::sample(&gp, &sampling);
         self.timings.stages.push(("sample", start.elapsed()));
         let samples = result?;

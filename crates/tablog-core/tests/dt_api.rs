@@ -39,18 +39,14 @@ fn state_facts_change_the_plan_without_changing_the_model() {
     let mut calm = base
         .with_facts("<state 1>", "rain.\n")
         .expect("state loads");
-    let (best, _) = calm
-        .decide(&options, DtSearch::Exact, None)
-        .expect("solves");
+    let (best, _) = calm.decide(&options, DtSearch::Exact).expect("solves");
     assert_eq!(best.choices, [take("coat", false), take("umbrella", true)]);
     assert!((best.score - 58.0).abs() < 1e-12);
     // Rain and wind: only the coat keeps one dry.
     let mut windy = base
         .with_facts("<state 2>", "rain.\nwind.\n")
         .expect("state loads");
-    let (best, _) = windy
-        .decide(&options, DtSearch::Exact, None)
-        .expect("solves");
+    let (best, _) = windy.decide(&options, DtSearch::Exact).expect("solves");
     assert_eq!(best.choices, [take("coat", true), take("umbrella", false)]);
     assert!((best.score - 40.0).abs() < 1e-12);
     // The expected utility of a given strategy; the base model is untouched (no rain: dry).
@@ -96,7 +92,7 @@ fn decision_ads_compile_to_one_move_per_step() {
     s.load_source("chain.pl", &program, Path::new("."))
         .expect("loads");
     let (best, _) = s
-        .decide(&RunOptions::default(), DtSearch::Exact, None)
+        .decide(&RunOptions::default(), DtSearch::Exact)
         .expect("solves");
     assert!((best.score - 5.0).abs() < 1e-12, "{}", best.score);
     let chosen: Vec<String> = best

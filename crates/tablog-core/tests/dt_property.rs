@@ -365,7 +365,7 @@ fn solve(text: &str, search: DtSearch) -> Result<DtStrategy, String> {
         .load_source("random.pl", text, Path::new("."))
         .expect("generated programs parse");
     session
-        .decide(&RunOptions::default(), search, None)
+        .decide(&RunOptions::default(), search)
         .map(|(s, _)| s)
         .map_err(|d| format!("{:?}", d[0]))
 }
@@ -480,7 +480,7 @@ proptest! {
         }
         let mut session = Session::new();
         session.load_source("map.pl", &text, Path::new(".")).expect("parses");
-        let result = session.map(&RunOptions::default(), MapMode::Joint, None);
+        let result = session.map(&RunOptions::default(), MapMode::Joint);
         if z <= 1e-12 {
             prop_assert!(result.is_err(), "impossible evidence must be an error\n{}", text);
             return Ok(());

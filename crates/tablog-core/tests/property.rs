@@ -183,7 +183,7 @@ fn check(p: &Program) -> Result<(), TestCaseError> {
     session
         .load_source("random.pl", &text, Path::new("."))
         .expect("generated programs parse");
-    let result = session.probabilities(&RunOptions::default(), None);
+    let result = session.probabilities(&RunOptions::default());
     match brute_force(p) {
         None => {
             let diags = result.expect_err("zero-probability evidence must be rejected");
@@ -223,7 +223,7 @@ proptest! {
         text.push_str("query(x0).\nquery(x1).\n");
         let mut session = Session::new();
         session.load_source("random.pl", &text, Path::new(".")).expect("generated programs parse");
-        let result = session.mpe(&RunOptions::default(), None);
+        let result = session.mpe(&RunOptions::default());
         let all = worlds(&p);
         let best = all.iter().filter(|(_, _, _, t)| satisfies_evidence(&p, t)).map(|w| w.0).fold(0.0, f64::max);
         if best <= 1e-12 {
@@ -274,7 +274,7 @@ proptest! {
         text = text.lines().filter(|l| !l.starts_with("evidence(")).map(|l| format!("{l}\n")).collect();
         let mut session = Session::new();
         session.load_source("random.pl", &text, Path::new(".")).expect("generated programs parse");
-        let (queries, _) = session.explain(&RunOptions::default(), None).map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
+        let (queries, _) = session.explain(&RunOptions::default()).map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
         let all = worlds(&Program { evidence: None, ..p.clone() });
         for q in &queries {
             let name = q.term.to_string();

@@ -190,7 +190,7 @@ fn check(seed: u64) -> Result<Option<String>, String> {
     let verdict = oracle(&p);
     let mut session = Session::new();
     let loaded = session.load_source("random.pl", &p.text, Path::new("."));
-    let result = loaded.and_then(|_| session.probabilities(&RunOptions::default(), None));
+    let result = loaded.and_then(|_| session.probabilities(&RunOptions::default()));
     let fail = |what: String| Err(format!("seed {seed}: {what}\n{}", p.text));
     match verdict {
         Verdict::Skip(why) => Ok(Some(why)),

@@ -29,9 +29,7 @@ fn database(tag: &str) -> PathBuf {
 
 fn answers(session: &mut Session, dir: &Path, text: &str) -> Vec<(String, f64)> {
     session.load_source("model.pl", text, dir).expect("loads");
-    let a = session
-        .probabilities(&RunOptions::default(), None)
-        .expect("runs");
+    let a = session.probabilities(&RunOptions::default()).expect("runs");
     a.results
         .iter()
         .map(|r| (r.name(), r.probability))
@@ -83,9 +81,7 @@ fn one_table_and_missing_files() {
             &dir,
         )
         .unwrap();
-    let err = session
-        .probabilities(&RunOptions::default(), None)
-        .unwrap_err();
+    let err = session.probabilities(&RunOptions::default()).unwrap_err();
     assert_eq!(err[0].class.name(), "UnknownClause");
     let mut session = Session::new().with_loader(Arc::new(DiskWithSqlite::default()));
     let err = session

@@ -33,3 +33,17 @@ pub fn session() -> Session {
             files: FILES.get().cloned().unwrap_or_default(),
         }))
 }
+
+/// The default of `--max-memory`: three quarters of the machine's memory (8 GiB where it
+/// cannot be read).
+pub fn default_memory_budget() -> usize {
+    physical_memory().map_or(8 << 30, |m| m / 4 * 3)
+}
+
+/// Total memory of the machine in bytes, from /proc/meminfo (Linux).
+fn physical_memory() -> Option<usize> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kib: usize = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib.saturating_mul(1024))
+}

@@ -272,7 +272,7 @@ impl BudgetArgs {
         options.compile.max_nodes = self.max_nodes;
         options.compile.max_bytes = match self.max_memory {
             Some(mib) => mib.saturating_mul(1 << 20),
-            None => physical_memory().map_or(8 << 30, |m| m / 4 * 3),
+            None => tablog::default_memory_budget(),
         };
         options.ground.budget.max_resident_bytes = options.compile.max_bytes;
         options
@@ -290,14 +290,6 @@ fn print_progress(p: &tablog_core::circuit::bdd::Progress) {
         p.components,
         p.nodes
     );
-}
-
-/// Total memory of the machine in bytes, from /proc/meminfo (Linux).
-fn physical_memory() -> Option<usize> {
-    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = info.lines().find(|l| l.starts_with("MemTotal:"))?;
-    let kib: usize = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib.saturating_mul(1024))
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -430,7 +422,7 @@ fn main() -> ExitCode {
                     SearchArg::Exhaustive => DtSearch::Exact,
                     SearchArg::Local => DtSearch::Local,
                 };
-                run_strategy(&a.common, |s, o| s.decide(o, search, None))
+                run_strategy(&a.common, |s, o| s.decide(o, search))
             }
             Command::Map(a) => {
                 let mode = if a.marginal {
@@ -438,7 +430,7 @@ fn main() -> ExitCode {
                 } else {
                     MapMode::Joint
                 };
-                run_strategy(&a.common, |s, o| s.map(o, mode, None))
+                run_strategy(&a.common, |s, o| s.map(o, mode))
             }
             Command::Mpe(a) => run_mpe(a),
             Command::Sample(a) => run_sample(a),
@@ -570,7 +562,7 @@ fn run_common<T>(
 }
 
 fn run_mpe(args: MpeArgs) -> ExitCode {
-    let (mpe, output) = match run_common(&args.common, |_| {}, |s, o| s.mpe(o, None)) {
+    let (mpe, output) = match run_common(&args.common, |_| {}, |s, o| s.mpe(o)) {
         Ok(r) => r,
         Err(code) => return code,
     };
@@ -599,11 +591,11 @@ fn run_sample(args: SampleArgs) -> ExitCode {
         ..Default::default()
     };
     let start = std::time::Instant::now();
-    let (samples, names, output) =
-        match run_common(&common, |_| {}, |s, o| s.sample(o, &sampling, None)) {
-            Ok(r) => r,
-            Err(code) => return code,
-        };
+    let (samples, names, output) = match run_common(&common, |_| {}, |s, o| s.sample(o, &sampling))
+    {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
     eprint!("{output}");
     if args.verbose {
         eprintln!(
@@ -627,7 +619,7 @@ fn run_sample(args: SampleArgs) -> ExitCode {
 }
 
 fn run_explain(args: CommonArgs) -> ExitCode {
-    let (queries, output) = match run_common(&args, |_| {}, |s, o| s.explain(o, None)) {
+    let (queries, output) = match run_common(&args, |_| {}, |s, o| s.explain(o)) {
         Ok(r) => r,
         Err(code) => return code,
     };
@@ -723,12 +715,12 @@ fn run_prob(args: ProbArgs) -> ExitCode {
                 .flat_map(|(_, ast)| ast.items.iter().map(|item| format!("{item:?}\n")))
                 .collect()),
             Some(Stage::Ir) => Ok(dump_ir(session)),
-            Some(Stage::Ground) => session.ground(options, None).map(|(gp, _)| gp.dump()),
-            Some(Stage::Circuit) => session.ground(options, None).and_then(|(gp, _)| {
+            Some(Stage::Ground) => session.ground(options).map(|(gp, _)| gp.dump()),
+            Some(Stage::Circuit) => session.ground(options).and_then(|(gp, _)| {
                 let c = session.compile(&gp, options)?;
                 Ok(c.dump(&gp))
             }),
-            None => session.probabilities(options, None).map(|answers| {
+            None => session.probabilities(options).map(|answers| {
                 eprint!("{}", answers.output);
                 if args.verbose {
                     print_evaluation(session, &answers);

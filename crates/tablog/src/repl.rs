@@ -20,6 +20,7 @@ pub mod terminal;
 
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 use tablog_core::diagnostics::{self, Diagnostic};
 use tablog_core::session::{DtSearch, RunOptions, Session};
 use tablog_core::syntax::token::{self, Tok};
@@ -57,8 +58,9 @@ pub struct Repl {
     pub format: settings::Format,
     /// `:set search`: the strategy search of `:dt`.
     pub search: DtSearch,
-    /// Set by Ctrl-C while a query runs; grounding checks it.
-    pub interrupt: Option<&'static AtomicBool>,
+    /// Set by Ctrl-C while a query runs; grounding, compilation, the strategy search and
+    /// sampling check it ([`Repl::run_options`] hands it to each run).
+    pub interrupt: Option<Arc<AtomicBool>>,
     /// Set by `:quit`.
     pub quit: bool,
     /// Ground programs and circuits of answered queries, for repeated queries.
@@ -106,6 +108,21 @@ impl Repl {
             out.push_str(&commands::load(self, &f.display().to_string()));
         }
         out
+    }
+
+    /// The options of a run starting now: `:set timeout` counts from now for grounding and
+    /// compilation together (as `--timeout` does), and the interrupt flag, lowered, goes with
+    /// the run so that Ctrl-C stops whichever stage is running.
+    pub fn run_options(&self) -> RunOptions {
+        let mut options = self.options.clone();
+        options.compile.deadline = std::time::Instant::now().checked_add(
+            std::time::Duration::from_secs_f64(options.ground.budget.max_seconds.min(1e9)),
+        );
+        if let Some(flag) = &self.interrupt {
+            flag.store(false, std::sync::atomic::Ordering::SeqCst);
+            options.compile.interrupt = Some(flag.clone());
+        }
+        options
     }
 
     /// Handles one complete input and returns the text to print.

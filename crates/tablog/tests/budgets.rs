@@ -113,7 +113,7 @@ fn the_same_program_within_budget_answers() {
         .load_source("small.pl", &small, Path::new("."))
         .expect("parses");
     let answers = session
-        .probabilities(&tablog_core::session::RunOptions::default(), None)
+        .probabilities(&tablog_core::session::RunOptions::default())
         .expect("answers");
     assert_eq!(answers.results.len(), 2);
 }
@@ -131,7 +131,7 @@ fn answers_of(
     session
         .load_source(file, &text, Path::new("."))
         .expect("parses");
-    match session.probabilities(options, None) {
+    match session.probabilities(options) {
         Ok(a) => Ok(a.results),
         Err(d) => Err(format!(
             "{:?}",

@@ -153,25 +153,22 @@ fn run_case(path: &Path) -> String {
     let loaded = session.load_file(path);
     let result = loaded.and_then(|()| match task.as_str() {
         "dt" => session
-            .decide(&options, DtSearch::Exact, None)
+            .decide(&options, DtSearch::Exact)
             .map(|(s, _)| render_strategy(&s)),
         "dt local" => session
-            .decide(&options, DtSearch::Local, None)
+            .decide(&options, DtSearch::Local)
             .map(|(s, _)| render_strategy(&s)),
         "map" => session
-            .map(&options, MapMode::Joint, None)
+            .map(&options, MapMode::Joint)
             .map(|(s, _)| render_strategy(&s)),
         "map marginal" => session
-            .map(&options, MapMode::Marginal, None)
+            .map(&options, MapMode::Marginal)
             .map(|(s, _)| render_strategy(&s)),
         "prob logspace" => session
-            .probabilities(
-                &RunOptions {
-                    logspace: true,
-                    ..RunOptions::default()
-                },
-                None,
-            )
+            .probabilities(&RunOptions {
+                logspace: true,
+                ..RunOptions::default()
+            })
             .map(|answers| {
                 let mut s = String::from("----- LOG QUERIES\n");
                 for (a, l) in answers.results.iter().zip(&answers.logs) {
@@ -189,22 +186,20 @@ fn run_case(path: &Path) -> String {
                 seed: words[1],
                 ..Default::default()
             };
-            session
-                .sample(&options, &sampling, None)
-                .map(|(samples, _, _)| {
-                    let mut s = String::from("----- ESTIMATES\n");
-                    for a in samples.estimates() {
-                        s.push_str(&format!("{}: {:.15}\n", a.term, a.probability));
-                    }
-                    s
-                })
+            session.sample(&options, &sampling).map(|(samples, _, _)| {
+                let mut s = String::from("----- ESTIMATES\n");
+                for a in samples.estimates() {
+                    s.push_str(&format!("{}: {:.15}\n", a.term, a.probability));
+                }
+                s
+            })
         }
         "explain" => session
-            .explain(&options, None)
+            .explain(&options)
             .map(|(queries, _)| render_explain(&queries)),
-        "mpe" => session.mpe(&options, None).map(|(m, _)| render_mpe(&m)),
+        "mpe" => session.mpe(&options).map(|(m, _)| render_mpe(&m)),
         t if t.starts_with("lfi ") => run_lfi(&mut session, path, &t[4..]),
-        _ => session.probabilities(&options, None).map(|answers| {
+        _ => session.probabilities(&options).map(|answers| {
             let mut s = String::from("----- QUERIES\n");
             for a in &answers.results {
                 s.push_str(&format!("{}: {:.15}\n", a.term, a.probability));

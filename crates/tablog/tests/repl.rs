@@ -287,3 +287,68 @@ fn cached_answers_equal_fresh_ones() {
     );
     assert_eq!(fresh.cache.hits, 0);
 }
+
+/// A random graph whose `path(0,1)` grounds in milliseconds but takes minutes to compile
+/// (26 nodes, 165 probabilistic edges: millions of BDD nodes).
+fn slow_to_compile() -> String {
+    let mut state = 3u64;
+    let mut text = String::new();
+    for i in 0..26 {
+        for j in 0..26 {
+            // A fixed linear congruential sequence: the same graph on every run.
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            if i != j && (state >> 33).is_multiple_of(4) {
+                text.push_str(&format!("0.5::edge({i},{j}).\n"));
+            }
+        }
+    }
+    text + "path(X,Y) :- edge(X,Y).\npath(X,Y) :- edge(X,Z), path(Z,Y).\n"
+}
+
+/// Ctrl-C (the interrupt flag) stops a query while it compiles, not only while it grounds,
+/// and the REPL answers the next query.
+#[test]
+fn interrupt_stops_compilation() {
+    let mut repl = tablog::repl::Repl::new();
+    let flag = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    repl.interrupt = Some(flag.clone());
+    assert_eq!(repl.handle(&slow_to_compile()), "");
+    let raiser = std::thread::spawn(move || {
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        flag.store(true, std::sync::atomic::Ordering::SeqCst);
+    });
+    let started = std::time::Instant::now();
+    let reply = repl.handle("?- path(0,1).\n");
+    raiser.join().unwrap();
+    assert!(
+        reply.contains("compile stage was interrupted"),
+        "reply: {reply}"
+    );
+    assert!(
+        started.elapsed() < std::time::Duration::from_secs(60),
+        "the interrupt took {:?} to stop the compilation",
+        started.elapsed()
+    );
+    assert!(repl.handle("?- edge(0,X).\n").contains(": 0.5"));
+}
+
+/// `:set timeout` bounds compilation as well as grounding, counted from the query's start.
+#[test]
+fn repl_timeout_bounds_compilation() {
+    let mut repl = tablog::repl::Repl::new();
+    assert_eq!(repl.handle(&slow_to_compile()), "");
+    repl.handle(":set timeout 1\n");
+    let started = std::time::Instant::now();
+    let reply = repl.handle("?- path(0,1).\n");
+    assert!(
+        reply.contains("compile stage ran out of time"),
+        "reply: {reply}"
+    );
+    assert!(
+        started.elapsed() < std::time::Duration::from_secs(60),
+        "a 1 s budget took {:?}",
+        started.elapsed()
+    );
+}

@@ -49,7 +49,7 @@ fn garbled_programs_never_panic() {
             options.compile.max_nodes = 1_000_000;
             let result = session
                 .load_source("garbled.pl", v, &dir)
-                .and_then(|()| session.probabilities(&options, None).map(|_| ()));
+                .and_then(|()| session.probabilities(&options).map(|_| ()));
             // Rendering is part of never panicking (a long line once broke the renderer).
             if let Err(diags) = result {
                 let text = tablog_core::diagnostics::render(&diags, &session.sources, false);
@@ -83,13 +83,13 @@ fn inference_tasks_never_panic() {
             };
             match session.load_source("input.pl", v, &dir) {
                 Ok(()) => {
-                    if let Err(d) = session.clone().mpe(&options, None) {
+                    if let Err(d) = session.clone().mpe(&options) {
                         render(&session, d);
                     }
-                    if let Err(d) = session.clone().explain(&options, None) {
+                    if let Err(d) = session.clone().explain(&options) {
                         render(&session, d);
                     }
-                    if let Err(d) = session.clone().sample(&options, &sampling, None) {
+                    if let Err(d) = session.clone().sample(&options, &sampling) {
                         render(&session, d);
                     }
                 }

@@ -29,7 +29,7 @@ fn estimates_are_close_to_the_exact_probabilities() {
     ] {
         let mut s = session(file);
         let exact = s
-            .probabilities(&RunOptions::default(), None)
+            .probabilities(&RunOptions::default())
             .expect("exact inference")
             .results;
         let options = SampleOptions {
@@ -38,7 +38,7 @@ fn estimates_are_close_to_the_exact_probabilities() {
             ..Default::default()
         };
         let (samples, _, _) = s
-            .sample(&RunOptions::default(), &options, None)
+            .sample(&RunOptions::default(), &options)
             .expect("sampling");
         let estimates = samples.estimates();
         assert_eq!(estimates.len(), exact.len());
@@ -63,7 +63,7 @@ fn a_seed_fixes_the_samples() {
             ..Default::default()
         };
         let (samples, _, _) = session("alarm_evidence.pl")
-            .sample(&RunOptions::default(), &options, None)
+            .sample(&RunOptions::default(), &options)
             .expect("sampling");
         samples
             .worlds
@@ -87,7 +87,7 @@ fn rejection_keeps_only_worlds_with_the_evidence() {
         ..Default::default()
     };
     let (samples, names, _) = s
-        .sample(&RunOptions::default(), &options, None)
+        .sample(&RunOptions::default(), &options)
         .expect("sampling");
     assert_eq!(names, [Term::atom("a"), Term::atom("b")]);
     assert_eq!(samples.worlds.len(), 2000);
@@ -121,7 +121,7 @@ fn impossible_evidence_is_an_error_not_a_hang() {
         ..Default::default()
     };
     let diags = s
-        .sample(&RunOptions::default(), &options, None)
+        .sample(&RunOptions::default(), &options)
         .expect_err("no world has the evidence");
     assert_eq!(diags[0].class.name(), "InconsistentEvidenceError");
 }

@@ -23,7 +23,7 @@ fn run_all(texts: Vec<String>, dir: PathBuf, what: String) {
         let mut session = tablog::session();
         let _ = session
             .load_source("input.pl", t, &dir)
-            .and_then(|()| session.probabilities(&options(), None).map(|_| ()));
+            .and_then(|()| session.probabilities(&options()).map(|_| ()));
     });
 }
 

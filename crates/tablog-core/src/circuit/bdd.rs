@@ -27,6 +27,8 @@ pub enum Exhausted {
     Time,
     Memory,
     Cancelled,
+    /// The run's interrupt flag was raised (Ctrl-C, a Stop button).
+    Interrupted,
 }
 
 /// Budgets shared by every manager of one compilation (the portfolio's members): a node count
@@ -38,6 +40,8 @@ pub struct Limits {
     pub max_bytes: usize,
     /// Set to stop every manager (reported as [`Exhausted::Cancelled`]).
     pub cancel: AtomicBool,
+    /// The run's interrupt flag, raised from outside (reported as [`Exhausted::Interrupted`]).
+    pub interrupt: Option<Arc<AtomicBool>>,
     /// Bytes reported by the managers so far.
     bytes: AtomicUsize,
     /// The largest node count any manager reached (for the budget message).
@@ -47,11 +51,31 @@ pub struct Limits {
 }
 
 impl Limits {
+    /// Whether every manager must stop now: interrupted, cancelled by a faster member, or
+    /// past the deadline.
+    fn stopped(&self) -> Result<(), Exhausted> {
+        if self
+            .interrupt
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
+        {
+            return Err(Exhausted::Interrupted);
+        }
+        if self.cancel.load(Ordering::Relaxed) {
+            return Err(Exhausted::Cancelled);
+        }
+        if self.deadline.is_some_and(|d| Instant::now() >= d) {
+            return Err(Exhausted::Time);
+        }
+        Ok(())
+    }
+
     pub fn new(deadline: Option<Instant>, max_bytes: usize) -> Limits {
         Limits {
             deadline,
             max_bytes,
             cancel: AtomicBool::new(false),
+            interrupt: None,
             bytes: AtomicUsize::new(0),
             peak_nodes: AtomicUsize::new(0),
             progress: None,
@@ -228,12 +252,7 @@ impl<'c> Bdd<'c> {
             .peak_nodes
             .fetch_max(self.nodes.len(), Ordering::Relaxed);
         self.report(false);
-        if limits.cancel.load(Ordering::Relaxed) {
-            return Err(Exhausted::Cancelled);
-        }
-        if limits.deadline.is_some_and(|d| Instant::now() >= d) {
-            return Err(Exhausted::Time);
-        }
+        limits.stopped()?;
         let now = self.bytes();
         let total = if now >= self.reported {
             limits
@@ -262,12 +281,9 @@ impl<'c> Bdd<'c> {
         let Some(limits) = self.limits else {
             return Ok(());
         };
-        if limits.cancel.load(Ordering::Relaxed) {
-            return Err(Exhausted::Cancelled);
-        }
-        if limits.deadline.is_some_and(|d| Instant::now() >= d) {
+        if let Err(why) = limits.stopped() {
             self.release();
-            return Err(Exhausted::Time);
+            return Err(why);
         }
         self.report(false);
         Ok(())

@@ -121,7 +121,8 @@ pub(super) fn race(
         };
         let mut pending = orders.iter().copied();
         let mut running = 0;
-        // The budget that stopped a member; time outranks memory outranks nodes in the message.
+        // The budget that stopped a member; an interrupt outranks time outranks memory outranks
+        // nodes in the message.
         let mut reason = Exhausted::Cancelled;
         loop {
             if running == 0 {
@@ -162,6 +163,7 @@ pub(super) fn race(
                             Exhausted::Nodes,
                             Exhausted::Memory,
                             Exhausted::Time,
+                            Exhausted::Interrupted,
                         ]
                         .iter()
                         .position(|&x| x == r)
@@ -169,8 +171,8 @@ pub(super) fn race(
                     if rank(r) > rank(reason) {
                         reason = r;
                     }
-                    if r == Exhausted::Time {
-                        // Out of time: the other members are too.
+                    if matches!(r, Exhausted::Time | Exhausted::Interrupted) {
+                        // Out of time or interrupted: the other members are too.
                         pending.by_ref().for_each(drop);
                     }
                 }

@@ -176,7 +176,7 @@ impl Model {
             .session
             .with_facts("observation", &text)
             .map_err(|d| ExperimentError::inference("recognition", &self.session.sources, &d))?;
-        let answers = match session.probabilities(&super::reproducible(), None) {
+        let answers = match session.probabilities(&super::reproducible()) {
             Ok(a) => a,
             Err(d)
                 if d.iter()
@@ -288,7 +288,7 @@ pub fn interactions(model: &Model, train: &[Trial]) -> Result<Interactions, Expe
                     })?;
                 // A situation the exploration never produced (impossible under the model)
                 // gives no reason to expect a bystander to move.
-                let still = match session.probabilities(&super::reproducible(), None) {
+                let still = match session.probabilities(&super::reproducible()) {
                     Ok(answers) => answers.results.first().map_or(1.0, |a| a.probability),
                     Err(d)
                         if d.iter()

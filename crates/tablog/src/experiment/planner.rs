@@ -501,7 +501,7 @@ pub fn plan_step(
         .map_err(|d| ExperimentError::inference("planning", &session.sources, &d))?;
     let mut options = super::reproducible();
     options.compile.max_nodes = PLANNING_NODES;
-    let strategy = match session.decide(&options, DtSearch::Exact, None) {
+    let strategy = match session.decide(&options, DtSearch::Exact) {
         Ok((strategy, _)) => strategy,
         // A lookahead too wide to compile: plan one concept less far.
         Err(d)

@@ -9,14 +9,13 @@ use super::{cache, query, Repl};
 use crate::output;
 use crate::tabletop_cli::{sim, SimRequest};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::Ordering;
 use tablog_core::circuit::Circuit;
 use tablog_core::diagnostics::Diagnostic;
 use tablog_core::dt::SearchLimits;
 use tablog_core::dt::Strategy;
 use tablog_core::explain::QueryProofs;
 use tablog_core::ground::ground_program::GroundProgram;
-use tablog_core::session::{DtSearch, MapMode, Session};
+use tablog_core::session::{DtSearch, MapMode, RunOptions, Session};
 use tablog_core::syntax;
 
 /// Every command with its argument synopsis and a one-line description (for `:help` and
@@ -127,7 +126,7 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
             let cache = std::mem::take(&mut repl.cache);
             *repl = Repl {
                 colour: repl.colour,
-                interrupt: repl.interrupt,
+                interrupt: repl.interrupt.clone(),
                 options: repl.options.clone(),
                 format: repl.format,
                 search: repl.search,
@@ -312,7 +311,8 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
         actions: repl.actions.clone(),
     };
     let mut scratch = crate::session();
-    let (search, limits) = (repl.search, search_limits(repl));
+    let options = repl.run_options();
+    let (search, limits) = (repl.search, search_limits(&options));
     if let Some(entry) = repl.cache.get(&key) {
         let result = solve(&mut scratch, &entry.gp, &entry.circuit, dt, search, &limits);
         let output = entry.output.clone();
@@ -333,13 +333,10 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
         Ok(s) => s,
         Err(failed) => return repl.render(&failed.0, &failed.1),
     };
-    if let Some(flag) = repl.interrupt {
-        flag.store(false, Ordering::SeqCst);
-    }
     let compiled = if dt {
-        session.decision_circuit(&repl.options, repl.interrupt)
+        session.decision_circuit(&options)
     } else {
-        session.map_circuit(&repl.options, MapMode::Joint, repl.interrupt)
+        session.map_circuit(&options, MapMode::Joint)
     };
     let result = compiled.and_then(|(gp, circuit, output)| {
         let s = solve(&mut session, &gp, &circuit, dt, search, &limits)?;
@@ -377,13 +374,11 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
     out
 }
 
-/// The strategy search stops at Ctrl-C and at `:set timeout` from now.
-fn search_limits(repl: &Repl) -> SearchLimits<'static> {
+/// The strategy search stops where the run does: at Ctrl-C and at its deadline.
+fn search_limits(options: &RunOptions) -> SearchLimits<'_> {
     SearchLimits {
-        deadline: std::time::Instant::now().checked_add(std::time::Duration::from_secs_f64(
-            repl.options.ground.budget.max_seconds.min(1e9),
-        )),
-        interrupt: repl.interrupt,
+        deadline: options.compile.deadline,
+        interrupt: options.compile.interrupt.as_deref(),
     }
 }
 
@@ -421,10 +416,8 @@ fn mpe(repl: &mut Repl) -> String {
         Ok(s) => s,
         Err(failed) => return repl.render(&failed.0, &failed.1),
     };
-    if let Some(flag) = repl.interrupt {
-        flag.store(false, Ordering::SeqCst);
-    }
-    let mut out = match session.mpe(&repl.options, repl.interrupt) {
+    let options = repl.run_options();
+    let mut out = match session.mpe(&options) {
         Ok((m, text)) => match repl.format {
             Format::Text => format!("{text}{}", output::mpe_text(&m, false)),
             Format::Json => format!("{text}{}", output::mpe_json(&m)),
@@ -444,10 +437,8 @@ fn explain(repl: &mut Repl, arg: &str) -> String {
         Ok(p) => p,
         Err(rendered) => return rendered,
     };
-    if let Some(flag) = repl.interrupt {
-        flag.store(false, Ordering::SeqCst);
-    }
-    let mut out = match prepared.session.explain(&repl.options, repl.interrupt) {
+    let options = repl.run_options();
+    let mut out = match prepared.session.explain(&options) {
         Ok((mut queries, text)) => {
             // The `:do` actions are evidence too (certain: see `actions_first`); without other
             // evidence, the table given the evidence would only repeat the probabilities.
@@ -503,20 +494,15 @@ fn sample(repl: &mut Repl, arg: &str) -> String {
         Ok(p) => p,
         Err(rendered) => return rendered,
     };
-    if let Some(flag) = repl.interrupt {
-        flag.store(false, Ordering::SeqCst);
-    }
+    let run = repl.run_options();
     let options = tablog_core::sample::SampleOptions {
         samples: n,
         seed,
         // Sampling stops at `:set timeout` from now, as the strategy search does.
-        deadline: search_limits(repl).deadline,
+        deadline: run.compile.deadline,
         ..Default::default()
     };
-    let mut out = match prepared
-        .session
-        .sample(&repl.options, &options, repl.interrupt)
-    {
+    let mut out = match prepared.session.sample(&run, &options) {
         Ok((samples, _, text)) => {
             let mut estimates: Vec<(String, f64)> = samples
                 .estimates()
@@ -560,11 +546,12 @@ fn dump(repl: &mut Repl, arg: &str) -> String {
         Err(rendered) => return rendered,
     };
     let s = &mut prepared.session;
-    let result = s.ground(&repl.options, repl.interrupt).and_then(|(gp, _)| {
+    let options = repl.run_options();
+    let result = s.ground(&options).and_then(|(gp, _)| {
         if stage == "ground" {
             Ok(gp.dump())
         } else {
-            s.compile(&gp, &repl.options).map(|c| c.dump(&gp))
+            s.compile(&gp, &options).map(|c| c.dump(&gp))
         }
     });
     match result {

@@ -19,7 +19,6 @@
 use super::settings::Format;
 use super::{cache, Repl};
 use crate::output;
-use std::sync::atomic::Ordering;
 use tablog_core::diagnostics::{Diagnostic, ErrorClass};
 use tablog_core::ir::pretty::format_g;
 use tablog_core::ir::symbol::sym;
@@ -65,17 +64,12 @@ pub fn run(repl: &mut Repl, input: &str) -> String {
         vars,
         ground,
     } = prepared;
-    if let Some(flag) = repl.interrupt {
-        flag.store(false, Ordering::SeqCst);
-    }
-    let options = repl.options.clone();
-    let result = session
-        .ground(&options, repl.interrupt)
-        .and_then(|(gp, output)| {
-            let circuit = session.compile(&gp, &options)?;
-            let answers = session.answers(&gp, &circuit, output.clone(), &options)?;
-            Ok((gp, circuit, output, answers))
-        });
+    let options = repl.run_options();
+    let result = session.ground(&options).and_then(|(gp, output)| {
+        let circuit = session.compile(&gp, &options)?;
+        let answers = session.answers(&gp, &circuit, output.clone(), &options)?;
+        Ok((gp, circuit, output, answers))
+    });
     let mut out = match result {
         Ok((gp, circuit, output, answers)) => {
             let text = format_answers(repl.format, answers, &vars);

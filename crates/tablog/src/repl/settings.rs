@@ -1,7 +1,7 @@
 //! `:set [OPTION [VALUE]]`: the REPL's options → their listing, or one changed.
 //!
 //! The options are the CLI flags that make sense between inputs: `timeout` (`--timeout`, the
-//! grounding budget in seconds), `format` (`--format text|json`, the layout of answers,
+//! time budget of each run in seconds), `format` (`--format text|json`, the layout of answers,
 //! `:dt`, `:map`, `:mpe` and `:explain`), `logspace` (`--logspace`, answers evaluated in log
 //! space), `search` (`tablog dt -s`, the strategy search of `:dt`) and `time` (the same switch
 //! as `:time`). They live in [`Repl`]: `options` (the [`tablog_core::session::RunOptions`] every run
@@ -42,7 +42,11 @@ pub const OPTIONS: &[(&str, &str, &str)] = &[
         "on|off",
         "print the time of each stage after each run (as :time)",
     ),
-    ("timeout", "SECONDS", "grounding time budget of each run"),
+    (
+        "timeout",
+        "SECONDS",
+        "time budget of each run (grounding and compiling)",
+    ),
 ];
 
 /// Runs `:set` with its argument (without the command word).

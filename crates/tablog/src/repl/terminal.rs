@@ -16,12 +16,14 @@ use std::io::{BufRead, IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// The prompt: inputs starting with `?-` are queries, others are clauses or `:commands`.
 pub const PROMPT: &str = "tablog> ";
 
 /// Raised by the SIGINT handler while a query runs.
-static INTERRUPT: AtomicBool = AtomicBool::new(false);
+static INTERRUPT: std::sync::LazyLock<Arc<AtomicBool>> =
+    std::sync::LazyLock::new(|| Arc::new(AtomicBool::new(false)));
 
 /// `tablog repl [FILE...]`: interactive on a terminal, scripted otherwise.
 pub fn run(files: &[PathBuf]) -> ExitCode {
@@ -145,7 +147,7 @@ fn interactive(files: &[PathBuf]) -> ExitCode {
     let mut repl = Repl::new();
     repl.colour = std::io::stdout().is_terminal();
     if handler.is_ok() {
-        repl.interrupt = Some(&INTERRUPT);
+        repl.interrupt = Some(INTERRUPT.clone());
     }
     let config = Config::builder().auto_add_history(false).build();
     let mut editor: Editor<ReplHelper, DefaultHistory> = match Editor::with_config(config) {
