@@ -1,0 +1,1 @@
+"""ProbLog's learning on tablog: `lfi.run_lfi`."""

@@ -1,0 +1,1 @@
+"""ProbLog's tasks on tablog: `dtproblog`, `sample`."""
