@@ -14,6 +14,7 @@
 mod convert;
 mod model;
 mod run;
+mod tabletop;
 
 use pyo3::prelude::*;
 

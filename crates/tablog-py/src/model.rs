@@ -10,9 +10,10 @@
 
 use crate::convert::{literals_to_py, raise, term_to_py};
 use crate::run::interruptible;
+use crate::tabletop;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyList, PyTuple};
+use pyo3::types::{PyDict, PyList, PyTuple};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
@@ -78,6 +79,8 @@ pub struct Model {
     interrupt: Arc<AtomicBool>,
     /// Counter of argument sources (`<arguments N>`).
     sources_made: usize,
+    /// Tabletop actions executed so far (`act`): every run replays them first.
+    actions: Vec<String>,
 }
 
 impl Model {
@@ -97,6 +100,7 @@ impl Model {
                 .map_or_else(tablog::default_memory_budget, |m| m.saturating_mul(1 << 20)),
             interrupt: Arc::new(AtomicBool::new(false)),
             sources_made: 0,
+            actions: Vec::new(),
         })
     }
 
@@ -119,10 +123,11 @@ impl Model {
         queries: &Option<Vec<String>>,
         evidence: &Evidence,
     ) -> Result<Session, Vec<Diagnostic>> {
-        if queries.is_none() && evidence.atoms.is_empty() && !evidence.replace {
-            return Ok(self.session.clone());
-        }
         let mut session = self.session.clone();
+        tablog::repl::actions_first(&mut session, &self.actions)?;
+        if queries.is_none() && evidence.atoms.is_empty() && !evidence.replace {
+            return Ok(session);
+        }
         if evidence.replace {
             for arity in [1, 2] {
                 session.program.preds.remove(&PredKey {
@@ -564,6 +569,70 @@ impl Model {
                 })
                 .collect();
         literals_to_py(py, &literals)
+    }
+
+    /// Executes a tabletop action on the world after the earlier ones; later runs see its
+    /// effects. Returns the step as a dictionary (see `tabletop::step_to_py`).
+    fn act<'py>(&mut self, py: Python<'py>, action: &str) -> PyResult<Bound<'py, PyDict>> {
+        let text = action.trim().trim_end_matches('.').trim().to_string();
+        if let Err(d) = tabletop::parse_action(&text) {
+            return Err(raise(py, &self.session.sources, &d));
+        }
+        let mut actions = self.actions.clone();
+        actions.push(text);
+        let timeline = tabletop::replay(&self.session, &actions)
+            .map_err(|d| raise(py, &self.session.sources, &d))?;
+        let step = tabletop::step_to_py(py, &timeline, &actions, actions.len())?;
+        self.actions = actions;
+        self.generation += 1;
+        self.kept.clear();
+        Ok(step)
+    }
+
+    /// Takes back the last action (if any); returns it.
+    fn undo(&mut self) -> Option<String> {
+        let last = self.actions.pop();
+        if last.is_some() {
+            self.generation += 1;
+            self.kept.clear();
+        }
+        last
+    }
+
+    /// The actions executed so far.
+    #[getter]
+    fn actions(&self) -> Vec<String> {
+        self.actions.clone()
+    }
+
+    /// The perceived state after step `step` (0: the scene; default: now), and every step.
+    #[pyo3(signature = (step = None))]
+    fn scene<'py>(&self, py: Python<'py>, step: Option<usize>) -> PyResult<Bound<'py, PyDict>> {
+        let mut timeline = tabletop::replay(&self.session, &self.actions)
+            .map_err(|d| raise(py, &self.session.sources, &d))?;
+        let i = step.unwrap_or(self.actions.len());
+        if i > self.actions.len() {
+            return Err(PyValueError::new_err(format!(
+                "step {i} does not exist: {} actions were executed",
+                self.actions.len()
+            )));
+        }
+        let out = tabletop::state_to_py(py, &mut timeline, i)?;
+        let steps = PyList::empty(py);
+        for k in 1..=self.actions.len() {
+            steps.append(tabletop::step_to_py(py, &timeline, &self.actions, k)?)?;
+        }
+        out.set_item("steps", steps)?;
+        Ok(out)
+    }
+
+    /// The scene and every action so far as SVG, one frame per step (`last_only`: the last
+    /// frame alone).
+    #[pyo3(signature = (last_only = false))]
+    fn scene_svg(&self, py: Python<'_>, last_only: bool) -> PyResult<String> {
+        let timeline = tabletop::replay(&self.session, &self.actions)
+            .map_err(|d| raise(py, &self.session.sources, &d))?;
+        Ok(tabletop::svg(&timeline, last_only))
     }
 
     /// The names of the predicates the program defines, as `name/arity` (for completion and

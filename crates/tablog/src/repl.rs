@@ -251,7 +251,7 @@ impl Repl {
 /// any other evidence or query is judged: evidence on perceived `tt_*` atoms, like the
 /// queries, refers to the world after the actions. The table of `'$repl_acts'` is complete
 /// after its first call, so the actions happen once.
-fn actions_first(session: &mut Session, actions: &[String]) -> Result<(), Vec<Diagnostic>> {
+pub fn actions_first(session: &mut Session, actions: &[String]) -> Result<(), Vec<Diagnostic>> {
     if actions.is_empty() {
         return Ok(());
     }

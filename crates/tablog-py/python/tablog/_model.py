@@ -20,6 +20,11 @@ __all__ = [
     "Explanation",
     "Proof",
     "Learned",
+    "Scene",
+    "SceneObject",
+    "Relation",
+    "Step",
+    "Displacement",
 ]
 
 Evidence = Union[Mapping[TermLike, bool], Iterable[Tuple[TermLike, bool]], None]
@@ -155,6 +160,82 @@ class Learned:
     program: str
     #: Numbers (from 1) of the examples skipped because their evidence is impossible.
     skipped: List[int] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    """An object as perceived: its name, shape and centre on the table (cm)."""
+
+    name: str
+    shape: str
+    x: float
+    y: float
+
+
+@dataclass(frozen=True)
+class Relation:
+    """How two objects stand: `rel_dist` cluster, `rel_ori` sector (and its name), contact."""
+
+    a: str
+    b: str
+    rel_dist: int
+    rel_ori: int
+    sector: str
+    touching: bool
+
+
+@dataclass(frozen=True)
+class Displacement:
+    """How far an object moved in a step: `mag` cluster, `ori` sector (None when it did not
+    move), and the planar displacement in cm."""
+
+    mag: int
+    ori: Optional[int]
+    dx: float
+    dy: float
+
+
+@dataclass(frozen=True)
+class Step:
+    """One executed action and its effects."""
+
+    action: str
+    displacements: Dict[str, Displacement]
+    contacts: List[Tuple[str, str]]
+    toppled: List[str]
+
+
+def _step(d: dict) -> Step:
+    return Step(
+        d["action"],
+        {name: Displacement(mag, ori, dx, dy) for name, mag, ori, dx, dy in d["displacements"]},
+        [tuple(c) for c in d["contacts"]],
+        list(d["toppled"]),
+    )
+
+
+class Scene:
+    """The tabletop as perceived after some step, with every step so far; a notebook shows
+    it as a picture (`_repr_svg_`: the scene and one frame per step)."""
+
+    def __init__(self, state: dict, svg: str) -> None:
+        self.objects = [SceneObject(*o) for o in state["objects"]]
+        self.relations = [Relation(*r) for r in state["relations"]]
+        self.steps = [_step(s) for s in state["steps"]]
+        self.svg = svg
+
+    def _repr_svg_(self) -> str:
+        return self.svg
+
+    def object(self, name: str) -> SceneObject:
+        for o in self.objects:
+            if o.name == name:
+                return o
+        raise KeyError(name)
+
+    def __repr__(self) -> str:
+        objs = ", ".join(f"{o.name} {o.shape} ({o.x:.1f}, {o.y:.1f})" for o in self.objects)
+        return f"<tablog.Scene: {objs}; {len(self.steps)} steps>"
 
 
 def _query_texts(queries: Queries) -> Optional[List[str]]:
@@ -341,6 +422,27 @@ class Model:
         )
         learned = Model.from_string(program, name="<learned>", timeout=self.timeout)
         return Learned(learned, dict(params), ll, its, program, list(skipped))
+
+    # The tabletop (programs that describe a scene with library(tabletop)).
+
+    def act(self, action: str) -> Step:
+        """Executes a tabletop action (`"push(o1)"`, `"tap(o2)"`, `"grasp(o1)"`,
+        `"insert(o3, cube)"`) after the earlier ones; later queries see the world after it,
+        as after the REPL's `:do`."""
+        return _step(self._native.act(action))
+
+    def undo(self) -> Optional[str]:
+        """Takes back the last action; returns it (None when there was none)."""
+        return self._native.undo()
+
+    @property
+    def actions(self) -> List[str]:
+        """The actions executed so far."""
+        return self._native.actions
+
+    def scene(self, step: Optional[int] = None) -> Scene:
+        """The perceived scene after `step` actions (default: all of them)."""
+        return Scene(self._native.scene(step), self._native.scene_svg(False))
 
     def __repr__(self) -> str:
         preds = self.predicates()
