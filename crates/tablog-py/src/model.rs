@@ -255,6 +255,11 @@ impl Model {
         Ok(self.session.program.clauses.len())
     }
 
+    /// Drops the kept circuits (to free their memory; the next call runs afresh).
+    fn forget(&mut self) {
+        self.kept.clear();
+    }
+
     /// Seconds for grounding and compiling together, per run.
     #[getter]
     fn timeout(&self) -> f64 {

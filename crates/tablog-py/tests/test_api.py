@@ -196,3 +196,13 @@ def test_runs_release_the_gil():
     t.join()
     # About 200 ticks in 2 s if the GIL was free; a held GIL would allow one or two.
     assert len(ticks) > 50
+
+
+def test_docstring_examples():
+    import doctest
+
+    import tablog._model
+
+    for module in (tablog, tablog._model):
+        failed, tried = doctest.testmod(module)
+        assert tried > 0 and failed == 0, module.__name__

@@ -7,7 +7,7 @@
 ... query(alarm).
 ... ''')
 >>> round(m.probabilities()["alarm"], 4)
-0.2576
+0.2356
 
 `Model` holds a program; `Term`, `Constant` and `Var` are its terms; every error is a
 `TablogError` subclass named after ProbLog's error class (`ParseError`, ...). ProbLog scripts

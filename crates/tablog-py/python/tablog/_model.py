@@ -340,6 +340,10 @@ class Model:
         REPL: on an error nothing is added. Kept circuits are dropped."""
         self._native.add_source(text, "<add_clause>", os.getcwd())
 
+    def forget(self) -> None:
+        """Drops the circuits kept for repeated `probabilities()` calls (frees their memory)."""
+        self._native.forget()
+
     def predicates(self) -> List[str]:
         """The predicates the program defines, as `name/arity`."""
         return self._native.predicates()
