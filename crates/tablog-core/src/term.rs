@@ -165,6 +165,16 @@ impl Term {
     }
 }
 
+impl Term {
+    /// The term as the right side of `X = T` in a toplevel answer (SWI's `X = (a, b)`):
+    /// in a context of priority 699, bracketed where an operator binds looser.
+    pub fn binding_text(&self) -> String {
+        let mut out = String::new();
+        pretty::write_node(&Terms(PhantomData), &mut out, self, 699, false);
+        out
+    }
+}
+
 /// The printer's view of owned terms: a node is a subterm.
 struct Terms<'a>(PhantomData<&'a Term>);
 
@@ -314,6 +324,16 @@ mod tests {
         assert_eq!(parse("(a, (b ; c))").argument_text(), "a, (b; c)");
         assert_eq!(parse("(a :- b)").argument_text(), ":-(a,b)");
         assert_eq!(parse("f(X) = f(1)").argument_text(), "f(X)=f(1)");
+    }
+
+    #[test]
+    fn binding_text_brackets_looser_operators() {
+        assert_eq!(parse("(a, b)").binding_text(), "(a, b)");
+        assert_eq!(parse("(a :- b)").binding_text(), "(a:-b)");
+        assert_eq!(parse("[a, b]").binding_text(), "[a, b]");
+        assert_eq!(parse("f(X) = f(1)").binding_text(), "(f(X)=f(1))");
+        assert_eq!(parse("1 + 2").binding_text(), "1+2");
+        assert_eq!(parse("-1").binding_text(), "-1");
     }
 
     #[test]

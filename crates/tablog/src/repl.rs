@@ -135,27 +135,67 @@ impl Repl {
         if trimmed.starts_with(':') && !trimmed.starts_with(":-") {
             return commands::run(self, trimmed);
         }
+        if let Some(reply) = self.toplevel_word(trimmed) {
+            return reply;
+        }
         if trimmed.starts_with("?-") {
+            if let Some((goal, given)) = split_given(trimmed) {
+                return self.query_given(&goal, given);
+            }
             return query::run(self, input);
         }
         self.add_clauses(input)
+    }
+
+    /// `halt.`, `quit.`, `exit.` and `help.` (with or without `?-`) do what they do in SWI's
+    /// toplevel instead of becoming facts or unknown goals.
+    fn toplevel_word(&mut self, trimmed: &str) -> Option<String> {
+        let word = trimmed
+            .strip_prefix("?-")
+            .unwrap_or(trimmed)
+            .trim()
+            .strip_suffix('.')?
+            .trim();
+        match word {
+            "halt" | "quit" | "exit" => {
+                self.quit = true;
+                Some(String::new())
+            }
+            "help" => Some(commands::run(self, ":help")),
+            _ => None,
+        }
+    }
+
+    /// `?- Goal | E1, \+E2.` (ProbLog's shell): Goal given the evidence after `|`, for this
+    /// query only, on top of the `:evidence` atoms.
+    fn query_given(&mut self, goal: &str, given: Vec<(String, bool)>) -> String {
+        let kept = self.evidence.clone();
+        for (atom, value) in given {
+            self.evidence.retain(|(a, _)| a != &atom);
+            self.evidence.push((atom, value));
+        }
+        let reply = query::run(self, goal);
+        self.evidence = kept;
+        reply
     }
 
     /// Clauses typed at the prompt: a new source `<repl:N>`, committed only without errors.
     fn add_clauses(&mut self, text: &str) -> String {
         let name = self.next_source_name();
         let mut copy = self.session.clone();
+        let before = copy.program.clauses.len();
         match copy.load_source(&name, text, std::path::Path::new(".")) {
             Ok(()) => {
+                let added = added_summary(&copy, before);
                 self.commit(copy);
                 self.typed.push(Typed {
                     name,
                     text: text.to_string(),
                 });
                 if self.time {
-                    self.total()
+                    added + &self.total()
                 } else {
-                    String::new()
+                    added
                 }
             }
             Err(diags) => self.render(&copy, &diags),
@@ -270,6 +310,77 @@ pub fn actions_first(session: &mut Session, actions: &[String]) -> Result<(), Ve
         pred.index = Default::default();
     }
     Ok(())
+}
+
+/// `% added alarm/0 (1 clause), edge/2 (3 clauses)`: what a typed input added to the
+/// program, so that a goal typed without `?-` is not silently made a fact.
+fn added_summary(session: &Session, before: usize) -> String {
+    let program = &session.program;
+    // (first new clause, name/arity, new clauses) of every predicate the input extended.
+    let mut counts: Vec<(usize, String, usize)> = program
+        .preds
+        .iter()
+        .filter_map(|(key, pred)| {
+            let new: Vec<usize> = pred
+                .clauses
+                .iter()
+                .map(|&c| c as usize)
+                .filter(|&c| c >= before)
+                .collect();
+            let name = program.interner.name(key.name);
+            (!new.is_empty() && !name.starts_with('$'))
+                .then(|| (new[0], format!("{name}/{}", key.arity), new.len()))
+        })
+        .collect();
+    counts.sort();
+    if counts.is_empty() {
+        return String::new();
+    }
+    let parts: Vec<String> = counts
+        .iter()
+        .map(|(_, n, c)| format!("{n} ({c} clause{})", if *c == 1 { "" } else { "s" }))
+        .collect();
+    format!("% added {}\n", parts.join(", "))
+}
+
+/// Splits `?- Goal | E1, \+E2.` into `?- Goal.` and the evidence literals after the `|`
+/// (`None` without a `|` outside brackets, or with an empty literal).
+fn split_given(input: &str) -> Option<(String, Vec<(String, bool)>)> {
+    let (tokens, errors) = token::tokenize(tablog_core::source::FileId(0), input);
+    if !errors.is_empty() {
+        return None;
+    }
+    let (mut depth, mut bar, mut end) = (0i32, None, None);
+    let mut commas = Vec::new();
+    for (start, tok, stop) in &tokens {
+        match tok {
+            Tok::LParen | Tok::LBracket | Tok::LBrace => depth += 1,
+            Tok::RParen | Tok::RBracket | Tok::RBrace => depth -= 1,
+            Tok::Op("|") if depth == 0 && bar.is_none() => bar = Some((*start, *stop)),
+            Tok::Op(",") if depth == 0 && bar.is_some() => commas.push((*start, *stop)),
+            Tok::End => {
+                end = Some(*start);
+                break;
+            }
+            _ => {}
+        }
+    }
+    let ((bar_start, bar_end), end) = (bar?, end?);
+    let mut given = Vec::new();
+    let mut from = bar_end;
+    for (start, stop) in commas.into_iter().chain(std::iter::once((end, end))) {
+        let literal = input[from..start].trim();
+        let (atom, value) = match literal.strip_prefix("\\+") {
+            Some(rest) => (rest.trim(), false),
+            None => (literal, true),
+        };
+        if atom.is_empty() {
+            return None;
+        }
+        given.push((atom.to_string(), value));
+        from = stop;
+    }
+    Some((format!("{}.", input[..bar_start].trim_end()), given))
 }
 
 /// Whether `text` is a complete input: a `:command` line, or clauses ending with the end

@@ -62,6 +62,22 @@ fn describe_state(tl: &mut Timeline, i: usize, out: &mut String) {
 
 /// Loads the scene, runs the actions in order, reports each step's effects, and renders.
 pub fn sim(session: &mut Session, req: &SimRequest) -> Result<Report, Vec<Diagnostic>> {
+    if let Some(path) = &req.render {
+        if !path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("svg"))
+        {
+            return Err(vec![Diagnostic::new(
+                ErrorClass::UserError,
+                "tablog::sim::render_format",
+                format!(
+                    "cannot render to {}: the picture is SVG, so the file must end in .svg",
+                    path.display()
+                ),
+            )
+            .help("name the file FILE.svg (PNG output is not supported)")]);
+        }
+    }
     session.load_file(&req.scene)?;
     let mut scene = scene::from_program(&session.program)?;
     scene.seed = req.seed.unwrap_or(scene.seed);

@@ -1,6 +1,6 @@
 //! The real interactive REPL, driven through a pseudo-terminal (rexpect): the prompt, an
-//! answer, Tab completion of a predicate name, Ctrl-C while typing and while a query runs
-//! (both return to the prompt), and Ctrl-D (leaves with exit status 0).
+//! answer, Tab completion of a predicate name, Ctrl-C while typing, while a query grounds
+//! and while it compiles (all return to the prompt), and Ctrl-D (leaves with exit status 0).
 //!
 //! Every wait has a generous timeout so a loaded machine does not make the test flaky; the
 //! history goes to a fresh temporary `XDG_DATA_HOME`, never the user's.
@@ -147,5 +147,62 @@ fn history_survives_a_killed_session() {
             );
         }
     }
+    let _ = std::fs::remove_dir_all(&data_home);
+}
+
+/// Ctrl-C while a query *compiles* (the grounding is long done) stops it promptly and the
+/// REPL answers the next query. The program is a random graph whose `path(0,1)` grounds in
+/// milliseconds and compiles for minutes (the one of `tests/repl.rs`).
+#[test]
+fn ctrl_c_stops_a_compiling_query() {
+    let data_home = std::env::temp_dir().join(format!("tablog-pty-compile-{}", std::process::id()));
+    std::fs::create_dir_all(&data_home).expect("temporary dir");
+    let graph = data_home.join("graph.pl");
+    let mut state = 3u64;
+    let mut text = String::new();
+    for i in 0..26 {
+        for j in 0..26 {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            if i != j && (state >> 33).is_multiple_of(4) {
+                text.push_str(&format!("0.5::edge({i},{j}).\n"));
+            }
+        }
+    }
+    text.push_str("path(X,Y) :- edge(X,Y).\npath(X,Y) :- edge(X,Z), path(Z,Y).\n");
+    std::fs::write(&graph, text).expect("write the graph");
+    let mut p = start(&data_home);
+    expect(&mut p, PROMPT);
+    send(&mut p, &format!(":load {}\r", graph.display()));
+    expect(&mut p, "loaded");
+    expect(&mut p, PROMPT);
+    send(&mut p, "?- path(0,1).\r");
+    // Grounding takes milliseconds; after two seconds the query is compiling.
+    std::thread::sleep(Duration::from_secs(2));
+    let mut stopped = None;
+    for _ in 0..10 {
+        p.send_control('c').expect("send Ctrl-C");
+        let sent = std::time::Instant::now();
+        if wait_for(
+            &mut p,
+            "compile stage was interrupted",
+            Duration::from_secs(3),
+        ) {
+            stopped = Some(sent.elapsed());
+            break;
+        }
+    }
+    let stopped = stopped.expect("the compiling query never reported the interrupt");
+    assert!(
+        stopped < Duration::from_secs(3),
+        "took {stopped:?} after Ctrl-C"
+    );
+    expect(&mut p, PROMPT);
+    send(&mut p, "?- edge(0,X).\r");
+    expect(&mut p, ": 0.5");
+    expect(&mut p, PROMPT);
+    p.send_control('d').expect("send Ctrl-D");
+    p.exp_eof().expect("the REPL ends after Ctrl-D");
     let _ = std::fs::remove_dir_all(&data_home);
 }

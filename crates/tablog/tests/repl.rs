@@ -139,7 +139,10 @@ fn typed_clause_reuses_the_loaded_program() {
     );
     let before = repl.session.program.clauses.clone();
     let sources = repl.session.sources.len();
-    assert_eq!(repl.handle("0.5::extra(1).\n"), "");
+    assert_eq!(
+        repl.handle("0.5::extra(1).\n"),
+        "% added extra/1 (1 clause)\n"
+    );
     assert!(repl.handle("?- extra(X).\n").starts_with("extra(1): 0.5"));
     let after = &repl.session.program.clauses;
     assert_eq!(
@@ -314,7 +317,9 @@ fn interrupt_stops_compilation() {
     let mut repl = tablog::repl::Repl::new();
     let flag = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     repl.interrupt = Some(flag.clone());
-    assert_eq!(repl.handle(&slow_to_compile()), "");
+    assert!(repl
+        .handle(&slow_to_compile())
+        .starts_with("% added edge/2"));
     let raiser = std::thread::spawn(move || {
         std::thread::sleep(std::time::Duration::from_millis(1500));
         flag.store(true, std::sync::atomic::Ordering::SeqCst);
@@ -338,7 +343,9 @@ fn interrupt_stops_compilation() {
 #[test]
 fn repl_timeout_bounds_compilation() {
     let mut repl = tablog::repl::Repl::new();
-    assert_eq!(repl.handle(&slow_to_compile()), "");
+    assert!(repl
+        .handle(&slow_to_compile())
+        .starts_with("% added edge/2"));
     repl.handle(":set timeout 1\n");
     let started = std::time::Instant::now();
     let reply = repl.handle("?- path(0,1).\n");

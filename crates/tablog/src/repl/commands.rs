@@ -201,10 +201,25 @@ pub fn load(repl: &mut Repl, arg: &str) -> String {
     match copy.load_file(&path) {
         Ok(()) => {
             repl.commit(copy);
-            repl.files.push(path.clone());
+            if !repl.files.contains(&path) {
+                repl.files.push(path.clone());
+            }
             format!("loaded {}\n", path.display())
         }
-        Err(diags) => repl.render(&copy, &diags),
+        Err(diags) => {
+            let mut out = repl.render(&copy, &diags);
+            // A file that exists but does not load stays in the list: fixed, `:reload` reads it.
+            if path.is_file() {
+                if !repl.files.contains(&path) {
+                    repl.files.push(path.clone());
+                }
+                out.push_str(&format!(
+                    "% {} not loaded; fix it and :reload\n",
+                    path.display()
+                ));
+            }
+            out
+        }
     }
 }
 

@@ -336,7 +336,7 @@ fn format_answer(answer: &Answer, value: &str, vars: &[String]) -> String {
         let bindings: Vec<String> = vars
             .iter()
             .zip(values)
-            .map(|(v, t)| format!("{v} = {}", t.argument_text()))
+            .map(|(v, t)| format!("{v} = {}", t.binding_text()))
             .collect();
         out.push_str(&format!("  {}\n", bindings.join(", ")));
     }

@@ -1,0 +1,2 @@
+% A file that does not parse, for tests/repl/toplevel.in.
+broken(.
