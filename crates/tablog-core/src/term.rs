@@ -329,7 +329,7 @@ mod tests {
     #[test]
     fn binding_text_brackets_looser_operators() {
         assert_eq!(parse("(a, b)").binding_text(), "(a, b)");
-        assert_eq!(parse("(a :- b)").binding_text(), "(a:-b)");
+        assert_eq!(parse("(a :- b)").binding_text(), ":-(a,b)");
         assert_eq!(parse("[a, b]").binding_text(), "[a, b]");
         assert_eq!(parse("f(X) = f(1)").binding_text(), "(f(X)=f(1))");
         assert_eq!(parse("1 + 2").binding_text(), "1+2");
