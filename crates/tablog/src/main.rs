@@ -57,6 +57,7 @@ enum Command {
     /// Record random two-object interactions as CSV (data for learning affordances).
     Explore(ExploreArgs),
     /// The interactive toplevel: `?- Goal.` queries, clauses, `:help` for the commands.
+    #[command(alias = "shell")]
     Repl(ReplArgs),
     /// The paper's experiment: `tablog experiment placement --seed 1`.
     Experiment(ExperimentArgs),
@@ -223,8 +224,8 @@ struct LfiArgs {
 /// Budgets of one run: on exhaustion the run stops with a diagnostic naming the stage.
 #[derive(clap::Args)]
 struct BudgetArgs {
-    /// Time budget in seconds for grounding and compilation together.
-    #[arg(long, default_value_t = 300.0, value_parser = seconds, allow_negative_numbers = true)]
+    /// Time budget in seconds for grounding and compilation together (ProbLog's `-t`).
+    #[arg(short = 't', long, default_value_t = 300.0, value_parser = seconds, allow_negative_numbers = true)]
     timeout: f64,
     /// Node budget of the circuit (BDD nodes of one compilation).
     #[arg(long, default_value_t = 60_000_000)]
@@ -263,6 +264,22 @@ impl BudgetArgs {
         if verbose {
             options.compile.progress = Some(tablog_core::circuit::bdd::ProgressHook(
                 std::sync::Arc::new(print_progress),
+            ));
+        } else if std::io::stderr().is_terminal() {
+            // A long compilation is never silent: one line after a few seconds.
+            let said = std::sync::atomic::AtomicBool::new(false);
+            options.compile.progress = Some(tablog_core::circuit::bdd::ProgressHook(
+                std::sync::Arc::new(move |p: &tablog_core::circuit::bdd::Progress| {
+                    if !p.finished
+                        && p.elapsed >= std::time::Duration::from_secs(3)
+                        && !said.swap(true, std::sync::atomic::Ordering::Relaxed)
+                    {
+                        eprintln!(
+                            "% still compiling: {} nodes, {}/{} components; -v shows progress, --timeout limits it, Ctrl-C stops",
+                            p.nodes, p.components_done, p.components
+                        );
+                    }
+                }),
             ));
         }
         options.ground.budget.max_seconds = self.timeout;
@@ -361,6 +378,9 @@ struct ProbArgs {
     /// Evaluate in log space: probabilities below f64's range print exactly (`8.7e-603`).
     #[arg(long)]
     logspace: bool,
+    /// Write the results to this file instead of stdout (ProbLog's `-o`).
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    output: Option<PathBuf>,
     /// Print the time spent in each stage (to stderr).
     #[arg(short, long)]
     verbose: bool,
@@ -394,6 +414,7 @@ const SUBCOMMANDS: &[&str] = &[
     "sim",
     "explore",
     "repl",
+    "shell",
     "experiment",
     "help",
     "-h",
@@ -402,8 +423,97 @@ const SUBCOMMANDS: &[&str] = &[
     "--version",
 ];
 
+/// A first argument that is neither a mode nor a file but is spelled like a mode (`smaple`):
+/// the mode it was probably meant to be.
+fn misspelt_mode(arg: &str) -> Option<&'static str> {
+    if SUBCOMMANDS.contains(&arg)
+        || arg.starts_with('-')
+        || arg.contains(['.', '/'])
+        || std::path::Path::new(arg).exists()
+    {
+        return None;
+    }
+    SUBCOMMANDS
+        .iter()
+        .filter(|m| !m.starts_with('-') && **m != "help")
+        .map(|m| (edit_distance(arg, m), *m))
+        .filter(|&(d, m)| d <= 2 && d < m.len())
+        .min()
+        .map(|(_, m)| m)
+}
+
+/// Levenshtein distance (short words only).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let above = row[j + 1];
+            row[j + 1] = (above + 1)
+                .min(row[j] + 1)
+                .min(diagonal + usize::from(ca != cb));
+            diagonal = above;
+        }
+    }
+    row[b.len()]
+}
+
+/// ProbLog's command-line flags that do not apply to tablog: accepted with a note, so that a
+/// ProbLog command line runs unchanged (`-k sdd`, `--combine`, `--nologspace`).
+fn drop_problog_flags(args: &mut Vec<String>) {
+    let mut i = 1;
+    while i < args.len() {
+        let (flag, takes_value) = match args[i].as_str() {
+            "-k" | "--knowledge" => (args[i].clone(), true),
+            "--combine" | "--nologspace" | "--propagate-evidence" | "--propagate-weights" => {
+                (args[i].clone(), false)
+            }
+            _ => {
+                i += 1;
+                continue;
+            }
+        };
+        let value = if takes_value && i + 1 < args.len() {
+            format!(" {}", args.remove(i + 1))
+        } else {
+            String::new()
+        };
+        args.remove(i);
+        eprintln!(
+            "% note: `{flag}{value}` is ProbLog's and does not apply to tablog (one compiler, evidence always propagated, log space where needed); ignored"
+        );
+    }
+}
+
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
+    drop_problog_flags(&mut args);
+    if args.len() > 1 {
+        if args[1] == "ground" {
+            // ProbLog's `ground` mode: the ground program.
+            args[1] = "prob".into();
+            args.push("--dump".into());
+            args.push("ground".into());
+        }
+        if matches!(args[1].as_str(), "bn" | "web" | "lfi-bn")
+            && !std::path::Path::new(&args[1]).exists()
+        {
+            eprintln!(
+                "error: `{}` is a ProbLog mode that tablog does not have; `tablog --help` lists the modes",
+                args[1]
+            );
+            return ExitCode::from(2);
+        }
+        if let Some(mode) = misspelt_mode(&args[1]) {
+            eprintln!(
+                "error: `{}` is neither a mode nor a file; did you mean `{mode}`?\n\nmodes: prob (the default), dt, map, mpe, sample, explain, lfi, sim, explore, repl, experiment; `tablog --help` tells more",
+                args[1]
+            );
+            return ExitCode::from(2);
+        }
+    }
     if args.len() > 1 && !SUBCOMMANDS.contains(&args[1].as_str()) {
         args.insert(1, "prob".into());
     }
@@ -456,12 +566,31 @@ fn report(session: &Session, diags: &[Diagnostic]) -> ExitCode {
     ExitCode::from(1)
 }
 
+/// The model on standard input (the file `-`, as in ProbLog), named `<stdin>`.
+fn load_stdin(session: &mut Session) -> Result<(), Vec<Diagnostic>> {
+    let mut text = String::new();
+    if let Err(e) = std::io::Read::read_to_string(&mut std::io::stdin(), &mut text) {
+        return Err(vec![Diagnostic::new(
+            tablog_core::diagnostics::ErrorClass::IoError,
+            "tablog::cli::stdin",
+            format!("cannot read the model from standard input: {e}"),
+        )]);
+    }
+    let dir = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+    session.load_source("<stdin>", &text, &dir)
+}
+
 /// A session with all `files` loaded, or the exit code after reporting their errors.
 fn load(files: &[PathBuf]) -> Result<Session, ExitCode> {
     let mut session = tablog::session();
     let mut errors = Vec::new();
     for f in files {
-        if let Err(mut e) = session.load_file(f) {
+        let loaded = if f.as_os_str() == "-" {
+            load_stdin(&mut session)
+        } else {
+            session.load_file(f)
+        };
+        if let Err(mut e) = loaded {
             errors.append(&mut e);
         }
     }
@@ -708,7 +837,8 @@ fn run_prob(args: ProbArgs) -> ExitCode {
     let result = run_common(
         &common,
         |o| o.logspace = logspace,
-        |session, options| match args.dump {
+        |session, options| {
+            match args.dump {
             Some(Stage::Ast) => Ok(session
                 .asts
                 .iter()
@@ -722,6 +852,11 @@ fn run_prob(args: ProbArgs) -> ExitCode {
             }),
             None => session.probabilities(options).map(|answers| {
                 eprint!("{}", answers.output);
+                if answers.results.is_empty() && has_utilities(session) {
+                    eprintln!(
+                        "% no queries, but the program has utilities: try `tablog dt` for its best strategy"
+                    );
+                }
                 if args.verbose {
                     print_evaluation(session, &answers);
                 }
@@ -731,15 +866,33 @@ fn run_prob(args: ProbArgs) -> ExitCode {
                     Format::Prolog => tablog::output::prolog(&answers),
                 }
             }),
+        }
         },
     );
-    match result {
-        Ok(text) => {
+    match (result, &args.output) {
+        (Ok(text), None) => {
             print(&text);
             ExitCode::SUCCESS
         }
-        Err(code) => code,
+        (Ok(text), Some(path)) => match std::fs::write(path, text) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("IOError: cannot write {}: {e}", path.display());
+                ExitCode::from(1)
+            }
+        },
+        (Err(code), _) => code,
     }
+}
+
+/// Whether the program defines `utility/2` (a DTProbLog model run as `tablog prob`).
+fn has_utilities(session: &Session) -> bool {
+    let program = &session.program;
+    program.interner.lookup("utility").is_some_and(|name| {
+        program
+            .preds
+            .contains_key(&tablog_core::ir::term::PredKey { name, arity: 2 })
+    })
 }
 
 /// `-v` of `tablog prob`: the circuit's size and the evaluation's speed.

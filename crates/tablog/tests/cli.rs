@@ -365,3 +365,85 @@ fn a_time_budget_that_is_not_a_positive_number_is_a_usage_error() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+/// A ProbLog command line runs unchanged: `-` reads the model from stdin, `-t` is
+/// `--timeout`, `ground` prints the ground program, `shell` is the REPL, and ProbLog's flags
+/// that do not apply (`-k sdd`, `--combine`, `--nologspace`) are accepted with a note.
+#[test]
+fn problog_command_lines() {
+    use std::io::Write;
+    let run_stdin = |args: &[&str], input: &str| {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_tablog"))
+            .args(args)
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("start tablog");
+        child
+            .stdin
+            .take()
+            .expect("stdin")
+            .write_all(input.as_bytes())
+            .expect("write");
+        let out = child.wait_with_output().expect("tablog ends");
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (code, out, _) = run_stdin(&["-"], "0.3::a. b :- a. query(b).");
+    assert_eq!((code, out.as_str()), (Some(0), "b:\t0.3       \n"));
+    let (code, out, err) = run_stdin(
+        &["-k", "sdd", "--combine", "--nologspace", "-", "-t", "5"],
+        "0.3::a. query(a).",
+    );
+    assert_eq!(code, Some(0));
+    assert_eq!(out, "a:\t0.3       \n");
+    assert_eq!(err.matches("% note: `").count(), 3, "{err}");
+    let written = std::env::temp_dir().join(format!("tablog-cli-o-{}.txt", std::process::id()));
+    let (code, out, _) = run_stdin(&["-", "-o", written.to_str().unwrap()], "0.3::a. query(a).");
+    assert_eq!((code, out.as_str()), (Some(0), ""));
+    assert_eq!(
+        std::fs::read_to_string(&written).unwrap(),
+        "a:\t0.3       \n"
+    );
+    let _ = std::fs::remove_file(&written);
+    let (code, out, _) = run_stdin(&["ground", "-"], "0.3::a. b :- a. query(b).");
+    assert_eq!(code, Some(0));
+    assert!(out.contains("b :- a."), "{out}");
+    let (code, out, _) = run_stdin(&["shell"], "?- 1 < 2.\n");
+    assert_eq!(code, Some(0));
+    assert!(out.starts_with("1<2: 1"), "{out}");
+}
+
+/// A misspelt mode is a usage error that names the mode meant, not "cannot read smaple";
+/// ProbLog's modes that tablog lacks say so.
+#[test]
+fn misspelt_modes_suggest_the_right_one() {
+    let (code, _, err) = tablog(&["smaple", "x.pl"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("did you mean `sample`?"), "{err}");
+    let (code, _, err) = tablog(&["expalin", "x.pl"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("did you mean `explain`?"), "{err}");
+    let (code, _, err) = tablog(&["bn", "x.pl"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("ProbLog mode that tablog does not have"),
+        "{err}"
+    );
+    // A file whose name is close to a mode is still a file.
+    let (code, _, err) = tablog(&["nosuchfile"]);
+    assert_eq!(code, 1, "{err}");
+}
+
+/// A DTProbLog model run as `tablog prob` (no queries) says which mode answers it.
+#[test]
+fn no_queries_but_utilities_hints_at_dt() {
+    let (code, out, err) = tablog(&["../../examples/placement_dt.pl"]);
+    assert_eq!(code, 0);
+    assert_eq!(out, "");
+    assert!(err.contains("try `tablog dt`"), "{err}");
+}

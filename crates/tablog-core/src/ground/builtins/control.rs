@@ -1,5 +1,5 @@
 //! Control builtins with commit semantics and side effects: `once/1 ignore/1 forall/2`,
-//! `write/1 writeln/1 print/1 nl/0` (to the side channel, never the query output).
+//! `write/1 writeln/1 writenl/1 print/1 nl/0` (to the side channel, never the query output).
 
 use super::Builtin;
 use crate::ground::engine::{Cont, Engine, Halt, Res};
@@ -16,6 +16,8 @@ pub const TABLE: &[(&str, u32, Builtin)] = &[
     ("write", 1, |e, a, k| write(e, a, k, false)),
     ("print", 1, |e, a, k| write(e, a, k, false)),
     ("writeln", 1, |e, a, k| write(e, a, k, true)),
+    // ProbLog's name for writeln/1.
+    ("writenl", 1, |e, a, k| write(e, a, k, true)),
     ("nl", 0, |e, _, k| {
         e.output.push('\n');
         k(e)
