@@ -20,3 +20,45 @@ pub fn is_builtin_library(name: &str) -> bool {
         "problog" | "assoc" | "between" | "control" | "builtin" | "assert"
     )
 }
+
+/// The standard library that defines `name/arity` (`member/2` → `lists`), for the help of an
+/// unknown-predicate error: the program may only have forgotten its `use_module`.
+pub fn library_defining(name: &str, arity: usize) -> Option<&'static str> {
+    static HEADS: std::sync::OnceLock<Vec<(&'static str, String, usize)>> =
+        std::sync::OnceLock::new();
+    let heads = HEADS.get_or_init(|| {
+        let mut heads = Vec::new();
+        for &(library, text) in LIBRARIES {
+            let (parsed, _) = crate::syntax::parse(crate::source::FileId(u32::MAX), text);
+            for item in parsed.items {
+                if let crate::syntax::ast::Item::Clause {
+                    head: crate::syntax::ast::Head::Plain(head),
+                    ..
+                } = item
+                {
+                    if let Some((n, args)) = head.callable() {
+                        if !n.starts_with('$') {
+                            heads.push((library, n.to_string(), args.len()));
+                        }
+                    }
+                }
+            }
+        }
+        heads
+    });
+    heads
+        .iter()
+        .find(|(_, n, a)| n == name && *a == arity)
+        .map(|&(library, ..)| library)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn finds_the_library_of_a_predicate() {
+        assert_eq!(super::library_defining("member", 2), Some("lists"));
+        assert_eq!(super::library_defining("maplist", 3), Some("apply"));
+        assert_eq!(super::library_defining("member", 7), None);
+        assert_eq!(super::library_defining("no_such_thing", 1), None);
+    }
+}

@@ -184,9 +184,10 @@ impl Repl {
         let name = self.next_source_name();
         let mut copy = self.session.clone();
         let before = copy.program.clauses.len();
+        let file = tablog_core::source::FileId(copy.sources.len() as u32);
         match copy.load_source(&name, text, std::path::Path::new(".")) {
             Ok(()) => {
-                let added = added_summary(&copy, before);
+                let added = added_summary(&copy, before, file);
                 self.commit(copy);
                 self.typed.push(Typed {
                     name,
@@ -312,9 +313,10 @@ pub fn actions_first(session: &mut Session, actions: &[String]) -> Result<(), Ve
     Ok(())
 }
 
-/// `% added alarm/0 (1 clause), edge/2 (3 clauses)`: what a typed input added to the
-/// program, so that a goal typed without `?-` is not silently made a fact.
-fn added_summary(session: &Session, before: usize) -> String {
+/// `% added alarm/0 (1 clause), edge/2 (3 clauses)`: the clauses a typed input (source
+/// `file`) added to the program, so that a goal typed without `?-` is not silently made a
+/// fact (clauses its directives loaded from libraries or files are not listed).
+fn added_summary(session: &Session, before: usize, file: tablog_core::source::FileId) -> String {
     let program = &session.program;
     // (first new clause, name/arity, new clauses) of every predicate the input extended.
     let mut counts: Vec<(usize, String, usize)> = program
@@ -325,7 +327,7 @@ fn added_summary(session: &Session, before: usize) -> String {
                 .clauses
                 .iter()
                 .map(|&c| c as usize)
-                .filter(|&c| c >= before)
+                .filter(|&c| c >= before && program.clauses[c].span.file == file)
                 .collect();
             let name = program.interner.name(key.name);
             (!new.is_empty() && !name.starts_with('$'))

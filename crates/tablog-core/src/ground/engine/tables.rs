@@ -81,7 +81,13 @@ impl Engine<'_> {
         )
         .at(self.here(), format!("calls {}/{}", name, pred.arity));
         let similar = self.prog.similar_to(&name, pred);
-        d = if similar.is_empty() {
+        let library = crate::stdlib::library_defining(&name, pred.arity as usize);
+        d = if let Some(library) = library {
+            d.help(format!(
+                "{name}/{} is in library({library}): add `:- use_module(library({library})).`",
+                pred.arity
+            ))
+        } else if similar.is_empty() {
             d.help("define the predicate, declare it `:- dynamic name/arity.`, or use `:- unknown(fail).`")
         } else {
             let names: Vec<String> = similar
