@@ -87,13 +87,56 @@ impl Default for FileSystem {
     }
 }
 
+/// `path` with symbolic links and `..` resolved, also when it does not exist: its deepest
+/// existing ancestor canonicalized, then the rest of it applied lexically.
+fn resolved(path: &Path) -> PathBuf {
+    let absolute = if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        std::env::current_dir().unwrap_or_default().join(path)
+    };
+    let mut base = absolute.as_path();
+    let mut rest = Vec::new();
+    loop {
+        if let Ok(real) = base.canonicalize() {
+            let mut out = real;
+            for part in rest.iter().rev() {
+                match part {
+                    std::path::Component::ParentDir => {
+                        out.pop();
+                    }
+                    std::path::Component::CurDir => {}
+                    other => out.push(other.as_os_str()),
+                }
+            }
+            return out;
+        }
+        match (base.parent(), base.components().next_back()) {
+            (Some(parent), Some(last)) => {
+                rest.push(last);
+                base = parent;
+            }
+            _ => return absolute,
+        }
+    }
+}
+
 impl FileSystem {
+    /// Whether `path` lies outside the sandbox (never, without one). Decided on the resolved
+    /// path whether or not the file exists, so that a program cannot tell whether a file
+    /// outside the sandbox exists: both are refused the same way.
+    pub fn outside_sandbox(&self, path: &Path) -> bool {
+        let Some(root) = &self.sandbox else {
+            return false;
+        };
+        let root = root.canonicalize().unwrap_or_else(|_| resolved(root));
+        !resolved(path).starts_with(&root)
+    }
+
     /// Whether `path` may be opened: inside the sandbox (if any) and a regular file.
     pub fn check(&self, path: &Path) -> io::Result<()> {
-        if let Some(root) = &self.sandbox {
-            let root = root.canonicalize()?;
-            let real = path.canonicalize()?;
-            if !real.starts_with(&root) {
+        if self.outside_sandbox(path) {
+            if let Some(root) = &self.sandbox {
                 return Err(io::Error::new(
                     io::ErrorKind::PermissionDenied,
                     format!(
@@ -155,7 +198,8 @@ impl Loader for FileSystem {
     }
 
     fn exists(&self, path: &Path) -> bool {
-        path.is_file()
+        // Outside the sandbox every path "exists": reading it then reports the sandbox.
+        self.outside_sandbox(path) || path.is_file()
     }
 
     fn canonical(&self, path: &Path) -> PathBuf {
@@ -215,8 +259,35 @@ impl Loader for MemoryFiles {
 
 #[cfg(test)]
 mod tests {
-    use super::{Loader, MemoryFiles};
+    use super::{FileSystem, Loader, MemoryFiles};
     use std::path::Path;
+
+    /// Outside the sandbox a missing file and an existing one are refused alike, so a
+    /// program cannot probe what exists there; inside, a missing file is just missing.
+    #[test]
+    fn the_sandbox_hides_what_exists_outside_it() {
+        let base = std::env::temp_dir().join(format!("tablog-sandbox-{}", std::process::id()));
+        let inside = base.join("inside");
+        std::fs::create_dir_all(&inside).expect("folders");
+        std::fs::write(base.join("secret.pl"), "s.").expect("file");
+        std::fs::write(inside.join("ok.pl"), "ok.").expect("file");
+        let fs = FileSystem {
+            sandbox: Some(inside.clone()),
+            ..FileSystem::default()
+        };
+        let existing = inside.join("../secret.pl");
+        let missing = inside.join("../missing.pl");
+        for path in [&existing, &missing] {
+            assert!(fs.exists(path), "{}", path.display());
+            let e = fs.read(path).expect_err("outside");
+            assert_eq!(e.kind(), std::io::ErrorKind::PermissionDenied);
+        }
+        assert_eq!(fs.read(&inside.join("ok.pl")).expect("inside"), "ok.");
+        assert!(!fs.exists(&inside.join("nope.pl")));
+        assert!(fs.outside_sandbox(Path::new("/etc/passwd")));
+        assert!(!fs.outside_sandbox(&inside.join("sub/../ok.pl")));
+        let _ = std::fs::remove_dir_all(&base);
+    }
 
     #[test]
     fn memory_files_resolve_relative_paths() {
