@@ -8,39 +8,10 @@
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
-use tablog_core::diagnostics::{Diagnostic, ErrorClass};
-use tablog_core::Session;
-use tablog_sim::actions::Action;
 use tablog_sim::perception::SECTOR_NAMES;
-use tablog_sim::render;
-use tablog_tabletop::{scene, Timeline};
+use tablog_tabletop::Timeline;
 
-/// The scene of `session`'s program with `actions` executed in order.
-pub fn replay(session: &Session, actions: &[String]) -> Result<Timeline, Vec<Diagnostic>> {
-    let scene = scene::from_program(&session.program)?;
-    let mut timeline = Timeline::new(scene);
-    for (k, text) in actions.iter().enumerate() {
-        let action = parse_action(text)?;
-        timeline.execute(&action).map_err(|e| {
-            vec![Diagnostic::new(
-                ErrorClass::UserError,
-                "tablog::sim::action_failed",
-                format!("step {}: {e}", k + 1),
-            )]
-        })?;
-    }
-    Ok(timeline)
-}
-
-/// An action from its text (`push(o1)`), or the diagnostic that lists the actions.
-pub fn parse_action(text: &str) -> Result<Action, Vec<Diagnostic>> {
-    text.parse().map_err(|e: tablog_sim::SimError| {
-        vec![
-            Diagnostic::new(ErrorClass::UserError, "tablog::sim::action", e.to_string())
-                .help("actions: tap(O), push(O), grasp(O), insert(O, cube|cylinder)"),
-        ]
-    })
-}
+pub use tablog::tabletop_cli::{parse_action, replay};
 
 /// State `i` as perceived: `{"objects": [(name, shape, x_cm, y_cm)], "relations":
 /// [(a, b, rel_dist, rel_ori, sector name, touching)]}`.
@@ -112,12 +83,5 @@ pub fn step_to_py<'py>(
 
 /// The scene and every step, one frame each, as SVG (the CLI's `--render`).
 pub fn svg(timeline: &Timeline, last_only: bool) -> String {
-    let outcomes: Vec<_> = timeline.steps.iter().map(|s| s.outcome.clone()).collect();
-    let frames = render::frames(&timeline.states[0], &outcomes);
-    if last_only {
-        let last = frames.len().saturating_sub(1);
-        render::svg(&frames[last..])
-    } else {
-        render::svg(&frames)
-    }
+    tablog::tabletop_cli::timeline_svg(timeline, last_only)
 }

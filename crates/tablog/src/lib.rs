@@ -10,6 +10,7 @@ pub mod experiment;
 pub mod output;
 pub mod repl;
 pub mod tabletop_cli;
+pub mod web;
 
 use std::sync::{Arc, OnceLock};
 use tablog_core::ground::builtins::Builtins;

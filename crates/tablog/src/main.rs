@@ -61,6 +61,37 @@ enum Command {
     Repl(ReplArgs),
     /// The paper's experiment: `tablog experiment placement --seed 1`.
     Experiment(ExperimentArgs),
+    /// A local web playground: editor, tasks, results, the tabletop and a REPL, in the browser.
+    Web(WebArgs),
+}
+
+#[derive(clap::Args)]
+struct WebArgs {
+    /// Programs to offer first in the examples menu; programs read files only inside the
+    /// first one's folder (or the current folder).
+    files: Vec<PathBuf>,
+    /// Port to listen on (0: any free port; the address is printed).
+    #[arg(long, default_value_t = 8080)]
+    port: u16,
+    /// Address to listen on; anything but 127.0.0.1 makes the playground reachable from
+    /// other hosts.
+    #[arg(long, default_value = "127.0.0.1")]
+    host: String,
+    /// Open the page in the default browser.
+    #[arg(long)]
+    open: bool,
+    /// Time budget of each run in seconds (a run may ask for less).
+    #[arg(long, default_value_t = 30.0, value_parser = seconds)]
+    timeout: f64,
+    /// Memory budget of each run in MiB.
+    #[arg(long, value_name = "MIB", default_value_t = 2048)]
+    max_memory: usize,
+    /// The largest program accepted, in KiB.
+    #[arg(long, value_name = "KIB", default_value_t = 1024)]
+    max_program: usize,
+    /// Runs at once (more are refused until one finishes).
+    #[arg(long, default_value_t = 2)]
+    max_runs: usize,
 }
 
 #[derive(clap::Args)]
@@ -416,6 +447,7 @@ const SUBCOMMANDS: &[&str] = &[
     "repl",
     "shell",
     "experiment",
+    "web",
     "help",
     "-h",
     "--help",
@@ -497,9 +529,7 @@ fn main() -> ExitCode {
             args.push("--dump".into());
             args.push("ground".into());
         }
-        if matches!(args[1].as_str(), "bn" | "web" | "lfi-bn")
-            && !std::path::Path::new(&args[1]).exists()
-        {
+        if matches!(args[1].as_str(), "bn" | "lfi-bn") && !std::path::Path::new(&args[1]).exists() {
             eprintln!(
                 "error: `{}` is a ProbLog mode that tablog does not have; `tablog --help` lists the modes",
                 args[1]
@@ -550,6 +580,18 @@ fn main() -> ExitCode {
             Command::Explore(a) => run_explore(a),
             Command::Repl(a) => tablog::repl::run(&a.files),
             Command::Experiment(a) => run_experiment(a),
+            Command::Web(a) => tablog::web::serve(tablog::web::WebOptions {
+                files: a.files,
+                host: a.host,
+                port: a.port,
+                open: a.open,
+                limits: tablog::web::api::RunLimits {
+                    timeout: a.timeout,
+                    max_memory: a.max_memory.saturating_mul(1 << 20),
+                    max_program_bytes: a.max_program.saturating_mul(1 << 10),
+                },
+                max_runs: a.max_runs,
+            }),
         });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => check_written(code),

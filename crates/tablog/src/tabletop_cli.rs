@@ -60,6 +60,46 @@ fn describe_state(tl: &mut Timeline, i: usize, out: &mut String) {
     }
 }
 
+/// The scene of `session`'s program (its `scene_object/4` facts) with `actions` executed in
+/// order: the timeline the REPL's `:do`, the Python API and the web playground report and draw.
+pub fn replay(session: &Session, actions: &[String]) -> Result<Timeline, Vec<Diagnostic>> {
+    let mut timeline = Timeline::new(scene::from_program(&session.program)?);
+    for (k, text) in actions.iter().enumerate() {
+        let action = parse_action(text)?;
+        timeline.execute(&action).map_err(|e| {
+            vec![Diagnostic::new(
+                ErrorClass::UserError,
+                "tablog::sim::action_failed",
+                format!("step {}: {e}", k + 1),
+            )]
+        })?;
+    }
+    Ok(timeline)
+}
+
+/// An action from its text (`push(o1)`), or the diagnostic that lists the actions.
+pub fn parse_action(text: &str) -> Result<Action, Vec<Diagnostic>> {
+    text.parse().map_err(|e: tablog_sim::SimError| {
+        vec![
+            Diagnostic::new(ErrorClass::UserError, "tablog::sim::action", e.to_string())
+                .help("actions: tap(O), push(O), grasp(O), insert(O, cube|cylinder)"),
+        ]
+    })
+}
+
+/// The timeline drawn from above as SVG: the scene and one frame per step (`last_only`: the
+/// last frame alone).
+pub fn timeline_svg(timeline: &Timeline, last_only: bool) -> String {
+    let outcomes: Vec<_> = timeline.steps.iter().map(|s| s.outcome.clone()).collect();
+    let frames = render::frames(&timeline.states[0], &outcomes);
+    let from = if last_only {
+        frames.len().saturating_sub(1)
+    } else {
+        0
+    };
+    render::svg(&frames[from..])
+}
+
 /// Loads the scene, runs the actions in order, reports each step's effects, and renders.
 pub fn sim(session: &mut Session, req: &SimRequest) -> Result<Report, Vec<Diagnostic>> {
     if let Some(path) = &req.render {
@@ -97,12 +137,7 @@ pub fn sim(session: &mut Session, req: &SimRequest) -> Result<Report, Vec<Diagno
     let mut tl = Timeline::new(scene);
     describe_state(&mut tl, 0, out);
     for (k, text) in req.actions.iter().enumerate() {
-        let action: Action = text.parse().map_err(|e: tablog_sim::SimError| {
-            vec![
-                Diagnostic::new(ErrorClass::UserError, "tablog::sim::action", e.to_string())
-                    .help("actions: tap(O), push(O), grasp(O), insert(O, cube|cylinder)"),
-            ]
-        })?;
+        let action = parse_action(text)?;
         let start = Instant::now();
         let i = tl.execute(&action).map_err(|e| {
             vec![Diagnostic::new(
