@@ -45,7 +45,8 @@ fn start(extra: &[&str]) -> Server {
     Server { child, address }
 }
 
-/// One request; the status and the body.
+/// One request; the status and the body. The body is read to its `Content-Length` (a
+/// server may keep the connection open after it, as chromedriver does), or to the end.
 fn request(address: &str, method: &str, path: &str, body: Option<&Value>) -> (u16, String) {
     let mut stream = TcpStream::connect(address).expect("connect");
     stream
@@ -54,20 +55,50 @@ fn request(address: &str, method: &str, path: &str, body: Option<&Value>) -> (u1
     let body = body.map(|b| b.to_string()).unwrap_or_default();
     write!(
         stream,
-        "{method} {path} HTTP/1.1\r\nHost: {}\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{body}",
-        address,
+        "{method} {path} HTTP/1.1\r\nHost: {address}\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{body}",
         body.len()
     )
     .expect("send");
-    let mut response = String::new();
-    stream.read_to_string(&mut response).expect("read");
-    let (head, body) = response.split_once("\r\n\r\n").expect("headers end");
+    let mut bytes = Vec::new();
+    let mut buffer = [0u8; 8192];
+    let header_end = loop {
+        if let Some(i) = bytes.windows(4).position(|w| w == b"\r\n\r\n") {
+            break i;
+        }
+        let n = stream.read(&mut buffer).expect("read");
+        assert!(
+            n > 0,
+            "{method} {path}: the connection closed before the headers ended"
+        );
+        bytes.extend_from_slice(&buffer[..n]);
+    };
+    let head = String::from_utf8_lossy(&bytes[..header_end]).into_owned();
+    let length = head.lines().find_map(|l| {
+        let (name, value) = l.split_once(':')?;
+        name.eq_ignore_ascii_case("content-length")
+            .then(|| value.trim().parse::<usize>().ok())
+            .flatten()
+    });
+    let mut content = bytes[header_end + 4..].to_vec();
+    match length {
+        Some(n) => {
+            while content.len() < n {
+                let got = stream.read(&mut buffer).expect("read");
+                assert!(got > 0, "{method} {path}: the body was cut short");
+                content.extend_from_slice(&buffer[..got]);
+            }
+            content.truncate(n);
+        }
+        None => {
+            stream.read_to_end(&mut content).expect("read");
+        }
+    }
     let status = head
         .split_whitespace()
         .nth(1)
         .and_then(|s| s.parse().ok())
         .expect("status");
-    (status, body.to_string())
+    (status, String::from_utf8_lossy(&content).into_owned())
 }
 
 fn api(address: &str, path: &str, body: Value) -> (u16, Value) {
@@ -180,5 +211,246 @@ fn stop_and_limits() {
     assert!(
         r["rendered"].as_str().unwrap().contains("at most 1024"),
         "{r}"
+    );
+}
+
+/// The decoded body of a chunked HTTP/1.1 response.
+fn unchunked(body: &str) -> String {
+    let mut out = String::new();
+    let mut rest = body;
+    while let Some((size, tail)) = rest.split_once("\r\n") {
+        let n = usize::from_str_radix(size.trim(), 16).unwrap_or(0);
+        if n == 0 || tail.len() < n {
+            break;
+        }
+        out.push_str(&tail[..n]);
+        rest = tail[n..].trim_start_matches("\r\n");
+    }
+    out
+}
+
+/// A WebDriver session on headless Chromium (chromedriver's W3C HTTP protocol).
+struct Browser {
+    driver: Child,
+    address: String,
+    session: String,
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        // Killing chromedriver ends its browser too; no request here, which could panic
+        // during a failing test's unwinding.
+        let _ = self.driver.kill();
+        let _ = self.driver.wait();
+    }
+}
+
+impl Browser {
+    /// Chromium under chromedriver, or `None` when they are not installed (CI installs them;
+    /// under `CI=true` their absence fails the test).
+    fn start() -> Option<Browser> {
+        let (chromium, driver) = ("/usr/bin/chromium", "/usr/bin/chromedriver");
+        if !std::path::Path::new(chromium).exists() || !std::path::Path::new(driver).exists() {
+            assert!(
+                std::env::var("CI").is_err(),
+                "CI must install chromium and chromium-driver for the browser test"
+            );
+            eprintln!("skipped: no {chromium} or {driver}");
+            return None;
+        }
+        let port = std::net::TcpListener::bind("127.0.0.1:0")
+            .and_then(|l| l.local_addr())
+            .expect("a free port")
+            .port();
+        let driver = Command::new(driver)
+            .arg(format!("--port={port}"))
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("start chromedriver");
+        let address = format!("127.0.0.1:{port}");
+        let deadline = Instant::now() + Duration::from_secs(30);
+        // Ready when it answers its status request.
+        loop {
+            if TcpStream::connect(&address).is_ok()
+                && request(&address, "GET", "/status", None).0 == 200
+            {
+                break;
+            }
+            assert!(Instant::now() < deadline, "chromedriver did not start");
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        let profile = std::env::temp_dir().join(format!("tablog-chromium-{}", std::process::id()));
+        let capabilities = json!({"capabilities": {"alwaysMatch": {
+            "browserName": "chrome",
+            "goog:chromeOptions": {"binary": chromium, "args": [
+                "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                "--disable-quic", "--no-first-run", "--disable-background-networking",
+                "--disable-component-update", "--disable-sync", "--window-size=1300,1000",
+                format!("--user-data-dir={}", profile.display()),
+            ]}
+        }}});
+        let mut browser = Browser {
+            driver,
+            address,
+            session: String::new(),
+        };
+        let created = browser.call("POST", "/session", Some(capabilities));
+        browser.session = created["sessionId"]
+            .as_str()
+            .unwrap_or_else(|| panic!("no session: {created}"))
+            .to_string();
+        Some(browser)
+    }
+
+    fn call(&self, method: &str, path: &str, body: Option<Value>) -> Value {
+        let (_, text) = request(&self.address, method, path, body.as_ref());
+        let text = if text.starts_with('{') {
+            text
+        } else {
+            unchunked(&text)
+        };
+        let v: Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
+        v["value"].clone()
+    }
+
+    fn session_call(&self, method: &str, path: &str, body: Value) -> Value {
+        self.call(
+            method,
+            &format!("/session/{}{path}", self.session),
+            Some(body),
+        )
+    }
+
+    fn open(&self, url: &str) {
+        self.session_call("POST", "/url", json!({ "url": url }));
+    }
+
+    fn element(&self, css: &str) -> String {
+        let found = self.session_call(
+            "POST",
+            "/element",
+            json!({"using": "css selector", "value": css}),
+        );
+        found["element-6066-11e4-a52e-4f735466cecf"]
+            .as_str()
+            .unwrap_or_else(|| panic!("no element {css}: {found}"))
+            .to_string()
+    }
+
+    fn click(&self, css: &str) {
+        let e = self.element(css);
+        self.session_call("POST", &format!("/element/{e}/click"), json!({}));
+    }
+
+    fn type_in(&self, css: &str, text: &str) {
+        let e = self.element(css);
+        self.session_call(
+            "POST",
+            &format!("/element/{e}/value"),
+            json!({ "text": text }),
+        );
+    }
+
+    /// The value of a JavaScript expression on the page.
+    fn eval(&self, expression: &str) -> Value {
+        self.session_call(
+            "POST",
+            "/execute/sync",
+            json!({"script": format!("return {expression};"), "args": []}),
+        )
+    }
+
+    /// Waits until the expression is true; panics with `what` after 30 s.
+    fn wait(&self, expression: &str, what: &str) {
+        let deadline = Instant::now() + Duration::from_secs(30);
+        while self.eval(expression) != json!(true) {
+            assert!(Instant::now() < deadline, "timed out waiting for {what}");
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+
+    /// Replaces the editor's program, as typing would (the page listens for `input`).
+    fn set_program(&self, text: &str) {
+        self.session_call(
+            "POST",
+            "/execute/sync",
+            json!({"script": "const p = document.getElementById('program'); p.value = arguments[0]; p.dispatchEvent(new Event('input'));", "args": [text]}),
+        );
+    }
+}
+
+/// The page in a real browser: run a task and read the table, see a diagnostic underlined at
+/// its span, act on the tabletop and step back, talk to the REPL pane, and Stop a run.
+#[test]
+fn the_page_in_a_real_browser() {
+    let Some(browser) = Browser::start() else {
+        return;
+    };
+    let server = start(&[]);
+    browser.open(&format!("http://{}/", server.address));
+    browser.wait(
+        "document.getElementById('example').options.length > 3",
+        "the examples menu",
+    );
+
+    browser.set_program("0.3::zebra.\nquery(zebra).\n");
+    browser.click("button[data-task=prob]");
+    browser.wait(
+        "document.getElementById('results').innerText.includes('0.30000000')",
+        "the probability table",
+    );
+    assert_eq!(
+        browser.eval("document.querySelector('#results td').innerText"),
+        "zebra"
+    );
+
+    browser.set_program("a.\nb :- .\n");
+    browser.click("button[data-task=prob]");
+    browser.wait("document.querySelector('.diag') !== null", "the diagnostic");
+    let diag = browser.eval("document.querySelector('.diag').innerText");
+    assert!(
+        diag.as_str().unwrap().starts_with("2:6 ParseError"),
+        "{diag}"
+    );
+    assert_eq!(
+        browser.eval("document.querySelector('#highlight .err').innerText"),
+        "."
+    );
+
+    browser.set_program(include_str!("../../../examples/scene.pl"));
+    browser.wait("document.querySelector('#scene svg') !== null", "the scene");
+    browser.type_in("#action", "push(o1)\u{E007}");
+    browser.wait(
+        "document.getElementById('stepno').innerText === 'step 1 of 1'",
+        "the step",
+    );
+    browser.click("#back");
+    browser.wait(
+        "document.getElementById('stepno').innerText === 'step 0 of 1'",
+        "a step back",
+    );
+
+    browser.type_in("#repl-input", "0.5::x.\u{E007}");
+    browser.wait(
+        "document.getElementById('repl-log').innerText.includes('% added x/0')",
+        "the REPL's reply",
+    );
+    browser.type_in("#repl-input", "?- x.\u{E007}");
+    browser.wait(
+        "document.getElementById('repl-log').innerText.includes('x: 0.5')",
+        "the REPL's answer",
+    );
+
+    browser.set_program(SLOW);
+    browser.click("button[data-task=prob]");
+    browser.wait(
+        "!document.getElementById('stop').disabled",
+        "the Stop button",
+    );
+    browser.click("#stop");
+    browser.wait(
+        "document.getElementById('results').innerText.includes('interrupted')",
+        "the interrupted run",
     );
 }
