@@ -229,6 +229,27 @@ fn unchunked(body: &str) -> String {
     out
 }
 
+/// Standard base64 (the screenshots WebDriver returns).
+fn base64_decode(text: &str) -> Vec<u8> {
+    let value = |c: u8| match c {
+        b'A'..=b'Z' => Some(c - b'A'),
+        b'a'..=b'z' => Some(c - b'a' + 26),
+        b'0'..=b'9' => Some(c - b'0' + 52),
+        b'+' => Some(62),
+        b'/' => Some(63),
+        _ => None,
+    };
+    let digits: Vec<u8> = text.bytes().filter_map(value).collect();
+    let mut out = Vec::with_capacity(digits.len() * 3 / 4);
+    for chunk in digits.chunks(4) {
+        let n =
+            chunk.iter().fold(0u32, |acc, &d| (acc << 6) | u32::from(d)) << (6 * (4 - chunk.len()));
+        let bytes = n.to_be_bytes();
+        out.extend_from_slice(&bytes[1..chunk.len()]);
+    }
+    out
+}
+
 /// A WebDriver session on headless Chromium (chromedriver's W3C HTTP protocol).
 struct Browser {
     driver: Child,
@@ -370,6 +391,16 @@ impl Browser {
         }
     }
 
+    /// Saves a screenshot of the page as `target/web-screenshots/NAME.png` (kept by CI).
+    fn screenshot(&self, name: &str) {
+        let png = self.session_call("GET", "/screenshot", json!({}));
+        let bytes = base64_decode(png.as_str().expect("base64 PNG"));
+        let dir =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/web-screenshots");
+        std::fs::create_dir_all(&dir).expect("screenshot folder");
+        std::fs::write(dir.join(format!("{name}.png")), bytes).expect("write the screenshot");
+    }
+
     /// Replaces the editor's program, as typing would (the page listens for `input`).
     fn set_program(&self, text: &str) {
         self.session_call(
@@ -394,16 +425,22 @@ fn the_page_in_a_real_browser() {
         "the examples menu",
     );
 
-    browser.set_program("0.3::zebra.\nquery(zebra).\n");
+    let paint = browser.eval(
+        "performance.getEntriesByType('paint').map(e => e.startTime).reduce((a, b) => Math.min(a, b), 1e9)",
+    );
+    browser.set_program(include_str!("../../../examples/alarm.pl"));
     browser.click("button[data-task=prob]");
     browser.wait(
-        "document.getElementById('results').innerText.includes('0.30000000')",
-        "the probability table",
+        "document.getElementById('results').innerText.includes('0.25381473')",
+        "the probability table (ProbLog's alarm numbers)",
     );
+    let run_ms = browser.eval("window.tablogLastRun");
+    eprintln!("first paint {paint} ms; alarm.pl from Run to its table {run_ms} ms");
     assert_eq!(
         browser.eval("document.querySelector('#results td').innerText"),
-        "zebra"
+        "alarm"
     );
+    browser.screenshot("program_and_results");
 
     browser.set_program("a.\nb :- .\n");
     browser.click("button[data-task=prob]");
@@ -418,17 +455,43 @@ fn the_page_in_a_real_browser() {
         "."
     );
 
-    browser.set_program(include_str!("../../../examples/scene.pl"));
+    // A tabletop action adds a frame, and a query run afterwards sees its effect.
+    let scene = concat!(
+        include_str!("../../../examples/scene.pl"),
+        "query(tt_contact(o1, o2)).\n"
+    );
+    browser.set_program(scene);
     browser.wait("document.querySelector('#scene svg') !== null", "the scene");
+    let frames = "document.querySelector('#scene svg').innerHTML.split('robot').length";
+    let before = browser.eval(frames);
     browser.type_in("#action", "push(o1)\u{E007}");
     browser.wait(
         "document.getElementById('stepno').innerText === 'step 1 of 1'",
         "the step",
     );
+    assert!(
+        browser.eval(frames).as_u64() > before.as_u64(),
+        "no frame was added"
+    );
+    browser.click("button[data-task=prob]");
+    browser.wait(
+        "document.getElementById('results').innerText.includes('tt_contact(o1,o2)')",
+        "the query after the action",
+    );
+    assert_eq!(
+        browser.eval("document.querySelectorAll('#results td')[1].innerText"),
+        "1"
+    );
+    browser.screenshot("tabletop_timeline");
     browser.click("#back");
     browser.wait(
         "document.getElementById('stepno').innerText === 'step 0 of 1'",
         "a step back",
+    );
+    browser.click("button[data-task=prob]");
+    browser.wait(
+        "document.querySelectorAll('#results td')[1]?.innerText === '0'",
+        "the query before the action",
     );
 
     browser.type_in("#repl-input", "0.5::x.\u{E007}");
