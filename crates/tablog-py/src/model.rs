@@ -183,6 +183,21 @@ impl Model {
         }
     }
 
+    /// Makes `copy` (the session with a source `file` loaded) the model's program; the kept
+    /// circuits are stale. Returns the number of clauses.
+    fn commit(&mut self, copy: Session, file: FileId) -> usize {
+        self.session = copy;
+        self.model_file.get_or_insert(file);
+        self.changed();
+        self.session.program.clauses.len()
+    }
+
+    /// The program or the actions changed: a new version, no kept circuit.
+    fn changed(&mut self) {
+        self.generation += 1;
+        self.kept.clear();
+    }
+
     fn kept(&self, key: &Key) -> Option<&Kept> {
         self.kept.iter().find(|k| &k.key == key)
     }
@@ -234,11 +249,7 @@ impl Model {
         if let Err(diags) = copy.load_source(name, text, &dir) {
             return Err(raise(py, &copy.sources, &diags));
         }
-        self.session = copy;
-        self.model_file.get_or_insert(file);
-        self.generation += 1;
-        self.kept.clear();
-        Ok(self.session.program.clauses.len())
+        Ok(self.commit(copy, file))
     }
 
     /// Reads and adds a program file (through the same loader as the CLI).
@@ -248,11 +259,7 @@ impl Model {
         if let Err(diags) = copy.load_file(&path) {
             return Err(raise(py, &copy.sources, &diags));
         }
-        self.session = copy;
-        self.model_file.get_or_insert(file);
-        self.generation += 1;
-        self.kept.clear();
-        Ok(self.session.program.clauses.len())
+        Ok(self.commit(copy, file))
     }
 
     /// Drops the kept circuits (to free their memory; the next call runs afresh).
@@ -589,8 +596,7 @@ impl Model {
             .map_err(|d| raise(py, &self.session.sources, &d))?;
         let step = tabletop::step_to_py(py, &timeline, &actions, actions.len())?;
         self.actions = actions;
-        self.generation += 1;
-        self.kept.clear();
+        self.changed();
         Ok(step)
     }
 
@@ -598,8 +604,7 @@ impl Model {
     fn undo(&mut self) -> Option<String> {
         let last = self.actions.pop();
         if last.is_some() {
-            self.generation += 1;
-            self.kept.clear();
+            self.changed();
         }
         last
     }

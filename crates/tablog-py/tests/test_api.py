@@ -119,10 +119,27 @@ def test_learn_from_dicts_text_and_frames():
     text = "evidence(heads1, true).\nevidence(heads2, false).\n---\nevidence(heads1, false).\n"
     learned = Model.from_string(model).learn(text)
     assert learned.parameters["t(0.5)::heads1"] == pytest.approx(0.5, abs=1e-6)
-    pandas = pytest.importorskip("pandas")
-    frame = pandas.DataFrame({"heads1": [True, False, True], "heads2": [True, True, None]})
+
+
+class _Frame:
+    """What `learn` uses of a pandas DataFrame (CI installs no pandas): `columns` and
+    `to_dict("records")`, with NaN for a missing value as pandas gives it."""
+
+    def __init__(self, columns):
+        self.columns = list(columns)
+        self._rows = [dict(zip(columns, values)) for values in zip(*columns.values())]
+
+    def to_dict(self, orient):
+        assert orient == "records"
+        return self._rows
+
+
+def test_learn_from_a_data_frame():
+    model = "t(0.5)::heads1. t(0.5)::heads2. twoheads :- heads1, heads2."
+    frame = _Frame({"heads1": [True, False, True], "heads2": [1, 1, float("nan")]})
     learned = Model.from_string(model).learn(frame)
     assert learned.parameters["t(0.5)::heads1"] == pytest.approx(2 / 3, abs=1e-6)
+    assert learned.parameters["t(0.5)::heads2"] == pytest.approx(1.0, abs=1e-6)
 
 
 def test_terms():

@@ -63,6 +63,8 @@ pub struct Repl {
     pub interrupt: Option<Arc<AtomicBool>>,
     /// Set by `:quit`.
     pub quit: bool,
+    /// Whether commands may write files (`:render`); the web playground's sessions may not.
+    pub writes_files: bool,
     /// Ground programs and circuits of answered queries, for repeated queries.
     pub cache: cache::QueryCache,
     /// When the input being handled started (for `:time on`'s `% total` line).
@@ -95,6 +97,7 @@ impl Repl {
             search: DtSearch::default(),
             interrupt: None,
             quit: false,
+            writes_files: true,
             cache: cache::QueryCache::default(),
             started: std::time::Instant::now(),
             failed: std::cell::Cell::new(false),

@@ -240,6 +240,7 @@ async fn repl(State(server): State<Arc<Server>>, Json(request): Json<Value>) -> 
             .map(|(r, _)| r)
             .unwrap_or_else(|| {
                 let mut r = crate::repl::Repl::new();
+                r.writes_files = false;
                 r.interrupt = Some(Arc::new(AtomicBool::new(false)));
                 r.options.ground.budget.max_seconds = worker.limits.timeout;
                 r.options.ground.budget.max_resident_bytes = worker.limits.max_memory;

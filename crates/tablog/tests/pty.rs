@@ -9,6 +9,8 @@
 
 #![cfg(unix)]
 
+mod common;
+
 use rexpect::process::WaitStatus;
 use rexpect::session::{spawn_command, PtySession};
 use std::path::Path;
@@ -158,19 +160,7 @@ fn ctrl_c_stops_a_compiling_query() {
     let data_home = std::env::temp_dir().join(format!("tablog-pty-compile-{}", std::process::id()));
     std::fs::create_dir_all(&data_home).expect("temporary dir");
     let graph = data_home.join("graph.pl");
-    let mut state = 3u64;
-    let mut text = String::new();
-    for i in 0..26 {
-        for j in 0..26 {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            if i != j && (state >> 33).is_multiple_of(4) {
-                text.push_str(&format!("0.5::edge({i},{j}).\n"));
-            }
-        }
-    }
-    text.push_str("path(X,Y) :- edge(X,Y).\npath(X,Y) :- edge(X,Z), path(Z,Y).\n");
+    let text = common::slow_to_compile();
     std::fs::write(&graph, text).expect("write the graph");
     let mut p = start(&data_home);
     expect(&mut p, PROMPT);

@@ -6,6 +6,9 @@
 //! panic, say) fails and is never written. Under `CI=true` nothing is written: a missing
 //! `.out` fails, and `UPDATE_REPL` is refused.
 
+mod common;
+
+use common::slow_to_compile;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -289,25 +292,6 @@ fn cached_answers_equal_fresh_ones() {
         cached.cache.invalidated
     );
     assert_eq!(fresh.cache.hits, 0);
-}
-
-/// A random graph whose `path(0,1)` grounds in milliseconds but takes minutes to compile
-/// (26 nodes, 165 probabilistic edges: millions of BDD nodes).
-fn slow_to_compile() -> String {
-    let mut state = 3u64;
-    let mut text = String::new();
-    for i in 0..26 {
-        for j in 0..26 {
-            // A fixed linear congruential sequence: the same graph on every run.
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            if i != j && (state >> 33).is_multiple_of(4) {
-                text.push_str(&format!("0.5::edge({i},{j}).\n"));
-            }
-        }
-    }
-    text + "path(X,Y) :- edge(X,Y).\npath(X,Y) :- edge(X,Z), path(Z,Y).\n"
 }
 
 /// Ctrl-C (the interrupt flag) stops a query while it compiles, not only while it grounds,

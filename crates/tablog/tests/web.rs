@@ -171,6 +171,16 @@ fn page_api_and_repl() {
         json!({"session": "two", "input": "?- x."}),
     );
     assert_eq!(r["failed"], true, "{r}");
+    // A playground session writes no files.
+    let target = std::env::temp_dir().join(format!("tablog-web-{}.svg", std::process::id()));
+    let input = format!(":render {}", target.display());
+    let (_, r) = api(
+        &server.address,
+        "/api/repl",
+        json!({"session": "two", "input": input}),
+    );
+    assert_eq!(r["failed"], true, "{r}");
+    assert!(!target.exists());
 }
 
 #[test]

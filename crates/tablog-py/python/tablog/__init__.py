@@ -14,47 +14,16 @@
 run on tablog through `tablog.problog` (`from tablog.problog.program import PrologString`).
 """
 
+from . import _errors
 from ._errors import *  # noqa: F401,F403  (the ProbLog error classes)
 from ._errors import TablogError, error_class
-from ._model import (
-    Assignment,
-    Explanation,
-    Learned,
-    Model,
-    MostProbableExplanation,
-    Displacement,
-    Probabilities,
-    Proof,
-    Relation,
-    Samples,
-    Scene,
-    SceneObject,
-    Step,
-    Strategy,
-)
+from . import _model
+from ._model import *  # noqa: F401,F403  (Model and the result classes)
 from ._native import __version__
 from ._term import Constant, Term, Var, term
 
-__all__ = [
-    "Model",
-    "Term",
-    "Constant",
-    "Var",
-    "term",
-    "Probabilities",
-    "Strategy",
-    "Assignment",
-    "MostProbableExplanation",
-    "Samples",
-    "Explanation",
-    "Proof",
-    "Learned",
-    "Scene",
-    "SceneObject",
-    "Relation",
-    "Step",
-    "Displacement",
-    "TablogError",
-    "error_class",
-    "__version__",
-] + [name for name in __import__("tablog._errors", fromlist=["__all__"]).__all__ if name != "TablogError"]
+__all__ = (
+    ["Term", "Constant", "Var", "term", "TablogError", "error_class", "__version__"]
+    + _model.__all__
+    + [name for name in _errors.__all__ if name != "TablogError"]
+)

@@ -131,6 +131,7 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
                 format: repl.format,
                 search: repl.search,
                 time: repl.time,
+                writes_files: repl.writes_files,
                 cache,
                 ..Repl::new()
             };
@@ -654,6 +655,10 @@ fn act(repl: &mut Repl, arg: &str) -> String {
 fn render(repl: &mut Repl, arg: &str) -> String {
     if arg.is_empty() {
         return "usage: :render FILE.svg\n".into();
+    }
+    if !repl.writes_files {
+        repl.failed.set(true);
+        return ":render writes a file, which this session may not do (the playground draws the scene itself)\n".into();
     }
     let Some(req) = sim_request(
         repl,

@@ -2,7 +2,8 @@
 //! - `programs`: the example and golden `.pl` files (with their text) below some folders;
 //! - `run_each`: one big-stack thread that runs every input of one program, each caught on
 //!   its own, so that a panic names the input;
-//! - `tablog`: runs the `tablog` binary from the crate root, returning exit code and output.
+//! - `tablog`: runs the `tablog` binary from the crate root, returning exit code and output;
+//! - `slow_to_compile`: a program that grounds at once and compiles for minutes (interrupts).
 //!
 //! The random-program helpers of the property tests live in `tablog-core`'s tests.
 
@@ -65,4 +66,24 @@ pub fn tablog(args: &[&str]) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stdout).into(),
         String::from_utf8_lossy(&out.stderr).into(),
     )
+}
+
+/// A random graph (26 nodes, 165 probabilistic edges, a fixed linear congruential sequence)
+/// whose `path(0,1)` grounds in milliseconds but compiles for minutes: for tests that stop a
+/// compilation (the Python tests build the same graph).
+#[allow(dead_code)]
+pub fn slow_to_compile() -> String {
+    let mut state = 3u64;
+    let mut text = String::new();
+    for i in 0..26 {
+        for j in 0..26 {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            if i != j && (state >> 33).is_multiple_of(4) {
+                text.push_str(&format!("0.5::edge({i},{j}).\n"));
+            }
+        }
+    }
+    text + "path(X,Y) :- edge(X,Y).\npath(X,Y) :- edge(X,Z), path(Z,Y).\n"
 }
