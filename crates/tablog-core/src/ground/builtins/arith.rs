@@ -9,19 +9,23 @@ use std::cmp::Ordering;
 
 pub const TABLE: &[(&str, u32, Builtin)] = &[
     ("is", 2, is),
-    ("<", 2, |e, a, k| num_cmp(e, a, k, |o| o == Ordering::Less)),
+    ("<", 2, |e, a, k| {
+        num_cmp(e, a, k, "<", |o| o == Ordering::Less)
+    }),
     (">", 2, |e, a, k| {
-        num_cmp(e, a, k, |o| o == Ordering::Greater)
+        num_cmp(e, a, k, ">", |o| o == Ordering::Greater)
     }),
     ("=<", 2, |e, a, k| {
-        num_cmp(e, a, k, |o| o != Ordering::Greater)
+        num_cmp(e, a, k, "=<", |o| o != Ordering::Greater)
     }),
-    (">=", 2, |e, a, k| num_cmp(e, a, k, |o| o != Ordering::Less)),
+    (">=", 2, |e, a, k| {
+        num_cmp(e, a, k, ">=", |o| o != Ordering::Less)
+    }),
     ("=:=", 2, |e, a, k| {
-        num_cmp(e, a, k, |o| o == Ordering::Equal)
+        num_cmp(e, a, k, "=:=", |o| o == Ordering::Equal)
     }),
     ("=\\=", 2, |e, a, k| {
-        num_cmp(e, a, k, |o| o != Ordering::Equal)
+        num_cmp(e, a, k, "=\\=", |o| o != Ordering::Equal)
     }),
     ("between", 3, between),
     ("succ", 2, succ),
@@ -29,7 +33,7 @@ pub const TABLE: &[(&str, u32, Builtin)] = &[
 ];
 
 fn is(e: &mut Engine, args: TermRef, k: Cont) -> Res {
-    let v = match arith::eval(e, args + 1)? {
+    let v = match arith::eval_operand(e, args + 1, "is")? {
         Num::Float(x) => Num::Float(crate::ir::pretty::problog_round(x)),
         n => n,
     };
@@ -37,9 +41,9 @@ fn is(e: &mut Engine, args: TermRef, k: Cont) -> Res {
     unify_then(e, args, t, k)
 }
 
-fn num_cmp(e: &mut Engine, args: TermRef, k: Cont, test: fn(Ordering) -> bool) -> Res {
-    let x = arith::eval(e, args)?;
-    let y = arith::eval(e, args + 1)?;
+fn num_cmp(e: &mut Engine, args: TermRef, k: Cont, op: &str, test: fn(Ordering) -> bool) -> Res {
+    let x = arith::eval_operand(e, args, op)?;
+    let y = arith::eval_operand(e, args + 1, op)?;
     if test(arith::compare(x, y)) {
         k(e)
     } else {

@@ -56,6 +56,28 @@ fn float_to_int(e: &Engine, x: f64) -> Result<Num, Halt> {
     }
 }
 
+/// Evaluates the arithmetic operand `t` of the builtin `op` (`is`, `<`, ...): an operand with
+/// an unbound variable is ProbLog's `CallModeError`, naming the builtin and the expression.
+pub fn eval_operand(e: &Engine, t: TermRef, op: &str) -> Result<Num, Halt> {
+    if !e.heap.is_ground(t) {
+        return Err(Halt::Error(Box::new(
+            crate::diagnostics::Diagnostic::new(
+                ErrorClass::CallModeError,
+                "tablog::ground::instantiation",
+                format!(
+                    "instantiation error in `{op}/2`: the expression `{}` has an unbound variable",
+                    e.show(t)
+                ),
+            )
+            .at(e.here(), "while grounding this clause")
+            .help(format!(
+                "`{op}/2` evaluates ground arithmetic: bind every variable of its expression before the call"
+            )),
+        )));
+    }
+    eval(e, t)
+}
+
 /// Evaluates an arithmetic expression on the heap.
 pub fn eval(e: &Engine, t: TermRef) -> Result<Num, Halt> {
     let d = e.heap.deref(t);

@@ -11,6 +11,19 @@ use crate::ir::term::Cell;
 impl Engine<'_> {
     /// Evaluates an arithmetic probability expression.
     fn probability(&mut self, t: TermRef) -> Result<f64, Halt> {
+        if !self.heap.is_ground(t) {
+            let d = Diagnostic::new(
+                ErrorClass::NonGroundProbabilisticClause,
+                "tablog::ground::nonground_probability",
+                format!(
+                    "the probability `{}` of this probabilistic clause is not ground when the clause is used",
+                    self.show(t)
+                ),
+            )
+            .at(self.here(), "this clause")
+            .help("bind the annotation's variables in the clause's body, as in `P::a(X) :- weight(X, P).`");
+            return Err(Halt::Error(Box::new(d)));
+        }
         let v = crate::ground::engine::arith::eval(self, t)?;
         Ok(v.as_f64())
     }
