@@ -1031,5 +1031,5 @@ fn run_explore(a: ExploreArgs) -> ExitCode {
 
 fn dump_ir(session: &Session) -> String {
     let prog = &session.program;
-    tablog_core::ir::pretty::listing(prog, prog.preds.keys().copied().collect())
+    tablog_core::ir::pretty::listing(prog, prog.preds.keys().copied().collect(), &|_| None)
 }

@@ -392,15 +392,42 @@ impl Tree for TermPrinter<'_> {
 
 /// The clauses of `keys` (sorted by name, then arity) as a listing: a `% name/arity` line,
 /// then each clause as ProbLog prints it. Used by `--dump ir` and the REPL's `:listing`.
-pub fn listing(prog: &super::program::Program, mut keys: Vec<super::term::PredKey>) -> String {
+/// The clauses of `keys`, in name order, one `% name/arity` header each. A probabilistic
+/// clause (lowered to a body with `'$choice'/5`) is shown as its source text, which
+/// `source_text` gives for a span (an annotated disjunction once per predicate); without
+/// one, or for the other clauses, the lowered clause is printed.
+pub fn listing(
+    prog: &super::program::Program,
+    mut keys: Vec<super::term::PredKey>,
+    source_text: &dyn Fn(crate::source::Span) -> Option<String>,
+) -> String {
     keys.sort_by(|a, b| {
         (prog.interner.name(a.name), a.arity).cmp(&(prog.interner.name(b.name), b.arity))
     });
     let mut out = String::new();
     for key in keys {
         let _ = writeln!(out, "% {}/{}", prog.interner.name(key.name), key.arity);
+        let mut shown_sources = Vec::new();
         for &c in prog.clauses_of(key) {
             let clause = &prog.clauses[c as usize];
+            let cells = &clause.template.cells;
+            let choice = cells.windows(2).find_map(|w| match w {
+                [Cell::Functor(f, 5), Cell::Int(source)] if *f == super::symbol::sym::CHOICE => {
+                    usize::try_from(*source).ok()
+                }
+                _ => None,
+            });
+            if let Some(source) = choice.and_then(|s| prog.choices.get(s)) {
+                if let Some(text) = source_text(source.span) {
+                    if !shown_sources.contains(&source.span) {
+                        shown_sources.push(source.span);
+                        let text = text.trim_end();
+                        let end = if text.ends_with('.') { "" } else { "." };
+                        let _ = writeln!(out, "{text}{end}");
+                    }
+                    continue;
+                }
+            }
             let p = TermPrinter {
                 cells: &clause.template.cells,
                 interner: &prog.interner,

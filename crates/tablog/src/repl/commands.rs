@@ -280,7 +280,13 @@ fn listing(repl: &Repl, arg: &str) -> String {
             format!("% no clauses for {arg}\n")
         };
     }
-    tablog_core::ir::pretty::listing(prog, keys)
+    let sources = &repl.session.sources;
+    tablog_core::ir::pretty::listing(prog, keys, &|span| {
+        let file = sources.try_get(span.file)?;
+        file.text
+            .get(span.start as usize..span.end as usize)
+            .map(str::to_string)
+    })
 }
 
 /// `:evidence ATOM [true|false]`: checked by parsing, kept as text for later queries.
