@@ -1,4 +1,4 @@
-% A tabletop scene for `tablog sim` and library(tabletop): two objects, positions in cm.
+% A tabletop scene for `tablog sim` and library(tabletop): three objects, positions in cm.
 % Frame: x = the robot's right, y = away from the robot, origin at the table's centre.
 %
 %   tablog sim examples/scene.pl --do "push(o1)" --render out.svg

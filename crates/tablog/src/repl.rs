@@ -147,6 +147,21 @@ impl Repl {
             }
             return query::run(self, input);
         }
+        // A pasted block of clauses that ends with queries: the clauses, then each query.
+        if let Some(at) = first_query(input) {
+            // `failed` accumulates over the session: look at this input's part only.
+            let failed_before = self.failed.replace(false);
+            let mut out = self.add_clauses(&input[..at]);
+            let failed_now = self.failed.get();
+            self.failed.set(failed_before || failed_now);
+            if failed_now {
+                return out;
+            }
+            for q in split_clauses(&input[at..]) {
+                out.push_str(&self.handle(&q));
+            }
+            return out;
+        }
         self.add_clauses(input)
     }
 
@@ -346,6 +361,36 @@ fn added_summary(session: &Session, before: usize, file: tablog_core::source::Fi
         .map(|(_, n, c)| format!("{n} ({c} clause{})", if *c == 1 { "" } else { "s" }))
         .collect();
     format!("% added {}\n", parts.join(", "))
+}
+
+/// The byte offset of the first `?-` that starts a clause of `text`, after at least one
+/// clause (a block of clauses that ends with queries).
+fn first_query(text: &str) -> Option<usize> {
+    let (tokens, errors) = token::tokenize(tablog_core::source::FileId(0), text);
+    if !errors.is_empty() {
+        return None;
+    }
+    tokens.windows(2).find_map(|w| match w {
+        [(_, Tok::End, _), (start, Tok::Op("?-"), _)] => Some(*start),
+        _ => None,
+    })
+}
+
+/// `text` cut after each clause-ending `.` (each piece one clause or query).
+fn split_clauses(text: &str) -> Vec<String> {
+    let (tokens, _) = token::tokenize(tablog_core::source::FileId(0), text);
+    let mut pieces = Vec::new();
+    let mut from = 0;
+    for (_, tok, end) in &tokens {
+        if matches!(tok, Tok::End) {
+            pieces.push(text[from..*end].to_string());
+            from = *end;
+        }
+    }
+    if !text[from..].trim().is_empty() {
+        pieces.push(text[from..].to_string());
+    }
+    pieces
 }
 
 /// Splits `?- Goal | E1, \+E2.` into `?- Goal.` and the evidence literals after the `|`
