@@ -120,6 +120,8 @@ impl fmt::Display for Diagnostic {
 /// its source file (spans already moved into the excerpt).
 struct MietteView<'a> {
     diag: &'a Diagnostic,
+    /// Show the stable code (`tablog::parse::syntax`) above the message.
+    code: bool,
     source: Option<excerpt::Excerpt>,
     /// The main span and the related ones shown with it, in excerpt offsets.
     labels: Vec<(usize, usize, String)>,
@@ -141,7 +143,8 @@ impl std::error::Error for MietteView<'_> {}
 
 impl miette::Diagnostic for MietteView<'_> {
     fn code<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
-        Some(Box::new(self.diag.code))
+        self.code
+            .then(|| Box::new(self.diag.code) as Box<dyn fmt::Display + 'b>)
     }
 
     fn help<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
@@ -176,8 +179,20 @@ impl miette::Diagnostic for MietteView<'_> {
 /// of being drawn (the excerpt would otherwise hold every line between them).
 const DRAWN_RELATED_LINES: usize = 30;
 
-/// Renders diagnostics; `colour` selects ANSI styling (off for tests and pipes).
+/// Renders diagnostics as a user reads them: the class and message, the source excerpt with
+/// the spans, the help; `colour` selects ANSI styling (off for tests and pipes). The stable
+/// codes are left out ([`render_with_codes`] shows them; JSON outputs carry them).
 pub fn render(diags: &[Diagnostic], sources: &SourceMap, colour: bool) -> String {
+    render_report(diags, sources, colour, false)
+}
+
+/// [`render`] with each diagnostic's stable code above it (`tablog::parse::syntax`), as `-v`
+/// shows them.
+pub fn render_with_codes(diags: &[Diagnostic], sources: &SourceMap, colour: bool) -> String {
+    render_report(diags, sources, colour, true)
+}
+
+fn render_report(diags: &[Diagnostic], sources: &SourceMap, colour: bool, code: bool) -> String {
     let theme = if colour {
         miette::GraphicalTheme::unicode()
     } else {
@@ -224,12 +239,14 @@ pub fn render(diags: &[Diagnostic], sources: &SourceMap, colour: bool) -> String
                     .collect();
                 MietteView {
                     diag,
+                    code,
                     source: Some(source),
                     labels,
                 }
             }
             _ => MietteView {
                 diag,
+                code,
                 source: None,
                 labels: Vec::new(),
             },

@@ -522,6 +522,9 @@ fn drop_problog_flags(args: &mut Vec<String>) {
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
     drop_problog_flags(&mut args);
+    if args.iter().any(|a| a == "-v" || a == "--verbose") {
+        SHOW_CODES.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
     if args.len() > 1 {
         if args[1] == "ground" {
             // ProbLog's `ground` mode: the ground program.
@@ -602,9 +605,17 @@ fn main() -> ExitCode {
     }
 }
 
+/// Set when the command line has `-v`: diagnostics then show their stable codes.
+static SHOW_CODES: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
 fn report(session: &Session, diags: &[Diagnostic]) -> ExitCode {
     let colour = std::io::stderr().is_terminal();
-    eprint!("{}", diagnostics::render(diags, &session.sources, colour));
+    let text = if SHOW_CODES.load(std::sync::atomic::Ordering::Relaxed) {
+        diagnostics::render_with_codes(diags, &session.sources, colour)
+    } else {
+        diagnostics::render(diags, &session.sources, colour)
+    };
+    eprint!("{text}");
     ExitCode::from(1)
 }
 

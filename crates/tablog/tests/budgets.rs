@@ -36,7 +36,7 @@ fn assert_message(stderr: &str, class: &str, stage: &str, option: &str) {
 
 #[test]
 fn node_budget_stops_compilation() {
-    let (code, stderr, _) = run("grid.pl", &["--max-nodes", "20000"]);
+    let (code, stderr, _) = run("grid.pl", &["--max-nodes", "20000", "-v"]);
     assert_eq!(code, 1, "{stderr}");
     assert_message(
         &stderr,
@@ -57,7 +57,7 @@ fn node_budget_stops_compilation() {
 
 #[test]
 fn memory_budget_stops_compilation() {
-    let (code, stderr, _) = run("grid.pl", &["--max-memory", "16"]);
+    let (code, stderr, _) = run("grid.pl", &["--max-memory", "16", "-v"]);
     assert_eq!(code, 1, "{stderr}");
     assert_message(
         &stderr,
@@ -74,7 +74,7 @@ fn memory_budget_stops_compilation() {
 
 #[test]
 fn time_budget_stops_compilation() {
-    let (code, stderr, elapsed) = run("grid.pl", &["--timeout", "0.5"]);
+    let (code, stderr, elapsed) = run("grid.pl", &["--timeout", "0.5", "-v"]);
     assert_eq!(code, 1, "{stderr}");
     assert_message(
         &stderr,
@@ -88,7 +88,7 @@ fn time_budget_stops_compilation() {
 
 #[test]
 fn time_budget_stops_grounding() {
-    let (code, stderr, elapsed) = run("endless.pl", &["--timeout", "0.5"]);
+    let (code, stderr, elapsed) = run("endless.pl", &["--timeout", "0.5", "-v"]);
     assert_eq!(code, 1, "{stderr}");
     assert_message(
         &stderr,

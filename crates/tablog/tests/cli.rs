@@ -447,3 +447,19 @@ fn no_queries_but_utilities_hints_at_dt() {
     assert_eq!(out, "");
     assert!(err.contains("try `tablog dt`"), "{err}");
 }
+
+/// Diagnostics leave out their stable code unless `-v` asks for it.
+#[test]
+fn error_codes_only_with_verbose() {
+    let (code, _, err) = tablog(&["../../crates/tablog/tests/golden/errors/instantiation.pl"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("CallModeError") && !err.contains("tablog::ground"),
+        "{err}"
+    );
+    let (_, _, err) = tablog(&[
+        "-v",
+        "../../crates/tablog/tests/golden/errors/instantiation.pl",
+    ]);
+    assert!(err.contains("tablog::ground::instantiation"), "{err}");
+}
