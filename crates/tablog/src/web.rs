@@ -197,15 +197,10 @@ async fn run(State(server): State<Arc<Server>>, Json(request): Json<Value>) -> R
 
 async fn stop(State(server): State<Arc<Server>>, Json(request): Json<Value>) -> Response {
     let id = request["run"].as_str().unwrap_or("");
+    // A run by its id, or a REPL session's running input by the session id.
     let found = lock(&server.running).get(id).cloned();
     if let Some(flag) = &found {
         flag.store(true, Ordering::SeqCst);
-    }
-    // A REPL session's running input stops the same way.
-    if let Some((repl, _)) = lock(&server.sessions).get(id) {
-        if let Some(flag) = &repl.interrupt {
-            flag.store(true, Ordering::SeqCst);
-        }
     }
     reply(StatusCode::OK, json!({ "stopped": found.is_some() }))
 }
@@ -231,22 +226,27 @@ async fn repl(State(server): State<Arc<Server>>, Json(request): Json<Value>) -> 
             api::usage("the server is busy with other runs; try again when one finishes"),
         );
     };
+    // The session is taken out while its input runs (a second input of the same tab
+    // meanwhile gets a fresh session), and put back after; its interrupt flag is listed
+    // under the session id, so `/api/stop` reaches the running input.
+    let mut repl = lock(&server.sessions)
+        .remove(&id)
+        .map(|(r, _)| r)
+        .unwrap_or_else(|| {
+            let mut r = crate::repl::Repl::new();
+            r.writes_files = false;
+            r.interrupt = Some(Arc::new(AtomicBool::new(false)));
+            r.options.ground.budget.max_seconds = server.limits.timeout;
+            r.options.ground.budget.max_resident_bytes = server.limits.max_memory;
+            r.options.compile.max_bytes = server.limits.max_memory;
+            r
+        });
+    if let Some(flag) = &repl.interrupt {
+        lock(&server.running).insert(id.clone(), flag.clone());
+    }
     let worker = server.clone();
+    let session_id = id.clone();
     let result = tokio::task::spawn_blocking(move || {
-        // The session is taken out while its input runs (a second input of the same tab
-        // meanwhile gets a fresh session), and put back after.
-        let mut repl = lock(&worker.sessions)
-            .remove(&id)
-            .map(|(r, _)| r)
-            .unwrap_or_else(|| {
-                let mut r = crate::repl::Repl::new();
-                r.writes_files = false;
-                r.interrupt = Some(Arc::new(AtomicBool::new(false)));
-                r.options.ground.budget.max_seconds = worker.limits.timeout;
-                r.options.ground.budget.max_resident_bytes = worker.limits.max_memory;
-                r.options.compile.max_bytes = worker.limits.max_memory;
-                r
-            });
         repl.failed.set(false);
         let text = repl.handle(&input);
         let failed = repl.failed.get();
@@ -268,6 +268,7 @@ async fn repl(State(server): State<Arc<Server>>, Json(request): Json<Value>) -> 
         json!({"reply": text, "failed": failed, "ended": quit})
     })
     .await;
+    lock(&server.running).remove(&session_id);
     match result {
         Ok(body) => reply(StatusCode::OK, body),
         Err(_) => reply(

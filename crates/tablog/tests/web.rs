@@ -171,6 +171,21 @@ fn page_api_and_repl() {
         json!({"session": "two", "input": "?- x."}),
     );
     assert_eq!(r["failed"], true, "{r}");
+    // Stop reaches a REPL session's running input by the session id.
+    let address = server.address.clone();
+    let slow = std::thread::spawn(move || {
+        let input = "?- between(1, 1000000000, X), X < 0.";
+        api(
+            &address,
+            "/api/repl",
+            json!({"session": "slow", "input": input}),
+        )
+    });
+    std::thread::sleep(Duration::from_millis(700));
+    let (_, r) = api(&server.address, "/api/stop", json!({"run": "slow"}));
+    assert_eq!(r["stopped"], true, "{r}");
+    let (_, r) = slow.join().expect("the slow input returns");
+    assert!(r["reply"].as_str().unwrap().contains("interrupted"), "{r}");
     // A playground session writes no files.
     let target = std::env::temp_dir().join(format!("tablog-web-{}.svg", std::process::id()));
     let input = format!(":render {}", target.display());
@@ -459,6 +474,11 @@ fn the_page_in_a_real_browser() {
     assert!(
         diag.as_str().unwrap().starts_with("2:6 ParseError"),
         "{diag}"
+    );
+    let rendered = browser.eval("document.querySelector('#results pre.rendered').innerText");
+    assert!(
+        rendered.as_str().unwrap().contains("program.pl:2:6"),
+        "{rendered}"
     );
     assert_eq!(
         browser.eval("document.querySelector('#highlight .err').innerText"),
