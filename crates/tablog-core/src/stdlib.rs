@@ -24,9 +24,17 @@ pub fn is_builtin_library(name: &str) -> bool {
 /// The standard library that defines `name/arity` (`member/2` → `lists`), for the help of an
 /// unknown-predicate error: the program may only have forgotten its `use_module`.
 pub fn library_defining(name: &str, arity: usize) -> Option<&'static str> {
+    library_heads()
+        .iter()
+        .find(|(_, n, a)| n == name && *a == arity)
+        .map(|&(library, ..)| library)
+}
+
+/// Every public predicate of the standard libraries: `(library, name, arity)`.
+pub fn library_heads() -> &'static [(&'static str, String, usize)] {
     static HEADS: std::sync::OnceLock<Vec<(&'static str, String, usize)>> =
         std::sync::OnceLock::new();
-    let heads = HEADS.get_or_init(|| {
+    HEADS.get_or_init(|| {
         let mut heads = Vec::new();
         for &(library, text) in LIBRARIES {
             let (parsed, _) = crate::syntax::parse(crate::source::FileId(u32::MAX), text);
@@ -45,11 +53,7 @@ pub fn library_defining(name: &str, arity: usize) -> Option<&'static str> {
             }
         }
         heads
-    });
-    heads
-        .iter()
-        .find(|(_, n, a)| n == name && *a == arity)
-        .map(|&(library, ..)| library)
+    })
 }
 
 #[cfg(test)]

@@ -293,6 +293,13 @@ impl Repl {
             .map(|k| prog.interner.name(k.name).to_string())
             .filter(|n| !n.starts_with('$'))
             .collect();
+        // Builtins and library predicates complete too (`member` before loading lists).
+        names.extend(self.session.builtins().names().map(str::to_string));
+        names.extend(
+            tablog_core::stdlib::library_heads()
+                .iter()
+                .map(|(_, n, _)| n.clone()),
+        );
         names.sort();
         names.dedup();
         names

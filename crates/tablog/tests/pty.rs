@@ -81,6 +81,14 @@ fn interactive_repl_prompt_completion_ctrl_c_ctrl_d() {
     expect(&mut p, "burglary: 0.");
     expect(&mut p, PROMPT);
 
+    // Library predicates complete before their library is loaded (memberchk/2, lists).
+    send(&mut p, "?- memberc");
+    send(&mut p, "\t");
+    expect(&mut p, "memberchk");
+    p.send_control('c').expect("send Ctrl-C");
+    expect(&mut p, "input dropped");
+    expect(&mut p, PROMPT);
+
     // Ctrl-C while typing drops the line and stays in the REPL.
     send(&mut p, "?- alar");
     p.send_control('c').expect("send Ctrl-C");

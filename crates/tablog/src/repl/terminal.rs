@@ -149,7 +149,12 @@ fn interactive(files: &[PathBuf]) -> ExitCode {
     if handler.is_ok() {
         repl.interrupt = Some(INTERRUPT.clone());
     }
-    let config = Config::builder().auto_add_history(false).build();
+    // Tab lists the candidates at once when they are several (as bash's show-all-if-ambiguous).
+    let config = Config::builder()
+        .auto_add_history(false)
+        .completion_type(rustyline::CompletionType::List)
+        .completion_show_all_if_ambiguous(true)
+        .build();
     let mut editor: Editor<ReplHelper, DefaultHistory> = match Editor::with_config(config) {
         Ok(e) => e,
         Err(e) => {

@@ -53,6 +53,16 @@ impl Builtins {
         self
     }
 
+    /// The names of the builtins a program may call (for completion; internal `$` names
+    /// left out), in table order, with repeats.
+    pub fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.tables
+            .iter()
+            .flat_map(|t| t.iter())
+            .map(|(n, _, _)| *n)
+            .filter(|n| !n.starts_with('$'))
+    }
+
     /// Looks a builtin up by name and arity.
     pub fn lookup(&self, name: &str, arity: u32) -> Option<Builtin> {
         self.tables
