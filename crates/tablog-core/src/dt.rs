@@ -135,6 +135,14 @@ pub struct SearchLimits<'a> {
 }
 
 impl SearchLimits<'_> {
+    /// The limits of a run's compile options: its deadline and its interrupt flag.
+    pub fn of(options: &crate::circuit::CompileOptions) -> SearchLimits<'_> {
+        SearchLimits {
+            deadline: options.deadline,
+            interrupt: options.interrupt.as_deref(),
+        }
+    }
+
     fn expired(&self) -> bool {
         self.deadline.is_some_and(|d| std::time::Instant::now() > d)
             || self

@@ -129,35 +129,37 @@ pub fn sample(gp: &GroundProgram, options: &SampleOptions) -> Result<Samples, Ve
     let mut draws = 0u64;
     while out.accepted < options.samples {
         draws += 1;
-        if draws.is_multiple_of(1024)
-            && options
+        if draws.is_multiple_of(1024) {
+            let interrupted = options
                 .interrupt
                 .as_ref()
-                .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
-        {
-            return Err(vec![crate::diagnostics::Diagnostic::new(
-                crate::diagnostics::ErrorClass::GroundingLimit,
-                "tablog::sample::interrupted",
-                format!(
-                    "sampling was interrupted after {} of {} samples ({} rejected)",
-                    out.accepted, options.samples, out.rejected
-                ),
-            )]);
-        }
-        if draws.is_multiple_of(1024)
-            && options
+                .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed));
+            let late = options
                 .deadline
-                .is_some_and(|d| std::time::Instant::now() > d)
-        {
-            return Err(vec![crate::diagnostics::Diagnostic::new(
-                crate::diagnostics::ErrorClass::GroundingLimit,
-                "tablog::sample::time_budget",
-                format!(
-                    "sampling ran out of time (`--timeout`) after {} of {} samples ({} rejected)",
-                    out.accepted, options.samples, out.rejected
-                ),
-            )
-            .help("ask for fewer samples (`-N`) or raise `--timeout`")]);
+                .is_some_and(|d| std::time::Instant::now() > d);
+            if interrupted || late {
+                let (code, why) = if interrupted {
+                    ("tablog::sample::interrupted", "was interrupted")
+                } else {
+                    (
+                        "tablog::sample::time_budget",
+                        "ran out of time (`--timeout`)",
+                    )
+                };
+                let d = crate::diagnostics::Diagnostic::new(
+                    crate::diagnostics::ErrorClass::GroundingLimit,
+                    code,
+                    format!(
+                        "sampling {why} after {} of {} samples ({} rejected)",
+                        out.accepted, options.samples, out.rejected
+                    ),
+                );
+                return Err(vec![if late && !interrupted {
+                    d.help("ask for fewer samples (`-N`) or raise `--timeout`")
+                } else {
+                    d
+                }]);
+            }
         }
         let probability = draw(gp, &groups, &mut rng, &mut chosen);
         for &n in &choices {

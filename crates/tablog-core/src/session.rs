@@ -43,6 +43,28 @@ pub struct RunOptions {
     pub logspace: bool,
 }
 
+impl RunOptions {
+    /// The options of a run that starts at `start` with `seconds` for grounding and compiling
+    /// together and `max_memory` bytes (the process's while grounding, the circuits' while
+    /// compiling): what `--timeout` and `--max-memory` set, for every front end alike.
+    pub fn budgeted(start: Instant, seconds: f64, max_memory: usize) -> RunOptions {
+        let mut options = RunOptions::default();
+        options.ground.budget.max_seconds = seconds;
+        options.ground.budget.max_resident_bytes = max_memory;
+        options.compile.max_bytes = max_memory;
+        options.restart(start);
+        options
+    }
+
+    /// Counts the time budget from `start` again (the compile deadline; grounding measures its
+    /// own from its start). Budgets beyond 10^9 s, which no deadline can hold, mean none.
+    pub fn restart(&mut self, start: Instant) {
+        self.compile.deadline = start.checked_add(Duration::from_secs_f64(
+            self.ground.budget.max_seconds.clamp(0.0, 1e9),
+        ));
+    }
+}
+
 /// A ground program, its circuit and the text printed while grounding.
 pub type Compiled = (GroundProgram, Circuit<'static>, String);
 
@@ -540,10 +562,7 @@ impl Session {
         search: DtSearch,
     ) -> Result<(Strategy, String), Vec<Diagnostic>> {
         let (gp, circuit, output) = self.decision_circuit(options)?;
-        let limits = dt::SearchLimits {
-            deadline: options.compile.deadline,
-            interrupt: options.compile.interrupt.as_deref(),
-        };
+        let limits = dt::SearchLimits::of(&options.compile);
         Ok((
             self.solve_decisions(&gp, &circuit, search, &limits)?,
             output,

@@ -17,7 +17,7 @@ use pyo3::types::{PyDict, PyList, PyTuple};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 use tablog_core::circuit::Circuit;
 use tablog_core::diagnostics::Diagnostic;
 use tablog_core::ground::ground_program::GroundProgram;
@@ -106,12 +106,7 @@ impl Model {
 
     /// The options of a run starting now.
     fn options(&self) -> RunOptions {
-        let mut options = RunOptions::default();
-        options.ground.budget.max_seconds = self.timeout;
-        options.ground.budget.max_resident_bytes = self.max_memory;
-        options.compile.max_bytes = self.max_memory;
-        options.compile.deadline =
-            Instant::now().checked_add(Duration::from_secs_f64(self.timeout.min(1e9)));
+        let mut options = RunOptions::budgeted(Instant::now(), self.timeout, self.max_memory);
         options.compile.interrupt = Some(self.interrupt.clone());
         options
     }

@@ -291,7 +291,11 @@ impl BudgetArgs {
     /// Run options with these budgets; the time budget counts from `start`. With `verbose`,
     /// the compiler's progress goes to stderr about once a second.
     fn options(&self, start: std::time::Instant, verbose: bool) -> RunOptions {
-        let mut options = RunOptions::default();
+        let max_memory = match self.max_memory {
+            Some(mib) => mib.saturating_mul(1 << 20),
+            None => tablog::default_memory_budget(),
+        };
+        let mut options = RunOptions::budgeted(start, self.timeout, max_memory);
         if verbose {
             options.compile.progress = Some(tablog_core::circuit::bdd::ProgressHook(
                 std::sync::Arc::new(print_progress),
@@ -313,16 +317,7 @@ impl BudgetArgs {
                 }),
             ));
         }
-        options.ground.budget.max_seconds = self.timeout;
-        options.compile.deadline = start.checked_add(std::time::Duration::from_secs_f64(
-            self.timeout.clamp(0.0, 1e9),
-        ));
         options.compile.max_nodes = self.max_nodes;
-        options.compile.max_bytes = match self.max_memory {
-            Some(mib) => mib.saturating_mul(1 << 20),
-            None => tablog::default_memory_budget(),
-        };
-        options.ground.budget.max_resident_bytes = options.compile.max_bytes;
         options
     }
 }
@@ -540,9 +535,15 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
         if let Some(mode) = misspelt_mode(&args[1]) {
+            let modes: Vec<&str> = SUBCOMMANDS
+                .iter()
+                .copied()
+                .filter(|m| !m.starts_with('-') && *m != "help")
+                .collect();
             eprintln!(
-                "error: `{}` is neither a mode nor a file; did you mean `{mode}`?\n\nmodes: prob (the default), dt, map, mpe, sample, explain, lfi, sim, explore, repl, experiment; `tablog --help` tells more",
-                args[1]
+                "error: `{}` is neither a mode nor a file; did you mean `{mode}`?\n\nmodes: {} (prob is the default); `tablog --help` tells more",
+                args[1],
+                modes.join(", ")
             );
             return ExitCode::from(2);
         }

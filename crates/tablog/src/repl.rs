@@ -118,9 +118,7 @@ impl Repl {
     /// the run so that Ctrl-C stops whichever stage is running.
     pub fn run_options(&self) -> RunOptions {
         let mut options = self.options.clone();
-        options.compile.deadline = std::time::Instant::now().checked_add(
-            std::time::Duration::from_secs_f64(options.ground.budget.max_seconds.min(1e9)),
-        );
+        options.restart(std::time::Instant::now());
         if let Some(flag) = &self.interrupt {
             flag.store(false, std::sync::atomic::Ordering::SeqCst);
             options.compile.interrupt = Some(flag.clone());

@@ -167,11 +167,9 @@ fn reply(status: StatusCode, body: Value) -> Response {
 }
 
 async fn run(State(server): State<Arc<Server>>, Json(request): Json<Value>) -> Response {
-    let Ok(permit) = server.runs.clone().try_acquire_owned() else {
-        return reply(
-            StatusCode::SERVICE_UNAVAILABLE,
-            api::usage("the server is busy with other runs; try again when one finishes"),
-        );
+    let permit = match run_permit(&server) {
+        Ok(p) => p,
+        Err(busy) => return busy,
     };
     let id = request["run"].as_str().unwrap_or("").to_string();
     let flag = Arc::new(AtomicBool::new(false));
@@ -220,11 +218,9 @@ async fn repl(State(server): State<Arc<Server>>, Json(request): Json<Value>) -> 
             api::usage("the input is too long"),
         );
     }
-    let Ok(permit) = server.runs.clone().try_acquire_owned() else {
-        return reply(
-            StatusCode::SERVICE_UNAVAILABLE,
-            api::usage("the server is busy with other runs; try again when one finishes"),
-        );
+    let permit = match run_permit(&server) {
+        Ok(p) => p,
+        Err(busy) => return busy,
     };
     // The session is taken out while its input runs (a second input of the same tab
     // meanwhile gets a fresh session), and put back after; its interrupt flag is listed
@@ -236,9 +232,11 @@ async fn repl(State(server): State<Arc<Server>>, Json(request): Json<Value>) -> 
             let mut r = crate::repl::Repl::new();
             r.writes_files = false;
             r.interrupt = Some(Arc::new(AtomicBool::new(false)));
-            r.options.ground.budget.max_seconds = server.limits.timeout;
-            r.options.ground.budget.max_resident_bytes = server.limits.max_memory;
-            r.options.compile.max_bytes = server.limits.max_memory;
+            r.options = tablog_core::session::RunOptions::budgeted(
+                Instant::now(),
+                server.limits.timeout,
+                server.limits.max_memory,
+            );
             r
         });
     if let Some(flag) = &repl.interrupt {
@@ -276,6 +274,16 @@ async fn repl(State(server): State<Arc<Server>>, Json(request): Json<Value>) -> 
             api::usage("internal error in tablog (a bug: please report the input)"),
         ),
     }
+}
+
+/// A place among the `--max-runs` concurrent runs, or the 503 reply that there is none.
+fn run_permit(server: &Server) -> Result<tokio::sync::OwnedSemaphorePermit, Response> {
+    server.runs.clone().try_acquire_owned().map_err(|_| {
+        reply(
+            StatusCode::SERVICE_UNAVAILABLE,
+            api::usage("the server is busy with other runs; try again when one finishes"),
+        )
+    })
 }
 
 /// The lock, also after a panic elsewhere (the maps stay usable).

@@ -15,7 +15,7 @@ use tablog_core::dt::SearchLimits;
 use tablog_core::dt::Strategy;
 use tablog_core::explain::QueryProofs;
 use tablog_core::ground::ground_program::GroundProgram;
-use tablog_core::session::{DtSearch, MapMode, RunOptions, Session};
+use tablog_core::session::{DtSearch, MapMode, Session};
 use tablog_core::syntax;
 
 /// Every command with its argument synopsis and a one-line description (for `:help` and
@@ -199,21 +199,20 @@ pub fn load(repl: &mut Repl, arg: &str) -> String {
     }
     let path = PathBuf::from(unquote(arg));
     let mut copy = repl.session.clone();
-    match copy.load_file(&path) {
+    let loaded = copy.load_file(&path);
+    // A file that exists but does not load stays in the list: fixed, `:reload` reads it.
+    let listed = loaded.is_ok() || path.is_file();
+    if listed && !repl.files.contains(&path) {
+        repl.files.push(path.clone());
+    }
+    match loaded {
         Ok(()) => {
             repl.commit(copy);
-            if !repl.files.contains(&path) {
-                repl.files.push(path.clone());
-            }
             format!("loaded {}\n", path.display())
         }
         Err(diags) => {
             let mut out = repl.render(&copy, &diags);
-            // A file that exists but does not load stays in the list: fixed, `:reload` reads it.
-            if path.is_file() {
-                if !repl.files.contains(&path) {
-                    repl.files.push(path.clone());
-                }
+            if listed {
                 out.push_str(&format!(
                     "% {} not loaded; fix it and :reload\n",
                     path.display()
@@ -334,7 +333,7 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
     };
     let mut scratch = crate::session();
     let options = repl.run_options();
-    let (search, limits) = (repl.search, search_limits(&options));
+    let (search, limits) = (repl.search, SearchLimits::of(&options.compile));
     if let Some(entry) = repl.cache.get(&key) {
         let result = solve(&mut scratch, &entry.gp, &entry.circuit, dt, search, &limits);
         let output = entry.output.clone();
@@ -394,14 +393,6 @@ fn strategy(repl: &mut Repl, dt: bool) -> String {
     };
     out.push_str(&repl.timing(&session));
     out
-}
-
-/// The strategy search stops where the run does: at Ctrl-C and at its deadline.
-fn search_limits(options: &RunOptions) -> SearchLimits<'_> {
-    SearchLimits {
-        deadline: options.compile.deadline,
-        interrupt: options.compile.interrupt.as_deref(),
-    }
 }
 
 fn solve(

@@ -14,7 +14,7 @@ use serde_json::{json, Value};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 use tablog_core::diagnostics::{self, Diagnostic, ErrorClass};
 use tablog_core::session::{DtSearch, MapMode, RunOptions, Session};
 use tablog_core::source::SourceMap;
@@ -62,11 +62,7 @@ pub fn run(request: &Value, limits: &RunLimits, dir: &Path, interrupt: Arc<Atomi
         .as_f64()
         .filter(|t| t.is_finite() && *t > 0.0)
         .map_or(limits.timeout, |t| t.min(limits.timeout));
-    let mut run_options = RunOptions::default();
-    run_options.ground.budget.max_seconds = timeout;
-    run_options.ground.budget.max_resident_bytes = limits.max_memory;
-    run_options.compile.max_bytes = limits.max_memory;
-    run_options.compile.deadline = started.checked_add(Duration::from_secs_f64(timeout));
+    let mut run_options = RunOptions::budgeted(started, timeout, limits.max_memory);
     run_options.compile.interrupt = Some(interrupt);
     let result = if task == "scene" {
         scene(&session, &actions)
