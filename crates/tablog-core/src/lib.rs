@@ -9,6 +9,7 @@
 //! [`builtins::Builtins`], so a front end decides what a program may reach.
 #![forbid(unsafe_code)]
 
+pub mod bounds;
 pub mod circuit;
 pub mod diagnostics;
 pub mod dt;

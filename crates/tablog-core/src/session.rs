@@ -5,6 +5,7 @@
 //! file, each file once) and `:- use_module(library(L)).` (the libraries of the session's
 //! [`Builtins`]). Files are read only through the session's [`Loader`].
 
+mod approximate;
 mod csv_load;
 mod more_evidence;
 mod sqlite_load;
@@ -28,6 +29,7 @@ use crate::source::{FileId, SourceMap, Span};
 use crate::stdlib;
 use crate::syntax::{self, ast};
 use crate::term::{Literal, Term};
+pub use approximate::Outcome;
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

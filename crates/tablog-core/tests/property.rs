@@ -296,3 +296,70 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    /// Anytime bounds (`tablog prob --bounds`): stopped after any number of splits they contain
+    /// the exact value, and once the search has finished they meet it.
+    #[test]
+    fn bounds_contain_enumeration(p in program(false), stops in proptest::collection::vec(0u64..40, 3)) {
+        check_bounds(&p, &stops)?;
+    }
+
+    #[test]
+    fn cyclic_bounds_contain_enumeration(p in program(true), stops in proptest::collection::vec(0u64..40, 3)) {
+        check_bounds(&p, &stops)?;
+    }
+}
+
+fn check_bounds(p: &Program, stops: &[u64]) -> Result<(), TestCaseError> {
+    use tablog_core::bounds::BoundsOptions;
+    let text = source(p);
+    let mut session = Session::new();
+    session
+        .load_source("random.pl", &text, Path::new("."))
+        .expect("generated programs parse");
+    let expected = brute_force(p);
+    for &stop in stops.iter().chain([&u64::MAX]) {
+        let search = BoundsOptions {
+            max_expansions: stop,
+            ..BoundsOptions::default()
+        };
+        let result = session.bounds(&RunOptions::default(), &search);
+        let Some(expected) = &expected else {
+            // Impossible evidence: an error once the search has seen all of it.
+            if stop == u64::MAX {
+                let diags = result.expect_err("zero-probability evidence must be rejected");
+                prop_assert_eq!(diags[0].class.name(), "InconsistentEvidenceError");
+            }
+            continue;
+        };
+        let (bounds, _) = result.map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
+        prop_assert_eq!(bounds.results.len(), 6);
+        for (i, b) in bounds.results.iter().enumerate() {
+            prop_assert_eq!(b.name(), format!("a{i}"));
+            prop_assert!(
+                b.lower <= expected[i] + 1e-9 && expected[i] <= b.upper + 1e-9,
+                "a{} after {} splits: [{}, {}] misses {}\n{}",
+                i,
+                stop,
+                b.lower,
+                b.upper,
+                expected[i],
+                text
+            );
+            if stop == u64::MAX {
+                prop_assert!(
+                    b.upper - b.lower < 1e-9,
+                    "a{}: [{}, {}] did not meet at {}\n{}",
+                    i,
+                    b.lower,
+                    b.upper,
+                    expected[i],
+                    text
+                );
+            }
+        }
+    }
+    Ok(())
+}

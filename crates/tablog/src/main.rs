@@ -253,7 +253,7 @@ struct LfiArgs {
 }
 
 /// Budgets of one run: on exhaustion the run stops with a diagnostic naming the stage.
-#[derive(clap::Args)]
+#[derive(clap::Args, Clone)]
 struct BudgetArgs {
     /// Time budget in seconds for grounding and compilation together (ProbLog's `-t`).
     #[arg(short = 't', long, default_value_t = 300.0, value_parser = seconds, allow_negative_numbers = true)]
@@ -407,11 +407,33 @@ struct ProbArgs {
     /// Write the results to this file instead of stdout (ProbLog's `-o`).
     #[arg(short = 'o', long = "output", value_name = "FILE")]
     output: Option<PathBuf>,
+    /// Print a lower and an upper bound of every query (`q: [lo, hi]`): exact if the
+    /// compilation finishes in half the time budget, else bounds that narrow in the rest of
+    /// it (Ctrl-C prints them at once).
+    #[arg(long, conflicts_with_all = ["strict", "dump", "logspace"])]
+    bounds: bool,
+    /// When exact inference runs out of its budget, stop with the error instead of printing
+    /// the bounds reached.
+    #[arg(long)]
+    strict: bool,
+    /// Bounds stop narrowing once every interval is at most this wide.
+    #[arg(long, default_value_t = 1e-3, value_parser = gap)]
+    gap: f64,
     /// Print the time spent in each stage (to stderr).
     #[arg(short, long)]
     verbose: bool,
     #[command(flatten)]
     budget: BudgetArgs,
+}
+
+/// An interval width: a number in [0, 1].
+fn gap(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(g) if (0.0..=1.0).contains(&g) => Ok(g),
+        _ => Err(format!(
+            "the gap must be a number from 0 to 1, not `{text}`"
+        )),
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -882,17 +904,16 @@ fn run_lfi(args: LfiArgs) -> ExitCode {
 
 fn run_prob(args: ProbArgs) -> ExitCode {
     let common = CommonArgs {
-        files: args.files,
+        files: args.files.clone(),
         format: StrategyFormat::Text,
         verbose: args.verbose,
-        budget: args.budget,
+        budget: args.budget.clone(),
     };
     let logspace = args.logspace;
     let result = run_common(
         &common,
         |o| o.logspace = logspace,
-        |session, options| {
-            match args.dump {
+        |session, options| match args.dump {
             Some(Stage::Ast) => Ok(session
                 .asts
                 .iter()
@@ -904,23 +925,16 @@ fn run_prob(args: ProbArgs) -> ExitCode {
                 let c = session.compile(&gp, options)?;
                 Ok(c.dump(&gp))
             }),
-            None => session.probabilities(options).map(|answers| {
-                eprint!("{}", answers.output);
-                if answers.results.is_empty() && has_utilities(session) {
-                    eprintln!(
-                        "% no queries, but the program has utilities: try `tablog dt` for its best strategy"
-                    );
-                }
-                if args.verbose {
-                    print_evaluation(session, &answers);
-                }
-                match args.format {
-                    Format::Text => tablog::output::text(&answers),
-                    Format::Json => tablog::output::json(&answers),
-                    Format::Prolog => tablog::output::prolog(&answers),
-                }
-            }),
-        }
+            None if args.strict => session
+                .probabilities(options)
+                .map(|answers| exact_text(session, &answers, &args)),
+            None => {
+                let search = bounds_options(&args, options);
+                let share = if args.bounds { 0.5 } else { 0.9 };
+                session
+                    .probabilities_or_bounds(options, &search, share)
+                    .map(|outcome| bounded_text(session, &outcome, &args))
+            }
         },
     );
     match (result, &args.output) {
@@ -936,6 +950,86 @@ fn run_prob(args: ProbArgs) -> ExitCode {
             }
         },
         (Err(code), _) => code,
+    }
+}
+
+/// The printed results of an exact run.
+fn exact_text(
+    session: &Session,
+    answers: &tablog_core::session::Answers,
+    args: &ProbArgs,
+) -> String {
+    eprint!("{}", answers.output);
+    if answers.results.is_empty() && has_utilities(session) {
+        eprintln!(
+            "% no queries, but the program has utilities: try `tablog dt` for its best strategy"
+        );
+    }
+    if args.verbose {
+        print_evaluation(session, answers);
+    }
+    match args.format {
+        Format::Text => tablog::output::text(answers),
+        Format::Json => tablog::output::json(answers),
+        Format::Prolog => tablog::output::prolog(answers),
+    }
+}
+
+/// The bounds search of `tablog prob`: `--gap`, `-v` progress, Ctrl-C with `--bounds`.
+fn bounds_options(args: &ProbArgs, options: &RunOptions) -> tablog_core::bounds::BoundsOptions {
+    let mut search = tablog_core::bounds::BoundsOptions {
+        gap: args.gap,
+        ..Default::default()
+    };
+    if args.verbose {
+        search.progress = Some(tablog_core::bounds::BoundsHook(std::sync::Arc::new(
+            |p: &tablog_core::bounds::BoundsProgress| {
+                eprintln!("{}", tablog::output::bounds_progress_line(p));
+            },
+        )));
+    }
+    if args.bounds {
+        // Ctrl-C ends the search with the bounds found so far (a second one, the process).
+        let flag = options
+            .compile
+            .interrupt
+            .clone()
+            .unwrap_or_else(|| std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)));
+        let raised = flag.clone();
+        let _ = ctrlc::set_handler(move || {
+            if raised.swap(true, std::sync::atomic::Ordering::Relaxed) {
+                std::process::exit(130);
+            }
+        });
+        search.interrupt = Some(flag);
+    }
+    search
+}
+
+/// The printed results of `tablog prob` when bounds may stand in for exact answers.
+fn bounded_text(
+    session: &Session,
+    outcome: &tablog_core::session::Outcome,
+    args: &ProbArgs,
+) -> String {
+    use tablog_core::session::Outcome;
+    match outcome {
+        Outcome::Exact(answers) if !args.bounds => return exact_text(session, answers, args),
+        Outcome::Exact(answers) => eprint!("{}", answers.output),
+        Outcome::Bounds {
+            bounds,
+            output,
+            why,
+        } => {
+            eprint!("{output}");
+            let reason = why.first().map_or(String::new(), |d| d.message.clone());
+            eprintln!("{}", tablog::output::bounds_note(bounds, &reason));
+        }
+    }
+    let results = outcome.bounds();
+    match args.format {
+        Format::Json => tablog::output::bounds_json(&results),
+        _ => tablog::output::bounds_text(&results),
     }
 }
 

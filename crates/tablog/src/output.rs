@@ -395,3 +395,94 @@ mod tests {
         assert_eq!(format_g_ln(f64::NEG_INFINITY, 8), "0");
     }
 }
+
+/// A bound printed to 8 significant digits, rounded outwards (a lower bound down, an upper
+/// one up) so that the printed interval still contains the value.
+fn bound_text(x: f64, lower: bool) -> String {
+    use tablog_core::ir::pretty::format_g;
+    let x = x.clamp(0.0, 1.0);
+    let text = format_g(x, 8);
+    let printed: f64 = text.parse().unwrap_or(x);
+    if (lower && printed <= x) || (!lower && printed >= x) || x == 0.0 {
+        return text;
+    }
+    let step = 10f64.powf(x.abs().log10().floor() - 7.0);
+    let moved = if lower {
+        printed - step
+    } else {
+        printed + step
+    };
+    format_g(moved.clamp(0.0, 1.0), 8)
+}
+
+/// `tablog prob --bounds`: `name:<TAB>[lower, upper]`, names right-aligned.
+pub fn bounds_text(results: &[tablog_core::bounds::QueryBounds]) -> String {
+    aligned(
+        results
+            .iter()
+            .map(|b| {
+                let interval = if b.is_exact() {
+                    let p = tablog_core::ir::pretty::format_g(b.lower, 8);
+                    format!("[{p}, {p}]")
+                } else {
+                    format!(
+                        "[{}, {}]",
+                        bound_text(b.lower, true),
+                        bound_text(b.upper, false)
+                    )
+                };
+                (b.name(), interval)
+            })
+            .collect(),
+    )
+}
+
+/// `--bounds --format json`: `[{"query", "lower", "upper", "exact"}]`.
+pub fn bounds_json(results: &[tablog_core::bounds::QueryBounds]) -> String {
+    let items: Vec<serde_json::Value> = results
+        .iter()
+        .map(|b| {
+            serde_json::json!({
+                "query": b.name(),
+                "lower": b.lower,
+                "upper": b.upper,
+                "exact": b.is_exact(),
+            })
+        })
+        .collect();
+    format!("{}\n", serde_json::Value::Array(items))
+}
+
+/// The stderr note above bounds that stand in for exact answers: why, and how far the
+/// search got.
+pub fn bounds_note(bounds: &tablog_core::bounds::Bounds, reason: &str) -> String {
+    use tablog_core::bounds::Stopped;
+    let state = match bounds.stopped {
+        None => "the search decided every query: the bounds are exact".to_string(),
+        Some(Stopped::Gap) => "every interval is within `--gap`".to_string(),
+        Some(Stopped::Time) => "the search ran out of time (`--timeout`)".to_string(),
+        Some(Stopped::Interrupted) => "the search was interrupted".to_string(),
+        Some(Stopped::Memory) => "the search ran out of memory (`--max-memory`)".to_string(),
+        Some(Stopped::Expansions) => "the search reached its limit of splits".to_string(),
+    };
+    format!(
+        "% exact inference stopped ({reason}); bounds instead, after {} splits of the worlds ({} parts open): {state}",
+        bounds.expanded, bounds.open
+    )
+}
+
+/// One `-v` line of the bounds search.
+pub fn bounds_progress_line(p: &tablog_core::bounds::BoundsProgress) -> String {
+    let state = if p.finished { "finished" } else { "running" };
+    let widest = if p.widest > 0.0 {
+        format!("widest interval {:.3e} ({})", p.widest, p.widest_query)
+    } else {
+        "every interval closed".to_string()
+    };
+    format!(
+        "% bounds {state} {:.2} s: {} splits, {} parts open, {widest}",
+        p.elapsed.as_secs_f64(),
+        p.expanded,
+        p.open
+    )
+}
