@@ -29,7 +29,7 @@ use crate::source::{FileId, SourceMap, Span};
 use crate::stdlib;
 use crate::syntax::{self, ast};
 use crate::term::{Literal, Term};
-pub use approximate::Outcome;
+pub use approximate::{is_budget as ran_out_of_budget, Outcome};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

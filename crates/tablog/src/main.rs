@@ -197,9 +197,22 @@ struct SampleArgs {
     /// Random seed: the same seed gives the same samples.
     #[arg(short, long, default_value_t = 0)]
     seed: u64,
-    /// Print the estimated probability of each query instead of the samples.
+    /// Print the estimated probability of each query instead of the samples, with its
+    /// standard error and 95% interval.
     #[arg(long)]
     estimate: bool,
+    /// How the evidence is taken into account: `rejection` draws worlds again until they
+    /// satisfy it; `likelihood` fixes evidence on facts and weighs worlds by the likelihood
+    /// of evidence on atoms with facts of their own (with --estimate); `mh` runs a
+    /// Metropolis-Hastings chain over the worlds with the evidence, for rare evidence.
+    #[arg(long, value_enum, default_value_t = SampleMethod::Rejection)]
+    method: SampleMethod,
+    /// Samples of the `mh` chain left out before the first one kept (burn-in).
+    #[arg(long, default_value_t = 1000)]
+    burn_in: usize,
+    /// Output format of --estimate.
+    #[arg(long, value_enum, default_value_t = StrategyFormat::Text)]
+    format: StrategyFormat,
     /// Also print the sampled probabilistic choices.
     #[arg(long)]
     with_facts: bool,
@@ -217,6 +230,13 @@ struct SampleArgs {
     verbose: bool,
     #[command(flatten)]
     budget: BudgetArgs,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum SampleMethod {
+    Rejection,
+    Likelihood,
+    Mh,
 }
 
 #[derive(clap::Args)]
@@ -783,6 +803,18 @@ fn run_mpe(args: MpeArgs) -> ExitCode {
 }
 
 fn run_sample(args: SampleArgs) -> ExitCode {
+    use tablog_core::sample::Method;
+    let method = match args.method {
+        SampleMethod::Rejection => Method::Rejection,
+        SampleMethod::Likelihood => Method::Likelihood,
+        SampleMethod::Mh => Method::MetropolisHastings,
+    };
+    if method == Method::Likelihood && !args.estimate {
+        eprintln!(
+            "error: `--method likelihood` gives weighted worlds, which only estimates can use: add --estimate"
+        );
+        return ExitCode::from(2);
+    }
     let common = CommonArgs {
         files: args.files,
         format: StrategyFormat::Text,
@@ -792,6 +824,8 @@ fn run_sample(args: SampleArgs) -> ExitCode {
     let sampling = tablog_core::sample::SampleOptions {
         samples: args.samples as usize,
         seed: args.seed,
+        method,
+        burn_in: args.burn_in,
         keep_worlds: !args.estimate,
         ..Default::default()
     };
@@ -803,13 +837,23 @@ fn run_sample(args: SampleArgs) -> ExitCode {
     };
     eprint!("{output}");
     if args.verbose {
+        let refused = match method {
+            Method::MetropolisHastings => "proposals refused by the evidence",
+            _ => "worlds rejected by the evidence",
+        };
         eprintln!(
-            "% {} samples accepted, {} rejected by the evidence",
-            samples.accepted, samples.rejected
+            "% {}: {} samples, {} {refused}",
+            method.name(),
+            samples.accepted,
+            samples.rejected
         );
     }
     let text = if args.estimate {
-        tablog::output::estimates_text(&samples, start.elapsed().as_secs_f64())
+        let seconds = start.elapsed().as_secs_f64();
+        match args.format {
+            StrategyFormat::Text => tablog::output::estimates_text(&samples, seconds),
+            StrategyFormat::Json => tablog::output::estimates_json(&samples),
+        }
     } else {
         let layout = tablog::output::SampleLayout {
             with_facts: args.with_facts,

@@ -274,18 +274,51 @@ pub fn samples_text(s: &Samples, choice_names: &[Term], layout: SampleLayout) ->
 }
 
 /// `problog sample --estimate`'s layout: a header with the number of samples, then the
-/// estimates as `problog` prints probabilities.
+/// estimates as `problog` prints probabilities, each followed by its standard error and 95%
+/// interval.
 pub fn estimates_text(s: &Samples, seconds: f64) -> String {
-    let answers = Answers {
-        results: s.estimates(),
-        ..Answers::default()
+    let estimates = s.estimates_with_errors();
+    let rows = estimates
+        .iter()
+        .map(|e| {
+            let p = tablog_core::ir::pretty::format_g(e.answer.probability, 8);
+            let (lo, hi) = e.interval;
+            (
+                e.answer.name(),
+                format!("{p:<10} ± {:.4} [{lo:.4}, {hi:.4}]", e.std_error),
+            )
+        })
+        .collect();
+    let how = match s.method {
+        tablog_core::sample::Method::Rejection => String::new(),
+        m => format!(", {}", m.name()),
     };
     format!(
-        "% Probability estimate after {} samples ({:.4} samples/second):\n{}",
+        "% Probability estimate after {} samples ({:.4} samples/second{how}; ± standard error [95% interval]):\n{}",
         s.accepted,
         s.accepted as f64 / seconds.max(1e-9),
-        text(&answers)
+        aligned(rows)
     )
+}
+
+/// `sample --estimate --format json`: `[{"query", "probability", "std_error", "interval",
+/// "effective_samples"}]`.
+pub fn estimates_json(s: &Samples) -> String {
+    let items: Vec<serde_json::Value> = s
+        .estimates_with_errors()
+        .iter()
+        .map(|e| {
+            serde_json::json!({
+                "query": e.answer.name(),
+                "probability": e.answer.probability,
+                "std_error": e.std_error,
+                "interval": [e.interval.0, e.interval.1],
+                "effective_samples": e.effective_samples,
+                "method": s.method.name(),
+            })
+        })
+        .collect();
+    format!("{}\n", serde_json::Value::Array(items))
 }
 
 /// `problog explain`'s layout without its "Transformed program" section: the proofs of each
@@ -415,24 +448,26 @@ fn bound_text(x: f64, lower: bool) -> String {
     format_g(moved.clamp(0.0, 1.0), 8)
 }
 
+/// `[lower, upper]`, rounded outwards (an exact value once, as ProbLog rounds it).
+pub fn interval_text(b: &tablog_core::bounds::QueryBounds) -> String {
+    if b.is_exact() {
+        let p = tablog_core::ir::pretty::format_g(b.lower, 8);
+        format!("[{p}, {p}]")
+    } else {
+        format!(
+            "[{}, {}]",
+            bound_text(b.lower, true),
+            bound_text(b.upper, false)
+        )
+    }
+}
+
 /// `tablog prob --bounds`: `name:<TAB>[lower, upper]`, names right-aligned.
 pub fn bounds_text(results: &[tablog_core::bounds::QueryBounds]) -> String {
     aligned(
         results
             .iter()
-            .map(|b| {
-                let interval = if b.is_exact() {
-                    let p = tablog_core::ir::pretty::format_g(b.lower, 8);
-                    format!("[{p}, {p}]")
-                } else {
-                    format!(
-                        "[{}, {}]",
-                        bound_text(b.lower, true),
-                        bound_text(b.upper, false)
-                    )
-                };
-                (b.name(), interval)
-            })
+            .map(|b| (b.name(), interval_text(b)))
             .collect(),
     )
 }

@@ -58,6 +58,8 @@ pub struct Repl {
     pub format: settings::Format,
     /// `:set search`: the strategy search of `:dt`.
     pub search: DtSearch,
+    /// `:set approx on`: bounds where exact compilation runs out (`tablog prob --bounds`).
+    pub approx: bool,
     /// Set by Ctrl-C while a query runs; grounding, compilation, the strategy search and
     /// sampling check it ([`Repl::run_options`] hands it to each run).
     pub interrupt: Option<Arc<AtomicBool>>,
@@ -95,6 +97,7 @@ impl Repl {
             options: RunOptions::default(),
             format: settings::Format::default(),
             search: DtSearch::default(),
+            approx: false,
             interrupt: None,
             quit: false,
             writes_files: true,

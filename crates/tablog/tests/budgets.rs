@@ -36,7 +36,7 @@ fn assert_message(stderr: &str, class: &str, stage: &str, option: &str) {
 
 #[test]
 fn node_budget_stops_compilation() {
-    let (code, stderr, _) = run("grid.pl", &["--max-nodes", "20000", "-v"]);
+    let (code, stderr, _) = run("grid.pl", &["--strict", "--max-nodes", "20000", "-v"]);
     assert_eq!(code, 1, "{stderr}");
     assert_message(
         &stderr,
@@ -57,7 +57,7 @@ fn node_budget_stops_compilation() {
 
 #[test]
 fn memory_budget_stops_compilation() {
-    let (code, stderr, _) = run("grid.pl", &["--max-memory", "16", "-v"]);
+    let (code, stderr, _) = run("grid.pl", &["--strict", "--max-memory", "16", "-v"]);
     assert_eq!(code, 1, "{stderr}");
     assert_message(
         &stderr,
@@ -74,7 +74,7 @@ fn memory_budget_stops_compilation() {
 
 #[test]
 fn time_budget_stops_compilation() {
-    let (code, stderr, elapsed) = run("grid.pl", &["--timeout", "0.5", "-v"]);
+    let (code, stderr, elapsed) = run("grid.pl", &["--strict", "--timeout", "0.5", "-v"]);
     assert_eq!(code, 1, "{stderr}");
     assert_message(
         &stderr,
@@ -84,6 +84,31 @@ fn time_budget_stops_compilation() {
     );
     assert!(stderr.contains("tablog::circuit::time_budget"), "{stderr}");
     assert!(elapsed < Duration::from_secs(30), "took {elapsed:?}");
+}
+
+/// Without `--strict`, a compilation that runs out of its budget gives way to the anytime
+/// bounds: a note on stderr naming the budget, and `q: [lower, upper]` lines on stdout.
+#[test]
+fn spent_budget_prints_bounds() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/budgets/grid.pl");
+    let out = Command::new(env!("CARGO_BIN_EXE_tablog"))
+        .args(["--max-nodes", "20000", "--timeout", "3"])
+        .arg(&path)
+        .output()
+        .expect("run tablog");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(stderr.contains("exact inference stopped"), "{stderr}");
+    assert!(stderr.contains("--max-nodes"), "{stderr}");
+    assert!(!stdout.is_empty(), "{stderr}");
+    for line in stdout.lines() {
+        let (_, interval) = line.rsplit_once(":\t").expect("name:<TAB>[lo, hi]");
+        let inner = interval.trim().trim_start_matches('[').trim_end_matches(']');
+        let (lo, hi) = inner.split_once(", ").expect("two bounds");
+        let (lo, hi): (f64, f64) = (lo.parse().unwrap(), hi.parse().unwrap());
+        assert!((0.0..=hi).contains(&lo) && hi <= 1.0, "{line}");
+    }
 }
 
 #[test]

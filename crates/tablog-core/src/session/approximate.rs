@@ -114,7 +114,7 @@ fn with_budgets(search: &BoundsOptions, options: &RunOptions) -> BoundsOptions {
 }
 
 /// A compilation that ran out of its time, node or memory budget (not one interrupted).
-fn is_budget(diags: &[Diagnostic]) -> bool {
+pub fn is_budget(diags: &[Diagnostic]) -> bool {
     diags.first().is_some_and(|d| {
         d.class == ErrorClass::CompilationLimit && d.code != "tablog::circuit::interrupted"
     })

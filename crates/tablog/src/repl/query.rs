@@ -65,6 +65,11 @@ pub fn run(repl: &mut Repl, input: &str) -> String {
         ground,
     } = prepared;
     let options = repl.run_options();
+    if repl.approx {
+        let mut out = approximate(repl, &mut session, &options, &vars);
+        out.push_str(&repl.timing(&session));
+        return out;
+    }
     let result = session.ground(&options).and_then(|(gp, output)| {
         let circuit = session.compile(&gp, &options)?;
         let answers = session.answers(&gp, &circuit, output.clone(), &options)?;
@@ -97,6 +102,50 @@ pub fn run(repl: &mut Repl, input: &str) -> String {
     };
     out.push_str(&repl.timing(&session));
     out
+}
+
+/// `:set approx on`: exact answers if the compilation finishes in half the time budget, else
+/// `goal: [lower, upper]` bounds from the rest of it (not kept in the cache).
+fn approximate(repl: &Repl, session: &mut Session, options: &RunOptions, vars: &[String]) -> String {
+    use tablog_core::session::Outcome;
+    let search = tablog_core::bounds::BoundsOptions {
+        gap: 1e-3,
+        ..Default::default()
+    };
+    match session.probabilities_or_bounds(options, &search, 0.5) {
+        Ok(Outcome::Exact(answers)) => format_answers(repl.format, answers, vars),
+        Ok(Outcome::Bounds {
+            bounds,
+            output,
+            why,
+        }) => {
+            let reason = why.first().map_or(String::new(), |d| d.message.clone());
+            let mut out = output;
+            out.push_str(&output::bounds_note(&bounds, &reason));
+            out.push('\n');
+            if repl.format == Format::Json {
+                let items: Vec<serde_json::Value> = bounds
+                    .results
+                    .iter()
+                    .map(|b| {
+                        serde_json::json!({
+                            "query": goal_text(&b.term),
+                            "lower": b.lower,
+                            "upper": b.upper,
+                            "exact": b.is_exact(),
+                        })
+                    })
+                    .collect();
+                out.push_str(&format!("{}\n", serde_json::Value::Array(items)));
+            } else {
+                for b in &bounds.results {
+                    out.push_str(&format!("{}: {}\n", goal_text(&b.term), output::interval_text(b)));
+                }
+            }
+            out
+        }
+        Err(diags) => repl.render(session, &diags),
+    }
 }
 
 /// The answers of a kept entry, formatted; `None` on an evaluation error, which the fresh path

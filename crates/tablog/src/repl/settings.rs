@@ -1,10 +1,12 @@
 //! `:set [OPTION [VALUE]]`: the REPL's options → their listing, or one changed.
 //!
-//! The options are the CLI flags that make sense between inputs: `timeout` (`--timeout`, the
+//! The options are the CLI flags that make sense between inputs: `approx` (`tablog prob
+//! --bounds`: queries answered by bounds when exact compilation runs out of half the time
+//! budget; such answers are not kept in the cache), `timeout` (`--timeout`, the
 //! time budget of each run in seconds), `format` (`--format text|json`, the layout of answers,
 //! `:dt`, `:map`, `:mpe` and `:explain`), `logspace` (`--logspace`, answers evaluated in log
 //! space), `search` (`tablog dt -s`, the strategy search of `:dt`) and `time` (the same switch
-//! as `:time`). They live in [`Repl`]: `options` (the [`tablog_core::session::RunOptions`] every run
+//! as `:time`). They live in [`Repl`]: `approx`, `options` (the [`tablog_core::session::RunOptions`] every run
 //! gets), `format`, `search` and `time`. A bad value changes nothing.
 
 use super::Repl;
@@ -22,6 +24,11 @@ pub enum Format {
 
 /// Every option: name, accepted values, what it does (for the listing and `:help`).
 pub const OPTIONS: &[(&str, &str, &str)] = &[
+    (
+        "approx",
+        "on|off",
+        "exact answers in half the time budget, else bounds [lo, hi] in the rest",
+    ),
     (
         "format",
         "text|json",
@@ -109,6 +116,7 @@ fn current(repl: &Repl, name: &str) -> Option<String> {
             Format::Text => "text".into(),
             Format::Json => "json".into(),
         },
+        "approx" => on_off(repl.approx),
         "logspace" => on_off(repl.options.logspace),
         "search" => match repl.search {
             DtSearch::Exact => "exact".into(),
@@ -141,6 +149,7 @@ fn assign(repl: &mut Repl, name: &str, value: &str) -> Result<(), String> {
                 _ => return Err(bad()),
             }
         }
+        "approx" => repl.approx = switch()?,
         "logspace" => repl.options.logspace = switch()?,
         "search" => {
             repl.search = match value {
