@@ -301,7 +301,11 @@ impl<'a> Worlds<'a> {
     fn world(&self, probability: f64) -> World {
         World {
             queries: self.query_values(),
-            choices: self.choices.iter().map(|n| self.value[n.0 as usize]).collect(),
+            choices: self
+                .choices
+                .iter()
+                .map(|n| self.value[n.0 as usize])
+                .collect(),
             probability,
         }
     }
@@ -368,7 +372,11 @@ impl<'a> Worlds<'a> {
 /// The probability of drawing `head` (an index, or [`NONE`]) from a group.
 fn head_probability(group: &crate::ground::ground_program::Group, head: u32) -> f64 {
     if head == NONE {
-        let drawn: f64 = group.members.iter().map(|&(i, _)| group.probs[i as usize]).sum();
+        let drawn: f64 = group
+            .members
+            .iter()
+            .map(|&(i, _)| group.probs[i as usize])
+            .sum();
         (1.0 - drawn).max(0.0)
     } else {
         group.probs[head as usize]

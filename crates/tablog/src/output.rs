@@ -413,22 +413,6 @@ pub fn explain_json_named(
     text
 }
 
-#[cfg(test)]
-mod tests {
-    use super::format_g_ln;
-
-    #[test]
-    fn values_below_f64s_range_print_from_their_logarithm() {
-        assert_eq!(
-            format_g_ln(-2000.0 * std::f64::consts::LN_2, 8),
-            "8.7098098e-603"
-        );
-        assert_eq!(format_g_ln(-1000.0 * std::f64::consts::LN_10, 3), "1e-1000");
-        assert_eq!(format_g_ln(0.25f64.ln(), 8), "0.25");
-        assert_eq!(format_g_ln(f64::NEG_INFINITY, 8), "0");
-    }
-}
-
 /// A bound printed to 8 significant digits, rounded outwards (a lower bound down, an upper
 /// one up) so that the printed interval still contains the value.
 fn bound_text(x: f64, lower: bool) -> String {
@@ -520,4 +504,20 @@ pub fn bounds_progress_line(p: &tablog_core::bounds::BoundsProgress) -> String {
         p.expanded,
         p.open
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::format_g_ln;
+
+    #[test]
+    fn values_below_f64s_range_print_from_their_logarithm() {
+        assert_eq!(
+            format_g_ln(-2000.0 * std::f64::consts::LN_2, 8),
+            "8.7098098e-603"
+        );
+        assert_eq!(format_g_ln(-1000.0 * std::f64::consts::LN_10, 3), "1e-1000");
+        assert_eq!(format_g_ln(0.25f64.ln(), 8), "0.25");
+        assert_eq!(format_g_ln(f64::NEG_INFINITY, 8), "0");
+    }
 }

@@ -104,7 +104,10 @@ fn spent_budget_prints_bounds() {
     assert!(!stdout.is_empty(), "{stderr}");
     for line in stdout.lines() {
         let (_, interval) = line.rsplit_once(":\t").expect("name:<TAB>[lo, hi]");
-        let inner = interval.trim().trim_start_matches('[').trim_end_matches(']');
+        let inner = interval
+            .trim()
+            .trim_start_matches('[')
+            .trim_end_matches(']');
         let (lo, hi) = inner.split_once(", ").expect("two bounds");
         let (lo, hi): (f64, f64) = (lo.parse().unwrap(), hi.parse().unwrap());
         assert!((0.0..=hi).contains(&lo) && hi <= 1.0, "{line}");

@@ -152,7 +152,11 @@ fn intervals_cover_the_exact_value_at_their_rate() {
         ("rare_evidence.pl", true, Method::MetropolisHastings),
     ];
     for (file, rare, method) in cases {
-        let mut s = if rare { sampling_case(file) } else { session(file) };
+        let mut s = if rare {
+            sampling_case(file)
+        } else {
+            session(file)
+        };
         let exact = s
             .probabilities(&RunOptions::default())
             .expect("exact inference")
@@ -177,7 +181,10 @@ fn intervals_cover_the_exact_value_at_their_rate() {
                 inside += usize::from(lo <= exact.probability && exact.probability <= hi);
             }
         }
-        eprintln!("{file} by {}: {inside} of {total} intervals hold the exact value", method.name());
+        eprintln!(
+            "{file} by {}: {inside} of {total} intervals hold the exact value",
+            method.name()
+        );
         assert!(
             inside * 100 >= total * 85,
             "{file} by {}: {inside} of {total} intervals hold the exact value",
@@ -192,7 +199,10 @@ fn intervals_cover_the_exact_value_at_their_rate() {
 fn rare_evidence_needs_the_chain_or_weights() {
     use tablog_core::sample::Method;
     let mut s = sampling_case("rare_evidence.pl");
-    let exact = s.probabilities(&RunOptions::default()).expect("exact").results;
+    let exact = s
+        .probabilities(&RunOptions::default())
+        .expect("exact")
+        .results;
     let run = |s: &mut Session, method| {
         let options = SampleOptions {
             samples: 20_000,
@@ -234,14 +244,19 @@ fn chain_worlds_satisfy_the_evidence() {
             keep_worlds: true,
             ..Default::default()
         };
-        s.sample(&RunOptions::default(), &options).expect("sampling").0
+        s.sample(&RunOptions::default(), &options)
+            .expect("sampling")
+            .0
     };
     let samples = run();
     assert_eq!(samples.worlds.len(), 500);
     assert!(samples.worlds.iter().all(|w| w.queries[2]));
     let same = run();
     let key = |s: &tablog_core::sample::Samples| {
-        s.worlds.iter().map(|w| w.choices.clone()).collect::<Vec<_>>()
+        s.worlds
+            .iter()
+            .map(|w| w.choices.clone())
+            .collect::<Vec<_>>()
     };
     assert_eq!(key(&samples), key(&same));
 }

@@ -19,7 +19,7 @@
 //! consecutive samples are less alike; standard errors come from batch means ([`super::Samples::batches`]).
 
 use super::{
-    head_probability, improbable_evidence, record, Method, Samples, SampleOptions, Worlds, NONE,
+    head_probability, improbable_evidence, record, Method, SampleOptions, Samples, Worlds, NONE,
 };
 use crate::diagnostics::Diagnostic;
 use crate::ground::ground_program::{GroundProgram, Lit, NodeId, NodeKind};
@@ -48,7 +48,10 @@ pub(super) fn sample(
     let cone_of: Vec<Vec<u32>> = gp
         .evidence
         .iter()
-        .map(|(t, _)| t.lit.map_or(Vec::new(), |l| groups_below(gp, l.node(), &movable)))
+        .map(|(t, _)| {
+            t.lit
+                .map_or(Vec::new(), |l| groups_below(gp, l.node(), &movable))
+        })
         .collect();
     start(worlds, options, &mut rng, &cone_of, &mut out)?;
     let cones: Vec<Vec<u32>> = cone_of.into_iter().filter(|c| !c.is_empty()).collect();

@@ -15,7 +15,7 @@
 //! drawn again, as by rejection).
 
 use super::{
-    head_probability, improbable_evidence, record, Method, Samples, SampleOptions, Worlds, NONE,
+    head_probability, improbable_evidence, record, Method, SampleOptions, Samples, Worlds, NONE,
 };
 use crate::diagnostics::Diagnostic;
 use crate::ground::ground_program::{Lit, NodeKind};

@@ -106,7 +106,12 @@ pub fn run(repl: &mut Repl, input: &str) -> String {
 
 /// `:set approx on`: exact answers if the compilation finishes in half the time budget, else
 /// `goal: [lower, upper]` bounds from the rest of it (not kept in the cache).
-fn approximate(repl: &Repl, session: &mut Session, options: &RunOptions, vars: &[String]) -> String {
+fn approximate(
+    repl: &Repl,
+    session: &mut Session,
+    options: &RunOptions,
+    vars: &[String],
+) -> String {
     use tablog_core::session::Outcome;
     let search = tablog_core::bounds::BoundsOptions {
         gap: 1e-3,
@@ -139,7 +144,11 @@ fn approximate(repl: &Repl, session: &mut Session, options: &RunOptions, vars: &
                 out.push_str(&format!("{}\n", serde_json::Value::Array(items)));
             } else {
                 for b in &bounds.results {
-                    out.push_str(&format!("{}: {}\n", goal_text(&b.term), output::interval_text(b)));
+                    out.push_str(&format!(
+                        "{}: {}\n",
+                        goal_text(&b.term),
+                        output::interval_text(b)
+                    ));
                 }
             }
             out
