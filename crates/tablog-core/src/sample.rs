@@ -403,11 +403,7 @@ fn rejection(worlds: &mut Worlds, options: &SampleOptions) -> Result<Samples, Ve
         let probability = draw(gp, &worlds.groups, &mut rng, &mut worlds.chosen);
         worlds.evaluate();
         if worlds.violations() > 0 {
-            out.rejected += 1;
-            rejected_in_a_row += 1;
-            if rejected_in_a_row > options.max_rejections {
-                return Err(vec![improbable_evidence(gp, out.rejected, out.accepted)]);
-            }
+            reject(gp, &mut out, &mut rejected_in_a_row, options)?;
             continue;
         }
         rejected_in_a_row = 0;
@@ -417,6 +413,21 @@ fn rejection(worlds: &mut Worlds, options: &SampleOptions) -> Result<Samples, Ve
         }
     }
     Ok(out)
+}
+
+/// Counts a world the evidence refused; the error once too many came in a row.
+fn reject(
+    gp: &GroundProgram,
+    out: &mut Samples,
+    in_a_row: &mut usize,
+    options: &SampleOptions,
+) -> Result<(), Vec<Diagnostic>> {
+    out.rejected += 1;
+    *in_a_row += 1;
+    if *in_a_row > options.max_rejections {
+        return Err(vec![improbable_evidence(gp, out.rejected, out.accepted)]);
+    }
+    Ok(())
 }
 
 /// Counts one accepted world of weight `w`.

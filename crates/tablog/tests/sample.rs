@@ -126,11 +126,12 @@ fn impossible_evidence_is_an_error_not_a_hang() {
     assert_eq!(diags[0].class.name(), "InconsistentEvidenceError");
 }
 
+/// A program of the shipped examples.
 fn sampling_case(file: &str) -> Session {
     let mut s = tablog::session();
     s.load_file(
         &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/sampling")
+            .join("../../examples")
             .join(file),
     )
     .expect("case loads");

@@ -434,6 +434,50 @@ impl Intervals {
         (1.0 - miss_lo, 1.0 - miss_hi)
     }
 
+    /// The least set of members closed under "some body holds", a literal holding when it
+    /// possibly does (`possible`: the members' upper bounds become 1) or surely does (their
+    /// lower bounds become 1).
+    fn crisp_fixpoint(&mut self, gp: &GroundProgram, members: &[NodeId], possible: bool) {
+        let holds = |s: &Self, l: Lit| {
+            let (lo, hi) = s.of(l);
+            if possible {
+                hi > 0.0
+            } else {
+                lo >= 1.0
+            }
+        };
+        loop {
+            let mut changed = false;
+            for &v in members {
+                let done = if possible {
+                    self.upper[v.0 as usize] > 0.0
+                } else {
+                    self.lower[v.0 as usize] >= 1.0
+                };
+                if done {
+                    continue;
+                }
+                let node = gp.node(v);
+                let derived = node.certain
+                    || node
+                        .bodies
+                        .iter()
+                        .any(|&b| gp.bodies[b as usize].iter().all(|&l| holds(self, l)));
+                if derived {
+                    if possible {
+                        self.upper[v.0 as usize] = 1.0;
+                    } else {
+                        self.lower[v.0 as usize] = 1.0;
+                    }
+                    changed = true;
+                }
+            }
+            if !changed {
+                return;
+            }
+        }
+    }
+
     /// A positive cycle: which members can still hold (the greatest set closed under
     /// "some body may hold") and lower bounds from the least fixpoint iterated from 0.
     fn cycle(&mut self, gp: &GroundProgram, members: &[NodeId]) {
@@ -441,28 +485,8 @@ impl Intervals {
             self.lower[v.0 as usize] = 0.0;
             self.upper[v.0 as usize] = 0.0;
         }
-        // Possible: least fixpoint of "some body has no literal that surely fails".
-        loop {
-            let mut changed = false;
-            for &v in members {
-                if self.upper[v.0 as usize] > 0.0 {
-                    continue;
-                }
-                let node = gp.node(v);
-                let possible = node.certain
-                    || node
-                        .bodies
-                        .iter()
-                        .any(|&b| gp.bodies[b as usize].iter().all(|&l| self.of(l).1 > 0.0));
-                if possible {
-                    self.upper[v.0 as usize] = 1.0;
-                    changed = true;
-                }
-            }
-            if !changed {
-                break;
-            }
-        }
+        // Possible: the least fixpoint of "some body has no literal that surely fails".
+        self.crisp_fixpoint(gp, members, true);
         // Upper bounds: union-bound iterates from there downwards. `P ≤ Σ_b min_l P(l)` holds
         // for the members' probabilities, so every iterate from bounds above `P` stays above.
         for _ in 0..members.len().clamp(2, 64) {
@@ -486,27 +510,7 @@ impl Intervals {
             }
         }
         // Surely true: the least fixpoint of "some body's literals all surely hold".
-        loop {
-            let mut changed = false;
-            for &v in members {
-                if self.lower[v.0 as usize] >= 1.0 {
-                    continue;
-                }
-                let node = gp.node(v);
-                let sure = node.certain
-                    || node
-                        .bodies
-                        .iter()
-                        .any(|&b| gp.bodies[b as usize].iter().all(|&l| self.of(l).0 >= 1.0));
-                if sure {
-                    self.lower[v.0 as usize] = 1.0;
-                    changed = true;
-                }
-            }
-            if !changed {
-                break;
-            }
-        }
+        self.crisp_fixpoint(gp, members, false);
         // Better lower bounds: Fréchet iterates from there, a bounded number of rounds.
         for _ in 0..members.len().clamp(2, 64) {
             let mut changed = false;

@@ -72,11 +72,7 @@ pub(super) fn sample(
         }
         weight *= evaluate(worlds, &plan);
         if weight <= 0.0 || worlds.violations() > 0 {
-            out.rejected += 1;
-            rejected_in_a_row += 1;
-            if rejected_in_a_row > options.max_rejections {
-                return Err(vec![improbable_evidence(gp, out.rejected, out.accepted)]);
-            }
+            super::reject(gp, &mut out, &mut rejected_in_a_row, options)?;
             continue;
         }
         rejected_in_a_row = 0;
