@@ -85,6 +85,7 @@ fn terms_print_as_the_cell_printer_prints_them() {
         let root = push(&term, &mut heap, &mut names);
         let cells = TermPrinter {
             cells: &heap.cells,
+            ground: &[],
             interner: &names,
         }
         .to_string(root);

@@ -212,6 +212,7 @@ impl<'p> Engine<'p> {
     pub fn show(&self, t: TermRef) -> String {
         TermPrinter {
             cells: &self.heap.cells,
+            ground: self.heap.ground_cells(),
             interner: &self.interner,
         }
         .to_string(t)

@@ -3,7 +3,7 @@
 //! occurrence, so two terms get the same key exactly when they are variants).
 
 use crate::ir::symbol::Sym;
-use crate::ir::term::{Cell, Template};
+use crate::ir::term::{Cell, Template, GROUND_BASE};
 use rustc_hash::FxHashMap;
 use std::cmp::Ordering;
 
@@ -20,17 +20,17 @@ pub struct Heap {
     walk_stack: Vec<TermRef>,
     /// Argument slots still to fill while a key is decoded (see `keys`).
     decode_slots: Vec<u32>,
-    /// Shared ground subterms of keys (`keys::T_GROUND`) decoded onto the heap and still
-    /// there: by key, by address, and the log (in address order) that undoing truncates.
-    /// Ground cells never change, so a key decoded again reuses its cells, and a term
-    /// encoded again is recognised without a walk.
-    shared_at: FxHashMap<u32, TermRef>,
-    shared_key_at: FxHashMap<TermRef, u32>,
-    shared_log: Vec<(TermRef, u32)>,
+    /// The persistent ground area (addresses from [`GROUND_BASE`]): shared ground subterms of
+    /// keys (`keys::T_GROUND`), each decoded once and never undone, since ground cells never
+    /// change. A key decoded again reuses them (a list suffix costs O(1), not its length),
+    /// and a term encoded again is recognised without a walk: by key, and by address.
+    ground: Vec<Cell>,
+    ground_of_key: FxHashMap<u32, TermRef>,
+    key_of_ground: FxHashMap<TermRef, u32>,
     /// The key store whose ids those are (`KeyStore::id`; 0 while none is recorded): a term
-    /// decoded from another store (`subquery/2`'s engine) is neither reused nor recorded, since
-    /// its ids mean other terms.
-    shared_owner: u64,
+    /// decoded from another store (`subquery/2`'s engine) goes on the ordinary heap and is
+    /// not recorded, since its ids mean other terms.
+    ground_owner: u64,
     /// Set when a unification failed because it would have built a cyclic term (the occurs
     /// check); the engine turns it into ProbLog's `OccursCheck` error.
     pub occurs_violation: bool,
@@ -70,27 +70,26 @@ impl Heap {
             self.cells[v as usize] = Cell::Ref(v);
         }
         self.cells.truncate(m.heap as usize);
-        if self.shared_log.is_empty() {
-            return;
+    }
+
+    /// The cell at address `i`, in the ordinary cells or the persistent ground area.
+    #[inline(always)]
+    pub fn at(&self, i: TermRef) -> Cell {
+        if i < GROUND_BASE {
+            self.cells[i as usize]
+        } else {
+            self.ground[(i - GROUND_BASE) as usize]
         }
-        while let Some(&(at, key)) = self.shared_log.last() {
-            if at < m.heap {
-                break;
-            }
-            self.shared_log.pop();
-            self.shared_key_at.remove(&at);
-            if self.shared_at.get(&key) == Some(&at) {
-                self.shared_at.remove(&key);
-            }
-        }
-        if self.shared_log.is_empty() {
-            self.shared_owner = 0;
-        }
+    }
+
+    /// The persistent ground area's cells (for printers).
+    pub fn ground_cells(&self) -> &[Cell] {
+        &self.ground
     }
 
     pub fn deref(&self, mut i: TermRef) -> TermRef {
         loop {
-            match self.cells[i as usize] {
+            match self.at(i) {
                 Cell::Ref(j) if j != i => i = j,
                 _ => return i,
             }
@@ -98,7 +97,7 @@ impl Heap {
     }
 
     pub fn cell(&self, i: TermRef) -> Cell {
-        self.cells[i as usize]
+        self.at(i)
     }
 
     pub fn new_var(&mut self) -> TermRef {
@@ -107,10 +106,11 @@ impl Heap {
         i
     }
 
-    /// True if the compound at `at` is a shared ground term decoded from a key.
+    /// True if the compound at `at` is a shared ground term decoded from a key (its cells are
+    /// in the persistent ground area).
     #[inline(always)]
     fn is_shared(&self, at: TermRef) -> bool {
-        !self.shared_key_at.is_empty() && self.shared_key_at.contains_key(&at)
+        at >= GROUND_BASE
     }
 
     /// Allocates `f/n` with argument slots to be filled (placeholders); returns its address.
@@ -121,38 +121,47 @@ impl Heap {
         h
     }
 
-    /// The cells that hold shared key `key` of store `store`, if they are on the heap.
+    /// The persistent cells of shared key `key` of store `store`, if decoded already.
     fn shared_term(&self, store: u64, key: u32) -> Option<TermRef> {
-        (self.shared_owner == store)
-            .then(|| self.shared_at.get(&key).copied())
+        (self.ground_owner == store)
+            .then(|| self.ground_of_key.get(&key).copied())
             .flatten()
     }
 
-    /// The shared key of store `store` whose cells are at `at`, if any.
+    /// The shared key of store `store` whose persistent cells are at `at`, if any.
     #[inline(always)]
     fn shared_key(&self, store: u64, at: TermRef) -> Option<u32> {
-        if self.shared_key_at.is_empty() || self.shared_owner != store {
+        if at < GROUND_BASE || self.ground_owner != store {
             return None;
         }
-        self.shared_key_at.get(&at).copied()
+        self.key_of_ground.get(&at).copied()
     }
 
-    /// Records that the cells at `at` hold shared ground key `key` of store `store` (see
-    /// `shared_at`); nothing is recorded for a second store.
-    fn remember_shared(&mut self, store: u64, at: TermRef, key: u32) {
-        if self.shared_owner == 0 {
-            self.shared_owner = store;
-        } else if self.shared_owner != store {
-            return;
+    /// Whether shared keys of store `store` may be decoded into the persistent area (the
+    /// first store to ask owns it).
+    fn owns_ground(&mut self, store: u64) -> bool {
+        if self.ground_owner == 0 {
+            self.ground_owner = store;
         }
-        self.shared_at.insert(key, at);
-        self.shared_key_at.insert(at, key);
-        self.shared_log.push((at, key));
+        self.ground_owner == store
+    }
+
+    /// Appends cells to the persistent area; the address of the first.
+    fn ground_push(&mut self, cells: &[Cell]) -> TermRef {
+        let at = GROUND_BASE + self.ground.len() as u32;
+        self.ground.extend_from_slice(cells);
+        at
+    }
+
+    /// Records that the persistent cells at `at` hold shared key `key`.
+    fn remember_ground(&mut self, at: TermRef, key: u32) {
+        self.ground_of_key.insert(key, at);
+        self.key_of_ground.insert(at, key);
     }
 
     pub fn is_var(&self, i: TermRef) -> bool {
         let d = self.deref(i);
-        self.cells[d as usize] == Cell::Ref(d)
+        self.at(d) == Cell::Ref(d)
     }
 
     pub fn push(&mut self, c: Cell) -> TermRef {
@@ -176,7 +185,7 @@ impl Heap {
     /// The cell to store in an argument slot that should hold term `t`.
     pub fn arg_cell(&self, t: TermRef) -> Cell {
         let d = self.deref(t);
-        match self.cells[d as usize] {
+        match self.at(d) {
             Cell::Functor(..) | Cell::Ref(_) => Cell::Ref(d),
             c => c,
         }
@@ -197,7 +206,7 @@ impl Heap {
     /// `Some((functor, arity, first_arg_index))` of a callable term.
     pub fn functor_of(&self, t: TermRef) -> Option<(Sym, u32, TermRef)> {
         let d = self.deref(t);
-        match self.cells[d as usize] {
+        match self.at(d) {
             Cell::Atom(a) => Some((a, 0, d + 1)),
             Cell::Functor(f, n) => Some((f, n, d + 1)),
             _ => None,
@@ -209,7 +218,7 @@ impl Heap {
     fn bind(&mut self, var: TermRef, value: TermRef) -> bool {
         let cell = self.arg_cell(value);
         if let Cell::Ref(target) = cell {
-            if matches!(self.cells[target as usize], Cell::Functor(..))
+            if matches!(self.at(target), Cell::Functor(..))
                 && self.occurs_in(var, target)
             {
                 self.occurs_violation = true;
@@ -234,7 +243,7 @@ impl Heap {
         let mut found = false;
         while let Some(x) = stack.pop() {
             let d = self.deref(x);
-            match self.cells[d as usize] {
+            match self.at(d) {
                 Cell::Ref(_) if d == var => {
                     found = true;
                     break;
@@ -299,7 +308,7 @@ impl Heap {
         if a == b {
             return true;
         }
-        match (self.cells[a as usize], self.cells[b as usize]) {
+        match (self.at(a), self.at(b)) {
             (Cell::Functor(f, n), Cell::Functor(g, m)) => {
                 if f != g || n != m {
                     return false;
@@ -311,12 +320,12 @@ impl Heap {
             }
             (Cell::Atom(x), Cell::Atom(y)) if x == y => true,
             (Cell::Ref(x), Cell::Atom(_) | Cell::Int(_)) if x == a => {
-                self.cells[a as usize] = self.cells[b as usize];
+                self.cells[a as usize] = self.at(b);
                 self.trail.push(a);
                 true
             }
             (Cell::Atom(_) | Cell::Int(_), Cell::Ref(y)) if y == b => {
-                self.cells[b as usize] = self.cells[a as usize];
+                self.cells[b as usize] = self.at(a);
                 self.trail.push(b);
                 true
             }
@@ -354,10 +363,10 @@ impl Heap {
         if a == b {
             return true;
         }
-        match (self.cells[a as usize], self.cells[b as usize]) {
+        match (self.at(a), self.at(b)) {
             (Cell::Ref(x), _) if x == a => {
                 // Bind the younger variable to the older one to keep chains short.
-                if matches!(self.cells[b as usize], Cell::Ref(y) if y == b) && b > a {
+                if matches!(self.at(b), Cell::Ref(y) if y == b) && b > a {
                     self.bind(b, a)
                 } else {
                     self.bind(a, b)
@@ -387,8 +396,8 @@ impl Heap {
         if a == b {
             return Ordering::Equal;
         }
-        let ca = self.cells[a as usize];
-        let cb = self.cells[b as usize];
+        let ca = self.at(a);
+        let cb = self.at(b);
         let rank = |c: Cell, i: u32| match c {
             Cell::Ref(x) if x == i => 0,
             Cell::Int(_) | Cell::Float(_) => 1,
@@ -444,7 +453,7 @@ impl Heap {
     /// True if the term has no unbound variable (iterative: no recursion on depth).
     pub fn is_ground(&self, t: TermRef) -> bool {
         let root = self.deref(t);
-        let n = match self.cells[root as usize] {
+        let n = match self.at(root) {
             Cell::Ref(_) => return false,
             Cell::Functor(_, n) => n,
             _ => return true,
@@ -452,7 +461,7 @@ impl Heap {
         let mut stack: Vec<TermRef> = Vec::new();
         for k in 1..=n {
             let d = self.deref(root + k);
-            match self.cells[d as usize] {
+            match self.at(d) {
                 Cell::Ref(_) => return false,
                 Cell::Functor(..) if !self.is_shared(d) => stack.push(d),
                 _ => {}
@@ -460,7 +469,7 @@ impl Heap {
         }
         while let Some(x) = stack.pop() {
             let d = self.deref(x);
-            match self.cells[d as usize] {
+            match self.at(d) {
                 Cell::Ref(_) => return false,
                 Cell::Functor(..) if self.is_shared(d) => {}
                 Cell::Functor(_, n) => stack.extend((1..=n).map(|k| d + k)),
@@ -475,7 +484,7 @@ impl Heap {
         let mut out = Vec::new();
         let mut cur = self.deref(t);
         loop {
-            match self.cells[cur as usize] {
+            match self.at(cur) {
                 Cell::Atom(a) if a == crate::ir::symbol::sym::NIL => return Some(out),
                 Cell::Functor(f, 2) if f == crate::ir::symbol::sym::DOT => {
                     out.push(cur + 1);

@@ -2,7 +2,7 @@
 //! point (`2.0`), atoms quoted only when needed, operators infix with minimal parentheses.
 
 use super::symbol::Interner;
-use super::term::Cell;
+use super::term::{Cell, GROUND_BASE};
 use std::fmt::Write;
 
 /// Formats a float like ProbLog (Python's `repr`: shortest round-trip digits, exponent form
@@ -343,9 +343,11 @@ impl<T: Tree> Printer<'_, T> {
     }
 }
 
-/// Prints terms stored as cells (a clause template or the engine heap).
+/// Prints terms stored as cells (a clause template, or the engine heap with its persistent
+/// ground area, addressed from [`GROUND_BASE`]).
 pub struct TermPrinter<'a> {
     pub cells: &'a [Cell],
+    pub ground: &'a [Cell],
     pub interner: &'a Interner,
 }
 
@@ -356,9 +358,17 @@ impl TermPrinter<'_> {
         out
     }
 
+    fn cell(&self, i: u32) -> Cell {
+        if i < GROUND_BASE {
+            self.cells[i as usize]
+        } else {
+            self.ground[(i - GROUND_BASE) as usize]
+        }
+    }
+
     fn deref(&self, mut i: u32) -> u32 {
         loop {
-            match self.cells[i as usize] {
+            match self.cell(i) {
                 Cell::Ref(j) if j != i => i = j,
                 _ => return i,
             }
@@ -374,7 +384,7 @@ impl Tree for TermPrinter<'_> {
     type Node = u32;
 
     fn view(&self, i: u32) -> View<'_> {
-        match self.cells[i as usize] {
+        match self.cell(i) {
             Cell::Ref(v) => View::HeapVar(v),
             Cell::Var(v) => View::TemplateVar(v),
             Cell::Atom(a) => View::Atom(self.interner.name(a)),
@@ -430,6 +440,7 @@ pub fn listing(
             }
             let p = TermPrinter {
                 cells: &clause.template.cells,
+                ground: &[],
                 interner: &prog.interner,
             };
             match clause.body {

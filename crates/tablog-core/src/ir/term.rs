@@ -8,6 +8,11 @@
 
 use super::symbol::Sym;
 
+/// Heap addresses from here on name cells of the grounding heap's persistent ground area
+/// (shared ground subterms of keys, decoded once and never undone); below it, the heap's
+/// ordinary cells.
+pub const GROUND_BASE: u32 = 1 << 31;
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Cell {
     /// Template only: clause-local variable number.

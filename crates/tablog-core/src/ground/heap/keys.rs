@@ -11,6 +11,7 @@
 //! canonical.
 
 use super::{Heap, TermRef, RECURSION_DEPTH};
+use crate::ir::term::GROUND_BASE;
 use crate::ir::symbol::{Interner, Sym};
 use crate::ir::term::Cell;
 use crate::term::Term;
@@ -180,7 +181,7 @@ impl KeyStore {
     /// Encodes `t` at `depth`; true if it is ground.
     fn encode_shallow(&mut self, heap: &Heap, t: TermRef, depth: u32) -> bool {
         let d = heap.deref(t);
-        match heap.cells[d as usize] {
+        match heap.at(d) {
             Cell::Functor(f, n) => {
                 if self.encode_known(heap, d, depth) {
                     return true;
@@ -268,7 +269,7 @@ impl KeyStore {
             match pending.pop().expect("non-empty") {
                 Pending::Term(x, dep) => {
                     let d = heap.deref(x);
-                    match heap.cells[d as usize] {
+                    match heap.at(d) {
                         Cell::Functor(..) if self.encode_known(heap, d, dep) => {}
                         Cell::Functor(f, n) => {
                             let start = self.scratch.len();
@@ -346,6 +347,7 @@ impl KeyStore {
         let root = self.decode(k, &mut heap);
         crate::ir::pretty::TermPrinter {
             cells: &heap.cells,
+            ground: heap.ground_cells(),
             interner,
         }
         .to_string(root)
@@ -514,6 +516,90 @@ impl KeyStore {
         Some(cell)
     }
 
+    /// The persistent cells of shared key `id` (decoded there first if they are not yet,
+    /// with the shared keys below it, children first and without recursion); `None` on a
+    /// heap whose persistent area belongs to another store.
+    fn ground_term(&self, id: KeyId, heap: &mut Heap) -> Option<TermRef> {
+        if !heap.owns_ground(self.id) {
+            return None;
+        }
+        if let Some(at) = heap.shared_term(self.id, id) {
+            return Some(at);
+        }
+        let mut stack = vec![(id, false)];
+        while let Some((k, children_done)) = stack.pop() {
+            if heap.shared_term(self.id, k).is_some() {
+                continue;
+            }
+            if children_done {
+                let at = self.persist_one(k, heap);
+                heap.remember_ground(at, k);
+                continue;
+            }
+            stack.push((k, true));
+            let words = &self.keys[k as usize];
+            let mut i = 0;
+            while i < words.len() {
+                if words[i] == T_GROUND && heap.shared_term(self.id, words[i + 1]).is_none() {
+                    stack.push((words[i + 1], false));
+                }
+                i += item_len(words[i]);
+            }
+        }
+        heap.shared_term(self.id, id)
+    }
+
+    /// Builds shared key `k` in the persistent area (the shared keys below it are there
+    /// already); the address of its root.
+    fn persist_one(&self, k: KeyId, heap: &mut Heap) -> TermRef {
+        let words = &self.keys[k as usize];
+        let base = GROUND_BASE + heap.ground.len() as u32;
+        let mut cells = Vec::with_capacity(words.len());
+        let mut pos = 0;
+        let root = self.build_ground(words, &mut pos, heap, base, &mut cells);
+        debug_assert_eq!(root, Cell::Ref(base), "a shared key is a compound");
+        heap.ground_push(&cells)
+    }
+
+    /// One item of a shared key's own words as persistent cells (its inline compounds are at
+    /// most [`SHARED_MIN_WORDS`] words, so this recursion is shallow).
+    fn build_ground(
+        &self,
+        words: &[u32],
+        pos: &mut usize,
+        heap: &Heap,
+        base: u32,
+        out: &mut Vec<Cell>,
+    ) -> Cell {
+        let wide = |at: usize| words[at] as u64 | ((words[at + 1] as u64) << 32);
+        let tag = words[*pos];
+        let cell = match tag {
+            T_ATOM => Cell::Atom(Sym(words[*pos + 1])),
+            T_STR => Cell::Str(Sym(words[*pos + 1])),
+            T_INT => Cell::Int(wide(*pos + 1) as i64),
+            T_FLOAT => Cell::Float(f64::from_bits(wide(*pos + 1))),
+            T_GROUND => Cell::Ref(
+                heap.shared_term(self.id, words[*pos + 1])
+                    .expect("the shared keys below are persisted first"),
+            ),
+            T_FUNCTOR => {
+                let (f, n) = (Sym(words[*pos + 1]), words[*pos + 2]);
+                *pos += 3;
+                let h = out.len();
+                out.push(Cell::Functor(f, n));
+                out.extend(std::iter::repeat_n(Cell::Int(0), n as usize));
+                for k in 1..=n as usize {
+                    let c = self.build_ground(words, pos, heap, base, out);
+                    out[h + k] = c;
+                }
+                return Cell::Ref(base + h as u32);
+            }
+            _ => unreachable!("a shared key is ground"),
+        };
+        *pos += item_len(tag);
+        cell
+    }
+
     fn decode_shallow(
         &self,
         words: &[u32],
@@ -531,15 +617,12 @@ impl KeyStore {
         if words[*pos] == T_GROUND {
             let id = words[*pos + 1];
             *pos += 2;
-            if let Some(at) = heap.shared_term(self.id, id) {
+            if let Some(at) = self.ground_term(id, heap) {
                 return Cell::Ref(at);
             }
+            // Another store's heap: decoded on the ordinary cells.
             let shared = &self.keys[id as usize];
-            let cell = self.decode_shallow(shared, &mut 0, heap, vars, depth + 1);
-            if let Cell::Ref(at) = cell {
-                heap.remember_shared(self.id, at, id);
-            }
-            return cell;
+            return self.decode_shallow(shared, &mut 0, heap, vars, depth + 1);
         }
         let f = Sym(words[*pos + 1]);
         let n = words[*pos + 2];
@@ -579,11 +662,6 @@ impl KeyStore {
                 }
                 sources.pop();
             }
-            // Reading the first item of a shared term's words: its root.
-            let starts_shared = match sources.last() {
-                Some(&(id, 0)) => Some(id),
-                _ => None,
-            };
             let (seq, at): (&[u32], &mut usize) = match sources.last_mut() {
                 Some((k, p)) => (&self.keys[*k as usize], p),
                 None => (words, &mut *pos),
@@ -593,7 +671,7 @@ impl KeyStore {
             } else if seq[*at] == T_GROUND {
                 let id = seq[*at + 1];
                 *at += 2;
-                match heap.shared_term(self.id, id) {
+                match self.ground_term(id, heap) {
                     Some(known) => Cell::Ref(known),
                     None => {
                         sources.push((id, 0));
@@ -607,11 +685,6 @@ impl KeyStore {
                 let n = seq[*at + 2];
                 *at += 3;
                 let h = heap.compound_shell(f, n);
-                if let Some(id) = starts_shared {
-                    // The root of a shared term: complete before anything can look it up
-                    // (its own items are read first, in preorder).
-                    heap.remember_shared(self.id, h, id);
-                }
                 slots.extend((1..=n).rev().map(|k| h + k));
                 Cell::Ref(h)
             };
