@@ -114,12 +114,14 @@ fn cases() -> Vec<Case> {
             Answer("q: 0"),
         ),
         // Recursion over a list's suffixes keeps one copy of each ground suffix (shared
-        // subterms), so memory is linear: ProbLog 2.3 answers in 59 MB; tablog once took 2.3 GB
-        // for 5000 items.
+        // subterms), so memory is linear: ProbLog 2.3 answers 10,000 items in 59 MB; tablog
+        // once took 2.3 GB for 5000. And its time is linear (the persistent ground area): 20,000
+        // items took 12 s in a release build when each level decoded its child's list, far
+        // past this case's 5 s; now a debug build needs about a second.
         Case {
             name: "list_suffixes",
-            program: format!("{lists}p :- numlist(1, 5000, L), sum_list(L, S), S > 0.\nquery(p).\n"),
-            expect: AnswerOrLimit("p: 1"),
+            program: format!("{lists}p :- numlist(1, 20000, L), sum_list(L, S), S > 0.\nquery(p).\n"),
+            expect: Answer("p: 1"),
         },
         case(
             "unknown_in_negation",

@@ -72,14 +72,20 @@ impl Heap {
         self.cells.truncate(m.heap as usize);
     }
 
-    /// The cell at address `i`, in the ordinary cells or the persistent ground area.
+    /// The cell at address `i`, in the ordinary cells or the persistent ground area. One
+    /// comparison on the ordinary path (the bounds check that indexing made anyway): an
+    /// address past the ordinary cells is one of the persistent area's.
     #[inline(always)]
-    pub fn at(&self, i: TermRef) -> Cell {
-        if i < GROUND_BASE {
-            self.cells[i as usize]
-        } else {
-            self.ground[(i - GROUND_BASE) as usize]
+    pub fn at(&self, i: TermRef) -> &Cell {
+        match self.cells.get(i as usize) {
+            Some(c) => c,
+            None => self.ground_at(i),
         }
+    }
+
+    #[inline(always)]
+    fn ground_at(&self, i: TermRef) -> &Cell {
+        &self.ground[(i - GROUND_BASE) as usize]
     }
 
     /// The persistent ground area's cells (for printers).
@@ -87,17 +93,23 @@ impl Heap {
         &self.ground
     }
 
+    #[inline(always)]
     pub fn deref(&self, mut i: TermRef) -> TermRef {
         loop {
-            match self.at(i) {
-                Cell::Ref(j) if j != i => i = j,
-                _ => return i,
+            match self.cells.get(i as usize) {
+                Some(&Cell::Ref(j)) if j != i => i = j,
+                Some(_) => return i,
+                // The persistent area holds no variables: a `Ref` there is an argument slot.
+                None => match self.ground[(i - GROUND_BASE) as usize] {
+                    Cell::Ref(j) => i = j,
+                    _ => return i,
+                },
             }
         }
     }
 
     pub fn cell(&self, i: TermRef) -> Cell {
-        self.at(i)
+        *self.at(i)
     }
 
     pub fn new_var(&mut self) -> TermRef {
@@ -161,7 +173,7 @@ impl Heap {
 
     pub fn is_var(&self, i: TermRef) -> bool {
         let d = self.deref(i);
-        self.at(d) == Cell::Ref(d)
+        *self.at(d) == Cell::Ref(d)
     }
 
     pub fn push(&mut self, c: Cell) -> TermRef {
@@ -185,7 +197,7 @@ impl Heap {
     /// The cell to store in an argument slot that should hold term `t`.
     pub fn arg_cell(&self, t: TermRef) -> Cell {
         let d = self.deref(t);
-        match self.at(d) {
+        match *self.at(d) {
             Cell::Functor(..) | Cell::Ref(_) => Cell::Ref(d),
             c => c,
         }
@@ -206,7 +218,7 @@ impl Heap {
     /// `Some((functor, arity, first_arg_index))` of a callable term.
     pub fn functor_of(&self, t: TermRef) -> Option<(Sym, u32, TermRef)> {
         let d = self.deref(t);
-        match self.at(d) {
+        match *self.at(d) {
             Cell::Atom(a) => Some((a, 0, d + 1)),
             Cell::Functor(f, n) => Some((f, n, d + 1)),
             _ => None,
@@ -218,9 +230,7 @@ impl Heap {
     fn bind(&mut self, var: TermRef, value: TermRef) -> bool {
         let cell = self.arg_cell(value);
         if let Cell::Ref(target) = cell {
-            if matches!(self.at(target), Cell::Functor(..))
-                && self.occurs_in(var, target)
-            {
+            if matches!(*self.at(target), Cell::Functor(..)) && self.occurs_in(var, target) {
                 self.occurs_violation = true;
                 return false;
             }
@@ -243,7 +253,7 @@ impl Heap {
         let mut found = false;
         while let Some(x) = stack.pop() {
             let d = self.deref(x);
-            match self.at(d) {
+            match *self.at(d) {
                 Cell::Ref(_) if d == var => {
                     found = true;
                     break;
@@ -308,7 +318,12 @@ impl Heap {
         if a == b {
             return true;
         }
-        match (self.at(a), self.at(b)) {
+        let (Some(&ca), Some(&cb)) = (self.cells.get(a as usize), self.cells.get(b as usize))
+        else {
+            // A term of the persistent area: the general walk.
+            return self.unify_deep(a, b);
+        };
+        match (ca, cb) {
             (Cell::Functor(f, n), Cell::Functor(g, m)) => {
                 if f != g || n != m {
                     return false;
@@ -320,12 +335,12 @@ impl Heap {
             }
             (Cell::Atom(x), Cell::Atom(y)) if x == y => true,
             (Cell::Ref(x), Cell::Atom(_) | Cell::Int(_)) if x == a => {
-                self.cells[a as usize] = self.at(b);
+                self.cells[a as usize] = cb;
                 self.trail.push(a);
                 true
             }
             (Cell::Atom(_) | Cell::Int(_), Cell::Ref(y)) if y == b => {
-                self.cells[b as usize] = self.at(a);
+                self.cells[b as usize] = ca;
                 self.trail.push(b);
                 true
             }
@@ -363,10 +378,10 @@ impl Heap {
         if a == b {
             return true;
         }
-        match (self.at(a), self.at(b)) {
+        match (*self.at(a), *self.at(b)) {
             (Cell::Ref(x), _) if x == a => {
                 // Bind the younger variable to the older one to keep chains short.
-                if matches!(self.at(b), Cell::Ref(y) if y == b) && b > a {
+                if matches!(*self.at(b), Cell::Ref(y) if y == b) && b > a {
                     self.bind(b, a)
                 } else {
                     self.bind(a, b)
@@ -396,8 +411,8 @@ impl Heap {
         if a == b {
             return Ordering::Equal;
         }
-        let ca = self.at(a);
-        let cb = self.at(b);
+        let ca = *self.at(a);
+        let cb = *self.at(b);
         let rank = |c: Cell, i: u32| match c {
             Cell::Ref(x) if x == i => 0,
             Cell::Int(_) | Cell::Float(_) => 1,
@@ -453,7 +468,7 @@ impl Heap {
     /// True if the term has no unbound variable (iterative: no recursion on depth).
     pub fn is_ground(&self, t: TermRef) -> bool {
         let root = self.deref(t);
-        let n = match self.at(root) {
+        let n = match *self.at(root) {
             Cell::Ref(_) => return false,
             Cell::Functor(_, n) => n,
             _ => return true,
@@ -461,7 +476,7 @@ impl Heap {
         let mut stack: Vec<TermRef> = Vec::new();
         for k in 1..=n {
             let d = self.deref(root + k);
-            match self.at(d) {
+            match *self.at(d) {
                 Cell::Ref(_) => return false,
                 Cell::Functor(..) if !self.is_shared(d) => stack.push(d),
                 _ => {}
@@ -469,7 +484,7 @@ impl Heap {
         }
         while let Some(x) = stack.pop() {
             let d = self.deref(x);
-            match self.at(d) {
+            match *self.at(d) {
                 Cell::Ref(_) => return false,
                 Cell::Functor(..) if self.is_shared(d) => {}
                 Cell::Functor(_, n) => stack.extend((1..=n).map(|k| d + k)),
@@ -484,7 +499,7 @@ impl Heap {
         let mut out = Vec::new();
         let mut cur = self.deref(t);
         loop {
-            match self.at(cur) {
+            match *self.at(cur) {
                 Cell::Atom(a) if a == crate::ir::symbol::sym::NIL => return Some(out),
                 Cell::Functor(f, 2) if f == crate::ir::symbol::sym::DOT => {
                     out.push(cur + 1);

@@ -11,9 +11,9 @@
 //! canonical.
 
 use super::{Heap, TermRef, RECURSION_DEPTH};
-use crate::ir::term::GROUND_BASE;
 use crate::ir::symbol::{Interner, Sym};
 use crate::ir::term::Cell;
+use crate::ir::term::GROUND_BASE;
 use crate::term::Term;
 use rustc_hash::FxHashMap;
 use std::sync::Arc;
@@ -181,7 +181,7 @@ impl KeyStore {
     /// Encodes `t` at `depth`; true if it is ground.
     fn encode_shallow(&mut self, heap: &Heap, t: TermRef, depth: u32) -> bool {
         let d = heap.deref(t);
-        match heap.at(d) {
+        match *heap.at(d) {
             Cell::Functor(f, n) => {
                 if self.encode_known(heap, d, depth) {
                     return true;
@@ -269,7 +269,7 @@ impl KeyStore {
             match pending.pop().expect("non-empty") {
                 Pending::Term(x, dep) => {
                     let d = heap.deref(x);
-                    match heap.at(d) {
+                    match *heap.at(d) {
                         Cell::Functor(..) if self.encode_known(heap, d, dep) => {}
                         Cell::Functor(f, n) => {
                             let start = self.scratch.len();
