@@ -41,8 +41,11 @@ pub struct Strategy {
     /// Every ground decision and its value, sorted by name (see [`sorted_choices`]).
     pub choices: Vec<Literal>,
     pub score: f64,
-    /// False for local search (a local optimum).
+    /// False for local search (a local optimum), and for an exact search the time budget cut.
     pub exact: bool,
+    /// When the time budget cut the exact search: an upper bound on the optimal expected
+    /// utility (`score` is the best found, the optimum lies between the two).
+    pub upper_bound: Option<f64>,
     /// Complete strategies evaluated (local search steps, or search leaves).
     pub evaluated: usize,
     /// Independent components the decisions split into (exact solver).
@@ -132,6 +135,8 @@ pub fn solve_exact(
 pub struct SearchLimits<'a> {
     pub deadline: Option<std::time::Instant>,
     pub interrupt: Option<&'a std::sync::atomic::AtomicBool>,
+    /// Stop after this many search nodes (tests look at a search cut part way).
+    pub max_visits: Option<u64>,
 }
 
 impl SearchLimits<'_> {
@@ -140,7 +145,14 @@ impl SearchLimits<'_> {
         SearchLimits {
             deadline: options.deadline,
             interrupt: options.interrupt.as_deref(),
+            max_visits: None,
         }
+    }
+
+    /// Whether the run's interrupt flag is up (Ctrl-C, a caller's Stop).
+    pub fn interrupted(&self) -> bool {
+        self.interrupt
+            .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
     }
 
     fn expired(&self) -> bool {
@@ -205,6 +217,8 @@ fn solve(
         .zip(&values[1..])
         .map(|(&(_, r), &p)| r * p / values[0])
         .sum();
+    let mut upper = score;
+    let mut cut = false;
     let mut assignment = vec![false; circuit.vars.len()];
     let count = components.len();
     for mut c in components {
@@ -212,12 +226,16 @@ fn solve(
             .sort_by_key(|&d| std::cmp::Reverse(decisions[d].level));
         let seed: Vec<bool> = c.decisions.iter().map(|&d| start[d]).collect();
         let best = search::optimise(circuit, &decisions, &exclusive, &c, seed, exact, limits);
-        if !best.complete {
+        // Cut by the time budget with a strategy in hand: keep it and the bound. Ctrl-C (or a
+        // cut before any strategy was found) stops the run.
+        if !best.complete && (limits.interrupted() || best.score == f64::NEG_INFINITY) {
             return Err(vec![search_stopped(limits, c.decisions.len(), best.score)]);
         }
         if best.score == f64::NEG_INFINITY {
             return Err(vec![no_strategy(gp)]);
         }
+        cut |= !best.complete;
+        upper += best.upper;
         score += best.score;
         evaluated += best.leaves;
         for (&d, &v) in c.decisions.iter().zip(&best.values) {
@@ -228,7 +246,8 @@ fn solve(
         choices: named(&decisions, &assignment),
         // A sum of no terms, or of -0.0 ones, is -0.0 in Rust; ProbLog's starts from 0.0.
         score: score + 0.0,
-        exact,
+        exact: exact && !cut,
+        upper_bound: cut.then_some(upper + 0.0),
         evaluated,
         components: count,
         circuit_nodes: 0,

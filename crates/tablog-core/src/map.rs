@@ -141,6 +141,7 @@ pub fn solve(gp: &GroundProgram, circuit: &Circuit) -> Result<Strategy, Vec<Diag
         })
         .collect();
     Ok(Strategy {
+        upper_bound: None,
         choices: sorted_choices(choices),
         score: best / z,
         exact: true,
@@ -175,6 +176,7 @@ pub fn marginal_map(gp: &GroundProgram, marginals: &[f64]) -> Result<Strategy, V
         choices.push(Literal::new(q.term.clone(), v));
     }
     Ok(Strategy {
+        upper_bound: None,
         choices: sorted_choices(choices),
         score,
         exact: false,

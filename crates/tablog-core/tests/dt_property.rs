@@ -415,6 +415,40 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+    /// An exact search cut after a few nodes (as the time budget cuts it) returns a strategy
+    /// whose score is its true expected utility, at most the optimum, and an upper bound at
+    /// least the optimum.
+    #[test]
+    fn cut_dt_search_brackets_the_optimum(p in program(), visits in 0u64..6) {
+        let text = source(&p);
+        let strategies = all_strategies(&p);
+        if strategies.is_empty() {
+            return Ok(());
+        }
+        let best = strategies.iter().map(|s| s.2).fold(f64::NEG_INFINITY, f64::max);
+        let mut session = Session::new();
+        session.load_source("random.pl", &text, Path::new(".")).expect("parses");
+        let (gp, circuit, _) = session
+            .decision_circuit(&RunOptions::default())
+            .map_err(|d| TestCaseError::fail(format!("{:?}\n{text}", d[0])))?;
+        let limits = tablog_core::dt::SearchLimits { max_visits: Some(visits), ..Default::default() };
+        let Ok(found) = session.solve_decisions(&gp, &circuit, DtSearch::Exact, &limits) else {
+            // Cut before local search found any admissible strategy.
+            return Ok(());
+        };
+        let (bits, head) = read_strategy(&p, &found);
+        let eu = expected_utility(&p, bits, head);
+        prop_assert!(eu.is_some_and(|eu| (eu - found.score).abs() < 1e-9), "EU {:?}, reported {}\n{}", eu, found.score, text);
+        prop_assert!(found.score <= best + 1e-9, "score {} above the optimum {}\n{}", found.score, best, text);
+        match found.upper_bound {
+            Some(upper) => prop_assert!(upper >= best - 1e-9, "bound {} below the optimum {}\n{}", upper, best, text),
+            None => prop_assert!((found.score - best).abs() < 1e-9, "uncut but not optimal\n{}", text),
+        }
+    }
+}
+
 /// A MAP problem: facts, rules over them, evidence on one atom, queries on some facts.
 #[derive(Clone, Debug)]
 struct MapProblem {

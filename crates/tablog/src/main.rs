@@ -165,6 +165,10 @@ struct DtArgs {
     /// `local` a greedy single-flip local search (approximate).
     #[arg(short, long, value_enum, default_value_t = SearchArg::Exhaustive)]
     search: SearchArg,
+    /// When the exact search runs out of time, stop with the error instead of printing the
+    /// best strategy found and a bound on the optimum.
+    #[arg(long)]
+    strict: bool,
 }
 
 #[derive(clap::Args)]
@@ -608,7 +612,14 @@ fn main() -> ExitCode {
                     SearchArg::Exhaustive => DtSearch::Exact,
                     SearchArg::Local => DtSearch::Local,
                 };
-                run_strategy(&a.common, |s, o| s.decide(o, search))
+                let strict = a.strict;
+                run_strategy(&a.common, move |s, o| {
+                    let (strategy, output) = s.decide(o, search)?;
+                    match strategy.upper_bound {
+                        Some(upper) if strict => Err(vec![search_cut(&strategy, upper)]),
+                        _ => Ok((strategy, output)),
+                    }
+                })
             }
             Command::Map(a) => {
                 let mode = if a.marginal {
@@ -748,6 +759,7 @@ fn run_strategy(
     if strategy.choices.is_empty() {
         eprintln!("% warning: no decisions found");
     }
+    eprint!("{}", tablog::output::strategy_note(&strategy));
     if args.verbose {
         eprintln!("% circuit: {} nodes", strategy.circuit_nodes);
         if strategy.exact {
@@ -766,6 +778,19 @@ fn run_strategy(
         StrategyFormat::Json => tablog::output::strategy_json(&strategy),
     });
     ExitCode::SUCCESS
+}
+
+/// `tablog dt --strict`: the error of an exact search the time budget cut.
+fn search_cut(strategy: &Strategy, upper: f64) -> Diagnostic {
+    Diagnostic::new(
+        tablog_core::diagnostics::ErrorClass::CompilationLimit,
+        "tablog::dt::time_budget",
+        format!(
+            "the exact strategy search ran out of time (`--timeout`); the best strategy found scores {} and the optimum is at most {upper}",
+            strategy.score
+        ),
+    )
+    .help("raise `--timeout`, or leave out `--strict` to get the best strategy found")
 }
 
 /// Loads the files, runs `run` with the common options (adjusted by `adjust`), prints the

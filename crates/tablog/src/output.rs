@@ -136,12 +136,24 @@ pub fn strategy_json(s: &Strategy) -> String {
         .iter()
         .map(|c| serde_json::json!({ "decision": c.term.to_string(), "value": u8::from(c.value) }))
         .collect();
-    let mut text = serde_json::to_string_pretty(
-        &serde_json::json!({ "choices": choices, "score": s.score, "exact": s.exact }),
-    )
-    .expect("JSON of plain values");
+    let mut value = serde_json::json!({ "choices": choices, "score": s.score, "exact": s.exact });
+    if let Some(u) = s.upper_bound {
+        value["upper_bound"] = serde_json::json!(u);
+    }
+    let mut text = serde_json::to_string_pretty(&value).expect("JSON of plain values");
     text.push('\n');
     text
+}
+
+/// The stderr note of a strategy search the time budget cut (empty when it was not).
+pub fn strategy_note(s: &Strategy) -> String {
+    match s.upper_bound {
+        Some(u) => format!(
+            "% the exact strategy search ran out of time (`--timeout`): the strategy below is the best found (expected utility {}); the optimum is at most {u}\n",
+            s.score
+        ),
+        None => String::new(),
+    }
 }
 
 /// Python's `round(x, 8)` as `problog lfi` prints weights.

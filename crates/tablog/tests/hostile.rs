@@ -317,11 +317,43 @@ fn decision_search_stops_at_the_deadline() {
     }
     check_program(
         "dt",
-        &["dt"],
+        &["dt", "--strict"],
         "decision_chain",
         &program,
         &Expect::AnswerOrLimit("SCORE: 0"),
     );
+    // Without --strict, a cut search prints the best strategy found and a bound.
+    let dir = std::env::temp_dir().join(format!("tablog-hostile-dt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch folder");
+    let file = dir.join("decision_chain.pl");
+    std::fs::write(&file, &program).expect("write program");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_tablog"))
+        .args(["dt", "--timeout", "2"])
+        .arg(&file)
+        .output()
+        .expect("run tablog");
+    let _ = std::fs::remove_dir_all(&dir);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    if stderr.contains("ran out of time") {
+        assert_eq!(out.status.code(), Some(0), "{stderr}");
+        let score: f64 = stdout
+            .lines()
+            .find_map(|l| l.strip_prefix("SCORE: "))
+            .expect("a SCORE line")
+            .parse()
+            .expect("a number");
+        let upper: f64 = stderr
+            .split("the optimum is at most ")
+            .nth(1)
+            .expect("the bound")
+            .trim()
+            .parse()
+            .expect("a number");
+        assert!(score <= upper, "{score} > {upper}");
+    }
 }
 
 /// Sampling is under `--timeout` too: a billion samples stop at the deadline.

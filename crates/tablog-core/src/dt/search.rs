@@ -63,6 +63,9 @@ pub struct Optimum {
     pub leaves: usize,
     /// False if the branch and bound was stopped by its limits before it proved the optimum.
     pub complete: bool,
+    /// An upper bound on the component's optimum: the score when complete, else the largest
+    /// of the score and the bounds of the subtrees the stopped search left unexplored.
+    pub upper: f64,
 }
 
 struct Search {
@@ -96,6 +99,8 @@ struct Search {
     /// Nodes of the branch and bound visited, and whether its limits stopped it.
     visited: u64,
     stopped: bool,
+    /// The largest bound of a subtree left unexplored when the search stopped.
+    unexplored_bound: f64,
 }
 
 impl Search {
@@ -232,16 +237,25 @@ impl Search {
 
     fn dfs(&mut self, k: usize, limits: &super::SearchLimits) {
         self.visited += 1;
-        if self.visited.is_multiple_of(1024) && limits.expired() {
+        if (self.visited.is_multiple_of(1024) && limits.expired())
+            || limits.max_visits.is_some_and(|m| self.visited > m)
+        {
             self.stopped = true;
         }
         if self.stopped {
+            self.unexplored(k);
             return;
         }
         let last = k + 1 == self.sigma.len();
         for v in [false, true] {
             self.sigma[k] = v;
             if !self.exclusive_ok(k) {
+                continue;
+            }
+            if self.stopped {
+                // The search stopped inside the `false` subtree: this sibling is unexplored.
+                self.eval_band(k + 1);
+                self.unexplored(k + 1);
                 continue;
             }
             self.eval_band(k + 1);
@@ -266,6 +280,16 @@ impl Search {
             }
             self.dfs(k + 1, limits);
         }
+    }
+}
+
+impl Search {
+    /// Notes the bound of a subtree the stopped search leaves unexplored (decisions below `k`
+    /// fixed, the bands up to `k` evaluated): the optimum is at most the incumbent or one of
+    /// these.
+    fn unexplored(&mut self, k: usize) {
+        self.bound_bands(k);
+        self.unexplored_bound = self.unexplored_bound.max(self.bound());
     }
 }
 
@@ -349,6 +373,7 @@ pub fn optimise(
         bound_prunes: vec![0; m],
         visited: 0,
         stopped: false,
+        unexplored_bound: f64::NEG_INFINITY,
     };
     search.eval_band(0);
     let local = search.local_search();
@@ -359,18 +384,26 @@ pub fn optimise(
         search.dfs(0, limits);
     }
     let complete = !search.stopped;
+    let best_score = search.best.as_ref().map_or(f64::NEG_INFINITY, |b| b.0);
+    let upper = if complete {
+        best_score
+    } else {
+        search.unexplored_bound.max(best_score)
+    };
     match search.best {
         Some((score, values)) => Optimum {
             values,
             score,
             leaves: search.leaves,
             complete,
+            upper,
         },
         None => Optimum {
             values: vec![false; m],
             score: f64::NEG_INFINITY,
             leaves: search.leaves,
             complete,
+            upper,
         },
     }
 }

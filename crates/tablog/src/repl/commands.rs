@@ -420,7 +420,8 @@ fn format_strategy(repl: &Repl, s: &Strategy, text: &str, dt: bool) -> String {
         Format::Text => output::strategy_text(s),
         Format::Json => output::strategy_json(s),
     };
-    format!("{text}{warn}{body}")
+    let cut = output::strategy_note(s);
+    format!("{text}{warn}{cut}{body}")
 }
 
 /// `:mpe`: the most probable world, printed like `tablog mpe`.
