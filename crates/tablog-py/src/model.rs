@@ -356,8 +356,110 @@ impl Model {
                 literals_to_py(py, &strategy.choices)?,
                 strategy.score.into_pyobject(py)?.into_any(),
                 strategy.exact.into_pyobject(py)?.to_owned().into_any(),
+                strategy.upper_bound.into_pyobject(py)?.into_any(),
             ],
         )
+    }
+
+    /// Anytime bounds (`tablog prob --bounds`): `([(term, lower, upper)], exact, note)`; exact
+    /// when the compilation finished in `exact_share` of the time budget, else `note` says
+    /// why it stopped and how far the search got.
+    #[pyo3(signature = (queries = None, evidence = Vec::new(), gap = 1e-3, exact_share = 0.5))]
+    fn bounds<'py>(
+        &mut self,
+        py: Python<'py>,
+        queries: Option<Vec<String>>,
+        evidence: Vec<(String, bool)>,
+        gap: f64,
+        exact_share: f64,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        if !(0.0..=1.0).contains(&gap) || !(0.0..=1.0).contains(&exact_share) {
+            return Err(PyValueError::new_err(
+                "gap and exact_share must be numbers from 0 to 1",
+            ));
+        }
+        let search = tablog_core::bounds::BoundsOptions {
+            gap,
+            ..Default::default()
+        };
+        let (outcome, _) = self.run(py, &queries, &Evidence::added(evidence), |s, o| {
+            s.probabilities_or_bounds(o, &search, exact_share)
+        })?;
+        let note = match &outcome {
+            tablog_core::session::Outcome::Exact(_) => String::new(),
+            tablog_core::session::Outcome::Bounds { bounds, why, .. } => {
+                let reason = why.first().map_or(String::new(), |d| d.message.clone());
+                tablog::output::bounds_note(bounds, &reason)
+            }
+        };
+        let exact = matches!(outcome, tablog_core::session::Outcome::Exact(_));
+        let rows: Vec<Bound<'py, PyAny>> = outcome
+            .bounds()
+            .iter()
+            .map(|b| {
+                Ok(PyTuple::new(
+                    py,
+                    [
+                        term_to_py(py, &b.term)?,
+                        b.lower.into_pyobject(py)?.into_any(),
+                        b.upper.into_pyobject(py)?.into_any(),
+                    ],
+                )?
+                .into_any())
+            })
+            .collect::<PyResult<_>>()?;
+        PyTuple::new(
+            py,
+            [
+                PyList::new(py, rows)?.into_any(),
+                exact.into_pyobject(py)?.to_owned().into_any(),
+                note.into_pyobject(py)?.into_any(),
+            ],
+        )
+    }
+
+    /// Estimates from `n` samples (`tablog sample --estimate`): `[(term, p, std_error,
+    /// lower, upper)]`, the interval at 95%, by `method` ("rejection", "likelihood", "mh").
+    #[pyo3(signature = (n, seed = 0, queries = None, evidence = Vec::new(), method = "rejection", burn_in = 1000))]
+    #[allow(clippy::too_many_arguments)]
+    fn estimate<'py>(
+        &mut self,
+        py: Python<'py>,
+        n: usize,
+        seed: u64,
+        queries: Option<Vec<String>>,
+        evidence: Vec<(String, bool)>,
+        method: &str,
+        burn_in: usize,
+    ) -> PyResult<Bound<'py, PyList>> {
+        let sampling = tablog_core::sample::SampleOptions {
+            samples: n,
+            seed,
+            method: sample_method(method)?,
+            burn_in,
+            ..Default::default()
+        };
+        let ((samples, _, _), _) = self.run(py, &queries, &Evidence::added(evidence), |s, o| {
+            s.sample(o, &sampling)
+        })?;
+        let rows: Vec<Bound<'py, PyAny>> = samples
+            .estimates_with_errors()
+            .iter()
+            .map(|e| {
+                Ok(PyTuple::new(
+                    py,
+                    [
+                        term_to_py(py, &e.answer.term)?,
+                        e.answer.probability.into_pyobject(py)?.into_any(),
+                        e.std_error.into_pyobject(py)?.into_any(),
+                        e.interval.0.into_pyobject(py)?.into_any(),
+                        e.interval.1.into_pyobject(py)?.into_any(),
+                    ],
+                )?
+                .into_any())
+            })
+            .collect::<PyResult<_>>()?;
+        PyList::new(py, rows)
     }
 
     /// MAP: `(assignment [(query atom, value)], score)`; `marginal` as `problog map`.
@@ -404,7 +506,8 @@ impl Model {
 
     /// Forward sampling given the evidence: `(query terms, worlds [(values, probability)],
     /// accepted, rejected)`; a world's values follow the query terms.
-    #[pyo3(signature = (n, seed = 0, queries = None, evidence = Vec::new()))]
+    #[pyo3(signature = (n, seed = 0, queries = None, evidence = Vec::new(), method = "rejection", burn_in = 1000))]
+    #[allow(clippy::too_many_arguments)]
     fn sample<'py>(
         &mut self,
         py: Python<'py>,
@@ -412,10 +515,20 @@ impl Model {
         seed: u64,
         queries: Option<Vec<String>>,
         evidence: Vec<(String, bool)>,
+        method: &str,
+        burn_in: usize,
     ) -> PyResult<Bound<'py, PyTuple>> {
+        let method = sample_method(method)?;
+        if method == tablog_core::sample::Method::Likelihood {
+            return Err(PyValueError::new_err(
+                "likelihood weighting gives weighted worlds: use estimate(method=\"likelihood\")",
+            ));
+        }
         let sampling = tablog_core::sample::SampleOptions {
             samples: n,
             seed,
+            method,
+            burn_in,
             keep_worlds: true,
             ..Default::default()
         };
@@ -652,5 +765,18 @@ impl Model {
             .collect();
         names.sort();
         names
+    }
+}
+
+/// A sampling method by its name.
+fn sample_method(name: &str) -> PyResult<tablog_core::sample::Method> {
+    use tablog_core::sample::Method;
+    match name {
+        "rejection" => Ok(Method::Rejection),
+        "likelihood" => Ok(Method::Likelihood),
+        "mh" => Ok(Method::MetropolisHastings),
+        other => Err(PyValueError::new_err(format!(
+            "method must be \"rejection\", \"likelihood\" or \"mh\", not {other:?}"
+        ))),
     }
 }

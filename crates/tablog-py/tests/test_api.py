@@ -223,3 +223,59 @@ def test_docstring_examples():
     for module in (tablog, tablog._model):
         failed, tried = doctest.testmod(module)
         assert tried > 0 and failed == 0, module.__name__
+
+
+RARE = """
+component(c1). component(c2). component(c3). component(c4). component(c5). component(c6).
+0.1::fault(C) :- component(C).
+0.9::detects(C) :- component(C).
+0.01::noise(C) :- component(C).
+fires(C) :- fault(C), detects(C).
+fires(C) :- noise(C).
+evidence(fires(c1)). evidence(fires(c2)). evidence(fires(c3)).
+evidence(fires(c4)). evidence(fires(c5)). evidence(fires(c6)).
+query(fault(c1)).
+"""
+
+
+def test_bounds_exact_when_the_compilation_finishes():
+    m = Model.from_string(ALARM)
+    b = m.bounds()
+    assert b.exact and b.note == ""
+    exact = m.probabilities()
+    for t, (lo, hi) in b.items():
+        assert lo == pytest.approx(exact[t]) and hi == pytest.approx(exact[t])
+    lo, hi = b["alarm"]
+    assert lo <= hi
+
+
+def test_bounds_past_the_exact_wall_contain_the_answer():
+    # With no time for exact compilation, the search alone bounds the query.
+    m = Model.from_string("0.3::a. 0.6::b. c :- a. c :- b. query(c).")
+    b = m.bounds(exact_share=0.0, gap=0.0)
+    (lo, hi), = b.values()
+    assert lo - 1e-9 <= 0.72 <= hi + 1e-9
+    with pytest.raises(ValueError):
+        m.bounds(gap=2)
+
+
+def test_estimates_under_rare_evidence():
+    m = Model.from_string(RARE)
+    exact = m.probabilities()["fault(c1)"]
+    for method in ("mh", "likelihood"):
+        (e,) = m.estimate(n=20000, seed=3, method=method).values()
+        assert abs(e.probability - exact) < 4 * e.std_error + 1e-3
+        assert e.interval[0] <= e.probability <= e.interval[1]
+    with pytest.raises(tablog.InconsistentEvidenceError):
+        m.estimate(n=100, method="rejection")
+    with pytest.raises(ValueError):
+        m.estimate(n=10, method="gibbs")
+    with pytest.raises(ValueError):
+        m.sample(n=10, method="likelihood")
+    chain = m.sample(n=200, seed=1, method="mh")
+    assert len(chain) == 200
+
+
+def test_cut_strategy_search_has_an_upper_bound():
+    s = Model.from_string("?::d. 0.5::p. w :- d, p. utility(w, 3). utility(d, -1).").decide()
+    assert s.upper_bound is None and s.exact

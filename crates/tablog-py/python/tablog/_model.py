@@ -14,6 +14,8 @@ __all__ = [
     "Model",
     "Probabilities",
     "Strategy",
+    "Bounds",
+    "Estimate",
     "Assignment",
     "MostProbableExplanation",
     "Samples",
@@ -65,12 +67,36 @@ class Strategy:
 
     choices: Dict[Term, bool]
     score: float
-    #: False for the local search's answer (a local optimum).
+    #: False for the local search's answer (a local optimum), and when the time budget cut
+    #: the exact search.
     exact: bool = True
+    #: When the time budget cut the exact search: the optimum is at most this.
+    upper_bound: Optional[float] = None
 
     def __iter__(self):
         # `choices, score = m.decide()` as with ProbLog's dtproblog().
         return iter((self.choices, self.score))
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A sampled estimate of a probability: the value, its standard error and its 95%
+    interval."""
+
+    probability: float
+    std_error: float
+    interval: Tuple[float, float]
+
+
+class Bounds(Probabilities):
+    """`{Term: (lower, upper)}` for every query, also indexable by the term's text; `exact`
+    when the compilation finished (the bounds are then equal), else `note` says which budget
+    stopped it and how far the search got."""
+
+    def __init__(self, exact: bool = True, note: str = ""):
+        super().__init__()
+        self.exact = exact
+        self.note = note
 
 
 @dataclass(frozen=True)
@@ -368,8 +394,36 @@ class Model:
     def decide(self, search: str = "exact", evidence: Evidence = None) -> Strategy:
         """DTProbLog: the strategy of maximum expected utility (`search="local"`: ProbLog's
         greedy local search)."""
-        choices, score, exact = self._native.decide(search, _evidence_pairs(evidence))
-        return Strategy(_literals(choices), score, exact)
+        choices, score, exact, upper = self._native.decide(search, _evidence_pairs(evidence))
+        return Strategy(_literals(choices), score, exact, upper)
+
+    def bounds(
+        self, queries: Queries = None, evidence: Evidence = None, gap: float = 1e-3, exact_share: float = 0.5
+    ) -> Bounds:
+        """A lower and an upper bound of every query given the evidence (`tablog prob
+        --bounds`): exact if the compilation finishes in `exact_share` of the time budget,
+        else anytime bounds found in the rest of it, narrowed until every interval is at most
+        `gap` wide."""
+        rows, exact, note = self._native.bounds(_query_texts(queries), _evidence_pairs(evidence), gap, exact_share)
+        out = Bounds(exact=exact, note=note)
+        for t, lo, hi in rows:
+            out[from_native(t)] = (lo, hi)
+        return out
+
+    def estimate(
+        self,
+        n: int = 1000,
+        seed: int = 0,
+        queries: Queries = None,
+        evidence: Evidence = None,
+        method: str = "rejection",
+        burn_in: int = 1000,
+    ) -> Dict[Term, Estimate]:
+        """Each query's probability estimated from `n` samples (`tablog sample --estimate`),
+        with its standard error and 95% interval; `method` is "rejection", "likelihood"
+        (likelihood weighting) or "mh" (Metropolis-Hastings, for rare evidence)."""
+        rows = self._native.estimate(n, seed, _query_texts(queries), _evidence_pairs(evidence), method, burn_in)
+        return {from_native(t): Estimate(p, se, (lo, hi)) for t, p, se, lo, hi in rows}
 
     def map(self, evidence: Evidence = None, marginal: bool = False) -> Assignment:
         """MAP: the most probable assignment of the query atoms given the evidence."""
@@ -381,10 +435,19 @@ class Model:
         queries, choices, log_p = self._native.mpe(_evidence_pairs(evidence))
         return MostProbableExplanation(_literals(queries), _literals(choices), log_p)
 
-    def sample(self, n: int = 100, seed: int = 0, queries: Queries = None, evidence: Evidence = None) -> Samples:
-        """`n` worlds drawn given the evidence (reproducible for a `seed`)."""
+    def sample(
+        self,
+        n: int = 100,
+        seed: int = 0,
+        queries: Queries = None,
+        evidence: Evidence = None,
+        method: str = "rejection",
+        burn_in: int = 1000,
+    ) -> Samples:
+        """`n` worlds drawn given the evidence (reproducible for a `seed`): by rejection, or
+        as a Metropolis-Hastings chain (`method="mh"`, after `burn_in` samples)."""
         terms, worlds, accepted, rejected = self._native.sample(
-            n, seed, _query_texts(queries), _evidence_pairs(evidence)
+            n, seed, _query_texts(queries), _evidence_pairs(evidence), method, burn_in
         )
         qs = [from_native(t) for t in terms]
         return Samples(
