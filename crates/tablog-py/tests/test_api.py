@@ -225,19 +225,6 @@ def test_docstring_examples():
         assert tried > 0 and failed == 0, module.__name__
 
 
-RARE = """
-component(c1). component(c2). component(c3). component(c4). component(c5). component(c6).
-0.1::fault(C) :- component(C).
-0.9::detects(C) :- component(C).
-0.01::noise(C) :- component(C).
-fires(C) :- fault(C), detects(C).
-fires(C) :- noise(C).
-evidence(fires(c1)). evidence(fires(c2)). evidence(fires(c3)).
-evidence(fires(c4)). evidence(fires(c5)). evidence(fires(c6)).
-query(fault(c1)).
-"""
-
-
 def test_bounds_exact_when_the_compilation_finishes():
     m = Model.from_string(ALARM)
     b = m.bounds()
@@ -259,12 +246,15 @@ def test_bounds_past_the_exact_wall_contain_the_answer():
         m.bounds(gap=2)
 
 
-def test_estimates_under_rare_evidence():
-    m = Model.from_string(RARE)
-    exact = m.probabilities()["fault(c1)"]
+def test_estimates_under_rare_evidence(root):
+    # Evidence of probability 1e-6: rejection gives up, the chain and the weights do not.
+    m = Model.load(root / "examples" / "rare_evidence.pl")
+    exact = m.probabilities()
     for method in ("mh", "likelihood"):
-        (e,) = m.estimate(n=20000, seed=3, method=method).values()
-        assert abs(e.probability - exact) < 4 * e.std_error + 1e-3
+        estimates = m.estimate(n=20000, seed=3, method=method)
+        assert set(estimates) == set(exact)
+        for t, e in estimates.items():
+            assert abs(e.probability - exact[t]) < 4 * e.std_error + 1e-3
         assert e.interval[0] <= e.probability <= e.interval[1]
     with pytest.raises(tablog.InconsistentEvidenceError):
         m.estimate(n=100, method="rejection")

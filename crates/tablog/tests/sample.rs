@@ -9,15 +9,16 @@ use tablog_core::Term;
 /// Four to five standard errors of an estimate from 20,000 samples (at most 0.0035 each).
 const TOLERANCE: f64 = 0.015;
 
-fn session(file: &str) -> Session {
+/// A session with `file` of `dir` (relative to this crate) loaded.
+fn loaded(dir: &str, file: &str) -> Session {
     let mut s = tablog::session();
-    s.load_file(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/golden/sample")
-            .join(file),
-    )
-    .expect("case loads");
+    s.load_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join(dir).join(file))
+        .expect("case loads");
     s
+}
+
+fn session(file: &str) -> Session {
+    loaded("tests/golden/sample", file)
 }
 
 #[test]
@@ -128,14 +129,7 @@ fn impossible_evidence_is_an_error_not_a_hang() {
 
 /// A program of the shipped examples.
 fn sampling_case(file: &str) -> Session {
-    let mut s = tablog::session();
-    s.load_file(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../examples")
-            .join(file),
-    )
-    .expect("case loads");
-    s
+    loaded("../../examples", file)
 }
 
 /// The stated 95% intervals hold the exact value at about their rate: over 40 seeds and every

@@ -55,23 +55,7 @@ impl Cone {
     /// The cone of `roots` (the query's and the evidence's literals).
     pub fn new(gp: &GroundProgram, roots: &[Lit], all_components: &[Vec<NodeId>]) -> Cone {
         let n = gp.nodes.len();
-        let mut inside = vec![false; n];
-        let mut stack: Vec<NodeId> = roots.iter().map(|l| l.node()).collect();
-        let mut groups = Vec::new();
-        while let Some(v) = stack.pop() {
-            if std::mem::replace(&mut inside[v.0 as usize], true) {
-                continue;
-            }
-            let node = gp.node(v);
-            if let NodeKind::Choice { group, .. } = node.kind {
-                groups.push(group);
-            }
-            for &b in &node.bodies {
-                stack.extend(gp.bodies[b as usize].iter().map(|l| l.node()));
-            }
-        }
-        groups.sort_unstable();
-        groups.dedup();
+        let (inside, groups) = gp.cone(roots.iter().map(|l| l.node()));
         let components: Vec<(Vec<NodeId>, bool)> = all_components
             .iter()
             .filter(|c| inside[c[0].0 as usize])

@@ -316,6 +316,29 @@ impl GroundProgram {
         }
     }
 
+    /// The cone of `roots`: which nodes they reach (per node), and the choice groups among
+    /// those, ascending.
+    pub fn cone(&self, roots: impl IntoIterator<Item = NodeId>) -> (Vec<bool>, Vec<u32>) {
+        let mut inside = vec![false; self.nodes.len()];
+        let mut stack: Vec<NodeId> = roots.into_iter().collect();
+        let mut groups = Vec::new();
+        while let Some(v) = stack.pop() {
+            if std::mem::replace(&mut inside[v.0 as usize], true) {
+                continue;
+            }
+            let node = self.node(v);
+            if let NodeKind::Choice { group, .. } = node.kind {
+                groups.push(group);
+            }
+            for &b in &node.bodies {
+                stack.extend(self.bodies[b as usize].iter().map(|l| l.node()));
+            }
+        }
+        groups.sort_unstable();
+        groups.dedup();
+        (inside, groups)
+    }
+
     /// Nodes reachable from the requested targets, in ascending id order.
     pub fn relevant_nodes(&self) -> Vec<NodeId> {
         let mut seen = vec![false; self.nodes.len()];

@@ -22,7 +22,7 @@ use super::{
     head_probability, improbable_evidence, record, Method, SampleOptions, Samples, Worlds, NONE,
 };
 use crate::diagnostics::Diagnostic;
-use crate::ground::ground_program::{GroundProgram, Lit, NodeId, NodeKind};
+use crate::ground::ground_program::{GroundProgram, NodeId};
 use crate::pyrandom::PyRandom;
 
 /// Tries of one block before the chain stays where it is.
@@ -146,25 +146,9 @@ fn draw_head(gp: &GroundProgram, g: u32, rng: &mut PyRandom) -> u32 {
 
 /// The movable groups below a node.
 fn groups_below(gp: &GroundProgram, root: NodeId, movable: &[u32]) -> Vec<u32> {
-    let mut seen = vec![false; gp.nodes.len()];
-    let mut stack = vec![root];
-    let mut out = Vec::new();
-    while let Some(n) = stack.pop() {
-        if std::mem::replace(&mut seen[n.0 as usize], true) {
-            continue;
-        }
-        let node = gp.node(n);
-        if let NodeKind::Choice { group, .. } = node.kind {
-            out.push(group);
-        }
-        for &b in &node.bodies {
-            stack.extend(gp.bodies[b as usize].iter().map(|l: &Lit| l.node()));
-        }
-    }
-    out.sort_unstable();
-    out.dedup();
-    out.retain(|g| movable.binary_search(g).is_ok());
-    out
+    let (_, mut groups) = gp.cone([root]);
+    groups.retain(|g| movable.binary_search(g).is_ok());
+    groups
 }
 
 fn below(rng: &mut PyRandom, n: usize) -> usize {
