@@ -7,6 +7,7 @@
 
 mod approximate;
 mod csv_load;
+mod library_path;
 mod more_evidence;
 mod sqlite_load;
 
@@ -107,6 +108,9 @@ pub struct Session {
     loader: Arc<dyn Loader>,
     /// The directory of the first file loaded (ProbLog resolves `csv_load/2` paths there).
     root_dir: Option<PathBuf>,
+    /// Folders searched for `library(NAME)` as `NAME.pl` before the bundled libraries
+    /// (ProbLog's `-L DIR`).
+    library_dirs: Vec<PathBuf>,
     pub timings: Timings,
 }
 
@@ -125,6 +129,7 @@ impl Session {
             loaded_files: HashSet::new(),
             loaded_libraries: HashSet::new(),
             root_dir: None,
+            library_dirs: Vec::new(),
             timings: Timings::default(),
             builtins: Builtins::standard(),
             loader: Arc::new(MemoryFiles::new()),
@@ -250,6 +255,10 @@ impl Session {
                 if name == "db" {
                     continue; // csv_load/2 is a load directive
                 }
+                if let Some(path) = self.library_file(name) {
+                    self.load_file(&path)?;
+                    continue;
+                }
                 let Some(text) = self.builtins.library(name) else {
                     return Err(vec![Diagnostic::new(
                         ErrorClass::IoError,
@@ -258,8 +267,13 @@ impl Session {
                     )
                     .at(target.span, "not a bundled library")
                     .help(format!(
-                        "bundled libraries: {}",
-                        self.builtins.library_names()
+                        "bundled libraries: {}{}",
+                        self.builtins.library_names(),
+                        if self.library_dirs.is_empty() {
+                            "; `-L DIR` adds a folder of libraries (DIR/NAME.pl)".to_string()
+                        } else {
+                            format!(", and NAME.pl in {}", self.library_dirs_text())
+                        }
                     ))]);
                 };
                 if self.loaded_libraries.insert(name.to_string()) {

@@ -34,7 +34,18 @@ struct Cli {
     #[arg(long, global = true, value_name = "MIB",
           default_value_t = tablog_core::loader::DEFAULT_MAX_FILE_BYTES >> 20)]
     max_file_size: u64,
+    /// An argument for the model, which `cmd_args(L)` gives as a list of atoms (ProbLog's
+    /// `-a`; repeat it for several).
+    #[arg(short = 'a', long = "arg", global = true, value_name = "ARG")]
+    model_args: Vec<String>,
+    /// A folder searched for `:- use_module(library(NAME)).` as `DIR/NAME.pl` (ProbLog's
+    /// `-L`; repeat it for several).
+    #[arg(short = 'L', long = "library", global = true, value_name = "DIR")]
+    library_dirs: Vec<PathBuf>,
 }
+
+/// `-a ARG` and `-L DIR` of the command line, for every model loaded.
+static MODEL_SETUP: std::sync::OnceLock<(Vec<String>, Vec<PathBuf>)> = std::sync::OnceLock::new();
 
 #[derive(Subcommand)]
 enum Command {
@@ -602,6 +613,7 @@ fn main() -> ExitCode {
         max_file_bytes: cli.max_file_size.saturating_mul(1 << 20),
         sandbox: cli.sandbox.clone(),
     });
+    let _ = MODEL_SETUP.set((cli.model_args.clone(), cli.library_dirs.clone()));
     // Deep recursion in user programs needs a large stack; the budget turns overflow into errors.
     let worker = std::thread::Builder::new()
         .stack_size(1 << 30)
@@ -690,6 +702,10 @@ fn load_stdin(session: &mut Session) -> Result<(), Vec<Diagnostic>> {
 /// A session with all `files` loaded, or the exit code after reporting their errors.
 fn load(files: &[PathBuf]) -> Result<Session, ExitCode> {
     let mut session = tablog::session();
+    let (model_args, library_dirs) = MODEL_SETUP.get().cloned().unwrap_or_default();
+    for dir in &library_dirs {
+        session.add_library_dir(dir);
+    }
     let mut errors = Vec::new();
     for f in files {
         let loaded = if f.as_os_str() == "-" {
@@ -701,11 +717,35 @@ fn load(files: &[PathBuf]) -> Result<Session, ExitCode> {
             errors.append(&mut e);
         }
     }
+    if errors.is_empty() && (!model_args.is_empty() || calls_cmd_args(&session)) {
+        // `cmd_args/1`: the `-a` arguments as atoms (`[]` without any), as in ProbLog.
+        let atoms: Vec<String> = model_args
+            .iter()
+            .map(|a| tablog_core::Term::atom(a.clone()).to_string())
+            .collect();
+        let clause = format!("cmd_args([{}]).\n", atoms.join(", "));
+        if let Err(mut e) =
+            session.load_source("<command line>", &clause, std::path::Path::new("."))
+        {
+            errors.append(&mut e);
+        }
+    }
     if errors.is_empty() {
         Ok(session)
     } else {
         Err(report(&session, &errors))
     }
+}
+
+/// Whether a loaded source mentions `cmd_args` (which then needs its clause, `[]` or not).
+fn calls_cmd_args(session: &Session) -> bool {
+    (0..session.sources.len() as u32).any(|i| {
+        session
+            .sources
+            .get(tablog_core::source::FileId(i))
+            .text
+            .contains("cmd_args")
+    })
 }
 
 /// Set when writing results to stdout failed (a full disk, a closed pipe): the run then

@@ -463,3 +463,37 @@ fn error_codes_only_with_verbose() {
     ]);
     assert!(err.contains("tablog::ground::instantiation"), "{err}");
 }
+
+/// ProbLog's `-a ARG` (`cmd_args/1`, `[]` without any) and `-L DIR` (a folder of libraries).
+#[test]
+fn model_arguments_and_library_folders() {
+    let dir = std::env::temp_dir().join(format!("tablog-cli-args-{}", std::process::id()));
+    let libs = dir.join("libs");
+    std::fs::create_dir_all(&libs).expect("scratch folders");
+    let model = dir.join("args.pl");
+    std::fs::write(&model, "p(X) :- cmd_args(X).\nquery(p(_)).\n").expect("write");
+    std::fs::write(libs.join("mylib.pl"), "twice(X, Y) :- Y is 2 * X.\n").expect("write");
+    let uses = dir.join("uses.pl");
+    std::fs::write(
+        &uses,
+        ":- use_module(library(mylib)).\np(Y) :- twice(21, Y).\nquery(p(_)).\n",
+    )
+    .expect("write");
+    let model_text = model.to_str().expect("utf-8 path");
+    let (code, out, _) = tablog(&[model_text, "-a", "hello", "-a", "two words"]);
+    assert_eq!(
+        (code, out.as_str()),
+        (0, "p([hello, 'two words']):\t1         \n")
+    );
+    let (code, out, _) = tablog(&[model_text]);
+    assert_eq!((code, out.as_str()), (0, "p([]):\t1         \n"));
+    let (code, out, _) = tablog(&[uses.to_str().unwrap(), "-L", libs.to_str().unwrap()]);
+    assert_eq!((code, out.as_str()), (0, "p(42):\t1         \n"));
+    let (code, _, err) = tablog(&[uses.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("unknown library `mylib`") && err.contains("-L"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
