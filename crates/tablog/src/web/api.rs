@@ -2,7 +2,7 @@
 //! program it carries → the response object (the CLI's `--format json` answers, or the
 //! diagnostics with their spans as line/column ranges of the program).
 //!
-//! Request: `{"program": TEXT, "task": "prob"|"dt"|"map"|"mpe"|"sample"|"explain"|"lfi"|
+//! Request: `{"program": TEXT, "task": "prob"|"bounds"|"dt"|"map"|"mpe"|"sample"|"explain"|"lfi"|
 //! "scene", "options": {...}}`. Options: `timeout` (seconds, at most the server's),
 //! `actions` (tabletop actions done first, as the REPL's `:do`), `search` (`exact`|`local`
 //! for dt), `samples` and `seed` (sample), `examples` (`.ev` text for lfi).
@@ -127,23 +127,58 @@ fn task_result(session: &mut Session, task: &str, options: &Value, run: &RunOpti
             let (q, text) = session.explain(run)?;
             Ok((parsed(output::explain_json(&q)), text))
         }
+        "bounds" => {
+            let search = tablog_core::bounds::BoundsOptions {
+                gap: options["gap"].as_f64().unwrap_or(1e-3).clamp(0.0, 1.0),
+                ..Default::default()
+            };
+            let outcome = session.probabilities_or_bounds(run, &search, 0.5)?;
+            let note = match &outcome {
+                tablog_core::session::Outcome::Exact(_) => String::new(),
+                tablog_core::session::Outcome::Bounds { bounds, why, .. } => {
+                    let reason = why.first().map_or(String::new(), |d| d.message.clone());
+                    output::bounds_note(bounds, &reason)
+                }
+            };
+            let exact = matches!(outcome, tablog_core::session::Outcome::Exact(_));
+            let result = json!({
+                "results": parsed(output::bounds_json(&outcome.bounds())),
+                "exact": exact,
+                "note": note,
+            });
+            Ok((result, outcome.output().to_string()))
+        }
         "sample" => {
+            use tablog_core::sample::Method;
             let sampling = tablog_core::sample::SampleOptions {
                 samples: options["samples"]
                     .as_u64()
                     .unwrap_or(1000)
                     .clamp(1, 1_000_000) as usize,
                 seed: options["seed"].as_u64().unwrap_or(0),
+                method: match options["method"].as_str() {
+                    Some("likelihood") => Method::Likelihood,
+                    Some("mh") => Method::MetropolisHastings,
+                    _ => Method::Rejection,
+                },
                 ..Default::default()
             };
             let (samples, _, text) = session.sample(run, &sampling)?;
             let estimates: Vec<Value> = samples
-                .estimates()
+                .estimates_with_errors()
                 .iter()
-                .map(|a| json!({"query": a.name(), "probability": a.probability}))
+                .map(|e| {
+                    json!({
+                        "query": e.answer.name(),
+                        "probability": e.answer.probability,
+                        "std_error": e.std_error,
+                        "interval": [e.interval.0, e.interval.1],
+                    })
+                })
                 .collect();
             let result = json!({
                 "results": estimates,
+                "method": sampling.method.name(),
                 "accepted": samples.accepted,
                 "rejected": samples.rejected,
             });
@@ -177,7 +212,7 @@ fn task_result(session: &mut Session, task: &str, options: &Value, run: &RunOpti
             "tablog::web::task",
             format!("unknown task `{other}`"),
         )
-        .help("tasks: prob, dt, map, mpe, sample, explain, lfi, scene")]),
+        .help("tasks: prob, bounds, dt, map, mpe, sample, explain, lfi, scene")]),
     }
 }
 
@@ -282,6 +317,29 @@ mod tests {
     fn ask(program: &str, task: &str, options: Value) -> Value {
         let request = json!({"program": program, "task": task, "options": options});
         run(&request, &limits(), Path::new("."), Arc::default())
+    }
+
+    #[test]
+    fn bounds_and_sampling_methods() {
+        let r = ask("0.3::a. b :- a. query(b).", "bounds", json!({}));
+        assert_eq!(r["ok"], true, "{r}");
+        assert_eq!(r["result"]["exact"], true);
+        let row = &r["result"]["results"][0];
+        assert_eq!(row["query"], "b");
+        assert!((row["lower"].as_f64().unwrap() - 0.3).abs() < 1e-12, "{r}");
+        assert!((row["upper"].as_f64().unwrap() - 0.3).abs() < 1e-12, "{r}");
+        let program = "0.3::a. 0.6::b. c :- a. c :- b. evidence(c). query(a).";
+        for method in ["rejection", "likelihood", "mh"] {
+            let options = json!({"samples": 2000, "seed": 1, "method": method});
+            let r = ask(program, "sample", options);
+            assert_eq!(r["ok"], true, "{r}");
+            let row = &r["result"]["results"][0];
+            let p = row["probability"].as_f64().unwrap();
+            let se = row["std_error"].as_f64().unwrap();
+            // P(a | c) = 0.3 / 0.72.
+            assert!((p - 0.3 / 0.72).abs() < 5.0 * se + 1e-3, "{method}: {r}");
+            assert!(row["interval"][0].as_f64().unwrap() <= p, "{r}");
+        }
     }
 
     #[test]
