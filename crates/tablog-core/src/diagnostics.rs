@@ -76,11 +76,13 @@ pub struct Diagnostic {
 }
 
 impl Diagnostic {
+    /// A diagnostic; a message longer than [`MAX_MESSAGE_CHARS`] (one that quotes a huge
+    /// term or atom) keeps its start and end around a note of how much was left out.
     pub fn new(class: ErrorClass, code: &'static str, message: impl Into<String>) -> Diagnostic {
         Diagnostic {
             class,
             code,
-            message: message.into(),
+            message: shortened(message.into()),
             span: None,
             label: String::new(),
             related: Vec::new(),
@@ -278,4 +280,19 @@ fn render_report(diags: &[Diagnostic], sources: &SourceMap, colour: bool, code: 
         }
     }
     out
+}
+
+/// The longest message a diagnostic keeps whole, in characters.
+pub const MAX_MESSAGE_CHARS: usize = 2000;
+
+/// `text`, or its first and last few hundred characters around `… (N characters left out) …`.
+fn shortened(text: String) -> String {
+    let count = text.chars().count();
+    if count <= MAX_MESSAGE_CHARS {
+        return text;
+    }
+    let keep = MAX_MESSAGE_CHARS / 4;
+    let head: String = text.chars().take(keep).collect();
+    let tail: String = text.chars().skip(count - keep).collect();
+    format!("{head}… ({} characters left out) …{tail}", count - 2 * keep)
 }

@@ -128,6 +128,13 @@ fn cases() -> Vec<Case> {
             "p :- \\+ nosuch.\nquery(p).\n",
             Error("UnknownClause"),
         ),
+        // A message that quotes a 200 KB atom keeps its ends only (the harness checks that
+        // stderr stays short); it once printed the whole atom.
+        case(
+            "huge_atom_in_a_message",
+            ":- use_module(library(string)).\np :- findall('f(', between(1, 100000, _), L), concat(L, A), term_to_atom(_, A).\nquery(p).\n",
+            Error("ParseError"),
+        ),
     ]
 }
 
