@@ -66,29 +66,21 @@ pub fn lower_item(
     }
 }
 
-fn name_anonymous(term: Term, counter: &mut u32) -> Term {
-    match term.kind {
-        TermKind::Var(v) if v == "_" => {
-            *counter += 1;
-            Term {
-                span: term.span,
-                kind: TermKind::Var(format!("_#{counter}")),
+/// Names every `_` of `term` apart (`_#1`, `_#2`, ... in reading order), walking it with an
+/// explicit stack: no recursion on the term's depth.
+fn name_anonymous(mut term: Term, counter: &mut u32) -> Term {
+    let mut stack: Vec<&mut Term> = vec![&mut term];
+    while let Some(t) = stack.pop() {
+        match &mut t.kind {
+            TermKind::Var(v) if v == "_" => {
+                *counter += 1;
+                *v = format!("_#{counter}");
             }
+            TermKind::Compound(_, args) => stack.extend(args.iter_mut().rev()),
+            _ => {}
         }
-        TermKind::Compound(f, args) => Term {
-            span: term.span,
-            kind: TermKind::Compound(
-                f,
-                args.into_iter()
-                    .map(|a| name_anonymous(a, counter))
-                    .collect(),
-            ),
-        },
-        kind => Term {
-            span: term.span,
-            kind,
-        },
     }
+    term
 }
 
 fn lower_directive(
@@ -439,27 +431,34 @@ fn constant_value(t: &Term) -> Option<f64> {
     }
 }
 
+/// Every goal of a body must be callable (an explicit stack: a body of many conjuncts is
+/// nested as deep).
 fn check_body(body: &Term, errors: &mut Vec<Diagnostic>) {
-    match &body.kind {
-        TermKind::Int(_) | TermKind::Float(_) | TermKind::Str(_) => errors.push(
-            Diagnostic::new(
-                ErrorClass::TypeError,
-                "tablog::lower::body",
-                "a clause body goal must be callable",
-            )
-            .at(body.span, "not a goal")
-            .help("body goals are atoms, compound terms or variables"),
-        ),
-        TermKind::Compound(f, args)
-            if matches!(f.as_str(), "," | ";" | "->" | "*->") && args.len() == 2 =>
-        {
-            check_body(&args[0], errors);
-            check_body(&args[1], errors);
+    let mut stack = vec![body];
+    while let Some(body) = stack.pop() {
+        match &body.kind {
+            TermKind::Int(_) | TermKind::Float(_) | TermKind::Str(_) => errors.push(
+                Diagnostic::new(
+                    ErrorClass::TypeError,
+                    "tablog::lower::body",
+                    "a clause body goal must be callable",
+                )
+                .at(body.span, "not a goal")
+                .help("body goals are atoms, compound terms or variables"),
+            ),
+            TermKind::Compound(f, args)
+                if matches!(f.as_str(), "," | ";" | "->" | "*->") && args.len() == 2 =>
+            {
+                stack.push(&args[1]);
+                stack.push(&args[0]);
+            }
+            TermKind::Compound(f, args)
+                if matches!(f.as_str(), "\\+" | "not") && args.len() == 1 =>
+            {
+                stack.push(&args[0])
+            }
+            _ => reject_choice_goals(body, errors),
         }
-        TermKind::Compound(f, args) if matches!(f.as_str(), "\\+" | "not") && args.len() == 1 => {
-            check_body(&args[0], errors)
-        }
-        _ => reject_choice_goals(body, errors),
     }
 }
 
@@ -468,7 +467,11 @@ fn check_body(body: &Term, errors: &mut Vec<Diagnostic>) {
 /// meta-call (`call/N`, `findall/3`, ...) could run. As a head it is refused by [`store`]; one
 /// built at run time is refused by the engine (`tablog::ground::reserved_choice`).
 fn reject_choice_goals(t: &Term, errors: &mut Vec<Diagnostic>) {
-    if let TermKind::Compound(f, args) = &t.kind {
+    let mut stack = vec![t];
+    while let Some(t) = stack.pop() {
+        let TermKind::Compound(f, args) = &t.kind else {
+            continue;
+        };
         if f == "$choice" && args.len() == 5 {
             errors.push(
                 Diagnostic::new(
@@ -479,31 +482,38 @@ fn reject_choice_goals(t: &Term, errors: &mut Vec<Diagnostic>) {
                 .at(t.span, "reserved goal")
                 .help("write the probabilistic clause itself, e.g. `0.5::p :- body.`, instead of its lowered choice goal"),
             );
-            return;
+            continue;
         }
-        args.iter().for_each(|a| reject_choice_goals(a, errors));
+        stack.extend(args.iter().rev());
     }
 }
 
 /// The variables of a body that its execution can bind: all but those only inside `\+ G`,
 /// `not(G)`, or the template and goal of `findall/3`, `all/3`, `all_or_none/3`, `forall/2`.
 fn collect_bindable_vars(t: &Term, out: &mut Vec<String>) {
-    match t.callable() {
-        Some(("\\+" | "not", [_])) | Some(("forall", [_, _])) => {}
-        Some(("findall" | "all" | "all_or_none", [_, _, result])) => collect_vars(result, out),
-        Some(("," | ";" | "->" | "*->", [a, b])) => {
-            collect_bindable_vars(a, out);
-            collect_bindable_vars(b, out);
+    let mut stack = vec![t];
+    while let Some(t) = stack.pop() {
+        match t.callable() {
+            Some(("\\+" | "not", [_])) | Some(("forall", [_, _])) => {}
+            Some(("findall" | "all" | "all_or_none", [_, _, result])) => collect_vars(result, out),
+            Some(("," | ";" | "->" | "*->", [a, b])) => {
+                stack.push(b);
+                stack.push(a);
+            }
+            _ => collect_vars(t, out),
         }
-        _ => collect_vars(t, out),
     }
 }
 
+/// The variables of `t` in reading order, each once (an explicit stack, no recursion).
 fn collect_vars(t: &Term, out: &mut Vec<String>) {
-    match &t.kind {
-        TermKind::Var(v) if !out.contains(v) => out.push(v.clone()),
-        TermKind::Compound(_, args) => args.iter().for_each(|a| collect_vars(a, out)),
-        _ => {}
+    let mut stack = vec![t];
+    while let Some(t) = stack.pop() {
+        match &t.kind {
+            TermKind::Var(v) if !out.contains(v) => out.push(v.clone()),
+            TermKind::Compound(_, args) => stack.extend(args.iter().rev()),
+            _ => {}
+        }
     }
 }
 

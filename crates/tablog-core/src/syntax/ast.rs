@@ -22,7 +22,34 @@ pub enum TermKind {
     Compound(String, Vec<Term>),
 }
 
+/// Dropping a term walks its arguments with an explicit stack: a term nested millions deep
+/// (a long list, `f(f(f(...)))`) is freed without recursion.
+impl Drop for Term {
+    fn drop(&mut self) {
+        let TermKind::Compound(_, args) = &mut self.kind else {
+            return;
+        };
+        if args
+            .iter()
+            .all(|a| !matches!(a.kind, TermKind::Compound(..)))
+        {
+            return;
+        }
+        let mut stack: Vec<Term> = std::mem::take(args);
+        while let Some(mut t) = stack.pop() {
+            if let TermKind::Compound(_, inner) = &mut t.kind {
+                stack.append(inner);
+            }
+        }
+    }
+}
+
 impl Term {
+    /// The term's kind, taken out of it (a `Term` cannot be destructured: it has a `Drop`).
+    pub fn into_kind(mut self) -> TermKind {
+        std::mem::replace(&mut self.kind, TermKind::Int(0))
+    }
+
     pub fn atom(span: Span, name: &str) -> Term {
         Term {
             span,
@@ -124,7 +151,7 @@ pub fn classify(term: Term, errors: &mut Vec<Diagnostic>) -> Option<Item> {
     let span = term.span;
     if let TermKind::Compound(f, args) = &term.kind {
         if (f == ":-" || f == "?-") && args.len() == 1 {
-            let TermKind::Compound(_, mut args) = term.kind else {
+            let TermKind::Compound(_, mut args) = term.into_kind() else {
                 unreachable!()
             };
             return Some(Item::Directive {
@@ -133,7 +160,7 @@ pub fn classify(term: Term, errors: &mut Vec<Diagnostic>) -> Option<Item> {
             });
         }
         if f == ":-" && args.len() == 2 {
-            let TermKind::Compound(_, mut args) = term.kind else {
+            let TermKind::Compound(_, mut args) = term.into_kind() else {
                 unreachable!()
             };
             let body = args.pop().expect("two arguments");
@@ -171,7 +198,7 @@ fn classify_head(term: Term, errors: &mut Vec<Diagnostic>) -> Option<Head> {
         let mut rest = term;
         loop {
             if rest.is_functor(";", 2) {
-                let TermKind::Compound(_, mut args) = rest.kind else {
+                let TermKind::Compound(_, mut args) = rest.into_kind() else {
                     unreachable!()
                 };
                 let right = args.pop().expect("two arguments");
@@ -214,7 +241,7 @@ fn classify_choice(term: Term, errors: &mut Vec<Diagnostic>) -> Option<Choice> {
         );
         return None;
     }
-    let TermKind::Compound(_, mut args) = term.kind else {
+    let TermKind::Compound(_, mut args) = term.into_kind() else {
         unreachable!()
     };
     let atom = args.pop().expect("two arguments");
@@ -223,7 +250,7 @@ fn classify_choice(term: Term, errors: &mut Vec<Diagnostic>) -> Option<Choice> {
     let annotation = match annot.callable() {
         Some(("?", [])) => Annotation::Decision,
         Some(("t", [_, ..])) => {
-            let TermKind::Compound(_, mut targs) = annot.kind else {
+            let TermKind::Compound(_, mut targs) = annot.into_kind() else {
                 unreachable!()
             };
             let init = targs.remove(0);
