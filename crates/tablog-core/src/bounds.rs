@@ -55,6 +55,9 @@ pub struct BoundsOptions {
     pub max_bytes: usize,
     /// Stop after splitting this many parts (tests look at the bounds part way).
     pub max_expansions: u64,
+    /// Search at most this many seconds from its start (before the deadline if that is
+    /// later): `tablog prob`'s fallback when the exact budget runs out early.
+    pub max_seconds: Option<f64>,
     pub progress: Option<BoundsHook>,
 }
 
@@ -66,6 +69,7 @@ impl Default for BoundsOptions {
             gap: 0.0,
             max_bytes: usize::MAX,
             max_expansions: u64::MAX,
+            max_seconds: None,
             progress: None,
         }
     }
@@ -116,6 +120,13 @@ pub struct Bounds {
 pub fn bounds(gp: &GroundProgram, options: &BoundsOptions) -> Result<Bounds, Vec<Diagnostic>> {
     let start = Instant::now();
     check(gp)?;
+    let own_deadline = options
+        .max_seconds
+        .and_then(|s| start.checked_add(Duration::from_secs_f64(s.clamp(0.0, 1e9))));
+    let deadline = match (options.deadline, own_deadline) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    };
     let mut evidence = Vec::new();
     for (t, value) in &gp.evidence {
         match (t.lit, value) {
@@ -167,7 +178,7 @@ pub fn bounds(gp: &GroundProgram, options: &BoundsOptions) -> Result<Bounds, Vec
         {
             break Some(Stopped::Interrupted);
         }
-        if options.deadline.is_some_and(|d| Instant::now() >= d) {
+        if deadline.is_some_and(|d| Instant::now() >= d) {
             break Some(Stopped::Time);
         }
         if searches.iter().map(QuerySearch::bytes).sum::<usize>() > options.max_bytes {

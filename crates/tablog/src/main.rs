@@ -1088,6 +1088,9 @@ fn exact_text(
 fn bounds_options(args: &ProbArgs, options: &RunOptions) -> tablog_core::bounds::BoundsOptions {
     let mut search = tablog_core::bounds::BoundsOptions {
         gap: args.gap,
+        // Not asked for bounds: after an exact budget that ran out early, search a tenth of
+        // the time budget (at least a second), not all of it.
+        max_seconds: (!args.bounds).then(|| (args.budget.timeout / 10.0).max(1.0)),
         ..Default::default()
     };
     if args.verbose {

@@ -491,7 +491,9 @@ pub fn bounds_note(bounds: &tablog_core::bounds::Bounds, reason: &str) -> String
     let state = match bounds.stopped {
         None => "the search decided every query: the bounds are exact".to_string(),
         Some(Stopped::Gap) => "every interval is within `--gap`".to_string(),
-        Some(Stopped::Time) => "the search ran out of time (`--timeout`)".to_string(),
+        Some(Stopped::Time) => {
+            "the search used its time (what `--timeout` left; at most a tenth of it unless `--bounds` was asked)".to_string()
+        }
         Some(Stopped::Interrupted) => "the search was interrupted".to_string(),
         Some(Stopped::Memory) => "the search ran out of memory (`--max-memory`)".to_string(),
         Some(Stopped::Expansions) => "the search reached its limit of splits".to_string(),
