@@ -467,6 +467,25 @@ fn the_page_in_a_real_browser() {
     );
     browser.screenshot("program_and_results");
 
+    // Bounds (exact here: lower = upper), and sampling by a chosen method with intervals.
+    browser.click("button[data-task=bounds]");
+    browser.wait(
+        "document.getElementById('results').innerText.includes('exact: the compilation finished')",
+        "the bounds table",
+    );
+    assert_eq!(
+        browser.eval("document.querySelector('#results th:nth-child(2)').innerText"),
+        "lower"
+    );
+    browser.eval("document.getElementById('method').value = 'mh'");
+    browser.click("button[data-task=sample]");
+    browser.wait(
+        "document.getElementById('results').innerText.includes('Metropolis-Hastings: 1000 samples')",
+        "the chain's estimates",
+    );
+    let interval = browser.eval("document.querySelector('#results td:nth-child(3)').innerText");
+    assert!(interval.as_str().unwrap().starts_with("± "), "{interval}");
+
     browser.set_program("a.\nb :- .\n");
     browser.click("button[data-task=prob]");
     browser.wait("document.querySelector('.diag') !== null", "the diagnostic");
