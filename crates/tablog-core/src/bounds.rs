@@ -12,8 +12,9 @@
 mod interval;
 mod search;
 
-use crate::diagnostics::{Diagnostic, ErrorClass};
-use crate::ground::ground_program::{GroundProgram, GroupKind, Lit};
+use crate::diagnostics::Diagnostic;
+use crate::evaluate::inconsistent_evidence;
+use crate::ground::ground_program::{GroundProgram, Lit};
 use crate::term::Term;
 use search::QuerySearch;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -119,7 +120,16 @@ pub struct Bounds {
 /// Bounds on every query of `gp` given its evidence.
 pub fn bounds(gp: &GroundProgram, options: &BoundsOptions) -> Result<Bounds, Vec<Diagnostic>> {
     let start = Instant::now();
-    check(gp)?;
+    let components = gp.all_components();
+    gp.check_worlds(
+        &gp.relevant_choices().1,
+        &components,
+        "bounds need",
+        (
+            "tablog::bounds::no_weight",
+            "tablog::bounds::negative_cycle",
+        ),
+    )?;
     let own_deadline = options
         .max_seconds
         .and_then(|s| start.checked_add(Duration::from_secs_f64(s.clamp(0.0, 1e9))));
@@ -133,10 +143,9 @@ pub fn bounds(gp: &GroundProgram, options: &BoundsOptions) -> Result<Bounds, Vec
             (Some(l), true) => evidence.push(l),
             (Some(l), false) => evidence.push(l.negate()),
             (None, false) => {}
-            (None, true) => return Err(vec![impossible_evidence(gp)]),
+            (None, true) => return Err(vec![inconsistent_evidence(gp)]),
         }
     }
-    let components = gp.all_components();
     let mut names: Vec<(String, usize)> = gp
         .queries
         .iter()
@@ -203,7 +212,7 @@ pub fn bounds(gp: &GroundProgram, options: &BoundsOptions) -> Result<Bounds, Vec
     let mut results = Vec::with_capacity(searches.len());
     for (s, (_, i)) in searches.iter().zip(&names) {
         let Some((lower, upper)) = search::conditional(s.joint_exactly()) else {
-            return Err(vec![impossible_evidence(gp)]);
+            return Err(vec![inconsistent_evidence(gp)]);
         };
         results.push(QueryBounds {
             term: gp.queries[*i].term.clone(),
@@ -243,58 +252,4 @@ fn progress(
         widest_query,
         finished,
     }
-}
-
-/// Decisions need a strategy, learnable parameters a value, and a cycle through a negation
-/// has no least model: the same errors as the compiler's and the sampler's.
-fn check(gp: &GroundProgram) -> Result<(), Vec<Diagnostic>> {
-    for scc in gp.all_components() {
-        if let Some(d) = gp.negative_cycle(&scc, "tablog::bounds::negative_cycle") {
-            return Err(vec![d]);
-        }
-    }
-    for n in gp.relevant_nodes() {
-        let crate::ground::ground_program::NodeKind::Choice { group, .. } = gp.node(n).kind else {
-            continue;
-        };
-        let g = &gp.groups[group as usize];
-        let (message, help) = if g.kind == GroupKind::Decision {
-            (
-                format!(
-                    "`{}` is a decision: bounds need a strategy",
-                    gp.node_name(n)
-                ),
-                "run `tablog dt FILE` to find the best strategy",
-            )
-        } else if g.probs.iter().any(|p| p.is_nan()) {
-            (
-                format!(
-                    "the learnable parameter of `{}` has no start value",
-                    gp.node_name(n)
-                ),
-                "give a start value `t(0.5)::...`, or learn it with `tablog lfi`",
-            )
-        } else {
-            continue;
-        };
-        return Err(vec![Diagnostic::new(
-            ErrorClass::InvalidValue,
-            "tablog::bounds::no_weight",
-            message,
-        )
-        .help(help)]);
-    }
-    Ok(())
-}
-
-fn impossible_evidence(gp: &GroundProgram) -> Diagnostic {
-    let mut d = Diagnostic::new(
-        ErrorClass::InconsistentEvidenceError,
-        "tablog::bounds::inconsistent_evidence",
-        "the evidence has probability 0",
-    );
-    if let Some((t, _)) = gp.evidence.first() {
-        d = d.at(t.span, "evidence");
-    }
-    d
 }

@@ -243,7 +243,7 @@ fn log_values(
     Ok((logs[1..].iter().map(|&v| (v - z).min(0.0)).collect(), edges))
 }
 
-fn inconsistent_evidence(gp: &GroundProgram) -> Diagnostic {
+pub(crate) fn inconsistent_evidence(gp: &GroundProgram) -> Diagnostic {
     let mut names: Vec<String> = gp
         .evidence
         .iter()

@@ -27,7 +27,7 @@ mod chain;
 mod weighting;
 
 use crate::diagnostics::{Diagnostic, ErrorClass};
-use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
+use crate::ground::ground_program::{GroundProgram, Lit, NodeId, NodeKind, NO_HEAD};
 use crate::pyrandom::PyRandom;
 use crate::term::Answer;
 use crate::term::Term;
@@ -229,26 +229,24 @@ struct Worlds<'a> {
     queries: Vec<(Term, Option<Lit>)>,
     /// Per node: its value in the current world.
     value: Vec<bool>,
-    /// Per group: the head drawn ([`NONE`] for none).
+    /// Per group: the head drawn ([`NO_HEAD`] for none).
     chosen: Vec<u32>,
     draws: u64,
 }
 
-const NONE: u32 = u32::MAX;
-
 impl<'a> Worlds<'a> {
     fn new(gp: &'a GroundProgram) -> Result<Worlds<'a>, Vec<Diagnostic>> {
-        let choices: Vec<NodeId> = gp
-            .relevant_nodes()
-            .into_iter()
-            .filter(|&n| matches!(gp.node(n).kind, NodeKind::Choice { .. }))
-            .collect();
-        let mut groups: Vec<u32> = choices.iter().map(|&n| group_of(gp, n)).collect();
-        groups.sort_unstable();
-        groups.dedup();
-        check_groups(gp, &groups)?;
+        let (choices, groups) = gp.relevant_choices();
         let components = gp.all_components();
-        check_cycles(gp, &components)?;
+        gp.check_worlds(
+            &groups,
+            &components,
+            "sampling needs",
+            (
+                "tablog::sample::no_weight",
+                "tablog::sample::negative_cycle",
+            ),
+        )?;
         let mut queries: Vec<(Term, Option<Lit>)> = Vec::new();
         for q in &gp.queries {
             if !queries.iter().any(|(n, _)| *n == q.term) {
@@ -262,7 +260,7 @@ impl<'a> Worlds<'a> {
             components,
             queries,
             value: vec![false; gp.nodes.len()],
-            chosen: vec![NONE; gp.groups.len()],
+            chosen: vec![NO_HEAD; gp.groups.len()],
             draws: 0,
         })
     }
@@ -314,7 +312,7 @@ impl<'a> Worlds<'a> {
     fn prior(&self) -> f64 {
         self.groups
             .iter()
-            .map(|&g| head_probability(&self.gp.groups[g as usize], self.chosen[g as usize]))
+            .map(|&g| self.gp.groups[g as usize].outcome_probability(self.chosen[g as usize]))
             .product()
     }
 
@@ -366,20 +364,6 @@ impl<'a> Worlds<'a> {
         } else {
             d
         }])
-    }
-}
-
-/// The probability of drawing `head` (an index, or [`NONE`]) from a group.
-fn head_probability(group: &crate::ground::ground_program::Group, head: u32) -> f64 {
-    if head == NONE {
-        let drawn: f64 = group
-            .members
-            .iter()
-            .map(|&(i, _)| group.probs[i as usize])
-            .sum();
-        (1.0 - drawn).max(0.0)
-    } else {
-        group.probs[head as usize]
     }
 }
 
@@ -443,34 +427,14 @@ fn record(out: &mut Samples, queries: &[bool], w: f64) {
     }
 }
 
-fn group_of(gp: &GroundProgram, n: NodeId) -> u32 {
-    match gp.node(n).kind {
-        NodeKind::Choice { group, .. } => group,
-        _ => unreachable!("only choice nodes have groups"),
-    }
-}
-
-/// Draws a head (or none: `u32::MAX`) for every group; returns the product of their
+/// Draws a head (or none: [`NO_HEAD`]) for every group; returns the product of their
 /// probabilities. Heads not in the ground program count as none.
 fn draw(gp: &GroundProgram, groups: &[u32], rng: &mut PyRandom, chosen: &mut [u32]) -> f64 {
     let mut probability = 1.0;
     for &g in groups {
-        let group = &gp.groups[g as usize];
-        let u = rng.random();
-        let mut acc = 0.0;
-        chosen[g as usize] = u32::MAX;
-        for &(index, _) in &group.members {
-            let p = group.probs[index as usize];
-            acc += p;
-            if u < acc {
-                chosen[g as usize] = index;
-                probability *= p;
-                break;
-            }
-        }
-        if chosen[g as usize] == u32::MAX {
-            probability *= (1.0 - acc).max(0.0);
-        }
+        let (head, p) = gp.groups[g as usize].pick(rng.random());
+        chosen[g as usize] = head;
+        probability *= p;
     }
     probability
 }
@@ -497,56 +461,6 @@ fn evaluate_component(gp: &GroundProgram, scc: &[NodeId], value: &mut [bool]) {
             return;
         }
     }
-}
-
-/// Decisions and learnable parameters without a start value cannot be sampled.
-fn check_groups(gp: &GroundProgram, groups: &[u32]) -> Result<(), Vec<Diagnostic>> {
-    for &g in groups {
-        let group = &gp.groups[g as usize];
-        let Some(&(_, node)) = group.members.first() else {
-            continue;
-        };
-        let (message, help) = match group.kind {
-            GroupKind::Decision => (
-                format!(
-                    "`{}` is a decision: sampling needs a strategy",
-                    gp.node_name(node)
-                ),
-                "run `tablog dt FILE` to find the best strategy",
-            ),
-            _ if group
-                .members
-                .iter()
-                .any(|&(i, _)| group.probs.get(i as usize).is_none_or(|p| p.is_nan())) =>
-            {
-                (
-                    format!(
-                        "the learnable parameter of `{}` has no start value",
-                        gp.node_name(node)
-                    ),
-                    "give a start value `t(0.5)::...`, or learn it with `tablog lfi`",
-                )
-            }
-            _ => continue,
-        };
-        return Err(vec![Diagnostic::new(
-            ErrorClass::InvalidValue,
-            "tablog::sample::no_weight",
-            message,
-        )
-        .help(help)]);
-    }
-    Ok(())
-}
-
-/// A negation inside a cycle has no least model (the compiler reports the same).
-fn check_cycles(gp: &GroundProgram, components: &[Vec<NodeId>]) -> Result<(), Vec<Diagnostic>> {
-    for scc in components {
-        if let Some(d) = gp.negative_cycle(scc, "tablog::sample::negative_cycle") {
-            return Err(vec![d]);
-        }
-    }
-    Ok(())
 }
 
 fn improbable_evidence(gp: &GroundProgram, rejected: usize, accepted: usize) -> Diagnostic {

@@ -23,9 +23,9 @@
 
 use crate::ground::ground_program::{GroundProgram, Lit, NodeId, NodeKind};
 
-/// A group's value in a partial assignment: unassigned, none of its heads, or one head.
-pub const UNASSIGNED: u32 = u32::MAX;
-pub const NO_HEAD: u32 = u32::MAX - 1;
+/// A group's value in a partial assignment that has none yet; an assigned group holds one of
+/// its outcomes (a head index, or `ground_program::NO_HEAD`).
+pub const UNASSIGNED: u32 = u32::MAX - 1;
 
 /// The part of a ground program one query's bounds depend on, with the static facts the
 /// interval rules use.
@@ -305,8 +305,7 @@ impl Intervals {
         }
     }
 
-    /// Evaluates the cone under `assigned` (per group: [`UNASSIGNED`], [`NO_HEAD`] or a head
-    /// index).
+    /// Evaluates the cone under `assigned` (per group: [`UNASSIGNED`] or an outcome).
     pub fn evaluate(&mut self, gp: &GroundProgram, cone: &Cone, assigned: &[u32]) {
         for &g in &cone.groups {
             let group = &gp.groups[g as usize];

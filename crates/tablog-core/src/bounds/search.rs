@@ -11,7 +11,7 @@
 //! literal with the largest one, to a choice. When no part is open the sums are the exact
 //! joint probabilities.
 
-use super::interval::{Cone, Intervals, NO_HEAD, UNASSIGNED};
+use super::interval::{Cone, Intervals, UNASSIGNED};
 use crate::ground::ground_program::{GroundProgram, Lit, NodeKind};
 use std::collections::BinaryHeap;
 
@@ -153,15 +153,8 @@ impl QuerySearch {
             }
             self.set_path(path);
             let group = &gp.groups[branch as usize];
-            let mut rest = 1.0;
-            let mut alternatives: Vec<(u32, f64)> = Vec::with_capacity(group.members.len() + 1);
-            for &(i, _) in &group.members {
-                let p = group.probs[i as usize].clamp(0.0, 1.0);
-                rest -= p;
-                alternatives.push((i, p));
-            }
-            alternatives.push((NO_HEAD, rest.max(0.0)));
-            for (value, p) in alternatives {
+            for value in group.outcomes() {
+                let p = group.outcome_probability(value);
                 if p <= 0.0 {
                     continue;
                 }
@@ -300,13 +293,8 @@ impl QuerySearch {
             .groups
             .iter()
             .copied()
-            .find(|&g| self.assigned[g as usize] == UNASSIGNED && reaches_cone(gp, g))
+            .find(|&g| self.assigned[g as usize] == UNASSIGNED)
     }
-}
-
-/// Whether a group has a member node (always, for a group of the cone; kept as a guard).
-fn reaches_cone(gp: &GroundProgram, g: u32) -> bool {
-    !gp.groups[g as usize].members.is_empty()
 }
 
 /// `P(q | e)` bounds from joint bounds; `None` when the evidence is impossible.

@@ -80,6 +80,48 @@ pub struct Group {
     pub vars: Option<KeyId>,
 }
 
+/// A group's outcome where none of its heads holds (a head not in the ground program counts
+/// as none too).
+pub const NO_HEAD: u32 = u32::MAX;
+
+impl Group {
+    /// The probability of `head`: a head index, or [`NO_HEAD`].
+    pub fn outcome_probability(&self, head: u32) -> f64 {
+        if head == NO_HEAD {
+            let drawn: f64 = self
+                .members
+                .iter()
+                .map(|&(i, _)| self.probs[i as usize])
+                .sum();
+            (1.0 - drawn).max(0.0)
+        } else {
+            self.probs[head as usize]
+        }
+    }
+
+    /// The group's outcomes: the heads in the ground program in order, then [`NO_HEAD`].
+    pub fn outcomes(&self) -> impl Iterator<Item = u32> + '_ {
+        self.members
+            .iter()
+            .map(|&(i, _)| i)
+            .chain(std::iter::once(NO_HEAD))
+    }
+
+    /// The outcome a uniform draw `u` in [0, 1) picks (the heads in order, then none), and
+    /// its probability.
+    pub fn pick(&self, u: f64) -> (u32, f64) {
+        let mut acc = 0.0;
+        for &(index, _) in &self.members {
+            let p = self.probs[index as usize];
+            acc += p;
+            if u < acc {
+                return (index, p);
+            }
+        }
+        (NO_HEAD, (1.0 - acc).max(0.0))
+    }
+}
+
 /// A query or evidence atom after grounding.
 #[derive(Clone, Debug)]
 pub struct Target {
@@ -314,6 +356,80 @@ impl GroundProgram {
                 .any(|&b| self.bodies[b as usize].iter().any(|l| l.node() == *n)),
             _ => scc.len() > 1,
         }
+    }
+
+    /// The relevant choice nodes (ascending) and their groups (ascending, once each).
+    pub fn relevant_choices(&self) -> (Vec<NodeId>, Vec<u32>) {
+        let choices: Vec<NodeId> = self
+            .relevant_nodes()
+            .into_iter()
+            .filter(|&n| matches!(self.node(n).kind, NodeKind::Choice { .. }))
+            .collect();
+        let mut groups: Vec<u32> = choices
+            .iter()
+            .filter_map(|&n| match self.node(n).kind {
+                NodeKind::Choice { group, .. } => Some(group),
+                _ => None,
+            })
+            .collect();
+        groups.sort_unstable();
+        groups.dedup();
+        (choices, groups)
+    }
+
+    /// Whether worlds of the program can be evaluated one by one without a circuit (the
+    /// sampler, the anytime bounds): every group in `groups` needs a probability (a decision
+    /// needs a strategy: "`d` is a decision: {needs} a strategy"; a learnable parameter a
+    /// start value), and no component may be a cycle through a negation (no least model).
+    /// `codes` are the caller's for the two errors.
+    pub fn check_worlds(
+        &self,
+        groups: &[u32],
+        components: &[Vec<NodeId>],
+        needs: &str,
+        codes: (&'static str, &'static str),
+    ) -> Result<(), Vec<Diagnostic>> {
+        for &g in groups {
+            let group = &self.groups[g as usize];
+            let Some(&(_, node)) = group.members.first() else {
+                continue;
+            };
+            let (message, help) = match group.kind {
+                GroupKind::Decision => (
+                    format!(
+                        "`{}` is a decision: {needs} a strategy",
+                        self.node_name(node)
+                    ),
+                    "run `tablog dt FILE` to find the best strategy",
+                ),
+                _ if group
+                    .members
+                    .iter()
+                    .any(|&(i, _)| group.probs.get(i as usize).is_none_or(|p| p.is_nan())) =>
+                {
+                    (
+                        format!(
+                            "the learnable parameter of `{}` has no start value",
+                            self.node_name(node)
+                        ),
+                        "give a start value `t(0.5)::...`, or learn it with `tablog lfi`",
+                    )
+                }
+                _ => continue,
+            };
+            return Err(vec![Diagnostic::new(
+                ErrorClass::InvalidValue,
+                codes.0,
+                message,
+            )
+            .help(help)]);
+        }
+        for scc in components {
+            if let Some(d) = self.negative_cycle(scc, codes.1) {
+                return Err(vec![d]);
+            }
+        }
+        Ok(())
     }
 
     /// The cone of `roots`: which nodes they reach (per node), and the choice groups among

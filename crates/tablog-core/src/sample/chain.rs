@@ -18,9 +18,7 @@
 //! A sample is taken every `n / 4` moves (`n` the movable groups, 1 to 16 moves), so that
 //! consecutive samples are less alike; standard errors come from batch means ([`super::Samples::batches`]).
 
-use super::{
-    head_probability, improbable_evidence, record, Method, SampleOptions, Samples, Worlds, NONE,
-};
+use super::{improbable_evidence, record, Method, SampleOptions, Samples, Worlds};
 use crate::diagnostics::Diagnostic;
 use crate::ground::ground_program::{GroundProgram, NodeId};
 use crate::pyrandom::PyRandom;
@@ -119,29 +117,17 @@ pub(super) fn sample(
     Ok(out)
 }
 
-/// The heads a group can draw (with a positive probability), none included.
+/// The outcomes a group can draw (with a positive probability), none included.
 fn heads(gp: &GroundProgram, g: u32) -> Vec<u32> {
     let group = &gp.groups[g as usize];
     group
-        .members
-        .iter()
-        .map(|&(i, _)| i)
-        .chain(std::iter::once(NONE))
-        .filter(|&h| head_probability(group, h) > 0.0)
+        .outcomes()
+        .filter(|&h| group.outcome_probability(h) > 0.0)
         .collect()
 }
 
 fn draw_head(gp: &GroundProgram, g: u32, rng: &mut PyRandom) -> u32 {
-    let group = &gp.groups[g as usize];
-    let u = rng.random();
-    let mut acc = 0.0;
-    for &(i, _) in &group.members {
-        acc += group.probs[i as usize];
-        if u < acc {
-            return i;
-        }
-    }
-    NONE
+    gp.groups[g as usize].pick(rng.random()).0
 }
 
 /// The movable groups below a node.

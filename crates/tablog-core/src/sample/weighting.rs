@@ -14,11 +14,9 @@
 //! Any other evidence is checked on the finished world, which weighs 0 when it fails (and is
 //! drawn again, as by rejection).
 
-use super::{
-    head_probability, improbable_evidence, record, Method, SampleOptions, Samples, Worlds, NONE,
-};
+use super::{improbable_evidence, record, Method, SampleOptions, Samples, Worlds};
 use crate::diagnostics::Diagnostic;
-use crate::ground::ground_program::{Lit, NodeKind};
+use crate::ground::ground_program::{Lit, NodeKind, NO_HEAD};
 use crate::pyrandom::PyRandom;
 
 /// Evidence on an atom with private choices: per rule, its other literals and the
@@ -55,15 +53,15 @@ pub(super) fn sample(
             let group = &gp.groups[g as usize];
             let heads: Vec<u32> = match &plan.allowed[g as usize] {
                 Some(allowed) => allowed.clone(),
-                None => all_heads(group),
+                None => group.outcomes().collect(),
             };
-            let mass: f64 = heads.iter().map(|&h| head_probability(group, h)).sum();
+            let mass: f64 = heads.iter().map(|&h| group.outcome_probability(h)).sum();
             weight *= mass;
             let u = rng.random() * mass;
             let mut acc = 0.0;
-            worlds.chosen[g as usize] = *heads.last().unwrap_or(&NONE);
+            worlds.chosen[g as usize] = *heads.last().unwrap_or(&NO_HEAD);
             for &h in &heads {
-                acc += head_probability(group, h);
+                acc += group.outcome_probability(h);
                 if u < acc {
                     worlds.chosen[g as usize] = h;
                     break;
@@ -79,16 +77,6 @@ pub(super) fn sample(
         record(&mut out, &worlds.query_values(), weight);
     }
     Ok(out)
-}
-
-/// Every head of a group that is in the ground program, then none.
-fn all_heads(group: &crate::ground::ground_program::Group) -> Vec<u32> {
-    group
-        .members
-        .iter()
-        .map(|&(i, _)| i)
-        .chain(std::iter::once(NONE))
-        .collect()
 }
 
 /// Evaluates the world, weighted atoms by their likelihood: the product of those.
@@ -194,7 +182,7 @@ fn plan(worlds: &Worlds) -> Result<Plan, Vec<Diagnostic>> {
         if let NodeKind::Choice { group, index, .. } = node.kind {
             let heads = plan.allowed[group as usize]
                 .take()
-                .unwrap_or_else(|| all_heads(&gp.groups[group as usize]));
+                .unwrap_or_else(|| gp.groups[group as usize].outcomes().collect());
             let kept: Vec<u32> = heads
                 .into_iter()
                 .filter(|&h| (h == index) == value)
