@@ -385,14 +385,8 @@ impl Model {
         let (outcome, _) = self.run(py, &queries, &Evidence::added(evidence), |s, o| {
             s.probabilities_or_bounds(o, &search, exact_share)
         })?;
-        let note = match &outcome {
-            tablog_core::session::Outcome::Exact(_) => String::new(),
-            tablog_core::session::Outcome::Bounds { bounds, why, .. } => {
-                let reason = why.first().map_or(String::new(), |d| d.message.clone());
-                tablog::output::bounds_note(bounds, &reason)
-            }
-        };
-        let exact = matches!(outcome, tablog_core::session::Outcome::Exact(_));
+        let note = tablog::output::outcome_note(&outcome);
+        let exact = outcome.is_exact();
         let rows: Vec<Bound<'py, PyAny>> = outcome
             .bounds()
             .iter()

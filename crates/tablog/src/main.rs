@@ -1128,14 +1128,9 @@ fn bounded_text(
     match outcome {
         Outcome::Exact(answers) if !args.bounds => return exact_text(session, answers, args),
         Outcome::Exact(answers) => eprint!("{}", answers.output),
-        Outcome::Bounds {
-            bounds,
-            output,
-            why,
-        } => {
+        Outcome::Bounds { output, .. } => {
             eprint!("{output}");
-            let reason = why.first().map_or(String::new(), |d| d.message.clone());
-            eprintln!("{}", tablog::output::bounds_note(bounds, &reason));
+            eprintln!("{}", tablog::output::outcome_note(outcome));
         }
     }
     let results = outcome.bounds();

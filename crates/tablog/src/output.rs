@@ -470,11 +470,19 @@ pub fn bounds_text(results: &[tablog_core::bounds::QueryBounds]) -> String {
 
 /// `--bounds --format json`: `[{"query", "lower", "upper", "exact"}]`.
 pub fn bounds_json(results: &[tablog_core::bounds::QueryBounds]) -> String {
+    bounds_json_named(results, &tablog_core::bounds::QueryBounds::name)
+}
+
+/// [`bounds_json`] with each `query` text given by `name` (the REPL names its goal).
+pub fn bounds_json_named(
+    results: &[tablog_core::bounds::QueryBounds],
+    name: &dyn Fn(&tablog_core::bounds::QueryBounds) -> String,
+) -> String {
     let items: Vec<serde_json::Value> = results
         .iter()
         .map(|b| {
             serde_json::json!({
-                "query": b.name(),
+                "query": name(b),
                 "lower": b.lower,
                 "upper": b.upper,
                 "exact": b.is_exact(),
@@ -484,10 +492,14 @@ pub fn bounds_json(results: &[tablog_core::bounds::QueryBounds]) -> String {
     format!("{}\n", serde_json::Value::Array(items))
 }
 
-/// The stderr note above bounds that stand in for exact answers: why, and how far the
-/// search got.
-pub fn bounds_note(bounds: &tablog_core::bounds::Bounds, reason: &str) -> String {
+/// The stderr note above bounds that stand in for exact answers (empty for exact ones): which
+/// budget stopped exact inference, and how far the search got.
+pub fn outcome_note(outcome: &tablog_core::session::Outcome) -> String {
     use tablog_core::bounds::Stopped;
+    let tablog_core::session::Outcome::Bounds { bounds, why, .. } = outcome else {
+        return String::new();
+    };
+    let reason = why.first().map_or("", |d| d.message.as_str());
     let state = match bounds.stopped {
         None => "the search decided every query: the bounds are exact".to_string(),
         Some(Stopped::Gap) => "every interval is within `--gap`".to_string(),

@@ -284,6 +284,8 @@ pub struct Intervals {
     pub upper: Vec<f64>,
     /// Scratch per class of a body's literals: (ΣL, ΠL, min U, count).
     scratch: Vec<(f64, f64, f64, f64)>,
+    /// Scratch per class of a node's bodies: (max L or ΣL, ΣU, Π(1 − U)).
+    class_sums: Vec<(f64, f64, f64)>,
 }
 
 impl Intervals {
@@ -292,6 +294,7 @@ impl Intervals {
             lower: vec![0.0; gp.nodes.len()],
             upper: vec![0.0; gp.nodes.len()],
             scratch: Vec::new(),
+            class_sums: Vec::new(),
         }
     }
 
@@ -375,22 +378,17 @@ impl Intervals {
         let classes = &cone.body_classes[v.0 as usize];
         let exclusive = &cone.exclusive[v.0 as usize];
         // Per class: (max L, or ΣL where the bodies exclude each other; ΣU; Π(1 − U)).
-        let mut per_class: [(f64, f64, f64); 8] = [(0.0, 0.0, 1.0); 8];
-        let mut spill: Vec<(f64, f64, f64)> = Vec::new();
+        self.class_sums.clear();
         for (i, &b) in node.bodies.iter().enumerate() {
             let (lo, hi) = self.body(gp, cone, b, monotone);
             if lo >= 1.0 {
                 return (1.0, 1.0);
             }
             let c = classes.get(i).copied().unwrap_or(0) as usize;
-            let slot = if c < 8 {
-                &mut per_class[c]
-            } else {
-                if spill.len() <= c - 8 {
-                    spill.resize(c - 7, (0.0, 0.0, 1.0));
-                }
-                &mut spill[c - 8]
-            };
+            if c >= self.class_sums.len() {
+                self.class_sums.resize(c + 1, (0.0, 0.0, 1.0));
+            }
+            let slot = &mut self.class_sums[c];
             if exclusive.get(c).copied().unwrap_or(false) {
                 slot.0 += lo;
             } else {
@@ -399,14 +397,8 @@ impl Intervals {
             slot.1 += hi;
             slot.2 *= 1.0 - hi;
         }
-        let count = if classes.is_empty() {
-            1
-        } else {
-            classes.iter().map(|&c| c as usize + 1).max().unwrap_or(1)
-        };
         let (mut miss_lo, mut miss_hi) = (1.0, 1.0);
-        for c in 0..count {
-            let (lo, sum_hi, miss) = if c < 8 { per_class[c] } else { spill[c - 8] };
+        for &(lo, sum_hi, miss) in &self.class_sums {
             let mut hi = sum_hi.min(1.0);
             if monotone {
                 hi = hi.min(1.0 - miss);

@@ -5,6 +5,7 @@
 use super::{Answers, RunOptions, Session};
 use crate::bounds::{self, Bounds, BoundsOptions, QueryBounds};
 use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::ground::ground_program::GroundProgram;
 use crate::ground::GroundTask;
 use std::time::Instant;
 
@@ -38,6 +39,11 @@ impl Outcome {
         }
     }
 
+    /// Whether the compilation finished (the bounds are the exact values).
+    pub fn is_exact(&self) -> bool {
+        matches!(self, Outcome::Exact(_))
+    }
+
     /// What grounding printed.
     pub fn output(&self) -> &str {
         match self {
@@ -57,11 +63,27 @@ impl Session {
         let mut options = options.clone();
         options.ground.task = GroundTask::Marginals;
         let (gp, output) = self.ground(&options)?;
-        let search = with_budgets(search, &options);
+        Ok((self.search_bounds(&gp, search, &options)?, output))
+    }
+
+    /// The bounds search under the run's deadline, interrupt flag and memory budget (where
+    /// `search` names none), timed as the `bounds` stage.
+    fn search_bounds(
+        &mut self,
+        gp: &GroundProgram,
+        search: &BoundsOptions,
+        options: &RunOptions,
+    ) -> Result<Bounds, Vec<Diagnostic>> {
+        let mut search = search.clone();
+        search.deadline = search.deadline.or(options.compile.deadline);
+        if search.interrupt.is_none() {
+            search.interrupt = options.compile.interrupt.clone();
+        }
+        search.max_bytes = search.max_bytes.min(options.compile.max_bytes);
         let start = Instant::now();
-        let result = bounds::bounds(&gp, &search);
+        let result = bounds::bounds(gp, &search);
         self.timings.stages.push(("bounds", start.elapsed()));
-        Ok((result?, output))
+        result
     }
 
     /// Exact probabilities if the compilation finishes within `exact_share` of the time budget
@@ -90,27 +112,12 @@ impl Session {
             Err(d) if is_budget(&d) => d,
             Err(d) => return Err(d),
         };
-        let search = with_budgets(search, options);
-        let start = Instant::now();
-        let result = bounds::bounds(&gp, &search);
-        self.timings.stages.push(("bounds", start.elapsed()));
         Ok(Outcome::Bounds {
-            bounds: result?,
+            bounds: self.search_bounds(&gp, search, options)?,
             output,
             why,
         })
     }
-}
-
-/// The run's deadline, interrupt flag and memory budget, where the search options name none.
-fn with_budgets(search: &BoundsOptions, options: &RunOptions) -> BoundsOptions {
-    let mut search = search.clone();
-    search.deadline = search.deadline.or(options.compile.deadline);
-    if search.interrupt.is_none() {
-        search.interrupt = options.compile.interrupt.clone();
-    }
-    search.max_bytes = search.max_bytes.min(options.compile.max_bytes);
-    search
 }
 
 /// A compilation that ran out of its time, node or memory budget (not one interrupted).

@@ -117,44 +117,29 @@ fn approximate(
         gap: 1e-3,
         ..Default::default()
     };
-    match session.probabilities_or_bounds(options, &search, 0.5) {
-        Ok(Outcome::Exact(answers)) => format_answers(repl.format, answers, vars),
-        Ok(Outcome::Bounds {
-            bounds,
-            output,
-            why,
-        }) => {
-            let reason = why.first().map_or(String::new(), |d| d.message.clone());
-            let mut out = output;
-            out.push_str(&output::bounds_note(&bounds, &reason));
-            out.push('\n');
-            if repl.format == Format::Json {
-                let items: Vec<serde_json::Value> = bounds
-                    .results
-                    .iter()
-                    .map(|b| {
-                        serde_json::json!({
-                            "query": goal_text(&b.term),
-                            "lower": b.lower,
-                            "upper": b.upper,
-                            "exact": b.is_exact(),
-                        })
-                    })
-                    .collect();
-                out.push_str(&format!("{}\n", serde_json::Value::Array(items)));
-            } else {
-                for b in &bounds.results {
-                    out.push_str(&format!(
-                        "{}: {}\n",
-                        goal_text(&b.term),
-                        output::interval_text(b)
-                    ));
-                }
-            }
-            out
+    let outcome = match session.probabilities_or_bounds(options, &search, 0.5) {
+        Ok(Outcome::Exact(answers)) => return format_answers(repl.format, answers, vars),
+        Ok(outcome) => outcome,
+        Err(diags) => return repl.render(session, &diags),
+    };
+    let results = outcome.bounds();
+    let mut out = outcome.output().to_string();
+    out.push_str(&output::outcome_note(&outcome));
+    out.push('\n');
+    if repl.format == Format::Json {
+        out.push_str(&output::bounds_json_named(&results, &|b| {
+            goal_text(&b.term)
+        }));
+    } else {
+        for b in &results {
+            out.push_str(&format!(
+                "{}: {}\n",
+                goal_text(&b.term),
+                output::interval_text(b)
+            ));
         }
-        Err(diags) => repl.render(session, &diags),
     }
+    out
 }
 
 /// The answers of a kept entry, formatted; `None` on an evaluation error, which the fresh path

@@ -133,18 +133,10 @@ fn task_result(session: &mut Session, task: &str, options: &Value, run: &RunOpti
                 ..Default::default()
             };
             let outcome = session.probabilities_or_bounds(run, &search, 0.5)?;
-            let note = match &outcome {
-                tablog_core::session::Outcome::Exact(_) => String::new(),
-                tablog_core::session::Outcome::Bounds { bounds, why, .. } => {
-                    let reason = why.first().map_or(String::new(), |d| d.message.clone());
-                    output::bounds_note(bounds, &reason)
-                }
-            };
-            let exact = matches!(outcome, tablog_core::session::Outcome::Exact(_));
             let result = json!({
                 "results": parsed(output::bounds_json(&outcome.bounds())),
-                "exact": exact,
-                "note": note,
+                "exact": outcome.is_exact(),
+                "note": output::outcome_note(&outcome),
             });
             Ok((result, outcome.output().to_string()))
         }
@@ -164,18 +156,7 @@ fn task_result(session: &mut Session, task: &str, options: &Value, run: &RunOpti
                 ..Default::default()
             };
             let (samples, _, text) = session.sample(run, &sampling)?;
-            let estimates: Vec<Value> = samples
-                .estimates_with_errors()
-                .iter()
-                .map(|e| {
-                    json!({
-                        "query": e.answer.name(),
-                        "probability": e.answer.probability,
-                        "std_error": e.std_error,
-                        "interval": [e.interval.0, e.interval.1],
-                    })
-                })
-                .collect();
+            let estimates = parsed(output::estimates_json(&samples));
             let result = json!({
                 "results": estimates,
                 "method": sampling.method.name(),
