@@ -100,7 +100,7 @@ impl Heap {
                 Some(&Cell::Ref(j)) if j != i => i = j,
                 Some(_) => return i,
                 // The persistent area holds no variables: a `Ref` there is an argument slot.
-                None => match self.ground[(i - GROUND_BASE) as usize] {
+                None => match *self.ground_at(i) {
                     Cell::Ref(j) => i = j,
                     _ => return i,
                 },

@@ -567,37 +567,32 @@ impl KeyStore {
         &self,
         words: &[u32],
         pos: &mut usize,
-        heap: &Heap,
+        heap: &mut Heap,
         base: u32,
         out: &mut Vec<Cell>,
     ) -> Cell {
-        let wide = |at: usize| words[at] as u64 | ((words[at + 1] as u64) << 32);
-        let tag = words[*pos];
-        let cell = match tag {
-            T_ATOM => Cell::Atom(Sym(words[*pos + 1])),
-            T_STR => Cell::Str(Sym(words[*pos + 1])),
-            T_INT => Cell::Int(wide(*pos + 1) as i64),
-            T_FLOAT => Cell::Float(f64::from_bits(wide(*pos + 1))),
-            T_GROUND => Cell::Ref(
-                heap.shared_term(self.id, words[*pos + 1])
+        // A shared key holds no variable: its atomic items decode as anywhere else.
+        if let Some(c) = Self::decode_atomic(words, pos, heap, &mut Vec::new()) {
+            return c;
+        }
+        if words[*pos] == T_GROUND {
+            let id = words[*pos + 1];
+            *pos += 2;
+            return Cell::Ref(
+                heap.shared_term(self.id, id)
                     .expect("the shared keys below are persisted first"),
-            ),
-            T_FUNCTOR => {
-                let (f, n) = (Sym(words[*pos + 1]), words[*pos + 2]);
-                *pos += 3;
-                let h = out.len();
-                out.push(Cell::Functor(f, n));
-                out.extend(std::iter::repeat_n(Cell::Int(0), n as usize));
-                for k in 1..=n as usize {
-                    let c = self.build_ground(words, pos, heap, base, out);
-                    out[h + k] = c;
-                }
-                return Cell::Ref(base + h as u32);
-            }
-            _ => unreachable!("a shared key is ground"),
-        };
-        *pos += item_len(tag);
-        cell
+            );
+        }
+        let (f, n) = (Sym(words[*pos + 1]), words[*pos + 2]);
+        *pos += 3;
+        let h = out.len();
+        out.push(Cell::Functor(f, n));
+        out.extend(std::iter::repeat_n(Cell::Int(0), n as usize));
+        for k in 1..=n as usize {
+            let c = self.build_ground(words, pos, heap, base, out);
+            out[h + k] = c;
+        }
+        Cell::Ref(base + h as u32)
     }
 
     fn decode_shallow(
