@@ -190,8 +190,62 @@ struct Printer<'t, T> {
     tree: &'t T,
 }
 
-impl<T: Tree> Printer<'_, T> {
+/// One step of the printer's explicit work stack (a term as deep as memory allows prints
+/// without recursing on its depth).
+enum Step<'t, N> {
+    /// Write a node in a context of the given priority; `bool`: it may get parentheses.
+    Node(N, u32, bool),
+    Text(&'static str),
+    /// An alphabetic infix operator with its spaces (` is `).
+    Word(&'t str),
+    /// A symbolic infix operator, written as it is (`=`, `->`).
+    Symbol(&'t str),
+    /// The rest of a list after the element of this `'.'/2` cell.
+    ListRest(N),
+}
+
+impl<'t, T: Tree> Printer<'t, T> {
     fn write(&self, out: &mut String, node: T::Node, max_priority: u32, may_open: bool) {
+        let mut steps = vec![Step::Node(node, max_priority, may_open)];
+        while let Some(step) = steps.pop() {
+            match step {
+                Step::Node(node, max_priority, may_open) => {
+                    self.write_node(out, &mut steps, node, max_priority, may_open)
+                }
+                Step::Text(text) => out.push_str(text),
+                Step::Word(name) => {
+                    let _ = write!(out, " {name} ");
+                }
+                Step::Symbol(name) => out.push_str(name),
+                Step::ListRest(cell) => {
+                    let tail = self.tree.arg(cell, 1);
+                    match self.tree.view(tail) {
+                        View::Compound(".", 2) => {
+                            out.push_str(", ");
+                            steps.push(Step::ListRest(tail));
+                            steps.push(Step::Node(self.tree.arg(tail, 0), 999, true));
+                        }
+                        View::Atom("[]") => out.push(']'),
+                        _ => {
+                            out.push_str(" | ");
+                            steps.push(Step::Text("]"));
+                            steps.push(Step::Node(tail, 999, true));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Writes what comes before a node's first subterm and pushes the rest as steps.
+    fn write_node(
+        &self,
+        out: &mut String,
+        steps: &mut Vec<Step<'t, T::Node>>,
+        node: T::Node,
+        max_priority: u32,
+        may_open: bool,
+    ) {
         match self.tree.view(node) {
             View::HeapVar(v) => {
                 let _ = write!(out, "_{v}");
@@ -230,28 +284,33 @@ impl<T: Tree> Printer<'_, T> {
                 out.push('"');
             }
             View::Compound(name, n) => {
-                self.write_compound(out, node, name, n, max_priority, may_open)
+                self.write_compound(out, steps, node, name, n, max_priority, may_open)
             }
         }
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn write_compound(
         &self,
         out: &mut String,
+        steps: &mut Vec<Step<'t, T::Node>>,
         node: T::Node,
-        name: &str,
+        name: &'t str,
         n: u32,
         max_priority: u32,
         may_open: bool,
     ) {
         let arg = |k: u32| self.tree.arg(node, k);
         if name == "." && n == 2 {
-            return self.write_list(out, node);
+            out.push('[');
+            steps.push(Step::ListRest(node));
+            steps.push(Step::Node(arg(0), 999, true));
+            return;
         }
         if name == "{}" && n == 1 {
             out.push('{');
-            self.write(out, arg(0), 1200, true);
-            out.push('}');
+            steps.push(Step::Text("}"));
+            steps.push(Step::Node(arg(0), 1200, true));
             return;
         }
         if n == 2 {
@@ -266,21 +325,17 @@ impl<T: Tree> Printer<'_, T> {
                     && ((p > max_priority && !bare) || (name == "," && max_priority != 1000));
                 if open {
                     out.push('(');
+                    steps.push(Step::Text(")"));
                 }
-                self.write(out, arg(0), lp, true);
+                steps.push(Step::Node(arg(1), rp, true));
                 let alpha = name.chars().all(|c| c.is_ascii_alphabetic());
-                match name {
-                    "," => out.push_str(", "),
-                    ";" => out.push_str("; "),
-                    _ if alpha => {
-                        let _ = write!(out, " {name} ");
-                    }
-                    _ => out.push_str(name),
-                }
-                self.write(out, arg(1), rp, true);
-                if open {
-                    out.push(')');
-                }
+                steps.push(match name {
+                    "," => Step::Text(", "),
+                    ";" => Step::Text("; "),
+                    _ if alpha => Step::Word(name),
+                    _ => Step::Symbol(name),
+                });
+                steps.push(Step::Node(arg(0), lp, true));
                 return;
             }
         }
@@ -289,6 +344,7 @@ impl<T: Tree> Printer<'_, T> {
                 let open = may_open && p > max_priority;
                 if open {
                     out.push('(');
+                    steps.push(Step::Text(")"));
                 }
                 out.push_str(name);
                 let needs_space = name.chars().all(|c| c.is_ascii_alphabetic())
@@ -301,45 +357,19 @@ impl<T: Tree> Printer<'_, T> {
                 if needs_space {
                     out.push(' ');
                 }
-                self.write(out, arg(0), ap, true);
-                if open {
-                    out.push(')');
-                }
+                steps.push(Step::Node(arg(0), ap, true));
                 return;
             }
         }
         write_atom(out, name);
         out.push('(');
-        for k in 0..n {
+        steps.push(Step::Text(")"));
+        for k in (0..n).rev() {
+            steps.push(Step::Node(arg(k), 999, true));
             if k > 0 {
-                out.push(',');
-            }
-            self.write(out, arg(k), 999, true);
-        }
-        out.push(')');
-    }
-
-    fn write_list(&self, out: &mut String, mut node: T::Node) {
-        out.push('[');
-        let mut first = true;
-        loop {
-            if !first {
-                out.push_str(", ");
-            }
-            first = false;
-            self.write(out, self.tree.arg(node, 0), 999, true);
-            let tail = self.tree.arg(node, 1);
-            match self.tree.view(tail) {
-                View::Compound(".", 2) => node = tail,
-                View::Atom("[]") => break,
-                _ => {
-                    out.push_str(" | ");
-                    self.write(out, tail, 999, true);
-                    break;
-                }
+                steps.push(Step::Text(","));
             }
         }
-        out.push(']');
     }
 }
 
@@ -490,5 +520,35 @@ mod tests {
         assert_eq!(show("[]"), "[]");
         assert_eq!(show("A b"), "'A b'");
         assert_eq!(show("it's"), "'it\\'s'");
+    }
+}
+
+#[cfg(test)]
+mod deep_terms {
+    use super::TermPrinter;
+    use crate::ir::symbol::Interner;
+    use crate::ir::term::Cell;
+
+    /// A term nested a million deep (`f(g(f(...[a|b]...)))`, operators included) prints on a
+    /// test thread's small stack: the printer keeps its own work stack.
+    #[test]
+    fn a_million_deep_term_prints_without_recursion() {
+        let mut interner = Interner::new();
+        let (f, minus, a) = (interner.intern("f"), interner.intern("-"), interner.intern("a"));
+        let depth = 1_000_000u32;
+        let mut cells = Vec::new();
+        for k in 0..depth {
+            let functor = if k % 2 == 0 { f } else { minus };
+            let here = cells.len() as u32;
+            cells.push(Cell::Functor(functor, 2));
+            cells.push(Cell::Atom(a));
+            cells.push(Cell::Ref(here + 3));
+        }
+        cells.push(Cell::Atom(a));
+        let printer = TermPrinter { cells: &cells, ground: &[], interner: &interner };
+        let text = printer.to_string(0);
+        assert!(text.starts_with("f(a,a-f(a,a-f(a,"), "{}", &text[..40]);
+        assert!(text.trim_end_matches(')').ends_with(",a-a"));
+        assert_eq!(text.matches('(').count(), depth as usize / 2);
     }
 }
