@@ -207,6 +207,10 @@ impl Session {
         let start = Instant::now();
         let file = self.sources.add(name, text);
         let (ast, mut errors) = syntax::parse(file, text);
+        for name in &ast.quoted_atoms {
+            let s = self.program.interner.intern(name);
+            self.program.interner.mark_written_quoted(s);
+        }
         for item in ast.items.iter().cloned() {
             match &item {
                 ast::Item::Directive { goal, span } if is_load_directive(goal) => {

@@ -80,7 +80,44 @@ pub fn parse(file: FileId, text: &str) -> (ast::Program, Vec<Diagnostic>) {
         }
         start = end;
     }
+    program.quoted_atoms = quoted_atoms(text, &tokens);
     (program, errors)
+}
+
+/// The atoms that `tokens` (of `text`) write only in quotes they do not need. `'[]'` and
+/// `'{}'` are left out: tablog reads them as `[]` and `{}` (ProbLog 2.3 and SWI-Prolog 7 keep
+/// them apart; docs/conformance.md).
+fn quoted_atoms(text: &str, tokens: &[token::Spanned]) -> Vec<String> {
+    let written_quoted = |start: usize| text.as_bytes().get(start) == Some(&b'\'');
+    let mut quoted: Vec<&str> = tokens
+        .iter()
+        .filter_map(|(start, tok, _)| match tok {
+            Tok::Name(name) if written_quoted(*start) => Some(name.as_str()),
+            _ => None,
+        })
+        .filter(|name| {
+            let mut plain = String::new();
+            crate::ir::pretty::write_atom(&mut plain, name);
+            plain == *name && !matches!(*name, "[]" | "{}")
+        })
+        .collect();
+    if quoted.is_empty() {
+        return Vec::new();
+    }
+    quoted.sort_unstable();
+    quoted.dedup();
+    let written_plain: rustc_hash::FxHashSet<&str> = tokens
+        .iter()
+        .filter_map(|(start, tok, _)| match tok {
+            Tok::Name(name) | Tok::Functor(name) if !written_quoted(*start) => Some(name.as_str()),
+            _ => None,
+        })
+        .collect();
+    quoted
+        .into_iter()
+        .filter(|name| !written_plain.contains(name))
+        .map(str::to_string)
+        .collect()
 }
 
 /// An opening bracket without its closing one (ProbLog's `UnmatchedCharacter`).

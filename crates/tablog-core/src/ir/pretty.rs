@@ -417,7 +417,7 @@ impl Tree for TermPrinter<'_> {
         match self.cell(i) {
             Cell::Ref(v) => View::HeapVar(v),
             Cell::Var(v) => View::TemplateVar(v),
-            Cell::Atom(a) => View::Atom(self.interner.name(a)),
+            Cell::Atom(a) => View::Atom(self.interner.written_name(a)),
             Cell::Int(i) => View::Int(i),
             Cell::Float(x) => View::Float(x),
             Cell::Str(s) => View::Str(self.interner.name(s)),

@@ -62,6 +62,9 @@ pub struct Interner {
     frozen: Arc<Names>,
     /// Numbered after the frozen names.
     recent: Names,
+    /// Atoms the source writes in quotes they do not need (`'a'`, `'<'`), with that written
+    /// form: answers print them so, as ProbLog does (see [`Interner::written_name`]).
+    written_quoted: Arc<FxHashMap<Sym, Box<str>>>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -85,6 +88,7 @@ impl Interner {
         let mut interner = Interner {
             frozen: Arc::new(Names::default()),
             recent: Names::default(),
+            written_quoted: Arc::default(),
         };
         for text in sym::TEXTS {
             interner.intern(text);
@@ -131,6 +135,34 @@ impl Interner {
             None => &self.frozen.names[s.0 as usize],
             Some(i) => &self.recent.names[i],
         }
+    }
+
+    /// Notes that the source writes atom `s` in quotes it does not need.
+    pub fn mark_written_quoted(&mut self, s: Sym) {
+        if !self.written_quoted.contains_key(&s) {
+            let mut written = String::new();
+            written.push('\'');
+            written.push_str(self.name(s));
+            written.push('\'');
+            Arc::make_mut(&mut self.written_quoted).insert(s, written.into());
+        }
+    }
+
+    /// The name of atom `s` as the source writes it: in quotes when it is written so although
+    /// it needs none (`'a'`), as ProbLog prints it; otherwise its name.
+    pub fn written_name(&self, s: Sym) -> &str {
+        match self.written_quoted.get(&s) {
+            Some(written) => written,
+            None => self.name(s),
+        }
+    }
+
+    /// The symbol of `name`, also when it is an atom's written form (`'a'` for `a`).
+    pub fn lookup_written(&self, name: &str) -> Option<Sym> {
+        self.lookup(name).or_else(|| {
+            let s = self.lookup(name.strip_prefix('\'')?.strip_suffix('\'')?)?;
+            self.written_quoted.contains_key(&s).then_some(s)
+        })
     }
 
     /// Number of names interned so far (symbols are `0..len`).

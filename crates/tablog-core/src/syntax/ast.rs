@@ -144,6 +144,9 @@ pub enum Item {
 #[derive(Clone, Debug, Default)]
 pub struct Program {
     pub items: Vec<Item>,
+    /// Atoms this file writes only in quotes they do not need (`'a'`, `'<'`, never `a`):
+    /// ProbLog prints them with those quotes, and so do tablog's answers.
+    pub quoted_atoms: Vec<String>,
 }
 
 /// Recognises the clause form of one top-level term.

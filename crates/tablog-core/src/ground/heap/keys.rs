@@ -377,7 +377,7 @@ impl KeyStore {
         out: &mut Vec<u32>,
         root: bool,
     ) -> Option<()> {
-        let sym = |name: &str| interner.lookup(name).map(|s| s.0);
+        let sym = |name: &str| interner.lookup_written(name).map(|s| s.0);
         match t {
             Term::Var(_) => return None,
             Term::Atom(a) => out.extend([T_ATOM, sym(a)?]),
@@ -441,7 +441,7 @@ impl KeyStore {
             }
             T_ATOM => {
                 *pos += 2;
-                Term::Atom(interner.name(Sym(words[*pos - 1])).to_string())
+                Term::Atom(interner.written_name(Sym(words[*pos - 1])).to_string())
             }
             T_STR => {
                 *pos += 2;
