@@ -8,6 +8,7 @@
 pub mod builtins;
 pub mod engine;
 pub mod evidence_propagation;
+pub mod export;
 pub mod ground_program;
 pub mod heap;
 

@@ -363,3 +363,154 @@ fn check_bounds(p: &Program, stops: &[u64]) -> Result<(), TestCaseError> {
     }
     Ok(())
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    /// `tablog ground --format pl` runs again to the same answers, and the weighted model
+    /// count of `--format cnf` (acyclic programs) gives them too.
+    #[test]
+    fn exported_ground_programs_keep_the_answers(p in program(false)) {
+        check_export(&p)?;
+    }
+
+    #[test]
+    fn exported_cyclic_ground_programs_keep_the_answers(p in program(true)) {
+        check_export(&p)?;
+    }
+}
+
+fn check_export(p: &Program) -> Result<(), TestCaseError> {
+    use tablog_core::ground::export::{export, ExportFormat};
+    let Some(expected) = brute_force(p) else {
+        return Ok(());
+    };
+    let text = source(p);
+    let mut session = Session::new();
+    session
+        .load_source("random.pl", &text, Path::new("."))
+        .expect("generated programs parse");
+    let (gp, _) = session.ground(&RunOptions::default()).expect("grounds");
+    let exported = export(&gp, ExportFormat::Prolog).expect("pl export");
+    let mut again = Session::new();
+    again
+        .load_source("ground.pl", &exported, Path::new("."))
+        .map_err(|d| TestCaseError::fail(format!("{:?}\n{exported}", d[0])))?;
+    let answers = again
+        .probabilities(&RunOptions::default())
+        .map_err(|d| TestCaseError::fail(format!("{:?}\n{exported}", d[0])))?;
+    prop_assert_eq!(answers.results.len(), 6);
+    for answer in &answers.results {
+        let i: usize = answer.name()[1..].parse().expect("a<i>");
+        prop_assert!(
+            (answer.probability - expected[i]).abs() < 1e-9,
+            "pl export: {} is {}, not {}\n{}\n{}",
+            answer.name(),
+            answer.probability,
+            expected[i],
+            text,
+            exported
+        );
+    }
+    let cyclic = gp.all_components().iter().any(|scc| gp.is_cyclic(scc));
+    match export(&gp, ExportFormat::Cnf) {
+        Err(d) => prop_assert!(cyclic, "{:?}", d[0]),
+        Ok(cnf) => {
+            for (name, value) in weighted_model_count(&cnf) {
+                let i: usize = name[1..].parse().expect("a<i>");
+                prop_assert!(
+                    (value - expected[i]).abs() < 1e-9,
+                    "cnf export: {} is {}, not {}\n{}\n{}",
+                    name,
+                    value,
+                    expected[i],
+                    text,
+                    cnf
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Each query of a weighted CNF (`c query V name`, `c p weight L W 0`, clauses) with its
+/// probability given the CNF: WMC(F ∧ q) / WMC(F), over every assignment of the weighted
+/// variables (the rest follow by unit propagation, as the CNF defines them).
+fn weighted_model_count(cnf: &str) -> Vec<(String, f64)> {
+    let mut queries = Vec::new();
+    let mut weights: std::collections::BTreeMap<i64, f64> = Default::default();
+    let mut clauses: Vec<Vec<i64>> = Vec::new();
+    let mut vars = 0usize;
+    for line in cnf.lines() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        match words[..] {
+            ["c", "query", v, name] => queries.push((v.parse::<i64>().unwrap(), name.to_string())),
+            ["c", "p", "weight", l, w, "0"] => {
+                weights.insert(l.parse().unwrap(), w.parse().unwrap());
+            }
+            ["p", "cnf", v, _] => vars = v.parse().unwrap(),
+            ["c", ..] => {}
+            _ => {
+                let lits: Vec<i64> = words.iter().map(|w| w.parse().unwrap()).collect();
+                assert_eq!(lits.last(), Some(&0), "{line}");
+                clauses.push(lits[..lits.len() - 1].to_vec());
+            }
+        }
+    }
+    let coins: Vec<i64> = weights.keys().copied().filter(|&l| l > 0).collect();
+    assert!(coins.len() <= 16, "{} weighted variables", coins.len());
+    let (mut total, mut true_mass) = (0.0, vec![0.0; queries.len()]);
+    for mask in 0u32..1 << coins.len() {
+        let mut value: Vec<Option<bool>> = vec![None; vars + 1];
+        let mut weight = 1.0;
+        for (k, &c) in coins.iter().enumerate() {
+            let on = mask >> k & 1 == 1;
+            value[c as usize] = Some(on);
+            weight *= weights[&if on { c } else { -c }];
+        }
+        let holds =
+            |value: &[Option<bool>], l: i64| value[l.unsigned_abs() as usize].map(|v| v == (l > 0));
+        let mut consistent = true;
+        loop {
+            let mut changed = false;
+            for clause in &clauses {
+                if clause.iter().any(|&l| holds(&value, l) == Some(true)) {
+                    continue;
+                }
+                let open: Vec<i64> = clause
+                    .iter()
+                    .copied()
+                    .filter(|&l| holds(&value, l).is_none())
+                    .collect();
+                match open[..] {
+                    [] => consistent = false,
+                    [l] => {
+                        value[l.unsigned_abs() as usize] = Some(l > 0);
+                        changed = true;
+                    }
+                    _ => {}
+                }
+            }
+            if !changed || !consistent {
+                break;
+            }
+        }
+        if !consistent {
+            continue;
+        }
+        assert!(
+            value[1..].iter().all(Option::is_some),
+            "the CNF leaves a variable open"
+        );
+        total += weight;
+        for (k, &(q, _)) in queries.iter().enumerate() {
+            if q != 0 && holds(&value, q) == Some(true) {
+                true_mass[k] += weight;
+            }
+        }
+    }
+    queries
+        .into_iter()
+        .zip(true_mass)
+        .map(|((_, name), mass)| (name, mass / total))
+        .collect()
+}

@@ -19,6 +19,7 @@ use generate::Program;
 use interpreter::{Clause, Machine, Term, Undecided};
 use std::collections::BTreeMap;
 use std::path::Path;
+use tablog_core::ground::export::{export, ExportFormat};
 use tablog_core::session::{RunOptions, Session};
 
 const MAX_STEPS: u64 = 200_000;
@@ -228,6 +229,33 @@ fn check(seed: u64) -> Result<Option<String>, String> {
                 if want > 1e-9 && !got.contains_key(name) {
                     return fail(format!("{name} missing (oracle {want})"));
                 }
+            }
+            // The exported ground program (`tablog ground`) runs again to the same answers.
+            let exported = session
+                .ground(&RunOptions::default())
+                .and_then(|(gp, _)| export(&gp, ExportFormat::Prolog))
+                .map_err(|d| format!("seed {seed}: export failed: {:?}", d[0]))?;
+            let mut again = Session::new();
+            let rerun = again
+                .load_source("ground.pl", &exported, Path::new("."))
+                .and_then(|_| again.probabilities(&RunOptions::default()))
+                .map_err(|d| format!("seed {seed}: the export fails: {:?}\n{exported}", d[0]))?;
+            for a in &rerun.results {
+                let want = got.get(&a.name()).copied().unwrap_or(0.0);
+                if (a.probability - want).abs() > 1e-9 {
+                    return fail(format!(
+                        "export: {} is {}, not {want}\n{exported}",
+                        a.name(),
+                        a.probability
+                    ));
+                }
+            }
+            if rerun.results.len() != got.len() {
+                return fail(format!(
+                    "export: {} answers, not {}\n{exported}",
+                    rerun.results.len(),
+                    got.len()
+                ));
             }
             Ok(None)
         }

@@ -61,6 +61,10 @@ enum Command {
     Sample(SampleArgs),
     /// The proofs of every query, with their probabilities.
     Explain(CommonArgs),
+    /// The ground program relevant to the queries, evidence and utilities (ProbLog's
+    /// `ground`): a ProbLog program that gives the same answers, a Graphviz graph, or a
+    /// weighted CNF.
+    Ground(GroundArgs),
     /// Learning from interpretations: learn the `t(...)::` parameters from examples.
     Lfi(LfiArgs),
     /// Simulate robot actions on a tabletop scene and draw them.
@@ -166,6 +170,34 @@ struct CommonArgs {
     verbose: bool,
     #[command(flatten)]
     budget: BudgetArgs,
+}
+
+#[derive(clap::Args)]
+struct GroundArgs {
+    /// ProbLog model files, loaded in order into one program.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// `pl`: a ProbLog program that runs again to the same answers; `dot`: the AND/OR graph
+    /// for Graphviz; `cnf`: Clark's completion in DIMACS with MC-competition weights
+    /// (`c p weight`), for acyclic programs; `text`: tablog's numbered listing.
+    #[arg(long, value_enum, default_value_t = GroundFormat::Pl)]
+    format: GroundFormat,
+    /// Write the ground program to this file instead of stdout (ProbLog's `-o`).
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// Print the time spent in each stage (to stderr).
+    #[arg(short, long)]
+    verbose: bool,
+    #[command(flatten)]
+    budget: BudgetArgs,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum GroundFormat {
+    Pl,
+    Dot,
+    Cnf,
+    Text,
 }
 
 #[derive(clap::Args)]
@@ -493,6 +525,7 @@ const SUBCOMMANDS: &[&str] = &[
     "mpe",
     "sample",
     "explain",
+    "ground",
     "lfi",
     "sim",
     "explore",
@@ -578,12 +611,6 @@ fn main() -> ExitCode {
         SHOW_CODES.store(true, std::sync::atomic::Ordering::Relaxed);
     }
     if args.len() > 1 {
-        if args[1] == "ground" {
-            // ProbLog's `ground` mode: the ground program.
-            args[1] = "prob".into();
-            args.push("--dump".into());
-            args.push("ground".into());
-        }
         if matches!(args[1].as_str(), "bn" | "lfi-bn") && !std::path::Path::new(&args[1]).exists() {
             eprintln!(
                 "error: `{}` is a ProbLog mode that tablog does not have; `tablog --help` lists the modes",
@@ -644,6 +671,7 @@ fn main() -> ExitCode {
             Command::Mpe(a) => run_mpe(a),
             Command::Sample(a) => run_sample(a),
             Command::Explain(a) => run_explain(a),
+            Command::Ground(a) => run_ground(a),
             Command::Lfi(a) => run_lfi(a),
             Command::Sim(a) => run_sim(a),
             Command::Explore(a) => run_explore(a),
@@ -943,6 +971,44 @@ fn run_explain(args: CommonArgs) -> ExitCode {
         StrategyFormat::Json => tablog::output::explain_json(&queries),
     });
     ExitCode::SUCCESS
+}
+
+fn run_ground(args: GroundArgs) -> ExitCode {
+    use tablog_core::ground::export::{export, ExportFormat};
+    let common = CommonArgs {
+        files: args.files,
+        format: StrategyFormat::Text,
+        verbose: args.verbose,
+        budget: args.budget,
+    };
+    let format = args.format;
+    let text = run_common(
+        &common,
+        |_| {},
+        |session, options| {
+            let (gp, _) = session.ground(options)?;
+            match format {
+                GroundFormat::Pl => export(&gp, ExportFormat::Prolog),
+                GroundFormat::Dot => export(&gp, ExportFormat::Dot),
+                GroundFormat::Cnf => export(&gp, ExportFormat::Cnf),
+                GroundFormat::Text => Ok(gp.dump()),
+            }
+        },
+    );
+    match (text, &args.output) {
+        (Ok(text), None) => {
+            print(&text);
+            ExitCode::SUCCESS
+        }
+        (Ok(text), Some(path)) => match std::fs::write(path, text) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("IOError: cannot write {}: {e}", path.display());
+                ExitCode::from(1)
+            }
+        },
+        (Err(code), _) => code,
+    }
 }
 
 fn run_lfi(args: LfiArgs) -> ExitCode {

@@ -371,28 +371,6 @@ fn a_time_budget_that_is_not_a_positive_number_is_a_usage_error() {
 /// that do not apply (`-k sdd`, `--combine`, `--nologspace`) are accepted with a note.
 #[test]
 fn problog_command_lines() {
-    use std::io::Write;
-    let run_stdin = |args: &[&str], input: &str| {
-        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_tablog"))
-            .args(args)
-            .stdin(std::process::Stdio::piped())
-            .stdout(std::process::Stdio::piped())
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .expect("start tablog");
-        child
-            .stdin
-            .take()
-            .expect("stdin")
-            .write_all(input.as_bytes())
-            .expect("write");
-        let out = child.wait_with_output().expect("tablog ends");
-        (
-            out.status.code(),
-            String::from_utf8_lossy(&out.stdout).into_owned(),
-            String::from_utf8_lossy(&out.stderr).into_owned(),
-        )
-    };
     let (code, out, _) = run_stdin(&["-"], "0.3::a. b :- a. query(b).");
     assert_eq!((code, out.as_str()), (Some(0), "b:\t0.3       \n"));
     let (code, out, err) = run_stdin(
@@ -496,4 +474,76 @@ fn model_arguments_and_library_folders() {
         "{err}"
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `tablog ground`: the default `pl` runs again to the same answers (an annotated disjunction,
+/// negation, evidence), `dot` is a Graphviz graph, `cnf` is weighted DIMACS, and a cyclic
+/// program's CNF is refused with the formats that keep cycles named.
+#[test]
+fn ground_exports_a_rerunnable_program_a_graph_and_a_cnf() {
+    let program = "0.3::b. 0.2::e. 0.4::c(x); 0.5::c(y).\n\
+                   a :- b, \\+e. a :- c(y), e.\n\
+                   evidence(a, true). query(b). query(c(x)).\n";
+    let (code, answers, _) = run_stdin(&["-"], program);
+    assert_eq!(code, Some(0));
+    let (code, ground, err) = run_stdin(&["ground", "-"], program);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        ground.contains("0.3::b.\n") && ground.contains("evidence(a, true)."),
+        "{ground}"
+    );
+    let (code, again, err) = run_stdin(&["-"], &ground);
+    assert_eq!(
+        (code, again.as_str()),
+        (Some(0), answers.as_str()),
+        "{err}\n{ground}"
+    );
+    let (code, dot, _) = run_stdin(&["ground", "--format", "dot", "-"], program);
+    assert_eq!(code, Some(0));
+    assert!(
+        dot.starts_with("digraph ground {") && dot.contains("label=\"AND\""),
+        "{dot}"
+    );
+    let (code, cnf, _) = run_stdin(&["ground", "--format", "cnf", "-"], program);
+    assert_eq!(code, Some(0));
+    assert!(
+        cnf.contains("\np cnf ") && cnf.contains("c p weight "),
+        "{cnf}"
+    );
+    let cyclic =
+        "0.5::e(1,2). 0.5::e(2,1). p(X,Y) :- e(X,Y). p(X,Y) :- e(X,Z), p(Z,Y). query(p(1,1)).";
+    let (code, _, err) = run_stdin(&["ground", "--format", "cnf", "-"], cyclic);
+    assert_eq!(code, Some(1));
+    assert!(
+        err.contains("cycle") && err.contains("--format pl"),
+        "{err}"
+    );
+    let (code, ground, _) = run_stdin(&["ground", "-"], cyclic);
+    assert_eq!(code, Some(0));
+    let (_, again, _) = run_stdin(&["-"], &ground);
+    assert_eq!(again.trim(), "p(1,1):\t0.25", "{ground}");
+}
+
+/// Runs tablog with `input` on stdin: exit code, stdout, stderr.
+fn run_stdin(args: &[&str], input: &str) -> (Option<i32>, String, String) {
+    use std::io::Write;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_tablog"))
+        .args(args)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("start tablog");
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(input.as_bytes())
+        .expect("write");
+    let out = child.wait_with_output().expect("tablog ends");
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }

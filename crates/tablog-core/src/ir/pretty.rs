@@ -534,7 +534,11 @@ mod deep_terms {
     #[test]
     fn a_million_deep_term_prints_without_recursion() {
         let mut interner = Interner::new();
-        let (f, minus, a) = (interner.intern("f"), interner.intern("-"), interner.intern("a"));
+        let (f, minus, a) = (
+            interner.intern("f"),
+            interner.intern("-"),
+            interner.intern("a"),
+        );
         let depth = 1_000_000u32;
         let mut cells = Vec::new();
         for k in 0..depth {
@@ -545,7 +549,11 @@ mod deep_terms {
             cells.push(Cell::Ref(here + 3));
         }
         cells.push(Cell::Atom(a));
-        let printer = TermPrinter { cells: &cells, ground: &[], interner: &interner };
+        let printer = TermPrinter {
+            cells: &cells,
+            ground: &[],
+            interner: &interner,
+        };
         let text = printer.to_string(0);
         assert!(text.starts_with("f(a,a-f(a,a-f(a,"), "{}", &text[..40]);
         assert!(text.trim_end_matches(')').ends_with(",a-a"));

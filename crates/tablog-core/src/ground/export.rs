@@ -1,0 +1,545 @@
+//! The ground program in an outside format (`tablog ground --format pl|dot|cnf`):
+//! [`GroundProgram`] (its part relevant to the queries, evidence and utilities) → text.
+//!
+//! - `pl`: a ProbLog program that gives the same answers when run again (`tablog` or `problog`).
+//!   A probabilistic fact used only as itself prints as `p::a.`; any other choice is a fact
+//!   of an annotated disjunction named `choice(Group, Head, Atom)` (as ProbLog names them).
+//! - `dot`: the AND/OR graph for Graphviz.
+//! - `cnf`: Clark's completion in DIMACS with the weights of the MC competition format
+//!   (`c p weight LIT W 0`); an annotated disjunction becomes a chain of independent
+//!   variables, so that the weighted model count of the CNF and a query literal, divided by
+//!   that of the CNF, is the query's probability given the evidence. A positive cycle has no
+//!   completion that keeps the least model, so such a program is refused.
+
+use super::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind, Target};
+use super::heap::KeyId;
+use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::ir::pretty::format_float;
+use crate::term::Term;
+use rustc_hash::{FxHashMap, FxHashSet};
+use std::fmt::Write;
+
+/// The formats of [`export`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExportFormat {
+    Prolog,
+    Dot,
+    Cnf,
+}
+
+/// The relevant ground program of `gp` in `format`.
+pub fn export(gp: &GroundProgram, format: ExportFormat) -> Result<String, Vec<Diagnostic>> {
+    let names = Names::new(gp);
+    Ok(match format {
+        ExportFormat::Prolog => prolog(gp, &names),
+        ExportFormat::Dot => dot(gp, &names),
+        ExportFormat::Cnf => cnf(gp, &names)?,
+    })
+}
+
+/// What every relevant node is called in the export, and which choices print inline.
+struct Names {
+    relevant: Vec<NodeId>,
+    name: FxHashMap<NodeId, String>,
+    /// Choices printed as `p::a.`: the body `a :- choice` they replace.
+    inline: FxHashMap<NodeId, (NodeId, u32)>,
+}
+
+impl Names {
+    fn new(gp: &GroundProgram) -> Names {
+        let relevant = gp.relevant_nodes();
+        let fresh = |base: &str| {
+            let mut name = base.to_string();
+            while gp.interner.lookup(&name).is_some() {
+                name.push('_');
+            }
+            name
+        };
+        let (choice, aux) = (fresh("choice"), fresh("aux"));
+        let mut uses: FxHashMap<Lit, Vec<(NodeId, u32)>> = FxHashMap::default();
+        for &n in &relevant {
+            for &b in &gp.node(n).bodies {
+                for &l in gp.bodies[b as usize].iter() {
+                    uses.entry(l).or_default().push((n, b));
+                }
+            }
+        }
+        let mut relevant_members: FxHashMap<u32, usize> = FxHashMap::default();
+        for &n in &relevant {
+            if let NodeKind::Choice { group, .. } = gp.node(n).kind {
+                *relevant_members.entry(group).or_default() += 1;
+            }
+        }
+        // A node of a non-ground answer (`p(_2)`, true for every `X` in `p(X)`) is named by
+        // its text as one atom (`'p(_2)'`): read back as a clause, its variable would be a
+        // fresh one in each call.
+        let atom_name = |key| {
+            let text = gp.key_name(key);
+            if gp.key_term(key).is_ground() {
+                text
+            } else {
+                let mut quoted = String::new();
+                crate::ir::pretty::write_atom(&mut quoted, &text);
+                quoted
+            }
+        };
+        // An atom can have several nodes, one per call that derived it, and with `var/1`
+        // or `nonvar/1` in a body they need not agree: one keeps the atom's name (a target's
+        // node first), the others are `answer(Node, Atom)`.
+        let answer = fresh("answer");
+        let mut name: FxHashMap<NodeId, String> = FxHashMap::default();
+        let mut owner: FxHashMap<KeyId, NodeId> = FxHashMap::default();
+        let target_nodes = gp.targets().filter_map(|t| t.lit.map(Lit::node));
+        for n in target_nodes.chain(relevant.iter().copied()) {
+            if let NodeKind::Atom(key) = gp.node(n).kind {
+                owner.entry(key).or_insert(n);
+            }
+        }
+        let mut inline = FxHashMap::default();
+        for &n in &relevant {
+            if let NodeKind::Atom(key) = gp.node(n).kind {
+                let text = if owner[&key] == n {
+                    atom_name(key)
+                } else {
+                    format!("{answer}({},{})", n.0, atom_name(key))
+                };
+                name.insert(n, text);
+            }
+        }
+        for &n in &relevant {
+            let text = match gp.node(n).kind {
+                NodeKind::Atom(_) => continue,
+                NodeKind::Aux => format!("{aux}({})", n.0),
+                NodeKind::Choice { group, index, head } => {
+                    let used = uses.get(&Lit::pos(n)).map_or(&[][..], Vec::as_slice);
+                    let sole_use = match used {
+                        [(user, body)] if !uses.contains_key(&Lit::neg(n)) => Some((*user, *body)),
+                        _ => None,
+                    };
+                    let inlined = sole_use.filter(|&(user, body)| {
+                        relevant_members[&group] == 1
+                            && gp.key_term(head).is_ground()
+                            && owner.get(&head) == Some(&user)
+                            && gp.bodies[body as usize][..] == [Lit::pos(n)]
+                    });
+                    match inlined {
+                        Some(use_) => {
+                            inline.insert(n, use_);
+                            gp.key_name(head)
+                        }
+                        None => format!("{choice}({group},{index},{})", atom_name(head)),
+                    }
+                }
+            };
+            name.insert(n, text);
+        }
+        Names {
+            relevant,
+            name,
+            inline,
+        }
+    }
+
+    fn node(&self, n: NodeId) -> &str {
+        &self.name[&n]
+    }
+
+    fn lit(&self, l: Lit) -> String {
+        if l.is_neg() {
+            format!("\\+{}", self.node(l.node()))
+        } else {
+            self.node(l.node()).to_string()
+        }
+    }
+
+    fn is_inline_body(&self, n: NodeId, b: u32) -> bool {
+        self.inline.values().any(|&use_| use_ == (n, b))
+    }
+}
+
+/// The atom a target names (`a` for the negated query `\+a`).
+fn target_atom(t: &Target) -> &Term {
+    match &t.term {
+        Term::Compound(f, args) if f == "\\+" && args.len() == 1 => &args[0],
+        term => term,
+    }
+}
+
+fn probability_text(gp: &GroundProgram, group: u32, index: u32) -> String {
+    let g = &gp.groups[group as usize];
+    let p = g.probs.get(index as usize).copied().unwrap_or(f64::NAN);
+    match g.kind {
+        GroupKind::Decision => "?".to_string(),
+        GroupKind::Tunable if p.is_nan() => "t(_)".to_string(),
+        GroupKind::Tunable => format!("t({})", format_float(p)),
+        GroupKind::Probabilistic => format_float(p),
+    }
+}
+
+fn prolog(gp: &GroundProgram, names: &Names) -> String {
+    let mut out = String::from("% the ground program (tablog ground --format pl)\n");
+    // Choices: inline facts, then one annotated disjunction per group.
+    let mut groups: Vec<(u32, Vec<(u32, NodeId)>)> = Vec::new();
+    for &n in &names.relevant {
+        if let NodeKind::Choice { group, index, .. } = gp.node(n).kind {
+            if names.inline.contains_key(&n) {
+                let _ = writeln!(
+                    out,
+                    "{}::{}.",
+                    probability_text(gp, group, index),
+                    names.node(n)
+                );
+            } else {
+                match groups.iter_mut().find(|(g, _)| *g == group) {
+                    Some((_, members)) => members.push((index, n)),
+                    None => groups.push((group, vec![(index, n)])),
+                }
+            }
+        }
+    }
+    for (group, mut members) in groups {
+        members.sort_unstable();
+        let heads: Vec<String> = members
+            .iter()
+            .map(|&(index, n)| format!("{}::{}", probability_text(gp, group, index), names.node(n)))
+            .collect();
+        let _ = writeln!(out, "{}.", heads.join("; "));
+    }
+    let mut defined: FxHashSet<&str> = FxHashSet::default();
+    let mut written: FxHashSet<String> = FxHashSet::default();
+    for &n in &names.relevant {
+        let node = gp.node(n);
+        if matches!(node.kind, NodeKind::Choice { .. }) {
+            defined.insert(names.node(n));
+            continue;
+        }
+        let head = names.node(n);
+        let mut clauses = Vec::new();
+        if node.certain {
+            clauses.push(format!("{head}."));
+        }
+        for &b in &node.bodies {
+            if names.is_inline_body(n, b) {
+                continue;
+            }
+            let body: Vec<String> = gp.bodies[b as usize]
+                .iter()
+                .map(|&l| names.lit(l))
+                .collect();
+            clauses.push(if body.is_empty() {
+                format!("{head}.")
+            } else {
+                format!("{head} :- {}.", body.join(", "))
+            });
+        }
+        let inlined = names.inline.values().any(|&(user, _)| user == n);
+        if clauses.is_empty() && !inlined {
+            clauses.push(format!("{head} :- fail."));
+        }
+        for clause in clauses {
+            // An atom can have several nodes (one per call that derived it): same clauses.
+            if written.insert(clause.clone()) {
+                out.push_str(&clause);
+                out.push('\n');
+            }
+        }
+        defined.insert(head);
+    }
+    // A target can name an atom that grounding found equal to another node's literal (an
+    // atom defined by one other atom): it gets that literal as its body.
+    for t in gp.targets() {
+        let atom = target_atom(t).to_string();
+        let negated = !std::ptr::eq(target_atom(t), &t.term);
+        let clause = match t.lit.map(|l| if negated { l.negate() } else { l }) {
+            Some(l) if !l.is_neg() && names.node(l.node()) == atom => continue,
+            Some(l) => format!("{atom} :- {}.", names.lit(l)),
+            None if defined.contains(atom.as_str()) => continue,
+            None => format!("{atom} :- fail."),
+        };
+        if written.insert(clause.clone()) {
+            out.push_str(&clause);
+            out.push('\n');
+        }
+    }
+    for q in &gp.queries {
+        let _ = writeln!(out, "query({}).", q.term);
+    }
+    for (e, v) in &gp.evidence {
+        let _ = writeln!(out, "evidence({}, {v}).", e.term);
+    }
+    for u in &gp.utilities {
+        let sign = if u.positive { "" } else { "\\+" };
+        let reward = format_float(u.reward);
+        let _ = writeln!(out, "utility({sign}{}, {reward}).", u.target.term);
+    }
+    for (c, v) in &gp.constraints {
+        let which = if *v { "ensure_true" } else { "ensure_false" };
+        let _ = writeln!(out, "{which}({}).", c.term);
+    }
+    out
+}
+
+/// A DOT string literal.
+fn quoted(text: &str) -> String {
+    format!("\"{}\"", text.replace('\\', "\\\\").replace('"', "\\\""))
+}
+
+fn dot(gp: &GroundProgram, names: &Names) -> String {
+    let mut out =
+        String::from("digraph ground {\n  rankdir=LR;\n  node [fontname=\"Helvetica\"];\n");
+    let queried: FxHashSet<NodeId> = gp
+        .queries
+        .iter()
+        .filter_map(|q| q.lit.map(Lit::node))
+        .collect();
+    let observed: FxHashMap<NodeId, bool> = gp
+        .evidence
+        .iter()
+        .filter_map(|(e, v)| e.lit.map(|l| (l.node(), *v != l.is_neg())))
+        .collect();
+    for &n in &names.relevant {
+        let node = gp.node(n);
+        let label = names.node(n);
+        let mut style = match node.kind {
+            NodeKind::Choice { group, index, .. } => format!(
+                "shape=ellipse, label={}",
+                quoted(&format!("{}::{label}", probability_text(gp, group, index)))
+            ),
+            NodeKind::Aux => format!("shape=diamond, label={}", quoted(&format!("OR {label}"))),
+            NodeKind::Atom(_) => format!("shape=box, label={}", quoted(label)),
+        };
+        if queried.contains(&n) {
+            style.push_str(", peripheries=2");
+        }
+        if let Some(&value) = observed.get(&n) {
+            let colour = if value { "palegreen" } else { "lightpink" };
+            let _ = write!(style, ", style=filled, fillcolor={colour}");
+        }
+        let _ = writeln!(out, "  n{} [{style}];", n.0);
+        if node.certain {
+            let _ = writeln!(out, "  n{} -> true;", n.0);
+        }
+        let edge = |out: &mut String, from: &str, l: Lit| {
+            let neg = if l.is_neg() {
+                " [style=dashed, arrowhead=odot, label=\"not\"]"
+            } else {
+                ""
+            };
+            let _ = writeln!(out, "  {from} -> n{}{neg};", l.node().0);
+        };
+        for &b in &node.bodies {
+            match &gp.bodies[b as usize][..] {
+                [] => {
+                    let _ = writeln!(out, "  n{} -> true;", n.0);
+                }
+                [l] => edge(&mut out, &format!("n{}", n.0), *l),
+                lits => {
+                    let and = format!("b{}_{}", n.0, b);
+                    let _ = writeln!(out, "  {and} [shape=box, style=rounded, label=\"AND\"];");
+                    let _ = writeln!(out, "  n{} -> {and};", n.0);
+                    for &l in lits {
+                        edge(&mut out, &and, l);
+                    }
+                }
+            }
+        }
+    }
+    if names.relevant.iter().any(|&n| {
+        let node = gp.node(n);
+        node.certain
+            || node
+                .bodies
+                .iter()
+                .any(|&b| gp.bodies[b as usize].is_empty())
+    }) {
+        out.push_str("  true [shape=plaintext];\n");
+    }
+    out.push_str("}\n");
+    out
+}
+
+/// Clauses of a CNF under construction, with its variable count.
+#[derive(Default)]
+struct Cnf {
+    vars: i64,
+    clauses: Vec<Vec<i64>>,
+    weights: Vec<(i64, f64)>,
+    comments: Vec<String>,
+}
+
+impl Cnf {
+    fn var(&mut self) -> i64 {
+        self.vars += 1;
+        self.vars
+    }
+
+    /// `x ↔ l1 ∧ … ∧ ln`.
+    fn and(&mut self, x: i64, lits: &[i64]) {
+        for &l in lits {
+            self.clauses.push(vec![-x, l]);
+        }
+        let mut back = vec![x];
+        back.extend(lits.iter().map(|l| -l));
+        self.clauses.push(back);
+    }
+
+    /// `x ↔ l1 ∨ … ∨ ln`.
+    fn or(&mut self, x: i64, lits: &[i64]) {
+        for &l in lits {
+            self.clauses.push(vec![x, -l]);
+        }
+        let mut forth = vec![-x];
+        forth.extend_from_slice(lits);
+        self.clauses.push(forth);
+    }
+}
+
+fn cnf(gp: &GroundProgram, names: &Names) -> Result<String, Vec<Diagnostic>> {
+    let relevant: FxHashSet<NodeId> = names.relevant.iter().copied().collect();
+    for scc in gp.all_components() {
+        if scc.iter().any(|n| relevant.contains(n)) && gp.is_cyclic(&scc) {
+            let message = format!(
+                "the ground program has a cycle through {}: its CNF (Clark's completion) would \
+                 allow worlds the program does not",
+                names.node(scc[0])
+            );
+            return Err(vec![Diagnostic::new(
+                ErrorClass::UnsupportedFeature,
+                "tablog::export::cyclic_cnf",
+                message,
+            )
+            .help(
+                "export it with `--format pl` or `--format dot`, which keep cycles",
+            )]);
+        }
+    }
+    let mut cnf = Cnf::default();
+    let var: FxHashMap<NodeId, i64> = names.relevant.iter().map(|&n| (n, cnf.var())).collect();
+    let lit = |l: Lit| {
+        if l.is_neg() {
+            -var[&l.node()]
+        } else {
+            var[&l.node()]
+        }
+    };
+    let mut groups: FxHashMap<u32, Vec<(u32, NodeId)>> = FxHashMap::default();
+    for &n in &names.relevant {
+        let node = gp.node(n);
+        cnf.comments
+            .push(format!("c var {} {}", var[&n], names.node(n)));
+        match node.kind {
+            NodeKind::Choice { group, index, .. } => {
+                groups.entry(group).or_default().push((index, n));
+            }
+            _ if node.certain => cnf.clauses.push(vec![var[&n]]),
+            _ => {
+                let mut alternatives = Vec::new();
+                let mut certain = false;
+                for &b in &node.bodies {
+                    match &gp.bodies[b as usize][..] {
+                        [] => certain = true,
+                        [l] => alternatives.push(lit(*l)),
+                        lits => {
+                            let x = cnf.var();
+                            let lits: Vec<i64> = lits.iter().map(|&l| lit(l)).collect();
+                            cnf.and(x, &lits);
+                            alternatives.push(x);
+                        }
+                    }
+                }
+                if certain {
+                    cnf.clauses.push(vec![var[&n]]);
+                } else {
+                    cnf.or(var[&n], &alternatives);
+                }
+            }
+        }
+    }
+    let mut groups: Vec<(u32, Vec<(u32, NodeId)>)> = groups.into_iter().collect();
+    groups.sort_unstable();
+    for (group, mut members) in groups {
+        members.sort_unstable();
+        let g = &gp.groups[group as usize];
+        match g.kind {
+            GroupKind::Decision => {
+                for &(_, n) in &members {
+                    cnf.comments
+                        .push(format!("c decision {} {}", var[&n], names.node(n)));
+                }
+                continue;
+            }
+            _ if members.iter().any(|&(i, _)| g.probs[i as usize].is_nan()) => {
+                let message = format!(
+                    "the learnable parameter of `{}` has no start value to weigh the CNF with",
+                    names.node(members[0].1)
+                );
+                return Err(vec![Diagnostic::new(
+                    ErrorClass::InvalidValue,
+                    "tablog::export::no_weight",
+                    message,
+                )
+                .help(
+                    "give a start value `t(0.5)::...`, or learn it with `tablog lfi`",
+                )]);
+            }
+            _ => {}
+        }
+        if let [(index, n)] = members[..] {
+            let p = g.probs[index as usize];
+            cnf.weights.push((var[&n], p));
+            continue;
+        }
+        // Head j holds when its own coin b_j does and no earlier head's coin did; b_j has the
+        // probability of head j given that no earlier head holds.
+        let mut earlier: Vec<i64> = Vec::new();
+        let mut left = 1.0;
+        for (index, n) in members {
+            let p = g.probs[index as usize];
+            let coin = cnf.var();
+            let q = if left > 0.0 {
+                (p / left).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            cnf.weights.push((coin, q));
+            left -= p;
+            let mut all = vec![coin];
+            all.extend(earlier.iter().map(|b| -b));
+            cnf.and(var[&n], &all);
+            earlier.push(coin);
+        }
+    }
+    for (e, value) in &gp.evidence {
+        match e.lit {
+            Some(l) => cnf
+                .clauses
+                .push(vec![if *value { lit(l) } else { -lit(l) }]),
+            // Evidence on an atom without derivations: true is impossible, false holds.
+            None if *value => cnf.clauses.push(vec![]),
+            None => {}
+        }
+    }
+    let mut out = String::new();
+    out.push_str("c the ground program as a weighted CNF (tablog ground --format cnf)\n");
+    out.push_str("c t wmc\n");
+    let _ = writeln!(out, "p cnf {} {}", cnf.vars, cnf.clauses.len());
+    for q in &gp.queries {
+        let v = q.lit.map_or(0, lit);
+        let _ = writeln!(out, "c query {v} {}", q.term);
+    }
+    for line in &cnf.comments {
+        out.push_str(line);
+        out.push('\n');
+    }
+    for (v, w) in &cnf.weights {
+        let _ = writeln!(out, "c p weight {v} {} 0", format_float(*w));
+        let _ = writeln!(out, "c p weight {} {} 0", -v, format_float(1.0 - w));
+    }
+    for clause in &cnf.clauses {
+        for l in clause {
+            let _ = write!(out, "{l} ");
+        }
+        out.push_str("0\n");
+    }
+    Ok(out)
+}
