@@ -547,3 +547,14 @@ fn run_stdin(args: &[&str], input: &str) -> (Option<i32>, String, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// ProbLog's printing builtins of several arguments: `write/N` and `writenl/N` join their
+/// arguments with spaces, unquoted; `debugprint/N` quoted; all on stderr, off the answers.
+#[test]
+fn write_writenl_and_debugprint_of_several_arguments() {
+    let program =
+        "p :- debugprint('A b', f(x)), writenl('A b', 2), write(x, \"s\"), nl.\nquery(p).\n";
+    let (code, out, err) = run_stdin(&["-"], program);
+    assert_eq!((code, out.as_str()), (Some(0), "p:\t1         \n"));
+    assert_eq!(err, "'A b' f(x)\nA b 2\nx s\n");
+}

@@ -28,6 +28,7 @@ const FAMILIES: &[Table] = &[
     arith::TABLE,
     terms::TABLE,
     control::TABLE,
+    control::PRINTING,
     text::TABLE,
     collect::TABLE,
     program::TABLE,

@@ -1,5 +1,6 @@
 //! Control builtins with commit semantics and side effects: `once/1 ignore/1 forall/2`,
-//! `write/1 writeln/1 writenl/1 print/1 nl/0` (to the side channel, never the query output).
+//! `write/1-9 writeln/1-9 writenl/1-9 debugprint/1-9 print/1 nl/0` (to the side channel,
+//! never the query output).
 
 use super::Builtin;
 use crate::ground::engine::{Cont, Engine, Halt, Res};
@@ -13,16 +14,29 @@ pub const TABLE: &[(&str, u32, Builtin)] = &[
     ("once", 1, |e, a, k| e.solve(a, k)),
     ("$once", 1, once),
     ("ignore", 1, ignore),
-    ("write", 1, |e, a, k| write(e, a, k, false)),
-    ("print", 1, |e, a, k| write(e, a, k, false)),
-    ("writeln", 1, |e, a, k| write(e, a, k, true)),
-    // ProbLog's name for writeln/1.
-    ("writenl", 1, |e, a, k| write(e, a, k, true)),
+    ("print", 1, |e, a, k| write(e, a, 1, k, Print::Plain)),
     ("nl", 0, |e, _, k| {
         e.output.push('\n');
         k(e)
     }),
 ];
+
+/// ProbLog's printing builtins of one to nine arguments, written separated by spaces:
+/// `write/N`, `writeln/N` and `writenl/N` (its name for writeln) unquoted, `debugprint/N`
+/// quoted, on a line of its own (ProbLog sends it to stderr; tablog's side channel is there).
+macro_rules! printing {
+    ($($n:literal),*) => {
+        pub const PRINTING: &[(&str, u32, Builtin)] = &[
+            $(
+                ("write", $n, |e, a, k| write(e, a, $n, k, Print::Plain)),
+                ("writeln", $n, |e, a, k| write(e, a, $n, k, Print::Line)),
+                ("writenl", $n, |e, a, k| write(e, a, $n, k, Print::Line)),
+                ("debugprint", $n, |e, a, k| write(e, a, $n, k, Print::Debug)),
+            )*
+        ];
+    };
+}
+printing!(1, 2, 3, 4, 5, 6, 7, 8, 9);
 
 /// `forall(C, A)` is `\+ (C, \+ A)`, as in ProbLog: correct for probabilistic goals too.
 fn forall(e: &mut Engine, args: TermRef, k: Cont) -> Res {
@@ -57,14 +71,26 @@ fn ignore(e: &mut Engine, args: TermRef, k: Cont) -> Res {
     }
 }
 
-fn write(e: &mut Engine, args: TermRef, k: Cont, newline: bool) -> Res {
-    let d = e.heap.deref(args);
-    let text = match e.heap.cell(d) {
-        Cell::Atom(a) | Cell::Str(a) => e.name(a).to_string(),
-        _ => e.show(d),
-    };
-    e.output.push_str(&text);
-    if newline {
+#[derive(Clone, Copy, PartialEq)]
+enum Print {
+    Plain,
+    Line,
+    Debug,
+}
+
+fn write(e: &mut Engine, args: TermRef, n: u32, k: Cont, how: Print) -> Res {
+    for i in 0..n {
+        if i > 0 {
+            e.output.push(' ');
+        }
+        let d = e.heap.deref(args + i);
+        let text = match e.heap.cell(d) {
+            Cell::Atom(a) | Cell::Str(a) if how != Print::Debug => e.name(a).to_string(),
+            _ => e.show(d),
+        };
+        e.output.push_str(&text);
+    }
+    if how != Print::Plain {
         e.output.push('\n');
     }
     k(e)
