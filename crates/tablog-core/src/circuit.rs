@@ -254,7 +254,7 @@ pub fn compile(
     limits.interrupt = options.interrupt.clone();
     let limits = &limits;
     let orders: &[Order] = &[Order::Force, Order::Depth];
-    let first = if options.reproducible {
+    let first = if options.reproducible || THREADS.load(Ordering::Relaxed) == 1 {
         Some(portfolio::in_turn(gp, orders, options, limits))
     } else {
         portfolio::probe(gp, orders, options, limits)
@@ -279,6 +279,16 @@ pub fn compile(
         None => {}
     }
     portfolio::race(gp, orders, options, limits, started)
+}
+
+/// The most compiler threads at once (`tablog -j N`, `TABLOG_THREADS`); 0: no limit (the
+/// portfolio's race uses two).
+static THREADS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// Limits the compiler to `n` threads at once for the rest of the process; with one, the
+/// orders take turns (as with [`CompileOptions::reproducible`]) instead of racing.
+pub fn set_threads(n: usize) {
+    THREADS.store(n, Ordering::Relaxed);
 }
 
 /// The winning circuit without the shared budgets, which live only for one `compile` call.

@@ -42,6 +42,28 @@ struct Cli {
     /// `-L`; repeat it for several).
     #[arg(short = 'L', long = "library", global = true, value_name = "DIR")]
     library_dirs: Vec<PathBuf>,
+    /// The most threads to use at once: the compiler's race (1: its orders take turns) and
+    /// the parallel stages of `explore` and `experiment` [default: `TABLOG_THREADS`, else
+    /// every core].
+    #[arg(short = 'j', long = "jobs", global = true, value_name = "N", value_parser = thread_count)]
+    jobs: Option<usize>,
+}
+
+/// Applies `-j N` (or `TABLOG_THREADS`) to the compiler and rayon's pool; a usage error for a
+/// `TABLOG_THREADS` that is not a positive whole number.
+fn limit_threads(jobs: Option<usize>) -> Result<(), String> {
+    let jobs = match (jobs, std::env::var("TABLOG_THREADS")) {
+        (Some(n), _) => n,
+        (None, Ok(text)) if !text.trim().is_empty() => thread_count(&text)
+            .map_err(|e| format!("error: invalid TABLOG_THREADS `{text}`: {e}"))?,
+        _ => return Ok(()),
+    };
+    tablog_core::circuit::set_threads(jobs);
+    // Only fails when a pool exists already, which nothing builds before this point.
+    let _ = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build_global();
+    Ok(())
 }
 
 /// `-a ARG` and `-L DIR` of the command line, for every model loaded.
@@ -343,6 +365,16 @@ fn at_least_one(text: &str) -> Result<usize, String> {
     }
 }
 
+/// A number of threads: a whole number, at least 1.
+fn thread_count(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if n > 0 => Ok(n),
+        _ => Err(format!(
+            "the number of threads must be a whole number from 1, not `{text}`"
+        )),
+    }
+}
+
 /// A time budget: a finite number of seconds, more than zero.
 fn seconds(text: &str) -> Result<f64, String> {
     match text.trim().parse::<f64>() {
@@ -641,6 +673,10 @@ fn main() -> ExitCode {
         sandbox: cli.sandbox.clone(),
     });
     let _ = MODEL_SETUP.set((cli.model_args.clone(), cli.library_dirs.clone()));
+    if let Err(e) = limit_threads(cli.jobs) {
+        eprintln!("{e}");
+        return ExitCode::from(2);
+    }
     // Deep recursion in user programs needs a large stack; the budget turns overflow into errors.
     let worker = std::thread::Builder::new()
         .stack_size(1 << 30)

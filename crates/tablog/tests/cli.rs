@@ -558,3 +558,23 @@ fn write_writenl_and_debugprint_of_several_arguments() {
     assert_eq!((code, out.as_str()), (Some(0), "p:\t1         \n"));
     assert_eq!(err, "'A b' f(x)\nA b 2\nx s\n");
 }
+
+/// `-j N` (and `TABLOG_THREADS`) limits the threads; the answers are the same, and a bad
+/// count is a usage error.
+#[test]
+fn jobs_limit_the_threads_and_keep_the_answers() {
+    let program = "0.3::a. 0.6::b. c :- a, \\+b. query(c).";
+    let (code, out, _) = run_stdin(&["-j", "1", "-"], program);
+    assert_eq!((code, out.as_str()), (Some(0), "c:\t0.12      \n"));
+    let (code, _, err) = run_stdin(&["-j", "0", "-"], program);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("number of threads"), "{err}");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_tablog"))
+        .args(["-", "--timeout", "5"])
+        .env("TABLOG_THREADS", "two")
+        .stdin(std::process::Stdio::null())
+        .output()
+        .expect("tablog runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("TABLOG_THREADS"));
+}
