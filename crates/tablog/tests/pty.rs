@@ -117,6 +117,14 @@ fn interactive_repl_prompt_completion_ctrl_c_ctrl_d() {
     );
     expect(&mut p, PROMPT);
 
+    // A clause typed over two lines: the second gets SWI-Prolog's continuation prompt, and
+    // the clause is added once its `.` comes.
+    send(&mut p, "twice :-\r");
+    expect(&mut p, "|    ");
+    send(&mut p, "alarm, alarm.\r");
+    expect(&mut p, "added twice/0");
+    expect(&mut p, PROMPT);
+
     // Still alive after both: another query answers.
     send(&mut p, "?- alarm.\r");
     expect(&mut p, "alarm: 0.");

@@ -171,13 +171,11 @@ impl Highlighter for ReplHelper {
     }
 }
 
+/// Every line is accepted as typed: an unfinished clause continues on the next line under
+/// the continuation prompt (`terminal.rs`), not inside one multi-line buffer.
 impl Validator for ReplHelper {
-    fn validate(&self, ctx: &mut ValidationContext<'_>) -> rustyline::Result<ValidationResult> {
-        if super::is_complete(ctx.input()) {
-            Ok(ValidationResult::Valid(None))
-        } else {
-            Ok(ValidationResult::Incomplete)
-        }
+    fn validate(&self, _: &mut ValidationContext<'_>) -> rustyline::Result<ValidationResult> {
+        Ok(ValidationResult::Valid(None))
     }
 }
 

@@ -21,6 +21,9 @@ use std::sync::Arc;
 /// The prompt: inputs starting with `?-` are queries, others are clauses or `:commands`.
 pub const PROMPT: &str = "tablog> ";
 
+/// The prompt of a line that continues an unfinished clause (SWI-Prolog's).
+pub const CONTINUATION: &str = "|    ";
+
 /// Raised by the SIGINT handler while a query runs.
 static INTERRUPT: std::sync::LazyLock<Arc<AtomicBool>> =
     std::sync::LazyLock::new(|| Arc::new(AtomicBool::new(false)));
@@ -174,16 +177,30 @@ fn interactive(files: &[PathBuf]) -> ExitCode {
     let mut helper = ReplHelper::new();
     helper.predicates = repl.predicate_names();
     editor.set_helper(Some(helper));
+    // An input that does not end its clause yet (no final `.`) goes on on the next line,
+    // under the continuation prompt, as in SWI-Prolog.
+    let mut pending = String::new();
     loop {
-        match editor.readline(PROMPT) {
+        let prompt = if pending.is_empty() {
+            PROMPT
+        } else {
+            CONTINUATION
+        };
+        match editor.readline(prompt) {
             Ok(line) => {
-                let _ = editor.add_history_entry(line.as_str());
+                pending.push_str(&line);
+                if !is_complete(&pending) {
+                    pending.push('\n');
+                    continue;
+                }
+                let input = std::mem::take(&mut pending);
+                let _ = editor.add_history_entry(input.as_str());
                 // Each entry reaches the file as it is entered (appended under a file lock, so
                 // two sessions keep both their entries and a killed terminal loses nothing).
                 if let Some(h) = &history {
                     let _ = editor.append_history(h);
                 }
-                let reply = repl.handle(&line);
+                let reply = repl.handle(&input);
                 print!("{reply}");
                 let _ = std::io::stdout().flush();
                 if let Some(h) = editor.helper_mut() {
@@ -193,7 +210,17 @@ fn interactive(files: &[PathBuf]) -> ExitCode {
                     break;
                 }
             }
+            Err(ReadlineError::Interrupted) if !pending.is_empty() => {
+                pending.clear();
+                println!("(Ctrl-C: the unfinished input is dropped)");
+            }
             Err(ReadlineError::Interrupted) => println!("(Ctrl-C: input dropped; Ctrl-D leaves)"),
+            Err(ReadlineError::Eof) if !pending.trim().is_empty() => {
+                // Ctrl-D inside an unfinished clause runs what was typed (its error says what
+                // is missing), then leaves.
+                print!("{}", repl.handle(&pending));
+                break;
+            }
             Err(ReadlineError::Eof) => break,
             Err(e) => {
                 eprintln!("input error: {e}");
