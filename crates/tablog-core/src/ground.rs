@@ -293,6 +293,7 @@ fn ground_request(
 ) -> Result<(Vec<Target>, bool), Halt> {
     engine.goal_span = span;
     engine.clause_stack.clear();
+    engine.clause_bases.clear();
     let m = engine.heap.mark();
     let mut goal = engine.keys.decode(term, &mut engine.heap);
     let mut value = value;

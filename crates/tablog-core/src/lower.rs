@@ -568,6 +568,11 @@ fn store(
     });
     let nvars = builder.vars.len() as u32;
     let template = builder.finish();
+    let mut goal_spans = Vec::new();
+    if let (Some(b), Some(root)) = (body, body_root) {
+        subterm_spans(b, root, &template, &mut goal_spans);
+        goal_spans.sort_unstable_by_key(|&(at, _)| at);
+    }
     let key = PredKey {
         name: program.interner.intern(name),
         arity: args.len() as u32,
@@ -587,8 +592,34 @@ fn store(
             nvars,
             span,
             first_arg,
+            goal_spans,
         },
     );
+}
+
+/// The span of every compound and atom of `t` (whose root cell is at `at` in `template`), by
+/// the index of its root cell: a compound's header, an atom's argument slot.
+fn subterm_spans(t: &Term, at: u32, template: &Template, out: &mut Vec<(u32, Span)>) {
+    let mut stack = vec![(t, at)];
+    while let Some((t, at)) = stack.pop() {
+        match &t.kind {
+            TermKind::Atom(_) => out.push((at, t.span)),
+            TermKind::Compound(_, args) => {
+                out.push((at, t.span));
+                for (k, a) in args.iter().enumerate() {
+                    let slot = at + 1 + k as u32;
+                    match template.cells.get(slot as usize) {
+                        Some(Cell::Ref(h)) if matches!(a.kind, TermKind::Compound(..)) => {
+                            stack.push((a, *h))
+                        }
+                        Some(Cell::Atom(_)) => stack.push((a, slot)),
+                        _ => {}
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
 }
 
 /// Builds a [`Template`] from surface terms, numbering variables by first occurrence.

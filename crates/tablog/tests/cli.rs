@@ -534,12 +534,12 @@ fn run_stdin(args: &[&str], input: &str) -> (Option<i32>, String, String) {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("start tablog");
-    child
+    // A run that stops at a usage error may close stdin before reading it.
+    let _ = child
         .stdin
         .take()
         .expect("stdin")
-        .write_all(input.as_bytes())
-        .expect("write");
+        .write_all(input.as_bytes());
     let out = child.wait_with_output().expect("tablog ends");
     (
         out.status.code(),

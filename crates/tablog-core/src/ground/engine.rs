@@ -105,6 +105,10 @@ pub struct Engine<'p> {
     pub interrupt: Option<&'p AtomicBool>,
     /// The clause being executed (innermost), for error locations.
     pub clause_stack: Vec<ClauseId>,
+    /// The heap base of each running clause's instance (beside `clause_stack`).
+    pub clause_bases: Vec<u32>,
+    /// The goal [`Engine::solve`] dispatched last, which an error raised now blames.
+    pub current_goal: TermRef,
     /// Where the current top-level goal comes from.
     pub goal_span: Span,
     /// Text written by write/1 and friends (kept off the query output).
@@ -175,6 +179,8 @@ impl<'p> Engine<'p> {
             budget: Budget::default(),
             interrupt: None,
             clause_stack: Vec::new(),
+            clause_bases: Vec::new(),
+            current_goal: TermRef::MAX,
             goal_span: Span::default(),
             output: String::new(),
             interner: prog.interner.clone(),
@@ -220,15 +226,54 @@ impl<'p> Engine<'p> {
 
     /// The source location to blame for an error raised now.
     pub fn here(&self) -> Span {
+        self.blame().0
+    }
+
+    /// Where an error raised now is, with its label: the running goal of the running clause
+    /// ("raised by this goal"), else the clause, else the query or directive.
+    pub fn blame(&self) -> (Span, &'static str) {
+        let Some(&c) = self.clause_stack.last() else {
+            return (self.goal_span, "while grounding this clause");
+        };
+        let clause = &self.prog.clauses[c as usize];
+        let goal = self.clause_bases.last().and_then(|&base| {
+            let at = self.current_goal.checked_sub(base)?;
+            let i = clause
+                .goal_spans
+                .binary_search_by_key(&at, |&(a, _)| a)
+                .ok()?;
+            Some(clause.goal_spans[i].1)
+        });
+        match goal {
+            Some(span) => (span, "raised by this goal"),
+            None => (clause.span, "while grounding this clause"),
+        }
+    }
+
+    /// The running clause (not its goal), else the query or directive.
+    pub fn clause_span(&self) -> Span {
         match self.clause_stack.last() {
             Some(&c) => self.prog.clauses[c as usize].span,
             None => self.goal_span,
         }
     }
 
+    /// Enters a clause instance at heap `base` (no goal of it has run yet).
+    pub fn enter_clause(&mut self, c: ClauseId, base: u32) {
+        self.clause_stack.push(c);
+        self.clause_bases.push(base);
+        self.current_goal = TermRef::MAX;
+    }
+
+    pub fn leave_clause(&mut self) {
+        self.clause_stack.pop();
+        self.clause_bases.pop();
+    }
+
     pub fn error(&self, class: ErrorClass, code: &'static str, message: String) -> Halt {
+        let (span, label) = self.blame();
         Halt::Error(Box::new(
-            Diagnostic::new(class, code, message).at(self.here(), "while grounding this clause"),
+            Diagnostic::new(class, code, message).at(span, label),
         ))
     }
 

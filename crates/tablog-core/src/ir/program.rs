@@ -46,6 +46,9 @@ pub struct Clause {
     pub span: Span,
     /// First-argument key of the head, `None` if the head's first argument is a variable.
     pub first_arg: Option<ArgKey>,
+    /// The source span of each body subterm that can run as a goal, by the template index of
+    /// its root cell (ascending): grounding errors point at the goal that raised them.
+    pub goal_spans: Vec<(u32, Span)>,
 }
 
 /// What kind of choice a `'$choice'/4` goal creates.

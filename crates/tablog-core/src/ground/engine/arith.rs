@@ -60,6 +60,7 @@ fn float_to_int(e: &Engine, x: f64) -> Result<Num, Halt> {
 /// an unbound variable is ProbLog's `CallModeError`, naming the builtin and the expression.
 pub fn eval_operand(e: &Engine, t: TermRef, op: &str) -> Result<Num, Halt> {
     if !e.heap.is_ground(t) {
+        let (span, label) = e.blame();
         return Err(Halt::Error(Box::new(
             crate::diagnostics::Diagnostic::new(
                 ErrorClass::CallModeError,
@@ -69,7 +70,7 @@ pub fn eval_operand(e: &Engine, t: TermRef, op: &str) -> Result<Num, Halt> {
                     e.show(t)
                 ),
             )
-            .at(e.here(), "while grounding this clause")
+            .at(span, label)
             .help(format!(
                 "`{op}/2` evaluates ground arithmetic: bind every variable of its expression before the call"
             )),

@@ -20,7 +20,7 @@ impl Engine<'_> {
                     self.show(t)
                 ),
             )
-            .at(self.here(), "this clause")
+            .at(self.clause_span(), "this clause")
             .help("bind the annotation's variables in the clause's body, as in `P::a(X) :- weight(X, P).`");
             return Err(Halt::Error(Box::new(d)));
         }

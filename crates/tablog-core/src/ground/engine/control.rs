@@ -14,6 +14,7 @@ impl Engine<'_> {
     pub fn solve(&mut self, goal: TermRef, k: Cont) -> Res {
         self.tick()?;
         let g = self.heap.deref(goal);
+        self.current_goal = g;
         let (f, n, args) = match self.heap.cell(g) {
             Cell::Atom(a) => (a, 0, g + 1),
             Cell::Functor(f, n) => (f, n, g + 1),

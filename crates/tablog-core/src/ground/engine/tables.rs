@@ -189,14 +189,14 @@ impl Engine<'_> {
             let unified = self.heap.unify(goal, head);
             if self.heap.occurs_violation {
                 // Blame the clause whose head would have made the cycle (as ProbLog does).
-                self.clause_stack.push(cid);
+                self.enter_clause(cid, base);
                 let r = self.occurs_check();
-                self.clause_stack.pop();
+                self.leave_clause();
                 self.heap.undo(m0);
                 return r;
             }
             if unified {
-                self.clause_stack.push(cid);
+                self.enter_clause(cid, base);
                 self.clause_frames.push((key, base));
                 let lit_base = self.lits.len();
                 let r = match clause.body {
@@ -207,7 +207,7 @@ impl Engine<'_> {
                         e.add_answer(t, goal, lit_base)
                     }),
                 };
-                self.clause_stack.pop();
+                self.leave_clause();
                 self.clause_frames.pop();
                 if let Err(e) = r {
                     self.heap.undo(m0);

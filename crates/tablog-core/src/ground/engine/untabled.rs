@@ -77,7 +77,7 @@ impl Engine<'_> {
             let m = self.heap.mark();
             let base = self.heap.instantiate(&clause.template, clause.nvars);
             let unified = self.heap.unify(goal, base + clause.head);
-            self.clause_stack.push(cid);
+            self.enter_clause(cid, base);
             if unified {
                 result = match clause.body {
                     None => k(self),
@@ -86,7 +86,7 @@ impl Engine<'_> {
             } else {
                 result = self.occurs_check();
             }
-            self.clause_stack.pop();
+            self.leave_clause();
             self.heap.undo(m);
             if result.is_err() {
                 break;
