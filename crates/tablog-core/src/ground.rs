@@ -5,6 +5,7 @@
 //! `utility(L, R)` and the `ensure_true` / `ensure_false` constraints; each one is then
 //! called through the tabled engine, whose tables record the ground program as they fill.
 
+pub mod bayes_net;
 pub mod builtins;
 pub mod engine;
 pub mod evidence_propagation;

@@ -412,6 +412,24 @@ fn check_export(p: &Program) -> Result<(), TestCaseError> {
         );
     }
     let cyclic = gp.all_components().iter().any(|scc| gp.is_cyclic(scc));
+    use tablog_core::ground::bayes_net::{bayes_net, NetFormat};
+    match bayes_net(&gp, NetFormat::Hugin) {
+        Err(d) => prop_assert!(cyclic, "{:?}", d[0]),
+        Ok(net) => {
+            for (name, value) in network_marginals(&net) {
+                let i: usize = name[1..].parse().expect("a<i>");
+                prop_assert!(
+                    (value - expected[i]).abs() < 1e-9,
+                    "bn export: {} is {}, not {}\n{}\n{}",
+                    name,
+                    value,
+                    expected[i],
+                    text,
+                    net
+                );
+            }
+        }
+    }
     match export(&gp, ExportFormat::Cnf) {
         Err(d) => prop_assert!(cyclic, "{:?}", d[0]),
         Ok(cnf) => {
@@ -513,4 +531,125 @@ fn weighted_model_count(cnf: &str) -> Vec<(String, f64)> {
         .zip(true_mass)
         .map(|((_, name), mass)| (name, mass / total))
         .collect()
+}
+
+/// Each query of a Hugin network written by `tablog bn` (`% query TERM (VAR)` notes) with its
+/// probability given the `% evidence VAR = VALUE` notes: the root variables are enumerated,
+/// every other table must be deterministic (0/1 rows) and is read off in file order.
+fn network_marginals(net: &str) -> Vec<(String, f64)> {
+    let mut queries: Vec<(String, String, bool)> = Vec::new();
+    let mut evidence: Vec<(String, bool)> = Vec::new();
+    let mut states: Vec<(String, usize)> = Vec::new();
+    let mut potentials: Vec<(String, Vec<String>, Vec<f64>)> = Vec::new();
+    let mut lines = net.lines();
+    while let Some(line) = lines.next() {
+        if let Some(q) = line.strip_prefix("% query ") {
+            let (term, var) = q.rsplit_once(" (").expect("query note");
+            let var = var.trim_end_matches(')');
+            let (var, positive) = match var.strip_prefix("not ") {
+                Some(v) => (v, false),
+                None => (var, true),
+            };
+            queries.push((term.to_string(), var.to_string(), positive));
+        } else if let Some(e) = line.strip_prefix("% evidence ") {
+            let (var, value) = e.split_once(" = ").expect("evidence note");
+            evidence.push((var.to_string(), value == "true"));
+        } else if let Some(name) = line.strip_prefix("node ") {
+            let states_line = lines
+                .by_ref()
+                .find(|l| l.contains("states"))
+                .expect("states");
+            states.push((name.to_string(), states_line.matches('"').count() / 2));
+        } else if let Some(head) = line.strip_prefix("potential (") {
+            let head = head.trim_end_matches(')');
+            let (var, parents) = match head.split_once(" | ") {
+                Some((v, p)) => (v, p.split(' ').map(str::to_string).collect()),
+                None => (head, Vec::new()),
+            };
+            let data = lines.by_ref().find(|l| l.contains("data")).expect("data");
+            let numbers = data
+                .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+                .filter(|w| !w.is_empty())
+                .map(|w| w.parse::<f64>().expect("a number"))
+                .collect();
+            potentials.push((var.to_string(), parents, numbers));
+        }
+    }
+    let size: std::collections::HashMap<&str, usize> =
+        states.iter().map(|(n, k)| (n.as_str(), *k)).collect();
+    let roots: Vec<&(String, Vec<String>, Vec<f64>)> =
+        potentials.iter().filter(|p| p.1.is_empty()).collect();
+    let worlds: usize = roots.iter().map(|r| size[r.0.as_str()]).product();
+    assert!(worlds <= 1 << 16, "{worlds} root assignments");
+    let (mut total, mut mass) = (0.0, vec![0.0; queries.len()]);
+    for w in 0..worlds {
+        let mut value: std::collections::HashMap<&str, usize> = Default::default();
+        let (mut rest, mut weight) = (w, 1.0);
+        for r in &roots {
+            let k = size[r.0.as_str()];
+            value.insert(r.0.as_str(), rest % k);
+            weight *= r.2[rest % k];
+            rest /= k;
+        }
+        for (var, parents, table) in potentials.iter().filter(|p| !p.1.is_empty()) {
+            let row = parents
+                .iter()
+                .fold(0, |row, p| row * size[p.as_str()] + value[p.as_str()]);
+            let k = size[var.as_str()];
+            let cells = &table[row * k..(row + 1) * k];
+            let chosen = cells
+                .iter()
+                .position(|&c| c == 1.0)
+                .expect("a deterministic row");
+            assert!(
+                cells.iter().filter(|&&c| c != 0.0).count() == 1,
+                "{var}: {cells:?}"
+            );
+            value.insert(var.as_str(), chosen);
+        }
+        if evidence.iter().any(|(v, b)| (value[v.as_str()] == 1) != *b) {
+            continue;
+        }
+        total += weight;
+        for (k, (_, var, positive)) in queries.iter().enumerate() {
+            if (value[var.as_str()] == 1) == *positive {
+                mass[k] += weight;
+            }
+        }
+    }
+    queries
+        .into_iter()
+        .zip(mass)
+        .map(|((term, _, _), m)| (term, m / total))
+        .collect()
+}
+
+/// A node of more conditions than one table takes is split into a tree of helpers: an OR of
+/// twenty facts and an AND of twelve keep their probabilities.
+#[test]
+fn wide_network_nodes_are_split_and_keep_the_answers() {
+    use tablog_core::ground::bayes_net::{bayes_net, NetFormat};
+    let mut text = String::new();
+    for i in 0..12 {
+        text.push_str(&format!("0.{}::f{i}.\nany :- f{i}.\n", i % 9 + 1));
+    }
+    let body: Vec<String> = (0..12).map(|i| format!("f{i}")).collect();
+    text.push_str(&format!(
+        "all :- {}.\nquery(any).\nquery(all).\n",
+        body.join(", ")
+    ));
+    let mut session = Session::new();
+    session
+        .load_source("wide.pl", &text, Path::new("."))
+        .expect("parses");
+    let (gp, _) = session.ground(&RunOptions::default()).expect("grounds");
+    let net = bayes_net(&gp, NetFormat::Hugin).expect("acyclic");
+    assert!(net.contains("any__"), "the OR is split:\n{net}");
+    let probs: Vec<f64> = (0..12).map(|i| f64::from(i % 9 + 1) / 10.0).collect();
+    let all: f64 = probs.iter().product();
+    let any = 1.0 - probs.iter().map(|p| 1.0 - p).product::<f64>();
+    for (name, value) in network_marginals(&net) {
+        let want = if name == "any" { any } else { all };
+        assert!((value - want).abs() < 1e-12, "{name}: {value} vs {want}");
+    }
 }

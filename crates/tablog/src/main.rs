@@ -87,6 +87,9 @@ enum Command {
     /// `ground`): a ProbLog program that gives the same answers, a Graphviz graph, or a
     /// weighted CNF.
     Ground(GroundArgs),
+    /// The ground program as a Bayesian network (ProbLog's `bn`): Hugin `.net`, GeNIe
+    /// `.xdsl`, UAI 2008 or DOT, for acyclic programs.
+    Bn(BnArgs),
     /// Learning from interpretations: learn the `t(...)::` parameters from examples.
     Lfi(LfiArgs),
     /// Simulate robot actions on a tabletop scene and draw them.
@@ -212,6 +215,33 @@ struct GroundArgs {
     verbose: bool,
     #[command(flatten)]
     budget: BudgetArgs,
+}
+
+#[derive(clap::Args)]
+struct BnArgs {
+    /// ProbLog model files, loaded in order into one program.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// `hugin` (`.net`), `xdsl` (GeNIe/SMILE), `uai08` (the UAI 2008 BAYES format) or `dot`
+    /// (the graph).
+    #[arg(long, value_enum, default_value_t = BnFormat::Hugin)]
+    format: BnFormat,
+    /// Write the network to this file instead of stdout (ProbLog's `-o`).
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// Print the time spent in each stage (to stderr).
+    #[arg(short, long)]
+    verbose: bool,
+    #[command(flatten)]
+    budget: BudgetArgs,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum BnFormat {
+    Hugin,
+    Xdsl,
+    Uai08,
+    Dot,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -558,6 +588,7 @@ const SUBCOMMANDS: &[&str] = &[
     "sample",
     "explain",
     "ground",
+    "bn",
     "lfi",
     "sim",
     "explore",
@@ -643,10 +674,9 @@ fn main() -> ExitCode {
         SHOW_CODES.store(true, std::sync::atomic::Ordering::Relaxed);
     }
     if args.len() > 1 {
-        if matches!(args[1].as_str(), "bn" | "lfi-bn") && !std::path::Path::new(&args[1]).exists() {
+        if args[1] == "lfi-bn" && !std::path::Path::new(&args[1]).exists() {
             eprintln!(
-                "error: `{}` is a ProbLog mode that tablog does not have; `tablog --help` lists the modes",
-                args[1]
+                "error: `lfi-bn` is a ProbLog mode that tablog does not have; `tablog --help` lists the modes"
             );
             return ExitCode::from(2);
         }
@@ -708,6 +738,7 @@ fn main() -> ExitCode {
             Command::Sample(a) => run_sample(a),
             Command::Explain(a) => run_explain(a),
             Command::Ground(a) => run_ground(a),
+            Command::Bn(a) => run_bn(a),
             Command::Lfi(a) => run_lfi(a),
             Command::Sim(a) => run_sim(a),
             Command::Explore(a) => run_explore(a),
@@ -1011,27 +1042,64 @@ fn run_explain(args: CommonArgs) -> ExitCode {
 
 fn run_ground(args: GroundArgs) -> ExitCode {
     use tablog_core::ground::export::{export, ExportFormat};
-    let common = CommonArgs {
-        files: args.files,
-        format: StrategyFormat::Text,
-        verbose: args.verbose,
-        budget: args.budget,
-    };
     let format = args.format;
-    let text = run_common(
+    let text = run_ground_program(
+        args.files,
+        args.verbose,
+        args.budget,
+        move |gp| match format {
+            GroundFormat::Pl => export(gp, ExportFormat::Prolog),
+            GroundFormat::Dot => export(gp, ExportFormat::Dot),
+            GroundFormat::Cnf => export(gp, ExportFormat::Cnf),
+            GroundFormat::Text => Ok(gp.dump()),
+        },
+    );
+    write_result(text, args.output.as_deref())
+}
+
+fn run_bn(args: BnArgs) -> ExitCode {
+    use tablog_core::ground::bayes_net::{bayes_net, NetFormat};
+    let format = match args.format {
+        BnFormat::Hugin => NetFormat::Hugin,
+        BnFormat::Xdsl => NetFormat::Xdsl,
+        BnFormat::Uai08 => NetFormat::Uai,
+        BnFormat::Dot => NetFormat::Dot,
+    };
+    let text = run_ground_program(args.files, args.verbose, args.budget, move |gp| {
+        bayes_net(gp, format)
+    });
+    write_result(text, args.output.as_deref())
+}
+
+/// Grounds the files and turns the ground program into text.
+fn run_ground_program(
+    files: Vec<PathBuf>,
+    verbose: bool,
+    budget: BudgetArgs,
+    show: impl FnOnce(
+        &tablog_core::ground::ground_program::GroundProgram,
+    ) -> Result<String, Vec<Diagnostic>>,
+) -> Result<String, ExitCode> {
+    let common = CommonArgs {
+        files,
+        format: StrategyFormat::Text,
+        verbose,
+        budget,
+    };
+    run_common(
         &common,
         |_| {},
         |session, options| {
-            let (gp, _) = session.ground(options)?;
-            match format {
-                GroundFormat::Pl => export(&gp, ExportFormat::Prolog),
-                GroundFormat::Dot => export(&gp, ExportFormat::Dot),
-                GroundFormat::Cnf => export(&gp, ExportFormat::Cnf),
-                GroundFormat::Text => Ok(gp.dump()),
-            }
+            let (gp, output) = session.ground(options)?;
+            eprint!("{output}");
+            show(&gp)
         },
-    );
-    match (text, &args.output) {
+    )
+}
+
+/// Prints a command's text, or writes it to `output` (ProbLog's `-o`).
+fn write_result(text: Result<String, ExitCode>, output: Option<&std::path::Path>) -> ExitCode {
+    match (text, output) {
         (Ok(text), None) => {
             print(&text);
             ExitCode::SUCCESS
@@ -1148,20 +1216,7 @@ fn run_prob(args: ProbArgs) -> ExitCode {
             }
         },
     );
-    match (result, &args.output) {
-        (Ok(text), None) => {
-            print(&text);
-            ExitCode::SUCCESS
-        }
-        (Ok(text), Some(path)) => match std::fs::write(path, text) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("IOError: cannot write {}: {e}", path.display());
-                ExitCode::from(1)
-            }
-        },
-        (Err(code), _) => code,
-    }
+    write_result(result, args.output.as_deref())
 }
 
 /// The printed results of an exact run.

@@ -406,7 +406,7 @@ fn misspelt_modes_suggest_the_right_one() {
     let (code, _, err) = tablog(&["expalin", "x.pl"]);
     assert_eq!(code, 2);
     assert!(err.contains("did you mean `explain`?"), "{err}");
-    let (code, _, err) = tablog(&["bn", "x.pl"]);
+    let (code, _, err) = tablog(&["lfi-bn", "x.pl"]);
     assert_eq!(code, 2);
     assert!(
         err.contains("ProbLog mode that tablog does not have"),
@@ -478,7 +478,8 @@ fn model_arguments_and_library_folders() {
 
 /// `tablog ground`: the default `pl` runs again to the same answers (an annotated disjunction,
 /// negation, evidence), `dot` is a Graphviz graph, `cnf` is weighted DIMACS, and a cyclic
-/// program's CNF is refused with the formats that keep cycles named.
+/// program's CNF is refused with the formats that keep cycles named; `tablog bn` writes each
+/// of its four formats and refuses a cycle too.
 #[test]
 fn ground_exports_a_rerunnable_program_a_graph_and_a_cnf() {
     let program = "0.3::b. 0.2::e. 0.4::c(x); 0.5::c(y).\n\
@@ -518,6 +519,20 @@ fn ground_exports_a_rerunnable_program_a_graph_and_a_cnf() {
         err.contains("cycle") && err.contains("--format pl"),
         "{err}"
     );
+    for format in ["hugin", "xdsl", "uai08", "dot"] {
+        let (code, net, err) = run_stdin(&["bn", "--format", format, "-"], program);
+        assert_eq!(code, Some(0), "{format}: {err}");
+        let start = match format {
+            "hugin" => "% the ground program as a Bayesian network",
+            "xdsl" => "<?xml",
+            "uai08" => "BAYES\n",
+            _ => "// the ground program",
+        };
+        assert!(net.starts_with(start), "{format}:\n{net}");
+    }
+    let (code, _, err) = run_stdin(&["bn", "-"], cyclic);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("cycle"), "{err}");
     let (code, ground, _) = run_stdin(&["ground", "-"], cyclic);
     assert_eq!(code, Some(0));
     let (_, again, _) = run_stdin(&["-"], &ground);
