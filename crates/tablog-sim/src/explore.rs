@@ -10,11 +10,13 @@
 //! whose hand would hit the neighbour) is redrawn from the same stream.
 //!
 //! CSV format (documented in README.md): one header row, then one row per trial. Columns are
-//! `trial`, then ground atoms over the roles `main` and `sec` with 1/0 values, quoted as CSV
-//! requires because they contain commas: `"shape(main,cube)"`, …, `"rel_dist(main,sec,1..4)"`,
-//! `"rel_ori(main,sec,1..8)"` (the direction of sec seen from main), `"touching(main,sec)"`
-//! (before the action), `"action(tap|push|grasp)"`, `"disp_mag(main|sec,1..4)"`,
-//! `"disp_ori(main|sec,1..8)"` (all 0 when disp_mag is 1), `"contact(main,sec)"` (during the
+//! `trial`, then ground atoms over the roles `main` and `sec` with 1/0 values, named as the
+//! affordance model (`examples/affordance_model.pl`) names them so that `tablog lfi` learns
+//! from the file as it is, and quoted as CSV requires because they contain commas:
+//! `"shape(main,cube)"`, …, `"initRelDist(main,sec,1..4)"`, `"initRelOri(main,sec,1..8)"` (the
+//! direction of sec seen from main), `"touching(main,sec)"` (before the action),
+//! `"handMotion(main,sec,tap|push|grasp)"`, `"dispMag(main|sec,1..4)"`,
+//! `"dispOri(main|sec,1..8)"` (all 0 when dispMag is 1), `"contact(main,sec)"` (during the
 //! action). Exactly one column of each categorical group is 1.
 
 use super::actions::{execute, Action, Noise};
@@ -133,15 +135,15 @@ fn header() -> Vec<String> {
     for role in ["main", "sec"] {
         h.extend(Shape::ALL.iter().map(|s| format!("shape({role},{s})")));
     }
-    h.extend((1..=4).map(|k| format!("rel_dist(main,sec,{k})")));
-    h.extend((1..=8).map(|k| format!("rel_ori(main,sec,{k})")));
+    h.extend((1..=4).map(|k| format!("initRelDist(main,sec,{k})")));
+    h.extend((1..=8).map(|k| format!("initRelOri(main,sec,{k})")));
     h.push("touching(main,sec)".into());
-    h.extend(VERBS.iter().map(|v| format!("action({v})")));
+    h.extend(VERBS.iter().map(|v| format!("handMotion(main,sec,{v})")));
     for role in ["main", "sec"] {
-        h.extend((1..=4).map(|k| format!("disp_mag({role},{k})")));
+        h.extend((1..=4).map(|k| format!("dispMag({role},{k})")));
     }
     for role in ["main", "sec"] {
-        h.extend((1..=8).map(|k| format!("disp_ori({role},{k})")));
+        h.extend((1..=8).map(|k| format!("dispOri({role},{k})")));
     }
     h.push("contact(main,sec)".into());
     h
@@ -222,14 +224,17 @@ mod tests {
         let width = header().len();
         assert_eq!(width, 46);
         assert!(
-            lines[0].contains(",action(tap),action(push),action(grasp),"),
+            lines[0].contains(
+                ",\"handMotion(main,sec,tap)\",\"handMotion(main,sec,push)\",\"handMotion(main,sec,grasp)\","
+            ),
             "{}",
             lines[0]
         );
+        // Quoted headers hold commas: split the rows only.
         for l in &lines[1..] {
             let cells: Vec<&str> = l.split(',').collect();
             assert_eq!(cells.len(), width, "{l}");
-            // shape(main) and shape(sec) are one-hot, as are rel_dist and action.
+            // shape(main) and shape(sec) are one-hot, as are initRelDist and handMotion.
             assert_eq!(cells[1..3].iter().filter(|c| **c == "1").count(), 1);
             assert_eq!(cells[3..5].iter().filter(|c| **c == "1").count(), 1);
             assert_eq!(cells[5..9].iter().filter(|c| **c == "1").count(), 1);

@@ -64,6 +64,16 @@ pub enum Command {
     /// Simulate robot actions on a tabletop scene and draw them.
     Sim(SimArgs),
     /// Record random two-object interactions as CSV (data for learning affordances).
+    ///
+    /// One row per trial: `trial` (its number), then 1/0 for each ground atom of the
+    /// affordance model `examples/affordance_model.pl` over the roles `main` (acted on) and
+    /// `sec`: `shape(main|sec,cube|cylinder)`, `initRelDist(main,sec,1..4)` (clusters split at
+    /// 6, 10, 14 cm), `initRelOri(main,sec,1..8)` (45° sectors of where sec lies, 1 = right),
+    /// `touching(main,sec)`, `handMotion(main,sec,tap|push|grasp)`, `dispMag(main|sec,1..4)`
+    /// (split at 1, 3, 5 cm), `dispOri(main|sec,1..8)` (all 0 when dispMag is 1) and
+    /// `contact(main,sec)`. Learn the model from it with
+    /// `tablog lfi examples/affordance_model.pl DATA.csv -O learned.pl`.
+    #[command(verbatim_doc_comment)]
     Explore(ExploreArgs),
     /// The interactive toplevel: `?- Goal.` queries, clauses, `:help` for the commands.
     #[command(alias = "shell")]

@@ -4,7 +4,7 @@
 //!
 //! Stages, one module each, every one a pure function of the seed:
 //! 1. [`affordance`]: random two-object trials in the simulator, `tablog lfi` on the template
-//!    `affordance_template.pl`, accuracy of argmax_A P(A | O, E) on held-out trials, and the
+//!    `examples/affordance_model.pl`, accuracy of argmax_A P(A | O, E) on held-out trials, and the
 //!    model's view of bystanders ([`affordance::Interactions`]) for the planner;
 //! 2. [`concepts`]: the five concepts, their scripted demonstrations (the demonstrator's actions
 //!    are hidden from the recogniser), and recognition of each step's basic action by

@@ -63,4 +63,20 @@ fn explore_writes_one_row_per_trial() {
         text,
         "same seed, same CSV"
     );
+    // The file feeds `tablog lfi` as it is: its columns are the affordance model's atoms.
+    let model = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/affordance_model.pl"
+    );
+    let learned = temp("learned.pl");
+    let learned_path = learned.to_str().expect("utf-8 path");
+    let (code, out, err) = tablog(&["lfi", model, path, "-O", learned_path]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with('-'), "a log-likelihood first: {out}");
+    let program = std::fs::read_to_string(&learned).expect("the learned program");
+    let shapes = program
+        .lines()
+        .find(|l| l.contains("::shape(O,cube)"))
+        .expect("the shapes");
+    assert!(!shapes.contains("t(_)"), "learned: {shapes}");
 }

@@ -194,7 +194,11 @@ fn write_term(out: &mut String, t: &ast::Term) {
     }
 }
 
-/// Parses a CSV table: a header of atoms, one row per interpretation.
+/// Header cells of a CSV table that number or name its examples instead of naming an atom.
+pub const ID_COLUMNS: &[&str] = &["trial", "example", "id"];
+
+/// Parses a CSV table: a header of atoms (and perhaps an [`ID_COLUMNS`] column), one row per
+/// interpretation.
 pub fn parse_csv(
     name: &str,
     text: &str,
@@ -221,8 +225,13 @@ pub fn parse_csv(
     let mut errors = Vec::new();
     for (range, cell) in &header {
         let at = span(range);
+        // A column that numbers or names the examples (`tablog explore` writes `trial`).
+        if ID_COLUMNS.contains(&cell.trim()) {
+            atoms.push(None);
+            continue;
+        }
         match syntax::parse_term(file, cell.trim()) {
-            Ok(t) if matches!(t.kind, ast::TermKind::Atom(_) | ast::TermKind::Compound(..)) && !has_var(&t) => atoms.push(canonical(&t)),
+            Ok(t) if matches!(t.kind, ast::TermKind::Atom(_) | ast::TermKind::Compound(..)) && !has_var(&t) => atoms.push(Some(canonical(&t))),
             _ => errors.push(
                 Diagnostic::new(ErrorClass::ParseError, "tablog::lfi::csv_header", format!("the column `{}` is not a ground atom", cell.trim()))
                     .at(at, "in the header")
@@ -237,6 +246,9 @@ pub fn parse_csv(
         }
         let mut observed = Vec::new();
         for (k, (range, cell)) in row.iter().enumerate() {
+            if matches!(atoms.get(k), Some(None)) {
+                continue;
+            }
             let value = match cell.trim() {
                 "" => continue,
                 "1" | "true" | "t" | "yes" => true,
@@ -252,8 +264,8 @@ pub fn parse_csv(
                 }
             };
             match atoms.get(k) {
-                Some(a) => observed.push((a.clone(), value)),
-                None => {
+                Some(Some(a)) => observed.push((a.clone(), value)),
+                _ => {
                     let at = span(range);
                     errors.push(
                         Diagnostic::new(

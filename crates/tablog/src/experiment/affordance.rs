@@ -1,7 +1,7 @@
 //! Stage 1: exploration trials → the learned affordance model (a ProbLog program) → its
 //! single-action prediction accuracy on held-out trials.
 //!
-//! The model is `affordance_template.pl` with every `t(_)` learned by [`tablog_core::lfi::learn`]
+//! The model is `examples/affordance_model.pl` with every `t(_)` learned by [`tablog_core::lfi::learn`]
 //! from one interpretation per trial (properties O, the action, effects E; all observed). A
 //! prediction is argmax_A P(handMotion(main, sec, A) | O, E), computed by the ordinary
 //! pipeline on the learned program with O and E as evidence.
@@ -17,7 +17,7 @@ use tablog_sim::perception::{Effects, Percepts};
 use tablog_sim::Shape;
 
 /// The model before learning.
-pub const TEMPLATE: &str = include_str!("affordance_template.pl");
+pub const TEMPLATE: &str = include_str!("../../../../examples/affordance_model.pl");
 
 /// The robot's basic actions, in the order of every score array.
 pub const ACTIONS: [&str; 3] = ["tap", "push", "grasp"];
@@ -111,7 +111,7 @@ impl std::fmt::Debug for Model {
 pub fn learn(train: &[Trial], seed: u64) -> Result<Model, ExperimentError> {
     let mut template = crate::session();
     template
-        .load_source("affordance_template.pl", TEMPLATE, Path::new("."))
+        .load_source("affordance_model.pl", TEMPLATE, Path::new("."))
         .map_err(|d| ExperimentError::inference("learning", &template.sources, &d))?;
     let file = template
         .asts
