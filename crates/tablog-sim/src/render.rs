@@ -5,13 +5,21 @@
 //! dashed outline) and a displacement arrow for every object that moved at least 1 cm,
 //! the hand's path (dashed, arrow at its end), a red link between objects that touched during
 //! the action, and a caption with the discretised effects. The robot sits at the bottom edge
-//! (x = right, y = away from the robot, as in the sim). Every frame uses the same view.
+//! (x = right, y = away from the robot, as in the sim). Every frame uses the same view, and
+//! shows grid labels in cm, a scale bar, where its view lies on the whole table, and a side
+//! view with heights and the hand's lifts; a legend closes the strip. [`html`] plays the
+//! frames as an animation.
 
 use super::actions::Outcome;
 use super::perception::{effects, Effects, SensorNoise, SECTOR_NAMES};
 use super::world::table_rect;
 use super::{Object, Shape, State};
 use std::fmt::Write;
+
+mod animation;
+mod decor;
+pub use animation::html;
+use decor::{draw_inset, draw_scale, legend, side_view, LEGEND_H, SIDE_H};
 
 /// One picture of the strip.
 #[derive(Clone, Debug)]
@@ -47,7 +55,7 @@ pub fn frames(start: &State, outcomes: &[Outcome]) -> Vec<Frame> {
 
 const SCALE: f64 = 6.0; // pixels per cm
 const GAP: f64 = 16.0;
-const TITLE_H: f64 = 28.0;
+const TITLE_H: f64 = 40.0;
 const CAPTION_LINE: f64 = 15.0;
 const PALETTE: [&str; 8] = [
     "#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2",
@@ -105,6 +113,8 @@ struct Canvas {
     oy: f64,
     x0: f64,
     y1: f64,
+    /// Height of the top view in pixels.
+    view_h: f64,
 }
 
 impl Canvas {
@@ -203,53 +213,78 @@ fn caption(f: &Frame) -> Vec<String> {
 
 /// The SVG document of a strip of frames.
 pub fn svg(frames: &[Frame]) -> String {
+    document(frames, 0..frames.len())
+}
+
+/// The SVG documents of the frames one by one, all with the strip's view: the pictures of an
+/// animation ([`html`]).
+pub fn frame_svgs(frames: &[Frame]) -> Vec<String> {
+    (0..frames.len())
+        .map(|k| document(frames, k..k + 1))
+        .collect()
+}
+
+/// The frames `shown` side by side, in the view that covers all `frames`.
+fn document(frames: &[Frame], shown: std::ops::Range<usize>) -> String {
     let (x0, x1, y0, y1) = view(frames);
     debug_assert!(x1 > x0 && y1 > y0);
     let (w, h) = ((x1 - x0) * SCALE, (y1 - y0) * SCALE);
     let lines = frames.iter().map(|f| caption(f).len()).max().unwrap_or(0) as f64;
+    let frames = &frames[shown];
     let total_w = GAP + frames.len() as f64 * (w + GAP);
-    let total_h = TITLE_H + h + 22.0 + lines * CAPTION_LINE + GAP;
+    let total_h = TITLE_H + h + 22.0 + SIDE_H + lines * CAPTION_LINE + GAP + LEGEND_H;
     let mut c = Canvas {
         out: String::new(),
         ox: 0.0,
         oy: TITLE_H,
         x0,
         y1,
+        view_h: h,
     };
     let _ = writeln!(
         c.out,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{total_w:.0}" height="{total_h:.0}" viewBox="0 0 {total_w:.0} {total_h:.0}" font-family="sans-serif">"#
     );
-    c.out.push_str(concat!(
-        r#"<defs><marker id="arrow" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="6" markerHeight="6" orient="auto-start-reverse">"#,
-        r#"<path d="M 0 0 L 10 5 L 0 10 z" fill="context-stroke"/></marker></defs>"#,
-        "\n",
-        r#"<rect width="100%" height="100%" fill="white"/>"#,
-        "\n"
-    ));
+    c.out.push_str(MARKERS);
+    c.out
+        .push_str("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
     for (k, f) in frames.iter().enumerate() {
         c.ox = GAP + k as f64 * (w + GAP);
         draw_frame(&mut c, f, w, h);
     }
+    legend(&mut c, GAP, total_h - LEGEND_H + 4.0, total_w - 2.0 * GAP);
     c.out.push_str("</svg>\n");
     c.out
 }
 
+/// Arrowheads as SVG 1.1 draws them (one marker per colour, turned along the line's end; SVG
+/// 2's `context-stroke` and `auto-start-reverse` draw black or not at all in some renderers).
+const MARKERS: &str = concat!(
+    r##"<defs><marker id="arrow" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="6" markerHeight="6" orient="auto">"##,
+    r##"<path d="M 0 0 L 10 5 L 0 10 z" fill="#111"/></marker>"##,
+    r##"<marker id="arrow-hand" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="6" markerHeight="6" orient="auto">"##,
+    r##"<path d="M 0 0 L 10 5 L 0 10 z" fill="#e67e00"/></marker></defs>"##,
+    "\n"
+);
+
 /// One frame at the canvas origin: the table, then (bottom to top) the old places of the
-/// objects that moved, the hand's path, the objects, their motion and contacts, the labels,
-/// and the caption below.
+/// objects that moved, the objects and their names, their motion and contacts, the hand's
+/// path, the scale bar and the table inset; below, the side view and the caption.
 fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
     draw_table(c, &f.title, w, h);
     draw_old_places(c, f);
-    draw_hand_path(c, &f.hand_path);
     draw_objects(c, f);
-    draw_motion(c, f);
     draw_labels(c, f);
+    draw_motion(c, f);
+    draw_hand_path(c, &f.hand_path);
+    draw_scale(c, w, h);
+    draw_inset(c, w);
+    side_view(c, f, w, h);
     let (ox, oy) = (c.ox, c.oy);
     for (n, line) in caption(f).iter().enumerate() {
         c.text(
             ox + 2.0,
-            oy + h + 30.0 + n as f64 * CAPTION_LINE,
+            oy + h + 30.0 + SIDE_H + n as f64 * CAPTION_LINE,
             11.0,
             "start",
             line,
@@ -260,7 +295,7 @@ fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
 /// The title, the table top with its 10 cm grid, and the robot's side.
 fn draw_table(c: &mut Canvas, title: &str, w: f64, h: f64) {
     let (ox, oy) = (c.ox, c.oy);
-    c.text(ox + w / 2.0, oy - 9.0, 15.0, "middle", title);
+    c.text(ox, oy - 9.0, 15.0, "start", title);
     let _ = writeln!(
         c.out,
         r##"<rect x="{ox:.1}" y="{oy:.1}" width="{w:.1}" height="{h:.1}" fill="#f1e2c4" stroke="#8b6b3d" stroke-width="2"/>"##
@@ -308,23 +343,26 @@ fn draw_old_places(c: &mut Canvas, f: &Frame) {
 
 /// The hand's path (dashed, arrow at its end, a dot at its start).
 fn draw_hand_path(c: &mut Canvas, hand_path: &[[f32; 3]]) {
-    if hand_path.len() >= 2 {
-        let pts: Vec<String> = hand_path
-            .iter()
-            .map(|p| {
-                let (x, y) = c.px(f64::from(p[0]) * 100.0, f64::from(p[1]) * 100.0);
-                format!("{x:.1},{y:.1}")
-            })
-            .collect();
+    // Seen from above, a lift or a descent is a point: the path keeps one of each run of
+    // points less than a pixel apart, so its last segment (and arrowhead) has a direction.
+    let mut seen: Vec<(f64, f64)> = Vec::new();
+    for p in hand_path {
+        let q = c.px(f64::from(p[0]) * 100.0, f64::from(p[1]) * 100.0);
+        if seen
+            .last()
+            .is_none_or(|l| (l.0 - q.0).hypot(l.1 - q.1) >= 1.0)
+        {
+            seen.push(q);
+        }
+    }
+    if seen.len() >= 2 {
+        let pts: Vec<String> = seen.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
         let _ = writeln!(
             c.out,
-            r##"<polyline points="{}" fill="none" stroke="#e67e00" stroke-width="2" stroke-dasharray="6 3" marker-end="url(#arrow)"/>"##,
+            r##"<polyline points="{}" fill="none" stroke="#e67e00" stroke-width="2" stroke-dasharray="6 3" marker-end="url(#arrow-hand)"/>"##,
             pts.join(" ")
         );
-        let (sx, sy) = c.px(
-            f64::from(hand_path[0][0]) * 100.0,
-            f64::from(hand_path[0][1]) * 100.0,
-        );
+        let (sx, sy) = seen[0];
         let _ = writeln!(
             c.out,
             r##"<circle cx="{sx:.1}" cy="{sy:.1}" r="3" fill="#e67e00"/>"##

@@ -230,12 +230,43 @@ fn the_svg_strip_is_well_formed_xml_with_one_frame_per_step() {
                 .count()
         })
         .sum();
-    assert_eq!(ghosts, moved);
-    let paths = doc
+    assert_eq!(ghosts, moved + 1, "one per moved object, and the legend's");
+    let paths: Vec<_> = doc
         .descendants()
         .filter(|n| n.has_tag_name("polyline"))
-        .count();
-    assert_eq!(paths, 3, "one hand path per action");
+        .collect();
+    assert_eq!(
+        paths.len(),
+        6,
+        "one hand path per action, from above and from the side"
+    );
+    // An arrowhead takes the direction of its path's last segment: it must have one.
+    for p in &paths {
+        let points: Vec<&str> = p.attribute("points").expect("points").split(' ').collect();
+        assert!(points.len() >= 2);
+        assert_ne!(
+            points[points.len() - 1],
+            points[points.len() - 2],
+            "a zero-length last segment"
+        );
+    }
+    // SVG 1.1 markers only (SVG 2's context-stroke draws black in some renderers).
+    assert!(!text.contains("context-stroke") && !text.contains("auto-start-reverse"));
+    for label in [
+        "10 cm",
+        "side view (from the robot)",
+        "displacement",
+        "hand path",
+    ] {
+        assert!(text.contains(label), "{label}");
+    }
+    let page = tablog_sim::render::html(&tablog_sim::render::frames(&start, &outcomes));
+    assert_eq!(
+        page.matches("<svg ").count(),
+        outcomes.len() + 1,
+        "one picture per frame"
+    );
+    assert!(page.contains("setInterval") && page.starts_with("<!DOCTYPE html>"));
     let arrows = doc
         .descendants()
         .filter(|n| n.has_tag_name("line") && n.attribute("stroke") == Some("#111"))

@@ -449,8 +449,9 @@ pub struct SimArgs {
     /// An action to execute, in order: tap(O), push(O), grasp(O), insert(O, Shape).
     #[arg(long = "do", value_name = "ACTION")]
     pub actions: Vec<String>,
-    /// Write a top-down SVG picture (one frame per step).
-    #[arg(long, value_name = "OUT.svg")]
+    /// Draw the steps: `OUT.svg`, a strip of frames (from above, with a side view, a scale
+    /// and a legend); `OUT.html`, the same frames as an animation.
+    #[arg(long, value_name = "OUT.svg|OUT.html")]
     pub render: Option<PathBuf>,
     /// Noise seed (overrides `scene_option(seed, S)`).
     #[arg(long)]

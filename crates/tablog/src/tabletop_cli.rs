@@ -11,7 +11,7 @@ use tablog_sim::perception::SECTOR_NAMES;
 use tablog_sim::{explore, render};
 use tablog_tabletop::{scene, Timeline};
 
-/// `tablog sim SCENE [--do ACTION]... [--render OUT.svg]`.
+/// `tablog sim SCENE [--do ACTION]... [--render OUT.svg|OUT.html]`.
 #[derive(Clone, Debug, Default)]
 pub struct SimRequest {
     pub scene: PathBuf,
@@ -100,22 +100,35 @@ pub fn timeline_svg(timeline: &Timeline, last_only: bool) -> String {
     render::svg(&frames[from..])
 }
 
+/// What `--render FILE` writes, by the file's extension.
+#[derive(Clone, Copy, PartialEq)]
+enum RenderFormat {
+    Svg,
+    Html,
+}
+
+fn render_format(path: &std::path::Path) -> Option<RenderFormat> {
+    let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+    match ext.as_str() {
+        "svg" => Some(RenderFormat::Svg),
+        "html" | "htm" => Some(RenderFormat::Html),
+        _ => None,
+    }
+}
+
 /// Loads the scene, runs the actions in order, reports each step's effects, and renders.
 pub fn sim(session: &mut Session, req: &SimRequest) -> Result<Report, Vec<Diagnostic>> {
     if let Some(path) = &req.render {
-        if !path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("svg"))
-        {
+        if render_format(path).is_none() {
             return Err(vec![Diagnostic::new(
                 ErrorClass::UserError,
                 "tablog::sim::render_format",
                 format!(
-                    "cannot render to {}: the picture is SVG, so the file must end in .svg",
+                    "cannot render to {}: the picture is an SVG strip (FILE.svg) or an animation (FILE.html)",
                     path.display()
                 ),
             )
-            .help("name the file FILE.svg (PNG output is not supported)")]);
+            .help("name the file FILE.svg or FILE.html (PNG is not written: convert the SVG, e.g. `rsvg-convert FILE.svg -o FILE.png`)")]);
         }
     }
     session.load_file(&req.scene)?;
@@ -193,7 +206,11 @@ pub fn sim(session: &mut Session, req: &SimRequest) -> Result<Report, Vec<Diagno
         let start = tl.states[0].clone();
         let outcomes: Vec<_> = tl.steps.iter().map(|s| s.outcome.clone()).collect();
         let frames = render::frames(&start, &outcomes);
-        std::fs::write(path, render::svg(&frames)).map_err(|e| {
+        let picture = match render_format(path) {
+            Some(RenderFormat::Html) => render::html(&frames),
+            _ => render::svg(&frames),
+        };
+        std::fs::write(path, picture).map_err(|e| {
             io_error(
                 "tablog::sim::write",
                 format!("cannot write {}: {e}", path.display()),

@@ -1,4 +1,5 @@
-//! The tabletop commands end to end: `tablog sim` (report + SVG) and `tablog explore` (CSV).
+//! The tabletop commands end to end: `tablog sim` (report + SVG or HTML) and `tablog explore`
+//! (CSV, then `tablog lfi` on it).
 
 mod common;
 
@@ -30,6 +31,21 @@ fn sim_pushes_and_renders_the_example_scene() {
     assert!(out.contains("contact(o1,o2)"), "{out}");
     let text = std::fs::read_to_string(&svg).expect("the SVG was written");
     roxmltree::Document::parse(&text).expect("well-formed SVG");
+    // The same steps as an animation: an HTML page with one picture per frame.
+    let page = temp("out.html");
+    let page_path = page.to_str().expect("utf-8 path");
+    let (code, out, err) = tablog(&[
+        "sim",
+        "../../examples/scene.pl",
+        "--do",
+        "push(o1)",
+        "--render",
+        page_path,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("(2 frames)"), "{out}");
+    let html = std::fs::read_to_string(&page).expect("the page was written");
+    assert_eq!(html.matches("<svg ").count(), 2);
 }
 
 #[test]

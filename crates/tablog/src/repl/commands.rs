@@ -99,7 +99,7 @@ pub const COMMANDS: &[(&str, &str, &str)] = &[
     ),
     (
         ":render",
-        "FILE.svg",
+        "FILE.svg|FILE.html",
         "draw the scene and the actions done so far",
     ),
     (":help", "", "this text"),
@@ -649,10 +649,11 @@ fn act(repl: &mut Repl, arg: &str) -> String {
     }
 }
 
-/// `:render FILE.svg`: the scene and every action so far, one frame per step.
+/// `:render FILE.svg` (or `FILE.html`, an animation): the scene and every action so far, one
+/// frame per step.
 fn render(repl: &mut Repl, arg: &str) -> String {
     if arg.is_empty() {
-        return "usage: :render FILE.svg\n".into();
+        return "usage: :render FILE.svg (a strip) or FILE.html (an animation)\n".into();
     }
     if !repl.writes_files {
         repl.failed.set(true);
