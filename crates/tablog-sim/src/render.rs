@@ -343,11 +343,25 @@ fn draw_old_places(c: &mut Canvas, f: &Frame) {
 
 /// The hand's path (dashed, arrow at its end, a dot at its start).
 fn draw_hand_path(c: &mut Canvas, hand_path: &[[f32; 3]]) {
-    // Seen from above, a lift or a descent is a point: the path keeps one of each run of
-    // points less than a pixel apart, so its last segment (and arrowhead) has a direction.
+    // Seen from above, a lift or a descent is a point.
+    let points: Vec<(f64, f64)> = hand_path
+        .iter()
+        .map(|p| c.px(f64::from(p[0]) * 100.0, f64::from(p[1]) * 100.0))
+        .collect();
+    if let Some((sx, sy)) = hand_polyline(c, &points) {
+        let _ = writeln!(
+            c.out,
+            r##"<circle cx="{sx:.1}" cy="{sy:.1}" r="3" fill="#e67e00"/>"##
+        );
+    }
+}
+
+/// Draws a hand path through `points` (pixels) with its arrowhead, keeping one of each run
+/// of points less than a pixel apart so that its last segment has a direction; its first
+/// point, or `None` when fewer than two are left.
+fn hand_polyline(c: &mut Canvas, points: &[(f64, f64)]) -> Option<(f64, f64)> {
     let mut seen: Vec<(f64, f64)> = Vec::new();
-    for p in hand_path {
-        let q = c.px(f64::from(p[0]) * 100.0, f64::from(p[1]) * 100.0);
+    for &q in points {
         if seen
             .last()
             .is_none_or(|l| (l.0 - q.0).hypot(l.1 - q.1) >= 1.0)
@@ -355,19 +369,16 @@ fn draw_hand_path(c: &mut Canvas, hand_path: &[[f32; 3]]) {
             seen.push(q);
         }
     }
-    if seen.len() >= 2 {
-        let pts: Vec<String> = seen.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
-        let _ = writeln!(
-            c.out,
-            r##"<polyline points="{}" fill="none" stroke="#e67e00" stroke-width="2" stroke-dasharray="6 3" marker-end="url(#arrow-hand)"/>"##,
-            pts.join(" ")
-        );
-        let (sx, sy) = seen[0];
-        let _ = writeln!(
-            c.out,
-            r##"<circle cx="{sx:.1}" cy="{sy:.1}" r="3" fill="#e67e00"/>"##
-        );
+    if seen.len() < 2 {
+        return None;
     }
+    let pts: Vec<String> = seen.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
+    let _ = writeln!(
+        c.out,
+        r##"<polyline points="{}" fill="none" stroke="#e67e00" stroke-width="2" stroke-dasharray="6 3" marker-end="url(#arrow-hand)"/>"##,
+        pts.join(" ")
+    );
+    Some(seen[0])
 }
 
 /// The objects, filled in their palette colours.

@@ -176,17 +176,13 @@ pub struct CommonArgs {
     pub budget: BudgetArgs,
 }
 
+/// What `ground` and `bn` share: the model, where the text goes, the budgets.
 #[derive(clap::Args)]
-pub struct GroundArgs {
+pub struct ExportArgs {
     /// ProbLog model files, loaded in order into one program.
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    /// `pl`: a ProbLog program that runs again to the same answers; `dot`: the AND/OR graph
-    /// for Graphviz; `cnf`: Clark's completion in DIMACS with MC-competition weights
-    /// (`c p weight`), for acyclic programs; `text`: tablog's numbered listing.
-    #[arg(long, value_enum, default_value_t = GroundFormat::Pl)]
-    pub format: GroundFormat,
-    /// Write the ground program to this file instead of stdout (ProbLog's `-o`).
+    /// Write the text to this file instead of stdout (ProbLog's `-o`).
     #[arg(short = 'o', long = "output", value_name = "FILE")]
     pub output: Option<PathBuf>,
     /// Print the time spent in each stage (to stderr).
@@ -197,22 +193,24 @@ pub struct GroundArgs {
 }
 
 #[derive(clap::Args)]
+pub struct GroundArgs {
+    #[command(flatten)]
+    pub export: ExportArgs,
+    /// `pl`: a ProbLog program that runs again to the same answers; `dot`: the AND/OR graph
+    /// for Graphviz; `cnf`: Clark's completion in DIMACS with MC-competition weights
+    /// (`c p weight`), for acyclic programs; `text`: tablog's numbered listing.
+    #[arg(long, value_enum, default_value_t = GroundFormat::Pl)]
+    pub format: GroundFormat,
+}
+
+#[derive(clap::Args)]
 pub struct BnArgs {
-    /// ProbLog model files, loaded in order into one program.
-    #[arg(required = true)]
-    pub files: Vec<PathBuf>,
+    #[command(flatten)]
+    pub export: ExportArgs,
     /// `hugin` (`.net`), `xdsl` (GeNIe/SMILE), `uai08` (the UAI 2008 BAYES format) or `dot`
     /// (the graph).
     #[arg(long, value_enum, default_value_t = BnFormat::Hugin)]
     pub format: BnFormat,
-    /// Write the network to this file instead of stdout (ProbLog's `-o`).
-    #[arg(short = 'o', long = "output", value_name = "FILE")]
-    pub output: Option<PathBuf>,
-    /// Print the time spent in each stage (to stderr).
-    #[arg(short, long)]
-    pub verbose: bool,
-    #[command(flatten)]
-    pub budget: BudgetArgs,
 }
 
 #[derive(Clone, Copy, ValueEnum)]

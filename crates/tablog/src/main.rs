@@ -504,18 +504,14 @@ fn run_explain(args: CommonArgs) -> ExitCode {
 fn run_ground(args: GroundArgs) -> ExitCode {
     use tablog_core::ground::export::{export, ExportFormat};
     let format = args.format;
-    let text = run_ground_program(
-        args.files,
-        args.verbose,
-        args.budget,
-        move |gp| match format {
-            GroundFormat::Pl => export(gp, ExportFormat::Prolog),
-            GroundFormat::Dot => export(gp, ExportFormat::Dot),
-            GroundFormat::Cnf => export(gp, ExportFormat::Cnf),
-            GroundFormat::Text => Ok(gp.dump()),
-        },
-    );
-    write_result(text, args.output.as_deref())
+    let output = args.export.output.clone();
+    let text = run_ground_program(args.export, move |gp| match format {
+        GroundFormat::Pl => export(gp, ExportFormat::Prolog),
+        GroundFormat::Dot => export(gp, ExportFormat::Dot),
+        GroundFormat::Cnf => export(gp, ExportFormat::Cnf),
+        GroundFormat::Text => Ok(gp.dump()),
+    });
+    write_result(text, output.as_deref())
 }
 
 fn run_bn(args: BnArgs) -> ExitCode {
@@ -526,26 +522,23 @@ fn run_bn(args: BnArgs) -> ExitCode {
         BnFormat::Uai08 => NetFormat::Uai,
         BnFormat::Dot => NetFormat::Dot,
     };
-    let text = run_ground_program(args.files, args.verbose, args.budget, move |gp| {
-        bayes_net(gp, format)
-    });
-    write_result(text, args.output.as_deref())
+    let output = args.export.output.clone();
+    let text = run_ground_program(args.export, move |gp| bayes_net(gp, format));
+    write_result(text, output.as_deref())
 }
 
 /// Grounds the files and turns the ground program into text.
 fn run_ground_program(
-    files: Vec<PathBuf>,
-    verbose: bool,
-    budget: BudgetArgs,
+    args: ExportArgs,
     show: impl FnOnce(
         &tablog_core::ground::ground_program::GroundProgram,
     ) -> Result<String, Vec<Diagnostic>>,
 ) -> Result<String, ExitCode> {
     let common = CommonArgs {
-        files,
+        files: args.files,
         format: StrategyFormat::Text,
-        verbose,
-        budget,
+        verbose: args.verbose,
+        budget: args.budget,
     };
     run_common(
         &common,

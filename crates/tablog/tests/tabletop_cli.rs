@@ -12,17 +12,23 @@ fn temp(name: &str) -> PathBuf {
     dir.join(name)
 }
 
-#[test]
-fn sim_pushes_and_renders_the_example_scene() {
-    let svg = temp("out.svg");
-    let (code, out, err) = tablog(&[
+/// `tablog sim` of the example scene with one push, drawn to `picture`.
+fn push_and_render(picture: &std::path::Path) -> (i32, String, String) {
+    let path = picture.to_str().expect("utf-8 path");
+    tablog(&[
         "sim",
         "../../examples/scene.pl",
         "--do",
         "push(o1)",
         "--render",
-        svg.to_str().expect("utf-8 path"),
-    ]);
+        path,
+    ])
+}
+
+#[test]
+fn sim_pushes_and_renders_the_example_scene() {
+    let svg = temp("out.svg");
+    let (code, out, err) = push_and_render(&svg);
     assert_eq!(code, 0, "{err}");
     assert!(
         out.contains("step 1: push(o1)\n  o1: disp_mag 4, disp_ori 3 (away)"),

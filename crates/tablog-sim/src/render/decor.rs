@@ -2,7 +2,7 @@
 //! an inset of the whole table with the part in view, the side view (heights, lifts and
 //! grasps), and the strip's legend.
 
-use super::{Canvas, Frame, SCALE};
+use super::{hand_polyline, Canvas, Frame, SCALE};
 use crate::world::table_rect;
 use crate::Object;
 use std::fmt::Write;
@@ -126,27 +126,17 @@ pub(super) fn side_view(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
             (y_bottom - y_top).max(1.0)
         );
     }
-    if f.hand_path.len() >= 2 {
-        let mut seen: Vec<(f64, f64)> = Vec::new();
-        for p in &f.hand_path {
-            let (x, _) = c.px(f64::from(p[0]) * 100.0, 0.0);
-            let q = (x, z(f64::from(p[2]) * 100.0));
-            if seen
-                .last()
-                .is_none_or(|l| (l.0 - q.0).hypot(l.1 - q.1) >= 1.0)
-            {
-                seen.push(q);
-            }
-        }
-        if seen.len() >= 2 {
-            let pts: Vec<String> = seen.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
-            let _ = writeln!(
-                c.out,
-                r##"<polyline points="{}" fill="none" stroke="#e67e00" stroke-width="2" stroke-dasharray="6 3" marker-end="url(#arrow-hand)"/>"##,
-                pts.join(" ")
-            );
-        }
-    }
+    let points: Vec<(f64, f64)> = f
+        .hand_path
+        .iter()
+        .map(|p| {
+            (
+                c.px(f64::from(p[0]) * 100.0, 0.0).0,
+                z(f64::from(p[2]) * 100.0),
+            )
+        })
+        .collect();
+    hand_polyline(c, &points);
 }
 
 /// Half the width across x and half the height (cm) of an object as it rests: upright, or on
