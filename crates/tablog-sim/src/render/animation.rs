@@ -16,9 +16,9 @@ pub fn html(frames: &[Frame]) -> String {
         "</head>\n<body>\n<div id=\"controls\">",
         "<button id=\"play\">pause</button><button id=\"back\">&#9664;</button><button id=\"next\">&#9654;</button>",
     ));
-    let _ = write!(
+    let _ = writeln!(
         out,
-        "<input id=\"slider\" type=\"range\" min=\"0\" max=\"{}\" value=\"0\"><span id=\"step\"></span></div>\n",
+        "<input id=\"slider\" type=\"range\" min=\"0\" max=\"{}\" value=\"0\"><span id=\"step\"></span></div>",
         pictures.len().saturating_sub(1)
     );
     for (k, svg) in pictures.iter().enumerate() {
