@@ -64,6 +64,8 @@ pub struct LfiOptions {
     pub normalize: bool,
     pub ground: GroundOptions,
     pub compile: CompileOptions,
+    /// Told each EM iteration's number and log-likelihood (a progress bar).
+    pub progress: Option<crate::sample::Observer<(usize, f64)>>,
 }
 
 impl Default for LfiOptions {
@@ -75,6 +77,7 @@ impl Default for LfiOptions {
             normalize: true,
             ground: GroundOptions::default(),
             compile: CompileOptions::default(),
+            progress: None,
         }
     }
 }
@@ -262,6 +265,9 @@ pub fn learn(
             expected_counts(&plans, &values, &own_values, &instances, &keys, &probs);
         log_likelihood = ll;
         ignored = skipped;
+        if let Some(progress) = &options.progress {
+            (progress.0)((iterations, ll));
+        }
         let score = params.update(&counts);
         if options.normalize {
             params.normalize(&tunables);

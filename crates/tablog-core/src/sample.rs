@@ -70,6 +70,19 @@ pub struct SampleOptions {
     pub deadline: Option<std::time::Instant>,
     /// Stop with an error when raised (Ctrl-C, a caller's Stop), checked as often.
     pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// Told the number of accepted samples as often (a progress bar).
+    pub progress: Option<Observer<usize>>,
+}
+
+/// A callback that watches a long run (the samples accepted, an EM iteration); it must be
+/// cheap and may be called from any thread.
+#[derive(Clone)]
+pub struct Observer<T>(pub std::sync::Arc<dyn Fn(T) + Send + Sync>);
+
+impl<T> std::fmt::Debug for Observer<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Observer")
+    }
 }
 
 impl Default for SampleOptions {
@@ -83,6 +96,7 @@ impl Default for SampleOptions {
             burn_in: 1000,
             deadline: None,
             interrupt: None,
+            progress: None,
         }
     }
 }
@@ -332,6 +346,9 @@ impl<'a> Worlds<'a> {
     fn check_budget(&self, options: &SampleOptions, out: &Samples) -> Result<(), Vec<Diagnostic>> {
         if !self.draws.is_multiple_of(1024) {
             return Ok(());
+        }
+        if let Some(progress) = &options.progress {
+            (progress.0)(out.accepted);
         }
         let interrupted = options
             .interrupt

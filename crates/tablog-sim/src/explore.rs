@@ -123,10 +123,22 @@ pub fn trial(options: &Options, index: usize) -> Result<Trial, SimError> {
 /// Runs `options.trials` trials over all cores (rayon). Trial `i` draws only from its own
 /// stream, and the trials are collected in order, so the result is the serial run's.
 pub fn run(options: &Options) -> Result<Vec<Trial>, SimError> {
+    run_watched(options, &|| {})
+}
+
+/// [`run`], calling `on_trial` as each trial ends (from any thread: a progress bar).
+pub fn run_watched(
+    options: &Options,
+    on_trial: &(dyn Fn() + Sync),
+) -> Result<Vec<Trial>, SimError> {
     use rayon::prelude::*;
     (0..options.trials)
         .into_par_iter()
-        .map(|i| trial(options, i))
+        .map(|i| {
+            let t = trial(options, i);
+            on_trial();
+            t
+        })
         .collect()
 }
 

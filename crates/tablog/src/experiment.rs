@@ -147,6 +147,8 @@ pub fn placement(options: &Options) -> Result<Results, ExperimentError> {
         clock = Instant::now();
     };
 
+    // At a terminal without -v, one line says which stage runs.
+    let spinner = crate::progress::Spinner::new("experiment: exploring", options.verbose);
     progress(
         options,
         &format!(
@@ -157,10 +159,13 @@ pub fn placement(options: &Options) -> Result<Results, ExperimentError> {
     let (train, test) =
         affordance::explore(options.seed, options.train_trials, options.test_trials)?;
     lap("exploration", &mut stage_times);
+    spinner.say("experiment: learning the affordance model (lfi)");
     let model = affordance::learn(&train, options.seed)?;
     lap("learning (lfi)", &mut stage_times);
+    spinner.say("experiment: predicting held-out actions");
     let accuracy = affordance::accuracy(&model, &test)?;
     lap("accuracy test", &mut stage_times);
+    spinner.say("experiment: demonstrating the concepts");
     progress(
         options,
         &format!(
@@ -171,6 +176,7 @@ pub fn placement(options: &Options) -> Result<Results, ExperimentError> {
 
     let demonstrations = concepts::demonstrate_all(options.seed, options.demos)?;
     lap("demonstrations", &mut stage_times);
+    spinner.say("experiment: recognising the basic actions");
     let recognition = demonstrations
         .iter()
         .map(|d| concepts::recognise(&model, d))
@@ -190,6 +196,7 @@ pub fn placement(options: &Options) -> Result<Results, ExperimentError> {
         ),
     );
 
+    spinner.say("experiment: planning the goals");
     let interactions = affordance::interactions(&model, &train)?;
     let evaluation = planner::evaluate(&concept_models, &interactions, options, &options.horizons)?;
     lap("goals and planning", &mut stage_times);

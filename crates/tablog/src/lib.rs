@@ -8,6 +8,7 @@
 
 pub mod experiment;
 pub mod output;
+pub mod progress;
 pub mod repl;
 pub mod tabletop_cli;
 pub mod web;

@@ -442,17 +442,24 @@ fn run_sample(args: SampleArgs) -> ExitCode {
         verbose: args.verbose,
         budget: args.budget,
     };
+    let bar = tablog::progress::bar(args.samples, "sampling", args.verbose);
     let sampling = tablog_core::sample::SampleOptions {
         samples: args.samples as usize,
         seed: args.seed,
         method,
         burn_in: args.burn_in,
         keep_worlds: !args.estimate,
+        progress: bar.clone().map(|b| {
+            tablog_core::sample::Observer(std::sync::Arc::new(move |n: usize| {
+                b.set_position(n as u64)
+            }))
+        }),
         ..Default::default()
     };
     let start = std::time::Instant::now();
-    let (samples, names, output) = match run_common(&common, |_| {}, |s, o| s.sample(o, &sampling))
-    {
+    let run = run_common(&common, |_| {}, |s, o| s.sample(o, &sampling));
+    tablog::progress::done(bar);
+    let (samples, names, output) = match run {
         Ok(r) => r,
         Err(code) => return code,
     };
@@ -583,14 +590,23 @@ fn run_lfi(args: LfiArgs) -> ExitCode {
             Err(e) => return report(&session, &e),
         }
     }
+    let spinner = tablog::progress::spinner("learning", args.verbose);
+    let watch = spinner.clone().map(|s| {
+        tablog_core::sample::Observer(std::sync::Arc::new(move |(i, ll): (usize, f64)| {
+            s.set_message(format!("learning: iteration {i}, log-likelihood {ll:.6}"))
+        }))
+    });
     let options = tablog_core::lfi::LfiOptions {
         max_iter: args.max_iter,
         min_improv: args.min_improv,
         seed: args.seed,
         normalize: !args.nonormalize,
+        progress: watch,
         ..Default::default()
     };
-    let learned = match tablog_core::lfi::learn(&session, model_file, &examples, &options) {
+    let learned = tablog_core::lfi::learn(&session, model_file, &examples, &options);
+    tablog::progress::done(spinner);
+    let learned = match learned {
         Ok(l) => l,
         Err(e) => return report(&session, &e),
     };

@@ -240,7 +240,14 @@ pub fn explore(req: &ExploreRequest) -> Result<Report, Vec<Diagnostic>> {
         action_noise: req.action_noise,
         sensor_sigma_cm: req.perception_noise,
     };
-    let trials = explore::run(&options).map_err(|e| {
+    let bar = crate::progress::bar(req.pairs as u64, "exploring", false);
+    let trials = explore::run_watched(&options, &|| {
+        if let Some(b) = &bar {
+            b.inc(1)
+        }
+    });
+    crate::progress::done(bar);
+    let trials = trials.map_err(|e| {
         vec![Diagnostic::new(
             ErrorClass::UserError,
             "tablog::explore::trial",

@@ -212,3 +212,32 @@ fn ctrl_c_stops_a_compiling_query() {
     p.exp_eof().expect("the REPL ends after Ctrl-D");
     let _ = std::fs::remove_dir_all(&data_home);
 }
+
+/// At a terminal, long runs draw a progress bar on stderr (cleared at the end; never when
+/// piped, which the transcript tests show): sampling counts its accepted samples, learning
+/// names its iteration and log-likelihood, exploration counts its trials.
+#[test]
+fn long_runs_draw_progress_bars_at_a_terminal() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let csv = std::env::temp_dir().join(format!("tablog-pty-explore-{}.csv", std::process::id()));
+    let csv = csv.to_str().expect("utf-8 path").to_string();
+    let runs: [(&[&str], &str); 3] = [
+        (
+            &["sample", "examples/alarm.pl", "-N", "50000", "--estimate"],
+            "sampling [",
+        ),
+        (&["explore", "--pairs", "400", "-o", &csv], "exploring ["),
+        (
+            &["lfi", "examples/affordance_model.pl", &csv, "-n", "30"],
+            "learning",
+        ),
+    ];
+    for (args, bar) in runs {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_tablog"));
+        cmd.current_dir(&root).args(args).env("TERM", "xterm");
+        let mut p = spawn_command(cmd, Some(TIMEOUT_MS)).expect("spawn tablog in a pty");
+        expect(&mut p, bar);
+        p.exp_eof().expect("the run ends");
+    }
+    let _ = std::fs::remove_file(&csv);
+}
