@@ -314,15 +314,25 @@ fn at_examples(
             let Some(atom) = atoms.get(line) else {
                 return d;
             };
-            let first = examples
-                .iter()
-                .position(|e| e.atoms.iter().any(|(a, _)| a == atom));
+            let first = examples.iter().enumerate().find_map(|(i, e)| {
+                let k = e.atoms.iter().position(|(a, _)| a == atom)?;
+                Some((i, e.spans.get(k).copied()))
+            });
             d.message = match first {
-                Some(i) => format!("{} (`{atom}`, observed in example {})", d.message, i + 1),
+                Some((i, _)) => format!("{} (`{atom}`, observed in example {})", d.message, i + 1),
                 None => format!("{} (`{atom}`, observed in the examples)", d.message),
             };
-            d.span = None;
-            d.label.clear();
+            // The example file's line where the atom is observed, when it was read from one.
+            match first.and_then(|(_, span)| span) {
+                Some(span) => {
+                    d.span = Some(span);
+                    d.label = "observed here".into();
+                }
+                None => {
+                    d.span = None;
+                    d.label.clear();
+                }
+            }
             d
         })
         .collect()

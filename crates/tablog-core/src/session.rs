@@ -632,8 +632,11 @@ impl Session {
         let circuit = self.compile(&gp, &options)?;
         evaluate::check_weights(&gp, &circuit, true)?;
         let decisions = dt::decisions(&gp, &circuit);
+        // The same atom however it is written (`'umbrella'` is `umbrella`).
+        let key = |t: &Term| gp.keys.find(t, &gp.interner);
+        let same = |a: &Term, b: &Term| a == b || key(a).is_some_and(|k| key(b) == Some(k));
         for c in choices {
-            if !decisions.iter().any(|d| d.term == c.term) {
+            if !decisions.iter().any(|d| same(&d.term, &c.term)) {
                 return Err(vec![Diagnostic::new(
                     ErrorClass::UnknownClause,
                     "tablog::dt::unknown_decision",
@@ -643,7 +646,8 @@ impl Session {
         }
         let mut assignment = vec![false; circuit.vars.len()];
         for d in &decisions {
-            assignment[d.level as usize] = choices.iter().any(|c| c.value && c.term == d.term);
+            assignment[d.level as usize] =
+                choices.iter().any(|c| c.value && same(&c.term, &d.term));
         }
         Ok(dt::expected_utility(&gp, &circuit, &assignment))
     }

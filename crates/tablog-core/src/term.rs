@@ -166,6 +166,15 @@ impl Term {
 }
 
 impl Term {
+    /// The term as an argument of source text that reads back as this term: an operator
+    /// looser than an argument is bracketed (`query((a; b))`), where answers print ProbLog's
+    /// bare `a; b`.
+    pub fn source_argument(&self) -> String {
+        let mut out = String::new();
+        pretty::write_node(&Terms(PhantomData), &mut out, self, 998, false);
+        out
+    }
+
     /// The term as the right side of `X = T` in a toplevel answer (SWI's `X = (a, b)`):
     /// in a context of priority 699, bracketed where an operator binds looser.
     pub fn binding_text(&self) -> String {

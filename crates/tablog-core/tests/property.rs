@@ -390,7 +390,10 @@ fn check_export(p: &Program) -> Result<(), TestCaseError> {
         .load_source("random.pl", &text, Path::new("."))
         .expect("generated programs parse");
     let (gp, _) = session.ground(&RunOptions::default()).expect("grounds");
-    let exported = export(&gp, ExportFormat::Prolog).expect("pl export");
+    let exported = export(&gp, ExportFormat::Prolog, &|n, a| {
+        session.builtins().is_builtin(n, a)
+    })
+    .expect("pl export");
     let mut again = Session::new();
     again
         .load_source("ground.pl", &exported, Path::new("."))
@@ -430,7 +433,9 @@ fn check_export(p: &Program) -> Result<(), TestCaseError> {
             }
         }
     }
-    match export(&gp, ExportFormat::Cnf) {
+    match export(&gp, ExportFormat::Cnf, &|n, a| {
+        session.builtins().is_builtin(n, a)
+    }) {
         Err(d) => prop_assert!(cyclic, "{:?}", d[0]),
         Ok(cnf) => {
             for (name, value) in weighted_model_count(&cnf) {

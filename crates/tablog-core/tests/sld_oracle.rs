@@ -231,9 +231,11 @@ fn check(seed: u64) -> Result<Option<String>, String> {
                 }
             }
             // The exported ground program (`tablog ground`) runs again to the same answers.
+            let builtin = |n: &str, a: usize| session.builtins().is_builtin(n, a);
             let exported = session
+                .clone()
                 .ground(&RunOptions::default())
-                .and_then(|(gp, _)| export(&gp, ExportFormat::Prolog))
+                .and_then(|(gp, _)| export(&gp, ExportFormat::Prolog, &builtin))
                 .map_err(|d| format!("seed {seed}: export failed: {:?}", d[0]))?;
             let mut again = Session::new();
             let rerun = again

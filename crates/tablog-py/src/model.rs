@@ -643,6 +643,7 @@ impl Model {
             normalize,
             ground: base.ground.clone(),
             compile: base.compile.clone(),
+            progress: None,
         };
         let flag = self.interrupt.clone();
         let learned = interruptible(py, &flag, || {

@@ -213,19 +213,21 @@ fn caption(f: &Frame) -> Vec<String> {
 
 /// The SVG document of a strip of frames.
 pub fn svg(frames: &[Frame]) -> String {
-    document(frames, 0..frames.len())
+    document(frames, 0..frames.len(), true)
 }
 
 /// The SVG documents of the frames one by one, all with the strip's view: the pictures of an
-/// animation ([`html`]).
+/// animation ([`html`]). They refer to the arrowheads of [`MARKERS`] without defining them
+/// (a page defines them once: ids must be unique in it).
 pub fn frame_svgs(frames: &[Frame]) -> Vec<String> {
     (0..frames.len())
-        .map(|k| document(frames, k..k + 1))
+        .map(|k| document(frames, k..k + 1, false))
         .collect()
 }
 
-/// The frames `shown` side by side, in the view that covers all `frames`.
-fn document(frames: &[Frame], shown: std::ops::Range<usize>) -> String {
+/// The frames `shown` side by side, in the view that covers all `frames`; with `markers`, the
+/// document defines its arrowheads.
+fn document(frames: &[Frame], shown: std::ops::Range<usize>, markers: bool) -> String {
     let (x0, x1, y0, y1) = view(frames);
     debug_assert!(x1 > x0 && y1 > y0);
     let (w, h) = ((x1 - x0) * SCALE, (y1 - y0) * SCALE);
@@ -245,7 +247,9 @@ fn document(frames: &[Frame], shown: std::ops::Range<usize>) -> String {
         c.out,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{total_w:.0}" height="{total_h:.0}" viewBox="0 0 {total_w:.0} {total_h:.0}" font-family="sans-serif">"#
     );
-    c.out.push_str(MARKERS);
+    if markers {
+        c.out.push_str(MARKERS);
+    }
     c.out
         .push_str("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
     for (k, f) in frames.iter().enumerate() {
@@ -259,7 +263,7 @@ fn document(frames: &[Frame], shown: std::ops::Range<usize>) -> String {
 
 /// Arrowheads as SVG 1.1 draws them (one marker per colour, turned along the line's end; SVG
 /// 2's `context-stroke` and `auto-start-reverse` draw black or not at all in some renderers).
-const MARKERS: &str = concat!(
+pub(crate) const MARKERS: &str = concat!(
     r##"<defs><marker id="arrow" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="6" markerHeight="6" orient="auto">"##,
     r##"<path d="M 0 0 L 10 5 L 0 10 z" fill="#111"/></marker>"##,
     r##"<marker id="arrow-hand" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="6" markerHeight="6" orient="auto">"##,

@@ -262,10 +262,12 @@ fn the_svg_strip_is_well_formed_xml_with_one_frame_per_step() {
     }
     let page = tablog_sim::render::html(&tablog_sim::render::frames(&start, &outcomes));
     assert_eq!(
-        page.matches("<svg ").count(),
+        page.matches("<div class=\"frame").count(),
         outcomes.len() + 1,
         "one picture per frame"
     );
+    // Ids are unique in a page: the arrowheads are defined once, outside the frames.
+    assert_eq!(page.matches("id=\"arrow-hand\"").count(), 1);
     assert!(page.contains("setInterval") && page.starts_with("<!DOCTYPE html>"));
     let arrows = doc
         .descendants()

@@ -512,11 +512,14 @@ fn run_ground(args: GroundArgs) -> ExitCode {
     use tablog_core::ground::export::{export, ExportFormat};
     let format = args.format;
     let output = args.export.output.clone();
-    let text = run_ground_program(args.export, move |gp| match format {
-        GroundFormat::Pl => export(gp, ExportFormat::Prolog),
-        GroundFormat::Dot => export(gp, ExportFormat::Dot),
-        GroundFormat::Cnf => export(gp, ExportFormat::Cnf),
-        GroundFormat::Text => Ok(gp.dump()),
+    let text = run_ground_program(args.export, move |session, gp| {
+        let builtin = |name: &str, arity: usize| session.builtins().is_builtin(name, arity);
+        match format {
+            GroundFormat::Pl => export(gp, ExportFormat::Prolog, &builtin),
+            GroundFormat::Dot => export(gp, ExportFormat::Dot, &builtin),
+            GroundFormat::Cnf => export(gp, ExportFormat::Cnf, &builtin),
+            GroundFormat::Text => Ok(gp.dump()),
+        }
     });
     write_result(text, output.as_deref())
 }
@@ -530,7 +533,7 @@ fn run_bn(args: BnArgs) -> ExitCode {
         BnFormat::Dot => NetFormat::Dot,
     };
     let output = args.export.output.clone();
-    let text = run_ground_program(args.export, move |gp| bayes_net(gp, format));
+    let text = run_ground_program(args.export, move |_, gp| bayes_net(gp, format));
     write_result(text, output.as_deref())
 }
 
@@ -538,6 +541,7 @@ fn run_bn(args: BnArgs) -> ExitCode {
 fn run_ground_program(
     args: ExportArgs,
     show: impl FnOnce(
+        &Session,
         &tablog_core::ground::ground_program::GroundProgram,
     ) -> Result<String, Vec<Diagnostic>>,
 ) -> Result<String, ExitCode> {
@@ -553,7 +557,7 @@ fn run_ground_program(
         |session, options| {
             let (gp, output) = session.ground(options)?;
             eprint!("{output}");
-            show(&gp)
+            show(session, &gp)
         },
     )
 }

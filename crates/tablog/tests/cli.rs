@@ -211,6 +211,11 @@ fn lfi_prints_problogs_line_and_writes_the_learned_program() {
         err.contains("UnknownClause") && err.contains("`nosuch(1)`, observed in example 2"),
         "{err}"
     );
+    // ... pointing at the example file's line that observes it.
+    assert!(
+        err.contains(".ev:3:1]") && err.contains("observed here"),
+        "{err}"
+    );
     let _ = std::fs::remove_file(&ev);
     let (code, _, err) = tablog(&["lfi", "tests/golden/lfi/ad.pl", "no/such.ev"]);
     assert_eq!(code, 1);
@@ -510,6 +515,27 @@ fn ground_exports_a_rerunnable_program_a_graph_and_a_cnf() {
     assert!(
         cnf.contains("\np cnf ") && cnf.contains("c p weight "),
         "{cnf}"
+    );
+    // Queries of control constructs and builtins run again from their parts.
+    let control = "0.5::a. 0.4::b. query((a; b)). query(true). query(\\+ a). query(a = a).";
+    let (_, answers, _) = run_stdin(&["-"], control);
+    let (code, ground, err) = run_stdin(&["ground", "-"], control);
+    assert_eq!(code, Some(0), "{err}");
+    let (code, again, err) = run_stdin(&["-"], &ground);
+    assert_eq!(
+        (code, again.as_str()),
+        (Some(0), answers.as_str()),
+        "{err}\n{ground}"
+    );
+    // Heads whose names are one identifier get states of their own in a network.
+    let (code, net, err) = run_stdin(
+        &["bn", "-"],
+        "0.5::v(1); 0.3::v(-1); 0.1::none. query(v(1)). query(v(-1)). query(none).",
+    );
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        net.contains(r#"states = ("v_1" "v_1_2" "none" "none_2");"#),
+        "{net}"
     );
     let cyclic =
         "0.5::e(1,2). 0.5::e(2,1). p(X,Y) :- e(X,Y). p(X,Y) :- e(X,Z), p(Z,Y). query(p(1,1)).";

@@ -51,7 +51,12 @@ fn sim_pushes_and_renders_the_example_scene() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("(2 frames)"), "{out}");
     let html = std::fs::read_to_string(&page).expect("the page was written");
-    assert_eq!(html.matches("<svg ").count(), 2);
+    assert_eq!(html.matches("<div class=\"frame").count(), 2);
+    assert_eq!(
+        html.matches("id=\"arrow\"").count(),
+        1,
+        "arrowheads defined once"
+    );
 }
 
 #[test]

@@ -164,15 +164,14 @@ fn build(gp: &GroundProgram) -> Result<(Net, Vec<String>), Vec<Diagnostic>> {
     let mut condition: FxHashMap<NodeId, Condition> = FxHashMap::default();
     // The true/false choice variables no atom has named yet.
     let mut choice_vars: FxHashSet<usize> = FxHashSet::default();
-    let mut groups: Vec<(u32, Vec<(u32, NodeId)>)> = Vec::new();
+    let mut groups: FxHashMap<u32, Vec<(u32, NodeId)>> = FxHashMap::default();
     for &n in &relevant {
         if let NodeKind::Choice { group, index, .. } = gp.node(n).kind {
-            match groups.iter_mut().find(|(g, _)| *g == group) {
-                Some((_, members)) => members.push((index, n)),
-                None => groups.push((group, vec![(index, n)])),
-            }
+            groups.entry(group).or_default().push((index, n));
         }
     }
+    let mut groups: Vec<(u32, Vec<(u32, NodeId)>)> = groups.into_iter().collect();
+    groups.sort_unstable();
     for (group, mut members) in groups {
         members.sort_unstable();
         let g = &gp.groups[group as usize];
@@ -205,11 +204,19 @@ fn build(gp: &GroundProgram) -> Result<(Net, Vec<String>), Vec<Diagnostic>> {
                 table: vec![1.0 - p, p],
             })
         } else {
-            let mut states: Vec<String> = members
-                .iter()
-                .map(|&(_, n)| identifier(&gp.node_name(n)))
-                .collect();
-            states.push("none".into());
+            // One state per head and `none`, each named once (`v(1)` and `v(-1)` are both
+            // `v_1` as identifiers).
+            let mut states: Vec<String> = Vec::new();
+            let heads = members.iter().map(|&(_, n)| identifier(&gp.node_name(n)));
+            for state in heads.chain(std::iter::once("none".to_string())) {
+                let mut name = state.clone();
+                let mut k = 1;
+                while states.contains(&name) {
+                    k += 1;
+                    name = format!("{state}_{k}");
+                }
+                states.push(name);
+            }
             let mut table = probs.clone();
             table.push(none);
             net.add(Var {

@@ -27,9 +27,15 @@ pub enum ExportFormat {
     Cnf,
 }
 
-/// The relevant ground program of `gp` in `format`.
-pub fn export(gp: &GroundProgram, format: ExportFormat) -> Result<String, Vec<Diagnostic>> {
-    let names = Names::new(gp);
+/// The relevant ground program of `gp` in `format`; `is_builtin` tells the session's builtins
+/// and control constructs (a query of one, `query((a; b))`, has a node that no exported
+/// clause may define).
+pub fn export(
+    gp: &GroundProgram,
+    format: ExportFormat,
+    is_builtin: &dyn Fn(&str, usize) -> bool,
+) -> Result<String, Vec<Diagnostic>> {
+    let names = Names::new(gp, is_builtin);
     Ok(match format {
         ExportFormat::Prolog => prolog(gp, &names),
         ExportFormat::Dot => dot(gp, &names),
@@ -43,10 +49,15 @@ struct Names {
     name: FxHashMap<NodeId, String>,
     /// Choices printed as `p::a.`: the body `a :- choice` they replace.
     inline: FxHashMap<NodeId, (NodeId, u32)>,
+    /// Those bodies, and the nodes they belong to.
+    inline_bodies: FxHashSet<(NodeId, u32)>,
+    inline_users: FxHashSet<NodeId>,
+    /// Whether an atom's text names a builtin or control construct.
+    builtin_atom: Box<dyn Fn(&Term) -> bool + 'static>,
 }
 
 impl Names {
-    fn new(gp: &GroundProgram) -> Names {
+    fn new(gp: &GroundProgram, is_builtin: &dyn Fn(&str, usize) -> bool) -> Names {
         let relevant = gp.relevant_nodes();
         let fresh = |base: &str| {
             let mut name = base.to_string();
@@ -96,9 +107,17 @@ impl Names {
             }
         }
         let mut inline = FxHashMap::default();
+        let builtin_key = |key| match gp.key_term(key).functor() {
+            Some((f, arity)) => is_builtin(f, arity),
+            None => false,
+        };
         for &n in &relevant {
             if let NodeKind::Atom(key) = gp.node(n).kind {
-                let text = if owner[&key] == n {
+                let text = if builtin_key(key) {
+                    // The node of a goal such as `(a; b)`: re-run, it is derived from its
+                    // parts; used in a body, it needs a name of its own.
+                    format!("{aux}({})", n.0)
+                } else if owner[&key] == n {
                     atom_name(key)
                 } else {
                     format!("{answer}({},{})", n.0, atom_name(key))
@@ -133,10 +152,22 @@ impl Names {
             };
             name.insert(n, text);
         }
+        let inline_bodies = inline.values().copied().collect();
+        let inline_users = inline.values().map(|&(user, _)| user).collect();
+        // The builtins of the targets, decided now (the closure cannot outlive this call).
+        let builtin_targets: FxHashSet<String> = gp
+            .targets()
+            .map(|t| target_atom(t).clone())
+            .filter(|t| t.functor().is_some_and(|(f, arity)| is_builtin(f, arity)))
+            .map(|t| t.to_string())
+            .collect();
         Names {
             relevant,
             name,
             inline,
+            inline_bodies,
+            inline_users,
+            builtin_atom: Box::new(move |t: &Term| builtin_targets.contains(&t.to_string())),
         }
     }
 
@@ -146,14 +177,15 @@ impl Names {
 
     fn lit(&self, l: Lit) -> String {
         if l.is_neg() {
-            format!("\\+{}", self.node(l.node()))
+            // A space keeps `\+` apart from a name that starts with a symbol (`\+ -a`).
+            format!("\\+ {}", self.node(l.node()))
         } else {
             self.node(l.node()).to_string()
         }
     }
 
     fn is_inline_body(&self, n: NodeId, b: u32) -> bool {
-        self.inline.values().any(|&use_| use_ == (n, b))
+        self.inline_bodies.contains(&(n, b))
     }
 }
 
@@ -179,24 +211,26 @@ fn probability_text(gp: &GroundProgram, group: u32, index: u32) -> String {
 fn prolog(gp: &GroundProgram, names: &Names) -> String {
     let mut out = String::from("% the ground program (tablog ground --format pl)\n");
     // Choices: inline facts, then one annotated disjunction per group.
-    let mut groups: Vec<(u32, Vec<(u32, NodeId)>)> = Vec::new();
+    let mut groups: FxHashMap<u32, Vec<(u32, NodeId)>> = FxHashMap::default();
+    let mut order: Vec<u32> = Vec::new();
     for &n in &names.relevant {
         if let NodeKind::Choice { group, index, .. } = gp.node(n).kind {
             if names.inline.contains_key(&n) {
-                let _ = writeln!(
-                    out,
-                    "{}::{}.",
-                    probability_text(gp, group, index),
-                    names.node(n)
-                );
+                let p = probability_text(gp, group, index);
+                let _ = writeln!(out, "{p}::{}.", names.node(n));
             } else {
-                match groups.iter_mut().find(|(g, _)| *g == group) {
-                    Some((_, members)) => members.push((index, n)),
-                    None => groups.push((group, vec![(index, n)])),
+                let members = groups.entry(group).or_default();
+                if members.is_empty() {
+                    order.push(group);
                 }
+                members.push((index, n));
             }
         }
     }
+    let groups: Vec<(u32, Vec<(u32, NodeId)>)> = order
+        .into_iter()
+        .map(|g| (g, groups.remove(&g).unwrap_or_default()))
+        .collect();
     for (group, mut members) in groups {
         members.sort_unstable();
         let heads: Vec<String> = members
@@ -232,7 +266,7 @@ fn prolog(gp: &GroundProgram, names: &Names) -> String {
                 format!("{head} :- {}.", body.join(", "))
             });
         }
-        let inlined = names.inline.values().any(|&(user, _)| user == n);
+        let inlined = names.inline_users.contains(&n);
         if clauses.is_empty() && !inlined {
             clauses.push(format!("{head} :- fail."));
         }
@@ -248,6 +282,9 @@ fn prolog(gp: &GroundProgram, names: &Names) -> String {
     // A target can name an atom that grounding found equal to another node's literal (an
     // atom defined by one other atom): it gets that literal as its body.
     for t in gp.targets() {
+        if (names.builtin_atom)(target_atom(t)) {
+            continue;
+        }
         let atom = target_atom(t).to_string();
         let negated = !std::ptr::eq(target_atom(t), &t.term);
         let clause = match t.lit.map(|l| if negated { l.negate() } else { l }) {
@@ -262,20 +299,18 @@ fn prolog(gp: &GroundProgram, names: &Names) -> String {
         }
     }
     for q in &gp.queries {
-        let _ = writeln!(out, "query({}).", q.term);
+        let _ = writeln!(out, "query({}).", q.term.source_argument());
     }
     for (e, v) in &gp.evidence {
-        let _ = writeln!(out, "evidence({}, {v}).", e.term);
+        let _ = writeln!(out, "evidence({}, {v}).", e.term.source_argument());
     }
     for u in &gp.utilities {
         let sign = if u.positive { "" } else { "\\+" };
         let reward = format_float(u.reward);
-        let _ = writeln!(out, "utility({sign}{}, {reward}).", u.target.term);
+        let target = u.target.term.source_argument();
+        let _ = writeln!(out, "utility({sign}{target}, {reward}).");
     }
-    for (c, v) in &gp.constraints {
-        let which = if *v { "ensure_true" } else { "ensure_false" };
-        let _ = writeln!(out, "{which}({}).", c.term);
-    }
+    // `ensure_true`/`ensure_false` are atoms of the program: their clauses are written above.
     out
 }
 
@@ -514,8 +549,13 @@ fn cnf(gp: &GroundProgram, names: &Names) -> Result<String, Vec<Diagnostic>> {
             Some(l) => cnf
                 .clauses
                 .push(vec![if *value { lit(l) } else { -lit(l) }]),
-            // Evidence on an atom without derivations: true is impossible, false holds.
-            None if *value => cnf.clauses.push(vec![]),
+            // Evidence on an atom without derivations: true is impossible (a variable that
+            // must be both true and false, as some counters refuse the empty clause).
+            None if *value => {
+                let x = cnf.var();
+                cnf.clauses.push(vec![x]);
+                cnf.clauses.push(vec![-x]);
+            }
             None => {}
         }
     }

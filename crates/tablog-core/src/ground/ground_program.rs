@@ -523,12 +523,8 @@ impl GroundProgram {
             let _ = writeln!(out, "utility({sign}{}, {}).", u.target.term, u.reward);
         }
         for (c, v) in &self.constraints {
-            let _ = writeln!(
-                out,
-                "{}({}).",
-                if *v { "ensure_true" } else { "ensure_false" },
-                c.term
-            );
+            let which = if *v { "must hold" } else { "must fail" };
+            let _ = writeln!(out, "% strategy constraint: {} {which}", c.term);
         }
         out
     }

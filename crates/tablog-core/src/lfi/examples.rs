@@ -15,9 +15,37 @@ use crate::syntax::{self, ast};
 use std::ops::Range;
 
 /// One interpretation: observed atoms (canonical text) and their values, in file order.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+/// Two examples are equal when they observe the same atoms alike, wherever they were read.
+#[derive(Clone, Debug)]
 pub struct Example {
     pub atoms: Vec<(String, bool)>,
+    /// Where each atom was observed (beside `atoms`; empty for examples built in code), so an
+    /// error about an atom points at its line of the example file.
+    pub spans: Vec<Span>,
+}
+
+impl Example {
+    /// An example built in code, read from no file.
+    pub fn new(atoms: Vec<(String, bool)>) -> Example {
+        Example {
+            atoms,
+            spans: Vec::new(),
+        }
+    }
+}
+
+impl PartialEq for Example {
+    fn eq(&self, other: &Example) -> bool {
+        self.atoms == other.atoms
+    }
+}
+
+impl Eq for Example {}
+
+impl std::hash::Hash for Example {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        self.atoms.hash(h);
+    }
 }
 
 /// Reads examples from a file through the session's loader; `.csv` files are tables,
@@ -62,16 +90,24 @@ pub fn parse_ev(
         // Each chunk is parsed on its own; spans are moved back to file offsets on errors.
         let (program, errs) = syntax::parse(file, &text[start..end]);
         errors.extend(errs.into_iter().map(|d| shifted(d, start)));
-        let mut atoms = Vec::new();
+        let (mut atoms, mut spans) = (Vec::new(), Vec::new());
         for item in &program.items {
             match evidence_of(item) {
-                Ok(Some(pair)) => atoms.push(pair),
+                Ok(Some(pair)) => {
+                    atoms.push(pair);
+                    let at = item_span(item);
+                    spans.push(Span {
+                        file,
+                        start: at.start + start as u32,
+                        end: at.end + start as u32,
+                    });
+                }
                 Ok(None) => {}
                 Err(d) => errors.push(shifted(*d, start)),
             }
         }
         if !atoms.is_empty() {
-            examples.push(Example { atoms });
+            examples.push(Example { atoms, spans });
         }
     }
     if errors.is_empty() {
@@ -92,6 +128,13 @@ fn shifted(mut d: Diagnostic, offset: usize) -> Diagnostic {
     }
     d.related.iter_mut().for_each(|(s, _)| shift(s));
     d
+}
+
+/// The span of a clause or directive.
+fn item_span(item: &ast::Item) -> Span {
+    match item {
+        ast::Item::Clause { span, .. } | ast::Item::Directive { span, .. } => *span,
+    }
 }
 
 /// `evidence(A, V)`, `evidence(A)`, `evidence(\+A)`, `observe(A)`; other clauses are ignored.
@@ -194,7 +237,8 @@ fn write_term(out: &mut String, t: &ast::Term) {
     }
 }
 
-/// Header cells of a CSV table that number or name its examples instead of naming an atom.
+/// Names of a CSV table's first header cell when that column numbers or names the examples
+/// instead of naming an atom.
 pub const ID_COLUMNS: &[&str] = &["trial", "example", "id"];
 
 /// Parses a CSV table: a header of atoms (and perhaps an [`ID_COLUMNS`] column), one row per
@@ -223,10 +267,10 @@ pub fn parse_csv(
     };
     let mut atoms = Vec::with_capacity(header.len());
     let mut errors = Vec::new();
-    for (range, cell) in &header {
+    for (k, (range, cell)) in header.iter().enumerate() {
         let at = span(range);
-        // A column that numbers or names the examples (`tablog explore` writes `trial`).
-        if ID_COLUMNS.contains(&cell.trim()) {
+        // A first column that numbers or names the examples (`tablog explore` writes `trial`).
+        if k == 0 && ID_COLUMNS.contains(&cell.trim()) {
             atoms.push(None);
             continue;
         }
@@ -244,7 +288,7 @@ pub fn parse_csv(
         if row.iter().all(|(_, c)| c.trim().is_empty()) {
             continue;
         }
-        let mut observed = Vec::new();
+        let (mut observed, mut spans) = (Vec::new(), Vec::new());
         for (k, (range, cell)) in row.iter().enumerate() {
             if matches!(atoms.get(k), Some(None)) {
                 continue;
@@ -264,7 +308,10 @@ pub fn parse_csv(
                 }
             };
             match atoms.get(k) {
-                Some(Some(a)) => observed.push((a.clone(), value)),
+                Some(Some(a)) => {
+                    observed.push((a.clone(), value));
+                    spans.push(span(range));
+                }
                 _ => {
                     let at = span(range);
                     errors.push(
@@ -279,7 +326,10 @@ pub fn parse_csv(
             }
         }
         if !observed.is_empty() {
-            examples.push(Example { atoms: observed });
+            examples.push(Example {
+                atoms: observed,
+                spans,
+            });
         }
     }
     if errors.is_empty() {
@@ -347,12 +397,8 @@ mod tests {
         assert_eq!(
             ex,
             vec![
-                Example {
-                    atoms: vec![("a".into(), true), ("b(1,x)".into(), false)]
-                },
-                Example {
-                    atoms: vec![("c".into(), false), ("d".into(), true)]
-                },
+                Example::new(vec![("a".into(), true), ("b(1,x)".into(), false)]),
+                Example::new(vec![("c".into(), false), ("d".into(), true)]),
             ]
         );
     }
@@ -364,12 +410,8 @@ mod tests {
         assert_eq!(
             ex,
             vec![
-                Example {
-                    atoms: vec![("a".into(), true), ("b(1,x)".into(), false)]
-                },
-                Example {
-                    atoms: vec![("c".into(), true)]
-                }
+                Example::new(vec![("a".into(), true), ("b(1,x)".into(), false)]),
+                Example::new(vec![("c".into(), true)])
             ]
         );
         let bad = parse_csv("t.csv", "a,b\n1,2\n", &mut SourceMap::default())
@@ -386,12 +428,8 @@ mod tests {
         assert_eq!(
             ex,
             vec![
-                Example {
-                    atoms: vec![("a".into(), true), ("b(1,x)".into(), false)]
-                },
-                Example {
-                    atoms: vec![("c".into(), true)]
-                }
+                Example::new(vec![("a".into(), true), ("b(1,x)".into(), false)]),
+                Example::new(vec![("c".into(), true)])
             ]
         );
         let text = "\"p(\"\"a,b\"\")\",\"q(1,\n2)\"\n1,maybe,\"1\"\n";

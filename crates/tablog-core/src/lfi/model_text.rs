@@ -383,7 +383,7 @@ pub fn complete_ad_evidence(
         return example.clone();
     }
     evidence.extend(other);
-    Example { atoms: evidence }
+    Example::new(evidence)
 }
 
 fn set(list: &mut Vec<(String, bool)>, atom: &str, value: bool) {

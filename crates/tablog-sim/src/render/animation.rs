@@ -2,7 +2,7 @@
 //! elsewhere) that shows the frames' SVG pictures one after another, with play/pause, step
 //! and a slider.
 
-use super::{frame_svgs, Frame};
+use super::{frame_svgs, Frame, MARKERS};
 use std::fmt::Write;
 
 /// The HTML page playing `frames` (about a second per frame; the last one stays).
@@ -20,6 +20,11 @@ pub fn html(frames: &[Frame]) -> String {
         out,
         "<input id=\"slider\" type=\"range\" min=\"0\" max=\"{}\" value=\"0\"><span id=\"step\"></span></div>",
         pictures.len().saturating_sub(1)
+    );
+    // The arrowheads, once for every picture: a hidden frame's own copy would not be drawn.
+    let _ = writeln!(
+        out,
+        "<svg width=\"0\" height=\"0\" style=\"position:absolute\" aria-hidden=\"true\">{MARKERS}</svg>"
     );
     for (k, svg) in pictures.iter().enumerate() {
         let shown = if k == 0 { " shown" } else { "" };

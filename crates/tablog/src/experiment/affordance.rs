@@ -83,7 +83,7 @@ fn example(t: &Trial) -> Example {
             .iter()
             .map(|a| (format!("handMotion(main,sec,{a})"), t.action.verb() == *a)),
     );
-    Example { atoms }
+    Example::new(atoms)
 }
 
 /// The learned affordance model, loaded and ready to answer queries.

@@ -2,8 +2,8 @@
 //! and the interrupt flag. Input: the work the search reports ([`Engine::charge`]). Output: a
 //! `GroundingLimit` error naming the budget that ran out.
 
-use super::{Engine, Res};
-use crate::diagnostics::ErrorClass;
+use super::{Engine, Halt, Res};
+use crate::diagnostics::{Diagnostic, ErrorClass};
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
@@ -62,21 +62,24 @@ impl Engine<'_> {
         self.charge(grown / cells_per_step)
     }
 
+    /// A budget ran out: the run's clause is to blame, not the goal that happened to be the
+    /// last one dispatched.
+    fn limit_error(&self, code: &'static str, message: String) -> Halt {
+        let d = Diagnostic::new(ErrorClass::GroundingLimit, code, message)
+            .at(self.clause_span(), "while grounding this clause");
+        Halt::Error(Box::new(d))
+    }
+
     /// The interrupt flag, the clock and the memory, once [`Engine::charge`] says it is time.
     #[cold]
     fn check_budgets(&mut self) -> Res {
         self.next_check = self.steps + 0x1000;
         if self.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
-            return Err(self.error(
-                ErrorClass::GroundingLimit,
-                "tablog::ground::interrupted",
-                "interrupted".into(),
-            ));
+            return Err(self.limit_error("tablog::ground::interrupted", "interrupted".into()));
         }
         let elapsed = self.started.elapsed().as_secs_f64();
         if elapsed > self.budget.max_seconds {
-            return Err(self.error(
-                ErrorClass::GroundingLimit,
+            return Err(self.limit_error(
                 "tablog::ground::time_budget",
                 format!(
                     "ground stage ran out of time: grounding took longer than the {} s budget (`--timeout`); ground program so far: {} atoms and choices, {} rules",
@@ -103,8 +106,7 @@ impl Engine<'_> {
         if resident <= self.budget.max_resident_bytes {
             return Ok(());
         }
-        Err(self.error(
-            ErrorClass::GroundingLimit,
+        Err(self.limit_error(
             "tablog::ground::memory_budget",
             format!(
                 "ground stage ran out of memory: the process reached {} MiB, over the {} MiB budget (`--max-memory`); ground program so far: {} atoms and choices, {} rules, {} distinct calls",
