@@ -99,21 +99,24 @@ fn collect<V>(
     let prog = engine.prog;
     for &cid in prog.clauses_of(pred) {
         let clause = &prog.clauses[cid as usize];
-        engine.goal_span = clause.span;
+        // An error about the requested term points at it (`query(member(X, L))`).
+        engine.goal_span = clause.head_argument_span(0).unwrap_or(clause.span);
         let m = engine.heap.mark();
         let base = engine.heap.instantiate(&clause.template, clause.nvars);
         let head = base + clause.head;
         let body = clause.body.map(|b| base + b);
         let true_goal = engine.heap.push(Cell::Atom(sym::TRUE));
         let mut found: Vec<(KeyId, V)> = Vec::new();
-        let span = clause.span;
+        let span = engine.goal_span;
+        // An error about the value (`evidence(a, maybe)`) points at it.
+        let value_span = clause.head_argument_span(1).unwrap_or(clause.span);
         engine.all_solutions(body.unwrap_or(true_goal), &mut |e, _| {
             let term = if pred.arity == 0 {
                 e.keys.encode(&e.heap, head)
             } else {
                 e.keys.encode(&e.heap, head + 1)
             };
-            let v = value(e, head, span)?;
+            let v = value(e, head, value_span)?;
             found.push((term, v));
             Ok(())
         })?;

@@ -571,8 +571,13 @@ fn store(
     let mut goal_spans = Vec::new();
     if let (Some(b), Some(root)) = (body, body_root) {
         subterm_spans(b, root, &template, &mut goal_spans);
-        goal_spans.sort_unstable_by_key(|&(at, _)| at);
     }
+    // The requests (`query(T)`, `evidence(T, V)`, `utility(T, R)`) keep their arguments'
+    // spans too: an error about the requested term points at it.
+    if matches!(name, "query" | "evidence" | "utility") {
+        subterm_spans(head, head_root, &template, &mut goal_spans);
+    }
+    goal_spans.sort_unstable_by_key(|&(at, _)| at);
     let key = PredKey {
         name: program.interner.intern(name),
         arity: args.len() as u32,

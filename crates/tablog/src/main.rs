@@ -340,6 +340,12 @@ fn print_timings(session: &Session) {
     for (stage, t) in &session.timings.stages {
         eprintln!("% {stage}: {:.6} s", t.as_secs_f64());
     }
+    if let Some(peak) = tablog_core::ground::engine::peak_resident_bytes() {
+        eprintln!(
+            "% peak memory: {:.1} MiB",
+            peak as f64 / f64::from(1u32 << 20)
+        );
+    }
 }
 
 /// `tablog dt` and `tablog map`: load, optimise, print the strategy.

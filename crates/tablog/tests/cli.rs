@@ -92,6 +92,13 @@ fn verbose_times_each_stage() {
     for stage in ["parse", "ground", "compile", "evaluate", "circuit:"] {
         assert!(err.contains(stage), "{err}");
     }
+    // The process's peak resident memory, where the system tells it (Linux).
+    if cfg!(target_os = "linux") {
+        assert!(
+            err.contains("% peak memory: ") && err.contains(" MiB"),
+            "{err}"
+        );
+    }
 }
 
 #[test]

@@ -26,6 +26,7 @@
 
 pub mod arith;
 mod budget;
+pub use budget::peak_resident_bytes;
 pub mod call_graph;
 mod choice;
 mod completion;

@@ -51,6 +51,23 @@ pub struct Clause {
     pub goal_spans: Vec<(u32, Span)>,
 }
 
+impl Clause {
+    /// The span of the head's argument `k` (from 0), where the clause keeps it (the requests
+    /// `query/1`, `evidence/1,2`, `utility/2`).
+    pub fn head_argument_span(&self, k: u32) -> Option<Span> {
+        let slot = self.head + 1 + k;
+        let at = match self.template.cells.get(slot as usize)? {
+            crate::ir::term::Cell::Ref(h) => *h,
+            _ => slot,
+        };
+        let i = self
+            .goal_spans
+            .binary_search_by_key(&at, |&(a, _)| a)
+            .ok()?;
+        Some(self.goal_spans[i].1)
+    }
+}
+
 /// What kind of choice a `'$choice'/4` goal creates.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ChoiceKind {

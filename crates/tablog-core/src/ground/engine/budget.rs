@@ -123,8 +123,18 @@ impl Engine<'_> {
 /// The process's resident memory in bytes (Linux: `VmRSS` of `/proc/self/status`; elsewhere
 /// unknown, and the memory budget is then not checked while grounding).
 pub fn resident_bytes() -> Option<usize> {
+    status_bytes("VmRSS:")
+}
+
+/// The process's peak resident memory so far, where the system tells it (Linux).
+pub fn peak_resident_bytes() -> Option<usize> {
+    status_bytes("VmHWM:")
+}
+
+/// A memory line of `/proc/self/status`, in bytes.
+fn status_bytes(field: &str) -> Option<usize> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    let line = status.lines().find(|l| l.starts_with(field))?;
     let kib: usize = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kib.saturating_mul(1024))
 }
