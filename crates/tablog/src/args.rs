@@ -545,15 +545,51 @@ pub enum Stage {
     Circuit,
 }
 
-/// One `-v` progress line of a compilation.
+/// The `-v` progress of a compilation: one merged line per second for the portfolio's
+/// members (each member reports from its own thread), naming the size of the component each
+/// one is in, which is the slow one when a member's count stands still.
 fn print_progress(p: &tablog_core::circuit::bdd::Progress) {
-    let state = if p.finished { "finished" } else { "running" };
+    use std::sync::Mutex;
+    use std::time::{Duration, Instant};
+    type Members = Vec<tablog_core::circuit::bdd::Progress>;
+    static LATEST: Mutex<(Members, Option<Instant>)> = Mutex::new((Vec::new(), None));
+    let mut latest = LATEST.lock().unwrap_or_else(|e| e.into_inner());
+    let (members, printed) = &mut *latest;
+    match members.iter_mut().find(|m| m.member == p.member) {
+        Some(m) => *m = *p,
+        None => members.push(*p),
+    }
+    let due = printed.is_none_or(|t| t.elapsed() >= Duration::from_secs(1));
+    if !(due || p.finished) {
+        return;
+    }
+    *printed = Some(Instant::now());
+    let parts: Vec<String> = members
+        .iter()
+        .map(|m| {
+            let state = if m.finished {
+                "finished".to_string()
+            } else {
+                let atoms = m.component_atoms;
+                format!(
+                    "in a component of {atoms} atom{}",
+                    if atoms == 1 { "" } else { "s" }
+                )
+            };
+            format!(
+                "{} {}/{} components ({state}), {} nodes",
+                m.member, m.components_done, m.components, m.nodes
+            )
+        })
+        .collect();
     eprintln!(
-        "% compile [{}] {state} {:.2} s: {}/{} components, {} nodes",
-        p.member,
+        "% compile {:.2} s: {}",
         p.elapsed.as_secs_f64(),
-        p.components_done,
-        p.components,
-        p.nodes
+        parts.join("; ")
     );
+    if p.finished {
+        // The next compilation (another query, the REPL's next input) starts afresh.
+        members.clear();
+        *printed = None;
+    }
 }

@@ -92,6 +92,11 @@ fn verbose_times_each_stage() {
     for stage in ["parse", "ground", "compile", "evaluate", "circuit:"] {
         assert!(err.contains(stage), "{err}");
     }
+    // One merged line for the compiler's members, with its last report.
+    assert!(
+        err.contains("% compile ") && err.contains("components (finished)"),
+        "{err}"
+    );
     // The process's peak resident memory, where the system tells it (Linux).
     if cfg!(target_os = "linux") {
         assert!(

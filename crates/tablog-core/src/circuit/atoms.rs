@@ -23,6 +23,7 @@ pub(super) fn compile_atoms(
     let needed = needed_atoms(gp, options, &sccs);
     let mut collect_at = COLLECT_FROM;
     for scc in sccs {
+        bdd.status.component_atoms = scc.len();
         compile_component(gp, &scc, needed.as_deref(), bdd, node_bdd)?;
         bdd.status.components_done += 1;
         bdd.report(false);

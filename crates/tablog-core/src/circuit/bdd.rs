@@ -95,6 +95,8 @@ pub struct Progress {
     pub components: usize,
     /// Nodes in the arena (live and dead).
     pub nodes: usize,
+    /// Atoms of the component being compiled (the one that is slow when reports repeat it).
+    pub component_atoms: usize,
     /// The member has finished (its last report).
     pub finished: bool,
 }
@@ -116,6 +118,8 @@ pub struct Status {
     pub started: Instant,
     pub components_done: usize,
     pub components: usize,
+    /// Atoms of the component being compiled.
+    pub component_atoms: usize,
     last_report: Instant,
 }
 
@@ -127,6 +131,7 @@ impl Status {
             started: now,
             components_done: 0,
             components: 0,
+            component_atoms: 0,
             last_report: now,
         }
     }
@@ -231,6 +236,7 @@ impl<'c> Bdd<'c> {
             components_done: s.components_done,
             components: s.components,
             nodes: self.nodes.len(),
+            component_atoms: s.component_atoms,
             finished,
         });
     }
