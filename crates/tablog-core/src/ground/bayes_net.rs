@@ -9,7 +9,7 @@
 //! thousand entries. Evidence and queries are not part of a network: they are listed in
 //! comments where the format has them.
 
-use super::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
+use super::ground_program::{GroundProgram, Lit, NodeId};
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ir::pretty::format_float;
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -137,62 +137,32 @@ fn build(gp: &GroundProgram) -> Result<(Net, Vec<String>), Vec<Diagnostic>> {
     let relevant = gp.relevant_nodes();
     let inside: FxHashSet<NodeId> = relevant.iter().copied().collect();
     let components = gp.all_components();
-    for scc in &components {
-        if scc.iter().any(|n| inside.contains(n)) && gp.is_cyclic(scc) {
-            return Err(refuse(
-                "tablog::export::cyclic_bn",
-                format!(
-                    "the ground program has a cycle through {}: a Bayesian network cannot hold it",
-                    gp.node_name(scc[0])
-                ),
-                "`tablog ground --format pl` or `--format dot` keep cycles",
-            ));
-        }
-    }
+    super::export::refuse_cycles(
+        gp,
+        &components,
+        "tablog::export::cyclic_bn",
+        "a Bayesian network cannot hold it",
+        "`tablog ground --format pl` or `--format dot` keep cycles",
+    )?;
+    let groups = super::export::choice_groups(gp, &relevant);
+    // A decision needs a strategy and a learnable parameter a start value, as for sampling.
+    let group_ids: Vec<u32> = groups.iter().map(|&(g, _)| g).collect();
+    gp.check_worlds(
+        &group_ids,
+        &[],
+        "a Bayesian network needs",
+        ("tablog::export::bn_weight", "tablog::export::bn_weight"),
+    )?;
     let mut net = Net::default();
     let mut names: FxHashSet<String> = FxHashSet::default();
-    let mut unique = |text: &str| {
-        let mut name = text.to_string();
-        let mut k = 1;
-        while !names.insert(name.clone()) {
-            k += 1;
-            name = format!("{text}_{k}");
-        }
-        name
-    };
+    let mut unique = |text: &str| unique_name(&mut names, text);
     // Choice groups: one root variable each; a choice node is the condition on its state.
     let mut condition: FxHashMap<NodeId, Condition> = FxHashMap::default();
     // The true/false choice variables no atom has named yet.
     let mut choice_vars: FxHashSet<usize> = FxHashSet::default();
-    let mut groups: FxHashMap<u32, Vec<(u32, NodeId)>> = FxHashMap::default();
-    for &n in &relevant {
-        if let NodeKind::Choice { group, index, .. } = gp.node(n).kind {
-            groups.entry(group).or_default().push((index, n));
-        }
-    }
-    let mut groups: Vec<(u32, Vec<(u32, NodeId)>)> = groups.into_iter().collect();
-    groups.sort_unstable();
-    for (group, mut members) in groups {
-        members.sort_unstable();
+    for (group, members) in groups {
         let g = &gp.groups[group as usize];
         let first = gp.node_name(members[0].1);
-        match g.kind {
-            GroupKind::Decision => {
-                return Err(refuse(
-                    "tablog::export::bn_decision",
-                    format!("`{first}` is a decision: a Bayesian network needs its probability"),
-                    "run `tablog dt` for the best strategy, or give the fact a probability",
-                ))
-            }
-            _ if members.iter().any(|&(i, _)| g.probs[i as usize].is_nan()) => {
-                return Err(refuse(
-                    "tablog::export::bn_no_weight",
-                    format!("the learnable parameter of `{first}` has no start value"),
-                    "give a start value `t(0.5)::...`, or learn it with `tablog lfi`",
-                ))
-            }
-            _ => {}
-        }
         let probs: Vec<f64> = members.iter().map(|&(i, _)| g.probs[i as usize]).collect();
         let none = (1.0 - probs.iter().sum::<f64>()).max(0.0);
         let var = if let [p] = probs[..] {
@@ -206,17 +176,12 @@ fn build(gp: &GroundProgram) -> Result<(Net, Vec<String>), Vec<Diagnostic>> {
         } else {
             // One state per head and `none`, each named once (`v(1)` and `v(-1)` are both
             // `v_1` as identifiers).
-            let mut states: Vec<String> = Vec::new();
+            let mut taken = FxHashSet::default();
             let heads = members.iter().map(|&(_, n)| identifier(&gp.node_name(n)));
-            for state in heads.chain(std::iter::once("none".to_string())) {
-                let mut name = state.clone();
-                let mut k = 1;
-                while states.contains(&name) {
-                    k += 1;
-                    name = format!("{state}_{k}");
-                }
-                states.push(name);
-            }
+            let states: Vec<String> = heads
+                .chain(std::iter::once("none".to_string()))
+                .map(|state| unique_name(&mut taken, &state))
+                .collect();
             let mut table = probs.clone();
             table.push(none);
             net.add(Var {
@@ -373,6 +338,17 @@ fn build(gp: &GroundProgram) -> Result<(Net, Vec<String>), Vec<Diagnostic>> {
         }
     }
     Ok((net, notes))
+}
+
+/// `text`, or `text_2`, `text_3`, ... : the first not in `taken`, which it joins.
+fn unique_name(taken: &mut FxHashSet<String>, text: &str) -> String {
+    let mut name = text.to_string();
+    let mut k = 1;
+    while !taken.insert(name.clone()) {
+        k += 1;
+        name = format!("{text}_{k}");
+    }
+    name
 }
 
 /// A name made of letters, digits and `_` that starts with a letter (`p(a,1)` → `p_a_1`).

@@ -233,21 +233,14 @@ impl<'p> Engine<'p> {
     /// Where an error raised now is, with its label: the running goal of the running clause
     /// ("raised by this goal"), else the clause, else the query or directive.
     pub fn blame(&self) -> (Span, &'static str) {
-        let Some(&c) = self.clause_stack.last() else {
-            return (self.goal_span, "while grounding this clause");
-        };
-        let clause = &self.prog.clauses[c as usize];
-        let goal = self.clause_bases.last().and_then(|&base| {
+        let clause = self.clause_stack.last().zip(self.clause_bases.last());
+        let goal = clause.and_then(|(&c, &base)| {
             let at = self.current_goal.checked_sub(base)?;
-            let i = clause
-                .goal_spans
-                .binary_search_by_key(&at, |&(a, _)| a)
-                .ok()?;
-            Some(clause.goal_spans[i].1)
+            self.prog.clauses[c as usize].span_at(at)
         });
         match goal {
             Some(span) => (span, "raised by this goal"),
-            None => (clause.span, "while grounding this clause"),
+            None => (self.clause_span(), "while grounding this clause"),
         }
     }
 

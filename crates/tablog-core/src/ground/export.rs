@@ -47,13 +47,13 @@ pub fn export(
 struct Names {
     relevant: Vec<NodeId>,
     name: FxHashMap<NodeId, String>,
-    /// Choices printed as `p::a.`: the body `a :- choice` they replace.
-    inline: FxHashMap<NodeId, (NodeId, u32)>,
-    /// Those bodies, and the nodes they belong to.
+    /// Choices printed as `p::a.`, the bodies `a :- choice` they replace, and those bodies'
+    /// nodes.
+    inline: FxHashSet<NodeId>,
     inline_bodies: FxHashSet<(NodeId, u32)>,
     inline_users: FxHashSet<NodeId>,
-    /// Whether an atom's text names a builtin or control construct.
-    builtin_atom: Box<dyn Fn(&Term) -> bool + 'static>,
+    /// The targets' atoms (as text) that are builtins or control constructs.
+    builtin_targets: FxHashSet<String>,
 }
 
 impl Names {
@@ -106,7 +106,9 @@ impl Names {
                 owner.entry(key).or_insert(n);
             }
         }
-        let mut inline = FxHashMap::default();
+        let mut inline = FxHashSet::default();
+        let mut inline_bodies = FxHashSet::default();
+        let mut inline_users = FxHashSet::default();
         let builtin_key = |key| match gp.key_term(key).functor() {
             Some((f, arity)) => is_builtin(f, arity),
             None => false,
@@ -142,8 +144,10 @@ impl Names {
                             && gp.bodies[body as usize][..] == [Lit::pos(n)]
                     });
                     match inlined {
-                        Some(use_) => {
-                            inline.insert(n, use_);
+                        Some((user, body)) => {
+                            inline.insert(n);
+                            inline_bodies.insert((user, body));
+                            inline_users.insert(user);
                             gp.key_name(head)
                         }
                         None => format!("{choice}({group},{index},{})", atom_name(head)),
@@ -152,9 +156,6 @@ impl Names {
             };
             name.insert(n, text);
         }
-        let inline_bodies = inline.values().copied().collect();
-        let inline_users = inline.values().map(|&(user, _)| user).collect();
-        // The builtins of the targets, decided now (the closure cannot outlive this call).
         let builtin_targets: FxHashSet<String> = gp
             .targets()
             .map(|t| target_atom(t).clone())
@@ -167,7 +168,7 @@ impl Names {
             inline,
             inline_bodies,
             inline_users,
-            builtin_atom: Box::new(move |t: &Term| builtin_targets.contains(&t.to_string())),
+            builtin_targets,
         }
     }
 
@@ -186,6 +187,49 @@ impl Names {
 
     fn is_inline_body(&self, n: NodeId, b: u32) -> bool {
         self.inline_bodies.contains(&(n, b))
+    }
+}
+
+/// The relevant choice nodes by group (ascending), each group's members by head index: what
+/// the exports (and [`super::bayes_net`]) write a choice fact or annotated disjunction for.
+pub(super) fn choice_groups(
+    gp: &GroundProgram,
+    relevant: &[NodeId],
+) -> Vec<(u32, Vec<(u32, NodeId)>)> {
+    let mut groups: FxHashMap<u32, Vec<(u32, NodeId)>> = FxHashMap::default();
+    for &n in relevant {
+        if let NodeKind::Choice { group, index, .. } = gp.node(n).kind {
+            groups.entry(group).or_default().push((index, n));
+        }
+    }
+    let mut groups: Vec<(u32, Vec<(u32, NodeId)>)> = groups.into_iter().collect();
+    groups.sort_unstable();
+    for (_, members) in &mut groups {
+        members.sort_unstable();
+    }
+    groups
+}
+
+/// The refusal of a format that cannot hold a cycle, if one of `components` (the relevant
+/// ones, [`GroundProgram::all_components`]) is cyclic: "a cycle through a: {consequence}".
+pub(super) fn refuse_cycles(
+    gp: &GroundProgram,
+    components: &[Vec<NodeId>],
+    code: &'static str,
+    consequence: &str,
+    help: &str,
+) -> Result<(), Vec<Diagnostic>> {
+    match components.iter().find(|scc| gp.is_cyclic(scc)) {
+        None => Ok(()),
+        Some(scc) => Err(vec![Diagnostic::new(
+            ErrorClass::UnsupportedFeature,
+            code,
+            format!(
+                "the ground program has a cycle through {}: {consequence}",
+                gp.node_name(scc[0])
+            ),
+        )
+        .help(help.to_string())]),
     }
 }
 
@@ -211,28 +255,16 @@ fn probability_text(gp: &GroundProgram, group: u32, index: u32) -> String {
 fn prolog(gp: &GroundProgram, names: &Names) -> String {
     let mut out = String::from("% the ground program (tablog ground --format pl)\n");
     // Choices: inline facts, then one annotated disjunction per group.
-    let mut groups: FxHashMap<u32, Vec<(u32, NodeId)>> = FxHashMap::default();
-    let mut order: Vec<u32> = Vec::new();
-    for &n in &names.relevant {
-        if let NodeKind::Choice { group, index, .. } = gp.node(n).kind {
-            if names.inline.contains_key(&n) {
-                let p = probability_text(gp, group, index);
-                let _ = writeln!(out, "{p}::{}.", names.node(n));
-            } else {
-                let members = groups.entry(group).or_default();
-                if members.is_empty() {
-                    order.push(group);
-                }
-                members.push((index, n));
-            }
-        }
-    }
-    let groups: Vec<(u32, Vec<(u32, NodeId)>)> = order
+    let groups = choice_groups(gp, &names.relevant);
+    let (inline, disjunctions): (Vec<_>, Vec<_>) = groups
         .into_iter()
-        .map(|g| (g, groups.remove(&g).unwrap_or_default()))
-        .collect();
-    for (group, mut members) in groups {
-        members.sort_unstable();
+        .partition(|(_, members)| names.inline.contains(&members[0].1));
+    for (group, members) in inline {
+        let (index, n) = members[0];
+        let p = probability_text(gp, group, index);
+        let _ = writeln!(out, "{p}::{}.", names.node(n));
+    }
+    for (group, members) in disjunctions {
         let heads: Vec<String> = members
             .iter()
             .map(|&(index, n)| format!("{}::{}", probability_text(gp, group, index), names.node(n)))
@@ -282,10 +314,10 @@ fn prolog(gp: &GroundProgram, names: &Names) -> String {
     // A target can name an atom that grounding found equal to another node's literal (an
     // atom defined by one other atom): it gets that literal as its body.
     for t in gp.targets() {
-        if (names.builtin_atom)(target_atom(t)) {
+        let atom = target_atom(t).to_string();
+        if names.builtin_targets.contains(&atom) {
             continue;
         }
-        let atom = target_atom(t).to_string();
         let negated = !std::ptr::eq(target_atom(t), &t.term);
         let clause = match t.lit.map(|l| if negated { l.negate() } else { l }) {
             Some(l) if !l.is_neg() && names.node(l.node()) == atom => continue,
@@ -430,24 +462,13 @@ impl Cnf {
 }
 
 fn cnf(gp: &GroundProgram, names: &Names) -> Result<String, Vec<Diagnostic>> {
-    let relevant: FxHashSet<NodeId> = names.relevant.iter().copied().collect();
-    for scc in gp.all_components() {
-        if scc.iter().any(|n| relevant.contains(n)) && gp.is_cyclic(&scc) {
-            let message = format!(
-                "the ground program has a cycle through {}: its CNF (Clark's completion) would \
-                 allow worlds the program does not",
-                names.node(scc[0])
-            );
-            return Err(vec![Diagnostic::new(
-                ErrorClass::UnsupportedFeature,
-                "tablog::export::cyclic_cnf",
-                message,
-            )
-            .help(
-                "export it with `--format pl` or `--format dot`, which keep cycles",
-            )]);
-        }
-    }
+    refuse_cycles(
+        gp,
+        &gp.all_components(),
+        "tablog::export::cyclic_cnf",
+        "its CNF (Clark's completion) would allow worlds the program does not",
+        "export it with `--format pl` or `--format dot`, which keep cycles",
+    )?;
     let mut cnf = Cnf::default();
     let var: FxHashMap<NodeId, i64> = names.relevant.iter().map(|&n| (n, cnf.var())).collect();
     let lit = |l: Lit| {
@@ -457,15 +478,12 @@ fn cnf(gp: &GroundProgram, names: &Names) -> Result<String, Vec<Diagnostic>> {
             var[&l.node()]
         }
     };
-    let mut groups: FxHashMap<u32, Vec<(u32, NodeId)>> = FxHashMap::default();
     for &n in &names.relevant {
         let node = gp.node(n);
         cnf.comments
             .push(format!("c var {} {}", var[&n], names.node(n)));
         match node.kind {
-            NodeKind::Choice { group, index, .. } => {
-                groups.entry(group).or_default().push((index, n));
-            }
+            NodeKind::Choice { .. } => {}
             _ if node.certain => cnf.clauses.push(vec![var[&n]]),
             _ => {
                 let mut alternatives = Vec::new();
@@ -490,10 +508,7 @@ fn cnf(gp: &GroundProgram, names: &Names) -> Result<String, Vec<Diagnostic>> {
             }
         }
     }
-    let mut groups: Vec<(u32, Vec<(u32, NodeId)>)> = groups.into_iter().collect();
-    groups.sort_unstable();
-    for (group, mut members) in groups {
-        members.sort_unstable();
+    for (group, members) in choice_groups(gp, &names.relevant) {
         let g = &gp.groups[group as usize];
         match g.kind {
             GroupKind::Decision => {

@@ -56,10 +56,14 @@ impl Clause {
     /// `query/1`, `evidence/1,2`, `utility/2`).
     pub fn head_argument_span(&self, k: u32) -> Option<Span> {
         let slot = self.head + 1 + k;
-        let at = match self.template.cells.get(slot as usize)? {
-            crate::ir::term::Cell::Ref(h) => *h,
-            _ => slot,
-        };
+        match self.template.cells.get(slot as usize)? {
+            crate::ir::term::Cell::Ref(h) => self.span_at(*h),
+            _ => self.span_at(slot),
+        }
+    }
+
+    /// The span of the subterm whose root cell is at template index `at`, if kept.
+    pub fn span_at(&self, at: u32) -> Option<Span> {
         let i = self
             .goal_spans
             .binary_search_by_key(&at, |&(a, _)| a)
