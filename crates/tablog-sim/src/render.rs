@@ -7,8 +7,8 @@
 //! the action, and a caption with the discretised effects. The robot sits at the bottom edge
 //! (x = right, y = away from the robot, as in the sim). Every frame uses the same view, and
 //! shows grid labels in cm, a scale bar, where its view lies on the whole table, and a side
-//! view with heights and the hand's lifts; a legend closes the strip. [`html`] plays the
-//! frames as an animation.
+//! view with heights and the hand's lifts and a 3-D view of the bodies; a legend closes the
+//! strip. [`html`] plays the frames as an animation and [`png`] rasterises a strip.
 
 use super::actions::Outcome;
 use super::perception::{effects, Effects, SensorNoise, SECTOR_NAMES};
@@ -18,8 +18,11 @@ use std::fmt::Write;
 
 mod animation;
 mod decor;
+mod png;
+mod view3d;
 pub use animation::html;
 use decor::{draw_inset, draw_scale, legend, side_view, LEGEND_H, SIDE_H};
+pub use png::png;
 
 /// One picture of the strip.
 #[derive(Clone, Debug)]
@@ -115,6 +118,8 @@ struct Canvas {
     y1: f64,
     /// Height of the top view in pixels.
     view_h: f64,
+    /// The 3-D view's camera, the same for every frame.
+    camera: view3d::Camera,
 }
 
 impl Canvas {
@@ -234,7 +239,9 @@ fn document(frames: &[Frame], shown: std::ops::Range<usize>, markers: bool) -> S
     let lines = frames.iter().map(|f| caption(f).len()).max().unwrap_or(0) as f64;
     let frames = &frames[shown];
     let total_w = GAP + frames.len() as f64 * (w + GAP);
-    let total_h = TITLE_H + h + 22.0 + SIDE_H + lines * CAPTION_LINE + GAP + LEGEND_H;
+    let camera = view3d::Camera::new((x0, x1, y0, y1), view3d::z_max(frames), w);
+    let total_h =
+        TITLE_H + h + 22.0 + SIDE_H + camera.height + lines * CAPTION_LINE + GAP + LEGEND_H;
     let mut c = Canvas {
         out: String::new(),
         ox: 0.0,
@@ -242,6 +249,7 @@ fn document(frames: &[Frame], shown: std::ops::Range<usize>, markers: bool) -> S
         x0,
         y1,
         view_h: h,
+        camera,
     };
     let _ = writeln!(
         c.out,
@@ -273,7 +281,7 @@ pub(crate) const MARKERS: &str = concat!(
 
 /// One frame at the canvas origin: the table, then (bottom to top) the old places of the
 /// objects that moved, the objects and their names, their motion and contacts, the hand's
-/// path, the scale bar and the table inset; below, the side view and the caption.
+/// path, the scale bar and the table inset; below, the side view, the 3-D view and the caption.
 fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
     draw_table(c, &f.title, w, h);
     draw_old_places(c, f);
@@ -284,11 +292,13 @@ fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
     draw_scale(c, w, h);
     draw_inset(c, w);
     side_view(c, f, w, h);
+    let camera = c.camera;
+    view3d::draw(c, f, &camera, w, c.oy + h + 22.0 + SIDE_H);
     let (ox, oy) = (c.ox, c.oy);
     for (n, line) in caption(f).iter().enumerate() {
         c.text(
             ox + 2.0,
-            oy + h + 30.0 + SIDE_H + n as f64 * CAPTION_LINE,
+            oy + h + 30.0 + SIDE_H + camera.height + n as f64 * CAPTION_LINE,
             11.0,
             "start",
             line,

@@ -1,7 +1,7 @@
 //! The physics and perception of the simulated tabletop (`tablog_sim`): determinism and each
 //! action's qualitative effect, checked on discretised effects in clean scenes.
 
-use tablog_sim::actions::{execute, Action, Noise};
+use tablog_sim::actions::{execute, Action, Noise, Outcome};
 use tablog_sim::perception::{effects, Effects, SensorNoise};
 use tablog_sim::rng::Rng;
 use tablog_sim::{Object, Shape, State};
@@ -237,8 +237,8 @@ fn the_svg_strip_is_well_formed_xml_with_one_frame_per_step() {
         .collect();
     assert_eq!(
         paths.len(),
-        6,
-        "one hand path per action, from above and from the side"
+        9,
+        "one hand path per action, from above, from the side and in 3-D"
     );
     // An arrowhead takes the direction of its path's last segment: it must have one.
     for p in &paths {
@@ -255,6 +255,7 @@ fn the_svg_strip_is_well_formed_xml_with_one_frame_per_step() {
     for label in [
         "10 cm",
         "side view (from the robot)",
+        "3-D view (from the robot, the left and above)",
         "displacement",
         "hand path",
     ] {
@@ -269,11 +270,58 @@ fn the_svg_strip_is_well_formed_xml_with_one_frame_per_step() {
     // Ids are unique in a page: the arrowheads are defined once, outside the frames.
     assert_eq!(page.matches("id=\"arrow-hand\"").count(), 1);
     assert!(page.contains("setInterval") && page.starts_with("<!DOCTYPE html>"));
+    // The 3-D view draws every object of every frame with its faces turned to the viewer: a
+    // cube shows 3 of its 6, a standing cylinder its top and half of its 24 sides.
+    let view3d: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("g") && n.attribute("class") == Some("view3d"))
+        .collect();
+    assert_eq!(view3d.len(), outcomes.len() + 1, "one 3-D view per frame");
+    for (k, v) in view3d.iter().enumerate() {
+        let bodies: Vec<_> = v
+            .children()
+            .filter(|n| n.has_tag_name("g") && n.children().any(|t| t.has_tag_name("title")))
+            .collect();
+        assert_eq!(bodies.len(), 3, "frame {k}: one body per object");
+        for b in bodies {
+            let faces = b.children().filter(|n| n.has_tag_name("polygon")).count();
+            let name = b
+                .children()
+                .find(|t| t.has_tag_name("title"))
+                .and_then(|t| t.text());
+            let upright = |n: &str| state_at(&start, &outcomes, k, n).pos[2] > 0.02;
+            match name {
+                Some(n @ ("a" | "c&d")) => {
+                    assert!(
+                        (1..=3).contains(&faces),
+                        "frame {k}: cube {n} shows {faces} faces"
+                    );
+                }
+                Some("b") if upright("b") => assert_eq!(faces, 13, "frame {k}: cylinder b"),
+                Some("b") => assert!(faces >= 2),
+                other => panic!("unexpected body {other:?}"),
+            }
+        }
+    }
     let arrows = doc
         .descendants()
         .filter(|n| n.has_tag_name("line") && n.attribute("stroke") == Some("#111"))
         .count();
     assert!(arrows >= 4, "displacement arrows: {arrows}");
+}
+
+/// The object named `name` in frame `k` (0: the start state).
+fn state_at<'a>(start: &'a State, outcomes: &'a [Outcome], k: usize, name: &str) -> &'a Object {
+    let state = if k == 0 {
+        start
+    } else {
+        &outcomes[k - 1].after
+    };
+    state
+        .objects
+        .iter()
+        .find(|o| o.name == name)
+        .expect("the object")
 }
 
 #[test]

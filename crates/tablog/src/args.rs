@@ -447,9 +447,10 @@ pub struct SimArgs {
     /// An action to execute, in order: tap(O), push(O), grasp(O), insert(O, Shape).
     #[arg(long = "do", value_name = "ACTION")]
     pub actions: Vec<String>,
-    /// Draw the steps: `OUT.svg`, a strip of frames (from above, with a side view, a scale
-    /// and a legend); `OUT.html`, the same frames as an animation.
-    #[arg(long, value_name = "OUT.svg|OUT.html")]
+    /// Draw the steps: `OUT.svg`, a strip of frames (from above, with a side view, a 3-D
+    /// view, a scale and a legend); `OUT.png`, the strip as an image; `OUT.html`, the same
+    /// frames as an animation.
+    #[arg(long, value_name = "OUT.svg|OUT.png|OUT.html")]
     pub render: Option<PathBuf>,
     /// Noise seed (overrides `scene_option(seed, S)`).
     #[arg(long)]

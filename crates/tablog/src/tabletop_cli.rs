@@ -100,11 +100,15 @@ pub fn timeline_svg(timeline: &Timeline, last_only: bool) -> String {
     render::svg(&frames[from..])
 }
 
+/// Pixels of a PNG per pixel of the SVG strip: twice, sharp enough to print.
+const PNG_ZOOM: f32 = 2.0;
+
 /// What `--render FILE` writes, by the file's extension.
 #[derive(Clone, Copy, PartialEq)]
 enum RenderFormat {
     Svg,
     Html,
+    Png,
 }
 
 fn render_format(path: &std::path::Path) -> Option<RenderFormat> {
@@ -112,6 +116,7 @@ fn render_format(path: &std::path::Path) -> Option<RenderFormat> {
     match ext.as_str() {
         "svg" => Some(RenderFormat::Svg),
         "html" | "htm" => Some(RenderFormat::Html),
+        "png" => Some(RenderFormat::Png),
         _ => None,
     }
 }
@@ -124,11 +129,11 @@ pub fn sim(session: &mut Session, req: &SimRequest) -> Result<Report, Vec<Diagno
                 ErrorClass::UserError,
                 "tablog::sim::render_format",
                 format!(
-                    "cannot render to {}: the picture is an SVG strip (FILE.svg) or an animation (FILE.html)",
+                    "cannot render to {}: the picture is an SVG strip (FILE.svg), a PNG image of it (FILE.png) or an animation (FILE.html)",
                     path.display()
                 ),
             )
-            .help("name the file FILE.svg or FILE.html (PNG is not written: convert the SVG, e.g. `rsvg-convert FILE.svg -o FILE.png`)")]);
+            .help("name the file FILE.svg, FILE.png or FILE.html")]);
         }
     }
     session.load_file(&req.scene)?;
@@ -207,8 +212,21 @@ pub fn sim(session: &mut Session, req: &SimRequest) -> Result<Report, Vec<Diagno
         let outcomes: Vec<_> = tl.steps.iter().map(|s| s.outcome.clone()).collect();
         let frames = render::frames(&start, &outcomes);
         let picture = match render_format(path) {
-            Some(RenderFormat::Html) => render::html(&frames),
-            _ => render::svg(&frames),
+            Some(RenderFormat::Html) => render::html(&frames).into_bytes(),
+            Some(RenderFormat::Png) => {
+                let (bytes, note) = render::png(&render::svg(&frames), PNG_ZOOM).map_err(|e| {
+                    vec![Diagnostic::new(
+                        ErrorClass::UserError,
+                        "tablog::sim::png",
+                        format!("cannot draw {}: {e}", path.display()),
+                    )]
+                })?;
+                if let Some(note) = note {
+                    let _ = writeln!(out, "note: {note}");
+                }
+                bytes
+            }
+            Some(RenderFormat::Svg) | None => render::svg(&frames).into_bytes(),
         };
         std::fs::write(path, picture).map_err(|e| {
             io_error(

@@ -60,6 +60,38 @@ fn sim_pushes_and_renders_the_example_scene() {
 }
 
 #[test]
+fn sim_renders_a_png_image_of_the_strip_at_twice_its_size() {
+    let svg = temp("twin.svg");
+    let (code, _, err) = push_and_render(&svg);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).expect("the SVG was written");
+    let doc = roxmltree::Document::parse(&text).expect("well-formed SVG");
+    let size = |name: &str| -> u32 {
+        doc.root_element()
+            .attribute(name)
+            .and_then(|v| v.parse().ok())
+            .expect("a numeric size")
+    };
+    let png = temp("twin.png");
+    let (code, out, err) = push_and_render(&png);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("(2 frames)"), "{out}");
+    let bytes = std::fs::read(&png).expect("the PNG was written");
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "a PNG signature");
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let be = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
+    assert_eq!((be(16), be(20)), (2 * size("width"), 2 * size("height")));
+    // Not a blank image: the table, the objects and the labels make it compress poorly.
+    assert!(bytes.len() > 20_000, "{} bytes", bytes.len());
+    // Any other extension is refused before anything runs.
+    let gif = temp("twin.gif");
+    let (code, _, err) = push_and_render(&gif);
+    assert_eq!(code, 1);
+    assert!(err.contains("FILE.svg, FILE.png or FILE.html"), "{err}");
+    assert!(!gif.exists());
+}
+
+#[test]
 fn sim_reports_bad_actions_and_scenes() {
     let (code, _, err) = tablog(&["sim", "../../examples/scene.pl", "--do", "kick(o1)"]);
     assert_eq!(code, 1);

@@ -99,7 +99,7 @@ pub const COMMANDS: &[(&str, &str, &str)] = &[
     ),
     (
         ":render",
-        "FILE.svg|FILE.html",
+        "FILE.svg|FILE.png|FILE.html",
         "draw the scene and the actions done so far",
     ),
     (":help", "", "this text"),
@@ -181,13 +181,32 @@ pub fn run(repl: &mut Repl, line: &str) -> String {
 }
 
 fn help() -> String {
-    let mut out = String::from("?- GOAL.                      answer a goal: each answer with its probability given the evidence\nCLAUSE.                       add clauses to the program (multi-line until the final `.`)\n");
-    for (cmd, args, what) in COMMANDS {
-        out.push_str(&format!("{:<30}{what}\n", format!("{cmd} {args}")));
+    let usage: Vec<String> = COMMANDS
+        .iter()
+        .map(|(cmd, args, _)| format!("{cmd} {args}"))
+        .collect();
+    let options: Vec<String> = settings::OPTIONS
+        .iter()
+        .map(|(name, values, _)| format!("  {name} {values}"))
+        .collect();
+    // One column for the descriptions, two spaces after the longest usage.
+    let width = usage
+        .iter()
+        .chain(&options)
+        .map(String::len)
+        .max()
+        .unwrap_or(0)
+        + 2;
+    let mut out = format!(
+        "{:<width$}answer a goal: each answer with its probability given the evidence\n{:<width$}add clauses to the program (multi-line until the final `.`)\n",
+        "?- GOAL.", "CLAUSE."
+    );
+    for (usage, (_, _, what)) in usage.iter().zip(COMMANDS) {
+        out.push_str(&format!("{usage:<width$}{what}\n"));
     }
     out.push_str("options of :set (:set alone shows their values):\n");
-    for (name, values, what) in settings::OPTIONS {
-        out.push_str(&format!("  {:<28}{what}\n", format!("{name} {values}")));
+    for (usage, (_, _, what)) in options.iter().zip(settings::OPTIONS) {
+        out.push_str(&format!("{usage:<width$}{what}\n"));
     }
     out
 }
@@ -649,11 +668,11 @@ fn act(repl: &mut Repl, arg: &str) -> String {
     }
 }
 
-/// `:render FILE.svg` (or `FILE.html`, an animation): the scene and every action so far, one
+/// `:render FILE.svg` (`FILE.png`, the strip as an image; `FILE.html`, an animation): the scene and every action so far, one
 /// frame per step.
 fn render(repl: &mut Repl, arg: &str) -> String {
     if arg.is_empty() {
-        return "usage: :render FILE.svg (a strip) or FILE.html (an animation)\n".into();
+        return "usage: :render FILE.svg (a strip), FILE.png (the strip as an image) or FILE.html (an animation)\n".into();
     }
     if !repl.writes_files {
         repl.failed.set(true);
