@@ -28,7 +28,7 @@ mod portfolio;
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
 use atoms::{compile_atoms, false_under_evidence};
-use bdd::{Bdd, BddRef, Exhausted, Limits, ProgressHook, Status, FALSE, TRUE};
+use bdd::{AtomNamer, Bdd, BddRef, Exhausted, Limits, ProgressHook, Status, FALSE, TRUE};
 use std::fmt::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -252,6 +252,10 @@ pub fn compile(
     let mut limits = Limits::new(options.deadline, options.max_bytes);
     limits.progress = options.progress.clone();
     limits.interrupt = options.interrupt.clone();
+    let atom_name = |n: u32| gp.node_name(NodeId(n));
+    if limits.progress.is_some() {
+        limits.atom_name = Some(AtomNamer(&atom_name));
+    }
     let limits = &limits;
     let orders: &[Order] = &[Order::Force, Order::Depth];
     let first = if options.reproducible || THREADS.load(Ordering::Relaxed) == 1 {

@@ -557,8 +557,8 @@ fn print_progress(p: &tablog_core::circuit::bdd::Progress) {
     let mut latest = LATEST.lock().unwrap_or_else(|e| e.into_inner());
     let (members, printed) = &mut *latest;
     match members.iter_mut().find(|m| m.member == p.member) {
-        Some(m) => *m = *p,
-        None => members.push(*p),
+        Some(m) => *m = p.clone(),
+        None => members.push(p.clone()),
     }
     let due = printed.is_none_or(|t| t.elapsed() >= Duration::from_secs(1));
     if !(due || p.finished) {
@@ -572,8 +572,13 @@ fn print_progress(p: &tablog_core::circuit::bdd::Progress) {
                 "finished".to_string()
             } else {
                 let atoms = m.component_atoms;
+                let example = match (&m.component_atom, atoms) {
+                    (Some(name), 1) => format!(": {name}"),
+                    (Some(name), _) => format!(", {name} among them"),
+                    (None, _) => String::new(),
+                };
                 format!(
-                    "in a component of {atoms} atom{}",
+                    "in a component of {atoms} atom{}{example}",
                     if atoms == 1 { "" } else { "s" }
                 )
             };

@@ -24,6 +24,7 @@ pub(super) fn compile_atoms(
     let mut collect_at = COLLECT_FROM;
     for scc in sccs {
         bdd.status.component_atoms = scc.len();
+        bdd.status.component_first = scc.first().map(|n| n.0);
         compile_component(gp, &scc, needed.as_deref(), bdd, node_bdd)?;
         bdd.status.components_done += 1;
         bdd.report(false);

@@ -35,7 +35,7 @@ pub enum Exhausted {
 /// per manager, a deadline, and a memory budget for all of them together, so that two members
 /// never both grow to the limit — the one that crosses it stops and frees its memory.
 #[derive(Debug, Default)]
-pub struct Limits {
+pub struct Limits<'g> {
     pub deadline: Option<Instant>,
     pub max_bytes: usize,
     /// Set to stop every manager (reported as [`Exhausted::Cancelled`]).
@@ -48,9 +48,11 @@ pub struct Limits {
     pub peak_nodes: AtomicUsize,
     /// Told about each manager's progress about once a second (`-v`).
     pub progress: Option<ProgressHook>,
+    /// Names an atom of the ground program, for the progress reports.
+    pub atom_name: Option<AtomNamer<'g>>,
 }
 
-impl Limits {
+impl Limits<'_> {
     /// Whether every manager must stop now: interrupted, cancelled by a faster member, or
     /// past the deadline.
     fn stopped(&self) -> Result<(), Exhausted> {
@@ -70,7 +72,7 @@ impl Limits {
         Ok(())
     }
 
-    pub fn new(deadline: Option<Instant>, max_bytes: usize) -> Limits {
+    pub fn new(deadline: Option<Instant>, max_bytes: usize) -> Limits<'static> {
         Limits {
             deadline,
             max_bytes,
@@ -79,12 +81,23 @@ impl Limits {
             bytes: AtomicUsize::new(0),
             peak_nodes: AtomicUsize::new(0),
             progress: None,
+            atom_name: None,
         }
     }
 }
 
+/// The name of a ground program's atom by its node index (the program outlives the budgets).
+#[derive(Clone, Copy)]
+pub struct AtomNamer<'g>(pub &'g (dyn Fn(u32) -> String + Sync));
+
+impl std::fmt::Debug for AtomNamer<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("AtomNamer")
+    }
+}
+
 /// Where one manager of a compilation stands (reported to a [`ProgressHook`]).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Progress {
     /// Which portfolio member (the variable order's name).
     pub member: &'static str,
@@ -95,8 +108,10 @@ pub struct Progress {
     pub components: usize,
     /// Nodes in the arena (live and dead).
     pub nodes: usize,
-    /// Atoms of the component being compiled (the one that is slow when reports repeat it).
+    /// Atoms of the component being compiled (the one that is slow when reports repeat it),
+    /// and the name of one of them.
     pub component_atoms: usize,
+    pub component_atom: Option<String>,
     /// The member has finished (its last report).
     pub finished: bool,
 }
@@ -118,8 +133,9 @@ pub struct Status {
     pub started: Instant,
     pub components_done: usize,
     pub components: usize,
-    /// Atoms of the component being compiled.
+    /// Atoms of the component being compiled, and the node of its first atom.
     pub component_atoms: usize,
+    pub component_first: Option<u32>,
     last_report: Instant,
 }
 
@@ -132,6 +148,7 @@ impl Status {
             components_done: 0,
             components: 0,
             component_atoms: 0,
+            component_first: None,
             last_report: now,
         }
     }
@@ -175,7 +192,7 @@ pub struct Bdd<'c> {
     cache_mask: usize,
     pub max_nodes: usize,
     /// The shared budgets and cancel flag, if any.
-    pub limits: Option<&'c Limits>,
+    pub limits: Option<&'c Limits<'c>>,
     /// The bytes this manager has added to `limits`.
     reported: usize,
     /// Progress counters for `limits.progress`.
@@ -221,7 +238,10 @@ impl<'c> Bdd<'c> {
     /// Tells the progress hook where this manager stands: always when `finished`, otherwise
     /// at most once per second.
     pub fn report(&mut self, finished: bool) {
-        let Some(hook) = self.limits.and_then(|l| l.progress.as_ref()) else {
+        let Some(limits) = self.limits else {
+            return;
+        };
+        let Some(hook) = limits.progress.as_ref() else {
             return;
         };
         let now = Instant::now();
@@ -237,6 +257,11 @@ impl<'c> Bdd<'c> {
             components: s.components,
             nodes: self.nodes.len(),
             component_atoms: s.component_atoms,
+            component_atom: s
+                .component_first
+                .zip(limits.atom_name)
+                .filter(|_| !finished)
+                .map(|(n, name)| (name.0)(n)),
             finished,
         });
     }
@@ -523,5 +548,38 @@ impl<'c> Bdd<'c> {
     /// Number of nodes reachable from `roots` (terminals excluded).
     pub fn size(&self, roots: &[BddRef]) -> usize {
         self.reachable(roots).iter().skip(2).filter(|&&s| s).count()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::Mutex;
+
+    /// A report names an atom of the component being compiled, by the namer the budgets
+    /// carry; the last report (finished) names none.
+    #[test]
+    fn progress_reports_name_the_component_being_compiled() {
+        let seen: Arc<Mutex<Vec<Progress>>> = Arc::default();
+        let sink = seen.clone();
+        let mut limits = Limits::new(None, usize::MAX);
+        limits.progress = Some(ProgressHook(Arc::new(move |p: &Progress| {
+            sink.lock().expect("lock").push(p.clone())
+        })));
+        let name = |n: u32| format!("hits(o{n},o2)");
+        limits.atom_name = Some(AtomNamer(&name));
+        let mut bdd = Bdd::new(1000);
+        bdd.limits = Some(&limits);
+        bdd.status.component_atoms = 38;
+        bdd.status.component_first = Some(7);
+        bdd.status.last_report -= REPORT_EVERY;
+        bdd.report(false);
+        bdd.report(false); // too soon after the first: not reported
+        bdd.report(true);
+        let seen = seen.lock().expect("lock");
+        assert_eq!(seen.len(), 2);
+        assert_eq!(seen[0].component_atom.as_deref(), Some("hits(o7,o2)"));
+        assert_eq!(seen[0].component_atoms, 38);
+        assert!(seen[1].finished && seen[1].component_atom.is_none());
     }
 }
