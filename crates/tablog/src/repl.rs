@@ -218,7 +218,27 @@ impl Repl {
                     added
                 }
             }
-            Err(diags) => self.render(&copy, &diags),
+            Err(mut diags) => {
+                // `X = [a, b].` typed as SWI-Prolog's toplevel reads it: say how to ask it.
+                for d in &mut diags {
+                    let Some(span) = d.span.filter(|s| s.file == file) else {
+                        continue;
+                    };
+                    let (start, end) = (span.start as usize, span.end as usize);
+                    let fact = text
+                        .get(end..)
+                        .is_some_and(|rest| rest.trim_start().starts_with('.'));
+                    if let (true, Some(goal)) = (
+                        fact && d.code == "tablog::lower::redefine_builtin",
+                        text.get(start..end),
+                    ) {
+                        d.help = Some(format!(
+                            "a line without `?-` adds clauses; to run it as a goal, type `?- {goal}.`"
+                        ));
+                    }
+                }
+                self.render(&copy, &diags)
+            }
         }
     }
 

@@ -376,12 +376,72 @@ fn format_answer(answer: &Answer, value: &str, vars: &[String]) -> String {
     };
     let mut out = format!("{}: {value}\n", goal.argument_text());
     if answer.probability == 1.0 && !vars.is_empty() {
-        let bindings: Vec<String> = vars
-            .iter()
-            .zip(values)
-            .map(|(v, t)| format!("{v} = {}", t.binding_text()))
-            .collect();
-        out.push_str(&format!("  {}\n", bindings.join(", ")));
+        let bindings = bindings(vars, values);
+        if !bindings.is_empty() {
+            out.push_str(&format!("  {}\n", bindings.join(", ")));
+        }
     }
     out
+}
+
+/// `X = value` for each of the goal's variables, as SWI-Prolog's toplevel writes them: a
+/// variable left free is named by the first goal variable that has it as its value (`?- X =
+/// f(Y, Z, Y).` gives `X = f(Y, Z, Y)`, not `Y = X4`), one that no goal variable names is
+/// `_A`, `_B`, ..., a variable that stays itself is not listed, and one that is another's
+/// reads `X = Y`.
+fn bindings(vars: &[String], values: &[Term]) -> Vec<String> {
+    let mut names: std::collections::HashMap<&str, String> = Default::default();
+    for (v, t) in vars.iter().zip(values) {
+        if let Term::Var(x) = t {
+            names.entry(x.as_str()).or_insert_with(|| v.clone());
+        }
+    }
+    let mut fresh = 0usize;
+    let mut out = Vec::new();
+    for (v, t) in vars.iter().zip(values) {
+        if let Term::Var(x) = t {
+            // Free: itself (not listed), or the same as an earlier variable (`X = Y`).
+            if let Some(first) = names.get(x.as_str()).filter(|first| *first != v) {
+                out.push(format!("{first} = {v}"));
+            }
+            continue;
+        }
+        let shown = rename_vars(t, &mut names, &mut fresh);
+        out.push(format!("{v} = {}", shown.binding_text()));
+    }
+    out
+}
+
+/// `t` with its variables renamed by `names`, adding `_A`, `_B`, ... for the unnamed ones.
+fn rename_vars<'t>(
+    t: &'t Term,
+    names: &mut std::collections::HashMap<&'t str, String>,
+    fresh: &mut usize,
+) -> Term {
+    match t {
+        Term::Var(x) => Term::Var(
+            names
+                .entry(x.as_str())
+                .or_insert_with(|| {
+                    let k = *fresh;
+                    *fresh += 1;
+                    anonymous_name(k)
+                })
+                .clone(),
+        ),
+        Term::Compound(f, args) if !t.is_ground() => Term::Compound(
+            f.clone(),
+            args.iter().map(|a| rename_vars(a, names, fresh)).collect(),
+        ),
+        _ => t.clone(),
+    }
+}
+
+/// `_A` ... `_Z`, then `_A1` ... (SWI-Prolog's names for a toplevel's fresh variables).
+fn anonymous_name(k: usize) -> String {
+    let letter = char::from(b'A' + (k % 26) as u8);
+    match k / 26 {
+        0 => format!("_{letter}"),
+        n => format!("_{letter}{n}"),
+    }
 }
