@@ -13,6 +13,7 @@ pub mod bounds;
 pub mod circuit;
 pub mod diagnostics;
 pub mod dt;
+pub mod eliminate;
 pub mod evaluate;
 pub mod explain;
 pub mod ground;

@@ -7,6 +7,7 @@
 
 mod approximate;
 mod csv_load;
+mod exact;
 mod library_path;
 mod more_evidence;
 mod sqlite_load;
@@ -44,6 +45,19 @@ pub struct RunOptions {
     /// Evaluate in log space (`--logspace`): `Answers::logs` then holds `ln P(q | e)`, exact
     /// where the probability itself underflows.
     pub logspace: bool,
+    /// How exact marginals are computed (see [`ExactMethod`]).
+    pub method: ExactMethod,
+}
+
+/// The methods of exact marginals.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ExactMethod {
+    /// The BDD circuit, or variable elimination for an acyclic program the BDD does not
+    /// finish quickly (`session/exact.rs`).
+    #[default]
+    Auto,
+    /// The BDD circuit only (its budgets, such as `max_nodes`, then decide).
+    Circuit,
 }
 
 impl RunOptions {
@@ -88,6 +102,8 @@ pub struct Answers {
     /// Text printed by write/1 and friends during grounding.
     pub output: String,
     pub circuit_nodes: usize,
+    /// What variable elimination did, when it answered instead of a circuit.
+    pub eliminated: Option<crate::eliminate::Stats>,
     /// Circuit edges the evaluation visited (two per node swept, two per pair of a query and
     /// the evidence counted); with the `evaluate` stage time, the evaluation speed.
     pub edges_evaluated: u64,
@@ -463,8 +479,7 @@ impl Session {
     /// The whole pipeline: marginal probability of every query given the evidence.
     pub fn probabilities(&mut self, options: &RunOptions) -> Result<Answers, Vec<Diagnostic>> {
         let (gp, output) = self.ground(options)?;
-        let circuit = self.compile(&gp, options)?;
-        self.answers(&gp, &circuit, output, options)
+        self.exact_answers(&gp, output, options)
     }
 
     /// Adds evidence to a ground program already compiled (the REPL keeps both for repeated
@@ -514,6 +529,28 @@ pub fn answers(
         let (values, edges) = evaluate::probabilities_counted(gp, circuit)?;
         (Vec::new(), values, edges)
     };
+    let circuit_nodes = circuit.bdd.size(&circuit.roots());
+    Ok(answers_from(
+        gp,
+        values,
+        logs,
+        output,
+        circuit_nodes,
+        edges_evaluated,
+    ))
+}
+
+/// The answers from each query's probability (and `ln P` in log space, else empty), sorted
+/// by name with duplicates removed.
+fn answers_from(
+    gp: &GroundProgram,
+    values: Vec<f64>,
+    logs: Vec<f64>,
+    output: String,
+    circuit_nodes: usize,
+    edges_evaluated: u64,
+) -> Answers {
+    let logspace = !logs.is_empty();
     // (name, answer, ln P): sorted by the printed name, duplicates removed.
     let mut results: Vec<(String, Answer, f64)> = gp
         .queries
@@ -530,20 +567,20 @@ pub fn answers(
         .collect();
     results.sort_by(|a, b| a.0.cmp(&b.0));
     results.dedup_by(|a, b| a.0 == b.0);
-    let logs = if options.logspace {
+    let logs = if logspace {
         results.iter().map(|r| r.2).collect()
     } else {
         Vec::new()
     };
     let results = results.into_iter().map(|(_, a, _)| a).collect();
-    let circuit_nodes = circuit.bdd.size(&circuit.roots());
-    Ok(Answers {
+    Answers {
         results,
         logs,
         output,
         circuit_nodes,
+        eliminated: None,
         edges_evaluated,
-    })
+    }
 }
 
 /// How `tablog dt` searches the strategies.

@@ -19,10 +19,15 @@ use generate::Program;
 use interpreter::{Clause, Machine, Term, Undecided};
 use std::collections::BTreeMap;
 use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use tablog_core::eliminate;
 use tablog_core::ground::export::{export, ExportFormat};
 use tablog_core::session::{RunOptions, Session};
 
 const MAX_STEPS: u64 = 200_000;
+
+/// Programs whose answers variable elimination gave too (acyclic ones, without budgets).
+static ELIMINATED: AtomicUsize = AtomicUsize::new(0);
 
 /// What the oracle found for one program.
 enum Verdict {
@@ -196,7 +201,16 @@ fn check(seed: u64) -> Result<Option<String>, String> {
     match verdict {
         Verdict::Skip(why) => Ok(Some(why)),
         Verdict::ImpossibleEvidence => match result {
-            Err(d) if d[0].class.name() == "InconsistentEvidenceError" => Ok(None),
+            Err(d) if d[0].class.name() == "InconsistentEvidenceError" => {
+                let eliminated = session
+                    .clone()
+                    .ground(&RunOptions::default())
+                    .map(|(gp, _)| eliminate::marginals(&gp, &eliminate::Options::default()));
+                match eliminated {
+                    Ok(Ok(Ok(_))) => fail("elimination answered impossible evidence".into()),
+                    _ => Ok(None),
+                }
+            }
             Err(d) => fail(format!(
                 "expected InconsistentEvidenceError, got {:?}",
                 d[0]
@@ -229,6 +243,27 @@ fn check(seed: u64) -> Result<Option<String>, String> {
                 if want > 1e-9 && !got.contains_key(name) {
                     return fail(format!("{name} missing (oracle {want})"));
                 }
+            }
+            // Variable elimination, where it applies, gives the same answers.
+            let (gp, _) = session
+                .clone()
+                .ground(&RunOptions::default())
+                .map_err(|d| format!("seed {seed}: grounding again failed: {:?}", d[0]))?;
+            match eliminate::marginals(&gp, &eliminate::Options::default()) {
+                Ok(Ok((values, _))) => {
+                    ELIMINATED.fetch_add(1, Ordering::Relaxed);
+                    for (q, value) in gp.queries.iter().zip(values) {
+                        let want = got.get(&q.name()).copied().unwrap_or(0.0);
+                        if (value - want).abs() > 1e-9 {
+                            return fail(format!(
+                                "elimination: {} is {value}, not {want}",
+                                q.name()
+                            ));
+                        }
+                    }
+                }
+                Ok(Err(d)) => return fail(format!("elimination failed: {:?}", d[0])),
+                Err(_) => {}
             }
             // The exported ground program (`tablog ground`) runs again to the same answers.
             let builtin = |n: &str, a: usize| session.builtins().is_builtin(n, a);
@@ -305,8 +340,9 @@ fn run_programs() {
             Err(e) => failures.push(e),
         }
     }
+    let eliminated = ELIMINATED.load(Ordering::Relaxed);
     println!(
-        "compared {compared} of {count} programs ({} differ)",
+        "compared {compared} of {count} programs ({} differ; {eliminated} also by variable elimination)",
         failures.len()
     );
     for (why, n) in &skipped {
@@ -322,5 +358,9 @@ fn run_programs() {
     assert!(
         compared * 10 >= count * 6,
         "only {compared} of {count} programs were compared"
+    );
+    assert!(
+        eliminated as u64 * 5 >= compared,
+        "variable elimination answered only {eliminated} of {compared}"
     );
 }

@@ -789,6 +789,17 @@ fn has_utilities(session: &Session) -> bool {
 
 /// `-v` of `tablog prob`: the circuit's size and the evaluation's speed.
 fn print_evaluation(session: &Session, answers: &tablog_core::session::Answers) {
+    if let Some(e) = &answers.eliminated {
+        eprintln!(
+            "% variable elimination: {} variables, {} run{}, widest table {} entries, {:.3e} multiply-adds",
+            e.variables,
+            e.runs,
+            if e.runs == 1 { "" } else { "s" },
+            e.widest_table,
+            e.operations as f64
+        );
+        return;
+    }
     eprintln!("% circuit: {} nodes", answers.circuit_nodes);
     let evaluate = session
         .timings

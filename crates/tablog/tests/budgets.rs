@@ -134,7 +134,7 @@ fn the_same_program_within_budget_answers() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/budgets/grid.pl");
     let small = std::fs::read_to_string(path)
         .expect("read grid.pl")
-        .replace("15", "3")
+        .replace("27", "3")
         .replace("(7,7)", "(1,1)");
     let mut session = tablog::session();
     session
@@ -173,7 +173,11 @@ fn reproducible_compilation_grows_its_budget_and_keeps_the_limit() {
     // bn7 needs about 110k BDD nodes: past the first 64k round of the reproducible portfolio,
     // so the orders take turns again at 256k; the answers are those of the racing compiler.
     let raced = answers_of("bn7.pl", &tablog_core::session::RunOptions::default()).expect("raced");
-    let mut options = tablog_core::session::RunOptions::default();
+    // The circuit's own budgets are under test: no variable elimination.
+    let mut options = tablog_core::session::RunOptions {
+        method: tablog_core::session::ExactMethod::Circuit,
+        ..Default::default()
+    };
     options.compile.reproducible = true;
     let in_turn = answers_of("bn7.pl", &options).expect("in turn");
     assert_eq!(raced.len(), in_turn.len());

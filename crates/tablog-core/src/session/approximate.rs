@@ -103,12 +103,8 @@ impl Session {
             let left = deadline.saturating_duration_since(now);
             exact.compile.deadline = Some(now + left.mul_f64(exact_share.clamp(0.0, 1.0)));
         }
-        let why = match self.compile(&gp, &exact) {
-            Ok(circuit) => {
-                return self
-                    .answers(&gp, &circuit, output, options)
-                    .map(Outcome::Exact)
-            }
+        let why = match self.exact_answers(&gp, output.clone(), &exact) {
+            Ok(answers) => return Ok(Outcome::Exact(answers)),
             Err(d) if is_budget(&d) => d,
             Err(d) => return Err(d),
         };

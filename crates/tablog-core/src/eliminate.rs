@@ -1,0 +1,552 @@
+//! Exact marginals without a circuit: variable elimination over the factor graph of an
+//! acyclic ground program. Ground program → P(query | evidence) of every query, or `None`
+//! when the program is outside this method's reach (a cycle, a decision or learnable
+//! parameter, a strategy constraint) or too wide for it.
+//!
+//! The factor graph has a variable per choice group (its outcomes: each head in the ground
+//! program, then none) with the group's probabilities as its factor, and a Boolean variable
+//! per derived atom defined by 0/1 factors: `a ⇔ ⋁ bodies`, each body `⋀ literals`, broken
+//! into chains of binary ANDs and ORs over auxiliary variables so that no factor has more
+//! than three variables. An acyclic program's least model is exactly the one assignment
+//! these definitions allow in each world, so summing the product of the factors over all
+//! variables but a query's gives the query's weight jointly with the evidence (clamped as
+//! unary factors).
+//!
+//! The elimination order comes from a tree decomposition of the interaction graph by the
+//! greedy min-fill rule ([`order`]); the cost of a query is then exponential only in the
+//! width of that decomposition, not in the number of variables. A grid-shaped Bayesian
+//! network, whose ordered BDD is exponential in a whole row of nodes, is eliminated here in
+//! tables of about 2^(width + 2) entries.
+
+mod factor;
+mod order;
+
+use crate::diagnostics::Diagnostic;
+use crate::evaluate::inconsistent_evidence;
+use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
+use factor::{Factor, VarId};
+use rustc_hash::FxHashMap;
+use std::time::{Duration, Instant};
+
+/// What one run did (for `-v`).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Stats {
+    /// Variables of the factor graph, and the queries' separate eliminations.
+    pub variables: usize,
+    pub runs: usize,
+    /// Entries of the largest table built, and all multiply-adds.
+    pub widest_table: usize,
+    pub operations: u64,
+}
+
+/// Budgets of an elimination: no table beyond `max_table` entries (the plan is refused
+/// before any work), and the deadline.
+#[derive(Clone, Copy, Debug)]
+pub struct Options {
+    pub max_table: usize,
+    pub deadline: Option<Instant>,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options {
+            max_table: 1 << 24,
+            deadline: None,
+        }
+    }
+}
+
+/// Why a program is not answered by elimination.
+#[derive(Debug)]
+pub enum Refusal {
+    /// Outside the method's scope: cycles, decisions, learnable parameters, constraints.
+    Scope(&'static str),
+    /// The elimination order needs a table of this many entries (log2).
+    TooWide(f64),
+    /// The deadline passed.
+    Time(Duration),
+}
+
+/// A literal's test on a factor-graph variable: true iff the variable's value is `value`
+/// (`equal`) or any other (`!equal`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct Test {
+    var: VarId,
+    value: u32,
+    equal: bool,
+}
+
+impl Test {
+    fn holds(self, value: u32) -> bool {
+        (value == self.value) == self.equal
+    }
+}
+
+/// A literal of the ground program as the factor graph sees it.
+#[derive(Clone, Copy, Debug)]
+enum Value {
+    Const(bool),
+    Test(Test),
+}
+
+/// Each query's probability and the run's counts, or the diagnostics of inconsistent evidence.
+pub type Marginals = Result<(Vec<f64>, Stats), Vec<Diagnostic>>;
+
+/// A program's factor graph and elimination order, ready to answer its queries.
+pub struct Prepared {
+    graph: FactorGraph,
+    plan: Vec<VarId>,
+}
+
+impl Prepared {
+    /// The factor graph of `gp` and its elimination order; `Err` when the program is outside
+    /// the method's reach or its order needs a table over `options.max_table` entries.
+    pub fn new(gp: &GroundProgram, options: &Options) -> Result<Prepared, Refusal> {
+        let graph = FactorGraph::build(gp)?;
+        let plan = order::min_fill(&graph.domains, &graph.factors, options.max_table)
+            .map_err(Refusal::TooWide)?;
+        Ok(Prepared { graph, plan })
+    }
+
+    /// The probability of every query of `gp` (the program it was prepared from) given its
+    /// evidence, in `gp.queries` order; the diagnostic of inconsistent evidence, and
+    /// `Err(Refusal::Time)` when the deadline passes.
+    pub fn marginals(&self, gp: &GroundProgram, options: &Options) -> Result<Marginals, Refusal> {
+        let started = Instant::now();
+        let graph = &self.graph;
+        let mut stats = Stats {
+            variables: graph.domains.len(),
+            ..Stats::default()
+        };
+        let mut values = Vec::with_capacity(gp.queries.len());
+        let mut by_var: FxHashMap<VarId, Vec<f64>> = FxHashMap::default();
+        let mut evidence_weight = None;
+        for q in &gp.queries {
+            let test = match q.lit.map(|l| graph.value(l)) {
+                None => {
+                    values.push(0.0);
+                    continue;
+                }
+                Some(Value::Const(v)) => {
+                    values.push(if v { 1.0 } else { 0.0 });
+                    continue;
+                }
+                Some(Value::Test(t)) => t,
+            };
+            let m = match by_var.entry(test.var) {
+                std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+                std::collections::hash_map::Entry::Vacant(e) => e.insert(graph.eliminate_except(
+                    Some(test.var),
+                    &self.plan,
+                    options,
+                    started,
+                    &mut stats,
+                )?),
+            };
+            let total: f64 = m.iter().sum();
+            evidence_weight = Some(total);
+            let hit: f64 = m
+                .iter()
+                .enumerate()
+                .filter(|&(v, _)| test.holds(v as u32))
+                .map(|(_, w)| w)
+                .sum();
+            values.push(hit / total);
+        }
+        let total = match evidence_weight {
+            Some(t) => t,
+            None => graph
+                .eliminate_except(None, &self.plan, options, started, &mut stats)?
+                .iter()
+                .sum(),
+        };
+        if total.is_nan() || total <= 0.0 || graph.impossible {
+            return Ok(Err(vec![inconsistent_evidence(gp)]));
+        }
+        Ok(Ok((values, stats)))
+    }
+}
+
+/// [`Prepared::new`] and [`Prepared::marginals`] in one.
+pub fn marginals(gp: &GroundProgram, options: &Options) -> Result<Marginals, Refusal> {
+    Prepared::new(gp, options)?.marginals(gp, options)
+}
+
+/// The factors of a ground program (see the module header).
+struct FactorGraph {
+    /// Each variable's number of values.
+    domains: Vec<u32>,
+    factors: Vec<Factor>,
+    /// The variable of each choice group and each derived atom in the graph.
+    group_var: FxHashMap<u32, VarId>,
+    atom_var: FxHashMap<NodeId, VarId>,
+    /// Choice node → (its group's variable, its outcome).
+    choice_value: FxHashMap<NodeId, (VarId, u32)>,
+    /// The evidence contradicts itself outright (an impossible atom observed true).
+    impossible: bool,
+}
+
+impl FactorGraph {
+    fn build(gp: &GroundProgram) -> Result<FactorGraph, Refusal> {
+        if !gp.constraints.is_empty() {
+            return Err(Refusal::Scope("strategy constraints"));
+        }
+        let relevant = gp.relevant_nodes();
+        let mut graph = FactorGraph {
+            domains: Vec::new(),
+            factors: Vec::new(),
+            group_var: FxHashMap::default(),
+            atom_var: FxHashMap::default(),
+            choice_value: FxHashMap::default(),
+            impossible: false,
+        };
+        // Variables first: groups and uncertain derived atoms.
+        for &n in &relevant {
+            match gp.node(n).kind {
+                NodeKind::Choice { group, index, .. } => {
+                    let g = &gp.groups[group as usize];
+                    if g.kind != GroupKind::Probabilistic || g.probs.iter().any(|p| !p.is_finite())
+                    {
+                        return Err(Refusal::Scope("decisions or learnable parameters"));
+                    }
+                    let var = match graph.group_var.get(&group) {
+                        Some(&v) => v,
+                        None => {
+                            let v = graph.new_var(g.members.len() as u32 + 1);
+                            graph.group_var.insert(group, v);
+                            let table = g.outcomes().map(|o| g.outcome_probability(o)).collect();
+                            graph
+                                .factors
+                                .push(Factor::new(vec![v], &graph.domains, table));
+                            v
+                        }
+                    };
+                    let position = g
+                        .members
+                        .iter()
+                        .position(|&(i, _)| i == index)
+                        .expect("a member of its group") as u32;
+                    graph.choice_value.insert(n, (var, position));
+                }
+                NodeKind::Atom(_) | NodeKind::Aux if !gp.node(n).certain => {
+                    let v = graph.new_var(2);
+                    graph.atom_var.insert(n, v);
+                }
+                _ => {}
+            }
+        }
+        if has_cycle(gp, &graph.atom_var) {
+            return Err(Refusal::Scope("cycles"));
+        }
+        // Definitions: a ⇔ ⋁ bodies.
+        let mut atoms: Vec<(NodeId, VarId)> =
+            graph.atom_var.iter().map(|(&n, &v)| (n, v)).collect();
+        atoms.sort_unstable();
+        for (n, var) in atoms {
+            let own = Test {
+                var,
+                value: 1,
+                equal: true,
+            };
+            let bodies: Vec<Vec<Value>> = gp
+                .node(n)
+                .bodies
+                .iter()
+                .map(|&b| {
+                    gp.bodies[b as usize]
+                        .iter()
+                        .map(|&l| graph.value(l))
+                        .collect()
+                })
+                .collect();
+            if graph.define_whole(own, &bodies) {
+                continue;
+            }
+            let mut terms: Vec<Value> = Vec::new();
+            for literals in &bodies {
+                if let Some(t) = graph.chain(literals, Op::And) {
+                    terms.push(t);
+                }
+            }
+            match graph.chain(&terms, Op::Or) {
+                None | Some(Value::Const(false)) => graph.clamp(own, false),
+                Some(Value::Const(true)) => graph.clamp(own, true),
+                Some(Value::Test(t)) => graph.define(own, &[Value::Test(t)], Op::And),
+            }
+        }
+        for (t, observed) in &gp.evidence {
+            match t.lit.map(|l| graph.value(l)) {
+                None => graph.impossible |= *observed,
+                Some(Value::Const(v)) => graph.impossible |= v != *observed,
+                Some(Value::Test(test)) => graph.clamp(test, *observed),
+            }
+        }
+        Ok(graph)
+    }
+
+    fn new_var(&mut self, domain: u32) -> VarId {
+        self.domains.push(domain);
+        VarId(self.domains.len() as u32 - 1)
+    }
+
+    /// A literal's value: constant for certain and absent atoms, a test otherwise.
+    fn value(&self, l: Lit) -> Value {
+        let n = l.node();
+        let value = if let Some(&(var, value)) = self.choice_value.get(&n) {
+            Value::Test(Test {
+                var,
+                value,
+                equal: true,
+            })
+        } else if let Some(&var) = self.atom_var.get(&n) {
+            Value::Test(Test {
+                var,
+                value: 1,
+                equal: true,
+            })
+        } else {
+            // Irrelevant to every target only if certain: a relevant uncertain node has a var.
+            Value::Const(true)
+        };
+        match (value, l.is_neg()) {
+            (Value::Const(v), neg) => Value::Const(v != neg),
+            (Value::Test(t), true) => Value::Test(Test {
+                equal: !t.equal,
+                ..t
+            }),
+            (v, false) => v,
+        }
+    }
+
+    /// The AND or OR of `items` as one value: constants folded, binary steps defined by new
+    /// auxiliary variables; `None` for an empty OR (and an AND with a false item).
+    fn chain(&mut self, items: &[Value], op: Op) -> Option<Value> {
+        let absorbing = op == Op::Or;
+        let mut tests: Vec<Test> = Vec::new();
+        for &v in items {
+            match v {
+                Value::Const(c) if c == absorbing => return Some(Value::Const(absorbing)),
+                Value::Const(_) => {}
+                Value::Test(t) => {
+                    if !tests.contains(&t) {
+                        tests.push(t);
+                    }
+                }
+            }
+        }
+        if tests.is_empty() {
+            return match op {
+                Op::And => Some(Value::Const(true)),
+                Op::Or => None,
+            };
+        }
+        let mut acc = Value::Test(tests[0]);
+        for &t in &tests[1..] {
+            let aux = self.new_var(2);
+            let out = Test {
+                var: aux,
+                value: 1,
+                equal: true,
+            };
+            self.define(out, &[acc, Value::Test(t)], op);
+            acc = Value::Test(out);
+        }
+        Some(acc)
+    }
+
+    /// The one 0/1 factor `out ⇔ ⋁ᵢ ⋀ bodies[i]` when its table is small (at most
+    /// [`WHOLE_DEFINITION`] entries): a Bayesian network's node and its parents, with the
+    /// choices of its rules, then eliminate to its conditional table. `false` (nothing
+    /// added) for a larger one, which goes through chains of binary steps instead.
+    fn define_whole(&mut self, out: Test, bodies: &[Vec<Value>]) -> bool {
+        let mut live: Vec<Vec<Test>> = Vec::new();
+        let mut scope: Vec<VarId> = vec![out.var];
+        'bodies: for body in bodies {
+            let mut tests = Vec::new();
+            for v in body {
+                match *v {
+                    Value::Const(false) => continue 'bodies,
+                    Value::Const(true) => {}
+                    Value::Test(t) => tests.push(t),
+                }
+            }
+            for t in &tests {
+                if !scope.contains(&t.var) {
+                    scope.push(t.var);
+                }
+            }
+            live.push(tests);
+        }
+        let entries: usize = scope
+            .iter()
+            .map(|v| self.domains[v.0 as usize] as usize)
+            .try_fold(1usize, |acc, d| acc.checked_mul(d))
+            .unwrap_or(usize::MAX);
+        if entries > WHOLE_DEFINITION {
+            return false;
+        }
+        scope.sort_unstable();
+        let factor = Factor::indicator(scope, &self.domains, |value_of| {
+            let derived = live
+                .iter()
+                .any(|body| body.iter().all(|t| t.holds(value_of(t.var))));
+            out.holds(value_of(out.var)) == derived
+        });
+        self.factors.push(factor);
+        true
+    }
+
+    /// The 0/1 factor `out ⇔ op(inputs)` (inputs are tests).
+    fn define(&mut self, out: Test, inputs: &[Value], op: Op) {
+        let mut scope: Vec<VarId> = vec![out.var];
+        let tests: Vec<Test> = inputs
+            .iter()
+            .filter_map(|v| match v {
+                Value::Test(t) => Some(*t),
+                Value::Const(_) => None,
+            })
+            .collect();
+        for t in &tests {
+            if !scope.contains(&t.var) {
+                scope.push(t.var);
+            }
+        }
+        scope.sort_unstable();
+        let factor = Factor::indicator(scope, &self.domains, |value_of| {
+            let mut inputs = tests.iter().map(|t| t.holds(value_of(t.var)));
+            let result = match op {
+                Op::And => inputs.all(|b| b),
+                Op::Or => inputs.any(|b| b),
+            };
+            out.holds(value_of(out.var)) == result
+        });
+        self.factors.push(factor);
+    }
+
+    /// The unary factor `test == observed`.
+    fn clamp(&mut self, test: Test, observed: bool) {
+        let factor = Factor::indicator(vec![test.var], &self.domains, |value_of| {
+            test.holds(value_of(test.var)) == observed
+        });
+        self.factors.push(factor);
+    }
+
+    /// Sums the product of all factors over every variable but `keep` (all of them for
+    /// `None`), in the plan's order; the unnormalised marginal of `keep` (one entry for none).
+    fn eliminate_except(
+        &self,
+        keep: Option<VarId>,
+        plan: &[VarId],
+        options: &Options,
+        started: Instant,
+        stats: &mut Stats,
+    ) -> Result<Vec<f64>, Refusal> {
+        stats.runs += 1;
+        let mut rank = vec![usize::MAX; self.domains.len()];
+        let mut position = 0;
+        for &v in plan.iter().filter(|&&v| Some(v) != keep) {
+            rank[v.0 as usize] = position;
+            position += 1;
+        }
+        // Buckets: each factor waits at its first variable to be eliminated.
+        let mut buckets: Vec<Vec<Factor>> = vec![Vec::new(); position];
+        let mut rest: Vec<Factor> = Vec::new();
+        let place = |f: Factor, buckets: &mut Vec<Vec<Factor>>, rest: &mut Vec<Factor>| match f
+            .scope
+            .iter()
+            .map(|v| rank[v.0 as usize])
+            .filter(|&r| r != usize::MAX)
+            .min()
+        {
+            Some(r) => buckets[r].push(f),
+            None => rest.push(f),
+        };
+        for f in &self.factors {
+            place(f.clone(), &mut buckets, &mut rest);
+        }
+        for (r, &v) in plan.iter().filter(|&&v| Some(v) != keep).enumerate() {
+            if options.deadline.is_some_and(|d| Instant::now() >= d) {
+                return Err(Refusal::Time(started.elapsed()));
+            }
+            let bucket = std::mem::take(&mut buckets[r]);
+            if bucket.is_empty() {
+                continue;
+            }
+            let (mut product, ops) = Factor::sum_out(&bucket, v, &self.domains);
+            stats.operations += ops;
+            stats.widest_table = stats.widest_table.max(product.table.len());
+            product.normalise();
+            place(product, &mut buckets, &mut rest);
+        }
+        // What is left is over `keep` alone (or nothing).
+        let domain = keep.map_or(1, |v| self.domains[v.0 as usize] as usize);
+        let mut marginal = vec![1.0; domain];
+        for f in &rest {
+            for (value, m) in marginal.iter_mut().enumerate() {
+                *m *= match f.scope.as_slice() {
+                    [] => f.table[0],
+                    [_] => f.table[value],
+                    _ => unreachable!("a factor left with more than the kept variable"),
+                };
+            }
+        }
+        // Only ratios matter: the largest entry becomes 1.
+        let top = marginal.iter().copied().fold(0.0, f64::max);
+        if top > 0.0 && top.is_finite() {
+            for m in &mut marginal {
+                *m /= top;
+            }
+        }
+        Ok(marginal)
+    }
+}
+
+/// The most entries of an atom's definition as one factor (see [`FactorGraph::define_whole`]).
+const WHOLE_DEFINITION: usize = 1 << 12;
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Op {
+    And,
+    Or,
+}
+
+/// Whether the derived atoms with variables depend on themselves.
+fn has_cycle(gp: &GroundProgram, atom_var: &FxHashMap<NodeId, VarId>) -> bool {
+    // Iterative DFS: 0 unvisited, 1 on the path, 2 done.
+    let mut state: FxHashMap<NodeId, u8> = FxHashMap::default();
+    let successors = |n: NodeId| -> Vec<NodeId> {
+        gp.node(n)
+            .bodies
+            .iter()
+            .flat_map(|&b| gp.bodies[b as usize].iter().map(|l| l.node()))
+            .filter(|m| atom_var.contains_key(m))
+            .collect()
+    };
+    let mut roots: Vec<NodeId> = atom_var.keys().copied().collect();
+    roots.sort_unstable();
+    for root in roots {
+        if state.contains_key(&root) {
+            continue;
+        }
+        let mut stack = vec![(root, successors(root), 0usize)];
+        state.insert(root, 1);
+        while let Some((n, succ, i)) = stack.last_mut() {
+            if let Some(&m) = succ.get(*i) {
+                *i += 1;
+                match state.get(&m) {
+                    Some(1) => return true,
+                    Some(_) => {}
+                    None => {
+                        state.insert(m, 1);
+                        let s = successors(m);
+                        stack.push((m, s, 0));
+                    }
+                }
+            } else {
+                state.insert(*n, 2);
+                stack.pop();
+            }
+        }
+    }
+    false
+}

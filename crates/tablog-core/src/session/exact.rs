@@ -1,0 +1,150 @@
+//! Exact marginals by the better of two methods: ground program → answers. The BDD pipeline
+//! (compile, then evaluate) answers every program it finishes within a small node budget, so
+//! small and medium programs keep its answers to the last digit; an acyclic program it does
+//! not finish that quickly goes to variable elimination ([`crate::eliminate`]), which is
+//! exponential only in the width of the program's tree decomposition (a grid-shaped Bayesian
+//! network: about 2^(row width), where an ordered BDD needs far more). Everything else, and an
+//! elimination refused as too wide, continues with the BDD under the run's own budgets.
+
+use super::approximate::is_budget;
+use super::{answers_from, Answers, ExactMethod, RunOptions, Session};
+use crate::diagnostics::{Diagnostic, ErrorClass};
+use crate::eliminate::{self, Prepared, Refusal};
+use crate::ground::ground_program::GroundProgram;
+use std::time::{Duration, Instant};
+
+/// How large the BDD may grow before an acyclic program goes to variable elimination: a
+/// node count, not a time, so that the choice (and the answers' last digits) does not depend
+/// on the machine's load (about 0.3 s of compilation on this project's machines).
+const BDD_ATTEMPT_NODES: usize = 1 << 19;
+
+/// The largest table elimination may build (entries of 8 bytes), within the memory budget.
+const MAX_TABLE: usize = 1 << 24;
+
+impl Session {
+    /// The answers of `gp` (with what grounding printed, `output`), exactly, by the BDD
+    /// pipeline or by variable elimination (see the module header); the stages are timed as
+    /// `compile` and `evaluate`, or `eliminate`.
+    pub fn exact_answers(
+        &mut self,
+        gp: &GroundProgram,
+        output: String,
+        options: &RunOptions,
+    ) -> Result<Answers, Vec<Diagnostic>> {
+        let elimination = eliminate::Options {
+            max_table: MAX_TABLE.min(options.compile.max_bytes / 8 / 4),
+            deadline: options.compile.deadline,
+        };
+        let prepared = if options.logspace || options.method == ExactMethod::Circuit {
+            None
+        } else {
+            let start = Instant::now();
+            let prepared = Prepared::new(gp, &elimination).ok();
+            self.timings.stages.push(("plan", start.elapsed()));
+            prepared
+        };
+        let Some(prepared) = prepared else {
+            let circuit = self.compile(gp, options)?;
+            return self.answers(gp, &circuit, output, options);
+        };
+        let mut attempt = options.clone();
+        attempt.compile.max_nodes = options.compile.max_nodes.min(BDD_ATTEMPT_NODES);
+        match self.compile(gp, &attempt) {
+            Ok(circuit) => return self.answers(gp, &circuit, output, options),
+            Err(d) if is_budget(&d) => {}
+            Err(d) => return Err(d),
+        }
+        let start = Instant::now();
+        let result = prepared.marginals(gp, &elimination);
+        self.timings.stages.push(("eliminate", start.elapsed()));
+        match result {
+            Ok(Ok((values, stats))) => {
+                let mut answers = answers_from(gp, values, Vec::new(), output, 0, 0);
+                answers.eliminated = Some(stats);
+                Ok(answers)
+            }
+            Ok(Err(d)) => Err(d),
+            Err(Refusal::Time(after)) => Err(vec![elimination_timeout(gp, after)]),
+            Err(_) => {
+                let circuit = self.compile(gp, options)?;
+                self.answers(gp, &circuit, output, options)
+            }
+        }
+    }
+}
+
+/// The budget error of an elimination that ran out of time (a `CompilationLimit`, so that
+/// `tablog prob` falls back to bounds as it does for a compilation).
+fn elimination_timeout(gp: &GroundProgram, after: Duration) -> Diagnostic {
+    Diagnostic::new(
+        ErrorClass::CompilationLimit,
+        "tablog::eliminate::time",
+        format!(
+            "variable elimination ran out of time (`--timeout`) after {:.2} s; ground program: {} atoms and choices",
+            after.as_secs_f64(),
+            gp.relevant_nodes().len()
+        ),
+    )
+    .help("give it more time with `--timeout`, or ask fewer queries or less evidence")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    /// A 12×12 grid network: the BDD does not finish within its attempt, elimination answers,
+    /// and its answers equal a long BDD run's.
+    #[test]
+    fn a_wide_grid_network_is_answered_by_elimination() {
+        let mut text = String::new();
+        let n = 12;
+        for i in 0..n {
+            for j in 0..n {
+                let p = |k: usize| 0.1 + 0.8 * (((i * 31 + j * 17 + k * 7) % 10) as f64) / 10.0;
+                match (i, j) {
+                    (0, 0) => text.push_str("0.5::x(0,0).\n"),
+                    (0, _) | (_, 0) => {
+                        let parent = if i == 0 {
+                            format!("x(0,{})", j - 1)
+                        } else {
+                            format!("x({},0)", i - 1)
+                        };
+                        text.push_str(&format!("{}::x({i},{j}) :- {parent}.\n", p(0)));
+                        text.push_str(&format!("{}::x({i},{j}) :- \\+{parent}.\n", p(1)));
+                    }
+                    _ => {
+                        let (u, l) = (format!("x({},{j})", i - 1), format!("x({i},{})", j - 1));
+                        for (k, (a, b)) in [("", ""), ("", "\\+"), ("\\+", ""), ("\\+", "\\+")]
+                            .iter()
+                            .enumerate()
+                        {
+                            text.push_str(&format!("{}::x({i},{j}) :- {a}{u}, {b}{l}.\n", p(k)));
+                        }
+                    }
+                }
+            }
+        }
+        text.push_str(&format!("query(x({m},{m})).\nquery(x(5,6)).\nevidence(x(0,{m}), true).\nevidence(x({m},0), false).\n", m = n - 1));
+        let mut session = Session::new();
+        session
+            .load_source("grid.pl", &text, Path::new("."))
+            .expect("loads");
+        let options = RunOptions::default();
+        let (gp, output) = session.ground(&options).expect("grounds");
+        let eliminated = session
+            .exact_answers(&gp, output, &options)
+            .expect("answers");
+        let stats = eliminated.eliminated.expect("answered by elimination");
+        assert!(stats.widest_table <= 1 << 20, "{stats:?}");
+        let circuit = session.compile(&gp, &options).expect("compiles");
+        let compiled = session
+            .answers(&gp, &circuit, String::new(), &options)
+            .expect("evaluates");
+        assert!(compiled.eliminated.is_none());
+        for (a, b) in eliminated.results.iter().zip(&compiled.results) {
+            assert_eq!(a.term, b.term);
+            assert!((a.probability - b.probability).abs() < 1e-9, "{a:?} {b:?}");
+        }
+    }
+}
