@@ -295,6 +295,14 @@ pub fn set_threads(n: usize) {
     THREADS.store(n, Ordering::Relaxed);
 }
 
+/// How many threads independent work may use at once: the `-j` limit, else the machine's.
+pub fn threads() -> usize {
+    match THREADS.load(Ordering::Relaxed) {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    }
+}
+
 /// The winning circuit without the shared budgets, which live only for one `compile` call.
 fn detached(c: Circuit<'_>) -> Circuit<'static> {
     Circuit {

@@ -118,48 +118,54 @@ impl Prepared {
             variables: graph.domains.len(),
             ..Stats::default()
         };
-        let mut values = Vec::with_capacity(gp.queries.len());
-        let mut by_var: FxHashMap<VarId, Vec<f64>> = FxHashMap::default();
-        let mut evidence_weight = None;
-        for q in &gp.queries {
-            let test = match q.lit.map(|l| graph.value(l)) {
-                None => {
-                    values.push(0.0);
-                    continue;
+        // Each query's test, and the distinct variables to keep, one elimination each (run
+        // on the available threads; each run alone is sequential, so the answers do not
+        // depend on the thread count).
+        let tests: Vec<Option<Value>> = gp
+            .queries
+            .iter()
+            .map(|q| q.lit.map(|l| graph.value(l)))
+            .collect();
+        let mut keep: Vec<Option<VarId>> = Vec::new();
+        for t in &tests {
+            if let Some(Value::Test(t)) = t {
+                if !keep.contains(&Some(t.var)) {
+                    keep.push(Some(t.var));
                 }
-                Some(Value::Const(v)) => {
-                    values.push(if v { 1.0 } else { 0.0 });
-                    continue;
-                }
-                Some(Value::Test(t)) => t,
-            };
-            let m = match by_var.entry(test.var) {
-                std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
-                std::collections::hash_map::Entry::Vacant(e) => e.insert(graph.eliminate_except(
-                    Some(test.var),
-                    &self.plan,
-                    options,
-                    started,
-                    &mut stats,
-                )?),
-            };
-            let total: f64 = m.iter().sum();
-            evidence_weight = Some(total);
-            let hit: f64 = m
-                .iter()
-                .enumerate()
-                .filter(|&(v, _)| test.holds(v as u32))
-                .map(|(_, w)| w)
-                .sum();
-            values.push(hit / total);
+            }
         }
-        let total = match evidence_weight {
-            Some(t) => t,
-            None => graph
-                .eliminate_except(None, &self.plan, options, started, &mut stats)?
-                .iter()
-                .sum(),
-        };
+        if keep.is_empty() {
+            keep.push(None);
+        }
+        let runs = run_all(&keep, |&k| {
+            graph.eliminate_except(k, &self.plan, options, started)
+        });
+        let mut marginal_of: FxHashMap<Option<VarId>, Vec<f64>> = FxHashMap::default();
+        for (k, run) in keep.iter().zip(runs) {
+            let (marginal, run_stats) = run?;
+            stats.runs += 1;
+            stats.operations += run_stats.operations;
+            stats.widest_table = stats.widest_table.max(run_stats.widest_table);
+            marginal_of.insert(*k, marginal);
+        }
+        let values = tests
+            .iter()
+            .map(|t| match t {
+                None => 0.0,
+                Some(Value::Const(v)) => f64::from(u8::from(*v)),
+                Some(Value::Test(t)) => {
+                    let m = &marginal_of[&Some(t.var)];
+                    let hit: f64 = m
+                        .iter()
+                        .enumerate()
+                        .filter(|&(v, _)| t.holds(v as u32))
+                        .map(|(_, w)| w)
+                        .sum();
+                    hit / m.iter().sum::<f64>()
+                }
+            })
+            .collect();
+        let total: f64 = marginal_of[&keep[0]].iter().sum();
         if total.is_nan() || total <= 0.0 || graph.impossible {
             return Ok(Err(vec![inconsistent_evidence(gp)]));
         }
@@ -439,9 +445,8 @@ impl FactorGraph {
         plan: &[VarId],
         options: &Options,
         started: Instant,
-        stats: &mut Stats,
-    ) -> Result<Vec<f64>, Refusal> {
-        stats.runs += 1;
+    ) -> Result<(Vec<f64>, Stats), Refusal> {
+        let mut stats = Stats::default();
         let mut rank = vec![usize::MAX; self.domains.len()];
         let mut position = 0;
         for &v in plan.iter().filter(|&&v| Some(v) != keep) {
@@ -497,7 +502,7 @@ impl FactorGraph {
                 *m /= top;
             }
         }
-        Ok(marginal)
+        Ok((marginal, stats))
     }
 }
 
@@ -508,6 +513,37 @@ const WHOLE_DEFINITION: usize = 1 << 12;
 enum Op {
     And,
     Or,
+}
+
+/// `run` of every item, on up to [`crate::circuit::threads`] threads, in the items' order.
+fn run_all<T: Sync, R: Send>(items: &[T], run: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let threads = crate::circuit::threads().clamp(1, items.len().max(1));
+    if threads == 1 {
+        return items.iter().map(run).collect();
+    }
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut done: Vec<(usize, R)> = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut out = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(item) = items.get(i) else {
+                            return out;
+                        };
+                        out.push((i, run(item)));
+                    }
+                })
+            })
+            .collect();
+        workers
+            .into_iter()
+            .flat_map(|w| w.join().expect("an elimination run panicked"))
+            .collect()
+    });
+    done.sort_by_key(|(i, _)| *i);
+    done.into_iter().map(|(_, r)| r).collect()
 }
 
 /// Whether the derived atoms with variables depend on themselves.

@@ -60,52 +60,49 @@ impl Factor {
         Factor { scope, table }
     }
 
-    /// The product of `bucket` with `var` summed out, and the multiply-adds it took.
+    /// The product of `bucket` (factors that all have `var`) with `var` summed out, and the
+    /// multiply-adds it took. The result's entries are visited in order, each summing over
+    /// `var`'s values, so the factors' positions advance once per entry.
     pub fn sum_out(bucket: &[Factor], var: VarId, domains: &[u32]) -> (Factor, u64) {
-        let mut union: Vec<VarId> = bucket
+        let mut scope: Vec<VarId> = bucket
             .iter()
             .flat_map(|f| f.scope.iter().copied())
+            .filter(|&v| v != var)
             .collect();
-        union.sort_unstable();
-        union.dedup();
-        let scope: Vec<VarId> = union.iter().copied().filter(|&v| v != var).collect();
-        let digits: Vec<usize> = union
+        scope.sort_unstable();
+        scope.dedup();
+        let digits: Vec<usize> = scope
             .iter()
             .map(|v| domains[v.0 as usize] as usize)
             .collect();
-        // Each factor's stride for each digit of the union (0 where it does not vary).
-        let factor_strides: Vec<Vec<usize>> = bucket
+        let values = domains[var.0 as usize] as usize;
+        // Each factor's stride for each digit of the result (0 where it does not vary), and
+        // for `var`.
+        let (factor_strides, var_strides): (Vec<Vec<usize>>, Vec<usize>) = bucket
             .iter()
             .map(|f| {
                 let own = strides(&f.scope, domains);
-                union
-                    .iter()
-                    .map(|u| f.scope.iter().position(|s| s == u).map_or(0, |k| own[k]))
-                    .collect()
+                let at = |u: &VarId| f.scope.iter().position(|s| s == u).map_or(0, |k| own[k]);
+                (scope.iter().map(at).collect(), at(&var))
             })
-            .collect();
-        let out_strides = {
-            let own = strides(&scope, domains);
-            union
-                .iter()
-                .map(|u| scope.iter().position(|s| s == u).map_or(0, |k| own[k]))
-                .collect::<Vec<usize>>()
-        };
-        let mut table = vec![0.0; size(&scope, domains)];
-        let total: usize = digits.iter().product();
-        let mut counter = vec![0usize; union.len()];
+            .unzip();
+        let size: usize = digits.iter().product();
+        let mut table = vec![0.0; size];
+        let mut counter = vec![0usize; scope.len()];
         let mut index = vec![0usize; bucket.len()];
-        let mut out = 0usize;
-        for _ in 0..total {
-            let mut p = 1.0;
-            for (f, &i) in bucket.iter().zip(&index) {
-                p *= f.table[i];
+        for entry in table.iter_mut() {
+            let mut sum = 0.0;
+            for x in 0..values {
+                let mut p = 1.0;
+                for ((f, &i), &vs) in bucket.iter().zip(&index).zip(&var_strides) {
+                    p *= f.table[i + x * vs];
+                }
+                sum += p;
             }
-            table[out] += p;
-            // Next assignment: the last digit fastest.
-            for d in (0..union.len()).rev() {
+            *entry = sum;
+            // The next entry: the last digit fastest.
+            for d in (0..scope.len()).rev() {
                 counter[d] += 1;
-                out += out_strides[d];
                 for (i, s) in index.iter_mut().zip(&factor_strides) {
                     *i += s[d];
                 }
@@ -113,13 +110,12 @@ impl Factor {
                     break;
                 }
                 counter[d] = 0;
-                out -= out_strides[d] * digits[d];
                 for (i, s) in index.iter_mut().zip(&factor_strides) {
                     *i -= s[d] * digits[d];
                 }
             }
         }
-        let ops = (total * bucket.len()) as u64;
+        let ops = (size * values * bucket.len()) as u64;
         (Factor { scope, table }, ops)
     }
 
