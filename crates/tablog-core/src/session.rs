@@ -8,6 +8,7 @@
 mod approximate;
 mod csv_load;
 mod exact;
+pub use exact::Exact;
 mod library_path;
 mod more_evidence;
 mod sqlite_load;

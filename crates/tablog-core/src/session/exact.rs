@@ -8,6 +8,7 @@
 
 use super::approximate::is_budget;
 use super::{answers_from, Answers, ExactMethod, RunOptions, Session};
+use crate::circuit::Circuit;
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::eliminate::{self, Prepared, Refusal};
 use crate::ground::ground_program::GroundProgram;
@@ -21,6 +22,21 @@ const BDD_ATTEMPT_NODES: usize = 1 << 19;
 /// The largest table elimination may build (entries of 8 bytes), within the memory budget.
 const MAX_TABLE: usize = 1 << 24;
 
+/// Exact answers with what gave them: the circuit (which the REPL keeps for its next
+/// questions) or variable elimination (nothing to keep).
+pub enum Exact {
+    Circuit(Circuit<'static>, Answers),
+    Eliminated(Answers),
+}
+
+impl Exact {
+    pub fn answers(self) -> Answers {
+        match self {
+            Exact::Circuit(_, a) | Exact::Eliminated(a) => a,
+        }
+    }
+}
+
 impl Session {
     /// The answers of `gp` (with what grounding printed, `output`), exactly, by the BDD
     /// pipeline or by variable elimination (see the module header); the stages are timed as
@@ -31,6 +47,16 @@ impl Session {
         output: String,
         options: &RunOptions,
     ) -> Result<Answers, Vec<Diagnostic>> {
+        self.exact(gp, output, options).map(Exact::answers)
+    }
+
+    /// [`Session::exact_answers`] with the circuit, when one gave them.
+    pub fn exact(
+        &mut self,
+        gp: &GroundProgram,
+        output: String,
+        options: &RunOptions,
+    ) -> Result<Exact, Vec<Diagnostic>> {
         let elimination = eliminate::Options {
             max_table: MAX_TABLE.min(options.compile.max_bytes / 8 / 4),
             deadline: options.compile.deadline,
@@ -44,13 +70,17 @@ impl Session {
             prepared
         };
         let Some(prepared) = prepared else {
-            let circuit = self.compile(gp, options)?;
-            return self.answers(gp, &circuit, output, options);
+            return self.by_circuit(gp, output, options);
         };
         let mut attempt = options.clone();
         attempt.compile.max_nodes = options.compile.max_nodes.min(BDD_ATTEMPT_NODES);
         match self.compile(gp, &attempt) {
-            Ok(circuit) => return self.answers(gp, &circuit, output, options),
+            Ok(mut circuit) => {
+                // Whoever builds on the circuit later has the run's own budget.
+                circuit.bdd.max_nodes = options.compile.max_nodes;
+                let answers = self.answers(gp, &circuit, output, options)?;
+                return Ok(Exact::Circuit(circuit, answers));
+            }
             Err(d) if is_budget(&d) => {}
             Err(d) => return Err(d),
         }
@@ -61,15 +91,23 @@ impl Session {
             Ok(Ok((values, stats))) => {
                 let mut answers = answers_from(gp, values, Vec::new(), output, 0, 0);
                 answers.eliminated = Some(stats);
-                Ok(answers)
+                Ok(Exact::Eliminated(answers))
             }
             Ok(Err(d)) => Err(d),
             Err(Refusal::Time(after)) => Err(vec![elimination_timeout(gp, after)]),
-            Err(_) => {
-                let circuit = self.compile(gp, options)?;
-                self.answers(gp, &circuit, output, options)
-            }
+            Err(_) => self.by_circuit(gp, output, options),
         }
+    }
+
+    fn by_circuit(
+        &mut self,
+        gp: &GroundProgram,
+        output: String,
+        options: &RunOptions,
+    ) -> Result<Exact, Vec<Diagnostic>> {
+        let circuit = self.compile(gp, options)?;
+        let answers = self.answers(gp, &circuit, output, options)?;
+        Ok(Exact::Circuit(circuit, answers))
     }
 }
 

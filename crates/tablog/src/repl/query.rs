@@ -23,7 +23,7 @@ use tablog_core::diagnostics::{Diagnostic, ErrorClass};
 use tablog_core::ir::pretty::format_g;
 use tablog_core::ir::symbol::sym;
 use tablog_core::ir::term::PredKey;
-use tablog_core::session::{Answer, Answers, RunOptions, Session};
+use tablog_core::session::{Answer, Answers, Exact, RunOptions, Session};
 use tablog_core::source::{FileId, Span};
 use tablog_core::syntax::{self, ast};
 use tablog_core::Term;
@@ -71,12 +71,13 @@ pub fn run(repl: &mut Repl, input: &str) -> String {
         return out;
     }
     let result = session.ground(&options).and_then(|(gp, output)| {
-        let circuit = session.compile(&gp, &options)?;
-        let answers = session.answers(&gp, &circuit, output.clone(), &options)?;
-        Ok((gp, circuit, output, answers))
+        let exact = session.exact(&gp, output.clone(), &options)?;
+        Ok((gp, exact, output))
     });
     let mut out = match result {
-        Ok((gp, circuit, output, answers)) => {
+        // Answered by variable elimination: nothing to keep for the next question.
+        Ok((_, Exact::Eliminated(answers), _)) => format_answers(repl.format, answers, &vars),
+        Ok((gp, Exact::Circuit(circuit, answers), output)) => {
             let text = format_answers(repl.format, answers, &vars);
             if repl.cache.enabled {
                 let deps = repl.cache.deps(
