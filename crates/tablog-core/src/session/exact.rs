@@ -25,7 +25,7 @@ const MAX_TABLE: usize = 1 << 24;
 /// Exact answers with what gave them: the circuit (which the REPL keeps for its next
 /// questions) or variable elimination (nothing to keep).
 pub enum Exact {
-    Circuit(Circuit<'static>, Answers),
+    Circuit(Box<Circuit<'static>>, Answers),
     Eliminated(Answers),
 }
 
@@ -79,7 +79,7 @@ impl Session {
                 // Whoever builds on the circuit later has the run's own budget.
                 circuit.bdd.max_nodes = options.compile.max_nodes;
                 let answers = self.answers(gp, &circuit, output, options)?;
-                return Ok(Exact::Circuit(circuit, answers));
+                return Ok(Exact::Circuit(Box::new(circuit), answers));
             }
             Err(d) if is_budget(&d) => {}
             Err(d) => return Err(d),
@@ -107,7 +107,7 @@ impl Session {
     ) -> Result<Exact, Vec<Diagnostic>> {
         let circuit = self.compile(gp, options)?;
         let answers = self.answers(gp, &circuit, output, options)?;
-        Ok(Exact::Circuit(circuit, answers))
+        Ok(Exact::Circuit(Box::new(circuit), answers))
     }
 }
 

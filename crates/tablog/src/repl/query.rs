@@ -89,7 +89,7 @@ pub fn run(repl: &mut Repl, input: &str) -> String {
                     key,
                     cache::Entry {
                         gp,
-                        circuit,
+                        circuit: *circuit,
                         output,
                         vars,
                         ground,
