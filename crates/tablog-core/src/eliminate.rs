@@ -40,10 +40,12 @@ pub struct Stats {
 }
 
 /// Budgets of an elimination: no table beyond `max_table` entries (the plan is refused
-/// before any work), and the deadline.
+/// before any work), the bytes of all tables alive at once (over the runs on all threads),
+/// and the deadline.
 #[derive(Clone, Copy, Debug)]
 pub struct Options {
     pub max_table: usize,
+    pub max_bytes: usize,
     pub deadline: Option<Instant>,
 }
 
@@ -51,6 +53,7 @@ impl Default for Options {
     fn default() -> Options {
         Options {
             max_table: 1 << 24,
+            max_bytes: usize::MAX,
             deadline: None,
         }
     }
@@ -65,6 +68,8 @@ pub enum Refusal {
     TooWide(f64),
     /// The deadline passed.
     Time(Duration),
+    /// The tables alive at once would pass the memory budget (these bytes).
+    Memory(usize),
 }
 
 /// A literal's test on a factor-graph variable: true iff the variable's value is `value`
@@ -137,8 +142,9 @@ impl Prepared {
         if keep.is_empty() {
             keep.push(None);
         }
+        let live = std::sync::atomic::AtomicUsize::new(0);
         let runs = run_all(&keep, |&k| {
-            graph.eliminate_except(k, &self.plan, options, started)
+            graph.eliminate_except(k, &self.plan, options, started, &live)
         });
         let mut marginal_of: FxHashMap<Option<VarId>, Vec<f64>> = FxHashMap::default();
         for (k, run) in keep.iter().zip(runs) {
@@ -445,8 +451,20 @@ impl FactorGraph {
         plan: &[VarId],
         options: &Options,
         started: Instant,
+        live: &std::sync::atomic::AtomicUsize,
     ) -> Result<(Vec<f64>, Stats), Refusal> {
+        use std::sync::atomic::Ordering::Relaxed;
         let mut stats = Stats::default();
+        // The bytes of this run's tables, also counted in `live` (every run's), given back
+        // when the run ends however it ends.
+        struct Held<'a>(&'a std::sync::atomic::AtomicUsize, usize);
+        impl Drop for Held<'_> {
+            fn drop(&mut self) {
+                self.0.fetch_sub(self.1, Relaxed);
+            }
+        }
+        let bytes = |f: &Factor| f.table.len() * std::mem::size_of::<f64>();
+        let mut held = Held(live, 0);
         let mut rank = vec![usize::MAX; self.domains.len()];
         let mut position = 0;
         for &v in plan.iter().filter(|&&v| Some(v) != keep) {
@@ -467,8 +485,10 @@ impl FactorGraph {
             None => rest.push(f),
         };
         for f in &self.factors {
+            held.1 += bytes(f);
             place(f.clone(), &mut buckets, &mut rest);
         }
+        live.fetch_add(held.1, Relaxed);
         for (r, &v) in plan.iter().filter(|&&v| Some(v) != keep).enumerate() {
             if options.deadline.is_some_and(|d| Instant::now() >= d) {
                 return Err(Refusal::Time(started.elapsed()));
@@ -477,7 +497,16 @@ impl FactorGraph {
             if bucket.is_empty() {
                 continue;
             }
+            let size = Factor::sum_out_size(&bucket, v, &self.domains) * std::mem::size_of::<f64>();
+            let total = live.fetch_add(size, Relaxed) + size;
+            held.1 += size;
+            if total > options.max_bytes {
+                return Err(Refusal::Memory(total));
+            }
             let (mut product, ops) = Factor::sum_out(&bucket, v, &self.domains);
+            let freed: usize = bucket.iter().map(bytes).sum();
+            live.fetch_sub(freed, Relaxed);
+            held.1 -= freed;
             stats.operations += ops;
             stats.widest_table = stats.widest_table.max(product.table.len());
             product.normalise();

@@ -60,6 +60,18 @@ impl Factor {
         Factor { scope, table }
     }
 
+    /// Entries of the table [`Factor::sum_out`] builds.
+    pub fn sum_out_size(bucket: &[Factor], var: VarId, domains: &[u32]) -> usize {
+        let mut scope: Vec<VarId> = bucket
+            .iter()
+            .flat_map(|f| f.scope.iter().copied())
+            .filter(|&v| v != var)
+            .collect();
+        scope.sort_unstable();
+        scope.dedup();
+        size(&scope, domains)
+    }
+
     /// The product of `bucket` (factors that all have `var`) with `var` summed out, and the
     /// multiply-adds it took. The result's entries are visited in order, each summing over
     /// `var`'s values, so the factors' positions advance once per entry.

@@ -59,6 +59,7 @@ impl Session {
     ) -> Result<Exact, Vec<Diagnostic>> {
         let elimination = eliminate::Options {
             max_table: MAX_TABLE.min(options.compile.max_bytes / 8 / 4),
+            max_bytes: options.compile.max_bytes,
             deadline: options.compile.deadline,
         };
         let prepared = if options.logspace || options.method == ExactMethod::Circuit {
@@ -95,6 +96,7 @@ impl Session {
             }
             Ok(Err(d)) => Err(d),
             Err(Refusal::Time(after)) => Err(vec![elimination_timeout(gp, after)]),
+            Err(Refusal::Memory(bytes)) => Err(vec![elimination_memory(gp, bytes, options)]),
             Err(_) => self.by_circuit(gp, output, options),
         }
     }
@@ -126,17 +128,32 @@ fn elimination_timeout(gp: &GroundProgram, after: Duration) -> Diagnostic {
     .help("give it more time with `--timeout`, or ask fewer queries or less evidence")
 }
 
+/// The budget error of an elimination whose tables would pass `--max-memory`.
+fn elimination_memory(gp: &GroundProgram, bytes: usize, options: &RunOptions) -> Diagnostic {
+    Diagnostic::new(
+        ErrorClass::CompilationLimit,
+        "tablog::eliminate::memory",
+        format!(
+            "variable elimination exceeds its memory budget of {} MiB (`--max-memory`): its tables would hold {} MiB; ground program: {} atoms and choices",
+            options.compile.max_bytes >> 20,
+            bytes >> 20,
+            gp.relevant_nodes().len()
+        ),
+    )
+    .help("raise `--max-memory`, or ask fewer queries or less evidence")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::path::Path;
 
-    /// A 12×12 grid network: the BDD does not finish within its attempt, elimination answers,
-    /// and its answers equal a long BDD run's.
+    /// A 9×9 grid network with a small node budget: the BDD does not finish within its
+    /// attempt, elimination answers, and its answers equal a BDD run's without the budget.
     #[test]
     fn a_wide_grid_network_is_answered_by_elimination() {
         let mut text = String::new();
-        let n = 12;
+        let n = 9;
         for i in 0..n {
             for j in 0..n {
                 let p = |k: usize| 0.1 + 0.8 * (((i * 31 + j * 17 + k * 7) % 10) as f64) / 10.0;
@@ -168,13 +185,24 @@ mod tests {
         session
             .load_source("grid.pl", &text, Path::new("."))
             .expect("loads");
-        let options = RunOptions::default();
+        let mut options = RunOptions::default();
         let (gp, output) = session.ground(&options).expect("grounds");
+        options.compile.max_nodes = 20_000;
         let eliminated = session
             .exact_answers(&gp, output, &options)
             .expect("answers");
+        options.compile.max_nodes = RunOptions::default().compile.max_nodes;
         let stats = eliminated.eliminated.expect("answered by elimination");
         assert!(stats.widest_table <= 1 << 20, "{stats:?}");
+        // Its tables count against the memory budget, over both threads' runs.
+        let tight = eliminate::Options {
+            max_bytes: 1 << 16,
+            ..eliminate::Options::default()
+        };
+        assert!(matches!(
+            eliminate::marginals(&gp, &tight),
+            Err(Refusal::Memory(bytes)) if bytes > 1 << 16
+        ));
         let circuit = session.compile(&gp, &options).expect("compiles");
         let compiled = session
             .answers(&gp, &circuit, String::new(), &options)
