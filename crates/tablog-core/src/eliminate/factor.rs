@@ -23,6 +23,18 @@ fn strides(scope: &[VarId], domains: &[u32]) -> Vec<usize> {
     out
 }
 
+/// The variables of `bucket` but `var`, sorted: the scope of its product with `var` summed out.
+fn result_scope(bucket: &[Factor], var: VarId) -> Vec<VarId> {
+    let mut scope: Vec<VarId> = bucket
+        .iter()
+        .flat_map(|f| f.scope.iter().copied())
+        .filter(|&v| v != var)
+        .collect();
+    scope.sort_unstable();
+    scope.dedup();
+    scope
+}
+
 fn size(scope: &[VarId], domains: &[u32]) -> usize {
     scope
         .iter()
@@ -62,27 +74,14 @@ impl Factor {
 
     /// Entries of the table [`Factor::sum_out`] builds.
     pub fn sum_out_size(bucket: &[Factor], var: VarId, domains: &[u32]) -> usize {
-        let mut scope: Vec<VarId> = bucket
-            .iter()
-            .flat_map(|f| f.scope.iter().copied())
-            .filter(|&v| v != var)
-            .collect();
-        scope.sort_unstable();
-        scope.dedup();
-        size(&scope, domains)
+        size(&result_scope(bucket, var), domains)
     }
 
     /// The product of `bucket` (factors that all have `var`) with `var` summed out, and the
     /// multiply-adds it took. The result's entries are visited in order, each summing over
     /// `var`'s values, so the factors' positions advance once per entry.
     pub fn sum_out(bucket: &[Factor], var: VarId, domains: &[u32]) -> (Factor, u64) {
-        let mut scope: Vec<VarId> = bucket
-            .iter()
-            .flat_map(|f| f.scope.iter().copied())
-            .filter(|&v| v != var)
-            .collect();
-        scope.sort_unstable();
-        scope.dedup();
+        let scope = result_scope(bucket, var);
         let digits: Vec<usize> = scope
             .iter()
             .map(|v| domains[v.0 as usize] as usize)
