@@ -8,7 +8,7 @@
 mod approximate;
 mod csv_load;
 mod exact;
-pub use exact::Exact;
+pub use exact::{answers, Exact};
 mod library_path;
 mod more_evidence;
 mod sqlite_load;
@@ -512,75 +512,6 @@ impl Session {
         let result = answers(gp, circuit, output, options);
         self.timings.stages.push(("evaluate", start.elapsed()));
         result
-    }
-}
-
-/// The answers of a compiled ground program, sorted by name (see [`Session::answers`]).
-pub fn answers(
-    gp: &GroundProgram,
-    circuit: &Circuit,
-    output: String,
-    options: &RunOptions,
-) -> Result<Answers, Vec<Diagnostic>> {
-    let (logs, values, edges_evaluated) = if options.logspace {
-        let (logs, edges) = evaluate::log_probabilities_counted(gp, circuit)?;
-        let values = logs.iter().map(|l| l.exp()).collect();
-        (logs, values, edges)
-    } else {
-        let (values, edges) = evaluate::probabilities_counted(gp, circuit)?;
-        (Vec::new(), values, edges)
-    };
-    let circuit_nodes = circuit.bdd.size(&circuit.roots());
-    Ok(answers_from(
-        gp,
-        values,
-        logs,
-        output,
-        circuit_nodes,
-        edges_evaluated,
-    ))
-}
-
-/// The answers from each query's probability (and `ln P` in log space, else empty), sorted
-/// by name with duplicates removed.
-fn answers_from(
-    gp: &GroundProgram,
-    values: Vec<f64>,
-    logs: Vec<f64>,
-    output: String,
-    circuit_nodes: usize,
-    edges_evaluated: u64,
-) -> Answers {
-    let logspace = !logs.is_empty();
-    // (name, answer, ln P): sorted by the printed name, duplicates removed.
-    let mut results: Vec<(String, Answer, f64)> = gp
-        .queries
-        .iter()
-        .zip(values)
-        .enumerate()
-        .map(|(i, (q, v))| {
-            let answer = Answer {
-                term: q.term.clone(),
-                probability: v,
-            };
-            (q.name(), answer, logs.get(i).copied().unwrap_or(f64::NAN))
-        })
-        .collect();
-    results.sort_by(|a, b| a.0.cmp(&b.0));
-    results.dedup_by(|a, b| a.0 == b.0);
-    let logs = if logspace {
-        results.iter().map(|r| r.2).collect()
-    } else {
-        Vec::new()
-    };
-    let results = results.into_iter().map(|(_, a, _)| a).collect();
-    Answers {
-        results,
-        logs,
-        output,
-        circuit_nodes,
-        eliminated: None,
-        edges_evaluated,
     }
 }
 

@@ -1,4 +1,5 @@
-//! Exact marginals by the better of two methods: ground program → answers. The BDD pipeline
+//! Exact marginals by the better of two methods: ground program → answers (and the answers of
+//! a compiled circuit, [`answers`]). The BDD pipeline
 //! (compile, then evaluate) answers every program it finishes within a small node budget, so
 //! small and medium programs keep its answers to the last digit; an acyclic program it does
 //! not finish that quickly goes to variable elimination ([`crate::eliminate`]), which is
@@ -7,10 +8,11 @@
 //! elimination refused as too wide, continues with the BDD under the run's own budgets.
 
 use super::approximate::is_budget;
-use super::{answers_from, Answers, ExactMethod, RunOptions, Session};
+use super::{Answer, Answers, ExactMethod, RunOptions, Session};
 use crate::circuit::Circuit;
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::eliminate::{self, Prepared, Refusal};
+use crate::evaluate;
 use crate::ground::ground_program::GroundProgram;
 use std::time::{Duration, Instant};
 
@@ -110,6 +112,75 @@ impl Session {
         let circuit = self.compile(gp, options)?;
         let answers = self.answers(gp, &circuit, output, options)?;
         Ok(Exact::Circuit(Box::new(circuit), answers))
+    }
+}
+
+/// The answers of a compiled ground program, sorted by name (see [`Session::answers`]).
+pub fn answers(
+    gp: &GroundProgram,
+    circuit: &Circuit,
+    output: String,
+    options: &RunOptions,
+) -> Result<Answers, Vec<Diagnostic>> {
+    let (logs, values, edges_evaluated) = if options.logspace {
+        let (logs, edges) = evaluate::log_probabilities_counted(gp, circuit)?;
+        let values = logs.iter().map(|l| l.exp()).collect();
+        (logs, values, edges)
+    } else {
+        let (values, edges) = evaluate::probabilities_counted(gp, circuit)?;
+        (Vec::new(), values, edges)
+    };
+    let circuit_nodes = circuit.bdd.size(&circuit.roots());
+    Ok(answers_from(
+        gp,
+        values,
+        logs,
+        output,
+        circuit_nodes,
+        edges_evaluated,
+    ))
+}
+
+/// The answers from each query's probability (and `ln P` in log space, else empty), sorted
+/// by name with duplicates removed.
+fn answers_from(
+    gp: &GroundProgram,
+    values: Vec<f64>,
+    logs: Vec<f64>,
+    output: String,
+    circuit_nodes: usize,
+    edges_evaluated: u64,
+) -> Answers {
+    let logspace = !logs.is_empty();
+    // (name, answer, ln P): sorted by the printed name, duplicates removed.
+    let mut results: Vec<(String, Answer, f64)> = gp
+        .queries
+        .iter()
+        .zip(values)
+        .enumerate()
+        .map(|(i, (q, v))| {
+            let answer = Answer {
+                term: q.term.clone(),
+                probability: v,
+            };
+            (q.name(), answer, logs.get(i).copied().unwrap_or(f64::NAN))
+        })
+        .collect();
+    results.sort_by(|a, b| a.0.cmp(&b.0));
+    results.dedup_by(|a, b| a.0 == b.0);
+    let logs = if logspace {
+        results.iter().map(|r| r.2).collect()
+    } else {
+        Vec::new()
+    };
+    let results = results.into_iter().map(|(_, a, _)| a).collect();
+    Answers {
+        results,
+        logs,
+        output,
+        circuit_nodes,
+        eliminated: None,
+        edges_evaluated,
     }
 }
 
