@@ -97,6 +97,31 @@ enum Value {
 /// Each query's probability and the run's counts, or the diagnostics of inconsistent evidence.
 pub type Marginals = Result<(Vec<f64>, Stats), Vec<Diagnostic>>;
 
+/// Whether `gp` is within the method's scope (acyclic, probabilistic choices only, no
+/// strategy constraints), checked without building anything: a refusal [`Prepared::new`]
+/// would give on scope alone, cheaply, before anything is tried.
+pub fn in_scope(gp: &GroundProgram) -> bool {
+    if !gp.constraints.is_empty() {
+        return false;
+    }
+    let mut derived: FxHashMap<NodeId, VarId> = FxHashMap::default();
+    for n in gp.relevant_nodes() {
+        match gp.node(n).kind {
+            NodeKind::Choice { group, .. } => {
+                let g = &gp.groups[group as usize];
+                if g.kind != GroupKind::Probabilistic || g.probs.iter().any(|p| !p.is_finite()) {
+                    return false;
+                }
+            }
+            _ if !gp.node(n).certain => {
+                derived.insert(n, VarId(0));
+            }
+            _ => {}
+        }
+    }
+    !has_cycle(gp, &derived)
+}
+
 /// A program's factor graph and elimination order, ready to answer its queries.
 pub struct Prepared {
     graph: FactorGraph,

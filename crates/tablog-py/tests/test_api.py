@@ -184,13 +184,19 @@ def test_timeout_stops_compilation():
 
 
 def test_ctrl_c_interrupts_a_run_and_the_model_stays_usable():
+    # A process started in the background of a non-interactive shell inherits SIGINT
+    # ignored, and Python then never raises KeyboardInterrupt: install Python's own handler.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     m = Model.from_string(slow_to_compile())
     timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
     started = time.monotonic()
     timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        m.probabilities()
-    timer.join()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            m.probabilities()
+    finally:
+        timer.join()
+        signal.signal(signal.SIGINT, previous)
     assert time.monotonic() - started < 60
     assert m.probabilities(queries=["edge(0,X)"])
 

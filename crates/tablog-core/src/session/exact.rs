@@ -64,17 +64,9 @@ impl Session {
             max_bytes: options.compile.max_bytes,
             deadline: options.compile.deadline,
         };
-        let prepared = if options.logspace || options.method == ExactMethod::Circuit {
-            None
-        } else {
-            let start = Instant::now();
-            let prepared = Prepared::new(gp, &elimination).ok();
-            self.timings.stages.push(("plan", start.elapsed()));
-            prepared
-        };
-        let Some(prepared) = prepared else {
+        if options.logspace || options.method == ExactMethod::Circuit || !eliminate::in_scope(gp) {
             return self.by_circuit(gp, output, options);
-        };
+        }
         let mut attempt = options.clone();
         attempt.compile.max_nodes = options.compile.max_nodes.min(BDD_ATTEMPT_NODES);
         match self.compile(gp, &attempt) {
@@ -87,6 +79,14 @@ impl Session {
             Err(d) if is_budget(&d) => {}
             Err(d) => return Err(d),
         }
+        // Planned only now: most programs never get here, and a plan costs a pass over the
+        // whole factor graph.
+        let start = Instant::now();
+        let prepared = Prepared::new(gp, &elimination);
+        self.timings.stages.push(("plan", start.elapsed()));
+        let Ok(prepared) = prepared else {
+            return self.by_circuit(gp, output, options);
+        };
         let start = Instant::now();
         let result = prepared.marginals(gp, &elimination);
         self.timings.stages.push(("eliminate", start.elapsed()));
