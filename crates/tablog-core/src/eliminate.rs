@@ -42,11 +42,13 @@ pub struct Stats {
 /// Budgets of an elimination: no table beyond `max_table` entries (the plan is refused
 /// before any work), the bytes of all tables alive at once (over the runs on all threads),
 /// and the deadline.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Options {
     pub max_table: usize,
     pub max_bytes: usize,
     pub deadline: Option<Instant>,
+    /// The run's interrupt flag (Ctrl-C, a Stop button), looked at before every bucket.
+    pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl Default for Options {
@@ -55,6 +57,7 @@ impl Default for Options {
             max_table: 1 << 24,
             max_bytes: usize::MAX,
             deadline: None,
+            interrupt: None,
         }
     }
 }
@@ -70,6 +73,8 @@ pub enum Refusal {
     Time(Duration),
     /// The tables alive at once would pass the memory budget (these bytes).
     Memory(usize),
+    /// The interrupt flag was raised.
+    Interrupted,
 }
 
 /// A literal's test on a factor-graph variable: true iff the variable's value is `value`
@@ -517,6 +522,9 @@ impl FactorGraph {
         for (r, &v) in plan.iter().filter(|&&v| Some(v) != keep).enumerate() {
             if options.deadline.is_some_and(|d| Instant::now() >= d) {
                 return Err(Refusal::Time(started.elapsed()));
+            }
+            if options.interrupt.as_ref().is_some_and(|f| f.load(Relaxed)) {
+                return Err(Refusal::Interrupted);
             }
             let bucket = std::mem::take(&mut buckets[r]);
             if bucket.is_empty() {

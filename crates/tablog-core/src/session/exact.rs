@@ -63,6 +63,7 @@ impl Session {
             max_table: MAX_TABLE.min(options.compile.max_bytes / 8 / 4),
             max_bytes: options.compile.max_bytes,
             deadline: options.compile.deadline,
+            interrupt: options.compile.interrupt.clone(),
         };
         if options.logspace || options.method == ExactMethod::Circuit || !eliminate::in_scope(gp) {
             return self.by_circuit(gp, output, options);
@@ -99,6 +100,12 @@ impl Session {
             Ok(Err(d)) => Err(d),
             Err(Refusal::Time(after)) => Err(vec![elimination_timeout(gp, after)]),
             Err(Refusal::Memory(bytes)) => Err(vec![elimination_memory(gp, bytes, options)]),
+            // As the compiler says it, so that every front end treats it alike.
+            Err(Refusal::Interrupted) => Err(vec![Diagnostic::new(
+                ErrorClass::CompilationLimit,
+                "tablog::circuit::interrupted",
+                "variable elimination was interrupted",
+            )]),
             Err(_) => self.by_circuit(gp, output, options),
         }
     }
@@ -265,6 +272,17 @@ mod tests {
         options.compile.max_nodes = RunOptions::default().compile.max_nodes;
         let stats = eliminated.eliminated.expect("answered by elimination");
         assert!(stats.widest_table <= 1 << 20, "{stats:?}");
+        // A raised interrupt flag stops it before its first bucket.
+        let stopped = eliminate::Options {
+            interrupt: Some(std::sync::Arc::new(std::sync::atomic::AtomicBool::new(
+                true,
+            ))),
+            ..eliminate::Options::default()
+        };
+        assert!(matches!(
+            eliminate::marginals(&gp, &stopped),
+            Err(Refusal::Interrupted)
+        ));
         // Its tables count against the memory budget, over both threads' runs.
         let tight = eliminate::Options {
             max_bytes: 1 << 16,
