@@ -25,7 +25,7 @@ use crate::diagnostics::Diagnostic;
 use crate::evaluate::inconsistent_evidence;
 use crate::ground::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind};
 use factor::{Factor, VarId};
-use rustc_hash::FxHashMap;
+use rustc_hash::{FxHashMap, FxHashSet};
 use std::time::{Duration, Instant};
 
 /// What one run did (for `-v`).
@@ -103,28 +103,36 @@ enum Value {
 pub type Marginals = Result<(Vec<f64>, Stats), Vec<Diagnostic>>;
 
 /// Whether `gp` is within the method's scope (acyclic, probabilistic choices only, no
-/// strategy constraints), checked without building anything: a refusal [`Prepared::new`]
-/// would give on scope alone, cheaply, before anything is tried.
+/// strategy constraints), checked without building anything, so that a caller can ask
+/// before it tries anything else.
 pub fn in_scope(gp: &GroundProgram) -> bool {
+    scope(gp, &gp.relevant_nodes()).is_ok()
+}
+
+/// [`in_scope`] on the `relevant` nodes of `gp`, with what puts the program outside it.
+fn scope(gp: &GroundProgram, relevant: &[NodeId]) -> Result<(), &'static str> {
     if !gp.constraints.is_empty() {
-        return false;
+        return Err("strategy constraints");
     }
-    let mut derived: FxHashMap<NodeId, VarId> = FxHashMap::default();
-    for n in gp.relevant_nodes() {
+    let mut uncertain: FxHashSet<NodeId> = FxHashSet::default();
+    for &n in relevant {
         match gp.node(n).kind {
             NodeKind::Choice { group, .. } => {
                 let g = &gp.groups[group as usize];
                 if g.kind != GroupKind::Probabilistic || g.probs.iter().any(|p| !p.is_finite()) {
-                    return false;
+                    return Err("decisions or learnable parameters");
                 }
             }
             _ if !gp.node(n).certain => {
-                derived.insert(n, VarId(0));
+                uncertain.insert(n);
             }
             _ => {}
         }
     }
-    !has_cycle(gp, &derived)
+    if has_cycle(gp, &uncertain) {
+        return Err("cycles");
+    }
+    Ok(())
 }
 
 /// A program's factor graph and elimination order, ready to answer its queries.
@@ -138,7 +146,7 @@ impl Prepared {
     /// the method's reach or its order needs a table over `options.max_table` entries.
     pub fn new(gp: &GroundProgram, options: &Options) -> Result<Prepared, Refusal> {
         let graph = FactorGraph::build(gp)?;
-        let plan = order::min_fill(&graph.domains, &graph.factors, options.max_table)
+        let plan = order::elimination_order(&graph.domains, &graph.factors, options.max_table)
             .map_err(Refusal::TooWide)?;
         Ok(Prepared { graph, plan })
     }
@@ -219,8 +227,7 @@ struct FactorGraph {
     /// Each variable's number of values.
     domains: Vec<u32>,
     factors: Vec<Factor>,
-    /// The variable of each choice group and each derived atom in the graph.
-    group_var: FxHashMap<u32, VarId>,
+    /// The variable of each uncertain derived atom.
     atom_var: FxHashMap<NodeId, VarId>,
     /// Choice node → (its group's variable, its outcome).
     choice_value: FxHashMap<NodeId, (VarId, u32)>,
@@ -230,32 +237,26 @@ struct FactorGraph {
 
 impl FactorGraph {
     fn build(gp: &GroundProgram) -> Result<FactorGraph, Refusal> {
-        if !gp.constraints.is_empty() {
-            return Err(Refusal::Scope("strategy constraints"));
-        }
         let relevant = gp.relevant_nodes();
+        scope(gp, &relevant).map_err(Refusal::Scope)?;
         let mut graph = FactorGraph {
             domains: Vec::new(),
             factors: Vec::new(),
-            group_var: FxHashMap::default(),
             atom_var: FxHashMap::default(),
             choice_value: FxHashMap::default(),
             impossible: false,
         };
         // Variables first: groups and uncertain derived atoms.
-        for &n in &relevant {
+        let mut group_var: FxHashMap<u32, VarId> = FxHashMap::default();
+        for n in relevant {
             match gp.node(n).kind {
                 NodeKind::Choice { group, index, .. } => {
                     let g = &gp.groups[group as usize];
-                    if g.kind != GroupKind::Probabilistic || g.probs.iter().any(|p| !p.is_finite())
-                    {
-                        return Err(Refusal::Scope("decisions or learnable parameters"));
-                    }
-                    let var = match graph.group_var.get(&group) {
+                    let var = match group_var.get(&group) {
                         Some(&v) => v,
                         None => {
                             let v = graph.new_var(g.members.len() as u32 + 1);
-                            graph.group_var.insert(group, v);
+                            group_var.insert(group, v);
                             let table = g.outcomes().map(|o| g.outcome_probability(o)).collect();
                             graph
                                 .factors
@@ -276,9 +277,6 @@ impl FactorGraph {
                 }
                 _ => {}
             }
-        }
-        if has_cycle(gp, &graph.atom_var) {
-            return Err(Refusal::Scope("cycles"));
         }
         // Definitions: a ⇔ ⋁ bodies.
         let mut atoms: Vec<(NodeId, VarId)> =
@@ -313,7 +311,7 @@ impl FactorGraph {
             match graph.chain(&terms, Op::Or) {
                 None | Some(Value::Const(false)) => graph.clamp(own, false),
                 Some(Value::Const(true)) => graph.clamp(own, true),
-                Some(Value::Test(t)) => graph.define(own, &[Value::Test(t)], Op::And),
+                Some(Value::Test(t)) => graph.definition(own, vec![vec![t]]),
             }
         }
         for (t, observed) in &gp.evidence {
@@ -382,7 +380,7 @@ impl FactorGraph {
                 Op::Or => None,
             };
         }
-        let mut acc = Value::Test(tests[0]);
+        let mut acc = tests[0];
         for &t in &tests[1..] {
             let aux = self.new_var(2);
             let out = Test {
@@ -390,10 +388,16 @@ impl FactorGraph {
                 value: 1,
                 equal: true,
             };
-            self.define(out, &[acc, Value::Test(t)], op);
-            acc = Value::Test(out);
+            self.definition(
+                out,
+                match op {
+                    Op::And => vec![vec![acc, t]],
+                    Op::Or => vec![vec![acc], vec![t]],
+                },
+            );
+            acc = out;
         }
-        Some(acc)
+        Some(Value::Test(acc))
     }
 
     /// The one 0/1 factor `out ⇔ ⋁ᵢ ⋀ bodies[i]` when its table is small (at most
@@ -402,7 +406,6 @@ impl FactorGraph {
     /// added) for a larger one, which goes through chains of binary steps instead.
     fn define_whole(&mut self, out: Test, bodies: &[Vec<Value>]) -> bool {
         let mut live: Vec<Vec<Test>> = Vec::new();
-        let mut scope: Vec<VarId> = vec![out.var];
         'bodies: for body in bodies {
             let mut tests = Vec::new();
             for v in body {
@@ -412,13 +415,9 @@ impl FactorGraph {
                     Value::Test(t) => tests.push(t),
                 }
             }
-            for t in &tests {
-                if !scope.contains(&t.var) {
-                    scope.push(t.var);
-                }
-            }
             live.push(tests);
         }
+        let scope = definition_scope(out, &live);
         let entries: usize = scope
             .iter()
             .map(|v| self.domains[v.0 as usize] as usize)
@@ -427,40 +426,18 @@ impl FactorGraph {
         if entries > WHOLE_DEFINITION {
             return false;
         }
-        scope.sort_unstable();
-        let factor = Factor::indicator(scope, &self.domains, |value_of| {
-            let derived = live
-                .iter()
-                .any(|body| body.iter().all(|t| t.holds(value_of(t.var))));
-            out.holds(value_of(out.var)) == derived
-        });
-        self.factors.push(factor);
+        self.definition(out, live);
         true
     }
 
-    /// The 0/1 factor `out ⇔ op(inputs)` (inputs are tests).
-    fn define(&mut self, out: Test, inputs: &[Value], op: Op) {
-        let mut scope: Vec<VarId> = vec![out.var];
-        let tests: Vec<Test> = inputs
-            .iter()
-            .filter_map(|v| match v {
-                Value::Test(t) => Some(*t),
-                Value::Const(_) => None,
-            })
-            .collect();
-        for t in &tests {
-            if !scope.contains(&t.var) {
-                scope.push(t.var);
-            }
-        }
-        scope.sort_unstable();
+    /// The 0/1 factor `out ⇔ ⋁ᵢ ⋀ bodies[i]` over the variables of its tests.
+    fn definition(&mut self, out: Test, bodies: Vec<Vec<Test>>) {
+        let scope = definition_scope(out, &bodies);
         let factor = Factor::indicator(scope, &self.domains, |value_of| {
-            let mut inputs = tests.iter().map(|t| t.holds(value_of(t.var)));
-            let result = match op {
-                Op::And => inputs.all(|b| b),
-                Op::Or => inputs.any(|b| b),
-            };
-            out.holds(value_of(out.var)) == result
+            let derived = bodies
+                .iter()
+                .any(|body| body.iter().all(|t| t.holds(value_of(t.var))));
+            out.holds(value_of(out.var)) == derived
         });
         self.factors.push(factor);
     }
@@ -495,14 +472,13 @@ impl FactorGraph {
         }
         let bytes = |f: &Factor| f.table.len() * std::mem::size_of::<f64>();
         let mut held = Held(live, 0);
+        let order: Vec<VarId> = plan.iter().copied().filter(|&v| Some(v) != keep).collect();
         let mut rank = vec![usize::MAX; self.domains.len()];
-        let mut position = 0;
-        for &v in plan.iter().filter(|&&v| Some(v) != keep) {
-            rank[v.0 as usize] = position;
-            position += 1;
+        for (r, v) in order.iter().enumerate() {
+            rank[v.0 as usize] = r;
         }
         // Buckets: each factor waits at its first variable to be eliminated.
-        let mut buckets: Vec<Vec<Factor>> = vec![Vec::new(); position];
+        let mut buckets: Vec<Vec<Factor>> = vec![Vec::new(); order.len()];
         let mut rest: Vec<Factor> = Vec::new();
         let place = |f: Factor, buckets: &mut Vec<Vec<Factor>>, rest: &mut Vec<Factor>| match f
             .scope
@@ -519,7 +495,7 @@ impl FactorGraph {
             place(f.clone(), &mut buckets, &mut rest);
         }
         live.fetch_add(held.1, Relaxed);
-        for (r, &v) in plan.iter().filter(|&&v| Some(v) != keep).enumerate() {
+        for (r, &v) in order.iter().enumerate() {
             if options.deadline.is_some_and(|d| Instant::now() >= d) {
                 return Err(Refusal::Time(started.elapsed()));
             }
@@ -568,6 +544,16 @@ impl FactorGraph {
     }
 }
 
+/// The variables of a definition `out ⇔ ⋁ ⋀ bodies`, sorted.
+fn definition_scope(out: Test, bodies: &[Vec<Test>]) -> Vec<VarId> {
+    let mut scope: Vec<VarId> = std::iter::once(out.var)
+        .chain(bodies.iter().flatten().map(|t| t.var))
+        .collect();
+    scope.sort_unstable();
+    scope.dedup();
+    scope
+}
+
 /// The most entries of an atom's definition as one factor (see [`FactorGraph::define_whole`]).
 const WHOLE_DEFINITION: usize = 1 << 12;
 
@@ -608,8 +594,9 @@ fn run_all<T: Sync, R: Send>(items: &[T], run: impl Fn(&T) -> R + Sync) -> Vec<R
     done.into_iter().map(|(_, r)| r).collect()
 }
 
-/// Whether the derived atoms with variables depend on themselves.
-fn has_cycle(gp: &GroundProgram, atom_var: &FxHashMap<NodeId, VarId>) -> bool {
+/// Whether the `uncertain` derived atoms depend on themselves (through one another: a
+/// certain atom is a constant to them).
+fn has_cycle(gp: &GroundProgram, uncertain: &FxHashSet<NodeId>) -> bool {
     // Iterative DFS: 0 unvisited, 1 on the path, 2 done.
     let mut state: FxHashMap<NodeId, u8> = FxHashMap::default();
     let successors = |n: NodeId| -> Vec<NodeId> {
@@ -617,10 +604,10 @@ fn has_cycle(gp: &GroundProgram, atom_var: &FxHashMap<NodeId, VarId>) -> bool {
             .bodies
             .iter()
             .flat_map(|&b| gp.bodies[b as usize].iter().map(|l| l.node()))
-            .filter(|m| atom_var.contains_key(m))
+            .filter(|m| uncertain.contains(m))
             .collect()
     };
-    let mut roots: Vec<NodeId> = atom_var.keys().copied().collect();
+    let mut roots: Vec<NodeId> = uncertain.iter().copied().collect();
     roots.sort_unstable();
     for root in roots {
         if state.contains_key(&root) {

@@ -1,6 +1,7 @@
-//! The elimination order: a tree decomposition of the factor graph's interaction graph by the
-//! greedy min-fill rule (eliminate the variable whose neighbours need the fewest new edges,
-//! ties to the smallest table), refused as soon as a table would exceed the budget.
+//! The elimination order: a tree decomposition of the factor graph's interaction graph, the
+//! narrower of the greedy min-fill rule's (eliminate the variable whose neighbours need the
+//! fewest new edges, ties to the smallest table) and a breadth-first sweep's, refused when a
+//! table would exceed the budget.
 
 use super::factor::{Factor, VarId};
 use rustc_hash::FxHashSet;
@@ -15,37 +16,23 @@ const EXACT_DEGREE: usize = 96;
 /// order and a breadth-first sweep from a peripheral variable (greedy rules go astray on
 /// grids, where the sweep's layers are as narrow as a row); `Err(log2 entries)` of the
 /// widest table when both need one over `max_table` entries.
-pub(super) fn min_fill(
+pub(super) fn elimination_order(
     domains: &[u32],
     factors: &[Factor],
     max_table: usize,
 ) -> Result<Vec<VarId>, f64> {
     let adjacent = interaction_graph(domains.len(), factors);
     let limit = (max_table as f64).log2();
-    let greedy = greedy_min_fill(domains, adjacent.clone(), limit);
+    // The greedy order knows its own width; the sweep's is simulated, stopping once it is
+    // no narrower.
+    let greedy = greedy_min_fill(domains, adjacent.clone(), limit).ok();
+    let bound = greedy.as_ref().map_or(limit, |(w, _)| w.min(limit));
     let sweep = breadth_first_sweep(&adjacent);
-    let mut best: Result<Vec<VarId>, f64> = Err(f64::INFINITY);
-    let mut best_width = f64::INFINITY;
-    for candidate in [greedy, Ok(sweep)] {
-        match candidate {
-            Ok(order) => {
-                let width = induced_width(domains, adjacent.clone(), &order, best_width.min(limit));
-                if width < best_width {
-                    best_width = width;
-                    best = Ok(order);
-                }
-            }
-            Err(w) => {
-                if best.is_err() {
-                    best = Err(w.min(best.err().unwrap_or(w)));
-                }
-            }
-        }
-    }
-    match best {
-        Ok(order) if best_width <= limit => Ok(order),
-        Ok(_) => Err(best_width),
-        Err(w) => Err(w),
+    let sweep_width = induced_width(domains, adjacent, &sweep, bound);
+    match greedy {
+        Some((width, order)) if width <= sweep_width => Ok(order),
+        _ if sweep_width <= limit => Ok(sweep),
+        _ => Err(sweep_width),
     }
 }
 
@@ -75,21 +62,28 @@ fn induced_width(
     let bits = |v: u32| f64::from(domains[v as usize]).log2();
     let mut widest: f64 = 0.0;
     for v in order {
-        let nbrs: Vec<u32> = adjacent[v.0 as usize].drain().collect();
+        let nbrs = eliminate_vertex(&mut adjacent, v.0);
         widest = widest.max(bits(v.0) + nbrs.iter().map(|&u| bits(u)).sum::<f64>());
         if widest > stop {
             return widest;
         }
-        for &a in &nbrs {
-            adjacent[a as usize].remove(&v.0);
-            for &b in &nbrs {
-                if a != b {
-                    adjacent[a as usize].insert(b);
-                }
+    }
+    widest
+}
+
+/// Removes `v` from the graph, its neighbours joined to one another (the clique its table
+/// spans); the neighbours.
+fn eliminate_vertex(adjacent: &mut [FxHashSet<u32>], v: u32) -> Vec<u32> {
+    let nbrs: Vec<u32> = adjacent[v as usize].drain().collect();
+    for &a in &nbrs {
+        adjacent[a as usize].remove(&v);
+        for &b in &nbrs {
+            if a != b {
+                adjacent[a as usize].insert(b);
             }
         }
     }
-    widest
+    nbrs
 }
 
 /// The variables in breadth-first order from a peripheral one (the last reached of a search
@@ -135,12 +129,14 @@ fn breadth_first_sweep(adjacent: &[FxHashSet<u32>]) -> Vec<VarId> {
     order
 }
 
-/// The greedy min-fill order, or `Err(log2 entries)` once a table would exceed `limit`.
+/// The greedy min-fill order with log2 of its widest table, or `Err(log2 entries)` once a
+/// table would exceed `limit`. A variable's score is current when it is taken (every change
+/// to its neighbourhood rescored it), so the widths taken are the order's own.
 fn greedy_min_fill(
     domains: &[u32],
     mut adjacent: Vec<FxHashSet<u32>>,
     limit: f64,
-) -> Result<Vec<VarId>, f64> {
+) -> Result<(f64, Vec<VarId>), f64> {
     let n = domains.len();
     let bits = |v: u32| f64::from(domains[v as usize]).log2();
     let score = |adjacent: &[FxHashSet<u32>], v: u32| -> (usize, u64) {
@@ -171,6 +167,7 @@ fn greedy_min_fill(
         .collect();
     let mut done = vec![false; n];
     let mut order = Vec::with_capacity(n);
+    let mut widest: f64 = 0.0;
     while let Some(Reverse((_, width, v, stamp))) = heap.pop() {
         if done[v as usize] || stamp != version[v as usize] {
             continue;
@@ -179,17 +176,10 @@ fn greedy_min_fill(
         if log2 > limit {
             return Err(log2);
         }
+        widest = widest.max(log2);
         done[v as usize] = true;
         order.push(VarId(v));
-        let nbrs: Vec<u32> = adjacent[v as usize].drain().collect();
-        for &a in &nbrs {
-            adjacent[a as usize].remove(&v);
-            for &b in &nbrs {
-                if a != b {
-                    adjacent[a as usize].insert(b);
-                }
-            }
-        }
+        let nbrs = eliminate_vertex(&mut adjacent, v);
         // The new edges change the scores of the neighbours and of their neighbours.
         let mut touched: Vec<u32> = nbrs.clone();
         for &a in &nbrs {
@@ -205,7 +195,7 @@ fn greedy_min_fill(
             heap.push(Reverse((fill, width, a, version[a as usize])));
         }
     }
-    Ok(order)
+    Ok((widest, order))
 }
 
 #[cfg(test)]
@@ -215,7 +205,7 @@ mod tests {
     /// The moral graph of an n×n grid network (each node with its upper and left parents)
     /// has treewidth about n; min-fill must find an order close to it.
     #[test]
-    fn min_fill_finds_a_narrow_order_on_a_grid() {
+    fn the_order_is_narrow_on_a_grid() {
         let n = 14u32;
         let id = |i: u32, j: u32| VarId(i * n + j);
         let domains = vec![2; (n * n) as usize];
@@ -234,7 +224,7 @@ mod tests {
                 factors.push(Factor::new(scope, &domains, vec![1.0; size]));
             }
         }
-        let order = min_fill(&domains, &factors, 1 << 30).expect("an order");
+        let order = elimination_order(&domains, &factors, 1 << 30).expect("an order");
         assert_eq!(order.len(), (n * n) as usize);
         let width = induced_width(
             &domains,

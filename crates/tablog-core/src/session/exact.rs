@@ -59,34 +59,45 @@ impl Session {
         output: String,
         options: &RunOptions,
     ) -> Result<Exact, Vec<Diagnostic>> {
-        let elimination = eliminate::Options {
-            max_table: MAX_TABLE.min(options.compile.max_bytes / 8 / 4),
-            max_bytes: options.compile.max_bytes,
-            deadline: options.compile.deadline,
-            interrupt: options.compile.interrupt.clone(),
-        };
         if options.logspace || options.method == ExactMethod::Circuit || !eliminate::in_scope(gp) {
             return self.by_circuit(gp, output, options);
         }
         let mut attempt = options.clone();
         attempt.compile.max_nodes = options.compile.max_nodes.min(BDD_ATTEMPT_NODES);
-        match self.compile(gp, &attempt) {
+        let spent = match self.compile(gp, &attempt) {
             Ok(mut circuit) => {
                 // Whoever builds on the circuit later has the run's own budget.
                 circuit.bdd.max_nodes = options.compile.max_nodes;
                 let answers = self.answers(gp, &circuit, output, options)?;
                 return Ok(Exact::Circuit(Box::new(circuit), answers));
             }
-            Err(d) if is_budget(&d) => {}
+            Err(d) if is_budget(&d) => d,
             Err(d) => return Err(d),
-        }
+        };
+        // Without elimination the BDD runs again under the run's own budgets, unless the
+        // attempt already ran out of one of them (time, memory, or nodes no smaller).
+        let attempt_was_the_run = spent[0].code != "tablog::circuit::node_budget"
+            || attempt.compile.max_nodes == options.compile.max_nodes;
+        let fall_back = |session: &mut Session| {
+            if attempt_was_the_run {
+                Err(spent.clone())
+            } else {
+                session.by_circuit(gp, output.clone(), options)
+            }
+        };
         // Planned only now: most programs never get here, and a plan costs a pass over the
         // whole factor graph.
+        let elimination = eliminate::Options {
+            max_table: MAX_TABLE.min(options.compile.max_bytes / 8 / 4),
+            max_bytes: options.compile.max_bytes,
+            deadline: options.compile.deadline,
+            interrupt: options.compile.interrupt.clone(),
+        };
         let start = Instant::now();
         let prepared = Prepared::new(gp, &elimination);
         self.timings.stages.push(("plan", start.elapsed()));
         let Ok(prepared) = prepared else {
-            return self.by_circuit(gp, output, options);
+            return fall_back(self);
         };
         let start = Instant::now();
         let result = prepared.marginals(gp, &elimination);
@@ -106,7 +117,7 @@ impl Session {
                 "tablog::circuit::interrupted",
                 "variable elimination was interrupted",
             )]),
-            Err(_) => self.by_circuit(gp, output, options),
+            Err(Refusal::Scope(_) | Refusal::TooWide(_)) => fall_back(self),
         }
     }
 

@@ -107,8 +107,13 @@ impl KeyStore {
     /// The words of key `k`.
     #[inline]
     fn key(&self, k: KeyId) -> &[u32] {
-        let k = k as usize;
-        &self.words[self.starts[k] as usize..self.starts[k + 1] as usize]
+        &self.words[self.span(k)]
+    }
+
+    /// Where the words of key `k` are in `words`.
+    #[inline]
+    fn span(&self, k: KeyId) -> std::ops::Range<usize> {
+        self.starts[k as usize] as usize..self.starts[k as usize + 1] as usize
     }
 
     /// Interns the variant encoding of heap term `t`.
@@ -154,7 +159,7 @@ impl KeyStore {
 
     fn intern(&mut self, words: &[u32]) -> KeyId {
         let hash = hash_words(words);
-        if let Some(k) = self.index.find(hash, |k| self.key(k) == words) {
+        if let Some(k) = self.lookup_hashed(hash, words) {
             return k;
         }
         let k = self.len() as KeyId;
@@ -226,9 +231,8 @@ impl KeyStore {
         if depth > 0 {
             self.scratch.extend([T_GROUND, id]);
         } else {
-            let (from, to) = (self.starts[id as usize], self.starts[id as usize + 1]);
-            self.scratch
-                .extend_from_slice(&self.words[from as usize..to as usize]);
+            let span = self.span(id);
+            self.scratch.extend_from_slice(&self.words[span]);
         }
         true
     }
@@ -318,7 +322,12 @@ impl KeyStore {
 
     /// The key whose words are `words`, if interned.
     fn lookup(&self, words: &[u32]) -> Option<KeyId> {
-        self.index.find(hash_words(words), |k| self.key(k) == words)
+        self.lookup_hashed(hash_words(words), words)
+    }
+
+    /// [`KeyStore::lookup`] with the words' hash already computed.
+    fn lookup_hashed(&self, hash: u32, words: &[u32]) -> Option<KeyId> {
+        self.index.find(hash, |k| self.key(k) == words)
     }
 
     /// Number of distinct variables in a key.
