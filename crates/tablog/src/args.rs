@@ -119,8 +119,25 @@ pub struct ExperimentArgs {
     #[arg(value_enum)]
     pub name: ExperimentName,
     /// Seed of everything random (exploration, demonstrations, goals, noise).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, conflicts_with = "seeds")]
     pub seed: u64,
+    /// Run every seed of a range `A-B` (or one seed `A`) over all cores and write a summary
+    /// (per-seed rows, mean and standard deviation). Seeds 1-20 are for development, 101-120
+    /// for the reported results.
+    #[arg(long, value_parser = seed_range)]
+    pub seeds: Option<(u64, u64)>,
+    /// Planning model: `paper` (relational postconditions and rewards, the paper's method),
+    /// `metric` (tablog's extension: metric postconditions, offset rewards), or both,
+    /// comma-separated, on the same learned model.
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [SettingArg::Paper])]
+    pub setting: Vec<SettingArg>,
+    /// σ (cm) of the robot's perceived object centres, everywhere: exploration,
+    /// demonstrations, recognition, the planner's state (the paper's vision: about 1 cm).
+    #[arg(long, default_value_t = 1.0, value_parser = non_negative_cm)]
+    pub perception_noise: f64,
+    /// Scale of the arm's execution noise (1 = ±1 cm sideways, ±5° of direction, ±10 % speed).
+    #[arg(long, default_value_t = tablog::experiment::DEFAULT_ACTION_NOISE, value_parser = action_noise_scale)]
+    pub action_noise: f32,
     /// Directory for report.md and the learned programs.
     #[arg(short, long, default_value = "experiment-out")]
     pub out: PathBuf,
@@ -148,6 +165,27 @@ pub struct ExperimentArgs {
     /// Progress on stderr.
     #[arg(short, long)]
     pub verbose: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SettingArg {
+    Paper,
+    Metric,
+}
+
+impl SettingArg {
+    pub fn setting(self) -> tablog::experiment::Setting {
+        match self {
+            SettingArg::Paper => tablog::experiment::Setting::Paper,
+            SettingArg::Metric => tablog::experiment::Setting::Metric,
+        }
+    }
+}
+
+impl std::fmt::Display for SettingArg {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.setting().name())
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -364,6 +402,52 @@ pub struct BudgetArgs {
 }
 
 /// A count that must be at least 1 (trials, demonstrations, goals, lookahead).
+/// A seed range `A-B` (A ≤ B) or one seed `A`.
+pub fn seed_range(text: &str) -> Result<(u64, u64), String> {
+    let number = |t: &str| {
+        t.trim()
+            .parse::<u64>()
+            .map_err(|_| format!("`{t}` is not a seed (a whole number)"))
+    };
+    let (a, b) = match text.split_once('-') {
+        Some((a, b)) => (number(a)?, number(b)?),
+        None => {
+            let a = number(text)?;
+            (a, a)
+        }
+    };
+    if a > b {
+        return Err(format!(
+            "the range {a}-{b} is empty (write the smaller seed first)"
+        ));
+    }
+    if b - a >= 1000 {
+        return Err(format!(
+            "{} seeds is too many for one sweep (at most 1000)",
+            b - a + 1
+        ));
+    }
+    Ok((a, b))
+}
+
+/// A noise σ in cm: finite, 0 or more, at most 10.
+pub fn non_negative_cm(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if (0.0..=10.0).contains(&v) => Ok(v),
+        Ok(v) => Err(format!("{v} cm is outside 0..10 cm")),
+        Err(_) => Err(format!("`{text}` is not a number of centimetres")),
+    }
+}
+
+/// A scale of the arm's noise: finite, 0 to 5.
+pub fn action_noise_scale(text: &str) -> Result<f32, String> {
+    match text.trim().parse::<f32>() {
+        Ok(v) if (0.0..=5.0).contains(&v) => Ok(v),
+        Ok(v) => Err(format!("{v} is outside 0..5 (1 is the default arm)")),
+        Err(_) => Err(format!("`{text}` is not a number")),
+    }
+}
+
 pub fn at_least_one(text: &str) -> Result<usize, String> {
     match text.trim().parse::<usize>() {
         Ok(0) => Err("must be at least 1 (nothing can be learned, shown or planned from 0)".into()),

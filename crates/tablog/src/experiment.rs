@@ -26,7 +26,9 @@ pub mod affordance;
 pub mod concept_model;
 pub mod concepts;
 pub mod planner;
+pub mod program;
 pub mod report;
+pub mod sweep;
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -55,9 +57,74 @@ pub struct Options {
     pub render: Option<PathBuf>,
     /// Where to write every planning program (`run_01_h2_step1_lookahead2.pl`), for `tablog dt`.
     pub plans: Option<PathBuf>,
+    /// Which planning model: the paper's relational one or tablog's metric extension.
+    pub setting: Setting,
+    /// The robot's sensing and acting.
+    pub noise: Noise,
     /// Progress lines on stderr.
     pub verbose: bool,
 }
+
+/// The planning model of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Setting {
+    /// The paper's method as written: postconditions are distributions over the discretised
+    /// relation of O1 to O2 (and O2's discretised displacement), rewards only on relations,
+    /// bystanders moved through the affordance model's effect distribution.
+    Paper,
+    /// tablog's extension: the demonstrated metric displacements as postconditions, rewards on
+    /// the goal's exact offsets too.
+    Metric,
+}
+
+impl Setting {
+    pub const ALL: [Setting; 2] = [Setting::Paper, Setting::Metric];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Setting::Paper => "paper",
+            Setting::Metric => "metric",
+        }
+    }
+}
+
+/// How the robot senses and acts: the same in exploration, demonstrations, planning and
+/// execution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Noise {
+    /// σ (cm) of every perceived object centre (the paper's vision: about 1 cm).
+    pub perception_cm: f64,
+    /// Scale of the arm's execution noise ([`tablog_sim::actions::Noise::scaled`]: 1.0 is
+    /// ±1 cm sideways, ±5° of direction, ±10 % speed).
+    pub action: f32,
+}
+
+impl Default for Noise {
+    fn default() -> Self {
+        Noise {
+            perception_cm: 1.0,
+            action: DEFAULT_ACTION_NOISE,
+        }
+    }
+}
+
+impl Noise {
+    /// The arm's noise for [`tablog_sim::actions::execute`].
+    pub fn arm(&self) -> tablog_sim::actions::Noise {
+        tablog_sim::actions::Noise::scaled(self.action)
+    }
+
+    /// The reading of the camera identified by `seed`.
+    pub fn sensor(&self, seed: u64) -> tablog_sim::perception::SensorNoise {
+        tablog_sim::perception::SensorNoise {
+            sigma_cm: self.perception_cm,
+            seed,
+        }
+    }
+}
+
+/// Default scale of the arm's noise (see `docs/experiment.md`, "Actions whose effects overlap").
+pub const DEFAULT_ACTION_NOISE: f32 = 1.0;
 
 impl Default for Options {
     fn default() -> Self {
@@ -71,6 +138,8 @@ impl Default for Options {
             horizons: vec![1, 2],
             render: None,
             plans: None,
+            setting: Setting::Paper,
+            noise: Noise::default(),
             verbose: false,
         }
     }
@@ -122,6 +191,8 @@ pub fn reproducible() -> tablog_core::session::RunOptions {
 #[derive(Clone, Debug)]
 pub struct Results {
     pub options_seed: u64,
+    pub setting: Setting,
+    pub noise: Noise,
     pub model: affordance::Model,
     pub accuracy: affordance::Accuracy,
     pub demonstrations: Vec<concepts::Demonstrations>,
@@ -138,8 +209,17 @@ fn progress(options: &Options, line: &str) {
     }
 }
 
-/// Runs the whole experiment.
+/// Runs the whole experiment with `options.setting`.
 pub fn placement(options: &Options) -> Result<Results, ExperimentError> {
+    let mut all = placement_all(options, &[options.setting])?;
+    Ok(all.pop().expect("one setting, one result"))
+}
+
+/// Runs the experiment once up to the concept models, then plans with each setting on them.
+pub fn placement_all(
+    options: &Options,
+    settings: &[Setting],
+) -> Result<Vec<Results>, ExperimentError> {
     let mut stage_times = Vec::new();
     let mut clock = Instant::now();
     let mut lap = |name: &'static str, times: &mut Vec<(&'static str, Duration)>| {
@@ -156,8 +236,12 @@ pub fn placement(options: &Options) -> Result<Results, ExperimentError> {
             options.train_trials, options.test_trials
         ),
     );
-    let (train, test) =
-        affordance::explore(options.seed, options.train_trials, options.test_trials)?;
+    let (train, test) = affordance::explore(
+        options.seed,
+        options.train_trials,
+        options.test_trials,
+        &options.noise,
+    )?;
     lap("exploration", &mut stage_times);
     spinner.say("experiment: learning the affordance model (lfi)");
     let model = affordance::learn(&train, options.seed)?;
@@ -174,7 +258,7 @@ pub fn placement(options: &Options) -> Result<Results, ExperimentError> {
         ),
     );
 
-    let demonstrations = concepts::demonstrate_all(options.seed, options.demos)?;
+    let demonstrations = concepts::demonstrate_all(options.seed, options.demos, &options.noise)?;
     lap("demonstrations", &mut stage_times);
     spinner.say("experiment: recognising the basic actions");
     let recognition = demonstrations
@@ -198,17 +282,32 @@ pub fn placement(options: &Options) -> Result<Results, ExperimentError> {
 
     spinner.say("experiment: planning the goals");
     let interactions = affordance::interactions(&model, &train)?;
-    let evaluation = planner::evaluate(&concept_models, &interactions, options, &options.horizons)?;
-    lap("goals and planning", &mut stage_times);
-    Ok(Results {
-        options_seed: options.seed,
-        model,
-        accuracy,
-        demonstrations,
-        recognition,
-        concept_models,
-        interactions,
-        evaluation,
-        stage_times,
-    })
+    lap("interactions", &mut stage_times);
+    let mut all = Vec::new();
+    for &setting in settings {
+        let started = Instant::now();
+        let planner = planner::Planner {
+            models: &concept_models,
+            interactions: &interactions,
+            setting,
+            noise: options.noise,
+        };
+        let evaluation = planner::evaluate(&planner, options, &options.horizons)?;
+        let mut times = stage_times.clone();
+        times.push(("goals and planning", started.elapsed()));
+        all.push(Results {
+            options_seed: options.seed,
+            setting,
+            noise: options.noise,
+            model: model.clone(),
+            accuracy: accuracy.clone(),
+            demonstrations: demonstrations.clone(),
+            recognition: recognition.clone(),
+            concept_models: concept_models.clone(),
+            interactions: interactions.clone(),
+            evaluation,
+            stage_times: times,
+        });
+    }
+    Ok(all)
 }

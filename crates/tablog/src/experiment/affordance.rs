@@ -27,19 +27,20 @@ pub fn action_index(verb: &str) -> Option<usize> {
     ACTIONS.iter().position(|a| *a == verb)
 }
 
-/// Runs `train + test` exploration trials (over all cores; trial `i` depends only on the
+/// Runs `train + test` exploration trials under the robot's `noise` (over all cores; trial `i` depends only on the
 /// seed and `i`, so the trials are those of a serial run), split into the training and the
 /// held-out set.
 pub fn explore(
     seed: u64,
     train: usize,
     test: usize,
+    noise: &super::Noise,
 ) -> Result<(Vec<Trial>, Vec<Trial>), ExperimentError> {
     let options = explore::Options {
         seed,
         trials: train + test,
-        action_noise: 1.0,
-        sensor_sigma_cm: 0.0,
+        action_noise: noise.action,
+        sensor_sigma_cm: noise.perception_cm,
     };
     let mut trials = explore::run(&options).map_err(ExperimentError::sim("exploration"))?;
     let test_set = trials.split_off(train);
@@ -245,19 +246,117 @@ pub fn accuracy(model: &Model, test: &[Trial]) -> Result<Accuracy, ExperimentErr
     Ok(acc)
 }
 
-/// What the affordance model and the exploration data say about objects that get hit.
+/// What the affordance model and the exploration data say about objects that get hit, and
+/// what a discretised relation or displacement typically is in centimetres.
 #[derive(Clone, Debug, Default)]
 pub struct Interactions {
     /// `(action, relDist, relOri, P(the secondary object moves))` from the learned model.
     pub p_move: Vec<(&'static str, u8, u8, f64)>,
-    /// Mean displacement (cm) of a secondary object that moved, per action.
+    /// Mean displacement (cm) of a secondary object that moved, per action (metric setting).
     pub push_shift: Vec<(&'static str, [f64; 2])>,
+    /// `(action, relDist, relOri, dispMag, P(dispMag(sec) = dispMag))` for dispMag 2..4, from
+    /// the learned model (paper setting).
+    pub p_disp_mag: Vec<(&'static str, u8, u8, u8, f64)>,
+    /// `(action, dispOri, P(dispOri(sec) = dispOri | it moved))`, from the learned model.
+    pub p_disp_ori: Vec<(&'static str, u8, f64)>,
+    /// Prototype of each relation cell `(relDist, relOri)`: the mean offset (cm) of the
+    /// secondary object from the main one over the exploration trials in that cell.
+    pub rel_proto: Vec<(u8, u8, [f64; 2])>,
+    /// Prototype of each displacement cell `(dispMag, dispOri)`: the mean displacement (cm) of
+    /// the objects of the exploration trials that moved into that cell.
+    pub disp_proto: Vec<(u8, u8, [f64; 2])>,
+}
+
+/// The smallest displacement cluster that counts as a bystander being hit: 3, a move of 3 cm
+/// or more. Two readings with a centimetre of perception noise each differ by 1.4 cm per axis,
+/// so cluster 2 (1 to 3 cm) is mostly the camera's noise: with it counted, every bystander
+/// was "hit" with probability about 0.8 and moved by a random average (seed 1, development).
+pub const HIT_MIN_MAG: u8 = 3;
+
+/// What a basic action does to a bystander in one relation, by the learned model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HitEffect {
+    pub action: &'static str,
+    pub rel_dist: u8,
+    pub rel_ori: u8,
+    /// P(dispMag(sec) ≥ [`HIT_MIN_MAG`] | A, relDist, relOri).
+    pub p_moved: f64,
+    /// E[displacement | moved] (cm): Σ_{M ≥ HIT_MIN_MAG, S} P(M | A, relDist, relOri) P(S | A,
+    /// moved) · prototype(M, S) / P(moved).
+    pub shift: [f64; 2],
 }
 
 impl Interactions {
+    /// The relation and displacement prototypes (`rel_proto/4`, `disp_proto/4`) of the paper
+    /// setting.
+    pub fn prototype_facts(&self) -> String {
+        let mut out = String::from("% From the exploration data: the mean offset (cm) of each relation cell, and the\n% mean displacement of each displacement cell (a relation's place, for reading the others).\n");
+        for (d, r, [x, y]) in &self.rel_proto {
+            let _ = writeln!(out, "rel_proto({d}, {r}, {x:.2}, {y:.2}).");
+        }
+        for (m, o, [x, y]) in &self.disp_proto {
+            let _ = writeln!(out, "disp_proto({m}, {o}, {x:.2}, {y:.2}).");
+        }
+        out.push_str("% From the learned affordance model: hit_effect(A, relDist, relOri, P(moved), E[DX, DY | moved]).\n");
+        for h in self.hit_effects() {
+            if h.p_moved > 0.0 {
+                let _ = writeln!(
+                    out,
+                    "hit_effect({}, {}, {}, {:.6}, {:.2}, {:.2}).",
+                    h.action, h.rel_dist, h.rel_ori, h.p_moved, h.shift[0], h.shift[1]
+                );
+            }
+        }
+        out
+    }
+
+    /// The learned model's effect on a bystander for every (action, relDist, relOri) the
+    /// model finds possible.
+    pub fn hit_effects(&self) -> Vec<HitEffect> {
+        let mut out = Vec::new();
+        for a in ACTIONS {
+            for d in 1..=4u8 {
+                for r in 1..=8u8 {
+                    let mags: Vec<(u8, f64)> = self
+                        .p_disp_mag
+                        .iter()
+                        .filter(|x| (x.0, x.1, x.2) == (a, d, r) && x.3 >= HIT_MIN_MAG)
+                        .map(|x| (x.3, x.4))
+                        .collect();
+                    if mags.is_empty() {
+                        continue;
+                    }
+                    let p_moved: f64 = mags.iter().map(|(_, p)| p).sum();
+                    let mut shift = [0.0; 2];
+                    for (m, pm) in &mags {
+                        for (_, s, ps) in self.p_disp_ori.iter().filter(|x| x.0 == a) {
+                            if let Some((_, _, v)) =
+                                self.disp_proto.iter().find(|x| (x.0, x.1) == (*m, *s))
+                            {
+                                shift[0] += pm * ps * v[0];
+                                shift[1] += pm * ps * v[1];
+                            }
+                        }
+                    }
+                    if p_moved > 0.0 {
+                        shift = [shift[0] / p_moved, shift[1] / p_moved];
+                    }
+                    out.push(HitEffect {
+                        action: a,
+                        rel_dist: d,
+                        rel_ori: r,
+                        p_moved: (p_moved * 1e9).round() / 1e9,
+                        shift,
+                    });
+                }
+            }
+        }
+        out
+    }
+
     /// The `p_move/4` and `push_shift/3` facts of the planning program.
     pub fn facts(&self) -> String {
-        let mut out = String::from("% From the learned affordance model: P(a secondary object moves | A, relDist, relOri).\n");
+        let mut out = String::from("% From the learned affordance model: P(a secondary object moves 3 cm or more | A, relDist, relOri).\n");
         for (a, d, r, p) in &self.p_move {
             let _ = writeln!(out, "p_move({a}, {d}, {r}, {p:.6}).");
         }
@@ -273,46 +372,28 @@ impl Interactions {
 /// relDist, relOri) for every combination (from the learned program), and the mean
 /// displacement of secondary objects that moved under each action (from the training trials).
 pub fn interactions(model: &Model, train: &[Trial]) -> Result<Interactions, ExperimentError> {
+    let (p_disp_mag, p_disp_ori) = effect_distributions(model)?;
     let mut p_move = Vec::new();
     for a in ACTIONS {
         for d in 1..=4u8 {
             for r in 1..=8u8 {
-                let text = format!(
-                    "evidence(handMotion(main,sec,{a}), true). evidence(initRelDist(main,sec,{d}), true). evidence(initRelOri(main,sec,{r}), true).\nquery(dispMag(sec,1)).\n"
-                );
-                let mut session = model
-                    .session
-                    .with_facts("interaction", &text)
-                    .map_err(|e| {
-                        ExperimentError::inference("interactions", &model.session.sources, &e)
-                    })?;
                 // A situation the exploration never produced (impossible under the model)
                 // gives no reason to expect a bystander to move.
-                let still = match session.probabilities(&super::reproducible()) {
-                    Ok(answers) => answers.results.first().map_or(1.0, |a| a.probability),
-                    Err(d)
-                        if d.iter()
-                            .all(|x| x.class == ErrorClass::InconsistentEvidenceError) =>
-                    {
-                        1.0
-                    }
-                    Err(d) => {
-                        return Err(ExperimentError::inference(
-                            "interactions",
-                            &session.sources,
-                            &d,
-                        ))
-                    }
-                };
-                p_move.push((a, d, r, ((1.0 - still) * 1e9).round() / 1e9));
+                let p: f64 = p_disp_mag
+                    .iter()
+                    .filter(|x| (x.0, x.1, x.2) == (a, d, r) && x.3 >= HIT_MIN_MAG)
+                    .map(|x| x.4)
+                    .sum();
+                p_move.push((a, d, r, (p * 1e9).round() / 1e9));
             }
         }
     }
+    let (rel_proto, disp_proto) = prototypes(train);
     let mut push_shift = Vec::new();
     for a in ACTIONS {
         let moved: Vec<nalgebra::Vector2<f64>> = train
             .iter()
-            .filter(|t| t.action.verb() == a && t.effects.disp[1].mag > 1)
+            .filter(|t| t.action.verb() == a && t.effects.disp[1].mag >= HIT_MIN_MAG)
             .map(|t| t.effects.disp[1].delta)
             .collect();
         let n = moved.len().max(1) as f64;
@@ -322,5 +403,159 @@ pub fn interactions(model: &Model, train: &[Trial]) -> Result<Interactions, Expe
             / n;
         push_shift.push((a, [mean.x, mean.y]));
     }
-    Ok(Interactions { p_move, push_shift })
+    Ok(Interactions {
+        p_move,
+        push_shift,
+        p_disp_mag,
+        p_disp_ori,
+        rel_proto,
+        disp_proto,
+    })
+}
+
+/// Answers `queries` of the learned model under `evidence`; a situation the model finds
+/// impossible answers `None`.
+fn ask(
+    model: &Model,
+    evidence: &str,
+    queries: &[String],
+) -> Result<Option<Vec<f64>>, ExperimentError> {
+    let mut text = String::from(evidence);
+    for q in queries {
+        let _ = writeln!(text, "query({q}).");
+    }
+    let mut session = model
+        .session
+        .with_facts("interaction", &text)
+        .map_err(|e| ExperimentError::inference("interactions", &model.session.sources, &e))?;
+    match session.probabilities(&super::reproducible()) {
+        Ok(answers) => Ok(Some(
+            queries
+                .iter()
+                .map(|q| {
+                    answers
+                        .results
+                        .iter()
+                        .find(|a| a.term.to_string() == *q)
+                        .map_or(0.0, |a| a.probability)
+                })
+                .collect(),
+        )),
+        Err(d)
+            if d.iter()
+                .all(|x| x.class == ErrorClass::InconsistentEvidenceError) =>
+        {
+            Ok(None)
+        }
+        Err(d) => Err(ExperimentError::inference(
+            "interactions",
+            &session.sources,
+            &d,
+        )),
+    }
+}
+
+/// The learned model's distribution of a secondary object's displacement: P(dispMag(sec) = M |
+/// A, relDist, relOri) for M = 2..4, and P(dispOri(sec) = S | A, it moved).
+#[allow(clippy::type_complexity)]
+fn effect_distributions(
+    model: &Model,
+) -> Result<
+    (
+        Vec<(&'static str, u8, u8, u8, f64)>,
+        Vec<(&'static str, u8, f64)>,
+    ),
+    ExperimentError,
+> {
+    let round = |p: f64| (p * 1e9).round() / 1e9;
+    let mut mags = Vec::new();
+    let mut oris = Vec::new();
+    let mag_queries: Vec<String> = (2..=4).map(|m| format!("dispMag(sec,{m})")).collect();
+    let ori_queries: Vec<String> = (1..=8).map(|s| format!("dispOri(sec,{s})")).collect();
+    for a in ACTIONS {
+        for d in 1..=4u8 {
+            for r in 1..=8u8 {
+                let evidence = format!("evidence(handMotion(main,sec,{a}), true). evidence(initRelDist(main,sec,{d}), true). evidence(initRelOri(main,sec,{r}), true).\n");
+                if let Some(ps) = ask(model, &evidence, &mag_queries)? {
+                    for (m, p) in (2..=4u8).zip(ps) {
+                        mags.push((a, d, r, m, round(p)));
+                    }
+                }
+            }
+        }
+        let evidence = format!(
+            "evidence(handMotion(main,sec,{a}), true). evidence(dispMag(sec,1), false). evidence(dispMag(sec,2), false).\n"
+        );
+        if let Some(ps) = ask(model, &evidence, &ori_queries)? {
+            for (s, p) in (1..=8u8).zip(ps) {
+                oris.push((a, s, round(p)));
+            }
+        }
+    }
+    Ok((mags, oris))
+}
+
+/// The prototypes of the relation cells (over the trials' perceived initial relations) and
+/// of the displacement cells (over every perceived displacement that moved an object).
+#[allow(clippy::type_complexity)]
+fn prototypes(train: &[Trial]) -> (Vec<(u8, u8, [f64; 2])>, Vec<(u8, u8, [f64; 2])>) {
+    use std::collections::BTreeMap;
+    let mut rel: BTreeMap<(u8, u8), (nalgebra::Vector2<f64>, f64)> = BTreeMap::new();
+    let mut disp: BTreeMap<(u8, u8), (nalgebra::Vector2<f64>, f64)> = BTreeMap::new();
+    for t in train {
+        let offset = t.before.objects[1].xy - t.before.objects[0].xy;
+        let e = rel
+            .entry((t.before.rel_dist(0, 1), t.before.rel_ori(0, 1)))
+            .or_insert((nalgebra::Vector2::zeros(), 0.0));
+        e.0 += offset;
+        e.1 += 1.0;
+        for d in &t.effects.disp {
+            if let Some(ori) = d.ori {
+                let e = disp
+                    .entry((d.mag, ori))
+                    .or_insert((nalgebra::Vector2::zeros(), 0.0));
+                e.0 += d.delta;
+                e.1 += 1.0;
+            }
+        }
+    }
+    let mean = |m: BTreeMap<(u8, u8), (nalgebra::Vector2<f64>, f64)>| -> Vec<(u8, u8, [f64; 2])> {
+        m.into_iter()
+            .map(|((a, b), (sum, n))| {
+                let v = sum / n;
+                (
+                    a,
+                    b,
+                    [(v.x * 100.0).round() / 100.0, (v.y * 100.0).round() / 100.0],
+                )
+            })
+            .collect()
+    };
+    let (mut rel, mut disp) = (mean(rel), mean(disp));
+    // A cell the exploration never produced gets its geometric centre (a distance in the
+    // middle of its cluster, the sector's axis), so every relation has a place.
+    let centre = |length: f64, sector: u8| {
+        let angle = f64::from(sector - 1) * std::f64::consts::FRAC_PI_4;
+        [
+            (length * angle.cos() * 100.0).round() / 100.0,
+            (length * angle.sin() * 100.0).round() / 100.0,
+        ]
+    };
+    for (d, length) in [(1u8, 5.5), (2, 8.0), (3, 12.0), (4, 16.0)] {
+        for r in 1..=8u8 {
+            if !rel.iter().any(|(a, b, _)| (*a, *b) == (d, r)) {
+                rel.push((d, r, centre(length, r)));
+            }
+        }
+    }
+    for (m, length) in [(2u8, 2.0), (3, 4.0), (4, 7.0)] {
+        for o in 1..=8u8 {
+            if !disp.iter().any(|(a, b, _)| (*a, *b) == (m, o)) {
+                disp.push((m, o, centre(length, o)));
+            }
+        }
+    }
+    rel.sort_by_key(|(a, b, _)| (*a, *b));
+    disp.sort_by_key(|(a, b, _)| (*a, *b));
+    (rel, disp)
 }

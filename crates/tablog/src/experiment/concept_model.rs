@@ -17,7 +17,7 @@
 //!
 //! Objects outside the concept (`notinC`) interact through the learned affordance model: at
 //! each basic action t of the concept, a bystander X is hit with the model's probability that
-//! a secondary object moves, P(dispMag(sec) > 1 | handMotion(A_t), initRelDist, initRelOri),
+//! a secondary object moves, P(dispMag(sec) >= 3 | handMotion(A_t), initRelDist, initRelOri) (a move of 3 cm or more),
 //! for X's relation to the acting object there (its place from the demonstrations), and a hit
 //! moves it by the mean displacement of moved secondary objects under A_t in the exploration
 //! data ([`Interactions`], from the affordance stage).
@@ -29,10 +29,14 @@
 use super::concepts::{
     relation, Concept, Demo, Demonstrations, Recognition, Role, StepRecognition, DEMO_NAMES,
 };
+use super::Setting;
 use nalgebra::Vector2;
 use std::fmt::Write;
 use tablog_sim::actions::INSERT_AT;
+use tablog_sim::perception::{Displacement, Percepts};
 use tablog_sim::{Object, Shape, State};
+
+mod paper;
 
 /// Built by the affordance stage ([`super::affordance::interactions`]) and written into the
 /// concept program by [`program`]; re-exported for callers that name it from here.
@@ -62,6 +66,10 @@ brought(C2, K) :- step(C2), C1 is C2 - 1, brought(C1, K), \\+ inserting(C2).
 new(O, C) :- new_object(O, K), brought(C, B), K =:= B + 1.
 ended(C) :- brought(C, K), new_objects(N), K >= N.
 live(C2) :- step(C2), C1 is C2 - 1, \\+ ended(C1).
+";
+
+/// Shared rules of the metric setting.
+const METRIC_RULES: &str = "\
 % A bystander hit at a basic action moves by the typical push of that action (hs = 0 if not).
 hs(X, Concept, T, C2, DX, DY) :- hit(X, Concept, T, C2), step_action(Concept, T, A), push_shift(A, DX, DY).
 hs(X, Concept, T, C2, 0.0, 0.0) :- \\+ hit(X, Concept, T, C2).
@@ -90,6 +98,12 @@ pub struct ConceptModel {
     pub pre_shape: [Option<Shape>; 2],
     /// Final relation of O2 seen from O1 → relative frequency, most frequent first (reported).
     pub post: Vec<((u8, u8), f64)>,
+    /// The paper's postconditions: the final relDist of O2 seen from O1 → relative frequency,
+    /// the final relOri → relative frequency (two ADs, as the paper writes them), and O2's
+    /// discretised displacement (dispMag, dispOri; 0 when it did not move) → frequency.
+    pub post_dist: Vec<(u8, f64)>,
+    pub post_ori: Vec<(u8, f64)>,
+    pub post_disp: Vec<((u8, u8), f64)>,
     /// Per demonstration: the displacement (cm) of O1 (from the spot when inserted) and O2.
     pub effects: Vec<[[f64; 2]; 2]>,
     /// The recognised basic actions with their acting object and start place.
@@ -110,6 +124,37 @@ pub fn spot() -> Vector2<f64> {
     )
 }
 
+/// Relative frequencies of counted values, most frequent first (ties in value order).
+fn frequencies<T: Ord + Copy>(counts: impl Iterator<Item = (T, usize)>, n: f64) -> Vec<(T, f64)> {
+    let mut merged: Vec<(T, usize)> = Vec::new();
+    for (v, c) in counts {
+        match merged.iter_mut().find(|(k, _)| *k == v) {
+            Some((_, total)) => *total += c,
+            None => merged.push((v, c)),
+        }
+    }
+    merged.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    merged.into_iter().map(|(v, c)| (v, c as f64 / n)).collect()
+}
+
+/// The value shared by all but at most `dissent` of `values` (the most frequent one, the
+/// first on ties), if any.
+fn agreed_but<T: PartialEq + Copy>(values: impl Iterator<Item = T>, dissent: usize) -> Option<T> {
+    let values: Vec<T> = values.collect();
+    let count = |v: T| values.iter().filter(|x| **x == v).count();
+    let best = values.iter().copied().max_by_key(|v| count(*v))?;
+    (values.len() - count(best) <= dissent).then_some(best)
+}
+
+/// How many demonstrations may disagree on a perceived relation that is still a
+/// precondition: one in five. A centimetre of perception noise on both objects flips a
+/// relation 2 cm from a cluster boundary in about one reading of ten, so with all N required
+/// (the paper's words) most distance preconditions vanished (seed 1, a development seed:
+/// moveAround, moveAway and inaRow lost theirs, and 147 concept sequences became valid).
+pub fn relation_dissent(demos: usize) -> usize {
+    demos / 5
+}
+
 fn agreed<T: PartialEq + Copy>(values: impl Iterator<Item = T>) -> Option<T> {
     let mut first = None;
     for v in values {
@@ -122,20 +167,26 @@ fn agreed<T: PartialEq + Copy>(values: impl Iterator<Item = T>) -> Option<T> {
     first
 }
 
-fn at(s: &State, name: &str) -> Vector2<f64> {
-    cm(&s.objects[s.index_of(name).expect("both objects are on the table")])
+/// Where the robot saw object `name` (cm).
+pub fn seen_at(p: &Percepts, name: &str) -> Vector2<f64> {
+    p.objects
+        .iter()
+        .find(|o| o.name == name)
+        .expect("both objects are on the table")
+        .xy
 }
 
-fn fmt2(v: f64) -> String {
+pub(crate) fn fmt2(v: f64) -> String {
     format!("{:.2}", v + 0.0).replace("-0.00", "0.00")
 }
 
 impl ConceptModel {
     pub fn from_demonstrations(d: &Demonstrations, r: &Recognition) -> ConceptModel {
         let [na, nb] = DEMO_NAMES;
-        let start = |x: &Demo| relation(at(&x.start, na), at(&x.start, nb));
-        let pre_dist = agreed(d.demos.iter().map(|x| start(x).0));
-        let pre_ori = agreed(d.demos.iter().map(|x| start(x).1));
+        let start = |x: &Demo| relation(seen_at(&x.seen_start, na), seen_at(&x.seen_start, nb));
+        let dissent = relation_dissent(d.demos.len());
+        let pre_dist = agreed_but(d.demos.iter().map(|x| start(x).0), dissent);
+        let pre_ori = agreed_but(d.demos.iter().map(|x| start(x).1), dissent);
         let shape = |s: &State, n: &str| {
             s.objects[s.index_of(n).expect("both objects are on the table")].shape
         };
@@ -146,19 +197,28 @@ impl ConceptModel {
         let mut counts: Vec<((u8, u8), usize)> = Vec::new();
         let mut effects = Vec::new();
         for x in &d.demos {
-            let rel = relation(at(&x.end, na), at(&x.end, nb));
+            let rel = relation(seen_at(&x.seen_end, na), seen_at(&x.seen_end, nb));
             match counts.iter_mut().find(|(k, _)| *k == rel) {
                 Some((_, c)) => *c += 1,
                 None => counts.push((rel, 1)),
             }
             let delta = |n: &str| {
-                let v = at(&x.end, n) - at(&x.start, n);
+                let v = seen_at(&x.seen_end, n) - seen_at(&x.seen_start, n);
                 [v.x, v.y]
             };
             effects.push([delta(na), delta(nb)]);
         }
         counts.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
         let n = d.demos.len().max(1) as f64;
+        let post_dist = frequencies(counts.iter().map(|((dist, _), c)| (*dist, *c)), n);
+        let post_ori = frequencies(counts.iter().map(|((_, ori), c)| (*ori, *c)), n);
+        let post_disp = frequencies(
+            effects.iter().map(|[_, o2]| {
+                let disp = Displacement::of(Vector2::new(o2[0], o2[1]));
+                ((disp.mag, disp.ori.unwrap_or(0)), 1)
+            }),
+            n,
+        );
         let post = counts.into_iter().map(|(k, c)| (k, c as f64 / n)).collect();
         // The acting object's mean place before each recognised step (relative to its start).
         let mut script = Vec::new();
@@ -169,7 +229,7 @@ impl ConceptModel {
             for x in &d.demos {
                 if let Some(rec) = x.steps.get(t) {
                     let i = rec.index[s.actor];
-                    let here = rec.before.objects[i].xy - at(&x.start, name);
+                    let here = rec.before.objects[i].xy - seen_at(&x.seen_start, name);
                     offset[0] += here.x / n;
                     offset[1] += here.y / n;
                 }
@@ -187,6 +247,9 @@ impl ConceptModel {
             pre_ori,
             pre_shape,
             post,
+            post_dist,
+            post_ori,
+            post_disp,
             effects,
             script,
             recognised_steps: r.steps.clone(),
@@ -207,16 +270,24 @@ impl ConceptModel {
             && (0..2).all(|i| self.pre_shape[i].is_none_or(|s| s == shapes[i]))
     }
 
-    /// The concept's rules: preconditions, the demonstrated effects, the penalty for executing
-    /// it where its preconditions fail, and its effect on the objects outside it.
-    pub fn rules(&self) -> String {
+    /// The concept's rules: preconditions, the postconditions of the setting, the penalty
+    /// for executing it where its preconditions fail, and its effect on the objects outside it.
+    pub fn rules(&self, setting: Setting) -> String {
         let c = self.concept.name();
         let when = format!("{c}(O1, O2, C2), C1 is C2 - 1, pre({c}, O1, O2, C1)");
         let mut out = String::new();
         self.write_header(&mut out);
         self.write_preconditions(&mut out);
-        self.write_postconditions(&mut out, &when);
-        self.write_bystanders(&mut out, &when);
+        match setting {
+            Setting::Metric => {
+                self.write_postconditions(&mut out, &when);
+                self.write_bystanders(&mut out, &when);
+            }
+            Setting::Paper => {
+                paper::write_postconditions(self, &mut out, &when);
+                paper::write_bystanders(self, &mut out, &when);
+            }
+        }
         out
     }
 
@@ -361,14 +432,23 @@ impl ConceptModel {
 }
 
 /// The shared rules, the interaction facts and every concept's rules: one program.
-pub fn program(models: &[ConceptModel], interactions: &Interactions) -> String {
+pub fn program(models: &[ConceptModel], interactions: &Interactions, setting: Setting) -> String {
     let mut p = String::from(GEOMETRY);
     let s = spot();
     let _ = writeln!(p, "spot({}, {}).", fmt2(s.x), fmt2(s.y));
-    p.push_str(&interactions.facts());
+    match setting {
+        Setting::Metric => {
+            p.push_str(METRIC_RULES);
+            p.push_str(&interactions.facts());
+        }
+        Setting::Paper => {
+            p.push_str(paper::RULES);
+            p.push_str(&interactions.prototype_facts());
+        }
+    }
     for m in models {
         p.push('\n');
-        p.push_str(&m.rules());
+        p.push_str(&m.rules(setting));
     }
     p
 }

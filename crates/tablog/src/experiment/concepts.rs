@@ -12,16 +12,17 @@
 
 use super::affordance::{self, Model, ACTIONS};
 use super::ExperimentError;
+use super::Noise;
 use nalgebra::Vector2;
-use tablog_sim::actions::{execute, Action, Noise, Outcome, INSERT_AT};
-use tablog_sim::perception::{
-    effects, percepts, rel_dist_cluster, sector_of, Effects, Percepts, SensorNoise,
-};
+use tablog_sim::actions::{self, execute, Action, Outcome, INSERT_AT};
+use tablog_sim::perception::{effects, percepts, rel_dist_cluster, sector_of, Effects, Percepts};
 use tablog_sim::rng::{derive, Rng};
 use tablog_sim::{world, Object, Shape, SimError, State};
 
 /// Stream tag of the demonstrations' randomness.
 const DEMO: u64 = 0xde;
+/// Stream tag of the camera's readings during the demonstrations.
+const DEMO_SENSE: u64 = 0xd5;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Concept {
@@ -119,12 +120,15 @@ pub struct StepRecord {
 }
 
 /// One demonstration: the scene before the concept, the concept's start (after the insertion,
-/// for an inserting concept), each step, the end.
+/// for an inserting concept), each step, the end; the robot learns from what it perceived of
+/// them (`seen_start`, `seen_end`, the steps' percepts), never from the simulator's poses.
 #[derive(Clone, Debug)]
 pub struct Demo {
     pub initial: State,
     pub start: State,
     pub end: State,
+    pub seen_start: Percepts,
+    pub seen_end: Percepts,
     pub steps: Vec<StepRecord>,
     pub outcomes: Vec<Outcome>,
 }
@@ -140,18 +144,22 @@ pub fn relation(a: Vector2<f64>, b: Vector2<f64>) -> (u8, u8) {
     (rel_dist_cluster((b - a).norm()), sector_of(b - a))
 }
 
-/// The percepts of a state (exact positions, touching from the physics).
-pub fn perceive(state: &State) -> Percepts {
-    percepts(state, world::touching(state), &SensorNoise::NONE)
+/// The camera's reading `seed` of a state: centres with the perception noise, touching from
+/// the physics (contact is seen from the overlap of segmented areas, which a centimetre of
+/// noise does not change).
+pub fn perceive(state: &State, noise: &Noise, seed: u64) -> Percepts {
+    percepts(state, world::touching(state), &noise.sensor(seed))
 }
 
-/// Runs one action; a failed precondition (a grasp that cannot be done) is `Ok(None)`.
+/// Runs one action under the arm's noise; a failed precondition (a grasp that cannot be done)
+/// is `Ok(None)`.
 pub fn try_action(
     state: &State,
     action: &Action,
+    arm: &actions::Noise,
     rng: &mut Rng,
 ) -> Result<Option<Outcome>, SimError> {
-    match execute(state, action, &Noise::scaled(1.0), rng) {
+    match execute(state, action, arm, rng) {
         Ok(o) => Ok(Some(o)),
         Err(SimError::ActionFailed { .. }) => Ok(None),
         Err(e) => Err(e),
@@ -176,12 +184,18 @@ pub fn execute_concept(
     shape: Shape,
     script: &[(&'static str, Role)],
     state: &State,
+    arm: &actions::Noise,
     rng: &mut Rng,
 ) -> Result<Option<(State, Vec<Outcome>)>, SimError> {
     let mut outcomes = Vec::new();
     let mut now = state.clone();
     if concept.inserts() {
-        match try_action(&now, &Action::Insert(objects[0].to_string(), shape), rng)? {
+        match try_action(
+            &now,
+            &Action::Insert(objects[0].to_string(), shape),
+            arm,
+            rng,
+        )? {
             Some(o) => {
                 now = o.after.clone();
                 outcomes.push(o);
@@ -190,7 +204,7 @@ pub fn execute_concept(
         }
     }
     for (verb, role) in script {
-        if let Some(o) = try_action(&now, &action(verb, objects[*role]), rng)? {
+        if let Some(o) = try_action(&now, &action(verb, objects[*role]), arm, rng)? {
             now = o.after.clone();
             outcomes.push(o);
         }
@@ -209,9 +223,18 @@ fn demo_shapes(i: usize) -> [Shape; 2] {
     [Shape::ALL[i % 2], Shape::ALL[(i / 2) % 2]]
 }
 
-/// One demonstration of `concept`, drawn from its own random stream.
-fn demonstrate(concept: Concept, seed: u64, i: usize) -> Result<Demo, ExperimentError> {
-    let mut rng = Rng::new(derive(seed, DEMO, (concept as u64) * 1000 + i as u64));
+/// One demonstration of `concept`, drawn from its own random stream, seen through the
+/// robot's camera (reading `k` of the demonstration is the state after its `k`-th action).
+fn demonstrate(
+    concept: Concept,
+    seed: u64,
+    i: usize,
+    noise: &Noise,
+) -> Result<Demo, ExperimentError> {
+    let stream = (concept as u64) * 1000 + i as u64;
+    let mut rng = Rng::new(derive(seed, DEMO, stream));
+    let reading = |k: usize| derive(seed, DEMO_SENSE, stream * 100 + k as u64);
+    let arm = noise.arm();
     let shapes = demo_shapes(i);
     let [dx, dy] = concept.layout(i);
     let home = if concept.inserts() {
@@ -253,7 +276,7 @@ fn demonstrate(concept: Concept, seed: u64, i: usize) -> Result<Demo, Experiment
         let mut now = initial.clone();
         let mut outcomes = Vec::new();
         if concept.inserts() {
-            let Some(o) = try_action(&now, &Action::Insert(na.into(), shapes[0]), &mut rng)
+            let Some(o) = try_action(&now, &Action::Insert(na.into(), shapes[0]), &arm, &mut rng)
                 .map_err(ExperimentError::sim("demonstration"))?
             else {
                 continue;
@@ -264,17 +287,17 @@ fn demonstrate(concept: Concept, seed: u64, i: usize) -> Result<Demo, Experiment
         let start = now.clone();
         let mut steps = Vec::new();
         let mut failed = false;
-        for (verb, role) in concept.script() {
-            let before = perceive(&now);
+        for (k, (verb, role)) in concept.script().iter().enumerate() {
+            let before = perceive(&now, noise, reading(k));
             let index = [
                 now.index_of(na).expect("O1 is on the table"),
                 now.index_of(nb).expect("O2 is on the table"),
             ];
-            match try_action(&now, &action(verb, DEMO_NAMES[*role]), &mut rng)
+            match try_action(&now, &action(verb, DEMO_NAMES[*role]), &arm, &mut rng)
                 .map_err(ExperimentError::sim("demonstration"))?
             {
                 Some(o) => {
-                    let eff = effects(&o, &SensorNoise::NONE, &SensorNoise::NONE);
+                    let eff = effects(&o, &noise.sensor(reading(k)), &noise.sensor(reading(k + 1)));
                     steps.push(StepRecord {
                         truth: verb,
                         true_actor: *role,
@@ -294,8 +317,11 @@ fn demonstrate(concept: Concept, seed: u64, i: usize) -> Result<Demo, Experiment
         if failed {
             continue;
         }
+        let steps_done = steps.len();
         return Ok(Demo {
             initial,
+            seen_start: perceive(&start, noise, reading(0)),
+            seen_end: perceive(&now, noise, reading(steps_done)),
             start,
             end: now,
             steps,
@@ -309,14 +335,18 @@ fn demonstrate(concept: Concept, seed: u64, i: usize) -> Result<Demo, Experiment
 }
 
 /// `n` demonstrations of every concept.
-pub fn demonstrate_all(seed: u64, n: usize) -> Result<Vec<Demonstrations>, ExperimentError> {
+pub fn demonstrate_all(
+    seed: u64,
+    n: usize,
+    noise: &Noise,
+) -> Result<Vec<Demonstrations>, ExperimentError> {
     Concept::ALL
         .iter()
         .map(|&concept| {
             Ok(Demonstrations {
                 concept,
                 demos: (0..n)
-                    .map(|i| demonstrate(concept, seed, i))
+                    .map(|i| demonstrate(concept, seed, i, noise))
                     .collect::<Result<_, _>>()?,
             })
         })

@@ -19,40 +19,32 @@
 //! - **Score**: an object is placed when it ends within 5 cm of its position in the goal.
 
 use super::affordance::Interactions;
-use super::concept_model::{self, cm, spot, ConceptModel};
-use super::concepts::{execute_concept, relation, Concept};
-use super::{ExperimentError, Options};
-use nalgebra::Vector2;
-use std::fmt::{self, Write};
+use super::concept_model::{cm, spot, ConceptModel};
+use super::concepts::{execute_concept, perceive, Concept};
+use super::program::{candidates, planning_program, shape_of};
+use super::{ExperimentError, Noise, Options, Setting};
+use std::fmt;
 use std::path::Path;
 use std::time::{Duration, Instant};
 use tablog_core::diagnostics::ErrorClass;
 use tablog_core::session::DtSearch;
 use tablog_core::Term;
-use tablog_sim::actions::Outcome;
+use tablog_sim::actions::{self, Outcome};
+use tablog_sim::perception::Percepts;
 use tablog_sim::rng::{derive, Rng};
 use tablog_sim::{render, Object, Shape, State};
 
 const ENUMERATE: u64 = 0xe1;
 const GOAL: u64 = 0x90;
 const RUN: u64 = 0x7a;
+/// Stream tags of the camera's readings of a goal configuration and during a run.
+const GOAL_SENSE: u64 = 0x95;
+const RUN_SENSE: u64 = 0x7b;
 
 /// The initial scene's objects (cm); shapes are drawn per goal.
 pub const INITIAL: [(&str, [f64; 2]); 2] = [("o1", [0.0, -4.0]), ("o2", [8.0, -1.0])];
 /// Names of the objects brought in, in order.
 pub const NEW: [&str; 2] = ["o3", "o4"];
-/// Reward weights.
-const EXACT: f64 = 10.0;
-const ADJACENT: f64 = 3.0;
-/// Reward for a pair whose offset is within [`PLACED_CM`] of the goal's.
-const CLOSE: f64 = 10.0;
-const UNDEFINED: f64 = -100.0;
-/// Penalty for a goal pair of objects on the table that is not within [`PLACED_CM`] of its goal
-/// offset where the lookahead ends: as much as the pair could earn ([`EXACT`] twice and
-/// [`CLOSE`]). Pairs of objects not yet brought in count neither way, so a one-concept
-/// lookahead moves a misplaced object before it inserts the last one (which ends the run):
-/// without it, inserting paid at once and the object left to move stayed where it was.
-const LOST: f64 = -(2.0 * EXACT + CLOSE);
 /// Circuit size beyond which a planning step retries with a shorter lookahead.
 const PLANNING_NODES: usize = 2_000_000;
 /// Distance (cm) within which an object counts as placed.
@@ -82,7 +74,10 @@ pub struct Goal {
     pub sequence: Vec<Step>,
     pub initial: State,
     pub shapes: [Shape; 4],
+    /// The goal configuration (its places are the targets of the 5 cm test).
     pub state: State,
+    /// The robot's perception of it (what the planner is given as the goal).
+    pub seen: Percepts,
 }
 
 /// The `horizon` of a run that replays the goal's own concept sequence with the recognised
@@ -99,17 +94,29 @@ pub struct Run {
     pub final_state: State,
     /// Per object o1..o4: distance to its target (cm), `None` when it never came in.
     pub errors: Vec<Option<f64>>,
+    /// The same as the robot perceives the final scene and the goal.
+    pub seen_errors: Vec<Option<f64>>,
     pub step_times: Vec<Duration>,
     pub outcomes: Vec<Outcome>,
 }
 
 impl Run {
+    /// Objects not within [`PLACED_CM`] of their targets (true places).
     pub fn misplaced(&self) -> usize {
-        self.errors
-            .iter()
-            .filter(|e| e.is_none_or(|d| d > PLACED_CM))
-            .count()
+        misplaced(&self.errors)
     }
+
+    /// Objects the robot sees more than [`PLACED_CM`] from where it saw them in the goal.
+    pub fn misplaced_seen(&self) -> usize {
+        misplaced(&self.seen_errors)
+    }
+}
+
+fn misplaced(errors: &[Option<f64>]) -> usize {
+    errors
+        .iter()
+        .filter(|e| e.is_none_or(|d| d > PLACED_CM))
+        .count()
 }
 
 #[derive(Clone, Debug)]
@@ -119,7 +126,8 @@ pub struct Evaluation {
     pub runs: Vec<Run>,
 }
 
-fn initial_state(shapes: [Shape; 2]) -> State {
+/// The initial scene with the given shapes of o1 and o2.
+pub fn initial_state(shapes: [Shape; 2]) -> State {
     let objects = INITIAL
         .iter()
         .zip(shapes)
@@ -135,35 +143,6 @@ fn model_of(models: &[ConceptModel], c: Concept) -> &ConceptModel {
         .iter()
         .find(|m| m.concept == c)
         .expect("a model for every concept")
-}
-
-/// The next object to bring in, given the objects on the table.
-fn next_new(state: &State) -> Option<&'static str> {
-    NEW.iter().copied().find(|n| state.index_of(n).is_none())
-}
-
-/// Every concept instance applicable in form (right objects on the table).
-fn candidates(state: &State) -> Vec<Step> {
-    let names: Vec<String> = state.objects.iter().map(|o| o.name.clone()).collect();
-    let mut out = Vec::new();
-    for c in Concept::ALL {
-        if c.inserts() {
-            if let Some(n) = next_new(state) {
-                out.extend(names.iter().map(|o2| Step {
-                    concept: c,
-                    objects: [n.to_string(), o2.clone()],
-                }));
-            }
-        } else {
-            for a in &names {
-                out.extend(names.iter().filter(|b| *b != a).map(|b| Step {
-                    concept: c,
-                    objects: [a.clone(), b.clone()],
-                }));
-            }
-        }
-    }
-    out
 }
 
 /// Whether a step's preconditions hold in a state (`new_shape`: the next object's shape).
@@ -188,6 +167,7 @@ fn execute_step(
     state: &State,
     shape: Shape,
     demonstrator: bool,
+    arm: &actions::Noise,
     rng: &mut Rng,
 ) -> Result<Option<(State, Vec<Outcome>)>, ExperimentError> {
     let script = if demonstrator {
@@ -201,14 +181,28 @@ fn execute_step(
         shape,
         &script,
         state,
+        arm,
         rng,
     )
     .map_err(ExperimentError::sim("execution"))
 }
 
+/// Everything a planning step uses: the learned models, the setting, and the robot's noise.
+#[derive(Clone, Copy, Debug)]
+pub struct Planner<'a> {
+    pub models: &'a [ConceptModel],
+    pub interactions: &'a Interactions,
+    pub setting: Setting,
+    pub noise: Noise,
+}
+
+fn names(state: &State) -> Vec<String> {
+    state.objects.iter().map(|o| o.name.clone()).collect()
+}
+
 /// Depth-first enumeration of the valid three-concept sequences.
 fn enumerate(
-    models: &[ConceptModel],
+    planner: &Planner,
     seed: u64,
     state: &State,
     prefix: &mut Vec<Step>,
@@ -222,14 +216,14 @@ fn enumerate(
         return Ok(());
     }
     let left = 3 - prefix.len();
-    for step in candidates(state) {
+    for step in candidates(&names(state)) {
         let inserts_now = inserted + usize::from(step.concept.inserts());
         // Two insertions in all, the last concept inserting.
         if inserts_now > 2 || inserts_now + (left - 1) < 2 || (left == 1 && !step.concept.inserts())
         {
             continue;
         }
-        if !applicable(models, &step, state, Shape::Cube) {
+        if !applicable(planner.models, &step, state, Shape::Cube) {
             continue;
         }
         let mut rng = Rng::new(derive(
@@ -237,40 +231,42 @@ fn enumerate(
             ENUMERATE,
             out.len() as u64 * 31 + prefix.len() as u64,
         ));
-        if let Some((next, _)) = execute_step(models, &step, state, Shape::Cube, true, &mut rng)? {
+        let arm = planner.noise.arm();
+        if let Some((next, _)) = execute_step(
+            planner.models,
+            &step,
+            state,
+            Shape::Cube,
+            true,
+            &arm,
+            &mut rng,
+        )? {
             prefix.push(step);
-            enumerate(models, seed, &next, prefix, out)?;
+            enumerate(planner, seed, &next, prefix, out)?;
             prefix.pop();
         }
     }
     Ok(())
 }
 
-fn shape_of(shapes: &[Shape; 4], name: &str) -> Shape {
-    let i = INITIAL
-        .iter()
-        .map(|(n, _)| *n)
-        .chain(NEW)
-        .position(|n| n == name)
-        .unwrap_or(0);
-    shapes[i]
-}
-
 /// Executes a sequence from the initial scene; `None` when a precondition fails on the way.
+/// The goal is perceived through the camera reading `reading`.
 fn make_goal(
-    models: &[ConceptModel],
+    planner: &Planner,
     sequence: &[Step],
     shapes: [Shape; 4],
+    reading: u64,
     rng: &mut Rng,
 ) -> Result<Option<Goal>, ExperimentError> {
     let initial = initial_state([shapes[0], shapes[1]]);
     let mut state = initial.clone();
+    let arm = planner.noise.arm();
     for step in sequence {
         let shape = shape_of(&shapes, &step.objects[0]);
-        if !applicable(models, step, &state, shape) {
+        if !applicable(planner.models, step, &state, shape) {
             return Ok(None);
         }
-        match execute_step(models, step, &state, shape, true, rng)? {
+        match execute_step(planner.models, step, &state, shape, true, &arm, rng)? {
             Some((next, _)) => state = next,
             None => return Ok(None),
         }
@@ -279,180 +275,9 @@ fn make_goal(
         sequence: sequence.to_vec(),
         initial,
         shapes,
+        seen: perceive(&state, &planner.noise, reading),
         state,
     }))
-}
-
-/// Concept instances that may apply at a later step of the lookahead (objects not yet
-/// brought in included; the preconditions sort them out).
-fn later_candidates(state: &State) -> Vec<Step> {
-    let absent: Vec<&str> = NEW
-        .iter()
-        .copied()
-        .filter(|n| state.index_of(n).is_none())
-        .collect();
-    let mut names: Vec<String> = state.objects.iter().map(|o| o.name.clone()).collect();
-    names.extend(absent.iter().map(|n| n.to_string()));
-    let mut out = Vec::new();
-    for c in Concept::ALL {
-        for a in &names {
-            if c.inserts() != absent.contains(&a.as_str()) {
-                continue;
-            }
-            out.extend(names.iter().filter(|b| *b != a).map(|b| Step {
-                concept: c,
-                objects: [a.clone(), b.clone()],
-            }));
-        }
-    }
-    out
-}
-
-/// The planning program: concept models, the perceived state (step 0), one decision AD per
-/// step of the lookahead (`horizon` concepts), and the rewards on the state in which the run
-/// ends (after the last step, or after the concept that brings in the last object).
-pub fn planning_program(
-    models: &[ConceptModel],
-    interactions: &Interactions,
-    state: &State,
-    goal: &State,
-    shapes: &[Shape; 4],
-    horizon: usize,
-) -> String {
-    let mut p = concept_model::program(models, interactions);
-    for c in 1..=horizon {
-        let _ = writeln!(p, "step({c}).");
-    }
-    write_perceived(&mut p, state, shapes);
-    write_decisions(&mut p, state, horizon);
-    write_end_state(&mut p, horizon);
-    // Every pair of the goal, and each object seen from the insertion spot (the robot's one
-    // landmark: it tells a row on the left from a column in front).
-    let mut pairs: Vec<(String, Vector2<f64>, String, Vector2<f64>)> = Vec::new();
-    for (i, a) in goal.objects.iter().enumerate() {
-        pairs.push(("spot".into(), spot(), a.name.clone(), cm(a)));
-        for b in &goal.objects[i + 1..] {
-            pairs.push((a.name.clone(), cm(a), b.name.clone(), cm(b)));
-        }
-    }
-    for (x, pa, y, pb) in &pairs {
-        write_pair_rewards(&mut p, x, *pa, y, *pb);
-    }
-    p
-}
-
-/// The perceived state (step 0): positions and shapes, and the objects still to bring in.
-fn write_perceived(p: &mut String, state: &State, shapes: &[Shape; 4]) {
-    p.push_str("\n% The perceived state (step 0) and the objects still to bring in.\n");
-    for o in &state.objects {
-        let c = cm(o);
-        let _ = writeln!(
-            p,
-            "pos({}, {:.2}, {:.2}, 0). shape({}, {}).",
-            o.name,
-            c.x + 0.0,
-            c.y + 0.0,
-            o.name,
-            o.shape.name()
-        );
-    }
-    for (k, n) in NEW.iter().enumerate() {
-        if state.index_of(n).is_none() {
-            let _ = writeln!(p, "shape({n}, {}).", shape_of(shapes, n).name());
-        }
-        let _ = writeln!(p, "new_object({n}, {}).", k + 1);
-    }
-    let _ = writeln!(
-        p,
-        "new_objects({}). brought(0, {}).",
-        NEW.len(),
-        NEW.iter().filter(|n| state.index_of(n).is_some()).count()
-    );
-}
-
-/// One decision AD per step: the applicable concept instances.
-fn write_decisions(p: &mut String, state: &State, horizon: usize) {
-    p.push_str("\n% One concept per step.\n");
-    for c in 1..=horizon {
-        let steps = if c == 1 {
-            candidates(state)
-        } else {
-            later_candidates(state)
-        };
-        let decisions: Vec<String> = steps
-            .iter()
-            .map(|s| {
-                format!(
-                    "?::{}({},{},{c})",
-                    s.concept.name(),
-                    s.objects[0],
-                    s.objects[1]
-                )
-            })
-            .collect();
-        let _ = writeln!(p, "{}.", decisions.join("; "));
-    }
-}
-
-/// The state where the run ends, the relations read off it, and the penalty for executing a
-/// concept where its preconditions fail.
-fn write_end_state(p: &mut String, horizon: usize) {
-    p.push_str("\n% Rewards: the goal's relations in the state where the run ends.\n");
-    let _ = writeln!(
-        p,
-        "endstep(C) :- step(C), live(C), ended(C).\nendstep({horizon}) :- \\+ ended({horizon})."
-    );
-    p.push_str(
-        "final(A, B, D, R) :- endstep(C), rel(A, B, D, R, C).\nundefined_live(C) :- undefined(C), live(C).\n\
-         on_table(spot, C) :- endstep(C).\non_table(O, C) :- endstep(C), pos(O, _, _, 0).\n\
-         on_table(O, C) :- endstep(C), new_object(O, K), brought(C, B), K =< B.\n",
-    );
-    let _ = writeln!(
-        p,
-        "% The finest relation: B's offset from A within {PLACED_CM} cm of the goal's offset (GX, GY).\n\
-         offset(A, B, X, Y, C) :- pos(A, AX, AY, C), pos(B, BX, BY, C), A \\== B, X is BX - AX, Y is BY - AY.\n\
-         offset(spot, B, X, Y, C) :- spot(SX, SY), pos(B, BX, BY, C), X is BX - SX, Y is BY - SY.\n\
-         final_close(A, B, GX, GY) :- endstep(C), offset(A, B, X, Y, C),\n    \
-         (X - GX) * (X - GX) + (Y - GY) * (Y - GY) < {}.",
-        PLACED_CM * PLACED_CM
-    );
-    for c in 1..=horizon {
-        let _ = writeln!(p, "utility(undefined_live({c}), {UNDEFINED}).");
-    }
-}
-
-/// The rewards of one goal pair: B (`y`, at `pb` in the goal) seen from A (`x`, at `pa`).
-fn write_pair_rewards(p: &mut String, x: &str, pa: Vector2<f64>, y: &str, pb: Vector2<f64>) {
-    let (gd, gr) = relation(pa, pb);
-    let adj_d: Vec<u8> = [gd.wrapping_sub(1), gd + 1]
-        .into_iter()
-        .filter(|d| (1..=4).contains(d))
-        .collect();
-    let adj_r = [(gr + 6) % 8 + 1, gr % 8 + 1];
-    let _ = writeln!(p, "goal_dist({x},{y}) :- final({x}, {y}, {gd}, _).");
-    let _ = writeln!(p, "goal_ori({x},{y}) :- final({x}, {y}, _, {gr}).");
-    for d in adj_d {
-        let _ = writeln!(p, "near_dist({x},{y}) :- final({x}, {y}, {d}, _).");
-    }
-    for r in adj_r {
-        let _ = writeln!(p, "near_ori({x},{y}) :- final({x}, {y}, _, {r}).");
-    }
-    let _ = writeln!(
-        p,
-        "utility(goal_dist({x},{y}), {EXACT}). utility(goal_ori({x},{y}), {EXACT})."
-    );
-    let _ = writeln!(
-        p,
-        "utility(near_dist({x},{y}), {ADJACENT}). utility(near_ori({x},{y}), {ADJACENT})."
-    );
-    let g = pb - pa;
-    let _ = writeln!(
-        p,
-        "goal_close({x},{y}) :- final_close({x}, {y}, {:.2}, {:.2}).\nutility(goal_close({x},{y}), {CLOSE}).\n\
-         lost({x},{y}) :- endstep(C), on_table({x}, C), on_table({y}, C), \\+ goal_close({x},{y}).\nutility(lost({x},{y}), {LOST}).",
-        g.x + 0.0,
-        g.y + 0.0
-    );
 }
 
 /// A decision atom `nextTo(o3,o1,1)` as (step number, step).
@@ -471,22 +296,22 @@ fn decision_step(decision: &Term) -> Option<(usize, Step)> {
     }
 }
 
-/// The first concept of the best plan for the current state, by `tablog dt`'s exact solver.
-/// When the lookahead's circuit grows past [`PLANNING_NODES`] nodes, the step is planned
-/// again one concept less far.
+/// The first concept of the best plan for the perceived state `seen`, by `tablog dt`'s exact
+/// solver. When the lookahead's circuit grows past [`PLANNING_NODES`] nodes, the step is
+/// planned again one concept less far.
 pub fn plan_step(
-    models: &[ConceptModel],
-    interactions: &Interactions,
-    state: &State,
+    planner: &Planner,
+    seen: &Percepts,
     goal: &Goal,
     horizon: usize,
     dump: Option<&Path>,
 ) -> Result<Option<Step>, ExperimentError> {
     let text = planning_program(
-        models,
-        interactions,
-        state,
-        &goal.state,
+        planner.models,
+        planner.interactions,
+        planner.setting,
+        seen,
+        &goal.seen,
         &goal.shapes,
         horizon,
     );
@@ -513,7 +338,7 @@ pub fn plan_step(
                     )
                 }) =>
         {
-            return plan_step(models, interactions, state, goal, horizon - 1, dump);
+            return plan_step(planner, seen, goal, horizon - 1, dump);
         }
         Err(d) => return Err(ExperimentError::inference("planning", &session.sources, &d)),
     };
@@ -528,15 +353,36 @@ pub fn plan_step(
         .map(|(_, s)| s))
 }
 
+/// The distance of every goal object from its target in `end`, `None` when it is absent.
+fn distances(
+    goal: &[(String, nalgebra::Vector2<f64>)],
+    end: &[(String, nalgebra::Vector2<f64>)],
+) -> Vec<Option<f64>> {
+    goal.iter()
+        .map(|(name, target)| {
+            end.iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, at)| (at - target).norm())
+        })
+        .collect()
+}
+
 fn run_goal(
-    models: &[ConceptModel],
-    interactions: &Interactions,
+    planner: &Planner,
     goal: &Goal,
     index: usize,
     horizon: usize,
     options: &Options,
 ) -> Result<Run, ExperimentError> {
     let mut rng = Rng::new(derive(options.seed, RUN, index as u64));
+    let reading = |step: usize| {
+        derive(
+            options.seed,
+            RUN_SENSE,
+            (index as u64) * 10_000 + (horizon as u64) * 100 + step as u64,
+        )
+    };
+    let arm = planner.noise.arm();
     let mut state = goal.initial.clone();
     let (mut plan, mut step_times, mut outcomes) = (Vec::new(), Vec::new(), Vec::new());
     while plan.len() < options.max_plan {
@@ -551,7 +397,9 @@ fn run_goal(
         let next = if horizon == REPLAY_HORIZON {
             goal.sequence.get(plan.len()).cloned()
         } else {
-            plan_step(models, interactions, &state, goal, horizon, dump.as_deref())?
+            // The planner's state is what the camera sees, never the simulator's poses.
+            let seen = perceive(&state, &planner.noise, reading(plan.len()));
+            plan_step(planner, &seen, goal, horizon, dump.as_deref())?
         };
         let Some(step) = next else {
             break;
@@ -559,7 +407,8 @@ fn run_goal(
         step_times.push(started.elapsed());
         let shape = shape_of(&goal.shapes, &step.objects[0]);
         let brought_last = step.concept.inserts() && step.objects[0] == NEW[NEW.len() - 1];
-        if let Some((next, mut outs)) = execute_step(models, &step, &state, shape, false, &mut rng)?
+        if let Some((next, mut outs)) =
+            execute_step(planner.models, &step, &state, shape, false, &arm, &mut rng)?
         {
             state = next;
             outcomes.append(&mut outs);
@@ -569,22 +418,22 @@ fn run_goal(
             break;
         }
     }
-    let errors = goal
-        .state
-        .objects
-        .iter()
-        .map(|g| {
-            state
-                .index_of(&g.name)
-                .map(|i| (cm(&state.objects[i]) - cm(g)).norm())
-        })
-        .collect();
+    let places = |s: &State| -> Vec<(String, nalgebra::Vector2<f64>)> {
+        s.objects.iter().map(|o| (o.name.clone(), cm(o))).collect()
+    };
+    let seen_places = |p: &Percepts| -> Vec<(String, nalgebra::Vector2<f64>)> {
+        p.objects.iter().map(|o| (o.name.clone(), o.xy)).collect()
+    };
+    let errors = distances(&places(&goal.state), &places(&state));
+    let final_seen = perceive(&state, &planner.noise, reading(options.max_plan + 1));
+    let seen_errors = distances(&seen_places(&goal.seen), &seen_places(&final_seen));
     Ok(Run {
         goal: index,
         horizon,
         plan,
         final_state: state,
         errors,
+        seen_errors,
         step_times,
         outcomes,
     })
@@ -600,14 +449,13 @@ fn write_file(path: &Path, text: &str) -> Result<(), ExperimentError> {
 
 /// Valid sequences, goals and one planned run per goal.
 pub fn evaluate(
-    models: &[ConceptModel],
-    interactions: &Interactions,
+    planner: &Planner,
     options: &Options,
     horizons: &[usize],
 ) -> Result<Evaluation, ExperimentError> {
     let mut valid_sequences = Vec::new();
     enumerate(
-        models,
+        planner,
         options.seed,
         &initial_state([Shape::Cube, Shape::Cube]),
         &mut Vec::new(),
@@ -628,7 +476,8 @@ pub fn evaluate(
         let mut made = false;
         for _attempt in 0..10 {
             let shapes = [0; 4].map(|_| Shape::ALL[rng.below(2)]);
-            if let Some(g) = make_goal(models, &valid_sequences[s], shapes, &mut rng)? {
+            let reading = derive(options.seed, GOAL_SENSE, k as u64);
+            if let Some(g) = make_goal(planner, &valid_sequences[s], shapes, reading, &mut rng)? {
                 goals.push(g);
                 made = true;
                 break;
@@ -645,7 +494,7 @@ pub fn evaluate(
     let done: Vec<Result<Run, ExperimentError>> = {
         use rayon::prelude::*;
         jobs.par_iter()
-            .map(|&(horizon, i)| run_goal(models, interactions, &goals[i], i, horizon, options))
+            .map(|&(horizon, i)| run_goal(planner, &goals[i], i, horizon, options))
             .collect()
     };
     let mut runs = Vec::new();

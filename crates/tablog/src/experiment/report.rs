@@ -3,7 +3,9 @@
 
 use super::affordance::ACTIONS;
 use super::concept_model;
+use super::concepts;
 use super::planner::{self, PLACED_CM};
+use super::program;
 use super::Results;
 use std::fmt::Write;
 use std::path::Path;
@@ -22,7 +24,11 @@ pub fn concept_program(r: &Results) -> String {
     let mut p = String::from(
         "% Concept models learned from the demonstrations (tablog experiment placement).\n",
     );
-    p.push_str(&concept_model::program(&r.concept_models, &r.interactions));
+    p.push_str(&concept_model::program(
+        &r.concept_models,
+        &r.interactions,
+        r.setting,
+    ));
     p
 }
 
@@ -235,11 +241,12 @@ pub fn write(r: &Results, dir: &Path) -> std::io::Result<()> {
     if let Some(g) = r.evaluation.goals.first() {
         std::fs::write(
             dir.join("planning_example.pl"),
-            planner::planning_program(
+            program::planning_program(
                 &r.concept_models,
                 &r.interactions,
-                &g.initial,
-                &g.state,
+                r.setting,
+                &concepts::perceive(&g.initial, &r.noise, 0),
+                &g.seen,
                 &g.shapes,
                 2,
             ),
