@@ -5,7 +5,7 @@
 use std::process::Command;
 use std::sync::OnceLock;
 use tablog::experiment::affordance::{self, Model};
-use tablog::experiment::concept_model::{ConceptModel, Interactions};
+use tablog::experiment::concept_model::{seen_at, ConceptModel, Interactions};
 use tablog::experiment::concepts::{self, Concept, Demonstrations, Recognition};
 use tablog::experiment::planner::{self, Goal, Planner, Step};
 use tablog::experiment::{concepts::perceive, program, Noise, Setting};
@@ -319,4 +319,160 @@ fn a_short_placement_run_end_to_end_is_deterministic() {
         "same seed, same report, on all cores and on one"
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_paper_settings_postconditions_are_the_perceived_frequencies() {
+    let f = fixture();
+    for (m, d) in f.models.iter().zip(&f.demonstrations) {
+        // Counted here from what the camera saw at each demonstration's end.
+        let mut dist = std::collections::BTreeMap::new();
+        let mut ori = std::collections::BTreeMap::new();
+        for x in &d.demos {
+            let (dd, rr) = concepts::relation(seen_at(&x.seen_end, "a"), seen_at(&x.seen_end, "b"));
+            *dist.entry(dd).or_insert(0usize) += 1;
+            *ori.entry(rr).or_insert(0usize) += 1;
+        }
+        let n = d.demos.len() as f64;
+        let sorted = |v: &[(u8, f64)]| {
+            let mut v = v.to_vec();
+            v.sort_by_key(|x| x.0);
+            v
+        };
+        let expect = |m: &std::collections::BTreeMap<u8, usize>| {
+            m.iter()
+                .map(|(k, c)| (*k, *c as f64 / n))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(sorted(&m.post_dist), expect(&dist), "{:?}", m.concept);
+        assert_eq!(sorted(&m.post_ori), expect(&ori), "{:?}", m.concept);
+        // The rules carry them as one AD each.
+        let rules = m.rules(Setting::Paper);
+        let (best, p) = m.post_dist[0];
+        assert!(
+            rules.contains(&format!(
+                "{}::post_dist({}, {best}, O1, O2, C2)",
+                tablog_core::ir::pretty::format_float(p),
+                m.concept.name()
+            )),
+            "{rules}"
+        );
+    }
+}
+
+#[test]
+fn the_planner_sees_the_scene_through_the_camera() {
+    let f = fixture();
+    let state = State {
+        objects: vec![cube("o1", 0.0, -4.0), cube("o2", 8.0, -1.0)],
+    };
+    let program = |sigma: f64| {
+        let noise = Noise {
+            perception_cm: sigma,
+            ..Noise::default()
+        };
+        let seen = perceive(&state, &noise, 42);
+        program::planning_program(
+            &f.models,
+            &f.interactions,
+            Setting::Paper,
+            &seen,
+            &seen,
+            &[Shape::Cube; 4],
+            1,
+        )
+    };
+    let positions = |text: &str| -> Vec<String> {
+        text.lines()
+            .filter(|l| l.starts_with("pos(o"))
+            .map(str::to_string)
+            .collect()
+    };
+    let exact = positions(&program(0.0));
+    assert_eq!(
+        exact,
+        [
+            "pos(o1, 0.00, -4.00, 0). shape(o1, cube).",
+            "pos(o2, 8.00, -1.00, 0). shape(o2, cube)."
+        ]
+    );
+    let noisy = positions(&program(2.0));
+    assert_eq!(noisy.len(), 2);
+    assert_ne!(
+        noisy, exact,
+        "a camera with noise changes the planner's state"
+    );
+    assert_eq!(noisy, positions(&program(2.0)), "one reading, one state");
+}
+
+/// The small fixed configuration without perception noise: 400 training trials, 5
+/// demonstrations, 6 goals, seed 1 (learned once for the tests that use it).
+fn exact_fixture() -> &'static (Vec<ConceptModel>, Interactions) {
+    static F: OnceLock<(Vec<ConceptModel>, Interactions)> = OnceLock::new();
+    F.get_or_init(|| {
+        let noise = Noise {
+            perception_cm: 0.0,
+            ..Noise::default()
+        };
+        let (train, _) = affordance::explore(1, 400, 0, &noise).expect("exploration runs");
+        let model = affordance::learn(&train, 1).expect("the model is learned");
+        let demonstrations = concepts::demonstrate_all(1, 5, &noise).expect("demonstrations run");
+        let models = demonstrations
+            .iter()
+            .map(|d| {
+                let r = concepts::recognise(&model, d).expect("recognition runs");
+                ConceptModel::from_demonstrations(d, &r)
+            })
+            .collect();
+        let interactions = affordance::interactions(&model, &train).expect("interactions");
+        (models, interactions)
+    })
+}
+
+#[test]
+fn both_settings_place_a_known_share_of_a_small_fixed_configuration() {
+    let (models, interactions) = exact_fixture();
+    let options = tablog::experiment::Options {
+        goals: 6,
+        horizons: vec![1],
+        ..Default::default()
+    };
+    let placed = |setting: Setting, sigma: f64| {
+        let planner = Planner {
+            models,
+            interactions,
+            setting,
+            noise: Noise {
+                perception_cm: sigma,
+                ..Noise::default()
+            },
+        };
+        let e = planner::evaluate(&planner, &options, &options.horizons).expect("runs");
+        let count = |h: usize| {
+            e.runs
+                .iter()
+                .filter(|r| r.horizon == h && r.misplaced() == 0)
+                .count()
+        };
+        (count(planner::REPLAY_HORIZON), count(1))
+    };
+    // Measured 2026-12-24: replay 5, paper 0 (its one-concept planner inserts instead of
+    // rearranging, docs/experiment.md), metric 5 with an exact camera and 2 with the paper's.
+    // The bands are that ±1 (a change beyond them changes the documented results).
+    let (paper, metric, noisy) = (
+        placed(Setting::Paper, 0.0),
+        placed(Setting::Metric, 0.0),
+        placed(Setting::Metric, 1.0),
+    );
+    assert!((4..=6).contains(&paper.0), "replay {paper:?}");
+    assert!(paper.1 <= 1, "paper setting, lookahead 1: {paper:?}");
+    assert!(
+        (4..=6).contains(&metric.1),
+        "metric setting, exact camera: {metric:?}"
+    );
+    assert!(
+        (1..=3).contains(&noisy.1),
+        "metric setting, 1 cm camera: {noisy:?}"
+    );
+    assert!(noisy.1 < metric.1, "the camera's noise reaches the planner");
 }

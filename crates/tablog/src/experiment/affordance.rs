@@ -228,9 +228,13 @@ pub struct Accuracy {
     pub total: usize,
     /// `confusion[true][predicted]`; column 3 counts observations the model found impossible.
     pub confusion: [[usize; 4]; 3],
+    /// The ablation: actions predicted right when the main object's displacement direction
+    /// (`dispOri(main, _)`) is withheld from the evidence.
+    pub correct_without_main_direction: usize,
 }
 
-/// argmax_A P(A | O, E) against the true action of every test trial.
+/// argmax_A P(A | O, E) against the true action of every test trial, with all of E and with
+/// the main object's displacement direction withheld.
 pub fn accuracy(model: &Model, test: &[Trial]) -> Result<Accuracy, ExperimentError> {
     let mut acc = Accuracy {
         total: test.len(),
@@ -239,9 +243,16 @@ pub fn accuracy(model: &Model, test: &[Trial]) -> Result<Accuracy, ExperimentErr
     for t in test {
         let truth =
             action_index(t.action.verb()).expect("exploration uses the three basic actions");
-        let predicted = argmax(&model.posterior(&observation(&t.before, &t.effects, 0, 1))?);
+        let observed = observation(&t.before, &t.effects, 0, 1);
+        let predicted = argmax(&model.posterior(&observed)?);
         acc.confusion[truth][predicted.unwrap_or(3)] += 1;
         acc.correct += usize::from(predicted == Some(truth));
+        let withheld: Vec<(String, bool)> = observed
+            .into_iter()
+            .filter(|(atom, _)| !atom.starts_with("dispOri(main,"))
+            .collect();
+        let predicted = argmax(&model.posterior(&withheld)?);
+        acc.correct_without_main_direction += usize::from(predicted == Some(truth));
     }
     Ok(acc)
 }

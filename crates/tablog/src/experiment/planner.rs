@@ -344,13 +344,40 @@ pub fn plan_step(
     };
     // The first concept of the plan. A step may be left empty (its decisions irrelevant to
     // every reward: doing nothing is as good); then the next planned concept is the first.
-    Ok(strategy
+    let first = strategy
         .choices
         .iter()
         .filter(|c| c.value)
         .filter_map(|c| decision_step(&c.term))
         .min_by_key(|(c, _)| *c)
-        .map(|(_, s)| s))
+        .map(|(_, s)| s);
+    // When no concept's preconditions hold where the robot stands, every choice is the
+    // undefined state and the solver's pick is arbitrary: the robot stops instead of acting
+    // blindly (seed 2, a development seed: such picks pushed an object 0.5 to 1.5 m away).
+    Ok(first.filter(|s| applicable_seen(planner.models, s, seen, &goal.shapes)))
+}
+
+/// Whether a step's preconditions hold in the perceived state.
+fn applicable_seen(
+    models: &[ConceptModel],
+    step: &Step,
+    seen: &Percepts,
+    shapes: &[Shape; 4],
+) -> bool {
+    let m = model_of(models, step.concept);
+    let at = |name: &str| seen.objects.iter().find(|o| o.name == name);
+    let Some(o2) = at(&step.objects[1]) else {
+        return false;
+    };
+    if step.concept.inserts() {
+        m.holds(
+            spot(),
+            o2.xy,
+            [shape_of(shapes, &step.objects[0]), o2.shape],
+        )
+    } else {
+        at(&step.objects[0]).is_some_and(|o1| m.holds(o1.xy, o2.xy, [o1.shape, o2.shape]))
+    }
 }
 
 /// The distance of every goal object from its target in `end`, `None` when it is absent.

@@ -58,7 +58,7 @@ fn write_affordance(out: &mut String, r: &Results) {
     let a = &r.accuracy;
     let _ = writeln!(out, "\n## 1. Affordance model\n");
     let _ = writeln!(out, "Learned by `tablog lfi` from {} exploration trials ({} parameters, {} EM iterations, log-likelihood {:.1}); the program is `affordance_learned.pl`.\n", r.model.examples, r.model.parameters, r.model.iterations, r.model.log_likelihood);
-    let _ = writeln!(out, "Single-action prediction argmax_A P(A | O, E) on {} held-out trials: **{} correct ({})**; the paper: 58%.\n", a.total, a.correct, pct(a.correct, a.total));
+    let _ = writeln!(out, "Single-action prediction argmax_A P(A | O, E) on {} held-out trials: **{} correct ({})**; the paper: 58%. With the main object's displacement direction withheld: {} ({}).\n", a.total, a.correct, pct(a.correct, a.total), a.correct_without_main_direction, pct(a.correct_without_main_direction, a.total));
     let _ = writeln!(
         out,
         "| true \\ predicted | tap | push | grasp | impossible |\n|---|---|---|---|---|"
@@ -269,6 +269,13 @@ pub fn summary(r: &Results) -> String {
         a.correct,
         a.total,
         pct(a.correct, a.total)
+    );
+    let _ = writeln!(
+        out,
+        "  without the main object's displacement direction: {}/{} ({})",
+        a.correct_without_main_direction,
+        a.total,
+        pct(a.correct_without_main_direction, a.total)
     );
     let _ = writeln!(out, "recognised basic actions: {recognised}/{steps}");
     let _ = writeln!(

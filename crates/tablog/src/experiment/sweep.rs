@@ -72,7 +72,8 @@ fn placed(runs: &[&Run]) -> String {
 /// One row of the summary: a seed's numbers (shares in %).
 struct Row {
     seed: u64,
-    /// Single-action prediction, recognised basic actions, valid sequences, then per horizon
+    /// Single-action prediction (with all effects and without the main object's direction),
+    /// recognised basic actions, valid sequences, then per horizon
     /// the share of runs with every object placed (true places) and as the robot saw it.
     values: Vec<f64>,
 }
@@ -88,6 +89,7 @@ fn row(r: &Results, horizons: &[usize]) -> Row {
     let a = &r.accuracy;
     let mut values = vec![
         100.0 * a.correct as f64 / a.total.max(1) as f64,
+        100.0 * a.correct_without_main_direction as f64 / a.total.max(1) as f64,
         r.recognition.iter().map(|x| x.correct()).sum::<usize>() as f64,
         r.evaluation.valid_sequences.len() as f64,
     ];
@@ -158,6 +160,7 @@ pub fn markdown(
         let mut header = vec![
             "seed".to_string(),
             "prediction %".into(),
+            "without main direction %".into(),
             "recognised /10".into(),
             "valid sequences".into(),
         ];
