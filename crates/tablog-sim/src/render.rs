@@ -8,7 +8,10 @@
 //! (x = right, y = away from the robot, as in the sim). Every frame uses the same view, and
 //! shows grid labels in cm, a scale bar, where its view lies on the whole table, and a side
 //! view with heights and the hand's lifts and a 3-D view of the bodies; a legend closes the
-//! strip. [`html`] plays the frames as an animation and [`png`] rasterises a strip.
+//! strip. A caller may add a stage band over the titles (the planned concept a frame belongs
+//! to), goal ghosts (dotted outlines where the objects should end) and marks on misplaced
+//! objects ([`Frame::band`], [`Frame::ghosts`], [`Frame::marked`]). [`html`] plays the frames as
+//! an animation and [`png`] rasterises a strip.
 
 use super::actions::Outcome;
 use super::perception::{effects, Effects, SensorNoise, SECTOR_NAMES};
@@ -33,6 +36,14 @@ pub struct Frame {
     pub before: Option<State>,
     pub hand_path: Vec<[f32; 3]>,
     pub effects: Option<Effects>,
+    /// The label of the stage this frame belongs to (a planned concept), drawn as a band over
+    /// the title; `band_index` colours it (consecutive stages alternate).
+    pub band: Option<String>,
+    pub band_index: usize,
+    /// Where objects should end up: dotted outlines (goal ghosts).
+    pub ghosts: Vec<Object>,
+    /// Objects to mark as misplaced (a red ring and a cross).
+    pub marked: Vec<String>,
 }
 
 /// The frames of a run: the start state, then one per outcome.
@@ -43,6 +54,10 @@ pub fn frames(start: &State, outcomes: &[Outcome]) -> Vec<Frame> {
         before: None,
         hand_path: Vec::new(),
         effects: None,
+        band: None,
+        band_index: 0,
+        ghosts: Vec::new(),
+        marked: Vec::new(),
     }];
     for (k, o) in outcomes.iter().enumerate() {
         out.push(Frame {
@@ -51,6 +66,10 @@ pub fn frames(start: &State, outcomes: &[Outcome]) -> Vec<Frame> {
             before: Some(o.before.clone()),
             hand_path: o.hand_path.clone(),
             effects: Some(effects(o, &SensorNoise::NONE, &SensorNoise::NONE)),
+            band: None,
+            band_index: 0,
+            ghosts: Vec::new(),
+            marked: Vec::new(),
         });
     }
     out
@@ -76,6 +95,11 @@ fn view(frames: &[Frame]) -> (f64, f64, f64, f64) {
                     .map(|o| (f64::from(o.pos[0]) * 100.0, f64::from(o.pos[1]) * 100.0)),
             );
         }
+        pts.extend(
+            f.ghosts
+                .iter()
+                .map(|o| (f64::from(o.pos[0]) * 100.0, f64::from(o.pos[1]) * 100.0)),
+        );
         pts.extend(
             f.hand_path
                 .iter()
@@ -284,8 +308,11 @@ pub(crate) const MARKERS: &str = concat!(
 /// path, the scale bar and the table inset; below, the side view, the 3-D view and the caption.
 fn draw_frame(c: &mut Canvas, f: &Frame, w: f64, h: f64) {
     draw_table(c, &f.title, w, h);
+    draw_band(c, f, w);
+    draw_ghosts(c, f);
     draw_old_places(c, f);
     draw_objects(c, f);
+    draw_marks(c, f);
     draw_labels(c, f);
     draw_motion(c, f);
     draw_hand_path(c, &f.hand_path);
@@ -339,6 +366,57 @@ fn draw_table(c: &mut Canvas, title: &str, w: f64, h: f64) {
     }
     c.out.push_str("</g>\n");
     c.text(ox + w / 2.0, oy + h + 14.0, 11.0, "middle", "robot");
+}
+
+/// The stage band over the title: a coloured bar with the stage's label.
+fn draw_band(c: &mut Canvas, f: &Frame, w: f64) {
+    let Some(label) = &f.band else { return };
+    let colour = ["#dbe9f6", "#fde4c8"][f.band_index % 2];
+    let (ox, oy) = (c.ox, c.oy);
+    let _ = writeln!(
+        c.out,
+        r#"<rect class="band" x="{:.1}" y="{:.1}" width="{:.1}" height="14" fill="{colour}"/>"#,
+        ox - GAP / 2.0,
+        oy - 38.0,
+        w + GAP
+    );
+    c.text(ox + 2.0, oy - 27.0, 11.0, "start", label);
+}
+
+/// Dotted outlines where the objects should end up.
+fn draw_ghosts(c: &mut Canvas, f: &Frame) {
+    for o in &f.ghosts {
+        let _ = writeln!(c.out, r#"<g class="ghost">"#);
+        c.shape(
+            o,
+            r##"fill="none" stroke="#2a7" stroke-width="1.5" stroke-dasharray="1.5 2.5""##,
+        );
+        let (x, y) = c.at(o);
+        c.text(x, y + 3.5, 9.0, "middle", &format!("{}*", o.name));
+        c.out.push_str(
+            "</g>
+",
+        );
+    }
+}
+
+/// A red ring and a cross on every misplaced object.
+fn draw_marks(c: &mut Canvas, f: &Frame) {
+    for o in f
+        .state
+        .objects
+        .iter()
+        .filter(|o| f.marked.contains(&o.name))
+    {
+        let (x, y) = c.at(o);
+        let r = f64::from(o.shape.half_width()) * 100.0 * SCALE * 1.6;
+        let _ = writeln!(
+            c.out,
+            r##"<g class="misplaced" stroke="#c00" stroke-width="2.5" fill="none"><circle cx="{x:.1}" cy="{y:.1}" r="{r:.1}"/><path d="M {:.1} {:.1} l 8 8 m 0 -8 l -8 8"/></g>"##,
+            x + r * 0.7,
+            y - r * 0.7 - 8.0
+        );
+    }
 }
 
 /// Dashed outlines where the objects that moved stood before the action.

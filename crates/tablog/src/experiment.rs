@@ -12,13 +12,16 @@
 //! 3. [`concept_model`]: preconditions (properties equal over the demonstrations) and
 //!    postconditions (their effects' distribution) written as ProbLog rules with a sequence
 //!    number, and the planning program of one step (decisions `?::nextTo(o3,o1,1)`, rewards);
-//! 4. [`planner`]: goal configurations from the valid concept sequences, and the
-//!    perceive → plan (`tablog dt`) → execute → re-plan loop scored by the 5 cm test;
-//! 5. [`report`]: the markdown report with the tables.
+//! 4. [`program`]: one planning step's DTProbLog text for a [`Setting`] (the paper's relational
+//!    model or the metric extension) from the camera's reading of the state and of the goal;
+//! 5. [`planner`]: goal configurations from the valid concept sequences, the perceive → plan
+//!    (`tablog dt`) → execute → re-plan loop scored by the 5 cm test, and each run's strip
+//!    (the paper's Fig. 5: concept bands, goal ghosts, misplaced objects marked);
+//! 6. [`report`]: the markdown report with the tables; [`sweep`]: many seeds → one summary.
 //!
 //! A stage uses only the stages before it (and this module's options and errors), so the
-//! modules depend on each other one way: affordance ← concepts ← concept_model ← planner ←
-//! report.
+//! modules depend on each other one way: affordance ← concepts ← concept_model ← program ←
+//! planner ← report ← sweep. Every percept goes through the camera ([`Noise`]).
 //!
 //! Design choices where the paper is silent are stated in `docs/experiment.md`.
 

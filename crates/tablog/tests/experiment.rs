@@ -448,6 +448,24 @@ fn both_settings_place_a_known_share_of_a_small_fixed_configuration() {
             },
         };
         let e = planner::evaluate(&planner, &options, &options.horizons).expect("runs");
+        // Every run's strip names its concepts, shows the goal and marks what is misplaced.
+        for run in e.runs.iter().filter(|r| r.horizon == 1) {
+            let svg = tablog_sim::render::svg(&planner::strip(&e.goals[run.goal], run));
+            let ghosts = svg.matches(r#"<g class="ghost">"#).count();
+            let frames = run.outcomes.len() + 1;
+            assert_eq!(ghosts, frames * e.goals[run.goal].state.objects.len());
+            assert_eq!(svg.matches(r#"class="band""#).count(), frames);
+            if let Some(first) = run.plan.first() {
+                assert!(svg.contains(&format!("concept 1: {first}")), "{svg}");
+            }
+            assert_eq!(
+                svg.matches(r#"class="misplaced""#).count(),
+                run.errors
+                    .iter()
+                    .filter(|e| e.is_some_and(|d| d > 5.0))
+                    .count()
+            );
+        }
         let count = |h: usize| {
             e.runs
                 .iter()

@@ -22,8 +22,8 @@ use super::affordance::Interactions;
 use super::concept_model::{cm, spot, ConceptModel};
 use super::concepts::{execute_concept, perceive, Concept};
 use super::program::{candidates, planning_program, shape_of};
+pub use super::program::{Step, INITIAL, NEW, PLACED_CM};
 use super::{ExperimentError, Noise, Options, Setting};
-use std::fmt;
 use std::path::Path;
 use std::time::{Duration, Instant};
 use tablog_core::diagnostics::ErrorClass;
@@ -41,33 +41,8 @@ const RUN: u64 = 0x7a;
 const GOAL_SENSE: u64 = 0x95;
 const RUN_SENSE: u64 = 0x7b;
 
-/// The initial scene's objects (cm); shapes are drawn per goal.
-pub const INITIAL: [(&str, [f64; 2]); 2] = [("o1", [0.0, -4.0]), ("o2", [8.0, -1.0])];
-/// Names of the objects brought in, in order.
-pub const NEW: [&str; 2] = ["o3", "o4"];
 /// Circuit size beyond which a planning step retries with a shorter lookahead.
 const PLANNING_NODES: usize = 2_000_000;
-/// Distance (cm) within which an object counts as placed.
-pub const PLACED_CM: f64 = 5.0;
-
-/// One executed or planned concept instance.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Step {
-    pub concept: Concept,
-    pub objects: [String; 2],
-}
-
-impl fmt::Display for Step {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}({},{})",
-            self.concept.name(),
-            self.objects[0],
-            self.objects[1]
-        )
-    }
-}
 
 #[derive(Clone, Debug)]
 pub struct Goal {
@@ -98,6 +73,8 @@ pub struct Run {
     pub seen_errors: Vec<Option<f64>>,
     pub step_times: Vec<Duration>,
     pub outcomes: Vec<Outcome>,
+    /// For each outcome, the index in `plan` of the concept it belongs to.
+    pub outcome_steps: Vec<usize>,
 }
 
 impl Run {
@@ -412,6 +389,7 @@ fn run_goal(
     let arm = planner.noise.arm();
     let mut state = goal.initial.clone();
     let (mut plan, mut step_times, mut outcomes) = (Vec::new(), Vec::new(), Vec::new());
+    let mut outcome_steps = Vec::new();
     while plan.len() < options.max_plan {
         let started = Instant::now();
         let dump = options.plans.as_ref().map(|dir| {
@@ -438,6 +416,7 @@ fn run_goal(
             execute_step(planner.models, &step, &state, shape, false, &arm, &mut rng)?
         {
             state = next;
+            outcome_steps.extend(std::iter::repeat_n(plan.len(), outs.len()));
             outcomes.append(&mut outs);
         }
         plan.push(step);
@@ -463,7 +442,34 @@ fn run_goal(
         seen_errors,
         step_times,
         outcomes,
+        outcome_steps,
     })
+}
+
+/// The strip of one run (the paper's Fig. 5): each frame under a band naming its concept, the
+/// goal's places as ghosts, the misplaced objects marked in the last frame.
+pub fn strip(goal: &Goal, run: &Run) -> Vec<render::Frame> {
+    let mut frames = render::frames(&goal.initial, &run.outcomes);
+    let last = frames.len() - 1;
+    for (k, f) in frames.iter_mut().enumerate() {
+        f.ghosts = goal.state.objects.clone();
+        match k.checked_sub(1).and_then(|i| run.outcome_steps.get(i)) {
+            Some(&step) => {
+                f.band = Some(format!("concept {}: {}", step + 1, run.plan[step]));
+                f.band_index = step + 1;
+            }
+            None => f.band = Some("start (dotted: the goal)".into()),
+        }
+    }
+    frames[last].marked = goal
+        .state
+        .objects
+        .iter()
+        .zip(&run.errors)
+        .filter(|(_, e)| e.is_some_and(|d| d > PLACED_CM))
+        .map(|(o, _)| o.name.clone())
+        .collect();
+    frames
 }
 
 /// Writes a file, making its directory first.
@@ -529,7 +535,7 @@ pub fn evaluate(
         let run = run?;
         let g = &goals[i];
         if let Some(dir) = &options.render {
-            let frames = render::frames(&g.initial, &run.outcomes);
+            let frames = strip(g, &run);
             let path = dir.join(format!("run_{:02}_h{horizon}.svg", i + 1));
             write_file(&path, &render::svg(&frames))?;
         }

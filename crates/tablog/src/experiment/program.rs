@@ -12,12 +12,37 @@
 
 use super::concept_model::{self, spot, ConceptModel, Interactions};
 use super::concepts::{relation, Concept};
-use super::planner::{Step, NEW, PLACED_CM};
 use super::Setting;
 use nalgebra::Vector2;
-use std::fmt::Write;
+use std::fmt::{self, Write};
 use tablog_sim::perception::Percepts;
 use tablog_sim::Shape;
+
+/// The initial scene's objects (cm); shapes are drawn per goal.
+pub const INITIAL: [(&str, [f64; 2]); 2] = [("o1", [0.0, -4.0]), ("o2", [8.0, -1.0])];
+/// Names of the objects brought in, in order.
+pub const NEW: [&str; 2] = ["o3", "o4"];
+/// Distance (cm) within which an object counts as placed.
+pub const PLACED_CM: f64 = 5.0;
+
+/// One executed or planned concept instance.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Step {
+    pub concept: Concept,
+    pub objects: [String; 2],
+}
+
+impl fmt::Display for Step {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}({},{})",
+            self.concept.name(),
+            self.objects[0],
+            self.objects[1]
+        )
+    }
+}
 
 /// Reward weights.
 const EXACT: f64 = 10.0;
@@ -131,7 +156,7 @@ pub fn planning_program(
 
 /// The shape the program gives object `name` (o1, o2, o3, o4 in order).
 pub fn shape_of(shapes: &[Shape; 4], name: &str) -> Shape {
-    let i = super::planner::INITIAL
+    let i = INITIAL
         .iter()
         .map(|(n, _)| *n)
         .chain(NEW)
