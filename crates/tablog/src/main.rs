@@ -19,6 +19,8 @@ use tablog_core::session::{DtSearch, MapMode, RunOptions, Session};
 
 mod args;
 mod experiment_cmd;
+mod lfi_cmd;
+mod sample_cmd;
 
 use args::*;
 
@@ -197,11 +199,11 @@ fn main() -> ExitCode {
                 run_strategy(&a.common, |s, o| s.map(o, mode))
             }
             Command::Mpe(a) => run_mpe(a),
-            Command::Sample(a) => run_sample(a),
+            Command::Sample(a) => sample_cmd::run(a),
             Command::Explain(a) => run_explain(a),
             Command::Ground(a) => run_ground(a),
             Command::Bn(a) => run_bn(a),
-            Command::Lfi(a) => run_lfi(a),
+            Command::Lfi(a) => lfi_cmd::run(a),
             Command::Sim(a) => run_sim(a),
             Command::Explore(a) => run_explore(a),
             Command::Repl(a) => tablog::repl::run(&a.files),
@@ -430,78 +432,6 @@ fn run_mpe(args: MpeArgs) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-fn run_sample(args: SampleArgs) -> ExitCode {
-    use tablog_core::sample::Method;
-    let method = match args.method {
-        SampleMethod::Rejection => Method::Rejection,
-        SampleMethod::Likelihood => Method::Likelihood,
-        SampleMethod::Mh => Method::MetropolisHastings,
-    };
-    if method == Method::Likelihood && !args.estimate {
-        eprintln!(
-            "error: `--method likelihood` gives weighted worlds, which only estimates can use: add --estimate"
-        );
-        return ExitCode::from(2);
-    }
-    let common = CommonArgs {
-        files: args.files,
-        format: StrategyFormat::Text,
-        verbose: args.verbose,
-        budget: args.budget,
-    };
-    let bar = tablog::progress::bar(args.samples, "sampling", args.verbose);
-    let sampling = tablog_core::sample::SampleOptions {
-        samples: args.samples as usize,
-        seed: args.seed,
-        method,
-        burn_in: args.burn_in,
-        keep_worlds: !args.estimate,
-        progress: bar.clone().map(|b| {
-            tablog_core::sample::Observer(std::sync::Arc::new(move |n: usize| {
-                b.set_position(n as u64)
-            }))
-        }),
-        ..Default::default()
-    };
-    let start = std::time::Instant::now();
-    let run = run_common(&common, |_| {}, |s, o| s.sample(o, &sampling));
-    tablog::progress::done(bar);
-    let (samples, names, output) = match run {
-        Ok(r) => r,
-        Err(code) => return code,
-    };
-    eprint!("{output}");
-    if args.verbose {
-        let refused = match method {
-            Method::MetropolisHastings => "proposals refused by the evidence",
-            _ => "worlds rejected by the evidence",
-        };
-        eprintln!(
-            "% {}: {} samples, {} {refused}",
-            method.name(),
-            samples.accepted,
-            samples.rejected
-        );
-    }
-    let text = if args.estimate {
-        let seconds = start.elapsed().as_secs_f64();
-        match args.format {
-            StrategyFormat::Text => tablog::output::estimates_text(&samples, seconds),
-            StrategyFormat::Json => tablog::output::estimates_json(&samples),
-        }
-    } else {
-        let layout = tablog::output::SampleLayout {
-            with_facts: args.with_facts,
-            with_probability: args.with_probability,
-            oneline: args.oneline,
-            as_evidence: args.as_evidence,
-        };
-        tablog::output::samples_text(&samples, &names, layout)
-    };
-    print(&text);
-    ExitCode::SUCCESS
-}
-
 fn run_explain(args: CommonArgs) -> ExitCode {
     let (queries, output) = match run_common(&args, |_| {}, |s, o| s.explain(o)) {
         Ok(r) => r,
@@ -585,81 +515,6 @@ fn write_result(text: Result<String, ExitCode>, output: Option<&std::path::Path>
         },
         (Err(code), _) => code,
     }
-}
-
-fn run_lfi(args: LfiArgs) -> ExitCode {
-    let start = std::time::Instant::now();
-    let mut session = tablog::session();
-    let model_file = tablog_core::source::FileId(session.sources.len() as u32);
-    if let Err(e) = session.load_file(&args.model) {
-        return report(&session, &e);
-    }
-    let mut examples = Vec::new();
-    for path in &args.examples {
-        match tablog_core::lfi::examples::read(&mut session, path) {
-            Ok(mut e) => examples.append(&mut e),
-            Err(e) => return report(&session, &e),
-        }
-    }
-    let spinner = tablog::progress::spinner("learning", args.verbose);
-    let watch = spinner.clone().map(|s| {
-        tablog_core::sample::Observer(std::sync::Arc::new(move |(i, ll): (usize, f64)| {
-            s.set_message(format!("learning: iteration {i}, log-likelihood {ll:.6}"))
-        }))
-    });
-    let options = tablog_core::lfi::LfiOptions {
-        max_iter: args.max_iter,
-        min_improv: args.min_improv,
-        seed: args.seed,
-        normalize: !args.nonormalize,
-        progress: watch,
-        ..Default::default()
-    };
-    let learned = tablog_core::lfi::learn(&session, model_file, &examples, &options);
-    tablog::progress::done(spinner);
-    let learned = match learned {
-        Ok(l) => l,
-        Err(e) => return report(&session, &e),
-    };
-    if let Some(out) = &args.output_model {
-        let text = tablog_core::lfi::model_text::learned_program(
-            &session.sources.get(model_file).text,
-            model_file,
-            &learned,
-        );
-        if let Err(e) = std::fs::write(out, text) {
-            eprintln!("IOError: cannot write {}: {e}", out.display());
-            return ExitCode::from(1);
-        }
-    }
-    if !learned.ignored_examples.is_empty() {
-        let numbers: Vec<String> = learned
-            .ignored_examples
-            .iter()
-            .map(|n| n.to_string())
-            .collect();
-        eprintln!(
-            "% warning: {} of {} examples have impossible evidence (probability 0) and were skipped: {}",
-            numbers.len(),
-            examples.len(),
-            numbers.join(", ")
-        );
-    }
-    if args.verbose {
-        eprintln!(
-            "% {} examples ({} distinct, {} with impossible evidence skipped), {} iterations, {:.6} s",
-            examples.len(),
-            learned.distinct_examples,
-            learned.ignored_examples.len(),
-            learned.iterations,
-            start.elapsed().as_secs_f64()
-        );
-    }
-    print(&match args.format {
-        StrategyFormat::Text => tablog::output::learned_text(&learned),
-        StrategyFormat::Json => tablog::output::learned_json(&learned),
-    });
-    ExitCode::SUCCESS
 }
 
 fn run_prob(args: ProbArgs) -> ExitCode {

@@ -279,15 +279,10 @@ impl ConceptModel {
         self.write_header(&mut out);
         self.write_preconditions(&mut out);
         match setting {
-            Setting::Metric => {
-                self.write_postconditions(&mut out, &when);
-                self.write_bystanders(&mut out, &when);
-            }
-            Setting::Paper => {
-                paper::write_postconditions(self, &mut out, &when);
-                paper::write_bystanders(self, &mut out, &when);
-            }
+            Setting::Metric => self.write_postconditions(&mut out, &when),
+            Setting::Paper => paper::write_postconditions(self, &mut out, &when),
         }
+        self.write_bystanders(setting, &mut out, &when);
         out
     }
 
@@ -388,15 +383,20 @@ impl ConceptModel {
         let _ = writeln!(out, "pos(O2, X, Y, C2) :- effect({c}, I, O1, O2, C2), C1 is C2 - 1, pos(O2, BX, BY, C1), displaced({c}, I, _, _, DX, DY),\n    X is round(BX + DX), Y is round(BY + DY).");
     }
 
-    /// The objects outside the concept: a `hit/4` per basic action through the affordance
-    /// model, and their new positions after the hits' shifts.
-    fn write_bystanders(&self, out: &mut String, when: &str) {
+    /// The objects outside the concept: a hit per basic action through the affordance model
+    /// (metric: `hit/4` with `p_move/4`, shifted by `hs/6`; paper: `hit/6` with the model's
+    /// `hit_effect/6`, shifted by `hd/6`), and their new positions after the hits' shifts.
+    fn write_bystanders(&self, setting: Setting, out: &mut String, when: &str) {
         let c = self.concept.name();
+        let (how, shift) = match setting {
+            Setting::Metric => ("the affordance model", "hs"),
+            Setting::Paper => ("the affordance model's effect distribution", "hd"),
+        };
         let _ = writeln!(
             out,
-            "% Objects outside the concept (notinC), hit through the affordance model."
+            "% Objects outside the concept (notinC), hit through {how}."
         );
-        let mut hs = Vec::new();
+        let mut shifts = Vec::new();
         for (t, s) in self.script.iter().enumerate() {
             let t = t + 1;
             let _ = writeln!(out, "step_action({c}, {t}, {}).", s.verb);
@@ -405,26 +405,35 @@ impl ConceptModel {
                 (0, false) => "pos(O1, BX, BY, C1)",
                 _ => "pos(O2, BX, BY, C1)",
             };
+            let (head, lookup) = match setting {
+                Setting::Metric => (
+                    format!("P::hit(X, {c}, {t}, C2)"),
+                    format!("p_move({}, D, R, P)", s.verb),
+                ),
+                Setting::Paper => (
+                    format!("P::hit(X, {c}, {t}, D, R, C2)"),
+                    format!("hit_effect({}, D, R, P, _, _)", s.verb),
+                ),
+            };
             let _ = writeln!(
                 out,
-                "P::hit(X, {c}, {t}, C2) :- {when}, notinC(X, O1, O2, C1), {base},\n    pos(X, PX, PY, C1), RX is PX - BX - {}, RY is PY - BY - {}, vec_rel(RX, RY, D, R), p_move({}, D, R, P).",
+                "{head} :- {when}, notinC(X, O1, O2, C1), {base},\n    pos(X, PX, PY, C1), RX is PX - BX - {}, RY is PY - BY - {}, vec_rel(RX, RY, D, R), {lookup}.",
                 fmt2(s.start_offset[0]),
                 fmt2(s.start_offset[1]),
-                s.verb
             );
-            hs.push(format!("hs(X, {c}, {t}, C2, DX{t}, DY{t})"));
+            shifts.push(format!("{shift}(X, {c}, {t}, C2, DX{t}, DY{t})"));
         }
         let (sum_x, sum_y): (Vec<String>, Vec<String>) = (1..=self.script.len())
             .map(|t| (format!(" + DX{t}"), format!(" + DY{t}")))
             .unzip();
-        let hs_goals = if hs.is_empty() {
+        let shift_goals = if shifts.is_empty() {
             String::new()
         } else {
-            format!(", {}", hs.join(", "))
+            format!(", {}", shifts.join(", "))
         };
         let _ = writeln!(
             out,
-            "pos(X, NX, NY, C2) :- {when}, notinC(X, O1, O2, C1), pos(X, PX, PY, C1){hs_goals},\n    NX is round(PX{}), NY is round(PY{}).",
+            "pos(X, NX, NY, C2) :- {when}, notinC(X, O1, O2, C1), pos(X, PX, PY, C1){shift_goals},\n    NX is round(PX{}), NY is round(PY{}).",
             sum_x.concat(),
             sum_y.concat()
         );

@@ -1,5 +1,7 @@
-//! The paper setting's concept rules: a [`ConceptModel`]'s relational postconditions and its
-//! bystanders through the affordance model's effect distribution → ProbLog text.
+//! The paper setting's concept rules: a [`ConceptModel`] → its relational postconditions as
+//! ProbLog text, and the shared rules that move its bystanders by the affordance model's
+//! expected effect (the bystanders' hits are written with the metric ones, in
+//! [`ConceptModel::rules`]).
 //!
 //! Postconditions are what the paper writes: one AD over the final relDist of O2 seen from O1,
 //! one over the final relOri, and one over O2's discretised displacement (dispMag, dispOri),
@@ -19,7 +21,7 @@
 //! Σ P(M | A_t, relDist, relOri) P(S | A_t, moved) · prototype(M, S) / P(moved). (One AD over
 //! every (M, S) outcome, tried first, made a one-concept lookahead take over a minute.)
 
-use super::{fmt2, ConceptModel};
+use super::ConceptModel;
 use std::fmt::Write;
 
 /// Shared rules of the paper setting.
@@ -69,47 +71,4 @@ pub fn write_postconditions(m: &ConceptModel, out: &mut String, when: &str) {
     // would make O1's place depend on O2's and, through the concept with the roles swapped,
     // O2's on O1's, a cycle that grounds without end.
     let _ = writeln!(out, "pos(O1, X, Y, C2) :- post_dist({c}, D, O1, O2, C2), post_ori({c}, R, O1, O2, C2), post_disp({c}, M, S, O1, O2, C2),\n    C1 is C2 - 1, pos(O2, BX, BY, C1), disp_shift(M, S, SX, SY), rel_proto(D, R, DX, DY),\n    X is round(BX + SX - DX), Y is round(BY + SY - DY).");
-}
-
-/// The objects outside the concept: per basic action, a hit with the model's probability
-/// that a secondary object in X's relation moves, shifting X by the model's expected
-/// displacement.
-pub fn write_bystanders(m: &ConceptModel, out: &mut String, when: &str) {
-    let c = m.concept.name();
-    let _ = writeln!(
-        out,
-        "% Objects outside the concept (notinC), hit through the affordance model's effect distribution."
-    );
-    let mut hd = Vec::new();
-    for (t, s) in m.script.iter().enumerate() {
-        let t = t + 1;
-        let _ = writeln!(out, "step_action({c}, {t}, {}).", s.verb);
-        let base = match (s.actor, m.concept.inserts()) {
-            (0, true) => "spot(BX, BY)",
-            (0, false) => "pos(O1, BX, BY, C1)",
-            _ => "pos(O2, BX, BY, C1)",
-        };
-        let _ = writeln!(
-            out,
-            "P::hit(X, {c}, {t}, D, R, C2) :- {when}, notinC(X, O1, O2, C1), {base},\n    pos(X, PX, PY, C1), RX is PX - BX - {}, RY is PY - BY - {}, vec_rel(RX, RY, D, R), hit_effect({}, D, R, P, _, _).",
-            fmt2(s.start_offset[0]),
-            fmt2(s.start_offset[1]),
-            s.verb
-        );
-        hd.push(format!("hd(X, {c}, {t}, C2, DX{t}, DY{t})"));
-    }
-    let (sum_x, sum_y): (Vec<String>, Vec<String>) = (1..=m.script.len())
-        .map(|t| (format!(" + DX{t}"), format!(" + DY{t}")))
-        .unzip();
-    let hd_goals = if hd.is_empty() {
-        String::new()
-    } else {
-        format!(", {}", hd.join(", "))
-    };
-    let _ = writeln!(
-        out,
-        "pos(X, NX, NY, C2) :- {when}, notinC(X, O1, O2, C1), pos(X, PX, PY, C1){hd_goals},\n    NX is round(PX{}), NY is round(PY{}).",
-        sum_x.concat(),
-        sum_y.concat()
-    );
 }
