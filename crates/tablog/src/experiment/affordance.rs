@@ -166,45 +166,14 @@ impl Model {
     /// P(A | O, E) for each action of [`ACTIONS`]; all zero when the model finds the
     /// observation impossible (an effect never seen in that situation).
     pub fn posterior(&self, observed: &[(String, bool)]) -> Result<[f64; 3], ExperimentError> {
-        let mut text = String::new();
+        let mut evidence = String::new();
         for (atom, value) in observed {
-            let _ = writeln!(text, "evidence({atom}, {value}).");
+            let _ = writeln!(evidence, "evidence({atom}, {value}).");
         }
-        for a in ACTIONS {
-            let _ = writeln!(text, "query(handMotion(main,sec,{a})).");
-        }
-        let mut session = self
-            .session
-            .with_facts("observation", &text)
-            .map_err(|d| ExperimentError::inference("recognition", &self.session.sources, &d))?;
-        let answers = match session.probabilities(&super::reproducible()) {
-            Ok(a) => a,
-            Err(d)
-                if d.iter()
-                    .all(|x| x.class == ErrorClass::InconsistentEvidenceError) =>
-            {
-                return Ok([0.0; 3])
-            }
-            Err(d) => {
-                return Err(ExperimentError::inference(
-                    "recognition",
-                    &session.sources,
-                    &d,
-                ))
-            }
-        };
+        let queries = ACTIONS.map(|a| format!("handMotion(main,sec,{a})"));
         let mut out = [0.0; 3];
-        for answer in answers.results {
-            let t = &answer.term;
-            let [main, sec, action] = t.args() else {
-                continue;
-            };
-            let (main, sec) = (main.as_atom(), sec.as_atom());
-            if t.is_functor("handMotion", 3) && main == Some("main") && sec == Some("sec") {
-                if let Some(i) = action.as_atom().and_then(action_index) {
-                    out[i] = answer.probability;
-                }
-            }
+        if let Some(ps) = ask(self, "recognition", &evidence, &queries)? {
+            out.copy_from_slice(&ps);
         }
         Ok(out)
     }
@@ -424,10 +393,11 @@ pub fn interactions(model: &Model, train: &[Trial]) -> Result<Interactions, Expe
     })
 }
 
-/// Answers `queries` of the learned model under `evidence`; a situation the model finds
-/// impossible answers `None`.
+/// Answers `queries` of the learned model under `evidence` (in the experiment's `stage`); a
+/// situation the model finds impossible answers `None`.
 fn ask(
     model: &Model,
+    stage: &'static str,
     evidence: &str,
     queries: &[String],
 ) -> Result<Option<Vec<f64>>, ExperimentError> {
@@ -437,8 +407,8 @@ fn ask(
     }
     let mut session = model
         .session
-        .with_facts("interaction", &text)
-        .map_err(|e| ExperimentError::inference("interactions", &model.session.sources, &e))?;
+        .with_facts(stage, &text)
+        .map_err(|e| ExperimentError::inference(stage, &model.session.sources, &e))?;
     match session.probabilities(&super::reproducible()) {
         Ok(answers) => Ok(Some(
             queries
@@ -458,11 +428,7 @@ fn ask(
         {
             Ok(None)
         }
-        Err(d) => Err(ExperimentError::inference(
-            "interactions",
-            &session.sources,
-            &d,
-        )),
+        Err(d) => Err(ExperimentError::inference(stage, &session.sources, &d)),
     }
 }
 
@@ -487,7 +453,7 @@ fn effect_distributions(
         for d in 1..=4u8 {
             for r in 1..=8u8 {
                 let evidence = format!("evidence(handMotion(main,sec,{a}), true). evidence(initRelDist(main,sec,{d}), true). evidence(initRelOri(main,sec,{r}), true).\n");
-                if let Some(ps) = ask(model, &evidence, &mag_queries)? {
+                if let Some(ps) = ask(model, "interactions", &evidence, &mag_queries)? {
                     for (m, p) in (2..=4u8).zip(ps) {
                         mags.push((a, d, r, m, round(p)));
                     }
@@ -497,7 +463,7 @@ fn effect_distributions(
         let evidence = format!(
             "evidence(handMotion(main,sec,{a}), true). evidence(dispMag(sec,1), false). evidence(dispMag(sec,2), false).\n"
         );
-        if let Some(ps) = ask(model, &evidence, &ori_queries)? {
+        if let Some(ps) = ask(model, "interactions", &evidence, &ori_queries)? {
             for (s, p) in (1..=8u8).zip(ps) {
                 oris.push((a, s, round(p)));
             }

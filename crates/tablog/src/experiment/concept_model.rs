@@ -194,24 +194,19 @@ impl ConceptModel {
             agreed(d.demos.iter().map(|x| shape(&x.start, na))),
             agreed(d.demos.iter().map(|x| shape(&x.start, nb))),
         ];
-        let mut counts: Vec<((u8, u8), usize)> = Vec::new();
+        let mut finals = Vec::new();
         let mut effects = Vec::new();
         for x in &d.demos {
-            let rel = relation(seen_at(&x.seen_end, na), seen_at(&x.seen_end, nb));
-            match counts.iter_mut().find(|(k, _)| *k == rel) {
-                Some((_, c)) => *c += 1,
-                None => counts.push((rel, 1)),
-            }
+            finals.push(relation(seen_at(&x.seen_end, na), seen_at(&x.seen_end, nb)));
             let delta = |n: &str| {
                 let v = seen_at(&x.seen_end, n) - seen_at(&x.seen_start, n);
                 [v.x, v.y]
             };
             effects.push([delta(na), delta(nb)]);
         }
-        counts.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
         let n = d.demos.len().max(1) as f64;
-        let post_dist = frequencies(counts.iter().map(|((dist, _), c)| (*dist, *c)), n);
-        let post_ori = frequencies(counts.iter().map(|((_, ori), c)| (*ori, *c)), n);
+        let post_dist = frequencies(finals.iter().map(|(dist, _)| (*dist, 1)), n);
+        let post_ori = frequencies(finals.iter().map(|(_, ori)| (*ori, 1)), n);
         let post_disp = frequencies(
             effects.iter().map(|[_, o2]| {
                 let disp = Displacement::of(Vector2::new(o2[0], o2[1]));
@@ -219,7 +214,7 @@ impl ConceptModel {
             }),
             n,
         );
-        let post = counts.into_iter().map(|(k, c)| (k, c as f64 / n)).collect();
+        let post = frequencies(finals.iter().map(|r| (*r, 1)), n);
         // The acting object's mean place before each recognised step (relative to its start).
         let mut script = Vec::new();
         for (t, s) in r.steps.iter().enumerate() {

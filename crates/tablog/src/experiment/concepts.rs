@@ -120,13 +120,13 @@ pub struct StepRecord {
 }
 
 /// One demonstration: the scene before the concept, the concept's start (after the insertion,
-/// for an inserting concept), each step, the end; the robot learns from what it perceived of
-/// them (`seen_start`, `seen_end`, the steps' percepts), never from the simulator's poses.
+/// for an inserting concept), each step, and what the robot perceived at the start and the end
+/// (`seen_start`, `seen_end`, the steps' percepts): it learns from those, never from the
+/// simulator's poses.
 #[derive(Clone, Debug)]
 pub struct Demo {
     pub initial: State,
     pub start: State,
-    pub end: State,
     pub seen_start: Percepts,
     pub seen_end: Percepts,
     pub steps: Vec<StepRecord>,
@@ -323,7 +323,6 @@ fn demonstrate(
             seen_start: perceive(&start, noise, reading(0)),
             seen_end: perceive(&now, noise, reading(steps_done)),
             start,
-            end: now,
             steps,
             outcomes,
         });

@@ -24,6 +24,7 @@ use super::concepts::{execute_concept, perceive, Concept};
 use super::program::{candidates, planning_program, shape_of};
 pub use super::program::{Step, INITIAL, NEW, PLACED_CM};
 use super::{ExperimentError, Noise, Options, Setting};
+use nalgebra::Vector2;
 use std::path::Path;
 use std::time::{Duration, Instant};
 use tablog_core::diagnostics::ErrorClass;
@@ -122,20 +123,34 @@ fn model_of(models: &[ConceptModel], c: Concept) -> &ConceptModel {
         .expect("a model for every concept")
 }
 
-/// Whether a step's preconditions hold in a state (`new_shape`: the next object's shape).
-fn applicable(models: &[ConceptModel], step: &Step, state: &State, new_shape: Shape) -> bool {
+/// Whether a step's preconditions hold for objects found by `at` (centre in cm and shape;
+/// `None` when absent, which fails them); `new_shape` is the shape of an object it inserts.
+fn preconditions_hold(
+    models: &[ConceptModel],
+    step: &Step,
+    at: impl Fn(&str) -> Option<(Vector2<f64>, Shape)>,
+    new_shape: Shape,
+) -> bool {
     let m = model_of(models, step.concept);
-    let o2 = &state.objects[state
-        .index_of(&step.objects[1])
-        .expect("O2 is on the table")];
+    let Some((p2, s2)) = at(&step.objects[1]) else {
+        return false;
+    };
     if step.concept.inserts() {
-        m.holds(spot(), cm(o2), [new_shape, o2.shape])
+        m.holds(spot(), p2, [new_shape, s2])
     } else {
-        let o1 = &state.objects[state
-            .index_of(&step.objects[0])
-            .expect("O1 is on the table")];
-        m.holds(cm(o1), cm(o2), [o1.shape, o2.shape])
+        at(&step.objects[0]).is_some_and(|(p1, s1)| m.holds(p1, p2, [s1, s2]))
     }
+}
+
+/// Whether a step's preconditions hold in a simulated state (`new_shape`: the next object's
+/// shape).
+fn applicable(models: &[ConceptModel], step: &Step, state: &State, new_shape: Shape) -> bool {
+    let at = |name: &str| {
+        state
+            .index_of(name)
+            .map(|i| (cm(&state.objects[i]), state.objects[i].shape))
+    };
+    preconditions_hold(models, step, at, new_shape)
 }
 
 fn execute_step(
@@ -341,27 +356,17 @@ fn applicable_seen(
     seen: &Percepts,
     shapes: &[Shape; 4],
 ) -> bool {
-    let m = model_of(models, step.concept);
-    let at = |name: &str| seen.objects.iter().find(|o| o.name == name);
-    let Some(o2) = at(&step.objects[1]) else {
-        return false;
+    let at = |name: &str| {
+        seen.objects
+            .iter()
+            .find(|o| o.name == name)
+            .map(|o| (o.xy, o.shape))
     };
-    if step.concept.inserts() {
-        m.holds(
-            spot(),
-            o2.xy,
-            [shape_of(shapes, &step.objects[0]), o2.shape],
-        )
-    } else {
-        at(&step.objects[0]).is_some_and(|o1| m.holds(o1.xy, o2.xy, [o1.shape, o2.shape]))
-    }
+    preconditions_hold(models, step, at, shape_of(shapes, &step.objects[0]))
 }
 
 /// The distance of every goal object from its target in `end`, `None` when it is absent.
-fn distances(
-    goal: &[(String, nalgebra::Vector2<f64>)],
-    end: &[(String, nalgebra::Vector2<f64>)],
-) -> Vec<Option<f64>> {
+fn distances(goal: &[(String, Vector2<f64>)], end: &[(String, Vector2<f64>)]) -> Vec<Option<f64>> {
     goal.iter()
         .map(|(name, target)| {
             end.iter()
@@ -424,10 +429,10 @@ fn run_goal(
             break;
         }
     }
-    let places = |s: &State| -> Vec<(String, nalgebra::Vector2<f64>)> {
+    let places = |s: &State| -> Vec<(String, Vector2<f64>)> {
         s.objects.iter().map(|o| (o.name.clone(), cm(o))).collect()
     };
-    let seen_places = |p: &Percepts| -> Vec<(String, nalgebra::Vector2<f64>)> {
+    let seen_places = |p: &Percepts| -> Vec<(String, Vector2<f64>)> {
         p.objects.iter().map(|o| (o.name.clone(), o.xy)).collect()
     };
     let errors = distances(&places(&goal.state), &places(&state));

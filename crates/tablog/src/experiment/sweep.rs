@@ -183,24 +183,11 @@ pub fn markdown(
         let stats: Vec<(f64, f64)> = (0..columns)
             .map(|c| mean_sd(&rows.iter().map(|r| r.values[c]).collect::<Vec<_>>()))
             .collect();
-        let _ = writeln!(
-            out,
-            "| **mean** | {} |",
-            stats
-                .iter()
-                .map(|(m, _)| format!("**{m:.1}**"))
-                .collect::<Vec<_>>()
-                .join(" | ")
-        );
-        let _ = writeln!(
-            out,
-            "| sd | {} |",
-            stats
-                .iter()
-                .map(|(_, s)| format!("{s:.1}"))
-                .collect::<Vec<_>>()
-                .join(" | ")
-        );
+        let mean_row: Vec<String> = stats.iter().map(|(m, _)| format!("**{m:.1}**")).collect();
+        let sd_row: Vec<String> = stats.iter().map(|(_, sd)| format!("{sd:.1}")).collect();
+        for (label, cells) in [("**mean**", mean_row), ("sd", sd_row)] {
+            let _ = writeln!(out, "| {label} | {} |", cells.join(" | "));
+        }
         let _ = writeln!(out, "\nThe paper: prediction 58%, recognised 9/10, 10 valid sequences, lookahead 1 placed 55%.");
     }
     out
