@@ -12,6 +12,7 @@ pub mod evidence_propagation;
 pub mod export;
 pub mod ground_program;
 pub mod heap;
+pub mod problog_names;
 
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ir::program::Program;
@@ -325,6 +326,7 @@ fn ground_request(
     let answers = engine.answers_of(goal)?;
     engine.heap.undo(m);
     let mut targets = Vec::new();
+    let mut named = ProblogNamed::NotAsked;
     for (key, node) in answers {
         // With the evidence's derivations cut (`Engine::evidence_fixed`), an answer's node can
         // differ from the evidence's node of the same atom: that one is asked too.
@@ -352,17 +354,28 @@ fn ground_request(
                 .help("query ground atoms, or make sure every answer binds all variables"),
             )));
         }
-        let term = answer_term(engine, key, query_vars, negated_query);
+        let terms = if ground {
+            vec![answer_term(engine, key, query_vars, negated_query)]
+        } else {
+            named_answer_terms(
+                engine,
+                key,
+                request_key,
+                query_vars,
+                negated_query,
+                &mut named,
+            )
+        };
         let lit = if negated_query {
             Lit::neg(node)
         } else {
             Lit::pos(node)
         };
-        targets.push(Target {
+        targets.extend(terms.into_iter().map(|term| Target {
             term,
             lit: Some(lit),
             span,
-        });
+        }));
     }
     if targets.is_empty() {
         let term = answer_term(engine, request_key, query_vars, negated_query);
@@ -376,7 +389,53 @@ fn ground_request(
     Ok((targets, value))
 }
 
-/// An answer as ProbLog names it: variables left in it are named `X<n>`, numbered in order
+/// The answers of one request with ProbLog's variable names, found once its first non-ground
+/// answer needs them.
+enum ProblogNamed {
+    NotAsked,
+    Found(Option<Vec<Term>>),
+}
+
+/// A non-ground answer named as ProbLog names it: its variables numbered as ProbLog's engine
+/// allocates them ([`problog_names`]; one name per numbering its derivations give, as ProbLog
+/// prints them), or, where that module does not follow the derivation, as [`answer_term`]
+/// numbers them.
+fn named_answer_terms(
+    engine: &Engine,
+    key: KeyId,
+    request: KeyId,
+    query_vars: u32,
+    negated: bool,
+    named: &mut ProblogNamed,
+) -> Vec<Term> {
+    if let ProblogNamed::NotAsked = named {
+        let request = engine
+            .keys
+            .term(request, &engine.interner, &|n| format!("_G{n}"));
+        *named = ProblogNamed::Found(problog_names::problog_answers(
+            engine.prog,
+            &engine.interner,
+            &request,
+        ));
+    }
+    let fallback = answer_term(engine, key, query_vars, false);
+    let mut terms = match named {
+        ProblogNamed::Found(Some(names)) => problog_names::variants_of(&fallback, names),
+        _ => Vec::new(),
+    };
+    if terms.is_empty() {
+        terms.push(fallback);
+    }
+    if negated {
+        terms = terms
+            .into_iter()
+            .map(|t| Term::compound("\\+", vec![t]))
+            .collect();
+    }
+    terms
+}
+
+/// An answer as tablog names it: variables left in it are named `X<n>`, numbered in order
 /// of appearance after the query's own variables; `\+(A)` for a negated query.
 fn answer_term(engine: &Engine, key: KeyId, query_vars: u32, negated: bool) -> Term {
     let term = engine.keys.term(key, &engine.interner, &|n| {
