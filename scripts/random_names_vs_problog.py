@@ -12,26 +12,32 @@ Modes:
   gentle  no variable repeated inside a call or a query (ProbLog 2.3's repeated-variable bug,
           docs/conformance.md, changes its answers there) - the default;
   arith   gentle plus `is/2` and small integers;
-  raw     repeated variables too (most differences are then ProbLog's bug).
+  raw     repeated variables too (most differences are then ProbLog's bug);
+  prob    gentle over the constants only, with probabilistic facts, annotated disjunctions,
+          probabilistic rules and, now and then, evidence: the probabilities are compared
+          too (to 1e-9: both printed with 9 decimals).
 For every program both systems' answers are compared as `name: probability` lines. A program
 counts as `same` (identical, or both stop with an error), `naming` (the same answers up to a
 renaming of the variables, but other names: what tablog's ground/problog_names.rs is meant to
 prevent), `answers` (other answers) or `error` (one of the two stops with an error).
 Prints the counts; `-v` also names the programs that are not `same`.
 """
-import os, random, re, subprocess, sys, tempfile
+import json, os, random, re, subprocess, sys, tempfile
 
 CONSTS = ["a", "b", "f(a)"]
 
 
 def program(seed, mode):
     r = random.Random(seed)
-    gentle = mode in ("gentle", "arith")
+    gentle = mode in ("gentle", "arith", "prob")
     arith = mode == "arith"
+    prob = mode == "prob"
     preds = [("p%d" % i, r.randint(1, 3)) for i in range(4)]
 
     def term(vs, depth=0):
         k = r.random()
+        if prob:
+            return r.choice(vs) if k < 0.4 and vs else r.choice(["a", "b", "c"])
         if k < 0.45 and vs:
             return r.choice(vs)
         if k < 0.55:
@@ -54,7 +60,7 @@ def program(seed, mode):
                 v = r.choice(free)
                 free.remove(v)
                 args.append(v)
-            elif k < 0.7:
+            elif k < 0.7 and not prob:
                 args.append("_")
             else:
                 args.append(r.choice(CONSTS))
@@ -66,7 +72,17 @@ def program(seed, mode):
             vs = ["X", "Y", "Z", "W"][: r.randint(1, 4)]
             head = "%s(%s)" % (name, ",".join(term(vs) for _ in range(arity)))
             lower = preds[:i]
+            ground_head = not any(v in head for v in vs)
+            if prob and ground_head and r.random() < 0.5:
+                if r.random() < 0.3:
+                    other = "%s(%s)" % (name, ",".join(r.choice(["a", "b", "c"]) for _ in range(arity)))
+                    lines.append("%.2f::%s; %.2f::%s." % (r.uniform(0, 0.5), head, r.uniform(0, 0.5), other))
+                else:
+                    lines.append("%.2f::%s." % (r.uniform(0, 1), head))
+                continue
             if not lower or r.random() < 0.35:
+                if prob and not ground_head:
+                    head = "%s(%s)" % (name, ",".join(r.choice(["a", "b", "c"]) for _ in range(arity)))
                 lines.append(head + ".")
                 continue
             body = []
@@ -89,12 +105,25 @@ def program(seed, mode):
                     body.append("(%s = %s ; %s = %s)" % (r.choice(vs), term(vs), r.choice(vs), term(vs)))
                 else:
                     body.append("true")
+            if prob:
+                # every head variable bound by a positive call, so answers are ground
+                for v in vs:
+                    if v in head:
+                        body.insert(0, "dom(%s)" % v)
+                if r.random() < 0.3:
+                    head = "%.2f::%s" % (r.uniform(0, 1), head)
             lines.append("%s :- %s." % (head, ", ".join(body)))
+    if prob:
+        lines.append("dom(a). dom(b). dom(c).")
+        if r.random() < 0.3:
+            name, arity = r.choice(preds)
+            lines.append("evidence(%s(%s), %s)." % (name, ",".join(r.choice(["a", "b", "c"]) for _ in range(arity)),
+                                                    r.choice(["true", "false"])))
     for name, arity in preds:
         lines.append("query(%s(%s))." % (name, ",".join(["_"] * arity)))
         if arity > 1 and not gentle:
             lines.append("query(%s(%s))." % (name, ",".join(["A"] * arity)))
-    if r.random() < 0.3:
+    if r.random() < 0.3 and not prob:
         name, arity = r.choice(preds)
         lines.append("query(clause(%s(%s), _))." % (name, ",".join(["_"] * arity)))
     return "\n".join(lines) + "\n"
@@ -109,7 +138,7 @@ signal.signal(signal.SIGALRM, alarm)
 for path in sys.argv[1:]:
     try:
         signal.alarm(10)
-        result = get_evaluatable().create_from(PrologFile(path)).evaluate()
+        result = get_evaluatable().create_from(PrologFile(path), propagate_evidence=True).evaluate()
         signal.alarm(0)
         lines = sorted("%s: %.9f" % (k, v) for k, v in result.items())
     except BaseException as e:
@@ -126,17 +155,13 @@ def canonical(name):
 
 def tablog_lines(tablog, path):
     try:
-        out = subprocess.run([tablog, path], capture_output=True, text=True, timeout=30)
+        out = subprocess.run([tablog, "--format", "json", path], capture_output=True, text=True, timeout=30)
     except subprocess.TimeoutExpired:
         return None
     if out.returncode != 0:
         return None
-    lines = []
-    for line in out.stdout.splitlines():
-        if line.strip():
-            name, value = line.strip().rsplit(":", 1)
-            lines.append("%s: %.9f" % (name.strip(), float(value)))
-    return sorted(lines)
+    results = json.loads(out.stdout)["results"]
+    return sorted("%s: %.9f" % (r["query"], r["probability"]) for r in results)
 
 
 def main():

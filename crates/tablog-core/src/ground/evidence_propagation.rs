@@ -3,7 +3,8 @@
 //!
 //! ProbLog sets the evidence literals and propagates them down the ground program built for
 //! the evidence (a true node with one body left makes that body's literals true, a false node
-//! makes a body with one literal left false). While it then grounds the queries, a call whose
+//! makes a body with one literal left false, a true head of an annotated disjunction makes
+//! its other heads false). While it then grounds the queries, a call whose
 //! result is a propagated-false node, or which needs one, has no answer: an answer of
 //! `query(c(_))` ruled out by the evidence is not reported (a ground `query(c(1))` still is,
 //! with probability 0). This module computes the same: [`Propagated::new`] right after the
@@ -58,6 +59,15 @@ fn propagate(gp: &GroundProgram, evidence_nodes: usize) -> FxHashMap<NodeId, boo
     fixed
 }
 
+/// The other heads of choice node `n`'s group that the ground program has.
+fn siblings(gp: &GroundProgram, group: u32, n: NodeId) -> impl Iterator<Item = NodeId> + '_ {
+    gp.groups[group as usize]
+        .members
+        .iter()
+        .map(|&(_, m)| m)
+        .filter(move |&m| m != n)
+}
+
 /// The value of a literal under the fixed values, if known.
 fn lit_value(gp: &GroundProgram, fixed: &FxHashMap<NodeId, bool>, l: Lit) -> Option<bool> {
     let n = l.node();
@@ -76,7 +86,15 @@ fn implied(
     value: bool,
 ) -> Vec<Lit> {
     let node = &gp.nodes[n.0 as usize];
-    if matches!(node.kind, NodeKind::Choice { .. }) || node.certain {
+    if let NodeKind::Choice { group, .. } = node.kind {
+        // The heads of an annotated disjunction exclude each other (ProbLog's AD constraint).
+        return if value {
+            siblings(gp, group, n).map(Lit::neg).collect()
+        } else {
+            Vec::new()
+        };
+    }
+    if node.certain {
         return Vec::new();
     }
     let open = |b: &u32| -> Vec<Lit> {
@@ -147,7 +165,12 @@ impl Propagated {
         if node.certain {
             return Some(true);
         }
-        if (n.0 as usize) < self.evidence_nodes || matches!(node.kind, NodeKind::Choice { .. }) {
+        if let NodeKind::Choice { group, .. } = node.kind {
+            // A head grounded after the evidence whose sibling the evidence made true.
+            let excluded = siblings(gp, group, n).any(|m| fixed.get(&m) == Some(&true));
+            return excluded.then_some(false);
+        }
+        if (n.0 as usize) < self.evidence_nodes {
             return None;
         }
         if let Some(&v) = self.memo.get(&n) {

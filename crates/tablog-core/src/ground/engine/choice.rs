@@ -65,13 +65,11 @@ impl Engine<'_> {
             .get(index as usize)
             .copied()
             .unwrap_or(f64::NAN);
-        if kind == GroupKind::Probabilistic {
-            if p >= 1.0 {
-                return k(self);
-            }
-            if p <= 0.0 {
-                return Ok(());
-            }
+        // A certain choice is no choice; an impossible one stays a leaf of probability 0, so
+        // that its answers are reported with 0 as ProbLog reports them (`0.0::p(a).` with
+        // `query(p(_))` prints `p(a): 0`).
+        if kind == GroupKind::Probabilistic && p >= 1.0 {
+            return k(self);
         }
         let node = self.choice_leaf(group, index, head_t)?;
         self.record_choice(node);
