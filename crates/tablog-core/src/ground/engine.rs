@@ -91,6 +91,9 @@ pub struct Engine<'p> {
     /// Scratch buffer for normalising a body without allocating.
     body_scratch: Vec<Lit>,
     aux_nodes: FxHashMap<Vec<u32>, NodeId>,
+    /// Complete answers whose one derivation is one literal: that literal stands for them
+    /// (ProbLog's formula is the literal itself there).
+    aliases: FxHashMap<NodeId, Lit>,
     group_of: FxHashMap<KeyId, u32>,
     choice_node: FxHashMap<(u32, u32), NodeId>,
     pub lits: Vec<Lit>,
@@ -168,6 +171,7 @@ impl<'p> Engine<'p> {
             node_bodies: FxHashSet::default(),
             body_scratch: Vec::new(),
             aux_nodes: FxHashMap::default(),
+            aliases: FxHashMap::default(),
             group_of: FxHashMap::default(),
             choice_node: FxHashMap::default(),
             lits: Vec::new(),

@@ -5,7 +5,7 @@
 
 use super::{index, Cont, Engine, Halt, Res, NO_TABLE};
 use crate::diagnostics::{Diagnostic, ErrorClass};
-use crate::ground::ground_program::{Lit, NodeId};
+use crate::ground::ground_program::{Lit, NodeId, NodeKind};
 use crate::ground::heap::{KeyId, TermRef};
 use crate::ir::symbol::sym;
 use crate::ir::term::PredKey;
@@ -28,6 +28,9 @@ pub(super) struct Table {
     /// Set when the table completes: the node each answer's consumers use, equal to its own
     /// but shared with every equal complete node (see [`Engine::canonicalise`]).
     pub(super) canonical: Vec<NodeId>,
+    /// Set with `canonical`: the literal each answer's consumers use, its canonical node's or,
+    /// for an answer whose one derivation is one literal, that literal.
+    pub(super) consumed: Vec<Lit>,
     /// The answers' keys, for deduplication (dropped when the table completes).
     pub(super) answer_set: FxHashSet<KeyId>,
 }
@@ -38,6 +41,12 @@ impl Table {
     fn answer(&self, i: usize) -> (KeyId, NodeId) {
         let (key, node) = self.answers[i];
         (key, self.canonical.get(i).copied().unwrap_or(node))
+    }
+
+    /// Answer `i` as a consumer uses it: its key and literal.
+    fn consumed(&self, i: usize) -> (KeyId, Lit) {
+        let (key, node) = self.answers[i];
+        (key, self.consumed.get(i).copied().unwrap_or(Lit::pos(node)))
     }
 }
 
@@ -66,6 +75,7 @@ impl Engine<'_> {
             state: TableState::Incomplete { dfn: u32::MAX },
             answers: Vec::new(),
             canonical: Vec::new(),
+            consumed: Vec::new(),
             answer_set: FxHashSet::default(),
         });
         self.table_of.insert(key, t);
@@ -128,7 +138,7 @@ impl Engine<'_> {
         let n = self.tables[t as usize].answers.len();
         let ground_goal = self.heap.is_ground(goal);
         for i in 0..n {
-            let (ans, node) = self.tables[t as usize].answer(i);
+            let (ans, lit) = self.tables[t as usize].consumed(i);
             let m = self.heap.mark();
             let ok = ground_goal || {
                 let a = self.keys.decode(ans, &mut self.heap);
@@ -138,10 +148,10 @@ impl Engine<'_> {
             let r = if let Err(e) = self.charge_growth(m, 16) {
                 Err(e)
             } else if ok {
-                if self.gp.nodes[node.0 as usize].certain {
+                if self.gp.nodes[lit.node().0 as usize].certain && !lit.is_neg() {
                     k(self)
                 } else {
-                    self.with_lit(Lit::pos(node), k)
+                    self.with_lit(lit, k)
                 }
             } else {
                 Ok(())
@@ -224,7 +234,9 @@ impl Engine<'_> {
         r
     }
 
-    /// Gives each answer of a table that has just completed its canonical literal: answers
+    /// Gives each answer of a table that has just completed its canonical literal: an answer
+    /// whose one derivation is one literal is that literal (so `p :- q.` and `\+ p, q` is
+    /// no derivation, as for ProbLog, whose formula has no node for `p`), and answers
     /// (of any table) or disjunction nodes with the same derivations are one node. Each table keeps its own
     /// answer nodes, since with `==`, `var/1` or `\+` on unbound arguments the same atom can
     /// have other derivations in another call; this sharing gives back what equal derivations
@@ -232,28 +244,62 @@ impl Engine<'_> {
     /// is none, and equal subcircuits are compiled once).
     pub(super) fn canonicalise(&mut self, t: u32) {
         let answers = std::mem::take(&mut self.tables[t as usize].answers);
-        let canonical: Vec<NodeId> = answers
-            .iter()
-            .map(|&(_, n)| self.canonical_node(n))
-            .collect();
+        let (canonical, consumed): (Vec<NodeId>, Vec<Lit>) =
+            answers.iter().map(|&(_, n)| self.canonical_lit(n)).unzip();
         let table = &mut self.tables[t as usize];
         if let ([(key, _)], [node]) = (&answers[..], &canonical[..]) {
             if *key == table.key {
                 self.gp.ground_calls.insert(*key, *node);
             }
         }
+        table.consumed = consumed;
         table.answers = answers;
         table.canonical = canonical;
     }
 
-    fn canonical_node(&mut self, node: NodeId) -> NodeId {
+    /// An answer's canonical node (for the queries and the evidence, whose targets are atom
+    /// nodes) and the literal its consumers use.
+    fn canonical_lit(&mut self, node: NodeId) -> (NodeId, Lit) {
         let n = &self.gp.nodes[node.0 as usize];
         if n.certain {
-            return node;
+            return (node, Lit::pos(node));
         }
+        let alias = match n.bodies[..] {
+            [body] => match self.gp.bodies[body as usize][..] {
+                [only] => Some(self.resolve_alias(only)),
+                _ => None,
+            },
+            _ => None,
+        };
         let mut ids = n.bodies.clone();
         ids.sort_unstable();
-        *self.aux_nodes.entry(ids).or_insert(node)
+        let canonical = *self.aux_nodes.entry(ids).or_insert(node);
+        match alias {
+            // Not a choice leaf: the atom a probabilistic fact defines keeps its node, so
+            // that exports print `0.3::b.` and bodies name `b`.
+            Some(lit)
+                if lit.node() != node
+                    && !self.gp.nodes[lit.node().0 as usize].certain
+                    && !matches!(
+                        self.gp.nodes[lit.node().0 as usize].kind,
+                        NodeKind::Choice { .. }
+                    ) =>
+            {
+                self.aliases.insert(node, lit);
+                self.aliases.insert(canonical, lit);
+                (canonical, lit)
+            }
+            _ => (canonical, Lit::pos(canonical)),
+        }
+    }
+
+    /// `l` with an aliased node replaced by the literal that stands for it.
+    fn resolve_alias(&self, l: Lit) -> Lit {
+        match self.aliases.get(&l.node()) {
+            Some(&a) if l.is_neg() => a.negate(),
+            Some(&a) => a,
+            None => l,
+        }
     }
 
     fn add_answer(&mut self, t: u32, goal: TermRef, lit_base: usize) -> Res {
