@@ -15,7 +15,8 @@ Modes:
   raw     repeated variables too (most differences are then ProbLog's bug);
   prob    gentle over the constants only, with probabilistic facts, annotated disjunctions,
           probabilistic rules and, now and then, evidence: the probabilities are compared
-          too (to 1e-9: both printed with 9 decimals).
+          too (to 1e-9: both printed with 9 decimals);
+  probx   prob plus findall/3 with length/2 and sort/2, between/3 and arithmetic tests.
 For every program both systems' answers are compared as `name: probability` lines. A program
 counts as `same` (identical, or both stop with an error), `naming` (the same answers up to a
 renaming of the variables, but other names: what tablog's ground/problog_names.rs is meant to
@@ -29,9 +30,10 @@ CONSTS = ["a", "b", "f(a)"]
 
 def program(seed, mode):
     r = random.Random(seed)
-    gentle = mode in ("gentle", "arith", "prob")
+    gentle = mode in ("gentle", "arith", "prob", "probx")
     arith = mode == "arith"
-    prob = mode == "prob"
+    prob = mode in ("prob", "probx")
+    extra = mode == "probx"
     preds = [("p%d" % i, r.randint(1, 3)) for i in range(4)]
 
     def term(vs, depth=0):
@@ -88,6 +90,8 @@ def program(seed, mode):
             body = []
             for _ in range(r.randint(1, 3)):
                 k = r.random()
+                if extra and r.random() < 0.2:
+                    k = 0.89
                 if k < 0.5:
                     body.append(call(*r.choice(lower), vs))
                 elif k < 0.65:
@@ -98,6 +102,16 @@ def program(seed, mode):
                     body.append("%s %s %s" % (r.choice(vs), r.choice(["==", "\\=="]), term(vs)))
                 elif k < 0.88:
                     body.append("\\+ " + call(*r.choice(lower), vs))
+                elif k < 0.9 and extra:
+                    q, qa = r.choice(lower)
+                    v = r.choice(vs)
+                    goal = call(q, qa, [v])
+                    if r.random() < 0.5:
+                        body.append("findall(%s, %s, L), length(L, N), N >= %d" % (v, goal, r.randint(0, 2)))
+                    else:
+                        body.append("findall(%s, %s, L0), sort(L0, L), L = [_|_]" % (v, goal))
+                elif k < 0.92 and extra:
+                    body.append("between(1, 3, N), N =< %d" % r.randint(0, 3))
                 elif k < 0.9 and arith:
                     body.append("%s is %d %s %d" % (r.choice(vs), r.randint(-3, 3),
                                                     r.choice(["+", "*", "//", "-"]), r.randint(1, 3)))
