@@ -401,7 +401,7 @@ enum ProblogNamed {
 /// prints them), or, where that module does not follow the derivation, as [`answer_term`]
 /// numbers them.
 fn named_answer_terms(
-    engine: &Engine,
+    engine: &mut Engine,
     key: KeyId,
     request: KeyId,
     query_vars: u32,
@@ -416,6 +416,7 @@ fn named_answer_terms(
             engine.prog,
             &engine.interner,
             &request,
+            &mut engine.naming_steps,
         ));
     }
     let fallback = answer_term(engine, key, query_vars, false);

@@ -94,6 +94,8 @@ pub struct Engine<'p> {
     /// Complete answers whose one derivation is one literal: that literal stands for them
     /// (ProbLog's formula is the literal itself there).
     aliases: FxHashMap<NodeId, Lit>,
+    /// Steps left to [`crate::ground::problog_names`] for this grounding's answer names.
+    pub naming_steps: u32,
     group_of: FxHashMap<KeyId, u32>,
     choice_node: FxHashMap<(u32, u32), NodeId>,
     pub lits: Vec<Lit>,
@@ -172,6 +174,7 @@ impl<'p> Engine<'p> {
             body_scratch: Vec::new(),
             aux_nodes: FxHashMap::default(),
             aliases: FxHashMap::default(),
+            naming_steps: crate::ground::problog_names::TOTAL_STEP_BUDGET,
             group_of: FxHashMap::default(),
             choice_node: FxHashMap::default(),
             lits: Vec::new(),

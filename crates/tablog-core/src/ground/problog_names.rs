@@ -26,6 +26,9 @@ mod unify;
 
 /// Steps (goals run) one request may take before the interpreter gives up.
 const STEP_BUDGET: u32 = 20_000;
+/// Steps all the requests of one grounding may take together (many non-ground queries over a
+/// program the interpreter cannot finish on do not add up to more than a fraction of a second).
+pub const TOTAL_STEP_BUDGET: u32 = 200_000;
 /// Nested calls past which it gives up (it recurses on them).
 const MAX_CALL_DEPTH: usize = 100;
 
@@ -40,6 +43,7 @@ struct Interp<'a> {
     prog: &'a Program,
     interner: &'a Interner,
     steps: u32,
+    max_steps: u32,
     /// Variant calls being run (the interpreter does not replay ProbLog's cycle handling).
     active: Vec<(PredKey, Vec<V>)>,
     /// The results of completed calls: a call's arguments are numbered from -1 whoever makes
@@ -48,12 +52,19 @@ struct Interp<'a> {
 }
 
 /// The answers ProbLog's engine gives for `request`, as terms whose variables carry ProbLog's
-/// names, or `None` where this module does not replay the derivation.
-pub fn problog_answers(prog: &Program, interner: &Interner, request: &Term) -> Option<Vec<Term>> {
+/// names, or `None` where this module does not replay the derivation. `budget`: the steps
+/// left to the grounding's requests, less the ones this one takes.
+pub fn problog_answers(
+    prog: &Program,
+    interner: &Interner,
+    request: &Term,
+    budget: &mut u32,
+) -> Option<Vec<Term>> {
     let mut interp = Interp {
         prog,
         interner,
         steps: 0,
+        max_steps: STEP_BUDGET.min(*budget),
         active: Vec::new(),
         completed: FxHashMap::default(),
     };
@@ -68,7 +79,9 @@ pub fn problog_answers(prog: &Program, interner: &Interner, request: &Term) -> O
         V::App(f, args) => (f, args),
         _ => return None,
     };
-    let found = interp.call_top(name, args).ok()?;
+    let found = interp.call_top(name, args);
+    *budget -= interp.steps.min(*budget);
+    let found = found.ok()?;
     Some(
         found
             .into_iter()
@@ -258,7 +271,7 @@ fn decode(t: &Template, at: u32, slots: &mut FxHashMap<u32, i64>, depth: usize) 
 impl Interp<'_> {
     fn step(&mut self) -> R<()> {
         self.steps += 1;
-        if self.steps > STEP_BUDGET {
+        if self.steps > self.max_steps {
             Err(Stop::GiveUp)
         } else {
             Ok(())
