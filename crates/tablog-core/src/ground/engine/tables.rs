@@ -145,7 +145,7 @@ impl Engine<'_> {
                 self.heap.unify(goal, a)
             };
             // A long answer (a list) costs its size in the budgets' step count.
-            let r = if let Err(e) = self.charge_growth(m, 16) {
+            let r = if let Err(e) = self.charge(1).and_then(|_| self.charge_growth(m, 16)) {
                 Err(e)
             } else if ok {
                 if self.gp.nodes[lit.node().0 as usize].certain && !lit.is_neg() {
@@ -314,7 +314,9 @@ impl Engine<'_> {
             return Ok(());
         }
         let ans = self.keys.encode(&self.heap, goal);
-        self.charge(self.keys.key_len(ans) as u64 / 16)?;
+        // At least one step per answer: a fixpoint that only adds short answers still reaches
+        // the budgets' checks (the memory budget was overshot by 75% on closure_3200).
+        self.charge(1 + self.keys.key_len(ans) as u64 / 16)?;
         let node = self.atom_node(t, ans)?;
         let lits = std::mem::take(&mut self.lits);
         self.add_body(node, &lits[lit_base..]);
