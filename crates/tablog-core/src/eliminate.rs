@@ -146,8 +146,27 @@ impl Prepared {
     /// the method's reach or its order needs a table over `options.max_table` entries.
     pub fn new(gp: &GroundProgram, options: &Options) -> Result<Prepared, Refusal> {
         let graph = FactorGraph::build(gp)?;
-        let plan = order::elimination_order(&graph.domains, &graph.factors, options.max_table)
-            .map_err(Refusal::TooWide)?;
+        let started = Instant::now();
+        let stop = || {
+            options.deadline.is_some_and(|d| Instant::now() >= d)
+                || options
+                    .interrupt
+                    .as_ref()
+                    .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
+        };
+        let plan =
+            order::elimination_order(&graph.domains, &graph.factors, options.max_table, &stop)
+                .map_err(|why| match why {
+                    order::OrderStop::TooWide(log2) => Refusal::TooWide(log2),
+                    _ if options
+                        .interrupt
+                        .as_ref()
+                        .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) =>
+                    {
+                        Refusal::Interrupted
+                    }
+                    _ => Refusal::Time(started.elapsed()),
+                })?;
         Ok(Prepared { graph, plan })
     }
 

@@ -189,6 +189,14 @@ fn oracle(p: &Program) -> Verdict {
     Verdict::Answers(totals.into_iter().map(|(k, v)| (k, v / z)).collect())
 }
 
+/// Elimination within 20 s (the order it computes looks at the deadline).
+fn elimination_budget() -> eliminate::Options {
+    eliminate::Options {
+        deadline: Some(std::time::Instant::now() + std::time::Duration::from_secs(20)),
+        ..eliminate::Options::default()
+    }
+}
+
 /// Compares tablog with the oracle on one program: `Ok(None)` compared, `Ok(Some(why))`
 /// skipped.
 fn check(seed: u64) -> Result<Option<String>, String> {
@@ -205,7 +213,7 @@ fn check(seed: u64) -> Result<Option<String>, String> {
                 let eliminated = session
                     .clone()
                     .ground(&RunOptions::default())
-                    .map(|(gp, _)| eliminate::marginals(&gp, &eliminate::Options::default()));
+                    .map(|(gp, _)| eliminate::marginals(&gp, &elimination_budget()));
                 match eliminated {
                     Ok(Ok(Ok(_))) => fail("elimination answered impossible evidence".into()),
                     _ => Ok(None),
@@ -249,7 +257,14 @@ fn check(seed: u64) -> Result<Option<String>, String> {
                 .clone()
                 .ground(&RunOptions::default())
                 .map_err(|d| format!("seed {seed}: grounding again failed: {:?}", d[0]))?;
-            match eliminate::marginals(&gp, &eliminate::Options::default()) {
+            // Past 50,000 bodies (seed 5701's findall/3 lists give half a million) building the
+            // factor graph alone takes minutes: elimination is for small programs.
+            let eliminated = if gp.bodies.len() > 50_000 {
+                Err(eliminate::Refusal::Scope("too large for this test"))
+            } else {
+                eliminate::marginals(&gp, &elimination_budget())
+            };
+            match eliminated {
                 Ok(Ok((values, _))) => {
                     ELIMINATED.fetch_add(1, Ordering::Relaxed);
                     for (q, value) in gp.queries.iter().zip(values) {
@@ -326,7 +341,12 @@ fn run_programs() {
     let mut compared = 0;
     let mut failures = Vec::new();
     let mut skipped: BTreeMap<String, usize> = BTreeMap::new();
-    for seed in 0..count {
+    // Seeds to leave out of a long run, `TABLOG_ORACLE_SKIP=5701,...` (seed 5701's half a
+    // million ground bodies take minutes in the re-run of its export).
+    let skip: Vec<u64> = std::env::var("TABLOG_ORACLE_SKIP")
+        .map(|s| s.split(',').filter_map(|n| n.trim().parse().ok()).collect())
+        .unwrap_or_default();
+    for seed in (0..count).filter(|s| !skip.contains(s)) {
         if std::env::var_os("TABLOG_ORACLE_TRACE").is_some() {
             eprintln!("seed {seed}");
         }

@@ -20,21 +20,38 @@ pub(super) fn elimination_order(
     domains: &[u32],
     factors: &[Factor],
     max_table: usize,
-) -> Result<Vec<VarId>, f64> {
+    stop: &dyn Fn() -> bool,
+) -> Result<Vec<VarId>, OrderStop> {
     let adjacent = interaction_graph(domains.len(), factors);
     let limit = (max_table as f64).log2();
     // The greedy order knows its own width; the sweep's is simulated, stopping once it is
     // no narrower.
-    let greedy = greedy_min_fill(domains, adjacent.clone(), limit).ok();
+    let greedy = match greedy_min_fill(domains, adjacent.clone(), limit, stop) {
+        Ok(found) => Some(found),
+        Err(OrderStop::Stopped) => return Err(OrderStop::Stopped),
+        Err(OrderStop::TooWide(_)) => None,
+    };
     let bound = greedy.as_ref().map_or(limit, |(w, _)| w.min(limit));
     let sweep = breadth_first_sweep(&adjacent);
-    let sweep_width = induced_width(domains, adjacent, &sweep, bound);
+    let sweep_width = induced_width(domains, adjacent, &sweep, bound, stop)?;
     match greedy {
         Some((width, order)) if width <= sweep_width => Ok(order),
         _ if sweep_width <= limit => Ok(sweep),
-        _ => Err(sweep_width),
+        _ => Err(OrderStop::TooWide(sweep_width)),
     }
 }
+
+/// Why no order: one needs a table of this many entries (log2), or `stop` said so (the
+/// deadline or the interrupt flag; a large program's min-fill takes long, so it is asked
+/// every [`STOP_PERIOD`] variables).
+#[derive(Debug)]
+pub(super) enum OrderStop {
+    TooWide(f64),
+    Stopped,
+}
+
+/// Variables placed between two questions to `stop`.
+const STOP_PERIOD: usize = 1024;
 
 /// Each variable's neighbours: the variables it shares a factor with.
 fn interaction_graph(n: usize, factors: &[Factor]) -> Vec<FxHashSet<u32>> {
@@ -57,18 +74,22 @@ fn induced_width(
     domains: &[u32],
     mut adjacent: Vec<FxHashSet<u32>>,
     order: &[VarId],
-    stop: f64,
-) -> f64 {
+    bound: f64,
+    stop: &dyn Fn() -> bool,
+) -> Result<f64, OrderStop> {
     let bits = |v: u32| f64::from(domains[v as usize]).log2();
     let mut widest: f64 = 0.0;
-    for v in order {
+    for (i, v) in order.iter().enumerate() {
+        if i % STOP_PERIOD == STOP_PERIOD - 1 && stop() {
+            return Err(OrderStop::Stopped);
+        }
         let nbrs = eliminate_vertex(&mut adjacent, v.0);
         widest = widest.max(bits(v.0) + nbrs.iter().map(|&u| bits(u)).sum::<f64>());
-        if widest > stop {
-            return widest;
+        if widest > bound {
+            return Ok(widest);
         }
     }
-    widest
+    Ok(widest)
 }
 
 /// Removes `v` from the graph, its neighbours joined to one another (the clique its table
@@ -136,7 +157,8 @@ fn greedy_min_fill(
     domains: &[u32],
     mut adjacent: Vec<FxHashSet<u32>>,
     limit: f64,
-) -> Result<(f64, Vec<VarId>), f64> {
+    stop: &dyn Fn() -> bool,
+) -> Result<(f64, Vec<VarId>), OrderStop> {
     let n = domains.len();
     let bits = |v: u32| f64::from(domains[v as usize]).log2();
     let score = |adjacent: &[FxHashSet<u32>], v: u32| -> (usize, u64) {
@@ -174,7 +196,10 @@ fn greedy_min_fill(
         }
         let log2 = width as f64 / 1024.0;
         if log2 > limit {
-            return Err(log2);
+            return Err(OrderStop::TooWide(log2));
+        }
+        if order.len() % STOP_PERIOD == STOP_PERIOD - 1 && stop() {
+            return Err(OrderStop::Stopped);
         }
         widest = widest.max(log2);
         done[v as usize] = true;
@@ -224,14 +249,16 @@ mod tests {
                 factors.push(Factor::new(scope, &domains, vec![1.0; size]));
             }
         }
-        let order = elimination_order(&domains, &factors, 1 << 30).expect("an order");
+        let order = elimination_order(&domains, &factors, 1 << 30, &|| false).expect("an order");
         assert_eq!(order.len(), (n * n) as usize);
         let width = induced_width(
             &domains,
             interaction_graph(domains.len(), &factors),
             &order,
             99.0,
-        );
+            &|| false,
+        )
+        .expect("never stopped");
         assert!(width <= f64::from(n + 3), "width {width}");
     }
 }
