@@ -368,6 +368,9 @@ fn run_programs() {
     for (why, n) in &skipped {
         println!("  skipped {n}: {why}");
     }
+    for f in &failures {
+        println!("  differs: {}", f.lines().next().unwrap_or(""));
+    }
     assert!(
         failures.is_empty(),
         "{} programs differ; the first:\n{}",
