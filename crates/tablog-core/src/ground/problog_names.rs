@@ -49,6 +49,8 @@ struct Interp<'a> {
     /// The results of completed calls: a call's arguments are numbered from -1 whoever makes
     /// it, so its results are the same each time (ProbLog's cache, which keeps them so too).
     completed: FxHashMap<(PredKey, Vec<V>), Vec<Found>>,
+    /// Each clause as ProbLog compiles it, decoded once however often it is called.
+    compiled: FxHashMap<u32, std::rc::Rc<Compiled>>,
 }
 
 /// The answers ProbLog's engine gives for `request`, as terms whose variables carry ProbLog's
@@ -67,6 +69,7 @@ pub fn problog_answers(
         max_steps: STEP_BUDGET.min(*budget),
         active: Vec::new(),
         completed: FxHashMap::default(),
+        compiled: FxHashMap::default(),
     };
     let mut names = FxHashMap::default();
     let goal = of_term(request, interner, &mut |name| {
@@ -300,6 +303,17 @@ impl Interp<'_> {
         }
     }
 
+    /// Clause `id` compiled, from the cache.
+    fn compiled(&mut self, id: u32) -> R<std::rc::Rc<Compiled>> {
+        if let Some(c) = self.compiled.get(&id) {
+            return Ok(c.clone());
+        }
+        let clause = &self.prog.clauses[id as usize];
+        let c = std::rc::Rc::new(compile(&clause.template, clause.head, clause.body)?);
+        self.compiled.insert(id, c.clone());
+        Ok(c)
+    }
+
     /// A define node: the results of each clause of `key` for the call context `args`, each
     /// distinct result once (in the order first found; certain if any derivation of it is).
     fn define(&mut self, key: PredKey, args: Vec<V>) -> R<Vec<Found>> {
@@ -316,8 +330,7 @@ impl Interp<'_> {
         self.active.push(call.clone());
         let mut out: Vec<Found> = Vec::new();
         for &id in self.prog.clauses_of(key) {
-            let clause = &self.prog.clauses[id as usize];
-            let compiled = compile(&clause.template, clause.head, clause.body)?;
+            let compiled = self.compiled(id)?;
             for found in self.clause(&compiled, &call.1)? {
                 match out.iter_mut().find(|f| f.values == found.values) {
                     Some(seen) => seen.certain |= found.certain,
@@ -582,8 +595,7 @@ impl Interp<'_> {
         }
         let mut out = Vec::new();
         for &id in self.prog.clauses_of(key) {
-            let clause = &self.prog.clauses[id as usize];
-            let c = compile(&clause.template, clause.head, clause.body)?;
+            let c = self.compiled(id)?;
             if c.uncertain {
                 return Err(Stop::GiveUp);
             }
