@@ -427,13 +427,10 @@ fn named_answer_terms(
     if terms.is_empty() {
         terms.push(fallback);
     }
-    if negated {
-        terms = terms
-            .into_iter()
-            .map(|t| Term::compound("\\+", vec![t]))
-            .collect();
-    }
     terms
+        .into_iter()
+        .map(|t| as_requested(t, negated))
+        .collect()
 }
 
 /// An answer as tablog names it: variables left in it are named `X<n>`, numbered in order
@@ -442,6 +439,11 @@ fn answer_term(engine: &Engine, key: KeyId, query_vars: u32, negated: bool) -> T
     let term = engine.keys.term(key, &engine.interner, &|n| {
         format!("X{}", query_vars + n + 1)
     });
+    as_requested(term, negated)
+}
+
+/// An answer's name for a negated query is `\+(A)`.
+fn as_requested(term: Term, negated: bool) -> Term {
     if negated {
         Term::compound("\\+", vec![term])
     } else {
