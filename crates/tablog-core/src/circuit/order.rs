@@ -33,12 +33,14 @@ pub fn sorted_members(gp: &GroundProgram, group: u32) -> Vec<(u32, NodeId)> {
 /// undirected node–literal graph, from the evidence and queries.
 pub fn breadth_first(gp: &GroundProgram) -> Vec<NodeId> {
     let n = gp.nodes.len();
-    let mut adj: Vec<Vec<NodeId>> = vec![Vec::new(); n];
+    // Only the relevant part has edges: a map, not a list per node (a deterministic closure
+    // has ten million certain nodes, which a list each cost 240 MB).
+    let mut adj: rustc_hash::FxHashMap<NodeId, Vec<NodeId>> = Default::default();
     for v in gp.relevant_nodes() {
         for &b in &gp.node(v).bodies {
             for l in gp.bodies[b as usize].iter() {
-                adj[v.0 as usize].push(l.node());
-                adj[l.node().0 as usize].push(v);
+                adj.entry(v).or_default().push(l.node());
+                adj.entry(l.node()).or_default().push(v);
             }
         }
     }
@@ -58,7 +60,7 @@ pub fn breadth_first(gp: &GroundProgram) -> Vec<NodeId> {
                     order.extend(sorted_members(gp, group).into_iter().map(|(_, m)| m));
                 }
             }
-            for &w in &adj[v.0 as usize] {
+            for &w in adj.get(&v).map_or(&[][..], |a| &a[..]) {
                 if !std::mem::replace(&mut seen[w.0 as usize], true) {
                     queue.push_back(w);
                 }
@@ -140,11 +142,16 @@ pub fn force(gp: &GroundProgram, initial: &[NodeId]) -> (Vec<NodeId>, f64) {
     )
 }
 
-/// FORCE's hypergraph: vertices are the choice groups (`0..groups`), then every node
-/// (`groups + node`); one hyperedge per rule of a relevant node.
+/// FORCE's hypergraph: vertices are the choice groups (`0..groups`), then the derived nodes
+/// that rules of relevant nodes mention, numbered densely from `groups` (a deterministic
+/// closure has ten million certain nodes, which per-node lists cost 240 MB for nothing); one
+/// hyperedge per rule of a relevant node.
 struct Hypergraph {
     groups: usize,
     vertices: usize,
+    /// Each node's vertex (`groups + k`) plus one, 0 for a node no edge mentions (zeroed
+    /// memory: untouched pages stay free).
+    node_vertex: Vec<u32>,
     edges: Vec<Vec<usize>>,
     /// The hyperedges each vertex is in.
     incident: Vec<Vec<u32>>,
@@ -155,17 +162,23 @@ impl Hypergraph {
         let groups = gp.groups.len();
         let mut graph = Hypergraph {
             groups,
-            vertices: groups + gp.nodes.len(),
+            vertices: groups,
+            node_vertex: vec![0; gp.nodes.len()],
             edges: Vec::new(),
             incident: Vec::new(),
         };
+        // Every relevant node gets a vertex (the bodies of relevant nodes are relevant too).
+        for &v in relevant {
+            graph.add_vertex(gp, v);
+        }
         for &v in relevant {
             for &b in &gp.node(v).bodies {
-                let mut e: Vec<usize> = std::iter::once(graph.vertex(gp, v))
+                let mut e: Vec<usize> = std::iter::once(graph.add_vertex(gp, v))
                     .chain(
                         gp.bodies[b as usize]
                             .iter()
-                            .map(|l| graph.vertex(gp, l.node())),
+                            .map(|l| graph.add_vertex(gp, l.node()))
+                            .collect::<Vec<_>>(),
                     )
                     .collect();
                 e.sort_unstable();
@@ -184,11 +197,28 @@ impl Hypergraph {
         graph
     }
 
-    /// Vertex of a node: the group for a choice, the node itself otherwise.
+    /// [`Hypergraph::vertex`], numbering a derived node met for the first time.
+    fn add_vertex(&mut self, gp: &GroundProgram, m: NodeId) -> usize {
+        if let NodeKind::Choice { group, .. } = gp.node(m).kind {
+            return group as usize;
+        }
+        let slot = &mut self.node_vertex[m.0 as usize];
+        if *slot == 0 {
+            *slot = (self.vertices + 1) as u32;
+            self.vertices += 1;
+        }
+        *slot as usize - 1
+    }
+
+    /// Vertex of a node: the group for a choice, the node's own vertex otherwise (every
+    /// relevant node has one).
     fn vertex(&self, gp: &GroundProgram, m: NodeId) -> usize {
         match gp.node(m).kind {
             NodeKind::Choice { group, .. } => group as usize,
-            _ => self.groups + m.0 as usize,
+            _ => match self.node_vertex[m.0 as usize] {
+                0 => self.vertices,
+                k => k as usize - 1,
+            },
         }
     }
 

@@ -14,7 +14,9 @@
 //! - [`control`]: [`Engine::solve`], the dispatcher of control constructs, and solution
 //!   collection;
 //! - [`tables`]: variant tables, calls of user predicates, clause runs and answers;
+//! - [`answer_index`]: a running table's lookup of the answers it has;
 //! - [`completion`]: the completion stack and the fixpoint of an SCC;
+//! - [`semi_naive`]: what an SCC member's re-run may skip;
 //! - [`nodes`]: the ground program's nodes and interned bodies;
 //! - [`choice`]: the probabilistic choice `'$choice'/5`;
 //! - [`proofs`]: disjunction nodes, proofs expanded for `findall/3`, if-then-else, answers of
@@ -24,6 +26,7 @@
 //! - [`index`]: first-argument indexing of clauses;
 //! - [`budget`]: the budgets (steps, time, memory, interrupt) and their checks.
 
+mod answer_index;
 pub mod arith;
 mod budget;
 pub use budget::peak_resident_bytes;
@@ -36,6 +39,7 @@ mod index;
 mod nodes;
 mod proofs;
 pub mod registry;
+mod semi_naive;
 mod tables;
 mod untabled;
 
@@ -66,9 +70,6 @@ pub type Cont<'c> = &'c mut dyn FnMut(&mut Engine) -> Res;
 
 pub use budget::Budget;
 
-/// The table index of nodes that belong to no table (a builtin query's instances).
-const NO_TABLE: u32 = u32::MAX;
-
 pub struct Engine<'p> {
     pub prog: &'p Program,
     pub heap: Heap,
@@ -80,11 +81,18 @@ pub struct Engine<'p> {
     cur_low: u32,
     consumptions: u64,
     changes: u64,
-    /// The node of each answer of each table, by (table, answer): an answer's derivations
-    /// are those its own table found (as in ProbLog, where `==`, `var/1` or `\+` can make an
-    /// atom's derivations depend on the call that found it). [`NO_TABLE`] for the instances
-    /// of a builtin query.
-    atom_node: FxHashMap<(u32, KeyId), NodeId>,
+    /// The tick of the latest clause run (see [`semi_naive`]).
+    run_clock: u32,
+    /// The clauses being re-run semi-naively, innermost last.
+    semi: Vec<semi_naive::SemiFrame>,
+    /// Each clause's [`semi_naive::BodyShape`], by clause id.
+    body_shapes: Vec<semi_naive::BodyShape>,
+    /// Set by the first `assertz/1` or `retract/1`: re-runs are naive from then on.
+    pub db_changed: bool,
+    /// The node of each instance of a builtin query. A table's answers have their own nodes
+    /// (see `Table::answers`): as in ProbLog, where `==`, `var/1` or `\+` can make an atom's
+    /// derivations depend on the call that found it.
+    query_atom_nodes: FxHashMap<KeyId, NodeId>,
     body_ids: FxHashMap<Box<[Lit]>, u32>,
     /// (node, body) pairs already recorded, so rediscovered derivations are dropped cheaply.
     node_bodies: FxHashSet<(NodeId, u32)>,
@@ -168,7 +176,11 @@ impl<'p> Engine<'p> {
             cur_low: u32::MAX,
             consumptions: 0,
             changes: 0,
-            atom_node: FxHashMap::default(),
+            run_clock: 0,
+            semi: Vec::new(),
+            body_shapes: Vec::new(),
+            db_changed: false,
+            query_atom_nodes: FxHashMap::default(),
             body_ids: FxHashMap::default(),
             node_bodies: FxHashSet::default(),
             body_scratch: Vec::new(),

@@ -48,11 +48,15 @@ pub enum NodeKind {
     Aux,
 }
 
+/// The bodies of a node (see [`Node::bodies`]).
+pub type Bodies = smallvec::SmallVec<[u32; 2]>;
+
 #[derive(Clone, Debug)]
 pub struct Node {
     pub kind: NodeKind,
-    /// OR of these bodies (indices into [`GroundProgram::bodies`]); empty for choices.
-    pub bodies: Vec<u32>,
+    /// OR of these bodies (indices into [`GroundProgram::bodies`]); empty for choices. Most
+    /// atoms have one or two, kept inline (no allocation per node: closure_3200 has 10M).
+    pub bodies: Bodies,
     /// True once an empty body (an unconditional derivation) is known.
     pub certain: bool,
 }

@@ -7,7 +7,7 @@ use super::{Engine, Halt, Res};
 use crate::diagnostics::ErrorClass;
 use crate::ground::ground_program::Lit;
 use crate::ground::heap::TermRef;
-use rustc_hash::FxHashSet;
+use rustc_hash::FxHashMap;
 
 impl Engine<'_> {
     /// Evaluates a table if it is new; records consumption of incomplete tables.
@@ -50,8 +50,10 @@ impl Engine<'_> {
                 let m = self.scc_stack[i];
                 let table = &mut self.tables[m as usize];
                 table.state = TableState::Complete;
-                table.answer_set = FxHashSet::default();
+                table.answer_index = FxHashMap::default();
+                table.packed_index = FxHashMap::default();
                 self.canonicalise(m);
+                self.tables[m as usize].answers.shrink_to_fit();
             }
             self.scc_stack.truncate(dfn as usize);
             self.cur_low = saved_low;

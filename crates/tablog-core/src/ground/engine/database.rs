@@ -6,7 +6,7 @@
 //! evaluated again against the changed database. Tables still being evaluated are kept.
 
 use super::tables::TableState;
-use super::{Cont, Engine, Res, NO_TABLE};
+use super::{Cont, Engine, Res};
 use crate::ground::heap::{KeyId, TermRef};
 use crate::ir::symbol::sym;
 use crate::ir::term::{Cell, PredKey};
@@ -100,15 +100,13 @@ impl Engine<'_> {
         removed
     }
 
-    /// Drops the completed tables from the variant index, so later calls evaluate afresh, and
-    /// their answers' atom nodes, so new derivations build new nodes (the old ones keep the
-    /// derivations made before the change, for the goals that already used them).
+    /// Drops the completed tables from the variant index, so later calls evaluate afresh in new
+    /// tables, whose answers get new nodes (the old ones keep the derivations made before the
+    /// change, for the goals that already used them).
     fn forget_complete_tables(&mut self) {
+        self.db_changed = true;
         let tables = &self.tables;
         self.table_of
             .retain(|_, t| tables[*t as usize].state != TableState::Complete);
-        self.atom_node.retain(|(t, _), _| {
-            *t == NO_TABLE || tables[*t as usize].state != TableState::Complete
-        });
     }
 }

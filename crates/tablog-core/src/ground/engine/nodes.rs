@@ -19,7 +19,7 @@ impl Engine<'_> {
         let id = NodeId(self.gp.nodes.len() as u32);
         self.gp.nodes.push(Node {
             kind,
-            bodies: Vec::new(),
+            bodies: Default::default(),
             certain: false,
         });
         Ok(id)
@@ -54,13 +54,13 @@ impl Engine<'_> {
         Ok(n)
     }
 
-    /// The node of answer `key` of table `table` (or [`NO_TABLE`]), created on first use.
-    pub(super) fn atom_node(&mut self, table: u32, key: KeyId) -> Result<NodeId, Halt> {
-        if let Some(&n) = self.atom_node.get(&(table, key)) {
+    /// The node of instance `key` of a builtin query, created on first use.
+    pub(super) fn query_atom_node(&mut self, key: KeyId) -> Result<NodeId, Halt> {
+        if let Some(&n) = self.query_atom_nodes.get(&key) {
             return Ok(n);
         }
         let n = self.new_node(NodeKind::Atom(key))?;
-        self.atom_node.insert((table, key), n);
+        self.query_atom_nodes.insert(key, n);
         Ok(n)
     }
 
@@ -78,13 +78,18 @@ impl Engine<'_> {
         let b = consistent.then(|| self.intern_body(&scratch));
         self.body_scratch = scratch;
         let Some(b) = b else { return };
-        if self.node_bodies.insert((node, b)) {
+        if self.gp.bodies[b as usize].is_empty() {
+            // Certain from now on, and a certain node takes no more bodies: nothing to
+            // remember in `node_bodies`.
             let n = &mut self.gp.nodes[node.0 as usize];
-            if self.gp.bodies[b as usize].is_empty() {
-                n.certain = true;
-                n.bodies.clear();
-            }
+            n.certain = true;
+            n.bodies.clear();
             n.bodies.push(b);
+            self.changes += 1;
+            return;
+        }
+        if self.node_bodies.insert((node, b)) {
+            self.gp.nodes[node.0 as usize].bodies.push(b);
             self.changes += 1;
         }
     }

@@ -27,7 +27,7 @@ impl Engine<'_> {
             Some(&n) => n,
             None => {
                 let n = self.new_node(NodeKind::Aux)?;
-                self.gp.nodes[n.0 as usize].bodies = ids.clone();
+                self.gp.nodes[n.0 as usize].bodies = ids.as_slice().into();
                 self.aux_nodes.insert(ids, n);
                 n
             }

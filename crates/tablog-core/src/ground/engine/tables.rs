@@ -3,13 +3,14 @@
 //! [`completion`](super::completion)), and consumes its answers; evaluating a table runs the
 //! predicate's clauses once and adds each derivation to its answer's node.
 
-use super::{index, Cont, Engine, Halt, Res, NO_TABLE};
+use super::semi_naive::{BodyShape, SemiFrame};
+use super::{index, Cont, Engine, Halt, Res};
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{Lit, NodeId, NodeKind};
 use crate::ground::heap::{KeyId, TermRef};
 use crate::ir::symbol::sym;
 use crate::ir::term::PredKey;
-use rustc_hash::FxHashSet;
+use rustc_hash::FxHashMap;
 
 /// Where a table is in its evaluation: `dfn` is its position on the completion stack
 /// (`u32::MAX` before its evaluation starts).
@@ -25,14 +26,23 @@ pub(super) struct Table {
     pub(super) pred: PredKey,
     pub(super) state: TableState,
     pub(super) answers: Vec<(KeyId, NodeId)>,
+    /// The run clock's tick when each answer was added (non-decreasing; see
+    /// [`semi_naive`](super::semi_naive)).
+    pub(super) stamps: Vec<u32>,
+    /// The tick of the table's latest clause run (`u32::MAX` before the first).
+    pub(super) last_run: u32,
     /// Set when the table completes: the node each answer's consumers use, equal to its own
     /// but shared with every equal complete node (see [`Engine::canonicalise`]).
     pub(super) canonical: Vec<NodeId>,
     /// Set with `canonical`: the literal each answer's consumers use, its canonical node's or,
     /// for an answer whose one derivation is one literal, that literal.
     pub(super) consumed: Vec<Lit>,
-    /// The answers' keys, for deduplication (dropped when the table completes).
-    pub(super) answer_set: FxHashSet<KeyId>,
+    /// Each answer's position in `answers` by its key, for deduplication (dropped when the
+    /// table completes: only a running table gains answers).
+    pub(super) answer_index: FxHashMap<KeyId, u32>,
+    /// The same for the answers that pack into a `u64` (see
+    /// [`answer_index`](super::answer_index)), which are only here.
+    pub(super) packed_index: FxHashMap<u64, u32>,
 }
 
 impl Table {
@@ -74,9 +84,12 @@ impl Engine<'_> {
             pred,
             state: TableState::Incomplete { dfn: u32::MAX },
             answers: Vec::new(),
+            stamps: Vec::new(),
+            last_run: u32::MAX,
             canonical: Vec::new(),
             consumed: Vec::new(),
-            answer_set: FxHashSet::default(),
+            answer_index: FxHashMap::default(),
+            packed_index: FxHashMap::default(),
         });
         self.table_of.insert(key, t);
         Ok(t)
@@ -137,8 +150,26 @@ impl Engine<'_> {
     fn consume(&mut self, goal: TermRef, t: u32, k: Cont) -> Res {
         let n = self.tables[t as usize].answers.len();
         let ground_goal = self.heap.is_ground(goal);
-        for i in 0..n {
+        // In a semi-naive re-run, the answers this clause's derivation takes are old or new;
+        // at its last call a derivation that has taken only old ones needs only new ones.
+        let frame = self.semi_frame_here();
+        let (first, old_before) = match frame {
+            Some(f) => {
+                let sf = &self.semi[f];
+                let stamps = &self.tables[t as usize].stamps;
+                let old_before = sf.old_before;
+                let first = if sf.fresh == 0 && goal.checked_sub(sf.base) == Some(sf.last_call) {
+                    stamps.partition_point(|&s| s < old_before)
+                } else {
+                    0
+                };
+                (first, old_before)
+            }
+            None => (0, 0),
+        };
+        for i in first..n {
             let (ans, lit) = self.tables[t as usize].consumed(i);
+            let fresh = frame.is_some() && self.tables[t as usize].stamps[i] >= old_before;
             let m = self.heap.mark();
             let ok = ground_goal || {
                 let a = self.keys.decode(ans, &mut self.heap);
@@ -148,11 +179,18 @@ impl Engine<'_> {
             let r = if let Err(e) = self.charge(1).and_then(|_| self.charge_growth(m, 16)) {
                 Err(e)
             } else if ok {
-                if self.gp.nodes[lit.node().0 as usize].certain && !lit.is_neg() {
+                if let (true, Some(f)) = (fresh, frame) {
+                    self.semi[f].fresh += 1;
+                }
+                let r = if self.gp.nodes[lit.node().0 as usize].certain && !lit.is_neg() {
                     k(self)
                 } else {
                     self.with_lit(lit, k)
+                };
+                if let (true, Some(f)) = (fresh, frame) {
+                    self.semi[f].fresh -= 1;
                 }
+                r
             } else {
                 Ok(())
             };
@@ -164,12 +202,16 @@ impl Engine<'_> {
 
     pub(super) fn run_clauses(&mut self, t: u32) -> Res {
         self.enter_table(t);
-        let r = self.run_table_clauses(t);
+        self.run_clock += 1;
+        let previous = std::mem::replace(&mut self.tables[t as usize].last_run, self.run_clock);
+        let r = self.run_table_clauses(t, previous);
         self.leave_table();
         r
     }
 
-    fn run_table_clauses(&mut self, t: u32) -> Res {
+    /// Runs the clauses of table `t`; `previous` is the tick of its previous run, if any
+    /// (`u32::MAX` if none), which makes this run semi-naive.
+    fn run_table_clauses(&mut self, t: u32, previous: u32) -> Res {
         let (key, pred) = {
             let table = &self.tables[t as usize];
             (table.key, table.pred)
@@ -205,9 +247,35 @@ impl Engine<'_> {
                 self.heap.undo(m0);
                 return r;
             }
-            if unified {
+            let shape = if previous != u32::MAX && !self.db_changed && unified {
+                self.body_shape(cid)
+            } else {
+                BodyShape::Opaque
+            };
+            if let (
+                BodyShape::Simple {
+                    last_call: u32::MAX,
+                },
+                None,
+            ) = (shape, clause.body)
+            {
+                // A fact re-run: its one answer is the first run's.
+            } else if unified {
                 self.enter_clause(cid, base);
                 self.clause_frames.push((key, base));
+                let semi = if let BodyShape::Simple { last_call } = shape {
+                    self.semi.push(SemiFrame {
+                        table: t,
+                        depth: self.clause_stack.len(),
+                        base,
+                        last_call,
+                        old_before: previous,
+                        fresh: 0,
+                    });
+                    true
+                } else {
+                    false
+                };
                 let lit_base = self.lits.len();
                 let r = match clause.body {
                     // The fact's own instance: equal to the goal, but for a quote-carrying atom
@@ -217,6 +285,9 @@ impl Engine<'_> {
                         e.add_answer(t, goal, lit_base)
                     }),
                 };
+                if semi {
+                    self.semi.pop();
+                }
                 self.leave_clause();
                 self.clause_frames.pop();
                 if let Err(e) = r {
@@ -244,13 +315,23 @@ impl Engine<'_> {
     /// is none, and equal subcircuits are compiled once).
     pub(super) fn canonicalise(&mut self, t: u32) {
         let answers = std::mem::take(&mut self.tables[t as usize].answers);
-        let (canonical, consumed): (Vec<NodeId>, Vec<Lit>) =
+        let (mut canonical, mut consumed): (Vec<NodeId>, Vec<Lit>) =
             answers.iter().map(|&(_, n)| self.canonical_lit(n)).unzip();
         let table = &mut self.tables[t as usize];
         if let ([(key, _)], [node]) = (&answers[..], &canonical[..]) {
             if *key == table.key {
                 self.gp.ground_calls.insert(*key, *node);
             }
+        }
+        // Where every answer stands for itself (a deterministic table), the lists stay empty:
+        // `Table::answer` and `Table::consumed` read a missing entry as the answer's own node.
+        let identity = answers
+            .iter()
+            .zip(canonical.iter().zip(&consumed))
+            .all(|(&(_, n), (&c, &l))| c == n && l == Lit::pos(n));
+        if identity {
+            canonical = Vec::new();
+            consumed = Vec::new();
         }
         table.consumed = consumed;
         table.answers = answers;
@@ -271,7 +352,7 @@ impl Engine<'_> {
             },
             _ => None,
         };
-        let mut ids = n.bodies.clone();
+        let mut ids = n.bodies.to_vec();
         ids.sort_unstable();
         let canonical = *self.aux_nodes.entry(ids).or_insert(node);
         match alias {
@@ -313,20 +394,58 @@ impl Engine<'_> {
         if !consistent {
             return Ok(());
         }
-        let ans = self.keys.encode(&self.heap, goal);
-        // At least one step per answer: a fixpoint that only adds short answers still reaches
-        // the budgets' checks (the memory budget was overshot by 75% on closure_3200).
-        self.charge(1 + self.keys.key_len(ans) as u64 / 16)?;
-        let node = self.atom_node(t, ans)?;
+        if let Some(f) = self.semi_frame_here() {
+            if self.semi[f].table == t && self.semi[f].fresh == 0 {
+                // Every answer this derivation took is older than the previous run, which
+                // recorded it (see `semi_naive`).
+                return self.charge(1);
+            }
+        }
+        let packed = self.packed_answer(goal);
+        let known = match packed {
+            Some(p) => self.tables[t as usize].packed_index.get(&p).copied(),
+            None => None,
+        };
+        let node = if let Some(i) = known {
+            self.charge(1)?;
+            self.tables[t as usize].answers[i as usize].1
+        } else {
+            let ans = self.keys.encode(&self.heap, goal);
+            // At least one step per answer: a fixpoint that only adds short answers still
+            // reaches the budgets' checks (the memory budget was overshot by 75% on
+            // closure_3200).
+            self.charge(1 + self.keys.key_len(ans) as u64 / 16)?;
+            self.answer_node(t, ans, packed)?
+        };
         let lits = std::mem::take(&mut self.lits);
         self.add_body(node, &lits[lit_base..]);
         self.lits = lits;
-        let table = &mut self.tables[t as usize];
-        if table.answer_set.insert(ans) {
-            table.answers.push((ans, node));
-            self.changes += 1;
-        }
         Ok(())
+    }
+
+    /// The node of answer `ans` of table `t` (`packed`: its packing, which the table does not
+    /// know yet), added to the table if it is new.
+    fn answer_node(&mut self, t: u32, ans: KeyId, packed: Option<u64>) -> Result<NodeId, Halt> {
+        let known = match packed {
+            Some(_) => None,
+            None => self.tables[t as usize].answer_index.get(&ans).copied(),
+        };
+        Ok(match known {
+            Some(i) => self.tables[t as usize].answers[i as usize].1,
+            None => {
+                let node = self.new_node(NodeKind::Atom(ans))?;
+                let table = &mut self.tables[t as usize];
+                let i = table.answers.len() as u32;
+                match packed {
+                    Some(p) => table.packed_index.insert(p, i),
+                    None => table.answer_index.insert(ans, i),
+                };
+                table.answers.push((ans, node));
+                table.stamps.push(self.run_clock);
+                self.changes += 1;
+                node
+            }
+        })
     }
 
     /// Grounds a call at top level and returns its answers (ground atom key, node).
@@ -362,7 +481,7 @@ impl Engine<'_> {
             let mut out = Vec::new();
             self.all_solutions(goal, &mut |e, lits| {
                 let key = e.keys.encode(&e.heap, goal);
-                let node = e.atom_node(NO_TABLE, key)?;
+                let node = e.query_atom_node(key)?;
                 e.add_body(node, lits);
                 out.push((key, node));
                 Ok(())

@@ -730,19 +730,24 @@ fn hash_words(words: &[u32]) -> u32 {
     for &w in words {
         h.write_u32(w);
     }
-    // Fx's low bits depend only on the words' low bits: mix (murmur3's finaliser), since
-    // the table indexes by the low bits.
-    let x = h.finish();
-    (x ^ (x >> 32)) as u32
+    // Fx's low bits depend only on the words' low bits, and the table indexes by the low
+    // bits: mix with murmur3's 64-bit finaliser (a bare fold clustered the probes of the
+    // tens of millions of answers of closure_3200).
+    let mut x = h.finish();
+    x ^= x >> 33;
+    x = x.wrapping_mul(0xff51_afd7_ed55_8ccd);
+    x ^= x >> 33;
+    x as u32
 }
 
 /// An open-addressing table of key ids by the hash of their words (linear probing, at most
-/// half full): a slot holds a key id + 1 (0 is empty), and each key's hash is kept, so that
-/// growing never reads the words again and most probes compare no words.
+/// half full): a slot holds the key's hash in its high half and its id + 1 in its low half
+/// (0 is empty), so a probe compares hashes without reading anything else, and growing never
+/// reads the words again.
 #[derive(Default)]
 struct KeyIndex {
-    slots: Vec<u32>,
-    hashes: Vec<u32>,
+    slots: Vec<u64>,
+    len: usize,
 }
 
 impl KeyIndex {
@@ -758,9 +763,8 @@ impl KeyIndex {
             match self.slots[i] {
                 0 => return None,
                 s => {
-                    let k = s - 1;
-                    if self.hashes[k as usize] == hash && is(k) {
-                        return Some(k);
+                    if (s >> 32) as u32 == hash && is(s as u32 - 1) {
+                        return Some(s as u32 - 1);
                     }
                 }
             }
@@ -768,27 +772,25 @@ impl KeyIndex {
         }
     }
 
-    /// Adds key `k` (the next id) with its hash.
+    /// Adds key `k` with its hash.
     fn insert(&mut self, k: KeyId, hash: u32) {
-        debug_assert_eq!(k as usize, self.hashes.len());
-        self.hashes.push(hash);
-        if self.hashes.len() * 2 > self.slots.len() {
+        self.len += 1;
+        if self.len * 2 > self.slots.len() {
             let size = (self.slots.len() * 2).max(1024);
-            self.slots = vec![0; size];
-            for (k, &h) in self.hashes.iter().enumerate() {
-                Self::place(&mut self.slots, k as KeyId, h);
+            let old = std::mem::replace(&mut self.slots, vec![0; size]);
+            for s in old.into_iter().filter(|&s| s != 0) {
+                Self::place(&mut self.slots, s);
             }
-        } else {
-            Self::place(&mut self.slots, k, hash);
         }
+        Self::place(&mut self.slots, (hash as u64) << 32 | (k as u64 + 1));
     }
 
-    fn place(slots: &mut [u32], k: KeyId, hash: u32) {
+    fn place(slots: &mut [u64], slot: u64) {
         let mask = slots.len() - 1;
-        let mut i = hash as usize & mask;
+        let mut i = (slot >> 32) as usize & mask;
         while slots[i] != 0 {
             i = (i + 1) & mask;
         }
-        slots[i] = k + 1;
+        slots[i] = slot;
     }
 }
