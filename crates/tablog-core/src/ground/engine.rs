@@ -87,8 +87,9 @@ pub struct Engine<'p> {
     semi: Vec<semi_naive::SemiFrame>,
     /// Each clause's [`semi_naive::BodyShape`], by clause id.
     body_shapes: Vec<semi_naive::BodyShape>,
-    /// Set by the first `assertz/1` or `retract/1`: re-runs are naive from then on.
-    pub db_changed: bool,
+    /// Set by the first `assertz/1` or `retract/1` (or when the run clock runs out): re-runs
+    /// are naive from then on.
+    pub naive_reruns: bool,
     /// The node of each instance of a builtin query. A table's answers have their own nodes
     /// (see `Table::answers`): as in ProbLog, where `==`, `var/1` or `\+` can make an atom's
     /// derivations depend on the call that found it.
@@ -179,7 +180,7 @@ impl<'p> Engine<'p> {
             run_clock: 0,
             semi: Vec::new(),
             body_shapes: Vec::new(),
-            db_changed: false,
+            naive_reruns: false,
             query_atom_nodes: FxHashMap::default(),
             body_ids: FxHashMap::default(),
             node_bodies: FxHashSet::default(),

@@ -104,7 +104,7 @@ impl Engine<'_> {
     /// tables, whose answers get new nodes (the old ones keep the derivations made before the
     /// change, for the goals that already used them).
     fn forget_complete_tables(&mut self) {
-        self.db_changed = true;
+        self.naive_reruns = true;
         let tables = &self.tables;
         self.table_of
             .retain(|_, t| tables[*t as usize].state != TableState::Complete);

@@ -14,7 +14,8 @@
 //! This needs each clause body to be a function of the answers it consumes: it holds for
 //! conjunctions of user calls, choices and the pure builtins of [`PURE_BUILTINS`] (a body with
 //! anything else, a goal that collects solutions or changes the database, is re-run in full),
-//! and not after `assertz/1` or `retract/1` changed the database (semi-naive runs stop then).
+//! and not after `assertz/1` or `retract/1` changed the database, nor once the 31-bit run
+//! clock is used up (re-runs are naive from then on: [`Engine::naive_reruns`]).
 
 use super::Engine;
 use crate::ground::heap::TermRef;
@@ -167,7 +168,7 @@ impl Engine<'_> {
         let f = &self.semi[i];
         (f.depth == self.clause_stack.len()
             && self.clause_bases.last() == Some(&f.base)
-            && !self.db_changed)
+            && !self.naive_reruns)
             .then_some(i)
     }
 }

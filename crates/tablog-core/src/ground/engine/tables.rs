@@ -26,8 +26,11 @@ pub(super) struct Table {
     pub(super) pred: PredKey,
     pub(super) state: TableState,
     pub(super) answers: Vec<(KeyId, NodeId)>,
-    /// The run clock's tick when each answer was added (non-decreasing; see
-    /// [`semi_naive`](super::semi_naive)).
+    /// Per answer: the run clock's tick when it was added (non-decreasing; see
+    /// [`semi_naive`](super::semi_naive)) in the low 31 bits, and in the top bit whether it is
+    /// certain (has an empty body), as its node says: read here instead of from the node, far
+    /// away in a large ground program. One list, not two: each growing list of each running
+    /// table fragments the allocator's memory.
     pub(super) stamps: Vec<u32>,
     /// The tick of the table's latest clause run (`u32::MAX` before the first).
     pub(super) last_run: u32,
@@ -44,6 +47,9 @@ pub(super) struct Table {
     /// [`answer_index`](super::answer_index)), which are only here.
     pub(super) packed_index: FxHashMap<u64, u32>,
 }
+
+/// The top bit of an answer's stamp: the answer is certain.
+const CERTAIN: u32 = 1 << 31;
 
 impl Table {
     /// Answer `i`: its key and the node that stands for it (its canonical node once the
@@ -159,7 +165,7 @@ impl Engine<'_> {
                 let stamps = &self.tables[t as usize].stamps;
                 let old_before = sf.old_before;
                 let first = if sf.fresh == 0 && goal.checked_sub(sf.base) == Some(sf.last_call) {
-                    stamps.partition_point(|&s| s < old_before)
+                    stamps.partition_point(|&s| s & !CERTAIN < old_before)
                 } else {
                     0
                 };
@@ -169,7 +175,8 @@ impl Engine<'_> {
         };
         for i in first..n {
             let (ans, lit) = self.tables[t as usize].consumed(i);
-            let fresh = frame.is_some() && self.tables[t as usize].stamps[i] >= old_before;
+            let stamp = self.tables[t as usize].stamps[i];
+            let fresh = frame.is_some() && stamp & !CERTAIN >= old_before;
             let m = self.heap.mark();
             let ok = ground_goal || {
                 let a = self.keys.decode(ans, &mut self.heap);
@@ -182,7 +189,9 @@ impl Engine<'_> {
                 if let (true, Some(f)) = (fresh, frame) {
                     self.semi[f].fresh += 1;
                 }
-                let r = if self.gp.nodes[lit.node().0 as usize].certain && !lit.is_neg() {
+                let certain = stamp & CERTAIN != 0
+                    || self.gp.nodes[lit.node().0 as usize].certain && !lit.is_neg();
+                let r = if certain {
                     k(self)
                 } else {
                     self.with_lit(lit, k)
@@ -202,7 +211,12 @@ impl Engine<'_> {
 
     pub(super) fn run_clauses(&mut self, t: u32) -> Res {
         self.enter_table(t);
-        self.run_clock += 1;
+        if self.run_clock + 1 >= CERTAIN {
+            // Stamps have 31 bits: past them, re-runs stay correct by being naive.
+            self.naive_reruns = true;
+        } else {
+            self.run_clock += 1;
+        }
         let previous = std::mem::replace(&mut self.tables[t as usize].last_run, self.run_clock);
         let r = self.run_table_clauses(t, previous);
         self.leave_table();
@@ -247,7 +261,7 @@ impl Engine<'_> {
                 self.heap.undo(m0);
                 return r;
             }
-            let shape = if previous != u32::MAX && !self.db_changed && unified {
+            let shape = if previous != u32::MAX && !self.naive_reruns && unified {
                 self.body_shape(cid)
             } else {
                 BodyShape::Opaque
@@ -406,9 +420,14 @@ impl Engine<'_> {
             Some(p) => self.tables[t as usize].packed_index.get(&p).copied(),
             None => None,
         };
-        let node = if let Some(i) = known {
+        let (i, node) = if let Some(i) = known {
             self.charge(1)?;
-            self.tables[t as usize].answers[i as usize].1
+            if self.tables[t as usize].stamps[i as usize] & CERTAIN != 0 {
+                // A certain answer takes no more bodies (and its node is not read: on a
+                // large deterministic closure that read missed the cache every time).
+                return Ok(());
+            }
+            (i, self.tables[t as usize].answers[i as usize].1)
         } else {
             let ans = self.keys.encode(&self.heap, goal);
             // At least one step per answer: a fixpoint that only adds short answers still
@@ -419,19 +438,27 @@ impl Engine<'_> {
         };
         let lits = std::mem::take(&mut self.lits);
         self.add_body(node, &lits[lit_base..]);
+        if lits.len() == lit_base {
+            self.tables[t as usize].stamps[i as usize] |= CERTAIN;
+        }
         self.lits = lits;
         Ok(())
     }
 
     /// The node of answer `ans` of table `t` (`packed`: its packing, which the table does not
     /// know yet), added to the table if it is new.
-    fn answer_node(&mut self, t: u32, ans: KeyId, packed: Option<u64>) -> Result<NodeId, Halt> {
+    fn answer_node(
+        &mut self,
+        t: u32,
+        ans: KeyId,
+        packed: Option<u64>,
+    ) -> Result<(u32, NodeId), Halt> {
         let known = match packed {
             Some(_) => None,
             None => self.tables[t as usize].answer_index.get(&ans).copied(),
         };
         Ok(match known {
-            Some(i) => self.tables[t as usize].answers[i as usize].1,
+            Some(i) => (i, self.tables[t as usize].answers[i as usize].1),
             None => {
                 let node = self.new_node(NodeKind::Atom(ans))?;
                 let table = &mut self.tables[t as usize];
@@ -441,9 +468,9 @@ impl Engine<'_> {
                     None => table.answer_index.insert(ans, i),
                 };
                 table.answers.push((ans, node));
-                table.stamps.push(self.run_clock);
+                table.stamps.push(self.run_clock & !CERTAIN);
                 self.changes += 1;
-                node
+                (i, node)
             }
         })
     }
