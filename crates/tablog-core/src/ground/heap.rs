@@ -312,6 +312,21 @@ impl Heap {
         self.unify_shallow(a, b, 0)
     }
 
+    /// Unifies term `t` with the atom or integer `c` (a cell that needs no heap space).
+    #[inline]
+    pub fn unify_atomic(&mut self, t: TermRef, c: Cell) -> bool {
+        debug_assert!(matches!(c, Cell::Atom(_) | Cell::Int(_)));
+        let d = self.deref(t);
+        match *self.at(d) {
+            Cell::Ref(x) if x == d => {
+                self.cells[d as usize] = c;
+                self.trail.push(d);
+                true
+            }
+            other => other == c,
+        }
+    }
+
     fn unify_shallow(&mut self, a: TermRef, b: TermRef, depth: u32) -> bool {
         let a = self.deref(a);
         let b = self.deref(b);

@@ -51,7 +51,7 @@ impl Engine<'_> {
                 let table = &mut self.tables[m as usize];
                 table.state = TableState::Complete;
                 table.answer_index = FxHashMap::default();
-                table.packed_index = FxHashMap::default();
+                table.packed.complete();
                 self.canonicalise(m);
                 self.tables[m as usize].answers.shrink_to_fit();
             }

@@ -3,13 +3,14 @@
 //! [`completion`](super::completion)), and consumes its answers; evaluating a table runs the
 //! predicate's clauses once and adds each derivation to its answer's node.
 
+use super::answer_index::{unpacked_arg, PackedAnswers};
 use super::semi_naive::{BodyShape, SemiFrame};
 use super::{index, Cont, Engine, Halt, Res};
 use crate::diagnostics::{Diagnostic, ErrorClass};
 use crate::ground::ground_program::{Lit, NodeId, NodeKind};
 use crate::ground::heap::{KeyId, TermRef};
 use crate::ir::symbol::sym;
-use crate::ir::term::PredKey;
+use crate::ir::term::{Cell, PredKey};
 use rustc_hash::FxHashMap;
 
 /// Where a table is in its evaluation: `dfn` is its position on the completion stack
@@ -43,9 +44,9 @@ pub(super) struct Table {
     /// Each answer's position in `answers` by its key, for deduplication (dropped when the
     /// table completes: only a running table gains answers).
     pub(super) answer_index: FxHashMap<KeyId, u32>,
-    /// The same for the answers that pack into a `u64` (see
-    /// [`answer_index`](super::answer_index)), which are only here.
-    pub(super) packed_index: FxHashMap<u64, u32>,
+    /// The same for the answers that pack into a `u64`, which are only here, with every
+    /// answer's packing (see [`answer_index`](super::answer_index)).
+    pub(super) packed: PackedAnswers,
 }
 
 /// The top bit of an answer's stamp: the answer is certain.
@@ -95,7 +96,7 @@ impl Engine<'_> {
             canonical: Vec::new(),
             consumed: Vec::new(),
             answer_index: FxHashMap::default(),
-            packed_index: FxHashMap::default(),
+            packed: PackedAnswers::default(),
         });
         self.table_of.insert(key, t);
         Ok(t)
@@ -156,6 +157,11 @@ impl Engine<'_> {
     fn consume(&mut self, goal: TermRef, t: u32, k: Cont) -> Res {
         let n = self.tables[t as usize].answers.len();
         let ground_goal = self.heap.is_ground(goal);
+        // The goal's functor cell and arity, for unifying with packed answers.
+        let goal_args = match self.heap.cell(self.heap.deref(goal)) {
+            Cell::Functor(_, arity @ 1..=3) => Some((self.heap.deref(goal), arity)),
+            _ => None,
+        };
         // In a semi-naive re-run, the answers this clause's derivation takes are old or new;
         // at its last call a derivation that has taken only old ones needs only new ones.
         let frame = self.semi_frame_here();
@@ -178,10 +184,17 @@ impl Engine<'_> {
             let stamp = self.tables[t as usize].stamps[i];
             let fresh = frame.is_some() && stamp & !CERTAIN >= old_before;
             let m = self.heap.mark();
-            let ok = ground_goal || {
-                let a = self.keys.decode(ans, &mut self.heap);
-                self.heap.unify(goal, a)
-            };
+            let ok = ground_goal
+                || match (self.tables[t as usize].packed.all(), goal_args) {
+                    (Some(packed), Some((g, arity))) => (0..arity).all(|k| {
+                        let arg = unpacked_arg(packed[i], arity, k);
+                        self.heap.unify_atomic(g + 1 + k, arg)
+                    }),
+                    _ => {
+                        let a = self.keys.decode(ans, &mut self.heap);
+                        self.heap.unify(goal, a)
+                    }
+                };
             // A long answer (a list) costs its size in the budgets' step count.
             let r = if let Err(e) = self.charge(1).and_then(|_| self.charge_growth(m, 16)) {
                 Err(e)
@@ -417,7 +430,7 @@ impl Engine<'_> {
         }
         let packed = self.packed_answer(goal);
         let known = match packed {
-            Some(p) => self.tables[t as usize].packed_index.get(&p).copied(),
+            Some(p) => self.tables[t as usize].packed.find(p),
             None => None,
         };
         let (i, node) = if let Some(i) = known {
@@ -463,10 +476,10 @@ impl Engine<'_> {
                 let node = self.new_node(NodeKind::Atom(ans))?;
                 let table = &mut self.tables[t as usize];
                 let i = table.answers.len() as u32;
-                match packed {
-                    Some(p) => table.packed_index.insert(p, i),
-                    None => table.answer_index.insert(ans, i),
-                };
+                if packed.is_none() {
+                    table.answer_index.insert(ans, i);
+                }
+                table.packed.push(packed);
                 table.answers.push((ans, node));
                 table.stamps.push(self.run_clock & !CERTAIN);
                 self.changes += 1;

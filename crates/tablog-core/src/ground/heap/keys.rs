@@ -741,7 +741,8 @@ fn hash_words(words: &[u32]) -> u32 {
 }
 
 /// An open-addressing table of key ids by the hash of their words (linear probing, at most
-/// half full): a slot holds the key's hash in its high half and its id + 1 in its low half
+/// three quarters full: a probe's run mostly stays in one cache line, and closure_3200's 10 M
+/// keys take 128 MiB of slots instead of 256): a slot holds the key's hash in its high half and its id + 1 in its low half
 /// (0 is empty), so a probe compares hashes without reading anything else, and growing never
 /// reads the words again.
 #[derive(Default)]
@@ -775,7 +776,7 @@ impl KeyIndex {
     /// Adds key `k` with its hash.
     fn insert(&mut self, k: KeyId, hash: u32) {
         self.len += 1;
-        if self.len * 2 > self.slots.len() {
+        if self.len * 4 > self.slots.len() * 3 {
             let size = (self.slots.len() * 2).max(1024);
             let old = std::mem::replace(&mut self.slots, vec![0; size]);
             for s in old.into_iter().filter(|&s| s != 0) {
