@@ -27,6 +27,7 @@ pub mod mpe;
 pub mod pyrandom;
 pub mod sample;
 pub mod session;
+mod slots;
 pub mod source;
 pub mod stdlib;
 pub mod syntax;

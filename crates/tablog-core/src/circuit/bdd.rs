@@ -2,7 +2,10 @@
 //! direct-mapped computed table (the apply cache) and fixed terminals. Node `i`'s children always have smaller indices, so an ascending sweep
 //! is a topological order (the evaluator relies on this).
 
-use rustc_hash::FxHashMap;
+mod unique;
+
+use unique::{Probe, UniqueTable};
+
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -167,6 +170,8 @@ const CHECK_EVERY: usize = 0xFFF;
 const OP_AND: u32 = 0;
 const OP_OR: u32 = 1;
 const OP_NOT: u32 = 2;
+/// `f ∨ (a ∧ b)`: the tag is `OP_OR_AND + f` (operands `a`, `b`), so a slot holds the triple.
+const OP_OR_AND: u32 = 3;
 
 /// One slot of the direct-mapped computed table (a lossy apply cache, as in CUDD): a collision
 /// overwrites, which costs a recomputation but never a wrong answer.
@@ -187,7 +192,7 @@ const EMPTY_ENTRY: CacheEntry = CacheEntry {
 
 pub struct Bdd<'c> {
     pub nodes: Vec<BddNode>,
-    unique: FxHashMap<BddNode, BddRef>,
+    unique: UniqueTable,
     cache: Vec<CacheEntry>,
     cache_mask: usize,
     pub max_nodes: usize,
@@ -199,6 +204,8 @@ pub struct Bdd<'c> {
     pub status: Status,
     /// Apply calls since the last clock check (see [`STEPS_PER_CHECK`]).
     steps: u32,
+    /// Apply calls since the computed table last grew (see `grow_cache_for_work`).
+    steps_since_growth: usize,
 }
 
 /// Apply steps between two checks of the clock and the cancel flag, for operations that run
@@ -224,7 +231,7 @@ impl<'c> Bdd<'c> {
                 nodes
             },
             // Presized: growing from empty rehashes a dozen times (7% of `bn_6`).
-            unique: FxHashMap::with_capacity_and_hasher(INITIAL_NODES, Default::default()),
+            unique: UniqueTable::with_capacity(INITIAL_NODES),
             cache: vec![EMPTY_ENTRY; 1 << 16],
             cache_mask: (1 << 16) - 1,
             max_nodes,
@@ -232,6 +239,7 @@ impl<'c> Bdd<'c> {
             reported: 0,
             status: Status::new("bdd"),
             steps: 0,
+            steps_since_growth: 0,
         }
     }
 
@@ -266,11 +274,10 @@ impl<'c> Bdd<'c> {
         });
     }
 
-    /// Approximate heap bytes: the node arena, the unique table (hashbrown: 16-byte entries
-    /// plus a control byte, at most 7/8 full) and the computed table.
+    /// Approximate heap bytes: the node arena, the unique table and the computed table.
     pub fn bytes(&self) -> usize {
         self.nodes.capacity() * std::mem::size_of::<BddNode>()
-            + self.unique.capacity() * 8 / 7 * 17
+            + self.unique.bytes()
             + self.cache.len() * std::mem::size_of::<CacheEntry>()
     }
 
@@ -331,7 +338,7 @@ impl<'c> Bdd<'c> {
     fn slot(&self, op: u32, a: BddRef, b: BddRef) -> usize {
         let h = (a as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
             ^ (b as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
-            ^ op as u64;
+            ^ (op as u64).wrapping_mul(0x1656_67B1_9E37_79F9);
         ((h >> 20) as usize) & self.cache_mask
     }
 
@@ -348,9 +355,28 @@ impl<'c> Bdd<'c> {
     /// Keeps the computed table about as large as the node arena (up to 2^24 slots).
     fn grow_cache(&mut self) {
         if self.nodes.len() > self.cache.len() && self.cache.len() < (1 << 24) {
-            let size = self.cache.len() * 4;
-            self.cache = vec![EMPTY_ENTRY; size];
-            self.cache_mask = size - 1;
+            self.resize_cache(self.cache.len() * 4);
+        }
+    }
+
+    /// Also as large as the work: an operation that makes few nodes but recurses much (an
+    /// `or_and` whose result is mostly known) needs its subproblems remembered, or it
+    /// recomputes them exponentially often (`afford_25`: seconds at 300k nodes, no
+    /// progress, with a table sized by nodes alone). Called every [`STEPS_PER_CHECK`] steps.
+    fn grow_cache_for_work(&mut self) {
+        self.steps_since_growth += STEPS_PER_CHECK as usize;
+        if self.steps_since_growth > 4 * self.cache.len() && self.cache.len() < (1 << 22) {
+            self.resize_cache(self.cache.len() * 4);
+        }
+    }
+
+    /// A computed table of `size` slots, keeping the entries it has.
+    fn resize_cache(&mut self, size: usize) {
+        let old = std::mem::replace(&mut self.cache, vec![EMPTY_ENTRY; size]);
+        self.cache_mask = size - 1;
+        self.steps_since_growth = 0;
+        for e in old.into_iter().filter(|e| e.op != EMPTY_ENTRY.op) {
+            self.remember(e.op, e.a, e.b, e.result);
         }
     }
 
@@ -363,9 +389,10 @@ impl<'c> Bdd<'c> {
             return Ok(lo);
         }
         let node = BddNode { level, lo, hi };
-        if let Some(&r) = self.unique.get(&node) {
-            return Ok(r);
-        }
+        let (slot, hash) = match self.unique.probe(&self.nodes, node) {
+            Probe::Found(r) => return Ok(r),
+            Probe::Vacant { slot, hash } => (slot, hash),
+        };
         if self.nodes.len() >= self.max_nodes {
             if let Some(limits) = self.limits {
                 limits
@@ -377,7 +404,7 @@ impl<'c> Bdd<'c> {
         }
         let r = self.nodes.len() as BddRef;
         self.nodes.push(node);
-        self.unique.insert(node, r);
+        self.unique.fill(slot, hash, r);
         if self.nodes.len() & CHECK_EVERY == 0 {
             self.grow_cache();
             self.check()?;
@@ -398,6 +425,7 @@ impl<'c> Bdd<'c> {
             reported: 0,
             status: self.status,
             steps: 0,
+            steps_since_growth: 0,
         }
     }
 
@@ -446,6 +474,7 @@ impl<'c> Bdd<'c> {
         self.steps += 1;
         if self.steps == STEPS_PER_CHECK {
             self.steps = 0;
+            self.grow_cache_for_work();
             self.check_clock()?;
         }
         let level = self.level(a).min(self.level(b));
@@ -453,6 +482,44 @@ impl<'c> Bdd<'c> {
         let (b0, b1) = self.cofactors(b, level);
         let lo = self.apply(op, a0, b0)?;
         let hi = self.apply(op, a1, b1)?;
+        let r = self.mk(level, lo, hi)?;
+        self.remember(op, a, b, r);
+        Ok(r)
+    }
+
+    /// `f ∨ (a ∧ b)` in one pass, without building `a ∧ b` (the fixpoint's elimination and
+    /// back-substitution add such terms to a row: `smokers_100` built 3.5M nodes of them for
+    /// a 1.1M-node answer).
+    pub fn or_and(&mut self, f: BddRef, a: BddRef, b: BddRef) -> Result<BddRef, Exhausted> {
+        if a == FALSE || b == FALSE || f == TRUE || f == a || f == b {
+            return Ok(f); // `f ∨ (f ∧ b)` is `f`
+        }
+        if a == TRUE || a == b {
+            return self.or(f, b);
+        }
+        if b == TRUE {
+            return self.or(f, a);
+        }
+        if f == FALSE {
+            return self.and(a, b);
+        }
+        let (a, b) = if a < b { (a, b) } else { (b, a) };
+        let op = OP_OR_AND + f;
+        if let Some(r) = self.cached(op, a, b) {
+            return Ok(r);
+        }
+        self.steps += 1;
+        if self.steps == STEPS_PER_CHECK {
+            self.steps = 0;
+            self.grow_cache_for_work();
+            self.check_clock()?;
+        }
+        let level = self.level(f).min(self.level(a)).min(self.level(b));
+        let (f0, f1) = self.cofactors(f, level);
+        let (a0, a1) = self.cofactors(a, level);
+        let (b0, b1) = self.cofactors(b, level);
+        let lo = self.or_and(f0, a0, b0)?;
+        let hi = self.or_and(f1, a1, b1)?;
         let r = self.mk(level, lo, hi)?;
         self.remember(op, a, b, r);
         Ok(r)
@@ -502,12 +569,9 @@ impl<'c> Bdd<'c> {
             }
         }
         self.nodes.truncate(next);
-        let mut unique = FxHashMap::default();
-        unique.reserve(next);
-        for (i, &n) in self.nodes.iter().enumerate().skip(2) {
-            unique.insert(n, i as BddRef);
-        }
-        self.unique = unique;
+        // The old table goes first: both at once were the collection's peak.
+        self.unique = UniqueTable::with_capacity(0);
+        self.unique = UniqueTable::of(&self.nodes);
         let slots = self.cache.len();
         let old_cache = std::mem::replace(&mut self.cache, vec![EMPTY_ENTRY; slots]);
         for e in old_cache {
@@ -519,9 +583,15 @@ impl<'c> Bdd<'c> {
                 new_index[e.b as usize],
                 new_index[e.result as usize],
             );
+            // An `or_and` entry's third operand is in its tag.
+            let op = match e.op.checked_sub(OP_OR_AND) {
+                Some(f) if new_index[f as usize] == DEAD => continue,
+                Some(f) => OP_OR_AND + new_index[f as usize],
+                None => e.op,
+            };
             if a != DEAD && b != DEAD && result != DEAD {
                 // Slots depend on the operands: re-insert under the new indices.
-                self.remember(e.op, a, b, result);
+                self.remember(op, a, b, result);
             }
         }
         for r in roots.iter_mut() {
@@ -555,6 +625,43 @@ impl<'c> Bdd<'c> {
 mod tests {
     use super::*;
     use std::sync::Mutex;
+
+    /// `or_and(f, a, b)` is the node of `f ∨ (a ∧ b)` (canonicity: the same index) on random
+    /// functions of six variables, before and after a collection that keeps its cache entries.
+    #[test]
+    fn or_and_is_or_of_and() {
+        let mut bdd = Bdd::new(1 << 20);
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let mut pool: Vec<BddRef> = (0..6).map(|v| bdd.var(v).unwrap()).collect();
+        for _ in 0..60 {
+            let (x, y) = (
+                pool[next() as usize % pool.len()],
+                pool[next() as usize % pool.len()],
+            );
+            let f = match next() % 3 {
+                0 => bdd.and(x, y),
+                1 => bdd.or(x, y),
+                _ => bdd.not(x),
+            };
+            pool.push(f.unwrap());
+        }
+        for round in 0..2 {
+            for _ in 0..300 {
+                let pick = |r: u64| pool[r as usize % pool.len()];
+                let (f, a, b) = (pick(next()), pick(next()), pick(next()));
+                let fused = bdd.or_and(f, a, b).unwrap();
+                let ab = bdd.and(a, b).unwrap();
+                assert_eq!(fused, bdd.or(f, ab).unwrap(), "round {round}");
+            }
+            bdd.compact(&mut pool);
+        }
+    }
 
     /// A report names an atom of the component being compiled, by the namer the budgets
     /// carry; the last report (finished) names none.

@@ -134,15 +134,13 @@ fn eliminate(
         for i in users {
             let i = i as usize;
             let c = row[i].remove(&(k as u32)).expect("col and row agree");
-            let via = bdd.and(c, a[k])?;
-            a[i] = bdd.or(a[i], via)?;
+            a[i] = bdd.or_and(a[i], c, a[k])?;
             for &(j, ckj) in &out {
                 if j as usize == i {
                     continue; // a new self-loop: dropped
                 }
-                let via = bdd.and(c, ckj)?;
                 let old = row[i].get(&j).copied().unwrap_or(FALSE);
-                let new = bdd.or(old, via)?;
+                let new = bdd.or_and(old, c, ckj)?;
                 if new != FALSE {
                     row[i].insert(j, new);
                     col[j as usize].insert(i as u32);
@@ -159,8 +157,7 @@ fn eliminate(
         }
         let mut f = a[k];
         for (&j, &c) in &row[k] {
-            let t = bdd.and(c, value[j as usize])?;
-            f = bdd.or(f, t)?;
+            f = bdd.or_and(f, c, value[j as usize])?;
         }
         value[k] = f;
     }

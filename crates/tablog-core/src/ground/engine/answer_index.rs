@@ -93,7 +93,7 @@ impl PackedAnswers {
         self.len += 1;
         if self.len * 4 > self.slots.len() * 3 {
             let size = (self.slots.len() * 2).max(16);
-            let old = std::mem::replace(&mut self.slots, vec![0; size]);
+            let old = std::mem::replace(&mut self.slots, crate::slots::written_zeros(size));
             for s in old.into_iter().filter(|&s| s != 0) {
                 self.place(s);
             }

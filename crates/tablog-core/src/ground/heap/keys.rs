@@ -778,7 +778,7 @@ impl KeyIndex {
         self.len += 1;
         if self.len * 4 > self.slots.len() * 3 {
             let size = (self.slots.len() * 2).max(1024);
-            let old = std::mem::replace(&mut self.slots, vec![0; size]);
+            let old = std::mem::replace(&mut self.slots, crate::slots::written_zeros(size));
             for s in old.into_iter().filter(|&s| s != 0) {
                 Self::place(&mut self.slots, s);
             }
