@@ -451,6 +451,19 @@ impl<'c> Bdd<'c> {
         self.apply(OP_OR, a, b)
     }
 
+    /// Counts one recursive step of an operation; every [`STEPS_PER_CHECK`] steps the computed
+    /// table may grow with the work and the clock and the cancel flag are looked at.
+    #[inline]
+    fn step(&mut self) -> Result<(), Exhausted> {
+        self.steps += 1;
+        if self.steps == STEPS_PER_CHECK {
+            self.steps = 0;
+            self.grow_cache_for_work();
+            self.check_clock()?;
+        }
+        Ok(())
+    }
+
     /// Shannon-expansion apply of a commutative operator (`OP_AND` or `OP_OR`).
     fn apply(&mut self, op: u32, a: BddRef, b: BddRef) -> Result<BddRef, Exhausted> {
         let (absorbing, identity) = if op == OP_AND {
@@ -471,12 +484,7 @@ impl<'c> Bdd<'c> {
         if let Some(r) = self.cached(op, a, b) {
             return Ok(r);
         }
-        self.steps += 1;
-        if self.steps == STEPS_PER_CHECK {
-            self.steps = 0;
-            self.grow_cache_for_work();
-            self.check_clock()?;
-        }
+        self.step()?;
         let level = self.level(a).min(self.level(b));
         let (a0, a1) = self.cofactors(a, level);
         let (b0, b1) = self.cofactors(b, level);
@@ -508,12 +516,7 @@ impl<'c> Bdd<'c> {
         if let Some(r) = self.cached(op, a, b) {
             return Ok(r);
         }
-        self.steps += 1;
-        if self.steps == STEPS_PER_CHECK {
-            self.steps = 0;
-            self.grow_cache_for_work();
-            self.check_clock()?;
-        }
+        self.step()?;
         let level = self.level(f).min(self.level(a)).min(self.level(b));
         let (f0, f1) = self.cofactors(f, level);
         let (a0, a1) = self.cofactors(a, level);
