@@ -4,7 +4,8 @@
 
 mod unique;
 
-use unique::{Probe, UniqueTable};
+use crate::slots::Probe;
+use unique::UniqueTable;
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;

@@ -1,33 +1,23 @@
 //! The BDD manager's unique table: node (level, lo, hi) → its index in the arena, so each
 //! function has one node.
 //!
-//! Open addressing with linear probing over 64-bit slots, at most three quarters full: a
-//! slot holds the node's 32-bit hash in its high half and its index + 1 in its low half (0 is
-//! empty). One probe sequence both finds a node and, when it is new, names the empty slot it
-//! goes to (a general map looked it up, then hashed and probed again to insert it: 12% of
-//! `smokers_100`'s compilation); a probe compares hashes before it reads the arena; growing
-//! rehashes from the slots alone; a slot is 8 bytes where a map entry took 17.
+//! A [`HashSlots`] index over the arena by a mix of the node's fields: one probe finds a node
+//! or the slot a new one takes (the general map it replaced looked up, then hashed and probed
+//! again to insert: 12% of `smokers_100`'s compilation), and a slot is 8 bytes where a map
+//! entry took 17.
 
 use super::{BddNode, BddRef};
+use crate::slots::{HashSlots, Probe};
 
 pub(super) struct UniqueTable {
-    slots: Vec<u64>,
-    len: usize,
-}
-
-/// Where a node is: in the arena already, or not, with the slot it would take.
-pub(super) enum Probe {
-    Found(BddRef),
-    Vacant { slot: usize, hash: u32 },
+    index: HashSlots,
 }
 
 impl UniqueTable {
     /// A table with room for `nodes` nodes before it grows.
     pub(super) fn with_capacity(nodes: usize) -> UniqueTable {
-        let size = (nodes * 4 / 3 + 1).next_power_of_two().max(16);
         UniqueTable {
-            slots: crate::slots::written_zeros(size),
-            len: 0,
+            index: HashSlots::with_capacity(nodes),
         }
     }
 
@@ -41,62 +31,31 @@ impl UniqueTable {
         x as u32
     }
 
-    /// Looks `node` up; `nodes` is the arena the slots index.
+    /// Looks `node` up; `nodes` is the arena the table indexes.
     #[inline]
     pub(super) fn probe(&self, nodes: &[BddNode], node: BddNode) -> Probe {
-        let hash = Self::hash(node);
-        let mask = self.slots.len() - 1;
-        let mut i = hash as usize & mask;
-        loop {
-            match self.slots[i] {
-                0 => return Probe::Vacant { slot: i, hash },
-                s => {
-                    let r = (s as u32).wrapping_sub(1);
-                    if (s >> 32) as u32 == hash && nodes[r as usize] == node {
-                        return Probe::Found(r);
-                    }
-                }
-            }
-            i = (i + 1) & mask;
-        }
+        self.index
+            .probe(Self::hash(node), |r| nodes[r as usize] == node)
     }
 
     /// Records node `r` in the slot a [`Probe::Vacant`] named (nothing was added since).
     #[inline]
     pub(super) fn fill(&mut self, slot: usize, hash: u32, r: BddRef) {
-        self.slots[slot] = (hash as u64) << 32 | (r as u64 + 1);
-        self.len += 1;
-        if self.len * 4 > self.slots.len() * 3 {
-            let size = self.slots.len() * 2;
-            let old = std::mem::replace(&mut self.slots, crate::slots::written_zeros(size));
-            for s in old.into_iter().filter(|&s| s != 0) {
-                self.place(s);
-            }
-        }
-    }
-
-    fn place(&mut self, s: u64) {
-        let mask = self.slots.len() - 1;
-        let mut i = (s >> 32) as usize & mask;
-        while self.slots[i] != 0 {
-            i = (i + 1) & mask;
-        }
-        self.slots[i] = s;
+        self.index.fill(slot, hash, r);
     }
 
     /// A table of every node of `nodes` but the two terminals.
     pub(super) fn of(nodes: &[BddNode]) -> UniqueTable {
-        let mut table = UniqueTable::with_capacity(nodes.len());
+        let mut index = HashSlots::with_capacity(nodes.len());
         for (i, &n) in nodes.iter().enumerate().skip(2) {
-            table.place((Self::hash(n) as u64) << 32 | (i as u64 + 1));
-            table.len += 1;
+            index.insert_distinct(Self::hash(n), i as BddRef);
         }
-        table
+        UniqueTable { index }
     }
 
     /// Heap bytes.
     pub(super) fn bytes(&self) -> usize {
-        self.slots.len() * 8
+        self.index.bytes()
     }
 }
 

@@ -158,8 +158,9 @@ impl Engine<'_> {
         let n = self.tables[t as usize].answers.len();
         let ground_goal = self.heap.is_ground(goal);
         // The goal's functor cell and arity, for unifying with packed answers.
-        let goal_args = match self.heap.cell(self.heap.deref(goal)) {
-            Cell::Functor(_, arity @ 1..=3) => Some((self.heap.deref(goal), arity)),
+        let g = self.heap.deref(goal);
+        let goal_args = match self.heap.cell(g) {
+            Cell::Functor(_, arity @ 1..=3) => Some((g, arity)),
             _ => None,
         };
         // In a semi-naive re-run, the answers this clause's derivation takes are old or new;
@@ -279,15 +280,9 @@ impl Engine<'_> {
             } else {
                 BodyShape::Opaque
             };
-            if let (
-                BodyShape::Simple {
-                    last_call: u32::MAX,
-                },
-                None,
-            ) = (shape, clause.body)
-            {
-                // A fact re-run: its one answer is the first run's.
-            } else if unified {
+            let fact_rerun = clause.body.is_none() && shape != BodyShape::Opaque;
+            if unified && !fact_rerun {
+                // (A fact re-run adds nothing: its one answer is the first run's.)
                 self.enter_clause(cid, base);
                 self.clause_frames.push((key, base));
                 let semi = if let BodyShape::Simple { last_call } = shape {

@@ -14,6 +14,7 @@ use super::{Heap, TermRef, RECURSION_DEPTH};
 use crate::ir::symbol::{Interner, Sym};
 use crate::ir::term::Cell;
 use crate::ir::term::GROUND_BASE;
+use crate::slots::{HashSlots, Probe};
 use crate::term::Term;
 use rustc_hash::FxHashMap;
 use std::hash::Hasher;
@@ -45,7 +46,9 @@ pub struct KeyStore {
     /// `starts[k]` to `starts[k + 1]`, and the index that finds a key by its words.
     words: Vec<u32>,
     starts: Vec<u32>,
-    index: KeyIndex,
+    /// Key ids by the hash of their words (a probe compares hashes before words; at most
+    /// three quarters full: closure_3200's 10 M keys take 128 MiB of slots).
+    index: HashSlots,
     scratch: Vec<u32>,
     /// Numbers of the variables met by the encoding under way, by heap address: a short
     /// list searched in order, then a hash map once a term has many variables.
@@ -63,7 +66,7 @@ impl Default for KeyStore {
             id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             words: Vec::new(),
             starts: vec![0],
-            index: KeyIndex::default(),
+            index: HashSlots::default(),
             scratch: Vec::new(),
             var_seen: Vec::new(),
             var_numbers: FxHashMap::default(),
@@ -158,14 +161,17 @@ impl KeyStore {
     }
 
     fn intern(&mut self, words: &[u32]) -> KeyId {
-        let hash = hash_words(words);
-        if let Some(k) = self.lookup_hashed(hash, words) {
-            return k;
-        }
+        let (slot, hash) = match self
+            .index
+            .probe(hash_words(words), |k| self.key(k) == words)
+        {
+            Probe::Found(k) => return k,
+            Probe::Vacant { slot, hash } => (slot, hash),
+        };
         let k = self.len() as KeyId;
         self.words.extend_from_slice(words);
         self.starts.push(self.words.len() as u32);
-        self.index.insert(k, hash);
+        self.index.fill(slot, hash, k);
         k
     }
 
@@ -322,12 +328,13 @@ impl KeyStore {
 
     /// The key whose words are `words`, if interned.
     fn lookup(&self, words: &[u32]) -> Option<KeyId> {
-        self.lookup_hashed(hash_words(words), words)
-    }
-
-    /// [`KeyStore::lookup`] with the words' hash already computed.
-    fn lookup_hashed(&self, hash: u32, words: &[u32]) -> Option<KeyId> {
-        self.index.find(hash, |k| self.key(k) == words)
+        match self
+            .index
+            .probe(hash_words(words), |k| self.key(k) == words)
+        {
+            Probe::Found(k) => Some(k),
+            Probe::Vacant { .. } => None,
+        }
     }
 
     /// Number of distinct variables in a key.
@@ -721,10 +728,7 @@ impl KeyStore {
     }
 }
 
-/// The hash of a key's words: Fx, unmixed. Its low bits (the table's index) follow the
-/// words' low bits, so keys that differ in one small integer land near each other, which
-/// the probes' cache prefers: `closure_1000` grounds in 2.6 s with it and in 3.0 s with
-/// murmur3's finaliser on top.
+/// The hash of a key's words: Fx, mixed (see below).
 fn hash_words(words: &[u32]) -> u32 {
     let mut h = rustc_hash::FxHasher::default();
     for &w in words {
@@ -738,60 +742,4 @@ fn hash_words(words: &[u32]) -> u32 {
     x = x.wrapping_mul(0xff51_afd7_ed55_8ccd);
     x ^= x >> 33;
     x as u32
-}
-
-/// An open-addressing table of key ids by the hash of their words (linear probing, at most
-/// three quarters full: a probe's run mostly stays in one cache line, and closure_3200's 10 M
-/// keys take 128 MiB of slots instead of 256): a slot holds the key's hash in its high half and its id + 1 in its low half
-/// (0 is empty), so a probe compares hashes without reading anything else, and growing never
-/// reads the words again.
-#[derive(Default)]
-struct KeyIndex {
-    slots: Vec<u64>,
-    len: usize,
-}
-
-impl KeyIndex {
-    /// The key of hash `hash` that `is` accepts.
-    #[inline]
-    fn find(&self, hash: u32, is: impl Fn(KeyId) -> bool) -> Option<KeyId> {
-        if self.slots.is_empty() {
-            return None;
-        }
-        let mask = self.slots.len() - 1;
-        let mut i = hash as usize & mask;
-        loop {
-            match self.slots[i] {
-                0 => return None,
-                s => {
-                    if (s >> 32) as u32 == hash && is(s as u32 - 1) {
-                        return Some(s as u32 - 1);
-                    }
-                }
-            }
-            i = (i + 1) & mask;
-        }
-    }
-
-    /// Adds key `k` with its hash.
-    fn insert(&mut self, k: KeyId, hash: u32) {
-        self.len += 1;
-        if self.len * 4 > self.slots.len() * 3 {
-            let size = (self.slots.len() * 2).max(1024);
-            let old = std::mem::replace(&mut self.slots, crate::slots::written_zeros(size));
-            for s in old.into_iter().filter(|&s| s != 0) {
-                Self::place(&mut self.slots, s);
-            }
-        }
-        Self::place(&mut self.slots, (hash as u64) << 32 | (k as u64 + 1));
-    }
-
-    fn place(slots: &mut [u64], slot: u64) {
-        let mask = slots.len() - 1;
-        let mut i = (slot >> 32) as usize & mask;
-        while slots[i] != 0 {
-            i = (i + 1) & mask;
-        }
-        slots[i] = slot;
-    }
 }
