@@ -11,6 +11,7 @@
 
 mod interval;
 mod search;
+mod window;
 
 use crate::diagnostics::Diagnostic;
 use crate::evaluate::inconsistent_evidence;
@@ -163,14 +164,16 @@ pub fn bounds(gp: &GroundProgram, options: &BoundsOptions) -> Result<Bounds, Vec
             QuerySearch::new(gp, query, evidence.clone(), cone)
         })
         .collect();
+    let windows = window_intervals(gp, &names, &evidence, deadline, options);
     let mut last_report = Instant::now();
-    let width = |s: &QuerySearch| match search::conditional(s.joint()) {
+    let width = |(s, w): (&QuerySearch, &Option<(f64, f64)>)| match within(s.joint(), *w) {
         Some((lo, hi)) if !s.is_finished() => hi - lo,
         _ => -1.0,
     };
     let stopped = loop {
         let widest = searches
             .iter()
+            .zip(&windows)
             .enumerate()
             .map(|(i, s)| (width(s), i))
             .max_by(|a, b| a.0.total_cmp(&b.0));
@@ -202,16 +205,16 @@ pub fn bounds(gp: &GroundProgram, options: &BoundsOptions) -> Result<Bounds, Vec
         if let Some(hook) = &options.progress {
             if last_report.elapsed() >= Duration::from_millis(500) {
                 last_report = Instant::now();
-                (hook.0)(&progress(&searches, &names, start, false));
+                (hook.0)(&progress(&searches, &windows, &names, start, false));
             }
         }
     };
     if let Some(hook) = &options.progress {
-        (hook.0)(&progress(&searches, &names, start, true));
+        (hook.0)(&progress(&searches, &windows, &names, start, true));
     }
     let mut results = Vec::with_capacity(searches.len());
-    for (s, (_, i)) in searches.iter().zip(&names) {
-        let Some((lower, upper)) = search::conditional(s.joint_exactly()) else {
+    for ((s, w), (_, i)) in searches.iter().zip(&windows).zip(&names) {
+        let Some((lower, upper)) = within(s.joint_exactly(), *w) else {
             return Err(vec![inconsistent_evidence(gp)]);
         };
         results.push(QueryBounds {
@@ -228,16 +231,73 @@ pub fn bounds(gp: &GroundProgram, options: &BoundsOptions) -> Result<Bounds, Vec
     })
 }
 
+/// The search's interval on `P(q | e)` from its joint bounds, narrowed by the window's.
+fn within(joint: search::Joint, window: Option<(f64, f64)>) -> Option<(f64, f64)> {
+    let (lo, hi) = search::conditional(joint)?;
+    Some(match window {
+        Some((a, b)) => {
+            let lo = lo.max(a);
+            (lo, hi.min(b).max(lo))
+        }
+        None => (lo, hi),
+    })
+}
+
+/// Ground programs with more nodes get no windows ([`window`]).
+const WINDOW_PROGRAM_NODES: usize = 1 << 21;
+
+/// Node budget of one query's window BDD ([`window`]).
+const WINDOW_NODES: usize = 1 << 21;
+
+/// Every query's window interval ([`window`]), which take at most half the time left
+/// between them (in equal turns), before the search starts.
+fn window_intervals(
+    gp: &GroundProgram,
+    names: &[(String, usize)],
+    evidence: &[Lit],
+    deadline: Option<Instant>,
+    options: &BoundsOptions,
+) -> Vec<Option<(f64, f64)>> {
+    let mut out = Vec::with_capacity(names.len());
+    // A program this large has no window worth its readers' map (a deterministic closure's
+    // ten million nodes would take a gigabyte of it).
+    if gp.nodes.len() > WINDOW_PROGRAM_NODES {
+        out.resize(names.len(), None);
+        return out;
+    }
+    let readers = window::Readers::new(gp);
+    for (k, &(_, i)) in names.iter().enumerate() {
+        let Some(query) = gp.queries[i].lit else {
+            out.push(None);
+            continue;
+        };
+        let now = Instant::now();
+        let share =
+            |d: Instant| now + d.saturating_duration_since(now) / (2 * (names.len() - k)) as u32;
+        let budget = window::WindowBudget {
+            deadline: deadline.map(share),
+            interrupt: options.interrupt.clone(),
+            max_nodes: WINDOW_NODES.min(options.max_bytes / 64).max(1 << 10),
+            gap: options.gap,
+        };
+        out.push(window::window_bounds(
+            gp, &readers, query, evidence, &budget,
+        ));
+    }
+    out
+}
+
 fn progress(
     searches: &[QuerySearch],
+    windows: &[Option<(f64, f64)>],
     names: &[(String, usize)],
     start: Instant,
     finished: bool,
 ) -> BoundsProgress {
     let mut widest = 0.0;
     let mut widest_query = String::new();
-    for (s, (name, _)) in searches.iter().zip(names) {
-        if let Some((lo, hi)) = search::conditional(s.joint()) {
+    for ((s, w), (name, _)) in searches.iter().zip(windows).zip(names) {
+        if let Some((lo, hi)) = within(s.joint(), *w) {
             if hi - lo > widest {
                 widest = hi - lo;
                 widest_query.clone_from(name);

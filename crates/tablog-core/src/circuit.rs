@@ -594,12 +594,30 @@ fn build_choices(
             }
             continue;
         }
-        let mut remaining = 1.0;
         let mut none_before = TRUE;
-        for &(index, m) in &members {
+        for (m, w) in head_weights(gp, group) {
             let level = level_of[m.0 as usize];
+            vars[level as usize].weight = w;
+            let v = bdd.var(level)?;
+            node_bdd[m.0 as usize] = bdd.and(none_before, v)?;
+            let nv = bdd.not(v)?;
+            none_before = bdd.and(none_before, nv)?;
+        }
+    }
+    Ok(())
+}
+
+/// The heads of a probabilistic group in level order, each with the weight of its variable
+/// `bj` in `hj = ¬b1 ∧ … ∧ ¬b(j-1) ∧ bj`: `pj / (1 − p1 − … − p(j-1))` (NaN for an unset
+/// probability, 0 once the heads before took all the mass).
+pub(crate) fn head_weights(gp: &GroundProgram, group: u32) -> Vec<(NodeId, f64)> {
+    let g = &gp.groups[group as usize];
+    let mut remaining = 1.0;
+    order::sorted_members(gp, group)
+        .into_iter()
+        .map(|(index, m)| {
             let p = g.probs.get(index as usize).copied().unwrap_or(f64::NAN);
-            let w = if g.kind == GroupKind::Decision || p.is_nan() {
+            let w = if p.is_nan() {
                 p
             } else if remaining <= 1e-15 {
                 0.0
@@ -609,14 +627,9 @@ fn build_choices(
             if !p.is_nan() {
                 remaining -= p;
             }
-            vars[level as usize].weight = w;
-            let v = bdd.var(level)?;
-            node_bdd[m.0 as usize] = bdd.and(none_before, v)?;
-            let nv = bdd.not(v)?;
-            none_before = bdd.and(none_before, nv)?;
-        }
-    }
-    Ok(())
+            (m, w)
+        })
+        .collect()
 }
 
 /// The AND of a body's literals, given the BDD of every node.
