@@ -61,6 +61,12 @@ pub struct CompileOptions {
     /// members that nothing outside it uses FALSE (they are eliminated without being solved);
     /// `lfi` reads arbitrary body literals and sets it.
     pub every_atom: bool,
+    /// Keep only the targets' BDDs (queries, evidence, utilities, constraints) in
+    /// `Circuit::node_bdd`: any other atom's BDD is dropped once the last component that uses
+    /// it is compiled, so that dead nodes are collected within the portfolio's small node
+    /// budgets too (`atoms::compile_atoms`). For runs that only evaluate the targets (`dt`);
+    /// whoever reads other atoms afterwards (explain, more evidence in the REPL) leaves it off.
+    pub targets_only: bool,
 }
 
 impl Default for CompileOptions {
@@ -74,6 +80,7 @@ impl Default for CompileOptions {
             reproducible: false,
             progress: None,
             every_atom: false,
+            targets_only: false,
         }
     }
 }
@@ -112,6 +119,8 @@ pub struct Circuit<'c> {
     pub node_bdd: Vec<BddRef>,
     /// Number of leading levels taken by `CompileOptions::front_groups`.
     pub front_levels: u32,
+    /// Compiled with `CompileOptions::targets_only`: `node_bdd` holds the targets' BDDs only.
+    pub targets_only: bool,
 }
 
 impl Circuit<'_> {
@@ -315,6 +324,7 @@ fn detached(c: Circuit<'_>) -> Circuit<'static> {
         violations: c.violations,
         node_bdd: c.node_bdd,
         front_levels: c.front_levels,
+        targets_only: c.targets_only,
     }
 }
 
@@ -366,6 +376,7 @@ fn compile_with<'c>(
         violations,
         node_bdd,
         front_levels,
+        targets_only: options.targets_only && !options.every_atom,
     };
     // Drop the dead intermediates, so that evaluation sweeps only the circuit (not worth its
     // cost on small arenas).

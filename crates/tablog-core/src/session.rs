@@ -563,6 +563,8 @@ impl Session {
     pub fn decision_circuit(&mut self, options: &RunOptions) -> Result<Compiled, Vec<Diagnostic>> {
         let mut options = options.clone();
         options.ground.task = GroundTask::Decisions;
+        // The strategy search reads only the utilities, the evidence and the constraints.
+        options.compile.targets_only = true;
         let (gp, output) = self.ground(&options)?;
         let circuit = self.compile(&gp, &options)?;
         Ok((gp, circuit, output))

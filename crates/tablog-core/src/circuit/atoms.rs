@@ -11,6 +11,12 @@ use crate::ground::ground_program::{GroundProgram, Lit, NodeId, NodeKind};
 /// The atoms' BDDs into `node_bdd`, one strongly connected component at a time in dependency
 /// order (the atoms false under the evidence, `pruned`, left out), collecting dead nodes
 /// between components once the arena is large.
+///
+/// With `CompileOptions::targets_only`, an atom that is no target is dropped (set FALSE) once
+/// the last component that uses it is compiled, and the collection also runs when the arena
+/// has used half of the node budget's headroom: in the portfolio's small first rounds, a
+/// program whose live BDDs are small (a DT planning model builds 641k nodes for a 5k-node
+/// circuit) then finishes within the round instead of running out of nodes on garbage.
 pub(super) fn compile_atoms(
     gp: &GroundProgram,
     options: &CompileOptions,
@@ -21,20 +27,84 @@ pub(super) fn compile_atoms(
     let sccs = gp.components(pruned);
     bdd.status.components = sccs.len();
     let needed = needed_atoms(gp, options, &sccs);
-    let mut collect_at = COLLECT_FROM;
-    for scc in sccs {
+    let dropped_after = match options.targets_only && !options.every_atom {
+        true => Some(last_users(gp, pruned, &sccs)),
+        false => None,
+    };
+    let budgeted = dropped_after.is_some();
+    let mut collect_at = match budgeted {
+        false => COLLECT_FROM,
+        true => COLLECT_FROM.min(bdd.max_nodes / 2),
+    };
+    for (i, scc) in sccs.iter().enumerate() {
         bdd.status.component_atoms = scc.len();
         bdd.status.component_first = scc.first().map(|n| n.0);
-        compile_component(gp, &scc, needed.as_deref(), bdd, node_bdd)?;
+        compile_component(gp, scc, needed.as_deref(), bdd, node_bdd)?;
         bdd.status.components_done += 1;
         bdd.report(false);
+        if let Some(dropped_after) = &dropped_after {
+            for &n in &dropped_after[i] {
+                node_bdd[n.0 as usize] = FALSE;
+            }
+        }
         if bdd.nodes.len() > collect_at {
             // Between components only the nodes' BDDs are live.
             bdd.compact(node_bdd);
-            collect_at = (2 * bdd.nodes.len()).max(COLLECT_FROM);
+            collect_at = next_collection(bdd.nodes.len(), budgeted.then_some(bdd.max_nodes));
         }
     }
     Ok(())
+}
+
+/// The arena size at which to collect next, after a collection left `len` nodes: when it has
+/// doubled (at least [`COLLECT_FROM`]), or, under a node `budget`, also when half the
+/// headroom left is used, and never again once less than an eighth of the budget is left
+/// (collecting then would only thrash before the budget runs out anyway).
+fn next_collection(len: usize, budget: Option<usize>) -> usize {
+    let doubled = (2 * len).max(COLLECT_FROM);
+    match budget {
+        None => doubled,
+        Some(b) if b.saturating_sub(len) < b / 8 => usize::MAX,
+        Some(b) => doubled.min(len + (b - len) / 2),
+    }
+}
+
+/// For each component (by index in `sccs`), the derived atoms to drop once it is compiled:
+/// those that are no target and whose last user (the last component with a body that mentions
+/// them, or their own) it is. The bodies of the `pruned` atoms are kept too: the evidence's
+/// "no rule for a pruned atom fires" reads them after every component.
+fn last_users(gp: &GroundProgram, pruned: &[bool], sccs: &[Vec<NodeId>]) -> Vec<Vec<NodeId>> {
+    let mut keep = vec![false; gp.nodes.len()];
+    for t in gp.targets() {
+        if let Some(l) = t.lit {
+            keep[l.node().0 as usize] = true;
+        }
+    }
+    let body_nodes = |v: NodeId, f: &mut dyn FnMut(NodeId)| {
+        for &b in &gp.node(v).bodies {
+            for l in gp.bodies[b as usize].iter() {
+                f(l.node());
+            }
+        }
+    };
+    for (n, _) in pruned.iter().enumerate().filter(|(_, &p)| p) {
+        body_nodes(NodeId(n as u32), &mut |m| keep[m.0 as usize] = true);
+    }
+    // The component after which each atom is used no more.
+    let mut last = vec![0usize; gp.nodes.len()];
+    for (i, scc) in sccs.iter().enumerate() {
+        for &v in scc {
+            last[v.0 as usize] = last[v.0 as usize].max(i);
+            body_nodes(v, &mut |m| last[m.0 as usize] = i);
+        }
+    }
+    let mut dropped = vec![Vec::new(); sccs.len()];
+    for scc in sccs {
+        for &v in scc.iter().filter(|v| !keep[v.0 as usize]) {
+            dropped[last[v.0 as usize]].push(v);
+        }
+    }
+    dropped
 }
 
 /// Derived atoms that the evidence makes false, so that they need no BDD: the atoms of negative

@@ -10,7 +10,8 @@ use crate::term::Term;
 /// Conjoins `added` into the evidence of `gp` and `circuit`; `false` (nothing changed) when
 /// some atom is not a derived atom of `gp`, is not compiled in `circuit` (it is outside the
 /// targets' dependency graph) or lies in a cycle (a cyclic component's members that nothing
-/// else used may have been eliminated unsolved), or when the circuit's budget runs out.
+/// else used may have been eliminated unsolved) or was dropped after compilation (a circuit
+/// compiled for its targets only), or when the circuit's budget runs out.
 pub(super) fn conjoin(
     gp: &mut GroundProgram,
     circuit: &mut Circuit,
@@ -22,6 +23,17 @@ pub(super) fn conjoin(
         if !gp.is_cyclic(&scc) {
             compiled_acyclic[scc[0].0 as usize] = true;
         }
+    }
+    if circuit.targets_only {
+        // Only the targets' BDDs were kept (`CompileOptions::targets_only`).
+        let mut target = vec![false; gp.nodes.len()];
+        for l in gp.targets().filter_map(|t| t.lit) {
+            target[l.node().0 as usize] = true;
+        }
+        compiled_acyclic
+            .iter_mut()
+            .zip(&target)
+            .for_each(|(c, &t)| *c &= t);
     }
     let mut found: Vec<(NodeId, bool)> = Vec::with_capacity(added.len());
     for (term, value) in added {
