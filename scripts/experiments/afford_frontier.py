@@ -102,6 +102,17 @@ def arcs_for(act):
         return vpos.get(lines[u][1], 0)
     return sorted(src + arcs, key=key)
 
+def live_bits(m, last, k):
+    """The bits of mask m that are targets or nodes still in the frontier after arc k."""
+    out = 0
+    while m:
+        b = m & -m
+        bi = b.bit_length() - 1
+        if bi >= T0 or last[bi] > k:
+            out |= b
+        m ^= b
+    return out
+
 def run(act):
     arcs = arcs_for(act)
     # source arcs processed first: each (o1,A) reached with its prob, unless evidence forbids
@@ -149,15 +160,7 @@ def run(act):
                     continue
                 if last[z] <= k and z < T0:
                     continue  # z left frontier; its outgoing arcs are all processed
-                m &= ~r2
-                # keep only targets/frontier in mask
-                mm = 0
-                while m:
-                    b = m & -m
-                    bi = b.bit_length() - 1
-                    if bi >= T0 or last[bi] > k:
-                        mm |= b
-                    m ^= b
+                mm = live_bits(m & ~r2, last, k)
                 if mm:
                     rn[z] = mm
             # reached bits: only keep frontier + targets
@@ -167,15 +170,7 @@ def run(act):
         states = defaultdict(float)
         for (r, rl), w in new.items():
             rn = tuple((z, m) for z, m in rl if last[z] > k or z >= T0)
-            rr = 0
-            m = r
-            while m:
-                b = m & -m
-                bi = b.bit_length() - 1
-                if bi >= T0 or last[bi] > k:
-                    rr |= b
-                m ^= b
-            states[(rr, rn)] += w
+            states[(live_bits(r, last, k), rn)] += w
         maxst = max(maxst, len(states))
         if act == "tap" and TRACE:
             fr = [z for z in range(N) if last[z] > k and any(a[0] == z or a[1] == z for a in arcs[:k+1])]
