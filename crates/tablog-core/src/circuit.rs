@@ -69,6 +69,14 @@ pub struct CompileOptions {
     pub targets_only: bool,
 }
 
+impl CompileOptions {
+    /// Whether atoms that are no target are dropped after their last user: `targets_only`,
+    /// unless `every_atom` asks for every atom's BDD.
+    pub(crate) fn drops_inner_atoms(&self) -> bool {
+        self.targets_only && !self.every_atom
+    }
+}
+
 impl Default for CompileOptions {
     fn default() -> Self {
         CompileOptions {
@@ -376,7 +384,7 @@ fn compile_with<'c>(
         violations,
         node_bdd,
         front_levels,
-        targets_only: options.targets_only && !options.every_atom,
+        targets_only: options.drops_inner_atoms(),
     };
     // Drop the dead intermediates, so that evaluation sweeps only the circuit (not worth its
     // cost on small arenas).

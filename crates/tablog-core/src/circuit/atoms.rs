@@ -27,7 +27,7 @@ pub(super) fn compile_atoms(
     let sccs = gp.components(pruned);
     bdd.status.components = sccs.len();
     let needed = needed_atoms(gp, options, &sccs);
-    let dropped_after = match options.targets_only && !options.every_atom {
+    let dropped_after = match options.drops_inner_atoms() {
         true => Some(last_users(gp, pruned, &sccs)),
         false => None,
     };
