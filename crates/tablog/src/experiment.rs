@@ -272,7 +272,9 @@ pub fn placement_all(
     let concept_models: Vec<concept_model::ConceptModel> = demonstrations
         .iter()
         .zip(&recognition)
-        .map(|(d, r)| concept_model::ConceptModel::from_demonstrations(d, r))
+        .map(|(d, r)| {
+            concept_model::ConceptModel::from_demonstrations(d, r, options.noise.perception_cm)
+        })
         .collect();
     progress(
         options,
@@ -284,7 +286,7 @@ pub fn placement_all(
     );
 
     spinner.say("experiment: planning the goals");
-    let interactions = affordance::interactions(&model, &train)?;
+    let interactions = affordance::interactions(&model, &train, options.noise.perception_cm)?;
     lap("interactions", &mut stage_times);
     let mut all = Vec::new();
     for &setting in settings {

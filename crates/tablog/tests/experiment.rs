@@ -37,9 +37,10 @@ fn fixture() -> &'static Fixture {
         let models = demonstrations
             .iter()
             .zip(&recognition)
-            .map(|(d, r)| ConceptModel::from_demonstrations(d, r))
+            .map(|(d, r)| ConceptModel::from_demonstrations(d, r, noise.perception_cm))
             .collect();
-        let interactions = affordance::interactions(&model, &train).expect("interactions");
+        let interactions =
+            affordance::interactions(&model, &train, noise.perception_cm).expect("interactions");
         Fixture {
             model,
             accuracy,
@@ -421,10 +422,11 @@ fn exact_fixture() -> &'static (Vec<ConceptModel>, Interactions) {
             .iter()
             .map(|d| {
                 let r = concepts::recognise(&model, d).expect("recognition runs");
-                ConceptModel::from_demonstrations(d, &r)
+                ConceptModel::from_demonstrations(d, &r, noise.perception_cm)
             })
             .collect();
-        let interactions = affordance::interactions(&model, &train).expect("interactions");
+        let interactions =
+            affordance::interactions(&model, &train, noise.perception_cm).expect("interactions");
         (models, interactions)
     })
 }
@@ -493,4 +495,160 @@ fn both_settings_place_a_known_share_of_a_small_fixed_configuration() {
         "metric setting, 1 cm camera: {noisy:?}"
     );
     assert!(noisy.1 < metric.1, "the camera's noise reaches the planner");
+}
+
+#[test]
+fn the_cameras_false_alarms_are_taken_out_of_the_hit_probabilities() {
+    // Rayleigh: P(|d| >= 3 cm) for the difference of two readings with σ = 1 cm per axis.
+    let f = affordance::false_move_rate(1.0);
+    assert!((f - (-9.0f64 / 4.0).exp()).abs() < 1e-12, "{f}");
+    assert_eq!(affordance::false_move_rate(0.0), 0.0);
+    // observed = p + (1 - p) f, inverted; never outside [0, 1].
+    for p in [0.0, 0.2, 0.5, 0.9, 1.0] {
+        let observed = p + (1.0 - p) * f;
+        assert!((affordance::true_move_probability(observed, f) - p).abs() < 1e-12);
+    }
+    assert_eq!(affordance::true_move_probability(0.5 * f, f), 0.0);
+    // The learned fixture (σ = 1 cm): every cell's hit probability is the model's probability
+    // of a reading of 3 cm or more with the false alarms taken out, so a far object the
+    // readings put near the false-alarm rate is no longer hit.
+    let fx = fixture();
+    let f = fx.interactions.false_move;
+    assert!(f > 0.1);
+    let mut lowered = 0;
+    for (a, d, r, p) in &fx.interactions.p_move {
+        let seen: f64 = fx
+            .interactions
+            .p_disp_mag
+            .iter()
+            .filter(|x| (x.0, x.1, x.2) == (*a, *d, *r) && x.3 >= 3)
+            .map(|x| x.4)
+            .sum();
+        let expected = affordance::true_move_probability(seen, f);
+        assert!(
+            (p - expected).abs() < 1e-8,
+            "p_move({a}, {d}, {r}) = {p}, seen {seen}"
+        );
+        if seen > 0.0 && seen < 1.0 {
+            assert!(
+                *p < seen - 0.9 * f * (1.0 - seen),
+                "p_move({a}, {d}, {r}) = {p}, seen {seen}"
+            );
+            lowered += 1;
+        }
+    }
+    assert!(lowered > 10, "{lowered} cells");
+}
+
+#[test]
+fn an_object_that_only_the_camera_moved_stays_put_in_the_concept_model() {
+    use tablog::experiment::concept_model::moved_in_demonstrations;
+    let mut rng = Rng::new(7);
+    let mut noise = |sigma: f64| {
+        [
+            (rng.gaussian() - rng.gaussian()) * sigma,
+            (rng.gaussian() - rng.gaussian()) * sigma,
+        ]
+    };
+    let mut false_alarms = 0;
+    for _ in 0..1000 {
+        let resting: Vec<[f64; 2]> = (0..5).map(|_| noise(1.0)).collect();
+        false_alarms += usize::from(moved_in_demonstrations(&resting, 1.0));
+    }
+    // The test's level is 1%.
+    assert!(
+        false_alarms < 25,
+        "{false_alarms} of 1000 resting objects seen moving"
+    );
+    let pushed: Vec<[f64; 2]> = (0..5)
+        .map(|_| {
+            let n = noise(1.0);
+            [n[0], 4.0 + n[1]]
+        })
+        .collect();
+    assert!(
+        moved_in_demonstrations(&pushed, 1.0),
+        "a 4 cm push is a move"
+    );
+    assert!(
+        moved_in_demonstrations(&[[0.1, 0.0]; 5], 0.0),
+        "without noise any move is one"
+    );
+    // In the fixture's concept models, an object that is not acted on does not move.
+    for m in &fixture().models {
+        if m.concept == Concept::MoveAway {
+            assert!(
+                m.effects.iter().all(|e| e[1] == [0.0, 0.0]),
+                "{:?}",
+                m.effects
+            );
+        }
+    }
+}
+
+#[test]
+fn preconditions_under_noise_are_tested_alike_by_the_planner_and_its_program() {
+    use tablog::experiment::concept_model::{precondition_margin, relation_within, GEOMETRY};
+    let margin = precondition_margin(1.0);
+    assert!((margin - 1.644_853_626_951_472_2 * 2f64.sqrt()).abs() < 1e-12);
+    let mut rng = Rng::new(11);
+    let offsets: Vec<(f64, f64)> = (0..60)
+        .map(|_| {
+            (
+                rng.uniform(-18.0, 18.0).round(),
+                rng.uniform(-18.0, 18.0).round(),
+            )
+        })
+        .collect();
+    let mut text = String::from(GEOMETRY);
+    for (i, (x, y)) in offsets.iter().enumerate() {
+        text.push_str(&format!("v({i}, {x}, {y}).\n"));
+    }
+    text.push_str(&format!(
+        "d(I, D) :- v(I, X, Y), between(1, 4, D), dist_within(X, Y, D, {margin}).\n\
+         r(I, R) :- v(I, X, Y), between(1, 8, R), sector_within(X, Y, R, {margin}).\n\
+         query(d(_, _)). query(r(_, _)).\n"
+    ));
+    let mut session = tablog_core::session::Session::new();
+    session
+        .load_source("within.pl", &text, std::path::Path::new("."))
+        .expect("the geometry loads");
+    let answers = session
+        .probabilities(&tablog_core::session::RunOptions::default())
+        .expect("answers");
+    let shown: std::collections::BTreeSet<String> =
+        answers.results.iter().map(|a| a.term.to_string()).collect();
+    let mut widened = 0;
+    for (i, (x, y)) in offsets.iter().enumerate() {
+        let v = nalgebra::Vector2::new(*x, *y);
+        for d in 1..=4u8 {
+            let rust = relation_within(v, Some(d), None, margin);
+            assert_eq!(
+                rust,
+                shown.contains(&format!("d({i},{d})")),
+                "({x}, {y}) dist {d}"
+            );
+            widened += usize::from(rust && !relation_within(v, Some(d), None, 0.0));
+        }
+        for r in 1..=8u8 {
+            let rust = relation_within(v, None, Some(r), margin);
+            assert_eq!(
+                rust,
+                shown.contains(&format!("r({i},{r})")),
+                "({x}, {y}) sector {r}"
+            );
+        }
+        // The exact relation always counts.
+        let (d, r) = concepts::relation(nalgebra::Vector2::zeros(), v);
+        assert!(relation_within(v, Some(d), Some(r), margin), "({x}, {y})");
+    }
+    assert!(widened > 0, "the margin widens some relation");
+    // The concept models learned under noise test their relations so.
+    for m in &fixture().models {
+        assert_eq!(m.margin_cm, margin);
+        let rules = m.rules(Setting::Metric);
+        if let Some(r) = m.pre_ori {
+            assert!(rules.contains(&format!("sector_within(X, Y, {r}, 2.33)")), "{rules}");
+        }
+    }
 }

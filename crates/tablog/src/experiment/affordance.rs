@@ -245,6 +245,9 @@ pub struct Interactions {
     /// Prototype of each displacement cell `(dispMag, dispOri)`: the mean displacement (cm) of
     /// the objects of the exploration trials that moved into that cell.
     pub disp_proto: Vec<(u8, u8, [f64; 2])>,
+    /// The camera's false-alarm rate for a move ([`false_move_rate`]), taken out of every
+    /// probability that a bystander is hit.
+    pub false_move: f64,
 }
 
 /// The smallest displacement cluster that counts as a bystander being hit: 3, a move of 3 cm
@@ -252,6 +255,31 @@ pub struct Interactions {
 /// so cluster 2 (1 to 3 cm) is mostly the camera's noise: with it counted, every bystander
 /// was "hit" with probability about 0.8 and moved by a random average (seed 1, development).
 pub const HIT_MIN_MAG: u8 = 3;
+/// The smallest displacement (cm) in cluster [`HIT_MIN_MAG`] (`perception::disp_mag_cluster`).
+const HIT_MIN_CM: f64 = 3.0;
+
+/// How often the camera reports a resting object as moved by [`HIT_MIN_CM`] or more: its
+/// false-alarm rate. Two readings with Gaussian noise of σ per axis differ by a Gaussian of
+/// σ√2 per axis, whose length is Rayleigh distributed: P(|d| ≥ r) = exp(−r² / 4σ²)
+/// (0.105 at σ = 1 cm, 0 without noise).
+pub fn false_move_rate(sigma_cm: f64) -> f64 {
+    if sigma_cm <= 0.0 {
+        return 0.0;
+    }
+    (-(HIT_MIN_CM * HIT_MIN_CM) / (4.0 * sigma_cm * sigma_cm)).exp()
+}
+
+/// The probability that an object really moved, from the probability `observed` that the
+/// camera saw it move ([`HIT_MIN_CM`] or more) and the camera's false-alarm rate
+/// `false_move`: observed = p + (1 − p) · false_move, solved for p (clamped to [0, 1]). The
+/// learned model is fitted to readings, so without this every bystander on the table, however
+/// far, would be "hit" by every action with about the false-alarm rate.
+pub fn true_move_probability(observed: f64, false_move: f64) -> f64 {
+    if false_move >= 1.0 {
+        return 0.0;
+    }
+    ((observed - false_move) / (1.0 - false_move)).clamp(0.0, 1.0)
+}
 
 /// What a basic action does to a bystander in one relation, by the learned model.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -259,7 +287,8 @@ pub struct HitEffect {
     pub action: &'static str,
     pub rel_dist: u8,
     pub rel_ori: u8,
-    /// P(dispMag(sec) ≥ [`HIT_MIN_MAG`] | A, relDist, relOri).
+    /// P(dispMag(sec) ≥ [`HIT_MIN_MAG`] | A, relDist, relOri), the camera's false alarms taken
+    /// out ([`true_move_probability`]).
     pub p_moved: f64,
     /// E[displacement | moved] (cm): Σ_{M ≥ HIT_MIN_MAG, S} P(M | A, relDist, relOri) P(S | A,
     /// moved) · prototype(M, S) / P(moved).
@@ -306,7 +335,7 @@ impl Interactions {
                     if mags.is_empty() {
                         continue;
                     }
-                    let p_moved: f64 = mags.iter().map(|(_, p)| p).sum();
+                    let seen_moved: f64 = mags.iter().map(|(_, p)| p).sum();
                     let mut shift = [0.0; 2];
                     for (m, pm) in &mags {
                         for (_, s, ps) in self.p_disp_ori.iter().filter(|x| x.0 == a) {
@@ -318,9 +347,10 @@ impl Interactions {
                             }
                         }
                     }
-                    if p_moved > 0.0 {
-                        shift = [shift[0] / p_moved, shift[1] / p_moved];
+                    if seen_moved > 0.0 {
+                        shift = [shift[0] / seen_moved, shift[1] / seen_moved];
                     }
+                    let p_moved = true_move_probability(seen_moved, self.false_move);
                     out.push(HitEffect {
                         action: a,
                         rel_dist: d,
@@ -336,7 +366,7 @@ impl Interactions {
 
     /// The `p_move/4` and `push_shift/3` facts of the planning program.
     pub fn facts(&self) -> String {
-        let mut out = String::from("% From the learned affordance model: P(a secondary object moves 3 cm or more | A, relDist, relOri).\n");
+        let mut out = String::from("% From the learned affordance model: P(a secondary object moves 3 cm or more | A, relDist, relOri),\n% the camera's false alarms taken out.\n");
         for (a, d, r, p) in &self.p_move {
             let _ = writeln!(out, "p_move({a}, {d}, {r}, {p:.6}).");
         }
@@ -351,7 +381,17 @@ impl Interactions {
 /// The affordance model's view of bystanders for the planner: P(a secondary object moves | A,
 /// relDist, relOri) for every combination (from the learned program), and the mean
 /// displacement of secondary objects that moved under each action (from the training trials).
-pub fn interactions(model: &Model, train: &[Trial]) -> Result<Interactions, ExperimentError> {
+///
+/// Both are corrected for the camera's false alarms at perception noise `sigma_cm`
+/// ([`false_move_rate`]): probabilities by [`true_move_probability`], and the mean
+/// displacement by dividing the summed displacements by the number of secondary objects that
+/// really moved (the false alarms' displacements are noise around zero).
+pub fn interactions(
+    model: &Model,
+    train: &[Trial],
+    sigma_cm: f64,
+) -> Result<Interactions, ExperimentError> {
+    let false_move = false_move_rate(sigma_cm);
     let (p_disp_mag, p_disp_ori) = effect_distributions(model)?;
     let mut p_move = Vec::new();
     for a in ACTIONS {
@@ -364,6 +404,7 @@ pub fn interactions(model: &Model, train: &[Trial]) -> Result<Interactions, Expe
                     .filter(|x| (x.0, x.1, x.2) == (a, d, r) && x.3 >= HIT_MIN_MAG)
                     .map(|x| x.4)
                     .sum();
+                let p = true_move_probability(p, false_move);
                 p_move.push((a, d, r, (p * 1e9).round() / 1e9));
             }
         }
@@ -371,16 +412,23 @@ pub fn interactions(model: &Model, train: &[Trial]) -> Result<Interactions, Expe
     let (rel_proto, disp_proto) = prototypes(train);
     let mut push_shift = Vec::new();
     for a in ACTIONS {
+        let with_action = train.iter().filter(|t| t.action.verb() == a).count() as f64;
         let moved: Vec<nalgebra::Vector2<f64>> = train
             .iter()
             .filter(|t| t.action.verb() == a && t.effects.disp[1].mag >= HIT_MIN_MAG)
             .map(|t| t.effects.disp[1].delta)
             .collect();
-        let n = moved.len().max(1) as f64;
+        // Of the n seen moving, n_true = (n − f·N) / (1 − f) really moved.
+        let seen = moved.len() as f64;
+        let really = if with_action > 0.0 {
+            true_move_probability(seen / with_action, false_move) * with_action
+        } else {
+            0.0
+        };
         let mean = moved
             .iter()
             .fold(nalgebra::Vector2::zeros(), |acc, v| acc + v)
-            / n;
+            / really.max(1.0);
         push_shift.push((a, [mean.x, mean.y]));
     }
     Ok(Interactions {
@@ -390,6 +438,7 @@ pub fn interactions(model: &Model, train: &[Trial]) -> Result<Interactions, Expe
         p_disp_ori,
         rel_proto,
         disp_proto,
+        false_move,
     })
 }
 

@@ -56,6 +56,19 @@ rel(A, B, D, R, C) :- pos(A, AX, AY, C), pos(B, BX, BY, C), A \\== B,
     X is BX - AX, Y is BY - AY, vec_rel(X, Y, D, R).
 rel(spot, B, D, R, C) :- spot(SX, SY), pos(B, BX, BY, C), X is BX - SX, Y is BY - SY, vec_rel(X, Y, D, R).
 object(X, C) :- pos(X, _, _, C).
+% B's offset (X, Y) from A (cm).
+offset(A, B, X, Y, C) :- pos(A, AX, AY, C), pos(B, BX, BY, C), A \\== B, X is BX - AX, Y is BY - AY.
+offset(spot, B, X, Y, C) :- spot(SX, SY), pos(B, BX, BY, C), X is BX - SX, Y is BY - SY.
+% A relation the camera cannot tell from the offset (X, Y): within M cm of distance cluster D,
+% or of sector R (preconditions under perception noise, ConceptModel::margin_cm).
+dist_within(X, Y, 1, M) :- sqrt(X * X + Y * Y) < 6 + M.
+dist_within(X, Y, 2, M) :- L is sqrt(X * X + Y * Y), L >= 6 - M, L < 10 + M.
+dist_within(X, Y, 3, M) :- L is sqrt(X * X + Y * Y), L >= 10 - M, L < 14 + M.
+dist_within(X, Y, 4, M) :- sqrt(X * X + Y * Y) >= 14 - M.
+sector_within(X, Y, R, M) :- T is atan2(Y, X) * 180 / pi - (R - 1) * 45 + 180,
+    Gap is abs(T - 360 * floor(T / 360) - 180) - 22.5, sector_gap_within(Gap, X, Y, M).
+sector_gap_within(Gap, _, _, _) :- Gap =< 0.
+sector_gap_within(Gap, X, Y, M) :- Gap > 0, Gap < 90, sqrt(X * X + Y * Y) * sin(Gap * pi / 180) =< M.
 notinC(X, O1, O2, C) :- object(X, C), X \\== O1, X \\== O2.
 % Frame: a step at which no concept is chosen changes nothing.
 pos(X, PX, PY, C2) :- step(C2), \\+ acted(C2), C1 is C2 - 1, pos(X, PX, PY, C1).
@@ -108,6 +121,9 @@ pub struct ConceptModel {
     pub effects: Vec<[[f64; 2]; 2]>,
     /// The recognised basic actions with their acting object and start place.
     pub script: Vec<ScriptStep>,
+    /// How far (cm) a perceived relation may be from a required one and still count
+    /// ([`precondition_margin`]; 0 without perception noise).
+    pub margin_cm: f64,
     pub recognised_steps: Vec<StepRecognition>,
 }
 
@@ -167,6 +183,68 @@ fn agreed<T: PartialEq + Copy>(values: impl Iterator<Item = T>) -> Option<T> {
     first
 }
 
+/// χ²₂'s 99% quantile, 2 ln 100: a mean displacement beyond it is a move, not the camera.
+const RESTING_QUANTILE: f64 = 9.210_340_371_976_184;
+
+/// Whether N perceived displacements (cm) of one object show it moving at all. At rest, each
+/// is the difference of two readings with σ per axis, so their mean is Gaussian with variance
+/// 2σ²/N per axis and |mean|² / (2σ²/N) follows χ²₂. The object moved when that exceeds the
+/// 99% quantile; without noise, whenever the mean is not zero.
+pub fn moved_in_demonstrations(deltas: &[[f64; 2]], sigma_cm: f64) -> bool {
+    if deltas.is_empty() {
+        return false;
+    }
+    let n = deltas.len() as f64;
+    let mean = deltas
+        .iter()
+        .fold([0.0, 0.0], |m, d| [m[0] + d[0] / n, m[1] + d[1] / n]);
+    let squared = mean[0] * mean[0] + mean[1] * mean[1];
+    squared > RESTING_QUANTILE * 2.0 * sigma_cm * sigma_cm / n
+}
+
+/// The one-sided 95% point of the standard normal.
+const Z_95: f64 = 1.644_853_626_951_472_2;
+
+/// How far (cm) a perceived offset between two objects may lie outside a required relation
+/// and still count as it: the camera cannot tell them apart. Each object's centre has noise
+/// σ per axis, so an offset has σ√2 per axis; a required relation is rejected only when the
+/// offset is beyond the one-sided 5% point, 1.645 σ√2 (2.3 cm at σ = 1 cm). The level was
+/// fixed before any run, not tuned. Without it, an initial offset 2° from a sector boundary
+/// failed moveAway's precondition in about 4 readings of 10 (seed 3, development), and the
+/// planner then inserted around the object it should have moved.
+pub fn precondition_margin(sigma_cm: f64) -> f64 {
+    Z_95 * std::f64::consts::SQRT_2 * sigma_cm.max(0.0)
+}
+
+/// Whether an offset `v` (cm) is within `margin` cm of distance cluster `dist` and of sector
+/// `ori` (each when given): the planning program's `dist_within/4` and `sector_within/4`.
+pub fn relation_within(v: Vector2<f64>, dist: Option<u8>, ori: Option<u8>, margin: f64) -> bool {
+    dist.is_none_or(|d| dist_within(v, d, margin))
+        && ori.is_none_or(|r| sector_within(v, r, margin))
+}
+
+/// Whether an offset `v` (cm) is within `margin` cm of distance cluster `d`
+/// (`perception::rel_dist_cluster`'s bounds 6, 10, 14 cm).
+fn dist_within(v: Vector2<f64>, d: u8, margin: f64) -> bool {
+    let l = v.norm();
+    let (lo, hi) = match d {
+        1 => (f64::NEG_INFINITY, 6.0),
+        2 => (6.0, 10.0),
+        3 => (10.0, 14.0),
+        _ => (14.0, f64::INFINITY),
+    };
+    l >= lo - margin && l < hi + margin
+}
+
+/// Whether an offset `v` (cm) is within `margin` cm of sector `r` (45° each, sector 1
+/// centred on +x): inside it, or its perpendicular distance to the sector's nearer edge is at
+/// most `margin`.
+fn sector_within(v: Vector2<f64>, r: u8, margin: f64) -> bool {
+    let t = v.y.atan2(v.x).to_degrees() - f64::from(r - 1) * 45.0 + 180.0;
+    let gap = (t.rem_euclid(360.0) - 180.0).abs() - 22.5;
+    gap <= 0.0 || (gap < 90.0 && v.norm() * gap.to_radians().sin() <= margin)
+}
+
 /// Where the robot saw object `name` (cm).
 pub fn seen_at(p: &Percepts, name: &str) -> Vector2<f64> {
     p.objects
@@ -181,7 +259,10 @@ pub(crate) fn fmt2(v: f64) -> String {
 }
 
 impl ConceptModel {
-    pub fn from_demonstrations(d: &Demonstrations, r: &Recognition) -> ConceptModel {
+    /// `sigma_cm` is the camera's noise: an object whose demonstrated displacements are
+    /// what the camera shows of an object at rest ([`moved_in_demonstrations`]) did not move
+    /// in any of them.
+    pub fn from_demonstrations(d: &Demonstrations, r: &Recognition, sigma_cm: f64) -> ConceptModel {
         let [na, nb] = DEMO_NAMES;
         let start = |x: &Demo| relation(seen_at(&x.seen_start, na), seen_at(&x.seen_start, nb));
         let dissent = relation_dissent(d.demos.len());
@@ -203,6 +284,12 @@ impl ConceptModel {
                 [v.x, v.y]
             };
             effects.push([delta(na), delta(nb)]);
+        }
+        for role in 0..2 {
+            let deltas: Vec<[f64; 2]> = effects.iter().map(|e| e[role]).collect();
+            if !moved_in_demonstrations(&deltas, sigma_cm) {
+                effects.iter_mut().for_each(|e| e[role] = [0.0, 0.0]);
+            }
         }
         let n = d.demos.len().max(1) as f64;
         let post_dist = frequencies(finals.iter().map(|(dist, _)| (*dist, 1)), n);
@@ -248,6 +335,7 @@ impl ConceptModel {
             effects,
             script,
             recognised_steps: r.steps.clone(),
+            margin_cm: precondition_margin(sigma_cm),
         }
     }
 
@@ -258,11 +346,29 @@ impl ConceptModel {
 
     /// Whether the preconditions hold for objects at `p1` (the spot, for an inserting concept)
     /// and `p2` (cm) with the given shapes.
-    pub fn holds(&self, p1: Vector2<f64>, p2: Vector2<f64>, shapes: [Shape; 2]) -> bool {
+    /// and `p2` (cm) with the given shapes. `seen`: the places are the camera's, so a relation
+    /// within [`ConceptModel::margin_cm`] of the required one counts (the planning program's
+    /// test); otherwise they are exact and the relation must be the required one.
+    pub fn holds(
+        &self,
+        p1: Vector2<f64>,
+        p2: Vector2<f64>,
+        shapes: [Shape; 2],
+        seen: bool,
+    ) -> bool {
+        let shapes_hold = (0..2).all(|i| self.pre_shape[i].is_none_or(|s| s == shapes[i]));
+        if seen && self.margin_cm > 0.0 {
+            let v = p2 - p1;
+            return shapes_hold
+                && self
+                    .pre_dist
+                    .is_none_or(|d| dist_within(v, d, self.margin_cm))
+                && self
+                    .pre_ori
+                    .is_none_or(|r| sector_within(v, r, self.margin_cm));
+        }
         let (d, r) = relation(p1, p2);
-        self.pre_dist.is_none_or(|x| x == d)
-            && self.pre_ori.is_none_or(|x| x == r)
-            && (0..2).all(|i| self.pre_shape[i].is_none_or(|s| s == shapes[i]))
+        self.pre_dist.is_none_or(|x| x == d) && self.pre_ori.is_none_or(|x| x == r) && shapes_hold
     }
 
     /// The concept's rules: preconditions, the postconditions of the setting, the penalty
@@ -320,7 +426,16 @@ impl ConceptModel {
             },
             "object(O2, C)".to_string(),
         ];
-        if self.pre_dist.is_some() || self.pre_ori.is_some() {
+        if self.margin_cm > 0.0 && (self.pre_dist.is_some() || self.pre_ori.is_some()) {
+            let m = fmt2(self.margin_cm);
+            pre.push(format!("offset({from}, O2, X, Y, C)"));
+            if let Some(d) = self.pre_dist {
+                pre.push(format!("dist_within(X, Y, {d}, {m})"));
+            }
+            if let Some(r) = self.pre_ori {
+                pre.push(format!("sector_within(X, Y, {r}, {m})"));
+            }
+        } else if self.pre_dist.is_some() || self.pre_ori.is_some() {
             let show = |v: Option<u8>| v.map_or("_".to_string(), |v| v.to_string());
             pre.push(format!(
                 "rel({from}, O2, {}, {}, C)",

@@ -130,15 +130,16 @@ fn preconditions_hold(
     step: &Step,
     at: impl Fn(&str) -> Option<(Vector2<f64>, Shape)>,
     new_shape: Shape,
+    seen: bool,
 ) -> bool {
     let m = model_of(models, step.concept);
     let Some((p2, s2)) = at(&step.objects[1]) else {
         return false;
     };
     if step.concept.inserts() {
-        m.holds(spot(), p2, [new_shape, s2])
+        m.holds(spot(), p2, [new_shape, s2], seen)
     } else {
-        at(&step.objects[0]).is_some_and(|(p1, s1)| m.holds(p1, p2, [s1, s2]))
+        at(&step.objects[0]).is_some_and(|(p1, s1)| m.holds(p1, p2, [s1, s2], seen))
     }
 }
 
@@ -150,7 +151,7 @@ fn applicable(models: &[ConceptModel], step: &Step, state: &State, new_shape: Sh
             .index_of(name)
             .map(|i| (cm(&state.objects[i]), state.objects[i].shape))
     };
-    preconditions_hold(models, step, at, new_shape)
+    preconditions_hold(models, step, at, new_shape, false)
 }
 
 fn execute_step(
@@ -362,7 +363,7 @@ fn applicable_seen(
             .find(|o| o.name == name)
             .map(|o| (o.xy, o.shape))
     };
-    preconditions_hold(models, step, at, shape_of(shapes, &step.objects[0]))
+    preconditions_hold(models, step, at, shape_of(shapes, &step.objects[0]), true)
 }
 
 /// The distance of every goal object from its target in `end`, `None` when it is absent.

@@ -238,8 +238,6 @@ fn write_end_state(p: &mut String, horizon: usize, setting: Setting) {
         let _ = writeln!(
             p,
             "% The finest relation: B's offset from A within {PLACED_CM} cm of the goal's offset (GX, GY).\n\
-             offset(A, B, X, Y, C) :- pos(A, AX, AY, C), pos(B, BX, BY, C), A \\== B, X is BX - AX, Y is BY - AY.\n\
-             offset(spot, B, X, Y, C) :- spot(SX, SY), pos(B, BX, BY, C), X is BX - SX, Y is BY - SY.\n\
              final_close(A, B, GX, GY) :- endstep(C), offset(A, B, X, Y, C),\n    \
              (X - GX) * (X - GX) + (Y - GY) * (Y - GY) < {}.",
             PLACED_CM * PLACED_CM
