@@ -266,7 +266,7 @@ pub fn placement_all(
     spinner.say("experiment: recognising the basic actions");
     let recognition = demonstrations
         .iter()
-        .map(|d| concepts::recognise(&model, d))
+        .map(|d| concepts::recognise(&model, d, accuracy.error_rate()))
         .collect::<Result<Vec<_>, _>>()?;
     lap("recognition", &mut stage_times);
     let concept_models: Vec<concept_model::ConceptModel> = demonstrations

@@ -32,7 +32,9 @@ fn fixture() -> &'static Fixture {
         let demonstrations = concepts::demonstrate_all(1, 5, &noise).expect("demonstrations run");
         let recognition: Vec<Recognition> = demonstrations
             .iter()
-            .map(|d| concepts::recognise(&model, d).expect("recognition runs"))
+            .map(|d| {
+                concepts::recognise(&model, d, accuracy.error_rate()).expect("recognition runs")
+            })
             .collect();
         let models = demonstrations
             .iter()
@@ -421,7 +423,7 @@ fn exact_fixture() -> &'static (Vec<ConceptModel>, Interactions) {
         let models = demonstrations
             .iter()
             .map(|d| {
-                let r = concepts::recognise(&model, d).expect("recognition runs");
+                let r = concepts::recognise(&model, d, 0.0).expect("recognition runs");
                 ConceptModel::from_demonstrations(d, &r, noise.perception_cm)
             })
             .collect();
@@ -648,7 +650,38 @@ fn preconditions_under_noise_are_tested_alike_by_the_planner_and_its_program() {
         assert_eq!(m.margin_cm, margin);
         let rules = m.rules(Setting::Metric);
         if let Some(r) = m.pre_ori {
-            assert!(rules.contains(&format!("sector_within(X, Y, {r}, 2.33)")), "{rules}");
+            assert!(
+                rules.contains(&format!("sector_within(X, Y, {r}, 2.33)")),
+                "{rules}"
+            );
         }
     }
+}
+
+#[test]
+fn one_demonstration_the_model_cannot_explain_does_not_veto_an_action() {
+    // Four demonstrations of a grasp the model recognises, one where a grasp looked
+    // impossible to it (the hand slipped): the push, mildly unlikely in all five, must lose.
+    let mut posteriors = vec![[0.0, 0.1, 0.9]; 4];
+    posteriors.push([0.0, 1.0, 0.0]);
+    let best = |s: [f64; 3]| (0..3).fold(0, |b, i| if s[i] > s[b] { i } else { b });
+    assert_eq!(
+        best(concepts::outlier_log_scores(&posteriors, 0.06)),
+        2,
+        "grasp"
+    );
+    // Without outliers (the paper's plain product, floored at 1e-9), the push wins.
+    assert_eq!(
+        best(concepts::outlier_log_scores(&posteriors, 3e-9)),
+        1,
+        "push"
+    );
+    // An action no demonstration supports stays far behind either way.
+    let s = concepts::outlier_log_scores(&posteriors, 0.06);
+    assert!(s[0] < s[1] && s[0] < s[2], "{s:?}");
+    // The experiment's ε is the learned model's held-out error rate.
+    let f = fixture();
+    let eps = f.accuracy.error_rate();
+    assert!((eps - (1.0 - f.accuracy.correct as f64 / f.accuracy.total as f64)).abs() < 1e-12);
+    assert!(eps > 0.0 && eps < 0.5, "{eps}");
 }

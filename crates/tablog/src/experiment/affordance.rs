@@ -202,6 +202,16 @@ pub struct Accuracy {
     pub correct_without_main_direction: usize,
 }
 
+impl Accuracy {
+    /// The share of held-out trials whose action the model got wrong (0 without trials).
+    pub fn error_rate(&self) -> f64 {
+        if self.total == 0 {
+            return 0.0;
+        }
+        1.0 - self.correct as f64 / self.total as f64
+    }
+}
+
 /// argmax_A P(A | O, E) against the true action of every test trial, with all of E and with
 /// the main object's displacement direction withheld.
 pub fn accuracy(model: &Model, test: &[Trial]) -> Result<Accuracy, ExperimentError> {

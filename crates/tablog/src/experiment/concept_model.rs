@@ -15,10 +15,15 @@
 //! undefined(C2) :- nextTo(O1, O2, C2), C1 is C2 - 1, \+ pre(nextTo, O1, O2, C1).
 //! ```
 //!
+//! Under perception noise the relation is tested with the camera's margin instead
+//! (`offset(spot, O2, X, Y, C), dist_within(X, Y, 3, 2.33), sector_within(X, Y, 3, 2.33)`,
+//! [`precondition_margin`]), and an object whose demonstrated displacements are the camera's
+//! noise around rest keeps its place ([`moved_in_demonstrations`]).
+//!
 //! Objects outside the concept (`notinC`) interact through the learned affordance model: at
 //! each basic action t of the concept, a bystander X is hit with the model's probability that
-//! a secondary object moves, P(dispMag(sec) >= 3 | handMotion(A_t), initRelDist, initRelOri) (a move of 3 cm or more),
-//! for X's relation to the acting object there (its place from the demonstrations), and a hit
+//! a secondary object moves, P(dispMag(sec) >= 3 | handMotion(A_t), initRelDist, initRelOri) (a move of 3 cm or more,
+//! the camera's false alarms taken out), for X's relation to the acting object there (its place from the demonstrations), and a hit
 //! moves it by the mean displacement of moved secondary objects under A_t in the exploration
 //! data ([`Interactions`], from the affordance stage).
 //!

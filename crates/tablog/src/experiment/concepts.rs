@@ -360,7 +360,7 @@ pub struct StepRecognition {
     /// The object found to act (the one that moved most over the demonstrations).
     pub actor: Role,
     pub recognised: Option<&'static str>,
-    /// Σ_i ln P(A | O_t^i, E_t^i) per action of [`ACTIONS`] (each term floored at ln 1e-9).
+    /// Σ_i ln((1 − ε) P(A | O_t^i, E_t^i) + ε/3) per action of [`ACTIONS`] ([`recognise`]).
     pub log_scores: [f64; 3],
 }
 
@@ -389,8 +389,35 @@ impl Recognition {
     }
 }
 
-/// Recognises every step of a concept from its demonstrations.
-pub fn recognise(model: &Model, d: &Demonstrations) -> Result<Recognition, ExperimentError> {
+/// The smallest outlier rate [`recognise`] uses: ε/3 = 1e-9, one demonstration the model
+/// finds impossible costs ln 1e-9 and no more.
+const LEAST_OUTLIER_RATE: f64 = 3e-9;
+
+/// Σ_i ln((1 − ε) P_i(A) + ε/3) for each action A, over the posteriors P_i of the
+/// demonstrations: each one explained by the model with probability 1 − ε, or an outlier
+/// that says nothing about the action.
+pub fn outlier_log_scores(posteriors: &[[f64; 3]], eps: f64) -> [f64; 3] {
+    let mut scores = [0.0; 3];
+    for p in posteriors {
+        for (s, p) in scores.iter_mut().zip(p) {
+            *s += ((1.0 - eps) * p + eps / 3.0).ln();
+        }
+    }
+    scores
+}
+
+/// Recognises every step of a concept from its demonstrations: the acting object is the one
+/// that moved most, and the action maximises Σ_i ln((1 − ε) P(A | O_t^i, E_t^i) + ε/3), the
+/// paper's product of posteriors with each demonstration an outlier (a hand that slipped, a
+/// reading the model cannot explain) at rate ε. `outlier_rate` is ε: the learned model's
+/// error rate on its held-out trials ([`affordance::Accuracy::error_rate`]). With ε near 0,
+/// one demonstration the model finds impossible vetoes an action that the others agree on.
+pub fn recognise(
+    model: &Model,
+    d: &Demonstrations,
+    outlier_rate: f64,
+) -> Result<Recognition, ExperimentError> {
+    let eps = outlier_rate.clamp(LEAST_OUTLIER_RATE, 1.0);
     let n_steps = d.demos.iter().map(|x| x.steps.len()).min().unwrap_or(0);
     let mut steps = Vec::new();
     for t in 0..n_steps {
@@ -402,21 +429,22 @@ pub fn recognise(model: &Model, d: &Demonstrations) -> Result<Recognition, Exper
                 .sum::<f64>()
         };
         let actor: Role = if moved(1) > moved(0) { 1 } else { 0 };
-        let mut log_scores = [0.0; 3];
-        for r in &records {
-            let p = model.posterior(&affordance::observation(
-                &r.before,
-                &r.effects,
-                r.index[actor],
-                r.index[1 - actor],
-            ))?;
-            for (s, p) in log_scores.iter_mut().zip(p) {
-                *s += p.max(1e-9).ln();
-            }
-        }
+        let posteriors = records
+            .iter()
+            .map(|r| {
+                model.posterior(&affordance::observation(
+                    &r.before,
+                    &r.effects,
+                    r.index[actor],
+                    r.index[1 - actor],
+                ))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let log_scores = outlier_log_scores(&posteriors, eps);
         let best = (0..3).fold(0, |b, i| if log_scores[i] > log_scores[b] { i } else { b });
-        let recognised =
-            (log_scores[best] > records.len() as f64 * 1e-9f64.ln()).then_some(ACTIONS[best]);
+        // Not recognised when the model finds every action impossible in every demonstration.
+        let recognised = (log_scores[best] > records.len() as f64 * (eps / 3.0).ln() + 1e-9)
+            .then_some(ACTIONS[best]);
         steps.push(StepRecognition {
             truth: records[0].truth,
             true_actor: records[0].true_actor,

@@ -113,7 +113,7 @@ fn write_recognition(out: &mut String, r: &Results) {
     let recognised: usize = r.recognition.iter().map(|x| x.correct()).sum();
     let steps: usize = r.recognition.iter().map(|x| x.steps.len()).sum();
     let _ = writeln!(out, "\n## 3. Recognised basic actions\n");
-    let _ = writeln!(out, "argmax_A Π_i P(A | O_t^i, E_t^i) over the demonstrations of each step, the acting object read off the displacements: **{recognised} of {steps} right** (the paper: 9 of 10).\n");
+    let _ = writeln!(out, "argmax_A Π_i ((1 − ε) P(A | O_t^i, E_t^i) + ε/3) over the demonstrations of each step (ε = {:.3}, the model's held-out error rate: a demonstration may be an outlier), the acting object read off the displacements: **{recognised} of {steps} right** (the paper: 9 of 10).\n", r.accuracy.error_rate());
     let _ = writeln!(out, "| concept | step | demonstrated | recognised | ln-scores tap / push / grasp |\n|---|---|---|---|---|");
     for x in &r.recognition {
         for (t, s) in x.steps.iter().enumerate() {
