@@ -451,6 +451,19 @@ impl Session {
         self.load_source(&format!("sqlite({name})"), &text, dir)
     }
 
+    /// Whether the loaded program is a decision problem and nothing else: it defines
+    /// `utility/2` and asks no `query/1`. `tablog ground` then grounds it for its utilities
+    /// (ProbLog's `ground` prints an empty program for it).
+    pub fn is_decision_problem(&self) -> bool {
+        let defines = |name: &str, arity: u32| {
+            self.program.interner.lookup(name).is_some_and(|name| {
+                self.program
+                    .is_defined(crate::ir::term::PredKey { name, arity })
+            })
+        };
+        defines("utility", 2) && !defines("query", 1)
+    }
+
     /// Grounds the loaded program for its queries and evidence.
     pub fn ground(
         &mut self,

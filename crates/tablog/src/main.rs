@@ -492,7 +492,11 @@ fn run_ground_program(
         &common,
         |_| {},
         |session, options| {
-            let (gp, output) = session.ground(options)?;
+            let mut options = options.clone();
+            if session.is_decision_problem() {
+                options.ground.task = tablog_core::ground::GroundTask::Decisions;
+            }
+            let (gp, output) = session.ground(&options)?;
             eprint!("{output}");
             show(session, &gp)
         },

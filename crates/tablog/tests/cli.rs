@@ -493,6 +493,32 @@ fn model_arguments_and_library_folders() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `tablog ground` on a decision problem (utilities, no queries) writes the part relevant to
+/// the utilities, decisions as `?::`, and `tablog dt` on it finds the same strategy; ProbLog's
+/// `ground` prints an empty program there.
+#[test]
+fn ground_of_a_decision_problem_keeps_its_decisions_and_utilities() {
+    let program = "?::umbrella. 0.3::rain. 0.1::unused.\n\
+                   dry :- umbrella. dry :- \\+rain.\n\
+                   utility(dry, 10). utility(umbrella, -2).\n";
+    let (code, strategy, err) = run_stdin(&["dt", "-"], program);
+    assert_eq!(code, Some(0), "{err}");
+    let (code, ground, err) = run_stdin(&["ground", "-"], program);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        ground.contains("?::umbrella.")
+            && ground.contains("utility(dry, 10.0).")
+            && !ground.contains("unused"),
+        "{ground}"
+    );
+    let (code, again, err) = run_stdin(&["dt", "-"], &ground);
+    assert_eq!(
+        (code, again.as_str()),
+        (Some(0), strategy.as_str()),
+        "{err}\n{ground}"
+    );
+}
+
 /// `tablog ground`: the default `pl` runs again to the same answers (an annotated disjunction,
 /// negation, evidence), `dot` is a Graphviz graph, `cnf` is weighted DIMACS, and a cyclic
 /// program's CNF is refused with the formats that keep cycles named; `tablog bn` writes each
