@@ -318,7 +318,7 @@ impl Interactions {
         }
         out.push_str("% From the learned affordance model: hit_effect(A, relDist, relOri, P(moved), E[DX, DY | moved]).\n");
         for h in self.hit_effects() {
-            if h.p_moved > 0.0 {
+            if h.p_moved >= PRINTED_ZERO {
                 let _ = writeln!(
                     out,
                     "hit_effect({}, {}, {}, {:.6}, {:.2}, {:.2}).",
@@ -376,9 +376,11 @@ impl Interactions {
 
     /// The `p_move/4` and `push_shift/3` facts of the planning program.
     pub fn facts(&self) -> String {
-        let mut out = String::from("% From the learned affordance model: P(a secondary object moves 3 cm or more | A, relDist, relOri),\n% the camera's false alarms taken out.\n");
+        let mut out = String::from("% From the learned affordance model: P(a secondary object moves 3 cm or more | A, relDist, relOri),\n% the camera's false alarms taken out; cells where it is 0 are left out (a clause of probability 0\n% never fires, but its ground instances would still multiply the predicted places).\n");
         for (a, d, r, p) in &self.p_move {
-            let _ = writeln!(out, "p_move({a}, {d}, {r}, {p:.6}).");
+            if *p >= PRINTED_ZERO {
+                let _ = writeln!(out, "p_move({a}, {d}, {r}, {p:.6}).");
+            }
         }
         out.push_str("% From the exploration data: how far a secondary object that moved went.\n");
         for (a, [x, y]) in &self.push_shift {
@@ -387,6 +389,10 @@ impl Interactions {
         out
     }
 }
+
+/// Probabilities below this print as `0.000000` in a planning program (six decimals), so their
+/// facts are left out.
+const PRINTED_ZERO: f64 = 5e-7;
 
 /// The affordance model's view of bystanders for the planner: P(a secondary object moves | A,
 /// relDist, relOri) for every combination (from the learned program), and the mean

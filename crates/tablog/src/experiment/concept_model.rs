@@ -10,7 +10,7 @@
 //! read exactly as perception reads them:
 //!
 //! ```text
-//! pre(nextTo, O1, O2, C) :- new(O1, C), object(O2, C), rel(spot, O2, 3, 3, C).
+//! pre(nextTo, O1, O2, C) :- new(O1, C), object(O2, C), rel(spot, O2, PD, PR, C), PD = 3, PR = 3.
 //! 0.2::effect(nextTo, 1, O1, O2, C2); ... :- nextTo(O1, O2, C2), C1 is C2 - 1, pre(nextTo, O1, O2, C1).
 //! undefined(C2) :- nextTo(O1, O2, C2), C1 is C2 - 1, \+ pre(nextTo, O1, O2, C1).
 //! ```
@@ -441,12 +441,15 @@ impl ConceptModel {
                 pre.push(format!("sector_within(X, Y, {r}, {m})"));
             }
         } else if self.pre_dist.is_some() || self.pre_ori.is_some() {
-            let show = |v: Option<u8>| v.map_or("_".to_string(), |v| v.to_string());
-            pre.push(format!(
-                "rel({from}, O2, {}, {}, C)",
-                show(self.pre_dist),
-                show(self.pre_ori)
-            ));
+            // The cell is bound after the call, so that this call shares its table with the
+            // rewards' (`final/4`) instead of enumerating the pairs of places once more.
+            pre.push(format!("rel({from}, O2, PD, PR, C)"));
+            if let Some(d) = self.pre_dist {
+                pre.push(format!("PD = {d}"));
+            }
+            if let Some(r) = self.pre_ori {
+                pre.push(format!("PR = {r}"));
+            }
         }
         for (i, s) in self.pre_shape.iter().enumerate() {
             if let Some(s) = s {

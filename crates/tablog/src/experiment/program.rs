@@ -228,7 +228,10 @@ fn write_end_state(p: &mut String, horizon: usize, setting: Setting) {
         "endstep(C) :- step(C), live(C), ended(C).\nendstep({horizon}) :- \\+ ended({horizon})."
     );
     p.push_str(
-        "final(A, B, D, R) :- endstep(C), rel(A, B, D, R, C).\nundefined_live(C) :- undefined(C), live(C).\n",
+        "% rel/5 is called with the cell free: one table per pair of objects then serves every cell\n\
+         % asked about (a call per cell would enumerate every pair of predicted places again).\n\
+         final(A, B, D, R) :- endstep(C), rel(A, B, D0, R0, C), D = D0, R = R0.\n\
+         undefined_live(C) :- undefined(C), live(C).\n",
     );
     if setting == Setting::Metric {
         p.push_str(
