@@ -347,20 +347,26 @@ impl From<Exhausted> for CompileError {
     }
 }
 
+/// A portfolio member's variable order (computed once per `compile`, however many node
+/// budgets the member is tried under).
+fn member_order(gp: &GroundProgram, member: Order) -> Vec<NodeId> {
+    match member {
+        Order::Force => order::refined(gp),
+        Order::Depth => order::depth_first(gp),
+    }
+}
+
 /// Compiles the ground program with one portfolio member's variable order: choices, atoms
 /// component by component, then the roots; the dead nodes are collected at the end.
 fn compile_with<'c>(
     gp: &GroundProgram,
     member: Order,
+    order: &[NodeId],
     options: &CompileOptions,
     limits: &'c Limits,
 ) -> Result<Circuit<'c>, CompileError> {
     let status = Status::new(member.name());
-    let order = match member {
-        Order::Force => order::refined(gp),
-        Order::Depth => order::depth_first(gp),
-    };
-    let (order, front_levels) = front_first(gp, order, &options.front_groups);
+    let (order, front_levels) = front_first(gp, order.to_vec(), &options.front_groups);
     let mut bdd = Bdd::new(options.max_nodes);
     bdd.limits = Some(limits);
     bdd.status = status;

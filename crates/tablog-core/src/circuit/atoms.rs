@@ -209,12 +209,20 @@ fn compile_component(
 /// factored out: `(x ∧ ⋁ rest⁺) ∨ (¬x ∧ ⋁ rest⁻) ∨ ⋁ others`, recursively. A CPT row set
 /// `a∧b∧c1 ∨ a∧¬b∧c2 ∨ ¬a∧b∧c3 ∨ ¬a∧¬b∧c4` then costs two products with `a` of small
 /// functions instead of four products `a ∧ b` (docs/benchmarks.md, "Design measurements").
+///
+/// The recursion on `⋁ others` runs as a loop with the atoms' counts kept up to date (a body
+/// leaves them when its atom is factored out), so an atom with thousands of bodies is not
+/// recounted once per factor; the BDD operations and their order are those of the recursion.
 fn disjunction(
     bdd: &mut Bdd,
     node_bdd: &[BddRef],
     bodies: &[&[Lit]],
 ) -> Result<BddRef, CompileError> {
-    let plain = |bdd: &mut Bdd| -> Result<BddRef, CompileError> {
+    fn plain<'b>(
+        bdd: &mut Bdd,
+        node_bdd: &[BddRef],
+        bodies: impl Iterator<Item = &'b [Lit]>,
+    ) -> Result<BddRef, CompileError> {
         let mut f = FALSE;
         for body in bodies {
             let conj = conjunction(bdd, node_bdd, body)?;
@@ -224,50 +232,74 @@ fn disjunction(
             }
         }
         Ok(f)
-    };
+    }
     if bodies.len() < 3 {
-        return plain(bdd);
+        return plain(bdd, node_bdd, bodies.iter().copied());
     }
     let mut count: rustc_hash::FxHashMap<NodeId, usize> = rustc_hash::FxHashMap::default();
-    for body in bodies {
+    let mut holders: rustc_hash::FxHashMap<NodeId, Vec<u32>> = rustc_hash::FxHashMap::default();
+    for (i, body) in bodies.iter().enumerate() {
         for l in body.iter() {
             *count.entry(l.node()).or_default() += 1;
+            holders.entry(l.node()).or_default().push(i as u32);
         }
     }
-    let Some((x, _)) = count
-        .into_iter()
-        .filter(|&(_, c)| c >= 2)
-        .max_by_key(|&(n, c)| (c, std::cmp::Reverse(n.0)))
-    else {
-        return plain(bdd);
+    let mut alive = vec![true; bodies.len()];
+    let mut left = bodies.len();
+    let mut factors: Vec<BddRef> = Vec::new();
+    let remaining = |alive: &[bool]| -> Vec<&[Lit]> {
+        bodies
+            .iter()
+            .zip(alive)
+            .filter(|(_, &a)| a)
+            .map(|(&b, _)| b)
+            .collect()
     };
-    let mut pos: Vec<Vec<Lit>> = Vec::new();
-    let mut neg: Vec<Vec<Lit>> = Vec::new();
-    let mut other: Vec<&[Lit]> = Vec::new();
-    // A normalised body holds a node at most once, with one sign.
-    for &body in bodies {
-        match body.iter().position(|l| l.node() == x) {
-            Some(i) => {
-                let rest: Vec<Lit> = [&body[..i], &body[i + 1..]].concat();
-                if body[i].is_neg() {
-                    neg.push(rest);
-                } else {
-                    pos.push(rest);
+    let rest = loop {
+        let most = count
+            .iter()
+            .filter(|&(_, &c)| c >= 2)
+            .max_by_key(|&(n, &c)| (c, std::cmp::Reverse(n.0)))
+            .map(|(&n, _)| n);
+        let Some(x) = most.filter(|_| left >= 3) else {
+            break plain(bdd, node_bdd, remaining(&alive).into_iter())?;
+        };
+        let mut pos: Vec<Vec<Lit>> = Vec::new();
+        let mut neg: Vec<Vec<Lit>> = Vec::new();
+        // A normalised body holds a node at most once, with one sign.
+        for &i in &holders[&x] {
+            if !std::mem::replace(&mut alive[i as usize], false) {
+                continue;
+            }
+            left -= 1;
+            let body = bodies[i as usize];
+            for l in body.iter() {
+                if let Some(c) = count.get_mut(&l.node()) {
+                    *c -= 1;
                 }
             }
-            None => other.push(body),
+            let at = body.iter().position(|l| l.node() == x).expect("x is in its holder");
+            let rest: Vec<Lit> = [&body[..at], &body[at + 1..]].concat();
+            if body[at].is_neg() {
+                neg.push(rest);
+            } else {
+                pos.push(rest);
+            }
         }
+        count.remove(&x);
+        let xf = node_bdd[x.0 as usize];
+        let pos: Vec<&[Lit]> = pos.iter().map(|b| &b[..]).collect();
+        let neg: Vec<&[Lit]> = neg.iter().map(|b| &b[..]).collect();
+        let fp = disjunction(bdd, node_bdd, &pos)?;
+        let fp = bdd.and(xf, fp)?;
+        let fn_ = disjunction(bdd, node_bdd, &neg)?;
+        let nx = bdd.not(xf)?;
+        let fn_ = bdd.and(nx, fn_)?;
+        factors.push(bdd.or(fp, fn_)?);
+    };
+    let mut f = rest;
+    for factor in factors.into_iter().rev() {
+        f = bdd.or(factor, f)?;
     }
-    let xf = node_bdd[x.0 as usize];
-    let pos: Vec<&[Lit]> = pos.iter().map(|b| &b[..]).collect();
-    let neg: Vec<&[Lit]> = neg.iter().map(|b| &b[..]).collect();
-    let fp = disjunction(bdd, node_bdd, &pos)?;
-    let fp = bdd.and(xf, fp)?;
-    let fn_ = disjunction(bdd, node_bdd, &neg)?;
-    let nx = bdd.not(xf)?;
-    let fn_ = bdd.and(nx, fn_)?;
-    let mut f = bdd.or(fp, fn_)?;
-    let fo = disjunction(bdd, node_bdd, &other)?;
-    f = bdd.or(f, fo)?;
     Ok(f)
 }

@@ -5,7 +5,10 @@
 //! another on one thread; [`race`] runs them at once and takes the first to finish.
 
 use super::bdd::{Exhausted, Limits};
-use super::{budget_error, compile_with, detached, Circuit, CompileError, CompileOptions, Order};
+use super::{
+    budget_error, compile_with, detached, member_order, Circuit, CompileError, CompileOptions,
+    Order,
+};
 use crate::diagnostics::Diagnostic;
 use crate::ground::ground_program::GroundProgram;
 use std::sync::atomic::Ordering;
@@ -71,13 +74,16 @@ fn rounds<'c>(
     budgets: &[usize],
 ) -> Option<Result<Circuit<'c>, CompileError>> {
     let run = || {
+        // Each member's variable order is computed on its first round only.
+        let mut variable_orders: Vec<Option<Vec<_>>> = vec![None; orders.len()];
         for &budget in budgets {
-            for &order in orders {
+            for (&order, cached) in orders.iter().zip(variable_orders.iter_mut()) {
                 let round = CompileOptions {
                     max_nodes: budget,
                     ..options.clone()
                 };
-                match compile_with(gp, order, &round, limits) {
+                let variable_order = cached.get_or_insert_with(|| member_order(gp, order));
+                match compile_with(gp, order, variable_order, &round, limits) {
                     Err(CompileError::Budget(Exhausted::Nodes)) => continue,
                     other => return Some(other),
                 }
@@ -112,11 +118,14 @@ pub(super) fn race(
             let spawned = std::thread::Builder::new()
                 .stack_size(STACK_BYTES)
                 .spawn_scoped(scope, move || {
-                    let _ = worker_tx.send(compile_with(gp, order, options, limits));
+                    let variable_order = member_order(gp, order);
+                    let _ =
+                        worker_tx.send(compile_with(gp, order, &variable_order, options, limits));
                 });
             if spawned.is_err() {
                 // No thread to be had: compile this order here instead.
-                let _ = inline_tx.send(compile_with(gp, order, options, limits));
+                let variable_order = member_order(gp, order);
+                let _ = inline_tx.send(compile_with(gp, order, &variable_order, options, limits));
             }
         };
         let mut pending = orders.iter().copied();
