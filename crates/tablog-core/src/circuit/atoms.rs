@@ -278,7 +278,10 @@ fn disjunction(
                     *c -= 1;
                 }
             }
-            let at = body.iter().position(|l| l.node() == x).expect("x is in its holder");
+            let at = body
+                .iter()
+                .position(|l| l.node() == x)
+                .expect("x is in its holder");
             let rest: Vec<Lit> = [&body[..at], &body[at + 1..]].concat();
             if body[at].is_neg() {
                 neg.push(rest);
