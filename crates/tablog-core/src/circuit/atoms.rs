@@ -247,14 +247,6 @@ fn disjunction(
     let mut alive = vec![true; bodies.len()];
     let mut left = bodies.len();
     let mut factors: Vec<BddRef> = Vec::new();
-    let remaining = |alive: &[bool]| -> Vec<&[Lit]> {
-        bodies
-            .iter()
-            .zip(alive)
-            .filter(|(_, &a)| a)
-            .map(|(&b, _)| b)
-            .collect()
-    };
     let rest = loop {
         let most = count
             .iter()
@@ -262,7 +254,8 @@ fn disjunction(
             .max_by_key(|&(n, &c)| (c, std::cmp::Reverse(n.0)))
             .map(|(&n, _)| n);
         let Some(x) = most.filter(|_| left >= 3) else {
-            break plain(bdd, node_bdd, remaining(&alive).into_iter())?;
+            let others = bodies.iter().zip(&alive).filter(|(_, &a)| a);
+            break plain(bdd, node_bdd, others.map(|(&b, _)| b))?;
         };
         let mut pos: Vec<Vec<Lit>> = Vec::new();
         let mut neg: Vec<Vec<Lit>> = Vec::new();
