@@ -367,7 +367,7 @@ fn check_bounds(p: &Program, stops: &[u64]) -> Result<(), TestCaseError> {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
     /// `tablog ground --format pl` runs again to the same answers, and the weighted model
-    /// count of `--format cnf` (acyclic programs) gives them too.
+    /// count of `--format cnf` gives them too (cycles unrolled into derivation levels).
     #[test]
     fn exported_ground_programs_keep_the_answers(p in program(false)) {
         check_export(&p)?;
@@ -436,7 +436,7 @@ fn check_export(p: &Program) -> Result<(), TestCaseError> {
     match export(&gp, ExportFormat::Cnf, &|n, a| {
         session.builtins().is_builtin(n, a)
     }) {
-        Err(d) => prop_assert!(cyclic, "{:?}", d[0]),
+        Err(d) => prop_assert!(false, "cnf export refused: {:?}\n{}", d[0], text),
         Ok(cnf) => {
             for (name, value) in weighted_model_count(&cnf) {
                 let i: usize = name[1..].parse().expect("a<i>");

@@ -236,7 +236,8 @@ pub struct GroundArgs {
     pub export: ExportArgs,
     /// `pl`: a ProbLog program that runs again to the same answers; `dot`: the AND/OR graph
     /// for Graphviz; `cnf`: Clark's completion in DIMACS with MC-competition weights
-    /// (`c p weight`), for acyclic programs; `text`: tablog's numbered listing.
+    /// (`c p weight`), cycles unrolled into derivation levels; `text`: tablog's numbered
+    /// listing.
     #[arg(long, value_enum, default_value_t = GroundFormat::Pl)]
     pub format: GroundFormat,
 }

@@ -520,9 +520,8 @@ fn ground_of_a_decision_problem_keeps_its_decisions_and_utilities() {
 }
 
 /// `tablog ground`: the default `pl` runs again to the same answers (an annotated disjunction,
-/// negation, evidence), `dot` is a Graphviz graph, `cnf` is weighted DIMACS, and a cyclic
-/// program's CNF is refused with the formats that keep cycles named; `tablog bn` writes each
-/// of its four formats and refuses a cycle too.
+/// negation, evidence), `dot` is a Graphviz graph, `cnf` is weighted DIMACS (a cycle unrolled
+/// into derivation levels); `tablog bn` writes each of its four formats and refuses a cycle.
 #[test]
 fn ground_exports_a_rerunnable_program_a_graph_and_a_cnf() {
     let program = "0.3::b. 0.2::e. 0.4::c(x); 0.5::c(y).\n\
@@ -577,12 +576,18 @@ fn ground_exports_a_rerunnable_program_a_graph_and_a_cnf() {
     );
     let cyclic =
         "0.5::e(1,2). 0.5::e(2,1). p(X,Y) :- e(X,Y). p(X,Y) :- e(X,Z), p(Z,Y). query(p(1,1)).";
-    let (code, _, err) = run_stdin(&["ground", "--format", "cnf", "-"], cyclic);
-    assert_eq!(code, Some(1));
-    assert!(
-        err.contains("cycle") && err.contains("--format pl"),
-        "{err}"
-    );
+    // The cycle p(1,1) <- p(2,1) <- p(1,1) is unrolled into derivation levels: more
+    // variables than the ground program's atoms and choices (`c var` lines).
+    let (code, cnf, err) = run_stdin(&["ground", "--format", "cnf", "-"], cyclic);
+    assert_eq!(code, Some(0), "{err}");
+    let vars: usize = cnf
+        .lines()
+        .find_map(|l| l.strip_prefix("p cnf "))
+        .and_then(|l| l.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .expect("a problem line");
+    let named = cnf.lines().filter(|l| l.starts_with("c var ")).count();
+    assert!(vars > named && cnf.contains("c query 6 p(1,1)"), "{cnf}");
     for format in ["hugin", "xdsl", "uai08", "dot"] {
         let (code, net, err) = run_stdin(&["bn", "--format", format, "-"], program);
         assert_eq!(code, Some(0), "{format}: {err}");

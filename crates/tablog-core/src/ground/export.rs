@@ -8,8 +8,9 @@
 //! - `cnf`: Clark's completion in DIMACS with the weights of the MC competition format
 //!   (`c p weight LIT W 0`); an annotated disjunction becomes a chain of independent
 //!   variables, so that the weighted model count of the CNF and a query literal, divided by
-//!   that of the CNF, is the query's probability given the evidence. A positive cycle has no
-//!   completion that keeps the least model, so such a program is refused.
+//!   that of the CNF, is the query's probability given the evidence. A positive cycle's
+//!   completion would also admit unsupported loops, so a cyclic component is unrolled into
+//!   derivation levels instead (see [`Cnf::unrolled`]): one model per world, its least one.
 
 use super::ground_program::{GroundProgram, GroupKind, Lit, NodeId, NodeKind, Target};
 use super::heap::KeyId;
@@ -450,6 +451,95 @@ impl Cnf {
         self.clauses.push(back);
     }
 
+    /// The members of the cyclic component `scc` as their least fixpoint: level `k` of a
+    /// member (a variable of its own, the member's variable at the last level) says that it
+    /// is derived within `k + 1` rounds of the immediate-consequence operator, each body
+    /// reading the other members at level `k - 1` (none at level 0). A component of `n`
+    /// members is complete after `n` rounds, so level `n - 1` is the fixpoint; every level is
+    /// defined by equivalences, so each world has exactly one model.
+    fn unrolled(
+        &mut self,
+        gp: &GroundProgram,
+        scc: &[NodeId],
+        var: &FxHashMap<NodeId, i64>,
+    ) -> Result<(), Vec<Diagnostic>> {
+        let member: FxHashMap<NodeId, usize> =
+            scc.iter().enumerate().map(|(i, &n)| (n, i)).collect();
+        let bodies: usize = scc.iter().map(|&n| gp.node(n).bodies.len()).sum();
+        if scc.len().saturating_mul(bodies) > MAX_UNROLLED {
+            return Err(vec![Diagnostic::new(
+                ErrorClass::UnsupportedFeature,
+                "tablog::export::cyclic_cnf",
+                format!(
+                    "the ground program has a cycle through {} of {} atoms and {} bodies: its CNF would unroll it into {} levels, over {} clauses",
+                    gp.node_name(scc[0]),
+                    scc.len(),
+                    bodies,
+                    scc.len(),
+                    MAX_UNROLLED
+                ),
+            )
+            .help("export it with `--format pl` or `--format dot`, which keep cycles")]);
+        }
+        let lit = |l: Lit| {
+            if l.is_neg() {
+                -var[&l.node()]
+            } else {
+                var[&l.node()]
+            }
+        };
+        let levels = scc.len();
+        let mut previous: Vec<i64> = Vec::new();
+        for k in 0..levels {
+            let current: Vec<i64> = if k + 1 == levels {
+                scc.iter().map(|n| var[n]).collect()
+            } else {
+                scc.iter().map(|_| self.var()).collect()
+            };
+            for (i, &n) in scc.iter().enumerate() {
+                let node = gp.node(n);
+                if node.certain {
+                    self.clauses.push(vec![current[i]]);
+                    continue;
+                }
+                let mut alternatives = Vec::new();
+                let mut certain = false;
+                'bodies: for &b in &node.bodies {
+                    let mut lits = Vec::new();
+                    for &l in gp.bodies[b as usize].iter() {
+                        match member.get(&l.node()) {
+                            // Stratification keeps negation out of a cycle.
+                            Some(&j) if !l.is_neg() => match previous.get(j) {
+                                Some(&v) => lits.push(v),
+                                None => continue 'bodies,
+                            },
+                            _ => lits.push(lit(l)),
+                        }
+                    }
+                    match lits[..] {
+                        [] => {
+                            certain = true;
+                            break;
+                        }
+                        [single] => alternatives.push(single),
+                        _ => {
+                            let x = self.var();
+                            self.and(x, &lits);
+                            alternatives.push(x);
+                        }
+                    }
+                }
+                if certain {
+                    self.clauses.push(vec![current[i]]);
+                } else {
+                    self.or(current[i], &alternatives);
+                }
+            }
+            previous = current;
+        }
+        Ok(())
+    }
+
     /// `x ↔ l1 ∨ … ∨ ln`.
     fn or(&mut self, x: i64, lits: &[i64]) {
         for &l in lits {
@@ -461,14 +551,10 @@ impl Cnf {
     }
 }
 
+/// The most clauses the levels of a cyclic component may add (members × bodies).
+const MAX_UNROLLED: usize = 20_000_000;
+
 fn cnf(gp: &GroundProgram, names: &Names) -> Result<String, Vec<Diagnostic>> {
-    refuse_cycles(
-        gp,
-        &gp.all_components(),
-        "tablog::export::cyclic_cnf",
-        "its CNF (Clark's completion) would allow worlds the program does not",
-        "export it with `--format pl` or `--format dot`, which keep cycles",
-    )?;
     let mut cnf = Cnf::default();
     let var: FxHashMap<NodeId, i64> = names.relevant.iter().map(|&n| (n, cnf.var())).collect();
     let lit = |l: Lit| {
@@ -479,11 +565,21 @@ fn cnf(gp: &GroundProgram, names: &Names) -> Result<String, Vec<Diagnostic>> {
         }
     };
     for &n in &names.relevant {
-        let node = gp.node(n);
         cnf.comments
             .push(format!("c var {} {}", var[&n], names.node(n)));
+    }
+    let mut unrolled: FxHashSet<NodeId> = FxHashSet::default();
+    for scc in gp.all_components() {
+        if gp.is_cyclic(&scc) {
+            cnf.unrolled(gp, &scc, &var)?;
+            unrolled.extend(scc);
+        }
+    }
+    for &n in &names.relevant {
+        let node = gp.node(n);
         match node.kind {
             NodeKind::Choice { .. } => {}
+            _ if unrolled.contains(&n) => {}
             _ if node.certain => cnf.clauses.push(vec![var[&n]]),
             _ => {
                 let mut alternatives = Vec::new();
