@@ -508,7 +508,7 @@ impl Cnf {
                     let mut lits = Vec::new();
                     for &l in gp.bodies[b as usize].iter() {
                         match member.get(&l.node()) {
-                            // Stratification keeps negation out of a cycle.
+                            // No negation inside a cycle (refused above).
                             Some(&j) if !l.is_neg() => match previous.get(j) {
                                 Some(&v) => lits.push(v),
                                 None => continue 'bodies,
@@ -571,6 +571,10 @@ fn cnf(gp: &GroundProgram, names: &Names) -> Result<String, Vec<Diagnostic>> {
     let mut unrolled: FxHashSet<NodeId> = FxHashSet::default();
     for scc in gp.all_components() {
         if gp.is_cyclic(&scc) {
+            // A cycle through a negation has no least model to unroll.
+            if let Some(d) = gp.negative_cycle(&scc, "tablog::export::negative_cycle") {
+                return Err(vec![d]);
+            }
             cnf.unrolled(gp, &scc, &var)?;
             unrolled.extend(scc);
         }
