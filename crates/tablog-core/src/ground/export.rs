@@ -481,13 +481,6 @@ impl Cnf {
             )
             .help("export it with `--format pl` or `--format dot`, which keep cycles")]);
         }
-        let lit = |l: Lit| {
-            if l.is_neg() {
-                -var[&l.node()]
-            } else {
-                var[&l.node()]
-            }
-        };
         let levels = scc.len();
         let mut previous: Vec<i64> = Vec::new();
         for k in 0..levels {
@@ -502,42 +495,49 @@ impl Cnf {
                     self.clauses.push(vec![current[i]]);
                     continue;
                 }
-                let mut alternatives = Vec::new();
-                let mut certain = false;
-                'bodies: for &b in &node.bodies {
-                    let mut lits = Vec::new();
-                    for &l in gp.bodies[b as usize].iter() {
-                        match member.get(&l.node()) {
-                            // No negation inside a cycle (refused above).
-                            Some(&j) if !l.is_neg() => match previous.get(j) {
-                                Some(&v) => lits.push(v),
-                                None => continue 'bodies,
-                            },
-                            _ => lits.push(lit(l)),
-                        }
-                    }
-                    match lits[..] {
-                        [] => {
-                            certain = true;
-                            break;
-                        }
-                        [single] => alternatives.push(single),
-                        _ => {
-                            let x = self.var();
-                            self.and(x, &lits);
-                            alternatives.push(x);
-                        }
-                    }
-                }
-                if certain {
-                    self.clauses.push(vec![current[i]]);
-                } else {
-                    self.or(current[i], &alternatives);
-                }
+                // A body reads the members at the level below: none below level 0.
+                let bodies: Vec<Vec<i64>> = node
+                    .bodies
+                    .iter()
+                    .filter_map(|&b| {
+                        gp.bodies[b as usize]
+                            .iter()
+                            .map(|&l| match member.get(&l.node()) {
+                                // No negation inside a cycle (refused above).
+                                Some(&j) if !l.is_neg() => previous.get(j).copied(),
+                                _ => Some(signed(var, l)),
+                            })
+                            .collect::<Option<Vec<i64>>>()
+                    })
+                    .collect();
+                self.define(current[i], bodies);
             }
             previous = current;
         }
         Ok(())
+    }
+
+    /// `x ↔ b1 ∨ … ∨ bn` for bodies `bi` (conjunctions of literals): a body of one literal
+    /// is that literal, a longer one a variable of its own, an empty one makes `x` true.
+    fn define(&mut self, x: i64, bodies: Vec<Vec<i64>>) {
+        let mut alternatives = Vec::new();
+        let mut certain = false;
+        for lits in bodies {
+            match lits[..] {
+                [] => certain = true,
+                [l] => alternatives.push(l),
+                _ => {
+                    let y = self.var();
+                    self.and(y, &lits);
+                    alternatives.push(y);
+                }
+            }
+        }
+        if certain {
+            self.clauses.push(vec![x]);
+        } else {
+            self.or(x, &alternatives);
+        }
     }
 
     /// `x ↔ l1 ∨ … ∨ ln`.
@@ -551,19 +551,22 @@ impl Cnf {
     }
 }
 
+/// The CNF variable of a literal (negative when negated).
+fn signed(var: &FxHashMap<NodeId, i64>, l: Lit) -> i64 {
+    if l.is_neg() {
+        -var[&l.node()]
+    } else {
+        var[&l.node()]
+    }
+}
+
 /// The most clauses the levels of a cyclic component may add (members × bodies).
 const MAX_UNROLLED: usize = 20_000_000;
 
 fn cnf(gp: &GroundProgram, names: &Names) -> Result<String, Vec<Diagnostic>> {
     let mut cnf = Cnf::default();
     let var: FxHashMap<NodeId, i64> = names.relevant.iter().map(|&n| (n, cnf.var())).collect();
-    let lit = |l: Lit| {
-        if l.is_neg() {
-            -var[&l.node()]
-        } else {
-            var[&l.node()]
-        }
-    };
+    let lit = |l: Lit| signed(&var, l);
     for &n in &names.relevant {
         cnf.comments
             .push(format!("c var {} {}", var[&n], names.node(n)));
@@ -586,25 +589,11 @@ fn cnf(gp: &GroundProgram, names: &Names) -> Result<String, Vec<Diagnostic>> {
             _ if unrolled.contains(&n) => {}
             _ if node.certain => cnf.clauses.push(vec![var[&n]]),
             _ => {
-                let mut alternatives = Vec::new();
-                let mut certain = false;
-                for &b in &node.bodies {
-                    match &gp.bodies[b as usize][..] {
-                        [] => certain = true,
-                        [l] => alternatives.push(lit(*l)),
-                        lits => {
-                            let x = cnf.var();
-                            let lits: Vec<i64> = lits.iter().map(|&l| lit(l)).collect();
-                            cnf.and(x, &lits);
-                            alternatives.push(x);
-                        }
-                    }
-                }
-                if certain {
-                    cnf.clauses.push(vec![var[&n]]);
-                } else {
-                    cnf.or(var[&n], &alternatives);
-                }
+                let bodies = node
+                    .bodies
+                    .iter()
+                    .map(|&b| gp.bodies[b as usize].iter().map(|&l| lit(l)).collect());
+                cnf.define(var[&n], bodies.collect());
             }
         }
     }
